@@ -1,0 +1,5 @@
+"""``python -m sdfast`` is the ``sdfast`` command."""
+
+from .cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,140 @@
+"""The weighted geometric median: the distance-optimal standby (SD) position (SPEC section 4)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import MedianResult
+from ._validate import as_float_array, boolean, positive_float, positive_int, workers_count
+
+_MESSAGES = np.array(_core.STATUS_MESSAGES, dtype=object)
+_SUCCESS = np.array(_core.STATUS_SUCCESS, dtype=bool)
+
+
+def geometric_median(
+    points: Any,
+    weights: Any = None,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 1000,
+    workers: int | None = None,
+    closed_form: bool = True,
+) -> MedianResult:
+    """Weighted geometric median (Fermat–Weber point) of one or many point sets.
+
+    Minimizes ``f(x) = sum_j w_j |P_j - x|``. A data point is tested for optimality first
+    (Kuhn's vertex test); otherwise Weiszfeld's iteration runs with the Vardi–Zhang step off
+    data points and a Newton step kept only when it beats the Weiszfeld step, until a certified
+    optimality gap meets the tolerance. Coincident points are merged; collinear sets get the
+    exact weighted median on their line.
+
+    Parameters
+    ----------
+    points : array_like, shape (..., M, D)
+        M points in D dimensions (any D >= 1). Leading dimensions are a batch of sets.
+    weights : array_like, shape (..., M), optional
+        Non-negative weights, not all zero in any set, broadcast against ``points[..., 0]``.
+        Default: equal weights.
+    tol : float, keyword-only
+        Target relative gap: stop when the certified gap is at most ``tol * fun`` (plus a
+        rounding floor of about ``1e-15 * scale * sum(w)``).
+    max_iter : int, keyword-only
+        Iteration cap per set; a set that reaches it has ``success=False``.
+    workers : int, optional, keyword-only
+        Threads for a batch: None or -1 uses every core, 1 runs in the calling thread.
+    closed_form : bool, keyword-only
+        Use the closed forms for three or four equal-weight points (Torricelli; thesis
+        Proposition 1). Turn off to force the iteration.
+
+    Returns
+    -------
+    MedianResult
+        ``x``, ``fun``, ``gap``, ``nit``, ``vertex``, ``unique``, ``segment``, ``success``,
+        ``status``, ``message``: scalars for one set, arrays of the batch's shape otherwise.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric points or weights, or options of the wrong type.
+    ValueError
+        NaN or infinite values, wrong shapes, M = 0 or D = 0, negative or all-zero weights,
+        non-positive ``tol`` or ``max_iter``.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> res = sdfast.geometric_median([[0, 1000], [1000, 1000], [1000, 0]], [0.5, 0.25, 0.25])
+    >>> res.x, res.vertex
+    (array([   0., 1000.]), 0)
+    """
+    pts = as_float_array(points, "points")
+    if pts.ndim < 2:
+        raise ValueError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
+    m, d = pts.shape[-2:]
+    if m == 0:
+        raise ValueError("points: a set needs at least one point (M = 0)")
+    if d == 0:
+        raise ValueError("points: points need at least one coordinate (D = 0)")
+    tol = positive_float(tol, "tol")
+    max_iter = positive_int(max_iter, "max_iter")
+    n_workers = workers_count(workers)
+    closed_form = boolean(closed_form, "closed_form")
+    w = None if weights is None else as_float_array(weights, "weights")
+
+    batch: tuple[int, ...] = pts.shape[:-2]
+    if w is not None:
+        if w.ndim == 0:
+            raise ValueError("weights: expected shape (..., M), got a scalar")
+        try:
+            batch = np.broadcast_shapes(batch, w.shape[:-1])
+            np.broadcast_shapes((m,), w.shape[-1:])
+        except ValueError:
+            raise ValueError(
+                f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
+            ) from None
+
+    if not batch:
+        pts2 = np.ascontiguousarray(pts)
+        w1 = None if w is None else np.ascontiguousarray(np.broadcast_to(w, (m,)))
+        x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_single(
+            pts2, w1, tol, max_iter, closed_form
+        )
+        return MedianResult(
+            x=x,
+            fun=fun,
+            gap=gap,
+            nit=nit,
+            vertex=vertex,
+            unique=unique,
+            segment=seg.reshape(2, d),
+            success=bool(_SUCCESS[status]),
+            status=status,
+            message=_MESSAGES[status],
+        )
+
+    n_sets = int(np.prod(batch))
+    pts3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
+    if w is None:
+        w2 = None
+    elif all(s == 1 for s in w.shape[:-1]):
+        w2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
+    else:
+        w2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
+    x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_batch(
+        pts3, w2, tol, max_iter, closed_form, n_workers
+    )
+    return MedianResult(
+        x=x.reshape(batch + (d,)),
+        fun=fun.reshape(batch),
+        gap=gap.reshape(batch),
+        nit=nit.reshape(batch),
+        vertex=vertex.reshape(batch),
+        unique=unique.reshape(batch),
+        segment=seg.reshape(batch + (2, d)),
+        success=_SUCCESS[status].reshape(batch),
+        status=status.reshape(batch),
+        message=_MESSAGES[status].reshape(batch),
+    )

@@ -1,0 +1,867 @@
+//! Weighted geometric median (Fermat–Weber point): the distance-optimal standby
+//! position of SPEC section 4. Vertex test (Kuhn), Weiszfeld with the
+//! Vardi–Zhang step and a guarded Newton step, optimality certificates, the
+//! closed forms, and batches of many sets in parallel.
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
+use rayon::prelude::*;
+use std::fmt;
+
+/// Two points closer than this, relative to the set's scale, are one point.
+const COINCIDENT_RTOL: f64 = 1e-14;
+/// Off-line (off-plane) residual, relative to the scale, below which points are collinear (coplanar).
+const FLAT_RTOL: f64 = 1e-12;
+/// Cumulative weight this close to 1/2 makes the 1-D median a segment.
+const TIE_TOL: f64 = 1e-13;
+/// Sets with at most this many points are screened for an optimal vertex up front (O(M^2)).
+const SCREEN_MAX: usize = 32;
+/// Rounding floor of the certificate, relative to scale * total weight.
+const GAP_FLOOR: f64 = 8.0 * f64::EPSILON;
+
+/// Solver options.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Target relative optimality gap: stop when the certified gap <= tol * f(x) (+ a rounding floor).
+    pub tol: f64,
+    /// Iteration cap; reaching it gives `Status::MaxIter`.
+    pub max_iter: u32,
+    /// Use the closed forms for three or four equal-weight points.
+    pub closed_form: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            tol: 1e-12,
+            max_iter: 1000,
+            closed_form: true,
+        }
+    }
+}
+
+/// How a set's answer was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Status {
+    Converged = 0,
+    Vertex = 1,
+    ClosedForm = 2,
+    Collinear = 3,
+    MaxIter = 4,
+    Stalled = 5,
+}
+
+impl Status {
+    /// Every status, indexed by its code.
+    pub const ALL: [Status; 6] = [
+        Status::Converged,
+        Status::Vertex,
+        Status::ClosedForm,
+        Status::Collinear,
+        Status::MaxIter,
+        Status::Stalled,
+    ];
+
+    pub fn success(self) -> bool {
+        !matches!(self, Status::MaxIter | Status::Stalled)
+    }
+
+    pub fn message(self) -> &'static str {
+        match self {
+            Status::Converged => "converged: the certified optimality gap is within tolerance",
+            Status::Vertex => "optimal at a data point (vertex test)",
+            Status::ClosedForm => "closed form",
+            Status::Collinear => "collinear points: weighted median on the line",
+            Status::MaxIter => "iteration limit reached before the certificate met the tolerance",
+            Status::Stalled => {
+                "rounding error stopped progress before the certificate met the tolerance"
+            }
+        }
+    }
+}
+
+/// The scalar part of one set's answer; the point and the segment are written to caller buffers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution {
+    /// Objective `sum_j q_j |P_j - x|` with the caller's weights.
+    pub fun: f64,
+    /// Certified upper bound on `fun - min f`.
+    pub gap: f64,
+    /// Iterations (0 for vertex, closed-form and collinear answers).
+    pub nit: u32,
+    /// Index of the optimal data point, or -1.
+    pub vertex: i64,
+    /// False when the minimizers form a segment (collinear ties).
+    pub unique: bool,
+    pub status: Status,
+}
+
+/// Bad input; every message names the argument.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MedianError {
+    NoPoints,
+    NoDimensions,
+    Shape(String),
+    NonFinitePoint {
+        set: Option<usize>,
+        point: usize,
+    },
+    BadWeight {
+        set: Option<usize>,
+        point: usize,
+        value: f64,
+    },
+    ZeroWeights {
+        set: Option<usize>,
+    },
+    BadOption(String),
+}
+
+fn set_label(set: &Option<usize>) -> String {
+    set.map_or(String::new(), |s| format!("set {s}, "))
+}
+
+impl fmt::Display for MedianError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MedianError::NoPoints => write!(f, "points: a set needs at least one point (M = 0)"),
+            MedianError::NoDimensions => {
+                write!(f, "points: points need at least one coordinate (D = 0)")
+            }
+            MedianError::Shape(s) => write!(f, "{s}"),
+            MedianError::NonFinitePoint { set, point } => write!(
+                f,
+                "points: {}point {point} has a NaN or infinite coordinate",
+                set_label(set)
+            ),
+            MedianError::BadWeight { set, point, value } => write!(
+                f,
+                "weights: {}weight {point} is {value}; weights must be finite and >= 0",
+                set_label(set)
+            ),
+            MedianError::ZeroWeights { set } => {
+                write!(
+                    f,
+                    "weights: {}all weights are zero; at least one must be positive",
+                    set_label(set)
+                )
+            }
+            MedianError::BadOption(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for MedianError {}
+
+/// Weights of a batch: equal, one vector shared by every set, or one vector per set.
+#[derive(Clone, Copy, Debug)]
+pub enum Weights<'a> {
+    Equal,
+    Shared(&'a [f64]),
+    PerSet(&'a [f64]),
+}
+
+type Vector<D> = OVector<f64, D>;
+
+/// Per-thread scratch space: the current set, centred on its weighted centroid, with normalized weights.
+struct Work<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    dim: D,
+    pts: Vec<Vector<D>>,
+    q: Vec<f64>,
+    orig: Vec<usize>,
+    dist: Vec<f64>,
+    trial_w: Vec<f64>,
+    trial_n: Vec<f64>,
+    order: Vec<usize>,
+}
+
+/// What the vertex test found at data point `k`.
+struct VertexInfo<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    optimal: bool,
+    /// `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
+    r: Vector<D>,
+    /// Merged weight of the points at `P_k`.
+    eta: f64,
+    /// `sum_{j not at k} q_j / |P_j - P_k|`.
+    wsum: f64,
+    /// Smallest original index among the points at `P_k`.
+    first: usize,
+}
+
+/// `f(x) = sum q_j |P_j - x|`, writing the distances to `out`.
+fn objective<D: Dim>(pts: &[Vector<D>], q: &[f64], x: &Vector<D>, out: &mut [f64]) -> f64
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let mut f = 0.0;
+    for ((p, &w), o) in pts.iter().zip(q).zip(out.iter_mut()) {
+        let d = (p - x).norm();
+        *o = d;
+        f += w * d;
+    }
+    f
+}
+
+fn argmin(v: &[f64]) -> (usize, f64) {
+    let mut best = (0, f64::INFINITY);
+    for (i, &d) in v.iter().enumerate() {
+        if d < best.1 {
+            best = (i, d);
+        }
+    }
+    best
+}
+
+impl<D: Dim> Work<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn new(dim: D) -> Self {
+        Work {
+            dim,
+            pts: Vec::new(),
+            q: Vec::new(),
+            orig: Vec::new(),
+            dist: Vec::new(),
+            trial_w: Vec::new(),
+            trial_n: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+
+    fn zeros(&self) -> Vector<D> {
+        Vector::<D>::zeros_generic(self.dim, U1)
+    }
+
+    /// Validate and load one set; returns the weighted centroid and the total weight.
+    fn load(
+        &mut self,
+        pts: &[f64],
+        w: Option<&[f64]>,
+        set: Option<usize>,
+    ) -> Result<(Vector<D>, f64), MedianError> {
+        let d = self.dim.value();
+        let m = pts.len() / d;
+        self.pts.clear();
+        self.q.clear();
+        self.orig.clear();
+        let mut total = 0.0;
+        let mut centroid = self.zeros();
+        for j in 0..m {
+            let row = &pts[j * d..(j + 1) * d];
+            if !row.iter().all(|v| v.is_finite()) {
+                return Err(MedianError::NonFinitePoint { set, point: j });
+            }
+            let qj = w.map_or(1.0, |w| w[j]);
+            if !(qj.is_finite() && qj >= 0.0) {
+                return Err(MedianError::BadWeight {
+                    set,
+                    point: j,
+                    value: qj,
+                });
+            }
+            if qj > 0.0 {
+                let p = Vector::<D>::from_column_slice_generic(self.dim, U1, row);
+                centroid.axpy(qj, &p, 1.0);
+                total += qj;
+                self.pts.push(p);
+                self.q.push(qj);
+                self.orig.push(j);
+            }
+        }
+        if total <= 0.0 {
+            return Err(MedianError::ZeroWeights { set });
+        }
+        centroid /= total;
+        for (p, qj) in self.pts.iter_mut().zip(self.q.iter_mut()) {
+            *p -= &centroid;
+            *qj /= total;
+        }
+        let n = self.pts.len();
+        self.dist.resize(n, 0.0);
+        self.trial_w.resize(n, 0.0);
+        self.trial_n.resize(n, 0.0);
+        Ok((centroid, total))
+    }
+
+    fn vertex_check(&self, k: usize, snap: f64) -> VertexInfo<D> {
+        let pk = &self.pts[k];
+        let mut r = self.zeros();
+        let (mut eta, mut wsum, mut first) = (0.0, 0.0, usize::MAX);
+        for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
+            let diff = p - pk;
+            let d = diff.norm();
+            if d <= snap {
+                eta += qj;
+                first = first.min(oj);
+            } else {
+                r.axpy(qj / d, &diff, 1.0);
+                wsum += qj / d;
+            }
+        }
+        VertexInfo {
+            optimal: r.norm() <= eta,
+            r,
+            eta,
+            wsum,
+            first,
+        }
+    }
+
+    /// Vardi–Zhang step off a non-optimal data point.
+    fn step_off(&self, k: usize, v: &VertexInfo<D>) -> Vector<D> {
+        let r = v.r.norm();
+        &self.pts[k] + &v.r * ((r - v.eta) / (r * v.wsum))
+    }
+
+    /// Certified gap at a point `x` that is no data point (`self.dist` holds its distances, `f` its value),
+    /// with the gradient `g`: the smaller of the hull bound and Kuhn's dual bound.
+    fn gap_at(&self, x: &Vector<D>, g: &Vector<D>, f: f64) -> f64 {
+        let maxd = self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
+        let hull = g.norm() * maxd;
+        // Dual point v_j = (u_j + q_j g)/s with u_j = q_j * unit(P_j - x); feasible by the choice of s.
+        let (mut s2, mut dual) = (1.0f64, 0.0);
+        for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
+            let t = (p - x) / d + g;
+            s2 = s2.max(t.norm_squared());
+            dual += qj * t.dot(p);
+        }
+        let kuhn = f - dual / s2.sqrt();
+        hull.min(kuhn).max(0.0)
+    }
+
+    /// Certified gap at any point: handles data points through the vertex test.
+    fn certify(&mut self, x: &Vector<D>, snap: f64) -> (f64, f64, Option<usize>) {
+        let f = objective(&self.pts, &self.q, x, &mut self.dist);
+        let (near, dnear) = argmin(&self.dist);
+        if dnear <= snap {
+            let v = self.vertex_check(near, snap);
+            if v.optimal {
+                return (f, 0.0, Some(v.first));
+            }
+            // Smallest subgradient at a data point: -R shortened by eta.
+            let r = v.r.norm();
+            let maxd = self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
+            return (f, (r - v.eta) * maxd, None);
+        }
+        let mut g = self.zeros();
+        for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
+            g.axpy(qj / d, &(x - p), 1.0);
+        }
+        (f, self.gap_at(x, &g, f), None)
+    }
+
+    /// The whole solve for one loaded set, in centred coordinates. Writes x and the segment ends.
+    fn solve(
+        &mut self,
+        opts: &Options,
+        x_out: &mut Vector<D>,
+        seg: &mut [Vector<D>; 2],
+    ) -> Solution {
+        let n = self.pts.len();
+        let scale = self.pts.iter().map(|p| p.norm()).fold(0.0f64, f64::max);
+        let snap = COINCIDENT_RTOL * scale;
+        let floor = GAP_FLOOR * scale;
+        let done = |x: &Vector<D>, seg: &mut [Vector<D>; 2]| {
+            seg[0] = x.clone();
+            seg[1] = x.clone();
+        };
+
+        if scale == 0.0 {
+            // Every point coincides (M = 1 after merging).
+            *x_out = self.zeros();
+            done(x_out, seg);
+            let first = *self.orig.iter().min().unwrap_or(&0) as i64;
+            return Solution {
+                fun: 0.0,
+                gap: 0.0,
+                nit: 0,
+                vertex: first,
+                unique: true,
+                status: Status::ClosedForm,
+            };
+        }
+
+        // Collinear sets (all of D = 1, and M = 2) have the 1-D weighted median as a closed form.
+        let far = argmin(&self.pts.iter().map(|p| -p.norm()).collect::<Vec<_>>()).0;
+        let e = &self.pts[far] / self.pts[far].norm();
+        let off_line = self
+            .pts
+            .iter()
+            .map(|p| (p - &e * p.dot(&e)).norm())
+            .fold(0.0f64, f64::max);
+        if off_line <= FLAT_RTOL * scale {
+            let (a, b, unique) = self.line_median(&e, snap);
+            *x_out = (&self.pts[a] + &self.pts[b]) * 0.5;
+            seg[0] = self.pts[a].clone();
+            seg[1] = self.pts[b].clone();
+            let (fun, gap, vertex) = self.certify(&x_out.clone(), snap);
+            let vertex = if unique {
+                vertex.map_or(-1, |v| v as i64)
+            } else {
+                -1
+            };
+            return Solution {
+                fun,
+                gap,
+                nit: 0,
+                vertex,
+                unique,
+                status: Status::Collinear,
+            };
+        }
+
+        let mut start = None;
+        if opts.closed_form && (n == 3 || n == 4) && self.q.iter().all(|&w| w == self.q[0]) {
+            if let Some(x) = self.closed_form(&e, scale) {
+                let (fun, gap, vertex) = self.certify(&x, snap);
+                if gap <= opts.tol * fun + floor {
+                    *x_out = x;
+                    done(x_out, seg);
+                    let vertex = vertex.map_or(-1, |v| v as i64);
+                    return Solution {
+                        fun,
+                        gap,
+                        nit: 0,
+                        vertex,
+                        unique: true,
+                        status: Status::ClosedForm,
+                    };
+                }
+                start = Some(x);
+            }
+        }
+
+        // Up-front vertex screening: an optimal data point, if any, is the data point with the least f.
+        let screened = n <= SCREEN_MAX;
+        if screened && start.is_none() {
+            let mut best = (0, f64::INFINITY);
+            for k in 0..n {
+                let fk = objective(&self.pts, &self.q, &self.pts[k], &mut self.trial_w);
+                if fk < best.1 {
+                    best = (k, fk);
+                }
+            }
+            let v = self.vertex_check(best.0, snap);
+            if v.optimal {
+                *x_out = self.pts[best.0].clone();
+                done(x_out, seg);
+                return Solution {
+                    fun: best.1,
+                    gap: 0.0,
+                    nit: 0,
+                    vertex: v.first as i64,
+                    unique: true,
+                    status: Status::Vertex,
+                };
+            }
+            let off = self.step_off(best.0, &v);
+            let f_off = objective(&self.pts, &self.q, &off, &mut self.trial_w);
+            let f_c = objective(&self.pts, &self.q, &self.zeros(), &mut self.trial_n);
+            start = Some(if f_off < f_c { off } else { self.zeros() });
+        }
+
+        let (x, sol) = self.iterate(
+            start.unwrap_or_else(|| self.zeros()),
+            screened,
+            opts,
+            snap,
+            floor,
+        );
+        *x_out = x;
+        done(x_out, seg);
+        sol
+    }
+
+    /// Weiszfeld with a guarded Newton step; Vardi–Zhang off data points; lazy vertex tests when not screened.
+    fn iterate(
+        &mut self,
+        mut x: Vector<D>,
+        screened: bool,
+        opts: &Options,
+        snap: f64,
+        floor: f64,
+    ) -> (Vector<D>, Solution) {
+        let mut f = objective(&self.pts, &self.q, &x, &mut self.dist);
+        let mut nit = 0u32;
+        let mut last_tested = usize::MAX;
+        let mut gap;
+        let status = loop {
+            let (near, dnear) = argmin(&self.dist);
+            if dnear <= snap || (!screened && near != last_tested) {
+                last_tested = near;
+                let v = self.vertex_check(near, snap);
+                if v.optimal {
+                    x = self.pts[near].clone();
+                    f = objective(&self.pts, &self.q, &x, &mut self.dist);
+                    let sol = Solution {
+                        fun: f,
+                        gap: 0.0,
+                        nit,
+                        vertex: v.first as i64,
+                        unique: true,
+                        status: Status::Vertex,
+                    };
+                    return (x, sol);
+                }
+                if dnear <= snap {
+                    let r = v.r.norm();
+                    gap = (r - v.eta) * self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
+                    if nit >= opts.max_iter {
+                        break Status::MaxIter;
+                    }
+                    nit += 1;
+                    x = self.step_off(near, &v);
+                    f = objective(&self.pts, &self.q, &x, &mut self.dist);
+                    continue;
+                }
+            }
+            // Gradient, Weiszfeld weight sum and Hessian at a point that is no data point.
+            let mut g = self.zeros();
+            let mut winv = 0.0;
+            let mut hess = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
+            for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
+                let u = (&x - p) / d;
+                let w = qj / d;
+                g.axpy(qj, &u, 1.0);
+                winv += w;
+                hess.ger(-w, &u, &u, 1.0);
+            }
+            gap = self.gap_at(&x, &g, f);
+            if gap <= opts.tol * f + floor {
+                break Status::Converged;
+            }
+            if nit >= opts.max_iter {
+                break Status::MaxIter;
+            }
+            nit += 1;
+            let xw = &x - &g / winv;
+            let fw = objective(&self.pts, &self.q, &xw, &mut self.trial_w);
+            for i in 0..self.dim.value() {
+                hess[(i, i)] += winv;
+            }
+            let newton = hess
+                .cholesky()
+                .map(|c| &x - c.solve(&g))
+                .filter(|xn| xn.iter().all(|v| v.is_finite()));
+            let (x_new, f_new, newton_won) = match newton {
+                Some(xn) => {
+                    let fnew = objective(&self.pts, &self.q, &xn, &mut self.trial_n);
+                    if fnew < fw {
+                        (xn, fnew, true)
+                    } else {
+                        (xw, fw, false)
+                    }
+                }
+                None => (xw, fw, false),
+            };
+            if !(f_new < f) {
+                break Status::Stalled;
+            }
+            x = x_new;
+            f = f_new;
+            if newton_won {
+                std::mem::swap(&mut self.dist, &mut self.trial_n);
+            } else {
+                std::mem::swap(&mut self.dist, &mut self.trial_w);
+            }
+        };
+        let sol = Solution {
+            fun: f,
+            gap,
+            nit,
+            vertex: -1,
+            unique: true,
+            status,
+        };
+        (x, sol)
+    }
+
+    /// 1-D weighted median along `e`: the indices of the two ends of the optimal segment
+    /// (equal when unique) and whether it is unique.
+    fn line_median(&mut self, e: &Vector<D>, snap: f64) -> (usize, usize, bool) {
+        let t: Vec<f64> = self.pts.iter().map(|p| p.dot(e)).collect();
+        self.order.clear();
+        self.order.extend(0..t.len());
+        self.order.sort_by(|&a, &b| t[a].total_cmp(&t[b]));
+        let mut cum = 0.0;
+        let mut i = 0;
+        while i < self.order.len() {
+            let head = self.order[i];
+            let mut j = i;
+            while j < self.order.len() && t[self.order[j]] - t[head] <= snap {
+                cum += self.q[self.order[j]];
+                j += 1;
+            }
+            if cum >= 0.5 - TIE_TOL {
+                if cum <= 0.5 + TIE_TOL && j < self.order.len() {
+                    return (head, self.order[j], false);
+                }
+                return (head, head, true);
+            }
+            i = j;
+        }
+        let last = *self.order.last().unwrap_or(&0);
+        (last, last, true)
+    }
+
+    /// Closed forms for three or four distinct equal-weight points (None when they do not apply).
+    fn closed_form(&self, e1: &Vector<D>, scale: f64) -> Option<Vector<D>> {
+        let snap = COINCIDENT_RTOL * scale;
+        for a in 0..self.pts.len() {
+            for b in 0..a {
+                if (&self.pts[a] - &self.pts[b]).norm() <= snap {
+                    return None;
+                }
+            }
+        }
+        if self.pts.len() == 3 {
+            return Some(fermat_point(&self.pts[0], &self.pts[1], &self.pts[2]));
+        }
+        // Four points: plane coordinates from e1 and the largest off-e1 residual (centroid is in the plane).
+        let resid: Vec<Vector<D>> = self.pts.iter().map(|p| p - e1 * p.dot(e1)).collect();
+        let k = argmin(&resid.iter().map(|r| -r.norm()).collect::<Vec<_>>()).0;
+        let e2 = &resid[k] / resid[k].norm();
+        let plane: Vec<[f64; 2]> = self.pts.iter().map(|p| [p.dot(e1), p.dot(&e2)]).collect();
+        let off_plane = self
+            .pts
+            .iter()
+            .zip(&plane)
+            .map(|(p, c)| (p - e1 * c[0] - &e2 * c[1]).norm())
+            .fold(0.0f64, f64::max);
+        if off_plane > FLAT_RTOL * scale {
+            return None;
+        }
+        let (i, j, t) = quadrilateral_median(&plane);
+        Some(&self.pts[i] + (&self.pts[j] - &self.pts[i]) * t)
+    }
+}
+
+/// Fermat (Torricelli) point of a triangle, any dimension: the vertex whose angle is at least
+/// 120 degrees, else the point seeing each side at 120 degrees, from its barycentric coordinates
+/// `a / sin(A + 60°) : b / sin(B + 60°) : c / sin(C + 60°)`.
+pub fn fermat_point<D: Dim>(p0: &Vector<D>, p1: &Vector<D>, p2: &Vector<D>) -> Vector<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let p = [p0, p1, p2];
+    let mut bary = [0.0; 3];
+    for i in 0..3 {
+        let (u, v) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+        let (lu, lv) = (u.norm(), v.norm());
+        let cos = (u.dot(&v) / (lu * lv)).clamp(-1.0, 1.0);
+        if cos <= -0.5 {
+            return p[i].clone();
+        }
+        let sin = (1.0 - cos * cos).sqrt();
+        let opposite = (p[(i + 1) % 3] - p[(i + 2) % 3]).norm();
+        bary[i] = opposite / (0.5 * sin + 0.5 * 3f64.sqrt() * cos);
+    }
+    let total: f64 = bary.iter().sum();
+    (p0 * bary[0] + p1 * bary[1] + p2 * bary[2]) / total
+}
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Thesis Proposition 1 for four coplanar equal-weight points in plane coordinates: the interior
+/// vertex if one lies in the triangle of the others (boundary included), else the intersection of
+/// the diagonals. Returns `(i, j, t)`: the point `P_i + t (P_j - P_i)`.
+pub fn quadrilateral_median(p: &[[f64; 2]]) -> (usize, usize, f64) {
+    let area = |a: usize, b: usize, c: usize| orient(p[a], p[b], p[c]);
+    let span = p
+        .iter()
+        .flat_map(|a| p.iter().map(move |b| (a[0] - b[0]).hypot(a[1] - b[1])))
+        .fold(0.0, f64::max);
+    let eps = 1e-12 * span * span;
+    for i in 0..4 {
+        let o: Vec<usize> = (0..4).filter(|&k| k != i).collect();
+        let s = [
+            area(o[0], o[1], i),
+            area(o[1], o[2], i),
+            area(o[2], o[0], i),
+        ];
+        if s.iter().all(|&v| v >= -eps) || s.iter().all(|&v| v <= eps) {
+            return (i, i, 0.0);
+        }
+    }
+    // Convex: the diagonals are the pair of opposite segments that cross.
+    for (a, b, c, d) in [(0, 1, 2, 3), (0, 2, 1, 3), (0, 3, 1, 2)] {
+        let (d1, d2) = (area(a, b, c), area(a, b, d));
+        let (d3, d4) = (area(c, d, a), area(c, d, b));
+        if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+            return (a, b, d3 / (d3 - d4));
+        }
+    }
+    (0, 0, 0.0)
+}
+
+fn solve_one<D: Dim>(
+    work: &mut Work<D>,
+    pts: &[f64],
+    w: Option<&[f64]>,
+    set: Option<usize>,
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+) -> Result<Solution, MedianError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let (centroid, total) = work.load(pts, w, set)?;
+    let mut xc = work.zeros();
+    let mut seg = [work.zeros(), work.zeros()];
+    let mut sol = work.solve(opts, &mut xc, &mut seg);
+    if sol.vertex >= 0 {
+        // A vertex answer is the caller's data point exactly, not a round trip through the centroid.
+        let d = work.dim.value();
+        let v = sol.vertex as usize;
+        x.copy_from_slice(&pts[v * d..(v + 1) * d]);
+        if sol.unique {
+            segment[..d].copy_from_slice(x);
+            segment[d..].copy_from_slice(&pts[v * d..(v + 1) * d]);
+        }
+    } else {
+        x.copy_from_slice((xc + &centroid).as_slice());
+    }
+    if !(sol.vertex >= 0 && sol.unique) {
+        let d = work.dim.value();
+        segment[..d].copy_from_slice((&seg[0] + &centroid).as_slice());
+        segment[d..].copy_from_slice((&seg[1] + &centroid).as_slice());
+    }
+    sol.fun *= total;
+    sol.gap *= total;
+    Ok(sol)
+}
+
+fn check_options(opts: &Options) -> Result<(), MedianError> {
+    if !(opts.tol.is_finite() && opts.tol > 0.0) {
+        return Err(MedianError::BadOption(format!(
+            "tol: must be a finite number > 0, got {}",
+            opts.tol
+        )));
+    }
+    Ok(())
+}
+
+fn batch_impl<D: Dim + Copy + Send + Sync>(
+    dim: D,
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+    parallel: bool,
+) -> Vec<Result<Solution, MedianError>>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let d = dim.value();
+    let n_sets = x.len() / d;
+    let single = n_sets == 1;
+    let weights_of = |i: usize| match weights {
+        Weights::Equal => None,
+        Weights::Shared(w) => Some(w),
+        Weights::PerSet(w) => Some(&w[i * m..(i + 1) * m]),
+    };
+    let run = |work: &mut Work<D>, (i, (xi, si)): (usize, (&mut [f64], &mut [f64]))| {
+        let set = if single { None } else { Some(i) };
+        solve_one(
+            work,
+            &points[i * m * d..(i + 1) * m * d],
+            weights_of(i),
+            set,
+            opts,
+            xi,
+            si,
+        )
+    };
+    if parallel && n_sets > 1 {
+        x.par_chunks_mut(d)
+            .zip(segment.par_chunks_mut(2 * d))
+            .enumerate()
+            .with_min_len(64)
+            .map_init(|| Work::new(dim), run)
+            .collect()
+    } else {
+        let mut work = Work::new(dim);
+        x.chunks_mut(d)
+            .zip(segment.chunks_mut(2 * d))
+            .enumerate()
+            .map(|item| run(&mut work, item))
+            .collect()
+    }
+}
+
+/// Weighted geometric median of `n_sets` sets of `m` points in `d` dimensions.
+///
+/// `points` is row-major `(n_sets, m, d)`; `x` receives `(n_sets, d)` and `segment`
+/// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `parallel` spreads
+/// the sets over the current rayon pool. On bad input the error of the first bad set is returned.
+pub fn geometric_median_batch(
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    d: usize,
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+    parallel: bool,
+) -> Result<Vec<Solution>, MedianError> {
+    check_options(opts)?;
+    if m == 0 {
+        return Err(MedianError::NoPoints);
+    }
+    if d == 0 {
+        return Err(MedianError::NoDimensions);
+    }
+    let n_sets = x.len() / d;
+    if x.len() != n_sets * d || points.len() != n_sets * m * d || segment.len() != 2 * n_sets * d {
+        return Err(MedianError::Shape(format!(
+            "points: buffer sizes do not match {n_sets} sets of {m} points in {d} dimensions"
+        )));
+    }
+    let wlen_ok = match weights {
+        Weights::Equal => true,
+        Weights::Shared(w) => w.len() == m,
+        Weights::PerSet(w) => w.len() == n_sets * m,
+    };
+    if !wlen_ok {
+        return Err(MedianError::Shape(format!(
+            "weights: expected {m} weights per set"
+        )));
+    }
+    let results = match d {
+        2 => batch_impl(U2, points, weights, m, opts, x, segment, parallel),
+        3 => batch_impl(U3, points, weights, m, opts, x, segment, parallel),
+        _ => batch_impl(Dyn(d), points, weights, m, opts, x, segment, parallel),
+    };
+    results.into_iter().collect()
+}
+
+/// Weighted geometric median of one set of `points.len() / d` points; see [`geometric_median_batch`].
+pub fn geometric_median(
+    points: &[f64],
+    weights: Option<&[f64]>,
+    d: usize,
+    opts: &Options,
+) -> Result<(Vec<f64>, Vec<f64>, Solution), MedianError> {
+    if d == 0 {
+        return Err(MedianError::NoDimensions);
+    }
+    let m = points.len() / d;
+    let mut x = vec![0.0; d];
+    let mut segment = vec![0.0; 2 * d];
+    let w = weights.map_or(Weights::Equal, Weights::Shared);
+    let sol = geometric_median_batch(points, w, m, d, opts, &mut x, &mut segment, false)?;
+    Ok((x, segment, sol[0]))
+}
