@@ -492,6 +492,7 @@ where
         let mut f = objective(&self.pts, &self.q, &x, &mut self.dist);
         let mut nit = 0u32;
         let mut last_tested = usize::MAX;
+        let mut flat = 0;
         let mut gap;
         let status = loop {
             let (near, dnear) = argmin(&self.dist);
@@ -554,7 +555,9 @@ where
             let (x_new, f_new, newton_won) = match newton {
                 Some(xn) => {
                     let fnew = objective(&self.pts, &self.q, &xn, &mut self.trial_n);
-                    if fnew < fw {
+                    // Ties within rounding go to Newton: near the optimum f cannot tell the steps
+                    // apart, but Newton's gradient is far smaller.
+                    if fnew <= fw + 4.0 * f64::EPSILON * fw {
                         (xn, fnew, true)
                     } else {
                         (xw, fw, false)
@@ -562,8 +565,15 @@ where
                 }
                 None => (xw, fw, false),
             };
+            // Near the optimum f changes below rounding while the gradient (and so the
+            // certificate) still improves: accept level steps, but not a run of them.
             if !(f_new < f) {
-                break Status::Stalled;
+                flat += 1;
+                if flat > 2 || f_new > f * (1.0 + 4.0 * f64::EPSILON) {
+                    break Status::Stalled;
+                }
+            } else {
+                flat = 0;
             }
             x = x_new;
             f = f_new;

@@ -1,0 +1,141 @@
+"""Plain NumPy implementations of what the Rust core computes: the tests' oracle.
+
+Written from SPEC.md independently of ``rust/src``, for clarity rather than speed: no Newton
+step, no fast paths, no batching tricks. Each function handles one set of points.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def objective(points: np.ndarray, weights: np.ndarray, x: np.ndarray) -> float:
+    """``f(x) = sum_j w_j |P_j - x|``."""
+    return float(np.sum(weights * np.linalg.norm(np.asarray(points) - x, axis=-1)))
+
+
+def _merge(points: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Drop zero weights and merge coincident points by adding their weights."""
+    keep = weights > 0
+    uniq, inverse = np.unique(points[keep], axis=0, return_inverse=True)
+    merged = np.zeros(len(uniq))
+    np.add.at(merged, inverse.reshape(-1), weights[keep])
+    return uniq, merged
+
+
+def vertex_optimal(points: np.ndarray, weights: np.ndarray, i: int) -> bool:
+    """Kuhn's test: distinct point ``P_i`` is optimal iff ``|R_i| <= w_i``."""
+    diff = np.delete(points, i, axis=0) - points[i]
+    w = np.delete(weights, i)
+    r = np.sum(w[:, None] * diff / np.linalg.norm(diff, axis=1)[:, None], axis=0)
+    return bool(np.linalg.norm(r) <= weights[i])
+
+
+def weighted_median_1d(t: np.ndarray, weights: np.ndarray) -> tuple[float, float]:
+    """Minimizers of ``sum w_j |t_j - s|`` on a line: the segment ``(lo, hi)`` (lo == hi if unique)."""
+    order = np.argsort(t)
+    t, w = t[order], weights[order] / weights.sum()
+    cum = np.cumsum(w)
+    k = int(np.searchsorted(cum, 0.5 - 1e-13))
+    if abs(cum[k] - 0.5) <= 1e-13 and k + 1 < len(t):
+        return float(t[k]), float(t[k + 1])
+    return float(t[k]), float(t[k])
+
+
+def geometric_median(
+    points: np.ndarray, weights: np.ndarray | None = None, *, tol: float = 1e-12, max_iter: int = 200_000
+) -> np.ndarray:
+    """Weighted geometric median of one set, shape (M, D) -> (D,).
+
+    Vertex test on every (merged) data point, the exact 1-D median for collinear sets, else
+    Weiszfeld's iteration with the Vardi–Zhang step, stopped by the hull bound
+    ``|grad f| * max_j |P_j - x| <= tol * f``.
+    """
+    points = np.asarray(points, dtype=float)
+    weights = np.ones(len(points)) if weights is None else np.asarray(weights, dtype=float)
+    p, w = _merge(points, weights)
+    if len(p) == 1:
+        return p[0].copy()
+    for i in range(len(p)):
+        if vertex_optimal(p, w, i):
+            return p[i].copy()
+    # Collinear: project on the line through the two farthest-apart points.
+    centre = p.mean(axis=0)
+    far = p[np.argmax(np.linalg.norm(p - centre, axis=1))]
+    e = (far - centre) / np.linalg.norm(far - centre)
+    t = (p - centre) @ e
+    scale = np.max(np.abs(t))
+    if np.max(np.linalg.norm((p - centre) - np.outer(t, e), axis=1)) <= 1e-12 * scale:
+        lo, hi = weighted_median_1d(t, w)
+        return centre + 0.5 * (lo + hi) * e
+    x = np.average(p, axis=0, weights=w)
+    for _ in range(max_iter):
+        d = np.linalg.norm(p - x, axis=1)
+        at = d == 0
+        if at.any():
+            # Vardi–Zhang: step off a data point that failed the vertex test.
+            k = int(np.argmax(at))
+            dd, pp, ww = d[~at], p[~at], w[~at]
+            r = np.sum((ww / dd)[:, None] * (pp - x), axis=0)
+            t_tilde = np.sum((ww / dd)[:, None] * pp, axis=0) / np.sum(ww / dd)
+            gamma = min(1.0, w[k] / np.linalg.norm(r))
+            x = (1 - gamma) * t_tilde + gamma * x
+            continue
+        grad = np.sum((w / d)[:, None] * (x - p), axis=0)
+        f = float(np.sum(w * d))
+        if np.linalg.norm(grad) * d.max() <= tol * f:
+            break
+        x = np.sum((w / d)[:, None] * p, axis=0) / np.sum(w / d)
+    return x
+
+
+def fermat_point(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Fermat–Torricelli point of a triangle, by construction: a vertex with an angle of at
+    least 120 degrees, else the crossing of the lines from two vertices to the apexes of the
+    equilateral triangles erected outward on the opposite sides."""
+    tri = [np.asarray(v, dtype=float) for v in (a, b, c)]
+    for i in range(3):
+        u, v = tri[(i + 1) % 3] - tri[i], tri[(i + 2) % 3] - tri[i]
+        if u @ v <= -0.5 * np.linalg.norm(u) * np.linalg.norm(v):
+            return tri[i].copy()
+    # Work in the triangle's plane.
+    o = tri[0]
+    e1 = (tri[1] - o) / np.linalg.norm(tri[1] - o)
+    r = (tri[2] - o) - ((tri[2] - o) @ e1) * e1
+    e2 = r / np.linalg.norm(r)
+    p2 = [np.array([(v - o) @ e1, (v - o) @ e2]) for v in tri]
+
+    def apex(i: int) -> np.ndarray:
+        s, t = p2[(i + 1) % 3], p2[(i + 2) % 3]
+        mid, side = 0.5 * (s + t), t - s
+        normal = np.array([-side[1], side[0]]) / np.linalg.norm(side)
+        if normal @ (p2[i] - mid) > 0:
+            normal = -normal
+        return mid + normal * np.linalg.norm(side) * np.sqrt(3) / 2
+
+    a0, a1 = apex(0), apex(1)
+    # p2[0] + s (a0 - p2[0]) = p2[1] + t (a1 - p2[1])
+    s, _ = np.linalg.solve(np.column_stack([a0 - p2[0], p2[1] - a1]), p2[1] - p2[0])
+    y = p2[0] + s * (a0 - p2[0])
+    return o + y[0] * e1 + y[1] * e2
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> float:
+    return float(u[0] * v[1] - u[1] * v[0])
+
+
+def quadrilateral_median(points: np.ndarray) -> np.ndarray:
+    """Thesis Proposition 1 for four coplanar equal-weight points in 2-D: the point inside the
+    triangle of the other three if there is one, else the crossing of the diagonals."""
+    p = np.asarray(points, dtype=float)
+    for i in range(4):
+        others = np.delete(p, i, axis=0)
+        total = abs(_cross(others[1] - others[0], others[2] - others[0]))
+        parts = sum(abs(_cross(others[j] - p[i], others[(j + 1) % 3] - p[i])) for j in range(3))
+        if parts <= total * (1 + 1e-12):
+            return p[i].copy()
+    for (a, b), (c, d) in (((0, 1), (2, 3)), ((0, 2), (1, 3)), ((0, 3), (1, 2))):
+        s, t = np.linalg.solve(np.column_stack([p[b] - p[a], p[c] - p[d]]), p[c] - p[a])
+        if 0 < s < 1 and 0 < t < 1:
+            return p[a] + s * (p[b] - p[a])
+    raise ValueError("points: degenerate quadrilateral")
