@@ -1,1 +1,59 @@
-fn main() {}
+//! Criterion benches of the geometric-median kernel: the batch of the performance target
+//! (10^5 weighted sets of 8 points in 3-D) and single small sets.
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use sdfast::median::{geometric_median, geometric_median_batch, Options, Weights};
+
+fn random(n: usize, seed: u64) -> Vec<f64> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    (0..n).map(|_| rng.random::<f64>()).collect()
+}
+
+fn batch(c: &mut Criterion) {
+    let (sets, m, d) = (100_000, 8, 3);
+    let points = random(sets * m * d, 1);
+    let weights = random(sets * m, 2);
+    let opts = Options::default();
+    let mut group = c.benchmark_group("median_batch");
+    group.throughput(Throughput::Elements(sets as u64));
+    group.sample_size(20);
+    for (name, parallel) in [("1e5x8x3_parallel", true), ("1e5x8x3_serial", false)] {
+        group.bench_function(name, |b| {
+            b.iter_batched_ref(
+                || (vec![0.0; sets * d], vec![0.0; sets * 2 * d]),
+                |(x, seg)| {
+                    geometric_median_batch(
+                        &points,
+                        Weights::PerSet(&weights),
+                        m,
+                        d,
+                        &opts,
+                        x,
+                        seg,
+                        parallel,
+                    )
+                    .unwrap()
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+fn single(c: &mut Criterion) {
+    let opts = Options::default();
+    let mut group = c.benchmark_group("median_single");
+    for (m, d) in [(4, 2), (4, 3), (8, 3)] {
+        let points = random(m * d, 3);
+        let weights = random(m, 4);
+        group.bench_function(format!("{m}x{d}_weighted"), |b| {
+            b.iter(|| geometric_median(&points, Some(&weights), d, &opts).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, batch, single);
+criterion_main!(benches);

@@ -177,6 +177,8 @@ where
     trial_w: Vec<f64>,
     trial_n: Vec<f64>,
     order: Vec<usize>,
+    /// `sum_j q_j P_j`: zero up to rounding, kept for an exact dual bound.
+    qp: Vector<D>,
 }
 
 /// What the vertex test found at data point `k`.
@@ -233,6 +235,7 @@ where
             trial_w: Vec::new(),
             trial_n: Vec::new(),
             order: Vec::new(),
+            qp: Vector::<D>::zeros_generic(dim, U1),
         }
     }
 
@@ -280,9 +283,11 @@ where
             return Err(MedianError::ZeroWeights { set });
         }
         centroid /= total;
+        self.qp = self.zeros();
         for (p, qj) in self.pts.iter_mut().zip(self.q.iter_mut()) {
             *p -= &centroid;
             *qj /= total;
+            self.qp.axpy(*qj, p, 1.0);
         }
         let n = self.pts.len();
         self.dist.resize(n, 0.0);
@@ -302,8 +307,9 @@ where
                 eta += qj;
                 first = first.min(oj);
             } else {
-                r.axpy(qj / d, &diff, 1.0);
-                wsum += qj / d;
+                let w = qj / d;
+                r.axpy(w, &diff, 1.0);
+                wsum += w;
             }
         }
         VertexInfo {
@@ -321,20 +327,42 @@ where
         &self.pts[k] + &v.r * ((r - v.eta) / (r * v.wsum))
     }
 
-    /// Certified gap at a point `x` that is no data point (`self.dist` holds its distances, `f` its value),
-    /// with the gradient `g`: the smaller of the hull bound and Kuhn's dual bound.
-    fn gap_at(&self, x: &Vector<D>, g: &Vector<D>, f: f64) -> f64 {
-        let maxd = self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
-        let hull = g.norm() * maxd;
-        // Dual point v_j = (u_j + q_j g)/s with u_j = q_j * unit(P_j - x); feasible by the choice of s.
-        let (mut s2, mut dual) = (1.0f64, 0.0);
+    /// Gradient `g`, Weiszfeld weight sum and certified gap at a point `x` that is no data point
+    /// (`self.dist` holds its distances, `f` its value); with `HESS`, also the lower triangle of
+    /// `sum_j (q_j/d_j) u_j u_j^T` (the Hessian is `winv I` minus it).
+    ///
+    /// The gap is the smaller of the hull bound `|g| max_j d_j` and Kuhn's dual bound with
+    /// `v_j = (u_j + q_j g)/s`, `s = 1 + |g|` (feasible since `|u_j + q_j g| <= q_j (1 + |g|)`),
+    /// `u_j = q_j (P_j - x)/d_j`. As `sum_j u_j . P_j = f - g . x`, the dual bound
+    /// `f - sum_j v_j . P_j` is `(|g| f + g . (x - sum_j q_j P_j)) / (1 + |g|)`.
+    fn first_order<const HESS: bool>(
+        &self,
+        x: &Vector<D>,
+        f: f64,
+        outer: &mut OMatrix<f64, D, D>,
+    ) -> (Vector<D>, f64, f64) {
+        let mut g = self.zeros();
+        let (mut winv, mut maxd) = (0.0, 0.0f64);
         for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
-            let t = (p - x) / d + g;
-            s2 = s2.max(t.norm_squared());
-            dual += qj * t.dot(p);
+            let w = qj / d;
+            let diff = x - p;
+            g.axpy(w, &diff, 1.0);
+            winv += w;
+            maxd = maxd.max(d);
+            if HESS {
+                let c = w / (d * d);
+                for a in 0..diff.len() {
+                    let ca = c * diff[a];
+                    for b in 0..=a {
+                        outer[(a, b)] += ca * diff[b];
+                    }
+                }
+            }
         }
-        let kuhn = f - dual / s2.sqrt();
-        hull.min(kuhn).max(0.0)
+        let gn = g.norm();
+        let kuhn = (gn * f + g.dot(&(x - &self.qp))) / (1.0 + gn);
+        let gap = (gn * maxd).min(kuhn).max(0.0);
+        (g, winv, gap)
     }
 
     /// Certified gap at any point: handles data points through the vertex test.
@@ -347,15 +375,11 @@ where
                 return (f, 0.0, Some(v.first));
             }
             // Smallest subgradient at a data point: -R shortened by eta.
-            let r = v.r.norm();
             let maxd = self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
-            return (f, (r - v.eta) * maxd, None);
+            return (f, (v.r.norm() - v.eta) * maxd, None);
         }
-        let mut g = self.zeros();
-        for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
-            g.axpy(qj / d, &(x - p), 1.0);
-        }
-        (f, self.gap_at(x, &g, f), None)
+        let mut unused = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
+        (f, self.first_order::<false>(x, f, &mut unused).2, None)
     }
 
     /// The whole solve for one loaded set, in centred coordinates. Writes x and the segment ends.
@@ -366,9 +390,17 @@ where
         seg: &mut [Vector<D>; 2],
     ) -> Solution {
         let n = self.pts.len();
-        let scale = self.pts.iter().map(|p| p.norm()).fold(0.0f64, f64::max);
+        let (mut far, mut scale2) = (0, 0.0f64);
+        for (j, p) in self.pts.iter().enumerate() {
+            let r2 = p.norm_squared();
+            if r2 > scale2 {
+                (far, scale2) = (j, r2);
+            }
+        }
+        let scale = scale2.sqrt();
         let snap = COINCIDENT_RTOL * scale;
         let floor = GAP_FLOOR * scale;
+        let converged = |gap: f64, f: f64| gap <= (opts.tol * f).max(floor);
         let done = |x: &Vector<D>, seg: &mut [Vector<D>; 2]| {
             seg[0] = x.clone();
             seg[1] = x.clone();
@@ -390,14 +422,13 @@ where
         }
 
         // Collinear sets (all of D = 1, and M = 2) have the 1-D weighted median as a closed form.
-        let far = argmin(&self.pts.iter().map(|p| -p.norm()).collect::<Vec<_>>()).0;
-        let e = &self.pts[far] / self.pts[far].norm();
-        let off_line = self
+        let e = &self.pts[far] / scale;
+        let off_line2 = self
             .pts
             .iter()
-            .map(|p| (p - &e * p.dot(&e)).norm())
+            .map(|p| (p - &e * p.dot(&e)).norm_squared())
             .fold(0.0f64, f64::max);
-        if off_line <= FLAT_RTOL * scale {
+        if off_line2 <= (FLAT_RTOL * scale).powi(2) {
             let (a, b, unique) = self.line_median(&e, snap);
             *x_out = (&self.pts[a] + &self.pts[b]) * 0.5;
             seg[0] = self.pts[a].clone();
@@ -422,7 +453,7 @@ where
         if opts.closed_form && (n == 3 || n == 4) && self.q.iter().all(|&w| w == self.q[0]) {
             if let Some(x) = self.closed_form(&e, scale) {
                 let (fun, gap, vertex) = self.certify(&x, snap);
-                if gap <= opts.tol * fun + floor {
+                if converged(gap, fun) {
                     *x_out = x;
                     done(x_out, seg);
                     let vertex = vertex.map_or(-1, |v| v as i64);
@@ -442,19 +473,14 @@ where
         // Up-front vertex screening: an optimal data point, if any, is the data point with the least f.
         let screened = n <= SCREEN_MAX;
         if screened && start.is_none() {
-            let mut best = (0, f64::INFINITY);
-            for k in 0..n {
-                let fk = objective(&self.pts, &self.q, &self.pts[k], &mut self.trial_w);
-                if fk < best.1 {
-                    best = (k, fk);
-                }
-            }
-            let v = self.vertex_check(best.0, snap);
+            let best = self.best_data_point();
+            let v = self.vertex_check(best, snap);
             if v.optimal {
-                *x_out = self.pts[best.0].clone();
+                *x_out = self.pts[best].clone();
                 done(x_out, seg);
+                let fun = objective(&self.pts, &self.q, x_out, &mut self.dist);
                 return Solution {
-                    fun: best.1,
+                    fun,
                     gap: 0.0,
                     nit: 0,
                     vertex: v.first as i64,
@@ -462,10 +488,7 @@ where
                     status: Status::Vertex,
                 };
             }
-            let off = self.step_off(best.0, &v);
-            let f_off = objective(&self.pts, &self.q, &off, &mut self.trial_w);
-            let f_c = objective(&self.pts, &self.q, &self.zeros(), &mut self.trial_n);
-            start = Some(if f_off < f_c { off } else { self.zeros() });
+            start = Some(self.step_off(best, &v));
         }
 
         let (x, sol) = self.iterate(
@@ -473,11 +496,26 @@ where
             screened,
             opts,
             snap,
-            floor,
+            &converged,
         );
         *x_out = x;
         done(x_out, seg);
         sol
+    }
+
+    /// The data point with the least objective, from the pairwise distances (each computed once).
+    fn best_data_point(&mut self) -> usize {
+        let n = self.pts.len();
+        let fk = &mut self.trial_w;
+        fk.iter_mut().for_each(|v| *v = 0.0);
+        for a in 0..n {
+            for b in 0..a {
+                let d = (&self.pts[a] - &self.pts[b]).norm();
+                fk[a] += self.q[b] * d;
+                fk[b] += self.q[a] * d;
+            }
+        }
+        argmin(fk).0
     }
 
     /// Weiszfeld with a guarded Newton step; Vardi–Zhang off data points; lazy vertex tests when not screened.
@@ -487,7 +525,7 @@ where
         screened: bool,
         opts: &Options,
         snap: f64,
-        floor: f64,
+        converged: &dyn Fn(f64, f64) -> bool,
     ) -> (Vector<D>, Solution) {
         let mut f = objective(&self.pts, &self.q, &x, &mut self.dist);
         let mut nit = 0u32;
@@ -513,8 +551,7 @@ where
                     return (x, sol);
                 }
                 if dnear <= snap {
-                    let r = v.r.norm();
-                    gap = (r - v.eta) * self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
+                    gap = (v.r.norm() - v.eta) * self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
                     if nit >= opts.max_iter {
                         break Status::MaxIter;
                     }
@@ -524,46 +561,53 @@ where
                     continue;
                 }
             }
-            // Gradient, Weiszfeld weight sum and Hessian at a point that is no data point.
-            let mut g = self.zeros();
-            let mut winv = 0.0;
             let mut hess = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
-            for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
-                let u = (&x - p) / d;
-                let w = qj / d;
-                g.axpy(qj, &u, 1.0);
-                winv += w;
-                hess.ger(-w, &u, &u, 1.0);
-            }
-            gap = self.gap_at(&x, &g, f);
-            if gap <= opts.tol * f + floor {
+            let (g, winv, g_gap) = self.first_order::<true>(&x, f, &mut hess);
+            gap = g_gap;
+            if converged(gap, f) {
                 break Status::Converged;
             }
             if nit >= opts.max_iter {
                 break Status::MaxIter;
             }
             nit += 1;
-            let xw = &x - &g / winv;
-            let fw = objective(&self.pts, &self.q, &xw, &mut self.trial_w);
+            // Lower triangle of winv I - outer: all that the Cholesky factorization reads.
+            hess.neg_mut();
             for i in 0..self.dim.value() {
                 hess[(i, i)] += winv;
             }
-            let newton = hess
+            let step = hess
                 .cholesky()
-                .map(|c| &x - c.solve(&g))
-                .filter(|xn| xn.iter().all(|v| v.is_finite()));
-            let (x_new, f_new, newton_won) = match newton {
-                Some(xn) => {
-                    let fnew = objective(&self.pts, &self.q, &xn, &mut self.trial_n);
-                    // Ties within rounding go to Newton: near the optimum f cannot tell the steps
-                    // apart, but Newton's gradient is far smaller.
-                    if fnew <= fw + 4.0 * f64::EPSILON * fw {
-                        (xn, fnew, true)
-                    } else {
-                        (xw, fw, false)
+                .map(|c| c.solve(&g))
+                .filter(|dx| dx.iter().all(|v| v.is_finite()));
+            let newton = step.map(|dx| {
+                let xn = &x - &dx;
+                let fn_ = objective(&self.pts, &self.q, &xn, &mut self.trial_n);
+                (xn, fn_, g.dot(&dx))
+            });
+            let slack = 4.0 * f64::EPSILON * f;
+            let (x_new, f_new) = match newton {
+                // Newton with an Armijo-type sufficient decrease is kept without a Weiszfeld step.
+                Some((xn, fn_, decrement)) if fn_ <= f - 0.25 * decrement + slack => {
+                    std::mem::swap(&mut self.dist, &mut self.trial_n);
+                    (xn, fn_)
+                }
+                newton => {
+                    let xw = &x - &g / winv;
+                    let fw = objective(&self.pts, &self.q, &xw, &mut self.trial_w);
+                    match newton {
+                        // Otherwise Newton is kept only when it beats Weiszfeld; ties within
+                        // rounding go to Newton, whose gradient is far smaller near the optimum.
+                        Some((xn, fn_, _)) if fn_ <= fw + slack => {
+                            std::mem::swap(&mut self.dist, &mut self.trial_n);
+                            (xn, fn_)
+                        }
+                        _ => {
+                            std::mem::swap(&mut self.dist, &mut self.trial_w);
+                            (xw, fw)
+                        }
                     }
                 }
-                None => (xw, fw, false),
             };
             // Near the optimum f changes below rounding while the gradient (and so the
             // certificate) still improves: accept level steps, but not a run of them.
@@ -577,11 +621,6 @@ where
             }
             x = x_new;
             f = f_new;
-            if newton_won {
-                std::mem::swap(&mut self.dist, &mut self.trial_n);
-            } else {
-                std::mem::swap(&mut self.dist, &mut self.trial_w);
-            }
         };
         let sol = Solution {
             fun: f,
