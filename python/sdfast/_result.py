@@ -51,7 +51,10 @@ class MedianResult(OptimizeResult):
     success : bool or ndarray
         Whether the certificate met the tolerance (or an exact rule applied).
     status : int or ndarray
-        0 converged, 1 vertex, 2 closed form, 3 collinear, 4 iteration limit, 5 stalled.
+        0 converged, 1 vertex, 2 closed form, 3 collinear, 4 iteration limit, 5 stalled by
+        rounding (failure), 6 converged to the rounding limit (success: the requested `tol` is
+        below what float64 can certify for this set, as when the optimum is very close to a
+        data point).
     message : str or ndarray of str
         The status in words.
     """

@@ -135,7 +135,10 @@ def quadrilateral_median(points: np.ndarray) -> np.ndarray:
         if parts <= total * (1 + 1e-12):
             return p[i].copy()
     for (a, b), (c, d) in (((0, 1), (2, 3)), ((0, 2), (1, 3)), ((0, 3), (1, 2))):
-        s, t = np.linalg.solve(np.column_stack([p[b] - p[a], p[c] - p[d]]), p[c] - p[a])
+        mat = np.column_stack([p[b] - p[a], p[c] - p[d]])
+        if abs(np.linalg.det(mat)) <= 1e-12 * np.abs(mat).max() ** 2:
+            continue  # parallel sides
+        s, t = np.linalg.solve(mat, p[c] - p[a])
         if 0 < s < 1 and 0 < t < 1:
             return p[a] + s * (p[b] - p[a])
     raise ValueError("points: degenerate quadrilateral")

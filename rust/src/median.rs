@@ -50,17 +50,19 @@ pub enum Status {
     Collinear = 3,
     MaxIter = 4,
     Stalled = 5,
+    RoundingLimit = 6,
 }
 
 impl Status {
     /// Every status, indexed by its code.
-    pub const ALL: [Status; 6] = [
+    pub const ALL: [Status; 7] = [
         Status::Converged,
         Status::Vertex,
         Status::ClosedForm,
         Status::Collinear,
         Status::MaxIter,
         Status::Stalled,
+        Status::RoundingLimit,
     ];
 
     pub fn success(self) -> bool {
@@ -76,6 +78,9 @@ impl Status {
             Status::MaxIter => "iteration limit reached before the certificate met the tolerance",
             Status::Stalled => {
                 "rounding error stopped progress before the certificate met the tolerance"
+            }
+            Status::RoundingLimit => {
+                "converged to the rounding limit: float64 cannot certify the tolerance for this set"
             }
         }
     }
@@ -179,6 +184,12 @@ where
     order: Vec<usize>,
     /// `sum_j q_j P_j`: zero up to rounding, kept for an exact dual bound.
     qp: Vector<D>,
+    /// Distance below which two points are one, the stopping tolerance and its rounding floor.
+    snap: f64,
+    tol: f64,
+    floor: f64,
+    /// Largest distance from the centroid.
+    scale: f64,
 }
 
 /// What the vertex test found at data point `k`.
@@ -186,7 +197,10 @@ struct VertexInfo<D: Dim>
 where
     DefaultAllocator: Allocator<D>,
 {
-    optimal: bool,
+    /// `f(P_k)`.
+    f: f64,
+    /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`; 0 iff `P_k` passes Kuhn's test.
+    gap: f64,
     /// `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
     r: Vector<D>,
     /// Merged weight of the points at `P_k`.
@@ -236,6 +250,10 @@ where
             trial_n: Vec::new(),
             order: Vec::new(),
             qp: Vector::<D>::zeros_generic(dim, U1),
+            snap: 0.0,
+            tol: 0.0,
+            floor: 0.0,
+            scale: 0.0,
         }
     }
 
@@ -296,14 +314,16 @@ where
         Ok((centroid, total))
     }
 
-    fn vertex_check(&self, k: usize, snap: f64) -> VertexInfo<D> {
+    fn vertex_check(&self, k: usize) -> VertexInfo<D> {
         let pk = &self.pts[k];
         let mut r = self.zeros();
-        let (mut eta, mut wsum, mut first) = (0.0, 0.0, usize::MAX);
+        let (mut eta, mut wsum, mut first, mut f, mut maxd) = (0.0, 0.0, usize::MAX, 0.0, 0.0f64);
         for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
             let diff = p - pk;
             let d = diff.norm();
-            if d <= snap {
+            f += qj * d;
+            maxd = maxd.max(d);
+            if d <= self.snap {
                 eta += qj;
                 first = first.min(oj);
             } else {
@@ -312,8 +332,10 @@ where
                 wsum += w;
             }
         }
+        // The smallest subgradient at P_k is -R_k shortened by eta: the hull bound follows.
         VertexInfo {
-            optimal: r.norm() <= eta,
+            f,
+            gap: (r.norm() - eta).max(0.0) * maxd,
             r,
             eta,
             wsum,
@@ -340,7 +362,7 @@ where
         x: &Vector<D>,
         f: f64,
         outer: &mut OMatrix<f64, D, D>,
-    ) -> (Vector<D>, f64, f64) {
+    ) -> (Vector<D>, f64, f64, f64) {
         let mut g = self.zeros();
         let (mut winv, mut maxd) = (0.0, 0.0f64);
         for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
@@ -362,21 +384,24 @@ where
         let gn = g.norm();
         let kuhn = (gn * f + g.dot(&(x - &self.qp))) / (1.0 + gn);
         let gap = (gn * maxd).min(kuhn).max(0.0);
-        (g, winv, gap)
+        // Rounding in x - P_j (about eps (|x| + scale)) turns each unit vector by that over d_j.
+        let noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * winv * maxd;
+        (g, winv, gap, noise)
+    }
+
+    /// The stopping rule: relative gap `tol`, or the rounding floor for tiny objectives.
+    fn converged(&self, gap: f64, f: f64) -> bool {
+        gap <= (self.tol * f).max(self.floor)
     }
 
     /// Certified gap at any point: handles data points through the vertex test.
-    fn certify(&mut self, x: &Vector<D>, snap: f64) -> (f64, f64, Option<usize>) {
+    /// Returns f, the gap, and the data point x is at, if any.
+    fn certify(&mut self, x: &Vector<D>) -> (f64, f64, Option<usize>) {
         let f = objective(&self.pts, &self.q, x, &mut self.dist);
         let (near, dnear) = argmin(&self.dist);
-        if dnear <= snap {
-            let v = self.vertex_check(near, snap);
-            if v.optimal {
-                return (f, 0.0, Some(v.first));
-            }
-            // Smallest subgradient at a data point: -R shortened by eta.
-            let maxd = self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
-            return (f, (v.r.norm() - v.eta) * maxd, None);
+        if dnear <= self.snap {
+            let v = self.vertex_check(near);
+            return (v.f, v.gap, Some(v.first));
         }
         let mut unused = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
         (f, self.first_order::<false>(x, f, &mut unused).2, None)
@@ -398,9 +423,10 @@ where
             }
         }
         let scale = scale2.sqrt();
-        let snap = COINCIDENT_RTOL * scale;
-        let floor = GAP_FLOOR * scale;
-        let converged = |gap: f64, f: f64| gap <= (opts.tol * f).max(floor);
+        self.scale = scale;
+        self.snap = COINCIDENT_RTOL * scale;
+        self.tol = opts.tol;
+        self.floor = GAP_FLOOR * scale;
         let done = |x: &Vector<D>, seg: &mut [Vector<D>; 2]| {
             seg[0] = x.clone();
             seg[1] = x.clone();
@@ -429,11 +455,11 @@ where
             .map(|p| (p - &e * p.dot(&e)).norm_squared())
             .fold(0.0f64, f64::max);
         if off_line2 <= (FLAT_RTOL * scale).powi(2) {
-            let (a, b, unique) = self.line_median(&e, snap);
+            let (a, b, unique) = self.line_median(&e);
             *x_out = (&self.pts[a] + &self.pts[b]) * 0.5;
             seg[0] = self.pts[a].clone();
             seg[1] = self.pts[b].clone();
-            let (fun, gap, vertex) = self.certify(&x_out.clone(), snap);
+            let (fun, gap, vertex) = self.certify(&x_out.clone());
             let vertex = if unique {
                 vertex.map_or(-1, |v| v as i64)
             } else {
@@ -452,8 +478,8 @@ where
         let mut start = None;
         if opts.closed_form && (n == 3 || n == 4) && self.q.iter().all(|&w| w == self.q[0]) {
             if let Some(x) = self.closed_form(&e, scale) {
-                let (fun, gap, vertex) = self.certify(&x, snap);
-                if converged(gap, fun) {
+                let (fun, gap, vertex) = self.certify(&x);
+                if self.converged(gap, fun) {
                     *x_out = x;
                     done(x_out, seg);
                     let vertex = vertex.map_or(-1, |v| v as i64);
@@ -474,14 +500,13 @@ where
         let screened = n <= SCREEN_MAX;
         if screened && start.is_none() {
             let best = self.best_data_point();
-            let v = self.vertex_check(best, snap);
-            if v.optimal {
+            let v = self.vertex_check(best);
+            if self.converged(v.gap, v.f) {
                 *x_out = self.pts[best].clone();
                 done(x_out, seg);
-                let fun = objective(&self.pts, &self.q, x_out, &mut self.dist);
                 return Solution {
-                    fun,
-                    gap: 0.0,
+                    fun: v.f,
+                    gap: v.gap,
                     nit: 0,
                     vertex: v.first as i64,
                     unique: true,
@@ -494,9 +519,7 @@ where
         let (x, sol) = self.iterate(
             start.unwrap_or_else(|| self.zeros()),
             screened,
-            opts,
-            snap,
-            &converged,
+            opts.max_iter,
         );
         *x_out = x;
         done(x_out, seg);
@@ -523,26 +546,24 @@ where
         &mut self,
         mut x: Vector<D>,
         screened: bool,
-        opts: &Options,
-        snap: f64,
-        converged: &dyn Fn(f64, f64) -> bool,
+        max_iter: u32,
     ) -> (Vector<D>, Solution) {
         let mut f = objective(&self.pts, &self.q, &x, &mut self.dist);
         let mut nit = 0u32;
         let mut last_tested = usize::MAX;
         let mut flat = 0;
         let mut gap;
+        let mut noise;
         let status = loop {
             let (near, dnear) = argmin(&self.dist);
-            if dnear <= snap || (!screened && near != last_tested) {
+            if dnear <= self.snap || (!screened && near != last_tested) {
                 last_tested = near;
-                let v = self.vertex_check(near, snap);
-                if v.optimal {
+                let v = self.vertex_check(near);
+                if self.converged(v.gap, v.f) {
                     x = self.pts[near].clone();
-                    f = objective(&self.pts, &self.q, &x, &mut self.dist);
                     let sol = Solution {
-                        fun: f,
-                        gap: 0.0,
+                        fun: v.f,
+                        gap: v.gap,
                         nit,
                         vertex: v.first as i64,
                         unique: true,
@@ -550,9 +571,9 @@ where
                     };
                     return (x, sol);
                 }
-                if dnear <= snap {
-                    gap = (v.r.norm() - v.eta) * self.dist.iter().fold(0.0f64, |a, &b| a.max(b));
-                    if nit >= opts.max_iter {
+                if dnear <= self.snap {
+                    gap = v.gap;
+                    if nit >= max_iter {
                         break Status::MaxIter;
                     }
                     nit += 1;
@@ -562,12 +583,13 @@ where
                 }
             }
             let mut hess = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
-            let (g, winv, g_gap) = self.first_order::<true>(&x, f, &mut hess);
+            let (g, winv, g_gap, g_noise) = self.first_order::<true>(&x, f, &mut hess);
             gap = g_gap;
-            if converged(gap, f) {
+            noise = g_noise;
+            if self.converged(gap, f) {
                 break Status::Converged;
             }
-            if nit >= opts.max_iter {
+            if nit >= max_iter {
                 break Status::MaxIter;
             }
             nit += 1;
@@ -614,7 +636,11 @@ where
             if !(f_new < f) {
                 flat += 1;
                 if flat > 2 || f_new > f * (1.0 + 4.0 * f64::EPSILON) {
-                    break Status::Stalled;
+                    break if gap <= noise {
+                        Status::RoundingLimit
+                    } else {
+                        Status::Stalled
+                    };
                 }
             } else {
                 flat = 0;
@@ -635,7 +661,8 @@ where
 
     /// 1-D weighted median along `e`: the indices of the two ends of the optimal segment
     /// (equal when unique) and whether it is unique.
-    fn line_median(&mut self, e: &Vector<D>, snap: f64) -> (usize, usize, bool) {
+    fn line_median(&mut self, e: &Vector<D>) -> (usize, usize, bool) {
+        let snap = self.snap;
         let t: Vec<f64> = self.pts.iter().map(|p| p.dot(e)).collect();
         self.order.clear();
         self.order.extend(0..t.len());
@@ -651,7 +678,14 @@ where
             }
             if cum >= 0.5 - TIE_TOL {
                 if cum <= 0.5 + TIE_TOL && j < self.order.len() {
-                    return (head, self.order[j], false);
+                    // Segment ends in the caller's order of the points.
+                    let next = self.order[j];
+                    let (lo, hi) = if self.orig[head] < self.orig[next] {
+                        (head, next)
+                    } else {
+                        (next, head)
+                    };
+                    return (lo, hi, false);
                 }
                 return (head, head, true);
             }
