@@ -123,18 +123,18 @@ def geometric_median(
         w2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
     else:
         w2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
-    x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_batch(
+    xs, segs, funs, gaps, nits, vertices, uniques, statuses = _core.geometric_median_batch(
         pts3, w2, tol, max_iter, closed_form, n_workers
     )
     return MedianResult(
-        x=x.reshape(batch + (d,)),
-        fun=fun.reshape(batch),
-        gap=gap.reshape(batch),
-        nit=nit.reshape(batch),
-        vertex=vertex.reshape(batch),
-        unique=unique.reshape(batch),
-        segment=seg.reshape(batch + (2, d)),
-        success=_SUCCESS[status].reshape(batch),
-        status=status.reshape(batch),
-        message=_MESSAGES[status].reshape(batch),
+        x=xs.reshape(batch + (d,)),
+        fun=funs.reshape(batch),
+        gap=gaps.reshape(batch),
+        nit=nits.reshape(batch),
+        vertex=vertices.reshape(batch),
+        unique=uniques.reshape(batch),
+        segment=segs.reshape(batch + (2, d)),
+        success=_SUCCESS[statuses].reshape(batch),
+        status=statuses.reshape(batch),
+        message=_MESSAGES[statuses].reshape(batch),
     )
