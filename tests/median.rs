@@ -4,8 +4,8 @@ use nalgebra::Vector2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
-    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, MedianError, Options, Status,
-    Weights,
+    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, MedianError,
+    Options, Status, Weights,
 };
 
 fn objective(points: &[f64], weights: Option<&[f64]>, d: usize, x: &[f64]) -> f64 {
@@ -13,7 +13,12 @@ fn objective(points: &[f64], weights: Option<&[f64]>, d: usize, x: &[f64]) -> f6
         .chunks(d)
         .enumerate()
         .map(|(j, p)| {
-            let dist: f64 = p.iter().zip(x).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+            let dist: f64 = p
+                .iter()
+                .zip(x)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
             weights.map_or(1.0, |w| w[j]) * dist
         })
         .sum()
@@ -37,7 +42,10 @@ fn certificate_bounds_every_nearby_point() {
             assert!((objective(&pts, Some(&w), d, &x) - sol.fun).abs() <= 1e-12 * sol.fun.max(1.0));
             for step in [1e-2, 1e-5] {
                 for _ in 0..20 {
-                    let y: Vec<f64> = x.iter().map(|v| v + rng.random_range(-step..step)).collect();
+                    let y: Vec<f64> = x
+                        .iter()
+                        .map(|v| v + rng.random_range(-step..step))
+                        .collect();
                     assert!(objective(&pts, Some(&w), d, &y) >= sol.fun - sol.gap - 1e-12);
                 }
             }
@@ -62,7 +70,10 @@ fn heavy_point_is_the_vertex() {
 #[test]
 fn closed_forms_agree_with_the_iteration() {
     let mut rng = StdRng::seed_from_u64(13);
-    let iterate = Options { closed_form: false, ..Options::default() };
+    let iterate = Options {
+        closed_form: false,
+        ..Options::default()
+    };
     for _ in 0..200 {
         for (m, d) in [(3, 2), (3, 3), (4, 2)] {
             let (pts, _) = random_set(&mut rng, m, d);
@@ -95,7 +106,10 @@ fn quadrilateral_rules() {
     // Convex: the crossing of the diagonals, here (1, 1) for this kite.
     let kite = [[0.0, 1.0], [1.0, 0.0], [3.0, 1.0], [1.0, 2.0]];
     let (i, j, t) = quadrilateral_median(&kite);
-    let x = [kite[i][0] + t * (kite[j][0] - kite[i][0]), kite[i][1] + t * (kite[j][1] - kite[i][1])];
+    let x = [
+        kite[i][0] + t * (kite[j][0] - kite[i][0]),
+        kite[i][1] + t * (kite[j][1] - kite[i][1]),
+    ];
     assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
     // Non-convex: the point inside the others' triangle.
     let dart = [[0.0, 0.0], [4.0, 0.0], [1.0, 1.0], [0.0, 4.0]];
@@ -114,7 +128,10 @@ fn thesis_example_3_vertex() {
 fn collinear_ties_give_a_segment() {
     // Points on the line through (1, 1, 1) along (1, 2, 2)/3 at t = -3, 0, 3, 6.
     let e = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
-    let pts: Vec<f64> = [-3.0, 0.0, 3.0, 6.0].iter().flat_map(|t| e.map(|c| 1.0 + t * c)).collect();
+    let pts: Vec<f64> = [-3.0, 0.0, 3.0, 6.0]
+        .iter()
+        .flat_map(|t| e.map(|c| 1.0 + t * c))
+        .collect();
     let (x, seg, sol) = geometric_median(&pts, None, 3, &Options::default()).unwrap();
     assert!(!sol.unique && sol.vertex == -1 && sol.status == Status::Collinear);
     for k in 0..3 {
@@ -136,7 +153,17 @@ fn parallel_batch_equals_serial() {
     let opts = Options::default();
     let run = |parallel| {
         let (mut x, mut seg) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
-        let sols = geometric_median_batch(&pts, Weights::PerSet(&w), m, d, &opts, &mut x, &mut seg, parallel).unwrap();
+        let sols = geometric_median_batch(
+            &pts,
+            Weights::PerSet(&w),
+            m,
+            d,
+            &opts,
+            &mut x,
+            &mut seg,
+            parallel,
+        )
+        .unwrap();
         (x, sols)
     };
     assert_eq!(run(true), run(false));
@@ -146,7 +173,10 @@ fn parallel_batch_equals_serial() {
 fn iteration_limit_is_a_status() {
     let mut rng = StdRng::seed_from_u64(15);
     let (pts, w) = random_set(&mut rng, 8, 3);
-    let opts = Options { max_iter: 1, ..Options::default() };
+    let opts = Options {
+        max_iter: 1,
+        ..Options::default()
+    };
     let (x, _, sol) = geometric_median(&pts, Some(&w), 3, &opts).unwrap();
     assert_eq!(sol.status, Status::MaxIter);
     assert!(!sol.status.success() && x.iter().all(|v| v.is_finite()) && sol.gap.is_finite());
@@ -156,12 +186,27 @@ fn iteration_limit_is_a_status() {
 fn errors_name_the_argument() {
     let opts = Options::default();
     let err = |pts: &[f64], w: Option<&[f64]>, d| geometric_median(pts, w, d, &opts).unwrap_err();
-    assert_eq!(err(&[0.0, f64::NAN], None, 2), MedianError::NonFinitePoint { set: None, point: 0 });
-    assert!(err(&[0.0, 1.0], Some(&[-1.0]), 2).to_string().starts_with("weights: weight 0 is -1"));
-    assert!(err(&[0.0, 1.0, 2.0, 3.0], Some(&[0.0, 0.0]), 2).to_string().contains("all weights are zero"));
+    assert_eq!(
+        err(&[0.0, f64::NAN], None, 2),
+        MedianError::NonFinitePoint {
+            set: None,
+            point: 0
+        }
+    );
+    assert!(err(&[0.0, 1.0], Some(&[-1.0]), 2)
+        .to_string()
+        .starts_with("weights: weight 0 is -1"));
+    assert!(err(&[0.0, 1.0, 2.0, 3.0], Some(&[0.0, 0.0]), 2)
+        .to_string()
+        .contains("all weights are zero"));
     assert_eq!(err(&[], None, 2), MedianError::NoPoints);
     assert_eq!(err(&[1.0], None, 0), MedianError::NoDimensions);
-    assert!(err(&[1.0, 2.0, 3.0], None, 2).to_string().starts_with("points: buffer sizes"));
+    assert!(err(&[1.0, 2.0, 3.0], None, 2)
+        .to_string()
+        .starts_with("points: buffer sizes"));
     let bad_tol = Options { tol: 0.0, ..opts };
-    assert!(geometric_median(&[1.0, 2.0], None, 2, &bad_tol).unwrap_err().to_string().starts_with("tol:"));
+    assert!(geometric_median(&[1.0, 2.0], None, 2, &bad_tol)
+        .unwrap_err()
+        .to_string()
+        .starts_with("tol:"));
 }

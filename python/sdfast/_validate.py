@@ -12,6 +12,8 @@ import numpy as np
 
 def as_float_array(value: Any, name: str) -> np.ndarray:
     """Convert array_like real numbers to float64, with a TypeError/ValueError naming ``name``."""
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        return value  # the common case, kept cheap for small calls
     if isinstance(value, np.ndarray):
         arr = value
     else:
@@ -32,6 +34,8 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
 
 def positive_float(value: Any, name: str) -> float:
     """A finite real number > 0."""
+    if type(value) is float and 0.0 < value < math.inf:
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name}: expected a real number, got {type(value).__name__}")
     out = float(value)
@@ -71,6 +75,8 @@ def workers_count(value: Any) -> int | None:
 
 
 def boolean(value: Any, name: str) -> bool:
+    if value is True or value is False:
+        return value
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name}: expected True or False, got {type(value).__name__}")
     return bool(value)

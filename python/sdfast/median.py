@@ -84,6 +84,24 @@ def geometric_median(
     closed_form = boolean(closed_form, "closed_form")
     w = None if weights is None else as_float_array(weights, "weights")
 
+    if pts.ndim == 2 and (w is None or w.shape == (m,)):
+        # One set: the common small call, kept free of broadcasting overhead.
+        x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_single(
+            np.ascontiguousarray(pts), None if w is None else np.ascontiguousarray(w), tol, max_iter, closed_form
+        )
+        return MedianResult(
+            x=x,
+            fun=fun,
+            gap=gap,
+            nit=nit,
+            vertex=vertex,
+            unique=unique,
+            segment=seg,
+            success=_core.STATUS_SUCCESS[status],
+            status=status,
+            message=_core.STATUS_MESSAGES[status],
+        )
+
     batch: tuple[int, ...] = pts.shape[:-2]
     if w is not None:
         if w.ndim == 0:
@@ -95,24 +113,9 @@ def geometric_median(
             raise ValueError(
                 f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
             ) from None
-
-    if not batch:
-        pts2 = np.ascontiguousarray(pts)
-        w1 = None if w is None else np.ascontiguousarray(np.broadcast_to(w, (m,)))
-        x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_single(
-            pts2, w1, tol, max_iter, closed_form
-        )
-        return MedianResult(
-            x=x,
-            fun=fun,
-            gap=gap,
-            nit=nit,
-            vertex=vertex,
-            unique=unique,
-            segment=seg.reshape(2, d),
-            success=bool(_SUCCESS[status]),
-            status=status,
-            message=_MESSAGES[status],
+    if not batch:  # one set with weights of shape (1, ..., 1, M) or (1,)
+        return geometric_median(
+            pts, np.broadcast_to(w, (m,)), tol=tol, max_iter=max_iter, workers=workers, closed_form=closed_form
         )
 
     n_sets = int(np.prod(batch))

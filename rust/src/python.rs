@@ -3,8 +3,9 @@
 //! and maps core errors to `ValueError` in one place.
 
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
+use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
+    IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
     PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyValueError;
@@ -155,7 +156,7 @@ fn geometric_median_batch<'py>(
 
 type SingleOut<'py> = (
     Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
     f64,
     f64,
     u32,
@@ -165,7 +166,7 @@ type SingleOut<'py> = (
 );
 
 /// Geometric median of one set: points (M, D), weights None or (M,). Returns
-/// (x, segment (flat 2*D), fun, gap, nit, vertex, unique, status). Small sets are fast enough
+/// (x, segment (2, D), fun, gap, nit, vertex, unique, status). Small sets are fast enough
 /// that the GIL stays held.
 #[pyfunction]
 #[pyo3(signature = (points, weights, tol, max_iter, closed_form))]
@@ -192,6 +193,8 @@ fn geometric_median_single<'py>(
         run()
     }
     .map_err(to_py_err)?;
+    let segment = Array2::from_shape_vec((2, d), segment)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok((
         x.into_pyarray(py),
         segment.into_pyarray(py),
