@@ -113,7 +113,7 @@ def geometric_median(
             raise ValueError(
                 f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
             ) from None
-    if not batch:  # one set with weights of shape (1, ..., 1, M) or (1,)
+    if not batch and w is not None:  # one set, weights of shape (1, ..., 1, M) or (1,)
         return geometric_median(
             pts, np.broadcast_to(w, (m,)), tol=tol, max_iter=max_iter, workers=workers, closed_form=closed_form
         )
