@@ -178,9 +178,8 @@ where
     pts: Vec<Vector<D>>,
     q: Vec<f64>,
     orig: Vec<usize>,
-    dist: Vec<f64>,
-    trial_w: Vec<f64>,
-    trial_n: Vec<f64>,
+    /// Objective at each data point (screening).
+    f_at: Vec<f64>,
     order: Vec<usize>,
     /// `sum_j q_j P_j`: zero up to rounding, kept for an exact dual bound.
     qp: Vector<D>,
@@ -211,18 +210,22 @@ where
     first: usize,
 }
 
-/// `f(x) = sum q_j |P_j - x|`, writing the distances to `out`.
-fn objective<D: Dim>(pts: &[Vector<D>], q: &[f64], x: &Vector<D>, out: &mut [f64]) -> f64
+/// Everything the iteration needs at a point, from one pass over the data.
+struct Eval<D: Dim>
 where
-    DefaultAllocator: Allocator<D>,
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let mut f = 0.0;
-    for ((p, &w), o) in pts.iter().zip(q).zip(out.iter_mut()) {
-        let d = (p - x).norm();
-        *o = d;
-        f += w * d;
-    }
-    f
+    /// `f(x)`.
+    f: f64,
+    /// Gradient and Weiszfeld weight sum `sum q_j/d_j`, over the points that x is not at.
+    g: Vector<D>,
+    winv: f64,
+    /// Lower triangle of `sum_j (q_j/d_j) u_j u_j^T`: the Hessian is `winv I` minus it.
+    outer: OMatrix<f64, D, D>,
+    maxd: f64,
+    /// The nearest data point and its distance.
+    near: usize,
+    dnear: f64,
 }
 
 fn argmin(v: &[f64]) -> (usize, f64) {
@@ -245,9 +248,7 @@ where
             pts: Vec::new(),
             q: Vec::new(),
             orig: Vec::new(),
-            dist: Vec::new(),
-            trial_w: Vec::new(),
-            trial_n: Vec::new(),
+            f_at: Vec::new(),
             order: Vec::new(),
             qp: Vector::<D>::zeros_generic(dim, U1),
             snap: 0.0,
@@ -308,9 +309,7 @@ where
             self.qp.axpy(*qj, p, 1.0);
         }
         let n = self.pts.len();
-        self.dist.resize(n, 0.0);
-        self.trial_w.resize(n, 0.0);
-        self.trial_n.resize(n, 0.0);
+        self.f_at.resize(n, 0.0);
         Ok((centroid, total))
     }
 
@@ -349,44 +348,55 @@ where
         &self.pts[k] + &v.r * ((r - v.eta) / (r * v.wsum))
     }
 
-    /// Gradient `g`, Weiszfeld weight sum and certified gap at a point `x` that is no data point
-    /// (`self.dist` holds its distances, `f` its value); with `HESS`, also the lower triangle of
-    /// `sum_j (q_j/d_j) u_j u_j^T` (the Hessian is `winv I` minus it).
+    /// Evaluate f, its gradient and Hessian at `x` in one pass; points within `snap` of `x`
+    /// are left out of the derivatives (x is at that data point: see `vertex_check`).
+    fn evaluate(&self, x: &Vector<D>) -> Eval<D> {
+        let mut e = Eval {
+            f: 0.0,
+            g: self.zeros(),
+            winv: 0.0,
+            outer: OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim),
+            maxd: 0.0,
+            near: 0,
+            dnear: f64::INFINITY,
+        };
+        for (j, (p, &qj)) in self.pts.iter().zip(&self.q).enumerate() {
+            let diff = x - p;
+            let d = diff.norm();
+            e.f += qj * d;
+            e.maxd = e.maxd.max(d);
+            if d < e.dnear {
+                (e.near, e.dnear) = (j, d);
+            }
+            if d > self.snap {
+                let w = qj / d;
+                e.g.axpy(w, &diff, 1.0);
+                e.winv += w;
+                let c = w / (d * d);
+                for a in 0..diff.len() {
+                    let ca = c * diff[a];
+                    for b in 0..=a {
+                        e.outer[(a, b)] += ca * diff[b];
+                    }
+                }
+            }
+        }
+        e
+    }
+
+    /// Certified gap at a point `x` that is no data point, and its rounding noise.
     ///
     /// The gap is the smaller of the hull bound `|g| max_j d_j` and Kuhn's dual bound with
     /// `v_j = (u_j + q_j g)/s`, `s = 1 + |g|` (feasible since `|u_j + q_j g| <= q_j (1 + |g|)`),
     /// `u_j = q_j (P_j - x)/d_j`. As `sum_j u_j . P_j = f - g . x`, the dual bound
     /// `f - sum_j v_j . P_j` is `(|g| f + g . (x - sum_j q_j P_j)) / (1 + |g|)`.
-    fn first_order<const HESS: bool>(
-        &self,
-        x: &Vector<D>,
-        f: f64,
-        outer: &mut OMatrix<f64, D, D>,
-    ) -> (Vector<D>, f64, f64, f64) {
-        let mut g = self.zeros();
-        let (mut winv, mut maxd) = (0.0, 0.0f64);
-        for ((p, &qj), &d) in self.pts.iter().zip(&self.q).zip(&self.dist) {
-            let w = qj / d;
-            let diff = x - p;
-            g.axpy(w, &diff, 1.0);
-            winv += w;
-            maxd = maxd.max(d);
-            if HESS {
-                let c = w / (d * d);
-                for a in 0..diff.len() {
-                    let ca = c * diff[a];
-                    for b in 0..=a {
-                        outer[(a, b)] += ca * diff[b];
-                    }
-                }
-            }
-        }
-        let gn = g.norm();
-        let kuhn = (gn * f + g.dot(&(x - &self.qp))) / (1.0 + gn);
-        let gap = (gn * maxd).min(kuhn).max(0.0);
+    fn gap_of(&self, e: &Eval<D>, x: &Vector<D>) -> (f64, f64) {
+        let gn = e.g.norm();
+        let kuhn = (gn * e.f + e.g.dot(&(x - &self.qp))) / (1.0 + gn);
+        let gap = (gn * e.maxd).min(kuhn).max(0.0);
         // Rounding in x - P_j (about eps (|x| + scale)) turns each unit vector by that over d_j.
-        let noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * winv * maxd;
-        (g, winv, gap, noise)
+        let noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * e.winv * e.maxd;
+        (gap, noise)
     }
 
     /// The stopping rule: relative gap `tol`, or the rounding floor for tiny objectives.
@@ -396,15 +406,13 @@ where
 
     /// Certified gap at any point: handles data points through the vertex test.
     /// Returns f, the gap, and the data point x is at, if any.
-    fn certify(&mut self, x: &Vector<D>) -> (f64, f64, Option<usize>) {
-        let f = objective(&self.pts, &self.q, x, &mut self.dist);
-        let (near, dnear) = argmin(&self.dist);
-        if dnear <= self.snap {
-            let v = self.vertex_check(near);
+    fn certify(&self, x: &Vector<D>) -> (f64, f64, Option<usize>) {
+        let e = self.evaluate(x);
+        if e.dnear <= self.snap {
+            let v = self.vertex_check(e.near);
             return (v.f, v.gap, Some(v.first));
         }
-        let mut unused = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
-        (f, self.first_order::<false>(x, f, &mut unused).2, None)
+        (e.f, self.gap_of(&e, x).0, None)
     }
 
     /// The whole solve for one loaded set, in centred coordinates. Writes x and the segment ends.
@@ -529,7 +537,7 @@ where
     /// The data point with the least objective, from the pairwise distances (each computed once).
     fn best_data_point(&mut self) -> usize {
         let n = self.pts.len();
-        let fk = &mut self.trial_w;
+        let fk = &mut self.f_at;
         fk.iter_mut().for_each(|v| *v = 0.0);
         for a in 0..n {
             for b in 0..a {
@@ -548,15 +556,15 @@ where
         screened: bool,
         max_iter: u32,
     ) -> (Vector<D>, Solution) {
-        let mut f = objective(&self.pts, &self.q, &x, &mut self.dist);
+        let mut cur = self.evaluate(&x);
         let mut nit = 0u32;
         let mut last_tested = usize::MAX;
         let mut flat = 0;
         let mut gap;
         let mut noise;
         let status = loop {
-            let (near, dnear) = argmin(&self.dist);
-            if dnear <= self.snap || (!screened && near != last_tested) {
+            let near = cur.near;
+            if cur.dnear <= self.snap || (!screened && near != last_tested) {
                 last_tested = near;
                 let v = self.vertex_check(near);
                 if self.converged(v.gap, v.f) {
@@ -571,22 +579,19 @@ where
                     };
                     return (x, sol);
                 }
-                if dnear <= self.snap {
+                if cur.dnear <= self.snap {
                     gap = v.gap;
                     if nit >= max_iter {
                         break Status::MaxIter;
                     }
                     nit += 1;
                     x = self.step_off(near, &v);
-                    f = objective(&self.pts, &self.q, &x, &mut self.dist);
+                    cur = self.evaluate(&x);
                     continue;
                 }
             }
-            let mut hess = OMatrix::<f64, D, D>::zeros_generic(self.dim, self.dim);
-            let (g, winv, g_gap, g_noise) = self.first_order::<true>(&x, f, &mut hess);
-            gap = g_gap;
-            noise = g_noise;
-            if self.converged(gap, f) {
+            (gap, noise) = self.gap_of(&cur, &x);
+            if self.converged(gap, cur.f) {
                 break Status::Converged;
             }
             if nit >= max_iter {
@@ -594,48 +599,41 @@ where
             }
             nit += 1;
             // Lower triangle of winv I - outer: all that the Cholesky factorization reads.
-            hess.neg_mut();
+            let mut hess = -&cur.outer;
             for i in 0..self.dim.value() {
-                hess[(i, i)] += winv;
+                hess[(i, i)] += cur.winv;
             }
+            let g = &cur.g;
+            let f = cur.f;
             let step = hess
                 .cholesky()
-                .map(|c| c.solve(&g))
+                .map(|c| c.solve(g))
                 .filter(|dx| dx.iter().all(|v| v.is_finite()));
             let newton = step.map(|dx| {
                 let xn = &x - &dx;
-                let fn_ = objective(&self.pts, &self.q, &xn, &mut self.trial_n);
-                (xn, fn_, g.dot(&dx))
+                let en = self.evaluate(&xn);
+                (xn, en, g.dot(&dx))
             });
             let slack = 4.0 * f64::EPSILON * f;
-            let (x_new, f_new) = match newton {
+            let (x_new, next) = match newton {
                 // Newton with an Armijo-type sufficient decrease is kept without a Weiszfeld step.
-                Some((xn, fn_, decrement)) if fn_ <= f - 0.25 * decrement + slack => {
-                    std::mem::swap(&mut self.dist, &mut self.trial_n);
-                    (xn, fn_)
-                }
+                Some((xn, en, decrement)) if en.f <= f - 0.25 * decrement + slack => (xn, en),
                 newton => {
-                    let xw = &x - &g / winv;
-                    let fw = objective(&self.pts, &self.q, &xw, &mut self.trial_w);
+                    let xw = &x - g / cur.winv;
+                    let ew = self.evaluate(&xw);
                     match newton {
                         // Otherwise Newton is kept only when it beats Weiszfeld; ties within
                         // rounding go to Newton, whose gradient is far smaller near the optimum.
-                        Some((xn, fn_, _)) if fn_ <= fw + slack => {
-                            std::mem::swap(&mut self.dist, &mut self.trial_n);
-                            (xn, fn_)
-                        }
-                        _ => {
-                            std::mem::swap(&mut self.dist, &mut self.trial_w);
-                            (xw, fw)
-                        }
+                        Some((xn, en, _)) if en.f <= ew.f + slack => (xn, en),
+                        _ => (xw, ew),
                     }
                 }
             };
             // Near the optimum f changes below rounding while the gradient (and so the
             // certificate) still improves: accept level steps, but not a run of them.
-            if !(f_new < f) {
+            if !(next.f < f) {
                 flat += 1;
-                if flat > 2 || f_new > f * (1.0 + 4.0 * f64::EPSILON) {
+                if flat > 2 || next.f > f * (1.0 + 4.0 * f64::EPSILON) {
                     break if gap <= noise {
                         Status::RoundingLimit
                     } else {
@@ -646,8 +644,9 @@ where
                 flat = 0;
             }
             x = x_new;
-            f = f_new;
+            cur = next;
         };
+        let f = cur.f;
         let sol = Solution {
             fun: f,
             gap,
