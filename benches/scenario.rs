@@ -1,0 +1,38 @@
+//! Criterion bench of the exhaustive scenario engine on the performance target of issue 3:
+//! H = (1,1,2,2,3,3,4,4,5,5,6,6,7) with 7 starts, 681,080,400 scenarios, one cost set.
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sdfast::scenario::{evaluate_tasks, plan, Costs, HistSpec, Problem};
+
+fn engine(c: &mut Criterion) {
+    let m = 7;
+    let commands = [0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6];
+    let starts: Vec<usize> = (0..m).collect();
+    let p = Problem::new(m, &commands, &starts).unwrap();
+    let trans: Vec<f64> = (0..m * m)
+        .map(|i| {
+            if i % (m + 1) == 0 {
+                0.0
+            } else {
+                10.0 + (i * 37 % 11) as f64
+            }
+        })
+        .collect();
+    let standby: Vec<f64> = (0..m).map(|b| 8.0 + b as f64).collect();
+    let costs = Costs::new(1, m, &trans, &standby).unwrap();
+    let hist = HistSpec {
+        lo: -1.0,
+        hi: 1.0,
+        bins: 50,
+    };
+    let tasks = plan(&p, 256);
+    let mut group = c.benchmark_group("scenario_engine");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(p.count().unwrap() as u64));
+    group.bench_function("H13_7starts_exhaustive", |b| {
+        b.iter(|| evaluate_tasks(&p, &costs, &tasks, &hist).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, engine);
+criterion_main!(benches);

@@ -1,0 +1,133 @@
+//! Leader-frame speeds and move times (SPEC section 2): a follower flies a straight line in the
+//! leader frame at Earth speed `V_max` while the leader flies along +x at `V_l`.
+
+use rayon::prelude::*;
+use std::fmt;
+
+/// Leader speed, follower top speed and optional leader-frame acceleration, validated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Speeds {
+    leader: f64,
+    max: f64,
+    accel: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionError(pub String);
+
+impl fmt::Display for MotionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for MotionError {}
+
+impl Speeds {
+    /// `0 <= leader_speed < max_speed`, all finite; `acceleration > 0` when given.
+    pub fn new(
+        leader_speed: f64,
+        max_speed: f64,
+        acceleration: Option<f64>,
+    ) -> Result<Self, MotionError> {
+        if !(leader_speed.is_finite() && leader_speed >= 0.0) {
+            return Err(MotionError(format!(
+                "leader_speed: must be finite and >= 0, got {leader_speed}"
+            )));
+        }
+        if !(max_speed.is_finite() && max_speed > 0.0) {
+            return Err(MotionError(format!(
+                "max_speed: must be finite and > 0, got {max_speed}"
+            )));
+        }
+        if max_speed <= leader_speed {
+            return Err(MotionError(format!(
+                "max_speed: must exceed leader_speed ({max_speed} <= {leader_speed}): directions ahead \
+                 of the leader would be unreachable"
+            )));
+        }
+        if let Some(a) = acceleration {
+            if !(a.is_finite() && a > 0.0) {
+                return Err(MotionError(format!(
+                    "acceleration: must be finite and > 0, got {a}"
+                )));
+            }
+        }
+        Ok(Speeds {
+            leader: leader_speed,
+            max: max_speed,
+            accel: acceleration,
+        })
+    }
+
+    pub fn leader(&self) -> f64 {
+        self.leader
+    }
+
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+
+    pub fn acceleration(&self) -> Option<f64> {
+        self.accel
+    }
+
+    /// The same speeds with another follower top speed (e.g. a return speed), validated again.
+    pub fn with_max(&self, max_speed: f64) -> Result<Self, MotionError> {
+        Speeds::new(self.leader, max_speed, self.accel)
+    }
+
+    /// Leader-frame speed along direction `u` (any non-zero vector; x is along the leader's
+    /// velocity): `s(u) = -V_l u_x + sqrt(V_max^2 - V_l^2 (1 - u_x^2))` for unit `u`.
+    pub fn relative_speed(&self, u: &[f64]) -> f64 {
+        let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let ux = u[0] / norm;
+        let (vl, vm) = (self.leader, self.max);
+        -vl * ux + (vm * vm - vl * vl * (1.0 - ux * ux)).sqrt()
+    }
+
+    /// Move time of displacement `d` at constant speed:
+    /// `tau(d) = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lateral|^2)) / k`, `k = V_max^2 - V_l^2`.
+    pub fn move_time(&self, d: &[f64]) -> f64 {
+        let (vl, vm) = (self.leader, self.max);
+        let k = vm * vm - vl * vl;
+        let dx = d[0];
+        let lateral2: f64 = d[1..].iter().map(|v| v * v).sum();
+        let root = (vm * vm * dx * dx + k * lateral2).sqrt();
+        if root == 0.0 {
+            return 0.0;
+        }
+        (vl * dx + root) / k
+    }
+
+    /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set
+    /// (rest to rest at leader-frame speed `V = s(u)`), else [`Speeds::move_time`].
+    pub fn switch_time(&self, d: &[f64]) -> f64 {
+        let Some(a) = self.accel else {
+            return self.move_time(d);
+        };
+        let dist = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if dist == 0.0 {
+            return 0.0;
+        }
+        let v = self.relative_speed(d);
+        if dist >= v * v / a {
+            dist / v + v / a
+        } else {
+            2.0 * (dist / a).sqrt()
+        }
+    }
+}
+
+/// `f` applied to each row of `d` (rows of `dim` numbers), in parallel for large inputs.
+pub fn map_rows(d: &[f64], dim: usize, out: &mut [f64], f: impl Fn(&[f64]) -> f64 + Sync) {
+    if out.len() > 1 << 14 {
+        out.par_iter_mut()
+            .zip(d.par_chunks(dim))
+            .for_each(|(o, row)| *o = f(row));
+    } else {
+        out.iter_mut()
+            .zip(d.chunks(dim))
+            .for_each(|(o, row)| *o = f(row));
+    }
+}
