@@ -3,6 +3,9 @@
 //! and maps core errors to `ValueError` in one place.
 
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
+use crate::motion::{map_rows, Speeds};
+use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
+use pyo3::types::PyDict;
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
@@ -207,10 +210,201 @@ fn geometric_median_single<'py>(
     ))
 }
 
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Leader-frame speed along each direction: directions (N, D) -> (N,).
+#[pyfunction]
+#[pyo3(signature = (directions, leader_speed, max_speed))]
+fn relative_speed<'py>(
+    py: Python<'py>,
+    directions: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
+    let d = directions.shape()[1];
+    let u = directions.as_slice()?;
+    let mut out = vec![0.0; directions.shape()[0]];
+    py.detach(|| map_rows(u, d, &mut out, |row| speeds.relative_speed(row)));
+    Ok(out.into_pyarray(py))
+}
+
+/// Move time of each displacement: displacements (N, D) -> (N,); trapezoidal with an acceleration.
+#[pyfunction]
+#[pyo3(signature = (displacements, leader_speed, max_speed, acceleration))]
+fn move_time<'py>(
+    py: Python<'py>,
+    displacements: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    acceleration: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(value_error)?;
+    let d = displacements.shape()[1];
+    let x = displacements.as_slice()?;
+    let mut out = vec![0.0; displacements.shape()[0]];
+    py.detach(|| map_rows(x, d, &mut out, |row| speeds.switch_time(row)));
+    Ok(out.into_pyarray(py))
+}
+
+fn problem_and_costs(
+    m: usize,
+    commands: Vec<usize>,
+    starts: Vec<usize>,
+    trans: &PyReadonlyArray3<'_, f64>,
+    standby: &PyReadonlyArray2<'_, f64>,
+) -> PyResult<(Problem, Costs)> {
+    let problem = Problem::new(m, &commands, &starts).map_err(value_error)?;
+    let k = trans.shape()[0];
+    let costs = Costs::new(k, m, trans.as_slice()?, standby.as_slice()?).map_err(value_error)?;
+    Ok((problem, costs))
+}
+
+fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t0", s.t0)?;
+    d.set_item("count", s.count)?;
+    d.set_item("pathological", s.pathological)?;
+    d.set_item("tp_sum", s.tp_sum)?;
+    d.set_item("tp_sq_sum", s.tp_sq_sum)?;
+    d.set_item("tp_min", s.tp_min)?;
+    d.set_item("tp_max", s.tp_max)?;
+    d.set_item("faster", s.faster)?;
+    d.set_item("delta_sum", s.delta_sum())?;
+    d.set_item("delta_sq_sum", s.delta_sq_sum())?;
+    d.set_item("delta_min", s.delta_min())?;
+    d.set_item("delta_max", s.delta_max())?;
+    d.set_item("hist", s.hist.clone().into_pyarray(py))?;
+    Ok(d)
+}
+
+/// Exhaustive statistics over every scenario, one dict per cost set. Runs in chunks of tasks
+/// with the GIL released, checking for Ctrl-C and calling `progress(done, total)` in between.
+#[pyfunction]
+#[pyo3(signature = (m, commands, starts, trans, standby, hist_lo, hist_hi, bins, progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn scenario_stats<'py>(
+    py: Python<'py>,
+    m: usize,
+    commands: Vec<usize>,
+    starts: Vec<usize>,
+    trans: PyReadonlyArray3<'py, f64>,
+    standby: PyReadonlyArray2<'py, f64>,
+    hist_lo: f64,
+    hist_hi: f64,
+    bins: usize,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
+    let hist = HistSpec { lo: hist_lo, hi: hist_hi, bins };
+    let tasks = scenario::plan(&problem, 64 * rayon::current_num_threads());
+    let total = problem.count().unwrap_or(u128::MAX);
+    let chunk = tasks.len().div_ceil(100).max(1);
+    let mut merged: Option<Vec<Stats>> = None;
+    let mut done: u64 = 0;
+    for part in tasks.chunks(chunk) {
+        let stats = py.detach(|| scenario::evaluate_tasks(&problem, &costs, part, &hist)).map_err(value_error)?;
+        done += stats[0].count;
+        match merged.as_mut() {
+            None => merged = Some(stats),
+            Some(all) => all.iter_mut().zip(&stats).for_each(|(a, b)| a.merge(b)),
+        }
+        py.check_signals()?;
+        if let Some(cb) = &progress {
+            cb.call1((done, total))?;
+        }
+    }
+    let merged = merged.unwrap_or_default();
+    merged.iter().map(|s| stats_dict(py, s)).collect()
+}
+
+/// Monte Carlo statistics from `samples` uniform scenarios, one dict per cost set.
+#[pyfunction]
+#[pyo3(signature = (m, commands, starts, trans, standby, samples, seed, hist_lo, hist_hi, bins))]
+#[allow(clippy::too_many_arguments)]
+fn scenario_monte_carlo<'py>(
+    py: Python<'py>,
+    m: usize,
+    commands: Vec<usize>,
+    starts: Vec<usize>,
+    trans: PyReadonlyArray3<'py, f64>,
+    standby: PyReadonlyArray2<'py, f64>,
+    samples: u64,
+    seed: u64,
+    hist_lo: f64,
+    hist_hi: f64,
+    bins: usize,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    const CALL: u64 = 1 << 22;
+    let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
+    let hist = HistSpec { lo: hist_lo, hi: hist_hi, bins };
+    let mut merged: Option<Vec<Stats>> = None;
+    let mut call = 0u64;
+    while call * CALL < samples.max(1) {
+        let n = CALL.min(samples - call * CALL);
+        let call_seed = seed.wrapping_add(call.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let stats = py
+            .detach(|| scenario::monte_carlo(&problem, &costs, n, call_seed, &hist))
+            .map_err(value_error)?;
+        match merged.as_mut() {
+            None => merged = Some(stats),
+            Some(all) => all.iter_mut().zip(&stats).for_each(|(a, b)| a.merge(b)),
+        }
+        py.check_signals()?;
+        call += 1;
+    }
+    merged.unwrap_or_default().iter().map(|s| stats_dict(py, s)).collect()
+}
+
+type Rows<'py> = (Bound<'py, PyArray1<u8>>, Bound<'py, PyArray2<u8>>, Bound<'py, PyArray2<f64>>);
+
+/// Every scenario in order: starts (N,), sequences (N, L), t_p (N, K) (0-based formations).
+#[pyfunction]
+#[pyo3(signature = (m, commands, starts, trans, standby))]
+fn scenario_rows<'py>(
+    py: Python<'py>,
+    m: usize,
+    commands: Vec<usize>,
+    starts: Vec<usize>,
+    trans: PyReadonlyArray3<'py, f64>,
+    standby: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Rows<'py>> {
+    let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
+    let (l, k) = (problem.len(), costs.k());
+    let (s, seqs, tps) = py.detach(|| scenario::scenario_rows(&problem, &costs));
+    let n = s.len();
+    let seqs = Array2::from_shape_vec((n, l), seqs).map_err(value_error)?;
+    let tps = Array2::from_shape_vec((n, k), tps).map_err(value_error)?;
+    Ok((s.into_pyarray(py), seqs.into_pyarray(py), tps.into_pyarray(py)))
+}
+
+/// Exact mean of t_p over all scenarios, per cost set (K,).
+#[pyfunction]
+#[pyo3(signature = (m, commands, starts, trans, standby))]
+fn scenario_mean_tp<'py>(
+    py: Python<'py>,
+    m: usize,
+    commands: Vec<usize>,
+    starts: Vec<usize>,
+    trans: PyReadonlyArray3<'py, f64>,
+    standby: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
+    Ok(costs.mean_tp(&problem).into_pyarray(py))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
     m.add_function(wrap_pyfunction!(geometric_median_single, m)?)?;
+    m.add_function(wrap_pyfunction!(relative_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(move_time, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_stats, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_mean_tp, m)?)?;
     let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
     let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
     m.add("STATUS_MESSAGES", messages)?;

@@ -1,0 +1,338 @@
+"""A reconfiguration mission: slots, speeds, commands; its standby points and scenario statistics.
+
+A mission file is TOML (formations and UAVs are numbered from 1 in its values; error messages
+give array positions from 0, as ``uav[1].slots[2]``)::
+
+    leader_speed = 5.0        # m/s
+    max_speed = 20.0          # m/s
+    acceleration = 3.0        # optional, m/s^2 (leader frame)
+    commands = [1, 1, 2, 3]   # H; formations are numbered from 1
+    starts = [1, 2, 3]        # optional; the default is every formation
+    [[uav]]
+    name = "UAV 2"
+    slots = [[0, 1000], [1000, 1000], [1000, 0]]   # one slot per formation
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .median import geometric_median
+from .motion import move_time
+from .scenario import (
+    DEFAULT_MAX_SCENARIOS,
+    ScenarioStats,
+    count_scenarios,
+    evaluate_scenarios,
+    mean_tp,
+    scenario_table,
+)
+
+STANDBY_CHOICES = ("distance",)
+_KEYS = {"leader_speed", "max_speed", "acceleration", "commands", "starts", "uav", "standby"}
+_UAV_KEYS = {"name", "slots"}
+
+
+class MissionError(ValueError):
+    """A mission that cannot be built, with the field that is wrong in the message."""
+
+
+def _number(value: Any, where: str, *, positive: bool = False, allow_zero: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise MissionError(f"{where}: expected a number, got {type(value).__name__}")
+    v = float(value)
+    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero) or (positive and v <= 0):
+        raise MissionError(f"{where}: must be a finite number {'> 0' if positive or not allow_zero else '>= 0'}, got {value}")
+    return v
+
+
+def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
+    if not isinstance(value, (list, tuple)) or not value:
+        raise MissionError(f"{where}: expected a non-empty list of formation numbers")
+    out = []
+    for i, v in enumerate(value):
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise MissionError(f"{where}[{i}]: expected a formation number, got {v!r}")
+        if not 1 <= v <= m:
+            raise MissionError(f"{where}[{i}]: formation {v} does not exist (the UAVs have {m} slots each: 1..{m})")
+        out.append(v)
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class UavResult:
+    """One UAV's standby point and scenario statistics."""
+
+    name: str
+    standby: np.ndarray
+    stats: ScenarioStats
+
+
+@dataclass(frozen=True)
+class MissionResult:
+    """The scenario statistics of a mission, per UAV and for the formation (ready when its
+    last UAV arrives)."""
+
+    scenarios: int
+    uavs: list[UavResult]
+    formation: ScenarioStats
+    sampled: bool = False
+
+    def as_json(self) -> dict[str, Any]:
+        """The ``--json`` document: ``scenarios``, ``uavs`` and ``formation`` (see the README)."""
+
+        def keys(s: ScenarioStats) -> dict[str, Any]:
+            out = {
+                "t0": s.t0,
+                "tp_mean": s.tp_mean,
+                "tp_min": s.tp_min,
+                "tp_max": s.tp_max,
+                "delta_avg": s.delta_avg,
+                "delta_min": s.delta_min,
+                "delta_max": s.delta_max,
+                "faster_share": s.faster_share,
+                "pathological": s.pathological,
+                "histogram": s.histogram.tolist(),
+                "bin_edges": s.bin_edges.tolist(),
+            }
+            if not s.exact:
+                out.update(tp_mean_se=s.tp_mean_se, delta_avg_se=s.delta_avg_se, samples=s.scenarios)
+            return out
+
+        return {
+            "scenarios": self.scenarios,
+            "sampled": self.sampled,
+            "uavs": [{"name": u.name, "standby": u.standby.tolist(), **keys(u.stats)} for u in self.uavs],
+            "formation": keys(self.formation),
+        }
+
+
+@dataclass(frozen=True)
+class Mission:
+    """Slots of N UAVs in M formations (leader frame), speeds, and the command model.
+
+    Parameters
+    ----------
+    slots : array_like, shape (N, M, D)
+        ``slots[i, j]``: UAV i's slot in formation j+1, D = 2 or 3, metres.
+    leader_speed, max_speed : float
+        Earth-frame speeds (m/s), ``0 <= leader_speed < max_speed``.
+    commands : sequence of int
+        The command multiset H, formations numbered from 1.
+    starts : sequence of int, optional
+        Allowed start formations (default: every formation).
+    acceleration : float, optional
+        Leader-frame acceleration (m/s^2): switches then follow thesis section 3.3.
+    names : sequence of str, optional
+        UAV names (default "UAV 1", "UAV 2", ...).
+    standby : str
+        How the standby (SD) points are chosen: "distance", the weighted geometric median of
+        each UAV's slots (the thesis' choice).
+    """
+
+    slots: np.ndarray
+    leader_speed: float
+    max_speed: float
+    commands: tuple[int, ...]
+    starts: tuple[int, ...] | None = None
+    acceleration: float | None = None
+    names: tuple[str, ...] = field(default=())
+    standby: str = "distance"
+
+    def __post_init__(self) -> None:
+        try:
+            slots = np.array(self.slots, dtype=float)
+        except (TypeError, ValueError):
+            raise MissionError("slots: expected an array of numbers of shape (N, M, D)") from None
+        if slots.ndim != 3 or 0 in slots.shape or slots.shape[2] not in (2, 3):
+            raise MissionError(f"slots: expected shape (N UAVs, M formations, D = 2 or 3), got {slots.shape}")
+        if not np.all(np.isfinite(slots)):
+            raise MissionError("slots: contain NaN or infinity")
+        n, m, _ = slots.shape
+        set_ = object.__setattr__
+        set_(self, "slots", slots)
+        set_(self, "leader_speed", _number(self.leader_speed, "leader_speed"))
+        set_(self, "max_speed", _number(self.max_speed, "max_speed", positive=True))
+        if self.max_speed <= self.leader_speed:
+            raise MissionError(
+                f"max_speed: must exceed leader_speed ({self.max_speed} <= {self.leader_speed}): "
+                "the followers could not reach slots ahead"
+            )
+        if self.acceleration is not None:
+            set_(self, "acceleration", _number(self.acceleration, "acceleration", positive=True))
+        set_(self, "commands", _int_list(list(self.commands), "commands", m))
+        if self.starts is not None:
+            set_(self, "starts", tuple(sorted(set(_int_list(list(self.starts), "starts", m)))))
+        names = tuple(self.names) if self.names else tuple(f"UAV {i + 1}" for i in range(n))
+        if len(names) != n or not all(isinstance(x, str) for x in names):
+            raise MissionError(f"names: expected {n} strings, one per UAV")
+        set_(self, "names", names)
+        if self.standby not in STANDBY_CHOICES:
+            raise MissionError(f"standby: expected one of {', '.join(STANDBY_CHOICES)}, got {self.standby!r}")
+
+    # ------------------------------------------------------------------ loading
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Mission:
+        """Load a mission file; errors name the field, as ``uav[1].slots[2]: ...``."""
+        p = Path(path)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise MissionError(f"{path}: cannot read the mission file ({exc.strerror or exc})") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise MissionError(f"{path}: not valid TOML ({exc})") from None
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Mission:
+        """Build from the parsed contents of a mission file."""
+        unknown = sorted(set(data) - _KEYS)
+        if unknown:
+            raise MissionError(f"{unknown[0]}: unknown key (expected {', '.join(sorted(_KEYS))})")
+        for key in ("leader_speed", "max_speed", "commands", "uav"):
+            if key not in data:
+                raise MissionError(f"{key}: missing")
+        uavs = data["uav"]
+        if not isinstance(uavs, list) or not uavs:
+            raise MissionError("uav: expected at least one [[uav]] table")
+        slots, names = [], []
+        shape: tuple[int, int] | None = None
+        for i, uav in enumerate(uavs):
+            if not isinstance(uav, dict):
+                raise MissionError(f"uav[{i}]: expected a table")
+            extra = sorted(set(uav) - _UAV_KEYS)
+            if extra:
+                raise MissionError(f"uav[{i}].{extra[0]}: unknown key (expected name, slots)")
+            name = uav.get("name", f"UAV {i + 1}")
+            if not isinstance(name, str):
+                raise MissionError(f"uav[{i}].name: expected a string")
+            rows = uav.get("slots")
+            if not isinstance(rows, list) or not rows:
+                raise MissionError(f"uav[{i}].slots: expected a list of slots, one per formation")
+            if shape is None:
+                first = rows[0]
+                if not isinstance(first, list) or len(first) not in (2, 3):
+                    raise MissionError(f"uav[{i}].slots[0]: expected 2 or 3 numbers")
+                shape = (len(rows), len(first))
+            if len(rows) != shape[0]:
+                raise MissionError(f"uav[{i}].slots: expected {shape[0]} slots (one per formation), got {len(rows)}")
+            for j, row in enumerate(rows):
+                if not isinstance(row, list) or len(row) != shape[1]:
+                    got = len(row) if isinstance(row, list) else type(row).__name__
+                    raise MissionError(f"uav[{i}].slots[{j}]: expected {shape[1]} numbers, got {got}")
+                for c, v in enumerate(row):
+                    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                        raise MissionError(f"uav[{i}].slots[{j}][{c}]: expected a finite number, got {v!r}")
+            slots.append(rows)
+            names.append(name)
+        return cls(
+            slots=np.array(slots, dtype=float),
+            leader_speed=data["leader_speed"],
+            max_speed=data["max_speed"],
+            commands=tuple(data["commands"]) if isinstance(data["commands"], list) else data["commands"],
+            starts=tuple(data["starts"]) if isinstance(data.get("starts"), list) else data.get("starts"),
+            acceleration=data.get("acceleration"),
+            names=tuple(names),
+            standby=data.get("standby", "distance"),
+        )
+
+    # ------------------------------------------------------------------ the model
+
+    @property
+    def n_uavs(self) -> int:
+        return self.slots.shape[0]
+
+    @property
+    def n_formations(self) -> int:
+        return self.slots.shape[1]
+
+    @property
+    def weights(self) -> np.ndarray:
+        """Probability of each formation being commanded: ``q_j = n_j / L``."""
+        counts = np.bincount(np.asarray(self.commands) - 1, minlength=self.n_formations)
+        return counts / len(self.commands)
+
+    @property
+    def scenario_count(self) -> int:
+        return count_scenarios(self.commands, self.starts, n_formations=self.n_formations)
+
+    def standby_points(self) -> np.ndarray:
+        """SD position of each UAV, (N, D): the weighted geometric median of its slots."""
+        return geometric_median(self.slots, self.weights).x
+
+    def _times(self, d: np.ndarray) -> np.ndarray:
+        return move_time(d, leader_speed=self.leader_speed, max_speed=self.max_speed, acceleration=self.acceleration)
+
+    def transition_costs(self) -> np.ndarray:
+        """(N, M, M): ``C[i, a, b]``, seconds for UAV i to switch from formation a+1 to b+1."""
+        return self._times(self.slots[:, None, :, :] - self.slots[:, :, None, :])
+
+    def standby_costs(self) -> np.ndarray:
+        """(N, M): seconds for each UAV to fly from its SD point to each of its slots."""
+        return self._times(self.slots - self.standby_points()[:, None, :])
+
+    def costs(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cost sets for the scenario engine: every UAV, then the formation (the max over UAVs),
+        shapes (N + 1, M, M) and (N + 1, M)."""
+        c, c0 = self.transition_costs(), self.standby_costs()
+        return np.concatenate([c, c.max(axis=0)[None]]), np.concatenate([c0, c0.max(axis=0)[None]])
+
+    def evaluate(
+        self,
+        *,
+        max_scenarios: int = DEFAULT_MAX_SCENARIOS,
+        sample: int | None = None,
+        seed: int = 0,
+        bins: int = 40,
+        hist_range: tuple[float, float] = (-1.0, 1.0),
+        progress: Callable[[int, int], object] | None = None,
+    ) -> MissionResult:
+        """Approach 1 against Approach 2 over every scenario (or ``sample`` of them), per UAV
+        and for the formation; see :func:`sdfast.evaluate_scenarios` for the options."""
+        c, c0 = self.costs()
+        stats = evaluate_scenarios(
+            c,
+            c0,
+            self.commands,
+            self.starts,
+            max_scenarios=max_scenarios,
+            sample=sample,
+            seed=seed,
+            bins=bins,
+            hist_range=hist_range,
+            progress=progress,
+        )
+        assert isinstance(stats, list)
+        sd = self.standby_points()
+        uavs = [UavResult(name, sd[i], stats[i]) for i, name in enumerate(self.names)]
+        return MissionResult(self.scenario_count, uavs, stats[-1], sampled=sample is not None)
+
+    def exact_mean_tp(self) -> np.ndarray:
+        """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without
+        enumerating the scenarios."""
+        return np.asarray(mean_tp(self.costs()[0], self.commands, self.starts))
+
+    def table(self, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
+        """Per-scenario rows (see :func:`sdfast.scenario_table`), columns: every UAV, then the
+        formation."""
+        c, c0 = self.costs()
+        return scenario_table(c, c0, self.commands, self.starts, max_rows=max_rows)
+
+
+def load_mission(path: str | Path) -> Mission:
+    """Load a mission file (see :class:`Mission` and the README for the schema)."""
+    return Mission.from_toml(path)
+
+
+def scenario_label(start: int, sequence: Sequence[int]) -> str:
+    return f"{start} | " + "-".join(str(x) for x in sequence)
