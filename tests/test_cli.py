@@ -1,7 +1,10 @@
-"""The sdfast command line: the demo, python -m, and bad input (exit 2, one line on stderr)."""
+"""The sdfast command line: demo, run (text, --table, --json), python -m, and bad input
+(exit code 2, one line on stderr)."""
 
+import json
 import subprocess
 import sys
+from importlib import resources
 
 import numpy as np
 import pytest
@@ -9,21 +12,59 @@ import pytest
 import sdfast
 from sdfast.cli import main
 
-
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "sdfast", *args], capture_output=True, text=True, timeout=60)
+EXAMPLE4 = str(resources.files("sdfast").joinpath("data", "example4.toml"))
 
 
-def test_demo_prints_the_thesis_standby_points(capsys):
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "sdfast", *args], capture_output=True, text=True, timeout=120, cwd=cwd)
+
+
+def one_error_line(proc):
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), proc.stderr
+    assert "Traceback" not in proc.stderr
+    return lines[0]
+
+
+def test_demo_prints_example_4_and_example_3(capsys):
     assert main(["demo"]) == 0
     out = capsys.readouterr().out
-    # Example 4: q = (0.5, 0.25, 0.25): both SD points are slot 1 (computed, then compared).
-    slots = np.array([[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]], dtype=float)
-    sd = sdfast.geometric_median(slots, [0.5, 0.25, 0.25]).x
-    assert f"UAV 2   ({sd[0][0]:.3f}, {sd[0][1]:.3f})" in out
-    assert f"UAV 3   ({sd[1][0]:.3f}, {sd[1][1]:.3f})" in out
-    assert "Thesis example 4" in out and "Thesis example 3" in out
-    assert out.count("(0.000, 1000.000)") == 2 and out.count("(0.000, -1000.000)") == 2
+    res = sdfast.load_mission(EXAMPLE4).evaluate()
+    for u in res.uavs:
+        assert f"{u.stats.t0:.2f}" in out and f"{100 * u.stats.delta_avg:.2f} %" in out
+    assert "13.99 %" in out and "42.90 %" in out  # the thesis' Delta_avgT
+    assert "1-3-2-1" in out and "179.21" in out and "91.64" in out  # rows of Tables 3.2
+    assert "352.75" in out and "285.88" in out and "378.95" in out and "311.05" in out  # Example 3
+
+
+def test_run_prints_the_summary_and_the_table(capsys):
+    assert main(["run", EXAMPLE4]) == 0
+    out = capsys.readouterr().out
+    assert "all of 36 scenarios" in out and "formation" in out and "(0.0, 1000.0)" in out
+    assert main(["run", EXAMPLE4, "--table"]) == 0
+    table = capsys.readouterr().out
+    assert table.count("\n") > out.count("\n") + 36 and "3-2-1-1" in table
+
+
+def test_run_json_to_a_file_and_to_stdout(tmp_path):
+    path = tmp_path / "out.json"
+    assert main(["run", EXAMPLE4, "--json", str(path)]) == 0
+    doc = json.loads(path.read_text())
+    assert doc["scenarios"] == 36 and len(doc["uavs"]) == 2
+    keys = {"t0", "tp_mean", "tp_min", "tp_max", "delta_avg", "delta_min", "delta_max", "faster_share", "pathological"}
+    assert keys | {"name", "standby"} <= set(doc["uavs"][0]) and keys <= set(doc["formation"])
+    assert "name" not in doc["formation"] and "standby" not in doc["formation"]
+    assert doc["uavs"][0]["name"] == "UAV 2" and doc["uavs"][0]["standby"] == [0.0, 1000.0]
+    assert round(100 * doc["uavs"][1]["delta_avg"], 2) == 42.90
+    proc = run("run", EXAMPLE4, "--json", "-")
+    assert proc.returncode == 0 and json.loads(proc.stdout) == doc
+
+
+def test_run_samples_when_asked():
+    proc = run("run", EXAMPLE4, "--sample", "50000", "--seed", "3", "--json", "-")
+    doc = json.loads(proc.stdout)
+    assert doc["sampled"] and doc["formation"]["samples"] == 50000 and doc["formation"]["delta_avg_se"] > 0
 
 
 def test_python_dash_m_is_the_same_command():
@@ -32,10 +73,41 @@ def test_python_dash_m_is_the_same_command():
     assert run("--version").stdout.strip() == f"sdfast {sdfast.__version__}"
 
 
-@pytest.mark.parametrize("args", [[], ["nonsense"], ["demo", "--bogus"]])
-def test_bad_command_lines_exit_2_with_one_line(args):
-    proc = run(*args)
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("sdfast: error:")
-    assert "Traceback" not in proc.stderr
+BAD_FILES = {
+    "missing.toml": None,
+    "syntax.toml": "leader_speed = = 5",
+    "field.toml": 'leader_speed = 5.0\nmax_speed = 20.0\ncommands = [1, 2]\n[[uav]]\nslots = [[0, 1], [1, 2, 3]]\n',
+    "speeds.toml": 'leader_speed = 20.0\nmax_speed = 20.0\ncommands = [1]\n[[uav]]\nslots = [[0, 1]]\n',
+}
+
+
+@pytest.mark.parametrize(
+    ("args", "text"),
+    [
+        ([], "a command is required"),
+        (["nonsense"], "invalid choice"),
+        (["demo", "--bogus"], "unrecognized arguments"),
+        (["run"], "the following arguments are required: mission"),
+        (["run", "missing.toml"], "missing.toml: cannot read the mission file"),
+        (["run", "syntax.toml"], "syntax.toml: not valid TOML"),
+        (["run", "field.toml"], "uav[0].slots[1]: expected 2 numbers, got 3"),
+        (["run", "speeds.toml"], "max_speed: must exceed leader_speed"),
+        (["run", EXAMPLE4, "--max-scenarios", "10"], "36 scenarios exceed max_scenarios=10"),
+        (["run", EXAMPLE4, "--table", "--sample", "10"], "--table lists every scenario"),
+        (["run", EXAMPLE4, "--sample", "0"], "sample: expected a positive"),
+        (["run", EXAMPLE4, "--sample", "x"], "invalid int value"),
+        (["run", EXAMPLE4, "--json", "/nonexistent/dir/out.json"], "--json: cannot write"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(tmp_path, args, text):
+    for name, body in BAD_FILES.items():
+        if body is not None:
+            (tmp_path / name).write_text(body)
+    assert text in one_error_line(run(*args, cwd=tmp_path))
+
+
+def test_sd_positions_in_demo_match_the_api(capsys):
+    main(["demo"])
+    out = capsys.readouterr().out
+    sd = sdfast.load_mission(EXAMPLE4).standby_points()
+    assert all(f"({x:.1f}, {y:.1f})" in out for x, y in np.asarray(sd))

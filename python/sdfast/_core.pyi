@@ -1,4 +1,7 @@
 # Types of the Rust extension (rust/src/python.rs); checked by mypy.stubtest in the tests.
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -30,3 +33,36 @@ def geometric_median_single(
     max_iter: int,
     closed_form: bool,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, float, int, int, bool, int]: ...
+def relative_speed(directions: npt.NDArray[np.float64], leader_speed: float, max_speed: float) -> npt.NDArray[np.float64]: ...
+def move_time(
+    displacements: npt.NDArray[np.float64], leader_speed: float, max_speed: float, acceleration: float | None
+) -> npt.NDArray[np.float64]: ...
+def scenario_stats(
+    m: int,
+    commands: list[int],
+    starts: list[int],
+    trans: npt.NDArray[np.float64],
+    standby: npt.NDArray[np.float64],
+    hist_lo: float,
+    hist_hi: float,
+    bins: int,
+    progress: Callable[[int, int], object] | None = None,
+) -> list[dict[str, Any]]: ...
+def scenario_monte_carlo(
+    m: int,
+    commands: list[int],
+    starts: list[int],
+    trans: npt.NDArray[np.float64],
+    standby: npt.NDArray[np.float64],
+    samples: int,
+    seed: int,
+    hist_lo: float,
+    hist_hi: float,
+    bins: int,
+) -> list[dict[str, Any]]: ...
+def scenario_rows(
+    m: int, commands: list[int], starts: list[int], trans: npt.NDArray[np.float64], standby: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.uint8], npt.NDArray[np.uint8], npt.NDArray[np.float64]]: ...
+def scenario_mean_tp(
+    m: int, commands: list[int], starts: list[int], trans: npt.NDArray[np.float64], standby: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]: ...

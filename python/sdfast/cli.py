@@ -3,21 +3,20 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
+import os
 import sys
-import tomllib
 from collections.abc import Sequence
 from importlib import resources
-from typing import Any, NoReturn
+from pathlib import Path
+from typing import NoReturn, TextIO
 
 import numpy as np
 
 from . import __version__
-from .median import geometric_median
-
-EXAMPLES = (
-    ("example4.toml", "Thesis example 4 (section 3.2.3)"),
-    ("example3.toml", "Thesis example 3"),
-)
+from .mission import Mission, MissionResult
+from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
 class UsageError(Exception):
@@ -29,37 +28,135 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _example(name: str) -> dict[str, Any]:
-    text = resources.files("sdfast").joinpath("data", name).read_text(encoding="utf-8")
-    return tomllib.loads(text)
+def _example(name: str) -> Mission:
+    path = resources.files("sdfast").joinpath("data", name)
+    with resources.as_file(path) as p:
+        return Mission.from_toml(p)
 
 
-def _format_point(x: np.ndarray) -> str:
-    return "(" + ", ".join(f"{v:.3f}" for v in x) + ")"
+def _point(x: np.ndarray) -> str:
+    return "(" + ", ".join(f"{v:.1f}" for v in x) + ")"
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.2f} %"
+
+
+def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> None:
+    starts = m.starts if m.starts is not None else tuple(range(1, m.n_formations + 1))
+    accel = f"acceleration {m.acceleration:g} m/s^2" if m.acceleration else "no acceleration"
+    how = f"a sample of {res.formation.scenarios}" if res.sampled else "all"
+    print(f"{title}: {m.n_uavs} UAVs, {m.n_formations} formations, commands H = {m.commands}, starts {starts}", file=out)
+    print(
+        f"leader {m.leader_speed:g} m/s, followers up to {m.max_speed:g} m/s, {accel}; "
+        f"standby: {m.standby}; {how} of {res.scenarios} scenarios",
+        file=out,
+    )
+    head = f"  {'':<12}{'SD position':<22}{'t0 (s)':>9}{'mean tp':>10}{'Delta_avgT':>12}{'min':>10}{'max':>10}{'A2 faster':>11}{'path.':>7}"
+    print(head, file=out)
+
+    def row(name: str, sd: str, s: ScenarioStats) -> None:
+        avg = _pct(s.delta_avg) + (f" ±{100 * s.delta_avg_se:.2f}" if s.delta_avg_se is not None else "")
+        avg = " " + avg if len(avg) >= 12 else avg
+        print(
+            f"  {name:<12}{sd:<22}{s.t0:>9.2f}{s.tp_mean:>10.2f}{avg:>12}{_pct(s.delta_min):>10}"
+            f"{_pct(s.delta_max):>10}{_pct(s.faster_share):>11}{s.pathological:>7}",
+            file=out,
+        )
+
+    for u in res.uavs:
+        row(u.name, _point(u.standby), u.stats)
+    row("formation", "(last UAV to arrive)", res.formation)
+
+
+def print_table(m: Mission, out: TextIO) -> None:
+    """Per-scenario rows like the thesis' Tables 3.2-3.5: t_p, t_0 and Delta_time per UAV."""
+    t = m.table()
+    cols = list(m.names) + ["formation"]
+    print(f"  {'start':>5}  {'sequence':<{max(8, 2 * len(m.commands))}}" + "".join(f"{c + ' tp':>14}{'Delta':>9}" for c in cols), file=out)
+    width = max(8, 2 * len(m.commands))
+    for i in range(len(t["start"])):
+        seq = "-".join(str(x) for x in t["sequence"][i])
+        cells = "".join(
+            f"{t['tp'][i, k]:>14.2f}" + (f"{t['delta'][i, k]:>9.4f}" if np.isfinite(t["delta"][i, k]) else f"{'path.':>9}")
+            for k in range(len(cols))
+        )
+        print(f"  {t['start'][i]:>5}  {seq:<{width}}{cells}", file=out)
+    print("  t0: " + ", ".join(f"{c} {v:.3f} s" for c, v in zip(cols, t["t0"])), file=out)
+
+
+class _Progress:
+    """A progress bar on stderr, shown only when stderr is a terminal."""
+
+    def __init__(self) -> None:
+        self.active = sys.stderr.isatty()
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.active:
+            frac = done / total if total else 1.0
+            bar = "#" * int(30 * frac)
+            sys.stderr.write(f"\r  [{bar:<30}] {100 * frac:5.1f} %  {done}/{total} scenarios")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.active:
+            sys.stderr.write("\n")
+
+
+def run(args: argparse.Namespace) -> None:
+    mission = Mission.from_toml(args.mission)
+    progress = _Progress()
+    try:
+        res = mission.evaluate(max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
+    finally:
+        progress.close()
+    if args.json is not None:
+        doc = json.dumps(res.as_json(), indent=2)
+        if args.json == "-":
+            print(doc)
+            return
+        try:
+            Path(args.json).write_text(doc + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise UsageError(f"--json: cannot write {args.json} ({exc.strerror or exc})") from None
+    print_summary(mission, res, Path(args.mission).name, sys.stdout)
+    if args.table:
+        print(file=sys.stdout)
+        print_table(mission, sys.stdout)
 
 
 def demo() -> None:
-    """Print the standby (SD) positions of the thesis' example UAVs."""
-    for name, title in EXAMPLES:
-        mission = _example(name)
-        slots = np.array([uav["slots"] for uav in mission["uav"]], dtype=float)  # (N, M, D)
-        m = slots.shape[1]
-        commands = np.asarray(mission["commands"]) - 1
-        q = np.bincount(commands, minlength=m) / len(commands)
-        res = geometric_median(slots, q)
-        print(f"{title}: commands H = {tuple(mission['commands'])}, weights q = {tuple(q.tolist())}")
-        print(f"  {'UAV':<8}{'SD position (m)':<26}{'at slot':<10}{'sum q|P - SD| (m)':>18}")
-        for uav, x, vertex, fun in zip(mission["uav"], res.x, res.vertex, res.fun):
-            at = str(vertex + 1) if vertex >= 0 else "-"
-            print(f"  {uav['name']:<8}{_format_point(x):<26}{at:<10}{fun:>18.3f}")
-        print()
+    """The thesis' Example 4 mission with its tables, then Example 3's scenario 1 | 2-3-4-1."""
+    m4 = _example("example4.toml")
+    print_summary(m4, m4.evaluate(), "Thesis example 4 (section 3.2.3)", sys.stdout)
+    print()
+    print_table(m4, sys.stdout)
+    print()
+    m3 = _example("example3.toml")
+    sd = m3.standby_points()
+    print("Thesis example 3: start 1, commands 2-3-4-1, equal weights")
+    for name, accel in (("no acceleration", None), ("acceleration 3 m/s^2", 3.0)):
+        t = dataclasses.replace(m3, acceleration=accel).table()
+        i = next(k for k, q in enumerate(t["sequence"]) if q.tolist() == [2, 3, 4, 1])
+        for u, uav in enumerate(m3.names):
+            print(
+                f"  {name:<22}{uav:<8} SD {_point(sd[u]):<18} t_p {t['tp'][i, u]:8.2f} s   "
+                f"t_0 {t['t0'][u]:8.2f} s   Delta_time {100 * t['delta'][i, u]:6.2f} %"
+            )
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="sdfast", description="Standby positions for two-stage UAV formation reconfiguration.")
     parser.add_argument("--version", action="version", version=f"sdfast {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    sub.add_parser("demo", help="SD positions of the thesis' example UAVs")
+    sub.add_parser("demo", help="the thesis' Example 4 mission and Example 3's scenario")
+    p = sub.add_parser("run", help="compare Approach 1 and Approach 2 over every scenario of a mission file")
+    p.add_argument("mission", help="mission file (TOML)")
+    p.add_argument("--table", action="store_true", help="print one row per scenario")
+    p.add_argument("--json", metavar="PATH", help="write the results as JSON ('-' for stdout)")
+    p.add_argument("--max-scenarios", type=int, default=DEFAULT_MAX_SCENARIOS, metavar="N", help="refuse larger exhaustive runs")
+    p.add_argument("--sample", type=int, metavar="N", help="Monte Carlo over N uniform scenarios instead")
+    p.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
     return parser
 
 
@@ -71,7 +168,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError("a command is required (try: sdfast demo, or sdfast --help)")
         if args.command == "demo":
             demo()
+        elif args.command == "run":
+            if args.table and args.sample is not None:
+                raise UsageError("--table lists every scenario; it cannot be combined with --sample")
+            run(args)
+    except BrokenPipeError:
+        # The reader went away (e.g. `| head`): stop quietly, as other command-line tools do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     except (UsageError, ValueError, TypeError, OSError) as exc:
         print(f"sdfast: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("sdfast: interrupted", file=sys.stderr)
+        return 130
     return 0

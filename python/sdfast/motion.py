@@ -11,7 +11,7 @@ from ._validate import as_float_array
 
 
 def _speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple[float, float, float | None]:
-    out = []
+    out: list[float | None] = []
     for name, value in (("leader_speed", leader_speed), ("max_speed", max_speed), ("acceleration", acceleration)):
         if value is None and name == "acceleration":
             out.append(None)

@@ -142,3 +142,49 @@ def quadrilateral_median(points: np.ndarray) -> np.ndarray:
         if 0 < s < 1 and 0 < t < 1:
             return p[a] + s * (p[b] - p[a])
     raise ValueError("points: degenerate quadrilateral")
+
+
+# ---------------------------------------------------------------- motion and scenarios
+
+
+def relative_speed(u: np.ndarray, leader_speed: float, max_speed: float) -> float:
+    """Leader-frame speed along ``u``: the length of the relative velocity ``s * u_hat`` whose
+    Earth velocity ``s * u_hat + V_l e_x`` has length ``V_max`` (the positive root)."""
+    u = np.asarray(u, dtype=float) / np.linalg.norm(u)
+    # |s u + V_l e_x|^2 = V_max^2  ->  s^2 + 2 s V_l u_x + V_l^2 - V_max^2 = 0
+    b, c = 2 * leader_speed * u[0], leader_speed**2 - max_speed**2
+    return float((-b + np.sqrt(b * b - 4 * c)) / 2)
+
+
+def move_time(d: np.ndarray, leader_speed: float, max_speed: float, acceleration: float | None = None) -> float:
+    """``|d| / s(d/|d|)``, or the trapezoidal rest-to-rest profile with an acceleration."""
+    dist = float(np.linalg.norm(d))
+    if dist == 0:
+        return 0.0
+    v = relative_speed(d, leader_speed, max_speed)
+    if acceleration is None:
+        return dist / v
+    if dist >= v * v / acceleration:
+        return dist / v + v / acceleration
+    return 2 * float(np.sqrt(dist / acceleration))
+
+
+def scenarios(commands: list[int], starts: list[int]) -> list[tuple[int, tuple[int, ...]]]:
+    """Every (start, distinct permutation of the commands), in order; formations from 1."""
+    import itertools
+
+    perms = sorted(set(itertools.permutations(sorted(commands))))
+    return [(s, p) for s in sorted(set(starts)) for p in perms]
+
+
+def scenario_times(c: np.ndarray, c0: np.ndarray, commands: list[int], starts: list[int]) -> tuple[np.ndarray, float]:
+    """Approach 1's ``t_p`` of every scenario (in order) and Approach 2's ``t_0`` for one cost set."""
+    tps = []
+    for s, seq in scenarios(commands, starts):
+        prev, tp = s, 0.0
+        for x in seq:
+            tp += c[prev - 1, x - 1]
+            prev = x
+        tps.append(tp)
+    t0 = float(sum(c0[x - 1] for x in commands))
+    return np.array(tps), t0

@@ -71,7 +71,7 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     return len(s) * count
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ScenarioStats:
     """Statistics of one cost set (a UAV, or the formation) over the scenarios.
 

@@ -5,7 +5,6 @@
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
 use crate::motion::{map_rows, Speeds};
 use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
-use pyo3::types::PyDict;
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
@@ -13,6 +12,7 @@ use numpy::{
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// Sets per chunk between checks for Ctrl-C.
 const CHUNK_SETS: usize = 1 << 16;
@@ -298,14 +298,23 @@ fn scenario_stats<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
-    let hist = HistSpec { lo: hist_lo, hi: hist_hi, bins };
-    let tasks = scenario::plan(&problem, 64 * rayon::current_num_threads());
+    let hist = HistSpec {
+        lo: hist_lo,
+        hi: hist_hi,
+        bins,
+    };
     let total = problem.count().unwrap_or(u128::MAX);
-    let chunk = tasks.len().div_ceil(100).max(1);
+    // Small runs go in one piece; large ones in about 100 chunks for Ctrl-C and progress,
+    // each with enough tasks to keep every thread busy to its end.
+    let pieces = if total < 10_000_000 { 1 } else { 100 };
+    let tasks = scenario::plan(&problem, 16 * rayon::current_num_threads() * pieces);
+    let chunk = tasks.len().div_ceil(pieces).max(1);
     let mut merged: Option<Vec<Stats>> = None;
     let mut done: u64 = 0;
     for part in tasks.chunks(chunk) {
-        let stats = py.detach(|| scenario::evaluate_tasks(&problem, &costs, part, &hist)).map_err(value_error)?;
+        let stats = py
+            .detach(|| scenario::evaluate_tasks(&problem, &costs, part, &hist))
+            .map_err(value_error)?;
         done += stats[0].count;
         match merged.as_mut() {
             None => merged = Some(stats),
@@ -339,7 +348,11 @@ fn scenario_monte_carlo<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     const CALL: u64 = 1 << 22;
     let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
-    let hist = HistSpec { lo: hist_lo, hi: hist_hi, bins };
+    let hist = HistSpec {
+        lo: hist_lo,
+        hi: hist_hi,
+        bins,
+    };
     let mut merged: Option<Vec<Stats>> = None;
     let mut call = 0u64;
     while call * CALL < samples.max(1) {
@@ -355,10 +368,18 @@ fn scenario_monte_carlo<'py>(
         py.check_signals()?;
         call += 1;
     }
-    merged.unwrap_or_default().iter().map(|s| stats_dict(py, s)).collect()
+    merged
+        .unwrap_or_default()
+        .iter()
+        .map(|s| stats_dict(py, s))
+        .collect()
 }
 
-type Rows<'py> = (Bound<'py, PyArray1<u8>>, Bound<'py, PyArray2<u8>>, Bound<'py, PyArray2<f64>>);
+type Rows<'py> = (
+    Bound<'py, PyArray1<u8>>,
+    Bound<'py, PyArray2<u8>>,
+    Bound<'py, PyArray2<f64>>,
+);
 
 /// Every scenario in order: starts (N,), sequences (N, L), t_p (N, K) (0-based formations).
 #[pyfunction]
@@ -377,7 +398,11 @@ fn scenario_rows<'py>(
     let n = s.len();
     let seqs = Array2::from_shape_vec((n, l), seqs).map_err(value_error)?;
     let tps = Array2::from_shape_vec((n, k), tps).map_err(value_error)?;
-    Ok((s.into_pyarray(py), seqs.into_pyarray(py), tps.into_pyarray(py)))
+    Ok((
+        s.into_pyarray(py),
+        seqs.into_pyarray(py),
+        tps.into_pyarray(py),
+    ))
 }
 
 /// Exact mean of t_p over all scenarios, per cost set (K,).

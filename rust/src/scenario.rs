@@ -245,6 +245,7 @@ pub struct Stats {
     bin_a: f64,
     bin_b: f64,
     hist_top: f64,
+    hist_hi: f64,
 }
 
 impl Stats {
@@ -264,7 +265,8 @@ impl Stats {
             hist: vec![0; h.bins + 2],
             bin_a: 1.0 + (1.0 - h.lo) * h.bins as f64 / (h.hi - h.lo),
             bin_b: t0 * h.bins as f64 / (h.hi - h.lo),
-            hist_top: (h.bins + 1) as f64,
+            hist_top: h.bins as f64,
+            hist_hi: h.hi,
         }
     }
 
@@ -294,10 +296,12 @@ impl Stats {
             if tp < self.tp_min_pos {
                 self.tp_min_pos = tp;
             }
-            // Bin 1 + (Delta - lo) * scale with Delta = 1 - t_0/t_p; bin 0 is the underflow, the
-            // last one the overflow: a clamp, no branches.
+            // Bin 1 + (Delta - lo) * scale with Delta = 1 - t_0/t_p, clamped, no branches: bin 0
+            // is the underflow (Delta < lo), the last bin is closed (Delta = hi counts in it, as
+            // in numpy) and the one after it is the overflow (Delta > hi).
             let pos = (self.bin_a - self.bin_b * inv).max(0.0).min(self.hist_top);
-            self.hist[pos as i64 as usize] += 1;
+            let over = (1.0 - self.t0 * inv > self.hist_hi) as usize;
+            self.hist[pos as i64 as usize + over] += 1;
         } else {
             self.pathological += 1;
         }

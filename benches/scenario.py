@@ -1,0 +1,93 @@
+"""Scenario-engine timings: sdfast's exhaustive engine against the NumPy brute force in
+`sdfast.reference` and a `more_itertools.distinct_permutations` loop, in one process.
+
+    python benches/scenario.py [--repeat 3] [--json benches/results/scenario.json]
+
+The full target case (H = (1,1,2,2,3,3,4,4,5,5,6,6,7), 7 starts, 681,080,400 scenarios) runs
+with sdfast only; the alternatives run on a smaller H and are reported per scenario.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+import sdfast
+from sdfast import reference
+
+
+def median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "scenario.json")
+    args = parser.parse_args()
+    rng = np.random.default_rng(0)
+    rows = []
+
+    def row(case: str, tool: str, scenarios: int, seconds: float) -> None:
+        rows.append({"case": case, "tool": tool, "scenarios": scenarios, "seconds": seconds, "per_second": scenarios / seconds})
+
+    big = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7]
+    c = rng.uniform(10, 100, size=(7, 7))
+    np.fill_diagonal(c, 0)
+    c0 = rng.uniform(10, 60, size=7)
+    n = sdfast.count_scenarios(big)
+    sdfast.evaluate_scenarios(c, c0, [1, 2, 3])  # warm up the thread pool
+    row("H13, 7 starts", "sdfast", n, median_time(lambda: sdfast.evaluate_scenarios(c, c0, big), args.repeat))
+    small = [1, 1, 2, 2, 3, 3, 4, 5, 6]
+    n = sdfast.count_scenarios(small, n_formations=7)
+    row("H9, 7 starts", "sdfast", n, median_time(lambda: sdfast.evaluate_scenarios(c, c0, small), args.repeat))
+    row(
+        "H9, 7 starts",
+        "sdfast.reference (NumPy brute force)",
+        n,
+        median_time(lambda: reference.scenario_times(c, c0, small, list(range(1, 8))), 1),
+    )
+    try:
+        from more_itertools import distinct_permutations
+
+        def loop() -> float:
+            total = 0.0
+            for s in range(7):
+                for perm in distinct_permutations(x - 1 for x in small):
+                    prev, tp = s, 0.0
+                    for x in perm:
+                        tp += c[prev, x]
+                        prev = x
+                    total += tp
+            return total
+
+        row("H9, 7 starts", "more_itertools loop", n, median_time(loop, 1))
+    except ImportError:
+        pass
+    base = {r["case"]: r["per_second"] for r in rows if r["tool"] == "sdfast"}
+    print(f"machine: {os.cpu_count()} cores; sdfast {sdfast.__version__}")
+    print(f"{'case':<16}{'tool':<38}{'scenarios':>12}{'seconds':>10}{'scenarios/s':>14}{'sdfast is':>11}")
+    for r in rows:
+        r["sdfast_speedup"] = base[r["case"]] / r["per_second"]
+        print(
+            f"{r['case']:<16}{r['tool']:<38}{r['scenarios']:>12}{r['seconds']:>10.3f}"
+            f"{r['per_second']:>14.3g}{r['sdfast_speedup']:>10.0f}x"
+        )
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(rows, indent=2) + "\n")
+    print(f"saved {args.json}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,105 @@
+//! The scenario engine on its own: counts, task plans, tail tables and Monte Carlo.
+
+use sdfast::motion::Speeds;
+use sdfast::scenario::{
+    evaluate_tasks, monte_carlo, plan, scenario_rows, Costs, HistSpec, Problem,
+};
+
+fn setup(m: usize, commands: &[usize]) -> (Problem, Costs) {
+    let starts: Vec<usize> = (0..m).collect();
+    let p = Problem::new(m, commands, &starts).unwrap();
+    // Two cost sets: distinct costs, and one with zeros (pathological scenarios).
+    let a: Vec<f64> = (0..m * m).map(|i| ((i * 7919) % 13) as f64 + 1.0).collect();
+    let b: Vec<f64> = (0..m * m)
+        .map(|i| if i % 3 == 0 { 0.0 } else { (i % 5) as f64 })
+        .collect();
+    let c0: Vec<f64> = (0..2 * m).map(|i| (i % 4) as f64 + 0.5).collect();
+    let costs = Costs::new(2, m, &[a, b].concat(), &c0).unwrap();
+    (p, costs)
+}
+
+const HIST: HistSpec = HistSpec {
+    lo: -2.0,
+    hi: 1.0,
+    bins: 30,
+};
+
+#[test]
+fn counts_are_exact() {
+    let p = Problem::new(
+        7,
+        &[0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6],
+        &[0, 1, 2, 3, 4, 5, 6],
+    )
+    .unwrap();
+    assert_eq!(p.count(), Some(681_080_400));
+    let p = Problem::new(3, &[0, 1, 2], &[0, 1, 2]).unwrap();
+    assert_eq!(p.count(), Some(18));
+    let big: Vec<usize> = (0..40).collect();
+    assert_eq!(Problem::new(40, &big, &[0]).unwrap().count(), None); // 40! overflows u128
+}
+
+#[test]
+fn every_plan_gives_the_same_statistics_as_the_rows() {
+    let (p, c) = setup(5, &[0, 0, 1, 2, 2, 3, 4, 4]);
+    let (starts, _, tps) = scenario_rows(&p, &c);
+    assert_eq!(starts.len() as u128, p.count().unwrap());
+    let one = evaluate_tasks(&p, &c, &plan(&p, 1), &HIST).unwrap();
+    for min_tasks in [7, 100, 10_000] {
+        let other = evaluate_tasks(&p, &c, &plan(&p, min_tasks), &HIST).unwrap();
+        for (a, b) in one.iter().zip(&other) {
+            assert_eq!(a.count, b.count);
+            assert_eq!(a.pathological, b.pathological);
+            assert_eq!(a.hist, b.hist);
+            assert!((a.tp_sum - b.tp_sum).abs() <= 1e-9 * a.tp_sum);
+        }
+    }
+    for (k, st) in one.iter().enumerate() {
+        let tp: Vec<f64> = tps.chunks(2).map(|r| r[k]).collect();
+        let sum: f64 = tp.iter().sum();
+        assert!((st.tp_sum - sum).abs() <= 1e-9 * sum);
+        assert_eq!(st.tp_min, tp.iter().cloned().fold(f64::INFINITY, f64::min));
+        assert_eq!(
+            st.pathological,
+            tp.iter().filter(|&&t| t == 0.0).count() as u64
+        );
+        assert_eq!(st.hist.iter().sum::<u64>(), st.count - st.pathological);
+    }
+}
+
+#[test]
+fn monte_carlo_is_reproducible_and_close() {
+    let (p, c) = setup(4, &[0, 1, 1, 2, 3, 3]);
+    let exact = evaluate_tasks(&p, &c, &plan(&p, 1), &HIST).unwrap();
+    let a = monte_carlo(&p, &c, 100_000, 42, &HIST).unwrap();
+    let b = monte_carlo(&p, &c, 100_000, 42, &HIST).unwrap();
+    assert_eq!(a, b);
+    let mean = |s: &sdfast::scenario::Stats| s.tp_sum / s.count as f64;
+    assert!((mean(&a[0]) - mean(&exact[0])).abs() < 0.05 * mean(&exact[0]));
+    let m = c.mean_tp(&p);
+    assert!((m[0] - mean(&exact[0])).abs() <= 1e-9 * m[0]);
+}
+
+#[test]
+fn bad_problems_are_errors() {
+    assert!(Problem::new(2, &[0, 2], &[0])
+        .unwrap_err()
+        .to_string()
+        .contains("commands: formation 3"));
+    assert!(Problem::new(2, &[], &[0]).is_err());
+    assert!(Costs::new(1, 2, &[1.0, -1.0, 0.0, 0.0], &[0.0, 0.0])
+        .unwrap_err()
+        .to_string()
+        .contains("costs"));
+    assert!(Speeds::new(20.0, 20.0, None)
+        .unwrap_err()
+        .to_string()
+        .starts_with("max_speed"));
+    assert!(Speeds::new(5.0, 20.0, Some(0.0))
+        .unwrap_err()
+        .to_string()
+        .starts_with("acceleration"));
+    let s = Speeds::new(5.0, 20.0, None).unwrap();
+    assert_eq!(s.move_time(&[0.0, 0.0]), 0.0);
+    assert!((s.move_time(&[150.0, 0.0]) - 10.0).abs() < 1e-12);
+}
