@@ -280,6 +280,14 @@ fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
+/// Add one chunk's statistics (one per cost set) to the running total.
+fn merge_into(total: &mut Option<Vec<Stats>>, part: Vec<Stats>) {
+    match total.as_mut() {
+        None => *total = Some(part),
+        Some(all) => all.iter_mut().zip(&part).for_each(|(a, b)| a.merge(b)),
+    }
+}
+
 /// Exhaustive statistics over every scenario, one dict per cost set. Runs in chunks of tasks
 /// with the GIL released, checking for Ctrl-C and calling `progress(done, total)` in between.
 #[pyfunction]
@@ -316,10 +324,7 @@ fn scenario_stats<'py>(
             .detach(|| scenario::evaluate_tasks(&problem, &costs, part, &hist))
             .map_err(value_error)?;
         done += stats[0].count;
-        match merged.as_mut() {
-            None => merged = Some(stats),
-            Some(all) => all.iter_mut().zip(&stats).for_each(|(a, b)| a.merge(b)),
-        }
+        merge_into(&mut merged, stats);
         py.check_signals()?;
         if let Some(cb) = &progress {
             cb.call1((done, total))?;
@@ -361,10 +366,7 @@ fn scenario_monte_carlo<'py>(
         let stats = py
             .detach(|| scenario::monte_carlo(&problem, &costs, n, call_seed, &hist))
             .map_err(value_error)?;
-        match merged.as_mut() {
-            None => merged = Some(stats),
-            Some(all) => all.iter_mut().zip(&stats).for_each(|(a, b)| a.merge(b)),
-        }
+        merge_into(&mut merged, stats);
         py.check_signals()?;
         call += 1;
     }
