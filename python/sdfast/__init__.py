@@ -12,6 +12,7 @@ from ._result import MedianResult, OptimizeResult
 from .median import geometric_median
 from .mission import Mission, MissionError, MissionResult, UavResult, load_mission
 from .motion import move_time, relative_speed
+from .standby import StandbyResult, formation_standby, formation_time, standby_point
 from .scenario import (
     ScenarioStats,
     count_scenarios,
@@ -28,15 +29,19 @@ __all__ = [
     "MissionResult",
     "OptimizeResult",
     "ScenarioStats",
+    "StandbyResult",
     "UavResult",
     "__version__",
     "count_scenarios",
     "evaluate_scenarios",
+    "formation_standby",
+    "formation_time",
     "geometric_median",
     "load_mission",
     "mean_tp",
     "move_time",
     "relative_speed",
     "scenario_table",
+    "standby_point",
     "sufficient_speed",
 ]

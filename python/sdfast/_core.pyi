@@ -66,3 +66,34 @@ def scenario_rows(
 def scenario_mean_tp(
     m: int, commands: list[int], starts: list[int], trans: npt.NDArray[np.float64], standby: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]: ...
+def standby_time_batch(
+    points: npt.NDArray[np.float64],
+    weights: npt.NDArray[np.float64] | None,
+    leader_speed: float,
+    max_speed: float,
+    acceleration: float | None,
+    tol: float,
+    max_iter: int,
+    workers: int | None,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.int64],
+    npt.NDArray[np.uint8],
+]: ...
+def standby_formation(
+    slots: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    leader_speed: float,
+    max_speed: float,
+    x0: npt.NDArray[np.float64],
+) -> tuple[npt.NDArray[np.float64], float]: ...
+def formation_time(
+    slots: npt.NDArray[np.float64],
+    q: npt.NDArray[np.float64],
+    leader_speed: float,
+    max_speed: float,
+    x: npt.NDArray[np.float64],
+) -> float: ...

@@ -15,7 +15,7 @@ from typing import NoReturn, TextIO
 import numpy as np
 
 from . import __version__
-from .mission import Mission, MissionResult
+from .mission import STANDBY_CHOICES, Mission, MissionResult
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
@@ -103,26 +103,65 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-def run(args: argparse.Namespace) -> None:
-    mission = Mission.from_toml(args.mission)
+def _evaluate(mission: Mission, args: argparse.Namespace) -> MissionResult:
     progress = _Progress()
     try:
-        res = mission.evaluate(max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
+        return mission.evaluate(max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
     finally:
         progress.close()
+
+
+def print_choices(mission: Mission, results: dict[str, MissionResult], out: TextIO) -> None:
+    """The standby choices side by side: SD points, t0 and Delta_avgT per UAV and formation."""
+    names = list(mission.names) + ["formation"]
+    print(f"  {'':<12}" + "".join(f"{c:>42}" for c in results), file=out)
+    print(f"  {'':<12}" + "".join(f"{'SD position':>20}{'t0 (s)':>10}{'Delta_avgT':>12}" for _ in results), file=out)
+    for i, name in enumerate(names):
+        cells = ""
+        for res in results.values():
+            if i < len(res.uavs):
+                u = res.uavs[i]
+                cells += f"{_point(u.standby):>20}{u.stats.t0:>10.2f}{_pct(u.stats.delta_avg):>12}"
+            else:
+                cells += f"{'':>20}{res.formation.t0:>10.2f}{_pct(res.formation.delta_avg):>12}"
+        print(f"  {name:<12}{cells}", file=out)
+
+
+def run(args: argparse.Namespace) -> None:
+    mission = Mission.from_toml(args.mission)
+    if args.standby == "all":
+        results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
+        if args.json is not None:
+            _write_json({"standby": "all", "choices": {c: r.as_json() for c, r in results.items()}}, args.json)
+            if args.json == "-":
+                return
+        print_summary(mission, results["distance"], Path(args.mission).name, sys.stdout)
+        print(file=sys.stdout)
+        print("  standby choices side by side (distance: the thesis; time and formation: SPEC 5)")
+        print_choices(mission, results, sys.stdout)
+        return
+    if args.standby is not None:
+        mission = dataclasses.replace(mission, standby=args.standby)
+    res = _evaluate(mission, args)
     if args.json is not None:
-        doc = json.dumps(res.as_json(), indent=2)
+        _write_json(res.as_json(), args.json)
         if args.json == "-":
-            print(doc)
             return
-        try:
-            Path(args.json).write_text(doc + "\n", encoding="utf-8")
-        except OSError as exc:
-            raise UsageError(f"--json: cannot write {args.json} ({exc.strerror or exc})") from None
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
     if args.table:
         print(file=sys.stdout)
         print_table(mission, sys.stdout)
+
+
+def _write_json(doc: dict[str, object], target: str) -> None:
+    text = json.dumps(doc, indent=2)
+    if target == "-":
+        print(text)
+        return
+    try:
+        Path(target).write_text(text + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(f"--json: cannot write {target} ({exc.strerror or exc})") from None
 
 
 def demo() -> None:
@@ -157,6 +196,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-scenarios", type=int, default=DEFAULT_MAX_SCENARIOS, metavar="N", help="refuse larger exhaustive runs")
     p.add_argument("--sample", type=int, metavar="N", help="Monte Carlo over N uniform scenarios instead")
     p.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
+    p.add_argument(
+        "--standby",
+        choices=[*STANDBY_CHOICES, "all"],
+        help="how standby points are chosen (overrides the file; 'all' compares the choices)",
+    )
     return parser
 
 
@@ -171,6 +215,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.command == "run":
             if args.table and args.sample is not None:
                 raise UsageError("--table lists every scenario; it cannot be combined with --sample")
+            if args.table and args.standby == "all":
+                raise UsageError("--table shows one standby choice; pick one with --standby")
             run(args)
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly, as other command-line tools do.

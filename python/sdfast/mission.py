@@ -26,6 +26,7 @@ import numpy as np
 
 from .median import geometric_median
 from .motion import move_time
+from .standby import formation_standby, standby_point
 from .scenario import (
     DEFAULT_MAX_SCENARIOS,
     ScenarioStats,
@@ -35,7 +36,7 @@ from .scenario import (
     scenario_table,
 )
 
-STANDBY_CHOICES = ("distance",)
+STANDBY_CHOICES = ("distance", "time", "formation")
 _KEYS = {"leader_speed", "max_speed", "acceleration", "commands", "starts", "uav", "standby"}
 _UAV_KEYS = {"name", "slots"}
 
@@ -84,6 +85,7 @@ class MissionResult:
     uavs: list[UavResult]
     formation: ScenarioStats
     sampled: bool = False
+    standby: str = "distance"
 
     def as_json(self) -> dict[str, Any]:
         """The ``--json`` document: ``scenarios``, ``uavs`` and ``formation`` (see the README)."""
@@ -108,6 +110,7 @@ class MissionResult:
 
         return {
             "scenarios": self.scenarios,
+            "standby": self.standby,
             "sampled": self.sampled,
             "uavs": [{"name": u.name, "standby": u.standby.tolist(), **keys(u.stats)} for u in self.uavs],
             "formation": keys(self.formation),
@@ -134,7 +137,9 @@ class Mission:
         UAV names (default "UAV 1", "UAV 2", ...).
     standby : str
         How the standby (SD) points are chosen: "distance", the weighted geometric median of
-        each UAV's slots (the thesis' choice).
+        each UAV's slots (the thesis' choice); "time", each UAV's point of least expected
+        switch time (SPEC 5; with the acceleration profile when one is set); "formation", all
+        UAVs' points together, for the least expected formation switch time (constant speed).
     """
 
     slots: np.ndarray
@@ -267,8 +272,16 @@ class Mission:
         return count_scenarios(self.commands, self.starts, n_formations=self.n_formations)
 
     def standby_points(self) -> np.ndarray:
-        """SD position of each UAV, (N, D): the weighted geometric median of its slots."""
-        return geometric_median(self.slots, self.weights).x
+        """SD position of each UAV, (N, D), by the mission's ``standby`` choice."""
+        if self.standby == "distance":
+            return geometric_median(self.slots, self.weights).x
+        vl, vm = self.leader_speed, self.max_speed
+        if self.standby == "time":
+            res = standby_point(
+                self.slots, self.weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=self.acceleration
+            )
+            return res.x
+        return formation_standby(self.slots, self.weights, leader_speed=vl, max_speed=vm)[0]
 
     def _times(self, d: np.ndarray) -> np.ndarray:
         return move_time(d, leader_speed=self.leader_speed, max_speed=self.max_speed, acceleration=self.acceleration)
@@ -315,7 +328,7 @@ class Mission:
         assert isinstance(stats, list)
         sd = self.standby_points()
         uavs = [UavResult(name, sd[i], stats[i]) for i, name in enumerate(self.names)]
-        return MissionResult(self.scenario_count, uavs, stats[-1], sampled=sample is not None)
+        return MissionResult(self.scenario_count, uavs, stats[-1], sampled=sample is not None, standby=self.standby)
 
     def exact_mean_tp(self) -> np.ndarray:
         """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without

@@ -2,6 +2,7 @@
 pub mod median;
 pub mod motion;
 pub mod scenario;
+pub mod standby;
 
 #[cfg(feature = "python")]
 mod python;

@@ -189,6 +189,10 @@ where
     floor: f64,
     /// Largest distance from the centroid.
     scale: f64,
+    /// Optional linear term of the objective, `f(x) = sum_j q_j |P_j - x| + lin . x` (weights
+    /// normalized to sum 1, `|lin| < 1`): the time-optimal standby point (SPEC 5) needs it.
+    lin: Vector<D>,
+    has_lin: bool,
 }
 
 /// What the vertex test found at data point `k`.
@@ -200,7 +204,7 @@ where
     f: f64,
     /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`; 0 iff `P_k` passes Kuhn's test.
     gap: f64,
-    /// `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
+    /// `R_k - lin`, with `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
     r: Vector<D>,
     /// Merged weight of the points at `P_k`.
     eta: f64,
@@ -255,6 +259,8 @@ where
             tol: 0.0,
             floor: 0.0,
             scale: 0.0,
+            lin: Vector::<D>::zeros_generic(dim, U1),
+            has_lin: false,
         }
     }
 
@@ -315,8 +321,8 @@ where
 
     fn vertex_check(&self, k: usize) -> VertexInfo<D> {
         let pk = &self.pts[k];
-        let mut r = self.zeros();
-        let (mut eta, mut wsum, mut first, mut f, mut maxd) = (0.0, 0.0, usize::MAX, 0.0, 0.0f64);
+        let mut r = -&self.lin;
+        let (mut eta, mut wsum, mut first, mut f, mut maxd) = (0.0, 0.0, usize::MAX, self.lin.dot(pk), 0.0f64);
         for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
             let diff = p - pk;
             let d = diff.norm();
@@ -331,10 +337,14 @@ where
                 wsum += w;
             }
         }
-        // The smallest subgradient at P_k is -R_k shortened by eta: the hull bound follows.
+        // Here r = R_k - lin: P_k is optimal iff |r| <= eta, and the smallest subgradient there
+        // is -r shortened by eta.
+        let rn = r.norm();
+        let g = &r * -(1.0 - eta / rn).max(0.0);
+        let gap = if rn <= eta { 0.0 } else { self.gap_from(&g, f, pk, maxd) };
         VertexInfo {
             f,
-            gap: (r.norm() - eta).max(0.0) * maxd,
+            gap,
             r,
             eta,
             wsum,
@@ -381,6 +391,8 @@ where
                 }
             }
         }
+        e.f += self.lin.dot(x);
+        e.g += &self.lin;
         e
     }
 
@@ -390,18 +402,40 @@ where
     /// `v_j = (u_j + q_j g)/s`, `s = 1 + |g|` (feasible since `|u_j + q_j g| <= q_j (1 + |g|)`),
     /// `u_j = q_j (P_j - x)/d_j`. As `sum_j u_j . P_j = f - g . x`, the dual bound
     /// `f - sum_j v_j . P_j` is `(|g| f + g . (x - sum_j q_j P_j)) / (1 + |g|)`.
+    ///
+    /// With a linear term the minimizer may leave the hull, so only the dual bound holds, with
+    /// `v_j = lam (u_j + q_j g) + (1 - lam) q_j lin` (so `sum_j v_j = lin`) and
+    /// `lam = (1 - |lin|) / (1 + |g| - |lin|)`, which keeps `|v_j| <= q_j`:
+    /// the gap is `(1 - lam)(f - lin . qp) + lam g . (x - qp)`.
     fn gap_of(&self, e: &Eval<D>, x: &Vector<D>) -> (f64, f64) {
-        let gn = e.g.norm();
-        let kuhn = (gn * e.f + e.g.dot(&(x - &self.qp))) / (1.0 + gn);
-        let gap = (gn * e.maxd).min(kuhn).max(0.0);
+        let gap = self.gap_from(&e.g, e.f, x, e.maxd);
         // Rounding in x - P_j (about eps (|x| + scale)) turns each unit vector by that over d_j.
         let noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * e.winv * e.maxd;
         (gap, noise)
     }
 
-    /// The stopping rule: relative gap `tol`, or the rounding floor for tiny objectives.
-    fn converged(&self, gap: f64, f: f64) -> bool {
-        gap <= (self.tol * f).max(self.floor)
+    /// The certified gap from a (sub)gradient `g` at `x`, where f is `f`.
+    fn gap_from(&self, g: &Vector<D>, f: f64, x: &Vector<D>, maxd: f64) -> f64 {
+        let gn = g.norm();
+        let rel = x - &self.qp;
+        if !self.has_lin {
+            let kuhn = (gn * f + g.dot(&rel)) / (1.0 + gn);
+            return (gn * maxd).min(kuhn).max(0.0);
+        }
+        let ln = self.lin.norm();
+        let lam = (1.0 - ln) / (1.0 + gn - ln);
+        ((1.0 - lam) * (f - self.lin.dot(&self.qp)) + lam * g.dot(&rel)).max(0.0)
+    }
+
+    /// The distance part of the objective at `x`, the scale of the relative tolerance.
+    fn distance_part(&self, f: f64, x: &Vector<D>) -> f64 {
+        f - self.lin.dot(x)
+    }
+
+    /// The stopping rule: a gap within `tol` of the distance part of the objective
+    /// (`sum_j q_j |P_j - x|`), or the rounding floor for tiny objectives.
+    fn converged(&self, gap: f64, distance: f64) -> bool {
+        gap <= (self.tol * distance).max(self.floor)
     }
 
     /// Certified gap at any point: handles data points through the vertex test.
@@ -462,7 +496,7 @@ where
             .iter()
             .map(|p| (p - &e * p.dot(&e)).norm_squared())
             .fold(0.0f64, f64::max);
-        if off_line2 <= (FLAT_RTOL * scale).powi(2) {
+        if !self.has_lin && off_line2 <= (FLAT_RTOL * scale).powi(2) {
             let (a, b, unique) = self.line_median(&e);
             *x_out = (&self.pts[a] + &self.pts[b]) * 0.5;
             seg[0] = self.pts[a].clone();
@@ -484,7 +518,8 @@ where
         }
 
         let mut start = None;
-        if opts.closed_form && (n == 3 || n == 4) && self.q.iter().all(|&w| w == self.q[0]) {
+        let equal = self.q.iter().all(|&w| w == self.q[0]);
+        if opts.closed_form && !self.has_lin && (n == 3 || n == 4) && equal {
             if let Some(x) = self.closed_form(&e, scale) {
                 let (fun, gap, vertex) = self.certify(&x);
                 if self.converged(gap, fun) {
@@ -509,7 +544,7 @@ where
         if screened && start.is_none() {
             let best = self.best_data_point();
             let v = self.vertex_check(best);
-            if self.converged(v.gap, v.f) {
+            if self.converged(v.gap, self.distance_part(v.f, &self.pts[best])) {
                 *x_out = self.pts[best].clone();
                 done(x_out, seg);
                 return Solution {
@@ -546,6 +581,9 @@ where
                 fk[b] += self.q[a] * d;
             }
         }
+        if self.has_lin {
+            fk.iter_mut().zip(&self.pts).for_each(|(f, p)| *f += self.lin.dot(p));
+        }
         argmin(fk).0
     }
 
@@ -567,7 +605,7 @@ where
             if cur.dnear <= self.snap || (!screened && near != last_tested) {
                 last_tested = near;
                 let v = self.vertex_check(near);
-                if self.converged(v.gap, v.f) {
+                if self.converged(v.gap, self.distance_part(v.f, &self.pts[near])) {
                     x = self.pts[near].clone();
                     let sol = Solution {
                         fun: v.f,
@@ -591,7 +629,7 @@ where
                 }
             }
             (gap, noise) = self.gap_of(&cur, &x);
-            if self.converged(gap, cur.f) {
+            if self.converged(gap, self.distance_part(cur.f, &x)) {
                 break Status::Converged;
             }
             if nit >= max_iter {
@@ -786,10 +824,12 @@ pub fn quadrilateral_median(p: &[[f64; 2]]) -> (usize, usize, f64) {
     (0, 0, 0.0)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn solve_one<D: Dim>(
     work: &mut Work<D>,
     pts: &[f64],
     w: Option<&[f64]>,
+    linear: &[f64],
     set: Option<usize>,
     opts: &Options,
     x: &mut [f64],
@@ -799,6 +839,12 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let (centroid, total) = work.load(pts, w, set)?;
+    work.has_lin = !linear.is_empty();
+    work.lin = if work.has_lin {
+        Vector::<D>::from_column_slice_generic(work.dim, U1, linear)
+    } else {
+        work.zeros()
+    };
     let mut xc = work.zeros();
     let mut seg = [work.zeros(), work.zeros()];
     let mut sol = work.solve(opts, &mut xc, &mut seg);
@@ -819,7 +865,8 @@ where
         segment[..d].copy_from_slice((&seg[0] + &centroid).as_slice());
         segment[d..].copy_from_slice((&seg[1] + &centroid).as_slice());
     }
-    sol.fun *= total;
+    // Back from centred coordinates: lin . x gains lin . centroid.
+    sol.fun = (sol.fun + work.lin.dot(&centroid)) * total;
     sol.gap *= total;
     Ok(sol)
 }
@@ -834,10 +881,12 @@ fn check_options(opts: &Options) -> Result<(), MedianError> {
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn batch_impl<D: Dim + Copy + Send + Sync>(
     dim: D,
     points: &[f64],
     weights: Weights,
+    linear: &[f64],
     m: usize,
     opts: &Options,
     x: &mut [f64],
@@ -861,6 +910,7 @@ where
             work,
             &points[i * m * d..(i + 1) * m * d],
             weights_of(i),
+            linear,
             set,
             opts,
             xi,
@@ -889,9 +939,29 @@ where
 /// `points` is row-major `(n_sets, m, d)`; `x` receives `(n_sets, d)` and `segment`
 /// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `parallel` spreads
 /// the sets over the current rayon pool. On bad input the error of the first bad set is returned.
+#[allow(clippy::too_many_arguments)]
 pub fn geometric_median_batch(
     points: &[f64],
     weights: Weights,
+    m: usize,
+    d: usize,
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+    parallel: bool,
+) -> Result<Vec<Solution>, MedianError> {
+    fermat_weber_batch(points, weights, &[], m, d, opts, x, segment, parallel)
+}
+
+/// The geometric median with a linear term, `min_x sum_j w_j |P_j - x| + W linear . x`
+/// (`W = sum_j w_j`, `|linear| < 1`, one `linear` of length `d` for every set, or empty for
+/// none): the scaled form of the time-optimal standby point (SPEC 5). Collinear and closed
+/// forms do not apply with a linear term, and the minimizer may leave the hull of the points.
+#[allow(clippy::too_many_arguments)]
+pub fn fermat_weber_batch(
+    points: &[f64],
+    weights: Weights,
+    linear: &[f64],
     m: usize,
     d: usize,
     opts: &Options,
@@ -918,14 +988,21 @@ pub fn geometric_median_batch(
         Weights::PerSet(w) => w.len() == n_sets * m,
     };
     if !wlen_ok {
-        return Err(MedianError::Shape(format!(
-            "weights: expected {m} weights per set"
+        return Err(MedianError::Shape(format!("weights: expected {m} weights per set")));
+    }
+    if !(linear.is_empty() || linear.len() == d) {
+        return Err(MedianError::Shape(format!("linear: expected {d} numbers")));
+    }
+    let ln = linear.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(ln < 1.0) {
+        return Err(MedianError::BadOption(format!(
+            "linear: its length must be below 1 (got {ln}): the objective would be unbounded"
         )));
     }
     let results = match d {
-        2 => batch_impl(U2, points, weights, m, opts, x, segment, parallel),
-        3 => batch_impl(U3, points, weights, m, opts, x, segment, parallel),
-        _ => batch_impl(Dyn(d), points, weights, m, opts, x, segment, parallel),
+        2 => batch_impl(U2, points, weights, linear, m, opts, x, segment, parallel),
+        3 => batch_impl(U3, points, weights, linear, m, opts, x, segment, parallel),
+        _ => batch_impl(Dyn(d), points, weights, linear, m, opts, x, segment, parallel),
     };
     results.into_iter().collect()
 }

@@ -5,6 +5,7 @@
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
 use crate::motion::{map_rows, Speeds};
 use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
+use crate::standby;
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
@@ -422,6 +423,120 @@ fn scenario_mean_tp<'py>(
     Ok(costs.mean_tp(&problem).into_pyarray(py))
 }
 
+type StandbyOut<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<u8>>,
+);
+
+/// Time-optimal standby points of a batch: points (B, M, D), weights None, (1, M) or (B, M).
+/// Returns flat x (B*D), expected time, gap (s; NaN with acceleration: no certificate), nit,
+/// vertex (-1 with acceleration), status.
+#[pyfunction]
+#[pyo3(signature = (points, weights, leader_speed, max_speed, acceleration, tol, max_iter, workers))]
+#[allow(clippy::too_many_arguments)]
+fn standby_time_batch<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray3<'py, f64>,
+    weights: Option<PyReadonlyArray2<'py, f64>>,
+    leader_speed: f64,
+    max_speed: f64,
+    acceleration: Option<f64>,
+    tol: f64,
+    max_iter: u32,
+    workers: Option<usize>,
+) -> PyResult<StandbyOut<'py>> {
+    let shape = points.shape();
+    let (n_sets, m, d) = (shape[0], shape[1], shape[2]);
+    let pts = points.as_slice()?;
+    let wbuf = weights.as_ref().map(|w| w.as_slice()).transpose()?;
+    let shared = weights.as_ref().is_some_and(|w| w.shape()[0] == 1 && n_sets != 1);
+    let w = match wbuf {
+        None => Weights::Equal,
+        Some(w) if shared => Weights::Shared(w),
+        Some(w) => Weights::PerSet(w),
+    };
+    let constant = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
+    let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(value_error)?;
+    let opts = Options { tol, max_iter, closed_form: true };
+    let mut x = vec![0.0; n_sets * d];
+    let parallel = workers != Some(1);
+    let mut sols = py
+        .detach(|| {
+            with_workers(workers, || {
+                standby::time_standby_batch(pts, w, m, d, &constant, &opts, &mut x, parallel)
+            })
+        })?
+        .map_err(to_py_err)?;
+    if acceleration.is_some() {
+        let weights_of = |i: usize| -> Vec<f64> {
+            match w {
+                Weights::Equal => vec![1.0; m],
+                Weights::Shared(v) => v.to_vec(),
+                Weights::PerSet(v) => v[i * m..(i + 1) * m].to_vec(),
+            }
+        };
+        py.detach(|| {
+            for (i, sol) in sols.iter_mut().enumerate() {
+                let xi = &mut x[i * d..(i + 1) * d];
+                let (best, time) = standby::accel_standby(&pts[i * m * d..(i + 1) * m * d], &weights_of(i), d, &speeds, xi);
+                xi.copy_from_slice(&best);
+                sol.fun = time;
+                sol.gap = f64::NAN;
+                sol.vertex = -1;
+            }
+        });
+    }
+    Ok((
+        x.into_pyarray(py),
+        sols.iter().map(|s| s.fun).collect::<Vec<_>>().into_pyarray(py),
+        sols.iter().map(|s| s.gap).collect::<Vec<_>>().into_pyarray(py),
+        sols.iter().map(|s| s.nit as i64).collect::<Vec<_>>().into_pyarray(py),
+        sols.iter().map(|s| s.vertex).collect::<Vec<_>>().into_pyarray(py),
+        sols.iter().map(|s| s.status as u8).collect::<Vec<_>>().into_pyarray(py),
+    ))
+}
+
+/// Formation-level standby points from the start x0 (N, D): slots (N, M, D), probabilities
+/// q (M,). Returns the points (N, D) and the expected formation switch time.
+#[pyfunction]
+#[pyo3(signature = (slots, q, leader_speed, max_speed, x0))]
+fn standby_formation<'py>(
+    py: Python<'py>,
+    slots: PyReadonlyArray3<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    x0: PyReadonlyArray2<'py, f64>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, f64)> {
+    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
+    let shape = slots.shape();
+    let (n, m, d) = (shape[0], shape[1], shape[2]);
+    let (s, qs) = (slots.as_slice()?, q.as_slice()?);
+    let mut x = x0.as_slice()?.to_vec();
+    let f = py.detach(|| standby::formation_standby(s, qs, n, m, d, &speeds, &mut x));
+    let x = Array2::from_shape_vec((n, d), x).map_err(value_error)?;
+    Ok((x.into_pyarray(py), f))
+}
+
+/// The formation-level objective at given standby points x (N, D).
+#[pyfunction]
+#[pyo3(signature = (slots, q, leader_speed, max_speed, x))]
+fn formation_time<'py>(
+    slots: PyReadonlyArray3<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    x: PyReadonlyArray2<'py, f64>,
+) -> PyResult<f64> {
+    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
+    let shape = slots.shape();
+    Ok(standby::formation_time(slots.as_slice()?, q.as_slice()?, x.as_slice()?, shape[0], shape[1], shape[2], &speeds))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
@@ -432,6 +547,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario_monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_rows, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_mean_tp, m)?)?;
+    m.add_function(wrap_pyfunction!(standby_time_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(standby_formation, m)?)?;
+    m.add_function(wrap_pyfunction!(formation_time, m)?)?;
     let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
     let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
     m.add("STATUS_MESSAGES", messages)?;

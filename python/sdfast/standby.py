@@ -1,0 +1,172 @@
+"""Standby points chosen for time, not distance (SPEC section 5), per UAV and for a formation."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import OptimizeResult
+from ._validate import as_float_array, positive_float, positive_int, workers_count
+from .median import geometric_median
+from .motion import _speeds, move_time
+
+OBJECTIVES = ("distance", "time")
+
+
+class StandbyResult(OptimizeResult):
+    """Result of :func:`sdfast.standby_point`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (..., D)
+        The standby point.
+    time : float or ndarray
+        Expected switch time from it, ``sum_j q_j T(P_j - x)`` with ``q`` the normalized
+        weights and T the move time (the acceleration profile when one is given).
+    gap : float, ndarray or None
+        Certified bound on the objective's optimality gap, in its units (metres for
+        "distance", seconds for "time"); None with an acceleration (non-convex: the result is
+        the best local optimum among the candidates).
+    objective : str
+        "distance" or "time".
+    nit, vertex, success, status, message
+        As in :class:`sdfast.MedianResult` (``vertex`` is -1 with an acceleration).
+    """
+
+
+def _expected_time(points: np.ndarray, q: np.ndarray, x: np.ndarray, vl: float, vm: float, a: float | None) -> np.ndarray:
+    t = move_time(points - x[..., None, :], leader_speed=vl, max_speed=vm, acceleration=a)
+    return np.sum(q * t, axis=-1) / np.sum(q, axis=-1)
+
+
+def standby_point(
+    points: Any,
+    weights: Any = None,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    objective: str = "distance",
+    acceleration: float | None = None,
+    tol: float = 1e-12,
+    max_iter: int = 1000,
+    workers: int | None = None,
+) -> StandbyResult:
+    """Standby (SD) point of one or many slot sets, for distance or for time.
+
+    ``objective="distance"`` is the thesis' choice, the weighted geometric median.
+    ``objective="time"`` minimizes the expected switch time ``sum_j q_j tau(P_j - x)``: with the
+    leader moving, flying back is faster than flying ahead, so this point lies ahead of the
+    median (leader frame, x along the leader's velocity). It reduces to a Fermat–Weber problem
+    with a linear term (SPEC 5), solved with its own vertex test and certificate. With an
+    ``acceleration`` the objective is not convex: the data points and the constant-speed optimum
+    are refined locally and the best local optimum is returned (no certificate).
+
+    Parameters
+    ----------
+    points : array_like, shape (..., M, D)
+        Slots in the leader frame; leading dimensions are a batch.
+    weights : array_like, shape (..., M), optional
+        How often each slot is commanded (normalized internally); default equal.
+    leader_speed, max_speed : float, keyword-only
+        Earth-frame speeds, ``0 <= leader_speed < max_speed``.
+    objective : {"distance", "time"}, keyword-only
+    acceleration : float, optional, keyword-only
+        Leader-frame acceleration for the time objective and the reported times.
+    tol, max_iter, workers : keyword-only
+        As in :func:`sdfast.geometric_median`.
+
+    Returns
+    -------
+    StandbyResult
+    """
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective: expected one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    vl, vm, a = _speeds(leader_speed, max_speed, acceleration)
+    move_time(np.zeros(1), leader_speed=vl, max_speed=vm, acceleration=a)  # validates the speeds
+    pts = as_float_array(points, "points")
+    if pts.ndim < 2:
+        raise ValueError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
+    med = geometric_median(pts, weights, tol=tol, max_iter=max_iter, workers=workers)
+    batch, (m, d) = med.x.shape[:-1], pts.shape[-2:]
+    w = np.ones(m) if weights is None else as_float_array(weights, "weights")
+    q = np.broadcast_to(w, batch + (m,))
+    p = np.broadcast_to(pts, batch + (m, d))
+    if objective == "distance":
+        return StandbyResult(
+            x=med.x,
+            time=_scalar(_expected_time(p, q, med.x, vl, vm, a)),
+            gap=med.gap,
+            objective="distance",
+            nit=med.nit,
+            vertex=med.vertex,
+            success=med.success,
+            status=med.status,
+            message=med.message,
+        )
+    n_sets = int(np.prod(batch))
+    p3 = np.ascontiguousarray(p).reshape(n_sets, m, d)
+    q2 = np.ascontiguousarray(q).reshape(n_sets, m)
+    xs, times, gaps, nits, vertices, statuses = _core.standby_time_batch(
+        p3, q2, vl, vm, a, positive_float(tol, "tol"), positive_int(max_iter, "max_iter"), workers_count(workers)
+    )
+    status = statuses.reshape(batch)
+    success = np.array(_core.STATUS_SUCCESS)[status]
+    messages = np.array(_core.STATUS_MESSAGES, dtype=object)[status]
+    return StandbyResult(
+        x=xs.reshape(batch + (d,)),
+        time=_scalar(times.reshape(batch)),
+        gap=None if a is not None else _scalar(gaps.reshape(batch)),
+        objective="time",
+        nit=_scalar(nits.reshape(batch)),
+        vertex=_scalar(vertices.reshape(batch)),
+        success=_scalar(success),
+        status=_scalar(status),
+        message=_scalar(messages),
+    )
+
+
+def _scalar(v: Any) -> Any:
+    return v.item() if isinstance(v, np.ndarray) and v.ndim == 0 else v
+
+
+def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_speed: float) -> tuple[np.ndarray, float]:
+    """Standby points of all UAVs together, minimizing the expected formation switch time
+    ``sum_b q_b max_i tau_i(P_ib - x_i)`` (the formation is ready when its last UAV arrives).
+
+    Convex; minimized from the better of the per-UAV choices (distance, time) by gradient descent on a smoothed
+    max with a shrinking temperature, keeping the best point on the exact objective, so the
+    result is never worse than the per-UAV choice. Constant speed (no acceleration).
+
+    Returns
+    -------
+    (ndarray (N, D), float)
+        The points and the expected formation switch time (s).
+    """
+    s = np.ascontiguousarray(as_float_array(slots, "slots"))
+    if s.ndim != 3 or 0 in s.shape:
+        raise ValueError(f"slots: expected shape (N, M, D), got {s.shape}")
+    q = np.asarray(as_float_array(weights, "weights"), dtype=float)
+    if q.shape != (s.shape[1],) or not np.all(np.isfinite(q)) or np.any(q < 0) or q.sum() <= 0:
+        raise ValueError(f"weights: expected {s.shape[1]} finite weights >= 0, not all zero")
+    q = np.ascontiguousarray(q / q.sum())
+    vl, vm, _ = _speeds(leader_speed, max_speed)
+    # Start from the better per-UAV choice on this objective: the result is never worse.
+    starts = [standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x for o in OBJECTIVES]
+    start = min(starts, key=lambda x: formation_time(s, q, x, leader_speed=vl, max_speed=vm))
+    x, value = _core.standby_formation(s, q, vl, vm, np.ascontiguousarray(start))
+    return x, value
+
+
+def formation_time(slots: Any, weights: Any, x: Any, *, leader_speed: float, max_speed: float) -> float:
+    """The expected formation switch time ``sum_b q_b max_i tau_i(P_ib - x_i)`` at standby
+    points ``x`` (N, D)."""
+    s = np.ascontiguousarray(as_float_array(slots, "slots"))
+    q = np.asarray(as_float_array(weights, "weights"), dtype=float)
+    q = np.ascontiguousarray(q / q.sum())
+    vl, vm, _ = _speeds(leader_speed, max_speed)
+    pts = np.ascontiguousarray(as_float_array(x, "x"))
+    if s.ndim != 3 or pts.shape != (s.shape[0], s.shape[2]) or q.shape != (s.shape[1],):
+        raise ValueError("x: expected one point (D,) per UAV of slots (N, M, D), and weights (M,)")
+    return float(_core.formation_time(s, q, vl, vm, pts))

@@ -1,0 +1,222 @@
+//! Standby points that minimize time rather than distance (SPEC section 5).
+//!
+//! * Time objective, `min_x sum_j q_j tau(P_j - x)`: with `A = diag(V_max, sqrt(k), ...)`,
+//!   `Q_j = A P_j`, `y = A x`, it is `k f = sum_j q_j |Q_j - y| - beta y_x + const`,
+//!   `beta = V_l / V_max` per unit weight: a Fermat–Weber problem with a linear term, solved
+//!   by [`crate::median::fermat_weber_batch`] with its own vertex test and certificate.
+//! * With acceleration the objective is not convex: candidates are the data points and the
+//!   convex optimum, each refined by a compass search; the best local optimum is returned.
+//! * Formation level: `min_X sum_b q_b max_i tau_i(P_ib - x_i)`, convex in all the UAVs'
+//!   points together; minimized by gradient descent on a log-sum-exp smoothing of the max with
+//!   a shrinking temperature, keeping the best point by the exact objective, from the per-UAV
+//!   time-optimal points.
+
+use crate::median::{fermat_weber_batch, MedianError, Options, Solution, Weights};
+use crate::motion::Speeds;
+
+/// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
+pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
+    let d = x.len();
+    let total: f64 = q.iter().sum();
+    let mut diff = vec![0.0; d];
+    points
+        .chunks(d)
+        .zip(q)
+        .map(|(p, &w)| {
+            diff.iter_mut().zip(p).zip(x).for_each(|((o, a), b)| *o = a - b);
+            w * speeds.switch_time(&diff)
+        })
+        .sum::<f64>()
+        / total
+}
+
+/// Time-optimal standby points of `n_sets` sets (constant speed): the points `x`, and per set
+/// the solver's solution, its `fun` replaced by the expected time and its `gap` converted to
+/// seconds (both per unit weight).
+#[allow(clippy::too_many_arguments)]
+pub fn time_standby_batch(
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    d: usize,
+    speeds: &Speeds,
+    opts: &Options,
+    x: &mut [f64],
+    parallel: bool,
+) -> Result<Vec<Solution>, MedianError> {
+    let (vl, vm) = (speeds.leader(), speeds.max());
+    let k = vm * vm - vl * vl;
+    let scale: Vec<f64> = (0..d).map(|a| if a == 0 { vm } else { k.sqrt() }).collect();
+    let q_pts: Vec<f64> = points.iter().enumerate().map(|(i, v)| v * scale[i % d]).collect();
+    let mut linear = vec![0.0; d];
+    linear[0] = -vl / vm;
+    let mut seg = vec![0.0; x.len() * 2];
+    let mut sols = fermat_weber_batch(&q_pts, weights, &linear, m, d, opts, x, &mut seg, parallel)?;
+    x.iter_mut().enumerate().for_each(|(i, v)| *v /= scale[i % d]);
+    for (i, sol) in sols.iter_mut().enumerate() {
+        let pts = &points[i * m * d..(i + 1) * m * d];
+        let q: Vec<f64> = match weights {
+            Weights::Equal => vec![1.0; m],
+            Weights::Shared(w) => w.to_vec(),
+            Weights::PerSet(w) => w[i * m..(i + 1) * m].to_vec(),
+        };
+        let total: f64 = q.iter().sum();
+        sol.fun = expected_time(pts, &q, &x[i * d..(i + 1) * d], speeds);
+        sol.gap /= k * total;
+    }
+    Ok(sols)
+}
+
+/// Compass search from `x`: the best of +-step along each axis, halving the step when none
+/// improves, until it is below `tol`.
+fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) -> f64 {
+    let mut fx = f(x);
+    let mut trial = x.to_vec();
+    while step > tol {
+        let mut moved = false;
+        for a in 0..x.len() {
+            for sign in [1.0, -1.0] {
+                trial.copy_from_slice(x);
+                trial[a] += sign * step;
+                let ft = f(&trial);
+                if ft < fx {
+                    fx = ft;
+                    x.copy_from_slice(&trial);
+                    moved = true;
+                }
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
+    }
+    fx
+}
+
+/// Standby point of one set with the acceleration profile (not convex): the data points and
+/// `start` (the constant-speed optimum) are refined by compass search; returns the best point
+/// and its expected time. A local optimum among those candidates.
+pub fn accel_standby(points: &[f64], q: &[f64], d: usize, speeds: &Speeds, start: &[f64]) -> (Vec<f64>, f64) {
+    let span = points
+        .chunks(d)
+        .flat_map(|a| points.chunks(d).map(move |b| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>()))
+        .fold(0.0f64, f64::max)
+        .sqrt()
+        .max(1e-300);
+    let f = |x: &[f64]| expected_time(points, q, x, speeds);
+    let mut best = (start.to_vec(), f64::INFINITY);
+    for cand in std::iter::once(start).chain(points.chunks(d)) {
+        let mut x = cand.to_vec();
+        let fx = compass(&f, &mut x, 0.05 * span, 1e-10 * span);
+        if fx < best.1 {
+            best = (x, fx);
+        }
+    }
+    best
+}
+
+/// Objective of the formation-level standby: `sum_b q_b max_i tau_i(P_ib - x_i)` over
+/// formations b, with `slots` `(N, M, D)` and `x` `(N, D)`; `q` sums to 1.
+pub fn formation_time(slots: &[f64], q: &[f64], x: &[f64], n: usize, m: usize, d: usize, speeds: &Speeds) -> f64 {
+    let mut diff = vec![0.0; d];
+    (0..m)
+        .map(|b| {
+            let worst = (0..n)
+                .map(|i| {
+                    let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
+                    diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                    speeds.move_time(&diff)
+                })
+                .fold(0.0f64, f64::max);
+            q[b] * worst
+        })
+        .sum()
+}
+
+/// Gradient of `tau` at displacement `d`: `(V_l e_x + (V_max^2 d_x, k d_lat) / root) / k`.
+fn tau_gradient(d: &[f64], speeds: &Speeds, out: &mut [f64]) {
+    let (vl, vm) = (speeds.leader(), speeds.max());
+    let k = vm * vm - vl * vl;
+    let lat2: f64 = d[1..].iter().map(|v| v * v).sum();
+    let root = (vm * vm * d[0] * d[0] + k * lat2).sqrt();
+    if root == 0.0 {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        return;
+    }
+    out[0] = (vl + vm * vm * d[0] / root) / k;
+    for a in 1..d.len() {
+        out[a] = d[a] / root;
+    }
+}
+
+/// Formation-level standby points `(N, D)`, starting from `x` (the per-UAV choice) and never
+/// worse than it on `formation_time`: returns the objective at the returned points.
+pub fn formation_standby(slots: &[f64], q: &[f64], n: usize, m: usize, d: usize, speeds: &Speeds, x: &mut [f64]) -> f64 {
+    let exact = |x: &[f64]| formation_time(slots, q, x, n, m, d, speeds);
+    let mut best_f = exact(x);
+    let mut best = x.to_vec();
+    let mut cur = x.to_vec();
+    let mut temp = 0.05 * best_f.max(1e-300);
+    let (mut taus, mut grad, mut g1) = (vec![0.0; n], vec![0.0; n * d], vec![0.0; d]);
+    let mut diff = vec![0.0; d];
+    // Smoothed objective and its gradient at temperature `temp`.
+    let mut smooth = |x: &[f64], temp: f64, grad: &mut [f64]| -> f64 {
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        let mut total = 0.0;
+        for b in 0..m {
+            for i in 0..n {
+                let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
+                diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                taus[i] = speeds.move_time(&diff);
+            }
+            let top = taus.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let z: f64 = taus.iter().map(|t| ((t - top) / temp).exp()).sum();
+            total += q[b] * (top + temp * z.ln());
+            for i in 0..n {
+                let weight = q[b] * ((taus[i] - top) / temp).exp() / z;
+                let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
+                diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                tau_gradient(&diff, speeds, &mut g1);
+                // d tau(P - x) / dx = -grad tau.
+                grad[i * d..(i + 1) * d].iter_mut().zip(&g1).for_each(|(g, v)| *g -= weight * v);
+            }
+        }
+        total
+    };
+    let speed_scale = speeds.max() + speeds.leader();
+    for _stage in 0..12 {
+        let mut step = best_f * speed_scale; // a step of the order of the distances
+        for _ in 0..200 {
+            let f0 = smooth(&cur, temp, &mut grad);
+            let gn2: f64 = grad.iter().map(|g| g * g).sum();
+            if gn2 == 0.0 {
+                break;
+            }
+            // Armijo backtracking along -grad.
+            let mut accepted = false;
+            let mut trial = cur.clone();
+            let mut scratch = vec![0.0; n * d];
+            for _ in 0..60 {
+                trial.iter_mut().zip(&cur).zip(&grad).for_each(|((t, c), g)| *t = c - step * g);
+                if smooth(&trial, temp, &mut scratch) <= f0 - 0.25 * step * gn2 {
+                    accepted = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+            cur.copy_from_slice(&trial);
+            let fe = exact(&cur);
+            if fe < best_f {
+                best_f = fe;
+                best.copy_from_slice(&cur);
+            }
+            step *= 2.0;
+        }
+        temp *= 0.25;
+    }
+    x.copy_from_slice(&best);
+    best_f
+}
