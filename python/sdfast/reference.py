@@ -188,3 +188,48 @@ def scenario_times(c: np.ndarray, c0: np.ndarray, commands: list[int], starts: l
         tps.append(tp)
     t0 = float(sum(c0[x - 1] for x in commands))
     return np.array(tps), t0
+
+
+def expected_time(points: np.ndarray, weights: np.ndarray, x: np.ndarray, leader_speed: float, max_speed: float,
+                  acceleration: float | None = None) -> float:
+    """``sum_j q_j T(P_j - x)`` with ``q`` the normalized weights."""
+    q = np.asarray(weights, dtype=float) / np.sum(weights)
+    return float(sum(qj * move_time(p - x, leader_speed, max_speed, acceleration) for p, qj in zip(points, q)))
+
+
+def time_standby(points: np.ndarray, weights: np.ndarray, leader_speed: float, max_speed: float,
+                 *, tol: float = 1e-12, max_iter: int = 200_000) -> np.ndarray:
+    """Time-optimal standby point by SPEC 5's reduction: in ``y = A x`` the objective is a
+    Fermat–Weber problem plus ``-beta y_x``; vertex test ``|R_i + beta e_x| <= q_i`` on every
+    point, else the fixed point ``y <- (sum w_j Q_j + beta e_x) / sum w_j`` (Vardi–Zhang off data
+    points), stopped on the gradient."""
+    points = np.asarray(points, dtype=float)
+    k = max_speed**2 - leader_speed**2
+    a = np.r_[max_speed, np.full(points.shape[1] - 1, np.sqrt(k))]
+    p, w = _merge(points * a, np.asarray(weights, dtype=float))
+    beta = leader_speed / max_speed * w.sum()
+    pull = np.zeros(points.shape[1])
+    pull[0] = beta
+    for i in range(len(p)):
+        diff = np.delete(p, i, axis=0) - p[i]
+        r = np.sum(np.delete(w, i)[:, None] * diff / np.linalg.norm(diff, axis=1)[:, None], axis=0) if len(p) > 1 else 0 * pull
+        if np.linalg.norm(r + pull) <= w[i]:
+            return p[i] / a
+    y = np.average(p, axis=0, weights=w)
+    scale = np.max(np.linalg.norm(p - y, axis=1))
+    for _ in range(max_iter):
+        d = np.linalg.norm(p - y, axis=1)
+        at = d == 0
+        if at.any():
+            k_ = int(np.argmax(at))
+            dd, pp, ww = d[~at], p[~at], w[~at]
+            r = np.sum((ww / dd)[:, None] * (pp - y), axis=0) + pull
+            t_tilde = y + r / np.sum(ww / dd)
+            gamma = min(1.0, w[k_] / np.linalg.norm(r))
+            y = (1 - gamma) * t_tilde + gamma * y
+            continue
+        grad = np.sum((w / d)[:, None] * (y - p), axis=0) - pull
+        if np.linalg.norm(grad) * scale <= tol * np.sum(w * d):
+            break
+        y = (np.sum((w / d)[:, None] * p, axis=0) + pull) / np.sum(w / d)
+    return y / a

@@ -128,7 +128,10 @@ def standby_point(
 
 
 def _scalar(v: Any) -> Any:
-    return v.item() if isinstance(v, np.ndarray) and v.ndim == 0 else v
+    """Python scalars for one set, arrays for a batch."""
+    if isinstance(v, np.generic) or (isinstance(v, np.ndarray) and v.ndim == 0):
+        return v.item()
+    return v
 
 
 def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_speed: float) -> tuple[np.ndarray, float]:

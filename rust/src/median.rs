@@ -16,6 +16,8 @@ const FLAT_RTOL: f64 = 1e-12;
 const TIE_TOL: f64 = 1e-13;
 /// Sets with at most this many points are screened for an optimal vertex up front (O(M^2)).
 const SCREEN_MAX: usize = 32;
+/// Largest relative gap accepted as "converged to the rounding limit" once f stops improving.
+const ROUNDING_RTOL: f64 = 1e-9;
 /// Rounding floor of the certificate, relative to scale * total weight.
 const GAP_FLOOR: f64 = 8.0 * f64::EPSILON;
 
@@ -322,7 +324,8 @@ where
     fn vertex_check(&self, k: usize) -> VertexInfo<D> {
         let pk = &self.pts[k];
         let mut r = -&self.lin;
-        let (mut eta, mut wsum, mut first, mut f, mut maxd) = (0.0, 0.0, usize::MAX, self.lin.dot(pk), 0.0f64);
+        let (mut eta, mut wsum, mut first, mut f, mut maxd) =
+            (0.0, 0.0, usize::MAX, self.lin.dot(pk), 0.0f64);
         for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
             let diff = p - pk;
             let d = diff.norm();
@@ -341,7 +344,11 @@ where
         // is -r shortened by eta.
         let rn = r.norm();
         let g = &r * -(1.0 - eta / rn).max(0.0);
-        let gap = if rn <= eta { 0.0 } else { self.gap_from(&g, f, pk, maxd) };
+        let gap = if rn <= eta {
+            0.0
+        } else {
+            self.gap_from(&g, f, pk, maxd)
+        };
         VertexInfo {
             f,
             gap,
@@ -409,8 +416,14 @@ where
     /// the gap is `(1 - lam)(f - lin . qp) + lam g . (x - qp)`.
     fn gap_of(&self, e: &Eval<D>, x: &Vector<D>) -> (f64, f64) {
         let gap = self.gap_from(&e.g, e.f, x, e.maxd);
-        // Rounding in x - P_j (about eps (|x| + scale)) turns each unit vector by that over d_j.
-        let noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * e.winv * e.maxd;
+        // Rounding in x - P_j (about eps (|x| + scale)) turns each unit vector by that over d_j;
+        // a linear term of length near 1 amplifies the gradient's share of the dual bound.
+        let grad_noise = 4.0 * f64::EPSILON * (x.norm() + self.scale) * e.winv;
+        let noise = if self.has_lin {
+            grad_noise * (e.maxd + (x - &self.qp).norm() + e.f.abs()) / (1.0 - self.lin.norm())
+        } else {
+            grad_noise * e.maxd
+        };
         (gap, noise)
     }
 
@@ -582,7 +595,9 @@ where
             }
         }
         if self.has_lin {
-            fk.iter_mut().zip(&self.pts).for_each(|(f, p)| *f += self.lin.dot(p));
+            fk.iter_mut()
+                .zip(&self.pts)
+                .for_each(|(f, p)| *f += self.lin.dot(p));
         }
         argmin(fk).0
     }
@@ -672,7 +687,10 @@ where
             if !(next.f < f) {
                 flat += 1;
                 if flat > 2 || next.f > f * (1.0 + 4.0 * f64::EPSILON) {
-                    break if gap <= noise {
+                    // Stuck at rounding: a success if the certificate is what float64 allows, which
+                    // (with a linear term near 1, or an optimum near a data point) can be ~1e-9.
+                    let limit = noise.max(ROUNDING_RTOL * self.distance_part(cur.f, &x));
+                    break if gap <= limit {
                         Status::RoundingLimit
                     } else {
                         Status::Stalled
@@ -988,7 +1006,9 @@ pub fn fermat_weber_batch(
         Weights::PerSet(w) => w.len() == n_sets * m,
     };
     if !wlen_ok {
-        return Err(MedianError::Shape(format!("weights: expected {m} weights per set")));
+        return Err(MedianError::Shape(format!(
+            "weights: expected {m} weights per set"
+        )));
     }
     if !(linear.is_empty() || linear.len() == d) {
         return Err(MedianError::Shape(format!("linear: expected {d} numbers")));
@@ -1002,7 +1022,17 @@ pub fn fermat_weber_batch(
     let results = match d {
         2 => batch_impl(U2, points, weights, linear, m, opts, x, segment, parallel),
         3 => batch_impl(U3, points, weights, linear, m, opts, x, segment, parallel),
-        _ => batch_impl(Dyn(d), points, weights, linear, m, opts, x, segment, parallel),
+        _ => batch_impl(
+            Dyn(d),
+            points,
+            weights,
+            linear,
+            m,
+            opts,
+            x,
+            segment,
+            parallel,
+        ),
     };
     results.into_iter().collect()
 }

@@ -453,7 +453,9 @@ fn standby_time_batch<'py>(
     let (n_sets, m, d) = (shape[0], shape[1], shape[2]);
     let pts = points.as_slice()?;
     let wbuf = weights.as_ref().map(|w| w.as_slice()).transpose()?;
-    let shared = weights.as_ref().is_some_and(|w| w.shape()[0] == 1 && n_sets != 1);
+    let shared = weights
+        .as_ref()
+        .is_some_and(|w| w.shape()[0] == 1 && n_sets != 1);
     let w = match wbuf {
         None => Weights::Equal,
         Some(w) if shared => Weights::Shared(w),
@@ -461,7 +463,11 @@ fn standby_time_batch<'py>(
     };
     let constant = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
     let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(value_error)?;
-    let opts = Options { tol, max_iter, closed_form: true };
+    let opts = Options {
+        tol,
+        max_iter,
+        closed_form: true,
+    };
     let mut x = vec![0.0; n_sets * d];
     let parallel = workers != Some(1);
     let mut sols = py
@@ -482,7 +488,13 @@ fn standby_time_batch<'py>(
         py.detach(|| {
             for (i, sol) in sols.iter_mut().enumerate() {
                 let xi = &mut x[i * d..(i + 1) * d];
-                let (best, time) = standby::accel_standby(&pts[i * m * d..(i + 1) * m * d], &weights_of(i), d, &speeds, xi);
+                let (best, time) = standby::accel_standby(
+                    &pts[i * m * d..(i + 1) * m * d],
+                    &weights_of(i),
+                    d,
+                    &speeds,
+                    xi,
+                );
                 xi.copy_from_slice(&best);
                 sol.fun = time;
                 sol.gap = f64::NAN;
@@ -492,11 +504,26 @@ fn standby_time_batch<'py>(
     }
     Ok((
         x.into_pyarray(py),
-        sols.iter().map(|s| s.fun).collect::<Vec<_>>().into_pyarray(py),
-        sols.iter().map(|s| s.gap).collect::<Vec<_>>().into_pyarray(py),
-        sols.iter().map(|s| s.nit as i64).collect::<Vec<_>>().into_pyarray(py),
-        sols.iter().map(|s| s.vertex).collect::<Vec<_>>().into_pyarray(py),
-        sols.iter().map(|s| s.status as u8).collect::<Vec<_>>().into_pyarray(py),
+        sols.iter()
+            .map(|s| s.fun)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        sols.iter()
+            .map(|s| s.gap)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        sols.iter()
+            .map(|s| s.nit as i64)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        sols.iter()
+            .map(|s| s.vertex)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        sols.iter()
+            .map(|s| s.status as u8)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
     ))
 }
 
@@ -534,7 +561,15 @@ fn formation_time<'py>(
 ) -> PyResult<f64> {
     let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
     let shape = slots.shape();
-    Ok(standby::formation_time(slots.as_slice()?, q.as_slice()?, x.as_slice()?, shape[0], shape[1], shape[2], &speeds))
+    Ok(standby::formation_time(
+        slots.as_slice()?,
+        q.as_slice()?,
+        x.as_slice()?,
+        shape[0],
+        shape[1],
+        shape[2],
+        &speeds,
+    ))
 }
 
 #[pymodule]

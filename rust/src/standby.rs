@@ -23,7 +23,10 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
         .chunks(d)
         .zip(q)
         .map(|(p, &w)| {
-            diff.iter_mut().zip(p).zip(x).for_each(|((o, a), b)| *o = a - b);
+            diff.iter_mut()
+                .zip(p)
+                .zip(x)
+                .for_each(|((o, a), b)| *o = a - b);
             w * speeds.switch_time(&diff)
         })
         .sum::<f64>()
@@ -47,14 +50,25 @@ pub fn time_standby_batch(
     let (vl, vm) = (speeds.leader(), speeds.max());
     let k = vm * vm - vl * vl;
     let scale: Vec<f64> = (0..d).map(|a| if a == 0 { vm } else { k.sqrt() }).collect();
-    let q_pts: Vec<f64> = points.iter().enumerate().map(|(i, v)| v * scale[i % d]).collect();
+    let q_pts: Vec<f64> = points
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v * scale[i % d])
+        .collect();
     let mut linear = vec![0.0; d];
     linear[0] = -vl / vm;
     let mut seg = vec![0.0; x.len() * 2];
     let mut sols = fermat_weber_batch(&q_pts, weights, &linear, m, d, opts, x, &mut seg, parallel)?;
-    x.iter_mut().enumerate().for_each(|(i, v)| *v /= scale[i % d]);
+    x.iter_mut()
+        .enumerate()
+        .for_each(|(i, v)| *v /= scale[i % d]);
     for (i, sol) in sols.iter_mut().enumerate() {
         let pts = &points[i * m * d..(i + 1) * m * d];
+        if sol.vertex >= 0 {
+            // The caller's data point exactly, not a round trip through the scaling.
+            let v = sol.vertex as usize;
+            x[i * d..(i + 1) * d].copy_from_slice(&pts[v * d..(v + 1) * d]);
+        }
         let q: Vec<f64> = match weights {
             Weights::Equal => vec![1.0; m],
             Weights::Shared(w) => w.to_vec(),
@@ -96,10 +110,20 @@ fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) ->
 /// Standby point of one set with the acceleration profile (not convex): the data points and
 /// `start` (the constant-speed optimum) are refined by compass search; returns the best point
 /// and its expected time. A local optimum among those candidates.
-pub fn accel_standby(points: &[f64], q: &[f64], d: usize, speeds: &Speeds, start: &[f64]) -> (Vec<f64>, f64) {
+pub fn accel_standby(
+    points: &[f64],
+    q: &[f64],
+    d: usize,
+    speeds: &Speeds,
+    start: &[f64],
+) -> (Vec<f64>, f64) {
     let span = points
         .chunks(d)
-        .flat_map(|a| points.chunks(d).map(move |b| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>()))
+        .flat_map(|a| {
+            points
+                .chunks(d)
+                .map(move |b| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>())
+        })
         .fold(0.0f64, f64::max)
         .sqrt()
         .max(1e-300);
@@ -117,14 +141,25 @@ pub fn accel_standby(points: &[f64], q: &[f64], d: usize, speeds: &Speeds, start
 
 /// Objective of the formation-level standby: `sum_b q_b max_i tau_i(P_ib - x_i)` over
 /// formations b, with `slots` `(N, M, D)` and `x` `(N, D)`; `q` sums to 1.
-pub fn formation_time(slots: &[f64], q: &[f64], x: &[f64], n: usize, m: usize, d: usize, speeds: &Speeds) -> f64 {
+pub fn formation_time(
+    slots: &[f64],
+    q: &[f64],
+    x: &[f64],
+    n: usize,
+    m: usize,
+    d: usize,
+    speeds: &Speeds,
+) -> f64 {
     let mut diff = vec![0.0; d];
     (0..m)
         .map(|b| {
             let worst = (0..n)
                 .map(|i| {
                     let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
-                    diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                    diff.iter_mut()
+                        .zip(p)
+                        .zip(&x[i * d..(i + 1) * d])
+                        .for_each(|((o, a), c)| *o = a - c);
                     speeds.move_time(&diff)
                 })
                 .fold(0.0f64, f64::max);
@@ -151,7 +186,15 @@ fn tau_gradient(d: &[f64], speeds: &Speeds, out: &mut [f64]) {
 
 /// Formation-level standby points `(N, D)`, starting from `x` (the per-UAV choice) and never
 /// worse than it on `formation_time`: returns the objective at the returned points.
-pub fn formation_standby(slots: &[f64], q: &[f64], n: usize, m: usize, d: usize, speeds: &Speeds, x: &mut [f64]) -> f64 {
+pub fn formation_standby(
+    slots: &[f64],
+    q: &[f64],
+    n: usize,
+    m: usize,
+    d: usize,
+    speeds: &Speeds,
+    x: &mut [f64],
+) -> f64 {
     let exact = |x: &[f64]| formation_time(slots, q, x, n, m, d, speeds);
     let mut best_f = exact(x);
     let mut best = x.to_vec();
@@ -166,7 +209,10 @@ pub fn formation_standby(slots: &[f64], q: &[f64], n: usize, m: usize, d: usize,
         for b in 0..m {
             for i in 0..n {
                 let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
-                diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                diff.iter_mut()
+                    .zip(p)
+                    .zip(&x[i * d..(i + 1) * d])
+                    .for_each(|((o, a), c)| *o = a - c);
                 taus[i] = speeds.move_time(&diff);
             }
             let top = taus.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -175,10 +221,16 @@ pub fn formation_standby(slots: &[f64], q: &[f64], n: usize, m: usize, d: usize,
             for i in 0..n {
                 let weight = q[b] * ((taus[i] - top) / temp).exp() / z;
                 let p = &slots[(i * m + b) * d..(i * m + b + 1) * d];
-                diff.iter_mut().zip(p).zip(&x[i * d..(i + 1) * d]).for_each(|((o, a), c)| *o = a - c);
+                diff.iter_mut()
+                    .zip(p)
+                    .zip(&x[i * d..(i + 1) * d])
+                    .for_each(|((o, a), c)| *o = a - c);
                 tau_gradient(&diff, speeds, &mut g1);
                 // d tau(P - x) / dx = -grad tau.
-                grad[i * d..(i + 1) * d].iter_mut().zip(&g1).for_each(|(g, v)| *g -= weight * v);
+                grad[i * d..(i + 1) * d]
+                    .iter_mut()
+                    .zip(&g1)
+                    .for_each(|(g, v)| *g -= weight * v);
             }
         }
         total
@@ -197,7 +249,11 @@ pub fn formation_standby(slots: &[f64], q: &[f64], n: usize, m: usize, d: usize,
             let mut trial = cur.clone();
             let mut scratch = vec![0.0; n * d];
             for _ in 0..60 {
-                trial.iter_mut().zip(&cur).zip(&grad).for_each(|((t, c), g)| *t = c - step * g);
+                trial
+                    .iter_mut()
+                    .zip(&cur)
+                    .zip(&grad)
+                    .for_each(|((t, c), g)| *t = c - step * g);
                 if smooth(&trial, temp, &mut scratch) <= f0 - 0.25 * step * gn2 {
                     accepted = true;
                     break;
