@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -111,3 +112,31 @@ def test_sd_positions_in_demo_match_the_api(capsys):
     out = capsys.readouterr().out
     sd = sdfast.load_mission(EXAMPLE4).standby_points()
     assert all(f"({x:.1f}, {y:.1f})" in out for x, y in np.asarray(sd))
+
+
+def test_run_compares_the_standby_choices(capsys):
+    assert main(["run", EXAMPLE4, "--standby", "all"]) == 0
+    out = capsys.readouterr().out
+    assert "distance" in out and "time" in out and "formation" in out
+    res = {c: sdfast.load_mission(EXAMPLE4) for c in ("distance",)}
+    t = sdfast.standby_point(
+        res["distance"].slots, res["distance"].weights, leader_speed=5.0, max_speed=20.0, objective="time"
+    )
+    assert f"({t.x[0][0]:.1f}, {t.x[0][1]:.1f})" in out
+    proc = run("run", EXAMPLE4, "--standby", "all", "--json", "-")
+    doc = json.loads(proc.stdout)
+    assert doc["standby"] == "all" and set(doc["choices"]) == {"distance", "time", "formation"}
+    assert doc["choices"]["time"]["standby"] == "time"
+    assert doc["choices"]["time"]["uavs"][0]["t0"] < doc["choices"]["distance"]["uavs"][0]["t0"]
+    doc = json.loads(run("run", EXAMPLE4, "--standby", "formation", "--json", "-").stdout)
+    assert doc["standby"] == "formation"
+
+
+def test_standby_from_the_file_and_bad_choices(tmp_path):
+    text = Path(EXAMPLE4).read_text()
+    path = tmp_path / "m.toml"
+    path.write_text('standby = "time"\n' + text)
+    doc = json.loads(run("run", str(path), "--json", "-").stdout)
+    assert doc["standby"] == "time"
+    assert "--table shows one standby choice" in one_error_line(run("run", EXAMPLE4, "--table", "--standby", "all"))
+    assert "invalid choice" in one_error_line(run("run", EXAMPLE4, "--standby", "fastest"))

@@ -1,0 +1,69 @@
+//! The Fermat–Weber core with a linear term, and the time-optimal standby point on its own.
+
+use sdfast::median::{fermat_weber_batch, Options, Status, Weights};
+use sdfast::motion::Speeds;
+use sdfast::standby::{expected_time, time_standby_batch};
+
+#[test]
+fn linear_term_moves_the_optimum_and_keeps_the_certificate() {
+    // Three points, a pull along +x: the optimum satisfies sum_j q u_j = lin (zero gradient).
+    let pts = [0.0, 0.0, 4.0, 0.0, 0.0, 3.0];
+    let lin = [-0.3, 0.0];
+    let (mut x, mut seg) = (vec![0.0; 2], vec![0.0; 4]);
+    let sol = fermat_weber_batch(
+        &pts,
+        Weights::Equal,
+        &lin,
+        3,
+        2,
+        &Options::default(),
+        &mut x,
+        &mut seg,
+        false,
+    )
+    .unwrap();
+    assert!(sol[0].status.success());
+    let mut g = [lin[0], lin[1]];
+    for p in pts.chunks(2) {
+        let (dx, dy) = (x[0] - p[0], x[1] - p[1]);
+        let d = (dx * dx + dy * dy).sqrt();
+        g[0] += dx / d / 3.0;
+        g[1] += dy / d / 3.0;
+    }
+    assert!(g[0].hypot(g[1]) < 1e-9, "{g:?}");
+    assert!(fermat_weber_batch(
+        &pts,
+        Weights::Equal,
+        &[1.0, 0.0],
+        3,
+        2,
+        &Options::default(),
+        &mut x,
+        &mut seg,
+        false
+    )
+    .unwrap_err()
+    .to_string()
+    .starts_with("linear:"));
+}
+
+#[test]
+fn time_standby_prefers_the_slot_ahead() {
+    let speeds = Speeds::new(5.0, 20.0, None).unwrap();
+    let pts = [0.0, 0.0, 1000.0, 0.0];
+    let mut x = vec![0.0; 2];
+    let sol = time_standby_batch(
+        &pts,
+        Weights::Equal,
+        2,
+        2,
+        &speeds,
+        &Options::default(),
+        &mut x,
+        false,
+    )
+    .unwrap();
+    assert_eq!(sol[0].status, Status::Vertex);
+    assert_eq!(x, vec![1000.0, 0.0]);
+    assert!((sol[0].fun - expected_time(&pts, &[1.0, 1.0], &x, &speeds)).abs() < 1e-12);
+}
