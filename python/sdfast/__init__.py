@@ -9,6 +9,7 @@ every command scenario, per UAV and for the formation. The numerics run in a Rus
 
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
+from .kinematics import integrate
 from .median import geometric_median
 from .mission import Mission, MissionError, MissionResult, UavResult, load_mission
 from .motion import move_time, relative_speed
@@ -37,6 +38,7 @@ __all__ = [
     "formation_standby",
     "formation_time",
     "geometric_median",
+    "integrate",
     "load_mission",
     "mean_tp",
     "move_time",

@@ -97,3 +97,15 @@ def formation_time(
     max_speed: float,
     x: npt.NDArray[np.float64],
 ) -> float: ...
+def integrate_batch(
+    starts: npt.NDArray[np.float64],
+    u: npt.NDArray[np.float64],
+    v_cmd: npt.NDArray[np.float64],
+    history: npt.NDArray[np.float64],
+    dt: float,
+    delay: float,
+    omega_max: float,
+    v_min: float,
+    v_max: float,
+    accel_max: float,
+) -> npt.NDArray[np.float64]: ...

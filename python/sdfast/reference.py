@@ -233,3 +233,36 @@ def time_standby(points: np.ndarray, weights: np.ndarray, leader_speed: float, m
             break
         y = (np.sum((w / d)[:, None] * p, axis=0) + pull) / np.sum(w / d)
     return y / a
+
+
+def integrate(state0: np.ndarray, u: np.ndarray, dt: float, speed: np.ndarray, *, delay: float = 0.0,
+              omega_max: float = np.inf, v_min: float = 0.0, v_max: float = np.inf, accel_max: float = np.inf,
+              speed0: float | None = None, substeps: int = 400) -> np.ndarray:
+    """The same model by brute force: each step is cut where the delayed command switches,
+    each piece integrated by RK4 with many substeps (the speed moved toward its command at
+    ``accel_max``), the delayed command looked up by time (zero before t = 0). One UAV;
+    states (n + 1, 3)."""
+    n = len(u)
+    x, y, psi = (float(v) for v in state0)
+    v = float(speed[0] if speed0 is None else speed0)
+    out = [(x, y, psi)]
+    offset = delay - np.floor(delay / dt + 1e-9) * dt  # where the delayed command switches in a step
+    for k in range(n):
+        vc = float(np.clip(speed[k], v_min, v_max))
+        cuts = [0.0, offset, dt] if offset > 1e-12 else [0.0, dt]
+        for a, b in zip(cuts, cuts[1:]):
+            t_mid = k * dt + 0.5 * (a + b)
+            j = int(np.floor((t_mid - delay) / dt))
+            w = float(np.clip(u[j], -omega_max, omega_max)) if 0 <= j < n else 0.0
+            h = (b - a) / substeps
+            for _ in range(substeps):
+                v_next = vc if abs(vc - v) <= accel_max * h else v + np.sign(vc - v) * accel_max * h
+                vm = 0.5 * (v + v_next)
+                k1, k2 = (vm * np.cos(psi), vm * np.sin(psi)), (vm * np.cos(psi + h / 2 * w), vm * np.sin(psi + h / 2 * w))
+                k4 = (vm * np.cos(psi + h * w), vm * np.sin(psi + h * w))
+                x += h / 6 * (k1[0] + 4 * k2[0] + k4[0])
+                y += h / 6 * (k1[1] + 4 * k2[1] + k4[1])
+                psi += h * w
+                v = v_next
+        out.append((x, y, psi))
+    return np.array(out)

@@ -1,4 +1,5 @@
 //! sdfast core: pure-Rust numerics for two-stage UAV formation reconfiguration.
+pub mod kinematics;
 pub mod median;
 pub mod motion;
 pub mod scenario;

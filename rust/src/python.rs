@@ -2,6 +2,7 @@
 //! float64 buffers that the Python layer has shaped, runs the core with the GIL released,
 //! and maps core errors to `ValueError` in one place.
 
+use crate::kinematics::{self, Model, State};
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
 use crate::motion::{map_rows, Speeds};
 use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
@@ -572,6 +573,61 @@ fn formation_time<'py>(
     ))
 }
 
+/// Open-loop flights: starts (B, 4) as (x, y, psi, v), turn-rate commands u (B, n), speed
+/// commands (B, n), history (B, h). Returns states (B, n + 1, 4).
+#[pyfunction]
+#[pyo3(signature = (starts, u, v_cmd, history, dt, delay, omega_max, v_min, v_max, accel_max))]
+#[allow(clippy::too_many_arguments)]
+fn integrate_batch<'py>(
+    py: Python<'py>,
+    starts: PyReadonlyArray2<'py, f64>,
+    u: PyReadonlyArray2<'py, f64>,
+    v_cmd: PyReadonlyArray2<'py, f64>,
+    history: PyReadonlyArray2<'py, f64>,
+    dt: f64,
+    delay: f64,
+    omega_max: f64,
+    v_min: f64,
+    v_max: f64,
+    accel_max: f64,
+) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+    let model = Model {
+        dt,
+        delay,
+        omega_max,
+        v_min,
+        v_max,
+        accel_max,
+    };
+    let b = starts.shape()[0];
+    let n = u.shape()[1];
+    let s0: Vec<State> = starts
+        .as_slice()?
+        .chunks(4)
+        .map(|r| State {
+            x: r[0],
+            y: r[1],
+            psi: r[2],
+            v: r[3],
+        })
+        .collect();
+    let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
+    let mut out = vec![
+        State {
+            x: 0.0,
+            y: 0.0,
+            psi: 0.0,
+            v: 0.0
+        };
+        b * (n + 1)
+    ];
+    py.detach(|| kinematics::fly_batch(&model, &s0, u, v, h, &mut out))
+        .map_err(value_error)?;
+    let flat: Vec<f64> = out.iter().flat_map(|s| [s.x, s.y, s.psi, s.v]).collect();
+    let arr = numpy::ndarray::Array3::from_shape_vec((b, n + 1, 4), flat).map_err(value_error)?;
+    Ok(arr.into_pyarray(py))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
@@ -585,6 +641,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(standby_time_batch, m)?)?;
     m.add_function(wrap_pyfunction!(standby_formation, m)?)?;
     m.add_function(wrap_pyfunction!(formation_time, m)?)?;
+    m.add_function(wrap_pyfunction!(integrate_batch, m)?)?;
     let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
     let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
     m.add("STATUS_MESSAGES", messages)?;
