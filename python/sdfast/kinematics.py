@@ -74,10 +74,10 @@ def integrate(
     batch = np.broadcast_shapes(s0.shape[:-1], cmd.shape[:-1])
     n = cmd.shape[-1]
     vc = as_float_array(speed, "speed")
-    if vc.ndim == 0:
-        vc = vc[None]
+    # One speed per UAV stays (..., 1): the core reads it for every step without a copy per step.
+    per_step = vc.ndim >= 1 and vc.shape[-1] == n and n != 1
     try:
-        vc = np.broadcast_to(vc, batch + (n,))
+        vc = np.broadcast_to(vc if per_step else vc[..., None], batch + ((n,) if per_step else (1,)))
     except ValueError:
         raise ValueError(f"speed: expected a number or shape (..., {n}), got {np.shape(speed)}") from None
     v0 = vc[..., 0] if speed0 is None else np.broadcast_to(as_float_array(speed0, "speed0"), batch)
@@ -96,7 +96,7 @@ def integrate(
     out = _core.integrate_batch(
         np.ascontiguousarray(starts),
         np.ascontiguousarray(np.broadcast_to(cmd, batch + (n,))).reshape(b, n),
-        np.ascontiguousarray(vc).reshape(b, n),
+        np.ascontiguousarray(vc).reshape(b, vc.shape[-1]),
         np.ascontiguousarray(hist).reshape(b, hist.shape[-1]),
         _real(dt, "dt"),
         _real(delay, "delay"),
@@ -105,4 +105,4 @@ def integrate(
         _real(v_max, "v_max", allow_inf=True),
         _real(accel_max, "accel_max", allow_inf=True),
     )
-    return out[..., :3].reshape(batch + (n + 1, 3))
+    return out.reshape(batch + (n + 1, 3))

@@ -75,32 +75,50 @@ impl Model {
     }
 }
 
-/// State of one UAV in the Earth frame.
+/// State of one UAV in the Earth frame; `(c, s)` is the unit heading `(cos psi, sin psi)`,
+/// advanced by rotation so that a step needs no trigonometry when `|omega h|` is small.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State {
     pub x: f64,
     pub y: f64,
     pub psi: f64,
     pub v: f64,
+    c: f64,
+    s: f64,
 }
 
-/// `sin(t)/t`, exact to rounding for small `t`.
-fn sinc(t: f64) -> f64 {
-    if t.abs() < 1e-4 {
-        1.0 - t * t / 6.0
+impl State {
+    pub fn new(x: f64, y: f64, psi: f64, v: f64) -> Self {
+        let (s, c) = psi.sin_cos();
+        State { x, y, psi, v, c, s }
+    }
+}
+
+/// Below this half-angle the series are exact to rounding (next term below 1e-18).
+const SERIES_MAX: f64 = 0.05;
+
+/// `(cos u, sin u, sin(u)/u)` of a half-angle `u`: series when small, else the library.
+#[inline]
+fn half_turn(u: f64) -> (f64, f64, f64) {
+    if u.abs() < SERIES_MAX {
+        let u2 = u * u;
+        let sinc = 1.0 - u2 / 6.0 * (1.0 - u2 / 20.0 * (1.0 - u2 / 42.0 * (1.0 - u2 / 72.0)));
+        let cos = 1.0 - u2 / 2.0 * (1.0 - u2 / 12.0 * (1.0 - u2 / 30.0 * (1.0 - u2 / 56.0)));
+        (cos, u * sinc, sinc)
     } else {
-        t.sin() / t
+        let (sn, cs) = u.sin_cos();
+        (cs, sn, sn / u)
     }
 }
 
 /// `(t - sin t) / t^2`, exact to rounding for small `t` (the direct form cancels there).
-fn t_minus_sin_over_t2(t: f64) -> f64 {
+fn t_minus_sin_over_t2(t: f64, sin_t: f64) -> f64 {
     if t.abs() < 0.1 {
         let t2 = t * t;
         // t/6 - t^3/120 + t^5/5040 - t^7/362880
         t * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 / 362_880.0)))
     } else {
-        (t - t.sin()) / (t * t)
+        (t - sin_t) / (t * t)
     }
 }
 
@@ -108,28 +126,37 @@ fn t_minus_sin_over_t2(t: f64) -> f64 {
 /// `int_0^h (v + a s) e^{i(psi + w s)} ds = e^{i psi} h (v phi1 + a h psi2)` with
 /// `phi1 = int_0^1 e^{i t s} ds = e^{i t/2} sinc(t/2)` and
 /// `psi2 = int_0^1 s e^{i t s} ds = [sinc t - sinc(t/2)^2/2] + i [t sinc(t/2)^2/2 - (t - sin t)/t^2]`:
-/// no division by `w` or `w^2`, and series where a direct form would cancel.
-pub fn advance(s: &State, w: f64, a: f64, h: f64) -> State {
+/// no division by `w` or `w^2`, and series where a direct form would cancel. The heading
+/// turns by rotating the unit vector twice by the half angle.
+#[inline]
+pub fn advance(st: &State, w: f64, a: f64, h: f64) -> State {
     let t = w * h;
-    let half = sinc(0.5 * t);
-    let (sm, cm) = (s.psi + 0.5 * t).sin_cos();
-    let (s0, c0) = s.psi.sin_cos();
-    // v part: v h sinc(t/2) e^{i(psi + t/2)}
-    let (mut dx, mut dy) = (s.v * h * half * cm, s.v * h * half * sm);
+    let (ch, sh, half) = half_turn(0.5 * t);
+    // Unit vector at psi + t/2.
+    let (mc, ms) = (st.c * ch - st.s * sh, st.s * ch + st.c * sh);
+    let k = st.v * h * half;
+    let (mut dx, mut dy) = (k * mc, k * ms);
     if a != 0.0 {
+        let sinc_t = half * ch;
+        let sin_t = 2.0 * sh * ch;
         let (re, im) = (
-            sinc(t) - 0.5 * half * half,
-            0.5 * t * half * half - t_minus_sin_over_t2(t),
+            sinc_t - 0.5 * half * half,
+            0.5 * t * half * half - t_minus_sin_over_t2(t, sin_t),
         );
-        let k = a * h * h;
-        dx += k * (re * c0 - im * s0);
-        dy += k * (re * s0 + im * c0);
+        let ka = a * h * h;
+        dx += ka * (re * st.c - im * st.s);
+        dy += ka * (re * st.s + im * st.c);
     }
+    let (nc, ns) = (mc * ch - ms * sh, ms * ch + mc * sh);
+    // One Newton step back to unit length: rounding never accumulates.
+    let fix = 1.5 - 0.5 * (nc * nc + ns * ns);
     State {
-        x: s.x + dx,
-        y: s.y + dy,
-        psi: s.psi + t,
-        v: s.v + a * h,
+        x: st.x + dx,
+        y: st.y + dy,
+        psi: st.psi + t,
+        v: st.v + a * h,
+        c: nc * fix,
+        s: ns * fix,
     }
 }
 
@@ -155,16 +182,18 @@ fn advance_toward(s: &State, w: f64, v_cmd: f64, accel_max: f64, h: f64) -> Stat
 }
 
 /// Open-loop flight of one UAV: `n` steps of turn-rate commands `u` (clipped to omega_max),
-/// speed commands `v_cmd` (one per step, clipped to [v_min, v_max]), commands before t = 0 in
-/// `history` (most recent last; missing ones are 0). Writes `n + 1` states to `out`.
+/// speed commands `v_cmd` (one per step, or one for the whole flight; clipped to
+/// [v_min, v_max]), commands before t = 0 in
+/// `history` (most recent last; missing ones are 0). Writes `n + 1` rows `(x, y, psi)` to `out`
+/// and returns the final state.
 pub fn fly(
     model: &Model,
     start: State,
     u: &[f64],
     v_cmd: &[f64],
     history: &[f64],
-    out: &mut [State],
-) {
+    out: &mut [f64],
+) -> State {
     let (whole, frac) = model.delay_split();
     let clip = |c: f64| c.clamp(-model.omega_max, model.omega_max);
     // Command in force at step index k (may be negative: the history).
@@ -181,9 +210,10 @@ pub fn fly(
         }
     };
     let mut s = start;
-    out[0] = s;
+    out[..3].copy_from_slice(&[s.x, s.y, s.psi]);
+    let per_step = v_cmd.len() > 1;
     for k in 0..u.len() {
-        let vc = v_cmd[k].clamp(model.v_min, model.v_max);
+        let vc = v_cmd[if per_step { k } else { 0 }].clamp(model.v_min, model.v_max);
         // During step k the UAV turns at u[k - whole - 1] for frac * dt, then at u[k - whole].
         let late = command(k as isize - whole as isize);
         if frac > 0.0 {
@@ -193,19 +223,22 @@ pub fn fly(
         } else {
             s = advance_toward(&s, late, vc, model.accel_max, model.dt);
         }
-        out[k + 1] = s;
+        out[3 * (k + 1)..3 * (k + 2)].copy_from_slice(&[s.x, s.y, s.psi]);
     }
+    s
 }
 
-/// A batch of open-loop flights: `starts` (B states), `u` and `v_cmd` (B x n, row-major),
-/// `history` (B x h, may be empty). Writes (B x (n + 1)) states. Parallel over UAVs.
+/// A batch of open-loop flights: `starts` (B states), `u` (B x n, row-major), `v_cmd` (B x n,
+/// or B: one speed command per UAV),
+/// `history` (B x h, may be empty). Writes (B x (n + 1) x 3) rows `(x, y, psi)`. Parallel
+/// over UAVs.
 pub fn fly_batch(
     model: &Model,
     starts: &[State],
     u: &[f64],
     v_cmd: &[f64],
     history: &[f64],
-    out: &mut [State],
+    out: &mut [f64],
 ) -> Result<(), KinematicsError> {
     model.check()?;
     let b = starts.len();
@@ -214,10 +247,11 @@ pub fn fly_batch(
     }
     let n = u.len() / b;
     let h = history.len() / b;
+    let nv = if v_cmd.len() == b { 1 } else { n };
     if u.len() != b * n
-        || v_cmd.len() != b * n
+        || v_cmd.len() != b * nv
         || history.len() != b * h
-        || out.len() != b * (n + 1)
+        || out.len() != 3 * b * (n + 1)
     {
         return Err(KinematicsError(
             "u: buffer sizes do not match the batch".into(),
@@ -226,23 +260,23 @@ pub fn fly_batch(
     if !u.iter().chain(v_cmd).chain(history).all(|v| v.is_finite()) {
         return Err(KinematicsError("u: commands must be finite".into()));
     }
-    let run = |(i, o): (usize, &mut [State])| {
+    let run = |(i, o): (usize, &mut [f64])| {
         fly(
             model,
             starts[i],
             &u[i * n..(i + 1) * n],
-            &v_cmd[i * n..(i + 1) * n],
+            &v_cmd[i * nv..(i + 1) * nv],
             &history[i * h..(i + 1) * h],
             o,
-        )
+        );
     };
     if b > 1 {
-        out.par_chunks_mut(n + 1)
+        out.par_chunks_mut(3 * (n + 1))
             .enumerate()
             .with_min_len(4)
             .for_each(run);
     } else {
-        out.chunks_mut(n + 1).enumerate().for_each(run);
+        out.chunks_mut(3 * (n + 1)).enumerate().for_each(run);
     }
     Ok(())
 }

@@ -574,7 +574,7 @@ fn formation_time<'py>(
 }
 
 /// Open-loop flights: starts (B, 4) as (x, y, psi, v), turn-rate commands u (B, n), speed
-/// commands (B, n), history (B, h). Returns states (B, n + 1, 4).
+/// commands (B, n), history (B, h). Returns states (B, n + 1, 3) as (x, y, psi).
 #[pyfunction]
 #[pyo3(signature = (starts, u, v_cmd, history, dt, delay, omega_max, v_min, v_max, accel_max))]
 #[allow(clippy::too_many_arguments)]
@@ -604,27 +604,14 @@ fn integrate_batch<'py>(
     let s0: Vec<State> = starts
         .as_slice()?
         .chunks(4)
-        .map(|r| State {
-            x: r[0],
-            y: r[1],
-            psi: r[2],
-            v: r[3],
-        })
+        .map(|r| State::new(r[0], r[1], r[2], r[3]))
         .collect();
     let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
-    let mut out = vec![
-        State {
-            x: 0.0,
-            y: 0.0,
-            psi: 0.0,
-            v: 0.0
-        };
-        b * (n + 1)
-    ];
+    let mut out = vec![0.0; 3 * b * (n + 1)];
     py.detach(|| kinematics::fly_batch(&model, &s0, u, v, h, &mut out))
         .map_err(value_error)?;
-    let flat: Vec<f64> = out.iter().flat_map(|s| [s.x, s.y, s.psi, s.v]).collect();
-    let arr = numpy::ndarray::Array3::from_shape_vec((b, n + 1, 4), flat).map_err(value_error)?;
+    // The buffer moves into numpy: no copy.
+    let arr = numpy::ndarray::Array3::from_shape_vec((b, n + 1, 3), out).map_err(value_error)?;
     Ok(arr.into_pyarray(py))
 }
 
