@@ -9,9 +9,9 @@ every command scenario, per UAV and for the formation. The numerics run in a Rus
 
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
-from .kinematics import integrate
+from .kinematics import integrate, simulate_switch
 from .median import geometric_median
-from .mission import Mission, MissionError, MissionResult, UavResult, load_mission
+from .mission import Mission, MissionError, MissionResult, SwitchReport, UavResult, load_mission, simulate_scenario
 from .motion import move_time, relative_speed
 from .standby import StandbyResult, formation_standby, formation_time, standby_point
 from .scenario import (
@@ -30,6 +30,7 @@ __all__ = [
     "MissionResult",
     "OptimizeResult",
     "ScenarioStats",
+    "SwitchReport",
     "StandbyResult",
     "UavResult",
     "__version__",
@@ -44,6 +45,8 @@ __all__ = [
     "move_time",
     "relative_speed",
     "scenario_table",
+    "simulate_scenario",
+    "simulate_switch",
     "standby_point",
     "sufficient_speed",
 ]

@@ -109,3 +109,19 @@ def integrate_batch(
     v_max: float,
     accel_max: float,
 ) -> npt.NDArray[np.float64]: ...
+def simulate_switch_batch(
+    starts: npt.NDArray[np.float64],
+    targets: npt.NDArray[np.float64],
+    dt: float,
+    delay: float,
+    omega_max: float,
+    v_min: float,
+    v_max: float,
+    accel_max: float,
+    leader_speed: float,
+    heading_gain: float,
+    speed_gain: float,
+    arrival_radius: float,
+    time_limit: float,
+    record: bool,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64], list[npt.NDArray[np.float64]]]: ...

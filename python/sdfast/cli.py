@@ -15,7 +15,7 @@ from typing import NoReturn, TextIO
 import numpy as np
 
 from . import __version__
-from .mission import STANDBY_CHOICES, Mission, MissionResult
+from .mission import STANDBY_CHOICES, Mission, MissionResult, simulate_scenario
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
@@ -151,6 +151,11 @@ def run(args: argparse.Namespace) -> None:
     if args.table:
         print(file=sys.stdout)
         print_table(mission, sys.stdout)
+    if args.plot:
+        from .plot import plot_mission
+
+        plot_mission(mission, res, args.plot)
+        print(f"  plot: {args.plot}")
 
 
 def _write_json(doc: dict[str, object], target: str) -> None:
@@ -162,6 +167,57 @@ def _write_json(doc: dict[str, object], target: str) -> None:
         Path(target).write_text(text + "\n", encoding="utf-8")
     except OSError as exc:
         raise UsageError(f"--json: cannot write {target} ({exc.strerror or exc})") from None
+
+
+def _scenario(text: str) -> list[int]:
+    try:
+        values = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise UsageError(f"--scenario: expected formation numbers separated by commas, got {text!r}") from None
+    if len(values) < 2:
+        raise UsageError("--scenario: expected a start and at least one command, e.g. 1,3,2,1")
+    return values
+
+
+def simulate(args: argparse.Namespace) -> None:
+    """Fly one scenario for every UAV with both approaches; simulated against ideal times."""
+    mission = Mission.from_toml(args.mission)
+    if args.standby is not None:
+        mission = dataclasses.replace(mission, standby=args.standby)
+    start, *sequence = _scenario(args.scenario)
+    reports = simulate_scenario(
+        mission,
+        start,
+        sequence,
+        omega_max=args.omega_max,
+        delay=args.delay,
+        dt=args.dt,
+        arrival_radius=args.arrival_radius,
+    )
+    label = f"{start} | " + "-".join(map(str, sequence))
+    print(f"{Path(args.mission).name}: scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s, "
+          f"step {args.dt:g} s, arrival within {args.arrival_radius:g} m; standby: {mission.standby}")
+    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{'simulated (s)':>15}{'extra':>9}")
+    for r in reports:
+        frm = "SD" if r.origin == 0 else str(r.origin)
+        to = "SD" if r.target == 0 else str(r.target)
+        sim = f"{r.simulated:.2f}" if r.arrived else "no arrival"
+        extra = f"{r.simulated - r.ideal:+.2f}" if r.arrived else "-"
+        note = "" if r.counts else "  (idle time)"
+        print(f"  {r.uav:<10}{r.approach:>9}  {frm + ' -> ' + to:<10}{r.ideal:>11.2f}{sim:>15}{extra:>9}{note}")
+    print()
+    print(f"  {'UAV':<10}{'t_p ideal':>11}{'t_p sim':>10}{'t_0 ideal':>11}{'t_0 sim':>10}{'Delta ideal':>13}{'Delta sim':>11}")
+    for name in mission.names:
+        mine = [r for r in reports if r.uav == name and r.counts]
+        tp = [sum(r.ideal for r in mine if r.approach == 1), sum(r.simulated for r in mine if r.approach == 1)]
+        t0 = [sum(r.ideal for r in mine if r.approach == 2), sum(r.simulated for r in mine if r.approach == 2)]
+        delta = [_pct((a - b) / a) if a > 0 and np.isfinite(a) and np.isfinite(b) else "-" for a, b in zip(tp, t0)]
+        print(f"  {name:<10}{tp[0]:>11.2f}{tp[1]:>10.2f}{t0[0]:>11.2f}{t0[1]:>10.2f}{delta[0]:>13}{delta[1]:>11}")
+    if args.plot:
+        from .plot import plot_scenario
+
+        plot_scenario(mission, reports, args.plot)
+        print(f"  plot: {args.plot}")
 
 
 def demo() -> None:
@@ -201,6 +257,16 @@ def build_parser() -> argparse.ArgumentParser:
         choices=[*STANDBY_CHOICES, "all"],
         help="how standby points are chosen (overrides the file; 'all' compares the choices)",
     )
+    p.add_argument("--plot", metavar="PATH", help="draw the formations, SD points and Delta histograms (PNG)")
+    q = sub.add_parser("simulate", help="fly one scenario with the UAV model (turn-rate limit, delay)")
+    q.add_argument("mission", help="mission file (TOML), 2-D slots")
+    q.add_argument("--scenario", required=True, help="start, then the commands: e.g. 1,1,3,2,1")
+    q.add_argument("--omega-max", type=float, default=0.5, help="turn-rate limit, rad/s (default 0.5)")
+    q.add_argument("--delay", type=float, default=0.0, help="actuator delay, s (default 0)")
+    q.add_argument("--dt", type=float, default=0.01, help="autopilot step, s (default 0.01)")
+    q.add_argument("--arrival-radius", type=float, default=5.0, help="arrival distance, m (default 5)")
+    q.add_argument("--standby", choices=STANDBY_CHOICES, help="how standby points are chosen (overrides the file)")
+    q.add_argument("--plot", metavar="PATH", help="draw the leader-frame paths (PNG)")
     return parser
 
 
@@ -212,17 +278,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError("a command is required (try: sdfast demo, or sdfast --help)")
         if args.command == "demo":
             demo()
+        elif args.command == "simulate":
+            simulate(args)
         elif args.command == "run":
             if args.table and args.sample is not None:
                 raise UsageError("--table lists every scenario; it cannot be combined with --sample")
             if args.table and args.standby == "all":
                 raise UsageError("--table shows one standby choice; pick one with --standby")
+            if args.plot and args.standby == "all":
+                raise UsageError("--plot shows one standby choice; pick one with --standby")
             run(args)
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly, as other command-line tools do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
-    except (UsageError, ValueError, TypeError, OSError) as exc:
+    except (UsageError, ValueError, TypeError, OSError, ImportError) as exc:
         print(f"sdfast: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

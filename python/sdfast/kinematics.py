@@ -106,3 +106,103 @@ def integrate(
         _real(accel_max, "accel_max", allow_inf=True),
     )
     return out.reshape(batch + (n + 1, 3))
+
+
+def simulate_switch(
+    start: Any,
+    target: Any,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    omega_max: float,
+    delay: float = 0.0,
+    dt: float = 0.01,
+    arrival_radius: float = 5.0,
+    v_min: float | None = None,
+    accel_max: float = math.inf,
+    heading_gain: float = 2.0,
+    speed_gain: float = 0.5,
+    time_limit: float | None = None,
+) -> dict[str, Any]:
+    """Fly a follower from one leader-frame slot to another under a guidance law.
+
+    The leader flies along +x at ``leader_speed``; the target slot moves with it. The follower
+    starts in formation (heading 0, at the leader's speed) and pursues the slot: turn-rate
+    command ``heading_gain * heading error`` (pure pursuit), speed command ``leader_speed +
+    speed_gain * distance``, both through the delayed, limited model of :func:`integrate`. It
+    has arrived when it is within ``arrival_radius`` of the slot.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (..., 2)
+        Leader-frame slots (m); leading dimensions are a batch of switches.
+    leader_speed, max_speed, omega_max, delay, dt : float, keyword-only
+        The leader's speed, the follower's limits (m/s, rad/s), actuator delay and step (s).
+    arrival_radius : float, keyword-only
+        Arrival distance (m), > 0.
+    v_min : float, optional, keyword-only
+        Lowest speed (default: the leader's speed, so the follower never falls back faster).
+    accel_max, heading_gain, speed_gain : float, keyword-only
+        Speed-change limit (m/s^2) and the two gains of the guidance law (1/s).
+    time_limit : float, optional, keyword-only
+        Give up after this long (default: 10 x the straight-line time + 60 s).
+
+    Returns
+    -------
+    dict
+        ``arrived`` and ``arrival_time`` (seconds; inf where the time limit came first), and
+        for a single switch the time series ``t``, ``earth`` (n, 2), ``leader`` (n, 2: the
+        leader-frame path), ``heading``, ``speed`` and ``turn_rate``.
+    """
+    from .motion import move_time
+
+    a = as_float_array(start, "start")
+    b = as_float_array(target, "target")
+    if a.shape[-1:] != (2,) or b.shape[-1:] != (2,):
+        raise ValueError(f"start, target: expected shape (..., 2), got {a.shape} and {b.shape}")
+    batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    for name, arr in (("start", a), ("target", b)):
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name}: contains NaN or infinity")
+    vl, vm = _real(leader_speed, "leader_speed"), _real(max_speed, "max_speed")
+    ideal = move_time(b - a, leader_speed=vl, max_speed=vm)
+    limit = float(10 * np.max(ideal) + 60) if time_limit is None else _real(time_limit, "time_limit")
+    if not limit > 0:
+        raise ValueError(f"time_limit: must be > 0, got {time_limit!r}")
+    radius = _real(arrival_radius, "arrival_radius")
+    if not radius > 0:
+        raise ValueError(f"arrival_radius: must be > 0, got {arrival_radius!r}")
+    lo = vl if v_min is None else _real(v_min, "v_min")
+    n = int(np.prod(batch))
+    arrived, times, series = _core.simulate_switch_batch(
+        np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(n, 2),
+        np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),
+        _real(dt, "dt"),
+        _real(delay, "delay"),
+        _real(omega_max, "omega_max", allow_inf=True),
+        lo,
+        vm,
+        _real(accel_max, "accel_max", allow_inf=True),
+        vl,
+        _real(heading_gain, "heading_gain"),
+        _real(speed_gain, "speed_gain"),
+        radius,
+        limit,
+        batch == (),
+    )
+    out: dict[str, Any] = {"arrived": arrived.reshape(batch), "arrival_time": times.reshape(batch), "ideal_time": ideal}
+    if batch == ():
+        s = series[0]
+        t = s[:, 0]
+        out.update(
+            arrived=bool(arrived[0]),
+            arrival_time=float(times[0]),
+            ideal_time=float(ideal),
+            t=t,
+            earth=s[:, 1:3],
+            leader=np.c_[s[:, 1] - vl * t, s[:, 2]],
+            heading=s[:, 3],
+            speed=s[:, 4],
+            turn_rate=s[:, 5],
+        )
+    return out

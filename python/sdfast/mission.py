@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from .kinematics import simulate_switch
 from .median import geometric_median
 from .motion import move_time
 from .standby import formation_standby, standby_point
@@ -340,6 +341,76 @@ class Mission:
         formation."""
         c, c0 = self.costs()
         return scenario_table(c, c0, self.commands, self.starts, max_rows=max_rows)
+
+
+@dataclass(frozen=True)
+class SwitchReport:
+    """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
+    the straight-line time ``ideal``, the simulated ``simulated`` time (inf if it did not arrive
+    within the time limit), whether it counts in mission time, and its leader-frame path."""
+
+    uav: str
+    approach: int
+    origin: int
+    target: int
+    ideal: float
+    simulated: float
+    arrived: bool
+    counts: bool
+    path: np.ndarray
+
+
+def simulate_scenario(
+    mission: Mission,
+    start: int,
+    sequence: Sequence[int],
+    *,
+    omega_max: float,
+    delay: float = 0.0,
+    dt: float = 0.01,
+    arrival_radius: float = 5.0,
+    accel_max: float | None = None,
+    heading_gain: float = 2.0,
+    speed_gain: float = 0.5,
+) -> list[SwitchReport]:
+    """Fly one scenario for every UAV with both approaches (SPEC 6): Approach 1 switches from
+    slot to slot; Approach 2 flies back to the SD point in the idle time before each command
+    (reported, not counted) and then from the SD point to the commanded slot. Zero-length
+    switches take no time. 2-D missions only."""
+    if mission.slots.shape[2] != 2:
+        raise MissionError("slots: flight simulation needs 2-D slots")
+    m = mission.n_formations
+    seq = list(_int_list([start], "start", m)) + list(_int_list(list(sequence), "sequence", m))
+    sd = mission.standby_points()
+    accel = (mission.acceleration or math.inf) if accel_max is None else accel_max
+    legs: list[tuple[int, int, int, int, bool, np.ndarray, np.ndarray]] = []
+    for i in range(mission.n_uavs):
+        p = mission.slots[i]
+        for a, b in zip(seq, seq[1:]):
+            legs.append((i, 1, a, b, True, p[a - 1], p[b - 1]))
+            legs.append((i, 2, a, 0, False, p[a - 1], sd[i]))
+            legs.append((i, 2, 0, b, True, sd[i], p[b - 1]))
+    reports = []
+    common = {
+        "leader_speed": mission.leader_speed,
+        "max_speed": mission.max_speed,
+        "omega_max": omega_max,
+        "delay": delay,
+        "dt": dt,
+        "arrival_radius": arrival_radius,
+        "accel_max": accel,
+        "heading_gain": heading_gain,
+        "speed_gain": speed_gain,
+    }
+    for i, approach, a, b, counts, p0, p1 in legs:
+        ideal = float(move_time(p1 - p0, leader_speed=mission.leader_speed, max_speed=mission.max_speed))
+        if np.linalg.norm(p1 - p0) <= arrival_radius:
+            sim, arrived, path = 0.0, True, np.array([p0])
+        else:
+            r = simulate_switch(p0, p1, **common)
+            sim, arrived, path = r["arrival_time"], r["arrived"], r["leader"]
+        reports.append(SwitchReport(mission.names[i], approach, a, b, ideal, sim, arrived, counts, path))
+    return reports
 
 
 def load_mission(path: str | Path) -> Mission:

@@ -280,3 +280,98 @@ pub fn fly_batch(
     }
     Ok(())
 }
+
+/// Guidance of a follower from one slot of the leader frame to another: pursuit of the target
+/// slot (which moves with the leader along +x at `leader_speed`) along the leader-frame line of
+/// sight, and a speed law on the distance to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Guidance {
+    pub leader_speed: f64,
+    /// Turn-rate command per radian of heading error (1/s).
+    pub heading_gain: f64,
+    /// Speed command `leader_speed + speed_gain * distance` (1/s), within the model's limits.
+    pub speed_gain: f64,
+    /// Arrival: within this distance of the target slot (m).
+    pub arrival_radius: f64,
+    /// Give up after this long (s).
+    pub time_limit: f64,
+}
+
+/// One recorded sample of a simulated switch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub psi: f64,
+    pub v: f64,
+    /// Turn rate in force at the end of the step (the delayed, clipped command).
+    pub omega: f64,
+}
+
+/// Outcome of a simulated switch: the arrival time (None if the time limit came first).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Switch {
+    pub arrival: Option<f64>,
+    pub samples: Vec<Sample>,
+}
+
+fn wrap_angle(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor()
+}
+
+/// Fly from leader-frame slot `start` to slot `target` (2-D), starting in formation: heading 0
+/// at the leader's speed, no turn commands before t = 0. Records every step when `record`.
+pub fn simulate_switch(model: &Model, g: &Guidance, start: [f64; 2], target: [f64; 2], record: bool) -> Switch {
+    let (whole, frac) = model.delay_split();
+    let mut past = std::collections::VecDeque::from(vec![0.0; whole + 1]);
+    let mut s = State::new(start[0], start[1], 0.0, g.leader_speed.clamp(model.v_min, model.v_max));
+    let steps = (g.time_limit / model.dt).ceil() as usize;
+    let mut samples = Vec::new();
+    let mut omega = 0.0;
+    if record {
+        samples.push(Sample { t: 0.0, x: s.x, y: s.y, psi: s.psi, v: s.v, omega });
+    }
+    for k in 0..steps {
+        let t = k as f64 * model.dt;
+        let (tx, ty) = (target[0] + g.leader_speed * t, target[1]);
+        let (ex, ey) = (tx - s.x, ty - s.y);
+        let dist = ex.hypot(ey);
+        if dist <= g.arrival_radius {
+            return Switch { arrival: Some(t), samples };
+        }
+        let vc = (g.leader_speed + g.speed_gain * dist).clamp(model.v_min, model.v_max);
+        // Pursuit in the leader frame: head where the Earth velocity s u + V_l e_x points, s the
+        // leader-frame speed along the line of sight u at the commanded speed (so that the
+        // relative path is the straight line); plain pursuit when too slow for that.
+        let (ux, uy) = (ex / dist, ey / dist);
+        let disc = vc * vc - g.leader_speed * g.leader_speed * (1.0 - ux * ux);
+        let heading = if disc >= 0.0 {
+            let rel = -g.leader_speed * ux + disc.sqrt();
+            (rel * uy).atan2(rel * ux + g.leader_speed)
+        } else {
+            ey.atan2(ex)
+        };
+        let err = wrap_angle(heading - s.psi);
+        let u = (g.heading_gain * err).clamp(-model.omega_max, model.omega_max);
+        past.push_back(u);
+        // past holds u[k - whole - 1 ..= k]; the oldest two are in force during this step.
+        let (early, late) = (past[0], past[1]);
+        if frac > 0.0 {
+            s = advance_toward(&s, early, vc, model.accel_max, frac * model.dt);
+            s = advance_toward(&s, late, vc, model.accel_max, (1.0 - frac) * model.dt);
+        } else {
+            s = advance_toward(&s, late, vc, model.accel_max, model.dt);
+        }
+        omega = late;
+        past.pop_front();
+        if record {
+            samples.push(Sample { t: t + model.dt, x: s.x, y: s.y, psi: s.psi, v: s.v, omega });
+        }
+    }
+    let t_end = steps as f64 * model.dt;
+    let (tx, ty) = (target[0] + g.leader_speed * t_end, target[1]);
+    let arrival = ((tx - s.x).hypot(ty - s.y) <= g.arrival_radius).then_some(t_end);
+    Switch { arrival, samples }
+}

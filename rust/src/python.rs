@@ -2,7 +2,7 @@
 //! float64 buffers that the Python layer has shaped, runs the core with the GIL released,
 //! and maps core errors to `ValueError` in one place.
 
-use crate::kinematics::{self, Model, State};
+use crate::kinematics::{self, Guidance, Model, State};
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
 use crate::motion::{map_rows, Speeds};
 use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
@@ -15,6 +15,7 @@ use numpy::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rayon::prelude::*;
 
 /// Sets per chunk between checks for Ctrl-C.
 const CHUNK_SETS: usize = 1 << 16;
@@ -615,6 +616,50 @@ fn integrate_batch<'py>(
     Ok(arr.into_pyarray(py))
 }
 
+type SwitchOut<'py> = (Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<f64>>, Vec<Bound<'py, PyArray2<f64>>>);
+
+/// Simulated switches between leader-frame slots: starts and targets (B, 2). Returns arrived
+/// (B,), arrival times (B,; inf when the time limit came first) and, with `record`, one
+/// (steps + 1, 6) array per switch of (t, x, y, psi, v, omega) in the Earth frame.
+#[pyfunction]
+#[pyo3(signature = (starts, targets, dt, delay, omega_max, v_min, v_max, accel_max, leader_speed, heading_gain, speed_gain, arrival_radius, time_limit, record))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_switch_batch<'py>(
+    py: Python<'py>,
+    starts: PyReadonlyArray2<'py, f64>,
+    targets: PyReadonlyArray2<'py, f64>,
+    dt: f64,
+    delay: f64,
+    omega_max: f64,
+    v_min: f64,
+    v_max: f64,
+    accel_max: f64,
+    leader_speed: f64,
+    heading_gain: f64,
+    speed_gain: f64,
+    arrival_radius: f64,
+    time_limit: f64,
+    record: bool,
+) -> PyResult<SwitchOut<'py>> {
+    let model = Model { dt, delay, omega_max, v_min, v_max, accel_max };
+    model.check().map_err(value_error)?;
+    let g = Guidance { leader_speed, heading_gain, speed_gain, arrival_radius, time_limit };
+    let (a, b) = (starts.as_slice()?, targets.as_slice()?);
+    let pairs: Vec<([f64; 2], [f64; 2])> = a.chunks(2).zip(b.chunks(2)).map(|(p, q)| ([p[0], p[1]], [q[0], q[1]])).collect();
+    let runs: Vec<kinematics::Switch> = py.detach(|| {
+        pairs.par_iter().map(|(p, q)| kinematics::simulate_switch(&model, &g, *p, *q, record)).collect()
+    });
+    let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
+    let times: Vec<f64> = runs.iter().map(|r| r.arrival.unwrap_or(f64::INFINITY)).collect();
+    let mut series = Vec::new();
+    for r in &runs {
+        let flat: Vec<f64> = r.samples.iter().flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega]).collect();
+        let arr = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(value_error)?;
+        series.push(arr.into_pyarray(py));
+    }
+    Ok((arrived.into_pyarray(py), times.into_pyarray(py), series))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
@@ -629,6 +674,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(standby_formation, m)?)?;
     m.add_function(wrap_pyfunction!(formation_time, m)?)?;
     m.add_function(wrap_pyfunction!(integrate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_switch_batch, m)?)?;
     let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
     let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
     m.add("STATUS_MESSAGES", messages)?;
