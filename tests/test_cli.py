@@ -140,3 +140,33 @@ def test_standby_from_the_file_and_bad_choices(tmp_path):
     assert doc["standby"] == "time"
     assert "--table shows one standby choice" in one_error_line(run("run", EXAMPLE4, "--table", "--standby", "all"))
     assert "invalid choice" in one_error_line(run("run", EXAMPLE4, "--standby", "fastest"))
+
+
+def test_simulate_prints_ideal_and_simulated_times(tmp_path):
+    png = tmp_path / "paths.png"
+    proc = run("simulate", EXAMPLE4, "--scenario", "1,1,3,2,1", "--delay", "0.2", "--plot", str(png))
+    assert proc.returncode == 0, proc.stderr
+    assert "179.21" in proc.stdout and "246.08" in proc.stdout  # ideal t_p of Tables 3.2/3.3
+    assert "(idle time)" in proc.stdout and "Delta sim" in proc.stdout
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_run_plot(tmp_path):
+    png = tmp_path / "run.png"
+    assert run("run", EXAMPLE4, "--plot", str(png)).returncode == 0
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    ("args", "text"),
+    [
+        (["simulate", EXAMPLE4], "the following arguments are required: --scenario"),
+        (["simulate", EXAMPLE4, "--scenario", "1,x"], "--scenario: expected formation numbers"),
+        (["simulate", EXAMPLE4, "--scenario", "1"], "--scenario: expected a start and at least one command"),
+        (["simulate", EXAMPLE4, "--scenario", "1,4"], "sequence[0]: formation 4 does not exist"),
+        (["simulate", EXAMPLE4, "--scenario", "1,2", "--dt", "0"], "dt: must be finite and > 0"),
+        (["run", EXAMPLE4, "--plot", "x.png", "--standby", "all"], "--plot shows one standby choice"),
+    ],
+)
+def test_bad_simulate_input(args, text):
+    assert text in one_error_line(run(*args))

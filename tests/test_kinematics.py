@@ -99,3 +99,87 @@ def test_bad_input(kwargs, exc, text):
         sdfast.integrate([0.0, 0.0], np.zeros(5), dt=0.1, speed=10.0)
     with pytest.raises(ValueError, match="u: contains NaN"):
         sdfast.integrate([0.0, 0.0, 0.0], [np.nan], dt=0.1, speed=10.0)
+
+
+# ---------------------------------------------------------------- closed loop
+
+
+switches = st.tuples(
+    st.tuples(st.floats(-1000, 1000), st.floats(-1000, 1000)),
+    st.tuples(st.floats(-1000, 1000), st.floats(-1000, 1000)),
+).filter(lambda ab: np.hypot(ab[0][0] - ab[1][0], ab[0][1] - ab[1][1]) > 50)
+
+
+@given(switches, st.floats(0.2, 2.0), st.floats(0.0, 0.5), st.floats(1.0, 10.0))
+def test_no_simulated_switch_beats_the_straight_line(ab, omega_max, delay, radius):
+    (a, b), vl, vm = ab, 5.0, 20.0
+    r = sdfast.simulate_switch(a, b, leader_speed=vl, max_speed=vm, omega_max=omega_max, delay=delay,
+                               dt=0.05, arrival_radius=radius, accel_max=4.0)
+    ideal = float(sdfast.move_time(np.subtract(b, a), leader_speed=vl, max_speed=vm))
+    assert r["ideal_time"] == pytest.approx(ideal)
+    if r["arrived"]:
+        # tau is (1 / (V_max - V_l))-Lipschitz: the arrival ball saves at most radius / (V_max - V_l).
+        assert r["arrival_time"] >= ideal - radius / (vm - vl) - 1e-9
+        assert np.hypot(*(r["leader"][-1] - np.asarray(b))) <= radius + vm * 0.05
+    else:
+        assert r["arrival_time"] == np.inf
+
+
+@given(switches)
+def test_agile_undelayed_switches_approach_the_straight_line(ab):
+    a, b = ab
+    r = sdfast.simulate_switch(a, b, leader_speed=5.0, max_speed=20.0, omega_max=100.0, dt=0.005,
+                               arrival_radius=0.5, heading_gain=100.0, speed_gain=100.0)
+    ideal = float(sdfast.move_time(np.subtract(b, a), leader_speed=5.0, max_speed=20.0))
+    assert r["arrived"]
+    assert r["arrival_time"] == pytest.approx(ideal, rel=0.01, abs=0.1)
+
+
+def test_switch_series_and_batches():
+    r = sdfast.simulate_switch([0, 1000], [1000, 0], leader_speed=5.0, max_speed=20.0, omega_max=0.5)
+    n = len(r["t"])
+    assert r["earth"].shape == (n, 2) and r["leader"].shape == (n, 2) and r["speed"].shape == (n,)
+    np.testing.assert_allclose(r["leader"][:, 0], r["earth"][:, 0] - 5.0 * r["t"])
+    assert np.all(np.abs(r["turn_rate"]) <= 0.5 + 1e-12) and np.all(r["speed"] <= 20.0 + 1e-9)
+    batch = sdfast.simulate_switch([[0, 1000], [1000, 1000]], [[1000, 0], [0, 1000]], leader_speed=5.0,
+                                   max_speed=20.0, omega_max=0.5)
+    assert batch["arrival_time"][0] == r["arrival_time"] and batch["arrived"].all()
+
+
+def test_unreachable_within_the_time_limit_is_reported():
+    r = sdfast.simulate_switch([0, 0], [3000, 0], leader_speed=5.0, max_speed=20.0, omega_max=0.5, time_limit=20.0)
+    assert not r["arrived"] and r["arrival_time"] == np.inf
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "text"),
+    [
+        ({"arrival_radius": 0.0}, "arrival_radius: must be > 0"),
+        ({"time_limit": -1.0}, "time_limit: must be > 0"),
+        ({"dt": 0.0}, "dt: must be finite and > 0"),
+        ({"delay": -1.0}, "delay"),
+        ({"omega_max": -1.0}, "omega_max"),
+    ],
+)
+def test_bad_switch_input(kwargs, text):
+    args = {"leader_speed": 5.0, "max_speed": 20.0, "omega_max": 0.5, **kwargs}
+    with pytest.raises(ValueError, match=text):
+        sdfast.simulate_switch([0.0, 0.0], [100.0, 0.0], **args)
+    with pytest.raises(ValueError, match="start, target: expected shape"):
+        sdfast.simulate_switch([0.0, 0.0, 0.0], [100.0, 0.0], leader_speed=5.0, max_speed=20.0, omega_max=0.5)
+
+
+def test_scenario_simulation_of_both_approaches():
+    from importlib import resources
+
+    with resources.as_file(resources.files("sdfast").joinpath("data", "example4.toml")) as p:
+        m = sdfast.load_mission(p)
+    reports = sdfast.simulate_scenario(m, 1, [1, 3, 2, 1], omega_max=0.5)
+    assert len(reports) == 2 * 4 * 3  # UAVs x commands x (A1, return to SD, A2)
+    for uav, tp_ideal in (("UAV 2", 179.21), ("UAV 3", 246.08)):
+        mine = [r for r in reports if r.uav == uav]
+        tp = sum(r.ideal for r in mine if r.approach == 1)
+        assert tp == pytest.approx(tp_ideal, abs=0.01)  # Tables 3.2 and 3.3
+        for r in mine:
+            assert r.arrived and r.simulated >= r.ideal - 5.0 / 15.0 - 1e-9
+        assert sum(not r.counts for r in mine) == 4  # the idle-time returns are not counted

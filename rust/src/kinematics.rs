@@ -323,15 +323,33 @@ fn wrap_angle(a: f64) -> f64 {
 
 /// Fly from leader-frame slot `start` to slot `target` (2-D), starting in formation: heading 0
 /// at the leader's speed, no turn commands before t = 0. Records every step when `record`.
-pub fn simulate_switch(model: &Model, g: &Guidance, start: [f64; 2], target: [f64; 2], record: bool) -> Switch {
+pub fn simulate_switch(
+    model: &Model,
+    g: &Guidance,
+    start: [f64; 2],
+    target: [f64; 2],
+    record: bool,
+) -> Switch {
     let (whole, frac) = model.delay_split();
     let mut past = std::collections::VecDeque::from(vec![0.0; whole + 1]);
-    let mut s = State::new(start[0], start[1], 0.0, g.leader_speed.clamp(model.v_min, model.v_max));
+    let mut s = State::new(
+        start[0],
+        start[1],
+        0.0,
+        g.leader_speed.clamp(model.v_min, model.v_max),
+    );
     let steps = (g.time_limit / model.dt).ceil() as usize;
     let mut samples = Vec::new();
     let mut omega = 0.0;
     if record {
-        samples.push(Sample { t: 0.0, x: s.x, y: s.y, psi: s.psi, v: s.v, omega });
+        samples.push(Sample {
+            t: 0.0,
+            x: s.x,
+            y: s.y,
+            psi: s.psi,
+            v: s.v,
+            omega,
+        });
     }
     for k in 0..steps {
         let t = k as f64 * model.dt;
@@ -339,7 +357,10 @@ pub fn simulate_switch(model: &Model, g: &Guidance, start: [f64; 2], target: [f6
         let (ex, ey) = (tx - s.x, ty - s.y);
         let dist = ex.hypot(ey);
         if dist <= g.arrival_radius {
-            return Switch { arrival: Some(t), samples };
+            return Switch {
+                arrival: Some(t),
+                samples,
+            };
         }
         let vc = (g.leader_speed + g.speed_gain * dist).clamp(model.v_min, model.v_max);
         // Pursuit in the leader frame: head where the Earth velocity s u + V_l e_x points, s the
@@ -367,7 +388,14 @@ pub fn simulate_switch(model: &Model, g: &Guidance, start: [f64; 2], target: [f6
         omega = late;
         past.pop_front();
         if record {
-            samples.push(Sample { t: t + model.dt, x: s.x, y: s.y, psi: s.psi, v: s.v, omega });
+            samples.push(Sample {
+                t: t + model.dt,
+                x: s.x,
+                y: s.y,
+                psi: s.psi,
+                v: s.v,
+                omega,
+            });
         }
     }
     let t_end = steps as f64 * model.dt;

@@ -616,7 +616,11 @@ fn integrate_batch<'py>(
     Ok(arr.into_pyarray(py))
 }
 
-type SwitchOut<'py> = (Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<f64>>, Vec<Bound<'py, PyArray2<f64>>>);
+type SwitchOut<'py> = (
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<f64>>,
+    Vec<Bound<'py, PyArray2<f64>>>,
+);
 
 /// Simulated switches between leader-frame slots: starts and targets (B, 2). Returns arrived
 /// (B,), arrival times (B,; inf when the time limit came first) and, with `record`, one
@@ -641,19 +645,46 @@ fn simulate_switch_batch<'py>(
     time_limit: f64,
     record: bool,
 ) -> PyResult<SwitchOut<'py>> {
-    let model = Model { dt, delay, omega_max, v_min, v_max, accel_max };
+    let model = Model {
+        dt,
+        delay,
+        omega_max,
+        v_min,
+        v_max,
+        accel_max,
+    };
     model.check().map_err(value_error)?;
-    let g = Guidance { leader_speed, heading_gain, speed_gain, arrival_radius, time_limit };
+    let g = Guidance {
+        leader_speed,
+        heading_gain,
+        speed_gain,
+        arrival_radius,
+        time_limit,
+    };
     let (a, b) = (starts.as_slice()?, targets.as_slice()?);
-    let pairs: Vec<([f64; 2], [f64; 2])> = a.chunks(2).zip(b.chunks(2)).map(|(p, q)| ([p[0], p[1]], [q[0], q[1]])).collect();
+    let pairs: Vec<([f64; 2], [f64; 2])> = a
+        .chunks(2)
+        .zip(b.chunks(2))
+        .map(|(p, q)| ([p[0], p[1]], [q[0], q[1]]))
+        .collect();
     let runs: Vec<kinematics::Switch> = py.detach(|| {
-        pairs.par_iter().map(|(p, q)| kinematics::simulate_switch(&model, &g, *p, *q, record)).collect()
+        pairs
+            .par_iter()
+            .map(|(p, q)| kinematics::simulate_switch(&model, &g, *p, *q, record))
+            .collect()
     });
     let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
-    let times: Vec<f64> = runs.iter().map(|r| r.arrival.unwrap_or(f64::INFINITY)).collect();
+    let times: Vec<f64> = runs
+        .iter()
+        .map(|r| r.arrival.unwrap_or(f64::INFINITY))
+        .collect();
     let mut series = Vec::new();
     for r in &runs {
-        let flat: Vec<f64> = r.samples.iter().flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega]).collect();
+        let flat: Vec<f64> = r
+            .samples
+            .iter()
+            .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
+            .collect();
         let arr = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(value_error)?;
         series.push(arr.into_pyarray(py));
     }
