@@ -10,24 +10,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 
 import sdfast
+from timing import median_time
 
 DT, V = 0.01, 20.0
 
 
-def median_time(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def numpy_arcs(u: np.ndarray) -> np.ndarray:

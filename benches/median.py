@@ -15,8 +15,6 @@ import argparse
 import json
 import os
 import platform
-import statistics
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -24,15 +22,9 @@ import numpy as np
 
 import sdfast
 from sdfast import reference
+from timing import median_time
 
 
-def median_time(fn: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def per_call(fn: Callable[[], object], calls: int, repeat: int) -> float:

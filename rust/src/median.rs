@@ -169,6 +169,31 @@ pub enum Weights<'a> {
     PerSet(&'a [f64]),
 }
 
+impl<'a> Weights<'a> {
+    /// From the bindings' buffer: None, one row shared by every set, or one row per set.
+    pub fn from_rows(rows: Option<&'a [f64]>, shared: bool) -> Self {
+        match rows {
+            None => Weights::Equal,
+            Some(w) if shared => Weights::Shared(w),
+            Some(w) => Weights::PerSet(w),
+        }
+    }
+
+    /// The weights of set `i` of `m` points (None: equal).
+    pub fn of(&self, i: usize, m: usize) -> Option<&'a [f64]> {
+        match *self {
+            Weights::Equal => None,
+            Weights::Shared(w) => Some(w),
+            Weights::PerSet(w) => Some(&w[i * m..(i + 1) * m]),
+        }
+    }
+
+    /// The weights of set `i` as numbers (ones when equal).
+    pub fn values(&self, i: usize, m: usize) -> Vec<f64> {
+        self.of(i, m).map_or_else(|| vec![1.0; m], <[f64]>::to_vec)
+    }
+}
+
 type Vector<D> = OVector<f64, D>;
 
 /// Per-thread scratch space: the current set, centred on its weighted centroid, with normalized weights.
@@ -917,17 +942,12 @@ where
     let d = dim.value();
     let n_sets = x.len() / d;
     let single = n_sets == 1;
-    let weights_of = |i: usize| match weights {
-        Weights::Equal => None,
-        Weights::Shared(w) => Some(w),
-        Weights::PerSet(w) => Some(&w[i * m..(i + 1) * m]),
-    };
     let run = |work: &mut Work<D>, (i, (xi, si)): (usize, (&mut [f64], &mut [f64]))| {
         let set = if single { None } else { Some(i) };
         solve_one(
             work,
             &points[i * m * d..(i + 1) * m * d],
-            weights_of(i),
+            weights.of(i, m),
             linear,
             set,
             opts,

@@ -83,11 +83,8 @@ fn geometric_median_batch<'py>(
     let mut start = 0;
     while start < n_sets.max(1) {
         let end = (start + CHUNK_SETS).min(n_sets);
-        let w = match wbuf {
-            None => Weights::Equal,
-            Some(w) if shared => Weights::Shared(w),
-            Some(w) => Weights::PerSet(&w[start * m..end * m]),
-        };
+        let rows = wbuf.map(|w| if shared { w } else { &w[start * m..end * m] });
+        let w = Weights::from_rows(rows, shared);
         let (xs, ss) = (
             &mut x[start * d..end * d],
             &mut segment[start * 2 * d..end * 2 * d],
@@ -458,11 +455,7 @@ fn standby_time_batch<'py>(
     let shared = weights
         .as_ref()
         .is_some_and(|w| w.shape()[0] == 1 && n_sets != 1);
-    let w = match wbuf {
-        None => Weights::Equal,
-        Some(w) if shared => Weights::Shared(w),
-        Some(w) => Weights::PerSet(w),
-    };
+    let w = Weights::from_rows(wbuf, shared);
     let constant = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
     let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(value_error)?;
     let opts = Options {
@@ -480,19 +473,12 @@ fn standby_time_batch<'py>(
         })?
         .map_err(to_py_err)?;
     if acceleration.is_some() {
-        let weights_of = |i: usize| -> Vec<f64> {
-            match w {
-                Weights::Equal => vec![1.0; m],
-                Weights::Shared(v) => v.to_vec(),
-                Weights::PerSet(v) => v[i * m..(i + 1) * m].to_vec(),
-            }
-        };
         py.detach(|| {
             for (i, sol) in sols.iter_mut().enumerate() {
                 let xi = &mut x[i * d..(i + 1) * d];
                 let (best, time) = standby::accel_standby(
                     &pts[i * m * d..(i + 1) * m * d],
-                    &weights_of(i),
+                    &w.values(i, m),
                     d,
                     &speeds,
                     xi,

@@ -69,11 +69,7 @@ pub fn time_standby_batch(
             let v = sol.vertex as usize;
             x[i * d..(i + 1) * d].copy_from_slice(&pts[v * d..(v + 1) * d]);
         }
-        let q: Vec<f64> = match weights {
-            Weights::Equal => vec![1.0; m],
-            Weights::Shared(w) => w.to_vec(),
-            Weights::PerSet(w) => w[i * m..(i + 1) * m].to_vec(),
-        };
+        let q = weights.values(i, m);
         let total: f64 = q.iter().sum();
         sol.fun = expected_time(pts, &q, &x[i * d..(i + 1) * d], speeds);
         sol.gap /= k * total;
