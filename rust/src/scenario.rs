@@ -179,9 +179,8 @@ impl Costs {
     pub fn t0(&self, p: &Problem) -> Vec<f64> {
         let mut t0 = vec![0.0; self.k];
         for (b, &n) in p.counts.iter().enumerate() {
-            for s in 0..self.k {
-                t0[s] += n as f64 * self.standby[b * self.k + s];
-            }
+            let row = &self.standby[b * self.k..(b + 1) * self.k];
+            t0.iter_mut().zip(row).for_each(|(t, c)| *t += n as f64 * c);
         }
         t0
     }
@@ -526,8 +525,9 @@ impl<S: Sink> Dfs<'_, S> {
         let mut v = head;
         while v != NIL {
             let step = self.c.tr(last, v);
-            for s in 0..k {
-                self.acc[(depth + 1) * k + s] = self.acc[depth * k + s] + step[s];
+            let (done, next) = self.acc.split_at_mut((depth + 1) * k);
+            for ((n, d), c) in next[..k].iter_mut().zip(&done[depth * k..]).zip(step) {
+                *n = d + c;
             }
             self.seq[depth] = v;
             self.left[v as usize] -= 1;
