@@ -1,9 +1,12 @@
 //! Criterion benches of the geometric-median kernel: the batch of the performance target
-//! (10^5 weighted sets of 8 points in 3-D) and single small sets.
+//! (10^5 weighted sets of 8 points in 3-D), single small sets, and the time-optimal standby
+//! point on the same batch.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{geometric_median, geometric_median_batch, Options, Weights};
+use sdfast::motion::Speeds;
+use sdfast::standby::time_standby_batch;
 
 fn random(n: usize, seed: u64) -> Vec<f64> {
     let mut rng = StdRng::seed_from_u64(seed);
@@ -55,5 +58,37 @@ fn single(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, batch, single);
+/// The time-optimal standby point (SPEC 5) on the same batch.
+fn standby(c: &mut Criterion) {
+    let (sets, m, d) = (100_000, 8, 3);
+    let points = random(sets * m * d, 1);
+    let weights = random(sets * m, 2);
+    let speeds = Speeds::new(5.0, 20.0, None).unwrap();
+    let opts = Options::default();
+    let mut group = c.benchmark_group("standby_time");
+    group.throughput(Throughput::Elements(sets as u64));
+    group.sample_size(10);
+    group.bench_function("1e5x8x3_parallel", |b| {
+        b.iter_batched_ref(
+            || vec![0.0; sets * d],
+            |x| {
+                time_standby_batch(
+                    &points,
+                    Weights::PerSet(&weights),
+                    m,
+                    d,
+                    &speeds,
+                    &opts,
+                    x,
+                    true,
+                )
+                .unwrap()
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, batch, single, standby);
 criterion_main!(benches);
