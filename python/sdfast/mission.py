@@ -291,14 +291,15 @@ class Mission:
         """(N, M, M): ``C[i, a, b]``, seconds for UAV i to switch from formation a+1 to b+1."""
         return self._times(self.slots[:, None, :, :] - self.slots[:, :, None, :])
 
-    def standby_costs(self) -> np.ndarray:
-        """(N, M): seconds for each UAV to fly from its SD point to each of its slots."""
-        return self._times(self.slots - self.standby_points()[:, None, :])
+    def standby_costs(self, standby: np.ndarray | None = None) -> np.ndarray:
+        """(N, M): seconds for each UAV to fly from its SD point (or `standby`, (N, D)) to each slot."""
+        sd = self.standby_points() if standby is None else standby
+        return self._times(self.slots - sd[:, None, :])
 
-    def costs(self) -> tuple[np.ndarray, np.ndarray]:
+    def costs(self, standby: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Cost sets for the scenario engine: every UAV, then the formation (the max over UAVs),
         shapes (N + 1, M, M) and (N + 1, M)."""
-        c, c0 = self.transition_costs(), self.standby_costs()
+        c, c0 = self.transition_costs(), self.standby_costs(standby)
         return np.concatenate([c, c.max(axis=0)[None]]), np.concatenate([c0, c0.max(axis=0)[None]])
 
     def evaluate(
@@ -313,7 +314,8 @@ class Mission:
     ) -> MissionResult:
         """Approach 1 against Approach 2 over every scenario (or ``sample`` of them), per UAV
         and for the formation; see :func:`sdfast.evaluate_scenarios` for the options."""
-        c, c0 = self.costs()
+        sd = self.standby_points()  # once: the formation choice is an optimization
+        c, c0 = self.costs(sd)
         stats = evaluate_scenarios(
             c,
             c0,
@@ -327,7 +329,6 @@ class Mission:
             progress=progress,
         )
         assert isinstance(stats, list)
-        sd = self.standby_points()
         uavs = [UavResult(name, sd[i], stats[i]) for i, name in enumerate(self.names)]
         return MissionResult(self.scenario_count, uavs, stats[-1], sampled=sample is not None, standby=self.standby)
 
