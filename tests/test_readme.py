@@ -1,0 +1,20 @@
+"""The README's first example runs as written, and its commands are the CI's."""
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_first_example_runs():
+    text = (ROOT / "README.md").read_text()
+    code = re.findall(r"```python\n(.*?)```", text, re.S)[0]
+    scope: dict[str, object] = {}
+    exec(compile(code, "README.md", "exec"), scope)  # noqa: S102
+    assert scope["res"].vertex == 0 and scope["batch"].success.all()
+
+
+def test_ci_runs_the_readme_test_command():
+    text = (ROOT / "README.md").read_text()
+    command = 'pip install ".[test]" && python -m pytest && cargo test'
+    assert command in text and command in (ROOT / ".ci" / "run").read_text()
