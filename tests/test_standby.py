@@ -104,6 +104,18 @@ def test_fast_leader_converges_to_the_rounding_limit():
     assert t.time <= ref.expected_time(pts, w, x_ref, 8.708984375, 9.708984375) * (1 + 1e-12)
 
 
+def test_rounding_of_cancelling_terms_does_not_stall_the_iteration():
+    # Found by hypothesis: the linear term cancels most of f, so f's rounding is relative to
+    # its terms, not to f; the last Newton step must not be mistaken for a stall.
+    pts = np.array([[281.87799205117614, -660.2921203887134, 279.2898605970392],
+                    [-1045.149985532729, -368.31884712753725, 184.58066364488153],
+                    [210.5146689134727, 139.76470782173737, -390.1465294686485],
+                    [-37.06710266995763, 882.786121940569, -215.44641626456038]])  # fmt: skip
+    w = np.array([0.7101129356977891, 0.4028175560518533, 0.815926825477833, 0.6999678820780507])
+    t = sdfast.standby_point(pts, w, leader_speed=13.643175416609717, max_speed=15.643185416609716, objective="time")
+    assert t.success and t.status == 0 and t.gap <= 1e-12 * t.time
+
+
 def test_time_vertex_test_uses_the_pull_of_the_leader():
     # Two slots on the x axis with equal weights: distance ties along the segment, but time
     # prefers the slot ahead (flying back is fast): the vertex test moves by beta e_x.

@@ -692,7 +692,8 @@ where
                 let en = self.evaluate(&xn);
                 (xn, en, g.dot(&dx))
             });
-            let slack = 4.0 * f64::EPSILON * f;
+            // Rounding in f: relative to its terms, not to f (a linear term can cancel them).
+            let slack = 8.0 * f64::EPSILON * (self.distance_part(f, &x) + self.lin.dot(&x).abs());
             let (x_new, next) = match newton {
                 // Newton with an Armijo-type sufficient decrease is kept without a Weiszfeld step.
                 Some((xn, en, decrement)) if en.f <= f - 0.25 * decrement + slack => (xn, en),
@@ -711,7 +712,7 @@ where
             // certificate) still improves: accept level steps, but not a run of them.
             if !(next.f < f) {
                 flat += 1;
-                if flat > 2 || next.f > f * (1.0 + 4.0 * f64::EPSILON) {
+                if flat > 2 || next.f > f + slack {
                     // Stuck at rounding: a success if the certificate is what float64 allows, which
                     // (with a linear term near 1, or an optimum near a data point) can be ~1e-9.
                     let limit = noise.max(ROUNDING_RTOL * self.distance_part(cur.f, &x));
