@@ -170,3 +170,22 @@ def test_run_plot(tmp_path):
 )
 def test_bad_simulate_input(args, text):
     assert text in one_error_line(run(*args))
+
+
+def test_ctrl_c_stops_a_long_run(tmp_path):
+    import signal
+    import time
+
+    slots = ", ".join(f"[{x}, {y}]" for x, y in [(0, 100), (100, 100), (100, 0), (0, -100), (-100, 0), (50, 50), (-50, 80)])
+    (tmp_path / "big.toml").write_text(
+        "leader_speed = 5.0\nmax_speed = 20.0\ncommands = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7]\n"
+        f"[[uav]]\nslots = [{slots}]\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-m", "sdfast", "run", "big.toml"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)  # past start-up (about 0.3 s), inside the 681-million-scenario run (about 4 s)
+    start = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
+    assert time.perf_counter() - start < 2.0 and "Delta_avgT" not in out
