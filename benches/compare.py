@@ -23,6 +23,7 @@ import numpy as np
 import sdfast
 from integrator import DT, V, numpy_arcs, solve_ivp_flight
 from median import cpu_model
+from scenario import more_itertools_total
 from sdfast import reference
 from timing import median_time
 
@@ -136,20 +137,8 @@ def scenario_rows(repeat: int, skipped: list[str]) -> list[Row]:
     add("scenarios: H9, 7 starts", "sdfast.reference (NumPy brute force)", n,
         median_time(lambda: reference.scenario_times(c, c0, small, list(range(1, 8))), 1))
     try:
-        from more_itertools import distinct_permutations
-
-        def loop() -> float:
-            total = 0.0
-            for s in range(7):
-                for perm in distinct_permutations(x - 1 for x in small):
-                    prev, tp = s, 0.0
-                    for x in perm:
-                        tp += c[prev, x]
-                        prev = x
-                    total += tp
-            return total
-
-        add("scenarios: H9, 7 starts", "more_itertools.distinct_permutations loop", n, median_time(loop, 1))
+        t = median_time(lambda: more_itertools_total(c, small), 1)
+        add("scenarios: H9, 7 starts", "more_itertools.distinct_permutations loop", n, t)
     except ImportError:
         skipped.append("more-itertools")
     return rows

@@ -23,6 +23,22 @@ from timing import median_time
 
 
 
+def more_itertools_total(c: np.ndarray, commands: list[int]) -> float:
+    """The alternative a user would write: a Python loop over distinct permutations, every
+    start, summing Approach 1's times (formations numbered from 1)."""
+    from more_itertools import distinct_permutations
+
+    total = 0.0
+    for s in range(len(c)):
+        for perm in distinct_permutations(x - 1 for x in commands):
+            prev, tp = s, 0.0
+            for x in perm:
+                tp += c[prev, x]
+                prev = x
+            total += tp
+    return total
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
@@ -51,20 +67,7 @@ def main() -> None:
         median_time(lambda: reference.scenario_times(c, c0, small, list(range(1, 8))), 1),
     )
     try:
-        from more_itertools import distinct_permutations
-
-        def loop() -> float:
-            total = 0.0
-            for s in range(7):
-                for perm in distinct_permutations(x - 1 for x in small):
-                    prev, tp = s, 0.0
-                    for x in perm:
-                        tp += c[prev, x]
-                        prev = x
-                    total += tp
-            return total
-
-        row("H9, 7 starts", "more_itertools loop", n, median_time(loop, 1))
+        row("H9, 7 starts", "more_itertools loop", n, median_time(lambda: more_itertools_total(c, small), 1))
     except ImportError:
         pass
     base = {r["case"]: r["per_second"] for r in rows if r["tool"] == "sdfast"}

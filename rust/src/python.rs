@@ -20,6 +20,15 @@ use rayon::prelude::*;
 /// Sets per chunk between checks for Ctrl-C.
 const CHUNK_SETS: usize = 1 << 16;
 
+/// One field of every solution, as a numpy array.
+fn column<'py, T: numpy::Element>(
+    py: Python<'py>,
+    sols: &[Solution],
+    f: impl Fn(&Solution) -> T,
+) -> Bound<'py, PyArray1<T>> {
+    sols.iter().map(f).collect::<Vec<_>>().into_pyarray(py)
+}
+
 fn to_py_err(e: MedianError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -130,30 +139,12 @@ fn geometric_median_batch<'py>(
     Ok((
         x.into_pyarray(py),
         segment.into_pyarray(py),
-        sols.iter()
-            .map(|s| s.fun)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.gap)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.nit as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.vertex)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.unique)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.status as u8)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, &sols, |s| s.fun),
+        column(py, &sols, |s| s.gap),
+        column(py, &sols, |s| s.nit as i64),
+        column(py, &sols, |s| s.vertex),
+        column(py, &sols, |s| s.unique),
+        column(py, &sols, |s| s.status as u8),
     ))
 }
 
@@ -492,26 +483,11 @@ fn standby_time_batch<'py>(
     }
     Ok((
         x.into_pyarray(py),
-        sols.iter()
-            .map(|s| s.fun)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.gap)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.nit as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.vertex)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-        sols.iter()
-            .map(|s| s.status as u8)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, &sols, |s| s.fun),
+        column(py, &sols, |s| s.gap),
+        column(py, &sols, |s| s.nit as i64),
+        column(py, &sols, |s| s.vertex),
+        column(py, &sols, |s| s.status as u8),
     ))
 }
 
