@@ -247,6 +247,55 @@ def test_engine_matches_the_brute_force(problem):
         assert sdfast.mean_tp(c[k], commands, starts) == pytest.approx(tp.mean(), rel=1e-12, abs=1e-12)
 
 
+@given(cost_problems(), st.data())
+def test_engine_with_approach_2_transition_costs_matches_the_brute_force(problem, data):
+    c, _, commands, starts = problem
+    k, m, _ = c.shape
+    c0 = np.asarray(data.draw(hnp.arrays(np.int64, (k, m, m), elements=st.integers(0, 4))), dtype=float) * 10.0
+    s = list(range(1, m + 1)) if starts is None else starts
+    stats = sdfast.evaluate_scenarios(c, c0, commands, starts, bins=8, hist_range=(-2.0, 1.0))
+    table = sdfast.scenario_table(c, c0, commands, starts)
+    for j, st_ in enumerate(stats):
+        tp, t0 = ref.scenario_times(c[j], c0[j], commands, s)
+        np.testing.assert_allclose(table["tp"][:, j], tp)
+        np.testing.assert_allclose(table["t0"][:, j], t0)
+        regular = tp > 0
+        delta = (tp[regular] - t0[regular]) / tp[regular]
+        np.testing.assert_allclose(table["delta"][regular, j], delta)
+        assert st_.scenarios == len(tp) and st_.pathological == int(np.sum(~regular))
+        assert st_.t0 == pytest.approx(t0.mean()) and (st_.t0_min, st_.t0_max) == (t0.min(), t0.max())
+        assert st_.tp_mean == pytest.approx(tp.mean()) and st_.tp_min == tp.min() and st_.tp_max == tp.max()
+        assert st_.faster_share == pytest.approx(np.mean(t0 < tp))
+        if regular.any():
+            assert st_.delta_avg == pytest.approx(delta.mean(), abs=1e-12)
+            assert st_.delta_min == pytest.approx(delta.min()) and st_.delta_max == pytest.approx(delta.max())
+            counts, _ = np.histogram(delta, bins=st_.bin_edges)
+            assert st_.histogram[0] == np.sum(delta < -2.0) and st_.histogram[-1] == np.sum(delta > 1.0)
+            assert st_.histogram.sum() == regular.sum()
+            on_edge = np.sum(np.min(np.abs(delta[:, None] - st_.bin_edges[None, :]), axis=1) < 1e-9)
+            assert np.abs(st_.histogram[1:-1] - counts).sum() <= 2 * on_edge
+        else:
+            assert st_.delta_avg is None
+    # A matrix whose rows repeat the standby vector is the vector case.
+    vec = c0[:, 0, :]
+    same = sdfast.evaluate_scenarios(c, np.repeat(vec[:, None, :], m, axis=1), commands, starts)
+    for a, b in zip(same, sdfast.evaluate_scenarios(c, vec, commands, starts)):
+        assert a.t0 == pytest.approx(b.t0) and a.scenarios == b.scenarios
+        if b.delta_avg is not None:
+            assert a.delta_avg == pytest.approx(b.delta_avg, abs=1e-12)
+
+
+def test_monte_carlo_with_approach_2_transition_costs():
+    rng = np.random.default_rng(3)
+    c, c0 = rng.uniform(0, 10, (2, 4, 4)), rng.uniform(0, 10, (2, 4, 4))
+    commands = [1, 1, 2, 2, 3, 3, 4, 4, 1]
+    exact = sdfast.evaluate_scenarios(c, c0, commands)
+    mc = sdfast.evaluate_scenarios(c, c0, commands, sample=100_000, seed=1)
+    for a, b in zip(mc, exact):
+        assert not a.exact and abs(a.delta_avg - b.delta_avg) < 5 * a.delta_avg_se
+        assert abs(a.tp_mean - b.tp_mean) < 5 * a.tp_mean_se
+
+
 def test_exact_mean_without_enumeration_and_monte_carlo_error_bars():
     mission = example("example4.toml")
     exact = mission.evaluate()

@@ -177,17 +177,24 @@ def scenarios(commands: list[int], starts: list[int]) -> list[tuple[int, tuple[i
     return [(s, p) for s in sorted(set(starts)) for p in perms]
 
 
-def scenario_times(c: np.ndarray, c0: np.ndarray, commands: list[int], starts: list[int]) -> tuple[np.ndarray, float]:
-    """Approach 1's ``t_p`` of every scenario (in order) and Approach 2's ``t_0`` for one cost set."""
-    tps = []
+def scenario_times(
+    c: np.ndarray, c0: np.ndarray, commands: list[int], starts: list[int]
+) -> tuple[np.ndarray, float | np.ndarray]:
+    """Approach 1's ``t_p`` of every scenario (in order) and Approach 2's ``t_0`` for one cost
+    set: a float for a standby vector ``c0`` (M,), one per scenario for a matrix ``C0`` (M, M)."""
+    tps, t0s = [], []
     for s, seq in scenarios(commands, starts):
-        prev, tp = s, 0.0
+        prev, tp, t0 = s, 0.0, 0.0
         for x in seq:
             tp += c[prev - 1, x - 1]
+            if c0.ndim == 2:
+                t0 += c0[prev - 1, x - 1]
             prev = x
         tps.append(tp)
-    t0 = float(sum(c0[x - 1] for x in commands))
-    return np.array(tps), t0
+        t0s.append(t0)
+    if c0.ndim == 2:
+        return np.array(tps), np.array(t0s)
+    return np.array(tps), float(sum(c0[x - 1] for x in commands))
 
 
 def expected_time(points: np.ndarray, weights: np.ndarray, x: np.ndarray, leader_speed: float, max_speed: float,

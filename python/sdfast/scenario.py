@@ -4,6 +4,8 @@ A scenario is a start formation followed by one distinct permutation of the comm
 H. The functions here work on any transition-cost matrix ``C`` (``C[a, b]``: the time to
 switch from formation a to b) and standby-cost vector ``c0`` (``c0[b]``: the time from the
 standby point to formation b), or on K such pairs at once (one per UAV, plus the formation).
+Approach 2 may also have a transition matrix ``C0`` of its own (``C0[a, b]``: the time of
+command b after formation a; finite idle time, energy): ``t_0`` then varies by scenario.
 Formations are numbered from 1, as in the thesis and the mission file.
 """
 
@@ -76,7 +78,8 @@ class ScenarioStats:
     """Statistics of one cost set (a UAV, or the formation) over the scenarios.
 
     ``delta_*`` leave out the pathological scenarios (``t_p = 0``) and are None when every
-    scenario is pathological. ``exact`` is False for Monte Carlo estimates, which carry
+    scenario is pathological. ``t0`` is Approach 2's time (its mean when it varies by
+    scenario, between ``t0_min`` and ``t0_max``). ``exact`` is False for Monte Carlo estimates, which carry
     standard errors. ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
     count first and an overflow count last.
     """
@@ -96,6 +99,8 @@ class ScenarioStats:
     exact: bool = True
     tp_mean_se: float | None = None
     delta_avg_se: float | None = None
+    t0_min: float | None = None
+    t0_max: float | None = None
 
     def as_dict(self) -> dict[str, Any]:
         out = asdict(self)
@@ -130,6 +135,8 @@ def _stats(raw: dict[str, Any], edges: np.ndarray, exact: bool) -> ScenarioStats
         exact=exact,
         tp_mean_se=None if exact else _se(raw["tp_sq_sum"], raw["tp_sum"], n),
         delta_avg_se=None if exact else _se(raw["delta_sq_sum"], raw["delta_sum"], regular),
+        t0_min=float(raw["t0_min"]),
+        t0_max=float(raw["t0_max"]),
     )
 
 
@@ -137,12 +144,19 @@ def _costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.nd
     c = as_float_array(transition_costs, "transition_costs")
     c0 = as_float_array(standby_costs, "standby_costs")
     single = c.ndim == 2
+    # Approach 2 as a matrix: standby_costs has the dimensions of transition_costs.
+    matrix = c0.ndim == c.ndim
     if single:
-        c, c0 = c[None], c0[None] if c0.ndim == 1 else c0
+        c, c0 = c[None], c0[None]
     if c.ndim != 3 or c.shape[1] != c.shape[2] or c.shape[1] == 0 or c.shape[0] == 0:
         raise ValueError(f"transition_costs: expected shape (M, M) or (K, M, M), got {np.shape(transition_costs)}")
-    if c0.shape != c.shape[:2]:
-        raise ValueError(f"standby_costs: expected shape {c.shape[1:2] if single else c.shape[:2]}, got {np.shape(standby_costs)}")
+    want = c.shape if matrix else c.shape[:2]
+    if c0.shape != want:
+        shown = want[1:] if single else want
+        raise ValueError(
+            f"standby_costs: expected shape {shown} (a standby cost per formation) or the shape of "
+            f"transition_costs, got {np.shape(standby_costs)}"
+        )
     for name, arr in (("transition_costs", c), ("standby_costs", c0)):
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
             raise ValueError(f"{name}: every cost must be finite and >= 0")
@@ -174,8 +188,9 @@ def evaluate_scenarios(
     ----------
     transition_costs : array_like, shape (M, M) or (K, M, M)
         ``C[a, b]``, seconds to switch from formation a+1 to b+1 (Approach 1).
-    standby_costs : array_like, shape (M,) or (K, M)
-        ``c0[b]``, seconds from the standby point to formation b+1 (Approach 2).
+    standby_costs : array_like, shape (M,) or (K, M), or the shape of ``transition_costs``
+        ``c0[b]``, seconds from the standby point to formation b+1 (Approach 2); or
+        ``C0[a, b]``, Approach 2's seconds for command b+1 after formation a+1.
     commands : sequence of int
         The command multiset H (formations from 1).
     starts : sequence of int, optional
@@ -232,7 +247,8 @@ def scenario_table(
 ) -> dict[str, np.ndarray]:
     """One row per scenario, in order (start ascending, then the permutations of H in
     lexicographic order): ``start`` (N,), ``sequence`` (N, L), ``tp`` and ``delta`` (N,) or
-    (N, K), and ``t0`` (scalar or (K,)); formations numbered from 1."""
+    (N, K), and ``t0`` (scalar or (K,); per row, like ``tp``, when Approach 2 has transition
+    costs); formations numbered from 1."""
     c, c0, single = _costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
@@ -240,20 +256,23 @@ def scenario_table(
     if n > max_rows:
         raise ValueError(f"{n} scenarios exceed max_rows={max_rows}: use evaluate_scenarios for statistics")
     start, seq, tp = _core.scenario_rows(m, h, s, c, c0)
-    counts = np.bincount(h, minlength=m)
-    t0 = c0 @ counts
+    k = c.shape[0]
+    if c0.ndim == 3:
+        tp, t0 = tp[:, :k], tp[:, k:]
+    else:
+        t0 = c0 @ np.bincount(h, minlength=m)
     with np.errstate(divide="ignore", invalid="ignore"):
         delta = np.where(tp > 0, (tp - t0) / np.where(tp > 0, tp, 1.0), np.nan)
     out = {"start": start.astype(int) + 1, "sequence": seq.astype(int) + 1, "tp": tp, "delta": delta, "t0": t0}
     if single:
-        out.update(tp=tp[:, 0], delta=delta[:, 0], t0=t0[0])
+        out.update(tp=tp[:, 0], delta=delta[:, 0], t0=t0[:, 0] if t0.ndim == 2 else t0[0])
     return out
 
 
 def mean_tp(transition_costs: Any, commands: Sequence[int], starts: Sequence[int] | None = None) -> float | np.ndarray:
     """Exact mean of Approach 1's time over every scenario, without enumerating them (SPEC 3)."""
     c = as_float_array(transition_costs, "transition_costs")
-    c0 = np.zeros(c.shape[:-1]) if c.ndim >= 2 else c
+    c0 = np.zeros(c.shape[:-1]) if c.ndim >= 2 else np.zeros(0)
     c, c0, single = _costs(c, c0)
     h, s = _problem(commands, starts, c.shape[1])
     out = _core.scenario_mean_tp(c.shape[1], h, s, c, c0)

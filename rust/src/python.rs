@@ -10,7 +10,7 @@ use crate::standby;
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
-    PyUntypedArrayMethods,
+    PyReadonlyArrayDyn, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -245,17 +245,26 @@ fn problem_and_costs(
     commands: Vec<usize>,
     starts: Vec<usize>,
     trans: &PyReadonlyArray3<'_, f64>,
-    standby: &PyReadonlyArray2<'_, f64>,
+    standby: &PyReadonlyArrayDyn<'_, f64>,
 ) -> PyResult<(Problem, Costs)> {
     let problem = Problem::new(m, &commands, &starts).map_err(value_error)?;
     let k = trans.shape()[0];
-    let costs = Costs::new(k, m, trans.as_slice()?, standby.as_slice()?).map_err(value_error)?;
+    // (K, M) standby costs, or (K, M, M): Approach 2's own transition costs.
+    let costs = if standby.ndim() == 3 {
+        Costs::paired(k, m, trans.as_slice()?, standby.as_slice()?)
+    } else {
+        Costs::new(k, m, trans.as_slice()?, standby.as_slice()?)
+    };
+    let costs = costs.map_err(value_error)?;
     Ok((problem, costs))
 }
 
 fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("t0", s.t0)?;
+    d.set_item("t0", s.t0_mean())?;
+    d.set_item("t0_min", s.t0_min)?;
+    d.set_item("t0_max", s.t0_max)?;
+    d.set_item("varying", s.varying)?;
     d.set_item("count", s.count)?;
     d.set_item("pathological", s.pathological)?;
     d.set_item("tp_sum", s.tp_sum)?;
@@ -290,7 +299,7 @@ fn scenario_stats<'py>(
     commands: Vec<usize>,
     starts: Vec<usize>,
     trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArray2<'py, f64>,
+    standby: PyReadonlyArrayDyn<'py, f64>,
     hist_lo: f64,
     hist_hi: f64,
     bins: usize,
@@ -335,7 +344,7 @@ fn scenario_monte_carlo<'py>(
     commands: Vec<usize>,
     starts: Vec<usize>,
     trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArray2<'py, f64>,
+    standby: PyReadonlyArrayDyn<'py, f64>,
     samples: u64,
     seed: u64,
     hist_lo: f64,
@@ -383,10 +392,10 @@ fn scenario_rows<'py>(
     commands: Vec<usize>,
     starts: Vec<usize>,
     trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArray2<'py, f64>,
+    standby: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Rows<'py>> {
     let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
-    let (l, k) = (problem.len(), costs.k());
+    let (l, k) = (problem.len(), costs.width());
     let (s, seqs, tps) = py.detach(|| scenario::scenario_rows(&problem, &costs));
     let n = s.len();
     let seqs = Array2::from_shape_vec((n, l), seqs).map_err(value_error)?;
@@ -407,7 +416,7 @@ fn scenario_mean_tp<'py>(
     commands: Vec<usize>,
     starts: Vec<usize>,
     trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArray2<'py, f64>,
+    standby: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let (problem, costs) = problem_and_costs(m, commands, starts, &trans, &standby)?;
     Ok(costs.mean_tp(&problem).into_pyarray(py))

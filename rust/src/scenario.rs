@@ -122,14 +122,28 @@ fn gcd(mut a: u128, mut b: u128) -> u128 {
     a
 }
 
-/// K cost sets over M formations: `trans[(a * m + b) * k + s]` is set s's cost of switching
-/// a -> b, `standby[b * k + s]` its cost of flying to b from standby.
+/// K cost sets over M formations. Approach 1 always has a transition matrix; Approach 2 has a
+/// standby-cost vector (`c0[b]`: from the standby point to b, the long-idle case of SPEC 3) or,
+/// "paired", a transition matrix of its own (`C0[a][b]`: after formation a, to b; finite idle
+/// time, energy). Paired sets ride through the enumeration as K more columns: every scenario
+/// then carries its `t_p` and its `t_0`.
+/// Layout: `trans[(a * m + b) * width + s]` (s < K: Approach 1; s >= K: Approach 2 when
+/// paired), `standby[b * K + s]`.
 #[derive(Clone, Debug)]
 pub struct Costs {
-    k: usize,
+    sets: usize,
+    width: usize,
     m: usize,
     trans: Vec<f64>,
     standby: Vec<f64>,
+}
+
+fn check_costs(values: &[f64]) -> Result<(), ScenarioError> {
+    if values.iter().all(|c| c.is_finite() && *c >= 0.0) {
+        Ok(())
+    } else {
+        err("costs: every cost must be finite and >= 0".into())
+    }
 }
 
 impl Costs {
@@ -140,57 +154,96 @@ impl Costs {
                 "costs: expected {k} sets of ({m}, {m}) transition and ({m},) standby costs"
             ));
         }
-        if !trans
-            .iter()
-            .chain(standby)
-            .all(|c| c.is_finite() && *c >= 0.0)
-        {
-            return err("costs: every cost must be finite and >= 0".into());
-        }
-        let mut t = vec![0.0; k * m * m];
+        check_costs(trans)?;
+        check_costs(standby)?;
         let mut c0 = vec![0.0; k * m];
         for s in 0..k {
-            for ab in 0..m * m {
-                t[ab * k + s] = trans[s * m * m + ab];
-            }
             for b in 0..m {
                 c0[b * k + s] = standby[s * m + b];
             }
         }
         Ok(Costs {
-            k,
+            sets: k,
+            width: k,
             m,
-            trans: t,
+            trans: interleave(&[trans], k, m),
             standby: c0,
         })
     }
 
+    /// From `(K, M, M)` transition costs for each approach, row-major: Approach 2's cost of a
+    /// command depends on the formation before it.
+    pub fn paired(
+        k: usize,
+        m: usize,
+        trans: &[f64],
+        standby_trans: &[f64],
+    ) -> Result<Self, ScenarioError> {
+        if k == 0 || trans.len() != k * m * m || standby_trans.len() != k * m * m {
+            return err(format!(
+                "costs: expected {k} sets of ({m}, {m}) transition costs for each approach"
+            ));
+        }
+        check_costs(trans)?;
+        check_costs(standby_trans)?;
+        Ok(Costs {
+            sets: k,
+            width: 2 * k,
+            m,
+            trans: interleave(&[trans, standby_trans], k, m),
+            standby: vec![0.0; k * m],
+        })
+    }
+
+    /// Whether Approach 2 has transition costs (t_0 varies by scenario).
+    pub fn is_paired(&self) -> bool {
+        self.width > self.sets
+    }
+
+    /// Values per scenario: K, or 2K when paired (`t_p` then `t_0` per set).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The number of cost sets K.
     pub fn k(&self) -> usize {
-        self.k
+        self.sets
     }
 
     #[inline]
     fn tr(&self, a: u8, b: u8) -> &[f64] {
-        let i = (a as usize * self.m + b as usize) * self.k;
-        &self.trans[i..i + self.k]
+        let i = (a as usize * self.m + b as usize) * self.width;
+        &self.trans[i..i + self.width]
     }
 
-    /// Approach 2's mission time per cost set: `t_0 = sum_k c0[h_k]` (independent of the order).
+    /// Approach 2's mission time per cost set with a standby vector: `t_0 = sum_k c0[h_k]`
+    /// (independent of the order; zeros when paired, where it varies).
     pub fn t0(&self, p: &Problem) -> Vec<f64> {
-        let mut t0 = vec![0.0; self.k];
+        let k = self.sets;
+        let mut t0 = vec![0.0; k];
         for (b, &n) in p.counts.iter().enumerate() {
-            let row = &self.standby[b * self.k..(b + 1) * self.k];
+            let row = &self.standby[b * k..(b + 1) * k];
             t0.iter_mut().zip(row).for_each(|(t, c)| *t += n as f64 * c);
         }
         t0
     }
 
+    /// Fresh statistics, one per cost set.
+    fn fresh_stats(&self, p: &Problem, h: &HistSpec) -> Vec<Stats> {
+        if self.is_paired() {
+            (0..self.sets).map(|_| Stats::new_paired(h)).collect()
+        } else {
+            self.t0(p).iter().map(|&t0| Stats::new(t0, h)).collect()
+        }
+    }
+
     /// Exact mean of `t_p` over all scenarios (SPEC 3): a uniform shuffle of H is uniform over
-    /// the distinct scenarios, so only the expected transition counts matter.
+    /// the distinct scenarios, so only the expected transition counts matter. Paired: `width`
+    /// values, the means of `t_p` then of `t_0`.
     pub fn mean_tp(&self, p: &Problem) -> Vec<f64> {
         let l = p.len() as f64;
         let ms = p.starts.len() as f64;
-        let mut mean = vec![0.0; self.k];
+        let mut mean = vec![0.0; self.width];
         for &s in &p.starts {
             for (a, &na) in p.counts.iter().enumerate() {
                 for (k, c) in self.tr(s, a as u8).iter().enumerate() {
@@ -210,6 +263,20 @@ impl Costs {
     }
 }
 
+/// Matrices `(K, M, M)` row-major, one after another, as `[(a * m + b) * width + column]`.
+fn interleave(parts: &[&[f64]], k: usize, m: usize) -> Vec<f64> {
+    let width = k * parts.len();
+    let mut t = vec![0.0; width * m * m];
+    for (p, part) in parts.iter().enumerate() {
+        for s in 0..k {
+            for ab in 0..m * m {
+                t[ab * width + p * k + s] = part[s * m * m + ab];
+            }
+        }
+    }
+    t
+}
+
 /// Histogram of `Delta_time` on `[lo, hi)` with `bins` equal bins plus an underflow and an
 /// overflow bin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -219,13 +286,22 @@ pub struct HistSpec {
     pub bins: usize,
 }
 
-/// Streaming statistics of one cost set over scenarios. Per scenario only sums of `t_p` and
-/// of `1/t_p` are kept (and the histogram): with `t_0` fixed, `Delta = 1 - t_0/t_p` gives the
+/// Streaming statistics of one cost set over scenarios. With `t_0` fixed, per scenario only
+/// sums of `t_p` and of `1/t_p` are kept (and the histogram): `Delta = 1 - t_0/t_p` gives the
 /// Delta statistics from them, and Delta grows with `t_p`, so its extremes come from those of
-/// `t_p`.
+/// `t_p`. With `t_0` varying (paired costs), `t_0` and Delta get sums and extremes of their own.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stats {
+    /// Approach 2's time when fixed; 0 when it varies (see `t0_sum`).
     pub t0: f64,
+    pub varying: bool,
+    pub t0_sum: f64,
+    pub t0_min: f64,
+    pub t0_max: f64,
+    d_sum: f64,
+    d_sq_sum: f64,
+    d_min: f64,
+    d_max: f64,
     pub count: u64,
     /// Scenarios with `t_p = 0`: no command moves the UAV; left out of the Delta statistics.
     pub pathological: u64,
@@ -243,14 +319,24 @@ pub struct Stats {
     pub hist: Vec<u64>,
     bin_a: f64,
     bin_b: f64,
+    bin_scale: f64,
     hist_top: f64,
     hist_hi: f64,
 }
 
 impl Stats {
     pub fn new(t0: f64, h: &HistSpec) -> Self {
+        let bin_scale = h.bins as f64 / (h.hi - h.lo);
         Stats {
             t0,
+            varying: false,
+            t0_sum: 0.0,
+            t0_min: t0,
+            t0_max: t0,
+            d_sum: 0.0,
+            d_sq_sum: 0.0,
+            d_min: f64::INFINITY,
+            d_max: f64::NEG_INFINITY,
             count: 0,
             pathological: 0,
             tp_sum: 0.0,
@@ -262,10 +348,50 @@ impl Stats {
             inv_sq_sum: 0.0,
             faster: 0,
             hist: vec![0; h.bins + 2],
-            bin_a: 1.0 + (1.0 - h.lo) * h.bins as f64 / (h.hi - h.lo),
-            bin_b: t0 * h.bins as f64 / (h.hi - h.lo),
+            bin_a: 1.0 + (1.0 - h.lo) * bin_scale,
+            bin_b: t0 * bin_scale,
+            bin_scale,
             hist_top: h.bins as f64,
             hist_hi: h.hi,
+        }
+    }
+
+    /// Statistics for scenarios whose `t_0` varies (paired costs).
+    pub fn new_paired(h: &HistSpec) -> Self {
+        Stats {
+            varying: true,
+            t0_min: f64::INFINITY,
+            t0_max: f64::NEG_INFINITY,
+            ..Stats::new(0.0, h)
+        }
+    }
+
+    /// One scenario with its own `t_0`.
+    fn record_pair(&mut self, tp: f64, t0: f64) {
+        self.count += 1;
+        self.tp_sum += tp;
+        self.tp_sq_sum += tp * tp;
+        self.tp_min = self.tp_min.min(tp);
+        self.tp_max = self.tp_max.max(tp);
+        self.t0_sum += t0;
+        self.t0_min = self.t0_min.min(t0);
+        self.t0_max = self.t0_max.max(t0);
+        self.faster += (t0 < tp) as u64;
+        if tp > 0.0 {
+            let inv = 1.0 / tp;
+            let d = 1.0 - t0 * inv;
+            self.tp_min_pos = self.tp_min_pos.min(tp);
+            self.d_sum += d;
+            self.d_sq_sum += d * d;
+            self.d_min = self.d_min.min(d);
+            self.d_max = self.d_max.max(d);
+            let pos = (self.bin_a - self.bin_scale * t0 * inv)
+                .max(0.0)
+                .min(self.hist_top);
+            let over = (d > self.hist_hi) as usize;
+            self.hist[pos as i64 as usize + over] += 1;
+        } else {
+            self.pathological += 1;
         }
     }
 
@@ -307,6 +433,13 @@ impl Stats {
     }
 
     pub fn merge(&mut self, o: &Stats) {
+        self.t0_sum += o.t0_sum;
+        self.t0_min = self.t0_min.min(o.t0_min);
+        self.t0_max = self.t0_max.max(o.t0_max);
+        self.d_sum += o.d_sum;
+        self.d_sq_sum += o.d_sq_sum;
+        self.d_min = self.d_min.min(o.d_min);
+        self.d_max = self.d_max.max(o.d_max);
         self.count += o.count;
         self.pathological += o.pathological;
         self.tp_sum += o.tp_sum;
@@ -325,22 +458,43 @@ impl Stats {
         self.count - self.pathological
     }
 
-    /// `sum Delta = n - t_0 sum 1/t_p`.
+    /// `sum Delta = n - t_0 sum 1/t_p` (fixed `t_0`).
     pub fn delta_sum(&self) -> f64 {
+        if self.varying {
+            return self.d_sum;
+        }
         self.regular() as f64 - self.t0 * self.inv_sum
     }
 
-    /// `sum Delta^2 = n - 2 t_0 sum 1/t_p + t_0^2 sum 1/t_p^2`.
+    /// `sum Delta^2 = n - 2 t_0 sum 1/t_p + t_0^2 sum 1/t_p^2` (fixed `t_0`).
     pub fn delta_sq_sum(&self) -> f64 {
+        if self.varying {
+            return self.d_sq_sum;
+        }
         self.regular() as f64 - 2.0 * self.t0 * self.inv_sum + self.t0 * self.t0 * self.inv_sq_sum
     }
 
     pub fn delta_min(&self) -> f64 {
+        if self.varying {
+            return self.d_min;
+        }
         1.0 - self.t0 / self.tp_min_pos
     }
 
     pub fn delta_max(&self) -> f64 {
+        if self.varying {
+            return self.d_max;
+        }
         1.0 - self.t0 / self.tp_max
+    }
+
+    /// Mean of Approach 2's time over the scenarios.
+    pub fn t0_mean(&self) -> f64 {
+        if self.varying {
+            self.t0_sum / self.count as f64
+        } else {
+            self.t0
+        }
     }
 }
 
@@ -408,12 +562,40 @@ trait Sink {
 /// Statistics per cost set.
 struct StatsSink(Vec<Stats>);
 
+impl StatsSink {
+    /// One scenario's values: `t_p` per set, then `t_0` per set when they vary.
+    #[inline]
+    fn record(&mut self, vals: &[f64]) {
+        let k = self.0.len();
+        if vals.len() > k {
+            for (s, st) in self.0.iter_mut().enumerate() {
+                st.record_pair(vals[s], vals[k + s]);
+            }
+        } else {
+            self.0
+                .iter_mut()
+                .zip(vals)
+                .for_each(|(st, &t)| st.record(t));
+        }
+    }
+}
+
 impl Sink for StatsSink {
     fn one(&mut self, _seq: &[u8], tp: &[f64]) {
-        self.0.iter_mut().zip(tp).for_each(|(st, &t)| st.record(t));
+        self.record(tp);
     }
 
     fn many(&mut self, acc: &[f64], tails: &[f64]) {
+        if acc.len() > self.0.len() {
+            let mut vals = [0.0; 32];
+            for tail in tails.chunks_exact(acc.len()) {
+                for ((v, a), t) in vals.iter_mut().zip(acc).zip(tail) {
+                    *v = a + t;
+                }
+                self.record(&vals[..acc.len()]);
+            }
+            return;
+        }
         if let [st] = self.0.as_mut_slice() {
             // One cost set (the common case): a tight loop over contiguous tails.
             let a = acc[0];
@@ -564,7 +746,7 @@ impl TailTable {
     /// enumeration then runs to the leaves.
     fn new(p: &Problem, c: &Costs) -> Option<Self> {
         const MAX_KEYS: usize = 1 << 18;
-        let (m, k) = (p.m, c.k);
+        let (m, k) = (p.m, c.width);
         let fits = |r: usize| {
             p.len() >= r
                 && m.checked_pow(r as u32 + 1)
@@ -651,7 +833,7 @@ fn for_each_scenario<S: Sink>(
     tails: Option<&TailTable>,
     sink: &mut S,
 ) {
-    let (l, k, m) = (p.len(), c.k, p.m);
+    let (l, k, m) = (p.len(), c.width, p.m);
     let mut left = p.counts.clone();
     task.prefix.iter().for_each(|&x| left[x as usize] -= 1);
     let mut acc = vec![0.0; (l + 1) * k];
@@ -711,8 +893,7 @@ pub fn evaluate_tasks(
     h: &HistSpec,
 ) -> Result<Vec<Stats>, ScenarioError> {
     check_hist(h)?;
-    let t0 = c.t0(p);
-    let fresh = || t0.iter().map(|&z| Stats::new(z, h)).collect::<Vec<_>>();
+    let fresh = || c.fresh_stats(p, h);
     let tails = TailTable::new(p, c);
     let per_task: Vec<Vec<Stats>> = tasks
         .par_iter()
@@ -759,16 +940,15 @@ pub fn monte_carlo(
 ) -> Result<Vec<Stats>, ScenarioError> {
     check_hist(h)?;
     const CHUNK: u64 = 1 << 14;
-    let t0 = c.t0(p);
-    let fresh = || t0.iter().map(|&z| Stats::new(z, h)).collect::<Vec<_>>();
+    let fresh = || c.fresh_stats(p, h);
     let chunks = samples.div_ceil(CHUNK);
     let per_chunk: Vec<Vec<Stats>> = (0..chunks)
         .into_par_iter()
         .map(|chunk| {
             let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let mut stats = fresh();
+            let mut sink = StatsSink(fresh());
             let mut seq = p.sorted.clone();
-            let mut tp = vec![0.0; c.k];
+            let mut tp = vec![0.0; c.width];
             for _ in 0..CHUNK.min(samples - chunk * CHUNK) {
                 let start = p.starts[rng.random_range(0..p.starts.len())];
                 seq.shuffle(&mut rng);
@@ -778,9 +958,9 @@ pub fn monte_carlo(
                     tp.iter_mut().zip(c.tr(prev, x)).for_each(|(t, s)| *t += s);
                     prev = x;
                 }
-                stats.iter_mut().zip(&tp).for_each(|(st, &t)| st.record(t));
+                sink.record(&tp);
             }
-            stats
+            sink.0
         })
         .collect();
     let mut total = fresh();
