@@ -34,6 +34,17 @@ def geometric_median_single(
     closed_form: bool,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, float, int, int, bool, int]: ...
 def relative_speed(directions: npt.NDArray[np.float64], leader_speed: float, max_speed: float) -> npt.NDArray[np.float64]: ...
+def power_required(
+    speed: npt.NDArray[np.float64], constants: tuple[float, float, float, float, float, float, float]
+) -> npt.NDArray[np.float64]: ...
+def min_power_speed(constants: tuple[float, float, float, float, float, float, float]) -> float: ...
+def optimal_return_speed(
+    displacements: npt.NDArray[np.float64],
+    leader_speed: float,
+    max_speed: float,
+    idle_time: float,
+    constants: tuple[float, float, float, float, float, float, float],
+) -> npt.NDArray[np.float64]: ...
 def move_time(
     displacements: npt.NDArray[np.float64], leader_speed: float, max_speed: float, acceleration: float | None
 ) -> npt.NDArray[np.float64]: ...
@@ -60,6 +71,24 @@ def scenario_monte_carlo(
     hist_hi: float,
     bins: int,
 ) -> list[dict[str, Any]]: ...
+def markov_monte_carlo(
+    transition: npt.NDArray[np.float64],
+    trans: npt.NDArray[np.float64],
+    standby: npt.NDArray[np.float64],
+    start: int,
+    steps: int,
+    samples: int,
+    seed: int,
+    hist_lo: float,
+    hist_hi: float,
+    bins: int,
+) -> list[dict[str, Any]]: ...
+def min_separation(
+    times: npt.NDArray[np.float64], positions: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def straight_separation(
+    start: npt.NDArray[np.float64], end: npt.NDArray[np.float64], duration: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def scenario_rows(
     m: int, commands: list[int], starts: list[int], trans: npt.NDArray[np.float64], standby: npt.NDArray[np.float64]
 ) -> tuple[npt.NDArray[np.uint8], npt.NDArray[np.uint8], npt.NDArray[np.float64]]: ...

@@ -8,6 +8,22 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     acceleration = 3.0        # optional, m/s^2 (leader frame)
     commands = [1, 1, 2, 3]   # H; formations are numbered from 1
     starts = [1, 2, 3]        # optional; the default is every formation
+    idle_time = 70.0          # optional, s: finite idle time (SPEC 8), needed for the energy
+    return_speed = 20.0       # optional, m/s or "optimal" (needs [aircraft]); default max_speed
+    safety_distance = 50.0    # optional, m: screen every switch for close approaches
+    [aircraft]                # optional: power required, thesis eq. 3.21 (no defaults)
+    weight = 40.0             # N
+    wing_area = 0.6           # m^2
+    air_density = 1.225       # kg/m^3
+    cd0 = 0.03
+    span_efficiency = 0.9
+    aspect_ratio = 8.0
+    cd0l = 0.0                # optional
+    [markov]                  # optional: commands from a Markov chain (SPEC 8)
+    transition = [[0.2, 0.5, 0.3], [0.5, 0.2, 0.3], [0.4, 0.4, 0.2]]
+    steps = 6                 # optional: a finite horizon of L commands ...
+    start = 1                 # ... from this formation (default 1)
+    samples = 100000          # optional: Monte Carlo chains for the Delta distribution
     [[uav]]
     name = "UAV 2"
     slots = [[0, 1000], [1000, 1000], [1000, 0]]   # one slot per formation

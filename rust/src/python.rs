@@ -2,6 +2,8 @@
 //! float64 buffers that the Python layer has shaped, runs the core with the GIL released,
 //! and maps core errors to `ValueError` in one place.
 
+use crate::collision;
+use crate::energy::{self, Aircraft};
 use crate::kinematics::{self, Guidance, Model, State};
 use crate::median::{self, MedianError, Options, Solution, Status, Weights};
 use crate::motion::{map_rows, Speeds};
@@ -222,6 +224,68 @@ fn relative_speed<'py>(
     Ok(out.into_pyarray(py))
 }
 
+/// Eq. 3.21's constants, in the order of `Aircraft::new`.
+type AircraftArgs = (f64, f64, f64, f64, f64, f64, f64);
+
+fn aircraft(a: AircraftArgs) -> PyResult<Aircraft> {
+    Aircraft::new(a.0, a.1, a.2, a.3, a.4, a.5, a.6).map_err(value_error)
+}
+
+/// Power required (W) at each Earth speed (N,) -> (N,).
+#[pyfunction]
+#[pyo3(signature = (speed, constants))]
+fn power_required<'py>(
+    py: Python<'py>,
+    speed: PyReadonlyArray1<'py, f64>,
+    constants: AircraftArgs,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let ac = aircraft(constants)?;
+    let v = speed.as_slice()?;
+    if let Some(bad) = v.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+        return Err(PyValueError::new_err(format!(
+            "speed: must be finite and > 0, got {bad}"
+        )));
+    }
+    Ok(v.iter()
+        .map(|&v| ac.power(v))
+        .collect::<Vec<_>>()
+        .into_pyarray(py))
+}
+
+/// The speed of least power (thesis eq. 5.7).
+#[pyfunction]
+#[pyo3(signature = (constants,))]
+fn min_power_speed(constants: AircraftArgs) -> PyResult<f64> {
+    Ok(aircraft(constants)?.min_power_speed())
+}
+
+/// Energy-optimal Earth speed of each return flight: displacements (N, D) -> (N,).
+#[pyfunction]
+#[pyo3(signature = (displacements, leader_speed, max_speed, idle_time, constants))]
+fn optimal_return_speed<'py>(
+    py: Python<'py>,
+    displacements: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    idle_time: f64,
+    constants: AircraftArgs,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let ac = aircraft(constants)?;
+    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
+    if !(idle_time.is_finite() && idle_time >= 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "idle_time: must be finite and >= 0, got {idle_time}"
+        )));
+    }
+    let d = displacements.shape()[1];
+    let rows: Vec<&[f64]> = displacements.as_slice()?.chunks(d.max(1)).collect();
+    let out: Result<Vec<f64>, _> = rows
+        .iter()
+        .map(|row| energy::optimal_return_speed(&ac, &speeds, row, idle_time))
+        .collect();
+    Ok(out.map_err(value_error)?.into_pyarray(py))
+}
+
 /// Move time of each displacement: displacements (N, D) -> (N,); trapezoidal with an acceleration.
 #[pyfunction]
 #[pyo3(signature = (displacements, leader_speed, max_speed, acceleration))]
@@ -375,6 +439,74 @@ fn scenario_monte_carlo<'py>(
         .iter()
         .map(|s| stats_dict(py, s))
         .collect()
+}
+
+/// Monte Carlo statistics of Markov command chains, one dict per cost set (paired costs).
+#[pyfunction]
+#[pyo3(signature = (transition, trans, standby, start, steps, samples, seed, hist_lo, hist_hi, bins))]
+#[allow(clippy::too_many_arguments)]
+fn markov_monte_carlo<'py>(
+    py: Python<'py>,
+    transition: PyReadonlyArray2<'py, f64>,
+    trans: PyReadonlyArray3<'py, f64>,
+    standby: PyReadonlyArray3<'py, f64>,
+    start: usize,
+    steps: usize,
+    samples: u64,
+    seed: u64,
+    hist_lo: f64,
+    hist_hi: f64,
+    bins: usize,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let (k, m) = (trans.shape()[0], trans.shape()[1]);
+    let costs = Costs::paired(k, m, trans.as_slice()?, standby.as_slice()?).map_err(value_error)?;
+    let hist = HistSpec {
+        lo: hist_lo,
+        hi: hist_hi,
+        bins,
+    };
+    let t = transition.as_slice()?;
+    let stats = py
+        .detach(|| scenario::markov_monte_carlo(&costs, t, start, steps, samples, seed, &hist))
+        .map_err(value_error)?;
+    stats.iter().map(|s| stats_dict(py, s)).collect()
+}
+
+type Separations<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+fn separations(py: Python<'_>, found: Vec<(f64, f64)>) -> Separations<'_> {
+    let (dist, time): (Vec<f64>, Vec<f64>) = found.into_iter().unzip();
+    (dist.into_pyarray(py), time.into_pyarray(py))
+}
+
+/// Least distance and its time for every pair of piecewise-linear paths: times (T,), positions
+/// (T, N, D) -> (P,), (P,), pairs (0, 1), (0, 2), ...
+#[pyfunction]
+#[pyo3(signature = (times, positions))]
+fn min_separation<'py>(
+    py: Python<'py>,
+    times: PyReadonlyArray1<'py, f64>,
+    positions: PyReadonlyArray3<'py, f64>,
+) -> PyResult<Separations<'py>> {
+    let (n, d) = (positions.shape()[1], positions.shape()[2]);
+    let (t, p) = (times.as_slice()?, positions.as_slice()?);
+    let found = py.detach(|| collision::min_separation(t, p, n, d));
+    Ok(separations(py, found))
+}
+
+/// The same for straight-line flights from (N, D) to (N, D) in durations (N,), all from time 0.
+#[pyfunction]
+#[pyo3(signature = (start, end, duration))]
+fn straight_separation<'py>(
+    py: Python<'py>,
+    start: PyReadonlyArray2<'py, f64>,
+    end: PyReadonlyArray2<'py, f64>,
+    duration: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Separations<'py>> {
+    let d = start.shape()[1];
+    let found =
+        collision::straight_separation(start.as_slice()?, end.as_slice()?, duration.as_slice()?, d);
+    Ok(separations(py, found))
 }
 
 type Rows<'py> = (
@@ -667,9 +799,15 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
     m.add_function(wrap_pyfunction!(geometric_median_single, m)?)?;
     m.add_function(wrap_pyfunction!(relative_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(power_required, m)?)?;
+    m.add_function(wrap_pyfunction!(min_power_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(optimal_return_speed, m)?)?;
     m.add_function(wrap_pyfunction!(move_time, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_stats, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(markov_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(min_separation, m)?)?;
+    m.add_function(wrap_pyfunction!(straight_separation, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_rows, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_mean_tp, m)?)?;
     m.add_function(wrap_pyfunction!(standby_time_batch, m)?)?;

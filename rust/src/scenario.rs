@@ -969,3 +969,103 @@ pub fn monte_carlo(
     }
     Ok(total)
 }
+
+/// Check a row-stochastic `m x m` matrix (row-major): entries finite and >= 0, rows summing to 1.
+pub fn check_transition(t: &[f64], m: usize) -> Result<(), ScenarioError> {
+    if t.len() != m * m {
+        return err(format!(
+            "transition: expected ({m}, {m}) probabilities, got {} values",
+            t.len()
+        ));
+    }
+    for (a, row) in t.chunks(m).enumerate() {
+        if let Some(b) = row.iter().position(|p| !(p.is_finite() && *p >= 0.0)) {
+            return err(format!(
+                "transition[{a}][{b}]: a probability must be finite and >= 0, got {}",
+                row[b]
+            ));
+        }
+        let sum: f64 = row.iter().sum();
+        if (sum - 1.0).abs() > 1e-9 {
+            return err(format!("transition[{a}]: the row must sum to 1, got {sum}"));
+        }
+    }
+    Ok(())
+}
+
+/// Monte Carlo statistics of `samples` Markov command chains of `steps` commands from formation
+/// `start` (SPEC 8): each command drawn from the current formation's row of `transition`.
+/// Reproducible from `seed` whatever the thread count.
+pub fn markov_monte_carlo(
+    c: &Costs,
+    transition: &[f64],
+    start: usize,
+    steps: usize,
+    samples: u64,
+    seed: u64,
+    h: &HistSpec,
+) -> Result<Vec<Stats>, ScenarioError> {
+    check_hist(h)?;
+    let m = c.m;
+    check_transition(transition, m)?;
+    if start >= m {
+        return err(format!(
+            "start: formation {} does not exist (there are {m})",
+            start + 1
+        ));
+    }
+    if steps == 0 {
+        return err("steps: at least one command is needed".into());
+    }
+    if !c.is_paired() {
+        // t_0 = sum c0[h_k] varies with the chain: Approach 2 needs its transition matrix.
+        return err("costs: a Markov chain needs transition costs for both approaches".into());
+    }
+    // Cumulative rows, infinite from the last positive entry on: a draw at the rounding
+    // limit of the row sum still lands on a formation of positive probability.
+    let mut cum = vec![0.0; m * m];
+    for a in 0..m {
+        let row = &transition[a * m..(a + 1) * m];
+        let last = row.iter().rposition(|&p| p > 0.0).unwrap_or(m - 1);
+        let mut acc = 0.0;
+        for b in 0..m {
+            acc += row[b];
+            cum[a * m + b] = if b >= last { f64::INFINITY } else { acc };
+        }
+    }
+    const CHUNK: u64 = 1 << 14;
+    let fresh = || {
+        (0..c.sets)
+            .map(|_| Stats::new_paired(h))
+            .collect::<Vec<_>>()
+    };
+    let chunks = samples.div_ceil(CHUNK);
+    let per_chunk: Vec<Vec<Stats>> = (0..chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let mut sink = StatsSink(fresh());
+            let mut vals = vec![0.0; c.width];
+            for _ in 0..CHUNK.min(samples - chunk * CHUNK) {
+                vals.iter_mut().for_each(|v| *v = 0.0);
+                let mut prev = start;
+                for _ in 0..steps {
+                    let u: f64 = rng.random();
+                    let row = &cum[prev * m..(prev + 1) * m];
+                    let next = row.iter().position(|&q| u < q).unwrap_or(m - 1);
+                    vals.iter_mut()
+                        .zip(c.tr(prev as u8, next as u8))
+                        .for_each(|(v, s)| *v += s);
+                    prev = next;
+                }
+                sink.record(&vals);
+            }
+            sink.0
+        })
+        .collect();
+    let mut total = fresh();
+    for stats in &per_chunk {
+        total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
+    }
+    Ok(total)
+}

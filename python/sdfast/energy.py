@@ -1,0 +1,104 @@
+"""Power required in level flight (thesis eq. 3.21, SPEC 7) and energy-optimal return speeds.
+
+The thesis gives no aircraft constants, so there are no defaults: every constant is the user's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import astuple, dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._validate import as_float_array
+from .motion import _rows, _speeds
+
+
+@dataclass(frozen=True)
+class Aircraft:
+    """The constants of eq. 3.21: weight W (N), wing area S (m^2), air density rho (kg/m^3),
+    zero-lift drag coefficient C_D0, span efficiency e, aspect ratio AR, and the drag term
+    linear in lift C_D0,L (usually 0). All positive but ``cd0l >= 0``."""
+
+    weight: float
+    wing_area: float
+    air_density: float
+    cd0: float
+    span_efficiency: float
+    aspect_ratio: float
+    cd0l: float = 0.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise TypeError(f"{f.name}: expected a real number, got {type(value).__name__}")
+            object.__setattr__(self, f.name, float(value))
+        _core.min_power_speed(self.constants())  # validates, naming the constant
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], where: str = "aircraft") -> Aircraft:
+        """From a mission file's ``[aircraft]`` table; errors name ``aircraft.<key>``."""
+        names = [f.name for f in fields(cls)]
+        unknown = sorted(set(data) - set(names))
+        if unknown:
+            raise ValueError(f"{where}.{unknown[0]}: unknown key (expected {', '.join(names)})")
+        missing = [n for n in names[:-1] if n not in data]
+        if missing:
+            raise ValueError(f"{where}.{missing[0]}: missing (the thesis gives no constants; there are no defaults)")
+        try:
+            return cls(**data)
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"{where}.{exc}") from None
+
+    def constants(self) -> tuple[float, float, float, float, float, float, float]:
+        return astuple(self)  # type: ignore[return-value]
+
+    def power(self, speed: Any) -> np.ndarray:
+        """Power required (W) at each Earth speed (m/s, > 0); any shape."""
+        v = as_float_array(speed, "speed")
+        flat = np.ascontiguousarray(v.reshape(-1))
+        return _core.power_required(flat, self.constants()).reshape(v.shape)
+
+    def min_power_speed(self) -> float:
+        """The speed of least power, from the lift coefficient of thesis eq. 5.7."""
+        return _core.min_power_speed(self.constants())
+
+
+def power_required(
+    speed: Any,
+    *,
+    weight: float,
+    wing_area: float,
+    air_density: float,
+    cd0: float,
+    span_efficiency: float,
+    aspect_ratio: float,
+    cd0l: float = 0.0,
+) -> np.ndarray:
+    """Power required in steady level flight, thesis eq. 3.21, in watts:
+
+        P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W
+
+    Vectorized over ``speed`` (m/s, Earth frame, > 0). Raises ``ValueError`` for a
+    non-positive physical constant (``cd0l`` may be 0)."""
+    return Aircraft(weight, wing_area, air_density, cd0, span_efficiency, aspect_ratio, cd0l).power(speed)
+
+
+def optimal_return_speed(
+    displacements: Any, *, leader_speed: float, max_speed: float, idle_time: float, aircraft: Aircraft
+) -> np.ndarray:
+    """The Earth speed in ``(leader_speed, max_speed]`` for each return flight (leader-frame
+    displacement) that spends the least energy in the idle period, ``P(V) tau_V + P(V_l)
+    (T_i - tau_V)``, among the speeds that arrive within ``idle_time``; ``max_speed`` when
+    none does (the flight then gets as far as it can) or the displacement is zero."""
+    if not isinstance(aircraft, Aircraft):
+        raise TypeError(f"aircraft: expected an sdfast.Aircraft, got {type(aircraft).__name__}")
+    rows, batch = _rows(displacements, "displacements")
+    vl, vm, _ = _speeds(leader_speed, max_speed)
+    t = float(idle_time)
+    if not (math.isfinite(t) and t >= 0):
+        raise ValueError(f"idle_time: must be finite and >= 0, got {idle_time!r}")
+    return _core.optimal_return_speed(rows, vl, vm, t, aircraft.constants()).reshape(batch)

@@ -1,0 +1,159 @@
+//! Power required in level flight (thesis eq. 3.21, SPEC 7) and the return flights to standby
+//! that idle time allows (SPEC 8).
+
+use crate::motion::{MotionError, Speeds};
+
+/// Airframe constants of eq. 3.21, validated: all positive but `cd0l >= 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aircraft {
+    /// Weight W (N).
+    pub weight: f64,
+    /// Wing area S (m^2).
+    pub wing_area: f64,
+    /// Air density rho (kg/m^3).
+    pub air_density: f64,
+    /// Zero-lift drag coefficient C_D0.
+    pub cd0: f64,
+    /// Span efficiency e.
+    pub span_efficiency: f64,
+    /// Aspect ratio AR.
+    pub aspect_ratio: f64,
+    /// Drag coefficient linear in lift, C_D0,L (usually 0).
+    pub cd0l: f64,
+}
+
+impl Aircraft {
+    pub fn new(
+        weight: f64,
+        wing_area: f64,
+        air_density: f64,
+        cd0: f64,
+        span_efficiency: f64,
+        aspect_ratio: f64,
+        cd0l: f64,
+    ) -> Result<Self, MotionError> {
+        for (name, v) in [
+            ("weight", weight),
+            ("wing_area", wing_area),
+            ("air_density", air_density),
+            ("cd0", cd0),
+            ("span_efficiency", span_efficiency),
+            ("aspect_ratio", aspect_ratio),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(MotionError(format!(
+                    "{name}: must be finite and > 0, got {v}"
+                )));
+            }
+        }
+        if !(cd0l.is_finite() && cd0l >= 0.0) {
+            return Err(MotionError(format!(
+                "cd0l: must be finite and >= 0, got {cd0l}"
+            )));
+        }
+        Ok(Aircraft {
+            weight,
+            wing_area,
+            air_density,
+            cd0,
+            span_efficiency,
+            aspect_ratio,
+            cd0l,
+        })
+    }
+
+    /// `P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W`, watts, V > 0.
+    pub fn power(&self, v: f64) -> f64 {
+        let ws = self.weight / self.wing_area;
+        let rho = self.air_density;
+        let induced = std::f64::consts::PI * self.span_efficiency * self.aspect_ratio;
+        (self.cd0 * rho * v * v * v / (2.0 * ws) + self.cd0l * v + 2.0 * ws / (induced * rho * v))
+            * self.weight
+    }
+
+    /// The speed of least power, from the lift coefficient of thesis eq. 5.7:
+    /// `C_L = (pi e AR / 2) [C_D0,L + sqrt(C_D0,L^2 + 12 C_D0 / (pi e AR))]`, `V = sqrt(2 (W/S) / (rho C_L))`.
+    pub fn min_power_speed(&self) -> f64 {
+        let induced = std::f64::consts::PI * self.span_efficiency * self.aspect_ratio;
+        let cl = induced / 2.0
+            * (self.cd0l + (self.cd0l * self.cd0l + 12.0 * self.cd0 / induced).sqrt());
+        (2.0 * self.weight / self.wing_area / (self.air_density * cl)).sqrt()
+    }
+}
+
+/// Time of a return flight of displacement `d` at Earth speed `speed` (leader-frame straight
+/// line), for `speeds.leader() < speed`.
+fn return_time(speeds: &Speeds, d: &[f64], speed: f64) -> Result<f64, MotionError> {
+    Ok(speeds.with_max(speed)?.move_time(d))
+}
+
+/// The Earth speed in `(V_l, V_max]` for the return flight `d` whose energy beyond holding
+/// station, `(P(V) - P(V_l)) tau_V(d)`, is least, among the speeds that arrive within `idle`
+/// seconds (the idle period's energy is `P(V) tau + P(V_l) (idle - tau)`). If even `V_max`
+/// arrives late, `V_max`: the flight gets as far as it can. The energy need not be unimodal
+/// in V, so a scan of the feasible interval comes before a golden-section refinement.
+pub fn optimal_return_speed(
+    aircraft: &Aircraft,
+    speeds: &Speeds,
+    d: &[f64],
+    idle: f64,
+) -> Result<f64, MotionError> {
+    let (vl, vm) = (speeds.leader(), speeds.max());
+    if !(vl > 0.0) {
+        return Err(MotionError(
+            "leader_speed: the power model needs a positive speed (P(V) grows without bound as V -> 0)"
+                .into(),
+        ));
+    }
+    if d.iter().all(|&v| v == 0.0) || return_time(speeds, d, vm)? >= idle {
+        return Ok(vm);
+    }
+    // Slowest speed that arrives in time (the time falls as the speed grows).
+    let mut lo = vl + 1e-9 * vm;
+    if return_time(speeds, d, lo)? > idle {
+        let mut hi = vm;
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if return_time(speeds, d, mid)? > idle {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo = hi;
+    }
+    let p_hold = aircraft.power(vl);
+    let energy = |v: f64| -> Result<f64, MotionError> {
+        Ok((aircraft.power(v) - p_hold) * return_time(speeds, d, v)?)
+    };
+    const SCAN: usize = 256;
+    let at = |i: usize| lo + (vm - lo) * i as f64 / SCAN as f64;
+    let mut best = (0, f64::INFINITY);
+    for i in 0..=SCAN {
+        let e = energy(at(i))?;
+        if e < best.1 {
+            best = (i, e);
+        }
+    }
+    let (mut a, mut b) = (at(best.0.saturating_sub(1)), at((best.0 + 1).min(SCAN)));
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (b - phi * (b - a), a + phi * (b - a));
+    let (mut e1, mut e2) = (energy(x1)?, energy(x2)?);
+    for _ in 0..80 {
+        if e1 <= e2 {
+            (b, x2, e2) = (x2, x1, e1);
+            x1 = b - phi * (b - a);
+            e1 = energy(x1)?;
+        } else {
+            (a, x1, e1) = (x1, x2, e2);
+            x2 = a + phi * (b - a);
+            e2 = energy(x2)?;
+        }
+    }
+    let refined = if e1 <= e2 { (x1, e1) } else { (x2, e2) };
+    Ok(if refined.1 <= best.1 {
+        refined.0
+    } else {
+        at(best.0)
+    })
+}
