@@ -9,9 +9,22 @@ every command scenario, per UAV and for the formation. The numerics run in a Rus
 
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
+from .collision import Separation, min_separation, straight_separation
+from .energy import Aircraft, optimal_return_speed, power_required
 from .kinematics import integrate, simulate_switch
+from .markov import check_transition, formation_distributions, stationary_distribution
 from .median import geometric_median
-from .mission import Mission, MissionError, MissionResult, SwitchReport, UavResult, load_mission, simulate_scenario
+from .mission import (
+    MarkovSpec,
+    Mission,
+    MissionError,
+    MissionResult,
+    SwitchReport,
+    UavResult,
+    load_mission,
+    simulate_scenario,
+)
+from .realism import CollisionResult, Conflict, EnergyStats, IdleResult, MarkovResult, MarkovUav
 from .motion import move_time, relative_speed
 from .standby import StandbyResult, formation_standby, formation_time, standby_point
 from .scenario import (
@@ -24,7 +37,23 @@ from .scenario import (
 )
 
 __all__ = [
+    "Aircraft",
+    "CollisionResult",
+    "Conflict",
+    "EnergyStats",
+    "IdleResult",
+    "MarkovResult",
+    "MarkovSpec",
+    "MarkovUav",
     "MedianResult",
+    "Separation",
+    "check_transition",
+    "formation_distributions",
+    "min_separation",
+    "optimal_return_speed",
+    "power_required",
+    "stationary_distribution",
+    "straight_separation",
     "Mission",
     "MissionError",
     "MissionResult",

@@ -5,7 +5,6 @@ The thesis gives no aircraft constants, so there are no defaults: every constant
 
 from __future__ import annotations
 
-import math
 from dataclasses import astuple, dataclass, fields
 from typing import Any
 
@@ -92,13 +91,13 @@ def optimal_return_speed(
 ) -> np.ndarray:
     """The Earth speed in ``(leader_speed, max_speed]`` for each return flight (leader-frame
     displacement) that spends the least energy in the idle period, ``P(V) tau_V + P(V_l)
-    (T_i - tau_V)``, among the speeds that arrive within ``idle_time``; ``max_speed`` when
+    (T_i - tau_V)``, among the speeds that arrive within ``idle_time`` (``inf``: no limit); ``max_speed`` when
     none does (the flight then gets as far as it can) or the displacement is zero."""
     if not isinstance(aircraft, Aircraft):
         raise TypeError(f"aircraft: expected an sdfast.Aircraft, got {type(aircraft).__name__}")
     rows, batch = _rows(displacements, "displacements")
     vl, vm, _ = _speeds(leader_speed, max_speed)
     t = float(idle_time)
-    if not (math.isfinite(t) and t >= 0):
-        raise ValueError(f"idle_time: must be finite and >= 0, got {idle_time!r}")
+    if not t >= 0:
+        raise ValueError(f"idle_time: must be >= 0 (inf: no limit), got {idle_time!r}")
     return _core.optimal_return_speed(rows, vl, vm, t, aircraft.constants()).reshape(batch)

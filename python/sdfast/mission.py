@@ -40,7 +40,10 @@ from typing import Any
 
 import numpy as np
 
+from .energy import Aircraft
 from .kinematics import simulate_switch
+from .markov import check_transition
+from . import realism
 from .median import geometric_median
 from .motion import move_time
 from .standby import formation_standby, standby_point
@@ -54,8 +57,22 @@ from .scenario import (
 )
 
 STANDBY_CHOICES = ("distance", "time", "formation")
-_KEYS = {"leader_speed", "max_speed", "acceleration", "commands", "starts", "uav", "standby"}
+_KEYS = {
+    "leader_speed",
+    "max_speed",
+    "acceleration",
+    "commands",
+    "starts",
+    "uav",
+    "standby",
+    "idle_time",
+    "return_speed",
+    "safety_distance",
+    "aircraft",
+    "markov",
+}
 _UAV_KEYS = {"name", "slots"}
+_MARKOV_KEYS = {"transition", "steps", "start", "samples", "seed"}
 
 
 class MissionError(ValueError):
@@ -82,6 +99,46 @@ def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
             raise MissionError(f"{where}[{i}]: formation {v} does not exist (the UAVs have {m} slots each: 1..{m})")
         out.append(v)
     return tuple(out)
+
+
+@dataclass(frozen=True)
+class MarkovSpec:
+    """A Markov command model: ``transition[a, b]`` is the probability that the command after
+    formation a+1 is b+1 (rows sum to 1). With ``steps``, also a finite horizon of that many
+    commands from formation ``start`` (from 1), with ``samples`` Monte Carlo chains (seeded)."""
+
+    transition: np.ndarray
+    steps: int | None = None
+    start: int = 1
+    samples: int = 100_000
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "transition", check_transition(self.transition))
+        for name in ("steps", "start", "samples", "seed"):
+            v = getattr(self, name)
+            if v is None and name == "steps":
+                continue
+            if isinstance(v, bool) or not isinstance(v, int) or v < (0 if name == "seed" else 1):
+                raise MissionError(f"markov.{name}: expected an integer >= {0 if name == 'seed' else 1}, got {v!r}")
+        m = self.transition.shape[0]
+        if not 1 <= self.start <= m:
+            raise MissionError(f"markov.start: formation {self.start} does not exist (1..{m})")
+
+    @classmethod
+    def from_dict(cls, data: Any) -> MarkovSpec:
+        if not isinstance(data, dict):
+            raise MissionError("markov: expected a table")
+        unknown = sorted(set(data) - _MARKOV_KEYS)
+        if unknown:
+            raise MissionError(f"markov.{unknown[0]}: unknown key (expected {', '.join(sorted(_MARKOV_KEYS))})")
+        if "transition" not in data:
+            raise MissionError("markov.transition: missing")
+        try:
+            return cls(**data)
+        except (TypeError, ValueError) as exc:
+            text = str(exc)
+            raise MissionError(text if text.startswith("markov.") else f"markov.{text}") from None
 
 
 @dataclass(frozen=True)
@@ -157,6 +214,19 @@ class Mission:
         each UAV's slots (the thesis' choice); "time", each UAV's point of least expected
         switch time (SPEC 5; with the acceleration profile when one is set); "formation", all
         UAVs' points together, for the least expected formation switch time (constant speed).
+    idle_time : float, optional
+        Seconds between commands (SPEC 7, 8): a UAV that has not reached its SD point when
+        the next command comes starts from where it is. Needed for the energy.
+    return_speed : float or "optimal", optional
+        Earth speed of the flights back to the SD point, in ``(leader_speed, max_speed]``
+        (default ``max_speed``); "optimal": per flight, the speed of least idle-period energy
+        that still arrives in time (needs ``aircraft``).
+    aircraft : Aircraft, optional
+        Eq. 3.21's constants: enables the energy comparison.
+    markov : MarkovSpec, optional
+        A Markov command model (see :func:`sdfast.realism.markov_report`).
+    safety_distance : float, optional
+        Screen every switch for pairs of UAVs closer than this (m).
     """
 
     slots: np.ndarray
@@ -167,6 +237,11 @@ class Mission:
     acceleration: float | None = None
     names: tuple[str, ...] = field(default=())
     standby: str = "distance"
+    idle_time: float | None = None
+    return_speed: float | str | None = None
+    aircraft: Aircraft | None = None
+    markov: MarkovSpec | None = None
+    safety_distance: float | None = None
 
     def __post_init__(self) -> None:
         try:
@@ -198,6 +273,32 @@ class Mission:
         set_(self, "names", names)
         if self.standby not in STANDBY_CHOICES:
             raise MissionError(f"standby: expected one of {', '.join(STANDBY_CHOICES)}, got {self.standby!r}")
+        if self.idle_time is not None:
+            set_(self, "idle_time", _number(self.idle_time, "idle_time"))
+        if self.safety_distance is not None:
+            set_(self, "safety_distance", _number(self.safety_distance, "safety_distance", positive=True))
+        if self.aircraft is not None and not isinstance(self.aircraft, Aircraft):
+            raise MissionError(f"aircraft: expected an sdfast.Aircraft, got {type(self.aircraft).__name__}")
+        if self.markov is not None:
+            if not isinstance(self.markov, MarkovSpec):
+                raise MissionError(f"markov: expected an sdfast.MarkovSpec, got {type(self.markov).__name__}")
+            if self.markov.transition.shape[0] != m:
+                raise MissionError(
+                    f"markov.transition: expected {m} x {m} (one row per formation), got {self.markov.transition.shape}"
+                )
+        rs = self.return_speed
+        if isinstance(rs, str):
+            if rs != "optimal":
+                raise MissionError(f"return_speed: expected a speed or \"optimal\", got {rs!r}")
+            if self.aircraft is None:
+                raise MissionError("return_speed: \"optimal\" needs the [aircraft] table (it minimizes energy)")
+        elif rs is not None:
+            v = _number(rs, "return_speed", positive=True)
+            if not self.leader_speed < v <= self.max_speed:
+                raise MissionError(
+                    f"return_speed: must be in (leader_speed, max_speed] = ({self.leader_speed:g}, {self.max_speed:g}], got {rs}"
+                )
+            set_(self, "return_speed", v)
 
     # ------------------------------------------------------------------ loading
 
@@ -257,6 +358,17 @@ class Mission:
                         raise MissionError(f"uav[{i}].slots[{j}][{c}]: expected a finite number, got {v!r}")
             slots.append(rows)
             names.append(name)
+        aircraft = data.get("aircraft")
+        if aircraft is not None:
+            if not isinstance(aircraft, dict):
+                raise MissionError("aircraft: expected a table")
+            try:
+                aircraft = Aircraft.from_dict(aircraft)
+            except (TypeError, ValueError) as exc:
+                raise MissionError(str(exc)) from None
+        markov = data.get("markov")
+        if markov is not None:
+            markov = MarkovSpec.from_dict(markov)
         return cls(
             slots=np.array(slots, dtype=float),
             leader_speed=data["leader_speed"],
@@ -266,6 +378,11 @@ class Mission:
             acceleration=data.get("acceleration"),
             names=tuple(names),
             standby=data.get("standby", "distance"),
+            idle_time=data.get("idle_time"),
+            return_speed=data.get("return_speed"),
+            aircraft=aircraft,
+            markov=markov,
+            safety_distance=data.get("safety_distance"),
         )
 
     # ------------------------------------------------------------------ the model
@@ -352,6 +469,24 @@ class Mission:
         """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without
         enumerating the scenarios."""
         return np.asarray(mean_tp(self.costs()[0], self.commands, self.starts))
+
+    # ------------------------------------------------------------------ realism (SPEC 7, 8)
+
+    def evaluate_idle(self, idle_time: float | None = None, **options: Any) -> realism.IdleResult:
+        """Delta_avgT at a finite idle time (default the mission's); see :func:`sdfast.realism.evaluate_idle`."""
+        return realism.evaluate_idle(self, idle_time, **options)
+
+    def evaluate_energy(self, **options: Any) -> list[realism.EnergyStats]:
+        """Energy of both approaches per UAV; see :func:`sdfast.realism.evaluate_energy`."""
+        return realism.evaluate_energy(self, **options)
+
+    def markov_report(self) -> realism.MarkovResult:
+        """Markov commands per UAV; see :func:`sdfast.realism.markov_report`."""
+        return realism.markov_report(self)
+
+    def screen_collisions(self, safety_distance: float | None = None) -> realism.CollisionResult:
+        """Close approaches in every switch; see :func:`sdfast.realism.screen_collisions`."""
+        return realism.screen_collisions(self, safety_distance)
 
     def table(self, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
         """Per-scenario rows (see :func:`sdfast.scenario_table`), columns: every UAV, then the

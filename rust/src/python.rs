@@ -272,9 +272,9 @@ fn optimal_return_speed<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let ac = aircraft(constants)?;
     let speeds = Speeds::new(leader_speed, max_speed, None).map_err(value_error)?;
-    if !(idle_time.is_finite() && idle_time >= 0.0) {
+    if !(idle_time >= 0.0) {
         return Err(PyValueError::new_err(format!(
-            "idle_time: must be finite and >= 0, got {idle_time}"
+            "idle_time: must be >= 0 (inf: no limit), got {idle_time}"
         )));
     }
     let d = displacements.shape()[1];

@@ -1,0 +1,95 @@
+"""Collision screening: the exact least separation of every pair of UAVs on piecewise-linear
+paths (straight-line switches, or sampled flights joined by segments). Between knots the
+relative motion is linear, so each segment's closest approach has a closed form: nothing is
+sampled in time."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core
+from ._validate import as_float_array
+
+
+@dataclass(frozen=True)
+class Separation:
+    """Least distance between every pair of UAVs: ``distance[i, j]`` (m, symmetric, inf on the
+    diagonal) and ``time[i, j]``, when it first occurs (s)."""
+
+    distance: np.ndarray
+    time: np.ndarray
+
+    @property
+    def min(self) -> float:
+        """The least separation over all pairs (inf with fewer than two UAVs)."""
+        return float(self.distance.min()) if self.distance.size else float("inf")
+
+    @property
+    def pair(self) -> tuple[int, int] | None:
+        """The pair ``(i, j)``, ``i < j``, at the least separation."""
+        if self.distance.shape[0] < 2:
+            return None
+        i, j = np.unravel_index(int(np.argmin(self.distance)), self.distance.shape)
+        return (int(min(i, j)), int(max(i, j)))
+
+
+def _square(n: int, dist: np.ndarray, time: np.ndarray) -> Separation:
+    d, t = np.full((n, n), np.inf), np.full((n, n), np.nan)
+    iu = np.triu_indices(n, 1)
+    d[iu], t[iu] = dist, time
+    d.T[iu], t.T[iu] = dist, time
+    return Separation(d, t)
+
+
+def _finite(arr: np.ndarray, name: str) -> None:
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: contains NaN or infinity")
+
+
+def min_separation(positions: object, times: object = None) -> Separation:
+    """Least separation of every pair of UAVs along paths sampled at common times.
+
+    Parameters
+    ----------
+    positions : array_like, shape (T, N, D)
+        ``positions[k, i]``: UAV i at time ``times[k]``; straight between samples.
+    times : array_like, shape (T,), optional
+        Non-decreasing sample times (default ``0, 1, ..., T-1``).
+    """
+    p = as_float_array(positions, "positions")
+    if p.ndim != 3 or p.shape[0] == 0 or p.shape[2] == 0:
+        raise ValueError(f"positions: expected shape (T samples, N UAVs, D), got {p.shape}")
+    _finite(p, "positions")
+    t = np.arange(p.shape[0], dtype=float) if times is None else as_float_array(times, "times")
+    if t.shape != (p.shape[0],):
+        raise ValueError(f"times: expected shape ({p.shape[0]},), one per sample, got {t.shape}")
+    _finite(t, "times")
+    if np.any(np.diff(t) < 0):
+        raise ValueError("times: must be non-decreasing")
+    dist, when = _core.min_separation(np.ascontiguousarray(t), np.ascontiguousarray(p))
+    return _square(p.shape[1], dist, when)
+
+
+def straight_separation(start: object, end: object, duration: object) -> Separation:
+    """Least separation when every UAV flies a straight line from ``start[i]`` to ``end[i]``
+    at constant speed in ``duration[i]`` seconds, all starting together, and then stays
+    (leader frame: shapes (N, D), (N, D), (N,))."""
+    a, b = as_float_array(start, "start"), as_float_array(end, "end")
+    dur = as_float_array(duration, "duration")
+    if a.ndim != 2 or a.shape[1] == 0:
+        raise ValueError(f"start: expected shape (N UAVs, D), got {a.shape}")
+    if b.shape != a.shape:
+        raise ValueError(f"end: expected shape {a.shape}, like start, got {b.shape}")
+    if dur.shape != a.shape[:1]:
+        raise ValueError(f"duration: expected shape ({a.shape[0]},), got {dur.shape}")
+    for arr, name in ((a, "start"), (b, "end"), (dur, "duration")):
+        _finite(arr, name)
+    if np.any(dur < 0):
+        raise ValueError("duration: must be >= 0")
+    moving = np.any(a != b, axis=1)
+    if np.any(moving & (dur == 0)):
+        raise ValueError("duration: a UAV that moves needs a positive duration")
+    dist, when = _core.straight_separation(np.ascontiguousarray(a), np.ascontiguousarray(b), np.ascontiguousarray(dur))
+    return _square(a.shape[0], dist, when)

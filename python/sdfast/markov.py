@@ -1,0 +1,62 @@
+"""Markov command models (SPEC 8): the next formation drawn from a row of a transition matrix."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validate import as_float_array
+
+#: Rows must sum to 1 within this.
+ROW_TOL = 1e-9
+
+
+def check_transition(transition: object, n_formations: int | None = None) -> np.ndarray:
+    """A validated row-stochastic matrix (M, M): square, of size ``n_formations`` when given,
+    entries finite and >= 0, rows summing to 1; errors name the entry or row."""
+    t = as_float_array(transition, "transition")
+    if t.ndim != 2 or t.shape[0] != t.shape[1] or t.shape[0] == 0:
+        raise ValueError(f"transition: expected a square matrix, got shape {t.shape}")
+    if n_formations is not None and t.shape[0] != n_formations:
+        raise ValueError(f"transition: expected {n_formations} x {n_formations} (one row per formation), got {t.shape}")
+    bad = np.argwhere(~(np.isfinite(t) & (t >= 0)))
+    if bad.size:
+        a, b = bad[0]
+        raise ValueError(f"transition[{a}][{b}]: a probability must be finite and >= 0, got {t[a, b]}")
+    sums = t.sum(axis=1)
+    off = np.flatnonzero(np.abs(sums - 1) > ROW_TOL)
+    if off.size:
+        raise ValueError(f"transition[{off[0]}]: the row must sum to 1, got {sums[off[0]]!r}")
+    return np.ascontiguousarray(t)
+
+
+def stationary_distribution(transition: object) -> np.ndarray:
+    """The stationary distribution ``pi = pi T`` of a row-stochastic matrix (M,).
+
+    Raises ``ValueError`` when it is not unique (the chain has more than one closed class)."""
+    t = check_transition(transition)
+    m = t.shape[0]
+    a = t.T - np.eye(m)
+    if np.linalg.matrix_rank(a, tol=1e-10) < m - 1:
+        raise ValueError("transition: the chain has more than one stationary distribution (several closed classes)")
+    system = np.vstack([a, np.ones((1, m))])
+    rhs = np.zeros(m + 1)
+    rhs[-1] = 1.0
+    pi = np.linalg.lstsq(system, rhs, rcond=None)[0]
+    pi = np.clip(pi, 0.0, None)
+    return pi / pi.sum()
+
+
+def formation_distributions(transition: object, start: int, steps: int) -> np.ndarray:
+    """``(steps, M)``: the distribution of the current formation before each of ``steps``
+    commands, from formation ``start`` (numbered from 1): ``e_start T^k``, k = 0..steps-1."""
+    t = check_transition(transition)
+    m = t.shape[0]
+    if not 1 <= start <= m:
+        raise ValueError(f"start: formation {start} does not exist (formations are numbered 1..{m})")
+    p = np.zeros(m)
+    p[start - 1] = 1.0
+    out = np.empty((steps, m))
+    for k in range(steps):
+        out[k] = p
+        p = p @ t
+    return out
