@@ -399,6 +399,7 @@ def markov_report(mission: Mission) -> MarkovResult:
                     "per_formation": float(exact["per_formation"][k]),
                     "samples": s.scenarios,
                     "stay_mc": s.tp_mean,
+                    "stay_mc_se": s.tp_mean_se,
                     "per_formation_mc": s.t0,
                     "delta_avg": s.delta_avg,
                     "delta_avg_se": s.delta_avg_se,

@@ -273,3 +273,64 @@ def integrate(state0: np.ndarray, u: np.ndarray, dt: float, speed: np.ndarray, *
                 v = v_next
         out.append((x, y, psi))
     return np.array(out)
+
+
+def power(v: float, weight: float, wing_area: float, air_density: float, cd0: float, span_efficiency: float,
+          aspect_ratio: float, cd0l: float = 0.0) -> float:
+    """Eq. 3.21 written from the drag polar: ``P = D V`` with ``C_L = 2 W / (rho S V^2)`` and
+    ``C_D = C_D0 + C_D0,L C_L + C_L^2 / (pi e AR)`` (thesis eq. 5.1-5.3)."""
+    cl = 2 * weight / (air_density * wing_area * v * v)
+    cd = cd0 + cd0l * cl + cl * cl / (np.pi * span_efficiency * aspect_ratio)
+    return float(cd / cl * weight * v)
+
+
+def mission_flights(slots: np.ndarray, sd: np.ndarray, start: int, sequence: tuple[int, ...], *, leader_speed: float,
+                    max_speed: float, return_speed: float, idle_time: float, power_of=None) -> dict[str, float]:
+    """One UAV flies one scenario, step by step (SPEC 7, 8): before each command it flies from
+    where it is toward ``sd`` at ``return_speed`` for at most ``idle_time``, then switches at
+    ``max_speed``. Returns Approach 1's and 2's times and (with ``power_of(speed)``) energies."""
+    pos1 = slots[start - 1]
+    pos2 = slots[start - 1].astype(float)
+    out = {"tp": 0.0, "t0": 0.0, "e1": 0.0, "e2": 0.0}
+    for b in sequence:
+        target = slots[b - 1]
+        # Approach 2's idle period: fly toward the SD point, as far as the idle time allows.
+        d = sd - pos2
+        full = move_time(d, leader_speed, return_speed)
+        flown = min(full, idle_time)
+        if full > 0:
+            pos2 = pos2 + d * (flown / full)
+        t1 = move_time(target - pos1, leader_speed, max_speed)
+        t2 = move_time(target - pos2, leader_speed, max_speed)
+        out["tp"] += t1
+        out["t0"] += t2
+        if power_of is not None:
+            hold, top = power_of(leader_speed), power_of(max_speed)
+            out["e1"] += hold * idle_time + top * t1
+            out["e2"] += power_of(return_speed) * flown + hold * (idle_time - flown) + top * t2
+        pos1 = pos2 = target.astype(float)
+    return out
+
+
+def separation_by_sampling(paths: np.ndarray, times: np.ndarray, samples: int = 20001) -> np.ndarray:
+    """Least pairwise distance (N, N) of piecewise-linear paths (T, N, D), sampled finely."""
+    fine = np.linspace(times[0], times[-1], samples)
+    pos = np.stack([np.stack([np.interp(fine, times, paths[:, i, c]) for c in range(paths.shape[2])], -1)
+                    for i in range(paths.shape[1])], 1)
+    diff = pos[:, :, None, :] - pos[:, None, :, :]
+    dist = np.linalg.norm(diff, axis=-1).min(axis=0)
+    np.fill_diagonal(dist, np.inf)
+    return dist
+
+
+def stationary_by_power_iteration(t: np.ndarray, iterations: int = 100_000) -> np.ndarray:
+    """``pi <- pi L`` from the uniform distribution with the lazy chain ``L = (T + I) / 2``
+    (same stationary distribution, aperiodic, so periodic chains converge too)."""
+    lazy = 0.5 * (t + np.eye(t.shape[0]))
+    p = np.full(t.shape[0], 1.0 / t.shape[0])
+    for _ in range(iterations):
+        nxt = p @ lazy
+        if np.max(np.abs(nxt - p)) < 1e-16:
+            return nxt
+        p = nxt
+    return p
