@@ -189,3 +189,67 @@ def test_ctrl_c_stops_a_long_run(tmp_path):
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
     assert time.perf_counter() - start < 2.0 and "Delta_avgT" not in out
+
+
+REALISM = str(resources.files("sdfast").joinpath("data", "realism.toml"))
+
+
+def test_run_prints_and_saves_the_realism_sections(tmp_path, capsys):
+    mission = sdfast.load_mission(REALISM)
+    path = tmp_path / "out.json"
+    assert main(["run", REALISM, "--json", str(path)]) == 0
+    doc = json.loads(path.read_text())
+    energy = mission.evaluate_energy()
+    assert [e["name"] for e in doc["energy"]] == list(mission.names)
+    for got, want in zip(doc["energy"], energy):
+        assert {"approach1_mean", "approach2_mean", "delta_avg"} <= set(got)
+        assert got["approach2_mean"] == pytest.approx(want.approach2_mean) and got["delta_avg"] == pytest.approx(want.delta_avg)
+    idle = mission.evaluate_idle()
+    assert [e["name"] for e in doc["idle"]] == list(mission.names) + ["formation"] and doc["idle"][-1]["formation"]
+    for got, s, need in zip(doc["idle"], idle.stats, idle.idle_needed):
+        assert got["delta_avg"] == pytest.approx(s.delta_avg) and got["idle_needed"] == pytest.approx(need)
+    mk = mission.markov_report()
+    for got, u in zip(doc["markov"], mk.uavs):
+        assert got["name"] == u.name and got["per_formation"] == pytest.approx(u.per_formation)
+        assert {"stay", "single", "per_formation", "standby_by_formation", "horizon"} <= set(got)
+        assert np.shape(got["standby_by_formation"]) == (mission.n_formations, 2)
+    col = mission.screen_collisions()
+    assert doc["collisions"]["min_separation"] == pytest.approx(col.min_separation)
+    assert len(doc["collisions"]["conflicts"]) == len(col.conflicts) > 0
+    first = doc["collisions"]["conflicts"][0]
+    assert set(first) == {"uavs", "from", "to", "approach", "separation"} and first["approach"] in (1, 2)
+    assert first["uavs"] == ["UAV 2", "UAV 3"] and 1 <= first["from"] <= 3
+    assert main(["run", REALISM]) == 0
+    out = capsys.readouterr().out
+    for text in ("finite idle time: 70 s", "energy (eq. 3.21", "Markov commands", "collision screening"):
+        assert text in out
+    assert f"{100 * energy[0].delta_avg:.2f} %" in out
+
+
+def test_run_plot_with_the_idle_curve(tmp_path):
+    pytest.importorskip("matplotlib")
+    png = tmp_path / "m.png"
+    assert main(["run", REALISM, "--plot", str(png), "--sample", "2000"]) == 0
+    assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "extra, text",
+    [
+        ("[aircraft]\nweight = 1.0\n", "aircraft.wing_area: missing"),
+        ("[aircraft]\nweight = 1.0\nwing_area = 1\nair_density = 1\ncd0 = 0.1\nspan_efficiency = 1\naspect_ratio = -2\n", "aircraft.aspect_ratio"),
+        ("[aircraft]\nmass = 1.0\n", "aircraft.mass: unknown key"),
+        ("idle_time = 10.0\nreturn_speed = \"optimal\"\n", "needs the [aircraft] table"),
+        ("[markov]\ntransition = [[1.0, 0.0], [0.0, 1.0]]\n", "markov.transition: expected 3 x 3"),
+        ("[markov]\ntransition = [[0.5, 0.5, 0.0], [0.5, 0.5, 0.0], [0.5, 0.6, 0.0]]\n", "markov.transition[2]: the row must sum to 1"),
+        ("[markov]\ntransition = [[0.5, 0.5, 0.0], [0.5, 0.5, 0.0], [0.5, 0.5, 0.0]]\nsteps = 0\n", "markov.steps"),
+        ("safety_distance = -3\n", "safety_distance"),
+        ("[aircraft]\nweight = 40.0\nwing_area = 0.6\nair_density = 1.2\ncd0 = 0.03\nspan_efficiency = 0.9\naspect_ratio = 8\n", "idle_time: the energy needs"),
+    ],
+)
+def test_bad_realism_input(tmp_path, extra, text):
+    base = Path(EXAMPLE4).read_text()
+    head, uavs = base.split("[[uav]]", 1)
+    path = tmp_path / "m.toml"
+    path.write_text(head + extra + "[[uav]]" + uavs)
+    assert text in one_error_line(run("run", str(path)))

@@ -5,17 +5,19 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import sys
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
-from typing import NoReturn, TextIO
+from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
 from . import __version__
 from .mission import STANDBY_CHOICES, Mission, MissionResult, simulate_scenario
+from .realism import delta_vs_idle
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
@@ -127,6 +129,88 @@ def print_choices(mission: Mission, results: dict[str, MissionResult], out: Text
         print(f"  {name:<12}{cells}", file=out)
 
 
+def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, Any]:
+    """The sections whose inputs the mission has: idle, energy, markov, collisions."""
+    opts = {"max_scenarios": args.max_scenarios, "sample": args.sample, "seed": args.seed}
+    out: dict[str, Any] = {}
+    if mission.idle_time is not None:
+        out["idle"] = mission.evaluate_idle(**opts)
+    if mission.aircraft is not None:
+        out["energy"] = mission.evaluate_energy(**opts)
+    if mission.markov is not None:
+        out["markov"] = mission.markov_report()
+    if mission.safety_distance is not None:
+        out["collisions"] = mission.screen_collisions()
+    return out
+
+
+def realism_json(sections: dict[str, Any]) -> dict[str, Any]:
+    doc: dict[str, Any] = {}
+    if "energy" in sections:
+        doc["energy"] = [e.as_json() for e in sections["energy"]]
+    if "idle" in sections:
+        doc["idle"] = sections["idle"].as_json()
+        doc["idle_time"] = sections["idle"].idle_time
+    if "markov" in sections:
+        mk = sections["markov"]
+        doc["markov"] = [u.as_json() for u in mk.uavs]
+        doc["markov_model"] = {"stationary": mk.stationary.tolist(), "objective": mk.objective}
+        if mk.formation_horizon is not None:
+            doc["markov_model"]["formation_horizon"] = mk.formation_horizon
+    if "collisions" in sections:
+        doc["collisions"] = sections["collisions"].as_json()
+    return doc
+
+
+def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> None:
+    """The idle, energy, Markov and collision sections, when present."""
+    if "idle" in sections:
+        idle = sections["idle"]
+        print(f"\n  finite idle time: {idle.idle_time:g} s between commands (return flights cut short)", file=out)
+        print(f"  {'':<12}{'Delta_avgT':>12}{'mean t0':>10}{'idle needed (s)':>17}", file=out)
+        for name, s, need in zip(list(idle.names) + ["formation"], idle.stats, idle.idle_needed):
+            print(f"  {name:<12}{_pct(s.delta_avg):>12}{s.t0:>10.2f}{need:>17.2f}", file=out)
+    if "energy" in sections:
+        rs = mission.return_speed
+        how = "optimal speed" if rs == "optimal" else f"{mission.max_speed if rs is None else rs:g} m/s"
+        print(f"\n  energy (eq. 3.21; idle {mission.idle_time:g} s, return flights at {how})", file=out)
+        print(f"  {'':<12}{'A1 mean (kJ)':>14}{'A2 mean (kJ)':>14}{'Delta_avgP':>12}{'min':>10}{'max':>10}{'A2 less':>9}", file=out)
+        for e in sections["energy"]:
+            print(
+                f"  {e.name:<12}{e.approach1_mean / 1e3:>14.2f}{e.approach2_mean / 1e3:>14.2f}{_pct(e.delta_avg):>12}"
+                f"{_pct(e.delta_min):>10}{_pct(e.delta_max):>10}{_pct(e.less_share):>9}",
+                file=out,
+            )
+    if "markov" in sections:
+        mk = sections["markov"]
+        pi = ", ".join(f"{p:.3f}" for p in mk.stationary)
+        print(f"\n  Markov commands: stationary distribution ({pi}); SD points minimize {mk.objective}", file=out)
+        print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'SD per formation (s)':>22}   expected per command", file=out)
+        for u in mk.uavs:
+            print(f"  {u.name:<12}{u.stay:>10.2f}{u.single:>12.2f}{u.per_formation:>22.2f}", file=out)
+        spec = mission.markov
+        if spec is not None and spec.steps is not None:
+            print(f"  horizon: {spec.steps} commands from formation {spec.start}, {spec.samples} chains", file=out)
+            print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'per formation':>15}{'Delta_time':>18}", file=out)
+            rows = [(u.name, u.horizon) for u in mk.uavs] + [("formation", mk.formation_horizon)]
+            for name, h in rows:
+                assert h is not None
+                delta = f"{_pct(h['delta_avg'])} ±{100 * (h['delta_avg_se'] or 0):.2f}"
+                print(f"  {name:<12}{h['stay']:>10.2f}{h['single']:>12.2f}{h['per_formation']:>15.2f}{delta:>18}", file=out)
+    if "collisions" in sections:
+        c = sections["collisions"]
+        least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
+        print(
+            f"\n  collision screening: safety distance {c.safety_distance:g} m, {c.switches} switches; "
+            f"least separation {least}; {len(c.conflicts)} below",
+            file=out,
+        )
+        for k in c.conflicts[:20]:
+            print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.origin} -> {k.target}, approach {k.approach}: {k.separation:.2f} m", file=out)
+        if len(c.conflicts) > 20:
+            print(f"    ... {len(c.conflicts) - 20} more (see --json)", file=out)
+
+
 def run(args: argparse.Namespace) -> None:
     mission = Mission.from_toml(args.mission)
     if args.standby == "all":
@@ -139,22 +223,31 @@ def run(args: argparse.Namespace) -> None:
         print(file=sys.stdout)
         print("  standby choices side by side (distance: the thesis; time and formation: SPEC 5)")
         print_choices(mission, results, sys.stdout)
+        if any(v is not None for v in (mission.idle_time, mission.aircraft, mission.markov, mission.safety_distance)):
+            print("  (idle, energy, Markov and collision sections: run with one --standby choice)")
         return
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
     res = _evaluate(mission, args)
+    sections = realism_sections(mission, args)
     if args.json is not None:
-        _write_json(res.as_json(), args.json)
+        _write_json({**res.as_json(), **realism_json(sections)}, args.json)
         if args.json == "-":
             return
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
+    print_realism(mission, sections, sys.stdout)
     if args.table:
         print(file=sys.stdout)
         print_table(mission, sys.stdout)
     if args.plot:
         from .plot import plot_mission
 
-        plot_mission(mission, res, args.plot)
+        curve = None
+        if "idle" in sections:
+            top = max(float(sections["idle"].idle_needed.max()), mission.idle_time or 0.0) * 1.25
+            times = np.linspace(0.0, top, 26)
+            curve = (times, delta_vs_idle(mission, times, sample=args.sample, seed=args.seed))
+        plot_mission(mission, res, args.plot, idle=curve)
         print(f"  plot: {args.plot}")
 
 

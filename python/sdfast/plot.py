@@ -6,6 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 if TYPE_CHECKING:
     from .mission import Mission, MissionResult, SwitchReport
 
@@ -36,10 +38,17 @@ def _slots(ax: Any, mission: Mission) -> None:
     ax.grid(True, alpha=0.3)
 
 
-def plot_mission(mission: Mission, result: MissionResult, path: str | Path) -> None:
-    """Formations and SD points (leader frame), and the Delta_time histogram of each UAV."""
+def plot_mission(
+    mission: Mission,
+    result: MissionResult,
+    path: str | Path,
+    idle: tuple[np.ndarray, np.ndarray] | None = None,
+) -> None:
+    """Formations and SD points (leader frame), and the Delta_time histogram of each UAV; with
+    ``idle = (idle_times, deltas)`` ((T,), (T, N + 1)), Delta_avgT against the idle time."""
     plt = _pyplot()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+    fig, axes = plt.subplots(1, 3 if idle is not None else 2, figsize=(18 if idle is not None else 12, 5))
+    ax1, ax2 = axes[0], axes[1]
     _slots(ax1, mission)
     ax1.set_title("Slots and standby points (leader frame)")
     ax1.legend(fontsize=8)
@@ -52,6 +61,18 @@ def plot_mission(mission: Mission, result: MissionResult, path: str | Path) -> N
     ax2.set_ylabel("scenarios")
     ax2.set_title(f"Delta_time over {result.scenarios} scenarios")
     ax2.legend(fontsize=8)
+    if idle is not None:
+        times, deltas = idle
+        ax3 = axes[2]
+        for k, name in enumerate(list(mission.names) + ["formation"]):
+            ax3.plot(times, 100 * deltas[:, k], "-o", ms=3, label=name)
+        if mission.idle_time is not None:
+            ax3.axvline(mission.idle_time, color="k", ls=":", lw=1, label="the mission's idle time")
+        ax3.set_xlabel("idle time between commands (s)")
+        ax3.set_ylabel("Delta_avgT (%)")
+        ax3.set_title("Finite idle time: the return to standby is cut short")
+        ax3.grid(True, alpha=0.3)
+        ax3.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

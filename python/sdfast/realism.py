@@ -458,7 +458,8 @@ class CollisionResult:
     def as_json(self) -> dict[str, Any]:
         return {
             "safety_distance": self.safety_distance,
-            "min_separation": self.min_separation,
+            # None when there is no pair to separate (one UAV): JSON has no infinity.
+            "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
             "switches": self.switches,
             "conflicts": [c.as_json() for c in self.conflicts],
         }
