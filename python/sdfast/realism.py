@@ -178,7 +178,9 @@ def evaluate_idle(
     return IdleResult(t, mission.names, stats, idle_needed(mission, sd))
 
 
-def delta_vs_idle(mission: Mission, idle_times: Sequence[float], *, sample: int | None = None, seed: int = 0) -> np.ndarray:
+def delta_vs_idle(
+    mission: Mission, idle_times: Sequence[float] | np.ndarray, *, sample: int | None = None, seed: int = 0
+) -> np.ndarray:
     """(len(idle_times), N + 1): Delta_avgT at each idle time, per UAV and the formation."""
     sd = mission.standby_points()
     c = mission.costs(sd)[0]
