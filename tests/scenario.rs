@@ -2,7 +2,7 @@
 
 use sdfast::motion::Speeds;
 use sdfast::scenario::{
-    evaluate_tasks, monte_carlo, plan, scenario_rows, Costs, HistSpec, Problem,
+    evaluate_tasks, markov_monte_carlo, monte_carlo, plan, scenario_rows, Costs, HistSpec, Problem,
 };
 
 fn setup(m: usize, commands: &[usize]) -> (Problem, Costs) {
@@ -102,4 +102,62 @@ fn bad_problems_are_errors() {
     let s = Speeds::new(5.0, 20.0, None).unwrap();
     assert_eq!(s.move_time(&[0.0, 0.0]), 0.0);
     assert!((s.move_time(&[150.0, 0.0]) - 10.0).abs() < 1e-12);
+}
+
+/// Approach 2 as a matrix whose rows all equal the standby vector is the vector case; the
+/// exhaustive run goes through the tail tables (L = 7) and agrees with the row-by-row sums.
+#[test]
+fn paired_costs_reduce_to_the_vector_case() {
+    let m = 4;
+    let commands = [0, 0, 1, 2, 3, 3, 1];
+    let starts: Vec<usize> = (0..m).collect();
+    let p = Problem::new(m, &commands, &starts).unwrap();
+    let trans: Vec<f64> = (0..m * m).map(|i| ((i * 31) % 11) as f64 + 0.5).collect();
+    let c0: Vec<f64> = (0..m).map(|b| b as f64 + 1.0).collect();
+    let rows: Vec<f64> = (0..m).flat_map(|_| c0.clone()).collect();
+    let vector = Costs::new(1, m, &trans, &c0).unwrap();
+    let paired = Costs::paired(1, m, &trans, &rows).unwrap();
+    assert!(paired.is_paired() && paired.width() == 2 && paired.k() == 1);
+    let tasks = plan(&p, 8);
+    let a = &evaluate_tasks(&p, &vector, &tasks, &HIST).unwrap()[0];
+    let b = &evaluate_tasks(&p, &paired, &tasks, &HIST).unwrap()[0];
+    assert_eq!(a.count, b.count);
+    assert!((a.t0_mean() - b.t0_mean()).abs() < 1e-9 && b.t0_min == b.t0_max);
+    assert!((a.delta_sum() - b.delta_sum()).abs() < 1e-9 * a.count as f64);
+    assert!((a.delta_min() - b.delta_min()).abs() < 1e-12);
+    assert!((a.delta_max() - b.delta_max()).abs() < 1e-12);
+    assert_eq!(a.hist, b.hist);
+    assert_eq!(a.faster, b.faster);
+    // Rows: t_p then t_0 per scenario; means match the transition-count formula.
+    let (_, _, vals) = scenario_rows(&p, &paired);
+    let n = vals.len() / 2;
+    let mean_t0 = vals.chunks(2).map(|r| r[1]).sum::<f64>() / n as f64;
+    let means = paired.mean_tp(&p);
+    assert!((means[1] - mean_t0).abs() < 1e-9 && (means[1] - a.t0).abs() < 1e-9);
+    assert!(Costs::paired(1, m, &trans, &c0).is_err());
+}
+
+#[test]
+fn markov_monte_carlo_is_reproducible_and_checks_its_input() {
+    let m = 3;
+    let t = [0.2, 0.5, 0.3, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
+    let trans: Vec<f64> = (0..m * m).map(|i| (i % 4) as f64).collect();
+    let c = Costs::paired(1, m, &trans, &vec![1.0; m * m]).unwrap();
+    let a = markov_monte_carlo(&c, &t, 0, 5, 40_000, 9, &HIST).unwrap();
+    let b = markov_monte_carlo(&c, &t, 0, 5, 40_000, 9, &HIST).unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a[0].count, 40_000);
+    // Approach 2 costs 1 per command: t_0 = 5 in every chain.
+    assert!(a[0].t0_min == 5.0 && a[0].t0_max == 5.0);
+    let bad_row = [0.2, 0.5, 0.4, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
+    assert!(markov_monte_carlo(&c, &bad_row, 0, 5, 10, 0, &HIST).is_err());
+    assert!(markov_monte_carlo(&c, &t, 3, 5, 10, 0, &HIST).is_err());
+    assert!(markov_monte_carlo(&c, &t, 0, 0, 10, 0, &HIST).is_err());
+    let vector = Costs::new(1, m, &trans, &[1.0; 3]).unwrap();
+    assert!(markov_monte_carlo(&vector, &t, 0, 5, 10, 0, &HIST).is_err());
+    // A zero-probability formation is never drawn: from 0 only 1 follows, from 1 only 0.
+    let flip = [0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    let s = markov_monte_carlo(&c, &flip, 0, 4, 1000, 1, &HIST).unwrap();
+    let expected = trans[1] + trans[3] + trans[1] + trans[3];
+    assert!(s[0].tp_min == expected && s[0].tp_max == expected);
 }
