@@ -253,3 +253,9 @@ def test_bad_realism_input(tmp_path, extra, text):
     path = tmp_path / "m.toml"
     path.write_text(head + extra + "[[uav]]" + uavs)
     assert text in one_error_line(run("run", str(path)))
+
+
+def test_simulate_screens_the_flights_when_a_safety_distance_is_set(capsys):
+    assert main(["simulate", REALISM, "--scenario", "2,3,1", "--dt", "0.05"]) == 0
+    out = capsys.readouterr().out
+    assert "simulated flights: least separation" in out and "legs below 1500 m" in out

@@ -413,14 +413,22 @@ def test_collision_screening_of_example_4():
         example4().screen_collisions()
 
 
-def test_screening_a_simulated_switch():
+def test_screening_simulated_flights():
     mission = example4()
-    reports = sdfast.simulate_scenario(mission, 1, [2], omega_max=0.5, dt=0.05)
-    flights = [r for r in reports if r.approach == 1]
+    reports = sdfast.simulate_scenario(mission, 1, [3, 2], omega_max=0.5, dt=0.05)
+    flights = [r for r in reports if r.approach == 1 and r.origin == 1]
     length = max(len(r.path) for r in flights)
     paths = np.stack([np.vstack([r.path, np.repeat(r.path[-1:], length - len(r.path), 0)]) for r in flights], 1)
     sep = sdfast.min_separation(paths, 0.05 * np.arange(length))
     assert 0 < sep.min < np.inf and sep.pair == (0, 1)
+    res = sdfast.realism.screen_flights(reports, 0.05, 1e5)
+    assert res.switches == 6 and len(res.conflicts) == 6
+    first = res.conflicts[0]
+    assert (first.origin, first.target, first.approach) == (1, 3, 1) and first.separation == pytest.approx(sep.min)
+    assert res.min_separation == min(c.separation for c in res.conflicts)
+    assert sdfast.realism.screen_flights(reports, 0.05, 1.0).conflicts == []
+    with pytest.raises(sdfast.MissionError, match="dt"):
+        sdfast.realism.screen_flights(reports, 0.0, 10.0)
 
 
 def test_separation_errors():
@@ -463,3 +471,7 @@ def test_mission_input_errors():
         example4(idle_time=10.0, aircraft=ac, acceleration=2.0).evaluate_energy()
     with pytest.raises(sdfast.MissionError, match="idle_time: not set"):
         example4().evaluate_idle()
+    with pytest.raises(TypeError, match="aircraft"):
+        sdfast.optimal_return_speed([1.0, 0.0], leader_speed=5, max_speed=20, idle_time=10, aircraft=None)
+    with pytest.raises(ValueError, match="idle_time"):
+        sdfast.optimal_return_speed([1.0, 0.0], leader_speed=5, max_speed=20, idle_time=-1, aircraft=ac)

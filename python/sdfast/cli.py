@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .mission import STANDBY_CHOICES, Mission, MissionResult, simulate_scenario
-from .realism import delta_vs_idle
+from .realism import delta_vs_idle, screen_flights
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
@@ -298,6 +298,14 @@ def simulate(args: argparse.Namespace) -> None:
         extra = f"{r.simulated - r.ideal:+.2f}" if r.arrived else "-"
         note = "" if r.counts else "  (idle time)"
         print(f"  {r.uav:<10}{r.approach:>9}  {frm + ' -> ' + to:<10}{r.ideal:>11.2f}{sim:>15}{extra:>9}{note}")
+    if mission.safety_distance is not None:
+        c = screen_flights(reports, args.dt, mission.safety_distance)
+        least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
+        print(f"  simulated flights: least separation {least}; {len(c.conflicts)} legs below {c.safety_distance:g} m")
+        for k in c.conflicts:
+            frm = "SD" if k.origin == 0 else str(k.origin)
+            to = "SD" if k.target == 0 else str(k.target)
+            print(f"    {k.uavs[0]} / {k.uavs[1]}: {frm} -> {to}, approach {k.approach}: {k.separation:.2f} m")
     print()
     print(f"  {'UAV':<10}{'t_p ideal':>11}{'t_p sim':>10}{'t_0 ideal':>11}{'t_0 sim':>10}{'Delta ideal':>13}{'Delta sim':>11}")
     for name in mission.names:

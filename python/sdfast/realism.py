@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import _core
-from .collision import straight_separation
+from .collision import min_separation, straight_separation
 from .energy import optimal_return_speed
 from .markov import formation_distributions, stationary_distribution
 from .median import geometric_median
@@ -33,7 +33,7 @@ from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, _stats, evaluate_sce
 from .standby import standby_point
 
 if TYPE_CHECKING:
-    from .mission import Mission
+    from .mission import Mission, SwitchReport
 
 
 def _error(text: str) -> ValueError:
@@ -509,3 +509,34 @@ def screen_collisions(mission: Mission, safety_distance: float | None = None) ->
         out = straight_separation(x, slots[:, b], fly(x, slots[:, b])).distance
         check(np.minimum(back[a], out), a, b, 2)
     return CollisionResult(limit, least, conflicts, switches)
+
+
+def screen_flights(reports: Sequence[SwitchReport], dt: float, safety_distance: float) -> CollisionResult:
+    """Screen the simulated flights of :func:`sdfast.simulate_scenario` (its reports, sampled
+    every ``dt`` seconds) the same way: for each leg, every UAV's leader-frame path from the
+    leg's common start, joined by segments (a UAV that has arrived stays at its slot), the
+    exact least separation of every pair. Conflicts number the SD point 0."""
+    limit = float(safety_distance)
+    if not (math.isfinite(limit) and limit > 0):
+        raise _error(f"safety_distance: must be a finite number > 0, got {safety_distance!r}")
+    if not (math.isfinite(dt) and dt > 0):
+        raise _error(f"dt: must be a finite number > 0, got {dt!r}")
+    names = list(dict.fromkeys(r.uav for r in reports))
+    n = len(names)
+    if n == 0 or len(reports) % n:
+        raise _error("reports: expected the reports of simulate_scenario (the same legs for every UAV)")
+    per = len(reports) // n
+    conflicts: list[Conflict] = []
+    least = math.inf
+    for k in range(per):
+        group = [reports[i * per + k] for i in range(n)]
+        length = max(len(r.path) for r in group)
+        paths = np.stack([np.vstack([r.path, np.repeat(r.path[-1:], length - len(r.path), 0)]) for r in group], 1)
+        sep = min_separation(paths, dt * np.arange(length))
+        least = min(least, sep.min)
+        for i in range(n):
+            for j in range(i + 1, n):
+                if sep.distance[i, j] < limit:
+                    g = group[0]
+                    conflicts.append(Conflict((names[i], names[j]), g.origin, g.target, g.approach, float(sep.distance[i, j])))
+    return CollisionResult(limit, least, conflicts, per)
