@@ -1,5 +1,7 @@
 //! Criterion bench of the exhaustive scenario engine on the performance target of issue 3:
-//! H = (1,1,2,2,3,3,4,4,5,5,6,6,7) with 7 starts, 681,080,400 scenarios, one cost set.
+//! H = (1,1,2,2,3,3,4,4,5,5,6,6,7) with 7 starts, 681,080,400 scenarios, one cost set; with a
+//! standby vector (the long-idle case) and with a transition matrix for Approach 2 (finite
+//! idle time, energy: t_0 and Delta per scenario).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sdfast::scenario::{evaluate_tasks, plan, Costs, HistSpec, Problem};
 
@@ -19,6 +21,8 @@ fn engine(c: &mut Criterion) {
         .collect();
     let standby: Vec<f64> = (0..m).map(|b| 8.0 + b as f64).collect();
     let costs = Costs::new(1, m, &trans, &standby).unwrap();
+    let standby_trans: Vec<f64> = (0..m * m).map(|i| 6.0 + (i * 13 % 7) as f64).collect();
+    let paired = Costs::paired(1, m, &trans, &standby_trans).unwrap();
     let hist = HistSpec {
         lo: -1.0,
         hi: 1.0,
@@ -30,6 +34,9 @@ fn engine(c: &mut Criterion) {
     group.throughput(Throughput::Elements(p.count().unwrap() as u64));
     group.bench_function("H13_7starts_exhaustive", |b| {
         b.iter(|| evaluate_tasks(&p, &costs, &tasks, &hist).unwrap())
+    });
+    group.bench_function("H13_7starts_exhaustive_approach2_matrix", |b| {
+        b.iter(|| evaluate_tasks(&p, &paired, &tasks, &hist).unwrap())
     });
     group.finish();
 }

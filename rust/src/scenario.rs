@@ -367,24 +367,40 @@ impl Stats {
     }
 
     /// One scenario with its own `t_0`.
+    #[inline(always)]
     fn record_pair(&mut self, tp: f64, t0: f64) {
+        // Plain comparisons, as in `record_uncounted`: costs are never NaN.
         self.count += 1;
         self.tp_sum += tp;
         self.tp_sq_sum += tp * tp;
-        self.tp_min = self.tp_min.min(tp);
-        self.tp_max = self.tp_max.max(tp);
+        if tp < self.tp_min {
+            self.tp_min = tp;
+        }
+        if tp > self.tp_max {
+            self.tp_max = tp;
+        }
         self.t0_sum += t0;
-        self.t0_min = self.t0_min.min(t0);
-        self.t0_max = self.t0_max.max(t0);
+        if t0 < self.t0_min {
+            self.t0_min = t0;
+        }
+        if t0 > self.t0_max {
+            self.t0_max = t0;
+        }
         self.faster += (t0 < tp) as u64;
         if tp > 0.0 {
             let inv = 1.0 / tp;
             let d = 1.0 - t0 * inv;
-            self.tp_min_pos = self.tp_min_pos.min(tp);
+            if tp < self.tp_min_pos {
+                self.tp_min_pos = tp;
+            }
             self.d_sum += d;
             self.d_sq_sum += d * d;
-            self.d_min = self.d_min.min(d);
-            self.d_max = self.d_max.max(d);
+            if d < self.d_min {
+                self.d_min = d;
+            }
+            if d > self.d_max {
+                self.d_max = d;
+            }
             let pos = (self.bin_a - self.bin_scale * t0 * inv)
                 .max(0.0)
                 .min(self.hist_top);
@@ -587,6 +603,14 @@ impl Sink for StatsSink {
 
     fn many(&mut self, acc: &[f64], tails: &[f64]) {
         if acc.len() > self.0.len() {
+            if let [st] = self.0.as_mut_slice() {
+                // One paired set: a tight loop over (t_p, t_0) tails.
+                let (a, b) = (acc[0], acc[1]);
+                tails
+                    .chunks_exact(2)
+                    .for_each(|t| st.record_pair(a + t[0], b + t[1]));
+                return;
+            }
             let mut vals = [0.0; 32];
             for tail in tails.chunks_exact(acc.len()) {
                 for ((v, a), t) in vals.iter_mut().zip(acc).zip(tail) {
