@@ -219,6 +219,11 @@ def test_energy_example_4_and_optimal_return_speed():
         # Optimal return flights never cost more in the idle period, and arrive when max_speed does.
         assert b.approach2_mean <= a.approach2_mean * (1 + 1e-12)
         assert b.approach1_mean == pytest.approx(a.approach1_mean)
+    # Per-scenario energies: the engine's table on the energy costs.
+    e1, e2 = sdfast.realism.energy_costs(mission)
+    rows = sdfast.scenario_table(e1, e2, mission.commands)
+    np.testing.assert_allclose(rows["tp"].mean(axis=0), [e.approach1_mean for e in fixed])
+    np.testing.assert_allclose(rows["t0"].mean(axis=0), [e.approach2_mean for e in fixed])
     sampled = mission.evaluate_energy(sample=50_000, seed=3)
     for a, b in zip(sampled, fixed):
         assert not a.exact and abs(a.delta_avg - b.delta_avg) < 5 * a.delta_avg_se
@@ -451,6 +456,14 @@ def test_separation_errors():
 
 def test_mission_input_errors():
     ac = sdfast.Aircraft(**AIRCRAFT)
+    with pytest.raises(sdfast.MissionError, match="aircraft: expected an sdfast.Aircraft"):
+        example4(aircraft={"weight": 1.0})
+    with pytest.raises(sdfast.MissionError, match="markov: expected an sdfast.MarkovSpec"):
+        example4(markov=T3)
+    with pytest.raises(ValueError, match="aircraft.weight: missing"):
+        sdfast.Aircraft.from_dict({})
+    with pytest.raises(ValueError, match="aircraft.mass: unknown key"):
+        sdfast.Aircraft.from_dict({"mass": 1.0})
     with pytest.raises(sdfast.MissionError, match="return_speed: must be in"):
         example4(return_speed=30.0)
     with pytest.raises(sdfast.MissionError, match="return_speed: must be in"):
