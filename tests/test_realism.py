@@ -169,7 +169,7 @@ def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
         st_ = idle.stats[i]
         assert st_.tp_mean == pytest.approx(tp.mean(), rel=1e-9)
         assert st_.t0 == pytest.approx(t0.mean(), rel=1e-9, abs=1e-9)
-        regular = tp > 0
+        regular = tp >= np.finfo(float).tiny
         if regular.any():
             want = np.mean(1 - t0[regular] / tp[regular])
             assert st_.delta_avg == pytest.approx(want, rel=1e-9, abs=1e-9)
@@ -177,7 +177,9 @@ def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
         assert en.approach1_mean == pytest.approx(e1.mean(), rel=1e-9)
         assert en.approach2_mean == pytest.approx(e2.mean(), rel=1e-9)
         assert en.approach2_min == pytest.approx(e2.min(), rel=1e-9)
-        moved = e1 > 0  # zero energy only with no idle time and no move: left out, like t_p = 0
+        # Zero (or subnormal) energy only with no move and no (or a subnormal) idle time: left
+        # out, like t_p = 0.
+        moved = e1 >= np.finfo(float).tiny
         if moved.any():
             assert en.delta_avg == pytest.approx(np.mean(1 - e2[moved] / e1[moved]), rel=1e-9, abs=1e-12)
         else:

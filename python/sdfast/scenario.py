@@ -77,7 +77,8 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
 class ScenarioStats:
     """Statistics of one cost set (a UAV, or the formation) over the scenarios.
 
-    ``delta_*`` leave out the pathological scenarios (``t_p = 0``) and are None when every
+    ``delta_*`` leave out the pathological scenarios (``t_p = 0``, or below the smallest
+    normal float, 2.2e-308, where ``1/t_p`` overflows) and are None when every
     scenario is pathological. ``t0`` is Approach 2's time (its mean when it varies by
     scenario, between ``t0_min`` and ``t0_max``). ``exact`` is False for Monte Carlo estimates, which carry
     standard errors. ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
@@ -262,7 +263,8 @@ def scenario_table(
     else:
         t0 = c0 @ np.bincount(h, minlength=m)
     with np.errstate(divide="ignore", invalid="ignore"):
-        delta = np.where(tp > 0, (tp - t0) / np.where(tp > 0, tp, 1.0), np.nan)
+        regular = tp >= np.finfo(float).tiny  # as the engine: subnormal t_p counts as 0
+        delta = np.where(regular, (tp - t0) / np.where(regular, tp, 1.0), np.nan)
     out = {"start": start.astype(int) + 1, "sequence": seq.astype(int) + 1, "tp": tp, "delta": delta, "t0": t0}
     if single:
         out.update(tp=tp[:, 0], delta=delta[:, 0], t0=t0[:, 0] if t0.ndim == 2 else t0[0])

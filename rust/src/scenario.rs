@@ -277,6 +277,9 @@ fn interleave(parts: &[&[f64]], k: usize, m: usize) -> Vec<f64> {
     t
 }
 
+/// Below this `t_p` counts as 0 (pathological): `1/t_p` of a subnormal overflows.
+const MIN_TP: f64 = f64::MIN_POSITIVE;
+
 /// Histogram of `Delta_time` on `[lo, hi)` with `bins` equal bins plus an underflow and an
 /// overflow bin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -387,7 +390,7 @@ impl Stats {
             self.t0_max = t0;
         }
         self.faster += (t0 < tp) as u64;
-        if tp > 0.0 {
+        if tp >= MIN_TP {
             let inv = 1.0 / tp;
             let d = 1.0 - t0 * inv;
             if tp < self.tp_min_pos {
@@ -430,7 +433,7 @@ impl Stats {
             self.tp_max = tp;
         }
         self.faster += (self.t0 < tp) as u64;
-        if tp > 0.0 {
+        if tp >= MIN_TP {
             let inv = 1.0 / tp;
             self.inv_sum += inv;
             self.inv_sq_sum += inv * inv;
