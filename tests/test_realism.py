@@ -490,3 +490,19 @@ def test_mission_input_errors():
         sdfast.optimal_return_speed([1.0, 0.0], leader_speed=5, max_speed=20, idle_time=10, aircraft=None)
     with pytest.raises(ValueError, match="idle_time"):
         sdfast.optimal_return_speed([1.0, 0.0], leader_speed=5, max_speed=20, idle_time=-1, aircraft=ac)
+
+
+def test_edge_cases_one_uav_and_bad_matrix_shapes():
+    one = sdfast.Mission([[[0.0, 100.0], [100.0, 0.0]]], 5.0, 20.0, (1, 2), safety_distance=10.0)
+    res = one.screen_collisions()
+    assert res.min_separation == math.inf and res.conflicts == [] and res.as_json()["min_separation"] is None
+    s = sdfast.min_separation(np.zeros((3, 1, 2)))
+    assert s.min == math.inf and s.pair is None
+    c = np.ones((2, 3, 3))
+    with pytest.raises(ValueError, match="standby_costs: expected shape"):
+        sdfast.evaluate_scenarios(c, np.ones((2, 3, 2)), [1, 2])
+    with pytest.raises(ValueError, match="standby_costs: every cost must be finite"):
+        sdfast.evaluate_scenarios(c, -np.ones((2, 3, 3)), [1, 2])
+    single = sdfast.Mission([[[0.0, 100.0]]], 5.0, 20.0, (1,), markov=sdfast.MarkovSpec([[1.0]], steps=2))
+    rep = single.markov_report()
+    assert rep.uavs[0].stay == 0.0 and rep.uavs[0].per_formation == 0.0 and rep.uavs[0].horizon["pathological"] > 0
