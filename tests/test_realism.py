@@ -506,3 +506,27 @@ def test_edge_cases_one_uav_and_bad_matrix_shapes():
     single = sdfast.Mission([[[0.0, 100.0]]], 5.0, 20.0, (1,), markov=sdfast.MarkovSpec([[1.0]], steps=2))
     rep = single.markov_report()
     assert rep.uavs[0].stay == 0.0 and rep.uavs[0].per_formation == 0.0 and rep.uavs[0].horizon["pathological"] > 0
+
+
+def test_simulated_returns_follow_the_idle_time_and_return_speed():
+    mission = example4(idle_time=30.0, return_speed=15.0)
+    reports = sdfast.simulate_scenario(mission, 2, [3], omega_max=0.5, dt=0.05)
+    sd = mission.standby_points()
+    cut = 0
+    for i, name in enumerate(mission.names):
+        a1, back, a2 = [r for r in reports if r.uav == name]
+        assert (a1.approach, back.approach, a2.approach) == (1, 2, 2) and not back.counts
+        # The return flies at 15 m/s and is cut at 30 s, short of the SD point ...
+        want = sdfast.move_time(sd[i] - mission.slots[i, 1], leader_speed=5.0, max_speed=15.0)
+        assert back.ideal == pytest.approx(want) and want > 40.0
+        assert not back.arrived and back.simulated == 30.0
+        assert np.linalg.norm(back.path[-1] - sd[i]) > 100.0
+        # ... and the switch starts where it ended.
+        start = back.path[-1]
+        assert np.allclose(a2.path[0], start)
+        assert a2.ideal == pytest.approx(float(sdfast.move_time(mission.slots[i, 2] - start, leader_speed=5.0, max_speed=20.0)))
+        cut += 1
+    assert cut == 2
+    none = sdfast.simulate_scenario(example4(idle_time=0.0), 1, [3], omega_max=0.5, dt=0.05)
+    back = [r for r in none if r.approach == 2 and r.target == 0]
+    assert all(len(r.path) == 1 and r.simulated == 0.0 for r in back)

@@ -527,25 +527,20 @@ def simulate_scenario(
 ) -> list[SwitchReport]:
     """Fly one scenario for every UAV with both approaches (SPEC 6): Approach 1 switches from
     slot to slot; Approach 2 flies back to the SD point in the idle time before each command
-    (reported, not counted) and then from the SD point to the commanded slot. Zero-length
-    switches take no time. 2-D missions only."""
+    (reported, not counted) and then from there to the commanded slot. The return flights fly
+    at the mission's ``return_speed`` and, with an ``idle_time``, stop when it runs out: the
+    switch then starts where the UAV is (``arrived=False`` on that return, which is expected;
+    each leg starts, as every simulated switch does, in formation: heading 0 at the leader's
+    speed). Zero-length switches take no time. 2-D missions only."""
     if mission.slots.shape[2] != 2:
         raise MissionError("slots: flight simulation needs 2-D slots")
     m = mission.n_formations
     seq = list(_int_list([start], "start", m)) + list(_int_list(list(sequence), "sequence", m))
     sd = mission.standby_points()
+    back_speed = realism.return_flights(mission, sd, mission.idle_time).speed  # (N, M)
     accel = (mission.acceleration or math.inf) if accel_max is None else accel_max
-    legs: list[tuple[int, int, int, int, bool, np.ndarray, np.ndarray]] = []
-    for i in range(mission.n_uavs):
-        p = mission.slots[i]
-        for a, b in zip(seq, seq[1:]):
-            legs.append((i, 1, a, b, True, p[a - 1], p[b - 1]))
-            legs.append((i, 2, a, 0, False, p[a - 1], sd[i]))
-            legs.append((i, 2, 0, b, True, sd[i], p[b - 1]))
-    reports = []
     common = {
         "leader_speed": mission.leader_speed,
-        "max_speed": mission.max_speed,
         "omega_max": omega_max,
         "delay": delay,
         "dt": dt,
@@ -554,14 +549,29 @@ def simulate_scenario(
         "heading_gain": heading_gain,
         "speed_gain": speed_gain,
     }
-    for i, approach, a, b, counts, p0, p1 in legs:
-        ideal = float(move_time(p1 - p0, leader_speed=mission.leader_speed, max_speed=mission.max_speed))
+
+    def fly(i: int, approach: int, a: int, b: int, counts: bool, p0: np.ndarray, p1: np.ndarray,
+            speed: float, limit: float | None) -> SwitchReport:
+        ideal = float(move_time(p1 - p0, leader_speed=mission.leader_speed, max_speed=speed))
+        if limit is not None and limit <= 0:  # no idle time: the UAV stays
+            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
         if np.linalg.norm(p1 - p0) <= arrival_radius:
-            sim, arrived, path = 0.0, True, np.array([p0])
-        else:
-            r = simulate_switch(p0, p1, **common)
-            sim, arrived, path = r["arrival_time"], r["arrived"], r["leader"]
-        reports.append(SwitchReport(mission.names[i], approach, a, b, ideal, sim, arrived, counts, path))
+            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, True, counts, np.array([p0]))
+        r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
+        sim = r["arrival_time"] if r["arrived"] or limit is None else float(limit)
+        return SwitchReport(mission.names[i], approach, a, b, ideal, sim, bool(r["arrived"]), counts, r["leader"])
+
+    reports = []
+    vm = mission.max_speed
+    for i in range(mission.n_uavs):
+        p = mission.slots[i]
+        for a, b in zip(seq, seq[1:]):
+            reports.append(fly(i, 1, a, b, True, p[a - 1], p[b - 1], vm, None))
+            back = fly(i, 2, a, 0, False, p[a - 1], sd[i], float(back_speed[i, a - 1]), mission.idle_time)
+            reports.append(back)
+            # With a finite idle time the return may end short of the SD point.
+            here = sd[i] if back.arrived else back.path[-1]
+            reports.append(fly(i, 2, 0, b, True, here, p[b - 1], vm, None))
     return reports
 
 
