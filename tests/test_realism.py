@@ -148,7 +148,6 @@ def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
     energy = mission.evaluate_energy()
     m = mission.n_formations
     vr = mission.max_speed if mission.return_speed is None else mission.return_speed
-    ac = mission.aircraft
     for i in range(mission.n_uavs):
         rows = [
             ref.mission_flights(
@@ -184,7 +183,6 @@ def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
             assert en.delta_avg == pytest.approx(np.mean(1 - e2[moved] / e1[moved]), rel=1e-9, abs=1e-12)
         else:
             assert en.delta_avg is None
-    assert ac is not None
 
 
 def test_idle_time_limits_example_4():

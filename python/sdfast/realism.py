@@ -145,10 +145,7 @@ class IdleResult:
         return out
 
 
-_RunOptions = dict[str, Any]
-
-
-def _run(mission: Mission, c: np.ndarray, c0: np.ndarray, opts: _RunOptions) -> list[ScenarioStats]:
+def _run(mission: Mission, c: np.ndarray, c0: np.ndarray, opts: dict[str, Any]) -> list[ScenarioStats]:
     stats = evaluate_scenarios(c, c0, mission.commands, mission.starts, **opts)
     assert isinstance(stats, list)
     return stats
