@@ -18,3 +18,13 @@ def test_ci_runs_the_readme_test_command():
     text = (ROOT / "README.md").read_text()
     command = 'pip install ".[test]" && python -m pytest && cargo test'
     assert command in text and command in (ROOT / ".ci" / "run").read_text()
+
+
+def test_realism_example_is_the_shipped_mission():
+    import tomllib
+
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Mission realism", 1)[1]
+    block = re.findall(r"```toml\n(.*?)```", section, re.S)[0]
+    shipped = (ROOT / "python" / "sdfast" / "data" / "realism.toml").read_text()
+    assert tomllib.loads(block) == tomllib.loads(shipped)
