@@ -966,19 +966,16 @@ pub fn monte_carlo(
     h: &HistSpec,
 ) -> Result<Vec<Stats>, ScenarioError> {
     check_hist(h)?;
-    const CHUNK: u64 = 1 << 14;
-    let fresh = || c.fresh_stats(p, h);
-    let chunks = samples.div_ceil(CHUNK);
-    let per_chunk: Vec<Vec<Stats>> = (0..chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let mut sink = StatsSink(fresh());
+    Ok(seeded_chunks(
+        samples,
+        seed,
+        || c.fresh_stats(p, h),
+        |rng, n, sink| {
             let mut seq = p.sorted.clone();
             let mut tp = vec![0.0; c.width];
-            for _ in 0..CHUNK.min(samples - chunk * CHUNK) {
+            for _ in 0..n {
                 let start = p.starts[rng.random_range(0..p.starts.len())];
-                seq.shuffle(&mut rng);
+                seq.shuffle(rng);
                 tp.iter_mut().for_each(|t| *t = 0.0);
                 let mut prev = start;
                 for &x in &seq {
@@ -987,6 +984,26 @@ pub fn monte_carlo(
                 }
                 sink.record(&tp);
             }
+        },
+    ))
+}
+
+/// Monte Carlo in chunks of 2^14 draws, each chunk with an RNG seeded from `seed` and its
+/// index, merged in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)`
+/// records `n` samples.
+fn seeded_chunks(
+    samples: u64,
+    seed: u64,
+    fresh: impl Fn() -> Vec<Stats> + Sync,
+    draw: impl Fn(&mut StdRng, u64, &mut StatsSink) + Sync,
+) -> Vec<Stats> {
+    const CHUNK: u64 = 1 << 14;
+    let per_chunk: Vec<Vec<Stats>> = (0..samples.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let mut sink = StatsSink(fresh());
+            draw(&mut rng, CHUNK.min(samples - chunk * CHUNK), &mut sink);
             sink.0
         })
         .collect();
@@ -994,7 +1011,7 @@ pub fn monte_carlo(
     for stats in &per_chunk {
         total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
     }
-    Ok(total)
+    total
 }
 
 /// Check a row-stochastic `m x m` matrix (row-major): entries finite and >= 0, rows summing to 1.
@@ -1060,39 +1077,26 @@ pub fn markov_monte_carlo(
             cum[a * m + b] = if b >= last { f64::INFINITY } else { acc };
         }
     }
-    const CHUNK: u64 = 1 << 14;
     let fresh = || {
         (0..c.sets)
             .map(|_| Stats::new_paired(h))
             .collect::<Vec<_>>()
     };
-    let chunks = samples.div_ceil(CHUNK);
-    let per_chunk: Vec<Vec<Stats>> = (0..chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let mut sink = StatsSink(fresh());
-            let mut vals = vec![0.0; c.width];
-            for _ in 0..CHUNK.min(samples - chunk * CHUNK) {
-                vals.iter_mut().for_each(|v| *v = 0.0);
-                let mut prev = start;
-                for _ in 0..steps {
-                    let u: f64 = rng.random();
-                    let row = &cum[prev * m..(prev + 1) * m];
-                    let next = row.iter().position(|&q| u < q).unwrap_or(m - 1);
-                    vals.iter_mut()
-                        .zip(c.tr(prev as u8, next as u8))
-                        .for_each(|(v, s)| *v += s);
-                    prev = next;
-                }
-                sink.record(&vals);
+    Ok(seeded_chunks(samples, seed, fresh, |rng, n, sink| {
+        let mut vals = vec![0.0; c.width];
+        for _ in 0..n {
+            vals.iter_mut().for_each(|v| *v = 0.0);
+            let mut prev = start;
+            for _ in 0..steps {
+                let u: f64 = rng.random();
+                let row = &cum[prev * m..(prev + 1) * m];
+                let next = row.iter().position(|&q| u < q).unwrap_or(m - 1);
+                vals.iter_mut()
+                    .zip(c.tr(prev as u8, next as u8))
+                    .for_each(|(v, s)| *v += s);
+                prev = next;
             }
-            sink.0
-        })
-        .collect();
-    let mut total = fresh();
-    for stats in &per_chunk {
-        total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
-    }
-    Ok(total)
+            sink.record(&vals);
+        }
+    }))
 }
