@@ -214,6 +214,21 @@ def cost_problems(draw):
     return c, c0, commands, starts
 
 
+def check_delta_stats(st_, delta, regular):
+    """Delta statistics and histogram (range -2..1) of one cost set against the brute force."""
+    if not regular.any():
+        assert st_.delta_avg is None and st_.delta_min is None
+        return
+    assert st_.delta_avg == pytest.approx(delta.mean(), abs=1e-12)
+    assert st_.delta_min == pytest.approx(delta.min()) and st_.delta_max == pytest.approx(delta.max())
+    counts, _ = np.histogram(delta, bins=st_.bin_edges)
+    assert st_.histogram[0] == np.sum(delta < -2.0) and st_.histogram[-1] == np.sum(delta > 1.0)
+    assert st_.histogram.sum() == regular.sum()
+    # Bins agree but for values on a bin edge, where rounding may pick either side.
+    on_edge = np.sum(np.min(np.abs(delta[:, None] - st_.bin_edges[None, :]), axis=1) < 1e-9)
+    assert np.abs(st_.histogram[1:-1] - counts).sum() <= 2 * on_edge
+
+
 @given(cost_problems())
 def test_engine_matches_the_brute_force(problem):
     c, c0, commands, starts = problem
@@ -233,17 +248,7 @@ def test_engine_matches_the_brute_force(problem):
         assert st_.t0 == pytest.approx(t0)
         assert st_.tp_mean == pytest.approx(tp.mean()) and st_.tp_min == tp.min() and st_.tp_max == tp.max()
         assert st_.faster_share == pytest.approx(np.mean(t0 < tp))
-        if regular.any():
-            assert st_.delta_avg == pytest.approx(delta.mean(), abs=1e-12)
-            assert st_.delta_min == pytest.approx(delta.min()) and st_.delta_max == pytest.approx(delta.max())
-            counts, _ = np.histogram(delta, bins=st_.bin_edges)
-            assert st_.histogram[0] == np.sum(delta < -2.0) and st_.histogram[-1] == np.sum(delta > 1.0)
-            assert st_.histogram.sum() == regular.sum()
-            # Bins agree but for values on a bin edge, where rounding may pick either side.
-            on_edge = np.sum(np.min(np.abs(delta[:, None] - st_.bin_edges[None, :]), axis=1) < 1e-9)
-            assert np.abs(st_.histogram[1:-1] - counts).sum() <= 2 * on_edge
-        else:
-            assert st_.delta_avg is None and st_.delta_min is None
+        check_delta_stats(st_, delta, regular)
         assert sdfast.mean_tp(c[k], commands, starts) == pytest.approx(tp.mean(), rel=1e-12, abs=1e-12)
 
 
@@ -266,16 +271,7 @@ def test_engine_with_approach_2_transition_costs_matches_the_brute_force(problem
         assert st_.t0 == pytest.approx(t0.mean()) and (st_.t0_min, st_.t0_max) == (t0.min(), t0.max())
         assert st_.tp_mean == pytest.approx(tp.mean()) and st_.tp_min == tp.min() and st_.tp_max == tp.max()
         assert st_.faster_share == pytest.approx(np.mean(t0 < tp))
-        if regular.any():
-            assert st_.delta_avg == pytest.approx(delta.mean(), abs=1e-12)
-            assert st_.delta_min == pytest.approx(delta.min()) and st_.delta_max == pytest.approx(delta.max())
-            counts, _ = np.histogram(delta, bins=st_.bin_edges)
-            assert st_.histogram[0] == np.sum(delta < -2.0) and st_.histogram[-1] == np.sum(delta > 1.0)
-            assert st_.histogram.sum() == regular.sum()
-            on_edge = np.sum(np.min(np.abs(delta[:, None] - st_.bin_edges[None, :]), axis=1) < 1e-9)
-            assert np.abs(st_.histogram[1:-1] - counts).sum() <= 2 * on_edge
-        else:
-            assert st_.delta_avg is None
+        check_delta_stats(st_, delta, regular)
     # A matrix whose rows repeat the standby vector is the vector case.
     vec = c0[:, 0, :]
     same = sdfast.evaluate_scenarios(c, np.repeat(vec[:, None, :], m, axis=1), commands, starts)
