@@ -54,6 +54,7 @@ from .scenario import (
     evaluate_scenarios,
     mean_tp,
     scenario_table,
+    with_formation,
 )
 
 STANDBY_CHOICES = ("distance", "time", "formation")
@@ -433,7 +434,7 @@ class Mission:
         """Cost sets for the scenario engine: every UAV, then the formation (the max over UAVs),
         shapes (N + 1, M, M) and (N + 1, M)."""
         c, c0 = self.transition_costs(), self.standby_costs(standby)
-        return np.concatenate([c, c.max(axis=0)[None]]), np.concatenate([c0, c0.max(axis=0)[None]])
+        return with_formation(c), with_formation(c0)
 
     def evaluate(
         self,

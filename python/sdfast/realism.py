@@ -29,7 +29,7 @@ from .energy import optimal_return_speed
 from .markov import formation_distributions, stationary_distribution
 from .median import geometric_median
 from .motion import move_time
-from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, _stats, evaluate_scenarios
+from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, _stats, evaluate_scenarios, with_formation
 from .standby import standby_point
 
 if TYPE_CHECKING:
@@ -100,18 +100,18 @@ def idle_costs(mission: Mission, standby: np.ndarray, idle_time: float | None) -
     per UAV and for the formation (the max over UAVs)."""
     reach = return_flights(mission, standby, idle_time).reach
     c0 = mission._times(mission.slots[:, None, :, :] - reach[:, :, None, :])
-    return np.concatenate([c0, c0.max(axis=0)[None]])
+    return with_formation(c0)
 
 
 def idle_needed(mission: Mission, standby: np.ndarray) -> np.ndarray:
     """(N + 1,): the idle time from which Approach 2 is the long-idle one: each UAV's longest
     return flight (from a formation some command can follow), and their max. With an
     "optimal" return speed, at ``max_speed``: above that idle time the optimal flights arrive."""
-    flights = return_flights(mission, standby, None)
-    time = flights.time
     if mission.return_speed == "optimal":
         d = standby[:, None, :] - mission.slots
         time = move_time(d, leader_speed=mission.leader_speed, max_speed=mission.max_speed)
+    else:
+        time = return_flights(mission, standby, None).time
     need = time[:, _before(mission)].max(axis=1)
     return np.concatenate([need, [need.max()]])
 
@@ -364,10 +364,10 @@ def markov_report(mission: Mission) -> MarkovResult:
     formation_horizon = None
     if spec.steps is not None:
         visits = formation_distributions(t, spec.start, spec.steps).sum(axis=0)  # (M,)
-        trans = np.concatenate([c, c.max(axis=0)[None]])
-        a2 = np.concatenate([c_rows, c_rows.max(axis=0)[None]])
+        trans = with_formation(c)
+        a2 = with_formation(c_rows)
         a2_single = np.broadcast_to(c_single[:, None, :], c.shape)
-        a2_single = np.concatenate([a2_single, a2_single.max(axis=0)[None]])
+        a2_single = with_formation(a2_single)
         exact = {
             "stay": np.einsum("a,ab,kab->k", visits, t, trans),
             "single": np.einsum("a,ab,kab->k", visits, t, a2_single),

@@ -27,6 +27,12 @@ from ._validate import as_float_array
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
 
 
+def with_formation(costs: np.ndarray) -> np.ndarray:
+    """Per-UAV costs (N, ...) followed by the formation's (N + 1, ...): the formation is ready
+    when its last UAV arrives, so its cost is the maximum over UAVs."""
+    return np.concatenate([costs, costs.max(axis=0)[None]])
+
+
 def _formations(values: Any, name: str, m: int | None) -> list[int]:
     """1-based formation numbers -> 0-based ints, checked against M when known."""
     if isinstance(values, (str, bytes)) or not isinstance(values, Sequence | np.ndarray):
