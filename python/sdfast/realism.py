@@ -169,7 +169,7 @@ def evaluate_idle(
     if not (math.isfinite(t) and t >= 0):
         raise _error(f"idle_time: must be a finite number >= 0, got {idle_time!r}")
     sd = mission.standby_points() if standby is None else standby
-    c = mission.costs(sd)[0]
+    c = with_formation(mission.transition_costs())
     opts = {"max_scenarios": max_scenarios, "sample": sample, "seed": seed, "progress": progress}
     stats = _run(mission, c, idle_costs(mission, sd, t), opts)
     return IdleResult(t, mission.names, stats, idle_needed(mission, sd))
@@ -180,7 +180,7 @@ def delta_vs_idle(
 ) -> np.ndarray:
     """(len(idle_times), N + 1): Delta_avgT at each idle time, per UAV and the formation."""
     sd = mission.standby_points()
-    c = mission.costs(sd)[0]
+    c = with_formation(mission.transition_costs())
     rows = []
     for t in idle_times:
         stats = _run(mission, c, idle_costs(mission, sd, float(t)), {"sample": sample, "seed": seed})
