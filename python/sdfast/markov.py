@@ -21,11 +21,11 @@ def check_transition(transition: object, n_formations: int | None = None) -> np.
     bad = np.argwhere(~(np.isfinite(t) & (t >= 0)))
     if bad.size:
         a, b = bad[0]
-        raise ValueError(f"transition[{a}][{b}]: a probability must be finite and >= 0, got {t[a, b]}")
+        raise ValueError(f"transition[{a}][{b}]: a probability must be finite and >= 0, got {float(t[a, b])}")
     sums = t.sum(axis=1)
     off = np.flatnonzero(np.abs(sums - 1) > ROW_TOL)
     if off.size:
-        raise ValueError(f"transition[{off[0]}]: the row must sum to 1, got {sums[off[0]]!r}")
+        raise ValueError(f"transition[{off[0]}]: the row must sum to 1, got {float(sums[off[0]])!r}")
     return np.ascontiguousarray(t)
 
 

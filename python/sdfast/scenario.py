@@ -159,10 +159,10 @@ def _costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.nd
         raise ValueError(f"transition_costs: expected shape (M, M) or (K, M, M), got {np.shape(transition_costs)}")
     want = c.shape if matrix else c.shape[:2]
     if c0.shape != want:
-        shown = want[1:] if single else want
+        vec, mat = (c.shape[1:2], c.shape[1:]) if single else (c.shape[:2], c.shape)
         raise ValueError(
-            f"standby_costs: expected shape {shown} (a standby cost per formation) or the shape of "
-            f"transition_costs, got {np.shape(standby_costs)}"
+            f"standby_costs: expected shape {vec} (a standby cost per formation) or {mat} "
+            f"(Approach 2's transition costs), got {np.shape(standby_costs)}"
         )
     for name, arr in (("transition_costs", c), ("standby_costs", c0)):
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
