@@ -6,6 +6,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{geometric_median, geometric_median_batch, Options, Weights};
 use sdfast::motion::Speeds;
+use sdfast::parallel::no_progress;
 use sdfast::standby::time_standby_batch;
 
 fn random(n: usize, seed: u64) -> Vec<f64> {
@@ -21,7 +22,7 @@ fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("median_batch");
     group.throughput(Throughput::Elements(sets as u64));
     group.sample_size(20);
-    for (name, parallel) in [("1e5x8x3_parallel", true), ("1e5x8x3_serial", false)] {
+    for (name, workers) in [("1e5x8x3_parallel", None), ("1e5x8x3_serial", Some(1))] {
         group.bench_function(name, |b| {
             b.iter_batched_ref(
                 || (vec![0.0; sets * d], vec![0.0; sets * 2 * d]),
@@ -34,7 +35,8 @@ fn batch(c: &mut Criterion) {
                         &opts,
                         x,
                         seg,
-                        parallel,
+                        workers,
+                        &mut no_progress,
                     )
                     .unwrap()
                 },
@@ -80,7 +82,8 @@ fn standby(c: &mut Criterion) {
                     &speeds,
                     &opts,
                     x,
-                    true,
+                    None,
+                    &mut no_progress,
                 )
                 .unwrap()
             },

@@ -3,7 +3,8 @@
 //! standby vector (the long-idle case) and with a transition matrix for Approach 2 (finite
 //! idle time, energy: t_0 and Delta per scenario).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sdfast::scenario::{evaluate_tasks, plan, Costs, HistSpec, Problem};
+use sdfast::parallel::no_progress;
+use sdfast::scenario::{evaluate, Costs, HistSpec, Problem};
 
 fn engine(c: &mut Criterion) {
     let m = 7;
@@ -28,15 +29,14 @@ fn engine(c: &mut Criterion) {
         hi: 1.0,
         bins: 50,
     };
-    let tasks = plan(&p, 256);
     let mut group = c.benchmark_group("scenario_engine");
     group.sample_size(10);
     group.throughput(Throughput::Elements(p.count().unwrap() as u64));
     group.bench_function("H13_7starts_exhaustive", |b| {
-        b.iter(|| evaluate_tasks(&p, &costs, &tasks, &hist).unwrap())
+        b.iter(|| evaluate(&p, &costs, &hist, None, &mut no_progress).unwrap())
     });
     group.bench_function("H13_7starts_exhaustive_approach2_matrix", |b| {
-        b.iter(|| evaluate_tasks(&p, &paired, &tasks, &hist).unwrap())
+        b.iter(|| evaluate(&p, &paired, &hist, None, &mut no_progress).unwrap())
     });
     group.finish();
 }

@@ -4,9 +4,10 @@ use nalgebra::Vector2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
-    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, MedianError,
-    Options, Status, Weights,
+    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, Options, Status,
+    Weights,
 };
+use sdfast::parallel::no_progress;
 
 fn objective(points: &[f64], weights: Option<&[f64]>, d: usize, x: &[f64]) -> f64 {
     points
@@ -151,7 +152,7 @@ fn parallel_batch_equals_serial() {
     let pts: Vec<f64> = (0..sets * m * d).map(|_| rng.random::<f64>()).collect();
     let w: Vec<f64> = (0..sets * m).map(|_| rng.random::<f64>() + 0.01).collect();
     let opts = Options::default();
-    let run = |parallel| {
+    let run = |workers| {
         let (mut x, mut seg) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
         let sols = geometric_median_batch(
             &pts,
@@ -161,12 +162,14 @@ fn parallel_batch_equals_serial() {
             &opts,
             &mut x,
             &mut seg,
-            parallel,
+            workers,
+            &mut no_progress,
         )
         .unwrap();
         (x, sols)
     };
-    assert_eq!(run(true), run(false));
+    assert_eq!(run(None), run(Some(1)));
+    assert_eq!(run(None), run(Some(3)));
 }
 
 #[test]
@@ -187,11 +190,8 @@ fn errors_name_the_argument() {
     let opts = Options::default();
     let err = |pts: &[f64], w: Option<&[f64]>, d| geometric_median(pts, w, d, &opts).unwrap_err();
     assert_eq!(
-        err(&[0.0, f64::NAN], None, 2),
-        MedianError::NonFinitePoint {
-            set: None,
-            point: 0
-        }
+        err(&[0.0, f64::NAN], None, 2).to_string(),
+        "points: point 0 has a NaN or infinite coordinate"
     );
     assert!(err(&[0.0, 1.0], Some(&[-1.0]), 2)
         .to_string()
@@ -199,8 +199,9 @@ fn errors_name_the_argument() {
     assert!(err(&[0.0, 1.0, 2.0, 3.0], Some(&[0.0, 0.0]), 2)
         .to_string()
         .contains("all weights are zero"));
-    assert_eq!(err(&[], None, 2), MedianError::NoPoints);
-    assert_eq!(err(&[1.0], None, 0), MedianError::NoDimensions);
+    assert_eq!(err(&[], None, 2).argument, "points");
+    assert!(err(&[], None, 2).message.contains("M = 0"));
+    assert!(err(&[1.0], None, 0).message.contains("D = 0"));
     assert!(err(&[1.0, 2.0, 3.0], None, 2)
         .to_string()
         .starts_with("points: buffer sizes"));

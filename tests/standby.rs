@@ -2,6 +2,7 @@
 
 use sdfast::median::{fermat_weber_batch, Options, Status, Weights};
 use sdfast::motion::Speeds;
+use sdfast::parallel::no_progress;
 use sdfast::standby::{expected_time, time_standby_batch};
 
 #[test]
@@ -19,7 +20,8 @@ fn linear_term_moves_the_optimum_and_keeps_the_certificate() {
         &Options::default(),
         &mut x,
         &mut seg,
-        false,
+        Some(1),
+        &mut no_progress,
     )
     .unwrap();
     assert!(sol[0].status.success());
@@ -40,7 +42,8 @@ fn linear_term_moves_the_optimum_and_keeps_the_certificate() {
         &Options::default(),
         &mut x,
         &mut seg,
-        false
+        Some(1),
+        &mut no_progress
     )
     .unwrap_err()
     .to_string()
@@ -60,7 +63,8 @@ fn time_standby_prefers_the_slot_ahead() {
         &speeds,
         &Options::default(),
         &mut x,
-        false,
+        Some(1),
+        &mut no_progress,
     )
     .unwrap();
     assert_eq!(sol[0].status, Status::Vertex);

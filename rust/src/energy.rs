@@ -1,7 +1,8 @@
 //! Power required in level flight (thesis eq. 3.21, SPEC 7) and the return flights to standby
 //! that idle time allows (SPEC 8).
 
-use crate::motion::{MotionError, Speeds};
+use crate::error::{Error, Result};
+use crate::motion::Speeds;
 
 /// Airframe constants of eq. 3.21, validated: all positive but `cd0l >= 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,7 +32,7 @@ impl Aircraft {
         span_efficiency: f64,
         aspect_ratio: f64,
         cd0l: f64,
-    ) -> Result<Self, MotionError> {
+    ) -> Result<Self> {
         for (name, v) in [
             ("weight", weight),
             ("wing_area", wing_area),
@@ -41,15 +42,14 @@ impl Aircraft {
             ("aspect_ratio", aspect_ratio),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(MotionError(format!(
-                    "{name}: must be finite and > 0, got {v}"
-                )));
+                return Err(Error::new(name, format!("must be finite and > 0, got {v}")));
             }
         }
         if !(cd0l.is_finite() && cd0l >= 0.0) {
-            return Err(MotionError(format!(
-                "cd0l: must be finite and >= 0, got {cd0l}"
-            )));
+            return Err(Error::new(
+                "cd0l",
+                format!("must be finite and >= 0, got {cd0l}"),
+            ));
         }
         Ok(Aircraft {
             weight,
@@ -71,6 +71,17 @@ impl Aircraft {
             * self.weight
     }
 
+    /// [`Aircraft::power`] at each speed; every speed must be finite and > 0.
+    pub fn power_at(&self, speeds: &[f64]) -> Result<Vec<f64>> {
+        if let Some(bad) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(Error::new(
+                "speed",
+                format!("must be finite and > 0, got {bad}"),
+            ));
+        }
+        Ok(speeds.iter().map(|&v| self.power(v)).collect())
+    }
+
     /// The speed of least power, from the lift coefficient of thesis eq. 5.7:
     /// `C_L = (pi e AR / 2) [C_D0,L + sqrt(C_D0,L^2 + 12 C_D0 / (pi e AR))]`, `V = sqrt(2 (W/S) / (rho C_L))`.
     pub fn min_power_speed(&self) -> f64 {
@@ -83,7 +94,7 @@ impl Aircraft {
 
 /// Time of a return flight of displacement `d` at Earth speed `speed` (leader-frame straight
 /// line), for `speeds.leader() < speed`.
-fn return_time(speeds: &Speeds, d: &[f64], speed: f64) -> Result<f64, MotionError> {
+fn return_time(speeds: &Speeds, d: &[f64], speed: f64) -> Result<f64> {
     Ok(speeds.with_max(speed)?.move_time(d))
 }
 
@@ -97,12 +108,12 @@ pub fn optimal_return_speed(
     speeds: &Speeds,
     d: &[f64],
     idle: f64,
-) -> Result<f64, MotionError> {
+) -> Result<f64> {
     let (vl, vm) = (speeds.leader(), speeds.max());
     if !(vl > 0.0) {
-        return Err(MotionError(
-            "leader_speed: the power model needs a positive speed (P(V) grows without bound as V -> 0)"
-                .into(),
+        return Err(Error::new(
+            "leader_speed",
+            "the power model needs a positive speed (P(V) grows without bound as V -> 0)",
         ));
     }
     if d.iter().all(|&v| v == 0.0) || return_time(speeds, d, vm)? >= idle {
@@ -123,9 +134,8 @@ pub fn optimal_return_speed(
         lo = hi;
     }
     let p_hold = aircraft.power(vl);
-    let energy = |v: f64| -> Result<f64, MotionError> {
-        Ok((aircraft.power(v) - p_hold) * return_time(speeds, d, v)?)
-    };
+    let energy =
+        |v: f64| -> Result<f64> { Ok((aircraft.power(v) - p_hold) * return_time(speeds, d, v)?) };
     const SCAN: usize = 256;
     let at = |i: usize| lo + (vm - lo) * i as f64 / SCAN as f64;
     let mut best = (0, f64::INFINITY);
@@ -156,4 +166,25 @@ pub fn optimal_return_speed(
     } else {
         at(best.0)
     })
+}
+
+/// [`optimal_return_speed`] for each row of `displacements` (`n x d`, row-major); `idle` is
+/// the idle time (>= 0; infinite for no limit).
+pub fn optimal_return_speeds(
+    aircraft: &Aircraft,
+    speeds: &Speeds,
+    displacements: &[f64],
+    d: usize,
+    idle: f64,
+) -> Result<Vec<f64>> {
+    if !(idle >= 0.0) {
+        return Err(Error::new(
+            "idle_time",
+            format!("must be >= 0 (inf: no limit), got {idle}"),
+        ));
+    }
+    displacements
+        .chunks(d.max(1))
+        .map(|row| optimal_return_speed(aircraft, speeds, row, idle))
+        .collect()
 }

@@ -7,19 +7,8 @@
 //! integrator is exact for its model: a step is split where the delayed command switches (the
 //! delay need not be a multiple of the step) and where the speed reaches its command.
 
+use crate::error::{Error, Result};
 use rayon::prelude::*;
-use std::fmt;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct KinematicsError(pub String);
-
-impl fmt::Display for KinematicsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for KinematicsError {}
 
 /// The UAV's limits and the autopilot's timing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,9 +23,9 @@ pub struct Model {
 }
 
 impl Model {
-    pub fn check(&self) -> Result<(), KinematicsError> {
+    pub fn check(&self) -> Result<()> {
         let bad = |name: &str, cond: &str, v: f64| {
-            Err(KinematicsError(format!("{name}: must be {cond}, got {v}")))
+            Err(Error::new(name, format!("must be {cond}, got {v}")))
         };
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return bad("dt", "finite and > 0", self.dt);
@@ -51,10 +40,10 @@ impl Model {
             return bad("v_min", "finite and >= 0", self.v_min);
         }
         if !(self.v_max >= self.v_min) {
-            return Err(KinematicsError(format!(
-                "v_max: must be >= v_min, got {} < {}",
-                self.v_max, self.v_min
-            )));
+            return Err(Error::new(
+                "v_max",
+                format!("must be >= v_min, got {} < {}", self.v_max, self.v_min),
+            ));
         }
         if !(self.accel_max > 0.0) {
             return bad(
@@ -239,7 +228,7 @@ pub fn fly_batch(
     v_cmd: &[f64],
     history: &[f64],
     out: &mut [f64],
-) -> Result<(), KinematicsError> {
+) -> Result<()> {
     model.check()?;
     let b = starts.len();
     if b == 0 {
@@ -253,12 +242,10 @@ pub fn fly_batch(
         || history.len() != b * h
         || out.len() != 3 * b * (n + 1)
     {
-        return Err(KinematicsError(
-            "u: buffer sizes do not match the batch".into(),
-        ));
+        return Err(Error::new("u", "buffer sizes do not match the batch"));
     }
     if !u.iter().chain(v_cmd).chain(history).all(|v| v.is_finite()) {
-        return Err(KinematicsError("u: commands must be finite".into()));
+        return Err(Error::new("u", "commands must be finite"));
     }
     let run = |(i, o): (usize, &mut [f64])| {
         fly(
@@ -402,4 +389,27 @@ pub fn simulate_switch(
     let (tx, ty) = (target[0] + g.leader_speed * t_end, target[1]);
     let arrival = ((tx - s.x).hypot(ty - s.y) <= g.arrival_radius).then_some(t_end);
     Switch { arrival, samples }
+}
+
+/// Simulated switches from `starts[i]` to `targets[i]` (leader-frame points, `2 n` numbers
+/// each), in parallel; see [`simulate_switch`].
+pub fn simulate_switches(
+    model: &Model,
+    guidance: &Guidance,
+    starts: &[f64],
+    targets: &[f64],
+    record: bool,
+) -> Result<Vec<Switch>> {
+    model.check()?;
+    if starts.len() != targets.len() || starts.len() % 2 != 0 {
+        return Err(Error::new(
+            "target",
+            "expected one 2-D target per 2-D start",
+        ));
+    }
+    Ok(starts
+        .par_chunks(2)
+        .zip(targets.par_chunks(2))
+        .map(|(p, q)| simulate_switch(model, guidance, [p[0], p[1]], [q[0], q[1]], record))
+        .collect())
 }

@@ -3,9 +3,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod collision;
 pub mod energy;
+pub mod error;
 pub mod kinematics;
 pub mod median;
 pub mod motion;
+pub mod parallel;
 pub mod scenario;
 pub mod standby;
 

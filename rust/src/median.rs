@@ -3,10 +3,11 @@
 //! Vardi–Zhang step and a guarded Newton step, optimality certificates, the
 //! closed forms, and batches of many sets in parallel.
 
+use crate::error::{Error, Result};
+use crate::parallel::{self, interrupted, Progress};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
 use rayon::prelude::*;
-use std::fmt;
 
 /// Two points closer than this, relative to the set's scale, are one point.
 const COINCIDENT_RTOL: f64 = 1e-14;
@@ -104,62 +105,17 @@ pub struct Solution {
     pub status: Status,
 }
 
-/// Bad input; every message names the argument.
-#[derive(Clone, Debug, PartialEq)]
-pub enum MedianError {
-    NoPoints,
-    NoDimensions,
-    Shape(String),
-    NonFinitePoint {
-        set: Option<usize>,
-        point: usize,
-    },
-    BadWeight {
-        set: Option<usize>,
-        point: usize,
-        value: f64,
-    },
-    ZeroWeights {
-        set: Option<usize>,
-    },
-    BadOption(String),
-}
-
-fn set_label(set: &Option<usize>) -> String {
+fn set_label(set: Option<usize>) -> String {
     set.map_or(String::new(), |s| format!("set {s}, "))
 }
 
-impl fmt::Display for MedianError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            MedianError::NoPoints => write!(f, "points: a set needs at least one point (M = 0)"),
-            MedianError::NoDimensions => {
-                write!(f, "points: points need at least one coordinate (D = 0)")
-            }
-            MedianError::Shape(s) => write!(f, "{s}"),
-            MedianError::NonFinitePoint { set, point } => write!(
-                f,
-                "points: {}point {point} has a NaN or infinite coordinate",
-                set_label(set)
-            ),
-            MedianError::BadWeight { set, point, value } => write!(
-                f,
-                "weights: {}weight {point} is {value}; weights must be finite and >= 0",
-                set_label(set)
-            ),
-            MedianError::ZeroWeights { set } => {
-                write!(
-                    f,
-                    "weights: {}all weights are zero; at least one must be positive",
-                    set_label(set)
-                )
-            }
-            MedianError::BadOption(s) => write!(f, "{s}"),
-        }
-    }
+fn no_points() -> Error {
+    Error::new("points", "a set needs at least one point (M = 0)")
 }
 
-impl std::error::Error for MedianError {}
+fn no_dimensions() -> Error {
+    Error::new("points", "points need at least one coordinate (D = 0)")
+}
 
 /// Weights of a batch: equal, one vector shared by every set, or one vector per set.
 #[derive(Clone, Copy, Debug)]
@@ -301,7 +257,7 @@ where
         pts: &[f64],
         w: Option<&[f64]>,
         set: Option<usize>,
-    ) -> Result<(Vector<D>, f64), MedianError> {
+    ) -> Result<(Vector<D>, f64)> {
         let d = self.dim.value();
         let m = pts.len() / d;
         self.pts.clear();
@@ -312,15 +268,23 @@ where
         for j in 0..m {
             let row = &pts[j * d..(j + 1) * d];
             if !row.iter().all(|v| v.is_finite()) {
-                return Err(MedianError::NonFinitePoint { set, point: j });
+                return Err(Error::new(
+                    "points",
+                    format!(
+                        "{}point {j} has a NaN or infinite coordinate",
+                        set_label(set)
+                    ),
+                ));
             }
             let qj = w.map_or(1.0, |w| w[j]);
             if !(qj.is_finite() && qj >= 0.0) {
-                return Err(MedianError::BadWeight {
-                    set,
-                    point: j,
-                    value: qj,
-                });
+                return Err(Error::new(
+                    "weights",
+                    format!(
+                        "{}weight {j} is {qj}; weights must be finite and >= 0",
+                        set_label(set)
+                    ),
+                ));
             }
             if qj > 0.0 {
                 let p = Vector::<D>::from_column_slice_generic(self.dim, U1, row);
@@ -332,7 +296,13 @@ where
             }
         }
         if total <= 0.0 {
-            return Err(MedianError::ZeroWeights { set });
+            return Err(Error::new(
+                "weights",
+                format!(
+                    "{}all weights are zero; at least one must be positive",
+                    set_label(set)
+                ),
+            ));
         }
         centroid /= total;
         self.qp = self.zeros();
@@ -878,7 +848,7 @@ fn solve_one<D: Dim>(
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-) -> Result<Solution, MedianError>
+) -> Result<Solution>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -915,16 +885,20 @@ where
     Ok(sol)
 }
 
-fn check_options(opts: &Options) -> Result<(), MedianError> {
+fn check_options(opts: &Options) -> Result<()> {
     if !(opts.tol.is_finite() && opts.tol > 0.0) {
-        return Err(MedianError::BadOption(format!(
-            "tol: must be a finite number > 0, got {}",
-            opts.tol
-        )));
+        return Err(Error::new(
+            "tol",
+            format!("must be a finite number > 0, got {}", opts.tol),
+        ));
     }
     Ok(())
 }
 
+/// Sets per chunk of a batch: between chunks the progress callback runs (Ctrl-C, progress).
+pub const CHUNK_SETS: usize = 1 << 16;
+
+/// Solve sets `first..first + x.len() / d` of a batch of `n_sets` (for error messages).
 #[allow(clippy::too_many_arguments)]
 fn batch_impl<D: Dim + Copy + Send + Sync>(
     dim: D,
@@ -933,17 +907,18 @@ fn batch_impl<D: Dim + Copy + Send + Sync>(
     linear: &[f64],
     m: usize,
     opts: &Options,
+    (first, n_sets): (usize, usize),
     x: &mut [f64],
     segment: &mut [f64],
     parallel: bool,
-) -> Vec<Result<Solution, MedianError>>
+) -> Vec<Result<Solution>>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let d = dim.value();
-    let n_sets = x.len() / d;
     let single = n_sets == 1;
     let run = |work: &mut Work<D>, (i, (xi, si)): (usize, (&mut [f64], &mut [f64]))| {
+        let i = first + i;
         let set = if single { None } else { Some(i) };
         solve_one(
             work,
@@ -956,7 +931,7 @@ where
             si,
         )
     };
-    if parallel && n_sets > 1 {
+    if parallel && x.len() > d {
         x.par_chunks_mut(d)
             .zip(segment.par_chunks_mut(2 * d))
             .enumerate()
@@ -976,8 +951,9 @@ where
 /// Weighted geometric median of `n_sets` sets of `m` points in `d` dimensions.
 ///
 /// `points` is row-major `(n_sets, m, d)`; `x` receives `(n_sets, d)` and `segment`
-/// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `parallel` spreads
-/// the sets over the current rayon pool. On bad input the error of the first bad set is returned.
+/// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `workers`: threads
+/// (see [`parallel::install`]); the sets run in chunks of [`CHUNK_SETS`] with `progress`
+/// called between them. On bad input the error of the first bad set is returned.
 #[allow(clippy::too_many_arguments)]
 pub fn geometric_median_batch(
     points: &[f64],
@@ -987,9 +963,21 @@ pub fn geometric_median_batch(
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-    parallel: bool,
-) -> Result<Vec<Solution>, MedianError> {
-    fermat_weber_batch(points, weights, &[], m, d, opts, x, segment, parallel)
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Solution>> {
+    fermat_weber_batch(
+        points,
+        weights,
+        &[],
+        m,
+        d,
+        opts,
+        x,
+        segment,
+        workers,
+        progress,
+    )
 }
 
 /// The geometric median with a linear term, `min_x sum_j w_j |P_j - x| + W linear . x`
@@ -1006,20 +994,22 @@ pub fn fermat_weber_batch(
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-    parallel: bool,
-) -> Result<Vec<Solution>, MedianError> {
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Solution>> {
     check_options(opts)?;
     if m == 0 {
-        return Err(MedianError::NoPoints);
+        return Err(no_points());
     }
     if d == 0 {
-        return Err(MedianError::NoDimensions);
+        return Err(no_dimensions());
     }
     let n_sets = x.len() / d;
     if x.len() != n_sets * d || points.len() != n_sets * m * d || segment.len() != 2 * n_sets * d {
-        return Err(MedianError::Shape(format!(
-            "points: buffer sizes do not match {n_sets} sets of {m} points in {d} dimensions"
-        )));
+        return Err(Error::new(
+            "points",
+            format!("buffer sizes do not match {n_sets} sets of {m} points in {d} dimensions"),
+        ));
     }
     let wlen_ok = match weights {
         Weights::Equal => true,
@@ -1027,35 +1017,54 @@ pub fn fermat_weber_batch(
         Weights::PerSet(w) => w.len() == n_sets * m,
     };
     if !wlen_ok {
-        return Err(MedianError::Shape(format!(
-            "weights: expected {m} weights per set"
-        )));
+        return Err(Error::new(
+            "weights",
+            format!("expected {m} weights per set"),
+        ));
     }
     if !(linear.is_empty() || linear.len() == d) {
-        return Err(MedianError::Shape(format!("linear: expected {d} numbers")));
+        return Err(Error::new("linear", format!("expected {d} numbers")));
     }
     let ln = linear.iter().map(|v| v * v).sum::<f64>().sqrt();
     if !(ln < 1.0) {
-        return Err(MedianError::BadOption(format!(
-            "linear: its length must be below 1 (got {ln}): the objective would be unbounded"
-        )));
+        return Err(Error::new(
+            "linear",
+            format!("its length must be below 1 (got {ln}): the objective would be unbounded"),
+        ));
     }
-    let results = match d {
-        2 => batch_impl(U2, points, weights, linear, m, opts, x, segment, parallel),
-        3 => batch_impl(U3, points, weights, linear, m, opts, x, segment, parallel),
-        _ => batch_impl(
-            Dyn(d),
-            points,
-            weights,
-            linear,
-            m,
-            opts,
-            x,
-            segment,
-            parallel,
-        ),
-    };
-    results.into_iter().collect()
+    let parallel = parallel::is_parallel(workers);
+    let mut sols = Vec::with_capacity(n_sets);
+    let mut first = 0;
+    for (xs, ss) in x
+        .chunks_mut(CHUNK_SETS * d)
+        .zip(segment.chunks_mut(CHUNK_SETS * 2 * d))
+    {
+        let span = (first, n_sets);
+        let chunk = || match d {
+            2 => batch_impl(U2, points, weights, linear, m, opts, span, xs, ss, parallel),
+            3 => batch_impl(U3, points, weights, linear, m, opts, span, xs, ss, parallel),
+            _ => batch_impl(
+                Dyn(d),
+                points,
+                weights,
+                linear,
+                m,
+                opts,
+                span,
+                xs,
+                ss,
+                parallel,
+            ),
+        };
+        for r in parallel::install(workers, chunk)? {
+            sols.push(r?);
+        }
+        first += xs.len() / d;
+        if first < n_sets && !progress(first as u64, n_sets as u64) {
+            return Err(interrupted());
+        }
+    }
+    Ok(sols)
 }
 
 /// Weighted geometric median of one set of `points.len() / d` points; see [`geometric_median_batch`].
@@ -1064,14 +1073,24 @@ pub fn geometric_median(
     weights: Option<&[f64]>,
     d: usize,
     opts: &Options,
-) -> Result<(Vec<f64>, Vec<f64>, Solution), MedianError> {
+) -> Result<(Vec<f64>, Vec<f64>, Solution)> {
     if d == 0 {
-        return Err(MedianError::NoDimensions);
+        return Err(no_dimensions());
     }
     let m = points.len() / d;
     let mut x = vec![0.0; d];
     let mut segment = vec![0.0; 2 * d];
     let w = weights.map_or(Weights::Equal, Weights::Shared);
-    let sol = geometric_median_batch(points, w, m, d, opts, &mut x, &mut segment, false)?;
+    let sol = geometric_median_batch(
+        points,
+        w,
+        m,
+        d,
+        opts,
+        &mut x,
+        &mut segment,
+        Some(1),
+        &mut parallel::no_progress,
+    )?;
     Ok((x, segment, sol[0]))
 }

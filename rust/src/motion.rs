@@ -1,8 +1,8 @@
 //! Leader-frame speeds and move times (SPEC section 2): a follower flies a straight line in the
 //! leader frame at Earth speed `V_max` while the leader flies along +x at `V_l`.
 
+use crate::error::{Error, Result};
 use rayon::prelude::*;
-use std::fmt;
 
 /// Leader speed, follower top speed and optional leader-frame acceleration, validated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -12,45 +12,50 @@ pub struct Speeds {
     accel: Option<f64>,
 }
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct MotionError(pub String);
-
-impl fmt::Display for MotionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for MotionError {}
-
 impl Speeds {
+    /// [`Speeds::switch_time`] of each row of `d` (`n x dim`, row-major).
+    pub fn switch_times(&self, d: &[f64], dim: usize) -> Vec<f64> {
+        let mut out = vec![0.0; d.len() / dim.max(1)];
+        map_rows(d, dim, &mut out, |row| self.switch_time(row));
+        out
+    }
+
+    /// [`Speeds::relative_speed`] along each row of `u` (`n x dim`, row-major).
+    pub fn relative_speeds(&self, u: &[f64], dim: usize) -> Vec<f64> {
+        let mut out = vec![0.0; u.len() / dim.max(1)];
+        map_rows(u, dim, &mut out, |row| self.relative_speed(row));
+        out
+    }
+
     /// `0 <= leader_speed < max_speed`, all finite; `acceleration > 0` when given.
-    pub fn new(
-        leader_speed: f64,
-        max_speed: f64,
-        acceleration: Option<f64>,
-    ) -> Result<Self, MotionError> {
+    pub fn new(leader_speed: f64, max_speed: f64, acceleration: Option<f64>) -> Result<Self> {
         if !(leader_speed.is_finite() && leader_speed >= 0.0) {
-            return Err(MotionError(format!(
-                "leader_speed: must be finite and >= 0, got {leader_speed}"
-            )));
+            return Err(Error::new(
+                "leader_speed",
+                format!("must be finite and >= 0, got {leader_speed}"),
+            ));
         }
         if !(max_speed.is_finite() && max_speed > 0.0) {
-            return Err(MotionError(format!(
-                "max_speed: must be finite and > 0, got {max_speed}"
-            )));
+            return Err(Error::new(
+                "max_speed",
+                format!("must be finite and > 0, got {max_speed}"),
+            ));
         }
         if max_speed <= leader_speed {
-            return Err(MotionError(format!(
-                "max_speed: must exceed leader_speed ({max_speed} <= {leader_speed}): directions ahead \
+            return Err(Error::new(
+                "max_speed",
+                format!(
+                    "must exceed leader_speed ({max_speed} <= {leader_speed}): directions ahead \
                  of the leader would be unreachable"
-            )));
+                ),
+            ));
         }
         if let Some(a) = acceleration {
             if !(a.is_finite() && a > 0.0) {
-                return Err(MotionError(format!(
-                    "acceleration: must be finite and > 0, got {a}"
-                )));
+                return Err(Error::new(
+                    "acceleration",
+                    format!("must be finite and > 0, got {a}"),
+                ));
             }
         }
         Ok(Speeds {
@@ -73,7 +78,7 @@ impl Speeds {
     }
 
     /// The same speeds with another follower top speed (e.g. a return speed), validated again.
-    pub fn with_max(&self, max_speed: f64) -> Result<Self, MotionError> {
+    pub fn with_max(&self, max_speed: f64) -> Result<Self> {
         Speeds::new(self.leader, max_speed, self.accel)
     }
 

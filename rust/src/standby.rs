@@ -11,8 +11,11 @@
 //!   a shrinking temperature, keeping the best point by the exact objective, from the per-UAV
 //!   time-optimal points.
 
-use crate::median::{fermat_weber_batch, MedianError, Options, Solution, Weights};
+use crate::error::Result;
+use crate::median::{fermat_weber_batch, Options, Solution, Weights};
 use crate::motion::Speeds;
+use crate::parallel::{self, Progress};
+use rayon::prelude::*;
 
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
 pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
@@ -33,9 +36,11 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
         / total
 }
 
-/// Time-optimal standby points of `n_sets` sets (constant speed): the points `x`, and per set
-/// the solver's solution, its `fun` replaced by the expected time and its `gap` converted to
-/// seconds (both per unit weight).
+/// Time-optimal standby points of `n_sets` sets: the points `x`, and per set the solver's
+/// solution, its `fun` replaced by the expected time and its `gap` converted to seconds (both
+/// per unit weight). With an acceleration in `speeds` each constant-speed optimum is refined by
+/// [`accel_standby`] (no certificate: `gap` NaN, `vertex` -1). `workers` and `progress` as in
+/// [`crate::median::geometric_median_batch`].
 #[allow(clippy::too_many_arguments)]
 pub fn time_standby_batch(
     points: &[f64],
@@ -45,9 +50,11 @@ pub fn time_standby_batch(
     speeds: &Speeds,
     opts: &Options,
     x: &mut [f64],
-    parallel: bool,
-) -> Result<Vec<Solution>, MedianError> {
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Solution>> {
     let (vl, vm) = (speeds.leader(), speeds.max());
+    let constant = Speeds::new(vl, vm, None)?;
     let k = vm * vm - vl * vl;
     let scale: Vec<f64> = (0..d).map(|a| if a == 0 { vm } else { k.sqrt() }).collect();
     let q_pts: Vec<f64> = points
@@ -58,7 +65,9 @@ pub fn time_standby_batch(
     let mut linear = vec![0.0; d];
     linear[0] = -vl / vm;
     let mut seg = vec![0.0; x.len() * 2];
-    let mut sols = fermat_weber_batch(&q_pts, weights, &linear, m, d, opts, x, &mut seg, parallel)?;
+    let mut sols = fermat_weber_batch(
+        &q_pts, weights, &linear, m, d, opts, x, &mut seg, workers, progress,
+    )?;
     x.iter_mut()
         .enumerate()
         .for_each(|(i, v)| *v /= scale[i % d]);
@@ -71,8 +80,32 @@ pub fn time_standby_batch(
         }
         let q = weights.values(i, m);
         let total: f64 = q.iter().sum();
-        sol.fun = expected_time(pts, &q, &x[i * d..(i + 1) * d], speeds);
+        sol.fun = expected_time(pts, &q, &x[i * d..(i + 1) * d], &constant);
         sol.gap /= k * total;
+    }
+    if speeds.acceleration().is_some() {
+        let refine = |(i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
+            let q = weights.values(i, m);
+            let (best, time) =
+                accel_standby(&points[i * m * d..(i + 1) * m * d], &q, d, speeds, xi);
+            xi.copy_from_slice(&best);
+            sol.fun = time;
+            sol.gap = f64::NAN;
+            sol.vertex = -1;
+        };
+        parallel::install(workers, || {
+            if parallel::is_parallel(workers) {
+                x.par_chunks_mut(d)
+                    .zip(sols.par_iter_mut())
+                    .enumerate()
+                    .for_each(refine);
+            } else {
+                x.chunks_mut(d)
+                    .zip(sols.iter_mut())
+                    .enumerate()
+                    .for_each(refine);
+            }
+        })?;
     }
     Ok(sols)
 }

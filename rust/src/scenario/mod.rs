@@ -1,0 +1,16 @@
+//! Scenario engine (see docs/model.md, "Scenarios"): every start followed by every distinct
+//! permutation of the command multiset H, Approach 1 (stay) against Approach 2 (standby), on
+//! any transition-cost matrices `C` and standby-cost vectors `c0` (one pair per "cost set": a
+//! UAV, the formation), exhaustively or by Monte Carlo.
+
+mod costs;
+mod enumerate;
+mod problem;
+mod sampling;
+mod stats;
+
+pub use costs::Costs;
+pub use enumerate::{evaluate, evaluate_tasks, plan, plan_tasks, scenario_rows, Task};
+pub use problem::Problem;
+pub use sampling::{check_transition, markov_monte_carlo, monte_carlo};
+pub use stats::{HistSpec, Stats};

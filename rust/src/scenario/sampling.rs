@@ -1,0 +1,195 @@
+//! Monte Carlo: uniform scenarios and Markov command chains, in seeded chunks.
+
+use super::costs::Costs;
+use super::problem::Problem;
+use super::stats::{check_hist, HistSpec, Stats, StatsSink};
+use crate::error::{fail, Result};
+use crate::parallel::{self, interrupted, Progress};
+use rand::rngs::StdRng;
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
+
+/// Monte Carlo statistics from `samples` uniform scenarios (uniform start, uniform shuffle of
+/// H), reproducible from `seed` whatever the thread count.
+pub fn monte_carlo(
+    p: &Problem,
+    c: &Costs,
+    samples: u64,
+    seed: u64,
+    h: &HistSpec,
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Stats>> {
+    check_hist(h)?;
+    seeded_chunks(
+        samples,
+        seed,
+        || c.fresh_stats(p, h),
+        |rng, n, sink| {
+            let mut seq = p.sorted.clone();
+            let mut tp = vec![0.0; c.width];
+            for _ in 0..n {
+                let start = p.starts[rng.random_range(0..p.starts.len())];
+                seq.shuffle(rng);
+                tp.iter_mut().for_each(|t| *t = 0.0);
+                let mut prev = start;
+                for &x in &seq {
+                    tp.iter_mut().zip(c.tr(prev, x)).for_each(|(t, s)| *t += s);
+                    prev = x;
+                }
+                sink.record(&tp);
+            }
+        },
+        workers,
+        progress,
+    )
+}
+
+/// Draws per seeded chunk, and chunks between two calls of the progress callback.
+const CHUNK: u64 = 1 << 14;
+const CHUNKS_PER_STEP: u64 = 256;
+
+/// Monte Carlo in chunks of 2^14 draws, chunk i with an RNG seeded from `seed` and i, merged
+/// in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)` records `n`
+/// samples. `progress(samples done, samples)` runs every 256 chunks (2^22 draws).
+fn seeded_chunks(
+    samples: u64,
+    seed: u64,
+    fresh: impl Fn() -> Vec<Stats> + Sync,
+    draw: impl Fn(&mut StdRng, u64, &mut StatsSink) + Sync,
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Stats>> {
+    let one = |chunk: u64| {
+        let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut sink = StatsSink(fresh());
+        draw(&mut rng, CHUNK.min(samples - chunk * CHUNK), &mut sink);
+        sink.0
+    };
+    let chunks = samples.div_ceil(CHUNK);
+    let mut total = fresh();
+    let mut first = 0;
+    while first < chunks {
+        let last = (first + CHUNKS_PER_STEP).min(chunks);
+        let per_chunk: Vec<Vec<Stats>> = parallel::install(workers, || {
+            if parallel::is_parallel(workers) {
+                (first..last).into_par_iter().map(one).collect()
+            } else {
+                (first..last).map(one).collect()
+            }
+        })?;
+        for stats in &per_chunk {
+            total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
+        }
+        first = last;
+        let done = (first * CHUNK).min(samples);
+        if first < chunks && !progress(done, samples) {
+            return Err(interrupted());
+        }
+    }
+    Ok(total)
+}
+
+/// Check a row-stochastic `m x m` matrix (row-major): entries finite and >= 0, rows summing to 1.
+pub fn check_transition(t: &[f64], m: usize) -> Result<()> {
+    if t.len() != m * m {
+        return fail(
+            "transition",
+            format!("expected ({m}, {m}) probabilities, got {} values", t.len()),
+        );
+    }
+    for (a, row) in t.chunks(m).enumerate() {
+        if let Some(b) = row.iter().position(|p| !(p.is_finite() && *p >= 0.0)) {
+            return fail(
+                format!("transition[{a}][{b}]"),
+                format!("a probability must be finite and >= 0, got {}", row[b]),
+            );
+        }
+        let sum: f64 = row.iter().sum();
+        if (sum - 1.0).abs() > 1e-9 {
+            return fail(
+                format!("transition[{a}]"),
+                format!("the row must sum to 1, got {sum}"),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Monte Carlo statistics of `samples` Markov command chains of `steps` commands from formation
+/// `start` (SPEC 8): each command drawn from the current formation's row of `transition`.
+/// Reproducible from `seed` whatever the thread count.
+#[allow(clippy::too_many_arguments)]
+pub fn markov_monte_carlo(
+    c: &Costs,
+    transition: &[f64],
+    start: usize,
+    steps: usize,
+    samples: u64,
+    seed: u64,
+    h: &HistSpec,
+    workers: Option<usize>,
+    progress: Progress,
+) -> Result<Vec<Stats>> {
+    check_hist(h)?;
+    let m = c.m;
+    check_transition(transition, m)?;
+    if start >= m {
+        return fail(
+            "start",
+            format!("formation {} does not exist (there are {m})", start + 1),
+        );
+    }
+    if steps == 0 {
+        return fail("steps", "at least one command is needed");
+    }
+    if !c.is_paired() {
+        // t_0 = sum c0[h_k] varies with the chain: Approach 2 needs its transition matrix.
+        return fail(
+            "costs",
+            "a Markov chain needs transition costs for both approaches",
+        );
+    }
+    // Cumulative rows, infinite from the last positive entry on: a draw at the rounding
+    // limit of the row sum still lands on a formation of positive probability.
+    let mut cum = vec![0.0; m * m];
+    for a in 0..m {
+        let row = &transition[a * m..(a + 1) * m];
+        let last = row.iter().rposition(|&p| p > 0.0).unwrap_or(m - 1);
+        let mut acc = 0.0;
+        for b in 0..m {
+            acc += row[b];
+            cum[a * m + b] = if b >= last { f64::INFINITY } else { acc };
+        }
+    }
+    let fresh = || {
+        (0..c.sets)
+            .map(|_| Stats::new_paired(h))
+            .collect::<Vec<_>>()
+    };
+    seeded_chunks(
+        samples,
+        seed,
+        fresh,
+        |rng, n, sink| {
+            let mut vals = vec![0.0; c.width];
+            for _ in 0..n {
+                vals.iter_mut().for_each(|v| *v = 0.0);
+                let mut prev = start;
+                for _ in 0..steps {
+                    let u: f64 = rng.random();
+                    let row = &cum[prev * m..(prev + 1) * m];
+                    let next = row.iter().position(|&q| u < q).unwrap_or(m - 1);
+                    vals.iter_mut()
+                        .zip(c.tr(prev as u8, next as u8))
+                        .for_each(|(v, s)| *v += s);
+                    prev = next;
+                }
+                sink.record(&vals);
+            }
+        },
+        workers,
+        progress,
+    )
+}
