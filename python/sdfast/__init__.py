@@ -5,28 +5,45 @@ may be sent to next: the weighted geometric median of its slots. sdfast computes
 positions, compares staying put (Approach 1) with the two-stage strategy (Approach 2) over
 every command scenario, per UAV and for the formation. The numerics run in a Rust core
 (``sdfast._core``); this package validates input and shapes the results.
+
+Layers: :mod:`sdfast.mission` (a mission as data) -> :mod:`sdfast.costs` (the cost model) ->
+the scenario engine (:func:`evaluate_scenarios`) -> :mod:`sdfast.analyses` (reports).
 """
 
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
-from .collision import Separation, min_separation, straight_separation
-from .energy import Aircraft, optimal_return_speed, power_required
-from .kinematics import integrate, simulate_switch
-from .markov import check_transition, formation_distributions, stationary_distribution
-from .median import geometric_median
-from .mission import (
-    MarkovSpec,
-    Mission,
-    MissionError,
+from .analyses import (
+    CollisionResult,
+    Conflict,
+    EnergyResult,
+    EnergyStats,
+    IdleResult,
+    MarkovHorizon,
+    MarkovResult,
+    MarkovUav,
     MissionResult,
     SwitchReport,
     UavResult,
-    load_mission,
+    delta_vs_idle,
+    evaluate,
+    evaluate_energy,
+    evaluate_idle,
+    exact_mean_tp,
+    markov_report,
+    scenario_rows,
+    screen_collisions,
+    screen_flights,
     simulate_scenario,
 )
-from .realism import CollisionResult, Conflict, EnergyStats, IdleResult, MarkovResult, MarkovUav
+from .collision import Separation, min_separation, straight_separation
+from .costs import CostModel, energy_costs, standby_points, time_costs
+from .energy import Aircraft, optimal_return_speed, power_required
+from .errors import MissionError, SdfastError
+from .kinematics import SwitchResult, integrate, simulate_switch
+from .markov import check_transition, formation_distributions, stationary_distribution
+from .median import geometric_median
+from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
-from .standby import StandbyResult, formation_standby, formation_time, standby_point
 from .scenario import (
     ScenarioStats,
     count_scenarios,
@@ -35,47 +52,66 @@ from .scenario import (
     scenario_table,
     sufficient_speed,
 )
+from .standby import FormationStandbyResult, StandbyResult, formation_standby, formation_time, standby_point
 
 __all__ = [
     "Aircraft",
     "CollisionResult",
     "Conflict",
+    "CostModel",
+    "EnergyResult",
     "EnergyStats",
+    "FormationStandbyResult",
     "IdleResult",
+    "MarkovHorizon",
     "MarkovResult",
     "MarkovSpec",
     "MarkovUav",
     "MedianResult",
-    "Separation",
-    "check_transition",
-    "formation_distributions",
-    "min_separation",
-    "optimal_return_speed",
-    "power_required",
-    "stationary_distribution",
-    "straight_separation",
     "Mission",
     "MissionError",
     "MissionResult",
     "OptimizeResult",
     "ScenarioStats",
-    "SwitchReport",
+    "SdfastError",
+    "Separation",
     "StandbyResult",
+    "SwitchReport",
+    "SwitchResult",
     "UavResult",
     "__version__",
+    "check_transition",
     "count_scenarios",
+    "delta_vs_idle",
+    "energy_costs",
+    "evaluate",
+    "evaluate_energy",
+    "evaluate_idle",
     "evaluate_scenarios",
+    "exact_mean_tp",
+    "formation_distributions",
     "formation_standby",
     "formation_time",
     "geometric_median",
     "integrate",
     "load_mission",
+    "markov_report",
     "mean_tp",
+    "min_separation",
     "move_time",
+    "optimal_return_speed",
+    "power_required",
     "relative_speed",
+    "scenario_rows",
     "scenario_table",
+    "screen_collisions",
+    "screen_flights",
     "simulate_scenario",
     "simulate_switch",
     "standby_point",
+    "standby_points",
+    "stationary_distribution",
+    "straight_separation",
     "sufficient_speed",
+    "time_costs",
 ]

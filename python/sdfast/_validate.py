@@ -1,17 +1,26 @@
-"""Argument checks shared by the public API: every error names the argument."""
+"""Argument checks for the whole public API, each written once: a wrong type raises
+``TypeError``, a wrong value :class:`~sdfast.SdfastError` (a ``ValueError``), both naming the
+argument. NumPy scalars are accepted wherever Python numbers are."""
 
 from __future__ import annotations
 
 import math
 import numbers
 import operator
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from .errors import SdfastError
+
+
+def _type_name(value: Any) -> str:
+    return type(value).__name__
+
 
 def as_float_array(value: Any, name: str) -> np.ndarray:
-    """Convert array_like real numbers to float64, with a TypeError/ValueError naming ``name``."""
+    """Array_like real numbers as float64."""
     if type(value) is np.ndarray and value.dtype == np.float64:
         return value  # the common case, kept cheap for small calls
     if isinstance(value, np.ndarray):
@@ -20,7 +29,7 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
         try:
             arr = np.asarray(value)
         except ValueError as exc:
-            raise ValueError(f"{name}: not a rectangular array of numbers ({exc})") from None
+            raise SdfastError(f"{name}: not a rectangular array of numbers ({exc})") from None
     kind = arr.dtype.kind
     if kind in "fiu":
         return arr.astype(np.float64, copy=False)
@@ -32,51 +41,115 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     raise TypeError(f"{name}: expected real numbers, got an array of dtype {arr.dtype}")
 
 
-def positive_float(value: Any, name: str) -> float:
-    """A finite real number > 0."""
+def finite_array(value: Any, name: str) -> np.ndarray:
+    """:func:`as_float_array` with every entry finite."""
+    arr = as_float_array(value, name)
+    if not np.all(np.isfinite(arr)):
+        raise SdfastError(f"{name}: contains NaN or infinity")
+    return arr
+
+
+def real(
+    value: Any,
+    name: str,
+    *,
+    low: float | None = None,
+    strict: bool = False,
+    allow_inf: bool = False,
+) -> float:
+    """A real number (bool refused), finite unless ``allow_inf``, and ``>= low`` (``> low``
+    with ``strict``) when ``low`` is given."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: expected a real number, got {_type_name(value)}")
+    try:
+        out = float(value)
+    except OverflowError:
+        raise SdfastError(f"{name}: {value!r} is beyond the float range") from None
+    if math.isnan(out) or (math.isinf(out) and not allow_inf):
+        raise SdfastError(f"{name}: must be a finite number, got {value!r}")
+    if low is not None and (out <= low if strict else out < low):
+        raise SdfastError(f"{name}: must be {'>' if strict else '>='} {low:g}, got {value!r}")
+    return out
+
+
+def positive_float(value: Any, name: str, *, allow_inf: bool = False) -> float:
+    """A real number > 0, finite unless ``allow_inf``."""
     if type(value) is float and 0.0 < value < math.inf:
         return value
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name}: expected a real number, got {type(value).__name__}")
-    out = float(value)
-    if not (math.isfinite(out) and out > 0):
-        raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
+    return real(value, name, low=0.0, strict=True, allow_inf=allow_inf)
+
+
+def optional_real(value: Any, name: str, **limits: Any) -> float | None:
+    """None, or :func:`real` with the same limits."""
+    return None if value is None else real(value, name, **limits)
+
+
+def integer(value: Any, name: str, *, low: int | None = None) -> int:
+    """An integer (bool refused; NumPy integers accepted), ``>= low`` when given."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected an integer, got bool")
+    try:
+        out = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name}: expected an integer, got {_type_name(value)}") from None
+    if low is not None and out < low:
+        raise SdfastError(f"{name}: must be >= {low}, got {out}")
     return out
 
 
 def positive_int(value: Any, name: str) -> int:
     """An integer >= 1."""
-    if isinstance(value, bool):
-        raise TypeError(f"{name}: expected an integer, got bool")
-    try:
-        out = operator.index(value)
-    except TypeError:
-        raise TypeError(f"{name}: expected an integer, got {type(value).__name__}") from None
-    if out < 1:
-        raise ValueError(f"{name}: must be >= 1, got {out}")
-    return out
+    return integer(value, name, low=1)
 
 
 def workers_count(value: Any) -> int | None:
     """``workers=``: None or -1 for every core, else a positive thread count."""
     if value is None:
         return None
-    if isinstance(value, bool):
-        raise TypeError("workers: expected an integer or None, got bool")
-    try:
-        n = operator.index(value)
-    except TypeError:
-        raise TypeError(f"workers: expected an integer or None, got {type(value).__name__}") from None
+    n = integer(value, "workers")
     if n == -1:
         return None
     if n < 1:
-        raise ValueError(f"workers: must be a positive thread count or -1 (all cores), got {n}")
+        raise SdfastError(f"workers: must be a positive thread count or -1 (all cores), got {n}")
     return n
 
 
 def boolean(value: Any, name: str) -> bool:
-    if value is True or value is False:
-        return value
+    """True or False (NumPy booleans accepted)."""
     if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name}: expected True or False, got {type(value).__name__}")
+        raise TypeError(f"{name}: expected True or False, got {_type_name(value)}")
     return bool(value)
+
+
+def choice(value: Any, name: str, options: Sequence[str]) -> str:
+    """One of ``options``."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name}: expected one of {', '.join(options)}, got {_type_name(value)}")
+    if value not in options:
+        raise SdfastError(f"{name}: expected one of {', '.join(options)}, got {value!r}")
+    return value
+
+
+def formations(values: Any, name: str, m: int | None) -> list[int]:
+    """A non-empty sequence of formation numbers (from 1) as 0-based ints, below M when known."""
+    if isinstance(values, (str, bytes)) or not isinstance(values, Sequence | np.ndarray):
+        raise TypeError(f"{name}: expected a sequence of formation numbers, got {_type_name(values)}")
+    out = []
+    for i, v in enumerate(values):
+        n = integer(v, f"{name}[{i}]")
+        if n < 1 or (m is not None and n > m):
+            limit = f"1..{m}" if m is not None else ">= 1"
+            raise SdfastError(f"{name}[{i}]: formation {n} does not exist (formations are numbered {limit})")
+        out.append(n - 1)
+    if not out:
+        raise SdfastError(f"{name}: at least one formation is needed")
+    return out
+
+
+def speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple[float, float, float | None]:
+    """Leader and follower speeds and an optional acceleration, as floats; the core checks
+    their values (``0 <= leader_speed < max_speed``, ``acceleration > 0``)."""
+    vl = real(leader_speed, "leader_speed", allow_inf=True)
+    vm = real(max_speed, "max_speed", allow_inf=True)
+    a = optional_real(acceleration, "acceleration", allow_inf=True)
+    return vl, vm, a

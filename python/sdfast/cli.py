@@ -16,8 +16,20 @@ from typing import Any, NoReturn, TextIO
 import numpy as np
 
 from . import __version__
-from .mission import STANDBY_CHOICES, Mission, MissionResult, simulate_scenario
-from .realism import delta_vs_idle, screen_flights
+from .analyses import (
+    MissionResult,
+    delta_vs_idle,
+    evaluate,
+    evaluate_energy,
+    evaluate_idle,
+    markov_report,
+    scenario_rows,
+    screen_collisions,
+    screen_flights,
+    simulate_scenario,
+)
+from .costs import standby_points
+from .mission import STANDBY_CHOICES, Mission
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
 
 
@@ -73,7 +85,7 @@ def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> No
 
 def print_table(m: Mission, out: TextIO) -> None:
     """Per-scenario rows like the thesis' Tables 3.2-3.5: t_p, t_0 and Delta_time per UAV."""
-    t = m.table()
+    t = scenario_rows(m)
     cols = list(m.names) + ["formation"]
     print(f"  {'start':>5}  {'sequence':<{max(8, 2 * len(m.commands))}}" + "".join(f"{c + ' tp':>14}{'Delta':>9}" for c in cols), file=out)
     width = max(8, 2 * len(m.commands))
@@ -108,7 +120,7 @@ class _Progress:
 def _evaluate(mission: Mission, args: argparse.Namespace) -> MissionResult:
     progress = _Progress()
     try:
-        return mission.evaluate(max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
+        return evaluate(mission, max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
     finally:
         progress.close()
 
@@ -134,31 +146,29 @@ def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, An
     opts = {"max_scenarios": args.max_scenarios, "sample": args.sample, "seed": args.seed}
     out: dict[str, Any] = {}
     if mission.idle_time is not None:
-        out["idle"] = mission.evaluate_idle(**opts)
+        out["idle"] = evaluate_idle(mission, **opts)
     if mission.aircraft is not None:
-        out["energy"] = mission.evaluate_energy(**opts)
+        out["energy"] = evaluate_energy(mission, **opts)
     if mission.markov is not None:
-        out["markov"] = mission.markov_report()
+        out["markov"] = markov_report(mission)
     if mission.safety_distance is not None:
-        out["collisions"] = mission.screen_collisions()
+        out["collisions"] = screen_collisions(mission)
     return out
 
 
 def realism_json(sections: dict[str, Any]) -> dict[str, Any]:
+    """The JSON keys of the sections present (see the README): each report's ``as_dict()``."""
     doc: dict[str, Any] = {}
     if "energy" in sections:
-        doc["energy"] = [e.as_json() for e in sections["energy"]]
+        doc["energy"] = sections["energy"].as_dict()["uavs"]
     if "idle" in sections:
-        doc["idle"] = sections["idle"].as_json()
-        doc["idle_time"] = sections["idle"].idle_time
+        idle = sections["idle"].as_dict()
+        doc["idle"], doc["idle_time"] = idle["entries"], idle["idle_time"]
     if "markov" in sections:
-        mk = sections["markov"]
-        doc["markov"] = [u.as_json() for u in mk.uavs]
-        doc["markov_model"] = {"stationary": mk.stationary.tolist(), "objective": mk.objective}
-        if mk.formation_horizon is not None:
-            doc["markov_model"]["formation_horizon"] = mk.formation_horizon
+        mk = sections["markov"].as_dict()
+        doc["markov"], doc["markov_model"] = mk["uavs"], mk["model"]
     if "collisions" in sections:
-        doc["collisions"] = sections["collisions"].as_json()
+        doc["collisions"] = sections["collisions"].as_dict()
     return doc
 
 
@@ -175,7 +185,7 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
         how = "optimal speed" if rs == "optimal" else f"{mission.max_speed if rs is None else rs:g} m/s"
         print(f"\n  energy (eq. 3.21; idle {mission.idle_time:g} s, return flights at {how})", file=out)
         print(f"  {'':<12}{'A1 mean (kJ)':>14}{'A2 mean (kJ)':>14}{'Delta_avgP':>12}{'min':>10}{'max':>10}{'A2 less':>9}", file=out)
-        for e in sections["energy"]:
+        for e in sections["energy"].uavs:
             print(
                 f"  {e.name:<12}{e.approach1_mean / 1e3:>14.2f}{e.approach2_mean / 1e3:>14.2f}{_pct(e.delta_avg):>12}"
                 f"{_pct(e.delta_min):>10}{_pct(e.delta_max):>10}{_pct(e.less_share):>9}",
@@ -195,8 +205,8 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
             rows = [(u.name, u.horizon) for u in mk.uavs] + [("formation", mk.formation_horizon)]
             for name, h in rows:
                 assert h is not None
-                delta = f"{_pct(h['delta_avg'])} ±{100 * (h['delta_avg_se'] or 0):.2f}"
-                print(f"  {name:<12}{h['stay']:>10.2f}{h['single']:>12.2f}{h['per_formation']:>15.2f}{delta:>18}", file=out)
+                delta = f"{_pct(h.delta_avg)} ±{100 * (h.delta_avg_se or 0):.2f}"
+                print(f"  {name:<12}{h.stay:>10.2f}{h.single:>12.2f}{h.per_formation:>15.2f}{delta:>18}", file=out)
     if "collisions" in sections:
         c = sections["collisions"]
         least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
@@ -216,12 +226,12 @@ def run(args: argparse.Namespace) -> None:
     if args.standby == "all":
         results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
         if args.json is not None:
-            _write_json({"standby": "all", "choices": {c: r.as_json() for c, r in results.items()}}, args.json)
+            _write_json({"standby": "all", "choices": {c: r.as_dict() for c, r in results.items()}}, args.json)
             if args.json == "-":
                 return
         print_summary(mission, results["distance"], Path(args.mission).name, sys.stdout)
         print(file=sys.stdout)
-        print("  standby choices side by side (distance: the thesis; time and formation: SPEC 5)")
+        print("  standby choices side by side (distance: the thesis; time and formation: least expected time)")
         print_choices(mission, results, sys.stdout)
         if any(v is not None for v in (mission.idle_time, mission.aircraft, mission.markov, mission.safety_distance)):
             print("  (idle, energy, Markov and collision sections: run with one --standby choice)")
@@ -231,7 +241,7 @@ def run(args: argparse.Namespace) -> None:
     res = _evaluate(mission, args)
     sections = realism_sections(mission, args)
     if args.json is not None:
-        _write_json({**res.as_json(), **realism_json(sections)}, args.json)
+        _write_json({**res.as_dict(), **realism_json(sections)}, args.json)
         if args.json == "-":
             return
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
@@ -317,22 +327,22 @@ def simulate(args: argparse.Namespace) -> None:
     if args.plot:
         from .plot import plot_scenario
 
-        plot_scenario(mission, reports, args.plot)
+        plot_scenario(mission, standby_points(mission), reports, args.plot)
         print(f"  plot: {args.plot}")
 
 
 def demo() -> None:
     """The thesis' Example 4 mission with its tables, then Example 3's scenario 1 | 2-3-4-1."""
     m4 = _example("example4.toml")
-    print_summary(m4, m4.evaluate(), "Thesis example 4 (section 3.2.3)", sys.stdout)
+    print_summary(m4, evaluate(m4), "Thesis example 4 (section 3.2.3)", sys.stdout)
     print()
     print_table(m4, sys.stdout)
     print()
     m3 = _example("example3.toml")
-    sd = m3.standby_points()
+    sd = standby_points(m3)
     print("Thesis example 3: start 1, commands 2-3-4-1, equal weights")
     for name, accel in (("no acceleration", None), ("acceleration 3 m/s^2", 3.0)):
-        t = dataclasses.replace(m3, acceleration=accel).table()
+        t = scenario_rows(dataclasses.replace(m3, acceleration=accel))
         i = next(k for k, q in enumerate(t["sequence"]) if q.tolist() == [2, 3, 4, 1])
         for u, uav in enumerate(m3.names):
             print(

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array
+from ._validate import as_float_array, finite_array
+from .errors import SdfastError
 
 
 @dataclass(frozen=True)
@@ -43,11 +44,6 @@ def _square(n: int, dist: np.ndarray, time: np.ndarray) -> Separation:
     return Separation(d, t)
 
 
-def _finite(arr: np.ndarray, name: str) -> None:
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: contains NaN or infinity")
-
-
 def min_separation(positions: object, times: object = None) -> Separation:
     """Least separation of every pair of UAVs along paths sampled at common times.
 
@@ -60,16 +56,16 @@ def min_separation(positions: object, times: object = None) -> Separation:
     """
     p = as_float_array(positions, "positions")
     if p.ndim != 3 or p.shape[0] == 0 or p.shape[2] == 0:
-        raise ValueError(f"positions: expected shape (T samples, N UAVs, D), got {p.shape}")
-    _finite(p, "positions")
+        raise SdfastError(f"positions: expected shape (T samples, N UAVs, D), got {p.shape}")
+    finite_array(p, "positions")
     t = np.arange(p.shape[0], dtype=float) if times is None else as_float_array(times, "times")
     if t.shape != (p.shape[0],):
-        raise ValueError(f"times: expected shape ({p.shape[0]},), one per sample, got {t.shape}")
-    _finite(t, "times")
+        raise SdfastError(f"times: expected shape ({p.shape[0]},), one per sample, got {t.shape}")
+    finite_array(t, "times")
     if np.any(np.diff(t) < 0):
-        raise ValueError("times: must be non-decreasing")
-    dist, when = _core.min_separation(np.ascontiguousarray(t), np.ascontiguousarray(p))
-    return _square(p.shape[1], dist, when)
+        raise SdfastError("times: must be non-decreasing")
+    r = _core.min_separation(np.ascontiguousarray(t), np.ascontiguousarray(p))
+    return _square(p.shape[1], r["distance"], r["time"])
 
 
 def straight_separation(start: object, end: object, duration: object) -> Separation:
@@ -79,17 +75,17 @@ def straight_separation(start: object, end: object, duration: object) -> Separat
     a, b = as_float_array(start, "start"), as_float_array(end, "end")
     dur = as_float_array(duration, "duration")
     if a.ndim != 2 or a.shape[1] == 0:
-        raise ValueError(f"start: expected shape (N UAVs, D), got {a.shape}")
+        raise SdfastError(f"start: expected shape (N UAVs, D), got {a.shape}")
     if b.shape != a.shape:
-        raise ValueError(f"end: expected shape {a.shape}, like start, got {b.shape}")
+        raise SdfastError(f"end: expected shape {a.shape}, like start, got {b.shape}")
     if dur.shape != a.shape[:1]:
-        raise ValueError(f"duration: expected shape ({a.shape[0]},), got {dur.shape}")
+        raise SdfastError(f"duration: expected shape ({a.shape[0]},), got {dur.shape}")
     for arr, name in ((a, "start"), (b, "end"), (dur, "duration")):
-        _finite(arr, name)
+        finite_array(arr, name)
     if np.any(dur < 0):
-        raise ValueError("duration: must be >= 0")
+        raise SdfastError("duration: must be >= 0")
     moving = np.any(a != b, axis=1)
     if np.any(moving & (dur == 0)):
-        raise ValueError("duration: a UAV that moves needs a positive duration")
-    dist, when = _core.straight_separation(np.ascontiguousarray(a), np.ascontiguousarray(b), np.ascontiguousarray(dur))
-    return _square(a.shape[0], dist, when)
+        raise SdfastError("duration: a UAV that moves needs a positive duration")
+    r = _core.straight_separation(np.ascontiguousarray(a), np.ascontiguousarray(b), np.ascontiguousarray(dur))
+    return _square(a.shape[0], r["distance"], r["time"])

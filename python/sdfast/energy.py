@@ -1,4 +1,5 @@
-"""Power required in level flight (thesis eq. 3.21, SPEC 7) and energy-optimal return speeds.
+"""Power required in level flight (thesis eq. 3.21; docs/model.md, "Energy") and energy-optimal
+return speeds.
 
 The thesis gives no aircraft constants, so there are no defaults: every constant is the user's.
 """
@@ -11,8 +12,9 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array
-from .motion import _rows, _speeds
+from ._validate import as_float_array, real, speeds
+from .errors import SdfastError
+from .motion import _rows
 
 
 @dataclass(frozen=True)
@@ -31,10 +33,7 @@ class Aircraft:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise TypeError(f"{f.name}: expected a real number, got {type(value).__name__}")
-            object.__setattr__(self, f.name, float(value))
+            object.__setattr__(self, f.name, real(getattr(self, f.name), f.name, allow_inf=True))
         _core.min_power_speed(self.constants())  # validates, naming the constant
 
     @classmethod
@@ -43,10 +42,10 @@ class Aircraft:
         names = [f.name for f in fields(cls)]
         unknown = sorted(set(data) - set(names))
         if unknown:
-            raise ValueError(f"{where}.{unknown[0]}: unknown key (expected {', '.join(names)})")
+            raise SdfastError(f"{where}.{unknown[0]}: unknown key (expected {', '.join(names)})")
         missing = [n for n in names[:-1] if n not in data]
         if missing:
-            raise ValueError(f"{where}.{missing[0]}: missing (the thesis gives no constants; there are no defaults)")
+            raise SdfastError(f"{where}.{missing[0]}: missing (the thesis gives no constants; there are no defaults)")
         try:
             return cls(**data)
         except (TypeError, ValueError) as exc:
@@ -81,7 +80,7 @@ def power_required(
 
         P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W
 
-    Vectorized over ``speed`` (m/s, Earth frame, > 0). Raises ``ValueError`` for a
+    Vectorized over ``speed`` (m/s, Earth frame, > 0). Raises ``SdfastError`` for a
     non-positive physical constant (``cd0l`` may be 0)."""
     return Aircraft(weight, wing_area, air_density, cd0, span_efficiency, aspect_ratio, cd0l).power(speed)
 
@@ -96,8 +95,6 @@ def optimal_return_speed(
     if not isinstance(aircraft, Aircraft):
         raise TypeError(f"aircraft: expected an sdfast.Aircraft, got {type(aircraft).__name__}")
     rows, batch = _rows(displacements, "displacements")
-    vl, vm, _ = _speeds(leader_speed, max_speed)
-    t = float(idle_time)
-    if not t >= 0:
-        raise ValueError(f"idle_time: must be >= 0 (inf: no limit), got {idle_time!r}")
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    t = real(idle_time, "idle_time", allow_inf=True)
     return _core.optimal_return_speed(rows, vl, vm, t, aircraft.constants()).reshape(batch)

@@ -1,4 +1,5 @@
-"""The UAV kinematic model with actuator delay (SPEC section 6, thesis eq. 2.1), open loop."""
+"""The UAV kinematic model with actuator delay (thesis eq. 2.1; docs/model.md, "Kinematics"):
+open-loop flights and guided switches between leader-frame slots."""
 
 from __future__ import annotations
 
@@ -8,16 +9,10 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array
-
-
-def _real(value: Any, name: str, *, allow_inf: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name}: expected a real number, got {type(value).__name__}")
-    v = float(value)
-    if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise ValueError(f"{name}: must be a finite number, got {value!r}")
-    return v
+from ._result import OptimizeResult
+from ._validate import as_float_array, finite_array, positive_float, real
+from .errors import SdfastError
+from .motion import move_time
 
 
 def integrate(
@@ -67,10 +62,10 @@ def integrate(
     """
     s0 = as_float_array(state0, "state0")
     if s0.ndim < 1 or s0.shape[-1] != 3:
-        raise ValueError(f"state0: expected shape (..., 3) for (x, y, psi), got {s0.shape}")
+        raise SdfastError(f"state0: expected shape (..., 3) for (x, y, psi), got {s0.shape}")
     cmd = as_float_array(u, "u")
     if cmd.ndim < 1:
-        raise ValueError("u: expected shape (..., n) of turn-rate commands")
+        raise SdfastError("u: expected shape (..., n) of turn-rate commands")
     batch = np.broadcast_shapes(s0.shape[:-1], cmd.shape[:-1])
     n = cmd.shape[-1]
     vc = as_float_array(speed, "speed")
@@ -79,18 +74,18 @@ def integrate(
     try:
         vc = np.broadcast_to(vc if per_step else vc[..., None], batch + ((n,) if per_step else (1,)))
     except ValueError:
-        raise ValueError(f"speed: expected a number or shape (..., {n}), got {np.shape(speed)}") from None
+        raise SdfastError(f"speed: expected a number or shape (..., {n}), got {np.shape(speed)}") from None
     v0 = vc[..., 0] if speed0 is None else np.broadcast_to(as_float_array(speed0, "speed0"), batch)
     hist = np.zeros(batch + (0,)) if history is None else as_float_array(history, "history")
     try:
         hist = np.broadcast_to(hist, batch + hist.shape[-1:])
     except ValueError:
-        raise ValueError(f"history: expected shape (..., h), got {hist.shape}") from None
+        raise SdfastError(f"history: expected shape (..., h), got {hist.shape}") from None
     for name, arr in (("state0", s0), ("u", cmd), ("speed", vc), ("speed0", v0), ("history", hist)):
         if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: contains NaN or infinity")
+            raise SdfastError(f"{name}: contains NaN or infinity")
     if np.any(vc < 0) or np.any(v0 < 0):
-        raise ValueError("speed: speeds must be >= 0")
+        raise SdfastError("speed: speeds must be >= 0")
     b = int(np.prod(batch))
     starts = np.concatenate([np.broadcast_to(s0, batch + (3,)), np.asarray(v0)[..., None]], axis=-1).reshape(b, 4)
     out = _core.integrate_batch(
@@ -98,14 +93,32 @@ def integrate(
         np.ascontiguousarray(np.broadcast_to(cmd, batch + (n,))).reshape(b, n),
         np.ascontiguousarray(vc).reshape(b, vc.shape[-1]),
         np.ascontiguousarray(hist).reshape(b, hist.shape[-1]),
-        _real(dt, "dt"),
-        _real(delay, "delay"),
-        _real(omega_max, "omega_max", allow_inf=True),
-        _real(v_min, "v_min"),
-        _real(v_max, "v_max", allow_inf=True),
-        _real(accel_max, "accel_max", allow_inf=True),
+        real(dt, "dt"),
+        real(delay, "delay"),
+        real(omega_max, "omega_max", allow_inf=True),
+        real(v_min, "v_min"),
+        real(v_max, "v_max", allow_inf=True),
+        real(accel_max, "accel_max", allow_inf=True),
     )
     return out.reshape(batch + (n + 1, 3))
+
+
+class SwitchResult(OptimizeResult):
+    """Result of :func:`sdfast.simulate_switch`: always the same keys.
+
+    Attributes
+    ----------
+    arrived : bool or ndarray
+        Whether the follower came within ``arrival_radius`` before the time limit.
+    arrival_time : float or ndarray
+        Seconds; inf where the time limit came first.
+    ideal_time : float or ndarray
+        The straight-line time ``tau(target - start)``.
+    t, earth, leader, heading, speed, turn_rate : ndarray, list of ndarray, or None
+        The recorded flight (``record=True``; by default for a single switch): times (n,),
+        Earth-frame positions (n, 2), the leader-frame path (n, 2), heading, speed and turn
+        rate (n,); for a batch, lists with one array per switch (batch order, flattened).
+    """
 
 
 def simulate_switch(
@@ -123,7 +136,8 @@ def simulate_switch(
     heading_gain: float = 2.0,
     speed_gain: float = 0.5,
     time_limit: float | None = None,
-) -> dict[str, Any]:
+    record: bool | None = None,
+) -> SwitchResult:
     """Fly a follower from one leader-frame slot to another under a guidance law.
 
     The leader flies along +x at ``leader_speed``; the target slot moves with it. The follower
@@ -146,63 +160,65 @@ def simulate_switch(
         Speed-change limit (m/s^2) and the two gains of the guidance law (1/s).
     time_limit : float, optional, keyword-only
         Give up after this long (default: 10 x the straight-line time + 60 s).
+    record : bool, optional, keyword-only
+        Keep the time series (default: for a single switch only).
 
     Returns
     -------
-    dict
-        ``arrived`` and ``arrival_time`` (seconds; inf where the time limit came first), and
-        for a single switch the time series ``t``, ``earth`` (n, 2), ``leader`` (n, 2: the
-        leader-frame path), ``heading``, ``speed`` and ``turn_rate``.
+    SwitchResult
     """
-    from .motion import move_time
-
-    a = as_float_array(start, "start")
-    b = as_float_array(target, "target")
+    a = finite_array(start, "start")
+    b = finite_array(target, "target")
     if a.shape[-1:] != (2,) or b.shape[-1:] != (2,):
-        raise ValueError(f"start, target: expected shape (..., 2), got {a.shape} and {b.shape}")
-    batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
-    for name, arr in (("start", a), ("target", b)):
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}: contains NaN or infinity")
-    vl, vm = _real(leader_speed, "leader_speed"), _real(max_speed, "max_speed")
+        raise SdfastError(f"start, target: expected shape (..., 2), got {a.shape} and {b.shape}")
+    try:
+        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
+    vl, vm = real(leader_speed, "leader_speed"), real(max_speed, "max_speed")
     ideal = move_time(b - a, leader_speed=vl, max_speed=vm)
-    limit = float(10 * np.max(ideal) + 60) if time_limit is None else _real(time_limit, "time_limit")
-    if not limit > 0:
-        raise ValueError(f"time_limit: must be > 0, got {time_limit!r}")
-    radius = _real(arrival_radius, "arrival_radius")
-    if not radius > 0:
-        raise ValueError(f"arrival_radius: must be > 0, got {arrival_radius!r}")
-    lo = vl if v_min is None else _real(v_min, "v_min")
+    limit = float(10 * np.max(ideal) + 60) if time_limit is None else positive_float(time_limit, "time_limit")
+    radius = positive_float(arrival_radius, "arrival_radius")
+    lo = vl if v_min is None else real(v_min, "v_min")
+    keep = batch == () if record is None else bool(record)
     n = int(np.prod(batch))
-    arrived, times, series = _core.simulate_switch_batch(
+    r = _core.simulate_switch_batch(
         np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(n, 2),
         np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),
-        _real(dt, "dt"),
-        _real(delay, "delay"),
-        _real(omega_max, "omega_max", allow_inf=True),
+        real(dt, "dt"),
+        real(delay, "delay"),
+        real(omega_max, "omega_max", allow_inf=True),
         lo,
         vm,
-        _real(accel_max, "accel_max", allow_inf=True),
+        real(accel_max, "accel_max", allow_inf=True),
         vl,
-        _real(heading_gain, "heading_gain"),
-        _real(speed_gain, "speed_gain"),
+        real(heading_gain, "heading_gain"),
+        real(speed_gain, "speed_gain"),
         radius,
         limit,
-        batch == (),
+        keep,
     )
-    out: dict[str, Any] = {"arrived": arrived.reshape(batch), "arrival_time": times.reshape(batch), "ideal_time": ideal}
-    if batch == ():
-        s = series[0]
-        t = s[:, 0]
-        out.update(
-            arrived=bool(arrived[0]),
-            arrival_time=float(times[0]),
-            ideal_time=float(ideal),
-            t=t,
-            earth=s[:, 1:3],
-            leader=np.c_[s[:, 1] - vl * t, s[:, 2]],
-            heading=s[:, 3],
-            speed=s[:, 4],
-            turn_rate=s[:, 5],
-        )
+    single = batch == ()
+    out = SwitchResult(
+        arrived=bool(r["arrived"][0]) if single else r["arrived"].reshape(batch),
+        arrival_time=float(r["arrival_time"][0]) if single else r["arrival_time"].reshape(batch),
+        ideal_time=float(ideal) if single else ideal,
+        t=None,
+        earth=None,
+        leader=None,
+        heading=None,
+        speed=None,
+        turn_rate=None,
+    )
+    if keep:
+        series: dict[str, list[np.ndarray]] = {k: [] for k in ("t", "earth", "leader", "heading", "speed", "turn_rate")}
+        for s in r["samples"]:
+            t = s[:, 0]
+            series["t"].append(t)
+            series["earth"].append(s[:, 1:3])
+            series["leader"].append(np.c_[s[:, 1] - vl * t, s[:, 2]])
+            series["heading"].append(s[:, 3])
+            series["speed"].append(s[:, 4])
+            series["turn_rate"].append(s[:, 5])
+        out.update({k: v[0] if single else v for k, v in series.items()})
     return out

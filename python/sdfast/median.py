@@ -1,4 +1,5 @@
-"""The weighted geometric median: the distance-optimal standby (SD) position (SPEC section 4)."""
+"""The weighted geometric median: the distance-optimal standby (SD) position (docs/model.md,
+"The standby point")."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import numpy as np
 from . import _core
 from ._result import MedianResult
 from ._validate import as_float_array, boolean, positive_float, positive_int, workers_count
+from .errors import SdfastError
 
 _MESSAGES = np.array(_core.STATUS_MESSAGES, dtype=object)
 _SUCCESS = np.array(_core.STATUS_SUCCESS, dtype=bool)
@@ -59,7 +61,7 @@ def geometric_median(
     ------
     TypeError
         Non-numeric points or weights, or options of the wrong type.
-    ValueError
+    SdfastError (a ValueError)
         NaN or infinite values, wrong shapes, M = 0 or D = 0, negative or all-zero weights,
         non-positive ``tol`` or ``max_iter``.
 
@@ -72,12 +74,12 @@ def geometric_median(
     """
     pts = as_float_array(points, "points")
     if pts.ndim < 2:
-        raise ValueError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
+        raise SdfastError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
     m, d = pts.shape[-2:]
     if m == 0:
-        raise ValueError("points: a set needs at least one point (M = 0)")
+        raise SdfastError("points: a set needs at least one point (M = 0)")
     if d == 0:
-        raise ValueError("points: points need at least one coordinate (D = 0)")
+        raise SdfastError("points: points need at least one coordinate (D = 0)")
     tol = positive_float(tol, "tol")
     max_iter = positive_int(max_iter, "max_iter")
     n_workers = workers_count(workers)
@@ -86,17 +88,18 @@ def geometric_median(
 
     if pts.ndim == 2 and (w is None or w.shape == (m,)):
         # One set: the common small call, kept free of broadcasting overhead.
-        x, seg, fun, gap, nit, vertex, unique, status = _core.geometric_median_single(
+        r = _core.geometric_median_single(
             np.ascontiguousarray(pts), None if w is None else np.ascontiguousarray(w), tol, max_iter, closed_form
         )
+        status = r["status"]
         return MedianResult(
-            x=x,
-            fun=fun,
-            gap=gap,
-            nit=nit,
-            vertex=vertex,
-            unique=unique,
-            segment=seg,
+            x=r["x"],
+            fun=r["fun"],
+            gap=r["gap"],
+            nit=r["nit"],
+            vertex=r["vertex"],
+            unique=r["unique"],
+            segment=r["segment"],
             success=_core.STATUS_SUCCESS[status],
             status=status,
             message=_core.STATUS_MESSAGES[status],
@@ -105,12 +108,12 @@ def geometric_median(
     batch: tuple[int, ...] = pts.shape[:-2]
     if w is not None:
         if w.ndim == 0:
-            raise ValueError("weights: expected shape (..., M), got a scalar")
+            raise SdfastError("weights: expected shape (..., M), got a scalar")
         try:
             batch = np.broadcast_shapes(batch, w.shape[:-1])
             np.broadcast_shapes((m,), w.shape[-1:])
         except ValueError:
-            raise ValueError(
+            raise SdfastError(
                 f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
             ) from None
     if not batch and w is not None:  # one set, weights of shape (1, ..., 1, M) or (1,)
@@ -126,18 +129,18 @@ def geometric_median(
         w2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
     else:
         w2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
-    xs, segs, funs, gaps, nits, vertices, uniques, statuses = _core.geometric_median_batch(
-        pts3, w2, tol, max_iter, closed_form, n_workers
-    )
+    r = _core.geometric_median_batch(pts3, w2, tol, max_iter, closed_form, n_workers)
     return MedianResult(
-        x=xs.reshape(batch + (d,)),
-        fun=funs.reshape(batch),
-        gap=gaps.reshape(batch),
-        nit=nits.reshape(batch),
-        vertex=vertices.reshape(batch),
-        unique=uniques.reshape(batch),
-        segment=segs.reshape(batch + (2, d)),
-        success=_SUCCESS[statuses].reshape(batch),
-        status=statuses.reshape(batch),
-        message=_MESSAGES[statuses].reshape(batch),
+        x=r["x"].reshape(batch + (d,)),
+        segment=r["segment"].reshape(batch + (2, d)),
+        **batch_fields(r, batch),
     )
+
+
+def batch_fields(r: dict[str, np.ndarray], batch: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """The per-set fields of a batch result from the core, shaped like the batch, with the
+    status's ``success`` and ``message``."""
+    status = r["status"]
+    out = {k: r[k].reshape(batch) for k in ("fun", "gap", "nit", "vertex", "unique", "status")}
+    out.update(success=_SUCCESS[status].reshape(batch), message=_MESSAGES[status].reshape(batch))
+    return out

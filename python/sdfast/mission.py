@@ -1,4 +1,5 @@
-"""A reconfiguration mission: slots, speeds, commands; its standby points and scenario statistics.
+"""A reconfiguration mission as data: slots, speeds, commands and the optional realism inputs,
+and its TOML loader. Analyses take a mission (see :mod:`sdfast.costs` and :mod:`sdfast.analyses`).
 
 A mission file is TOML (formations and UAVs are numbered from 1 in its values; error messages
 give array positions from 0, as ``uav[1].slots[2]``)::
@@ -8,7 +9,7 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     acceleration = 3.0        # optional, m/s^2 (leader frame)
     commands = [1, 1, 2, 3]   # H; formations are numbered from 1
     starts = [1, 2, 3]        # optional; the default is every formation
-    idle_time = 70.0          # optional, s: finite idle time (SPEC 8), needed for the energy
+    idle_time = 70.0          # optional, s: finite idle time, needed for the energy
     return_speed = 20.0       # optional, m/s or "optimal" (needs [aircraft]); default max_speed
     safety_distance = 50.0    # optional, m: screen every switch for close approaches
     [aircraft]                # optional: power required, thesis eq. 3.21 (no defaults)
@@ -19,7 +20,7 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     span_efficiency = 0.9
     aspect_ratio = 8.0
     cd0l = 0.0                # optional
-    [markov]                  # optional: commands from a Markov chain (SPEC 8)
+    [markov]                  # optional: commands from a Markov chain
     transition = [[0.2, 0.5, 0.3], [0.5, 0.2, 0.3], [0.4, 0.4, 0.2]]
     steps = 6                 # optional: a finite horizon of L commands ...
     start = 1                 # ... from this formation (default 1)
@@ -33,29 +34,17 @@ from __future__ import annotations
 
 import math
 import tomllib
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ._validate import integer, real
 from .energy import Aircraft
-from .kinematics import simulate_switch
+from .errors import MissionError, SdfastError
 from .markov import check_transition
-from . import realism
-from .median import geometric_median
-from .motion import move_time
-from .standby import formation_standby, standby_point
-from .scenario import (
-    DEFAULT_MAX_SCENARIOS,
-    ScenarioStats,
-    count_scenarios,
-    evaluate_scenarios,
-    mean_tp,
-    scenario_table,
-    with_formation,
-)
+from .scenario import count_scenarios
 
 STANDBY_CHOICES = ("distance", "time", "formation")
 _KEYS = {
@@ -76,17 +65,12 @@ _UAV_KEYS = {"name", "slots"}
 _MARKOV_KEYS = {"transition", "steps", "start", "samples", "seed"}
 
 
-class MissionError(ValueError):
-    """A mission that cannot be built, with the field that is wrong in the message."""
-
-
-def _number(value: Any, where: str, *, positive: bool = False, allow_zero: bool = True) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise MissionError(f"{where}: expected a number, got {type(value).__name__}")
-    v = float(value)
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero) or (positive and v <= 0):
-        raise MissionError(f"{where}: must be a finite number {'> 0' if positive or not allow_zero else '>= 0'}, got {value}")
-    return v
+def _number(value: Any, where: str, *, positive: bool = False) -> float:
+    """A finite number >= 0 (> 0 with ``positive``) from a mission, as a MissionError."""
+    try:
+        return real(value, where, low=0.0, strict=positive)
+    except (TypeError, SdfastError) as exc:
+        raise MissionError(str(exc)) from None
 
 
 def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
@@ -94,8 +78,10 @@ def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
         raise MissionError(f"{where}: expected a non-empty list of formation numbers")
     out = []
     for i, v in enumerate(value):
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise MissionError(f"{where}[{i}]: expected a formation number, got {v!r}")
+        try:
+            v = integer(v, f"{where}[{i}]")
+        except TypeError:
+            raise MissionError(f"{where}[{i}]: expected a formation number, got {v!r}") from None
         if not 1 <= v <= m:
             raise MissionError(f"{where}[{i}]: formation {v} does not exist (the UAVs have {m} slots each: 1..{m})")
         out.append(v)
@@ -120,8 +106,11 @@ class MarkovSpec:
             v = getattr(self, name)
             if v is None and name == "steps":
                 continue
-            if isinstance(v, bool) or not isinstance(v, int) or v < (0 if name == "seed" else 1):
-                raise MissionError(f"markov.{name}: expected an integer >= {0 if name == 'seed' else 1}, got {v!r}")
+            low = 0 if name == "seed" else 1
+            try:
+                object.__setattr__(self, name, integer(v, f"markov.{name}", low=low))
+            except (TypeError, SdfastError):
+                raise MissionError(f"markov.{name}: expected an integer >= {low}, got {v!r}") from None
         m = self.transition.shape[0]
         if not 1 <= self.start <= m:
             raise MissionError(f"markov.start: formation {self.start} does not exist (1..{m})")
@@ -142,57 +131,7 @@ class MarkovSpec:
             raise MissionError(text if text.startswith("markov.") else f"markov.{text}") from None
 
 
-@dataclass(frozen=True)
-class UavResult:
-    """One UAV's standby point and scenario statistics."""
-
-    name: str
-    standby: np.ndarray
-    stats: ScenarioStats
-
-
-@dataclass(frozen=True)
-class MissionResult:
-    """The scenario statistics of a mission, per UAV and for the formation (ready when its
-    last UAV arrives)."""
-
-    scenarios: int
-    uavs: list[UavResult]
-    formation: ScenarioStats
-    sampled: bool = False
-    standby: str = "distance"
-
-    def as_json(self) -> dict[str, Any]:
-        """The ``--json`` document: ``scenarios``, ``uavs`` and ``formation`` (see the README)."""
-
-        def keys(s: ScenarioStats) -> dict[str, Any]:
-            out = {
-                "t0": s.t0,
-                "tp_mean": s.tp_mean,
-                "tp_min": s.tp_min,
-                "tp_max": s.tp_max,
-                "delta_avg": s.delta_avg,
-                "delta_min": s.delta_min,
-                "delta_max": s.delta_max,
-                "faster_share": s.faster_share,
-                "pathological": s.pathological,
-                "histogram": s.histogram.tolist(),
-                "bin_edges": s.bin_edges.tolist(),
-            }
-            if not s.exact:
-                out.update(tp_mean_se=s.tp_mean_se, delta_avg_se=s.delta_avg_se, samples=s.scenarios)
-            return out
-
-        return {
-            "scenarios": self.scenarios,
-            "standby": self.standby,
-            "sampled": self.sampled,
-            "uavs": [{"name": u.name, "standby": u.standby.tolist(), **keys(u.stats)} for u in self.uavs],
-            "formation": keys(self.formation),
-        }
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Mission:
     """Slots of N UAVs in M formations (leader frame), speeds, and the command model.
 
@@ -213,10 +152,10 @@ class Mission:
     standby : str
         How the standby (SD) points are chosen: "distance", the weighted geometric median of
         each UAV's slots (the thesis' choice); "time", each UAV's point of least expected
-        switch time (SPEC 5; with the acceleration profile when one is set); "formation", all
+        switch time (with the acceleration profile when one is set); "formation", all
         UAVs' points together, for the least expected formation switch time (constant speed).
     idle_time : float, optional
-        Seconds between commands (SPEC 7, 8): a UAV that has not reached its SD point when
+        Seconds between commands: a UAV that has not reached its SD point when
         the next command comes starts from where it is. Needed for the energy.
     return_speed : float or "optimal", optional
         Earth speed of the flights back to the SD point, in ``(leader_speed, max_speed]``
@@ -225,7 +164,7 @@ class Mission:
     aircraft : Aircraft, optional
         Eq. 3.21's constants: enables the energy comparison.
     markov : MarkovSpec, optional
-        A Markov command model (see :func:`sdfast.realism.markov_report`).
+        A Markov command model (see :func:`sdfast.markov_report`).
     safety_distance : float, optional
         Screen every switch for pairs of UAVs closer than this (m).
     """
@@ -406,180 +345,7 @@ class Mission:
     def scenario_count(self) -> int:
         return count_scenarios(self.commands, self.starts, n_formations=self.n_formations)
 
-    def standby_points(self) -> np.ndarray:
-        """SD position of each UAV, (N, D), by the mission's ``standby`` choice."""
-        if self.standby == "distance":
-            return geometric_median(self.slots, self.weights).x
-        vl, vm = self.leader_speed, self.max_speed
-        if self.standby == "time":
-            res = standby_point(
-                self.slots, self.weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=self.acceleration
-            )
-            return res.x
-        return formation_standby(self.slots, self.weights, leader_speed=vl, max_speed=vm)[0]
-
-    def _times(self, d: np.ndarray) -> np.ndarray:
-        return move_time(d, leader_speed=self.leader_speed, max_speed=self.max_speed, acceleration=self.acceleration)
-
-    def transition_costs(self) -> np.ndarray:
-        """(N, M, M): ``C[i, a, b]``, seconds for UAV i to switch from formation a+1 to b+1."""
-        return self._times(self.slots[:, None, :, :] - self.slots[:, :, None, :])
-
-    def standby_costs(self, standby: np.ndarray | None = None) -> np.ndarray:
-        """(N, M): seconds for each UAV to fly from its SD point (or `standby`, (N, D)) to each slot."""
-        sd = self.standby_points() if standby is None else standby
-        return self._times(self.slots - sd[:, None, :])
-
-    def costs(self, standby: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Cost sets for the scenario engine: every UAV, then the formation (the max over UAVs),
-        shapes (N + 1, M, M) and (N + 1, M)."""
-        c, c0 = self.transition_costs(), self.standby_costs(standby)
-        return with_formation(c), with_formation(c0)
-
-    def evaluate(
-        self,
-        *,
-        max_scenarios: int = DEFAULT_MAX_SCENARIOS,
-        sample: int | None = None,
-        seed: int = 0,
-        bins: int = 40,
-        hist_range: tuple[float, float] = (-1.0, 1.0),
-        progress: Callable[[int, int], object] | None = None,
-    ) -> MissionResult:
-        """Approach 1 against Approach 2 over every scenario (or ``sample`` of them), per UAV
-        and for the formation; see :func:`sdfast.evaluate_scenarios` for the options."""
-        sd = self.standby_points()  # once: the formation choice is an optimization
-        c, c0 = self.costs(sd)
-        stats = evaluate_scenarios(
-            c,
-            c0,
-            self.commands,
-            self.starts,
-            max_scenarios=max_scenarios,
-            sample=sample,
-            seed=seed,
-            bins=bins,
-            hist_range=hist_range,
-            progress=progress,
-        )
-        assert isinstance(stats, list)
-        uavs = [UavResult(name, sd[i], stats[i]) for i, name in enumerate(self.names)]
-        return MissionResult(self.scenario_count, uavs, stats[-1], sampled=sample is not None, standby=self.standby)
-
-    def exact_mean_tp(self) -> np.ndarray:
-        """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without
-        enumerating the scenarios."""
-        return np.asarray(mean_tp(self.costs()[0], self.commands, self.starts))
-
-    # ------------------------------------------------------------------ realism (SPEC 7, 8)
-
-    def evaluate_idle(self, idle_time: float | None = None, **options: Any) -> realism.IdleResult:
-        """Delta_avgT at a finite idle time (default the mission's); see :func:`sdfast.realism.evaluate_idle`."""
-        return realism.evaluate_idle(self, idle_time, **options)
-
-    def evaluate_energy(self, **options: Any) -> list[realism.EnergyStats]:
-        """Energy of both approaches per UAV; see :func:`sdfast.realism.evaluate_energy`."""
-        return realism.evaluate_energy(self, **options)
-
-    def markov_report(self) -> realism.MarkovResult:
-        """Markov commands per UAV; see :func:`sdfast.realism.markov_report`."""
-        return realism.markov_report(self)
-
-    def screen_collisions(self, safety_distance: float | None = None) -> realism.CollisionResult:
-        """Close approaches in every switch; see :func:`sdfast.realism.screen_collisions`."""
-        return realism.screen_collisions(self, safety_distance)
-
-    def table(self, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
-        """Per-scenario rows (see :func:`sdfast.scenario_table`), columns: every UAV, then the
-        formation."""
-        c, c0 = self.costs()
-        return scenario_table(c, c0, self.commands, self.starts, max_rows=max_rows)
-
-
-@dataclass(frozen=True)
-class SwitchReport:
-    """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
-    the straight-line time ``ideal``, the simulated ``simulated`` time (inf if it did not arrive
-    within the time limit), whether it counts in mission time, and its leader-frame path."""
-
-    uav: str
-    approach: int
-    origin: int
-    target: int
-    ideal: float
-    simulated: float
-    arrived: bool
-    counts: bool
-    path: np.ndarray
-
-
-def simulate_scenario(
-    mission: Mission,
-    start: int,
-    sequence: Sequence[int],
-    *,
-    omega_max: float,
-    delay: float = 0.0,
-    dt: float = 0.01,
-    arrival_radius: float = 5.0,
-    accel_max: float | None = None,
-    heading_gain: float = 2.0,
-    speed_gain: float = 0.5,
-) -> list[SwitchReport]:
-    """Fly one scenario for every UAV with both approaches (SPEC 6): Approach 1 switches from
-    slot to slot; Approach 2 flies back to the SD point in the idle time before each command
-    (reported, not counted) and then from there to the commanded slot. The return flights fly
-    at the mission's ``return_speed`` and, with an ``idle_time``, stop when it runs out: the
-    switch then starts where the UAV is (``arrived=False`` on that return, which is expected;
-    each leg starts, as every simulated switch does, in formation: heading 0 at the leader's
-    speed). Zero-length switches take no time. 2-D missions only."""
-    if mission.slots.shape[2] != 2:
-        raise MissionError("slots: flight simulation needs 2-D slots")
-    m = mission.n_formations
-    seq = list(_int_list([start], "start", m)) + list(_int_list(list(sequence), "sequence", m))
-    sd = mission.standby_points()
-    back_speed = realism.return_flights(mission, sd, mission.idle_time).speed  # (N, M)
-    accel = (mission.acceleration or math.inf) if accel_max is None else accel_max
-    common = {
-        "leader_speed": mission.leader_speed,
-        "omega_max": omega_max,
-        "delay": delay,
-        "dt": dt,
-        "arrival_radius": arrival_radius,
-        "accel_max": accel,
-        "heading_gain": heading_gain,
-        "speed_gain": speed_gain,
-    }
-
-    def fly(i: int, approach: int, a: int, b: int, counts: bool, p0: np.ndarray, p1: np.ndarray,
-            speed: float, limit: float | None) -> SwitchReport:
-        ideal = float(move_time(p1 - p0, leader_speed=mission.leader_speed, max_speed=speed))
-        if limit is not None and limit <= 0:  # no idle time: the UAV stays
-            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
-        if np.linalg.norm(p1 - p0) <= arrival_radius:
-            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, True, counts, np.array([p0]))
-        r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
-        sim = r["arrival_time"] if r["arrived"] or limit is None else float(limit)
-        return SwitchReport(mission.names[i], approach, a, b, ideal, sim, bool(r["arrived"]), counts, r["leader"])
-
-    reports = []
-    vm = mission.max_speed
-    for i in range(mission.n_uavs):
-        p = mission.slots[i]
-        for a, b in zip(seq, seq[1:]):
-            reports.append(fly(i, 1, a, b, True, p[a - 1], p[b - 1], vm, None))
-            back = fly(i, 2, a, 0, False, p[a - 1], sd[i], float(back_speed[i, a - 1]), mission.idle_time)
-            reports.append(back)
-            # With a finite idle time the return may end short of the SD point.
-            here = sd[i] if back.arrived else back.path[-1]
-            reports.append(fly(i, 2, 0, b, True, here, p[b - 1], vm, None))
-    return reports
-
 
 def load_mission(path: str | Path) -> Mission:
     """Load a mission file (see :class:`Mission` and the README for the schema)."""
     return Mission.from_toml(path)
-
-
-def scenario_label(start: int, sequence: Sequence[int]) -> str:
-    return f"{start} | " + "-".join(str(x) for x in sequence)

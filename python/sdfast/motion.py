@@ -1,4 +1,4 @@
-"""Leader-frame speeds and move times (SPEC section 2)."""
+"""Leader-frame speeds and move times (docs/model.md, "Frames, speeds and move times")."""
 
 from __future__ import annotations
 
@@ -7,27 +7,14 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array
-
-
-def _speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple[float, float, float | None]:
-    out: list[float | None] = []
-    for name, value in (("leader_speed", leader_speed), ("max_speed", max_speed), ("acceleration", acceleration)):
-        if value is None and name == "acceleration":
-            out.append(None)
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise TypeError(f"{name}: expected a real number, got {type(value).__name__}")
-        out.append(float(value))
-    return out[0], out[1], out[2]  # type: ignore[return-value]
+from ._validate import finite_array, speeds
+from .errors import SdfastError
 
 
 def _rows(values: Any, name: str) -> tuple[np.ndarray, tuple[int, ...]]:
-    arr = as_float_array(values, name)
+    arr = finite_array(values, name)
     if arr.ndim < 1 or arr.shape[-1] < 1:
-        raise ValueError(f"{name}: expected shape (..., D) with D >= 1, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: contains NaN or infinity")
+        raise SdfastError(f"{name}: expected shape (..., D) with D >= 1, got {arr.shape}")
     return np.ascontiguousarray(arr.reshape(-1, arr.shape[-1])), arr.shape[:-1]
 
 
@@ -48,15 +35,15 @@ def relative_speed(directions: Any, *, leader_speed: float, max_speed: float) ->
     """
     rows, batch = _rows(directions, "directions")
     if np.any(np.all(rows == 0, axis=1)):
-        raise ValueError("directions: a zero vector has no direction")
-    vl, vm, _ = _speeds(leader_speed, max_speed)
+        raise SdfastError("directions: a zero vector has no direction")
+    vl, vm, _ = speeds(leader_speed, max_speed)
     return _core.relative_speed(rows, vl, vm).reshape(batch)
 
 
 def move_time(
     displacements: Any, *, leader_speed: float, max_speed: float, acceleration: float | None = None
 ) -> np.ndarray:
-    """Time to fly each leader-frame displacement along a straight line (SPEC section 2).
+    """Time to fly each leader-frame displacement along a straight line.
 
     Without ``acceleration``: ``tau(d) = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lat|^2)) / k``,
     ``k = V_max^2 - V_l^2``. With a leader-frame ``acceleration`` (thesis section 3.3): the
@@ -78,5 +65,5 @@ def move_time(
         Seconds; 0 for a zero displacement.
     """
     rows, batch = _rows(displacements, "displacements")
-    vl, vm, a = _speeds(leader_speed, max_speed, acceleration)
+    vl, vm, a = speeds(leader_speed, max_speed, acceleration)
     return _core.move_time(rows, vl, vm, a).reshape(batch)

@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from .mission import Mission, MissionResult, SwitchReport
+    from .analyses import MissionResult, SwitchReport
+    from .mission import Mission
 
 
 def _pyplot() -> Any:
@@ -23,8 +24,7 @@ def _pyplot() -> Any:
     return plt
 
 
-def _slots(ax: Any, mission: Mission) -> None:
-    sd = mission.standby_points()
+def _slots(ax: Any, mission: Mission, sd: np.ndarray) -> None:
     for i, name in enumerate(mission.names):
         p = mission.slots[i]
         line = ax.plot(p[:, 0], p[:, 1], "o", label=f"{name} slots")[0]
@@ -49,7 +49,7 @@ def plot_mission(
     plt = _pyplot()
     fig, axes = plt.subplots(1, 3 if idle is not None else 2, figsize=(18 if idle is not None else 12, 5))
     ax1, ax2 = axes[0], axes[1]
-    _slots(ax1, mission)
+    _slots(ax1, mission, np.array([u.standby for u in result.uavs]))
     ax1.set_title("Slots and standby points (leader frame)")
     ax1.legend(fontsize=8)
     for u in result.uavs + [None]:
@@ -78,12 +78,13 @@ def plot_mission(
     plt.close(fig)
 
 
-def plot_scenario(mission: Mission, reports: list[SwitchReport], path: str | Path) -> None:
-    """Leader-frame paths of every UAV for both approaches, with slots and SD points marked."""
+def plot_scenario(mission: Mission, standby: np.ndarray, reports: list[SwitchReport], path: str | Path) -> None:
+    """Leader-frame paths of every UAV for both approaches, with slots and SD points
+    (``standby``, (N, D)) marked."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, approach in zip(axes, (1, 2)):
-        _slots(ax, mission)
+        _slots(ax, mission, standby)
         for r in reports:
             if r.approach == approach and len(r.path) > 1:
                 ax.plot(r.path[:, 0], r.path[:, 1], "-" if r.counts else ":", lw=1)

@@ -1,4 +1,5 @@
-"""Every command scenario: Approach 1 (stay) against Approach 2 (standby), SPEC section 3.
+"""Every command scenario: Approach 1 (stay) against Approach 2 (standby); see docs/model.md,
+"Scenarios".
 
 A scenario is a start formation followed by one distinct permutation of the command multiset
 H. The functions here work on any transition-cost matrix ``C`` (``C[a, b]``: the time to
@@ -12,46 +13,19 @@ Formations are numbered from 1, as in the thesis and the mission file.
 from __future__ import annotations
 
 import math
-import operator
 from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array
+from ._validate import as_float_array, finite_array, formations, integer, positive_int, real, workers_count
+from .errors import SdfastError
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
-
-
-def with_formation(costs: np.ndarray) -> np.ndarray:
-    """Per-UAV costs (N, ...) followed by the formation's (N + 1, ...): the formation is ready
-    when its last UAV arrives, so its cost is the maximum over UAVs."""
-    return np.concatenate([costs, costs.max(axis=0)[None]])
-
-
-def _formations(values: Any, name: str, m: int | None) -> list[int]:
-    """1-based formation numbers -> 0-based ints, checked against M when known."""
-    if isinstance(values, (str, bytes)) or not isinstance(values, Sequence | np.ndarray):
-        raise TypeError(f"{name}: expected a sequence of formation numbers, got {type(values).__name__}")
-    out = []
-    for i, v in enumerate(values):
-        if isinstance(v, bool):
-            raise TypeError(f"{name}[{i}]: expected a formation number, got bool")
-        try:
-            n = operator.index(v)
-        except TypeError:
-            raise TypeError(f"{name}[{i}]: expected a formation number, got {v!r}") from None
-        if n < 1 or (m is not None and n > m):
-            limit = f"1..{m}" if m is not None else ">= 1"
-            raise ValueError(f"{name}[{i}]: formation {n} does not exist (formations are numbered {limit})")
-        out.append(n - 1)
-    if not out:
-        raise ValueError(f"{name}: at least one formation is needed")
-    return out
 
 
 def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None, *, n_formations: int | None = None) -> int:
@@ -70,9 +44,9 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     int
         A Python int of any size.
     """
-    h = _formations(commands, "commands", n_formations)
+    h = formations(commands, "commands", n_formations)
     m = n_formations if n_formations is not None else max(h) + 1
-    s = range(m) if starts is None else set(_formations(starts, "starts", m))
+    s = range(m) if starts is None else set(formations(starts, "starts", m))
     count = math.factorial(len(h))
     for n in Counter(h).values():
         count //= math.factorial(n)
@@ -81,73 +55,109 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
 
 @dataclass(frozen=True, eq=False)
 class ScenarioStats:
-    """Statistics of one cost set (a UAV, or the formation) over the scenarios.
+    """Statistics of the scenarios for one cost set (a UAV, or the formation), or for K cost
+    sets at once: then every per-set field is an array of K (``histogram``: (K, bins + 2)) and
+    :meth:`select` gives one set's statistics.
 
     ``delta_*`` leave out the pathological scenarios (``t_p = 0``, or below the smallest
-    normal float, 2.2e-308, where ``1/t_p`` overflows) and are None when every
-    scenario is pathological. ``t0`` is Approach 2's time (its mean when it varies by
-    scenario, between ``t0_min`` and ``t0_max``). ``exact`` is False for Monte Carlo estimates, which carry
-    standard errors. ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
+    normal float, 2.2e-308, where ``1/t_p`` overflows) and are None (NaN in arrays) when every
+    scenario is pathological. ``t0`` is Approach 2's time (its mean when it varies by scenario,
+    between ``t0_min`` and ``t0_max``). ``exact`` is False for Monte Carlo estimates, which
+    carry standard errors. ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
     count first and an overflow count last.
     """
 
     scenarios: int
-    pathological: int
-    t0: float
-    tp_mean: float
-    tp_min: float
-    tp_max: float
-    delta_avg: float | None
-    delta_min: float | None
-    delta_max: float | None
-    faster_share: float
+    pathological: Any
+    t0: Any
+    tp_mean: Any
+    tp_min: Any
+    tp_max: Any
+    delta_avg: Any
+    delta_min: Any
+    delta_max: Any
+    faster_share: Any
     histogram: np.ndarray
     bin_edges: np.ndarray
     exact: bool = True
-    tp_mean_se: float | None = None
-    delta_avg_se: float | None = None
-    t0_min: float | None = None
-    t0_max: float | None = None
+    tp_mean_se: Any = None
+    delta_avg_se: Any = None
+    t0_min: Any = None
+    t0_max: Any = None
+
+    @property
+    def sets(self) -> int | None:
+        """K for the statistics of K cost sets, None for one."""
+        return None if self.histogram.ndim == 1 else self.histogram.shape[0]
+
+    def select(self, k: int) -> ScenarioStats:
+        """Cost set k's statistics (of K), with Python scalars and None where undefined."""
+        if self.sets is None:
+            raise SdfastError("k: these are the statistics of one cost set")
+        k = integer(k, "k")
+        if not -self.sets <= k < self.sets:
+            raise SdfastError(f"k: expected a cost set in 0..{self.sets - 1}, got {k}")
+
+        def one(v: Any) -> Any:
+            if not isinstance(v, np.ndarray):
+                return v
+            x = v[k].item()
+            return None if isinstance(x, float) and math.isnan(x) else x
+
+        out = {f.name: one(getattr(self, f.name)) for f in fields(self) if f.name not in ("histogram", "bin_edges")}
+        return ScenarioStats(**out, histogram=self.histogram[k], bin_edges=self.bin_edges)
 
     def as_dict(self) -> dict[str, Any]:
-        out = asdict(self)
-        out["histogram"] = self.histogram.tolist()
-        out["bin_edges"] = self.bin_edges.tolist()
-        return out
+        """JSON-ready: lists for arrays, None for undefined values."""
+
+        def plain(v: Any) -> Any:
+            if isinstance(v, np.ndarray):
+                return [plain(x) for x in v.tolist()] if v.ndim else plain(v.item())
+            if isinstance(v, list):
+                return [plain(x) for x in v]
+            return None if isinstance(v, float) and math.isnan(v) else v
+
+        return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
 
 
-def _se(sq_sum: float, total: float, n: int) -> float | None:
-    if n < 2:
-        return None
-    var = max(sq_sum / n - (total / n) ** 2, 0.0) * n / (n - 1)
-    return math.sqrt(var / n)
+def _se(sq_sum: np.ndarray, total: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Standard errors of means from sums (NaN below two samples)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        var = np.maximum(sq_sum / n - (total / n) ** 2, 0.0) * n / (n - 1)
+        return np.where(n >= 2, np.sqrt(var / n), np.nan)
 
 
-def _stats(raw: dict[str, Any], edges: np.ndarray, exact: bool) -> ScenarioStats:
-    n, path = int(raw["count"]), int(raw["pathological"])
-    regular = n - path
+def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) -> ScenarioStats:
+    """The statistics of K cost sets from the core's sums (arrays of K)."""
+    n = raw["count"].astype(float)
+    regular = n - raw["pathological"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        defined = regular > 0
+        delta_avg = np.where(defined, raw["delta_sum"] / regular, np.nan)
     return ScenarioStats(
-        scenarios=n,
-        pathological=path,
-        t0=float(raw["t0"]),
+        scenarios=int(raw["count"][0]),
+        pathological=raw["pathological"].astype(np.int64),
+        t0=raw["t0"],
         tp_mean=raw["tp_sum"] / n,
-        tp_min=float(raw["tp_min"]),
-        tp_max=float(raw["tp_max"]),
-        delta_avg=raw["delta_sum"] / regular if regular else None,
-        delta_min=float(raw["delta_min"]) if regular else None,
-        delta_max=float(raw["delta_max"]) if regular else None,
+        tp_min=raw["tp_min"],
+        tp_max=raw["tp_max"],
+        delta_avg=delta_avg,
+        delta_min=np.where(defined, raw["delta_min"], np.nan),
+        delta_max=np.where(defined, raw["delta_max"], np.nan),
         faster_share=raw["faster"] / n,
-        histogram=np.asarray(raw["hist"]),
+        histogram=raw["hist"].astype(np.int64),
         bin_edges=edges,
         exact=exact,
         tp_mean_se=None if exact else _se(raw["tp_sq_sum"], raw["tp_sum"], n),
         delta_avg_se=None if exact else _se(raw["delta_sq_sum"], raw["delta_sum"], regular),
-        t0_min=float(raw["t0_min"]),
-        t0_max=float(raw["t0_max"]),
+        t0_min=raw["t0_min"],
+        t0_max=raw["t0_max"],
     )
 
 
-def _costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+def check_costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Cost sets as the engine takes them: C (K, M, M), and c0 (K, M) or C0 (K, M, M); and
+    whether one set (2-D ``transition_costs``) was given."""
     c = as_float_array(transition_costs, "transition_costs")
     c0 = as_float_array(standby_costs, "standby_costs")
     single = c.ndim == 2
@@ -156,24 +166,37 @@ def _costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.nd
     if single:
         c, c0 = c[None], c0[None]
     if c.ndim != 3 or c.shape[1] != c.shape[2] or c.shape[1] == 0 or c.shape[0] == 0:
-        raise ValueError(f"transition_costs: expected shape (M, M) or (K, M, M), got {np.shape(transition_costs)}")
+        raise SdfastError(f"transition_costs: expected shape (M, M) or (K, M, M), got {np.shape(transition_costs)}")
     want = c.shape if matrix else c.shape[:2]
     if c0.shape != want:
         vec, mat = (c.shape[1:2], c.shape[1:]) if single else (c.shape[:2], c.shape)
-        raise ValueError(
+        raise SdfastError(
             f"standby_costs: expected shape {vec} (a standby cost per formation) or {mat} "
             f"(Approach 2's transition costs), got {np.shape(standby_costs)}"
         )
     for name, arr in (("transition_costs", c), ("standby_costs", c0)):
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise ValueError(f"{name}: every cost must be finite and >= 0")
+            raise SdfastError(f"{name}: every cost must be finite and >= 0")
     return np.ascontiguousarray(c), np.ascontiguousarray(c0), single
 
 
 def _problem(commands: Any, starts: Any, m: int) -> tuple[list[int], list[int]]:
-    h = _formations(commands, "commands", m)
-    s = list(range(m)) if starts is None else sorted(set(_formations(starts, "starts", m)))
+    h = formations(commands, "commands", m)
+    s = list(range(m)) if starts is None else sorted(set(formations(starts, "starts", m)))
     return h, s
+
+
+def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
+    """``(lo, hi, bins)`` of a Delta_time histogram."""
+    bins = positive_int(bins, "bins")
+    try:
+        lo_, hi_ = hist_range
+    except (TypeError, ValueError):
+        raise TypeError(f"hist_range: expected (lo, hi), got {hist_range!r}") from None
+    lo, hi = real(lo_, "hist_range[0]"), real(hi_, "hist_range[1]")
+    if not lo < hi:
+        raise SdfastError(f"hist_range: expected finite lo < hi, got {hist_range!r}")
+    return lo, hi, bins
 
 
 def evaluate_scenarios(
@@ -187,8 +210,9 @@ def evaluate_scenarios(
     seed: int = 0,
     bins: int = 40,
     hist_range: tuple[float, float] = (-1.0, 1.0),
+    workers: int | None = None,
     progress: Callable[[int, int], object] | None = None,
-) -> ScenarioStats | list[ScenarioStats]:
+) -> ScenarioStats:
     """Statistics of Approach 1 against Approach 2 over every scenario (or a sample).
 
     Parameters
@@ -203,45 +227,44 @@ def evaluate_scenarios(
     starts : sequence of int, optional
         Allowed start formations; default all.
     max_scenarios : int, keyword-only
-        Exhaustive runs above this count raise ``ValueError`` (with the count): sample instead.
+        Exhaustive runs above this count raise ``SdfastError`` (with the count): sample instead.
     sample : int, optional, keyword-only
         Monte Carlo with this many uniform scenarios instead of the exhaustive run
         (reproducible from ``seed``); the result carries standard errors.
     bins, hist_range : keyword-only
         Histogram of Delta_time (plus underflow and overflow counts).
+    workers : int, optional, keyword-only
+        Threads (None or -1: every core). The result is bit-identical for any value.
     progress : callable, optional, keyword-only
-        ``progress(done, total)`` between chunks of an exhaustive run.
+        ``progress(done, total)`` between chunks of a long run.
 
     Returns
     -------
-    ScenarioStats, or a list of K of them for (K, M, M) costs.
+    ScenarioStats
+        For (K, M, M) costs every per-set field is an array of K; ``.select(k)`` gives set k.
     """
-    c, c0, single = _costs(transition_costs, standby_costs)
+    c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
-    if isinstance(bins, bool) or not isinstance(bins, int) or bins < 1:
-        raise ValueError(f"bins: expected a positive integer, got {bins!r}")
-    lo, hi = (float(v) for v in hist_range)
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise ValueError(f"hist_range: expected finite lo < hi, got {hist_range!r}")
-    edges = np.linspace(lo, hi, bins + 1)
+    hist = histogram_spec(bins, hist_range)
+    edges = np.linspace(hist[0], hist[1], hist[2] + 1)
+    n_workers = workers_count(workers)
     if sample is not None:
-        if isinstance(sample, bool) or not isinstance(sample, int) or sample < 1:
-            raise ValueError(f"sample: expected a positive number of scenarios, got {sample!r}")
-        if isinstance(seed, bool) or not isinstance(seed, int):
-            raise TypeError(f"seed: expected an integer, got {type(seed).__name__}")
-        raw = _core.scenario_monte_carlo(m, h, s, c, c0, sample, seed % 2**64, lo, hi, bins)
-        out = [_stats(r, edges, exact=False) for r in raw]
+        sample = positive_int(sample, "sample")
+        seed = integer(seed, "seed")
+        raw = _core.scenario_monte_carlo(m, h, s, c, c0, sample, seed % 2**64, hist, n_workers, progress)
+        out = stats_from_core(raw, edges, exact=False)
     else:
         n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
-        if n > max_scenarios:
-            raise ValueError(
-                f"{n} scenarios exceed max_scenarios={max_scenarios}: raise max_scenarios, or pass "
+        limit = integer(max_scenarios, "max_scenarios")
+        if n > limit:
+            raise SdfastError(
+                f"{n} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass "
                 f"sample=N for a Monte Carlo estimate (mean_tp gives the exact mean of t_p)"
             )
-        raw = _core.scenario_stats(m, h, s, c, c0, lo, hi, bins, progress)
-        out = [_stats(r, edges, exact=True) for r in raw]
-    return out[0] if single else out
+        raw = _core.scenario_stats(m, h, s, c, c0, hist, n_workers, progress)
+        out = stats_from_core(raw, edges, exact=True)
+    return out.select(0) if single else out
 
 
 def scenario_table(
@@ -256,34 +279,38 @@ def scenario_table(
     lexicographic order): ``start`` (N,), ``sequence`` (N, L), ``tp`` and ``delta`` (N,) or
     (N, K), and ``t0`` (scalar or (K,); per row, like ``tp``, when Approach 2 has transition
     costs); formations numbered from 1."""
-    c, c0, single = _costs(transition_costs, standby_costs)
+    c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
     n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
-    if n > max_rows:
-        raise ValueError(f"{n} scenarios exceed max_rows={max_rows}: use evaluate_scenarios for statistics")
-    start, seq, tp = _core.scenario_rows(m, h, s, c, c0)
+    if n > integer(max_rows, "max_rows"):
+        raise SdfastError(f"{n} scenarios exceed max_rows={max_rows}: use evaluate_scenarios for statistics")
+    rows = _core.scenario_rows(m, h, s, c, c0)
     k = c.shape[0]
-    if c0.ndim == 3:
-        tp, t0 = tp[:, :k], tp[:, k:]
-    else:
-        t0 = c0 @ np.bincount(h, minlength=m)
+    tp = rows["values"][:, :k]
+    t0 = rows["values"][:, k:] if c0.ndim == 3 else c0 @ np.bincount(h, minlength=m)
     with np.errstate(divide="ignore", invalid="ignore"):
         regular = tp >= np.finfo(float).tiny  # as the engine: subnormal t_p counts as 0
         delta = np.where(regular, (tp - t0) / np.where(regular, tp, 1.0), np.nan)
-    out = {"start": start.astype(int) + 1, "sequence": seq.astype(int) + 1, "tp": tp, "delta": delta, "t0": t0}
+    out = {
+        "start": rows["start"].astype(int) + 1,
+        "sequence": rows["sequence"].astype(int) + 1,
+        "tp": tp,
+        "delta": delta,
+        "t0": t0,
+    }
     if single:
         out.update(tp=tp[:, 0], delta=delta[:, 0], t0=t0[:, 0] if t0.ndim == 2 else t0[0])
     return out
 
 
-def mean_tp(transition_costs: Any, commands: Sequence[int], starts: Sequence[int] | None = None) -> float | np.ndarray:
-    """Exact mean of Approach 1's time over every scenario, without enumerating them (SPEC 3)."""
+def mean_tp(transition_costs: Any, commands: Sequence[int], starts: Sequence[int] | None = None) -> Any:
+    """Exact mean of Approach 1's time over every scenario, without enumerating them (see
+    docs/model.md, "Scenarios"): a float for (M, M) costs, (K,) for (K, M, M)."""
     c = as_float_array(transition_costs, "transition_costs")
-    c0 = np.zeros(c.shape[:-1]) if c.ndim >= 2 else np.zeros(0)
-    c, c0, single = _costs(c, c0)
+    c, _, single = check_costs(c, np.zeros(c.shape[:-1]) if c.ndim >= 2 else np.zeros(0))
     h, s = _problem(commands, starts, c.shape[1])
-    out = _core.scenario_mean_tp(c.shape[1], h, s, c, c0)
+    out = _core.scenario_mean_tp(c.shape[1], h, s, c)
     return float(out[0]) if single else out
 
 
@@ -292,12 +319,10 @@ def sufficient_speed(d_p: Any, d_0: Any, *, leader_speed: float) -> np.ndarray:
     ``max_speed > (d_p + d_0) / (d_p - d_0) * leader_speed``, with the distance sums ``d_p``
     (Approach 1) and ``d_0`` (Approach 2). Returns that bound; infinite when ``d_p <= d_0``
     (no speed guarantees it)."""
-    dp, d0 = as_float_array(d_p, "d_p"), as_float_array(d_0, "d_0")
-    if not (np.all(np.isfinite(dp)) and np.all(np.isfinite(d0)) and np.all(dp >= 0) and np.all(d0 >= 0)):
-        raise ValueError("d_p, d_0: distances must be finite and >= 0")
-    vl = float(leader_speed)
-    if not (math.isfinite(vl) and vl >= 0):
-        raise ValueError(f"leader_speed: must be finite and >= 0, got {leader_speed!r}")
+    dp, d0 = finite_array(d_p, "d_p"), finite_array(d_0, "d_0")
+    if np.any(dp < 0) or np.any(d0 < 0):
+        raise SdfastError("d_p, d_0: distances must be finite and >= 0")
+    vl = real(leader_speed, "leader_speed", low=0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = np.where(dp > d0, (dp + d0) / np.where(dp > d0, dp - d0, 1.0) * vl, np.inf)
     return bound

@@ -1,4 +1,5 @@
-"""Standby points chosen for time, not distance (SPEC section 5), per UAV and for a formation."""
+"""Standby points chosen for time, not distance (docs/model.md, "The time-optimal standby
+point"), per UAV and for a formation."""
 
 from __future__ import annotations
 
@@ -8,9 +9,10 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, positive_float, positive_int, workers_count
-from .median import geometric_median
-from .motion import _speeds, move_time
+from ._validate import as_float_array, choice, positive_float, positive_int, speeds, workers_count
+from .errors import SdfastError
+from .median import batch_fields, geometric_median
+from .motion import move_time
 
 OBJECTIVES = ("distance", "time")
 
@@ -59,7 +61,7 @@ def standby_point(
     ``objective="time"`` minimizes the expected switch time ``sum_j q_j tau(P_j - x)``: with the
     leader moving, flying back is faster than flying ahead, so this point lies ahead of the
     median (leader frame, x along the leader's velocity). It reduces to a Fermat–Weber problem
-    with a linear term (SPEC 5), solved with its own vertex test and certificate. With an
+    with a linear term, solved with its own vertex test and certificate. With an
     ``acceleration`` the objective is not convex: the data points and the constant-speed optimum
     are refined locally and the best local optimum is returned (no certificate).
 
@@ -81,13 +83,12 @@ def standby_point(
     -------
     StandbyResult
     """
-    if objective not in OBJECTIVES:
-        raise ValueError(f"objective: expected one of {', '.join(OBJECTIVES)}, got {objective!r}")
-    vl, vm, a = _speeds(leader_speed, max_speed, acceleration)
+    objective = choice(objective, "objective", OBJECTIVES)
+    vl, vm, a = speeds(leader_speed, max_speed, acceleration)
     move_time(np.zeros(1), leader_speed=vl, max_speed=vm, acceleration=a)  # validates the speeds
     pts = as_float_array(points, "points")
     if pts.ndim < 2:
-        raise ValueError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
+        raise SdfastError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
     med = geometric_median(pts, weights, tol=tol, max_iter=max_iter, workers=workers)
     batch, (m, d) = med.x.shape[:-1], pts.shape[-2:]
     w = np.ones(m) if weights is None else as_float_array(weights, "weights")
@@ -108,22 +109,16 @@ def standby_point(
     n_sets = int(np.prod(batch))
     p3 = np.ascontiguousarray(p).reshape(n_sets, m, d)
     q2 = np.ascontiguousarray(q).reshape(n_sets, m)
-    xs, times, gaps, nits, vertices, statuses = _core.standby_time_batch(
+    r = _core.standby_time_batch(
         p3, q2, vl, vm, a, positive_float(tol, "tol"), positive_int(max_iter, "max_iter"), workers_count(workers)
     )
-    status = statuses.reshape(batch)
-    success = np.array(_core.STATUS_SUCCESS)[status]
-    messages = np.array(_core.STATUS_MESSAGES, dtype=object)[status]
+    f = batch_fields(r, batch)
     return StandbyResult(
-        x=xs.reshape(batch + (d,)),
-        time=_scalar(times.reshape(batch)),
-        gap=None if a is not None else _scalar(gaps.reshape(batch)),
+        x=r["x"].reshape(batch + (d,)),
+        time=_scalar(f["fun"]),
+        gap=None if a is not None else _scalar(f["gap"]),
         objective="time",
-        nit=_scalar(nits.reshape(batch)),
-        vertex=_scalar(vertices.reshape(batch)),
-        success=_scalar(success),
-        status=_scalar(status),
-        message=_scalar(messages),
+        **{k: _scalar(f[k]) for k in ("nit", "vertex", "success", "status", "message")},
     )
 
 
@@ -134,42 +129,62 @@ def _scalar(v: Any) -> Any:
     return v
 
 
-def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_speed: float) -> tuple[np.ndarray, float]:
+class FormationStandbyResult(OptimizeResult):
+    """Result of :func:`sdfast.formation_standby`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (N, D)
+        Every UAV's standby point.
+    time : float
+        The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``.
+    start : str
+        The per-UAV choice the descent started from ("distance" or "time").
+    """
+
+
+def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_speed: float) -> FormationStandbyResult:
     """Standby points of all UAVs together, minimizing the expected formation switch time
     ``sum_b q_b max_i tau_i(P_ib - x_i)`` (the formation is ready when its last UAV arrives).
 
-    Convex; minimized from the better of the per-UAV choices (distance, time) by gradient descent on a smoothed
-    max with a shrinking temperature, keeping the best point on the exact objective, so the
-    result is never worse than the per-UAV choice. Constant speed (no acceleration).
+    Convex; minimized from the better of the per-UAV choices (distance, time) by gradient
+    descent on a smoothed max with a shrinking temperature, keeping the best point on the exact
+    objective, so the result is never worse than the per-UAV choice. Constant speed (no
+    acceleration).
 
     Returns
     -------
-    (ndarray (N, D), float)
-        The points and the expected formation switch time (s).
+    FormationStandbyResult
+        ``x`` (N, D), ``time`` (s), ``start``.
     """
+    s, q = _formation_inputs(slots, weights)
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    # Start from the better per-UAV choice on this objective: the result is never worse.
+    starts = {o: standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x for o in OBJECTIVES}
+    first = min(starts, key=lambda o: formation_time(s, q, starts[o], leader_speed=vl, max_speed=vm))
+    r = _core.standby_formation(s, q, vl, vm, np.ascontiguousarray(starts[first]))
+    return FormationStandbyResult(x=r["x"], time=r["fun"], start=first)
+
+
+def _formation_inputs(slots: Any, weights: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Slots (N, M, D) and normalized weights (M,) of a formation-level standby problem."""
     s = np.ascontiguousarray(as_float_array(slots, "slots"))
     if s.ndim != 3 or 0 in s.shape:
-        raise ValueError(f"slots: expected shape (N, M, D), got {s.shape}")
-    q = np.asarray(as_float_array(weights, "weights"), dtype=float)
+        raise SdfastError(f"slots: expected shape (N, M, D), got {s.shape}")
+    if not np.all(np.isfinite(s)):
+        raise SdfastError("slots: contain NaN or infinity")
+    q = as_float_array(weights, "weights")
     if q.shape != (s.shape[1],) or not np.all(np.isfinite(q)) or np.any(q < 0) or q.sum() <= 0:
-        raise ValueError(f"weights: expected {s.shape[1]} finite weights >= 0, not all zero")
-    q = np.ascontiguousarray(q / q.sum())
-    vl, vm, _ = _speeds(leader_speed, max_speed)
-    # Start from the better per-UAV choice on this objective: the result is never worse.
-    starts = [standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x for o in OBJECTIVES]
-    start = min(starts, key=lambda x: formation_time(s, q, x, leader_speed=vl, max_speed=vm))
-    x, value = _core.standby_formation(s, q, vl, vm, np.ascontiguousarray(start))
-    return x, value
+        raise SdfastError(f"weights: expected {s.shape[1]} finite weights >= 0, not all zero")
+    return s, np.ascontiguousarray(q / q.sum())
 
 
 def formation_time(slots: Any, weights: Any, x: Any, *, leader_speed: float, max_speed: float) -> float:
     """The expected formation switch time ``sum_b q_b max_i tau_i(P_ib - x_i)`` at standby
     points ``x`` (N, D)."""
-    s = np.ascontiguousarray(as_float_array(slots, "slots"))
-    q = np.asarray(as_float_array(weights, "weights"), dtype=float)
-    q = np.ascontiguousarray(q / q.sum())
-    vl, vm, _ = _speeds(leader_speed, max_speed)
+    s, q = _formation_inputs(slots, weights)
+    vl, vm, _ = speeds(leader_speed, max_speed)
     pts = np.ascontiguousarray(as_float_array(x, "x"))
-    if s.ndim != 3 or pts.shape != (s.shape[0], s.shape[2]) or q.shape != (s.shape[1],):
-        raise ValueError("x: expected one point (D,) per UAV of slots (N, M, D), and weights (M,)")
+    if pts.shape != (s.shape[0], s.shape[2]):
+        raise SdfastError(f"x: expected one point (D,) per UAV of slots (N, M, D): {(s.shape[0], s.shape[2])}, got {pts.shape}")
     return float(_core.formation_time(s, q, vl, vm, pts))

@@ -1,0 +1,138 @@
+"""Collision screening: the least separation of every pair of UAVs in every switch that some
+scenario contains, for both approaches, exact for straight-line flights and for simulated
+paths joined by segments (docs/model.md, "Collision screening")."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validate import positive_float
+from ..collision import min_separation, straight_separation
+from ..costs import move_times, occurring_pairs, return_flights, standby_points
+from ..errors import MissionError, SdfastError
+from ..mission import Mission
+from .simulate import SwitchReport
+
+
+def _positive(value: Any, name: str) -> float:
+    if value is None:
+        raise MissionError(f"{name}: not set (give it in the mission or as an argument)")
+    try:
+        return positive_float(value, name)
+    except SdfastError as exc:
+        raise MissionError(str(exc)) from None
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """Two UAVs closer than the safety distance during a switch from formation ``origin`` to
+    ``target`` (numbered from 1) with ``approach`` 1 or 2 (2: the return flight to the SD
+    points, then the switch from there)."""
+
+    uavs: tuple[str, str]
+    origin: int
+    target: int
+    approach: int
+    separation: float
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "uavs": list(self.uavs),
+            "from": self.origin,
+            "to": self.target,
+            "approach": self.approach,
+            "separation": self.separation,
+        }
+
+
+@dataclass(frozen=True)
+class CollisionResult:
+    """The least separation over every screened switch, and every (pair, switch, approach)
+    below ``safety_distance``."""
+
+    safety_distance: float
+    min_separation: float
+    conflicts: list[Conflict]
+    switches: int
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "safety_distance": self.safety_distance,
+            # None when there is no pair to separate (one UAV): JSON has no infinity.
+            "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
+            "switches": self.switches,
+            "conflicts": [c.as_dict() for c in self.conflicts],
+        }
+
+
+def screen_collisions(mission: Mission, safety_distance: float | None = None) -> CollisionResult:
+    """Check every switch that some scenario contains, for both approaches (Approach 2 with its
+    return flights, cut at the idle time when one is set). Each UAV flies its straight line at
+    its own constant leader-frame speed (``max_speed``; ``return_speed`` for return flights),
+    all starting together; the separations are exact (piecewise-linear relative motion)."""
+    limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
+    slots = mission.slots
+    sd = standby_points(mission)
+    flights = return_flights(mission, sd, mission.idle_time)
+    n = mission.n_uavs
+    conflicts: list[Conflict] = []
+    least = math.inf
+    switches = 0
+
+    def fly(start: np.ndarray, end: np.ndarray) -> np.ndarray:
+        return move_times(mission, end - start, speed=mission.max_speed)
+
+    def check(dist: np.ndarray, a: int, b: int, approach: int) -> None:
+        nonlocal least
+        least = min(least, float(dist.min()) if n > 1 else math.inf)
+        for i in range(n):
+            for j in range(i + 1, n):
+                if dist[i, j] < limit:
+                    conflicts.append(Conflict((mission.names[i], mission.names[j]), a + 1, b + 1, approach, float(dist[i, j])))
+
+    back = {}
+    for a, b in occurring_pairs(mission):
+        if a != b:
+            switches += 1
+            p0, p1 = slots[:, a], slots[:, b]
+            check(straight_separation(p0, p1, fly(p0, p1)).distance, a, b, 1)
+        if a not in back:
+            back[a] = straight_separation(slots[:, a], flights.reach[:, a], flights.flown[:, a]).distance
+        switches += 1
+        x = flights.reach[:, a]
+        out = straight_separation(x, slots[:, b], fly(x, slots[:, b])).distance
+        check(np.minimum(back[a], out), a, b, 2)
+    return CollisionResult(limit, least, conflicts, switches)
+
+
+def screen_flights(reports: Sequence[SwitchReport], dt: float, safety_distance: float) -> CollisionResult:
+    """Screen the simulated flights of :func:`sdfast.simulate_scenario` (its reports, sampled
+    every ``dt`` seconds) the same way: for each leg, every UAV's leader-frame path from the
+    leg's common start, joined by segments (a UAV that has arrived stays at its slot), the
+    exact least separation of every pair. Conflicts number the SD point 0."""
+    limit = _positive(safety_distance, "safety_distance")
+    dt = _positive(dt, "dt")
+    names = list(dict.fromkeys(r.uav for r in reports))
+    n = len(names)
+    if n == 0 or len(reports) % n:
+        raise MissionError("reports: expected the reports of simulate_scenario (the same legs for every UAV)")
+    per = len(reports) // n
+    conflicts: list[Conflict] = []
+    least = math.inf
+    for k in range(per):
+        group = [reports[i * per + k] for i in range(n)]
+        length = max(len(r.path) for r in group)
+        paths = np.stack([np.vstack([r.path, np.repeat(r.path[-1:], length - len(r.path), 0)]) for r in group], 1)
+        sep = min_separation(paths, dt * np.arange(length))
+        least = min(least, sep.min)
+        for i in range(n):
+            for j in range(i + 1, n):
+                if sep.distance[i, j] < limit:
+                    g = group[0]
+                    conflicts.append(Conflict((names[i], names[j]), g.origin, g.target, g.approach, float(sep.distance[i, j])))
+    return CollisionResult(limit, least, conflicts, per)

@@ -1,0 +1,111 @@
+"""Finite idle time: a command that comes before a UAV is back at its standby point starts the
+next switch from where it is, so Approach 2's cost of a command depends on the formation
+before it (see docs/model.md, "Finite idle time")."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validate import real
+from ..costs import formations_before, move_times, return_flights, standby_points, time_costs
+from ..errors import MissionError, SdfastError
+from ..mission import Mission
+from ..scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
+from .summary import evaluate
+
+
+def idle_needed(mission: Mission, standby: np.ndarray) -> np.ndarray:
+    """(N + 1,): the idle time from which Approach 2 is the long-idle one: each UAV's longest
+    return flight (from a formation some command can follow), and their max. With an
+    "optimal" return speed, at ``max_speed``: above that idle time the optimal flights arrive."""
+    if mission.return_speed == "optimal":
+        time = move_times(mission, standby[:, None, :] - mission.slots, speed=mission.max_speed)
+    else:
+        time = return_flights(mission, standby, None).time
+    need = time[:, formations_before(mission)].max(axis=1)
+    return np.concatenate([need, [need.max()]])
+
+
+@dataclass(frozen=True, eq=False)
+class IdleResult:
+    """Delta_avgT at a finite idle time, per UAV then the formation (``stats``, N + 1), with
+    the idle time from which each equals the long-idle result (``idle_needed``, N + 1)."""
+
+    idle_time: float
+    names: tuple[str, ...]
+    stats: list[ScenarioStats]
+    idle_needed: np.ndarray
+
+    def as_dict(self) -> dict[str, Any]:
+        """``idle_time`` and ``entries``: one object per UAV, then the formation's."""
+        entries = []
+        for i, name in enumerate(self.names + ("formation",)):
+            s = self.stats[i]
+            entry: dict[str, Any] = {
+                "name": name,
+                "delta_avg": s.delta_avg,
+                "idle_needed": float(self.idle_needed[i]),
+                "t0_mean": s.t0,
+                "tp_mean": s.tp_mean,
+            }
+            if not s.exact:
+                entry["delta_avg_se"] = s.delta_avg_se
+            if i == len(self.names):
+                entry["formation"] = True
+            entries.append(entry)
+        return {"idle_time": self.idle_time, "entries": entries}
+
+
+def _idle_time(mission: Mission, idle_time: float | None) -> float:
+    if idle_time is None:
+        if mission.idle_time is None:
+            raise MissionError("idle_time: not set (give it in the mission or as an argument)")
+        return mission.idle_time
+    try:
+        return real(idle_time, "idle_time", low=0.0)
+    except SdfastError as exc:
+        raise MissionError(str(exc)) from None
+
+
+def evaluate_idle(
+    mission: Mission,
+    idle_time: float | None = None,
+    *,
+    standby: np.ndarray | None = None,
+    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
+    sample: int | None = None,
+    seed: int = 0,
+    workers: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
+) -> IdleResult:
+    """Approach 1 against Approach 2 when the idle time is ``idle_time`` (default the
+    mission's): Approach 2's costs become a transition matrix. ``standby``: the SD points
+    (default the mission's choice); the other options as in :func:`sdfast.evaluate`."""
+    t = _idle_time(mission, idle_time)
+    sd = standby_points(mission) if standby is None else standby
+    res = evaluate(
+        mission,
+        time_costs(mission, standby=sd, idle_time=t),
+        max_scenarios=max_scenarios,
+        sample=sample,
+        seed=seed,
+        workers=workers,
+        progress=progress,
+    )
+    return IdleResult(t, mission.names, [u.stats for u in res.uavs] + [res.formation], idle_needed(mission, sd))
+
+
+def delta_vs_idle(
+    mission: Mission, idle_times: Sequence[float] | np.ndarray, *, sample: int | None = None, seed: int = 0
+) -> np.ndarray:
+    """(len(idle_times), N + 1): Delta_avgT at each idle time, per UAV and the formation."""
+    sd = standby_points(mission)
+    rows = []
+    for t in idle_times:
+        res = evaluate_idle(mission, float(t), standby=sd, sample=sample, seed=seed)
+        rows.append([np.nan if s.delta_avg is None else s.delta_avg for s in res.stats])
+    return np.array(rows)

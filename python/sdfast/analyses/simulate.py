@@ -1,0 +1,103 @@
+"""Flying one scenario with the UAV model (turn-rate limit, actuator delay, guidance) for both
+approaches, beside the straight-line times the scenario engine prices (docs/model.md,
+"Kinematics")."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from .._validate import formations
+from ..costs import move_times, return_flights, standby_points
+from ..errors import MissionError
+from ..kinematics import simulate_switch
+from ..mission import Mission
+
+
+@dataclass(frozen=True, eq=False)
+class SwitchReport:
+    """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
+    the straight-line time ``ideal``, the simulated ``simulated`` time (inf if it did not arrive
+    within the time limit), whether it counts in mission time, and its leader-frame path."""
+
+    uav: str
+    approach: int
+    origin: int
+    target: int
+    ideal: float
+    simulated: float
+    arrived: bool
+    counts: bool
+    path: np.ndarray
+
+    def as_dict(self) -> dict[str, Any]:
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out.update(path=self.path.tolist(), simulated=self.simulated if math.isfinite(self.simulated) else None)
+        return out
+
+
+def simulate_scenario(
+    mission: Mission,
+    start: int,
+    sequence: Sequence[int],
+    *,
+    omega_max: float,
+    delay: float = 0.0,
+    dt: float = 0.01,
+    arrival_radius: float = 5.0,
+    accel_max: float | None = None,
+    heading_gain: float = 2.0,
+    speed_gain: float = 0.5,
+) -> list[SwitchReport]:
+    """Fly one scenario for every UAV with both approaches: Approach 1 switches from
+    slot to slot; Approach 2 flies back to the SD point in the idle time before each command
+    (reported, not counted) and then from there to the commanded slot. The return flights fly
+    at the mission's ``return_speed`` and, with an ``idle_time``, stop when it runs out: the
+    switch then starts where the UAV is (``arrived=False`` on that return, which is expected;
+    each leg starts, as every simulated switch does, in formation: heading 0 at the leader's
+    speed). Zero-length switches take no time. 2-D missions only."""
+    if mission.slots.shape[2] != 2:
+        raise MissionError("slots: flight simulation needs 2-D slots")
+    m = mission.n_formations
+    seq = [x + 1 for x in formations([start], "start", m) + formations(sequence, "sequence", m)]
+    sd = standby_points(mission)
+    back_speed = return_flights(mission, sd, mission.idle_time).speed  # (N, M)
+    accel = (mission.acceleration or math.inf) if accel_max is None else accel_max
+    common: dict[str, Any] = {
+        "leader_speed": mission.leader_speed,
+        "omega_max": omega_max,
+        "delay": delay,
+        "dt": dt,
+        "arrival_radius": arrival_radius,
+        "accel_max": accel,
+        "heading_gain": heading_gain,
+        "speed_gain": speed_gain,
+    }
+
+    def fly(i: int, approach: int, a: int, b: int, counts: bool, p0: np.ndarray, p1: np.ndarray,
+            speed: float, limit: float | None) -> SwitchReport:
+        ideal = float(move_times(mission, p1 - p0, speed=speed))
+        if limit is not None and limit <= 0:  # no idle time: the UAV stays
+            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
+        if np.linalg.norm(p1 - p0) <= arrival_radius:
+            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, True, counts, np.array([p0]))
+        r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
+        sim = r.arrival_time if r.arrived or limit is None else float(limit)
+        return SwitchReport(mission.names[i], approach, a, b, ideal, sim, bool(r.arrived), counts, r.leader)
+
+    reports = []
+    vm = mission.max_speed
+    for i in range(mission.n_uavs):
+        p = mission.slots[i]
+        for a, b in zip(seq, seq[1:]):
+            reports.append(fly(i, 1, a, b, True, p[a - 1], p[b - 1], vm, None))
+            back = fly(i, 2, a, 0, False, p[a - 1], sd[i], float(back_speed[i, a - 1]), mission.idle_time)
+            reports.append(back)
+            # With a finite idle time the return may end short of the SD point.
+            here = sd[i] if back.arrived else back.path[-1]
+            reports.append(fly(i, 2, 0, b, True, here, p[b - 1], vm, None))
+    return reports

@@ -1,0 +1,128 @@
+"""Approach 1 against Approach 2 over every scenario of a mission (or a sample): per UAV and
+for the formation, in one engine pass."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..costs import CostModel, time_costs
+from ..mission import Mission
+from ..scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, evaluate_scenarios, mean_tp, scenario_table
+
+
+def stats_keys(s: ScenarioStats) -> dict[str, Any]:
+    """The JSON keys of one cost set's statistics (see the README's ``--json``)."""
+    d = s.as_dict()
+    out = {k: d[k] for k in ("t0", "tp_mean", "tp_min", "tp_max", "delta_avg", "delta_min", "delta_max")}
+    out.update(
+        faster_share=d["faster_share"],
+        pathological=d["pathological"],
+        histogram=d["histogram"],
+        bin_edges=d["bin_edges"],
+    )
+    if not s.exact:
+        out.update(tp_mean_se=d["tp_mean_se"], delta_avg_se=d["delta_avg_se"], samples=s.scenarios)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class UavResult:
+    """One UAV's standby point and scenario statistics."""
+
+    name: str
+    standby: np.ndarray
+    stats: ScenarioStats
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "standby": self.standby.tolist(), **stats_keys(self.stats)}
+
+
+@dataclass(frozen=True, eq=False)
+class MissionResult:
+    """The scenario statistics of a mission, per UAV and for the formation (ready when its
+    last UAV arrives; with one UAV, that UAV's statistics)."""
+
+    scenarios: int
+    uavs: list[UavResult]
+    formation: ScenarioStats
+    sampled: bool = False
+    standby: str = "distance"
+
+    def as_dict(self) -> dict[str, Any]:
+        """The ``--json`` document: ``scenarios``, ``standby``, ``sampled``, ``uavs`` and
+        ``formation`` (see the README)."""
+        return {
+            "scenarios": self.scenarios,
+            "standby": self.standby,
+            "sampled": self.sampled,
+            "uavs": [u.as_dict() for u in self.uavs],
+            "formation": stats_keys(self.formation),
+        }
+
+
+def evaluate(
+    mission: Mission,
+    costs: CostModel | None = None,
+    *,
+    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
+    sample: int | None = None,
+    seed: int = 0,
+    bins: int = 40,
+    hist_range: tuple[float, float] = (-1.0, 1.0),
+    workers: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
+) -> MissionResult:
+    """Approach 1 against Approach 2 over every scenario (or ``sample`` of them), per UAV and
+    for the formation, in one engine call with every cost set.
+
+    Parameters
+    ----------
+    mission : Mission
+    costs : CostModel, optional
+        The cost sets (default :func:`sdfast.costs.time_costs`: mission time, long idle).
+    max_scenarios, sample, seed, bins, hist_range, workers, progress : keyword-only
+        As in :func:`sdfast.evaluate_scenarios`.
+
+    Returns
+    -------
+    MissionResult
+    """
+    model = time_costs(mission) if costs is None else costs
+    stats = evaluate_scenarios(
+        model.transition,
+        model.standby,
+        mission.commands,
+        mission.starts,
+        max_scenarios=max_scenarios,
+        sample=sample,
+        seed=seed,
+        bins=bins,
+        hist_range=hist_range,
+        workers=workers,
+        progress=progress,
+    )
+    per_set = model.split(stats)
+    uavs = [UavResult(name, model.points[i], per_set[i]) for i, name in enumerate(model.names)]
+    return MissionResult(mission.scenario_count, uavs, per_set[-1], sampled=sample is not None, standby=mission.standby)
+
+
+def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
+    """Per-scenario rows (see :func:`sdfast.scenario_table`); columns: every UAV, then the
+    formation (N + 1; with one UAV the formation's column repeats the UAV's)."""
+    model = time_costs(mission) if costs is None else costs
+    rows = scenario_table(model.transition, model.standby, mission.commands, mission.starts, max_rows=max_rows)
+    for key in ("tp", "delta"):
+        rows[key] = model.per_uav_and_formation(rows[key].T).T
+    rows["t0"] = model.per_uav_and_formation(rows["t0"].T).T
+    return rows
+
+
+def exact_mean_tp(mission: Mission, costs: CostModel | None = None) -> np.ndarray:
+    """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without
+    enumerating the scenarios."""
+    model = time_costs(mission) if costs is None else costs
+    return model.per_uav_and_formation(np.asarray(mean_tp(model.transition, mission.commands, mission.starts)))

@@ -1,0 +1,216 @@
+"""The cost model: a mission turned into the scenario engine's inputs.
+
+For each UAV, and for the formation (ready when its last UAV arrives: the maximum over UAVs
+of each switch), the cost sets of both approaches: Approach 1's transition costs
+``C[a, b]`` (command b after formation a, from slot to slot) and Approach 2's standby costs
+``c0[b]`` (from the standby point) or, when its cost depends on the formation before the
+command (finite idle time, energy), transition costs ``C0[a, b]`` of its own. Analyses take a
+:class:`CostModel`; a new kind of cost is one more function here that returns one.
+
+Everything that times a flight for a mission goes through :func:`move_times`, and everything
+that places the standby points through :func:`standby_points`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .energy import optimal_return_speed
+from .errors import MissionError
+from .median import geometric_median
+from .mission import Mission
+from .motion import move_time
+from .scenario import ScenarioStats
+from .standby import formation_standby, standby_point
+
+
+def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -> np.ndarray:
+    """Seconds to fly leader-frame displacements ``d`` (..., D): at ``max_speed`` with the
+    mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant."""
+    if speed is not None:
+        return move_time(d, leader_speed=mission.leader_speed, max_speed=speed)
+    return move_time(d, leader_speed=mission.leader_speed, max_speed=mission.max_speed, acceleration=mission.acceleration)
+
+
+def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndarray:
+    """Standby points (N, D) for formation probabilities ``weights`` (M,): "distance" (the
+    weighted geometric median), "time" (least expected switch time, with the mission's
+    acceleration) or "formation" (all UAVs together, constant speed)."""
+    vl, vm = mission.leader_speed, mission.max_speed
+    if objective == "distance":
+        return geometric_median(mission.slots, weights).x
+    if objective == "time":
+        return standby_point(
+            mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=mission.acceleration
+        ).x
+    return formation_standby(mission.slots, weights, leader_speed=vl, max_speed=vm).x
+
+
+def standby_points(mission: Mission) -> np.ndarray:
+    """Each UAV's standby (SD) point, (N, D), by the mission's ``standby`` choice."""
+    return points_for(mission, mission.weights, mission.standby)
+
+
+def transition_costs(mission: Mission) -> np.ndarray:
+    """(N, M, M): ``C[i, a, b]``, seconds for UAV i to switch from formation a+1 to b+1."""
+    return move_times(mission, mission.slots[:, None, :, :] - mission.slots[:, :, None, :])
+
+
+def standby_costs(mission: Mission, standby: np.ndarray) -> np.ndarray:
+    """(N, M): seconds for each UAV to fly from its SD point ``standby`` (N, D) to each slot."""
+    return move_times(mission, mission.slots - standby[:, None, :])
+
+
+def from_points(mission: Mission, points: np.ndarray) -> np.ndarray:
+    """(N, M, M): seconds for command b after formation a when each UAV then starts from
+    ``points[i, a]`` (N, M, D) instead of its slot."""
+    return move_times(mission, mission.slots[:, None, :, :] - points[:, :, None, :])
+
+
+@dataclass(frozen=True, eq=False)
+class ReturnFlights:
+    """Each UAV's flight from each slot back toward its SD point in the idle time:
+    ``speed``, ``time`` (the whole flight) and ``flown`` (at most the idle time), (N, M);
+    ``reach`` (N, M, D), where the UAV is when the next command comes."""
+
+    speed: np.ndarray
+    time: np.ndarray
+    flown: np.ndarray
+    reach: np.ndarray
+
+
+def return_flights(mission: Mission, standby: np.ndarray, idle_time: float | None) -> ReturnFlights:
+    """Return flights from every slot to the SD points ``standby`` (N, D) at the mission's
+    ``return_speed``; ``idle_time`` None means long enough for every flight."""
+    slots, vl, vm = mission.slots, mission.leader_speed, mission.max_speed
+    d = standby[:, None, :] - slots
+    idle = math.inf if idle_time is None else idle_time
+    if mission.return_speed == "optimal":
+        assert mission.aircraft is not None  # the mission checks it
+        speed = optimal_return_speed(d, leader_speed=vl, max_speed=vm, idle_time=idle, aircraft=mission.aircraft)
+    else:
+        speed = np.full(d.shape[:2], vm if mission.return_speed is None else float(mission.return_speed))
+    time = np.empty(d.shape[:2])
+    for v in np.unique(speed):
+        sel = speed == v
+        time[sel] = move_times(mission, d[sel], speed=float(v))
+    flown = np.minimum(time, idle)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.where(time > 0, flown / np.where(time > 0, time, 1.0), 1.0)
+    return ReturnFlights(speed, time, flown, slots + share[..., None] * d)
+
+
+def occurring_pairs(mission: Mission) -> list[tuple[int, int]]:
+    """The (before, command) formation pairs, 0-based, that some scenario contains."""
+    m = mission.n_formations
+    starts = range(m) if mission.starts is None else [s - 1 for s in mission.starts]
+    counts = np.bincount(np.asarray(mission.commands) - 1, minlength=m)
+    h = [b for b in range(m) if counts[b]]
+    pairs = {(s, b) for s in starts for b in h}
+    if len(mission.commands) >= 2:
+        pairs |= {(a, b) for a in h for b in h if a != b or counts[a] >= 2}
+    return sorted(pairs)
+
+
+def formations_before(mission: Mission) -> list[int]:
+    """Formations a UAV can be in when a command comes (0-based)."""
+    return sorted({a for a, _ in occurring_pairs(mission)})
+
+
+def with_formation(costs: np.ndarray) -> np.ndarray:
+    """Per-UAV costs (N, ...) followed by the formation's (N + 1, ...), the maximum over UAVs;
+    one UAV is its own formation (1, ...)."""
+    if costs.shape[0] == 1:
+        return costs
+    return np.concatenate([costs, costs.max(axis=0)[None]])
+
+
+@dataclass(frozen=True, eq=False)
+class CostModel:
+    """The engine's inputs for a mission: K cost sets, the UAVs' (N) and, when ``formation``,
+    the formation's last (with one UAV its set is the formation's: K = 1).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The UAVs' names (N).
+    transition : ndarray, shape (K, M, M)
+        Approach 1's costs of command b after formation a.
+    standby : ndarray, shape (K, M) or (K, M, M)
+        Approach 2's costs: from the standby point to b, or of command b after formation a.
+    points : ndarray, shape (N, D)
+        The standby points the costs were computed for.
+    unit : str
+        "s" (times) or "J" (energies).
+    formation : bool
+        Whether the formation's cost set is included.
+    """
+
+    names: tuple[str, ...]
+    transition: np.ndarray
+    standby: np.ndarray
+    points: np.ndarray
+    unit: str = "s"
+    formation: bool = True
+
+    def split(self, stats: ScenarioStats) -> list[ScenarioStats]:
+        """The engine's statistics of these K sets as one per UAV, then the formation's when
+        included (N + 1 entries; with one UAV the last is the UAV's own)."""
+        per_set = [stats.select(k) for k in range(self.transition.shape[0])]
+        if self.formation and len(self.names) == 1:
+            per_set.append(per_set[0])
+        return per_set
+
+    def per_uav_and_formation(self, values: np.ndarray) -> np.ndarray:
+        """Values of the K sets (K, ...) as (N + 1, ...), as :meth:`split`."""
+        if not self.formation or len(values) == len(self.names) + 1:
+            return values
+        return np.concatenate([values, values[-1:]])
+
+
+def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time: float | None = None) -> CostModel:
+    """Mission time of both approaches, per UAV and for the formation. ``standby``: the SD
+    points (default :func:`standby_points`). With ``idle_time``, the return flights are cut
+    at it and Approach 2 gets transition costs (the next switch starts where the UAV is)."""
+    sd = standby_points(mission) if standby is None else standby
+    c = with_formation(transition_costs(mission))
+    if idle_time is None:
+        c0 = with_formation(standby_costs(mission, sd))
+    else:
+        c0 = with_formation(from_points(mission, return_flights(mission, sd, idle_time).reach))
+    return CostModel(mission.names, c, c0, sd)
+
+
+def energy_idle_time(mission: Mission) -> float:
+    """The idle time of a mission whose energy can be computed, or a MissionError naming
+    what is missing."""
+    if mission.aircraft is None:
+        raise MissionError("aircraft: the energy needs the [aircraft] table (eq. 3.21's constants)")
+    if mission.idle_time is None:
+        raise MissionError("idle_time: the energy needs the idle time between commands")
+    if mission.acceleration is not None:
+        raise MissionError("acceleration: the power model (eq. 3.21) holds for unaccelerated flight; remove it for the energy")
+    if mission.leader_speed <= 0:
+        raise MissionError("leader_speed: the power model needs a positive speed")
+    return mission.idle_time
+
+
+def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostModel:
+    """Energy (J) of both approaches per UAV (no formation set: energies add up, they do not
+    wait for the last UAV). Command b after formation a costs the idle period before it, then
+    the switch: ``E1[a, b] = P(V_l) T_i + P(V_max) tau(P_b - P_a)`` and
+    ``E2[a, b] = P(V_r) t_r + P(V_l) (T_i - t_r) + P(V_max) tau(P_b - X_a)``, with ``t_r`` the
+    return flight's time (cut at ``T_i``) and ``X_a`` where it ends."""
+    t_i = energy_idle_time(mission)
+    assert mission.aircraft is not None  # energy_idle_time checks it
+    sd = standby_points(mission) if standby is None else standby
+    flights = return_flights(mission, sd, t_i)
+    p_hold, p_max = (float(p) for p in mission.aircraft.power(np.array([mission.leader_speed, mission.max_speed])))
+    p_ret = mission.aircraft.power(flights.speed)
+    e1 = p_hold * t_i + p_max * transition_costs(mission)
+    idle = p_ret * flights.flown + p_hold * (t_i - flights.flown)  # (N, M), per formation before
+    e2 = idle[:, :, None] + p_max * from_points(mission, flights.reach)
+    return CostModel(mission.names, e1, e2, sd, unit="J", formation=False)
