@@ -202,8 +202,9 @@ fn progress_sees_every_chunk_and_can_stop_the_run() {
         true
     };
     evaluate(&p, &c, &HIST, None, &mut record).unwrap();
-    assert!(seen.len() > 10 && seen.iter().all(|&(d, a)| a == total && d < total));
+    assert!(seen.len() > 10 && seen.iter().all(|&(_, a)| a == total));
     assert!(seen.windows(2).all(|w| w[0].0 < w[1].0));
+    assert_eq!(seen.last(), Some(&(total, total)));
     let err = evaluate(&p, &c, &HIST, None, &mut |_, _| false).unwrap_err();
     assert_eq!(err.argument, "progress");
 }

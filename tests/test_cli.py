@@ -31,7 +31,7 @@ def one_error_line(proc):
 def test_demo_prints_example_4_and_example_3(capsys):
     assert main(["demo"]) == 0
     out = capsys.readouterr().out
-    res = sdfast.load_mission(EXAMPLE4).evaluate()
+    res = sdfast.evaluate(sdfast.load_mission(EXAMPLE4))
     for u in res.uavs:
         assert f"{u.stats.t0:.2f}" in out and f"{100 * u.stats.delta_avg:.2f} %" in out
     assert "13.99 %" in out and "42.90 %" in out  # the thesis' Delta_avgT
@@ -110,7 +110,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, args, text):
 def test_sd_positions_in_demo_match_the_api(capsys):
     main(["demo"])
     out = capsys.readouterr().out
-    sd = sdfast.load_mission(EXAMPLE4).standby_points()
+    sd = sdfast.standby_points(sdfast.load_mission(EXAMPLE4))
     assert all(f"({x:.1f}, {y:.1f})" in out for x, y in np.asarray(sd))
 
 
@@ -199,21 +199,21 @@ def test_run_prints_and_saves_the_realism_sections(tmp_path, capsys):
     path = tmp_path / "out.json"
     assert main(["run", REALISM, "--json", str(path)]) == 0
     doc = json.loads(path.read_text())
-    energy = mission.evaluate_energy()
+    energy = sdfast.evaluate_energy(mission).uavs
     assert [e["name"] for e in doc["energy"]] == list(mission.names)
     for got, want in zip(doc["energy"], energy):
         assert {"approach1_mean", "approach2_mean", "delta_avg"} <= set(got)
         assert got["approach2_mean"] == pytest.approx(want.approach2_mean) and got["delta_avg"] == pytest.approx(want.delta_avg)
-    idle = mission.evaluate_idle()
+    idle = sdfast.evaluate_idle(mission)
     assert [e["name"] for e in doc["idle"]] == list(mission.names) + ["formation"] and doc["idle"][-1]["formation"]
     for got, s, need in zip(doc["idle"], idle.stats, idle.idle_needed):
         assert got["delta_avg"] == pytest.approx(s.delta_avg) and got["idle_needed"] == pytest.approx(need)
-    mk = mission.markov_report()
+    mk = sdfast.markov_report(mission)
     for got, u in zip(doc["markov"], mk.uavs):
         assert got["name"] == u.name and got["per_formation"] == pytest.approx(u.per_formation)
         assert {"stay", "single", "per_formation", "standby_by_formation", "horizon"} <= set(got)
         assert np.shape(got["standby_by_formation"]) == (mission.n_formations, 2)
-    col = mission.screen_collisions()
+    col = sdfast.screen_collisions(mission)
     assert doc["collisions"]["min_separation"] == pytest.approx(col.min_separation)
     assert len(doc["collisions"]["conflicts"]) == len(col.conflicts) > 0
     first = doc["collisions"]["conflicts"][0]

@@ -154,8 +154,8 @@ def test_unreachable_within_the_time_limit_is_reported():
 @pytest.mark.parametrize(
     ("kwargs", "text"),
     [
-        ({"arrival_radius": 0.0}, "arrival_radius: must be > 0"),
-        ({"time_limit": -1.0}, "time_limit: must be > 0"),
+        ({"arrival_radius": 0.0}, "arrival_radius: must be finite and > 0"),
+        ({"time_limit": -1.0}, "time_limit: must be finite and > 0"),
         ({"dt": 0.0}, "dt: must be finite and > 0"),
         ({"delay": -1.0}, "delay"),
         ({"omega_max": -1.0}, "omega_max"),

@@ -38,7 +38,8 @@ def test_default_uav_names_count_from_one(tmp_path):
 
 def test_costs_are_move_times(tmp_path):
     m = load(tmp_path, GOOD)
-    c, c0 = m.costs()
+    model = sdfast.time_costs(m)
+    c, c0 = model.transition, model.standby
     assert c.shape == (3, 3, 3) and c0.shape == (3, 3)
     d = m.slots[0, 2] - m.slots[0, 0]
     assert c[0, 0, 2] == pytest.approx(float(sdfast.move_time(d, leader_speed=5.0, max_speed=20.0)))
@@ -49,8 +50,8 @@ def test_costs_are_move_times(tmp_path):
 def test_built_from_python_equals_the_file(tmp_path):
     a = load(tmp_path, GOOD)
     b = sdfast.Mission(slots=a.slots, leader_speed=5, max_speed=20, commands=[1, 1, 2, 3], names=a.names)
-    np.testing.assert_array_equal(a.costs()[0], b.costs()[0])
-    assert a.evaluate().formation.as_dict() == b.evaluate().formation.as_dict()
+    np.testing.assert_array_equal(sdfast.time_costs(a).transition, sdfast.time_costs(b).transition)
+    assert sdfast.evaluate(a).formation.as_dict() == sdfast.evaluate(b).formation.as_dict()
 
 
 @pytest.mark.parametrize(
@@ -58,14 +59,14 @@ def test_built_from_python_equals_the_file(tmp_path):
     [
         (lambda t: t.replace("max_speed = 20.0\n", ""), "max_speed: missing"),
         (lambda t: "speed = 3\n" + t, "speed: unknown key"),
-        (lambda t: t.replace("leader_speed = 5.0", 'leader_speed = "fast"'), "leader_speed: expected a number"),
-        (lambda t: t.replace("leader_speed = 5.0", "leader_speed = -5.0"), "leader_speed: must be a finite number >= 0"),
+        (lambda t: t.replace("leader_speed = 5.0", 'leader_speed = "fast"'), "leader_speed: expected a real number"),
+        (lambda t: t.replace("leader_speed = 5.0", "leader_speed = -5.0"), "leader_speed: must be finite and >= 0"),
         (lambda t: t.replace("max_speed = 20.0", "max_speed = 4.0"), "max_speed: must exceed leader_speed"),
         (lambda t: t.replace("commands = [1, 1, 2, 3]", "commands = [1, 4]"), "commands[1]: formation 4 does not exist"),
         (lambda t: t.replace("commands = [1, 1, 2, 3]", "commands = []"), "commands: expected a non-empty list"),
         (lambda t: t.replace("commands = [1, 1, 2, 3]", "commands = [1, 2]\nstarts = [0]"), "starts[0]: formation 0"),
         (lambda t: t.replace("commands = [1, 1, 2, 3]", "commands = [1, 1.5]"), "commands[1]: expected a formation number"),
-        (lambda t: "acceleration = 0\n" + t, "acceleration: must be a finite number > 0"),
+        (lambda t: "acceleration = 0\n" + t, "acceleration: must be finite and > 0"),
         (lambda t: 'standby = "fastest"\n' + t, "standby: expected one of distance, time, formation"),
         (lambda t: t.replace("[1000, 1000], [1000, 0]]\n[[uav]]", "[1000, 1000]]\n[[uav]]"), "uav[1].slots: expected 2 slots"),
         (lambda t: t.replace("[1000, -1000], [-1000, 0]]", "[1000, -1000, 5], [-1000, 0]]"), "uav[1].slots[1]: expected 2 numbers, got 3"),

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 import sdfast
 from sdfast import reference as ref
-from sdfast.realism import occurring_pairs
+from sdfast.costs import occurring_pairs
 
 AIRCRAFT = {
     "weight": 40.0,
@@ -143,9 +143,9 @@ def small_missions(draw):
 @settings(max_examples=60)
 @given(small_missions())
 def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
-    sd = mission.standby_points()
-    idle = mission.evaluate_idle()
-    energy = mission.evaluate_energy()
+    sd = sdfast.standby_points(mission)
+    idle = sdfast.evaluate_idle(mission)
+    energy = sdfast.evaluate_energy(mission).uavs
     m = mission.n_formations
     vr = mission.max_speed if mission.return_speed is None else mission.return_speed
     for i in range(mission.n_uavs):
@@ -187,45 +187,46 @@ def test_idle_time_and_energy_against_a_step_by_step_brute_force(mission):
 
 def test_idle_time_limits_example_4():
     mission = example4(idle_time=70.0)
-    long = mission.evaluate()
-    need = mission.evaluate_idle().idle_needed
+    long = sdfast.evaluate(mission)
+    need = sdfast.evaluate_idle(mission).idle_needed
     # The longest return flight at max_speed: from each slot back to the SD point.
-    sd = mission.standby_points()
+    sd = sdfast.standby_points(mission)
     want = [
         max(ref.move_time(sd[i] - p, 5.0, 20.0) for p in mission.slots[i]) for i in range(2)
     ]
     np.testing.assert_allclose(need[:2], want)
     assert need[2] == max(want)
     for t in (need[2], need[2] * 1.5, 1e6):
-        res = mission.evaluate_idle(t)
+        res = sdfast.evaluate_idle(mission, t)
         for got, base in zip(res.stats, [u.stats for u in long.uavs] + [long.formation]):
             assert got.delta_avg == pytest.approx(base.delta_avg, abs=1e-12)
     # Below a UAV's longest return it is worse than with long idle; at zero it is Approach 1.
-    short = mission.evaluate_idle(0.9 * need[1])
+    short = sdfast.evaluate_idle(mission, 0.9 * need[1])
     assert short.stats[1].delta_avg < long.uavs[1].stats.delta_avg - 1e-6
-    zero = mission.evaluate_idle(0.0)
+    zero = sdfast.evaluate_idle(mission, 0.0)
     for s in zero.stats:
         assert s.delta_avg == pytest.approx(0.0, abs=1e-12) and s.t0 == pytest.approx(s.tp_mean)
     # Monotone: more idle time never hurts here.
-    curve = sdfast.realism.delta_vs_idle(mission, np.linspace(0, need[2], 9))
+    curve = sdfast.delta_vs_idle(mission, np.linspace(0, need[2], 9))
     assert np.all(np.diff(curve, axis=0) >= -1e-12)
 
 
 def test_energy_example_4_and_optimal_return_speed():
     mission = example4(idle_time=70.0, aircraft=sdfast.Aircraft(**AIRCRAFT))
-    fixed = mission.evaluate_energy()
-    best = dataclasses.replace(mission, return_speed="optimal").evaluate_energy()
-    for a, b in zip(fixed, best):
+    fixed = sdfast.evaluate_energy(mission)
+    best = sdfast.evaluate_energy(dataclasses.replace(mission, return_speed="optimal"))
+    for a, b in zip(fixed.uavs, best.uavs):
         # Optimal return flights never cost more in the idle period, and arrive when max_speed does.
         assert b.approach2_mean <= a.approach2_mean * (1 + 1e-12)
         assert b.approach1_mean == pytest.approx(a.approach1_mean)
     # Per-scenario energies: the engine's table on the energy costs.
-    e1, e2 = sdfast.realism.energy_costs(mission)
+    model = sdfast.energy_costs(mission)
+    e1, e2 = model.transition, model.standby
     rows = sdfast.scenario_table(e1, e2, mission.commands)
-    np.testing.assert_allclose(rows["tp"].mean(axis=0), [e.approach1_mean for e in fixed])
-    np.testing.assert_allclose(rows["t0"].mean(axis=0), [e.approach2_mean for e in fixed])
-    sampled = mission.evaluate_energy(sample=50_000, seed=3)
-    for a, b in zip(sampled, fixed):
+    np.testing.assert_allclose(rows["tp"].mean(axis=0), [e.approach1_mean for e in fixed.uavs])
+    np.testing.assert_allclose(rows["t0"].mean(axis=0), [e.approach2_mean for e in fixed.uavs])
+    sampled = sdfast.evaluate_energy(mission, sample=50_000, seed=3)
+    for a, b in zip(sampled.uavs, fixed.uavs):
         assert not a.exact and abs(a.delta_avg - b.delta_avg) < 5 * a.delta_avg_se
 
 
@@ -280,7 +281,7 @@ def test_markov_standby_points_against_brute_force(objective):
         mission = sdfast.Mission(
             rng.uniform(-800, 800, (2, m, 2)), 5.0, 20.0, (1, 2, 3), standby=objective, markov=sdfast.MarkovSpec(t)
         )
-        rep = mission.markov_report()
+        rep = sdfast.markov_report(mission)
         pi = rep.stationary
         assert rep.objective == objective
         if objective == "distance":
@@ -313,7 +314,7 @@ def test_markov_standby_points_against_brute_force(objective):
 def test_markov_horizon_exact_and_monte_carlo():
     spec = sdfast.MarkovSpec(T3, steps=4, start=2, samples=200_000, seed=1)
     mission = example4(markov=spec, standby="time")
-    rep = mission.markov_report()
+    rep = sdfast.markov_report(mission)
     sd_rows = [u.standby_by_formation for u in rep.uavs]
     # Enumerate every chain of 4 commands with its probability.
     for i, u in enumerate(rep.uavs):
@@ -332,11 +333,11 @@ def test_markov_horizon_exact_and_monte_carlo():
             if tp > 0:
                 e_delta += prob * (1 - t0 / tp)
                 norm += prob
-        assert h["stay"] == pytest.approx(e_tp, rel=1e-10)
-        assert h["per_formation"] == pytest.approx(e_t0, rel=1e-10)
-        assert abs(h["delta_avg"] - e_delta / norm) < 5 * h["delta_avg_se"]
-        assert abs(h["stay_mc"] - e_tp) < 5 * h["stay_mc_se"]
-    again = mission.markov_report()
+        assert h.stay == pytest.approx(e_tp, rel=1e-10)
+        assert h.per_formation == pytest.approx(e_t0, rel=1e-10)
+        assert abs(h.delta_avg - e_delta / norm) < 5 * h.delta_avg_se
+        assert abs(h.stay_mc - e_tp) < 5 * h.stay_mc_se
+    again = sdfast.markov_report(mission)
     assert again.uavs[0].horizon == rep.uavs[0].horizon
 
 
@@ -348,9 +349,9 @@ def test_markov_errors(tmp_path):
     with pytest.raises(ValueError, match="start"):
         sdfast.MarkovSpec(T3, start=4)
     with pytest.raises(sdfast.MissionError, match="markov: the mission has no"):
-        example4().markov_report()
+        sdfast.markov_report(example4())
     with pytest.raises(sdfast.MissionError, match="more than one stationary"):
-        example4(markov=sdfast.MarkovSpec(np.eye(3))).markov_report()
+        sdfast.markov_report(example4(markov=sdfast.MarkovSpec(np.eye(3))))
 
 
 # ---------------------------------------------------------------- collisions
@@ -402,7 +403,7 @@ def test_separation_against_fine_sampling(seed, n, t):
 
 def test_collision_screening_of_example_4():
     mission = example4(safety_distance=1200.0)
-    res = mission.screen_collisions()
+    res = sdfast.screen_collisions(mission)
     pairs = occurring_pairs(mission)
     assert res.switches == sum(1 for a, b in pairs if a != b) + len(pairs)
     # UAV 2 and 3 mirror each other in y in formations 1 and 2: the closest approach is 2000
@@ -411,11 +412,11 @@ def test_collision_screening_of_example_4():
     below = [c for c in res.conflicts]
     assert all(c.separation < 1200.0 for c in below)
     assert res.min_separation == pytest.approx(min([c.separation for c in below], default=res.min_separation))
-    again = mission.screen_collisions(1e5)
+    again = sdfast.screen_collisions(mission, 1e5)
     assert len(again.conflicts) == 2 * len([p for p in pairs if p[0] != p[1]]) + sum(1 for p in pairs if p[0] == p[1])
-    assert mission.screen_collisions(1.0).conflicts == []
+    assert sdfast.screen_collisions(mission, 1.0).conflicts == []
     with pytest.raises(sdfast.MissionError, match="safety_distance"):
-        example4().screen_collisions()
+        sdfast.screen_collisions(example4())
 
 
 def test_screening_simulated_flights():
@@ -426,14 +427,14 @@ def test_screening_simulated_flights():
     paths = np.stack([np.vstack([r.path, np.repeat(r.path[-1:], length - len(r.path), 0)]) for r in flights], 1)
     sep = sdfast.min_separation(paths, 0.05 * np.arange(length))
     assert 0 < sep.min < np.inf and sep.pair == (0, 1)
-    res = sdfast.realism.screen_flights(reports, 0.05, 1e5)
+    res = sdfast.screen_flights(reports, 0.05, 1e5)
     assert res.switches == 6 and len(res.conflicts) == 6
     first = res.conflicts[0]
     assert (first.origin, first.target, first.approach) == (1, 3, 1) and first.separation == pytest.approx(sep.min)
     assert res.min_separation == min(c.separation for c in res.conflicts)
-    assert sdfast.realism.screen_flights(reports, 0.05, 1.0).conflicts == []
+    assert sdfast.screen_flights(reports, 0.05, 1.0).conflicts == []
     with pytest.raises(sdfast.MissionError, match="dt"):
-        sdfast.realism.screen_flights(reports, 0.0, 10.0)
+        sdfast.screen_flights(reports, 0.0, 10.0)
 
 
 def test_separation_errors():
@@ -477,13 +478,13 @@ def test_mission_input_errors():
     with pytest.raises(sdfast.MissionError, match="safety_distance"):
         example4(safety_distance=0.0)
     with pytest.raises(sdfast.MissionError, match="idle_time: the energy needs"):
-        example4(aircraft=ac).evaluate_energy()
+        sdfast.evaluate_energy(example4(aircraft=ac))
     with pytest.raises(sdfast.MissionError, match="aircraft: the energy needs"):
-        example4(idle_time=10.0).evaluate_energy()
+        sdfast.evaluate_energy(example4(idle_time=10.0))
     with pytest.raises(sdfast.MissionError, match="acceleration"):
-        example4(idle_time=10.0, aircraft=ac, acceleration=2.0).evaluate_energy()
+        sdfast.evaluate_energy(example4(idle_time=10.0, aircraft=ac, acceleration=2.0))
     with pytest.raises(sdfast.MissionError, match="idle_time: not set"):
-        example4().evaluate_idle()
+        sdfast.evaluate_idle(example4())
     with pytest.raises(TypeError, match="aircraft"):
         sdfast.optimal_return_speed([1.0, 0.0], leader_speed=5, max_speed=20, idle_time=10, aircraft=None)
     with pytest.raises(ValueError, match="idle_time"):
@@ -492,8 +493,8 @@ def test_mission_input_errors():
 
 def test_edge_cases_one_uav_and_bad_matrix_shapes():
     one = sdfast.Mission([[[0.0, 100.0], [100.0, 0.0]]], 5.0, 20.0, (1, 2), safety_distance=10.0)
-    res = one.screen_collisions()
-    assert res.min_separation == math.inf and res.conflicts == [] and res.as_json()["min_separation"] is None
+    res = sdfast.screen_collisions(one)
+    assert res.min_separation == math.inf and res.conflicts == [] and res.as_dict()["min_separation"] is None
     s = sdfast.min_separation(np.zeros((3, 1, 2)))
     assert s.min == math.inf and s.pair is None
     c = np.ones((2, 3, 3))
@@ -502,14 +503,14 @@ def test_edge_cases_one_uav_and_bad_matrix_shapes():
     with pytest.raises(ValueError, match="standby_costs: every cost must be finite"):
         sdfast.evaluate_scenarios(c, -np.ones((2, 3, 3)), [1, 2])
     single = sdfast.Mission([[[0.0, 100.0]]], 5.0, 20.0, (1,), markov=sdfast.MarkovSpec([[1.0]], steps=2))
-    rep = single.markov_report()
-    assert rep.uavs[0].stay == 0.0 and rep.uavs[0].per_formation == 0.0 and rep.uavs[0].horizon["pathological"] > 0
+    rep = sdfast.markov_report(single)
+    assert rep.uavs[0].stay == 0.0 and rep.uavs[0].per_formation == 0.0 and rep.uavs[0].horizon.pathological > 0
 
 
 def test_simulated_returns_follow_the_idle_time_and_return_speed():
     mission = example4(idle_time=30.0, return_speed=15.0)
     reports = sdfast.simulate_scenario(mission, 2, [3], omega_max=0.5, dt=0.05)
-    sd = mission.standby_points()
+    sd = sdfast.standby_points(mission)
     cut = 0
     for i, name in enumerate(mission.names):
         a1, back, a2 = [r for r in reports if r.uav == name]

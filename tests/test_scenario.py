@@ -132,7 +132,7 @@ TABLE_3_7 = {
 
 
 def test_example_4_tables_3_2_to_3_7():
-    table = example("example4.toml").table()
+    table = sdfast.scenario_rows(example("example4.toml"))
     seen = 0
     for start, seq, tp, delta in zip(table["start"], table["sequence"], table["tp"], table["delta"]):
         key = "-".join(map(str, seq))
@@ -146,8 +146,8 @@ def test_example_4_tables_3_2_to_3_7():
 def test_example_4_summary():
     mission = example("example4.toml")
     assert mission.scenario_count == 36
-    np.testing.assert_array_equal(mission.standby_points(), [[0, 1000], [0, -1000]])
-    res = mission.evaluate()
+    np.testing.assert_array_equal(sdfast.standby_points(mission), [[0, 1000], [0, -1000]])
+    res = sdfast.evaluate(mission)
     (u2, u3), form = res.uavs, res.formation
     assert round(u2.stats.t0, 3) == 154.237 and round(u3.stats.t0, 2) == 127.57
     assert round(100 * u2.stats.delta_avg, 2) == 13.99 and round(100 * u3.stats.delta_avg, 2) == 42.90
@@ -165,7 +165,7 @@ def test_example_4_summary():
 )
 def test_example_3_with_and_without_acceleration(accel, expected):
     mission = dataclasses.replace(example("example3.toml"), acceleration=accel)
-    table = mission.table()
+    table = sdfast.scenario_rows(mission)
     i = next(k for k, s in enumerate(table["sequence"]) if s.tolist() == [2, 3, 4, 1])
     for uav, (tp, t0, pct) in enumerate(expected):
         assert table["tp"][i, uav] == pytest.approx(tp, abs=0.006)
@@ -239,7 +239,7 @@ def test_engine_matches_the_brute_force(problem):
     order = ref.scenarios(commands, s)
     assert [(a, tuple(b)) for a, b in zip(table["start"], table["sequence"])] == order
     assert sdfast.count_scenarios(commands, starts, n_formations=m) == len(order)
-    for k, st_ in enumerate(stats):
+    for k, st_ in enumerate(stats.per_set()):
         tp, t0 = ref.scenario_times(c[k], c0[k], commands, s)
         np.testing.assert_allclose(table["tp"][:, k], tp)
         regular = tp > 0
@@ -260,7 +260,7 @@ def test_engine_with_approach_2_transition_costs_matches_the_brute_force(problem
     s = list(range(1, m + 1)) if starts is None else starts
     stats = sdfast.evaluate_scenarios(c, c0, commands, starts, bins=8, hist_range=(-2.0, 1.0))
     table = sdfast.scenario_table(c, c0, commands, starts)
-    for j, st_ in enumerate(stats):
+    for j, st_ in enumerate(stats.per_set()):
         tp, t0 = ref.scenario_times(c[j], c0[j], commands, s)
         np.testing.assert_allclose(table["tp"][:, j], tp)
         np.testing.assert_allclose(table["t0"][:, j], t0)
@@ -275,7 +275,7 @@ def test_engine_with_approach_2_transition_costs_matches_the_brute_force(problem
     # A matrix whose rows repeat the standby vector is the vector case.
     vec = c0[:, 0, :]
     same = sdfast.evaluate_scenarios(c, np.repeat(vec[:, None, :], m, axis=1), commands, starts)
-    for a, b in zip(same, sdfast.evaluate_scenarios(c, vec, commands, starts)):
+    for a, b in zip(same.per_set(), sdfast.evaluate_scenarios(c, vec, commands, starts).per_set()):
         assert a.t0 == pytest.approx(b.t0) and a.scenarios == b.scenarios
         if b.delta_avg is not None:
             assert a.delta_avg == pytest.approx(b.delta_avg, abs=1e-12)
@@ -287,25 +287,25 @@ def test_monte_carlo_with_approach_2_transition_costs():
     commands = [1, 1, 2, 2, 3, 3, 4, 4, 1]
     exact = sdfast.evaluate_scenarios(c, c0, commands)
     mc = sdfast.evaluate_scenarios(c, c0, commands, sample=100_000, seed=1)
-    for a, b in zip(mc, exact):
+    for a, b in zip(mc.per_set(), exact.per_set()):
         assert not a.exact and abs(a.delta_avg - b.delta_avg) < 5 * a.delta_avg_se
         assert abs(a.tp_mean - b.tp_mean) < 5 * a.tp_mean_se
 
 
 def test_exact_mean_without_enumeration_and_monte_carlo_error_bars():
     mission = example("example4.toml")
-    exact = mission.evaluate()
-    np.testing.assert_allclose(mission.exact_mean_tp(), [u.stats.tp_mean for u in exact.uavs] + [exact.formation.tp_mean])
-    mc = mission.evaluate(sample=200_000, seed=7)
+    exact = sdfast.evaluate(mission)
+    np.testing.assert_allclose(sdfast.exact_mean_tp(mission), [u.stats.tp_mean for u in exact.uavs] + [exact.formation.tp_mean])
+    mc = sdfast.evaluate(mission, sample=200_000, seed=7)
     assert mc.sampled and not mc.formation.exact
     for a, b in zip(mc.uavs + [mc.formation], exact.uavs + [exact.formation]):
         sa = a.stats if hasattr(a, "stats") else a
         sb = b.stats if hasattr(b, "stats") else b
         assert abs(sa.delta_avg - sb.delta_avg) < 5 * sa.delta_avg_se
         assert abs(sa.tp_mean - sb.tp_mean) < 5 * sa.tp_mean_se
-    again = mission.evaluate(sample=200_000, seed=7)
+    again = sdfast.evaluate(mission, sample=200_000, seed=7)
     assert again.formation.as_dict() == mc.formation.as_dict()
-    assert mission.evaluate(sample=200_000, seed=8).formation.delta_avg != mc.formation.delta_avg
+    assert sdfast.evaluate(mission, sample=200_000, seed=8).formation.delta_avg != mc.formation.delta_avg
 
 
 def test_large_run_is_refused_with_the_count():

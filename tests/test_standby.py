@@ -162,7 +162,8 @@ def formations(draw):
 def test_formation_standby_is_never_worse_than_per_uav_choices(case):
     slots, q, vl = case
     speeds = {"leader_speed": vl, "max_speed": vl + 15.0}
-    x, value = sdfast.formation_standby(slots, q, **speeds)
+    r = sdfast.formation_standby(slots, q, **speeds)
+    x, value = r.x, r.time
     assert value == pytest.approx(sdfast.formation_time(slots, q, x, **speeds), rel=1e-12)
     for objective in ("distance", "time"):
         per_uav = sdfast.standby_point(slots, q, objective=objective, **speeds).x
@@ -173,7 +174,8 @@ def test_formation_standby_improves_example_4():
     slots = np.array([[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]], dtype=float)
     q = np.array([0.5, 0.25, 0.25])
     speeds = {"leader_speed": 5.0, "max_speed": 20.0}
-    x, value = sdfast.formation_standby(slots, q, **speeds)
+    r = sdfast.formation_standby(slots, q, **speeds)
+    x, value = r.x, r.time
     best_per_uav = min(
         sdfast.formation_time(slots, q, sdfast.standby_point(slots, q, objective=o, **speeds).x, **speeds)
         for o in ("distance", "time")
@@ -189,11 +191,11 @@ def test_formation_standby_improves_example_4():
 def test_mission_standby_choices():
     with resources.as_file(resources.files("sdfast").joinpath("data", "example4.toml")) as p:
         m = sdfast.load_mission(p)
-    res = {c: dataclasses.replace(m, standby=c).evaluate() for c in ("distance", "time", "formation")}
+    res = {c: sdfast.evaluate(dataclasses.replace(m, standby=c)) for c in ("distance", "time", "formation")}
     for i in range(m.n_uavs):
         assert res["time"].uavs[i].stats.t0 <= res["distance"].uavs[i].stats.t0 + 1e-9
     assert res["formation"].formation.t0 <= min(r.formation.t0 for r in res.values()) + 1e-9
-    assert res["time"].as_json()["standby"] == "time"
+    assert res["time"].as_dict()["standby"] == "time"
 
 
 @pytest.mark.parametrize(

@@ -68,7 +68,7 @@ def real(
     if math.isnan(out) or (math.isinf(out) and not allow_inf):
         raise SdfastError(f"{name}: must be a finite number, got {value!r}")
     if low is not None and (out <= low if strict else out < low):
-        raise SdfastError(f"{name}: must be {'>' if strict else '>='} {low:g}, got {value!r}")
+        raise SdfastError(f"{name}: must be finite and {'>' if strict else '>='} {low:g}, got {value!r}")
     return out
 
 

@@ -159,7 +159,7 @@ class CostModel:
     def split(self, stats: ScenarioStats) -> list[ScenarioStats]:
         """The engine's statistics of these K sets as one per UAV, then the formation's when
         included (N + 1 entries; with one UAV the last is the UAV's own)."""
-        per_set = [stats.select(k) for k in range(self.transition.shape[0])]
+        per_set = stats.per_set()
         if self.formation and len(self.names) == 1:
             per_set.append(per_set[0])
         return per_set

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array, finite_array, formations, integer, positive_int, real, workers_count
+from ._validate import as_float_array, finite_array, formations, integer, real, workers_count
 from .errors import SdfastError
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.
@@ -56,8 +56,8 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
 @dataclass(frozen=True, eq=False)
 class ScenarioStats:
     """Statistics of the scenarios for one cost set (a UAV, or the formation), or for K cost
-    sets at once: then every per-set field is an array of K (``histogram``: (K, bins + 2)) and
-    :meth:`select` gives one set's statistics.
+    sets at once: then every per-set field is an array of K (``histogram``: (K, bins + 2)),
+    :meth:`select` gives one set's statistics and :meth:`per_set` all of them.
 
     ``delta_*`` leave out the pathological scenarios (``t_p = 0``, or below the smallest
     normal float, 2.2e-308, where ``1/t_p`` overflows) and are None (NaN in arrays) when every
@@ -106,6 +106,12 @@ class ScenarioStats:
 
         out = {f.name: one(getattr(self, f.name)) for f in fields(self) if f.name not in ("histogram", "bin_edges")}
         return ScenarioStats(**out, histogram=self.histogram[k], bin_edges=self.bin_edges)
+
+    def per_set(self) -> list[ScenarioStats]:
+        """Every cost set's statistics, :meth:`select` for k = 0..K-1."""
+        if self.sets is None:
+            raise SdfastError("k: these are the statistics of one cost set")
+        return [self.select(k) for k in range(self.sets)]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: lists for arrays, None for undefined values."""
@@ -188,7 +194,9 @@ def _problem(commands: Any, starts: Any, m: int) -> tuple[list[int], list[int]]:
 
 def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     """``(lo, hi, bins)`` of a Delta_time histogram."""
-    bins = positive_int(bins, "bins")
+    bins = integer(bins, "bins")
+    if bins < 1:
+        raise SdfastError(f"bins: expected a positive integer, got {bins}")
     try:
         lo_, hi_ = hist_range
     except (TypeError, ValueError):
@@ -250,7 +258,9 @@ def evaluate_scenarios(
     edges = np.linspace(hist[0], hist[1], hist[2] + 1)
     n_workers = workers_count(workers)
     if sample is not None:
-        sample = positive_int(sample, "sample")
+        sample = integer(sample, "sample")
+        if sample < 1:
+            raise SdfastError(f"sample: expected a positive number of scenarios, got {sample}")
         seed = integer(seed, "seed")
         raw = _core.scenario_monte_carlo(m, h, s, c, c0, sample, seed % 2**64, hist, n_workers, progress)
         out = stats_from_core(raw, edges, exact=False)

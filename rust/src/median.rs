@@ -895,7 +895,7 @@ fn check_options(opts: &Options) -> Result<()> {
     Ok(())
 }
 
-/// Sets per chunk of a batch: between chunks the progress callback runs (Ctrl-C, progress).
+/// Sets per chunk of a batch: after each chunk the progress callback runs (Ctrl-C, progress).
 pub const CHUNK_SETS: usize = 1 << 16;
 
 /// Solve sets `first..first + x.len() / d` of a batch of `n_sets` (for error messages).
@@ -953,7 +953,7 @@ where
 /// `points` is row-major `(n_sets, m, d)`; `x` receives `(n_sets, d)` and `segment`
 /// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `workers`: threads
 /// (see [`parallel::install`]); the sets run in chunks of [`CHUNK_SETS`] with `progress`
-/// called between them. On bad input the error of the first bad set is returned.
+/// called after each. On bad input the error of the first bad set is returned.
 #[allow(clippy::too_many_arguments)]
 pub fn geometric_median_batch(
     points: &[f64],
@@ -1060,7 +1060,7 @@ pub fn fermat_weber_batch(
             sols.push(r?);
         }
         first += xs.len() / d;
-        if first < n_sets && !progress(first as u64, n_sets as u64) {
+        if !progress(first as u64, n_sets as u64) {
             return Err(interrupted());
         }
     }

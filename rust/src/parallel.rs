@@ -6,7 +6,7 @@ use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// Called between chunks of long work with `(done, total)`; returning false stops the work,
+/// Called after each chunk of long work with `(done, total)`; returning false stops the work,
 /// which then fails with [`interrupted`].
 pub type Progress<'a> = &'a mut dyn FnMut(u64, u64) -> bool;
 

@@ -417,7 +417,7 @@ pub fn plan_tasks(p: &Problem) -> Vec<Task> {
 
 /// Exhaustive statistics of every scenario, one `Stats` per cost set: the tasks of
 /// [`plan_tasks`], run with `workers` threads in about 100 chunks (one for runs under 10^7
-/// scenarios), with `progress(scenarios done, total)` between chunks. Bit-identical to
+/// scenarios), with `progress(scenarios done, total)` after each chunk. Bit-identical to
 /// `evaluate_tasks(p, c, &plan_tasks(p), h)`.
 pub fn evaluate(
     p: &Problem,
@@ -448,7 +448,7 @@ pub fn evaluate(
         })?;
         done += per_task.iter().map(|s| s[0].count).sum::<u64>();
         fold_into(&mut stats, &per_task);
-        if done < total && !progress(done, total) {
+        if !progress(done, total) {
             return Err(interrupted());
         }
     }

@@ -52,7 +52,7 @@ const CHUNKS_PER_STEP: u64 = 256;
 
 /// Monte Carlo in chunks of 2^14 draws, chunk i with an RNG seeded from `seed` and i, merged
 /// in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)` records `n`
-/// samples. `progress(samples done, samples)` runs every 256 chunks (2^22 draws).
+/// samples. `progress(samples done, samples)` runs after every 256 chunks (2^22 draws).
 fn seeded_chunks(
     samples: u64,
     seed: u64,
@@ -84,7 +84,7 @@ fn seeded_chunks(
         }
         first = last;
         let done = (first * CHUNK).min(samples);
-        if first < chunks && !progress(done, samples) {
+        if !progress(done, samples) {
             return Err(interrupted());
         }
     }
