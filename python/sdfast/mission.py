@@ -44,6 +44,7 @@ from ._validate import integer, real
 from .energy import Aircraft
 from .errors import MissionError, SdfastError
 from .markov import check_transition
+from .motion import move_time
 from .scenario import count_scenarios
 
 STANDBY_CHOICES = ("distance", "time", "formation")
@@ -197,13 +198,12 @@ class Mission:
         set_(self, "slots", slots)
         set_(self, "leader_speed", _number(self.leader_speed, "leader_speed"))
         set_(self, "max_speed", _number(self.max_speed, "max_speed", positive=True))
-        if self.max_speed <= self.leader_speed:
-            raise MissionError(
-                f"max_speed: must exceed leader_speed ({self.max_speed} <= {self.leader_speed}): "
-                "the followers could not reach slots ahead"
-            )
         if self.acceleration is not None:
             set_(self, "acceleration", _number(self.acceleration, "acceleration", positive=True))
+        try:  # the core's own check of the speeds (max_speed > leader_speed)
+            move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed, acceleration=self.acceleration)
+        except SdfastError as exc:
+            raise MissionError(str(exc)) from None
         set_(self, "commands", _int_list(list(self.commands), "commands", m))
         if self.starts is not None:
             set_(self, "starts", tuple(sorted(set(_int_list(list(self.starts), "starts", m)))))

@@ -163,7 +163,7 @@ def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) 
 
 def check_costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.ndarray, bool]:
     """Cost sets as the engine takes them: C (K, M, M), and c0 (K, M) or C0 (K, M, M); and
-    whether one set (2-D ``transition_costs``) was given."""
+    whether one set (2-D ``transition_costs``) was given. The core checks the values."""
     c = as_float_array(transition_costs, "transition_costs")
     c0 = as_float_array(standby_costs, "standby_costs")
     single = c.ndim == 2
@@ -180,9 +180,6 @@ def check_costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, 
             f"standby_costs: expected shape {vec} (a standby cost per formation) or {mat} "
             f"(Approach 2's transition costs), got {np.shape(standby_costs)}"
         )
-    for name, arr in (("transition_costs", c), ("standby_costs", c0)):
-        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise SdfastError(f"{name}: every cost must be finite and >= 0")
     return np.ascontiguousarray(c), np.ascontiguousarray(c0), single
 
 

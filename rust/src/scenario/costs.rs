@@ -21,11 +21,11 @@ pub struct Costs {
     pub(super) standby: Vec<f64>,
 }
 
-fn check_costs(values: &[f64]) -> Result<()> {
+fn check_costs(values: &[f64], argument: &str) -> Result<()> {
     if values.iter().all(|c| c.is_finite() && *c >= 0.0) {
         Ok(())
     } else {
-        fail("costs", "every cost must be finite and >= 0")
+        fail(argument, "every cost must be finite and >= 0")
     }
 }
 
@@ -38,8 +38,8 @@ impl Costs {
                 format!("expected {k} sets of ({m}, {m}) transition and ({m},) standby costs"),
             );
         }
-        check_costs(trans)?;
-        check_costs(standby)?;
+        check_costs(trans, "transition_costs")?;
+        check_costs(standby, "standby_costs")?;
         let mut c0 = vec![0.0; k * m];
         for s in 0..k {
             for b in 0..m {
@@ -64,8 +64,8 @@ impl Costs {
                 format!("expected {k} sets of ({m}, {m}) transition costs for each approach"),
             );
         }
-        check_costs(trans)?;
-        check_costs(standby_trans)?;
+        check_costs(trans, "transition_costs")?;
+        check_costs(standby_trans, "standby_costs")?;
         Ok(Costs {
             sets: k,
             width: 2 * k,
