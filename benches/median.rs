@@ -4,9 +4,9 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use sdfast::median::{geometric_median, geometric_median_batch, Options, Weights};
+use sdfast::median::{geometric_median, geometric_median_batch, Options, Sets, Weights};
 use sdfast::motion::Speeds;
-use sdfast::parallel::no_progress;
+use sdfast::parallel::Run;
 use sdfast::standby::time_standby_batch;
 
 fn random(n: usize, seed: u64) -> Vec<f64> {
@@ -28,15 +28,16 @@ fn batch(c: &mut Criterion) {
                 || (vec![0.0; sets * d], vec![0.0; sets * 2 * d]),
                 |(x, seg)| {
                     geometric_median_batch(
-                        &points,
-                        Weights::PerSet(&weights),
-                        m,
-                        d,
+                        Sets {
+                            points: &points,
+                            weights: Weights::PerSet(&weights),
+                            m,
+                            d,
+                        },
                         &opts,
                         x,
                         seg,
-                        workers,
-                        &mut no_progress,
+                        Run::threads(workers),
                     )
                     .unwrap()
                 },
@@ -75,15 +76,16 @@ fn standby(c: &mut Criterion) {
             || vec![0.0; sets * d],
             |x| {
                 time_standby_batch(
-                    &points,
-                    Weights::PerSet(&weights),
-                    m,
-                    d,
+                    Sets {
+                        points: &points,
+                        weights: Weights::PerSet(&weights),
+                        m,
+                        d,
+                    },
                     &speeds,
                     &opts,
                     x,
-                    None,
-                    &mut no_progress,
+                    Run::threads(None),
                 )
                 .unwrap()
             },

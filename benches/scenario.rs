@@ -3,7 +3,7 @@
 //! standby vector (the long-idle case) and with a transition matrix for Approach 2 (finite
 //! idle time, energy: t_0 and Delta per scenario).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sdfast::parallel::no_progress;
+use sdfast::parallel::Run;
 use sdfast::scenario::{evaluate, Costs, HistSpec, Problem};
 
 fn engine(c: &mut Criterion) {
@@ -33,10 +33,10 @@ fn engine(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(p.count().unwrap() as u64));
     group.bench_function("H13_7starts_exhaustive", |b| {
-        b.iter(|| evaluate(&p, &costs, &hist, None, &mut no_progress).unwrap())
+        b.iter(|| evaluate(&p, &costs, &hist, Run::threads(None)).unwrap())
     });
     group.bench_function("H13_7starts_exhaustive_approach2_matrix", |b| {
-        b.iter(|| evaluate(&p, &paired, &hist, None, &mut no_progress).unwrap())
+        b.iter(|| evaluate(&p, &paired, &hist, Run::threads(None)).unwrap())
     });
     group.finish();
 }

@@ -4,10 +4,10 @@ use nalgebra::Vector2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
-    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, Options, Status,
-    Weights,
+    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, Options, Sets,
+    Status, Weights,
 };
-use sdfast::parallel::no_progress;
+use sdfast::parallel::Run;
 
 fn objective(points: &[f64], weights: Option<&[f64]>, d: usize, x: &[f64]) -> f64 {
     points
@@ -155,15 +155,16 @@ fn parallel_batch_equals_serial() {
     let run = |workers| {
         let (mut x, mut seg) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
         let sols = geometric_median_batch(
-            &pts,
-            Weights::PerSet(&w),
-            m,
-            d,
+            Sets {
+                points: &pts,
+                weights: Weights::PerSet(&w),
+                m,
+                d,
+            },
             &opts,
             &mut x,
             &mut seg,
-            workers,
-            &mut no_progress,
+            Run::threads(workers),
         )
         .unwrap();
         (x, sols)

@@ -1,10 +1,10 @@
 //! The scenario engine on its own: counts, task plans, tail tables and Monte Carlo.
 
 use sdfast::motion::Speeds;
-use sdfast::parallel::no_progress;
+use sdfast::parallel::Run;
 use sdfast::scenario::{
     evaluate, evaluate_tasks, markov_monte_carlo, monte_carlo, plan, plan_tasks, scenario_rows,
-    Costs, HistSpec, Problem,
+    Chain, Costs, Draws, HistSpec, Problem,
 };
 
 fn setup(m: usize, commands: &[usize]) -> (Problem, Costs) {
@@ -73,8 +73,28 @@ fn every_plan_gives_the_same_statistics_as_the_rows() {
 fn monte_carlo_is_reproducible_and_close() {
     let (p, c) = setup(4, &[0, 1, 1, 2, 3, 3]);
     let exact = evaluate_tasks(&p, &c, &plan(&p, 1), &HIST).unwrap();
-    let a = monte_carlo(&p, &c, 100_000, 42, &HIST, None, &mut no_progress).unwrap();
-    let b = monte_carlo(&p, &c, 100_000, 42, &HIST, None, &mut no_progress).unwrap();
+    let a = monte_carlo(
+        &p,
+        &c,
+        &HIST,
+        Draws {
+            samples: 100_000,
+            seed: 42,
+        },
+        Run::threads(None),
+    )
+    .unwrap();
+    let b = monte_carlo(
+        &p,
+        &c,
+        &HIST,
+        Draws {
+            samples: 100_000,
+            seed: 42,
+        },
+        Run::threads(None),
+    )
+    .unwrap();
     assert_eq!(a, b);
     let mean = |s: &sdfast::scenario::Stats| s.tp_sum / s.count as f64;
     assert!((mean(&a[0]) - mean(&exact[0])).abs() < 0.05 * mean(&exact[0]));
@@ -145,21 +165,119 @@ fn markov_monte_carlo_is_reproducible_and_checks_its_input() {
     let t = [0.2, 0.5, 0.3, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
     let trans: Vec<f64> = (0..m * m).map(|i| (i % 4) as f64).collect();
     let c = Costs::paired(1, m, &trans, &vec![1.0; m * m]).unwrap();
-    let a = markov_monte_carlo(&c, &t, 0, 5, 40_000, 9, &HIST, None, &mut no_progress).unwrap();
-    let b = markov_monte_carlo(&c, &t, 0, 5, 40_000, 9, &HIST, None, &mut no_progress).unwrap();
+    let a = markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &t,
+            start: 0,
+            steps: 5,
+        },
+        &HIST,
+        Draws {
+            samples: 40_000,
+            seed: 9,
+        },
+        Run::threads(None),
+    )
+    .unwrap();
+    let b = markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &t,
+            start: 0,
+            steps: 5,
+        },
+        &HIST,
+        Draws {
+            samples: 40_000,
+            seed: 9,
+        },
+        Run::threads(None),
+    )
+    .unwrap();
     assert_eq!(a, b);
     assert_eq!(a[0].count, 40_000);
     // Approach 2 costs 1 per command: t_0 = 5 in every chain.
     assert!(a[0].t0_min == 5.0 && a[0].t0_max == 5.0);
     let bad_row = [0.2, 0.5, 0.4, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
-    assert!(markov_monte_carlo(&c, &bad_row, 0, 5, 10, 0, &HIST, None, &mut no_progress).is_err());
-    assert!(markov_monte_carlo(&c, &t, 3, 5, 10, 0, &HIST, None, &mut no_progress).is_err());
-    assert!(markov_monte_carlo(&c, &t, 0, 0, 10, 0, &HIST, None, &mut no_progress).is_err());
+    assert!(markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &bad_row,
+            start: 0,
+            steps: 5
+        },
+        &HIST,
+        Draws {
+            samples: 10,
+            seed: 0
+        },
+        Run::threads(None)
+    )
+    .is_err());
+    assert!(markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &t,
+            start: 3,
+            steps: 5
+        },
+        &HIST,
+        Draws {
+            samples: 10,
+            seed: 0
+        },
+        Run::threads(None)
+    )
+    .is_err());
+    assert!(markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &t,
+            start: 0,
+            steps: 0
+        },
+        &HIST,
+        Draws {
+            samples: 10,
+            seed: 0
+        },
+        Run::threads(None)
+    )
+    .is_err());
     let vector = Costs::new(1, m, &trans, &[1.0; 3]).unwrap();
-    assert!(markov_monte_carlo(&vector, &t, 0, 5, 10, 0, &HIST, None, &mut no_progress).is_err());
+    assert!(markov_monte_carlo(
+        &vector,
+        &Chain {
+            transition: &t,
+            start: 0,
+            steps: 5
+        },
+        &HIST,
+        Draws {
+            samples: 10,
+            seed: 0
+        },
+        Run::threads(None)
+    )
+    .is_err());
     // A zero-probability formation is never drawn: from 0 only 1 follows, from 1 only 0.
     let flip = [0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
-    let s = markov_monte_carlo(&c, &flip, 0, 4, 1000, 1, &HIST, None, &mut no_progress).unwrap();
+    let s = markov_monte_carlo(
+        &c,
+        &Chain {
+            transition: &flip,
+            start: 0,
+            steps: 4,
+        },
+        &HIST,
+        Draws {
+            samples: 1000,
+            seed: 1,
+        },
+        Run::threads(None),
+    )
+    .unwrap();
     let expected = trans[1] + trans[3] + trans[1] + trans[3];
     assert!(s[0].tp_min == expected && s[0].tp_max == expected);
 }
@@ -169,14 +287,11 @@ fn results_do_not_depend_on_threads_or_chunks() {
     // Over 10^7 scenarios: the run goes in chunks, the plan has thousands of tasks.
     let (p, c) = setup(6, &[0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 4, 5]);
     assert!(p.count().unwrap() > 10_000_000);
-    let serial = evaluate(&p, &c, &HIST, Some(1), &mut no_progress).unwrap();
+    let serial = evaluate(&p, &c, &HIST, Run::threads(Some(1))).unwrap();
+    assert_eq!(serial, evaluate(&p, &c, &HIST, Run::threads(None)).unwrap());
     assert_eq!(
         serial,
-        evaluate(&p, &c, &HIST, None, &mut no_progress).unwrap()
-    );
-    assert_eq!(
-        serial,
-        evaluate(&p, &c, &HIST, Some(3), &mut no_progress).unwrap()
+        evaluate(&p, &c, &HIST, Run::threads(Some(3))).unwrap()
     );
     assert_eq!(
         serial,
@@ -184,10 +299,24 @@ fn results_do_not_depend_on_threads_or_chunks() {
     );
     // Monte Carlo above one progress step (2^22 draws).
     let samples = (1 << 22) + 12_345;
-    let a = monte_carlo(&p, &c, samples, 3, &HIST, Some(1), &mut no_progress).unwrap();
+    let a = monte_carlo(
+        &p,
+        &c,
+        &HIST,
+        Draws { samples, seed: 3 },
+        Run::threads(Some(1)),
+    )
+    .unwrap();
     assert_eq!(
         a,
-        monte_carlo(&p, &c, samples, 3, &HIST, Some(2), &mut no_progress).unwrap()
+        monte_carlo(
+            &p,
+            &c,
+            &HIST,
+            Draws { samples, seed: 3 },
+            Run::threads(Some(2))
+        )
+        .unwrap()
     );
     assert_eq!(a[0].count, samples);
 }
@@ -201,10 +330,10 @@ fn progress_sees_every_chunk_and_can_stop_the_run() {
         seen.push((done, all));
         true
     };
-    evaluate(&p, &c, &HIST, None, &mut record).unwrap();
+    evaluate(&p, &c, &HIST, Run::with_progress(None, &mut record)).unwrap();
     assert!(seen.len() > 10 && seen.iter().all(|&(_, a)| a == total));
     assert!(seen.windows(2).all(|w| w[0].0 < w[1].0));
     assert_eq!(seen.last(), Some(&(total, total)));
-    let err = evaluate(&p, &c, &HIST, None, &mut |_, _| false).unwrap_err();
+    let err = evaluate(&p, &c, &HIST, Run::with_progress(None, &mut |_, _| false)).unwrap_err();
     assert_eq!(err.argument, "progress");
 }

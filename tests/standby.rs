@@ -1,8 +1,8 @@
 //! The Fermat–Weber core with a linear term, and the time-optimal standby point on its own.
 
-use sdfast::median::{fermat_weber_batch, Options, Status, Weights};
+use sdfast::median::{fermat_weber_batch, Options, Sets, Status, Weights};
 use sdfast::motion::Speeds;
-use sdfast::parallel::no_progress;
+use sdfast::parallel::Run;
 use sdfast::standby::{expected_time, time_standby_batch};
 
 #[test]
@@ -12,16 +12,17 @@ fn linear_term_moves_the_optimum_and_keeps_the_certificate() {
     let lin = [-0.3, 0.0];
     let (mut x, mut seg) = (vec![0.0; 2], vec![0.0; 4]);
     let sol = fermat_weber_batch(
-        &pts,
-        Weights::Equal,
+        Sets {
+            points: &pts,
+            weights: Weights::Equal,
+            m: 3,
+            d: 2,
+        },
         &lin,
-        3,
-        2,
         &Options::default(),
         &mut x,
         &mut seg,
-        Some(1),
-        &mut no_progress,
+        Run::threads(Some(1)),
     )
     .unwrap();
     assert!(sol[0].status.success());
@@ -34,16 +35,17 @@ fn linear_term_moves_the_optimum_and_keeps_the_certificate() {
     }
     assert!(g[0].hypot(g[1]) < 1e-9, "{g:?}");
     assert!(fermat_weber_batch(
-        &pts,
-        Weights::Equal,
+        Sets {
+            points: &pts,
+            weights: Weights::Equal,
+            m: 3,
+            d: 2
+        },
         &[1.0, 0.0],
-        3,
-        2,
         &Options::default(),
         &mut x,
         &mut seg,
-        Some(1),
-        &mut no_progress
+        Run::threads(Some(1))
     )
     .unwrap_err()
     .to_string()
@@ -56,15 +58,16 @@ fn time_standby_prefers_the_slot_ahead() {
     let pts = [0.0, 0.0, 1000.0, 0.0];
     let mut x = vec![0.0; 2];
     let sol = time_standby_batch(
-        &pts,
-        Weights::Equal,
-        2,
-        2,
+        Sets {
+            points: &pts,
+            weights: Weights::Equal,
+            m: 2,
+            d: 2,
+        },
         &speeds,
         &Options::default(),
         &mut x,
-        Some(1),
-        &mut no_progress,
+        Run::threads(Some(1)),
     )
     .unwrap();
     assert_eq!(sol[0].status, Status::Vertex);

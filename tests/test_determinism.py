@@ -38,9 +38,11 @@ out = [
     stats(sdfast.evaluate_scenarios(c, c0_matrix, h11, workers=workers)),
     stats(sdfast.evaluate_scenarios(c, c0, h11, sample=(1 << 22) + 1000, seed=5, workers=workers)),
 ]
-t = np.full((m, m), 1.0 / m)
-raw = sdfast._core.markov_monte_carlo(t, c, c0_matrix, 0, 6, 300_000, 2, (-1.0, 1.0, 40), workers)
-out.append(digest(raw["tp_sum"], raw["delta_sum"], raw["hist"]))
+slots = rng.uniform(-1000, 1000, (3, m, 2))
+chain = sdfast.MarkovSpec(np.full((m, m), 1.0 / m), steps=6, samples=300_000, seed=2)
+mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=h10, markov=chain)
+horizon = sdfast.markov_report(mission, workers=workers).formation_horizon
+out.append(digest(horizon.stay_mc, horizon.per_formation_mc, horizon.delta_avg, horizon.histogram))
 med = sdfast.geometric_median(rng.normal(size=(150_000, 8, 3)), rng.random((150_000, 8)), workers=workers)
 out.append(digest(med.x, med.fun, med.gap, med.nit))
 print(" ".join(out))

@@ -11,16 +11,25 @@ STATUS_SUCCESS: list[bool]
 
 class SdfastError(ValueError): ...
 
-
 _F64: TypeAlias = npt.NDArray[np.float64]
-_Hist: TypeAlias = tuple[float, float, int]
-_Progress: TypeAlias = Callable[[int, int], object] | None
+_Hist: TypeAlias = tuple[float, float, int]  # lo, hi, bins
+_Options: TypeAlias = tuple[float, int, bool]  # tol, max_iter, closed_form
+_Problem: TypeAlias = tuple[int, list[int], list[int]]  # M, commands, starts (0-based)
+_Model: TypeAlias = tuple[float, float, float, float, float, float]  # dt, delay, omega_max, v_min, v_max, accel_max
 
 def geometric_median_batch(
-    points: _F64, weights: _F64 | None, tol: float, max_iter: int, closed_form: bool, workers: int | None
+    points: _F64, weights: _F64 | None, options: _Options, workers: int | None
 ) -> dict[str, Any]: ...
-def geometric_median_single(
-    points: _F64, weights: _F64 | None, tol: float, max_iter: int, closed_form: bool
+def geometric_median_single(points: _F64, weights: _F64 | None, options: _Options) -> dict[str, Any]: ...
+def standby_time_batch(
+    points: _F64,
+    weights: _F64 | None,
+    speeds: tuple[float, float, float | None],
+    options: _Options,
+    workers: int | None,
+) -> dict[str, Any]: ...
+def standby_formation(
+    slots: _F64, q: _F64, speeds: tuple[float, float], x: _F64, descend: bool
 ) -> dict[str, Any]: ...
 def relative_speed(directions: _F64, leader_speed: float, max_speed: float) -> _F64: ...
 def move_time(displacements: _F64, leader_speed: float, max_speed: float, acceleration: float | None) -> _F64: ...
@@ -34,80 +43,32 @@ def optimal_return_speed(
     constants: tuple[float, float, float, float, float, float, float],
 ) -> _F64: ...
 def scenario_stats(
-    m: int,
-    commands: list[int],
-    starts: list[int],
-    trans: _F64,
-    standby: _F64,
+    problem: _Problem,
+    costs: tuple[_F64, _F64],
     hist: _Hist,
+    sample: int | None = None,
+    seed: int = 0,
     workers: int | None = None,
-    progress: _Progress = None,
-) -> dict[str, Any]: ...
-def scenario_monte_carlo(
-    m: int,
-    commands: list[int],
-    starts: list[int],
-    trans: _F64,
-    standby: _F64,
-    samples: int,
-    seed: int,
-    hist: _Hist,
-    workers: int | None = None,
-    progress: _Progress = None,
+    progress: Callable[[int, int], object] | None = None,
 ) -> dict[str, Any]: ...
 def markov_monte_carlo(
     transition: _F64,
-    trans: _F64,
-    standby: _F64,
-    start: int,
-    steps: int,
-    samples: int,
-    seed: int,
+    costs: tuple[_F64, _F64],
+    chain: tuple[int, int],
+    draws: tuple[int, int],
     hist: _Hist,
     workers: int | None = None,
 ) -> dict[str, Any]: ...
-def scenario_rows(m: int, commands: list[int], starts: list[int], trans: _F64, standby: _F64) -> dict[str, Any]: ...
-def scenario_mean_tp(m: int, commands: list[int], starts: list[int], trans: _F64) -> _F64: ...
+def scenario_rows(problem: _Problem, costs: tuple[_F64, _F64]) -> dict[str, Any]: ...
+def scenario_mean_tp(problem: _Problem, trans: _F64) -> _F64: ...
 def check_transition(transition: _F64) -> None: ...
 def min_separation(times: _F64, positions: _F64) -> dict[str, _F64]: ...
 def straight_separation(start: _F64, end: _F64, duration: _F64) -> dict[str, _F64]: ...
-def standby_time_batch(
-    points: _F64,
-    weights: _F64 | None,
-    leader_speed: float,
-    max_speed: float,
-    acceleration: float | None,
-    tol: float,
-    max_iter: int,
-    workers: int | None,
-) -> dict[str, Any]: ...
-def standby_formation(slots: _F64, q: _F64, leader_speed: float, max_speed: float, x0: _F64) -> dict[str, Any]: ...
-def formation_time(slots: _F64, q: _F64, leader_speed: float, max_speed: float, x: _F64) -> float: ...
-def integrate_batch(
-    starts: _F64,
-    u: _F64,
-    v_cmd: _F64,
-    history: _F64,
-    dt: float,
-    delay: float,
-    omega_max: float,
-    v_min: float,
-    v_max: float,
-    accel_max: float,
-) -> _F64: ...
+def integrate_batch(uav: _Model, starts: _F64, u: _F64, v_cmd: _F64, history: _F64) -> _F64: ...
 def simulate_switch_batch(
+    guidance: tuple[float, float, float, float, float],
+    uav: _Model,
     starts: _F64,
     targets: _F64,
-    dt: float,
-    delay: float,
-    omega_max: float,
-    v_min: float,
-    v_max: float,
-    accel_max: float,
-    leader_speed: float,
-    heading_gain: float,
-    speed_gain: float,
-    arrival_radius: float,
-    time_limit: float,
     record: bool,
 ) -> dict[str, Any]: ...

@@ -15,6 +15,20 @@ from .errors import SdfastError
 from .motion import move_time
 
 
+def uav_model(
+    dt: Any, delay: Any, omega_max: Any, v_min: Any, v_max: Any, accel_max: Any
+) -> tuple[float, float, float, float, float, float]:
+    """The UAV model's numbers for the core, which checks their values."""
+    return (
+        real(dt, "dt"),
+        real(delay, "delay"),
+        real(omega_max, "omega_max", allow_inf=True),
+        real(v_min, "v_min"),
+        real(v_max, "v_max", allow_inf=True),
+        real(accel_max, "accel_max", allow_inf=True),
+    )
+
+
 def integrate(
     state0: Any,
     u: Any,
@@ -89,16 +103,11 @@ def integrate(
     b = int(np.prod(batch))
     starts = np.concatenate([np.broadcast_to(s0, batch + (3,)), np.asarray(v0)[..., None]], axis=-1).reshape(b, 4)
     out = _core.integrate_batch(
+        uav_model(dt, delay, omega_max, v_min, v_max, accel_max),
         np.ascontiguousarray(starts),
         np.ascontiguousarray(np.broadcast_to(cmd, batch + (n,))).reshape(b, n),
         np.ascontiguousarray(vc).reshape(b, vc.shape[-1]),
         np.ascontiguousarray(hist).reshape(b, hist.shape[-1]),
-        real(dt, "dt"),
-        real(delay, "delay"),
-        real(omega_max, "omega_max", allow_inf=True),
-        real(v_min, "v_min"),
-        real(v_max, "v_max", allow_inf=True),
-        real(accel_max, "accel_max", allow_inf=True),
     )
     return out.reshape(batch + (n + 1, 3))
 
@@ -182,20 +191,12 @@ def simulate_switch(
     lo = vl if v_min is None else real(v_min, "v_min")
     keep = batch == () if record is None else bool(record)
     n = int(np.prod(batch))
+    guidance = (vl, real(heading_gain, "heading_gain"), real(speed_gain, "speed_gain"), radius, limit)
     r = _core.simulate_switch_batch(
+        guidance,
+        uav_model(dt, delay, omega_max, lo, vm, accel_max),
         np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(n, 2),
         np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),
-        real(dt, "dt"),
-        real(delay, "delay"),
-        real(omega_max, "omega_max", allow_inf=True),
-        lo,
-        vm,
-        real(accel_max, "accel_max", allow_inf=True),
-        vl,
-        real(heading_gain, "heading_gain"),
-        real(speed_gain, "speed_gain"),
-        radius,
-        limit,
         keep,
     )
     single = batch == ()

@@ -89,7 +89,7 @@ def geometric_median(
     if pts.ndim == 2 and (w is None or w.shape == (m,)):
         # One set: the common small call, kept free of broadcasting overhead.
         r = _core.geometric_median_single(
-            np.ascontiguousarray(pts), None if w is None else np.ascontiguousarray(w), tol, max_iter, closed_form
+            np.ascontiguousarray(pts), None if w is None else np.ascontiguousarray(w), (tol, max_iter, closed_form)
         )
         status = r["status"]
         return MedianResult(
@@ -129,7 +129,7 @@ def geometric_median(
         w2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
     else:
         w2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
-    r = _core.geometric_median_batch(pts3, w2, tol, max_iter, closed_form, n_workers)
+    r = _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers)
     return MedianResult(
         x=r["x"].reshape(batch + (d,)),
         segment=r["segment"].reshape(batch + (2, d)),

@@ -259,7 +259,7 @@ def evaluate_scenarios(
         if sample < 1:
             raise SdfastError(f"sample: expected a positive number of scenarios, got {sample}")
         seed = integer(seed, "seed")
-        raw = _core.scenario_monte_carlo(m, h, s, c, c0, sample, seed % 2**64, hist, n_workers, progress)
+        raw = _core.scenario_stats((m, h, s), (c, c0), hist, sample, seed % 2**64, n_workers, progress)
         out = stats_from_core(raw, edges, exact=False)
     else:
         n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
@@ -269,7 +269,7 @@ def evaluate_scenarios(
                 f"{n} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass "
                 f"sample=N for a Monte Carlo estimate (mean_tp gives the exact mean of t_p)"
             )
-        raw = _core.scenario_stats(m, h, s, c, c0, hist, n_workers, progress)
+        raw = _core.scenario_stats((m, h, s), (c, c0), hist, None, 0, n_workers, progress)
         out = stats_from_core(raw, edges, exact=True)
     return out.select(0) if single else out
 
@@ -292,7 +292,7 @@ def scenario_table(
     n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
     if n > integer(max_rows, "max_rows"):
         raise SdfastError(f"{n} scenarios exceed max_rows={max_rows}: use evaluate_scenarios for statistics")
-    rows = _core.scenario_rows(m, h, s, c, c0)
+    rows = _core.scenario_rows((m, h, s), (c, c0))
     k = c.shape[0]
     tp = rows["values"][:, :k]
     t0 = rows["values"][:, k:] if c0.ndim == 3 else c0 @ np.bincount(h, minlength=m)
@@ -317,7 +317,7 @@ def mean_tp(transition_costs: Any, commands: Sequence[int], starts: Sequence[int
     c = as_float_array(transition_costs, "transition_costs")
     c, _, single = check_costs(c, np.zeros(c.shape[:-1]) if c.ndim >= 2 else np.zeros(0))
     h, s = _problem(commands, starts, c.shape[1])
-    out = _core.scenario_mean_tp(c.shape[1], h, s, c)
+    out = _core.scenario_mean_tp((c.shape[1], h, s), c)
     return float(out[0]) if single else out
 
 

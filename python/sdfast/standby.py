@@ -109,9 +109,8 @@ def standby_point(
     n_sets = int(np.prod(batch))
     p3 = np.ascontiguousarray(p).reshape(n_sets, m, d)
     q2 = np.ascontiguousarray(q).reshape(n_sets, m)
-    r = _core.standby_time_batch(
-        p3, q2, vl, vm, a, positive_float(tol, "tol"), positive_int(max_iter, "max_iter"), workers_count(workers)
-    )
+    options = (positive_float(tol, "tol"), positive_int(max_iter, "max_iter"), True)
+    r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, workers_count(workers))
     f = batch_fields(r, batch)
     return StandbyResult(
         x=r["x"].reshape(batch + (d,)),
@@ -162,7 +161,7 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     # Start from the better per-UAV choice on this objective: the result is never worse.
     starts = {o: standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x for o in OBJECTIVES}
     first = min(starts, key=lambda o: formation_time(s, q, starts[o], leader_speed=vl, max_speed=vm))
-    r = _core.standby_formation(s, q, vl, vm, np.ascontiguousarray(starts[first]))
+    r = _core.standby_formation(s, q, (vl, vm), np.ascontiguousarray(starts[first]), True)
     return FormationStandbyResult(x=r["x"], time=r["fun"], start=first)
 
 
@@ -187,4 +186,4 @@ def formation_time(slots: Any, weights: Any, x: Any, *, leader_speed: float, max
     pts = np.ascontiguousarray(as_float_array(x, "x"))
     if pts.shape != (s.shape[0], s.shape[2]):
         raise SdfastError(f"x: expected one point (D,) per UAV of slots (N, M, D): {(s.shape[0], s.shape[2])}, got {pts.shape}")
-    return float(_core.formation_time(s, q, vl, vm, pts))
+    return float(_core.standby_formation(s, q, (vl, vm), pts, False)["fun"])

@@ -4,7 +4,7 @@
 //! closed forms, and batches of many sets in parallel.
 
 use crate::error::{Error, Result};
-use crate::parallel::{self, interrupted, Progress};
+use crate::parallel::Run;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
 use rayon::prelude::*;
@@ -148,6 +148,15 @@ impl<'a> Weights<'a> {
     pub fn values(&self, i: usize, m: usize) -> Vec<f64> {
         self.of(i, m).map_or_else(|| vec![1.0; m], <[f64]>::to_vec)
     }
+}
+
+/// A batch of point sets: `points` row-major `(n_sets, m, d)`, and their weights.
+#[derive(Clone, Copy, Debug)]
+pub struct Sets<'a> {
+    pub points: &'a [f64],
+    pub weights: Weights<'a>,
+    pub m: usize,
+    pub d: usize,
 }
 
 type Vector<D> = OVector<f64, D>;
@@ -948,55 +957,39 @@ where
     }
 }
 
-/// Weighted geometric median of `n_sets` sets of `m` points in `d` dimensions.
+/// Weighted geometric median of each set of a batch.
 ///
-/// `points` is row-major `(n_sets, m, d)`; `x` receives `(n_sets, d)` and `segment`
-/// `(n_sets, 2, d)` (both ends equal to `x` when the minimizer is unique). `workers`: threads
-/// (see [`parallel::install`]); the sets run in chunks of [`CHUNK_SETS`] with `progress`
-/// called after each. On bad input the error of the first bad set is returned.
-#[allow(clippy::too_many_arguments)]
+/// `x` receives `(n_sets, d)` and `segment` `(n_sets, 2, d)` (both ends equal to `x` when the
+/// minimizer is unique). The sets run in chunks of [`CHUNK_SETS`] on `run`'s threads, with its
+/// progress after each chunk. On bad input the error of the first bad set is returned.
 pub fn geometric_median_batch(
-    points: &[f64],
-    weights: Weights,
-    m: usize,
-    d: usize,
+    sets: Sets,
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-    workers: Option<usize>,
-    progress: Progress,
+    run: Run,
 ) -> Result<Vec<Solution>> {
-    fermat_weber_batch(
-        points,
-        weights,
-        &[],
-        m,
-        d,
-        opts,
-        x,
-        segment,
-        workers,
-        progress,
-    )
+    fermat_weber_batch(sets, &[], opts, x, segment, run)
 }
 
 /// The geometric median with a linear term, `min_x sum_j w_j |P_j - x| + W linear . x`
 /// (`W = sum_j w_j`, `|linear| < 1`, one `linear` of length `d` for every set, or empty for
-/// none): the scaled form of the time-optimal standby point (SPEC 5). Collinear and closed
-/// forms do not apply with a linear term, and the minimizer may leave the hull of the points.
-#[allow(clippy::too_many_arguments)]
+/// none): the scaled form of the time-optimal standby point. Collinear and closed forms do not
+/// apply with a linear term, and the minimizer may leave the hull of the points.
 pub fn fermat_weber_batch(
-    points: &[f64],
-    weights: Weights,
+    sets: Sets,
     linear: &[f64],
-    m: usize,
-    d: usize,
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-    workers: Option<usize>,
-    progress: Progress,
+    mut run: Run,
 ) -> Result<Vec<Solution>> {
+    let Sets {
+        points,
+        weights,
+        m,
+        d,
+    } = sets;
     check_options(opts)?;
     if m == 0 {
         return Err(no_points());
@@ -1032,7 +1025,7 @@ pub fn fermat_weber_batch(
             format!("its length must be below 1 (got {ln}): the objective would be unbounded"),
         ));
     }
-    let parallel = parallel::is_parallel(workers);
+    let parallel = run.is_parallel();
     let mut sols = Vec::with_capacity(n_sets);
     let mut first = 0;
     for (xs, ss) in x
@@ -1056,13 +1049,11 @@ pub fn fermat_weber_batch(
                 parallel,
             ),
         };
-        for r in parallel::install(workers, chunk)? {
+        for r in run.install(chunk)? {
             sols.push(r?);
         }
         first += xs.len() / d;
-        if !progress(first as u64, n_sets as u64) {
-            return Err(interrupted());
-        }
+        run.report(first as u64, n_sets as u64)?;
     }
     Ok(sols)
 }
@@ -1080,17 +1071,12 @@ pub fn geometric_median(
     let m = points.len() / d;
     let mut x = vec![0.0; d];
     let mut segment = vec![0.0; 2 * d];
-    let w = weights.map_or(Weights::Equal, Weights::Shared);
-    let sol = geometric_median_batch(
+    let sets = Sets {
         points,
-        w,
+        weights: weights.map_or(Weights::Equal, Weights::Shared),
         m,
         d,
-        opts,
-        &mut x,
-        &mut segment,
-        Some(1),
-        &mut parallel::no_progress,
-    )?;
+    };
+    let sol = geometric_median_batch(sets, opts, &mut x, &mut segment, Run::threads(Some(1)))?;
     Ok((x, segment, sol[0]))
 }

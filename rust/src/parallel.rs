@@ -10,25 +10,20 @@ use std::sync::{Arc, Mutex, OnceLock};
 /// which then fails with [`interrupted`].
 pub type Progress<'a> = &'a mut dyn FnMut(u64, u64) -> bool;
 
-/// A progress callback that never stops the work.
-pub fn no_progress(_done: u64, _total: u64) -> bool {
-    true
-}
-
 /// The error of work stopped by its progress callback.
 pub fn interrupted() -> Error {
     Error::new("progress", "the work was stopped between chunks")
 }
 
 /// Whether `workers` asks for more than the calling thread (None: every core).
-pub fn is_parallel(workers: Option<usize>) -> bool {
+fn is_parallel(workers: Option<usize>) -> bool {
     workers != Some(1)
 }
 
 /// Run `f` with `workers` threads: None = rayon's global pool, Some(1) = the calling thread
 /// (callers then run their loops serially), Some(n) = a pool of n threads, built on first use
 /// and kept for later calls.
-pub fn install<T: Send>(workers: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
+fn install<T: Send>(workers: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T> {
     match workers {
         None | Some(1) => Ok(f()),
         Some(0) => Err(Error::new("workers", "must be a positive thread count")),
@@ -52,4 +47,53 @@ fn pool(n: usize) -> Result<Arc<ThreadPool>> {
         .map_err(|e| Error::new("workers", format!("cannot start {n} threads: {e}")))?;
     pools.insert(n, p.clone());
     Ok(p)
+}
+
+/// How to run long work: the threads (see [`install`]) and an optional progress callback,
+/// called after each chunk.
+pub struct Run<'a> {
+    pub workers: Option<usize>,
+    pub progress: Option<Progress<'a>>,
+}
+
+impl<'a> Run<'a> {
+    /// `workers` threads, no progress callback.
+    pub fn threads(workers: Option<usize>) -> Self {
+        Run {
+            workers,
+            progress: None,
+        }
+    }
+
+    /// `workers` threads, with `progress` after each chunk.
+    pub fn with_progress(workers: Option<usize>, progress: Progress<'a>) -> Self {
+        Run {
+            workers,
+            progress: Some(progress),
+        }
+    }
+
+    /// Whether the work spreads over more than the calling thread.
+    pub fn is_parallel(&self) -> bool {
+        is_parallel(self.workers)
+    }
+
+    /// [`install`] with these workers.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T> {
+        install(self.workers, f)
+    }
+
+    /// Report `(done, total)`; an error when the callback stops the work.
+    pub fn report(&mut self, done: u64, total: u64) -> Result<()> {
+        match &mut self.progress {
+            Some(p) => {
+                if p(done, total) {
+                    Ok(())
+                } else {
+                    Err(interrupted())
+                }
+            }
+            None => Ok(()),
+        }
+    }
 }

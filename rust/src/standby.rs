@@ -12,9 +12,9 @@
 //!   time-optimal points.
 
 use crate::error::Result;
-use crate::median::{fermat_weber_batch, Options, Solution, Weights};
+use crate::median::{fermat_weber_batch, Options, Sets, Solution};
 use crate::motion::Speeds;
-use crate::parallel::{self, Progress};
+use crate::parallel::Run;
 use rayon::prelude::*;
 
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
@@ -39,20 +39,21 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
 /// Time-optimal standby points of `n_sets` sets: the points `x`, and per set the solver's
 /// solution, its `fun` replaced by the expected time and its `gap` converted to seconds (both
 /// per unit weight). With an acceleration in `speeds` each constant-speed optimum is refined by
-/// [`accel_standby`] (no certificate: `gap` NaN, `vertex` -1). `workers` and `progress` as in
+/// [`accel_standby`] (no certificate: `gap` NaN, `vertex` -1). `run` as in
 /// [`crate::median::geometric_median_batch`].
-#[allow(clippy::too_many_arguments)]
 pub fn time_standby_batch(
-    points: &[f64],
-    weights: Weights,
-    m: usize,
-    d: usize,
+    sets: Sets,
     speeds: &Speeds,
     opts: &Options,
     x: &mut [f64],
-    workers: Option<usize>,
-    progress: Progress,
+    run: Run,
 ) -> Result<Vec<Solution>> {
+    let Sets {
+        points,
+        weights,
+        m,
+        d,
+    } = sets;
     let (vl, vm) = (speeds.leader(), speeds.max());
     let constant = Speeds::new(vl, vm, None)?;
     let k = vm * vm - vl * vl;
@@ -65,9 +66,12 @@ pub fn time_standby_batch(
     let mut linear = vec![0.0; d];
     linear[0] = -vl / vm;
     let mut seg = vec![0.0; x.len() * 2];
-    let mut sols = fermat_weber_batch(
-        &q_pts, weights, &linear, m, d, opts, x, &mut seg, workers, progress,
-    )?;
+    let scaled = Sets {
+        points: &q_pts,
+        ..sets
+    };
+    let workers = run.workers;
+    let mut sols = fermat_weber_batch(scaled, &linear, opts, x, &mut seg, run)?;
     x.iter_mut()
         .enumerate()
         .for_each(|(i, v)| *v /= scale[i % d]);
@@ -93,8 +97,10 @@ pub fn time_standby_batch(
             sol.gap = f64::NAN;
             sol.vertex = -1;
         };
-        parallel::install(workers, || {
-            if parallel::is_parallel(workers) {
+        let run = Run::threads(workers);
+        let parallel = run.is_parallel();
+        run.install(|| {
+            if parallel {
                 x.par_chunks_mut(d)
                     .zip(sols.par_iter_mut())
                     .enumerate()

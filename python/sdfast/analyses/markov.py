@@ -156,17 +156,9 @@ def markov_report(mission: Mission, *, workers: int | None = None) -> MarkovResu
             "single": np.einsum("a,ab,kab->k", visits, t, a2_single),
             "per_formation": np.einsum("a,ab,kab->k", visits, t, a2),
         }
-        raw = _core.markov_monte_carlo(
-            t,
-            np.ascontiguousarray(trans),
-            np.ascontiguousarray(a2),
-            spec.start - 1,
-            spec.steps,
-            spec.samples,
-            spec.seed % 2**64,
-            _HIST,
-            workers_count(workers),
-        )
+        costs = (np.ascontiguousarray(trans), np.ascontiguousarray(a2))
+        draws = (spec.samples, spec.seed % 2**64)
+        raw = _core.markov_monte_carlo(t, costs, (spec.start - 1, spec.steps), draws, _HIST, workers_count(workers))
         stats = stats_from_core(raw, np.linspace(_HIST[0], _HIST[1], _HIST[2] + 1), exact=False)
         entries = [
             _horizon(spec.steps, spec.start, {key: float(v[k]) for key, v in exact.items()}, stats.select(k))

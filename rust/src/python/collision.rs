@@ -20,7 +20,7 @@ fn separations(py: Python<'_>, found: Vec<(f64, f64)>) -> PyResult<Bound<'_, PyD
 /// positions (T, N, D).
 #[pyfunction]
 #[pyo3(signature = (times, positions))]
-fn min_separation<'py>(
+pub(super) fn min_separation<'py>(
     py: Python<'py>,
     times: PyReadonlyArray1<'py, f64>,
     positions: PyReadonlyArray3<'py, f64>,
@@ -34,7 +34,7 @@ fn min_separation<'py>(
 /// The same for straight-line flights from (N, D) to (N, D) in durations (N,), all from time 0.
 #[pyfunction]
 #[pyo3(signature = (start, end, duration))]
-fn straight_separation<'py>(
+pub(super) fn straight_separation<'py>(
     py: Python<'py>,
     start: PyReadonlyArray2<'py, f64>,
     end: PyReadonlyArray2<'py, f64>,
@@ -44,10 +44,4 @@ fn straight_separation<'py>(
     let (a, b, t) = (start.as_slice()?, end.as_slice()?, duration.as_slice()?);
     let found = py.detach(|| collision::straight_separation(a, b, t, d));
     separations(py, found)
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(min_separation, m)?)?;
-    m.add_function(wrap_pyfunction!(straight_separation, m)?)?;
-    Ok(())
 }

@@ -16,7 +16,7 @@ fn aircraft(a: AircraftArgs) -> PyResult<Aircraft> {
 /// Power required (W) at each Earth speed (N,) -> (N,).
 #[pyfunction]
 #[pyo3(signature = (speed, constants))]
-fn power_required<'py>(
+pub(super) fn power_required<'py>(
     py: Python<'py>,
     speed: PyReadonlyArray1<'py, f64>,
     constants: AircraftArgs,
@@ -30,14 +30,14 @@ fn power_required<'py>(
 /// The speed of least power (thesis eq. 5.7).
 #[pyfunction]
 #[pyo3(signature = (constants,))]
-fn min_power_speed(constants: AircraftArgs) -> PyResult<f64> {
+pub(super) fn min_power_speed(constants: AircraftArgs) -> PyResult<f64> {
     Ok(aircraft(constants)?.min_power_speed())
 }
 
 /// Energy-optimal Earth speed of each return flight: displacements (N, D) -> (N,).
 #[pyfunction]
 #[pyo3(signature = (displacements, leader_speed, max_speed, idle_time, constants))]
-fn optimal_return_speed<'py>(
+pub(super) fn optimal_return_speed<'py>(
     py: Python<'py>,
     displacements: PyReadonlyArray2<'py, f64>,
     leader_speed: f64,
@@ -50,11 +50,4 @@ fn optimal_return_speed<'py>(
     let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
     let out = py.detach(|| energy::optimal_return_speeds(&ac, &speeds, x, d, idle_time));
     Ok(out.map_err(to_py)?.into_pyarray(py))
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(power_required, m)?)?;
-    m.add_function(wrap_pyfunction!(min_power_speed, m)?)?;
-    m.add_function(wrap_pyfunction!(optimal_return_speed, m)?)?;
-    Ok(())
 }

@@ -8,32 +8,32 @@ use numpy::{IntoPyArray, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Open-loop flights: starts (B, 4) as (x, y, psi, v), turn-rate commands u (B, n), speed
-/// commands (B, n) or (B, 1), history (B, h). Returns states (B, n + 1, 3) as (x, y, psi).
-#[pyfunction]
-#[pyo3(signature = (starts, u, v_cmd, history, dt, delay, omega_max, v_min, v_max, accel_max))]
-#[allow(clippy::too_many_arguments)]
-fn integrate_batch<'py>(
-    py: Python<'py>,
-    starts: PyReadonlyArray2<'py, f64>,
-    u: PyReadonlyArray2<'py, f64>,
-    v_cmd: PyReadonlyArray2<'py, f64>,
-    history: PyReadonlyArray2<'py, f64>,
-    dt: f64,
-    delay: f64,
-    omega_max: f64,
-    v_min: f64,
-    v_max: f64,
-    accel_max: f64,
-) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    let model = Model {
+/// The UAV model from Python: (dt, delay, omega_max, v_min, v_max, accel_max).
+type ModelArgs = (f64, f64, f64, f64, f64, f64);
+
+fn model((dt, delay, omega_max, v_min, v_max, accel_max): ModelArgs) -> Model {
+    Model {
         dt,
         delay,
         omega_max,
         v_min,
         v_max,
         accel_max,
-    };
+    }
+}
+
+/// Open-loop flights of the UAV model `uav`: starts (B, 4) as (x, y, psi, v), turn-rate commands u (B, n), speed
+/// commands (B, n) or (B, 1), history (B, h). Returns states (B, n + 1, 3) as (x, y, psi).
+#[pyfunction]
+#[pyo3(signature = (uav, starts, u, v_cmd, history))]
+pub(super) fn integrate_batch<'py>(
+    py: Python<'py>,
+    uav: ModelArgs,
+    starts: PyReadonlyArray2<'py, f64>,
+    u: PyReadonlyArray2<'py, f64>,
+    v_cmd: PyReadonlyArray2<'py, f64>,
+    history: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let (b, n) = (starts.shape()[0], u.shape()[1]);
     let s0: Vec<State> = starts
         .as_slice()?
@@ -42,45 +42,28 @@ fn integrate_batch<'py>(
         .collect();
     let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
     let mut out = vec![0.0; 3 * b * (n + 1)];
-    py.detach(|| kinematics::fly_batch(&model, &s0, u, v, h, &mut out))
+    py.detach(|| kinematics::fly_batch(&model(uav), &s0, u, v, h, &mut out))
         .map_err(to_py)?;
     // The buffer moves into numpy: no copy.
-    Ok(Array3::from_shape_vec((b, n + 1, 3), out)
-        .map_err(shape)?
-        .into_pyarray(py))
+    let states = Array3::from_shape_vec((b, n + 1, 3), out).map_err(shape)?;
+    Ok(states.into_pyarray(py))
 }
 
 /// Simulated switches between leader-frame slots: starts and targets (B, 2). Returns a dict:
 /// arrived (B,), arrival_time (B,; inf when the time limit came first) and, with `record`,
-/// samples: one (steps + 1, 6) array per switch of (t, x, y, psi, v, omega), Earth frame.
+/// samples: one (steps + 1, 6) array per switch of (t, x, y, psi, v, omega), Earth frame;
+/// `guidance` is (leader_speed, heading_gain, speed_gain, arrival_radius, time_limit).
 #[pyfunction]
-#[pyo3(signature = (starts, targets, dt, delay, omega_max, v_min, v_max, accel_max, leader_speed, heading_gain, speed_gain, arrival_radius, time_limit, record))]
-#[allow(clippy::too_many_arguments)]
-fn simulate_switch_batch<'py>(
+#[pyo3(signature = (guidance, uav, starts, targets, record))]
+pub(super) fn simulate_switch_batch<'py>(
     py: Python<'py>,
+    guidance: (f64, f64, f64, f64, f64),
+    uav: ModelArgs,
     starts: PyReadonlyArray2<'py, f64>,
     targets: PyReadonlyArray2<'py, f64>,
-    dt: f64,
-    delay: f64,
-    omega_max: f64,
-    v_min: f64,
-    v_max: f64,
-    accel_max: f64,
-    leader_speed: f64,
-    heading_gain: f64,
-    speed_gain: f64,
-    arrival_radius: f64,
-    time_limit: f64,
     record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let model = Model {
-        dt,
-        delay,
-        omega_max,
-        v_min,
-        v_max,
-        accel_max,
-    };
+    let (leader_speed, heading_gain, speed_gain, arrival_radius, time_limit) = guidance;
     let guidance = Guidance {
         leader_speed,
         heading_gain,
@@ -89,8 +72,8 @@ fn simulate_switch_batch<'py>(
         time_limit,
     };
     let (a, b) = (starts.as_slice()?, targets.as_slice()?);
-    let runs = detached(py, None, |_| {
-        kinematics::simulate_switches(&model, &guidance, a, b, record)
+    let runs = detached(py, None, None, |_| {
+        kinematics::simulate_switches(&model(uav), &guidance, a, b, record)
     })?;
     let out = PyDict::new(py);
     let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
@@ -107,18 +90,9 @@ fn simulate_switch_batch<'py>(
             .iter()
             .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
             .collect();
-        samples.push(
-            Array2::from_shape_vec((r.samples.len(), 6), flat)
-                .map_err(shape)?
-                .into_pyarray(py),
-        );
+        let series = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(shape)?;
+        samples.push(series.into_pyarray(py));
     }
     out.set_item("samples", samples)?;
     Ok(out)
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(integrate_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_switch_batch, m)?)?;
-    Ok(())
 }

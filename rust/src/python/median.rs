@@ -1,7 +1,7 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, to_py};
-use crate::median::{self, Options, Solution, Status, Weights};
+use crate::median::{self, Options, Sets, Solution, Weights};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
     IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
@@ -9,8 +9,19 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// The solver's options from Python: (tol, max_iter, closed_form).
+pub(super) type OptionArgs = (f64, u32, bool);
+
+pub(super) fn solver_options((tol, max_iter, closed_form): OptionArgs) -> Options {
+    Options {
+        tol,
+        max_iter,
+        closed_form,
+    }
+}
+
 /// One field of every solution, as a numpy array.
-pub(super) fn column<'py, T: numpy::Element>(
+fn column<'py, T: numpy::Element>(
     py: Python<'py>,
     sols: &[Solution],
     f: impl Fn(&Solution) -> T,
@@ -18,65 +29,63 @@ pub(super) fn column<'py, T: numpy::Element>(
     sols.iter().map(f).collect::<Vec<_>>().into_pyarray(py)
 }
 
-/// The solutions' fields `fun, gap, nit, vertex, unique, status`, one array each, into `out`.
-pub(super) fn solution_columns(out: &Bound<'_, PyDict>, sols: &[Solution]) -> PyResult<()> {
-    let py = out.py();
+/// A batch result as a dict: `x` (B, D) and the solutions' `fun, gap, nit, vertex, unique,
+/// status` (B,).
+pub(super) fn batch_dict<'py>(
+    py: Python<'py>,
+    x: Vec<f64>,
+    d: usize,
+    sols: &[Solution],
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let x = Array2::from_shape_vec((sols.len(), d), x).map_err(shape)?;
+    out.set_item("x", x.into_pyarray(py))?;
     out.set_item("fun", column(py, sols, |s| s.fun))?;
     out.set_item("gap", column(py, sols, |s| s.gap))?;
     out.set_item("nit", column(py, sols, |s| s.nit as i64))?;
     out.set_item("vertex", column(py, sols, |s| s.vertex))?;
     out.set_item("unique", column(py, sols, |s| s.unique))?;
     out.set_item("status", column(py, sols, |s| s.status as u8))?;
-    Ok(())
+    Ok(out)
 }
 
-/// Weights of a batch of `n_sets`: None (equal), (1, M) shared by every set, or (B, M).
-pub(super) fn batch_weights<'a>(
-    weights: Option<&'a [f64]>,
-    rows: usize,
-    n_sets: usize,
-) -> Weights<'a> {
-    Weights::from_rows(weights, rows == 1 && n_sets != 1)
+/// Point sets (B, M, D) with weights None (equal), (1, M) (shared by every set) or (B, M).
+pub(super) fn sets<'a>(
+    points: &'a PyReadonlyArray3<'_, f64>,
+    weights: &'a Option<PyReadonlyArray2<'_, f64>>,
+) -> PyResult<Sets<'a>> {
+    let (n_sets, m, d) = (points.shape()[0], points.shape()[1], points.shape()[2]);
+    let shared = weights.as_ref().is_some_and(|w| w.shape()[0] == 1) && n_sets != 1;
+    let rows = weights.as_ref().map(|w| w.as_slice()).transpose()?;
+    Ok(Sets {
+        points: points.as_slice()?,
+        weights: Weights::from_rows(rows, shared),
+        m,
+        d,
+    })
 }
 
 /// Geometric median of a batch: points (B, M, D), weights None, (1, M) or (B, M). Returns a
 /// dict: x (B, D), segment (B, 2, D), and fun, gap, nit, vertex, unique, status (B,).
 #[pyfunction]
-#[pyo3(signature = (points, weights, tol, max_iter, closed_form, workers))]
-fn geometric_median_batch<'py>(
+#[pyo3(signature = (points, weights, options, workers))]
+pub(super) fn geometric_median_batch<'py>(
     py: Python<'py>,
     points: PyReadonlyArray3<'py, f64>,
     weights: Option<PyReadonlyArray2<'py, f64>>,
-    tol: f64,
-    max_iter: u32,
-    closed_form: bool,
+    options: OptionArgs,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (n_sets, m, d) = (points.shape()[0], points.shape()[1], points.shape()[2]);
-    let pts = points.as_slice()?;
-    let rows = weights.as_ref().map_or(0, |w| w.shape()[0]);
-    let wbuf = weights.as_ref().map(|w| w.as_slice()).transpose()?;
-    let w = batch_weights(wbuf, rows, n_sets);
-    let opts = Options {
-        tol,
-        max_iter,
-        closed_form,
-    };
-    let mut x = vec![0.0; n_sets * d];
-    let mut segment = vec![0.0; n_sets * 2 * d];
-    let sols = detached(py, None, |progress| {
-        median::geometric_median_batch(pts, w, m, d, &opts, &mut x, &mut segment, workers, progress)
+    let batch = sets(&points, &weights)?;
+    let (n_sets, d) = (points.shape()[0], batch.d);
+    let opts = solver_options(options);
+    let (mut x, mut segment) = (vec![0.0; n_sets * d], vec![0.0; n_sets * 2 * d]);
+    let sols = detached(py, workers, None, |run| {
+        median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)
     })?;
-    let out = PyDict::new(py);
-    out.set_item(
-        "x",
-        Array2::from_shape_vec((n_sets, d), x)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
+    let out = batch_dict(py, x, d, &sols)?;
     let seg = Array3::from_shape_vec((n_sets, 2, d), segment).map_err(shape)?;
     out.set_item("segment", seg.into_pyarray(py))?;
-    solution_columns(&out, &sols)?;
     Ok(out)
 }
 
@@ -84,23 +93,16 @@ fn geometric_median_batch<'py>(
 /// segment (2, D) and the scalars fun, gap, nit, vertex, unique, status. Small sets are fast
 /// enough that the GIL stays held.
 #[pyfunction]
-#[pyo3(signature = (points, weights, tol, max_iter, closed_form))]
-fn geometric_median_single<'py>(
+#[pyo3(signature = (points, weights, options))]
+pub(super) fn geometric_median_single<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     weights: Option<PyReadonlyArray1<'py, f64>>,
-    tol: f64,
-    max_iter: u32,
-    closed_form: bool,
+    options: OptionArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = points.shape()[1];
-    let pts = points.as_slice()?;
+    let (d, pts) = (points.shape()[1], points.as_slice()?);
     let w = weights.as_ref().map(|w| w.as_slice()).transpose()?;
-    let opts = Options {
-        tol,
-        max_iter,
-        closed_form,
-    };
+    let opts = solver_options(options);
     let run = || median::geometric_median(pts, w, d, &opts);
     let (x, segment, s) = if pts.len() > 4096 {
         py.detach(run)
@@ -108,33 +110,25 @@ fn geometric_median_single<'py>(
         run()
     }
     .map_err(to_py)?;
+    let segment = Array2::from_shape_vec((2, d), segment).map_err(shape)?;
+    let items: [(&str, Bound<'py, PyAny>); 8] = [
+        ("x", x.into_pyarray(py).into_any()),
+        ("segment", segment.into_pyarray(py).into_any()),
+        ("fun", s.fun.into_pyobject(py)?.into_any()),
+        ("gap", s.gap.into_pyobject(py)?.into_any()),
+        ("nit", s.nit.into_pyobject(py)?.into_any()),
+        ("vertex", s.vertex.into_pyobject(py)?.into_any()),
+        ("unique", s.unique.into_pyobject(py)?.to_owned().into_any()),
+        ("status", (s.status as u8).into_pyobject(py)?.into_any()),
+    ];
     let out = PyDict::new(py);
-    out.set_item("x", x.into_pyarray(py))?;
-    out.set_item(
-        "segment",
-        Array2::from_shape_vec((2, d), segment)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    out.set_item("fun", s.fun)?;
-    out.set_item("gap", s.gap)?;
-    out.set_item("nit", s.nit)?;
-    out.set_item("vertex", s.vertex)?;
-    out.set_item("unique", s.unique)?;
-    out.set_item("status", s.status as u8)?;
+    for (key, value) in items {
+        out.set_item(key, value)?;
+    }
     Ok(out)
 }
 
+/// A shape mismatch between the core's output and the array it fills (a bug, not bad input).
 pub(super) fn shape(e: impl std::fmt::Display) -> PyErr {
     to_py(crate::error::Error::new("result", e.to_string()))
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(geometric_median_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(geometric_median_single, m)?)?;
-    let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
-    let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
-    m.add("STATUS_MESSAGES", messages)?;
-    m.add("STATUS_SUCCESS", success)?;
-    Ok(())
 }

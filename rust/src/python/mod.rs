@@ -1,6 +1,6 @@
 //! The Python bindings (`sdfast._core`): the only files that know pyo3. Each topic's file
 //! converts arrays and options and calls one core function with the GIL released; this file
-//! registers them and maps core errors to Python exceptions in one place.
+//! registers them all and maps core errors to Python exceptions in one place.
 
 mod collision;
 mod energy;
@@ -11,7 +11,7 @@ mod scenario;
 mod standby;
 
 use crate::error::Error;
-use crate::parallel::Progress;
+use crate::parallel::Run;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -28,13 +28,14 @@ pub(crate) fn to_py(e: Error) -> PyErr {
     SdfastError::new_err(e.to_string())
 }
 
-/// Run `work` with the GIL released. Between its chunks, `work`'s progress callback takes the
-/// GIL back to check for Ctrl-C and to call the Python `progress(done, total)`, if any; an
-/// exception there stops the work and is raised.
+/// Run `work` with the GIL released on `workers` threads. After each of its chunks, the
+/// `Run`'s progress callback takes the GIL back to check for Ctrl-C and to call the Python
+/// `progress(done, total)`, if any; an exception there stops the work and is raised.
 pub(crate) fn detached<T: Send>(
     py: Python<'_>,
+    workers: Option<usize>,
     progress: Option<&Bound<'_, PyAny>>,
-    work: impl FnOnce(Progress) -> crate::error::Result<T> + Send,
+    work: impl FnOnce(Run) -> crate::error::Result<T> + Send,
 ) -> PyResult<T> {
     let callback: Option<Py<PyAny>> = progress.map(|p| p.clone().unbind());
     let mut failure: Option<PyErr> = None;
@@ -48,7 +49,7 @@ pub(crate) fn detached<T: Send>(
                 res.map_err(|e| failure = Some(e)).is_ok()
             })
         };
-        work(&mut between)
+        work(Run::with_progress(workers, &mut between))
     });
     match failure {
         Some(e) => Err(e),
@@ -57,15 +58,34 @@ pub(crate) fn detached<T: Send>(
 }
 
 #[pymodule]
-fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("SdfastError", m.py().get_type::<SdfastError>())?;
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    collision::register(m)?;
-    energy::register(m)?;
-    kinematics::register(m)?;
-    median::register(m)?;
-    motion::register(m)?;
-    scenario::register(m)?;
-    standby::register(m)?;
-    Ok(())
+mod _core {
+    #[pymodule_export]
+    use super::collision::{min_separation, straight_separation};
+    #[pymodule_export]
+    use super::energy::{min_power_speed, optimal_return_speed, power_required};
+    #[pymodule_export]
+    use super::kinematics::{integrate_batch, simulate_switch_batch};
+    #[pymodule_export]
+    use super::median::{geometric_median_batch, geometric_median_single};
+    #[pymodule_export]
+    use super::motion::{move_time, relative_speed};
+    #[pymodule_export]
+    use super::scenario::{
+        check_transition, markov_monte_carlo, scenario_mean_tp, scenario_rows, scenario_stats,
+    };
+    #[pymodule_export]
+    use super::standby::{standby_formation, standby_time_batch};
+    #[pymodule_export]
+    use super::SdfastError;
+    use crate::median::Status;
+    use pyo3::prelude::*;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
+        let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
+        m.add("STATUS_MESSAGES", messages)?;
+        m.add("STATUS_SUCCESS", success)?;
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
 }

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 /// Leader-frame speed along each direction: directions (N, D) -> (N,).
 #[pyfunction]
 #[pyo3(signature = (directions, leader_speed, max_speed))]
-fn relative_speed<'py>(
+pub(super) fn relative_speed<'py>(
     py: Python<'py>,
     directions: PyReadonlyArray2<'py, f64>,
     leader_speed: f64,
@@ -22,7 +22,7 @@ fn relative_speed<'py>(
 /// Move time of each displacement: displacements (N, D) -> (N,); trapezoidal with an acceleration.
 #[pyfunction]
 #[pyo3(signature = (displacements, leader_speed, max_speed, acceleration))]
-fn move_time<'py>(
+pub(super) fn move_time<'py>(
     py: Python<'py>,
     displacements: PyReadonlyArray2<'py, f64>,
     leader_speed: f64,
@@ -32,10 +32,4 @@ fn move_time<'py>(
     let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(to_py)?;
     let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
     Ok(py.detach(|| speeds.switch_times(x, d)).into_pyarray(py))
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(relative_speed, m)?)?;
-    m.add_function(wrap_pyfunction!(move_time, m)?)?;
-    Ok(())
 }

@@ -3,7 +3,7 @@
 
 use super::median::shape;
 use super::{detached, to_py};
-use crate::scenario::{self, Costs, HistSpec, Problem, Stats};
+use crate::scenario::{self, Chain, Costs, Draws, HistSpec, Problem, Stats};
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadonlyArrayDyn,
@@ -12,14 +12,18 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The problem and K cost sets: trans (K, M, M); standby (K, M) or, paired, (K, M, M).
+/// The command model from Python: (M, commands, starts), 0-based formations.
+type ProblemArgs = (usize, Vec<usize>, Vec<usize>);
+
+/// K cost sets from Python: transition costs (K, M, M), and standby costs (K, M) or, paired,
+/// Approach 2's transition costs (K, M, M).
+type CostArgs<'py> = (PyReadonlyArray3<'py, f64>, PyReadonlyArrayDyn<'py, f64>);
+
 fn problem_and_costs(
-    m: usize,
-    commands: &[usize],
-    starts: &[usize],
-    trans: &PyReadonlyArray3<'_, f64>,
-    standby: &PyReadonlyArrayDyn<'_, f64>,
+    (m, commands, starts): &ProblemArgs,
+    (trans, standby): &CostArgs<'_>,
 ) -> PyResult<(Problem, Costs)> {
+    let m = *m;
     let problem = Problem::new(m, commands, starts).map_err(to_py)?;
     let k = trans.shape()[0];
     let (c, c0) = (trans.as_slice()?, standby.as_slice()?);
@@ -62,89 +66,58 @@ fn stats_dict<'py>(py: Python<'py>, stats: &[Stats]) -> PyResult<Bound<'py, PyDi
     Ok(d)
 }
 
-/// Exhaustive statistics over every scenario, K cost sets in one dict of (K,) arrays.
-/// `progress(done, total)` and Ctrl-C are checked between chunks.
+/// Statistics of K cost sets over every scenario, or over `sample` uniform ones (Monte Carlo
+/// from `seed`), in one dict of (K,) arrays. `progress(done, total)` and Ctrl-C are checked
+/// after each chunk.
 #[pyfunction]
-#[pyo3(signature = (m, commands, starts, trans, standby, hist, workers=None, progress=None))]
+#[pyo3(signature = (problem, costs, hist, sample=None, seed=0, workers=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
-fn scenario_stats<'py>(
+pub(super) fn scenario_stats<'py>(
     py: Python<'py>,
-    m: usize,
-    commands: Vec<usize>,
-    starts: Vec<usize>,
-    trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArrayDyn<'py, f64>,
+    problem: ProblemArgs,
+    costs: CostArgs<'py>,
     hist: (f64, f64, usize),
-    workers: Option<usize>,
-    progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (problem, costs) = problem_and_costs(m, &commands, &starts, &trans, &standby)?;
-    let h = HistSpec {
-        lo: hist.0,
-        hi: hist.1,
-        bins: hist.2,
-    };
-    let stats = detached(py, progress.as_ref(), |p| {
-        scenario::evaluate(&problem, &costs, &h, workers, p)
-    })?;
-    stats_dict(py, &stats)
-}
-
-/// Monte Carlo statistics from `samples` uniform scenarios, as `scenario_stats`.
-#[pyfunction]
-#[pyo3(signature = (m, commands, starts, trans, standby, samples, seed, hist, workers=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
-fn scenario_monte_carlo<'py>(
-    py: Python<'py>,
-    m: usize,
-    commands: Vec<usize>,
-    starts: Vec<usize>,
-    trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArrayDyn<'py, f64>,
-    samples: u64,
+    sample: Option<u64>,
     seed: u64,
-    hist: (f64, f64, usize),
     workers: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (problem, costs) = problem_and_costs(m, &commands, &starts, &trans, &standby)?;
-    let h = HistSpec {
-        lo: hist.0,
-        hi: hist.1,
-        bins: hist.2,
-    };
-    let stats = detached(py, progress.as_ref(), |p| {
-        scenario::monte_carlo(&problem, &costs, samples, seed, &h, workers, p)
+    let (problem, costs) = problem_and_costs(&problem, &costs)?;
+    let h = HistSpec::from(hist);
+    let stats = detached(py, workers, progress.as_ref(), |run| match sample {
+        None => scenario::evaluate(&problem, &costs, &h, run),
+        Some(samples) => scenario::monte_carlo(&problem, &costs, &h, Draws { samples, seed }, run),
     })?;
     stats_dict(py, &stats)
 }
 
-/// Monte Carlo statistics of Markov command chains (paired costs), as `scenario_stats`.
+/// Monte Carlo statistics of Markov command chains (paired costs), as `scenario_stats`;
+/// `chain` is (start, steps), `draws` (samples, seed).
 #[pyfunction]
-#[pyo3(signature = (transition, trans, standby, start, steps, samples, seed, hist, workers=None))]
-#[allow(clippy::too_many_arguments)]
-fn markov_monte_carlo<'py>(
+#[pyo3(signature = (transition, costs, chain, draws, hist, workers=None))]
+pub(super) fn markov_monte_carlo<'py>(
     py: Python<'py>,
     transition: PyReadonlyArray2<'py, f64>,
-    trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArray3<'py, f64>,
-    start: usize,
-    steps: usize,
-    samples: u64,
-    seed: u64,
+    costs: (PyReadonlyArray3<'py, f64>, PyReadonlyArray3<'py, f64>),
+    chain: (usize, usize),
+    draws: (u64, u64),
     hist: (f64, f64, usize),
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let (trans, standby) = costs;
     let (k, m) = (trans.shape()[0], trans.shape()[1]);
     let costs = Costs::paired(k, m, trans.as_slice()?, standby.as_slice()?).map_err(to_py)?;
-    let h = HistSpec {
-        lo: hist.0,
-        hi: hist.1,
-        bins: hist.2,
+    let chain = Chain {
+        transition: transition.as_slice()?,
+        start: chain.0,
+        steps: chain.1,
     };
-    let t = transition.as_slice()?;
-    let stats = detached(py, None, |p| {
-        scenario::markov_monte_carlo(&costs, t, start, steps, samples, seed, &h, workers, p)
+    let draws = Draws {
+        samples: draws.0,
+        seed: draws.1,
+    };
+    let stats = detached(py, workers, None, |run| {
+        scenario::markov_monte_carlo(&costs, &chain, &HistSpec::from(hist), draws, run)
     })?;
     stats_dict(py, &stats)
 }
@@ -152,16 +125,13 @@ fn markov_monte_carlo<'py>(
 /// Every scenario in order, as a dict: start (N,), sequence (N, L), values (N, width): t_p
 /// per cost set, then t_0 per set when paired (0-based formations).
 #[pyfunction]
-#[pyo3(signature = (m, commands, starts, trans, standby))]
-fn scenario_rows<'py>(
+#[pyo3(signature = (problem, costs))]
+pub(super) fn scenario_rows<'py>(
     py: Python<'py>,
-    m: usize,
-    commands: Vec<usize>,
-    starts: Vec<usize>,
-    trans: PyReadonlyArray3<'py, f64>,
-    standby: PyReadonlyArrayDyn<'py, f64>,
+    problem: ProblemArgs,
+    costs: CostArgs<'py>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (problem, costs) = problem_and_costs(m, &commands, &starts, &trans, &standby)?;
+    let (problem, costs) = problem_and_costs(&problem, &costs)?;
     let (l, width) = (problem.len(), costs.width());
     let (s, seqs, values) = py.detach(|| scenario::scenario_rows(&problem, &costs));
     let n = s.len();
@@ -184,14 +154,13 @@ fn scenario_rows<'py>(
 
 /// Exact mean of t_p over all scenarios, per cost set (K,).
 #[pyfunction]
-#[pyo3(signature = (m, commands, starts, trans))]
-fn scenario_mean_tp<'py>(
+#[pyo3(signature = (problem, trans))]
+pub(super) fn scenario_mean_tp<'py>(
     py: Python<'py>,
-    m: usize,
-    commands: Vec<usize>,
-    starts: Vec<usize>,
+    problem: ProblemArgs,
     trans: PyReadonlyArray3<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let (m, commands, starts) = problem;
     let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
     let k = trans.shape()[0];
     let costs = Costs::new(k, m, trans.as_slice()?, &vec![0.0; k * m]).map_err(to_py)?;
@@ -201,17 +170,7 @@ fn scenario_mean_tp<'py>(
 /// A validated row-stochastic matrix (M, M): raises naming the entry or row.
 #[pyfunction]
 #[pyo3(signature = (transition,))]
-fn check_transition(transition: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+pub(super) fn check_transition(transition: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
     let m = transition.shape()[0];
     scenario::check_transition(transition.as_slice()?, m).map_err(to_py)
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(scenario_stats, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_monte_carlo, m)?)?;
-    m.add_function(wrap_pyfunction!(markov_monte_carlo, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_rows, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario_mean_tp, m)?)?;
-    m.add_function(wrap_pyfunction!(check_transition, m)?)?;
-    Ok(())
 }

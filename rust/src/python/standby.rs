@@ -1,8 +1,7 @@
 //! Bindings of the time-optimal and formation-level standby points (crate::standby).
 
-use super::median::{batch_weights, shape, solution_columns};
+use super::median::{batch_dict, sets, shape, solver_options, OptionArgs};
 use super::{detached, to_py};
-use crate::median::Options;
 use crate::motion::Speeds;
 use crate::standby;
 use numpy::ndarray::Array2;
@@ -16,99 +15,50 @@ use pyo3::types::PyDict;
 /// Returns a dict: x (B, D), and fun (the expected time), gap (s; NaN with acceleration), nit,
 /// vertex (-1 with acceleration), unique, status (B,).
 #[pyfunction]
-#[pyo3(signature = (points, weights, leader_speed, max_speed, acceleration, tol, max_iter, workers))]
-#[allow(clippy::too_many_arguments)]
-fn standby_time_batch<'py>(
+#[pyo3(signature = (points, weights, speeds, options, workers))]
+pub(super) fn standby_time_batch<'py>(
     py: Python<'py>,
     points: PyReadonlyArray3<'py, f64>,
     weights: Option<PyReadonlyArray2<'py, f64>>,
-    leader_speed: f64,
-    max_speed: f64,
-    acceleration: Option<f64>,
-    tol: f64,
-    max_iter: u32,
+    speeds: (f64, f64, Option<f64>),
+    options: OptionArgs,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (n_sets, m, d) = (points.shape()[0], points.shape()[1], points.shape()[2]);
-    let pts = points.as_slice()?;
-    let rows = weights.as_ref().map_or(0, |w| w.shape()[0]);
-    let wbuf = weights.as_ref().map(|w| w.as_slice()).transpose()?;
-    let w = batch_weights(wbuf, rows, n_sets);
-    let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(to_py)?;
-    let opts = Options {
-        tol,
-        max_iter,
-        closed_form: true,
-    };
-    let mut x = vec![0.0; n_sets * d];
-    let sols = detached(py, None, |progress| {
-        standby::time_standby_batch(pts, w, m, d, &speeds, &opts, &mut x, workers, progress)
+    let batch = sets(&points, &weights)?;
+    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+    let opts = solver_options(options);
+    let mut x = vec![0.0; points.shape()[0] * batch.d];
+    let sols = detached(py, workers, None, |run| {
+        standby::time_standby_batch(batch, &speeds, &opts, &mut x, run)
     })?;
-    let out = PyDict::new(py);
-    out.set_item(
-        "x",
-        Array2::from_shape_vec((n_sets, d), x)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    solution_columns(&out, &sols)?;
-    Ok(out)
+    batch_dict(py, x, batch.d, &sols)
 }
 
-/// Formation-level standby points from the start x0 (N, D): slots (N, M, D), probabilities
-/// q (M,). Returns a dict: x (N, D) and fun, the expected formation switch time.
+/// The formation-level objective at the standby points x (N, D) of slots (N, M, D) with
+/// probabilities q (M,), or with `descend` minimized from there. Returns a dict: x (N, D)
+/// and fun, the expected formation switch time.
 #[pyfunction]
-#[pyo3(signature = (slots, q, leader_speed, max_speed, x0))]
-fn standby_formation<'py>(
+#[pyo3(signature = (slots, q, speeds, x, descend))]
+pub(super) fn standby_formation<'py>(
     py: Python<'py>,
     slots: PyReadonlyArray3<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
-    leader_speed: f64,
-    max_speed: f64,
-    x0: PyReadonlyArray2<'py, f64>,
+    speeds: (f64, f64),
+    x: PyReadonlyArray2<'py, f64>,
+    descend: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
+    let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
     let (n, m, d) = (slots.shape()[0], slots.shape()[1], slots.shape()[2]);
     let (s, qs) = (slots.as_slice()?, q.as_slice()?);
-    let mut x = x0.as_slice()?.to_vec();
-    let f = py.detach(|| standby::formation_standby(s, qs, n, m, d, &speeds, &mut x));
+    let mut x = x.as_slice()?.to_vec();
+    let f = if descend {
+        py.detach(|| standby::formation_standby(s, qs, n, m, d, &speeds, &mut x))
+    } else {
+        standby::formation_time(s, qs, &x, n, m, d, &speeds)
+    };
     let out = PyDict::new(py);
-    out.set_item(
-        "x",
-        Array2::from_shape_vec((n, d), x)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
+    let x = Array2::from_shape_vec((n, d), x).map_err(shape)?;
+    out.set_item("x", x.into_pyarray(py))?;
     out.set_item("fun", f)?;
     Ok(out)
-}
-
-/// The formation-level objective at given standby points x (N, D).
-#[pyfunction]
-#[pyo3(signature = (slots, q, leader_speed, max_speed, x))]
-fn formation_time<'py>(
-    slots: PyReadonlyArray3<'py, f64>,
-    q: PyReadonlyArray1<'py, f64>,
-    leader_speed: f64,
-    max_speed: f64,
-    x: PyReadonlyArray2<'py, f64>,
-) -> PyResult<f64> {
-    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
-    let (n, m, d) = (slots.shape()[0], slots.shape()[1], slots.shape()[2]);
-    Ok(standby::formation_time(
-        slots.as_slice()?,
-        q.as_slice()?,
-        x.as_slice()?,
-        n,
-        m,
-        d,
-        &speeds,
-    ))
-}
-
-pub(super) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(standby_time_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(standby_formation, m)?)?;
-    m.add_function(wrap_pyfunction!(formation_time, m)?)?;
-    Ok(())
 }

@@ -5,7 +5,7 @@ use super::costs::Costs;
 use super::problem::Problem;
 use super::stats::{check_hist, HistSpec, Stats, StatsSink};
 use crate::error::Result;
-use crate::parallel::{self, interrupted, Progress};
+use crate::parallel::Run;
 use rayon::prelude::*;
 
 /// A unit of parallel work: a start and a fixed prefix of the commands.
@@ -416,16 +416,10 @@ pub fn plan_tasks(p: &Problem) -> Vec<Task> {
 }
 
 /// Exhaustive statistics of every scenario, one `Stats` per cost set: the tasks of
-/// [`plan_tasks`], run with `workers` threads in about 100 chunks (one for runs under 10^7
-/// scenarios), with `progress(scenarios done, total)` after each chunk. Bit-identical to
+/// [`plan_tasks`], run on `run`'s threads in about 100 chunks (one for runs under 10^7
+/// scenarios), with its progress `(scenarios done, total)` after each chunk. Bit-identical to
 /// `evaluate_tasks(p, c, &plan_tasks(p), h)`.
-pub fn evaluate(
-    p: &Problem,
-    c: &Costs,
-    h: &HistSpec,
-    workers: Option<usize>,
-    progress: Progress,
-) -> Result<Vec<Stats>> {
+pub fn evaluate(p: &Problem, c: &Costs, h: &HistSpec, mut run: Run) -> Result<Vec<Stats>> {
     check_hist(h)?;
     let total = p.count().unwrap_or(u128::MAX);
     let tasks = plan_tasks(p);
@@ -435,8 +429,9 @@ pub fn evaluate(
     let mut done = 0u64;
     let total = u64::try_from(total).unwrap_or(u64::MAX);
     for part in tasks.chunks(tasks.len().div_ceil(pieces).max(1)) {
-        let per_task = parallel::install(workers, || {
-            if parallel::is_parallel(workers) {
+        let parallel = run.is_parallel();
+        let per_task = run.install(|| {
+            if parallel {
                 run_tasks(p, c, part, tails.as_ref(), h)
             } else {
                 part.iter()
@@ -448,9 +443,7 @@ pub fn evaluate(
         })?;
         done += per_task.iter().map(|s| s[0].count).sum::<u64>();
         fold_into(&mut stats, &per_task);
-        if !progress(done, total) {
-            return Err(interrupted());
-        }
+        run.report(done, total)?;
     }
     Ok(stats)
 }

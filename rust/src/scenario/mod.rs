@@ -12,5 +12,5 @@ mod stats;
 pub use costs::Costs;
 pub use enumerate::{evaluate, evaluate_tasks, plan, plan_tasks, scenario_rows, Task};
 pub use problem::Problem;
-pub use sampling::{check_transition, markov_monte_carlo, monte_carlo};
+pub use sampling::{check_transition, markov_monte_carlo, monte_carlo, Chain, Draws};
 pub use stats::{HistSpec, Stats};

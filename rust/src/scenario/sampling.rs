@@ -4,7 +4,7 @@ use super::costs::Costs;
 use super::problem::Problem;
 use super::stats::{check_hist, HistSpec, Stats, StatsSink};
 use crate::error::{fail, Result};
-use crate::parallel::{self, interrupted, Progress};
+use crate::parallel::Run;
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -15,16 +15,13 @@ use rayon::prelude::*;
 pub fn monte_carlo(
     p: &Problem,
     c: &Costs,
-    samples: u64,
-    seed: u64,
     h: &HistSpec,
-    workers: Option<usize>,
-    progress: Progress,
+    draws: Draws,
+    run: Run,
 ) -> Result<Vec<Stats>> {
-    check_hist(h)?;
     seeded_chunks(
-        samples,
-        seed,
+        draws,
+        h,
         || c.fresh_stats(p, h),
         |rng, n, sink| {
             let mut seq = p.sorted.clone();
@@ -41,9 +38,15 @@ pub fn monte_carlo(
                 sink.record(&tp);
             }
         },
-        workers,
-        progress,
+        run,
     )
+}
+
+/// How many draws, and the seed they come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draws {
+    pub samples: u64,
+    pub seed: u64,
 }
 
 /// Draws per seeded chunk, and chunks between two calls of the progress callback.
@@ -54,13 +57,14 @@ const CHUNKS_PER_STEP: u64 = 256;
 /// in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)` records `n`
 /// samples. `progress(samples done, samples)` runs after every 256 chunks (2^22 draws).
 fn seeded_chunks(
-    samples: u64,
-    seed: u64,
+    draws: Draws,
+    h: &HistSpec,
     fresh: impl Fn() -> Vec<Stats> + Sync,
     draw: impl Fn(&mut StdRng, u64, &mut StatsSink) + Sync,
-    workers: Option<usize>,
-    progress: Progress,
+    mut run: Run,
 ) -> Result<Vec<Stats>> {
+    check_hist(h)?;
+    let Draws { samples, seed } = draws;
     let one = |chunk: u64| {
         let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut sink = StatsSink(fresh());
@@ -72,8 +76,9 @@ fn seeded_chunks(
     let mut first = 0;
     while first < chunks {
         let last = (first + CHUNKS_PER_STEP).min(chunks);
-        let per_chunk: Vec<Vec<Stats>> = parallel::install(workers, || {
-            if parallel::is_parallel(workers) {
+        let parallel = run.is_parallel();
+        let per_chunk: Vec<Vec<Stats>> = run.install(|| {
+            if parallel {
                 (first..last).into_par_iter().map(one).collect()
             } else {
                 (first..last).map(one).collect()
@@ -84,9 +89,7 @@ fn seeded_chunks(
         }
         first = last;
         let done = (first * CHUNK).min(samples);
-        if !progress(done, samples) {
-            return Err(interrupted());
-        }
+        run.report(done, samples)?;
     }
     Ok(total)
 }
@@ -117,22 +120,30 @@ pub fn check_transition(t: &[f64], m: usize) -> Result<()> {
     Ok(())
 }
 
-/// Monte Carlo statistics of `samples` Markov command chains of `steps` commands from formation
-/// `start` (SPEC 8): each command drawn from the current formation's row of `transition`.
+/// A Markov command model: `transition` (M x M, row-major, rows summing to 1), and chains of
+/// `steps` commands from formation `start` (0-based).
+#[derive(Clone, Copy, Debug)]
+pub struct Chain<'a> {
+    pub transition: &'a [f64],
+    pub start: usize,
+    pub steps: usize,
+}
+
+/// Monte Carlo statistics of Markov command chains (`draws.samples` of them): each command
+/// drawn from the current formation's row of the transition matrix.
 /// Reproducible from `seed` whatever the thread count.
-#[allow(clippy::too_many_arguments)]
 pub fn markov_monte_carlo(
     c: &Costs,
-    transition: &[f64],
-    start: usize,
-    steps: usize,
-    samples: u64,
-    seed: u64,
+    chain: &Chain,
     h: &HistSpec,
-    workers: Option<usize>,
-    progress: Progress,
+    draws: Draws,
+    run: Run,
 ) -> Result<Vec<Stats>> {
-    check_hist(h)?;
+    let Chain {
+        transition,
+        start,
+        steps,
+    } = *chain;
     let m = c.m;
     check_transition(transition, m)?;
     if start >= m {
@@ -169,8 +180,8 @@ pub fn markov_monte_carlo(
             .collect::<Vec<_>>()
     };
     seeded_chunks(
-        samples,
-        seed,
+        draws,
+        h,
         fresh,
         |rng, n, sink| {
             let mut vals = vec![0.0; c.width];
@@ -189,7 +200,6 @@ pub fn markov_monte_carlo(
                 sink.record(&vals);
             }
         },
-        workers,
-        progress,
+        run,
     )
 }

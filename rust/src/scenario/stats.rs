@@ -14,6 +14,12 @@ pub struct HistSpec {
     pub bins: usize,
 }
 
+impl From<(f64, f64, usize)> for HistSpec {
+    fn from((lo, hi, bins): (f64, f64, usize)) -> Self {
+        HistSpec { lo, hi, bins }
+    }
+}
+
 /// Streaming statistics of one cost set over scenarios. With `t_0` fixed, per scenario only
 /// sums of `t_p` and of `1/t_p` are kept (and the histogram): `Delta = 1 - t_0/t_p` gives the
 /// Delta statistics from them, and Delta grows with `t_p`, so its extremes come from those of
@@ -94,41 +100,38 @@ impl Stats {
         }
     }
 
-    /// One scenario with its own `t_0`.
+    /// The sums and extremes of `t_p`.
     #[inline(always)]
-    pub(super) fn record_pair(&mut self, tp: f64, t0: f64) {
-        // Plain comparisons, as in `record_uncounted`: costs are never NaN.
-        self.count += 1;
+    fn add_tp(&mut self, tp: f64) {
         self.tp_sum += tp;
         self.tp_sq_sum += tp * tp;
+        // Plain comparisons (t_p is never NaN): new extremes are rare, so these branches are cheap.
         if tp < self.tp_min {
             self.tp_min = tp;
         }
         if tp > self.tp_max {
             self.tp_max = tp;
         }
+    }
+
+    /// One scenario with its own `t_0`.
+    #[inline(always)]
+    pub(super) fn record_pair(&mut self, tp: f64, t0: f64) {
+        self.count += 1;
+        self.add_tp(tp);
+        // Costs are never NaN, so min/max are plain comparisons.
         self.t0_sum += t0;
-        if t0 < self.t0_min {
-            self.t0_min = t0;
-        }
-        if t0 > self.t0_max {
-            self.t0_max = t0;
-        }
+        self.t0_min = self.t0_min.min(t0);
+        self.t0_max = self.t0_max.max(t0);
         self.faster += (t0 < tp) as u64;
         if tp >= MIN_TP {
             let inv = 1.0 / tp;
             let d = 1.0 - t0 * inv;
-            if tp < self.tp_min_pos {
-                self.tp_min_pos = tp;
-            }
+            self.tp_min_pos = self.tp_min_pos.min(tp);
             self.d_sum += d;
             self.d_sq_sum += d * d;
-            if d < self.d_min {
-                self.d_min = d;
-            }
-            if d > self.d_max {
-                self.d_max = d;
-            }
+            self.d_min = self.d_min.min(d);
+            self.d_max = self.d_max.max(d);
             let pos = (self.bin_a - self.bin_scale * t0 * inv)
                 .max(0.0)
                 .min(self.hist_top);
@@ -148,15 +151,7 @@ impl Stats {
     /// `record` without the count, for runs whose length is added at once.
     #[inline(always)]
     pub(super) fn record_uncounted(&mut self, tp: f64) {
-        self.tp_sum += tp;
-        self.tp_sq_sum += tp * tp;
-        // Plain comparisons (t_p is never NaN): new extremes are rare, so these branches are cheap.
-        if tp < self.tp_min {
-            self.tp_min = tp;
-        }
-        if tp > self.tp_max {
-            self.tp_max = tp;
-        }
+        self.add_tp(tp);
         self.faster += (self.t0 < tp) as u64;
         if tp >= MIN_TP {
             let inv = 1.0 / tp;
