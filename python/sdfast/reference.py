@@ -23,12 +23,13 @@ def _merge(points: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndar
     return uniq, merged
 
 
-def vertex_optimal(points: np.ndarray, weights: np.ndarray, i: int) -> bool:
-    """Kuhn's test: distinct point ``P_i`` is optimal iff ``|R_i| <= w_i``."""
+def vertex_optimal(points: np.ndarray, weights: np.ndarray, i: int, pull: np.ndarray | float = 0.0) -> bool:
+    """Kuhn's test: distinct point ``P_i`` is optimal iff ``|R_i + pull| <= w_i`` (``pull``:
+    the linear term's gradient, 0 for the geometric median)."""
     diff = np.delete(points, i, axis=0) - points[i]
     w = np.delete(weights, i)
-    r = np.sum(w[:, None] * diff / np.linalg.norm(diff, axis=1)[:, None], axis=0)
-    return bool(np.linalg.norm(r) <= weights[i])
+    r = np.sum(w[:, None] * diff / np.linalg.norm(diff, axis=1)[:, None], axis=0) if len(diff) else 0.0
+    return bool(np.linalg.norm(r + pull) <= weights[i])
 
 
 def weighted_median_1d(t: np.ndarray, weights: np.ndarray) -> tuple[float, float]:
@@ -68,24 +69,30 @@ def geometric_median(
     if np.max(np.linalg.norm((p - centre) - np.outer(t, e), axis=1)) <= 1e-12 * scale:
         lo, hi = weighted_median_1d(t, w)
         return centre + 0.5 * (lo + hi) * e
+    return _weiszfeld(p, w, np.zeros(p.shape[1]), tol, max_iter)
+
+
+def _weiszfeld(p: np.ndarray, w: np.ndarray, pull: np.ndarray, tol: float, max_iter: int, scale: float | None = None) -> np.ndarray:
+    """Weiszfeld's fixed point for ``sum_j w_j |P_j - x| - pull . x``,
+    ``x <- (sum_j (w_j/d_j) P_j + pull) / sum_j w_j/d_j``, with the Vardi–Zhang step off a data
+    point that failed the vertex test; stopped when ``|grad f| * scale <= tol * sum_j w_j d_j``
+    (``scale``: the data's, or by default the farthest point's distance)."""
     x = np.average(p, axis=0, weights=w)
     for _ in range(max_iter):
         d = np.linalg.norm(p - x, axis=1)
         at = d == 0
         if at.any():
-            # Vardi–Zhang: step off a data point that failed the vertex test.
             k = int(np.argmax(at))
             dd, pp, ww = d[~at], p[~at], w[~at]
-            r = np.sum((ww / dd)[:, None] * (pp - x), axis=0)
-            t_tilde = np.sum((ww / dd)[:, None] * pp, axis=0) / np.sum(ww / dd)
+            r = np.sum((ww / dd)[:, None] * (pp - x), axis=0) + pull
+            t_tilde = x + r / np.sum(ww / dd)
             gamma = min(1.0, w[k] / np.linalg.norm(r))
             x = (1 - gamma) * t_tilde + gamma * x
             continue
-        grad = np.sum((w / d)[:, None] * (x - p), axis=0)
-        f = float(np.sum(w * d))
-        if np.linalg.norm(grad) * d.max() <= tol * f:
+        grad = np.sum((w / d)[:, None] * (x - p), axis=0) - pull
+        if np.linalg.norm(grad) * (d.max() if scale is None else scale) <= tol * np.sum(w * d):
             break
-        x = np.sum((w / d)[:, None] * p, axis=0) / np.sum(w / d)
+        x = (np.sum((w / d)[:, None] * p, axis=0) + pull) / np.sum(w / d)
     return x
 
 
@@ -206,7 +213,7 @@ def expected_time(points: np.ndarray, weights: np.ndarray, x: np.ndarray, leader
 
 def time_standby(points: np.ndarray, weights: np.ndarray, leader_speed: float, max_speed: float,
                  *, tol: float = 1e-12, max_iter: int = 200_000) -> np.ndarray:
-    """Time-optimal standby point by SPEC 5's reduction: in ``y = A x`` the objective is a
+    """Time-optimal standby point by the scaling reduction (docs/model.md): in ``y = A x`` the objective is a
     Fermat–Weber problem plus ``-beta y_x``; vertex test ``|R_i + beta e_x| <= q_i`` on every
     point, else the fixed point ``y <- (sum w_j Q_j + beta e_x) / sum w_j`` (Vardi–Zhang off data
     points), stopped on the gradient."""
@@ -218,28 +225,10 @@ def time_standby(points: np.ndarray, weights: np.ndarray, leader_speed: float, m
     pull = np.zeros(points.shape[1])
     pull[0] = beta
     for i in range(len(p)):
-        diff = np.delete(p, i, axis=0) - p[i]
-        r = np.sum(np.delete(w, i)[:, None] * diff / np.linalg.norm(diff, axis=1)[:, None], axis=0) if len(p) > 1 else 0 * pull
-        if np.linalg.norm(r + pull) <= w[i]:
+        if vertex_optimal(p, w, i, pull):
             return p[i] / a
-    y = np.average(p, axis=0, weights=w)
-    scale = np.max(np.linalg.norm(p - y, axis=1))
-    for _ in range(max_iter):
-        d = np.linalg.norm(p - y, axis=1)
-        at = d == 0
-        if at.any():
-            k_ = int(np.argmax(at))
-            dd, pp, ww = d[~at], p[~at], w[~at]
-            r = np.sum((ww / dd)[:, None] * (pp - y), axis=0) + pull
-            t_tilde = y + r / np.sum(ww / dd)
-            gamma = min(1.0, w[k_] / np.linalg.norm(r))
-            y = (1 - gamma) * t_tilde + gamma * y
-            continue
-        grad = np.sum((w / d)[:, None] * (y - p), axis=0) - pull
-        if np.linalg.norm(grad) * scale <= tol * np.sum(w * d):
-            break
-        y = (np.sum((w / d)[:, None] * p, axis=0) + pull) / np.sum(w / d)
-    return y / a
+    y0 = np.average(p, axis=0, weights=w)
+    return _weiszfeld(p, w, pull, tol, max_iter, scale=float(np.max(np.linalg.norm(p - y0, axis=1)))) / a
 
 
 def integrate(state0: np.ndarray, u: np.ndarray, dt: float, speed: np.ndarray, *, delay: float = 0.0,

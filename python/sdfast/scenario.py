@@ -16,7 +16,7 @@ import math
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -26,6 +26,19 @@ from .errors import SdfastError
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
+
+
+class EngineOptions(TypedDict, total=False):
+    """The scenario engine's keyword options, as :func:`evaluate_scenarios` takes them; the
+    analyses that enumerate scenarios pass them on."""
+
+    max_scenarios: int
+    sample: int | None
+    seed: int
+    bins: int
+    hist_range: tuple[float, float]
+    workers: int | None
+    progress: Callable[[int, int], object] | None
 
 
 def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None, *, n_formations: int | None = None) -> int:

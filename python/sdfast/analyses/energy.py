@@ -3,15 +3,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, Unpack
 
 import numpy as np
 
 from ..costs import energy_costs
 from ..mission import Mission
-from ..scenario import DEFAULT_MAX_SCENARIOS
+from ..scenario import EngineOptions, ScenarioStats
 from .summary import evaluate
 
 
@@ -54,42 +53,33 @@ class EnergyResult:
         return {"idle_time": self.idle_time, "return_speed": self.return_speed, "uavs": [u.as_dict() for u in self.uavs]}
 
 
+#: EnergyStats fields read off one UAV's statistics of the energy cost sets.
+_FROM_STATS = {
+    "approach1_mean": "tp_mean",
+    "approach1_min": "tp_min",
+    "approach1_max": "tp_max",
+    "approach2_mean": "t0",
+    "delta_avg": "delta_avg",
+    "delta_min": "delta_min",
+    "delta_max": "delta_max",
+    "less_share": "faster_share",
+    "exact": "exact",
+    "delta_avg_se": "delta_avg_se",
+}
+
+
+def _energy_stats(name: str, s: ScenarioStats) -> EnergyStats:
+    low, high = (float(s.t0 if v is None else v) for v in (s.t0_min, s.t0_max))
+    fields_: dict[str, Any] = {k: getattr(s, v) for k, v in _FROM_STATS.items()}
+    return EnergyStats(name=name, approach2_min=low, approach2_max=high, **fields_)
+
+
 def evaluate_energy(
-    mission: Mission,
-    *,
-    standby: np.ndarray | None = None,
-    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
-    sample: int | None = None,
-    seed: int = 0,
-    workers: int | None = None,
-    progress: Callable[[int, int], object] | None = None,
+    mission: Mission, *, standby: np.ndarray | None = None, **options: Unpack[EngineOptions]
 ) -> EnergyResult:
     """Energy of both approaches over every scenario (or a sample), per UAV; ``standby``: the
-    SD points (default the mission's choice); the other options as in :func:`sdfast.evaluate`."""
-    model = energy_costs(mission, standby=standby)
-    res = evaluate(
-        mission, model, max_scenarios=max_scenarios, sample=sample, seed=seed, workers=workers, progress=progress
-    )
-    out = []
-    for u in res.uavs:
-        s = u.stats
-        out.append(
-            EnergyStats(
-                name=u.name,
-                approach1_mean=s.tp_mean,
-                approach1_min=s.tp_min,
-                approach1_max=s.tp_max,
-                approach2_mean=s.t0,
-                approach2_min=float(s.t0_min if s.t0_min is not None else s.t0),
-                approach2_max=float(s.t0_max if s.t0_max is not None else s.t0),
-                delta_avg=s.delta_avg,
-                delta_min=s.delta_min,
-                delta_max=s.delta_max,
-                less_share=s.faster_share,
-                exact=s.exact,
-                delta_avg_se=s.delta_avg_se,
-            )
-        )
+    SD points (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`."""
+    res = evaluate(mission, energy_costs(mission, standby=standby), **options)
     assert mission.idle_time is not None  # energy_costs checks it
     speed = mission.max_speed if mission.return_speed is None else mission.return_speed
-    return EnergyResult(mission.idle_time, speed, out)
+    return EnergyResult(mission.idle_time, speed, [_energy_stats(u.name, u.stats) for u in res.uavs])

@@ -4,9 +4,9 @@ before it (see docs/model.md, "Finite idle time")."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Unpack
 
 import numpy as np
 
@@ -14,7 +14,7 @@ from .._validate import real
 from ..costs import formations_before, move_times, return_flights, standby_points, time_costs
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
-from ..scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
+from ..scenario import EngineOptions, ScenarioStats
 from .summary import evaluate
 
 
@@ -76,26 +76,14 @@ def evaluate_idle(
     idle_time: float | None = None,
     *,
     standby: np.ndarray | None = None,
-    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
-    sample: int | None = None,
-    seed: int = 0,
-    workers: int | None = None,
-    progress: Callable[[int, int], object] | None = None,
+    **options: Unpack[EngineOptions],
 ) -> IdleResult:
     """Approach 1 against Approach 2 when the idle time is ``idle_time`` (default the
     mission's): Approach 2's costs become a transition matrix. ``standby``: the SD points
-    (default the mission's choice); the other options as in :func:`sdfast.evaluate`."""
+    (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`."""
     t = _idle_time(mission, idle_time)
     sd = standby_points(mission) if standby is None else standby
-    res = evaluate(
-        mission,
-        time_costs(mission, standby=sd, idle_time=t),
-        max_scenarios=max_scenarios,
-        sample=sample,
-        seed=seed,
-        workers=workers,
-        progress=progress,
-    )
+    res = evaluate(mission, time_costs(mission, standby=sd, idle_time=t), **options)
     return IdleResult(t, mission.names, [u.stats for u in res.uavs] + [res.formation], idle_needed(mission, sd))
 
 

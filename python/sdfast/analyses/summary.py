@@ -3,15 +3,14 @@ for the formation, in one engine pass."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Unpack
 
 import numpy as np
 
 from ..costs import CostModel, time_costs
 from ..mission import Mission
-from ..scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, evaluate_scenarios, mean_tp, scenario_table
+from ..scenario import EngineOptions, ScenarioStats, evaluate_scenarios, mean_tp, scenario_table
 
 
 def stats_keys(s: ScenarioStats) -> dict[str, Any]:
@@ -64,19 +63,8 @@ class MissionResult:
         }
 
 
-def evaluate(
-    mission: Mission,
-    costs: CostModel | None = None,
-    *,
-    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
-    sample: int | None = None,
-    seed: int = 0,
-    bins: int = 40,
-    hist_range: tuple[float, float] = (-1.0, 1.0),
-    workers: int | None = None,
-    progress: Callable[[int, int], object] | None = None,
-) -> MissionResult:
-    """Approach 1 against Approach 2 over every scenario (or ``sample`` of them), per UAV and
+def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack[EngineOptions]) -> MissionResult:
+    """Approach 1 against Approach 2 over every scenario (or a sample of them), per UAV and
     for the formation, in one engine call with every cost set.
 
     Parameters
@@ -84,30 +72,21 @@ def evaluate(
     mission : Mission
     costs : CostModel, optional
         The cost sets (default :func:`sdfast.costs.time_costs`: mission time, long idle).
-    max_scenarios, sample, seed, bins, hist_range, workers, progress : keyword-only
-        As in :func:`sdfast.evaluate_scenarios`.
+    **options
+        The engine's keyword options, as in :func:`sdfast.evaluate_scenarios`:
+        ``max_scenarios``, ``sample``, ``seed``, ``bins``, ``hist_range``, ``workers``,
+        ``progress``.
 
     Returns
     -------
     MissionResult
     """
     model = time_costs(mission) if costs is None else costs
-    stats = evaluate_scenarios(
-        model.transition,
-        model.standby,
-        mission.commands,
-        mission.starts,
-        max_scenarios=max_scenarios,
-        sample=sample,
-        seed=seed,
-        bins=bins,
-        hist_range=hist_range,
-        workers=workers,
-        progress=progress,
-    )
+    stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
     per_set = model.split(stats)
     uavs = [UavResult(name, model.points[i], per_set[i]) for i, name in enumerate(model.names)]
-    return MissionResult(mission.scenario_count, uavs, per_set[-1], sampled=sample is not None, standby=mission.standby)
+    sampled = options.get("sample") is not None
+    return MissionResult(mission.scenario_count, uavs, per_set[-1], sampled=sampled, standby=mission.standby)
 
 
 def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
