@@ -1,5 +1,5 @@
 //! Criterion bench of the open-loop integrator: 1,000 UAVs, a 100 Hz autopilot whose turn-rate
-//! command changes at every step (issue 4's target: 5 x 10^7 UAV-steps per second per core).
+//! command changes at every step (target: 5 x 10^7 UAV-steps per second per core).
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

@@ -2,7 +2,7 @@
 
     python benches/median.py [--sets 100000] [--repeat 7] [--json benches/results/median.json]
 
-Workloads (issue 2's targets): 10^5 weighted sets of 8 points in 3-D to the default
+Workloads (with their targets): 10^5 weighted sets of 8 points in 3-D to the default
 tolerance, and one 4-point set per call from Python. Alternatives: the NumPy reference
 (always) and, when installed, hdmedians (unweighted, looped) and scipy's Nelder-Mead (the
 thesis' fminsearch). Slow alternatives run on a subset and are reported per set. Medians

@@ -61,7 +61,7 @@ fn single(c: &mut Criterion) {
     group.finish();
 }
 
-/// The time-optimal standby point (SPEC 5) on the same batch.
+/// The time-optimal standby point on the same batch.
 fn standby(c: &mut Criterion) {
     let (sets, m, d) = (100_000, 8, 3);
     let points = random(sets * m * d, 1);

@@ -57,6 +57,10 @@ def main() -> None:
     n = sdfast.count_scenarios(big)
     sdfast.evaluate_scenarios(c, c0, [1, 2, 3])  # warm up the thread pool
     row("H13, 7 starts", "sdfast", n, median_time(lambda: sdfast.evaluate_scenarios(c, c0, big), args.repeat))
+    # A one-UAV mission on the same H: one engine pass (K = 1) through the cost model.
+    slots = rng.uniform(-1000, 1000, size=(1, 7, 2))
+    mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=big)
+    row("H13 mission, 1 UAV", "sdfast", n, median_time(lambda: sdfast.evaluate(mission), args.repeat))
     small = [1, 1, 2, 2, 3, 3, 4, 5, 6]
     n = sdfast.count_scenarios(small, n_formations=7)
     row("H9, 7 starts", "sdfast", n, median_time(lambda: sdfast.evaluate_scenarios(c, c0, small), args.repeat))

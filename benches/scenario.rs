@@ -1,4 +1,4 @@
-//! Criterion bench of the exhaustive scenario engine on the performance target of issue 3:
+//! Criterion bench of the exhaustive scenario engine on its performance target:
 //! H = (1,1,2,2,3,3,4,4,5,5,6,6,7) with 7 starts, 681,080,400 scenarios, one cost set; with a
 //! standby vector (the long-idle case) and with a transition matrix for Approach 2 (finite
 //! idle time, energy: t_0 and Delta per scenario).

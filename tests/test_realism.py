@@ -1,4 +1,4 @@
-"""Energy, finite idle time, Markov commands and collision screening (SPEC 7, 8)."""
+"""Energy, finite idle time, Markov commands and collision screening (docs/model.md)."""
 
 import dataclasses
 import itertools

@@ -22,7 +22,7 @@ def example(name):
         return sdfast.load_mission(p)
 
 
-# ---------------------------------------------------------------- motion (SPEC 2)
+# ---------------------------------------------------------------- motion
 
 vectors = hnp.arrays(np.float64, st.sampled_from([(2,), (3,)]), elements=st.floats(-1e3, 1e3)).filter(
     lambda v: np.linalg.norm(v) > 1e-3
@@ -101,7 +101,7 @@ def test_bad_vectors():
         sdfast.move_time(3.0, leader_speed=VL, max_speed=VMAX)
 
 
-# ---------------------------------------------------------------- the thesis' numbers (SPEC 9)
+# ---------------------------------------------------------------- the thesis' numbers (docs/model.md)
 
 # Tables 3.2 and 3.3 of the thesis: t_p (s) by sequence, for starts 1, 2, 3.
 TABLE_3_2 = {

@@ -1,4 +1,4 @@
-"""Time-optimal and formation-level standby points (SPEC 5) against the NumPy reference and
+"""Time-optimal and formation-level standby points against the NumPy reference and
 brute-force grids."""
 
 import dataclasses

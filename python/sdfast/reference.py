@@ -1,6 +1,6 @@
 """Plain NumPy implementations of what the Rust core computes: the tests' oracle.
 
-Written from SPEC.md independently of ``rust/src``, for clarity rather than speed: no Newton
+Written from docs/model.md independently of ``rust/src``, for clarity rather than speed: no Newton
 step, no fast paths, no batching tricks. Each function handles one set of points.
 """
 
@@ -275,7 +275,7 @@ def power(v: float, weight: float, wing_area: float, air_density: float, cd0: fl
 
 def mission_flights(slots: np.ndarray, sd: np.ndarray, start: int, sequence: tuple[int, ...], *, leader_speed: float,
                     max_speed: float, return_speed: float, idle_time: float, power_of=None) -> dict[str, float]:
-    """One UAV flies one scenario, step by step (SPEC 7, 8): before each command it flies from
+    """One UAV flies one scenario, step by step (docs/model.md, "Energy", "Finite idle time"): before each command it flies from
     where it is toward ``sd`` at ``return_speed`` for at most ``idle_time``, then switches at
     ``max_speed``. Returns Approach 1's and 2's times and (with ``power_of(speed)``) energies."""
     pos1 = slots[start - 1]

@@ -1,5 +1,5 @@
-//! Power required in level flight (thesis eq. 3.21, SPEC 7) and the return flights to standby
-//! that idle time allows (SPEC 8).
+//! Power required in level flight (thesis eq. 3.21; docs/model.md, "Energy") and the return flights to standby
+//! that idle time allows ("Finite idle time").
 
 use crate::error::{Error, Result};
 use crate::motion::Speeds;

@@ -1,4 +1,4 @@
-//! UAV kinematics with actuator delay (SPEC section 6, thesis eq. 2.1):
+//! UAV kinematics with actuator delay (docs/model.md, "Kinematics"; thesis eq. 2.1):
 //! `x' = V cos psi, y' = V sin psi, psi' = omega, omega(t) = u(t - T_d)`, `|u| <= omega_max`,
 //! `V_min <= V <= V_max`, the speed following its command at a bounded acceleration.
 //!

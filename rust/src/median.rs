@@ -1,5 +1,5 @@
 //! Weighted geometric median (Fermat–Weber point): the distance-optimal standby
-//! position of SPEC section 4. Vertex test (Kuhn), Weiszfeld with the
+//! position (docs/model.md, "The standby point"). Vertex test (Kuhn), Weiszfeld with the
 //! Vardi–Zhang step and a guarded Newton step, optimality certificates, the
 //! closed forms, and batches of many sets in parallel.
 
@@ -182,7 +182,7 @@ where
     /// Largest distance from the centroid.
     scale: f64,
     /// Optional linear term of the objective, `f(x) = sum_j q_j |P_j - x| + lin . x` (weights
-    /// normalized to sum 1, `|lin| < 1`): the time-optimal standby point (SPEC 5) needs it.
+    /// normalized to sum 1, `|lin| < 1`): the time-optimal standby point needs it.
     lin: Vector<D>,
     has_lin: bool,
 }

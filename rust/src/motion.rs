@@ -1,4 +1,4 @@
-//! Leader-frame speeds and move times (SPEC section 2): a follower flies a straight line in the
+//! Leader-frame speeds and move times (docs/model.md, "Frames, speeds and move times"): a follower flies a straight line in the
 //! leader frame at Earth speed `V_max` while the leader flies along +x at `V_l`.
 
 use crate::error::{Error, Result};

@@ -1,4 +1,4 @@
-//! Standby points that minimize time rather than distance (SPEC section 5).
+//! Standby points that minimize time rather than distance (docs/model.md, "The time-optimal standby point").
 //!
 //! * Time objective, `min_x sum_j q_j tau(P_j - x)`: with `A = diag(V_max, sqrt(k), ...)`,
 //!   `Q_j = A P_j`, `y = A x`, it is `k f = sum_j q_j |Q_j - y| - beta y_x + const`,

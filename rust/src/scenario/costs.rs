@@ -6,7 +6,7 @@ use super::stats::{HistSpec, Stats};
 use crate::error::{fail, Result};
 
 /// K cost sets over M formations. Approach 1 always has a transition matrix; Approach 2 has a
-/// standby-cost vector (`c0[b]`: from the standby point to b, the long-idle case of SPEC 3) or,
+/// standby-cost vector (`c0[b]`: from the standby point to b, the long-idle case) or,
 /// "paired", a transition matrix of its own (`C0[a][b]`: after formation a, to b; finite idle
 /// time, energy). Paired sets ride through the enumeration as K more columns: every scenario
 /// then carries its `t_p` and its `t_0`.
@@ -117,7 +117,7 @@ impl Costs {
         }
     }
 
-    /// Exact mean of `t_p` over all scenarios (SPEC 3): a uniform shuffle of H is uniform over
+    /// Exact mean of `t_p` over all scenarios (docs/model.md, "Scenarios"): a uniform shuffle of H is uniform over
     /// the distinct scenarios, so only the expected transition counts matter. Paired: `width`
     /// values, the means of `t_p` then of `t_0`.
     pub fn mean_tp(&self, p: &Problem) -> Vec<f64> {
