@@ -49,6 +49,14 @@ def finite_array(value: Any, name: str) -> np.ndarray:
     return arr
 
 
+def vectors(values: Any, name: str) -> tuple[np.ndarray, tuple[int, ...]]:
+    """Finite vectors ``(..., D)``, D >= 1, as contiguous rows (n, D) and the batch shape."""
+    arr = finite_array(values, name)
+    if arr.ndim < 1 or arr.shape[-1] < 1:
+        raise SdfastError(f"{name}: expected shape (..., D) with D >= 1, got {arr.shape}")
+    return np.ascontiguousarray(arr.reshape(-1, arr.shape[-1])), arr.shape[:-1]
+
+
 def real(
     value: Any,
     name: str,

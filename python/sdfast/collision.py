@@ -5,7 +5,9 @@ sampled in time."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +16,7 @@ from ._validate import as_float_array, finite_array
 from .errors import SdfastError
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Separation:
     """Least distance between every pair of UAVs: ``distance[i, j]`` (m, symmetric, inf on the
     diagonal) and ``time[i, j]``, when it first occurs (s)."""
@@ -26,6 +28,13 @@ class Separation:
     def min(self) -> float:
         """The least separation over all pairs (inf with fewer than two UAVs)."""
         return float(self.distance.min()) if self.distance.size else float("inf")
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``distance`` and ``time`` as nested lists (None for inf and NaN)."""
+        def plain(a: np.ndarray) -> list[list[float | None]]:
+            return [[float(v) if np.isfinite(v) else None for v in row] for row in a]
+
+        return {"distance": plain(self.distance), "time": plain(self.time), "min": self.min if math.isfinite(self.min) else None}
 
     @property
     def pair(self) -> tuple[int, int] | None:

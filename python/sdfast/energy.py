@@ -12,9 +12,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array, real, speeds
+from ._validate import as_float_array, real, speeds, vectors
 from .errors import SdfastError
-from .motion import _rows
 
 
 @dataclass(frozen=True)
@@ -94,7 +93,7 @@ def optimal_return_speed(
     none does (the flight then gets as far as it can) or the displacement is zero."""
     if not isinstance(aircraft, Aircraft):
         raise TypeError(f"aircraft: expected an sdfast.Aircraft, got {type(aircraft).__name__}")
-    rows, batch = _rows(displacements, "displacements")
+    rows, batch = vectors(displacements, "displacements")
     vl, vm, _ = speeds(leader_speed, max_speed)
     t = real(idle_time, "idle_time", allow_inf=True)
     return _core.optimal_return_speed(rows, vl, vm, t, aircraft.constants()).reshape(batch)

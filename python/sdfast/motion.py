@@ -7,15 +7,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import finite_array, speeds
+from ._validate import speeds, vectors
 from .errors import SdfastError
-
-
-def _rows(values: Any, name: str) -> tuple[np.ndarray, tuple[int, ...]]:
-    arr = finite_array(values, name)
-    if arr.ndim < 1 or arr.shape[-1] < 1:
-        raise SdfastError(f"{name}: expected shape (..., D) with D >= 1, got {arr.shape}")
-    return np.ascontiguousarray(arr.reshape(-1, arr.shape[-1])), arr.shape[:-1]
 
 
 def relative_speed(directions: Any, *, leader_speed: float, max_speed: float) -> np.ndarray:
@@ -33,7 +26,7 @@ def relative_speed(directions: Any, *, leader_speed: float, max_speed: float) ->
     ndarray, shape (...)
         Between ``max_speed - leader_speed`` (straight ahead) and ``max_speed + leader_speed``.
     """
-    rows, batch = _rows(directions, "directions")
+    rows, batch = vectors(directions, "directions")
     if np.any(np.all(rows == 0, axis=1)):
         raise SdfastError("directions: a zero vector has no direction")
     vl, vm, _ = speeds(leader_speed, max_speed)
@@ -64,6 +57,6 @@ def move_time(
     ndarray, shape (...)
         Seconds; 0 for a zero displacement.
     """
-    rows, batch = _rows(displacements, "displacements")
+    rows, batch = vectors(displacements, "displacements")
     vl, vm, a = speeds(leader_speed, max_speed, acceleration)
     return _core.move_time(rows, vl, vm, a).reshape(batch)

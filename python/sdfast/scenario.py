@@ -267,11 +267,11 @@ def evaluate_scenarios(
     hist = histogram_spec(bins, hist_range)
     edges = np.linspace(hist[0], hist[1], hist[2] + 1)
     n_workers = workers_count(workers)
+    seed = integer(seed, "seed")
     if sample is not None:
         sample = integer(sample, "sample")
         if sample < 1:
             raise SdfastError(f"sample: expected a positive number of scenarios, got {sample}")
-        seed = integer(seed, "seed")
         raw = _core.scenario_stats((m, h, s), (c, c0), hist, sample, seed % 2**64, n_workers, progress)
         out = stats_from_core(raw, edges, exact=False)
     else:
