@@ -76,11 +76,11 @@ def main() -> None:
         pass
     base = {r["case"]: r["per_second"] for r in rows if r["tool"] == "sdfast"}
     print(f"machine: {os.cpu_count()} cores; sdfast {sdfast.__version__}")
-    print(f"{'case':<16}{'tool':<38}{'scenarios':>12}{'seconds':>10}{'scenarios/s':>14}{'sdfast is':>11}")
+    print(f"{'case':<20}{'tool':<38}{'scenarios':>12}{'seconds':>10}{'scenarios/s':>14}{'sdfast is':>11}")
     for r in rows:
         r["sdfast_speedup"] = base[r["case"]] / r["per_second"]
         print(
-            f"{r['case']:<16}{r['tool']:<38}{r['scenarios']:>12}{r['seconds']:>10.3f}"
+            f"{r['case']:<20}{r['tool']:<38}{r['scenarios']:>12}{r['seconds']:>10.3f}"
             f"{r['per_second']:>14.3g}{r['sdfast_speedup']:>10.0f}x"
         )
     args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -20,6 +20,18 @@ impl From<(f64, f64, usize)> for HistSpec {
     }
 }
 
+/// Widen `[lo, hi]` to hold `v`. Plain comparisons (costs are never NaN): new extremes are
+/// rare, so these branches are cheap, cheaper here than `f64::min`'s dependency chain.
+#[inline(always)]
+fn widen(lo: &mut f64, hi: &mut f64, v: f64) {
+    if v < *lo {
+        *lo = v;
+    }
+    if v > *hi {
+        *hi = v;
+    }
+}
+
 /// Streaming statistics of one cost set over scenarios. With `t_0` fixed, per scenario only
 /// sums of `t_p` and of `1/t_p` are kept (and the histogram): `Delta = 1 - t_0/t_p` gives the
 /// Delta statistics from them, and Delta grows with `t_p`, so its extremes come from those of
@@ -105,13 +117,7 @@ impl Stats {
     fn add_tp(&mut self, tp: f64) {
         self.tp_sum += tp;
         self.tp_sq_sum += tp * tp;
-        // Plain comparisons (t_p is never NaN): new extremes are rare, so these branches are cheap.
-        if tp < self.tp_min {
-            self.tp_min = tp;
-        }
-        if tp > self.tp_max {
-            self.tp_max = tp;
-        }
+        widen(&mut self.tp_min, &mut self.tp_max, tp);
     }
 
     /// One scenario with its own `t_0`.
@@ -119,19 +125,18 @@ impl Stats {
     pub(super) fn record_pair(&mut self, tp: f64, t0: f64) {
         self.count += 1;
         self.add_tp(tp);
-        // Costs are never NaN, so min/max are plain comparisons.
         self.t0_sum += t0;
-        self.t0_min = self.t0_min.min(t0);
-        self.t0_max = self.t0_max.max(t0);
+        widen(&mut self.t0_min, &mut self.t0_max, t0);
         self.faster += (t0 < tp) as u64;
         if tp >= MIN_TP {
             let inv = 1.0 / tp;
             let d = 1.0 - t0 * inv;
-            self.tp_min_pos = self.tp_min_pos.min(tp);
+            if tp < self.tp_min_pos {
+                self.tp_min_pos = tp;
+            }
             self.d_sum += d;
             self.d_sq_sum += d * d;
-            self.d_min = self.d_min.min(d);
-            self.d_max = self.d_max.max(d);
+            widen(&mut self.d_min, &mut self.d_max, d);
             let pos = (self.bin_a - self.bin_scale * t0 * inv)
                 .max(0.0)
                 .min(self.hist_top);
