@@ -163,3 +163,14 @@ def test_imports_go_one_way():
         if m not in seen:
             visit(m, [m])
     assert graph["sdfast.mission"].isdisjoint({"sdfast.costs", *[m for m in modules if m.startswith("sdfast.analyses")]})
+
+
+def test_any_cost_model_goes_through_evaluate():
+    mission = sdfast.load_mission(REALISM)
+    energy = sdfast.evaluate(mission, sdfast.energy_costs(mission))
+    assert energy.formation is None and energy.as_dict()["formation"] is None  # energies add up, no max
+    report = sdfast.evaluate_energy(mission)
+    for u, e in zip(energy.uavs, report.uavs):
+        assert u.stats.tp_mean == e.approach1_mean and u.stats.t0 == e.approach2_mean
+    idle = sdfast.evaluate(mission, sdfast.time_costs(mission, idle_time=mission.idle_time))
+    assert [s.delta_avg for _, s in idle.rows()] == [s.delta_avg for s in sdfast.evaluate_idle(mission).stats]

@@ -59,7 +59,7 @@ def _pct(v: float | None) -> str:
 def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> None:
     starts = m.starts if m.starts is not None else tuple(range(1, m.n_formations + 1))
     accel = f"acceleration {m.acceleration:g} m/s^2" if m.acceleration else "no acceleration"
-    how = f"a sample of {res.formation.scenarios}" if res.sampled else "all"
+    how = f"a sample of {res.uavs[0].stats.scenarios}" if res.sampled else "all"
     print(f"{title}: {m.n_uavs} UAVs, {m.n_formations} formations, commands H = {m.commands}, starts {starts}", file=out)
     print(
         f"leader {m.leader_speed:g} m/s, followers up to {m.max_speed:g} m/s, {accel}; "
@@ -78,9 +78,9 @@ def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> No
             file=out,
         )
 
-    for u in res.uavs:
-        row(u.name, _point(u.standby), u.stats)
-    row("formation", "(last UAV to arrive)", res.formation)
+    points = [_point(u.standby) for u in res.uavs] + ["(last UAV to arrive)"]
+    for where, (name, stats) in zip(points, res.rows()):
+        row(name, where, stats)
 
 
 def print_table(m: Mission, out: TextIO) -> None:
@@ -133,11 +133,9 @@ def print_choices(mission: Mission, results: dict[str, MissionResult], out: Text
     for i, name in enumerate(names):
         cells = ""
         for res in results.values():
-            if i < len(res.uavs):
-                u = res.uavs[i]
-                cells += f"{_point(u.standby):>20}{u.stats.t0:>10.2f}{_pct(u.stats.delta_avg):>12}"
-            else:
-                cells += f"{'':>20}{res.formation.t0:>10.2f}{_pct(res.formation.delta_avg):>12}"
+            where = _point(res.uavs[i].standby) if i < len(res.uavs) else ""
+            s = res.rows()[i][1]
+            cells += f"{where:>20}{s.t0:>10.2f}{_pct(s.delta_avg):>12}"
         print(f"  {name:<12}{cells}", file=out)
 
 

@@ -156,16 +156,17 @@ class CostModel:
     unit: str = "s"
     formation: bool = True
 
-    def split(self, stats: ScenarioStats) -> list[ScenarioStats]:
-        """The engine's statistics of these K sets as one per UAV, then the formation's when
-        included (N + 1 entries; with one UAV the last is the UAV's own)."""
+    def split(self, stats: ScenarioStats) -> tuple[list[ScenarioStats], ScenarioStats | None]:
+        """The engine's statistics of these K sets as one per UAV and the formation's (None
+        without a formation set; with one UAV, the UAV's own)."""
         per_set = stats.per_set()
-        if self.formation and len(self.names) == 1:
-            per_set.append(per_set[0])
-        return per_set
+        if not self.formation:
+            return per_set, None
+        return per_set[: len(self.names)], per_set[-1]
 
     def per_uav_and_formation(self, values: np.ndarray) -> np.ndarray:
-        """Values of the K sets (K, ...) as (N + 1, ...), as :meth:`split`."""
+        """Values of the K sets (K, ...) as every UAV's then the formation's (N + 1, ...; with
+        one UAV its values twice), or the UAVs' alone without a formation set."""
         if not self.formation or len(values) == len(self.names) + 1:
             return values
         return np.concatenate([values, values[-1:]])

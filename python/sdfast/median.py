@@ -75,11 +75,7 @@ def geometric_median(
     pts = as_float_array(points, "points")
     if pts.ndim < 2:
         raise SdfastError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
-    m, d = pts.shape[-2:]
-    if m == 0:
-        raise SdfastError("points: a set needs at least one point (M = 0)")
-    if d == 0:
-        raise SdfastError("points: points need at least one coordinate (D = 0)")
+    m, d = pts.shape[-2:]  # the core refuses M = 0 and D = 0
     tol = positive_float(tol, "tol")
     max_iter = positive_int(max_iter, "max_iter")
     n_workers = workers_count(workers)

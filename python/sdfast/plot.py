@@ -52,11 +52,10 @@ def plot_mission(
     _slots(ax1, mission, np.array([u.standby for u in result.uavs]))
     ax1.set_title("Slots and standby points (leader frame)")
     ax1.legend(fontsize=8)
-    for u in result.uavs + [None]:
-        stats = result.formation if u is None else u.stats
+    for name, stats in result.rows():
         edges = stats.bin_edges
         centres = 0.5 * (edges[1:] + edges[:-1])
-        ax2.step(100 * centres, stats.histogram[1:-1], where="mid", label="formation" if u is None else u.name)
+        ax2.step(100 * centres, stats.histogram[1:-1], where="mid", label=name)
     ax2.set_xlabel("Delta_time (%)")
     ax2.set_ylabel("scenarios")
     ax2.set_title(f"Delta_time over {result.scenarios} scenarios")

@@ -84,7 +84,7 @@ def evaluate_idle(
     t = _idle_time(mission, idle_time)
     sd = standby_points(mission) if standby is None else standby
     res = evaluate(mission, time_costs(mission, standby=sd, idle_time=t), **options)
-    return IdleResult(t, mission.names, [u.stats for u in res.uavs] + [res.formation], idle_needed(mission, sd))
+    return IdleResult(t, mission.names, [s for _, s in res.rows()], idle_needed(mission, sd))
 
 
 def delta_vs_idle(

@@ -43,13 +43,19 @@ class UavResult:
 @dataclass(frozen=True, eq=False)
 class MissionResult:
     """The scenario statistics of a mission, per UAV and for the formation (ready when its
-    last UAV arrives; with one UAV, that UAV's statistics)."""
+    last UAV arrives; with one UAV, that UAV's statistics; None for cost sets without a
+    formation, as energies)."""
 
     scenarios: int
     uavs: list[UavResult]
-    formation: ScenarioStats
+    formation: ScenarioStats | None
     sampled: bool = False
     standby: str = "distance"
+
+    def rows(self) -> list[tuple[str, ScenarioStats]]:
+        """``(name, statistics)`` of every UAV, then ``("formation", ...)`` when present."""
+        out = [(u.name, u.stats) for u in self.uavs]
+        return out + ([("formation", self.formation)] if self.formation is not None else [])
 
     def as_dict(self) -> dict[str, Any]:
         """The ``--json`` document: ``scenarios``, ``standby``, ``sampled``, ``uavs`` and
@@ -59,7 +65,7 @@ class MissionResult:
             "standby": self.standby,
             "sampled": self.sampled,
             "uavs": [u.as_dict() for u in self.uavs],
-            "formation": stats_keys(self.formation),
+            "formation": None if self.formation is None else stats_keys(self.formation),
         }
 
 
@@ -83,10 +89,10 @@ def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack
     """
     model = time_costs(mission) if costs is None else costs
     stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
-    per_set = model.split(stats)
-    uavs = [UavResult(name, model.points[i], per_set[i]) for i, name in enumerate(model.names)]
+    per_uav, formation = model.split(stats)
+    uavs = [UavResult(name, model.points[i], per_uav[i]) for i, name in enumerate(model.names)]
     sampled = options.get("sample") is not None
-    return MissionResult(mission.scenario_count, uavs, per_set[-1], sampled=sampled, standby=mission.standby)
+    return MissionResult(mission.scenario_count, uavs, formation, sampled=sampled, standby=mission.standby)
 
 
 def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
@@ -94,9 +100,8 @@ def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows:
     formation (N + 1; with one UAV the formation's column repeats the UAV's)."""
     model = time_costs(mission) if costs is None else costs
     rows = scenario_table(model.transition, model.standby, mission.commands, mission.starts, max_rows=max_rows)
-    for key in ("tp", "delta"):
+    for key in ("tp", "delta", "t0"):
         rows[key] = model.per_uav_and_formation(rows[key].T).T
-    rows["t0"] = model.per_uav_and_formation(rows["t0"].T).T
     return rows
 
 
