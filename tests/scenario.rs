@@ -73,29 +73,15 @@ fn every_plan_gives_the_same_statistics_as_the_rows() {
 fn monte_carlo_is_reproducible_and_close() {
     let (p, c) = setup(4, &[0, 1, 1, 2, 3, 3]);
     let exact = evaluate_tasks(&p, &c, &plan(&p, 1), &HIST).unwrap();
-    let a = monte_carlo(
-        &p,
-        &c,
-        &HIST,
-        Draws {
-            samples: 100_000,
-            seed: 42,
-        },
-        Run::threads(None),
-    )
-    .unwrap();
-    let b = monte_carlo(
-        &p,
-        &c,
-        &HIST,
-        Draws {
-            samples: 100_000,
-            seed: 42,
-        },
-        Run::threads(None),
-    )
-    .unwrap();
-    assert_eq!(a, b);
+    let draws = Draws {
+        samples: 100_000,
+        seed: 42,
+    };
+    let a = monte_carlo(&p, &c, &HIST, draws, Run::threads(None)).unwrap();
+    assert_eq!(
+        a,
+        monte_carlo(&p, &c, &HIST, draws, Run::threads(Some(1))).unwrap()
+    );
     let mean = |s: &sdfast::scenario::Stats| s.tp_sum / s.count as f64;
     assert!((mean(&a[0]) - mean(&exact[0])).abs() < 0.05 * mean(&exact[0]));
     let m = c.mean_tp(&p);
@@ -165,119 +151,29 @@ fn markov_monte_carlo_is_reproducible_and_checks_its_input() {
     let t = [0.2, 0.5, 0.3, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
     let trans: Vec<f64> = (0..m * m).map(|i| (i % 4) as f64).collect();
     let c = Costs::paired(1, m, &trans, &vec![1.0; m * m]).unwrap();
-    let a = markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &t,
-            start: 0,
-            steps: 5,
-        },
-        &HIST,
-        Draws {
-            samples: 40_000,
-            seed: 9,
-        },
-        Run::threads(None),
-    )
-    .unwrap();
-    let b = markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &t,
-            start: 0,
-            steps: 5,
-        },
-        &HIST,
-        Draws {
-            samples: 40_000,
-            seed: 9,
-        },
-        Run::threads(None),
-    )
-    .unwrap();
-    assert_eq!(a, b);
+    let chains = |c: &Costs, transition: &[f64], start, steps, samples, seed| {
+        let chain = Chain {
+            transition,
+            start,
+            steps,
+        };
+        let draws = Draws { samples, seed };
+        markov_monte_carlo(c, &chain, &HIST, draws, Run::threads(None))
+    };
+    let a = chains(&c, &t, 0, 5, 40_000, 9).unwrap();
+    assert_eq!(a, chains(&c, &t, 0, 5, 40_000, 9).unwrap());
     assert_eq!(a[0].count, 40_000);
     // Approach 2 costs 1 per command: t_0 = 5 in every chain.
     assert!(a[0].t0_min == 5.0 && a[0].t0_max == 5.0);
     let bad_row = [0.2, 0.5, 0.4, 0.5, 0.2, 0.3, 0.4, 0.4, 0.2];
-    assert!(markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &bad_row,
-            start: 0,
-            steps: 5
-        },
-        &HIST,
-        Draws {
-            samples: 10,
-            seed: 0
-        },
-        Run::threads(None)
-    )
-    .is_err());
-    assert!(markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &t,
-            start: 3,
-            steps: 5
-        },
-        &HIST,
-        Draws {
-            samples: 10,
-            seed: 0
-        },
-        Run::threads(None)
-    )
-    .is_err());
-    assert!(markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &t,
-            start: 0,
-            steps: 0
-        },
-        &HIST,
-        Draws {
-            samples: 10,
-            seed: 0
-        },
-        Run::threads(None)
-    )
-    .is_err());
+    assert!(chains(&c, &bad_row, 0, 5, 10, 0).is_err());
+    assert!(chains(&c, &t, 3, 5, 10, 0).is_err());
+    assert!(chains(&c, &t, 0, 0, 10, 0).is_err());
     let vector = Costs::new(1, m, &trans, &[1.0; 3]).unwrap();
-    assert!(markov_monte_carlo(
-        &vector,
-        &Chain {
-            transition: &t,
-            start: 0,
-            steps: 5
-        },
-        &HIST,
-        Draws {
-            samples: 10,
-            seed: 0
-        },
-        Run::threads(None)
-    )
-    .is_err());
+    assert!(chains(&vector, &t, 0, 5, 10, 0).is_err());
     // A zero-probability formation is never drawn: from 0 only 1 follows, from 1 only 0.
     let flip = [0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
-    let s = markov_monte_carlo(
-        &c,
-        &Chain {
-            transition: &flip,
-            start: 0,
-            steps: 4,
-        },
-        &HIST,
-        Draws {
-            samples: 1000,
-            seed: 1,
-        },
-        Run::threads(None),
-    )
-    .unwrap();
+    let s = chains(&c, &flip, 0, 4, 1000, 1).unwrap();
     let expected = trans[1] + trans[3] + trans[1] + trans[3];
     assert!(s[0].tp_min == expected && s[0].tp_max == expected);
 }
