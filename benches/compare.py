@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 import sdfast
 from integrator import DT, V, numpy_arcs, solve_ivp_flight
 from median import cpu_model
@@ -62,7 +61,7 @@ def median_rows(sets: int, repeat: int, skipped: list[str]) -> list[Row]:
         import geomad  # type: ignore[import-not-found]
 
         x32 = np.ascontiguousarray(np.transpose(pts, (0, 2, 1))[:, None].astype(np.float32))  # (m, 1, p, n)
-        run = lambda: geomad.nangeomedian_pcm(x32, maxiters=1000, eps=1e-7, num_threads=os.cpu_count())  # noqa: E731
+        run = lambda: geomad.nangeomedian_pcm(x32, maxiters=1000, eps=1e-7, num_threads=os.cpu_count())
         xs = np.asarray(run(), dtype=float).reshape(sets, 3)
         add("geomad (batched, float32, unweighted)", median_time(run, repeat), sets, xs, False)
     except ImportError:
@@ -70,7 +69,7 @@ def median_rows(sets: int, repeat: int, skipped: list[str]) -> list[Row]:
     try:
         import hdmedians  # type: ignore[import-not-found]
 
-        run = lambda: np.array([np.asarray(hdmedians.geomedian(pts[i], axis=0)) for i in range(10 * sub)])  # noqa: E731
+        run = lambda: np.array([np.asarray(hdmedians.geomedian(pts[i], axis=0)) for i in range(10 * sub)])
         add("hdmedians (looped, unweighted)", median_time(run, 3), 10 * sub, run(), False)
     except ImportError:
         skipped.append("hdmedians")
@@ -96,7 +95,7 @@ def median_rows(sets: int, repeat: int, skipped: list[str]) -> list[Row]:
         add("scipy Nelder-Mead (the thesis' fminsearch)", median_time(nm, 1), sub // 8, nm(), True)
     except ImportError:
         skipped.append("scipy")
-    ref = lambda: np.array([reference.geometric_median(pts[i], w[i]) for i in range(sub // 4)])  # noqa: E731
+    ref = lambda: np.array([reference.geometric_median(pts[i], w[i]) for i in range(sub // 4)])
     add("sdfast.reference (NumPy)", median_time(ref, 1), sub // 4, ref(), True)
 
     four, four_w = rng.normal(size=(4, 3)), rng.uniform(0.1, 1.0, size=4)

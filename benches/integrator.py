@@ -13,7 +13,6 @@ import os
 from pathlib import Path
 
 import numpy as np
-
 import sdfast
 from timing import median_time
 

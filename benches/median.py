@@ -19,12 +19,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-
 import sdfast
 from sdfast import reference
 from timing import median_time
-
-
 
 
 def per_call(fn: Callable[[], object], calls: int, repeat: int) -> float:
@@ -80,7 +77,7 @@ def main() -> None:
         from scipy.optimize import minimize
 
         def nelder_mead(i: int) -> object:
-            fun = lambda x: reference.objective(pts[i], w[i], x)  # noqa: E731
+            fun = lambda x: reference.objective(pts[i], w[i], x)
             return minimize(fun, pts[i].mean(axis=0), method="Nelder-Mead", options={"xatol": 1e-9, "fatol": 1e-12})
 
         t = median_time(lambda: [nelder_mead(i) for i in range(subset // 4)], 3)

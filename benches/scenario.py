@@ -15,12 +15,9 @@ import os
 from pathlib import Path
 
 import numpy as np
-
 import sdfast
 from sdfast import reference
 from timing import median_time
-
-
 
 
 def more_itertools_total(c: np.ndarray, commands: list[int]) -> float:

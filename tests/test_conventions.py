@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 import sdfast
 
 PACKAGE = Path(sdfast.__file__).parent

@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import numpy as np
-
 import sdfast
 
 SCRIPT = r"""

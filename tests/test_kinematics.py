@@ -2,10 +2,9 @@
 
 import numpy as np
 import pytest
+import sdfast
 from hypothesis import given
 from hypothesis import strategies as st
-
-import sdfast
 from sdfast import reference as ref
 
 

@@ -4,13 +4,12 @@ import doctest
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
-from hypothesis import strategies as st
-from strategies import generic_sets, point_sets
-
 import sdfast
 import sdfast.median
+from hypothesis import assume, given
+from hypothesis import strategies as st
 from sdfast import reference as ref
+from strategies import generic_sets, point_sets
 
 
 def f(points, weights, x):

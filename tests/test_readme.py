@@ -8,7 +8,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def test_first_example_runs():
     text = (ROOT / "README.md").read_text()
-    code = re.findall(r"```python\n(.*?)```", text, re.S)[0]
+    code = re.findall(r"```python\n(.*?)```", text, re.DOTALL)[0]
     scope: dict[str, object] = {}
     exec(compile(code, "README.md", "exec"), scope)  # noqa: S102
     assert scope["res"].vertex == 0 and scope["batch"].success.all()
@@ -25,6 +25,6 @@ def test_realism_example_is_the_shipped_mission():
 
     text = (ROOT / "README.md").read_text()
     section = text.split("## Mission realism", 1)[1]
-    block = re.findall(r"```toml\n(.*?)```", section, re.S)[0]
+    block = re.findall(r"```toml\n(.*?)```", section, re.DOTALL)[0]
     shipped = (ROOT / "python" / "sdfast" / "data" / "realism.toml").read_text()
     assert tomllib.loads(block) == tomllib.loads(shipped)

@@ -6,10 +6,9 @@ import math
 
 import numpy as np
 import pytest
+import sdfast
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import sdfast
 from sdfast import reference as ref
 from sdfast.costs import occurring_pairs
 
@@ -287,12 +286,12 @@ def test_markov_standby_points_against_brute_force(objective):
         if objective == "distance":
             measure = np.linalg.norm
         else:
-            measure = lambda d: ref.move_time(d, 5.0, 20.0)  # noqa: E731
+            measure = lambda d: ref.move_time(d, 5.0, 20.0)
         stay = [[mission.slots[i, a] for a in range(m)] for i in range(2)]
         single = [[u.standby] * m for u in rep.uavs]
         rows = [list(u.standby_by_formation) for u in rep.uavs]
         # Times from the report against loops over the transitions.
-        tau = lambda d: ref.move_time(d, 5.0, 20.0)  # noqa: E731
+        tau = lambda d: ref.move_time(d, 5.0, 20.0)
         np.testing.assert_allclose([u.stay for u in rep.uavs], _expected(mission, stay, t, pi, tau), rtol=1e-10)
         np.testing.assert_allclose([u.single for u in rep.uavs], _expected(mission, single, t, pi, tau), rtol=1e-10)
         np.testing.assert_allclose([u.per_formation for u in rep.uavs], _expected(mission, rows, t, pi, tau), rtol=1e-10)
@@ -307,7 +306,7 @@ def test_markov_standby_points_against_brute_force(objective):
                     want = ref.geometric_median(mission.slots[i], t[a])
                 else:
                     want = ref.time_standby(mission.slots[i], t[a], 5.0, 20.0)
-                f = lambda x: sum(t[a, b] * measure(mission.slots[i, b] - x) for b in range(m))  # noqa: E731
+                f = lambda x: sum(t[a, b] * measure(mission.slots[i, b] - x) for b in range(m))
                 assert f(u.standby_by_formation[a]) <= f(want) + 1e-9 * (1 + abs(f(want)))
 
 

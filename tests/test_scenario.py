@@ -7,11 +7,10 @@ from importlib import resources
 
 import numpy as np
 import pytest
+import sdfast
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
-
-import sdfast
 from sdfast import reference as ref
 
 VL, VMAX = 5.0, 20.0
@@ -47,7 +46,7 @@ def test_move_time_is_a_gauge(a, b, sp, c):
     if a.shape != b.shape:
         return
     vl, vm = sp
-    tau = lambda d: float(sdfast.move_time(d, leader_speed=vl, max_speed=vm))  # noqa: E731
+    tau = lambda d: float(sdfast.move_time(d, leader_speed=vl, max_speed=vm))
     assert tau(c * a) == pytest.approx(c * tau(a), rel=1e-10)
     assert tau(a + b) <= tau(a) + tau(b) + 1e-9 * (tau(a) + tau(b))
     if vl > 1e-3 and abs(a[0]) > 1e-3 * np.linalg.norm(a):
@@ -177,7 +176,7 @@ def test_example_3_with_and_without_acceleration(accel, expected):
 
 def test_sufficient_speed_examples_1_and_2():
     slots = np.array([[0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]])
-    dist = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
+    dist = lambda a, b: float(np.linalg.norm(a - b))
     # Example 1: S = (3, 3, 2, 1) with the SD point at the (equal-weight) geometric median.
     sd = sdfast.geometric_median(slots).x
     d_p = sum(dist(slots[a - 1], slots[b - 1]) for a, b in [(3, 3), (3, 2), (2, 1)])

@@ -6,10 +6,9 @@ from importlib import resources
 
 import numpy as np
 import pytest
+import sdfast
 from hypothesis import given
 from hypothesis import strategies as st
-
-import sdfast
 from sdfast import reference as ref
 
 
@@ -84,7 +83,7 @@ def test_vertex_test_agrees_with_the_grid(case, data):
     w = w.copy()
     w[i] *= data.draw(st.floats(0.5, 20.0))
     t = sdfast.standby_point(pts, w, leader_speed=vl, max_speed=vm, objective="time")
-    fun = lambda x: ref.expected_time(pts, w, x, vl, vm)  # noqa: E731
+    fun = lambda x: ref.expected_time(pts, w, x, vl, vm)
     near = grid_min(pts, w, vl, vm, pts[i], np.ptp(pts) / 50, n=41)
     if t.vertex >= 0:
         assert np.array_equal(t.x, pts[t.vertex]) and t.gap == 0
@@ -143,7 +142,7 @@ def test_acceleration_gives_a_local_optimum_among_the_candidates(case, a):
     pts, w, vl, vm, _ = case
     t = sdfast.standby_point(pts, w, leader_speed=vl, max_speed=vm, objective="time", acceleration=a)
     assert t.gap is None and t.vertex == -1
-    fun = lambda x: ref.expected_time(pts, w, x, vl, vm, a)  # noqa: E731
+    fun = lambda x: ref.expected_time(pts, w, x, vl, vm, a)
     assert t.time == pytest.approx(fun(t.x), rel=1e-12)
     convex = sdfast.standby_point(pts, w, leader_speed=vl, max_speed=vm, objective="time").x
     for cand in [*pts, convex]:

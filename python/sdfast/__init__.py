@@ -52,7 +52,13 @@ from .scenario import (
     scenario_table,
     sufficient_speed,
 )
-from .standby import FormationStandbyResult, StandbyResult, formation_standby, formation_time, standby_point
+from .standby import (
+    FormationStandbyResult,
+    StandbyResult,
+    formation_standby,
+    formation_time,
+    standby_point,
+)
 
 __all__ = [
     "Aircraft",

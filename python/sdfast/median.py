@@ -9,7 +9,13 @@ import numpy as np
 
 from . import _core
 from ._result import MedianResult
-from ._validate import as_float_array, boolean, positive_float, positive_int, workers_count
+from ._validate import (
+    as_float_array,
+    boolean,
+    positive_float,
+    positive_int,
+    workers_count,
+)
 from .errors import SdfastError
 
 _MESSAGES = np.array(_core.STATUS_MESSAGES, dtype=object)

@@ -33,12 +33,12 @@ give array positions from 0, as ``uav[1].slots[2]``)::
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import tomllib
 
 from ._validate import integer, real
 from .energy import Aircraft

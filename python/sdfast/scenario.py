@@ -21,7 +21,14 @@ from typing import Any, TypedDict
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array, finite_array, formations, integer, real, workers_count
+from ._validate import (
+    as_float_array,
+    finite_array,
+    formations,
+    integer,
+    real,
+    workers_count,
+)
 from .errors import SdfastError
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.

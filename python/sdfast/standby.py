@@ -9,7 +9,14 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, choice, positive_float, positive_int, speeds, workers_count
+from ._validate import (
+    as_float_array,
+    choice,
+    positive_float,
+    positive_int,
+    speeds,
+    workers_count,
+)
 from .errors import SdfastError
 from .median import batch_fields, geometric_median
 from .motion import move_time

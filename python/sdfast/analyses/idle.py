@@ -11,7 +11,13 @@ from typing import Any, Unpack
 import numpy as np
 
 from .._validate import real
-from ..costs import formations_before, move_times, return_flights, standby_points, time_costs
+from ..costs import (
+    formations_before,
+    move_times,
+    return_flights,
+    standby_points,
+    time_costs,
+)
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
 from ..scenario import EngineOptions, ScenarioStats

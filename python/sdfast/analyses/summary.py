@@ -10,7 +10,13 @@ import numpy as np
 
 from ..costs import CostModel, time_costs
 from ..mission import Mission
-from ..scenario import EngineOptions, ScenarioStats, evaluate_scenarios, mean_tp, scenario_table
+from ..scenario import (
+    EngineOptions,
+    ScenarioStats,
+    evaluate_scenarios,
+    mean_tp,
+    scenario_table,
+)
 
 
 def stats_keys(s: ScenarioStats) -> dict[str, Any]:
