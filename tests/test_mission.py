@@ -67,7 +67,7 @@ def test_built_from_python_equals_the_file(tmp_path):
         (lambda t: t.replace("commands = [1, 1, 2, 3]", "commands = [1, 1.5]"), "commands[1]: expected a formation number"),
         (lambda t: "acceleration = 0\n" + t, "acceleration: must be finite and > 0"),
         (lambda t: 'standby = "fastest"\n' + t, "standby: expected one of distance, time, formation"),
-        (lambda t: t.replace("[1000, 1000], [1000, 0]]\n[[uav]]", "[1000, 1000]]\n[[uav]]"), "uav[1].slots: expected 2 slots"),
+        (lambda t: t.replace("[1000, 1000], [1000, 0]]\n[[uav]]", "[1000, 1000]]\n[[uav]]"), "uav[0].slots: 2 slots, but the mission has 3 formations"),
         (lambda t: t.replace("[1000, -1000], [-1000, 0]]", "[1000, -1000, 5], [-1000, 0]]"), "uav[1].slots[1]: expected 2 numbers, got 3"),
         (lambda t: t.replace("[[0, 1000],", '[[0, "a"],'), "uav[0].slots[0][1]: expected a finite number"),
         (lambda t: t.replace('name = "UAV 2"', "name = 2"), "uav[0].name: expected a string"),

@@ -9,13 +9,12 @@ import math
 import os
 import sys
 from collections.abc import Sequence
-from importlib import resources
 from pathlib import Path
 from typing import Any, NoReturn, TextIO
 
 import numpy as np
 
-from . import __version__
+from . import __version__, examples
 from .analyses import (
     MissionResult,
     delta_vs_idle,
@@ -42,10 +41,28 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _example(name: str) -> Mission:
-    path = resources.files("sdfast").joinpath("data", name)
-    with resources.as_file(path) as p:
-        return Mission.from_toml(p)
+def _load(mission: str) -> Mission:
+    """A mission file, or a shipped mission by name (``example4``)."""
+    return Mission.from_toml(examples.resolve(mission))
+
+
+def count_text(n: int) -> str:
+    """A scenario count for people: exact up to 10^15, else ``about 4.3e429``."""
+    if n <= 10**15:
+        return str(n)
+    digits = len(str(n)) - 1
+    return f"about {n // 10 ** (digits - 1) / 10:.1f}e{digits}"
+
+
+def _writable(path: str | None, flag: str) -> None:
+    """Check an output path before the work starts: its folder must exist."""
+    if path is None or path == "-":
+        return
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag}: cannot write {path} (the folder {folder} does not exist)")
+    if not os.access(folder, os.W_OK):
+        raise UsageError(f"{flag}: cannot write {path} (the folder {folder} is not writable)")
 
 
 def _point(x: np.ndarray) -> str:
@@ -66,37 +83,66 @@ def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> No
         f"standby: {m.standby}; {how} of {res.scenarios} scenarios",
         file=out,
     )
-    head = f"  {'':<12}{'SD position':<22}{'t0 (s)':>9}{'mean tp':>10}{'Delta_avgT':>12}{'min':>10}{'max':>10}{'A2 faster':>11}{'path.':>7}"
+    sampled = res.sampled
+    avg_width = 20 if sampled else 12
+    head = (
+        f"  {'':<12}{'SD position (m)':<22}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>{avg_width}}"
+        f"{'min Delta':>11}{'max Delta':>11}{'A2 faster':>11}{'t_p = 0':>9}"
+    )
     print(head, file=out)
 
     def row(name: str, sd: str, s: ScenarioStats) -> None:
-        avg = _pct(s.delta_avg) + (f" ±{100 * s.delta_avg_se:.2f}" if s.delta_avg_se is not None else "")
-        avg = " " + avg if len(avg) >= 12 else avg
+        avg = _pct(s.delta_avg) + (f" ± {100 * s.delta_avg_se:.2f} %" if s.delta_avg_se is not None else "")
         print(
-            f"  {name:<12}{sd:<22}{s.t0:>9.2f}{s.tp_mean:>10.2f}{avg:>12}{_pct(s.delta_min):>10}"
-            f"{_pct(s.delta_max):>10}{_pct(s.faster_share):>11}{s.pathological:>7}",
+            f"  {name:<12}{sd:<22}{s.t0:>9.2f}{s.tp_mean:>12.2f}{avg:>{avg_width}}{_pct(s.delta_min):>11}"
+            f"{_pct(s.delta_max):>11}{_pct(s.faster_share):>11}{s.pathological:>9}",
             file=out,
         )
 
     points = [_point(u.standby) for u in res.uavs] + ["(last UAV to arrive)"]
     for where, (name, stats) in zip(points, res.rows()):
         row(name, where, stats)
+    se = " (± one standard error)" if sampled else ""
+    print(
+        f"  t0: Approach 2's mission time (two-stage, via the SD points); tp: Approach 1's (staying put).\n"
+        f"  Delta_time = (tp - t0) / tp, > 0 where the two-stage strategy is faster; Delta_avgT is its mean{se}.\n"
+        f"  A2 faster: share of scenarios with t0 < tp; t_p = 0: scenarios in which no command moves\n"
+        f"  the UAV, left out of the Delta statistics.",
+        file=out,
+    )
 
 
-def print_table(m: Mission, out: TextIO) -> None:
-    """Per-scenario rows like the thesis' Tables 3.2-3.5: t_p, t_0 and Delta_time per UAV."""
-    t = scenario_rows(m)
+def print_table(m: Mission, t: dict[str, np.ndarray], out: TextIO) -> None:
+    """Per-scenario rows ``t`` (of :func:`sdfast.scenario_rows`) like the thesis' Tables
+    3.2-3.5: t_p and Delta_time per UAV and for the formation."""
     cols = list(m.names) + ["formation"]
-    print(f"  {'start':>5}  {'sequence':<{max(8, 2 * len(m.commands))}}" + "".join(f"{c + ' tp':>14}{'Delta':>9}" for c in cols), file=out)
     width = max(8, 2 * len(m.commands))
+    print(f"  {'start':>5}  {'sequence':<{width}}" + "".join(f"{c + ' tp (s)':>18}{'Delta':>10}" for c in cols), file=out)
     for i in range(len(t["start"])):
         seq = "-".join(str(x) for x in t["sequence"][i])
         cells = "".join(
-            f"{t['tp'][i, k]:>14.2f}" + (f"{t['delta'][i, k]:>9.4f}" if np.isfinite(t["delta"][i, k]) else f"{'path.':>9}")
+            f"{t['tp'][i, k]:>18.2f}" + (f"{_pct(t['delta'][i, k]):>10}" if np.isfinite(t["delta"][i, k]) else f"{'t_p = 0':>10}")
             for k in range(len(cols))
         )
         print(f"  {t['start'][i]:>5}  {seq:<{width}}{cells}", file=out)
-    print("  t0: " + ", ".join(f"{c} {v:.3f} s" for c, v in zip(cols, t["t0"])), file=out)
+    print("  t0 (Approach 2, the same in every row): " + ", ".join(f"{c} {v:.3f} s" for c, v in zip(cols, t["t0"])), file=out)
+    print("  tp: Approach 1's mission time; Delta = (tp - t0) / tp, > 0 where the two-stage strategy is faster.", file=out)
+
+
+def rows_json(t: dict[str, np.ndarray]) -> list[dict[str, Any]]:
+    """The per-scenario rows for ``--json``: start, sequence, and per column (every UAV, then
+    the formation) t_p, t_0 and Delta (a fraction; null where t_p = 0)."""
+    t0 = np.broadcast_to(t["t0"], t["tp"].shape)
+    return [
+        {
+            "start": int(t["start"][i]),
+            "sequence": t["sequence"][i].tolist(),
+            "tp": t["tp"][i].tolist(),
+            "t0": t0[i].tolist(),
+            "delta": [float(d) if math.isfinite(d) else None for d in t["delta"][i]],
+        }
+        for i in range(len(t["start"]))
+    ]
 
 
 class _Progress:
@@ -175,20 +221,27 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
     if "idle" in sections:
         idle = sections["idle"]
         print(f"\n  finite idle time: {idle.idle_time:g} s between commands (return flights cut short)", file=out)
-        print(f"  {'':<12}{'Delta_avgT':>12}{'mean t0':>10}{'idle needed (s)':>17}", file=out)
+        print(f"  {'':<12}{'Delta_avgT':>12}{'mean t0 (s)':>13}{'idle needed (s)':>17}", file=out)
         for name, s, need in zip(list(idle.names) + ["formation"], idle.stats, idle.idle_needed):
-            print(f"  {name:<12}{_pct(s.delta_avg):>12}{s.t0:>10.2f}{need:>17.2f}", file=out)
+            print(f"  {name:<12}{_pct(s.delta_avg):>12}{s.t0:>13.2f}{need:>17.2f}", file=out)
+        print("  idle needed: the longest return flight; from that idle time on, Delta_avgT is the long-idle one.", file=out)
     if "energy" in sections:
         rs = mission.return_speed
         how = "optimal speed" if rs == "optimal" else f"{mission.max_speed if rs is None else rs:g} m/s"
         print(f"\n  energy (eq. 3.21; idle {mission.idle_time:g} s, return flights at {how})", file=out)
-        print(f"  {'':<12}{'A1 mean (kJ)':>14}{'A2 mean (kJ)':>14}{'Delta_avgP':>12}{'min':>10}{'max':>10}{'A2 less':>9}", file=out)
+        print(
+            f"  {'':<12}{'A1 mean (kJ)':>14}{'A2 mean (kJ)':>14}{'Delta_avgP':>12}{'min Delta':>11}{'max Delta':>11}"
+            f"{'A2 less':>9}",
+            file=out,
+        )
         for e in sections["energy"].uavs:
             print(
                 f"  {e.name:<12}{e.approach1_mean / 1e3:>14.2f}{e.approach2_mean / 1e3:>14.2f}{_pct(e.delta_avg):>12}"
-                f"{_pct(e.delta_min):>10}{_pct(e.delta_max):>10}{_pct(e.less_share):>9}",
+                f"{_pct(e.delta_min):>11}{_pct(e.delta_max):>11}{_pct(e.less_share):>9}",
                 file=out,
             )
+        print("  A1, A2: energy per scenario of each approach; Delta_power = (E1 - E2) / E1, > 0 where the", file=out)
+        print("  two-stage strategy uses less; A2 less: share of scenarios where it does.", file=out)
     if "markov" in sections:
         mk = sections["markov"]
         pi = ", ".join(f"{p:.3f}" for p in mk.stationary)
@@ -196,15 +249,19 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
         print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'SD per formation (s)':>22}   expected per command", file=out)
         for u in mk.uavs:
             print(f"  {u.name:<12}{u.stay:>10.2f}{u.single:>12.2f}{u.per_formation:>22.2f}", file=out)
+        if mk.objective == "distance":
+            print("  (the points minimize expected distance, so on time an SD point per formation can lose to one SD", file=out)
+            print("  point; standby = \"time\" makes them minimize time)", file=out)
         spec = mission.markov
         if spec is not None and spec.steps is not None:
             print(f"  horizon: {spec.steps} commands from formation {spec.start}, {spec.samples} chains", file=out)
-            print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'per formation':>15}{'Delta_time':>18}", file=out)
+            print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'per formation (s)':>19}{'Delta_time':>22}", file=out)
             rows = [(u.name, u.horizon) for u in mk.uavs] + [("formation", mk.formation_horizon)]
             for name, h in rows:
                 assert h is not None
-                delta = f"{_pct(h.delta_avg)} ±{100 * (h.delta_avg_se or 0):.2f}"
-                print(f"  {name:<12}{h.stay:>10.2f}{h.single:>12.2f}{h.per_formation:>15.2f}{delta:>18}", file=out)
+                delta = f"{_pct(h.delta_avg)} ± {100 * (h.delta_avg_se or 0):.2f} %"
+                print(f"  {name:<12}{h.stay:>10.2f}{h.single:>12.2f}{h.per_formation:>19.2f}{delta:>22}", file=out)
+            print("  expected seconds over the horizon; Delta_time (SD per formation, Monte Carlo ± one standard error)", file=out)
     if "collisions" in sections:
         c = sections["collisions"]
         least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
@@ -219,8 +276,21 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
             print(f"    ... {len(c.conflicts) - 20} more (see --json)", file=out)
 
 
+def _check_count(mission: Mission, args: argparse.Namespace) -> None:
+    """An exhaustive run larger than --max-scenarios is refused before it starts."""
+    n = mission.scenario_count
+    if args.sample is None and n > args.max_scenarios:
+        raise UsageError(
+            f"{count_text(n)} scenarios exceed --max-scenarios {args.max_scenarios}: raise --max-scenarios, "
+            "or pass --sample N for a Monte Carlo estimate"
+        )
+
+
 def run(args: argparse.Namespace) -> None:
-    mission = Mission.from_toml(args.mission)
+    _writable(args.json, "--json")
+    _writable(args.plot, "--plot")
+    mission = _load(args.mission)
+    _check_count(mission, args)
     if args.standby == "all":
         results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
         if args.json is not None:
@@ -238,15 +308,19 @@ def run(args: argparse.Namespace) -> None:
         mission = dataclasses.replace(mission, standby=args.standby)
     res = _evaluate(mission, args)
     sections = realism_sections(mission, args)
+    table = scenario_rows(mission) if args.table else None
     if args.json is not None:
-        _write_json({**res.as_dict(), **realism_json(sections)}, args.json)
+        doc = {**res.as_dict(), **realism_json(sections)}
+        if table is not None:
+            doc.update(row_columns=[*mission.names, "formation"], rows=rows_json(table))
+        _write_json(doc, args.json)
         if args.json == "-":
             return
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
     print_realism(mission, sections, sys.stdout)
-    if args.table:
+    if table is not None:
         print(file=sys.stdout)
-        print_table(mission, sys.stdout)
+        print_table(mission, table, sys.stdout)
     if args.plot:
         from .plot import plot_mission
 
@@ -270,22 +344,26 @@ def _write_json(doc: dict[str, object], target: str) -> None:
         raise UsageError(f"--json: cannot write {target} ({exc.strerror or exc})") from None
 
 
-def _scenario(text: str) -> list[int]:
+def _scenario(text: str, m: int) -> list[int]:
     try:
         values = [int(v) for v in text.split(",")]
     except ValueError:
         raise UsageError(f"--scenario: expected formation numbers separated by commas, got {text!r}") from None
     if len(values) < 2:
         raise UsageError("--scenario: expected a start and at least one command, e.g. 1,3,2,1")
+    bad = [v for v in values if not 1 <= v <= m]
+    if bad:
+        raise UsageError(f"--scenario: formation {bad[0]} does not exist (the mission has formations 1..{m})")
     return values
 
 
 def simulate(args: argparse.Namespace) -> None:
     """Fly one scenario for every UAV with both approaches; simulated against ideal times."""
-    mission = Mission.from_toml(args.mission)
+    _writable(args.plot, "--plot")
+    mission = _load(args.mission)
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
-    start, *sequence = _scenario(args.scenario)
+    start, *sequence = _scenario(args.scenario, mission.n_formations)
     reports = simulate_scenario(
         mission,
         start,
@@ -325,18 +403,19 @@ def simulate(args: argparse.Namespace) -> None:
     if args.plot:
         from .plot import plot_scenario
 
-        plot_scenario(mission, standby_points(mission), reports, args.plot)
+        title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s"
+        plot_scenario(mission, standby_points(mission), reports, args.plot, title=title)
         print(f"  plot: {args.plot}")
 
 
 def demo() -> None:
     """The thesis' Example 4 mission with its tables, then Example 3's scenario 1 | 2-3-4-1."""
-    m4 = _example("example4.toml")
+    m4 = _load("example4")
     print_summary(m4, evaluate(m4), "Thesis example 4 (section 3.2.3)", sys.stdout)
     print()
-    print_table(m4, sys.stdout)
+    print_table(m4, scenario_rows(m4), sys.stdout)
     print()
-    m3 = _example("example3.toml")
+    m3 = _load("example3")
     sd = standby_points(m3)
     print("Thesis example 3: start 1, commands 2-3-4-1, equal weights")
     for name, accel in (("no acceleration", None), ("acceleration 3 m/s^2", 3.0)):
@@ -349,13 +428,35 @@ def demo() -> None:
             )
 
 
+def list_examples(args: argparse.Namespace) -> None:
+    """The shipped missions, a line each; with --copy, copied into a folder."""
+    if args.copy is not None:
+        try:
+            written = examples.copy(args.copy)
+        except OSError as exc:
+            raise UsageError(f"--copy: cannot write into {args.copy} ({exc.strerror or exc})") from None
+        except ValueError as exc:
+            raise UsageError(f"--copy: {str(exc).split(': ', 1)[1]}") from None
+        for path in written:
+            print(f"  {path}")
+        return
+    print("Shipped missions (sdfast run NAME uses one; sdfast examples --copy DIR copies them):")
+    for name in examples.names():
+        print(f"  {name:<10}{examples.describe(name)}")
+
+
+MISSION_HELP = "mission file (TOML), or the name of a shipped mission (see: sdfast examples)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="sdfast", description="Standby positions for two-stage UAV formation reconfiguration.")
     parser.add_argument("--version", action="version", version=f"sdfast {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.add_parser("demo", help="the thesis' Example 4 mission and Example 3's scenario")
+    e = sub.add_parser("examples", help="list the shipped missions (example3, example4, realism), or copy them")
+    e.add_argument("--copy", metavar="DIR", help="copy the shipped missions into DIR")
     p = sub.add_parser("run", help="compare Approach 1 and Approach 2 over every scenario of a mission file")
-    p.add_argument("mission", help="mission file (TOML)")
+    p.add_argument("mission", help=MISSION_HELP)
     p.add_argument("--table", action="store_true", help="print one row per scenario")
     p.add_argument("--json", metavar="PATH", help="write the results as JSON ('-' for stdout)")
     p.add_argument("--max-scenarios", type=int, default=DEFAULT_MAX_SCENARIOS, metavar="N", help="refuse larger exhaustive runs")
@@ -368,7 +469,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--plot", metavar="PATH", help="draw the formations, SD points and Delta histograms (PNG)")
     q = sub.add_parser("simulate", help="fly one scenario with the UAV model (turn-rate limit, delay)")
-    q.add_argument("mission", help="mission file (TOML), 2-D slots")
+    q.add_argument("mission", help=MISSION_HELP + "; 2-D slots")
     q.add_argument("--scenario", required=True, help="start, then the commands: e.g. 1,1,3,2,1")
     q.add_argument("--omega-max", type=float, default=0.5, help="turn-rate limit, rad/s (default 0.5)")
     q.add_argument("--delay", type=float, default=0.0, help="actuator delay, s (default 0)")
@@ -387,6 +488,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError("a command is required (try: sdfast demo, or sdfast --help)")
         if args.command == "demo":
             demo()
+        elif args.command == "examples":
+            list_examples(args)
         elif args.command == "simulate":
             simulate(args)
         elif args.command == "run":

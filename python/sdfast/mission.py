@@ -66,6 +66,13 @@ _UAV_KEYS = {"name", "slots"}
 _MARKOV_KEYS = {"transition", "steps", "start", "samples", "seed"}
 
 
+def _formation_count(uavs: list[Any]) -> int:
+    """M for a mission file: the number of slots most UAVs have (the largest on a tie), so
+    that an error blames the UAV whose list is off, not its neighbour."""
+    counts = [len(u["slots"]) for u in uavs if isinstance(u, dict) and isinstance(u.get("slots"), list)]
+    return max(set(counts), key=lambda c: (counts.count(c), c))
+
+
 def _number(value: Any, where: str, *, positive: bool = False) -> float:
     """A finite number >= 0 (> 0 with ``positive``) from a mission, as a MissionError."""
     try:
@@ -275,7 +282,10 @@ class Mission:
                 raise MissionError(f"uav[{i}]: expected a table")
             extra = sorted(set(uav) - _UAV_KEYS)
             if extra:
-                raise MissionError(f"uav[{i}].{extra[0]}: unknown key (expected name, slots)")
+                hint = ""
+                if extra[0] in _KEYS:  # TOML puts keys written after a [[uav]] header inside that table
+                    hint = f"; {extra[0]} is a top-level key: write it before the first [[uav]] table"
+                raise MissionError(f"uav[{i}].{extra[0]}: unknown key (expected name, slots){hint}")
             name = uav.get("name", f"UAV {i + 1}")
             if not isinstance(name, str):
                 raise MissionError(f"uav[{i}].name: expected a string")
@@ -286,9 +296,12 @@ class Mission:
                 first = rows[0]
                 if not isinstance(first, list) or len(first) not in (2, 3):
                     raise MissionError(f"uav[{i}].slots[0]: expected 2 or 3 numbers")
-                shape = (len(rows), len(first))
+                shape = (_formation_count(uavs), len(first))
             if len(rows) != shape[0]:
-                raise MissionError(f"uav[{i}].slots: expected {shape[0]} slots (one per formation), got {len(rows)}")
+                raise MissionError(
+                    f"uav[{i}].slots: {len(rows)} slots, but the mission has {shape[0]} formations "
+                    "(one slot per formation for every UAV)"
+                )
             for j, row in enumerate(rows):
                 if not isinstance(row, list) or len(row) != shape[1]:
                     got = len(row) if isinstance(row, list) else type(row).__name__
@@ -325,7 +338,7 @@ class Mission:
             safety_distance=data.get("safety_distance"),
         )
 
-    # ------------------------------------------------------------------ the model
+    # ------------------------------------------------------------------ derived values
 
     @property
     def n_uavs(self) -> int:

@@ -12,6 +12,9 @@ if TYPE_CHECKING:
     from .analyses import MissionResult, SwitchReport
     from .mission import Mission
 
+#: The meaning of Delta_time, on every axis that shows it.
+DELTA_LABEL = "Delta_time = 1 - t0/tp (%); > 0: the two-stage strategy is faster"
+
 
 def _pyplot() -> Any:
     try:
@@ -25,6 +28,7 @@ def _pyplot() -> Any:
 
 
 def _slots(ax: Any, mission: Mission, sd: np.ndarray) -> None:
+    """Every UAV's slots (labelled by formation) and SD point, and the leader, leader frame."""
     for i, name in enumerate(mission.names):
         p = mission.slots[i]
         line = ax.plot(p[:, 0], p[:, 1], "o", label=f"{name} slots")[0]
@@ -32,10 +36,16 @@ def _slots(ax: Any, mission: Mission, sd: np.ndarray) -> None:
             ax.annotate(f"F{j + 1}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
         ax.plot(sd[i, 0], sd[i, 1], "*", ms=14, color=line.get_color(), label=f"{name} SD ({mission.standby})")
     ax.plot(0, 0, "k^", ms=10, label="leader")
-    ax.set_xlabel("x, along the leader's velocity (m)")
+    projected = " (3-D slots drawn as x-y)" if mission.slots.shape[2] == 3 else ""
+    ax.set_xlabel("x, along the leader's velocity (m)" + projected)
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
+
+
+def _legend_outside(ax: Any) -> None:
+    """The legend below the axes, off the data."""
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
 
 
 def plot_mission(
@@ -44,51 +54,80 @@ def plot_mission(
     path: str | Path,
     idle: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> None:
-    """Formations and SD points (leader frame), and the Delta_time histogram of each UAV; with
-    ``idle = (idle_times, deltas)`` ((T,), (T, N + 1)), Delta_avgT against the idle time."""
+    """Formations and SD points (leader frame), and the Delta_time histogram of each UAV and
+    the formation; with ``idle = (idle_times, deltas)`` ((T,), (T, N + 1)), Delta_avgT against
+    the idle time. Scenarios outside the histograms' range are counted in a note."""
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 3 if idle is not None else 2, figsize=(18 if idle is not None else 12, 5))
+    panels = 3 if idle is not None else 2
+    fig, axes = plt.subplots(1, panels, figsize=(6.5 * panels, 6))
     ax1, ax2 = axes[0], axes[1]
     _slots(ax1, mission, np.array([u.standby for u in result.uavs]))
     ax1.set_title("Slots and standby points (leader frame)")
-    ax1.legend(fontsize=8)
-    for name, stats in result.rows():
-        edges = stats.bin_edges
-        centres = 0.5 * (edges[1:] + edges[:-1])
-        ax2.step(100 * centres, stats.histogram[1:-1], where="mid", label=name)
-    ax2.set_xlabel("Delta_time (%)")
-    ax2.set_ylabel("scenarios")
-    ax2.set_title(f"Delta_time over {result.scenarios} scenarios")
-    ax2.legend(fontsize=8)
+    _legend_outside(ax1)
+    rows = result.rows()
+    styles = ["-", "--", "-.", ":"]
+    any_outside = False
+    for k, (name, stats) in enumerate(rows):
+        outside = int(stats.histogram[0] + stats.histogram[-1])  # the underflow and overflow bins
+        any_outside |= outside > 0
+        label = name + (f" ({outside} outside the range)" if outside else "")
+        ax2.stairs(stats.histogram[1:-1], 100 * stats.bin_edges, label=label, linestyle=styles[k % len(styles)], linewidth=1.6)
+    ax2.set_xlabel(DELTA_LABEL)
+    ax2.set_ylabel("scenarios per bin")
+    note = " (some outside the range: see the legend)" if any_outside else ""
+    ax2.set_title(f"Delta_time over {result.scenarios} scenarios{note}", fontsize=10)
+    ax2.axvline(0.0, color="k", lw=0.8)
+    ax2.grid(True, alpha=0.3)
+    _legend_outside(ax2)
     if idle is not None:
         times, deltas = idle
         ax3 = axes[2]
         for k, name in enumerate(list(mission.names) + ["formation"]):
-            ax3.plot(times, 100 * deltas[:, k], "-o", ms=3, label=name)
+            ax3.plot(times, 100 * deltas[:, k], styles[k % len(styles)], marker="o", ms=3, label=name)
         if mission.idle_time is not None:
             ax3.axvline(mission.idle_time, color="k", ls=":", lw=1, label="the mission's idle time")
         ax3.set_xlabel("idle time between commands (s)")
-        ax3.set_ylabel("Delta_avgT (%)")
-        ax3.set_title("Finite idle time: the return to standby is cut short")
+        ax3.set_ylabel("Delta_avgT (%), mean of Delta_time")
+        ax3.set_title("Finite idle time: the return to standby is cut short", fontsize=10)
         ax3.grid(True, alpha=0.3)
-        ax3.legend(fontsize=8)
+        _legend_outside(ax3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
 
-def plot_scenario(mission: Mission, standby: np.ndarray, reports: list[SwitchReport], path: str | Path) -> None:
-    """Leader-frame paths of every UAV for both approaches, with slots and SD points
-    (``standby``, (N, D)) marked."""
+def _leg_label(r: SwitchReport) -> str:
+    frm = "SD" if r.origin == 0 else f"F{r.origin}"
+    to = "SD" if r.target == 0 else f"F{r.target}"
+    return f"{r.uav}: {frm} -> {to}" + ("" if r.counts else " (idle time)")
+
+
+def plot_scenario(
+    mission: Mission, standby: np.ndarray, reports: list[SwitchReport], path: str | Path, *, title: str = ""
+) -> None:
+    """Leader-frame paths of every UAV for both approaches, side by side on shared axes: slots
+    and SD points (``standby``, (N, D)) marked, each leg in its own colour with its
+    formations in the legend, an arrow at its end and a dot at its start; dotted legs are
+    return flights in idle time. ``title`` names the scenario and the UAV model."""
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    fig, axes = plt.subplots(1, 2, figsize=(14, 7), sharex=True, sharey=True)
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, approach in zip(axes, (1, 2)):
         _slots(ax, mission, standby)
-        for r in reports:
-            if r.approach == approach and len(r.path) > 1:
-                ax.plot(r.path[:, 0], r.path[:, 1], "-" if r.counts else ":", lw=1)
-        ax.set_title(f"Approach {approach}: " + ("slot to slot" if approach == 1 else "via the SD points (dotted: idle time)"))
-    axes[0].legend(fontsize=7)
-    fig.tight_layout()
+        legs = [r for r in reports if r.approach == approach and len(r.path) > 1]
+        for k, r in enumerate(legs):
+            colour = cycle[(k + len(mission.names)) % len(cycle)]
+            p = r.path
+            ax.plot(p[:, 0], p[:, 1], "-" if r.counts else ":", lw=1.2, color=colour, label=f"{k + 1}. {_leg_label(r)}")
+            ax.plot(p[0, 0], p[0, 1], ".", ms=6, color=colour)
+            tail = p[max(0, len(p) - 8)]
+            ax.annotate("", xy=(p[-1, 0], p[-1, 1]), xytext=(tail[0], tail[1]), arrowprops={"arrowstyle": "->", "color": colour})
+        ax.set_aspect("equal", adjustable="box")  # shared axes: the box adjusts, not the limits
+        how = "slot to slot" if approach == 1 else "via the SD points (dotted: return in idle time)"
+        ax.set_title(f"Approach {approach}: {how}", fontsize=10)
+        _legend_outside(ax)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(path, dpi=120)
     plt.close(fig)

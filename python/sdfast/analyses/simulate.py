@@ -59,7 +59,11 @@ def simulate_scenario(
     at the mission's ``return_speed`` and, with an ``idle_time``, stop when it runs out: the
     switch then starts where the UAV is (``arrived=False`` on that return, which is expected;
     each leg starts, as every simulated switch does, in formation: heading 0 at the leader's
-    speed). Zero-length switches take no time. 2-D missions only."""
+    speed). Zero-length switches take no time. 2-D missions only.
+
+    ``ideal`` is the cost model's time of each leg: a switch as the scenario engine prices it
+    (with the mission's acceleration), a return flight at its constant return speed; so the
+    ideal sums of a scenario are its ``t_p`` and (long idle) ``t_0`` in :func:`sdfast.scenario_rows`."""
     if mission.slots.shape[2] != 2:
         raise MissionError("slots: flight simulation needs 2-D slots")
     m = mission.n_formations
@@ -80,7 +84,9 @@ def simulate_scenario(
 
     def fly(i: int, approach: int, a: int, b: int, counts: bool, p0: np.ndarray, p1: np.ndarray,
             speed: float, limit: float | None) -> SwitchReport:
-        ideal = float(move_times(mission, p1 - p0, speed=speed))
+        # The cost model's time: switches as the scenario engine prices them (acceleration
+        # included), return flights at their own constant speed.
+        ideal = float(move_times(mission, p1 - p0) if counts else move_times(mission, p1 - p0, speed=speed))
         if limit is not None and limit <= 0:  # no idle time: the UAV stays
             return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
         if np.linalg.norm(p1 - p0) <= arrival_radius:
