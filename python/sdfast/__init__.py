@@ -10,6 +10,7 @@ Layers: :mod:`sdfast.mission` (a mission as data) -> :mod:`sdfast.costs` (the co
 the scenario engine (:func:`evaluate_scenarios`) -> :mod:`sdfast.analyses` (reports).
 """
 
+from . import examples
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
 from .analyses import (
@@ -94,6 +95,7 @@ __all__ = [
     "evaluate_energy",
     "evaluate_idle",
     "evaluate_scenarios",
+    "examples",
     "exact_mean_tp",
     "formation_distributions",
     "formation_standby",

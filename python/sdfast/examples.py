@@ -32,11 +32,14 @@ def path(name: str) -> Path:
 
 
 def describe(name: str) -> str:
-    """The first comment line of the shipped mission ``name``."""
+    """The first sentence of the shipped mission ``name``'s opening comment."""
+    lines = []
     for line in path(name).read_text(encoding="utf-8").splitlines():
-        if line.startswith("#"):
-            return line.lstrip("# ").strip()
-    return ""
+        if not line.startswith("#"):
+            break
+        lines.append(line.lstrip("# ").strip())
+    text = " ".join(lines)
+    return text.split(". ")[0].rstrip(".") + "." if text else ""
 
 
 def copy(directory: str | Path) -> list[Path]:

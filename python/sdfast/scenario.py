@@ -224,6 +224,13 @@ def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     return lo, hi, bins
 
 
+def bin_edges(hist: tuple[float, float, int]) -> np.ndarray:
+    """The ``bins + 1`` edges of a ``(lo, hi, bins)`` histogram, rounded to 12 decimals so
+    that they read as written (-0.65, not -0.6499999999999999)."""
+    lo, hi, bins = hist
+    return np.round(np.linspace(lo, hi, bins + 1), 12)
+
+
 def evaluate_scenarios(
     transition_costs: Any,
     standby_costs: Any,
@@ -272,7 +279,7 @@ def evaluate_scenarios(
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
     hist = histogram_spec(bins, hist_range)
-    edges = np.linspace(hist[0], hist[1], hist[2] + 1)
+    edges = bin_edges(hist)
     n_workers = workers_count(workers)
     seed = integer(seed, "seed")
     if sample is not None:

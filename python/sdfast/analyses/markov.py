@@ -15,7 +15,7 @@ from ..costs import move_times, points_for, transition_costs, with_formation
 from ..errors import MissionError, SdfastError
 from ..markov import formation_distributions, stationary_distribution
 from ..mission import Mission
-from ..scenario import ScenarioStats, stats_from_core
+from ..scenario import ScenarioStats, bin_edges, stats_from_core
 
 #: The Delta_time histogram of the Monte Carlo estimate.
 _HIST = (-1.0, 1.0, 40)
@@ -159,7 +159,7 @@ def markov_report(mission: Mission, *, workers: int | None = None) -> MarkovResu
         costs = (np.ascontiguousarray(trans), np.ascontiguousarray(a2))
         draws = (spec.samples, spec.seed % 2**64)
         raw = _core.markov_monte_carlo(t, costs, (spec.start - 1, spec.steps), draws, _HIST, workers_count(workers))
-        stats = stats_from_core(raw, np.linspace(_HIST[0], _HIST[1], _HIST[2] + 1), exact=False)
+        stats = stats_from_core(raw, bin_edges(_HIST), exact=False)
         entries = [
             _horizon(spec.steps, spec.start, {key: float(v[k]) for key, v in exact.items()}, stats.select(k))
             for k in range(len(trans))
