@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import sdfast
-from sdfast.cli import count_text
+from sdfast.scenario import count_text
 
 GOOD = """
 leader_speed = 5.0
@@ -135,3 +135,20 @@ def test_human_output_speaks_percent_and_units():
     sampled = run("run", "example4", "--sample", "2000").stdout.splitlines()
     rows = [line for line in sampled if line.startswith("  UAV") or line.startswith("  formation")]
     assert len({line.index("%") for line in rows}) == 1  # the ± column lines up
+
+
+def test_plots_of_3d_slots_say_they_are_projected(tmp_path):
+    slots = np.array([[[0.0, 100.0, 0.0], [100.0, 100.0, 50.0]], [[0.0, -100.0, 0.0], [100.0, -100.0, -50.0]]])
+    mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(1, 2))
+    from sdfast.plot import plot_mission
+
+    plot_mission(mission, sdfast.evaluate(mission), tmp_path / "m.png")
+    assert (tmp_path / "m.png").stat().st_size > 10_000
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    from sdfast.plot import _slots
+
+    _slots(ax, mission, sdfast.standby_points(mission))
+    assert "3-D slots drawn as x-y" in ax.get_xlabel()
+    plt.close(fig)

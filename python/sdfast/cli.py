@@ -29,7 +29,7 @@ from .analyses import (
 )
 from .costs import standby_points
 from .mission import STANDBY_CHOICES, Mission
-from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats
+from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 
 
 class UsageError(Exception):
@@ -44,14 +44,6 @@ class _Parser(argparse.ArgumentParser):
 def _load(mission: str) -> Mission:
     """A mission file, or a shipped mission by name (``example4``)."""
     return Mission.from_toml(examples.resolve(mission))
-
-
-def count_text(n: int) -> str:
-    """A scenario count for people: exact up to 10^15, else ``about 4.3e429``."""
-    if n <= 10**15:
-        return str(n)
-    digits = len(str(n)) - 1
-    return f"about {n // 10 ** (digits - 1) / 10:.1f}e{digits}"
 
 
 def _writable(path: str | None, flag: str) -> None:

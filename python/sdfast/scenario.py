@@ -35,6 +35,14 @@ from .errors import SdfastError
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
 
 
+def count_text(n: int) -> str:
+    """A scenario count for people: exact up to 10^15, else ``about 4.3e429``."""
+    if n <= 10**15:
+        return str(n)
+    digits = len(str(n)) - 1
+    return f"about {n // 10 ** (digits - 1) / 10:.1f}e{digits}"
+
+
 class EngineOptions(TypedDict, total=False):
     """The scenario engine's keyword options, as :func:`evaluate_scenarios` takes them; the
     analyses that enumerate scenarios pass them on."""
@@ -293,7 +301,7 @@ def evaluate_scenarios(
         limit = integer(max_scenarios, "max_scenarios")
         if n > limit:
             raise SdfastError(
-                f"{n} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass "
+                f"{count_text(n)} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass "
                 f"sample=N for a Monte Carlo estimate (mean_tp gives the exact mean of t_p)"
             )
         raw = _core.scenario_stats((m, h, s), (c, c0), hist, None, 0, n_workers, progress)
