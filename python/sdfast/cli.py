@@ -392,6 +392,8 @@ def simulate(args: argparse.Namespace) -> None:
         t0 = [sum(r.ideal for r in mine if r.approach == 2), sum(r.simulated for r in mine if r.approach == 2)]
         delta = [_pct((a - b) / a) if a > 0 and np.isfinite(a) and np.isfinite(b) else "-" for a, b in zip(tp, t0)]
         print(f"  {name:<10}{tp[0]:>11.2f}{tp[1]:>10.2f}{t0[0]:>11.2f}{t0[1]:>10.2f}{delta[0]:>13}{delta[1]:>11}")
+    print("  ideal: the straight-line times the scenario engine prices; sim: the UAV model flown (s).")
+    print("  Delta = (t_p - t_0) / t_p, > 0 where the two-stage strategy is faster; idle-time legs do not count.")
     if args.plot:
         from .plot import plot_scenario
 
