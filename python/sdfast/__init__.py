@@ -36,6 +36,7 @@ from .analyses import (
     screen_flights,
     simulate_scenario,
 )
+from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .costs import CostModel, energy_costs, standby_points, time_costs
 from .energy import Aircraft, optimal_return_speed, power_required
@@ -63,6 +64,7 @@ from .standby import (
 
 __all__ = [
     "Aircraft",
+    "AssignResult",
     "CollisionResult",
     "Conflict",
     "CostModel",
@@ -87,6 +89,7 @@ __all__ = [
     "SwitchResult",
     "UavResult",
     "__version__",
+    "assign",
     "check_transition",
     "count_scenarios",
     "delta_vs_idle",

@@ -72,3 +72,6 @@ def simulate_switch_batch(
     targets: _F64,
     record: bool,
 ) -> dict[str, Any]: ...
+def assign_batch(
+    start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str, workers: int | None = None
+) -> dict[str, Any]: ...

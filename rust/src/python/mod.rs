@@ -2,6 +2,7 @@
 //! converts arrays and options and calls one core function with the GIL released; this file
 //! registers them all and maps core errors to Python exceptions in one place.
 
+mod assign;
 mod collision;
 mod energy;
 mod kinematics;
@@ -59,6 +60,8 @@ pub(crate) fn detached<T: Send>(
 
 #[pymodule]
 mod _core {
+    #[pymodule_export]
+    use super::assign::assign_batch;
     #[pymodule_export]
     use super::collision::{min_separation, straight_separation};
     #[pymodule_export]

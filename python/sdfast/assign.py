@@ -1,0 +1,95 @@
+"""Slot assignment: interchangeable UAVs take the slots of a formation, UAV i slot ``perm[i]``,
+timed by the cost model's switch time (docs/model.md, "Slot assignment")."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import OptimizeResult
+from ._validate import choice, finite_array, speeds, workers_count
+from .errors import SdfastError
+
+OBJECTIVES = ("bottleneck", "sum", "capt")
+
+
+class AssignResult(OptimizeResult):
+    """Result of :func:`sdfast.assign`.
+
+    Attributes
+    ----------
+    perm : ndarray of int, shape (..., N)
+        UAV i takes slot ``perm[i]``.
+    times : ndarray, shape (..., N)
+        Each UAV's switch time to its slot (s).
+    makespan : float or ndarray
+        The formation's switch time: the last UAV's arrival, ``max_i times[i]``.
+    total : float or ndarray
+        ``sum_i times[i]``.
+    unique : bool or ndarray
+        Whether no other assignment has the same objective values.
+    objective : str
+    """
+
+
+def assign(
+    start: Any,
+    target: Any,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    acceleration: float | None = None,
+    objective: str = "bottleneck",
+    workers: int | None = None,
+) -> AssignResult:
+    """The optimal assignment of N UAVs to the N slots of a formation.
+
+    UAV i at leader-frame point ``start[i]`` flies to slot ``target[perm[i]]`` in
+    ``tau(target[perm[i]] - start[i])``, the move time of :func:`sdfast.move_time` (with
+    ``acceleration``: the trapezoidal profile).
+
+    Parameters
+    ----------
+    start, target : array_like, shape (..., N, D)
+        The UAVs' points and the formation's slots; leading dimensions are a batch.
+    leader_speed, max_speed, acceleration : float, keyword-only
+        As in :func:`sdfast.move_time`.
+    objective : {"bottleneck", "sum", "capt"}, keyword-only
+        "bottleneck": least makespan, ties broken by the least sum; "sum": least total time;
+        "capt": least sum of squared leader-frame distances (straight paths that do not cross
+        when flown in the same time).
+    workers : int, optional, keyword-only
+        Threads for a batch (None or -1: every core).
+
+    Returns
+    -------
+    AssignResult
+        ``perm``, ``times``, ``makespan``, ``total``, ``unique``: arrays of the batch's shape,
+        scalars for one problem.
+    """
+    a = finite_array(start, "start")
+    b = finite_array(target, "target")
+    objective = choice(objective, "objective", OBJECTIVES)
+    if a.ndim < 2:
+        raise SdfastError(f"start: expected shape (..., N, D), got {a.shape}")
+    if b.shape[-2:] != a.shape[-2:]:
+        raise SdfastError(f"target: expected N = {a.shape[-2]} slots of D = {a.shape[-1]} (one per UAV), got shape {b.shape}")
+    try:
+        batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+    except ValueError:
+        raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
+    n, d = a.shape[-2:]
+    k = int(np.prod(batch))
+    flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
+    r = _core.assign_batch(flat[0], flat[1], speeds(leader_speed, max_speed, acceleration), objective, workers_count(workers))
+    one = batch == ()
+    return AssignResult(
+        perm=r["perm"].reshape(batch + (n,)),
+        times=r["times"].reshape(batch + (n,)),
+        makespan=float(r["makespan"][0]) if one else r["makespan"].reshape(batch),
+        total=float(r["total"][0]) if one else r["total"].reshape(batch),
+        unique=bool(r["unique"][0]) if one else r["unique"].reshape(batch),
+        objective=objective,
+    )

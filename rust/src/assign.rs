@@ -1,0 +1,412 @@
+//! Slot assignment (docs/model.md, "Slot assignment"): N interchangeable UAVs take the N slots
+//! of a formation, UAV i slot `perm[i]`, with the switch times of the cost model.
+//!
+//! * Bottleneck: the least makespan `max_i c[i][perm[i]]` is the least threshold among the
+//!   matrix's own values whose graph `{c <= t}` has a perfect matching (binary search,
+//!   Hopcroft–Karp); among those assignments, the least sum (a min-sum solve on that graph).
+//! * Sum: the least total time (shortest augmenting paths with potentials, O(N^3)).
+//! * CAPT: the least sum of squared leader-frame distances.
+//!
+//! An optimum is unique when the graph of its tight edges (zero reduced cost under the final
+//! potentials) has no alternating cycle.
+
+use crate::error::{Error, Result};
+use crate::motion::Speeds;
+use crate::parallel::Run;
+use rayon::prelude::*;
+
+/// What the assignment minimizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// The makespan, then the sum among makespan-optimal assignments.
+    Bottleneck,
+    /// The total time.
+    Sum,
+    /// The sum of squared leader-frame distances (Turpin, Michael and Kumar's CAPT).
+    Capt,
+}
+
+impl Objective {
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "bottleneck" => Ok(Objective::Bottleneck),
+            "sum" => Ok(Objective::Sum),
+            "capt" => Ok(Objective::Capt),
+            _ => Err(Error::new(
+                "objective",
+                format!("expected one of bottleneck, sum, capt, got {name:?}"),
+            )),
+        }
+    }
+}
+
+/// One assignment: UAV i takes slot `perm[i]` in `times[i]` seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignment {
+    pub perm: Vec<usize>,
+    pub times: Vec<f64>,
+    pub makespan: f64,
+    pub total: f64,
+    /// Whether no other assignment has the same objective values.
+    pub unique: bool,
+}
+
+/// Maximum bipartite matching of rows to columns over the allowed edges (Hopcroft–Karp);
+/// `match_col[j]` is the row of column j. Returns the matching's size.
+fn hopcroft_karp(
+    n: usize,
+    allowed: &dyn Fn(usize, usize) -> bool,
+    match_col: &mut [usize],
+) -> usize {
+    const FREE: usize = usize::MAX;
+    let mut match_row = vec![FREE; n];
+    match_col.iter_mut().for_each(|m| *m = FREE);
+    let mut dist = vec![0usize; n];
+    let mut size = 0;
+    loop {
+        // Breadth-first layers from the free rows.
+        let mut queue: Vec<usize> = (0..n).filter(|&i| match_row[i] == FREE).collect();
+        for i in 0..n {
+            dist[i] = if match_row[i] == FREE { 0 } else { usize::MAX };
+        }
+        let mut found = false;
+        let mut head = 0;
+        while head < queue.len() {
+            let i = queue[head];
+            head += 1;
+            for j in 0..n {
+                if !allowed(i, j) {
+                    continue;
+                }
+                let r = match_col[j];
+                if r == FREE {
+                    found = true;
+                } else if dist[r] == usize::MAX {
+                    dist[r] = dist[i] + 1;
+                    queue.push(r);
+                }
+            }
+        }
+        if !found {
+            return size;
+        }
+        // Depth-first augmentation along the layers.
+        fn augment(
+            i: usize,
+            n: usize,
+            allowed: &dyn Fn(usize, usize) -> bool,
+            dist: &mut [usize],
+            match_row: &mut [usize],
+            match_col: &mut [usize],
+        ) -> bool {
+            for j in 0..n {
+                if !allowed(i, j) {
+                    continue;
+                }
+                let r = match_col[j];
+                let next = r == usize::MAX
+                    || (dist[r] == dist[i] + 1
+                        && augment(r, n, allowed, dist, match_row, match_col));
+                if next {
+                    match_row[i] = j;
+                    match_col[j] = i;
+                    return true;
+                }
+            }
+            dist[i] = usize::MAX;
+            false
+        }
+        for i in 0..n {
+            if match_row[i] == FREE && augment(i, n, allowed, &mut dist, &mut match_row, match_col)
+            {
+                size += 1;
+            }
+        }
+    }
+}
+
+/// Least-sum perfect matching of an `n x n` matrix (row-major; `INFINITY` forbids an edge),
+/// by shortest augmenting paths with potentials. Returns `perm` (row -> column) and whether
+/// it is the only optimum. A perfect matching over the finite entries must exist.
+fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool) {
+    // Potentials u (rows) and v (columns), 1-based with a dummy column 0.
+    let inf = f64::INFINITY;
+    let (mut u, mut v) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    let mut row_of = vec![0usize; n + 1]; // row_of[j]: the row (1-based) in column j
+    let mut way = vec![0usize; n + 1];
+    for i in 1..=n {
+        row_of[0] = i;
+        let mut j0 = 0;
+        let mut minv = vec![inf; n + 1];
+        let mut used = vec![false; n + 1];
+        loop {
+            used[j0] = true;
+            let i0 = row_of[j0];
+            let mut delta = inf;
+            let mut j1 = 0;
+            for j in 1..=n {
+                if used[j] {
+                    continue;
+                }
+                let cur = cost[(i0 - 1) * n + j - 1] - u[i0] - v[j];
+                if cur < minv[j] {
+                    minv[j] = cur;
+                    way[j] = j0;
+                }
+                if minv[j] < delta {
+                    delta = minv[j];
+                    j1 = j;
+                }
+            }
+            for j in 0..=n {
+                if used[j] {
+                    u[row_of[j]] += delta;
+                    v[j] -= delta;
+                } else {
+                    minv[j] -= delta;
+                }
+            }
+            j0 = j1;
+            if row_of[j0] == 0 {
+                break;
+            }
+        }
+        loop {
+            let j1 = way[j0];
+            row_of[j0] = row_of[j1];
+            j0 = j1;
+            if j0 == 0 {
+                break;
+            }
+        }
+    }
+    let mut perm = vec![0usize; n];
+    for j in 1..=n {
+        perm[row_of[j] - 1] = j - 1;
+    }
+    // Tight edges: reduced cost within rounding of zero, relative to the matrix's scale.
+    let scale = cost
+        .iter()
+        .filter(|c| c.is_finite())
+        .fold(0.0f64, |a, c| a.max(c.abs()));
+    let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
+    let tight = |i: usize, j: usize| {
+        let c = cost[i * n + j];
+        c.is_finite() && c - u[i + 1] - v[j + 1] <= tol
+    };
+    (perm.clone(), !has_alternating_cycle(n, &perm, &tight))
+}
+
+/// Whether the tight edges hold a cycle that alternates with the matching `perm`: then
+/// another perfect matching of the same cost exists. Row i points to row i' when i has a
+/// tight edge to i's partner column `perm[i']`.
+fn has_alternating_cycle(n: usize, perm: &[usize], tight: &dyn Fn(usize, usize) -> bool) -> bool {
+    let mut row_at = vec![0usize; n];
+    for (i, &j) in perm.iter().enumerate() {
+        row_at[j] = i;
+    }
+    // 0 unvisited, 1 on the stack, 2 done; an explicit stack keeps deep graphs safe.
+    let mut state = vec![0u8; n];
+    for root in 0..n {
+        if state[root] != 0 {
+            continue;
+        }
+        let mut stack = vec![(root, 0usize)];
+        state[root] = 1;
+        while let Some(&mut (i, ref mut next)) = stack.last_mut() {
+            if *next == n {
+                state[i] = 2;
+                stack.pop();
+                continue;
+            }
+            let j = *next;
+            *next += 1;
+            if j == perm[i] || !tight(i, j) {
+                continue;
+            }
+            let r = row_at[j];
+            match state[r] {
+                1 => return true,
+                0 => {
+                    state[r] = 1;
+                    stack.push((r, 0));
+                }
+                _ => {}
+            }
+        }
+    }
+    false
+}
+
+/// The optimal assignment for an `n x n` time matrix `cost` (row-major: UAV i to slot j) and,
+/// for CAPT, the matrix of squared distances `squared`.
+pub fn assign_costs(
+    n: usize,
+    cost: &[f64],
+    squared: &[f64],
+    objective: Objective,
+) -> Result<Assignment> {
+    if n == 0 {
+        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
+    }
+    if cost.len() != n * n || (objective == Objective::Capt && squared.len() != n * n) {
+        return Err(Error::new("target", format!("expected {n} x {n} costs")));
+    }
+    if let Some(bad) = cost.iter().find(|c| !(c.is_finite() && **c >= 0.0)) {
+        return Err(Error::new(
+            "target",
+            format!("every switch time must be finite and >= 0, got {bad}"),
+        ));
+    }
+    let (perm, unique) = match objective {
+        Objective::Sum => min_sum(n, cost),
+        Objective::Capt => min_sum(n, squared),
+        Objective::Bottleneck => {
+            let t = bottleneck_threshold(n, cost);
+            // Ties at the makespan: the least sum among the assignments under the threshold.
+            let capped: Vec<f64> = cost
+                .iter()
+                .map(|&c| if c <= t { c } else { f64::INFINITY })
+                .collect();
+            min_sum(n, &capped)
+        }
+    };
+    let times: Vec<f64> = perm
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| cost[i * n + j])
+        .collect();
+    let makespan = times.iter().fold(0.0f64, |a, &t| a.max(t));
+    let total = times.iter().sum();
+    Ok(Assignment {
+        perm,
+        times,
+        makespan,
+        total,
+        unique,
+    })
+}
+
+/// The least makespan: the smallest of the matrix's values `t` for which the edges `c <= t`
+/// hold a perfect matching. Thresholds are the stored values, compared as stored.
+fn bottleneck_threshold(n: usize, cost: &[f64]) -> f64 {
+    let mut values = cost.to_vec();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    // No makespan is below the largest of the rows' (or columns') least times.
+    let row_min = (0..n)
+        .map(|i| {
+            cost[i * n..(i + 1) * n]
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0f64, f64::max);
+    let col_min = (0..n)
+        .map(|j| {
+            (0..n)
+                .map(|i| cost[i * n + j])
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0f64, f64::max);
+    let floor = row_min.max(col_min);
+    let (mut lo, mut hi) = (values.partition_point(|&v| v < floor), values.len() - 1);
+    let mut match_col = vec![0usize; n];
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        let t = values[mid];
+        if hopcroft_karp(n, &|i, j| cost[i * n + j] <= t, &mut match_col) == n {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    values[lo]
+}
+
+/// The switch times (cost model) and squared distances from every start to every target of
+/// one problem: `start`, `target` (n x d, row-major).
+fn cost_matrices(
+    start: &[f64],
+    target: &[f64],
+    n: usize,
+    d: usize,
+    speeds: &Speeds,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut cost = vec![0.0; n * n];
+    let mut squared = vec![0.0; n * n];
+    let mut diff = vec![0.0; d];
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b) = (&start[i * d..(i + 1) * d], &target[j * d..(j + 1) * d]);
+            diff.iter_mut()
+                .zip(a.iter().zip(b))
+                .for_each(|(o, (p, q))| *o = q - p);
+            cost[i * n + j] = speeds.switch_time(&diff);
+            squared[i * n + j] = diff.iter().map(|x| x * x).sum();
+        }
+    }
+    (cost, squared)
+}
+
+/// Problems per chunk between calls of the progress callback.
+const CHUNK: usize = 1 << 14;
+
+/// Assignments of a batch: `start` and `target` hold `batch` problems of `n` points in `d`
+/// dimensions each (row-major), timed by `speeds` (the cost model's switch time).
+pub fn assign_batch(
+    start: &[f64],
+    target: &[f64],
+    (n, d): (usize, usize),
+    speeds: &Speeds,
+    objective: Objective,
+    mut run: Run,
+) -> Result<Vec<Assignment>> {
+    let size = n * d;
+    if d == 0 {
+        return Err(Error::new(
+            "start",
+            "points need at least one coordinate (D = 0)",
+        ));
+    }
+    if start.len() != target.len() || (size > 0 && start.len() % size != 0) {
+        return Err(Error::new(
+            "target",
+            "expected as many slots as UAVs, of the same dimension",
+        ));
+    }
+    if !start.iter().chain(target).all(|v| v.is_finite()) {
+        return Err(Error::new("start", "points must be finite"));
+    }
+    let batch = if size == 0 { 0 } else { start.len() / size };
+    let one = |k: usize| {
+        let (a, b) = (
+            &start[k * size..(k + 1) * size],
+            &target[k * size..(k + 1) * size],
+        );
+        let (cost, squared) = cost_matrices(a, b, n, d, speeds);
+        assign_costs(n, &cost, &squared, objective)
+    };
+    if n == 0 {
+        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
+    }
+    let parallel = run.is_parallel() && batch > 1;
+    let mut out = Vec::with_capacity(batch);
+    let mut first = 0;
+    while first < batch {
+        let last = (first + CHUNK).min(batch);
+        let part: Vec<Result<Assignment>> = run.install(|| {
+            if parallel {
+                (first..last).into_par_iter().map(one).collect()
+            } else {
+                (first..last).map(one).collect()
+            }
+        })?;
+        for a in part {
+            out.push(a?);
+        }
+        first = last;
+        run.report(first as u64, batch as u64)?;
+    }
+    Ok(out)
+}

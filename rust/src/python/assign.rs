@@ -1,0 +1,56 @@
+//! Bindings of slot assignment (crate::assign).
+
+use super::median::shape;
+use super::{detached, to_py};
+use crate::assign::{self, Objective};
+use crate::motion::Speeds;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Optimal assignments of a batch: `start`, `target` (B, N, D); `speeds` (leader_speed,
+/// max_speed, acceleration). Returns a dict: perm (B, N), times (B, N), makespan, total,
+/// unique (B,).
+#[pyfunction]
+#[pyo3(signature = (start, target, speeds, objective, workers=None))]
+pub(super) fn assign_batch<'py>(
+    py: Python<'py>,
+    start: PyReadonlyArray3<'py, f64>,
+    target: PyReadonlyArray3<'py, f64>,
+    speeds: (f64, f64, Option<f64>),
+    objective: &str,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (b, n, d) = (start.shape()[0], start.shape()[1], start.shape()[2]);
+    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+    let objective = Objective::parse(objective).map_err(to_py)?;
+    let (a, t) = (start.as_slice()?, target.as_slice()?);
+    let found = detached(py, workers, None, |run| {
+        assign::assign_batch(a, t, (n, d), &speeds, objective, run)
+    })?;
+    let perm: Vec<i64> = found
+        .iter()
+        .flat_map(|s| s.perm.iter().map(|&j| j as i64))
+        .collect();
+    let times: Vec<f64> = found.iter().flat_map(|s| s.times.iter().copied()).collect();
+    let out = PyDict::new(py);
+    out.set_item(
+        "perm",
+        Array2::from_shape_vec((b, n), perm)
+            .map_err(shape)?
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "times",
+        Array2::from_shape_vec((b, n), times)
+            .map_err(shape)?
+            .into_pyarray(py),
+    )?;
+    let column = |f: &dyn Fn(&assign::Assignment) -> f64| found.iter().map(f).collect::<Vec<_>>();
+    out.set_item("makespan", column(&|s| s.makespan).into_pyarray(py))?;
+    out.set_item("total", column(&|s| s.total).into_pyarray(py))?;
+    let unique: Vec<bool> = found.iter().map(|s| s.unique).collect();
+    out.set_item("unique", unique.into_pyarray(py))?;
+    Ok(out)
+}

@@ -1,0 +1,135 @@
+"""Slot assignment against brute force over every permutation, scipy's linear_sum_assignment,
+relabelling, batches, and bad input."""
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.optimize import linear_sum_assignment
+
+import sdfast
+
+SPEEDS = {"leader_speed": 5.0, "max_speed": 20.0}
+
+
+@st.composite
+def problems(draw, max_n=7):
+    n = draw(st.integers(1, max_n))
+    d = draw(st.sampled_from([2, 3]))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    kind = draw(st.sampled_from(["random", "grid", "coincident", "collinear"]))
+    if kind == "random":
+        a, b = rng.uniform(-500, 500, (n, d)), rng.uniform(-500, 500, (n, d))
+    elif kind == "grid":  # integer coordinates: many equal times
+        a, b = rng.integers(-3, 4, (n, d)) * 100.0, rng.integers(-3, 4, (n, d)) * 100.0
+    elif kind == "coincident":
+        a = rng.uniform(-500, 500, (n, d))
+        b = np.repeat(rng.uniform(-500, 500, (1, d)), n, axis=0)
+    else:
+        t = rng.uniform(-500, 500, (2 * n, 1))
+        a, b = t[:n] * np.eye(d)[0], t[n:] * np.eye(d)[0]
+    accel = draw(st.sampled_from([None, 3.0]))
+    return a, b, accel
+
+
+def costs(a, b, accel):
+    d = b[None, :, :] - a[:, None, :]
+    return sdfast.move_time(d, acceleration=accel, **SPEEDS)
+
+
+def brute(c):
+    n = len(c)
+    perms = list(itertools.permutations(range(n)))
+    makespan = [max(c[i, p[i]] for i in range(n)) for p in perms]
+    total = [sum(c[i, p[i]] for i in range(n)) for p in perms]
+    return perms, np.array(makespan), np.array(total)
+
+
+@given(problems())
+def test_bottleneck_and_sum_against_every_permutation(problem):
+    a, b, accel = problem
+    c = costs(a, b, accel)
+    perms, makespan, total = brute(c)
+    bott = sdfast.assign(a, b, acceleration=accel, objective="bottleneck", **SPEEDS)
+    assert bott.makespan == makespan.min()  # the matrix's own value, exactly
+    best = total[makespan == makespan.min()]
+    assert bott.total == pytest.approx(best.min(), rel=1e-12, abs=1e-9)
+    assert bott.total <= best.min() * (1 + 1e-12) + 1e-9  # never above a makespan-optimal sum
+    ties = np.sum((makespan == makespan.min()) & (np.abs(total - best.min()) <= 1e-9 * max(1.0, best.min())))
+    assert bott.unique == (ties == 1)
+    summ = sdfast.assign(a, b, acceleration=accel, objective="sum", **SPEEDS)
+    assert summ.total == pytest.approx(total.min(), rel=1e-12, abs=1e-9)
+    assert summ.unique == (np.sum(np.abs(total - total.min()) <= 1e-9 * max(1.0, total.min())) == 1)
+    rows, cols = linear_sum_assignment(c)
+    assert summ.total == pytest.approx(c[rows, cols].sum(), rel=1e-12, abs=1e-9)
+    # Reported times are the cost model's.
+    np.testing.assert_array_equal(bott.times, c[np.arange(len(c)), bott.perm])
+    assert sorted(bott.perm.tolist()) == list(range(len(c)))
+
+
+@given(problems())
+def test_capt_minimizes_squared_distances(problem):
+    a, b, accel = problem
+    sq = np.sum((b[None, :, :] - a[:, None, :]) ** 2, axis=-1)
+    r = sdfast.assign(a, b, acceleration=accel, objective="capt", **SPEEDS)
+    perms, _, _ = brute(sq)
+    least = min(sum(sq[i, p[i]] for i in range(len(a))) for p in perms)
+    assert sq[np.arange(len(a)), r.perm].sum() == pytest.approx(least, rel=1e-12, abs=1e-9)
+
+
+def test_unique_and_ties():
+    a = np.array([[0.0, 0.0], [0.0, 100.0]])
+    two_same = np.array([[500.0, 50.0], [500.0, 50.0]])  # coincident slots: either UAV either slot
+    for objective in ("bottleneck", "sum", "capt"):
+        assert not sdfast.assign(a, two_same, objective=objective, **SPEEDS).unique
+    apart = np.array([[0.0, 10.0], [0.0, 90.0]])
+    r = sdfast.assign(a, apart, objective="sum", **SPEEDS)
+    assert r.unique and r.perm.tolist() == [0, 1]
+
+
+@given(problems(max_n=6), st.randoms(use_true_random=False))
+def test_relabelling_uavs_or_slots_changes_nothing_but_labels(problem, rnd):
+    a, b, accel = problem
+    n = len(a)
+    rows, cols = list(range(n)), list(range(n))
+    rnd.shuffle(rows)
+    rnd.shuffle(cols)
+    base = sdfast.assign(a, b, acceleration=accel, **SPEEDS)
+    moved = sdfast.assign(a[rows], b[cols], acceleration=accel, **SPEEDS)
+    assert moved.makespan == base.makespan
+    assert moved.total == pytest.approx(base.total, rel=1e-12, abs=1e-9)
+
+
+def test_batches_equal_singles():
+    rng = np.random.default_rng(5)
+    a, b = rng.uniform(-300, 300, (4, 50, 8, 2)), rng.uniform(-300, 300, (4, 50, 8, 2))
+    batch = sdfast.assign(a, b, **SPEEDS)
+    assert batch.perm.shape == (4, 50, 8) and batch.makespan.shape == (4, 50)
+    for k in [(0, 0), (3, 49), (2, 17)]:
+        one = sdfast.assign(a[k], b[k], **SPEEDS)
+        assert one.perm.tolist() == batch.perm[k].tolist() and one.makespan == batch.makespan[k]
+    shared = sdfast.assign(a, b[0, 0], **SPEEDS)  # one formation for every start: broadcast
+    assert shared.perm.shape == (4, 50, 8)
+    serial = sdfast.assign(a, b, workers=1, **SPEEDS)
+    np.testing.assert_array_equal(serial.perm, batch.perm)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "exc", "text"),
+    [
+        ({"start": np.zeros((3, 2)), "target": np.zeros((2, 2))}, ValueError, "target: expected N = 3 slots"),
+        ({"start": np.zeros((0, 2)), "target": np.zeros((0, 2))}, ValueError, "N = 0"),
+        ({"start": [[np.nan, 0.0]], "target": [[0.0, 0.0]]}, ValueError, "start: contains NaN"),
+        ({"start": [[0.0, 0.0]], "target": [[0.0, 0.0]], "objective": "min"}, ValueError, "objective: expected one of"),
+        ({"start": [[0.0, 0.0]], "target": [[0.0, 0.0]], "objective": 1}, TypeError, "objective"),
+        ({"start": [0.0, 0.0], "target": [0.0, 0.0]}, ValueError, r"start: expected shape \(..., N, D\)"),
+        ({"start": [[0.0, 0.0]], "target": [[0.0, 0.0]], "max_speed": 5.0}, ValueError, "max_speed: must exceed"),
+    ],
+)
+def test_bad_input(kwargs, exc, text):
+    args = {**SPEEDS, **kwargs}
+    with pytest.raises(exc, match=text):
+        sdfast.assign(args.pop("start"), args.pop("target"), **args)
