@@ -81,10 +81,13 @@ def assign(
     except ValueError:
         raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
     n, d = a.shape[-2:]
-    k = int(np.prod(batch))
-    flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
-    r = _core.assign_batch(flat[0], flat[1], speeds(leader_speed, max_speed, acceleration), objective, workers_count(workers))
     one = batch == ()
+    if one:  # one problem: the common small call, without broadcasting
+        flat = [np.ascontiguousarray(x)[None] for x in (a, b)]
+    else:
+        k = int(np.prod(batch))
+        flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
+    r = _core.assign_batch(flat[0], flat[1], speeds(leader_speed, max_speed, acceleration), objective, workers_count(workers))
     return AssignResult(
         perm=r["perm"].reshape(batch + (n,)),
         times=r["times"].reshape(batch + (n,)),

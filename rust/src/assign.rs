@@ -53,9 +53,9 @@ pub struct Assignment {
 
 /// Maximum bipartite matching of rows to columns over the allowed edges (Hopcroft–Karp);
 /// `match_col[j]` is the row of column j. Returns the matching's size.
-fn hopcroft_karp(
+fn hopcroft_karp<F: Fn(usize, usize) -> bool>(
     n: usize,
-    allowed: &dyn Fn(usize, usize) -> bool,
+    allowed: &F,
     match_col: &mut [usize],
 ) -> usize {
     const FREE: usize = usize::MAX;
@@ -63,9 +63,11 @@ fn hopcroft_karp(
     match_col.iter_mut().for_each(|m| *m = FREE);
     let mut dist = vec![0usize; n];
     let mut size = 0;
+    let mut queue = Vec::with_capacity(n);
     loop {
         // Breadth-first layers from the free rows.
-        let mut queue: Vec<usize> = (0..n).filter(|&i| match_row[i] == FREE).collect();
+        queue.clear();
+        queue.extend((0..n).filter(|&i| match_row[i] == FREE));
         for i in 0..n {
             dist[i] = if match_row[i] == FREE { 0 } else { usize::MAX };
         }
@@ -74,11 +76,10 @@ fn hopcroft_karp(
         while head < queue.len() {
             let i = queue[head];
             head += 1;
-            for j in 0..n {
+            for (j, &r) in match_col.iter().enumerate() {
                 if !allowed(i, j) {
                     continue;
                 }
-                let r = match_col[j];
                 if r == FREE {
                     found = true;
                 } else if dist[r] == usize::MAX {
@@ -91,10 +92,10 @@ fn hopcroft_karp(
             return size;
         }
         // Depth-first augmentation along the layers.
-        fn augment(
+        fn augment<F: Fn(usize, usize) -> bool>(
             i: usize,
             n: usize,
-            allowed: &dyn Fn(usize, usize) -> bool,
+            allowed: &F,
             dist: &mut [usize],
             match_row: &mut [usize],
             match_col: &mut [usize],
@@ -134,11 +135,12 @@ fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool) {
     let (mut u, mut v) = (vec![0.0; n + 1], vec![0.0; n + 1]);
     let mut row_of = vec![0usize; n + 1]; // row_of[j]: the row (1-based) in column j
     let mut way = vec![0usize; n + 1];
+    let (mut minv, mut used) = (vec![inf; n + 1], vec![false; n + 1]);
     for i in 1..=n {
         row_of[0] = i;
         let mut j0 = 0;
-        let mut minv = vec![inf; n + 1];
-        let mut used = vec![false; n + 1];
+        minv.fill(inf);
+        used.fill(false);
         loop {
             used[j0] = true;
             let i0 = row_of[j0];
@@ -200,7 +202,7 @@ fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool) {
 /// Whether the tight edges hold a cycle that alternates with the matching `perm`: then
 /// another perfect matching of the same cost exists. Row i points to row i' when i has a
 /// tight edge to i's partner column `perm[i']`.
-fn has_alternating_cycle(n: usize, perm: &[usize], tight: &dyn Fn(usize, usize) -> bool) -> bool {
+fn has_alternating_cycle<F: Fn(usize, usize) -> bool>(n: usize, perm: &[usize], tight: &F) -> bool {
     let mut row_at = vec![0usize; n];
     for (i, &j) in perm.iter().enumerate() {
         row_at[j] = i;
@@ -312,10 +314,15 @@ fn bottleneck_threshold(n: usize, cost: &[f64]) -> f64 {
     let floor = row_min.max(col_min);
     let (mut lo, mut hi) = (values.partition_point(|&v| v < floor), values.len() - 1);
     let mut match_col = vec![0usize; n];
+    let feasible = |t: f64, m: &mut [usize]| hopcroft_karp(n, &|i, j| cost[i * n + j] <= t, m) == n;
+    // The lower bound is often the answer: try it before searching.
+    if feasible(values[lo], &mut match_col) {
+        return values[lo];
+    }
+    lo += 1;
     while lo < hi {
         let mid = (lo + hi) / 2;
-        let t = values[mid];
-        if hopcroft_karp(n, &|i, j| cost[i * n + j] <= t, &mut match_col) == n {
+        if feasible(values[mid], &mut match_col) {
             hi = mid;
         } else {
             lo = mid + 1;
@@ -378,7 +385,7 @@ pub fn assign_batch(
     if !start.iter().chain(target).all(|v| v.is_finite()) {
         return Err(Error::new("start", "points must be finite"));
     }
-    let batch = if size == 0 { 0 } else { start.len() / size };
+    let batch = start.len().checked_div(size).unwrap_or(0);
     let one = |k: usize| {
         let (a, b) = (
             &start[k * size..(k + 1) * size],
