@@ -63,6 +63,8 @@ def test_bottleneck_and_sum_against_every_permutation(problem):
     summ = sdfast.assign(a, b, acceleration=accel, objective="sum", **SPEEDS)
     assert summ.total == pytest.approx(total.min(), rel=1e-12, abs=1e-9)
     assert summ.unique == (np.sum(np.abs(total - total.min()) <= 1e-9 * max(1.0, total.min())) == 1)
+    near = np.abs(total - total.min()) <= 1e-9 * max(1.0, total.min())
+    assert summ.makespan == makespan[near].min()  # ties on the sum: the least makespan
     rows, cols = linear_sum_assignment(c)
     assert summ.total == pytest.approx(c[rows, cols].sum(), rel=1e-12, abs=1e-9)
     # Reported times are the cost model's.
@@ -133,3 +135,69 @@ def test_bad_input(kwargs, exc, text):
     args = {**SPEEDS, **kwargs}
     with pytest.raises(exc, match=text):
         sdfast.assign(args.pop("start"), args.pop("target"), **args)
+
+
+# ---------------------------------------------------------------- missions with interchangeable UAVs
+
+from sdfast import reference as ref  # noqa: E402
+from sdfast.costs import expected_makespan  # noqa: E402
+
+
+@st.composite
+def free_missions(draw):
+    n, m = draw(st.integers(1, 3)), draw(st.integers(2, 3))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    slots = rng.integers(-5, 6, (n, m, 2)) * 200.0
+    commands = tuple(draw(st.lists(st.integers(1, m), min_size=1, max_size=4)))
+    objective = draw(st.sampled_from(["bottleneck", "sum", "capt"]))
+    mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=commands, assignment=objective)
+    return mission, rng.uniform(-1000, 1000, (n, 2))
+
+
+@given(free_missions())
+def test_assigned_mission_costs_and_statistics_against_brute_force(case):
+    mission, standby = case
+    model = sdfast.assignment_costs(mission, standby=standby)
+    c, c0 = ref.assigned_costs(mission.slots, standby, 5.0, 20.0, mission.assignment)
+    np.testing.assert_allclose(model.transition[0], c, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(model.standby[0], c0, rtol=1e-12, atol=1e-9)
+    stats = sdfast.evaluate(mission, model).formation
+    starts = list(range(1, mission.n_formations + 1))
+    tp, t0 = ref.scenario_times(c, c0, list(mission.commands), starts)
+    assert stats.scenarios == len(tp) and stats.t0 == pytest.approx(t0, rel=1e-12, abs=1e-9)
+    assert stats.tp_mean == pytest.approx(tp.mean(), rel=1e-12, abs=1e-9)
+    regular = tp > 0
+    if regular.any():
+        assert stats.delta_avg == pytest.approx(np.mean(1 - t0 / tp[regular]), rel=1e-9, abs=1e-12)
+
+
+@given(free_missions())
+def test_the_standby_set_is_never_worse_than_the_fixed_points(case):
+    mission, _ = case
+    if mission.assignment != "bottleneck":
+        return  # only the makespan-optimal assignment is never above the fixed labelling
+    chosen = sdfast.standby_set(mission)
+    q = mission.weights
+    fixed = sdfast.formation_standby(mission.slots, q, leader_speed=5.0, max_speed=20.0)
+    assert chosen.objective <= fixed.time * (1 + 1e-9) + 1e-9
+    assert chosen.objective == pytest.approx(expected_makespan(mission, chosen.points)[0], rel=1e-12)
+    assert chosen.objective == pytest.approx(min(chosen.starts.values()), rel=1e-12)
+
+
+def test_the_standby_set_against_a_grid(capsys):
+    # N = 2, M = 3: every labelling of every point pair on a 41 x 41 grid per UAV is too many;
+    # a grid over both points at a coarse step, then the gap of the local search is printed.
+    rng = np.random.default_rng(7)
+    slots = rng.uniform(-800, 800, (2, 3, 2))
+    mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(1, 2, 3), assignment="bottleneck")
+    chosen = sdfast.standby_set(mission)
+    axis = np.linspace(-1000, 1000, 17)
+    grid = np.stack(np.meshgrid(axis, axis), -1).reshape(-1, 2)
+    pairs = np.stack([np.repeat(grid, len(grid), axis=0), np.tile(grid, (len(grid), 1))], 1)  # (G^2, 2, 2)
+    forms = slots.transpose(1, 0, 2)
+    r = sdfast.assign(pairs[:, None], forms[None], leader_speed=5.0, max_speed=20.0)  # (G^2, 3)
+    best_grid = float((r.makespan @ mission.weights).min())
+    with capsys.disabled():
+        print(f"\n  standby set: {chosen.objective:.3f} s, best of a 17 x 17 grid per UAV: {best_grid:.3f} s")
+    assert chosen.objective <= best_grid * (1 + 1e-9)  # the grid's spacing is far coarser than the search

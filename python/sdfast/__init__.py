@@ -14,6 +14,9 @@ from . import examples
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
 from .analyses import (
+    AssignmentReport,
+    Switch,
+    assignment_report,
     CollisionResult,
     Conflict,
     EnergyResult,
@@ -38,7 +41,7 @@ from .analyses import (
 )
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
-from .costs import CostModel, energy_costs, standby_points, time_costs
+from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
@@ -65,6 +68,7 @@ from .standby import (
 __all__ = [
     "Aircraft",
     "AssignResult",
+    "AssignmentReport",
     "CollisionResult",
     "Conflict",
     "CostModel",
@@ -86,13 +90,16 @@ __all__ = [
     "Separation",
     "StandbyResult",
     "SwitchReport",
+    "Switch",
     "SwitchResult",
     "UavResult",
     "__version__",
     "assign",
+    "assignment_report",
     "check_transition",
     "count_scenarios",
     "delta_vs_idle",
+    "assignment_costs",
     "energy_costs",
     "evaluate",
     "evaluate_energy",
@@ -121,6 +128,7 @@ __all__ = [
     "simulate_switch",
     "standby_point",
     "standby_points",
+    "standby_set",
     "stationary_distribution",
     "straight_separation",
     "sufficient_speed",

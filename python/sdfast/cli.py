@@ -17,6 +17,7 @@ import numpy as np
 from . import __version__, examples
 from .analyses import (
     MissionResult,
+    assignment_report,
     delta_vs_idle,
     evaluate,
     evaluate_energy,
@@ -189,6 +190,8 @@ def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, An
         out["markov"] = markov_report(mission)
     if mission.safety_distance is not None:
         out["collisions"] = screen_collisions(mission)
+    if mission.assignment != "fixed":
+        out["assignment"] = assignment_report(mission, **opts)
     return out
 
 
@@ -205,6 +208,8 @@ def realism_json(sections: dict[str, Any]) -> dict[str, Any]:
         doc["markov"], doc["markov_model"] = mk["uavs"], mk["model"]
     if "collisions" in sections:
         doc["collisions"] = sections["collisions"].as_dict()
+    if "assignment" in sections:
+        doc["assignment"] = sections["assignment"].as_dict()
     return doc
 
 
@@ -266,6 +271,24 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
             print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.origin} -> {k.target}, approach {k.approach}: {k.separation:.2f} m", file=out)
         if len(c.conflicts) > 20:
             print(f"    ... {len(c.conflicts) - 20} more (see --json)", file=out)
+    if "assignment" in sections:
+        print_assignment(sections["assignment"], out)
+
+
+def print_assignment(rep: Any, out: TextIO, switches: bool = False) -> None:
+    """The formation with interchangeable UAVs beside fixed slots; with ``switches``, who
+    takes which slot in every switch."""
+    print(f"\n  interchangeable UAVs: every switch assigned for the least {rep.objective}", file=out)
+    print(f"  {'formation':<22}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}{'A2 faster':>11}", file=out)
+    for label, s in (("fixed slots", rep.fixed), (f"assigned ({rep.objective})", rep.formation)):
+        print(f"  {label:<22}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}{_pct(s.faster_share):>11}", file=out)
+    points = ", ".join(_point(p) for p in rep.standby)
+    print(f"  standby set (m): {points}", file=out)
+    if switches:
+        print(f"  {'switch':<10}{'makespan (s)':>14}  slot k of the first formation -> slot of the second", file=out)
+        for sw in rep.switches:
+            moves = ", ".join(f"{k + 1}->{int(j) + 1}" for k, j in enumerate(sw.perm))
+            print(f"  {f'{sw.origin} -> {sw.target}':<10}{sw.makespan:>14.2f}  {moves}", file=out)
 
 
 def _check_count(mission: Mission, args: argparse.Namespace) -> None:
@@ -313,6 +336,8 @@ def run(args: argparse.Namespace) -> None:
     if table is not None:
         print(file=sys.stdout)
         print_table(mission, table, sys.stdout)
+        if "assignment" in sections:
+            print_assignment(sections["assignment"], sys.stdout, switches=True)
     if args.plot:
         from .plot import plot_mission
 

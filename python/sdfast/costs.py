@@ -13,11 +13,13 @@ that places the standby points through :func:`standby_points`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .assign import AssignResult, assign
 from .energy import optimal_return_speed
 from .errors import MissionError
 from .median import geometric_median
@@ -33,6 +35,19 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
     if speed is not None:
         return move_time(d, leader_speed=mission.leader_speed, max_speed=speed)
     return move_time(d, leader_speed=mission.leader_speed, max_speed=mission.max_speed, acceleration=mission.acceleration)
+
+
+def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignResult:
+    """The mission's assignment (its ``assignment`` objective) of UAVs at ``start`` to the
+    slots ``target``, (..., N, D) each, timed like every switch (acceleration included)."""
+    return assign(
+        start,
+        target,
+        leader_speed=mission.leader_speed,
+        max_speed=mission.max_speed,
+        acceleration=mission.acceleration,
+        objective=mission.assignment,
+    )
 
 
 def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndarray:
@@ -215,3 +230,99 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     idle = p_ret * flights.flown + p_hold * (t_i - flights.flown)  # (N, M), per formation before
     e2 = idle[:, :, None] + p_max * from_points(mission, flights.reach)
     return CostModel(mission.names, e1, e2, sd, unit="J", formation=False)
+
+
+# ---------------------------------------------------------------- interchangeable UAVs
+
+
+def formation_points(mission: Mission) -> np.ndarray:
+    """(M, N, D): each formation's set of slots (with interchangeable UAVs a formation is its
+    points, not who holds which)."""
+    return np.ascontiguousarray(mission.slots.transpose(1, 0, 2))
+
+
+def switch_assignments(mission: Mission) -> AssignResult:
+    """The assignment of every switch a -> b (from formation a's slots to b's): ``perm``
+    (M, M, N), ``makespan`` (M, M)."""
+    forms = formation_points(mission)
+    m = len(forms)
+    return assigned(mission, np.repeat(forms[:, None], m, axis=1), np.repeat(forms[None], m, axis=0))
+
+
+def expected_makespan(mission: Mission, standby: np.ndarray) -> tuple[float, np.ndarray]:
+    """``sum_b q_b A(S -> slots_b)`` for the standby set ``standby`` (N, D), and each
+    formation's assignment ``perm`` (M, N)."""
+    forms = formation_points(mission)
+    r = assigned(mission, np.broadcast_to(standby, forms.shape), forms)
+    return float(mission.weights @ r.makespan), r.perm
+
+
+@dataclass(frozen=True, eq=False)
+class StandbySet:
+    """The N standby points of interchangeable UAVs (``points``), their expected makespan
+    ``sum_b q_b A(S -> slots_b)`` (``objective``, s), and that of every start the local search
+    tried (``starts``: name -> objective, after the search from it)."""
+
+    points: np.ndarray
+    objective: float
+    starts: dict[str, float]
+
+
+def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
+    """Standby points for interchangeable UAVs, for the least expected makespan. A local
+    method: from each start (the fixed assignment's distance and formation-level points, and
+    every formation's slots) it alternates between the assignments for fixed points and the
+    points for fixed assignments (the formation-level standby problem, at constant speed),
+    keeping a step only when the exact objective improves; the best end point wins. With the
+    bottleneck objective it is never worse than the fixed assignment's points."""
+    q = mission.weights
+    slots = mission.slots
+    starts = {
+        "distance": points_for(mission, q, "distance"),
+        "formation": points_for(mission, q, "formation"),
+    }
+    for j, name in enumerate(mission.formation_names):
+        starts[f"slots of {name}"] = slots[:, j]
+    ends: dict[str, float] = {}
+    best: tuple[float, np.ndarray] | None = None
+    n = mission.n_uavs
+    for name, start in starts.items():
+        points = np.array(start, dtype=float)
+        value, perms = expected_makespan(mission, points)
+        for _ in range(max_rounds):
+            # UAV i waits at points[i] and takes slot perms[b, i] of formation b.
+            relabelled = slots[perms.T, np.arange(mission.n_formations)[None, :]]
+            trial = formation_standby(relabelled, q, leader_speed=mission.leader_speed, max_speed=mission.max_speed).x
+            trial_value, trial_perms = expected_makespan(mission, trial)
+            if not trial_value < value * (1 - 1e-12):
+                break
+            points, value, perms = trial, trial_value, trial_perms
+        ends[name] = value
+        if best is None or value < best[0]:
+            best = (value, points.reshape(n, -1))
+    assert best is not None
+    return StandbySet(best[1], best[0], ends)
+
+
+def assignment_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time: float | None = None) -> CostModel:
+    """The formation's mission time with interchangeable UAVs (one cost set, K = 1): every
+    switch a -> b the assignment's makespan from a's slots to b's; Approach 2 the makespan from
+    the standby set (default :func:`standby_set`) to b's slots, or, with ``idle_time``, from
+    where the assigned return flights (a's slots to the standby set, cut at the idle time)
+    end."""
+    sd = standby_set(mission).points if standby is None else np.asarray(standby, dtype=float)
+    c = switch_assignments(mission).makespan[None]
+    forms = formation_points(mission)
+    if idle_time is None:
+        c0 = assigned(mission, np.broadcast_to(sd, forms.shape), forms).makespan[None]
+    else:
+        back = assigned(mission, forms, np.broadcast_to(sd, forms.shape))  # (M,): slots of a -> S
+        # Slot k of formation a flies to standby point back.perm[a, k]; reorder so that row i
+        # of each formation's points heads for standby point i, as return_flights expects.
+        order = np.argsort(back.perm, axis=1)
+        starts = np.take_along_axis(forms, order[:, :, None], axis=1).transpose(1, 0, 2)  # (N, M, D)
+        moved = dataclasses.replace(mission, slots=starts)
+        reach = return_flights(moved, sd, idle_time).reach.transpose(1, 0, 2)  # (M, N, D)
+        m = len(forms)
+        c0 = assigned(mission, np.repeat(reach[:, None], m, axis=1), np.repeat(forms[None], m, axis=0)).makespan[None]
+    return CostModel((), c, c0, sd)

@@ -48,6 +48,9 @@ from .motion import move_time
 from .scenario import count_scenarios
 
 STANDBY_CHOICES = ("distance", "time", "formation")
+#: "fixed": UAV i always takes its own slot (the thesis); otherwise the UAVs are interchangeable
+#: and every switch is assigned by that objective (see :func:`sdfast.assign`).
+ASSIGNMENT_CHOICES = ("fixed", "bottleneck", "sum", "capt")
 _KEYS = {
     "leader_speed",
     "max_speed",
@@ -61,7 +64,11 @@ _KEYS = {
     "safety_distance",
     "aircraft",
     "markov",
+    "formation",
+    "uavs",
+    "assignment",
 }
+_FORMATION_KEYS = {"name", "slots"}
 _UAV_KEYS = {"name", "slots"}
 _MARKOV_KEYS = {"transition", "steps", "start", "samples", "seed"}
 
@@ -175,6 +182,13 @@ class Mission:
         A Markov command model (see :func:`sdfast.markov_report`).
     safety_distance : float, optional
         Screen every switch for pairs of UAVs closer than this (m).
+    assignment : str
+        "fixed" (default, the thesis): UAV i always takes ``slots[i, j]``. "bottleneck", "sum"
+        or "capt": the UAVs are interchangeable, formation j is the set of points
+        ``slots[:, j]`` and every switch is assigned by that objective (see
+        :func:`sdfast.assignment_report`).
+    formation_names : sequence of str, optional
+        Names of the formations (default "formation 1", ...).
     """
 
     slots: np.ndarray
@@ -190,6 +204,8 @@ class Mission:
     aircraft: Aircraft | None = None
     markov: MarkovSpec | None = None
     safety_distance: float | None = None
+    assignment: str = "fixed"
+    formation_names: tuple[str, ...] = field(default=())
 
     def __post_init__(self) -> None:
         try:
@@ -218,6 +234,12 @@ class Mission:
         if len(names) != n or not all(isinstance(x, str) for x in names):
             raise MissionError(f"names: expected {n} strings, one per UAV")
         set_(self, "names", names)
+        if self.assignment not in ASSIGNMENT_CHOICES:
+            raise MissionError(f"assignment: expected one of {', '.join(ASSIGNMENT_CHOICES)}, got {self.assignment!r}")
+        fnames = tuple(self.formation_names) if self.formation_names else tuple(f"formation {j + 1}" for j in range(m))
+        if len(fnames) != m or not all(isinstance(x, str) for x in fnames):
+            raise MissionError(f"formation_names: expected {m} strings, one per formation")
+        set_(self, "formation_names", fnames)
         if self.standby not in STANDBY_CHOICES:
             raise MissionError(f"standby: expected one of {', '.join(STANDBY_CHOICES)}, got {self.standby!r}")
         if self.idle_time is not None:
@@ -269,48 +291,16 @@ class Mission:
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise MissionError(f"{unknown[0]}: unknown key (expected {', '.join(sorted(_KEYS))})")
-        for key in ("leader_speed", "max_speed", "commands", "uav"):
+        for key in ("leader_speed", "max_speed", "commands"):
             if key not in data:
                 raise MissionError(f"{key}: missing")
-        uavs = data["uav"]
-        if not isinstance(uavs, list) or not uavs:
-            raise MissionError("uav: expected at least one [[uav]] table")
-        slots, names = [], []
-        shape: tuple[int, int] | None = None
-        for i, uav in enumerate(uavs):
-            if not isinstance(uav, dict):
-                raise MissionError(f"uav[{i}]: expected a table")
-            extra = sorted(set(uav) - _UAV_KEYS)
-            if extra:
-                hint = ""
-                if extra[0] in _KEYS:  # TOML puts keys written after a [[uav]] header inside that table
-                    hint = f"; {extra[0]} is a top-level key: write it before the first [[uav]] table"
-                raise MissionError(f"uav[{i}].{extra[0]}: unknown key (expected name, slots){hint}")
-            name = uav.get("name", f"UAV {i + 1}")
-            if not isinstance(name, str):
-                raise MissionError(f"uav[{i}].name: expected a string")
-            rows = uav.get("slots")
-            if not isinstance(rows, list) or not rows:
-                raise MissionError(f"uav[{i}].slots: expected a list of slots, one per formation")
-            if shape is None:
-                first = rows[0]
-                if not isinstance(first, list) or len(first) not in (2, 3):
-                    raise MissionError(f"uav[{i}].slots[0]: expected 2 or 3 numbers")
-                shape = (_formation_count(uavs), len(first))
-            if len(rows) != shape[0]:
-                raise MissionError(
-                    f"uav[{i}].slots: {len(rows)} slots, but the mission has {shape[0]} formations "
-                    "(one slot per formation for every UAV)"
-                )
-            for j, row in enumerate(rows):
-                if not isinstance(row, list) or len(row) != shape[1]:
-                    got = len(row) if isinstance(row, list) else type(row).__name__
-                    raise MissionError(f"uav[{i}].slots[{j}]: expected {shape[1]} numbers, got {got}")
-                for c, v in enumerate(row):
-                    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                        raise MissionError(f"uav[{i}].slots[{j}][{c}]: expected a finite number, got {v!r}")
-            slots.append(rows)
-            names.append(name)
+        if "formation" in data:
+            slots_array, names, fnames = _from_formations(data)
+        else:
+            if "uav" not in data:
+                raise MissionError("uav: missing (give [[uav]] tables with slots, or [[formation]] tables)")
+            slots_array, names = _from_uavs(data["uav"])
+            fnames = []
         aircraft = data.get("aircraft")
         if aircraft is not None:
             if not isinstance(aircraft, dict):
@@ -323,7 +313,7 @@ class Mission:
         if markov is not None:
             markov = MarkovSpec.from_dict(markov)
         return cls(
-            slots=np.array(slots, dtype=float),
+            slots=slots_array,
             leader_speed=data["leader_speed"],
             max_speed=data["max_speed"],
             commands=tuple(data["commands"]) if isinstance(data["commands"], list) else data["commands"],
@@ -336,8 +326,12 @@ class Mission:
             aircraft=aircraft,
             markov=markov,
             safety_distance=data.get("safety_distance"),
+            assignment=data.get("assignment", "fixed"),
+            formation_names=tuple(fnames),
         )
 
+    # ------------------------------------------------------------------ derived values
+        shape: tuple[int, int] | None = None
     # ------------------------------------------------------------------ derived values
 
     @property
@@ -357,6 +351,103 @@ class Mission:
     @property
     def scenario_count(self) -> int:
         return count_scenarios(self.commands, self.starts, n_formations=self.n_formations)
+
+
+def _from_uavs(uavs: Any) -> tuple[np.ndarray, list[str]]:
+    """Slots (N, M, D) and names from ``[[uav]]`` tables, each with one slot per formation."""
+    if not isinstance(uavs, list) or not uavs:
+        raise MissionError("uav: expected at least one [[uav]] table")
+    slots, names = [], []
+    shape: tuple[int, int] | None = None
+    for i, uav in enumerate(uavs):
+        if not isinstance(uav, dict):
+            raise MissionError(f"uav[{i}]: expected a table")
+        extra = sorted(set(uav) - _UAV_KEYS)
+        if extra:
+            hint = ""
+            if extra[0] in _KEYS:  # TOML puts keys written after a [[uav]] header inside that table
+                hint = f"; {extra[0]} is a top-level key: write it before the first [[uav]] table"
+            raise MissionError(f"uav[{i}].{extra[0]}: unknown key (expected name, slots){hint}")
+        name = uav.get("name", f"UAV {i + 1}")
+        if not isinstance(name, str):
+            raise MissionError(f"uav[{i}].name: expected a string")
+        rows = uav.get("slots")
+        if not isinstance(rows, list) or not rows:
+            raise MissionError(f"uav[{i}].slots: expected a list of slots, one per formation")
+        if shape is None:
+            first = rows[0]
+            if not isinstance(first, list) or len(first) not in (2, 3):
+                raise MissionError(f"uav[{i}].slots[0]: expected 2 or 3 numbers")
+            shape = (_formation_count(uavs), len(first))
+        if len(rows) != shape[0]:
+            raise MissionError(
+                f"uav[{i}].slots: {len(rows)} slots, but the mission has {shape[0]} formations "
+                "(one slot per formation for every UAV)"
+            )
+        slots.append(_points(rows, f"uav[{i}].slots", shape[1]))
+        names.append(name)
+    return np.array(slots, dtype=float), names
+
+
+def _points(rows: Any, where: str, d: int | None) -> list[list[float]]:
+    """A list of points of 2 or 3 finite numbers (all of dimension ``d`` when given)."""
+    if not isinstance(rows, list) or not rows:
+        raise MissionError(f"{where}: expected a list of points")
+    for j, row in enumerate(rows):
+        want = d if d is not None else len(row) if isinstance(row, list) else 0
+        if not isinstance(row, list) or len(row) != want or want not in (2, 3):
+            got = len(row) if isinstance(row, list) else type(row).__name__
+            raise MissionError(f"{where}[{j}]: expected {d or '2 or 3'} numbers, got {got}")
+        for c, v in enumerate(row):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise MissionError(f"{where}[{j}][{c}]: expected a finite number, got {v!r}")
+        d = want
+    return rows
+
+
+def _from_formations(data: dict[str, Any]) -> tuple[np.ndarray, list[str], list[str]]:
+    """Slots (N, M, D), UAV names and formation names from ``[[formation]]`` tables of N
+    points each (formation j's point i is UAV i's slot under the fixed assignment)."""
+    forms = data["formation"]
+    if not isinstance(forms, list) or not forms:
+        raise MissionError("formation: expected at least one [[formation]] table")
+    points: list[list[list[float]]] = []
+    fnames: list[str] = []
+    for j, form in enumerate(forms):
+        if not isinstance(form, dict):
+            raise MissionError(f"formation[{j}]: expected a table")
+        extra = sorted(set(form) - _FORMATION_KEYS)
+        if extra:
+            hint = f"; {extra[0]} is a top-level key: write it before the first [[formation]] table" if extra[0] in _KEYS else ""
+            raise MissionError(f"formation[{j}].{extra[0]}: unknown key (expected name, slots){hint}")
+        name = form.get("name", f"formation {j + 1}")
+        if not isinstance(name, str):
+            raise MissionError(f"formation[{j}].name: expected a string")
+        rows = _points(form.get("slots"), f"formation[{j}].slots", len(points[0][0]) if points else None)
+        if points and len(rows) != len(points[0]):
+            raise MissionError(f"formation[{j}].slots: {len(rows)} slots, but formation[0] has {len(points[0])} (one per UAV)")
+        points.append(rows)
+        fnames.append(name)
+    n = len(points[0])
+    uavs = data.get("uav")
+    if uavs is not None:
+        if not isinstance(uavs, list) or not all(isinstance(u, dict) for u in uavs):
+            raise MissionError("uav: expected [[uav]] tables")
+        for i, u in enumerate(uavs):
+            if "slots" in u:
+                raise MissionError(f"uav[{i}].slots: with [[formation]] tables the slots are the formations'; give names only")
+            if set(u) - {"name"}:
+                raise MissionError(f"uav[{i}].{sorted(set(u) - {'name'})[0]}: unknown key (expected name)")
+        names = [u.get("name", f"UAV {i + 1}") for i, u in enumerate(uavs)]
+    else:
+        count = data.get("uavs", n)
+        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+            raise MissionError(f"uavs: expected a number of UAVs >= 1, got {count!r}")
+        names = [f"UAV {i + 1}" for i in range(count)]
+    if len(names) != n:
+        raise MissionError(f"uavs: {len(names)} UAVs, but each formation has {n} slots (one per UAV)")
+    slots = np.array(points, dtype=float).transpose(1, 0, 2)  # (M, N, D) -> (N, M, D)
+    return slots, names, fnames
 
 
 def load_mission(path: str | Path) -> Mission:

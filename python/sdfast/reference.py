@@ -6,6 +6,8 @@ step, no fast paths, no batching tricks. Each function handles one set of points
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 
@@ -323,3 +325,34 @@ def stationary_by_power_iteration(t: np.ndarray, iterations: int = 100_000) -> n
             return nxt
         p = nxt
     return p
+
+
+def assignment(start: np.ndarray, target: np.ndarray, leader_speed: float, max_speed: float,
+               acceleration: float | None = None, objective: str = "bottleneck") -> tuple[float, float, tuple[int, ...]]:
+    """The optimal assignment by trying every permutation: ``(makespan, total, perm)``, UAV i
+    to slot ``perm[i]``; bottleneck is lexicographic (makespan, then sum); sum and capt (the
+    squared distances) break ties by the least makespan."""
+    n = len(start)
+    c = np.array([[move_time(np.asarray(b) - np.asarray(a), leader_speed, max_speed, acceleration) for b in target] for a in start])
+    sq = np.array([[float(np.sum((np.asarray(b) - np.asarray(a)) ** 2)) for b in target] for a in start])
+    rows = []
+    for p in itertools.permutations(range(n)):
+        times = [c[i, p[i]] for i in range(n)]
+        primary = {"bottleneck": max(times), "sum": sum(times), "capt": sum(sq[i, p[i]] for i in range(n))}[objective]
+        rows.append((primary, max(times), sum(times), p))
+    least = min(r[0] for r in rows)
+    # Ties within rounding on the objective, then the least makespan (bottleneck: the sum).
+    near = [r for r in rows if r[0] <= least + 1e-9 * max(1.0, abs(least))]
+    pick = min(near, key=lambda r: r[2] if objective == "bottleneck" else r[1])
+    return pick[1], pick[2], pick[3]
+
+
+def assigned_costs(slots: np.ndarray, standby: np.ndarray, leader_speed: float, max_speed: float,
+                   objective: str = "bottleneck") -> tuple[np.ndarray, np.ndarray]:
+    """Interchangeable UAVs' formation costs: ``C[a][b]``, the assignment's makespan from
+    formation a's slots to b's, and ``c0[b]``, from the standby set to b's (slots (N, M, D))."""
+    m = slots.shape[1]
+    c = np.array([[assignment(slots[:, a], slots[:, b], leader_speed, max_speed, None, objective)[0] for b in range(m)]
+                  for a in range(m)])
+    c0 = np.array([assignment(standby, slots[:, b], leader_speed, max_speed, None, objective)[0] for b in range(m)])
+    return c, c0

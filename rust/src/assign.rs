@@ -4,8 +4,9 @@
 //! * Bottleneck: the least makespan `max_i c[i][perm[i]]` is the least threshold among the
 //!   matrix's own values whose graph `{c <= t}` has a perfect matching (binary search,
 //!   Hopcroft–Karp); among those assignments, the least sum (a min-sum solve on that graph).
-//! * Sum: the least total time (shortest augmenting paths with potentials, O(N^3)).
-//! * CAPT: the least sum of squared leader-frame distances.
+//! * Sum: the least total time (shortest augmenting paths with potentials, O(N^3)); among
+//!   the optimal assignments (the tight edges), the least makespan.
+//! * CAPT: the least sum of squared leader-frame distances; ties broken the same way.
 //!
 //! An optimum is unique when the graph of its tight edges (zero reduced cost under the final
 //! potentials) has no alternating cycle.
@@ -127,9 +128,10 @@ fn hopcroft_karp<F: Fn(usize, usize) -> bool>(
 }
 
 /// Least-sum perfect matching of an `n x n` matrix (row-major; `INFINITY` forbids an edge),
-/// by shortest augmenting paths with potentials. Returns `perm` (row -> column) and whether
-/// it is the only optimum. A perfect matching over the finite entries must exist.
-fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool) {
+/// by shortest augmenting paths with potentials. Returns `perm` (row -> column), whether it is
+/// the only optimum, and the tight edges (zero reduced cost: every optimal assignment uses
+/// only those). A perfect matching over the finite entries must exist.
+fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool, Vec<bool>) {
     // Potentials u (rows) and v (columns), 1-based with a dummy column 0.
     let inf = f64::INFINITY;
     let (mut u, mut v) = (vec![0.0; n + 1], vec![0.0; n + 1]);
@@ -192,11 +194,31 @@ fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool) {
         .filter(|c| c.is_finite())
         .fold(0.0f64, |a, c| a.max(c.abs()));
     let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
-    let tight = |i: usize, j: usize| {
-        let c = cost[i * n + j];
-        c.is_finite() && c - u[i + 1] - v[j + 1] <= tol
-    };
-    (perm.clone(), !has_alternating_cycle(n, &perm, &tight))
+    let tight: Vec<bool> = (0..n * n)
+        .map(|ij| {
+            let (i, j) = (ij / n, ij % n);
+            cost[ij].is_finite() && cost[ij] - u[i + 1] - v[j + 1] <= tol
+        })
+        .collect();
+    let unique = !has_alternating_cycle(n, &perm, &|i, j| tight[i * n + j]);
+    (perm, unique, tight)
+}
+
+/// Among the assignments on the `allowed` edges, one of least makespan of `cost`.
+fn least_makespan_on(n: usize, cost: &[f64], allowed: &[bool]) -> Vec<usize> {
+    let restricted: Vec<f64> = cost
+        .iter()
+        .zip(allowed)
+        .map(|(&c, &ok)| if ok { c } else { f64::INFINITY })
+        .collect();
+    let t = bottleneck_threshold(n, &restricted);
+    let mut match_col = vec![0usize; n];
+    hopcroft_karp(n, &|i, j| restricted[i * n + j] <= t, &mut match_col);
+    let mut perm = vec![0usize; n];
+    for (j, &i) in match_col.iter().enumerate() {
+        perm[i] = j;
+    }
+    perm
 }
 
 /// Whether the tight edges hold a cycle that alternates with the matching `perm`: then
@@ -261,8 +283,17 @@ pub fn assign_costs(
         ));
     }
     let (perm, unique) = match objective {
-        Objective::Sum => min_sum(n, cost),
-        Objective::Capt => min_sum(n, squared),
+        Objective::Sum | Objective::Capt => {
+            // Ties on the sum: the least makespan among the optimal assignments, so that the
+            // formation's switch time of an assignment is well defined.
+            let primary = if objective == Objective::Sum {
+                cost
+            } else {
+                squared
+            };
+            let (_, unique, tight) = min_sum(n, primary);
+            (least_makespan_on(n, cost, &tight), unique)
+        }
         Objective::Bottleneck => {
             let t = bottleneck_threshold(n, cost);
             // Ties at the makespan: the least sum among the assignments under the threshold.
@@ -270,7 +301,8 @@ pub fn assign_costs(
                 .iter()
                 .map(|&c| if c <= t { c } else { f64::INFINITY })
                 .collect();
-            min_sum(n, &capped)
+            let (perm, unique, _) = min_sum(n, &capped);
+            (perm, unique)
         }
     };
     let times: Vec<f64> = perm

@@ -2,6 +2,7 @@
 scenarios, an optional :class:`~sdfast.costs.CostModel`) and returns a report, a frozen
 dataclass with ``as_dict()`` (JSON-ready)."""
 
+from .assignment import AssignmentReport, Switch, assignment_report
 from .collisions import CollisionResult, Conflict, screen_collisions, screen_flights
 from .energy import EnergyResult, EnergyStats, evaluate_energy
 from .idle import IdleResult, delta_vs_idle, evaluate_idle, idle_needed
@@ -10,6 +11,9 @@ from .simulate import SwitchReport, simulate_scenario
 from .summary import MissionResult, UavResult, evaluate, exact_mean_tp, scenario_rows
 
 __all__ = [
+    "AssignmentReport",
+    "Switch",
+    "assignment_report",
     "CollisionResult",
     "Conflict",
     "EnergyResult",

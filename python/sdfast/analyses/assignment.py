@@ -1,0 +1,82 @@
+"""Interchangeable UAVs: every switch assigned (who takes which slot), a standby set for the
+formation, and the formation's scenario statistics beside the fixed assignment's
+(docs/model.md, "Slot assignment")."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Unpack
+
+import numpy as np
+
+from .._validate import choice
+from ..costs import assignment_costs, standby_set, switch_assignments
+from ..errors import MissionError
+from ..mission import ASSIGNMENT_CHOICES, Mission
+from ..scenario import EngineOptions, ScenarioStats
+from .summary import evaluate, stats_keys
+
+
+@dataclass(frozen=True, eq=False)
+class Switch:
+    """The assignment of one switch from formation ``origin`` to ``target`` (numbered from 1):
+    the UAV in slot k of ``origin`` takes slot ``perm[k]`` of ``target`` (0-based slots)."""
+
+    origin: int
+    target: int
+    perm: np.ndarray
+    makespan: float
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"from": self.origin, "to": self.target, "perm": self.perm.tolist(), "makespan": self.makespan}
+
+
+@dataclass(frozen=True, eq=False)
+class AssignmentReport:
+    """The formation's statistics with interchangeable UAVs (``formation``) and with fixed slots
+    (``fixed``, the thesis' points of the mission's ``standby`` choice), the ``objective``,
+    the standby set (``standby``, N points) with the expected makespan of every start of its
+    local search (``starts``), and the assignment of every switch (``switches``)."""
+
+    objective: str
+    standby: np.ndarray
+    starts: dict[str, float]
+    switches: list[Switch]
+    formation: ScenarioStats
+    fixed: ScenarioStats
+
+    def as_dict(self) -> dict[str, Any]:
+        """The ``--json`` key ``"assignment"``."""
+        return {
+            "objective": self.objective,
+            "standby": self.standby.tolist(),
+            "starts": self.starts,
+            "switches": [s.as_dict() for s in self.switches],
+            "formation": stats_keys(self.formation),
+            "fixed": stats_keys(self.fixed),
+        }
+
+
+def assignment_report(
+    mission: Mission, *, objective: str | None = None, **options: Unpack[EngineOptions]
+) -> AssignmentReport:
+    """Approach 1 against Approach 2 for the formation when the UAVs are interchangeable and
+    every switch is assigned by ``objective`` (default the mission's ``assignment``; "fixed"
+    is refused here), beside the fixed assignment; ``options`` as in :func:`sdfast.evaluate`
+    (with the mission's ``idle_time``, return flights are assigned and cut at it)."""
+    name = mission.assignment if objective is None else choice(objective, "objective", ASSIGNMENT_CHOICES[1:])
+    if name == "fixed":
+        raise MissionError("assignment: the mission keeps its fixed slots; set assignment (or pass objective=)")
+    free = dataclasses.replace(mission, assignment=name)
+    chosen = standby_set(free)
+    costs = assignment_costs(free, standby=chosen.points, idle_time=mission.idle_time)
+    result = evaluate(free, costs, **options)
+    fixed = evaluate(dataclasses.replace(mission, assignment="fixed"), **options)
+    assert result.formation is not None and fixed.formation is not None  # time costs have one
+    plan = switch_assignments(free)
+    m = mission.n_formations
+    switches = [
+        Switch(a + 1, b + 1, plan.perm[a, b], float(plan.makespan[a, b])) for a in range(m) for b in range(m) if a != b
+    ]
+    return AssignmentReport(name, chosen.points, chosen.starts, switches, result.formation, fixed.formation)
