@@ -201,3 +201,72 @@ def test_the_standby_set_against_a_grid(capsys):
     with capsys.disabled():
         print(f"\n  standby set: {chosen.objective:.3f} s, best of a 17 x 17 grid per UAV: {best_grid:.3f} s")
     assert chosen.objective <= best_grid * (1 + 1e-9)  # the grid's spacing is far coarser than the search
+
+
+SHAPES = """
+leader_speed = 5.0
+max_speed = 20.0
+commands = [1, 1, 2, 3]
+assignment = "bottleneck"
+[[formation]]
+name = "column"
+slots = [[0, 1000], [0, -1000]]
+[[formation]]
+slots = [[1000, -1000], [1000, 1000]]
+[[formation]]
+slots = [[1000, 0], [-1000, 0]]
+"""
+
+
+def test_formations_as_shapes_in_a_mission_file(tmp_path):
+    path = tmp_path / "m.toml"
+    path.write_text(SHAPES)
+    m = sdfast.load_mission(path)
+    assert m.assignment == "bottleneck" and m.n_uavs == 2 and m.n_formations == 3
+    assert m.formation_names == ("column", "formation 2", "formation 3") and m.names == ("UAV 1", "UAV 2")
+    np.testing.assert_array_equal(m.slots[:, 1], [[1000, -1000], [1000, 1000]])  # formation 2's points
+    named = SHAPES.replace("[[formation]]", '[[uav]]\nname = "lead"\n[[uav]]\nname = "wing"\n[[formation]]', 1)
+    path.write_text(named)
+    assert sdfast.load_mission(path).names == ("lead", "wing")
+
+
+@pytest.mark.parametrize(
+    ("edit", "text"),
+    [
+        (lambda t: t.replace("[[0, 1000], [0, -1000]]", "[[0, 1000]]"), "formation[1].slots: 2 slots, but formation[0] has 1"),
+        (lambda t: 'uavs = 3\n' + t, "uavs: 3 UAVs, but each formation has 2 slots"),
+        (lambda t: t + 'uavs = 2\n', "formation[2].uavs: unknown key"),
+        (lambda t: t.replace('assignment = "bottleneck"', 'assignment = "random"'), "assignment: expected one of fixed"),
+        (lambda t: t.replace("[[formation]]", "[[uav]]\nslots = [[0, 0]]\n[[formation]]", 1), "uav[0].slots: with [[formation]] tables"),
+        (lambda t: t.replace("[1000, 0], [-1000, 0]", "[1000, 0, 5], [-1000, 0, 5]"), "formation[2].slots[0]: expected 2 numbers, got 3"),
+    ],
+)
+def test_formation_file_errors(tmp_path, edit, text):
+    path = tmp_path / "m.toml"
+    path.write_text(edit(SHAPES))
+    with pytest.raises(sdfast.MissionError) as info:
+        sdfast.load_mission(path)
+    assert text in str(info.value)
+
+
+def test_run_prints_and_writes_the_assignment(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    path = tmp_path / "m.toml"
+    path.write_text(SHAPES)
+    out = subprocess.run([sys.executable, "-m", "sdfast", "run", str(path), "--table"], capture_output=True, text=True).stdout
+    report = sdfast.assignment_report(sdfast.load_mission(path))
+    assert "interchangeable UAVs" in out and f"{100 * report.formation.delta_avg:.2f} %" in out
+    assert f"{100 * report.fixed.delta_avg:.2f} %" in out and "2 -> 1" in out  # who goes where
+    doc = json.loads(subprocess.run([sys.executable, "-m", "sdfast", "run", str(path), "--json", "-"], capture_output=True, text=True).stdout)
+    a = doc["assignment"]
+    assert a["objective"] == "bottleneck" and len(a["standby"]) == 2 and len(a["switches"]) == 6
+    assert set(a["switches"][0]) == {"from", "to", "perm", "makespan"}
+    assert a["formation"]["delta_avg"] == pytest.approx(report.formation.delta_avg)
+    # Reassigning never costs the formation time on a switch: each makespan is at most the
+    # fixed slots' (the bottleneck objective), so the mean t_p is not above the fixed one.
+    assert report.formation.tp_mean <= report.fixed.tp_mean + 1e-9
+    with pytest.raises(sdfast.MissionError, match="fixed slots"):
+        sdfast.assignment_report(sdfast.load_mission(sdfast.examples.path("example4")))

@@ -37,7 +37,7 @@ def error_line(proc):
 
 
 def test_shipped_missions_by_name(tmp_path):
-    assert sdfast.examples.names() == ["example3", "example4", "realism"]
+    assert sdfast.examples.names() == ["example3", "example4", "realism", "shapes"]
     assert sdfast.examples.path("example4") == sdfast.examples.path("example4.toml")
     assert sdfast.load_mission(sdfast.examples.path("example4")).scenario_count == 36
     assert sdfast.examples.describe("example4").startswith("Thesis example 4")
@@ -47,9 +47,7 @@ def test_shipped_missions_by_name(tmp_path):
     assert listing.returncode == 0 and all(n in listing.stdout for n in sdfast.examples.names())
     copied = run("examples", "--copy", "m", cwd=tmp_path)
     assert copied.returncode == 0 and sorted(p.name for p in (tmp_path / "m").iterdir()) == [
-        "example3.toml",
-        "example4.toml",
-        "realism.toml",
+        f"{name}.toml" for name in sdfast.examples.names()
     ]
     assert "exists already" in error_line(run("examples", "--copy", "m", cwd=tmp_path))
     # A shipped mission by name from an empty directory; a file of that name wins.
