@@ -1,6 +1,7 @@
 """Slot assignment against brute force over every permutation, scipy's linear_sum_assignment,
 relabelling, batches, and bad input."""
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -270,3 +271,17 @@ def test_run_prints_and_writes_the_assignment(tmp_path):
     assert report.formation.tp_mean <= report.fixed.tp_mean + 1e-9
     with pytest.raises(sdfast.MissionError, match="fixed slots"):
         sdfast.assignment_report(sdfast.load_mission(sdfast.examples.path("example4")))
+
+
+def test_collision_screening_flies_the_assigned_switches():
+    # Formation 2 is listed crosswise: with fixed slots the two UAVs cross at mid-switch.
+    slots = np.array([[[0.0, 100.0], [500.0, -100.0]], [[0.0, -100.0], [500.0, 100.0]]])
+    fixed = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(2,), starts=(1,), safety_distance=150.0)
+    crossing = sdfast.screen_collisions(fixed)
+    assert any(c.approach == 1 and c.separation < 1e-6 for c in crossing.conflicts)
+    for objective in ("bottleneck", "capt"):
+        free = sdfast.screen_collisions(dataclasses.replace(fixed, assignment=objective))
+        assert not [c for c in free.conflicts if c.approach == 1]  # parallel flights, 200 m apart
+    both = sdfast.screen_collisions(dataclasses.replace(fixed, assignment="bottleneck"))
+    assert both.by_objective == {"bottleneck": len(both.conflicts), "capt": len(sdfast.screen_collisions(dataclasses.replace(fixed, assignment="capt")).conflicts)}
+    assert crossing.by_objective is None

@@ -267,6 +267,9 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
             f"least separation {least}; {len(c.conflicts)} below",
             file=out,
         )
+        if c.by_objective is not None:
+            counts = ", ".join(f"{v} with {k}" for k, v in c.by_objective.items())
+            print(f"  assigned flights (interchangeable UAVs; UAV i: the one in slot i of the origin): {counts}", file=out)
         for k in c.conflicts[:20]:
             print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.origin} -> {k.target}, approach {k.approach}: {k.separation:.2f} m", file=out)
         if len(c.conflicts) > 20:

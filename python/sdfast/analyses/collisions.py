@@ -4,6 +4,7 @@ paths joined by segments (docs/model.md, "Collision screening")."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -13,7 +14,7 @@ import numpy as np
 
 from .._validate import positive_float
 from ..collision import min_separation, straight_separation
-from ..costs import move_times, occurring_pairs, return_flights, standby_points
+from ..costs import assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
 from .simulate import SwitchReport
@@ -59,6 +60,7 @@ class CollisionResult:
     min_separation: float
     conflicts: list[Conflict]
     switches: int
+    by_objective: dict[str, int] | None = None
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -67,6 +69,7 @@ class CollisionResult:
             "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
             "switches": self.switches,
             "conflicts": [c.as_dict() for c in self.conflicts],
+            **({"by_objective": self.by_objective} if self.by_objective is not None else {}),
         }
 
 
@@ -74,11 +77,33 @@ def screen_collisions(mission: Mission, safety_distance: float | None = None) ->
     """Check every switch that some scenario contains, for both approaches (Approach 2 with its
     return flights, cut at the idle time when one is set). Each UAV flies its straight line at
     its own constant leader-frame speed (``max_speed``; ``return_speed`` for return flights),
-    all starting together; the separations are exact (piecewise-linear relative motion)."""
+    all starting together; the separations are exact (piecewise-linear relative motion).
+
+    With interchangeable UAVs (``assignment`` set) the screened flights are the assigned ones
+    (UAV i is the one in slot i of the formation a switch starts from, the standby set holds
+    the waiting UAVs), and ``by_objective`` also counts the conflicts under CAPT's choice."""
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
+    result = _screen(mission, limit)
+    if mission.assignment not in ("fixed", "capt"):
+        capt = _screen(dataclasses.replace(mission, assignment="capt"), limit)
+        result = dataclasses.replace(
+            result, by_objective={mission.assignment: len(result.conflicts), "capt": len(capt.conflicts)}
+        )
+    return result
+
+
+def _targets(mission: Mission, start: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Where each UAV at ``start`` (N, D) flies among the slots ``target`` (N, D): its own
+    (fixed slots) or the assigned one."""
+    if mission.assignment == "fixed":
+        return target
+    return target[assigned(mission, start, target).perm]
+
+
+def _screen(mission: Mission, limit: float) -> CollisionResult:
     slots = mission.slots
-    sd = standby_points(mission)
-    flights = return_flights(mission, sd, mission.idle_time)
+    free = mission.assignment != "fixed"
+    sd = standby_set(mission).points if free else standby_points(mission)
     n = mission.n_uavs
     conflicts: list[Conflict] = []
     least = math.inf
@@ -95,18 +120,27 @@ def screen_collisions(mission: Mission, safety_distance: float | None = None) ->
                 if dist[i, j] < limit:
                     conflicts.append(Conflict((mission.names[i], mission.names[j]), a + 1, b + 1, approach, float(dist[i, j])))
 
-    back = {}
+    back: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per formation a: separations, reach
     for a, b in occurring_pairs(mission):
         if a != b:
             switches += 1
-            p0, p1 = slots[:, a], slots[:, b]
+            p0 = slots[:, a]
+            p1 = _targets(mission, p0, slots[:, b])
             check(straight_separation(p0, p1, fly(p0, p1)).distance, a, b, 1)
         if a not in back:
-            back[a] = straight_separation(slots[:, a], flights.reach[:, a], flights.flown[:, a]).distance
+            # The return flights from a's slots to the standby points (assigned ones with
+            # interchangeable UAVs), cut at the idle time.
+            perm = assigned(mission, slots[:, a], sd).perm if free else np.arange(n)
+            order = np.argsort(perm)  # row i: the UAV that returns to standby point i
+            flights = return_flights(dataclasses.replace(mission, slots=slots[order]), sd, mission.idle_time)
+            undo = np.argsort(order)  # back to the UAVs' order
+            reach, flown = flights.reach[undo, a], flights.flown[undo, a]
+            back[a] = (straight_separation(slots[:, a], reach, flown).distance, reach)
         switches += 1
-        x = flights.reach[:, a]
-        out = straight_separation(x, slots[:, b], fly(x, slots[:, b])).distance
-        check(np.minimum(back[a], out), a, b, 2)
+        x = back[a][1]
+        to = _targets(mission, x, slots[:, b])
+        out = straight_separation(x, to, fly(x, to)).distance
+        check(np.minimum(back[a][0], out), a, b, 2)
     return CollisionResult(limit, least, conflicts, switches)
 
 
