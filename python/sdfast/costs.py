@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 
@@ -29,25 +30,31 @@ from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
 
 
+class SwitchSpeeds(TypedDict):
+    """The keywords that time a switch."""
+
+    leader_speed: float
+    max_speed: float
+    acceleration: float | None
+
+
+def switch_speeds(mission: Mission) -> SwitchSpeeds:
+    """The mission's ``leader_speed``, ``max_speed`` and ``acceleration``, as keywords."""
+    return {"leader_speed": mission.leader_speed, "max_speed": mission.max_speed, "acceleration": mission.acceleration}
+
+
 def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -> np.ndarray:
     """Seconds to fly leader-frame displacements ``d`` (..., D): at ``max_speed`` with the
     mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant."""
     if speed is not None:
         return move_time(d, leader_speed=mission.leader_speed, max_speed=speed)
-    return move_time(d, leader_speed=mission.leader_speed, max_speed=mission.max_speed, acceleration=mission.acceleration)
+    return move_time(d, **switch_speeds(mission))
 
 
 def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignResult:
     """The mission's assignment (its ``assignment`` objective) of UAVs at ``start`` to the
     slots ``target``, (..., N, D) each, timed like every switch (acceleration included)."""
-    return assign(
-        start,
-        target,
-        leader_speed=mission.leader_speed,
-        max_speed=mission.max_speed,
-        acceleration=mission.acceleration,
-        objective=mission.assignment,
-    )
+    return assign(start, target, objective=mission.assignment, **switch_speeds(mission))
 
 
 def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndarray:

@@ -80,6 +80,14 @@ def _formation_count(uavs: list[Any]) -> int:
     return max(set(counts), key=lambda c: (counts.count(c), c))
 
 
+def _labels(given: Any, where: str, count: int, kind: str) -> tuple[str, ...]:
+    """``count`` names (default "<kind> 1", "<kind> 2", ...)."""
+    names = tuple(given) if given else tuple(f"{kind} {k + 1}" for k in range(count))
+    if len(names) != count or not all(isinstance(x, str) for x in names):
+        raise MissionError(f"{where}: expected {count} strings, one per {kind}")
+    return names
+
+
 def _number(value: Any, where: str, *, positive: bool = False) -> float:
     """A finite number >= 0 (> 0 with ``positive``) from a mission, as a MissionError."""
     try:
@@ -230,16 +238,10 @@ class Mission:
         set_(self, "commands", _int_list(list(self.commands), "commands", m))
         if self.starts is not None:
             set_(self, "starts", tuple(sorted(set(_int_list(list(self.starts), "starts", m)))))
-        names = tuple(self.names) if self.names else tuple(f"UAV {i + 1}" for i in range(n))
-        if len(names) != n or not all(isinstance(x, str) for x in names):
-            raise MissionError(f"names: expected {n} strings, one per UAV")
-        set_(self, "names", names)
+        set_(self, "names", _labels(self.names, "names", n, "UAV"))
+        set_(self, "formation_names", _labels(self.formation_names, "formation_names", m, "formation"))
         if self.assignment not in ASSIGNMENT_CHOICES:
             raise MissionError(f"assignment: expected one of {', '.join(ASSIGNMENT_CHOICES)}, got {self.assignment!r}")
-        fnames = tuple(self.formation_names) if self.formation_names else tuple(f"formation {j + 1}" for j in range(m))
-        if len(fnames) != m or not all(isinstance(x, str) for x in fnames):
-            raise MissionError(f"formation_names: expected {m} strings, one per formation")
-        set_(self, "formation_names", fnames)
         if self.standby not in STANDBY_CHOICES:
             raise MissionError(f"standby: expected one of {', '.join(STANDBY_CHOICES)}, got {self.standby!r}")
         if self.idle_time is not None:

@@ -14,7 +14,6 @@
 use crate::error::{Error, Result};
 use crate::motion::Speeds;
 use crate::parallel::Run;
-use rayon::prelude::*;
 
 /// What the assignment minimizes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -429,19 +428,11 @@ pub fn assign_batch(
     if n == 0 {
         return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
     }
-    let parallel = run.is_parallel() && batch > 1;
     let mut out = Vec::with_capacity(batch);
     let mut first = 0;
     while first < batch {
         let last = (first + CHUNK).min(batch);
-        let part: Vec<Result<Assignment>> = run.install(|| {
-            if parallel {
-                (first..last).into_par_iter().map(one).collect()
-            } else {
-                (first..last).map(one).collect()
-            }
-        })?;
-        for a in part {
+        for a in run.map_indices(first..last, one)? {
             out.push(a?);
         }
         first = last;

@@ -83,6 +83,24 @@ impl<'a> Run<'a> {
         install(self.workers, f)
     }
 
+    /// `f` of every index in `range`, in order, on these workers (in parallel unless only the
+    /// calling thread was asked for).
+    pub fn map_indices<T: Send>(
+        &self,
+        range: std::ops::Range<usize>,
+        f: impl Fn(usize) -> T + Sync + Send,
+    ) -> Result<Vec<T>> {
+        use rayon::prelude::*;
+        let parallel = self.is_parallel();
+        self.install(|| {
+            if parallel {
+                range.into_par_iter().map(f).collect()
+            } else {
+                range.map(f).collect()
+            }
+        })
+    }
+
     /// Report `(done, total)`; an error when the callback stops the work.
     pub fn report(&mut self, done: u64, total: u64) -> Result<()> {
         match &mut self.progress {

@@ -8,7 +8,6 @@ use crate::parallel::Run;
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
-use rayon::prelude::*;
 
 /// Monte Carlo statistics from `samples` uniform scenarios (uniform start, uniform shuffle of
 /// H), reproducible from `seed` whatever the thread count.
@@ -76,14 +75,7 @@ fn seeded_chunks(
     let mut first = 0;
     while first < chunks {
         let last = (first + CHUNKS_PER_STEP).min(chunks);
-        let parallel = run.is_parallel();
-        let per_chunk: Vec<Vec<Stats>> = run.install(|| {
-            if parallel {
-                (first..last).into_par_iter().map(one).collect()
-            } else {
-                (first..last).map(one).collect()
-            }
-        })?;
+        let per_chunk = run.map_indices(first as usize..last as usize, |k| one(k as u64))?;
         for stats in &per_chunk {
             total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
         }
