@@ -9,7 +9,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import choice, finite_array, speeds, workers_count
+from ._validate import as_float_array, choice, speeds, workers_count
 from .errors import SdfastError
 
 OBJECTIVES = ("bottleneck", "sum", "capt")
@@ -69,24 +69,26 @@ def assign(
         ``perm``, ``times``, ``makespan``, ``total``, ``unique``: arrays of the batch's shape,
         scalars for one problem.
     """
-    a = finite_array(start, "start")
-    b = finite_array(target, "target")
-    objective = choice(objective, "objective", OBJECTIVES)
+    a = as_float_array(start, "start")  # the core refuses NaN and infinity
+    b = as_float_array(target, "target")
+    if objective not in OBJECTIVES:
+        objective = choice(objective, "objective", OBJECTIVES)
     if a.ndim < 2:
         raise SdfastError(f"start: expected shape (..., N, D), got {a.shape}")
     if b.shape[-2:] != a.shape[-2:]:
         raise SdfastError(f"target: expected N = {a.shape[-2]} slots of D = {a.shape[-1]} (one per UAV), got shape {b.shape}")
-    try:
-        batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
-    except ValueError:
-        raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
     n, d = a.shape[-2:]
-    one = batch == ()
-    if one:  # one problem: the common small call, without broadcasting
-        flat = [np.ascontiguousarray(x)[None] for x in (a, b)]
+    if a.ndim == 2 and b.ndim == 2:  # one problem: the common small call, without broadcasting
+        batch: tuple[int, ...] = ()
+        flat = [np.ascontiguousarray(x).reshape(1, n, d) for x in (a, b)]
     else:
+        try:
+            batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+        except ValueError:
+            raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
         k = int(np.prod(batch))
         flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
+    one = batch == ()
     r = _core.assign_batch(flat[0], flat[1], speeds(leader_speed, max_speed, acceleration), objective, workers_count(workers))
     return AssignResult(
         perm=r["perm"].reshape(batch + (n,)),

@@ -321,45 +321,67 @@ pub fn assign_costs(
 }
 
 /// The least makespan: the smallest of the matrix's values `t` for which the edges `c <= t`
-/// hold a perfect matching. Thresholds are the stored values, compared as stored.
+/// hold a perfect matching (`INFINITY` forbids an edge; a perfect matching over the finite
+/// entries must exist). Rows join one at a time along a minimax augmenting path (Dijkstra with
+/// the largest edge as the path's length): the threshold only grows, to the least value that
+/// lets the new row in. O(N^3); thresholds are the stored values.
 fn bottleneck_threshold(n: usize, cost: &[f64]) -> f64 {
-    let mut values = cost.to_vec();
-    values.sort_by(f64::total_cmp);
-    values.dedup();
-    // No makespan is below the largest of the rows' (or columns') least times.
-    let row_min = (0..n)
-        .map(|i| {
-            cost[i * n..(i + 1) * n]
-                .iter()
-                .cloned()
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0f64, f64::max);
-    let col_min = (0..n)
-        .map(|j| {
-            (0..n)
-                .map(|i| cost[i * n + j])
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0f64, f64::max);
-    let floor = row_min.max(col_min);
-    let (mut lo, mut hi) = (values.partition_point(|&v| v < floor), values.len() - 1);
-    let mut match_col = vec![0usize; n];
-    let feasible = |t: f64, m: &mut [usize]| hopcroft_karp(n, &|i, j| cost[i * n + j] <= t, m) == n;
-    // The lower bound is often the answer: try it before searching.
-    if feasible(values[lo], &mut match_col) {
-        return values[lo];
-    }
-    lo += 1;
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if feasible(values[mid], &mut match_col) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
+    const NONE: usize = usize::MAX;
+    let mut row_of = vec![NONE; n]; // column -> row
+    let mut col_of = vec![NONE; n]; // row -> column
+    let (mut label, mut from, mut done) = (vec![0.0; n], vec![0usize; n], vec![false; n]);
+    let mut t = f64::NEG_INFINITY;
+    for r in 0..n {
+        label.fill(f64::INFINITY);
+        done.fill(false);
+        let (mut row, mut reach) = (r, f64::NEG_INFINITY);
+        let free = loop {
+            let costs = &cost[row * n..(row + 1) * n];
+            let (mut best, mut best_j) = (f64::INFINITY, NONE);
+            for j in 0..n {
+                if done[j] {
+                    continue;
+                }
+                let w = reach.max(costs[j]);
+                if w < label[j] {
+                    label[j] = w;
+                    from[j] = row;
+                }
+                // Within the threshold every path is as good: prefer a free column there.
+                let key = label[j].max(t);
+                if key < best
+                    || (key == best
+                        && row_of[j] == NONE
+                        && best_j != NONE
+                        && row_of[best_j] != NONE)
+                {
+                    best = key;
+                    best_j = j;
+                }
+            }
+            let j = best_j;
+            done[j] = true;
+            if row_of[j] == NONE {
+                t = t.max(label[j]);
+                break j;
+            }
+            row = row_of[j];
+            reach = label[j];
+        };
+        // Augment back along the path to row r.
+        let mut j = free;
+        loop {
+            let i = from[j];
+            let next = col_of[i];
+            row_of[j] = i;
+            col_of[i] = j;
+            if i == r {
+                break;
+            }
+            j = next;
         }
     }
-    values[lo]
+    t
 }
 
 /// The switch times (cost model) and squared distances from every start to every target of
@@ -413,8 +435,10 @@ pub fn assign_batch(
             "expected as many slots as UAVs, of the same dimension",
         ));
     }
-    if !start.iter().chain(target).all(|v| v.is_finite()) {
-        return Err(Error::new("start", "points must be finite"));
+    for (name, points) in [("start", start), ("target", target)] {
+        if !points.iter().all(|v| v.is_finite()) {
+            return Err(Error::new(name, "contains NaN or infinity"));
+        }
     }
     let batch = start.len().checked_div(size).unwrap_or(0);
     let one = |k: usize| {

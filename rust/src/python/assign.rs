@@ -4,6 +4,7 @@ use super::median::shape;
 use super::{detached, to_py};
 use crate::assign::{self, Objective};
 use crate::motion::Speeds;
+use crate::parallel::Run;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -26,9 +27,15 @@ pub(super) fn assign_batch<'py>(
     let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
     let objective = Objective::parse(objective).map_err(to_py)?;
     let (a, t) = (start.as_slice()?, target.as_slice()?);
-    let found = detached(py, workers, None, |run| {
-        assign::assign_batch(a, t, (n, d), &speeds, objective, run)
-    })?;
+    let found = if b <= 1 {
+        // One problem: fast enough that the GIL stays held.
+        assign::assign_batch(a, t, (n, d), &speeds, objective, Run::threads(Some(1)))
+            .map_err(to_py)?
+    } else {
+        detached(py, workers, None, |run| {
+            assign::assign_batch(a, t, (n, d), &speeds, objective, run)
+        })?
+    };
     let perm: Vec<i64> = found
         .iter()
         .flat_map(|s| s.perm.iter().map(|&j| j as i64))
