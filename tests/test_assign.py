@@ -285,3 +285,16 @@ def test_collision_screening_flies_the_assigned_switches():
     both = sdfast.screen_collisions(dataclasses.replace(fixed, assignment="bottleneck"))
     assert both.by_objective == {"bottleneck": len(both.conflicts), "capt": len(sdfast.screen_collisions(dataclasses.replace(fixed, assignment="capt")).conflicts)}
     assert crossing.by_objective is None
+
+
+def test_assigned_idle_time_from_nothing_to_long():
+    mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    sd = sdfast.standby_set(mission).points
+    long = sdfast.evaluate(mission, sdfast.assignment_costs(mission, standby=sd)).formation
+    none = sdfast.assignment_costs(mission, standby=sd, idle_time=0.0)
+    np.testing.assert_allclose(none.standby[0], none.transition[0])  # no idle time: Approach 1
+    assert sdfast.evaluate(mission, none).formation.delta_avg == pytest.approx(0.0, abs=1e-12)
+    plenty = sdfast.evaluate(mission, sdfast.assignment_costs(mission, standby=sd, idle_time=1e4)).formation
+    assert plenty.delta_avg == pytest.approx(long.delta_avg, rel=1e-9)  # every return arrives
+    some = sdfast.evaluate(mission, sdfast.assignment_costs(mission, standby=sd, idle_time=20.0)).formation
+    assert 0.0 < some.delta_avg < long.delta_avg
