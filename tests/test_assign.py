@@ -6,11 +6,10 @@ import itertools
 
 import numpy as np
 import pytest
+import sdfast
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import linear_sum_assignment
-
-import sdfast
 
 SPEEDS = {"leader_speed": 5.0, "max_speed": 20.0}
 

@@ -11,20 +11,9 @@ import numpy as np
 import pytest
 import sdfast
 from sdfast.cli import main
+from shared import one_error_line, run
 
 EXAMPLE4 = str(resources.files("sdfast").joinpath("data", "example4.toml"))
-
-
-def run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "sdfast", *args], capture_output=True, text=True, timeout=120, cwd=cwd)
-
-
-def one_error_line(proc):
-    assert proc.returncode == 2, proc.stdout + proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), proc.stderr
-    assert "Traceback" not in proc.stderr
-    return lines[0]
 
 
 def test_demo_prints_example_4_and_example_3(capsys):

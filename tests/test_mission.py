@@ -3,17 +3,7 @@
 import numpy as np
 import pytest
 import sdfast
-
-GOOD = """
-leader_speed = 5.0
-max_speed = 20.0
-commands = [1, 1, 2, 3]
-[[uav]]
-name = "UAV 2"
-slots = [[0, 1000], [1000, 1000], [1000, 0]]
-[[uav]]
-slots = [[0, -1000], [1000, -1000], [-1000, 0]]
-"""
+from shared import GOOD
 
 
 def load(tmp_path, text):

@@ -4,36 +4,12 @@ agreeing on ideal times, the --json rows, readable output."""
 import dataclasses
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
-
 import sdfast
 from sdfast.scenario import count_text
-
-GOOD = """
-leader_speed = 5.0
-max_speed = 20.0
-commands = [1, 1, 2, 3]
-[[uav]]
-name = "UAV 2"
-slots = [[0, 1000], [1000, 1000], [1000, 0]]
-[[uav]]
-slots = [[0, -1000], [1000, -1000], [-1000, 0]]
-"""
-
-
-def run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "sdfast", *args], capture_output=True, text=True, timeout=120, cwd=cwd)
-
-
-def error_line(proc):
-    assert proc.returncode == 2, proc.stdout + proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), proc.stderr
-    return lines[0]
+from shared import GOOD, one_error_line, run
 
 
 def test_shipped_missions_by_name(tmp_path):
@@ -49,7 +25,7 @@ def test_shipped_missions_by_name(tmp_path):
     assert copied.returncode == 0 and sorted(p.name for p in (tmp_path / "m").iterdir()) == [
         f"{name}.toml" for name in sdfast.examples.names()
     ]
-    assert "exists already" in error_line(run("examples", "--copy", "m", cwd=tmp_path))
+    assert "exists already" in one_error_line(run("examples", "--copy", "m", cwd=tmp_path))
     # A shipped mission by name from an empty directory; a file of that name wins.
     assert "all of 36 scenarios" in run("run", "example4", cwd=tmp_path).stdout
     (tmp_path / "example4").write_text(GOOD.replace("[1, 1, 2, 3]", "[1, 2, 3]"))
@@ -62,7 +38,7 @@ def test_huge_counts_and_cli_hints(tmp_path):
     assert count_text(43 * 10**428 + 7) == "about 4.3e429"
     mission = tmp_path / "big.toml"
     mission.write_text(GOOD.replace("[1, 1, 2, 3]", str([1, 2, 3] * 100)))
-    line = error_line(run("run", str(mission)))
+    line = one_error_line(run("run", str(mission)))
     n = 3 * math.factorial(300) // math.factorial(100) ** 3  # 3 starts, 100 of each formation
     digits = len(str(n)) - 1
     assert f"about {str(n)[0]}.{str(n)[1]}e{digits} scenarios exceed --max-scenarios" in line and "--sample N" in line
@@ -72,19 +48,19 @@ def test_huge_counts_and_cli_hints(tmp_path):
 def test_mission_file_messages(tmp_path):
     path = tmp_path / "m.toml"
     path.write_text(GOOD.replace("[[0, 1000], [1000, 1000], [1000, 0]]", "[[0, 1000], [1000, 1000]]"))
-    assert "uav[0].slots: 2 slots, but the mission has 3 formations" in error_line(run("run", str(path)))
+    assert "uav[0].slots: 2 slots, but the mission has 3 formations" in one_error_line(run("run", str(path)))
     path.write_text(GOOD + 'standby = "time"\n')
-    line = error_line(run("run", str(path)))
+    line = one_error_line(run("run", str(path)))
     assert "uav[1].standby: unknown key" in line and "before the first [[uav]] table" in line
 
 
 def test_output_paths_are_checked_before_the_work(tmp_path):
     for flag in ("--plot", "--json"):
         proc = run("run", "example4", flag, str(tmp_path / "missing" / "out"))
-        assert f"{flag}: cannot write" in error_line(proc) and proc.stdout == ""
+        assert f"{flag}: cannot write" in one_error_line(proc) and proc.stdout == ""
     proc = run("simulate", "example4", "--scenario", "1,2", "--plot", str(tmp_path / "missing" / "p.png"))
-    assert "--plot: cannot write" in error_line(proc) and proc.stdout == ""
-    assert "--scenario: formation 7" in error_line(run("simulate", "example4", "--scenario", "1,7"))
+    assert "--plot: cannot write" in one_error_line(proc) and proc.stdout == ""
+    assert "--scenario: formation 7" in one_error_line(run("simulate", "example4", "--scenario", "1,7"))
 
 
 def test_simulate_ideal_times_are_the_engines():
