@@ -127,65 +127,70 @@ fn hopcroft_karp<F: Fn(usize, usize) -> bool>(
 }
 
 /// Least-sum perfect matching of an `n x n` matrix (row-major; `INFINITY` forbids an edge),
-/// by shortest augmenting paths with potentials. Returns `perm` (row -> column), whether it is
-/// the only optimum, and the tight edges (zero reduced cost: every optimal assignment uses
-/// only those). A perfect matching over the finite entries must exist.
+/// by shortest augmenting paths with potentials (Crouse's form of Jonker–Volgenant: one
+/// Dijkstra over the remaining columns per row, the potentials updated once per path).
+/// Returns `perm` (row -> column), whether it is the only optimum, and the tight edges (zero
+/// reduced cost: every optimal assignment uses only those). A perfect matching over the finite
+/// entries must exist.
 fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool, Vec<bool>) {
-    // Potentials u (rows) and v (columns), 1-based with a dummy column 0.
+    const NONE: usize = usize::MAX;
     let inf = f64::INFINITY;
-    let (mut u, mut v) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-    let mut row_of = vec![0usize; n + 1]; // row_of[j]: the row (1-based) in column j
-    let mut way = vec![0usize; n + 1];
-    let (mut minv, mut used) = (vec![inf; n + 1], vec![false; n + 1]);
-    for i in 1..=n {
-        row_of[0] = i;
-        let mut j0 = 0;
-        minv.fill(inf);
-        used.fill(false);
+    let (mut u, mut v) = (vec![0.0; n], vec![0.0; n]);
+    let (mut col_of, mut row_of) = (vec![NONE; n], vec![NONE; n]);
+    let (mut path, mut dist) = (vec![NONE; n], vec![inf; n]);
+    let (mut in_rows, mut in_cols) = (vec![false; n], vec![false; n]);
+    let mut remaining: Vec<usize> = Vec::with_capacity(n);
+    for cur in 0..n {
+        dist.fill(inf);
+        in_rows.fill(false);
+        in_cols.fill(false);
+        remaining.clear();
+        remaining.extend((0..n).rev());
+        let (mut i, mut reach) = (cur, 0.0);
+        let sink = loop {
+            in_rows[i] = true;
+            let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
+            let (mut lowest, mut at) = (inf, 0);
+            for (k, &j) in remaining.iter().enumerate() {
+                let r = reach + row[j] - ui - v[j];
+                if r < dist[j] {
+                    path[j] = i;
+                    dist[j] = r;
+                }
+                // On a tie prefer a free column: the path ends sooner.
+                if dist[j] < lowest || (dist[j] == lowest && row_of[j] == NONE) {
+                    lowest = dist[j];
+                    at = k;
+                }
+            }
+            reach = lowest;
+            let j = remaining.swap_remove(at);
+            in_cols[j] = true;
+            if row_of[j] == NONE {
+                break j;
+            }
+            i = row_of[j];
+        };
+        u[cur] += reach;
+        for r in 0..n {
+            if in_rows[r] && r != cur {
+                u[r] += reach - dist[col_of[r]];
+            }
+        }
+        for c in 0..n {
+            if in_cols[c] {
+                v[c] -= reach - dist[c];
+            }
+        }
+        let mut j = sink;
         loop {
-            used[j0] = true;
-            let i0 = row_of[j0];
-            let mut delta = inf;
-            let mut j1 = 0;
-            for j in 1..=n {
-                if used[j] {
-                    continue;
-                }
-                let cur = cost[(i0 - 1) * n + j - 1] - u[i0] - v[j];
-                if cur < minv[j] {
-                    minv[j] = cur;
-                    way[j] = j0;
-                }
-                if minv[j] < delta {
-                    delta = minv[j];
-                    j1 = j;
-                }
-            }
-            for j in 0..=n {
-                if used[j] {
-                    u[row_of[j]] += delta;
-                    v[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            }
-            j0 = j1;
-            if row_of[j0] == 0 {
+            let r = path[j];
+            row_of[j] = r;
+            std::mem::swap(&mut col_of[r], &mut j);
+            if r == cur {
                 break;
             }
         }
-        loop {
-            let j1 = way[j0];
-            row_of[j0] = row_of[j1];
-            j0 = j1;
-            if j0 == 0 {
-                break;
-            }
-        }
-    }
-    let mut perm = vec![0usize; n];
-    for j in 1..=n {
-        perm[row_of[j] - 1] = j - 1;
     }
     // Tight edges: reduced cost within rounding of zero, relative to the matrix's scale.
     let scale = cost
@@ -193,14 +198,14 @@ fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool, Vec<bool>) {
         .filter(|c| c.is_finite())
         .fold(0.0f64, |a, c| a.max(c.abs()));
     let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
-    let tight: Vec<bool> = (0..n * n)
-        .map(|ij| {
-            let (i, j) = (ij / n, ij % n);
-            cost[ij].is_finite() && cost[ij] - u[i + 1] - v[j + 1] <= tol
-        })
-        .collect();
-    let unique = !has_alternating_cycle(n, &perm, &|i, j| tight[i * n + j]);
-    (perm, unique, tight)
+    let mut tight = vec![false; n * n];
+    for ((row, flags), &ui) in cost.chunks_exact(n).zip(tight.chunks_exact_mut(n)).zip(&u) {
+        for ((&c, t), &vj) in row.iter().zip(flags.iter_mut()).zip(&v) {
+            *t = c.is_finite() && c - ui - vj <= tol;
+        }
+    }
+    let unique = !has_alternating_cycle(n, &col_of, &|i, j| tight[i * n + j]);
+    (col_of, unique, tight)
 }
 
 /// Among the assignments on the `allowed` edges, one of least makespan of `cost`.
@@ -392,18 +397,20 @@ fn cost_matrices(
     n: usize,
     d: usize,
     speeds: &Speeds,
+    with_squared: bool,
 ) -> (Vec<f64>, Vec<f64>) {
-    let mut cost = vec![0.0; n * n];
-    let mut squared = vec![0.0; n * n];
+    let mut cost = Vec::with_capacity(n * n);
+    let mut squared = Vec::with_capacity(if with_squared { n * n } else { 0 });
     let mut diff = vec![0.0; d];
-    for i in 0..n {
-        for j in 0..n {
-            let (a, b) = (&start[i * d..(i + 1) * d], &target[j * d..(j + 1) * d]);
+    for a in start.chunks_exact(d) {
+        for b in target.chunks_exact(d) {
             diff.iter_mut()
                 .zip(a.iter().zip(b))
                 .for_each(|(o, (p, q))| *o = q - p);
-            cost[i * n + j] = speeds.switch_time(&diff);
-            squared[i * n + j] = diff.iter().map(|x| x * x).sum();
+            cost.push(speeds.switch_time(&diff));
+            if with_squared {
+                squared.push(diff.iter().map(|x| x * x).sum());
+            }
         }
     }
     (cost, squared)
@@ -446,7 +453,7 @@ pub fn assign_batch(
             &start[k * size..(k + 1) * size],
             &target[k * size..(k + 1) * size],
         );
-        let (cost, squared) = cost_matrices(a, b, n, d, speeds);
+        let (cost, squared) = cost_matrices(a, b, n, d, speeds, objective == Objective::Capt);
         assign_costs(n, &cost, &squared, objective)
     };
     if n == 0 {
