@@ -297,3 +297,18 @@ def test_assigned_idle_time_from_nothing_to_long():
     assert plenty.delta_avg == pytest.approx(long.delta_avg, rel=1e-9)  # every return arrives
     some = sdfast.evaluate(mission, sdfast.assignment_costs(mission, standby=sd, idle_time=20.0)).formation
     assert 0.0 < some.delta_avg < long.delta_avg
+
+
+def test_mission_level_bad_input(tmp_path):
+    shapes = sdfast.load_mission(sdfast.examples.path("shapes"))
+    with pytest.raises(sdfast.SdfastError, match=r"standby: expected 2 points of D = 2"):
+        sdfast.assignment_costs(shapes, standby=np.zeros((3, 2)))
+    with pytest.raises(sdfast.SdfastError, match="standby: contains NaN"):
+        sdfast.assignment_costs(shapes, standby=[[np.nan, 0.0], [0.0, 0.0]])
+    fixed = dataclasses.replace(shapes, assignment="fixed")
+    for call in (sdfast.standby_set, sdfast.assignment_costs):
+        with pytest.raises(sdfast.MissionError, match="assignment: the mission keeps fixed slots"):
+            call(fixed)
+    (tmp_path / "file").write_text("")
+    with pytest.raises(sdfast.SdfastError, match="directory: cannot make"):
+        sdfast.examples.copy(tmp_path / "file")

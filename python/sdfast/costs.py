@@ -22,7 +22,8 @@ import numpy as np
 
 from .assign import AssignResult, assign
 from .energy import optimal_return_speed
-from .errors import MissionError
+from ._validate import finite_array
+from .errors import MissionError, SdfastError
 from .median import geometric_median
 from .mission import Mission
 from .motion import move_time
@@ -242,6 +243,11 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
 # ---------------------------------------------------------------- interchangeable UAVs
 
 
+def _interchangeable(mission: Mission) -> None:
+    if mission.assignment == "fixed":
+        raise MissionError("assignment: the mission keeps fixed slots; set assignment to bottleneck, sum or capt")
+
+
 def formation_points(mission: Mission) -> np.ndarray:
     """(M, N, D): each formation's set of slots (with interchangeable UAVs a formation is its
     points, not who holds which)."""
@@ -282,6 +288,7 @@ def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
     points for fixed assignments (the formation-level standby problem, at constant speed),
     keeping a step only when the exact objective improves; the best end point wins. With the
     bottleneck objective it is never worse than the fixed assignment's points."""
+    _interchangeable(mission)
     q = mission.weights
     slots = mission.slots
     starts = {
@@ -317,7 +324,13 @@ def assignment_costs(mission: Mission, *, standby: np.ndarray | None = None, idl
     the standby set (default :func:`standby_set`) to b's slots, or, with ``idle_time``, from
     where the assigned return flights (a's slots to the standby set, cut at the idle time)
     end."""
-    sd = standby_set(mission).points if standby is None else np.asarray(standby, dtype=float)
+    _interchangeable(mission)
+    if standby is None:
+        sd = standby_set(mission).points
+    else:
+        sd = finite_array(standby, "standby")
+        if sd.shape != (mission.n_uavs, mission.slots.shape[2]):
+            raise SdfastError(f"standby: expected {mission.n_uavs} points of D = {mission.slots.shape[2]}, got shape {sd.shape}")
     c = switch_assignments(mission).makespan[None]
     forms = formation_points(mission)
     if idle_time is None:

@@ -46,7 +46,10 @@ def copy(directory: str | Path) -> list[Path]:
     """Copy every shipped mission into ``directory`` (made if missing); returns the new files.
     Existing files are not overwritten: an error names the first one."""
     target = Path(directory)
-    target.mkdir(parents=True, exist_ok=True)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SdfastError(f"directory: cannot make {target} ({exc.strerror or exc})") from None
     out = []
     for name in names():
         dest = target / f"{name}.toml"
