@@ -10,14 +10,11 @@ alternatives get the same time matrices (sdfast.move_time), computed outside the
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import timeit
-from pathlib import Path
 
 import numpy as np
-from timing import median_time
+from timing import bench_parser, median_time, save
 
 import sdfast
 
@@ -29,10 +26,7 @@ def per_call(fn, number: int, repeat: int) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=5)
-    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "assign.json")
-    args = parser.parse_args()
+    args = bench_parser(__doc__, "assign", repeat=5).parse_args()
     rng = np.random.default_rng(0)
     rows = []
 
@@ -78,9 +72,7 @@ def main() -> None:
         t = r["seconds"]
         shown = f"{t * 1e6:.2f} µs/call" if r["unit"] == "s/call" else f"{t * 1e3:.1f} ms"
         print(f"{r['case']:<24}{r['tool']:<46}{shown:>14}")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(rows, indent=2) + "\n")
-    print(f"saved {args.json}")
+    save(rows, args.json)
 
 
 if __name__ == "__main__":

@@ -11,11 +11,8 @@ on a subset and are reported per unit of work. Missing optional packages are ski
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +21,7 @@ from integrator import DT, V, numpy_arcs, solve_ivp_flight
 from median import cpu_model
 from scenario import more_itertools_total
 from sdfast import reference
-from timing import median_time
+from timing import bench_parser, median_time, save
 
 Row = dict[str, Any]
 
@@ -195,9 +192,8 @@ def growth(repeat: int) -> list[Row]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = bench_parser(__doc__, "compare")
     parser.add_argument("--quick", action="store_true", help="smaller inputs, fewer repeats")
-    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "compare.json")
     args = parser.parse_args()
     repeat = 3 if args.quick else 7
     skipped: list[str] = []
@@ -225,10 +221,8 @@ def main() -> None:
         print(f"  {r['kernel']:<12}{r['size']:<12}{r['units']:>12}{r['seconds_per_unit'] * 1e9:>12.2f} ns/unit")
     if skipped:
         print(f"\nnot installed, skipped: {', '.join(sorted(set(skipped)))}")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
     doc = {"machine": cpu_model(), "cores": os.cpu_count(), "rows": rows, "growth": grow, "skipped": sorted(set(skipped))}
-    args.json.write_text(json.dumps(doc, indent=2) + "\n")
-    print(f"saved {args.json}")
+    save(doc, args.json)
 
 
 if __name__ == "__main__":

@@ -7,14 +7,11 @@ every step. One process, medians of repeated runs.
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
-from pathlib import Path
 
 import numpy as np
 import sdfast
-from timing import median_time
+from timing import bench_parser, median_time, save
 
 DT, V = 0.01, 20.0
 
@@ -48,10 +45,7 @@ def solve_ivp_flight(u: np.ndarray, rtol: float) -> np.ndarray:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "integrator.json")
-    args = parser.parse_args()
+    args = bench_parser(__doc__, "integrator", repeat=3).parse_args()
     rng = np.random.default_rng(0)
     rows = []
 
@@ -82,9 +76,7 @@ def main() -> None:
     for r in rows:
         r["sdfast_speedup"] = best[r["case"]] / r["per_second"]
         print(f"{r['case']:<28}{r['tool']:<30}{r['per_second']:>14.3g}{r['sdfast_speedup']:>10.0f}x  {r['note']}")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(rows, indent=2) + "\n")
-    print(f"saved {args.json}")
+    save(rows, args.json)
 
 
 if __name__ == "__main__":

@@ -11,8 +11,6 @@ over repeated runs; the machine is shared, so ratios matter more than absolute f
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import platform
 from collections.abc import Callable
@@ -21,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import sdfast
 from sdfast import reference
-from timing import median_time
+from timing import bench_parser, median_time, save
 
 
 def per_call(fn: Callable[[], object], calls: int, repeat: int) -> float:
@@ -43,10 +41,8 @@ def cpu_model() -> str:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = bench_parser(__doc__, "median", repeat=7)
     parser.add_argument("--sets", type=int, default=100_000)
-    parser.add_argument("--repeat", type=int, default=7)
-    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "median.json")
     args = parser.parse_args()
 
     rng = np.random.default_rng(0)
@@ -102,9 +98,7 @@ def main() -> None:
         ratio = r["seconds_per_set"] / base[r["workload"]]  # type: ignore[operator]
         r["ratio_to_sdfast"] = ratio
         print(f"{r['workload']:<24}{r['tool']:<28}{r['seconds_per_set'] * 1e6:>9.3f} us{ratio:>11.1f}x  {r['note']}")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps({"machine": cpu_model(), "cores": os.cpu_count(), "rows": rows}, indent=2) + "\n")
-    print(f"saved {args.json}")
+    save({"machine": cpu_model(), "cores": os.cpu_count(), "rows": rows}, args.json)
 
 
 if __name__ == "__main__":

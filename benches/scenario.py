@@ -9,15 +9,12 @@ with sdfast only; the alternatives run on a smaller H and are reported per scena
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
-from pathlib import Path
 
 import numpy as np
 import sdfast
 from sdfast import reference
-from timing import median_time
+from timing import bench_parser, median_time, save
 
 
 def more_itertools_total(c: np.ndarray, commands: list[int]) -> float:
@@ -37,10 +34,7 @@ def more_itertools_total(c: np.ndarray, commands: list[int]) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--json", type=Path, default=Path(__file__).parent / "results" / "scenario.json")
-    args = parser.parse_args()
+    args = bench_parser(__doc__, "scenario", repeat=3).parse_args()
     rng = np.random.default_rng(0)
     rows = []
 
@@ -80,9 +74,7 @@ def main() -> None:
             f"{r['case']:<20}{r['tool']:<38}{r['scenarios']:>12}{r['seconds']:>10.3f}"
             f"{r['per_second']:>14.3g}{r['sdfast_speedup']:>10.0f}x"
         )
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(rows, indent=2) + "\n")
-    print(f"saved {args.json}")
+    save(rows, args.json)
 
 
 if __name__ == "__main__":
