@@ -1,9 +1,10 @@
 //! Slot assignment (docs/model.md, "Slot assignment"): N interchangeable UAVs take the N slots
 //! of a formation, UAV i slot `perm[i]`, with the switch times of the cost model.
 //!
-//! * Bottleneck: the least makespan `max_i c[i][perm[i]]` is the least threshold among the
-//!   matrix's own values whose graph `{c <= t}` has a perfect matching (binary search,
-//!   Hopcroft–Karp); among those assignments, the least sum (a min-sum solve on that graph).
+//! * Bottleneck: the least makespan `max_i c[i][perm[i]]` is the least of the matrix's own
+//!   values `t` whose graph `{c <= t}` has a perfect matching, found by adding rows one at a
+//!   time along minimax augmenting paths; among those assignments, the least sum (a min-sum
+//!   solve on that graph).
 //! * Sum: the least total time (shortest augmenting paths with potentials, O(N^3)); among
 //!   the optimal assignments (the tight edges), the least makespan.
 //! * CAPT: the least sum of squared leader-frame distances; ties broken the same way.
@@ -40,230 +41,438 @@ impl Objective {
     }
 }
 
-/// One assignment: UAV i takes slot `perm[i]` in `times[i]` seconds.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Assignment {
+/// The assignments of a batch of problems of N UAVs, flat: problem k's UAV i takes slot
+/// `perm[k * N + i]` in `times[k * N + i]` seconds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Assignments {
     pub perm: Vec<usize>,
     pub times: Vec<f64>,
-    pub makespan: f64,
-    pub total: f64,
+    /// Each problem's makespan: its last UAV's arrival.
+    pub makespan: Vec<f64>,
+    pub total: Vec<f64>,
     /// Whether no other assignment has the same objective values.
-    pub unique: bool,
+    pub unique: Vec<bool>,
 }
 
-/// Maximum bipartite matching of rows to columns over the allowed edges (Hopcroft–Karp);
-/// `match_col[j]` is the row of column j. Returns the matching's size.
-fn hopcroft_karp<F: Fn(usize, usize) -> bool>(
-    n: usize,
-    allowed: &F,
-    match_col: &mut [usize],
-) -> usize {
-    const FREE: usize = usize::MAX;
-    let mut match_row = vec![FREE; n];
-    match_col.iter_mut().for_each(|m| *m = FREE);
-    let mut dist = vec![0usize; n];
-    let mut size = 0;
-    let mut queue = Vec::with_capacity(n);
-    loop {
-        // Breadth-first layers from the free rows.
-        queue.clear();
-        queue.extend((0..n).filter(|&i| match_row[i] == FREE));
-        for i in 0..n {
-            dist[i] = if match_row[i] == FREE { 0 } else { usize::MAX };
-        }
-        let mut found = false;
-        let mut head = 0;
-        while head < queue.len() {
-            let i = queue[head];
-            head += 1;
-            for (j, &r) in match_col.iter().enumerate() {
-                if !allowed(i, j) {
-                    continue;
-                }
-                if r == FREE {
-                    found = true;
-                } else if dist[r] == usize::MAX {
-                    dist[r] = dist[i] + 1;
-                    queue.push(r);
-                }
-            }
-        }
-        if !found {
-            return size;
-        }
-        // Depth-first augmentation along the layers.
-        fn augment<F: Fn(usize, usize) -> bool>(
-            i: usize,
-            n: usize,
-            allowed: &F,
-            dist: &mut [usize],
-            match_row: &mut [usize],
-            match_col: &mut [usize],
-        ) -> bool {
-            for j in 0..n {
-                if !allowed(i, j) {
-                    continue;
-                }
-                let r = match_col[j];
-                let next = r == usize::MAX
-                    || (dist[r] == dist[i] + 1
-                        && augment(r, n, allowed, dist, match_row, match_col));
-                if next {
-                    match_row[i] = j;
-                    match_col[j] = i;
-                    return true;
-                }
-            }
-            dist[i] = usize::MAX;
-            false
-        }
-        for i in 0..n {
-            if match_row[i] == FREE && augment(i, n, allowed, &mut dist, &mut match_row, match_col)
-            {
-                size += 1;
-            }
-        }
+impl Assignments {
+    fn append(&mut self, mut other: Assignments) {
+        self.perm.append(&mut other.perm);
+        self.times.append(&mut other.times);
+        self.makespan.append(&mut other.makespan);
+        self.total.append(&mut other.total);
+        self.unique.append(&mut other.unique);
     }
 }
 
-/// Least-sum perfect matching of an `n x n` matrix (row-major; `INFINITY` forbids an edge),
-/// by shortest augmenting paths with potentials (Crouse's form of Jonker–Volgenant: one
-/// Dijkstra over the remaining columns per row, the potentials updated once per path).
-/// Returns `perm` (row -> column), whether it is the only optimum, and the tight edges (zero
-/// reduced cost: every optimal assignment uses only those). A perfect matching over the finite
-/// entries must exist.
-fn min_sum(n: usize, cost: &[f64]) -> (Vec<usize>, bool, Vec<bool>) {
-    const NONE: usize = usize::MAX;
-    let inf = f64::INFINITY;
-    let (mut u, mut v) = (vec![0.0; n], vec![0.0; n]);
-    let (mut col_of, mut row_of) = (vec![NONE; n], vec![NONE; n]);
-    let (mut path, mut dist) = (vec![NONE; n], vec![inf; n]);
-    let (mut in_rows, mut in_cols) = (vec![false; n], vec![false; n]);
-    let mut remaining: Vec<usize> = Vec::with_capacity(n);
-    for cur in 0..n {
-        dist.fill(inf);
-        in_rows.fill(false);
-        in_cols.fill(false);
-        remaining.clear();
-        remaining.extend((0..n).rev());
-        let (mut i, mut reach) = (cur, 0.0);
-        let sink = loop {
-            in_rows[i] = true;
-            let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
-            let (mut lowest, mut at) = (inf, 0);
-            for (k, &j) in remaining.iter().enumerate() {
-                let r = reach + row[j] - ui - v[j];
-                if r < dist[j] {
-                    path[j] = i;
-                    dist[j] = r;
+const NONE: usize = usize::MAX;
+
+/// `if condition { a } else { b }` without a branch (a conditional move): these solvers'
+/// conditions are data-dependent, and a mispredicted branch costs more than both sides. Float
+/// choices are written as `min`/`max` and added infinities instead, since without SSE4.1 a
+/// float select becomes a branch.
+fn pick(condition: bool, a: usize, b: usize) -> usize {
+    std::hint::select_unpredictable(condition, a, b)
+}
+
+/// Least-sum perfect matching by shortest augmenting paths with potentials (Crouse's form of
+/// Jonker–Volgenant: one Dijkstra over the remaining columns per row, the potentials updated
+/// once per path), with buffers kept from one problem to the next.
+#[derive(Default)]
+struct MinSum {
+    u: Vec<f64>,
+    v: Vec<f64>,
+    dist: Vec<f64>,
+    /// The assignment found: row -> column.
+    col_of: Vec<usize>,
+    row_of: Vec<usize>,
+    path: Vec<usize>,
+    /// 0 for a column not yet scanned in this row's search, infinity once scanned.
+    closed: Vec<f64>,
+    /// The tight edges (zero reduced cost): every optimal assignment uses only those.
+    tight: Vec<bool>,
+    cycles: CycleSearch,
+}
+
+impl MinSum {
+    /// Solve the `n x n` matrix `cost` (row-major; `INFINITY` forbids an edge; a perfect
+    /// matching over the finite entries must exist) whose largest finite entry is `scale`.
+    /// Returns whether the optimum is unique.
+    ///
+    /// Jonker and Volgenant's start (column reduction, then each row on its cheapest reduced
+    /// column if that column is still free) leaves few rows for the augmenting paths. The
+    /// loops run over every column with the scanned ones masked and select without
+    /// data-dependent branches: on small matrices mispredicted branches, not arithmetic, set
+    /// the time.
+    fn solve(&mut self, n: usize, cost: &[f64], scale: f64) -> bool {
+        let inf = f64::INFINITY;
+        for b in [&mut self.col_of, &mut self.row_of, &mut self.path] {
+            b.clear();
+            b.resize(n, NONE);
+        }
+        self.u.resize(n, 0.0);
+        self.v.clear();
+        self.v.resize(n, inf);
+        // `dist[n]` stands for "no column" (rows not yet assigned) in the potential update.
+        self.dist.resize(n + 1, inf);
+        self.closed.resize(n, 0.0);
+        let (u, v, dist) = (&mut self.u, &mut self.v, &mut self.dist);
+        let (col_of, row_of, path) = (&mut self.col_of, &mut self.row_of, &mut self.path);
+        let closed = &mut self.closed;
+        for row in cost.chunks_exact(n) {
+            v.iter_mut().zip(row).for_each(|(vj, &c)| *vj = vj.min(c));
+        }
+        for (i, row) in cost.chunks_exact(n).enumerate() {
+            let (mut low, mut at) = (inf, 0);
+            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate() {
+                let r = c - vj;
+                at = pick(r < low, j, at);
+                low = low.min(r);
+            }
+            u[i] = low;
+            if row_of[at] == NONE {
+                row_of[at] = i;
+                col_of[i] = at;
+            }
+        }
+        for cur in 0..n {
+            if col_of[cur] != NONE {
+                continue;
+            }
+            dist.fill(inf);
+            closed.fill(0.0);
+            let (mut i, mut reach) = (cur, 0.0);
+            let sink = loop {
+                let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
+                let (mut lowest, mut at, mut at_free) = (inf, NONE, false);
+                let (vs, dist, path) = (&v[..n], &mut dist[..n], &mut path[..n]);
+                let (shut, owners) = (&closed[..n], &row_of[..n]);
+                for j in 0..n {
+                    // A scanned column (`shut` infinite) keeps its distance.
+                    let r = reach + row[j] - ui - vs[j] + shut[j];
+                    path[j] = pick(r < dist[j], i, path[j]);
+                    let d = dist[j].min(r);
+                    dist[j] = d;
+                    // The nearest unscanned column; on a tie a free one (the path ends sooner).
+                    let open = shut[j] == 0.0;
+                    let free = owners[j] == NONE;
+                    let key = d + shut[j];
+                    let take = (at == NONE) & open
+                        | (key < lowest)
+                        | ((key == lowest) & open & free & !at_free);
+                    at = pick(take, j, at);
+                    at_free = (take & free) | (!take & at_free);
+                    lowest = lowest.min(key);
                 }
-                // On a tie prefer a free column: the path ends sooner.
-                if dist[j] < lowest || (dist[j] == lowest && row_of[j] == NONE) {
-                    lowest = dist[j];
-                    at = k;
+                reach = lowest;
+                closed[at] = inf;
+                if at_free {
+                    break at;
+                }
+                i = row_of[at];
+            };
+            // Potentials: every scanned row and column moves by how much nearer than the sink
+            // it was reached. The others were reached no nearer (their shift clamps to 0), and
+            // a scanned row's column is a scanned one (cur's own is still "no column").
+            dist[n] = reach;
+            u[cur] += reach;
+            for (ur, &c) in u.iter_mut().zip(col_of.iter()) {
+                *ur += (reach - dist[c.min(n)]).max(0.0);
+            }
+            for (vc, &dc) in v.iter_mut().zip(dist.iter()) {
+                *vc -= (reach - dc).max(0.0);
+            }
+            let mut j = sink;
+            loop {
+                let r = path[j];
+                row_of[j] = r;
+                std::mem::swap(&mut col_of[r], &mut j);
+                if r == cur {
+                    break;
                 }
             }
-            reach = lowest;
-            let j = remaining.swap_remove(at);
-            in_cols[j] = true;
-            if row_of[j] == NONE {
-                break j;
+        }
+        // Tight edges: reduced cost within rounding of zero, relative to the problem's scale
+        // (its largest finite entry); the assignment's own edges always count.
+        let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
+        self.tight.clear();
+        for (row, &ui) in cost.chunks_exact(n).zip(u.iter()) {
+            self.tight
+                .extend(row.iter().zip(v.iter()).map(|(&c, &vj)| c - ui - vj <= tol));
+        }
+        for (i, &j) in col_of.iter().enumerate() {
+            self.tight[i * n + j] = true;
+        }
+        !self.cycles.alternating(n, col_of, &self.tight)
+    }
+}
+
+/// The search for a cycle of tight edges that alternates with an assignment.
+#[derive(Default)]
+struct CycleSearch {
+    row_at: Vec<usize>,
+    /// 0 unvisited, 1 on the stack, 2 done.
+    state: Vec<u8>,
+    stack: Vec<(usize, usize)>,
+}
+
+impl CycleSearch {
+    /// Whether the `tight` edges (`n x n`) hold a cycle that alternates with the assignment
+    /// `perm`: then another perfect matching of the same cost exists. Row i points to row i'
+    /// when i has a tight edge to i's partner column `perm[i']`. An explicit stack keeps deep
+    /// graphs safe.
+    fn alternating(&mut self, n: usize, perm: &[usize], tight: &[bool]) -> bool {
+        self.row_at.resize(n, 0);
+        for (i, &j) in perm.iter().enumerate() {
+            self.row_at[j] = i;
+        }
+        self.state.clear();
+        self.state.resize(n, 0);
+        let state = &mut self.state;
+        for root in 0..n {
+            if state[root] != 0 {
+                continue;
             }
-            i = row_of[j];
-        };
-        u[cur] += reach;
+            self.stack.clear();
+            self.stack.push((root, 0));
+            state[root] = 1;
+            while let Some(&mut (i, ref mut next)) = self.stack.last_mut() {
+                if *next == n {
+                    state[i] = 2;
+                    self.stack.pop();
+                    continue;
+                }
+                let j = *next;
+                *next += 1;
+                if j == perm[i] || !tight[i * n + j] {
+                    continue;
+                }
+                let r = self.row_at[j];
+                match state[r] {
+                    1 => return true,
+                    0 => {
+                        state[r] = 1;
+                        self.stack.push((r, 0));
+                    }
+                    _ => {}
+                }
+            }
+        }
+        false
+    }
+}
+
+/// The least makespan and an assignment that reaches it, with buffers kept from one problem
+/// to the next. Rows join one at a time along a minimax augmenting path (Dijkstra with the
+/// largest edge as the path's length): the threshold only grows, to the least value that lets
+/// the new row in, and every matched edge stays within it. O(N^3); thresholds are the stored
+/// values.
+#[derive(Default)]
+struct Bottleneck {
+    /// The assignment found: row -> column.
+    col_of: Vec<usize>,
+    row_of: Vec<usize>,
+    label: Vec<f64>,
+    from: Vec<usize>,
+    /// 0 for a column not yet scanned in this row's search, infinity once scanned.
+    closed: Vec<f64>,
+}
+
+impl Bottleneck {
+    /// The least `t` among the values of `cost` (`n x n`, row-major; `INFINITY` forbids an
+    /// edge) for which the edges `c <= t` hold a perfect matching, which must exist.
+    ///
+    /// The search starts at the lower bound `max(max_i min_j c, max_j min_i c)` with every row
+    /// whose cheapest column is free (and within the bound) on it: any start whose edges are
+    /// within the least makespan ends at it, and on most matrices few rows are left.
+    fn solve(&mut self, n: usize, cost: &[f64]) -> f64 {
+        let inf = f64::INFINITY;
+        for b in [&mut self.col_of, &mut self.row_of, &mut self.from] {
+            b.clear();
+            b.resize(n, NONE);
+        }
+        self.label.clear();
+        self.label.resize(n, inf);
+        self.closed.resize(n, 0.0);
+        let (col_of, row_of, label, from, closed) = (
+            &mut self.col_of,
+            &mut self.row_of,
+            &mut self.label,
+            &mut self.from,
+            &mut self.closed,
+        );
+        // `label` holds the columns' least entries here.
+        let mut t = f64::NEG_INFINITY;
+        for row in cost.chunks_exact(n) {
+            label.iter_mut().zip(row).for_each(|(l, &c)| *l = l.min(c));
+            t = t.max(row.iter().fold(inf, |a, &c| a.min(c)));
+        }
+        t = label.iter().fold(t, |a, &l| a.max(l));
+        for (i, row) in cost.chunks_exact(n).enumerate() {
+            let (mut low, mut at) = (inf, 0);
+            for (j, &c) in row.iter().enumerate() {
+                at = pick(c < low, j, at);
+                low = low.min(c);
+            }
+            if low <= t && row_of[at] == NONE {
+                row_of[at] = i;
+                col_of[i] = at;
+            }
+        }
         for r in 0..n {
-            if in_rows[r] && r != cur {
-                u[r] += reach - dist[col_of[r]];
-            }
-        }
-        for c in 0..n {
-            if in_cols[c] {
-                v[c] -= reach - dist[c];
-            }
-        }
-        let mut j = sink;
-        loop {
-            let r = path[j];
-            row_of[j] = r;
-            std::mem::swap(&mut col_of[r], &mut j);
-            if r == cur {
-                break;
-            }
-        }
-    }
-    // Tight edges: reduced cost within rounding of zero, relative to the matrix's scale.
-    let scale = cost
-        .iter()
-        .filter(|c| c.is_finite())
-        .fold(0.0f64, |a, c| a.max(c.abs()));
-    let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
-    let mut tight = vec![false; n * n];
-    for ((row, flags), &ui) in cost.chunks_exact(n).zip(tight.chunks_exact_mut(n)).zip(&u) {
-        for ((&c, t), &vj) in row.iter().zip(flags.iter_mut()).zip(&v) {
-            *t = c.is_finite() && c - ui - vj <= tol;
-        }
-    }
-    let unique = !has_alternating_cycle(n, &col_of, &|i, j| tight[i * n + j]);
-    (col_of, unique, tight)
-}
-
-/// Among the assignments on the `allowed` edges, one of least makespan of `cost`.
-fn least_makespan_on(n: usize, cost: &[f64], allowed: &[bool]) -> Vec<usize> {
-    let restricted: Vec<f64> = cost
-        .iter()
-        .zip(allowed)
-        .map(|(&c, &ok)| if ok { c } else { f64::INFINITY })
-        .collect();
-    let t = bottleneck_threshold(n, &restricted);
-    let mut match_col = vec![0usize; n];
-    hopcroft_karp(n, &|i, j| restricted[i * n + j] <= t, &mut match_col);
-    let mut perm = vec![0usize; n];
-    for (j, &i) in match_col.iter().enumerate() {
-        perm[i] = j;
-    }
-    perm
-}
-
-/// Whether the tight edges hold a cycle that alternates with the matching `perm`: then
-/// another perfect matching of the same cost exists. Row i points to row i' when i has a
-/// tight edge to i's partner column `perm[i']`.
-fn has_alternating_cycle<F: Fn(usize, usize) -> bool>(n: usize, perm: &[usize], tight: &F) -> bool {
-    let mut row_at = vec![0usize; n];
-    for (i, &j) in perm.iter().enumerate() {
-        row_at[j] = i;
-    }
-    // 0 unvisited, 1 on the stack, 2 done; an explicit stack keeps deep graphs safe.
-    let mut state = vec![0u8; n];
-    for root in 0..n {
-        if state[root] != 0 {
-            continue;
-        }
-        let mut stack = vec![(root, 0usize)];
-        state[root] = 1;
-        while let Some(&mut (i, ref mut next)) = stack.last_mut() {
-            if *next == n {
-                state[i] = 2;
-                stack.pop();
+            if col_of[r] != NONE {
                 continue;
             }
-            let j = *next;
-            *next += 1;
-            if j == perm[i] || !tight(i, j) {
-                continue;
-            }
-            let r = row_at[j];
-            match state[r] {
-                1 => return true,
-                0 => {
-                    state[r] = 1;
-                    stack.push((r, 0));
+            label.fill(inf);
+            closed.fill(0.0);
+            let (mut row, mut reach) = (r, f64::NEG_INFINITY);
+            let free = loop {
+                let (mut best, mut at, mut at_free) = (inf, NONE, false);
+                let costs = &cost[row * n..(row + 1) * n];
+                let (label, from) = (&mut label[..n], &mut from[..n]);
+                let (shut, owners) = (&closed[..n], &row_of[..n]);
+                for j in 0..n {
+                    // A path's length is its largest edge; a scanned column (`shut` infinite)
+                    // keeps its label.
+                    let w = reach.max(costs[j]) + shut[j];
+                    from[j] = pick(w < label[j], row, from[j]);
+                    let l = label[j].min(w);
+                    label[j] = l;
+                    // Within the threshold every path is as good: prefer a free column there.
+                    let key = l.max(t) + shut[j];
+                    let open = shut[j] == 0.0;
+                    let free = owners[j] == NONE;
+                    let take = (at == NONE) & open
+                        | (key < best)
+                        | ((key == best) & open & free & !at_free);
+                    at = pick(take, j, at);
+                    at_free = (take & free) | (!take & at_free);
+                    best = best.min(key);
                 }
-                _ => {}
+                closed[at] = inf;
+                if at_free {
+                    t = t.max(label[at]);
+                    break at;
+                }
+                row = row_of[at];
+                reach = label[at];
+            };
+            // Augment back along the path to row r.
+            let mut j = free;
+            loop {
+                let i = from[j];
+                let next = col_of[i];
+                row_of[j] = i;
+                col_of[i] = j;
+                if i == r {
+                    break;
+                }
+                j = next;
+            }
+        }
+        t
+    }
+}
+
+/// One problem's matrices and the solvers' buffers, reused across the problems of a batch.
+#[derive(Default)]
+struct Solver {
+    /// Switch times, UAV i to slot j (row-major).
+    cost: Vec<f64>,
+    /// Squared leader-frame distances (CAPT only).
+    squared: Vec<f64>,
+    /// `cost` with the edges outside a solve's graph set to `INFINITY`.
+    masked: Vec<f64>,
+    min_sum: MinSum,
+    bottleneck: Bottleneck,
+}
+
+impl Solver {
+    /// The switch times (cost model) and, for CAPT, squared distances from every start to
+    /// every target of one problem: `start`, `target` (n x d, row-major).
+    fn load(&mut self, start: &[f64], target: &[f64], d: usize, speeds: &Speeds, squared: bool) {
+        self.cost.clear();
+        self.squared.clear();
+        for a in start.chunks_exact(d) {
+            for b in target.chunks_exact(d) {
+                let dx = b[0] - a[0];
+                let lateral2: f64 = a[1..]
+                    .iter()
+                    .zip(&b[1..])
+                    .map(|(p, q)| (q - p) * (q - p))
+                    .sum();
+                self.cost.push(speeds.switch_time_split(dx, lateral2));
+                if squared {
+                    self.squared.push(dx * dx + lateral2);
+                }
             }
         }
     }
-    false
+
+    /// Solve the loaded `n x n` problem and append its assignment to `out`.
+    fn solve(&mut self, n: usize, objective: Objective, out: &mut Assignments) -> Result<()> {
+        let within = |m: &[f64]| m.iter().all(|&c| (0.0..f64::INFINITY).contains(&c));
+        if !within(&self.cost) {
+            let bad = self.cost.iter().find(|c| !(c.is_finite() && **c >= 0.0));
+            return Err(Error::new(
+                "target",
+                format!(
+                    "every switch time must be finite and >= 0, got {}",
+                    bad.copied().unwrap_or(f64::NAN)
+                ),
+            ));
+        }
+        if objective == Objective::Capt && !within(&self.squared) {
+            return Err(Error::new(
+                "target",
+                "squared distances beyond the float range",
+            ));
+        }
+        let largest = |m: &[f64]| m.iter().fold(0.0f64, |a, &c| a.max(c));
+        let inf = f64::INFINITY;
+        let (perm, unique) = match objective {
+            Objective::Sum | Objective::Capt => {
+                let primary = if objective == Objective::Sum {
+                    &self.cost
+                } else {
+                    &self.squared
+                };
+                let unique = self.min_sum.solve(n, primary, largest(primary));
+                // Ties on the sum: the least makespan among the optimal assignments, so that
+                // the formation's switch time of an assignment is well defined.
+                self.masked.clear();
+                self.masked
+                    .extend(
+                        self.cost
+                            .iter()
+                            .zip(&self.min_sum.tight)
+                            .map(|(&c, &t)| if t { c } else { inf }),
+                    );
+                self.bottleneck.solve(n, &self.masked);
+                (&self.bottleneck.col_of, unique)
+            }
+            Objective::Bottleneck => {
+                let t = self.bottleneck.solve(n, &self.cost);
+                // Ties at the makespan: the least sum among the assignments under it.
+                self.masked.clear();
+                self.masked
+                    .extend(self.cost.iter().map(|&c| if c <= t { c } else { inf }));
+                let unique = self.min_sum.solve(n, &self.masked, largest(&self.cost));
+                (&self.min_sum.col_of, unique)
+            }
+        };
+        let (mut makespan, mut total) = (0.0f64, 0.0);
+        for (i, &j) in perm.iter().enumerate() {
+            let c = self.cost[i * n + j];
+            out.perm.push(j);
+            out.times.push(c);
+            makespan = makespan.max(c);
+            total += c;
+        }
+        out.makespan.push(makespan);
+        out.total.push(total);
+        out.unique.push(unique);
+        Ok(())
+    }
 }
 
 /// The optimal assignment for an `n x n` time matrix `cost` (row-major: UAV i to slot j) and,
@@ -273,151 +482,27 @@ pub fn assign_costs(
     cost: &[f64],
     squared: &[f64],
     objective: Objective,
-) -> Result<Assignment> {
+) -> Result<Assignments> {
     if n == 0 {
         return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
     }
     if cost.len() != n * n || (objective == Objective::Capt && squared.len() != n * n) {
         return Err(Error::new("target", format!("expected {n} x {n} costs")));
     }
-    if let Some(bad) = cost.iter().find(|c| !(c.is_finite() && **c >= 0.0)) {
-        return Err(Error::new(
-            "target",
-            format!("every switch time must be finite and >= 0, got {bad}"),
-        ));
-    }
-    let (perm, unique) = match objective {
-        Objective::Sum | Objective::Capt => {
-            // Ties on the sum: the least makespan among the optimal assignments, so that the
-            // formation's switch time of an assignment is well defined.
-            let primary = if objective == Objective::Sum {
-                cost
-            } else {
-                squared
-            };
-            let (_, unique, tight) = min_sum(n, primary);
-            (least_makespan_on(n, cost, &tight), unique)
-        }
-        Objective::Bottleneck => {
-            let t = bottleneck_threshold(n, cost);
-            // Ties at the makespan: the least sum among the assignments under the threshold.
-            let capped: Vec<f64> = cost
-                .iter()
-                .map(|&c| if c <= t { c } else { f64::INFINITY })
-                .collect();
-            let (perm, unique, _) = min_sum(n, &capped);
-            (perm, unique)
-        }
+    let mut solver = Solver {
+        cost: cost.to_vec(),
+        squared: squared.to_vec(),
+        ..Default::default()
     };
-    let times: Vec<f64> = perm
-        .iter()
-        .enumerate()
-        .map(|(i, &j)| cost[i * n + j])
-        .collect();
-    let makespan = times.iter().fold(0.0f64, |a, &t| a.max(t));
-    let total = times.iter().sum();
-    Ok(Assignment {
-        perm,
-        times,
-        makespan,
-        total,
-        unique,
-    })
-}
-
-/// The least makespan: the smallest of the matrix's values `t` for which the edges `c <= t`
-/// hold a perfect matching (`INFINITY` forbids an edge; a perfect matching over the finite
-/// entries must exist). Rows join one at a time along a minimax augmenting path (Dijkstra with
-/// the largest edge as the path's length): the threshold only grows, to the least value that
-/// lets the new row in. O(N^3); thresholds are the stored values.
-fn bottleneck_threshold(n: usize, cost: &[f64]) -> f64 {
-    const NONE: usize = usize::MAX;
-    let mut row_of = vec![NONE; n]; // column -> row
-    let mut col_of = vec![NONE; n]; // row -> column
-    let (mut label, mut from, mut done) = (vec![0.0; n], vec![0usize; n], vec![false; n]);
-    let mut t = f64::NEG_INFINITY;
-    for r in 0..n {
-        label.fill(f64::INFINITY);
-        done.fill(false);
-        let (mut row, mut reach) = (r, f64::NEG_INFINITY);
-        let free = loop {
-            let costs = &cost[row * n..(row + 1) * n];
-            let (mut best, mut best_j) = (f64::INFINITY, NONE);
-            for j in 0..n {
-                if done[j] {
-                    continue;
-                }
-                let w = reach.max(costs[j]);
-                if w < label[j] {
-                    label[j] = w;
-                    from[j] = row;
-                }
-                // Within the threshold every path is as good: prefer a free column there.
-                let key = label[j].max(t);
-                if key < best
-                    || (key == best
-                        && row_of[j] == NONE
-                        && best_j != NONE
-                        && row_of[best_j] != NONE)
-                {
-                    best = key;
-                    best_j = j;
-                }
-            }
-            let j = best_j;
-            done[j] = true;
-            if row_of[j] == NONE {
-                t = t.max(label[j]);
-                break j;
-            }
-            row = row_of[j];
-            reach = label[j];
-        };
-        // Augment back along the path to row r.
-        let mut j = free;
-        loop {
-            let i = from[j];
-            let next = col_of[i];
-            row_of[j] = i;
-            col_of[i] = j;
-            if i == r {
-                break;
-            }
-            j = next;
-        }
-    }
-    t
-}
-
-/// The switch times (cost model) and squared distances from every start to every target of
-/// one problem: `start`, `target` (n x d, row-major).
-fn cost_matrices(
-    start: &[f64],
-    target: &[f64],
-    n: usize,
-    d: usize,
-    speeds: &Speeds,
-    with_squared: bool,
-) -> (Vec<f64>, Vec<f64>) {
-    let mut cost = Vec::with_capacity(n * n);
-    let mut squared = Vec::with_capacity(if with_squared { n * n } else { 0 });
-    let mut diff = vec![0.0; d];
-    for a in start.chunks_exact(d) {
-        for b in target.chunks_exact(d) {
-            diff.iter_mut()
-                .zip(a.iter().zip(b))
-                .for_each(|(o, (p, q))| *o = q - p);
-            cost.push(speeds.switch_time(&diff));
-            if with_squared {
-                squared.push(diff.iter().map(|x| x * x).sum());
-            }
-        }
-    }
-    (cost, squared)
+    let mut out = Assignments::default();
+    solver.solve(n, objective, &mut out)?;
+    Ok(out)
 }
 
 /// Problems per chunk between calls of the progress callback.
 const CHUNK: usize = 1 << 14;
+/// Problems per task: one solver's buffers serve them all.
+const TASK: usize = 256;
 
 /// Assignments of a batch: `start` and `target` hold `batch` problems of `n` points in `d`
 /// dimensions each (row-major), timed by `speeds` (the cost model's switch time).
@@ -428,15 +513,18 @@ pub fn assign_batch(
     speeds: &Speeds,
     objective: Objective,
     mut run: Run,
-) -> Result<Vec<Assignment>> {
+) -> Result<Assignments> {
     let size = n * d;
+    if n == 0 {
+        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
+    }
     if d == 0 {
         return Err(Error::new(
             "start",
             "points need at least one coordinate (D = 0)",
         ));
     }
-    if start.len() != target.len() || (size > 0 && start.len() % size != 0) {
+    if start.len() != target.len() || !start.len().is_multiple_of(size) {
         return Err(Error::new(
             "target",
             "expected as many slots as UAVs, of the same dimension",
@@ -447,24 +535,35 @@ pub fn assign_batch(
             return Err(Error::new(name, "contains NaN or infinity"));
         }
     }
-    let batch = start.len().checked_div(size).unwrap_or(0);
-    let one = |k: usize| {
-        let (a, b) = (
-            &start[k * size..(k + 1) * size],
-            &target[k * size..(k + 1) * size],
-        );
-        let (cost, squared) = cost_matrices(a, b, n, d, speeds, objective == Objective::Capt);
-        assign_costs(n, &cost, &squared, objective)
+    let batch = start.len() / size;
+    // Problems `first..last`, one solver for all of them.
+    let task = |first: usize, last: usize| -> Result<Assignments> {
+        let mut solver = Solver::default();
+        let mut out = Assignments::default();
+        for k in first..last {
+            let span = k * size..(k + 1) * size;
+            solver.load(
+                &start[span.clone()],
+                &target[span],
+                d,
+                speeds,
+                objective == Objective::Capt,
+            );
+            solver.solve(n, objective, &mut out)?;
+        }
+        Ok(out)
     };
-    if n == 0 {
-        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
-    }
-    let mut out = Vec::with_capacity(batch);
+    let mut out = Assignments::default();
     let mut first = 0;
     while first < batch {
         let last = (first + CHUNK).min(batch);
-        for a in run.map_indices(first..last, one)? {
-            out.push(a?);
+        let tasks = (last - first).div_ceil(TASK);
+        let parts = run.map_indices(0..tasks, |t| {
+            let a = first + t * TASK;
+            task(a, (a + TASK).min(last))
+        })?;
+        for part in parts {
+            out.append(part?);
         }
         first = last;
         run.report(first as u64, batch as u64)?;

@@ -401,7 +401,7 @@ pub fn simulate_switches(
     record: bool,
 ) -> Result<Vec<Switch>> {
     model.check()?;
-    if starts.len() != targets.len() || starts.len() % 2 != 0 {
+    if starts.len() != targets.len() || !starts.len().is_multiple_of(2) {
         return Err(Error::new(
             "target",
             "expected one 2-D target per 2-D start",

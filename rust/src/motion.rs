@@ -86,7 +86,11 @@ impl Speeds {
     /// velocity): `s(u) = -V_l u_x + sqrt(V_max^2 - V_l^2 (1 - u_x^2))` for unit `u`.
     pub fn relative_speed(&self, u: &[f64]) -> f64 {
         let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let ux = u[0] / norm;
+        self.speed_along(u[0] / norm)
+    }
+
+    /// [`Speeds::relative_speed`] along a unit direction whose x component is `ux`.
+    fn speed_along(&self, ux: f64) -> f64 {
         let (vl, vm) = (self.leader, self.max);
         -vl * ux + (vm * vm - vl * vl * (1.0 - ux * ux)).sqrt()
     }
@@ -94,10 +98,15 @@ impl Speeds {
     /// Move time of displacement `d` at constant speed:
     /// `tau(d) = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lateral|^2)) / k`, `k = V_max^2 - V_l^2`.
     pub fn move_time(&self, d: &[f64]) -> f64 {
+        let (dx, lateral2) = split(d);
+        self.move_time_split(dx, lateral2)
+    }
+
+    /// [`Speeds::move_time`] of a displacement given by its x component and the squared
+    /// length of the rest.
+    pub fn move_time_split(&self, dx: f64, lateral2: f64) -> f64 {
         let (vl, vm) = (self.leader, self.max);
         let k = vm * vm - vl * vl;
-        let dx = d[0];
-        let lateral2: f64 = d[1..].iter().map(|v| v * v).sum();
         let root = (vm * vm * dx * dx + k * lateral2).sqrt();
         if root == 0.0 {
             return 0.0;
@@ -108,20 +117,31 @@ impl Speeds {
     /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set
     /// (rest to rest at leader-frame speed `V = s(u)`), else [`Speeds::move_time`].
     pub fn switch_time(&self, d: &[f64]) -> f64 {
+        let (dx, lateral2) = split(d);
+        self.switch_time_split(dx, lateral2)
+    }
+
+    /// [`Speeds::switch_time`] of a displacement given as in [`Speeds::move_time_split`].
+    pub fn switch_time_split(&self, dx: f64, lateral2: f64) -> f64 {
         let Some(a) = self.accel else {
-            return self.move_time(d);
+            return self.move_time_split(dx, lateral2);
         };
-        let dist = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let dist = (dx * dx + lateral2).sqrt();
         if dist == 0.0 {
             return 0.0;
         }
-        let v = self.relative_speed(d);
+        let v = self.speed_along(dx / dist);
         if dist >= v * v / a {
             dist / v + v / a
         } else {
             2.0 * (dist / a).sqrt()
         }
     }
+}
+
+/// A displacement's x component and the squared length of the rest.
+fn split(d: &[f64]) -> (f64, f64) {
+    (d[0], d[1..].iter().map(|v| v * v).sum())
 }
 
 /// `f` applied to each row of `d` (rows of `dim` numbers), in parallel for large inputs.

@@ -36,11 +36,7 @@ pub(super) fn assign_batch<'py>(
             assign::assign_batch(a, t, (n, d), &speeds, objective, run)
         })?
     };
-    let perm: Vec<i64> = found
-        .iter()
-        .flat_map(|s| s.perm.iter().map(|&j| j as i64))
-        .collect();
-    let times: Vec<f64> = found.iter().flat_map(|s| s.times.iter().copied()).collect();
+    let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
     let out = PyDict::new(py);
     out.set_item(
         "perm",
@@ -50,14 +46,12 @@ pub(super) fn assign_batch<'py>(
     )?;
     out.set_item(
         "times",
-        Array2::from_shape_vec((b, n), times)
+        Array2::from_shape_vec((b, n), found.times)
             .map_err(shape)?
             .into_pyarray(py),
     )?;
-    let column = |f: &dyn Fn(&assign::Assignment) -> f64| found.iter().map(f).collect::<Vec<_>>();
-    out.set_item("makespan", column(&|s| s.makespan).into_pyarray(py))?;
-    out.set_item("total", column(&|s| s.total).into_pyarray(py))?;
-    let unique: Vec<bool> = found.iter().map(|s| s.unique).collect();
-    out.set_item("unique", unique.into_pyarray(py))?;
+    out.set_item("makespan", found.makespan.into_pyarray(py))?;
+    out.set_item("total", found.total.into_pyarray(py))?;
+    out.set_item("unique", found.unique.into_pyarray(py))?;
     Ok(out)
 }
