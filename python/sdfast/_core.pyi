@@ -75,3 +75,6 @@ def simulate_switch_batch(
 def assign_batch(
     start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str, workers: int | None = None
 ) -> dict[str, Any]: ...
+def assign_one(
+    start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str
+) -> dict[str, Any]: ...

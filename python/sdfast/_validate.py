@@ -67,6 +67,8 @@ def real(
 ) -> float:
     """A real number (bool refused), finite unless ``allow_inf``, and ``>= low`` (``> low``
     with ``strict``) when ``low`` is given."""
+    if type(value) is float and low is None and (allow_inf or math.isfinite(value)) and value == value:
+        return value  # the common case, kept cheap for small calls
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name}: expected a real number, got {_type_name(value)}")
     try:

@@ -77,24 +77,25 @@ def assign(
         raise SdfastError(f"start: expected shape (..., N, D), got {a.shape}")
     if b.shape[-2:] != a.shape[-2:]:
         raise SdfastError(f"target: expected N = {a.shape[-2]} slots of D = {a.shape[-1]} (one per UAV), got shape {b.shape}")
+    v = speeds(leader_speed, max_speed, acceleration)
+    threads = workers_count(workers)
+    if a.ndim == 2 and b.ndim == 2:  # one problem: the common small call, kept lean
+        r = _core.assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), v, objective)
+        r["objective"] = objective
+        return AssignResult(r)
     n, d = a.shape[-2:]
-    if a.ndim == 2 and b.ndim == 2:  # one problem: the common small call, without broadcasting
-        batch: tuple[int, ...] = ()
-        flat = [np.ascontiguousarray(x).reshape(1, n, d) for x in (a, b)]
-    else:
-        try:
-            batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
-        except ValueError:
-            raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
-        k = int(np.prod(batch))
-        flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
-    one = batch == ()
-    r = _core.assign_batch(flat[0], flat[1], speeds(leader_speed, max_speed, acceleration), objective, workers_count(workers))
+    try:
+        batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+    except ValueError:
+        raise SdfastError(f"target: batch shape {b.shape[:-2]} does not broadcast against start's {a.shape[:-2]}") from None
+    k = int(np.prod(batch))
+    flat = [np.ascontiguousarray(np.broadcast_to(x, batch + (n, d))).reshape(k, n, d) for x in (a, b)]
+    r = _core.assign_batch(flat[0], flat[1], v, objective, threads)
     return AssignResult(
         perm=r["perm"].reshape(batch + (n,)),
         times=r["times"].reshape(batch + (n,)),
-        makespan=float(r["makespan"][0]) if one else r["makespan"].reshape(batch),
-        total=float(r["total"][0]) if one else r["total"].reshape(batch),
-        unique=bool(r["unique"][0]) if one else r["unique"].reshape(batch),
+        makespan=r["makespan"].reshape(batch),
+        total=r["total"].reshape(batch),
+        unique=r["unique"].reshape(batch),
         objective=objective,
     )

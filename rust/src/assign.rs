@@ -55,6 +55,16 @@ pub struct Assignments {
 }
 
 impl Assignments {
+    fn with_capacity(problems: usize, n: usize) -> Self {
+        Assignments {
+            perm: Vec::with_capacity(problems * n),
+            times: Vec::with_capacity(problems * n),
+            makespan: Vec::with_capacity(problems),
+            total: Vec::with_capacity(problems),
+            unique: Vec::with_capacity(problems),
+        }
+    }
+
     fn append(&mut self, mut other: Assignments) {
         self.perm.append(&mut other.perm);
         self.times.append(&mut other.times);
@@ -68,10 +78,35 @@ const NONE: usize = usize::MAX;
 
 /// `if condition { a } else { b }` without a branch (a conditional move): these solvers'
 /// conditions are data-dependent, and a mispredicted branch costs more than both sides. Float
-/// choices are written as `min`/`max` and added infinities instead, since without SSE4.1 a
-/// float select becomes a branch.
-fn pick(condition: bool, a: usize, b: usize) -> usize {
+/// choices are written as `lesser`/`greater` and added infinities instead, since without
+/// SSE4.1 a float select becomes a branch.
+fn pick<T>(condition: bool, a: T, b: T) -> T {
     std::hint::select_unpredictable(condition, a, b)
+}
+
+/// A column's place in a search, as one integer: by `key` (a distance, clamped at 0 so that
+/// the bits of the float order as its value), then a free column (no `owner`) before a taken
+/// one. Comparing integers keeps the scan free of branches.
+fn rank(key: f64, owner: usize) -> u64 {
+    (greater(key, 0.0).to_bits() << 1) | (owner != NONE) as u64
+}
+
+/// The smaller of two numbers that are never NaN: one `minsd`, without `f64::min`'s NaN rules.
+fn lesser(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The larger of two numbers that are never NaN (see [`lesser`]).
+fn greater(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 /// Least-sum perfect matching by shortest augmenting paths with potentials (Crouse's form of
@@ -119,14 +154,16 @@ impl MinSum {
         let (col_of, row_of, path) = (&mut self.col_of, &mut self.row_of, &mut self.path);
         let closed = &mut self.closed;
         for row in cost.chunks_exact(n) {
-            v.iter_mut().zip(row).for_each(|(vj, &c)| *vj = vj.min(c));
+            v.iter_mut()
+                .zip(row)
+                .for_each(|(vj, &c)| *vj = lesser(*vj, c));
         }
         for (i, row) in cost.chunks_exact(n).enumerate() {
             let (mut low, mut at) = (inf, 0);
             for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate() {
                 let r = c - vj;
                 at = pick(r < low, j, at);
-                low = low.min(r);
+                low = lesser(low, r);
             }
             u[i] = low;
             if row_of[at] == NONE {
@@ -143,29 +180,23 @@ impl MinSum {
             let (mut i, mut reach) = (cur, 0.0);
             let sink = loop {
                 let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
-                let (mut lowest, mut at, mut at_free) = (inf, NONE, false);
+                let (mut best, mut at) = (u64::MAX, NONE);
                 let (vs, dist, path) = (&v[..n], &mut dist[..n], &mut path[..n]);
                 let (shut, owners) = (&closed[..n], &row_of[..n]);
                 for j in 0..n {
                     // A scanned column (`shut` infinite) keeps its distance.
                     let r = reach + row[j] - ui - vs[j] + shut[j];
                     path[j] = pick(r < dist[j], i, path[j]);
-                    let d = dist[j].min(r);
+                    let d = lesser(dist[j], r);
                     dist[j] = d;
-                    // The nearest unscanned column; on a tie a free one (the path ends sooner).
-                    let open = shut[j] == 0.0;
-                    let free = owners[j] == NONE;
-                    let key = d + shut[j];
-                    let take = (at == NONE) & open
-                        | (key < lowest)
-                        | ((key == lowest) & open & free & !at_free);
-                    at = pick(take, j, at);
-                    at_free = (take & free) | (!take & at_free);
-                    lowest = lowest.min(key);
+                    // The nearest unscanned column, a free one on a tie (the path ends sooner).
+                    let key = pick(shut[j] == 0.0, rank(d, owners[j]), u64::MAX);
+                    at = pick(key < best, j, at);
+                    best = best.min(key);
                 }
-                reach = lowest;
+                reach = dist[at];
                 closed[at] = inf;
-                if at_free {
+                if row_of[at] == NONE {
                     break at;
                 }
                 i = row_of[at];
@@ -176,10 +207,10 @@ impl MinSum {
             dist[n] = reach;
             u[cur] += reach;
             for (ur, &c) in u.iter_mut().zip(col_of.iter()) {
-                *ur += (reach - dist[c.min(n)]).max(0.0);
+                *ur += greater(reach - dist[c.min(n)], 0.0);
             }
             for (vc, &dc) in v.iter_mut().zip(dist.iter()) {
-                *vc -= (reach - dc).max(0.0);
+                *vc -= greater(reach - dc, 0.0);
             }
             let mut j = sink;
             loop {
@@ -303,15 +334,18 @@ impl Bottleneck {
         // `label` holds the columns' least entries here.
         let mut t = f64::NEG_INFINITY;
         for row in cost.chunks_exact(n) {
-            label.iter_mut().zip(row).for_each(|(l, &c)| *l = l.min(c));
-            t = t.max(row.iter().fold(inf, |a, &c| a.min(c)));
+            label
+                .iter_mut()
+                .zip(row)
+                .for_each(|(l, &c)| *l = lesser(*l, c));
+            t = greater(t, row.iter().fold(inf, |a, &c| lesser(a, c)));
         }
-        t = label.iter().fold(t, |a, &l| a.max(l));
+        t = label.iter().fold(t, |a, &l| greater(a, l));
         for (i, row) in cost.chunks_exact(n).enumerate() {
             let (mut low, mut at) = (inf, 0);
             for (j, &c) in row.iter().enumerate() {
                 at = pick(c < low, j, at);
-                low = low.min(c);
+                low = lesser(low, c);
             }
             if low <= t && row_of[at] == NONE {
                 row_of[at] = i;
@@ -326,31 +360,25 @@ impl Bottleneck {
             closed.fill(0.0);
             let (mut row, mut reach) = (r, f64::NEG_INFINITY);
             let free = loop {
-                let (mut best, mut at, mut at_free) = (inf, NONE, false);
+                let (mut best, mut at) = (u64::MAX, NONE);
                 let costs = &cost[row * n..(row + 1) * n];
                 let (label, from) = (&mut label[..n], &mut from[..n]);
                 let (shut, owners) = (&closed[..n], &row_of[..n]);
                 for j in 0..n {
                     // A path's length is its largest edge; a scanned column (`shut` infinite)
                     // keeps its label.
-                    let w = reach.max(costs[j]) + shut[j];
+                    let w = greater(reach, costs[j]) + shut[j];
                     from[j] = pick(w < label[j], row, from[j]);
-                    let l = label[j].min(w);
+                    let l = lesser(label[j], w);
                     label[j] = l;
-                    // Within the threshold every path is as good: prefer a free column there.
-                    let key = l.max(t) + shut[j];
-                    let open = shut[j] == 0.0;
-                    let free = owners[j] == NONE;
-                    let take = (at == NONE) & open
-                        | (key < best)
-                        | ((key == best) & open & free & !at_free);
-                    at = pick(take, j, at);
-                    at_free = (take & free) | (!take & at_free);
+                    // Within the threshold every path is as good: a free column wins there.
+                    let key = pick(shut[j] == 0.0, rank(greater(l, t), owners[j]), u64::MAX);
+                    at = pick(key < best, j, at);
                     best = best.min(key);
                 }
                 closed[at] = inf;
-                if at_free {
-                    t = t.max(label[at]);
+                if row_of[at] == NONE {
+                    t = greater(t, label[at]);
                     break at;
                 }
                 row = row_of[at];
@@ -499,6 +527,24 @@ pub fn assign_costs(
     Ok(out)
 }
 
+/// Largest problem (N^2) whose solver buffers a thread keeps for its next call.
+const KEPT: usize = 64 * 64;
+
+/// `f` with this thread's solver: kept from call to call for small problems, since for one
+/// 8 x 8 problem setting up the buffers would cost as much as solving it.
+fn with_solver<T>(n: usize, f: impl FnOnce(&mut Solver) -> T) -> T {
+    thread_local! {
+        static SOLVER: std::cell::RefCell<Solver> = std::cell::RefCell::default();
+    }
+    if n * n > KEPT {
+        return f(&mut Solver::default());
+    }
+    SOLVER.with(|s| match s.try_borrow_mut() {
+        Ok(mut solver) => f(&mut solver),
+        Err(_) => f(&mut Solver::default()), // a nested call on this thread
+    })
+}
+
 /// Problems per chunk between calls of the progress callback.
 const CHUNK: usize = 1 << 14;
 /// Problems per task: one solver's buffers serve them all.
@@ -538,22 +584,19 @@ pub fn assign_batch(
     let batch = start.len() / size;
     // Problems `first..last`, one solver for all of them.
     let task = |first: usize, last: usize| -> Result<Assignments> {
-        let mut solver = Solver::default();
-        let mut out = Assignments::default();
-        for k in first..last {
-            let span = k * size..(k + 1) * size;
-            solver.load(
-                &start[span.clone()],
-                &target[span],
-                d,
-                speeds,
-                objective == Objective::Capt,
-            );
-            solver.solve(n, objective, &mut out)?;
-        }
+        let mut out = Assignments::with_capacity(last - first, n);
+        with_solver(n, |solver| {
+            for k in first..last {
+                let span = k * size..(k + 1) * size;
+                let (a, b) = (&start[span.clone()], &target[span]);
+                solver.load(a, b, d, speeds, objective == Objective::Capt);
+                solver.solve(n, objective, &mut out)?;
+            }
+            Ok(())
+        })?;
         Ok(out)
     };
-    let mut out = Assignments::default();
+    let mut out = Assignments::with_capacity(batch, n);
     let mut first = 0;
     while first < batch {
         let last = (first + CHUNK).min(batch);

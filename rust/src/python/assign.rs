@@ -6,7 +6,10 @@ use crate::assign::{self, Objective};
 use crate::motion::Speeds;
 use crate::parallel::Run;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray3, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods,
+};
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -53,5 +56,34 @@ pub(super) fn assign_batch<'py>(
     out.set_item("makespan", found.makespan.into_pyarray(py))?;
     out.set_item("total", found.total.into_pyarray(py))?;
     out.set_item("unique", found.unique.into_pyarray(py))?;
+    Ok(out)
+}
+
+/// One assignment: `start`, `target` (N, D). Returns a dict: perm (N,), times (N,), makespan,
+/// total (floats), unique (bool). The GIL stays held: one problem is a few microseconds.
+#[pyfunction]
+pub(super) fn assign_one<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyArray2<f64>>,
+    target: &Bound<'py, PyArray2<f64>>,
+    speeds: (f64, f64, Option<f64>),
+    objective: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (n, d) = (start.shape()[0], start.shape()[1]);
+    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+    let objective = Objective::parse(objective).map_err(to_py)?;
+    // SAFETY: the GIL stays held for the whole call and nothing here writes to either array,
+    // so no code can change them while the slices live. This skips rust-numpy's borrow
+    // tracking, a third of the cost of a small call; the batch binding keeps it.
+    let (a, t) = unsafe { (start.as_slice()?, target.as_slice()?) };
+    let found = assign::assign_batch(a, t, (n, d), &speeds, objective, Run::threads(Some(1)))
+        .map_err(to_py)?;
+    let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
+    let out = PyDict::new(py);
+    out.set_item(intern!(py, "perm"), PyArray1::from_slice(py, &perm))?;
+    out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &found.times))?;
+    out.set_item(intern!(py, "makespan"), found.makespan[0])?;
+    out.set_item(intern!(py, "total"), found.total[0])?;
+    out.set_item(intern!(py, "unique"), found.unique[0])?;
     Ok(out)
 }

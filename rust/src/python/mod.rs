@@ -61,7 +61,7 @@ pub(crate) fn detached<T: Send>(
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::assign::assign_batch;
+    use super::assign::{assign_batch, assign_one};
     #[pymodule_export]
     use super::collision::{min_separation, straight_separation};
     #[pymodule_export]
