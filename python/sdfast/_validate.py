@@ -159,6 +159,8 @@ def formations(values: Any, name: str, m: int | None) -> list[int]:
 def speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple[float, float, float | None]:
     """Leader and follower speeds and an optional acceleration, as floats; the core checks
     their values (``0 <= leader_speed < max_speed``, ``acceleration > 0``)."""
+    if type(leader_speed) is float and type(max_speed) is float and acceleration is None:
+        return leader_speed, max_speed, None  # the common case, kept cheap for small calls
     vl = real(leader_speed, "leader_speed", allow_inf=True)
     vm = real(max_speed, "max_speed", allow_inf=True)
     a = optional_real(acceleration, "acceleration", allow_inf=True)

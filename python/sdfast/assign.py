@@ -78,7 +78,7 @@ def assign(
     if b.shape[-2:] != a.shape[-2:]:
         raise SdfastError(f"target: expected N = {a.shape[-2]} slots of D = {a.shape[-1]} (one per UAV), got shape {b.shape}")
     v = speeds(leader_speed, max_speed, acceleration)
-    threads = workers_count(workers)
+    threads = None if workers is None else workers_count(workers)
     if a.ndim == 2 and b.ndim == 2:  # one problem: the common small call, kept lean
         r = _core.assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), v, objective)
         r["objective"] = objective

@@ -54,15 +54,31 @@ pub struct Assignments {
     pub unique: Vec<bool>,
 }
 
+/// One assignment's makespan (its last UAV's arrival), total time and uniqueness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    pub makespan: f64,
+    pub total: f64,
+    /// Whether no other assignment has the same objective values.
+    pub unique: bool,
+}
+
 impl Assignments {
-    fn with_capacity(problems: usize, n: usize) -> Self {
+    /// Room for `problems` assignments of `n` UAVs: `perm` and `times` sized, the rest empty.
+    fn for_problems(problems: usize, n: usize) -> Self {
         Assignments {
-            perm: Vec::with_capacity(problems * n),
-            times: Vec::with_capacity(problems * n),
+            perm: vec![0; problems * n],
+            times: vec![0.0; problems * n],
             makespan: Vec::with_capacity(problems),
             total: Vec::with_capacity(problems),
             unique: Vec::with_capacity(problems),
         }
+    }
+
+    fn push(&mut self, s: Summary) {
+        self.makespan.push(s.makespan);
+        self.total.push(s.total);
+        self.unique.push(s.unique);
     }
 
     fn append(&mut self, mut other: Assignments) {
@@ -124,7 +140,7 @@ struct MinSum {
     /// 0 for a column not yet scanned in this row's search, infinity once scanned.
     closed: Vec<f64>,
     /// The tight edges (zero reduced cost): every optimal assignment uses only those.
-    tight: Vec<bool>,
+    tight: Edges,
     cycles: CycleSearch,
 }
 
@@ -225,15 +241,51 @@ impl MinSum {
         // Tight edges: reduced cost within rounding of zero, relative to the problem's scale
         // (its largest finite entry); the assignment's own edges always count.
         let tol = 1e-12 * scale.max(f64::MIN_POSITIVE) * n as f64;
-        self.tight.clear();
-        for (row, &ui) in cost.chunks_exact(n).zip(u.iter()) {
-            self.tight
-                .extend(row.iter().zip(v.iter()).map(|(&c, &vj)| c - ui - vj <= tol));
+        self.tight.reset(n);
+        for (i, (row, &ui)) in cost.chunks_exact(n).zip(u.iter()).enumerate() {
+            let words = self.tight.row_mut(i);
+            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate() {
+                words[j / 64] |= ((c - ui - vj <= tol) as u64) << (j % 64);
+            }
         }
         for (i, &j) in col_of.iter().enumerate() {
-            self.tight[i * n + j] = true;
+            self.tight.row_mut(i)[j / 64] |= 1 << (j % 64);
         }
         !self.cycles.alternating(n, col_of, &self.tight)
+    }
+}
+
+/// A set of edges of an `n x n` bipartite graph: one bit per edge, a row's in `words` words.
+#[derive(Default)]
+struct Edges {
+    bits: Vec<u64>,
+    words: usize,
+}
+
+impl Edges {
+    /// No edges, for `n` rows and columns.
+    fn reset(&mut self, n: usize) {
+        self.words = n.div_ceil(64);
+        self.bits.clear();
+        self.bits.resize(n * self.words, 0);
+    }
+
+    fn row_mut(&mut self, i: usize) -> &mut [u64] {
+        &mut self.bits[i * self.words..(i + 1) * self.words]
+    }
+
+    fn has(&self, i: usize, j: usize) -> bool {
+        (self.bits[i * self.words + j / 64] >> (j % 64)) & 1 == 1
+    }
+
+    /// Word `w` of row i's edges without column `skip`.
+    fn word_without(&self, i: usize, w: usize, skip: usize) -> u64 {
+        let word = self.bits[i * self.words + w];
+        if skip / 64 == w {
+            word & !(1 << (skip % 64))
+        } else {
+            word
+        }
     }
 }
 
@@ -243,7 +295,7 @@ struct CycleSearch {
     row_at: Vec<usize>,
     /// 0 unvisited, 1 on the stack, 2 done.
     state: Vec<u8>,
-    stack: Vec<(usize, usize)>,
+    stack: Vec<(usize, usize, u64)>,
 }
 
 impl CycleSearch {
@@ -251,7 +303,7 @@ impl CycleSearch {
     /// `perm`: then another perfect matching of the same cost exists. Row i points to row i'
     /// when i has a tight edge to i's partner column `perm[i']`. An explicit stack keeps deep
     /// graphs safe.
-    fn alternating(&mut self, n: usize, perm: &[usize], tight: &[bool]) -> bool {
+    fn alternating(&mut self, n: usize, perm: &[usize], tight: &Edges) -> bool {
         self.row_at.resize(n, 0);
         for (i, &j) in perm.iter().enumerate() {
             self.row_at[j] = i;
@@ -263,26 +315,30 @@ impl CycleSearch {
             if state[root] != 0 {
                 continue;
             }
+            // Each frame: a row, the word of its edges being walked, that word's edges left.
             self.stack.clear();
-            self.stack.push((root, 0));
+            self.stack
+                .push((root, 0, tight.word_without(root, 0, perm[root])));
             state[root] = 1;
-            while let Some(&mut (i, ref mut next)) = self.stack.last_mut() {
-                if *next == n {
-                    state[i] = 2;
-                    self.stack.pop();
+            while let Some((i, w, left)) = self.stack.last_mut() {
+                if *left == 0 {
+                    *w += 1;
+                    if *w == tight.words {
+                        state[*i] = 2;
+                        self.stack.pop();
+                    } else {
+                        *left = tight.word_without(*i, *w, perm[*i]);
+                    }
                     continue;
                 }
-                let j = *next;
-                *next += 1;
-                if j == perm[i] || !tight[i * n + j] {
-                    continue;
-                }
+                let j = *w * 64 + left.trailing_zeros() as usize;
+                *left &= *left - 1;
                 let r = self.row_at[j];
                 match state[r] {
                     1 => return true,
                     0 => {
                         state[r] = 1;
-                        self.stack.push((r, 0));
+                        self.stack.push((r, 0, tight.word_without(r, 0, perm[r])));
                     }
                     _ => {}
                 }
@@ -410,6 +466,9 @@ struct Solver {
     squared: Vec<f64>,
     /// `cost` with the edges outside a solve's graph set to `INFINITY`.
     masked: Vec<f64>,
+    /// Each pair's x offset and squared lateral distance, for `load`.
+    dx: Vec<f64>,
+    lateral2: Vec<f64>,
     min_sum: MinSum,
     bottleneck: Bottleneck,
 }
@@ -418,26 +477,35 @@ impl Solver {
     /// The switch times (cost model) and, for CAPT, squared distances from every start to
     /// every target of one problem: `start`, `target` (n x d, row-major).
     fn load(&mut self, start: &[f64], target: &[f64], d: usize, speeds: &Speeds, squared: bool) {
-        self.cost.clear();
-        self.squared.clear();
+        // Each pair's x offset and squared lateral distance first, then the times in one pass
+        // that the compiler vectorizes.
+        self.dx.clear();
+        self.lateral2.clear();
         for a in start.chunks_exact(d) {
             for b in target.chunks_exact(d) {
-                let dx = b[0] - a[0];
-                let lateral2: f64 = a[1..]
-                    .iter()
-                    .zip(&b[1..])
-                    .map(|(p, q)| (q - p) * (q - p))
-                    .sum();
-                self.cost.push(speeds.switch_time_split(dx, lateral2));
-                if squared {
-                    self.squared.push(dx * dx + lateral2);
-                }
+                self.dx.push(b[0] - a[0]);
+                let rest = a[1..].iter().zip(&b[1..]);
+                self.lateral2
+                    .push(rest.map(|(p, q)| (q - p) * (q - p)).sum());
             }
+        }
+        self.cost.resize(self.dx.len(), 0.0);
+        speeds.switch_times_split(&self.dx, &self.lateral2, &mut self.cost);
+        self.squared.clear();
+        if squared {
+            let pairs = self.dx.iter().zip(&self.lateral2);
+            self.squared.extend(pairs.map(|(&x, &l)| x * x + l));
         }
     }
 
-    /// Solve the loaded `n x n` problem and append its assignment to `out`.
-    fn solve(&mut self, n: usize, objective: Objective, out: &mut Assignments) -> Result<()> {
+    /// Solve the loaded `n x n` problem: UAV i takes slot `perm[i]` in `times[i]` seconds.
+    fn solve(
+        &mut self,
+        n: usize,
+        objective: Objective,
+        perm_out: &mut [usize],
+        times_out: &mut [f64],
+    ) -> Result<Summary> {
         let within = |m: &[f64]| m.iter().all(|&c| (0.0..f64::INFINITY).contains(&c));
         if !within(&self.cost) {
             let bad = self.cost.iter().find(|c| !(c.is_finite() && **c >= 0.0));
@@ -469,12 +537,13 @@ impl Solver {
                 // the formation's switch time of an assignment is well defined.
                 self.masked.clear();
                 self.masked
-                    .extend(
-                        self.cost
-                            .iter()
-                            .zip(&self.min_sum.tight)
-                            .map(|(&c, &t)| if t { c } else { inf }),
-                    );
+                    .extend(self.cost.iter().enumerate().map(|(k, &c)| {
+                        if self.min_sum.tight.has(k / n, k % n) {
+                            c
+                        } else {
+                            inf
+                        }
+                    }));
                 self.bottleneck.solve(n, &self.masked);
                 (&self.bottleneck.col_of, unique)
             }
@@ -489,17 +558,17 @@ impl Solver {
             }
         };
         let (mut makespan, mut total) = (0.0f64, 0.0);
-        for (i, &j) in perm.iter().enumerate() {
+        for (i, ((&j, p), t)) in perm.iter().zip(perm_out).zip(times_out).enumerate() {
             let c = self.cost[i * n + j];
-            out.perm.push(j);
-            out.times.push(c);
+            (*p, *t) = (j, c);
             makespan = makespan.max(c);
             total += c;
         }
-        out.makespan.push(makespan);
-        out.total.push(total);
-        out.unique.push(unique);
-        Ok(())
+        Ok(Summary {
+            makespan,
+            total,
+            unique,
+        })
     }
 }
 
@@ -522,9 +591,60 @@ pub fn assign_costs(
         squared: squared.to_vec(),
         ..Default::default()
     };
-    let mut out = Assignments::default();
-    solver.solve(n, objective, &mut out)?;
+    let mut out = Assignments::for_problems(1, n);
+    let summary = solver.solve(n, objective, &mut out.perm, &mut out.times)?;
+    out.push(summary);
     Ok(out)
+}
+
+/// `start` and `target`: whole problems of `n` finite points in `d >= 1` dimensions each.
+fn check_points(start: &[f64], target: &[f64], n: usize, d: usize) -> Result<()> {
+    if n == 0 {
+        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
+    }
+    if d == 0 {
+        return Err(Error::new(
+            "start",
+            "points need at least one coordinate (D = 0)",
+        ));
+    }
+    if start.len() != target.len() || !start.len().is_multiple_of(n * d) {
+        return Err(Error::new(
+            "target",
+            "expected as many slots as UAVs, of the same dimension",
+        ));
+    }
+    for (name, points) in [("start", start), ("target", target)] {
+        if !points.iter().all(|v| v.is_finite()) {
+            return Err(Error::new(name, "contains NaN or infinity"));
+        }
+    }
+    Ok(())
+}
+
+/// One problem's assignment (`start`, `target`: `n x d`, row-major), timed by `speeds`: UAV i
+/// takes slot `perm[i]` in `times[i]` seconds (`n` each). The small call of the batch's work,
+/// on the calling thread and without allocating.
+pub fn assign_one(
+    start: &[f64],
+    target: &[f64],
+    (n, d): (usize, usize),
+    speeds: &Speeds,
+    objective: Objective,
+    perm: &mut [usize],
+    times: &mut [f64],
+) -> Result<Summary> {
+    check_points(start, target, n, d)?;
+    if start.len() != n * d || perm.len() != n || times.len() != n {
+        return Err(Error::new(
+            "start",
+            format!("expected one problem of {n} x {d}"),
+        ));
+    }
+    with_solver(n, |solver| {
+        solver.load(start, target, d, speeds, objective == Objective::Capt);
+        solver.solve(n, objective, perm, times)
+    })
 }
 
 /// Largest problem (N^2) whose solver buffers a thread keeps for its next call.
@@ -560,43 +680,33 @@ pub fn assign_batch(
     objective: Objective,
     mut run: Run,
 ) -> Result<Assignments> {
+    check_points(start, target, n, d)?;
     let size = n * d;
-    if n == 0 {
-        return Err(Error::new("start", "at least one UAV is needed (N = 0)"));
-    }
-    if d == 0 {
-        return Err(Error::new(
-            "start",
-            "points need at least one coordinate (D = 0)",
-        ));
-    }
-    if start.len() != target.len() || !start.len().is_multiple_of(size) {
-        return Err(Error::new(
-            "target",
-            "expected as many slots as UAVs, of the same dimension",
-        ));
-    }
-    for (name, points) in [("start", start), ("target", target)] {
-        if !points.iter().all(|v| v.is_finite()) {
-            return Err(Error::new(name, "contains NaN or infinity"));
-        }
-    }
     let batch = start.len() / size;
     // Problems `first..last`, one solver for all of them.
     let task = |first: usize, last: usize| -> Result<Assignments> {
-        let mut out = Assignments::with_capacity(last - first, n);
+        let mut out = Assignments::for_problems(last - first, n);
         with_solver(n, |solver| {
-            for k in first..last {
+            let Assignments { perm, times, .. } = &mut out;
+            let mut summaries = Vec::with_capacity(last - first);
+            let slots = perm.chunks_exact_mut(n).zip(times.chunks_exact_mut(n));
+            for (k, (p, t)) in (first..last).zip(slots) {
                 let span = k * size..(k + 1) * size;
-                let (a, b) = (&start[span.clone()], &target[span]);
-                solver.load(a, b, d, speeds, objective == Objective::Capt);
-                solver.solve(n, objective, &mut out)?;
+                solver.load(
+                    &start[span.clone()],
+                    &target[span],
+                    d,
+                    speeds,
+                    objective == Objective::Capt,
+                );
+                summaries.push(solver.solve(n, objective, p, t)?);
             }
+            summaries.into_iter().for_each(|s| out.push(s));
             Ok(())
         })?;
         Ok(out)
     };
-    let mut out = Assignments::with_capacity(batch, n);
+    let mut out = Assignments::default();
     let mut first = 0;
     while first < batch {
         let last = (first + CHUNK).min(batch);

@@ -108,10 +108,23 @@ impl Speeds {
         let (vl, vm) = (self.leader, self.max);
         let k = vm * vm - vl * vl;
         let root = (vm * vm * dx * dx + k * lateral2).sqrt();
-        if root == 0.0 {
-            return 0.0;
+        // Never below 0 (a zero displacement costs 0; tiny ones whose squares underflow would
+        // round below), written without a branch so that loops of it vectorize; NaN stays NaN.
+        let t = (vl * dx + root) / k;
+        if t < 0.0 {
+            0.0
+        } else {
+            t
         }
-        (vl * dx + root) / k
+    }
+
+    /// [`Speeds::switch_time_split`] of every pair `(dx[i], lateral2[i])`, into `out`.
+    pub fn switch_times_split(&self, dx: &[f64], lateral2: &[f64], out: &mut [f64]) {
+        let pairs = out.iter_mut().zip(dx.iter().zip(lateral2));
+        match self.accel {
+            None => pairs.for_each(|(o, (&x, &l))| *o = self.move_time_split(x, l)),
+            Some(_) => pairs.for_each(|(o, (&x, &l))| *o = self.switch_time_split(x, l)),
+        }
     }
 
     /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set

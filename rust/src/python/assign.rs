@@ -76,14 +76,16 @@ pub(super) fn assign_one<'py>(
     // so no code can change them while the slices live. This skips rust-numpy's borrow
     // tracking, a third of the cost of a small call; the batch binding keeps it.
     let (a, t) = unsafe { (start.as_slice()?, target.as_slice()?) };
-    let found = assign::assign_batch(a, t, (n, d), &speeds, objective, Run::threads(Some(1)))
+    let mut perm = vec![0usize; n];
+    let mut times = vec![0.0; n];
+    let found = assign::assign_one(a, t, (n, d), &speeds, objective, &mut perm, &mut times)
         .map_err(to_py)?;
-    let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
     let out = PyDict::new(py);
-    out.set_item(intern!(py, "perm"), PyArray1::from_slice(py, &perm))?;
-    out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &found.times))?;
-    out.set_item(intern!(py, "makespan"), found.makespan[0])?;
-    out.set_item(intern!(py, "total"), found.total[0])?;
-    out.set_item(intern!(py, "unique"), found.unique[0])?;
+    let perm = PyArray1::from_iter(py, perm.iter().map(|&j| j as i64));
+    out.set_item(intern!(py, "perm"), perm)?;
+    out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &times))?;
+    out.set_item(intern!(py, "makespan"), found.makespan)?;
+    out.set_item(intern!(py, "total"), found.total)?;
+    out.set_item(intern!(py, "unique"), found.unique)?;
     Ok(out)
 }
