@@ -233,3 +233,46 @@ fn progress_sees_every_chunk_and_can_stop_the_run() {
     let err = evaluate(&p, &c, &HIST, Run::with_progress(None, &mut |_, _| false)).unwrap_err();
     assert_eq!(err.argument, "progress");
 }
+
+#[test]
+fn pieces_folded_in_order_equal_the_whole_run_and_survive_encoding() {
+    use sdfast::scenario::{fold_pieces, plan_pieces, run_piece, Mode, Stats};
+    let p = Problem::new(4, &[0, 0, 1, 2, 3, 3, 1, 2], &[0, 1, 2, 3]).unwrap();
+    let k = 3;
+    let trans: Vec<f64> = (0..k * 16).map(|i| ((i * 37) % 11) as f64 + 0.5).collect();
+    let standby: Vec<f64> = (0..k * 4).map(|i| ((i * 13) % 7) as f64 + 0.25).collect();
+    let c = Costs::new(k, 4, &trans, &standby).unwrap();
+    let draws = Draws {
+        samples: 100_000,
+        seed: 9,
+    };
+    for mode in [Mode::Exhaustive, Mode::Sampled(draws)] {
+        let whole = match mode {
+            Mode::Exhaustive => evaluate(&p, &c, &HIST, Run::threads(None)).unwrap(),
+            Mode::Sampled(d) => monte_carlo(&p, &c, &HIST, d, Run::threads(None)).unwrap(),
+        };
+        // The local run is one piece here; many small pieces keep every count exact.
+        let pieces = plan_pieces(&p, mode, 1_000).unwrap();
+        assert!(pieces.len() > 3, "{}", pieces.len());
+        let parts: Vec<Vec<Stats>> = pieces
+            .iter()
+            .map(|&piece| {
+                let s = run_piece(&p, &c, &HIST, mode, piece, Run::threads(Some(1))).unwrap();
+                Stats::decode(&Stats::encode(&s), &HIST).unwrap()
+            })
+            .collect();
+        let merged = fold_pieces(&parts).unwrap();
+        for (a, b) in merged.iter().zip(&whole) {
+            assert_eq!(a.count, b.count);
+            assert_eq!(a.hist, b.hist);
+            assert_eq!((a.tp_min, a.tp_max), (b.tp_min, b.tp_max));
+            assert!((a.tp_sum - b.tp_sum).abs() <= 1e-12 * b.tp_sum);
+        }
+        let one = plan_pieces(&p, mode, u64::MAX).unwrap();
+        assert_eq!(one.len(), 1);
+        let s = run_piece(&p, &c, &HIST, mode, one[0], Run::threads(None)).unwrap();
+        assert_eq!(fold_pieces(&[s]).unwrap(), whole);
+    }
+    assert!(Stats::decode(b"SDFS1junk", &HIST).is_err());
+    assert!(plan_pieces(&p, Mode::Exhaustive, 0).is_err());
+}

@@ -74,7 +74,8 @@ mod _core {
     use super::motion::{move_time, relative_speed};
     #[pymodule_export]
     use super::scenario::{
-        check_transition, markov_monte_carlo, scenario_mean_tp, scenario_rows, scenario_stats,
+        check_transition, markov_monte_carlo, merge_pieces, plan_pieces, run_piece,
+        scenario_mean_tp, scenario_rows, scenario_stats,
     };
     #[pymodule_export]
     use super::standby::{standby_formation, standby_time_batch};

@@ -3,14 +3,14 @@
 
 use super::median::shape;
 use super::{detached, to_py};
-use crate::scenario::{self, Chain, Costs, Draws, HistSpec, Problem, Stats};
+use crate::scenario::{self, Chain, Costs, Draws, HistSpec, Mode, Piece, Problem, Stats};
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadonlyArrayDyn,
     PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 /// The command model from Python: (M, commands, starts), 0-based formations.
 type ProblemArgs = (usize, Vec<usize>, Vec<usize>);
@@ -173,4 +173,72 @@ pub(super) fn scenario_mean_tp<'py>(
 pub(super) fn check_transition(transition: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
     let m = transition.shape()[0];
     scenario::check_transition(transition.as_slice()?, m).map_err(to_py)
+}
+
+/// A run's mode from Python: None (exhaustive) or (samples, seed).
+fn mode(sample: Option<(u64, u64)>) -> Mode {
+    match sample {
+        None => Mode::Exhaustive,
+        Some((samples, seed)) => Mode::Sampled(Draws { samples, seed }),
+    }
+}
+
+/// The pieces of a run, each about `per_piece` scenarios or draws: a list of (first, last).
+#[pyfunction]
+#[pyo3(signature = (problem, sample, per_piece))]
+pub(super) fn plan_pieces(
+    problem: ProblemArgs,
+    sample: Option<(u64, u64)>,
+    per_piece: u64,
+) -> PyResult<Vec<(usize, usize)>> {
+    let (m, commands, starts) = problem;
+    let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
+    let pieces = scenario::plan_pieces(&problem, mode(sample), per_piece).map_err(to_py)?;
+    Ok(pieces.iter().map(|p| (p.first, p.last)).collect())
+}
+
+/// One piece's statistics, encoded as bytes (GIL released; progress and Ctrl-C between
+/// chunks).
+#[pyfunction]
+#[pyo3(signature = (problem, costs, hist, sample, piece, workers=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn run_piece<'py>(
+    py: Python<'py>,
+    problem: ProblemArgs,
+    costs: CostArgs<'py>,
+    hist: (f64, f64, usize),
+    sample: Option<(u64, u64)>,
+    piece: (usize, usize),
+    workers: Option<usize>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let (problem, costs) = problem_and_costs(&problem, &costs)?;
+    let h = HistSpec::from(hist);
+    let piece = Piece {
+        first: piece.0,
+        last: piece.1,
+    };
+    let stats = detached(py, workers, progress.as_ref(), |run| {
+        scenario::run_piece(&problem, &costs, &h, mode(sample), piece, run)
+    })?;
+    Ok(PyBytes::new(py, &Stats::encode(&stats)))
+}
+
+/// Pieces' encoded statistics folded in the order given: the run's statistics, as
+/// `scenario_stats` gives them.
+#[pyfunction]
+#[pyo3(signature = (hist, parts))]
+pub(super) fn merge_pieces<'py>(
+    py: Python<'py>,
+    hist: (f64, f64, usize),
+    parts: Vec<Bound<'py, PyBytes>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let h = HistSpec::from(hist);
+    let decoded: Vec<Vec<Stats>> = parts
+        .iter()
+        .map(|b| Stats::decode(b.as_bytes(), &h))
+        .collect::<crate::error::Result<_>>()
+        .map_err(to_py)?;
+    let stats = scenario::fold_pieces(&decoded).map_err(to_py)?;
+    stats_dict(py, &stats)
 }

@@ -407,6 +407,14 @@ pub fn evaluate_tasks(p: &Problem, c: &Costs, tasks: &[Task], h: &HistSpec) -> R
     Ok(total)
 }
 
+/// Exhaustive statistics of every scenario, one `Stats` per cost set: the pieces of
+/// `plan::plan_pieces` folded in order (see `plan`), on `run`'s threads, with its progress
+/// `(scenarios done, total)` after each chunk. For one piece (under 10^8 scenarios)
+/// bit-identical to `evaluate_tasks(p, c, &plan_tasks(p), h)`.
+pub fn evaluate(p: &Problem, c: &Costs, h: &HistSpec, run: Run) -> Result<Vec<Stats>> {
+    super::plan::run_all(p, c, h, super::plan::Mode::Exhaustive, run)
+}
+
 /// The tasks of an exhaustive run. They depend on the problem alone (about one task per 2^16
 /// scenarios, between 64 and 4096), never on the thread count: with the merge in task order,
 /// every machine and thread count gives the same bits.
@@ -415,22 +423,25 @@ pub fn plan_tasks(p: &Problem) -> Vec<Task> {
     plan(p, (total >> 16).clamp(64, 4096) as usize)
 }
 
-/// Exhaustive statistics of every scenario, one `Stats` per cost set: the tasks of
-/// [`plan_tasks`], run on `run`'s threads in about 100 chunks (one for runs under 10^7
-/// scenarios), with its progress `(scenarios done, total)` after each chunk. Bit-identical to
-/// `evaluate_tasks(p, c, &plan_tasks(p), h)`.
-pub fn evaluate(p: &Problem, c: &Costs, h: &HistSpec, mut run: Run) -> Result<Vec<Stats>> {
+/// The statistics of tasks `tasks[range]` of [`plan_tasks`], folded in task order from fresh
+/// statistics, on `threads` in about 100 chunks (one for runs under 10^7 scenarios).
+/// `on_chunk(scenarios)` runs after each chunk.
+pub(super) fn evaluate_range(
+    p: &Problem,
+    c: &Costs,
+    h: &HistSpec,
+    tasks: &[Task],
+    threads: &Run,
+    on_chunk: &mut dyn FnMut(u64) -> Result<()>,
+) -> Result<Vec<Stats>> {
     check_hist(h)?;
-    let total = p.count().unwrap_or(u128::MAX);
-    let tasks = plan_tasks(p);
-    let pieces = if total < 10_000_000 { 1 } else { 100 };
+    let scenarios: u128 = tasks.iter().map(|t| p.count_task(t)).sum();
+    let pieces = if scenarios < 10_000_000 { 1 } else { 100 };
     let tails = TailTable::new(p, c);
     let mut stats = c.fresh_stats(p, h);
-    let mut done = 0u64;
-    let total = u64::try_from(total).unwrap_or(u64::MAX);
     for part in tasks.chunks(tasks.len().div_ceil(pieces).max(1)) {
-        let parallel = run.is_parallel();
-        let per_task = run.install(|| {
+        let parallel = threads.is_parallel();
+        let per_task = threads.install(|| {
             if parallel {
                 run_tasks(p, c, part, tails.as_ref(), h)
             } else {
@@ -441,9 +452,8 @@ pub fn evaluate(p: &Problem, c: &Costs, h: &HistSpec, mut run: Run) -> Result<Ve
                     .collect()
             }
         })?;
-        done += per_task.iter().map(|s| s[0].count).sum::<u64>();
         fold_into(&mut stats, &per_task);
-        run.report(done, total)?;
+        on_chunk(per_task.iter().map(|s| s[0].count).sum::<u64>())?;
     }
     Ok(stats)
 }

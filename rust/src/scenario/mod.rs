@@ -5,12 +5,14 @@
 
 mod costs;
 mod enumerate;
+mod plan;
 mod problem;
 mod sampling;
 mod stats;
 
 pub use costs::Costs;
 pub use enumerate::{evaluate, evaluate_tasks, plan, plan_tasks, scenario_rows, Task};
+pub use plan::{fold_pieces, plan_pieces, run_piece, Mode, Piece, PIECE_SCENARIOS};
 pub use problem::Problem;
 pub use sampling::{check_transition, markov_monte_carlo, monte_carlo, Chain, Draws};
 pub use stats::{HistSpec, Stats};

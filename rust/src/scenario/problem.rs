@@ -78,6 +78,14 @@ impl Problem {
     pub fn count(&self) -> Option<u128> {
         multinomial(&self.counts)?.checked_mul(self.starts.len() as u128)
     }
+
+    /// The scenarios of one task: the distinct orderings of what its prefix leaves (u128::MAX
+    /// when that does not fit).
+    pub fn count_task(&self, task: &super::Task) -> u128 {
+        let mut left = self.counts.clone();
+        task.prefix.iter().for_each(|&x| left[x as usize] -= 1);
+        multinomial(&left).unwrap_or(u128::MAX)
+    }
 }
 
 /// `(sum n)! / prod n_j!` as a product of binomials, each exact; None on overflow.

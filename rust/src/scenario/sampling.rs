@@ -8,9 +8,10 @@ use crate::parallel::Run;
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
+use std::ops::Range;
 
 /// Monte Carlo statistics from `samples` uniform scenarios (uniform start, uniform shuffle of
-/// H), reproducible from `seed` whatever the thread count.
+/// H), reproducible from `seed` whatever the thread count or executor (see `plan`).
 pub fn monte_carlo(
     p: &Problem,
     c: &Costs,
@@ -18,8 +19,22 @@ pub fn monte_carlo(
     draws: Draws,
     run: Run,
 ) -> Result<Vec<Stats>> {
+    super::plan::run_all(p, c, h, super::plan::Mode::Sampled(draws), run)
+}
+
+/// The uniform Monte Carlo's seeded chunks `chunks` (of [`CHUNK`] draws), folded in order.
+pub(super) fn sample_range(
+    p: &Problem,
+    c: &Costs,
+    h: &HistSpec,
+    draws: Draws,
+    chunks: Range<u64>,
+    threads: &Run,
+    on_chunk: &mut dyn FnMut(u64) -> Result<()>,
+) -> Result<Vec<Stats>> {
     seeded_chunks(
         draws,
+        chunks,
         h,
         || c.fresh_stats(p, h),
         |rng, n, sink| {
@@ -37,7 +52,8 @@ pub fn monte_carlo(
                 sink.record(&tp);
             }
         },
-        run,
+        threads,
+        on_chunk,
     )
 }
 
@@ -49,39 +65,41 @@ pub struct Draws {
 }
 
 /// Draws per seeded chunk, and chunks between two calls of the progress callback.
-const CHUNK: u64 = 1 << 14;
+pub(super) const CHUNK: u64 = 1 << 14;
 const CHUNKS_PER_STEP: u64 = 256;
 
-/// Monte Carlo in chunks of 2^14 draws, chunk i with an RNG seeded from `seed` and i, merged
-/// in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)` records `n`
-/// samples. `progress(samples done, samples)` runs after every 256 chunks (2^22 draws).
+/// Monte Carlo chunks `chunks` of 2^14 draws, chunk i with an RNG seeded from `seed` and i,
+/// merged in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)`
+/// records `n` samples. `on_chunk(draws)` runs after every 256 chunks (2^22 draws).
+#[allow(clippy::too_many_arguments)]
 fn seeded_chunks(
     draws: Draws,
+    chunks: Range<u64>,
     h: &HistSpec,
     fresh: impl Fn() -> Vec<Stats> + Sync,
     draw: impl Fn(&mut StdRng, u64, &mut StatsSink) + Sync,
-    mut run: Run,
+    threads: &Run,
+    on_chunk: &mut dyn FnMut(u64) -> Result<()>,
 ) -> Result<Vec<Stats>> {
     check_hist(h)?;
     let Draws { samples, seed } = draws;
+    let size = |chunk: u64| CHUNK.min(samples - chunk * CHUNK);
     let one = |chunk: u64| {
         let mut rng = StdRng::seed_from_u64(seed ^ chunk.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let mut sink = StatsSink(fresh());
-        draw(&mut rng, CHUNK.min(samples - chunk * CHUNK), &mut sink);
+        draw(&mut rng, size(chunk), &mut sink);
         sink.0
     };
-    let chunks = samples.div_ceil(CHUNK);
     let mut total = fresh();
-    let mut first = 0;
-    while first < chunks {
-        let last = (first + CHUNKS_PER_STEP).min(chunks);
-        let per_chunk = run.map_indices(first as usize..last as usize, |k| one(k as u64))?;
+    let mut first = chunks.start;
+    while first < chunks.end {
+        let last = (first + CHUNKS_PER_STEP).min(chunks.end);
+        let per_chunk = threads.map_indices(first as usize..last as usize, |k| one(k as u64))?;
         for stats in &per_chunk {
             total.iter_mut().zip(stats).for_each(|(a, b)| a.merge(b));
         }
+        on_chunk((first..last).map(size).sum())?;
         first = last;
-        let done = (first * CHUNK).min(samples);
-        run.report(done, samples)?;
     }
     Ok(total)
 }
@@ -129,7 +147,7 @@ pub fn markov_monte_carlo(
     chain: &Chain,
     h: &HistSpec,
     draws: Draws,
-    run: Run,
+    mut run: Run,
 ) -> Result<Vec<Stats>> {
     let Chain {
         transition,
@@ -171,8 +189,15 @@ pub fn markov_monte_carlo(
             .map(|_| Stats::new_paired(h))
             .collect::<Vec<_>>()
     };
+    let threads = Run::threads(run.workers);
+    let mut done = 0u64;
+    let mut on_chunk = |n: u64| {
+        done += n;
+        run.report(done, draws.samples)
+    };
     seeded_chunks(
         draws,
+        0..draws.samples.div_ceil(CHUNK),
         h,
         fresh,
         |rng, n, sink| {
@@ -192,6 +217,7 @@ pub fn markov_monte_carlo(
                 sink.record(&vals);
             }
         },
-        run,
+        &threads,
+        &mut on_chunk,
     )
 }

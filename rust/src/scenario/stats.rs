@@ -242,6 +242,129 @@ impl Stats {
     }
 }
 
+/// The layout's first bytes: a name and a version.
+const MAGIC: &[u8; 5] = b"SDFS1";
+
+impl Stats {
+    /// Statistics of K cost sets as bytes (every field, little-endian), for pieces of a run
+    /// that travel between processes; [`Stats::decode`] reads them back exactly.
+    pub fn encode(stats: &[Stats]) -> Vec<u8> {
+        let mut out = MAGIC.to_vec();
+        let bins = stats.first().map_or(0, |s| s.hist.len());
+        out.extend((stats.len() as u64).to_le_bytes());
+        out.extend((bins as u64).to_le_bytes());
+        for s in stats {
+            out.push(s.varying as u8);
+            for v in s.floats() {
+                out.extend(v.to_le_bytes());
+            }
+            for v in [s.count, s.pathological, s.faster].iter().chain(&s.hist) {
+                out.extend(v.to_le_bytes());
+            }
+        }
+        out
+    }
+
+    /// [`Stats::encode`]'s bytes back, for histogram `h`; an error for anything else.
+    pub fn decode(bytes: &[u8], h: &HistSpec) -> Result<Vec<Stats>> {
+        let bad = || fail("partials", "not the statistics of a piece of this run");
+        let Some(rest) = bytes.strip_prefix(MAGIC.as_slice()) else {
+            return bad();
+        };
+        let mut words = rest.chunks_exact(8).map(|w| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(w);
+            u64::from_le_bytes(b)
+        });
+        let (Some(k), Some(bins)) = (words.next(), words.next()) else {
+            return bad();
+        };
+        if bins != h.bins as u64 + 2 {
+            return bad();
+        }
+        // Per set: a flag byte breaks the 8-byte rhythm, so read the sets by offsets.
+        let per_set = 1 + 8 * (15 + 3 + bins as usize);
+        let body = &rest[16..];
+        if k > 1 << 20 || body.len() != per_set * k as usize {
+            return bad();
+        }
+        let mut out = Vec::with_capacity(k as usize);
+        for set in body.chunks_exact(per_set) {
+            let varying = match set[0] {
+                0 => false,
+                1 => true,
+                _ => return bad(),
+            };
+            let mut w = set[1..].chunks_exact(8).map(|w| {
+                let mut b = [0u8; 8];
+                b.copy_from_slice(w);
+                u64::from_le_bytes(b)
+            });
+            let mut f = [0.0; 15];
+            f.iter_mut()
+                .for_each(|v| *v = f64::from_bits(w.next().unwrap_or(0)));
+            let mut s = if varying {
+                Stats::new_paired(h)
+            } else {
+                Stats::new(f[0], h)
+            };
+            s.set_floats(&f);
+            (s.count, s.pathological, s.faster) = (
+                w.next().unwrap_or(0),
+                w.next().unwrap_or(0),
+                w.next().unwrap_or(0),
+            );
+            s.hist.iter_mut().for_each(|v| *v = w.next().unwrap_or(0));
+            out.push(s);
+        }
+        Ok(out)
+    }
+
+    /// The float fields, in the layout's order.
+    fn floats(&self) -> [f64; 15] {
+        [
+            self.t0,
+            self.t0_sum,
+            self.t0_min,
+            self.t0_max,
+            self.d_sum,
+            self.d_sq_sum,
+            self.d_min,
+            self.d_max,
+            self.tp_sum,
+            self.tp_sq_sum,
+            self.tp_min,
+            self.tp_max,
+            self.tp_min_pos,
+            self.inv_sum,
+            self.inv_sq_sum,
+        ]
+    }
+
+    fn set_floats(&mut self, f: &[f64; 15]) {
+        [
+            self.t0,
+            self.t0_sum,
+            self.t0_min,
+            self.t0_max,
+            self.d_sum,
+            self.d_sq_sum,
+            self.d_min,
+            self.d_max,
+            self.tp_sum,
+            self.tp_sq_sum,
+            self.tp_min,
+            self.tp_max,
+            self.tp_min_pos,
+            self.inv_sum,
+            self.inv_sq_sum,
+        ] = [
+            f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12], f[13],
+            f[14],
+        ];
+    }
+}
+
 pub(super) fn check_hist(h: &HistSpec) -> Result<()> {
     if !(h.lo.is_finite() && h.hi.is_finite() && h.lo < h.hi) || h.bins == 0 {
         return fail(
