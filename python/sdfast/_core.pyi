@@ -8,6 +8,7 @@ import numpy.typing as npt
 __version__: str
 STATUS_MESSAGES: list[str]
 STATUS_SUCCESS: list[bool]
+PIECE_SCENARIOS: int
 
 class SdfastError(ValueError): ...
 
@@ -78,3 +79,14 @@ def assign_batch(
 def assign_one(
     start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str
 ) -> dict[str, Any]: ...
+def plan_pieces(problem: _Problem, sample: tuple[int, int] | None, per_piece: int) -> list[tuple[int, int]]: ...
+def run_piece(
+    problem: _Problem,
+    costs: tuple[_F64, _F64],
+    hist: _Hist,
+    sample: tuple[int, int] | None,
+    piece: tuple[int, int],
+    workers: int | None = None,
+    progress: Any = None,
+) -> bytes: ...
+def merge_pieces(hist: _Hist, parts: list[bytes]) -> dict[str, Any]: ...

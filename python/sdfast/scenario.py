@@ -8,13 +8,20 @@ standby point to formation b), or on K such pairs at once (one per UAV, plus the
 Approach 2 may also have a transition matrix ``C0`` of its own (``C0[a, b]``: the time of
 command b after formation a; finite idle time, energy): ``t_0`` then varies by scenario.
 Formations are numbered from 1, as in the thesis and the mission file.
+
+A run is a plan of independent tasks (:func:`plan_scenarios`; docs/model.md, "Runs in
+pieces"): they depend on the problem alone (by default about 10^8 scenarios each, or a number
+of seeded Monte Carlo chunks), each carries everything it needs and a digest of its problem,
+and running one (:func:`run_task`) is pure and releases the GIL. The statistics are the
+tasks' folded in task order, here or through any executor: the same bits either way.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, fields
 from typing import Any, TypedDict
 
@@ -54,6 +61,7 @@ class EngineOptions(TypedDict, total=False):
     hist_range: tuple[float, float]
     workers: int | None
     progress: Callable[[int, int], object] | None
+    executor: Any
 
 
 def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None, *, n_formations: int | None = None) -> int:
@@ -252,6 +260,7 @@ def evaluate_scenarios(
     hist_range: tuple[float, float] = (-1.0, 1.0),
     workers: int | None = None,
     progress: Callable[[int, int], object] | None = None,
+    executor: Any = None,
 ) -> ScenarioStats:
     """Statistics of Approach 1 against Approach 2 over every scenario (or a sample).
 
@@ -276,13 +285,23 @@ def evaluate_scenarios(
     workers : int, optional, keyword-only
         Threads (None or -1: every core). The result is bit-identical for any value.
     progress : callable, optional, keyword-only
-        ``progress(done, total)`` between chunks of a long run.
+        ``progress(done, total)`` between chunks of a long run (with an executor: tasks done).
+    executor : optional, keyword-only
+        Run the tasks of :func:`sdfast.plan_scenarios` through this object's order-preserving
+        ``map`` (a ``concurrent.futures`` executor, ``distributed.Client.get_executor()``):
+        the same bits as without one.
 
     Returns
     -------
     ScenarioStats
         For (K, M, M) costs every per-set field is an array of K; ``.select(k)`` gives set k.
     """
+    if executor is not None:
+        plan = plan_scenarios(
+            transition_costs, standby_costs, commands, starts,
+            max_scenarios=max_scenarios, sample=sample, seed=seed, bins=bins, hist_range=hist_range,
+        )  # fmt: skip
+        return plan.run(executor, workers=workers, progress=progress)
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
@@ -368,3 +387,186 @@ def sufficient_speed(d_p: Any, d_0: Any, *, leader_speed: float) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = np.where(dp > d0, (dp + d0) / np.where(dp > d0, dp - d0, 1.0) * vl, np.inf)
     return bound
+
+
+#: Scenarios (or Monte Carlo draws) per task unless ``tasks=`` asks otherwise.
+SCENARIOS_PER_TASK: int = _core.PIECE_SCENARIOS
+
+
+@dataclass(frozen=True, eq=False)
+class ScenarioTask:
+    """One task of a :class:`ScenarioPlan`: picklable, run by :func:`run_task`."""
+
+    index: int
+    digest: str
+    problem: tuple[int, list[int], list[int]]
+    costs: tuple[np.ndarray, np.ndarray]
+    hist: tuple[float, float, int]
+    sample: tuple[int, int] | None
+    piece: tuple[int, int]
+
+
+@dataclass(frozen=True)
+class PartialStats:
+    """A task's statistics (plain bytes), with the task's index and its plan's digest."""
+
+    index: int
+    digest: str
+    stats: bytes
+
+
+def run_task(task: ScenarioTask, workers: int | None = None, progress: Callable[[int, int], object] | None = None) -> PartialStats:
+    """Run one task (GIL released; ``workers`` caps its threads, None: every core)."""
+    if not isinstance(task, ScenarioTask):
+        raise TypeError(f"task: expected a ScenarioTask, got {type(task).__name__}")
+    n = workers_count(workers)
+    # Arrays that travelled (pickled, or as a cluster's buffers) may arrive unaligned.
+    costs = tuple(np.require(a, np.float64, ["C", "A"]) for a in task.costs)
+    try:
+        raw = _core.run_piece(task.problem, costs, task.hist, task.sample, task.piece, n, progress)
+    except SdfastError as exc:
+        raise SdfastError(f"task {task.index}: {exc}") from None
+    return PartialStats(task.index, task.digest, raw)
+
+
+@dataclass(frozen=True, eq=False)
+class ScenarioPlan:
+    """The tasks of one run and how to fold their results.
+
+    ``tasks`` run in any order anywhere (:func:`run_task`); :meth:`merge` checks that every
+    task's result is there exactly once and from this plan, then folds them in task order.
+    """
+
+    digest: str
+    tasks: tuple[ScenarioTask, ...]
+    scenarios: int
+    exact: bool
+    single: bool
+
+    def merge(self, partials: Iterable[PartialStats]) -> ScenarioStats:
+        """The run's statistics from every task's :class:`PartialStats`, in any order."""
+        by_index: dict[int, PartialStats] = {}
+        for p in partials:
+            if not isinstance(p, PartialStats):
+                raise TypeError(f"partials: expected PartialStats, got {type(p).__name__}")
+            if p.digest != self.digest:
+                raise SdfastError(f"partials: task {p.index} belongs to another run (digest {p.digest[:12]}..., this plan's is {self.digest[:12]}...)")
+            if p.index in by_index:
+                raise SdfastError(f"partials: task {p.index} is there twice")
+            if not 0 <= p.index < len(self.tasks):
+                raise SdfastError(f"partials: task {p.index} is not in this plan of {len(self.tasks)} tasks")
+            by_index[p.index] = p
+        missing = [i for i in range(len(self.tasks)) if i not in by_index]
+        if missing:
+            shown = ", ".join(map(str, missing[:10])) + (", ..." if len(missing) > 10 else "")
+            raise SdfastError(f"partials: {len(missing)} of {len(self.tasks)} tasks missing ({shown})")
+        hist = self.tasks[0].hist
+        raw = _core.merge_pieces(hist, [by_index[i].stats for i in range(len(self.tasks))])
+        out = stats_from_core(raw, bin_edges(hist), exact=self.exact)
+        return out.select(0) if self.single else out
+
+    def run(
+        self,
+        executor: Any = None,
+        *,
+        workers: int | None = None,
+        progress: Callable[[int, int], object] | None = None,
+    ) -> ScenarioStats:
+        """Every task through ``executor.map`` (any order-preserving ``map``:
+        ``concurrent.futures`` executors, ``distributed.Client.get_executor()``), or here one
+        after another when None, then :meth:`merge`. ``progress(tasks done, tasks)`` after
+        each task's result arrives."""
+        if progress is not None and not callable(progress):
+            raise TypeError(f"progress: expected a callable progress(done, total), got {type(progress).__name__}")
+        if executor is None:
+            results: Iterable[PartialStats] = (run_task(t, workers) for t in self.tasks)
+        else:
+            mapper = getattr(executor, "map", None)
+            if not callable(mapper):
+                raise TypeError(f"executor: expected an object with an order-preserving map, got {type(executor).__name__}")
+            _refuse_forking(executor)
+            results = mapper(run_task, self.tasks)
+        partials = []
+        for p in results:
+            partials.append(p)
+            if progress is not None:
+                progress(len(partials), len(self.tasks))
+        return self.merge(partials)
+
+
+def _refuse_forking(executor: Any) -> None:
+    """A process pool that forks: its children inherit a thread pool without its threads, and
+    the first parallel call in them would wait forever."""
+    context = getattr(executor, "_mp_context", None)
+    if context is not None and context.get_start_method() == "fork":
+        raise SdfastError(
+            "executor: a process pool that forks would hang on sdfast's threads; create it with "
+            "mp_context=multiprocessing.get_context('spawn') (or 'forkserver')"
+        )
+
+
+def _digest(problem: tuple[int, list[int], list[int]], c: np.ndarray, c0: np.ndarray, hist: tuple[float, float, int], sample: tuple[int, int] | None, per_task: int) -> str:
+    h = hashlib.blake2b(digest_size=20)
+    h.update(repr(("sdfast-plan-1", problem, hist, sample, per_task, c.shape, c0.shape)).encode())
+    h.update(np.ascontiguousarray(c, dtype="<f8").tobytes())
+    h.update(np.ascontiguousarray(c0, dtype="<f8").tobytes())
+    return h.hexdigest()
+
+
+def plan_scenarios(
+    transition_costs: Any,
+    standby_costs: Any,
+    commands: Sequence[int],
+    starts: Sequence[int] | None = None,
+    *,
+    tasks: int | None = None,
+    max_scenarios: int = DEFAULT_MAX_SCENARIOS,
+    sample: int | None = None,
+    seed: int = 0,
+    bins: int = 40,
+    hist_range: tuple[float, float] = (-1.0, 1.0),
+) -> ScenarioPlan:
+    """The tasks of :func:`sdfast.evaluate_scenarios` with the same arguments.
+
+    Parameters
+    ----------
+    tasks : int, optional, keyword-only
+        About this many tasks (default: about 10^8 scenarios or draws each). Other task
+        sizes give the same counts, histograms and extremes, and sums equal to rounding.
+    Other parameters
+        As in :func:`sdfast.evaluate_scenarios`.
+    """
+    c, c0, single = check_costs(transition_costs, standby_costs)
+    m = c.shape[1]
+    h, s = _problem(commands, starts, m)
+    hist = histogram_spec(bins, hist_range)
+    seed = integer(seed, "seed")
+    if sample is not None:
+        sample = integer(sample, "sample")
+        if sample < 1:
+            raise SdfastError(f"sample: expected a positive number of scenarios, got {sample}")
+        total = sample
+        mode: tuple[int, int] | None = (sample, seed % 2**64)
+    else:
+        total = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
+        limit = integer(max_scenarios, "max_scenarios")
+        if total > limit:
+            raise SdfastError(f"{count_text(total)} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass sample=N")
+        mode = None
+    if tasks is None:
+        per_task = SCENARIOS_PER_TASK
+    else:
+        wanted = integer(tasks, "tasks")
+        if wanted < 1:
+            raise SdfastError(f"tasks: expected a positive number of tasks, got {wanted}")
+        per_task = max(1, math.ceil(total / wanted))
+    problem = (m, h, s)
+    pieces = _core.plan_pieces(problem, mode, min(per_task, 2**64 - 1))
+    digest = _digest(problem, c, c0, hist, mode, per_task)
+    return ScenarioPlan(
+        digest=digest,
+        tasks=tuple(ScenarioTask(i, digest, problem, (c, c0), hist, mode, piece) for i, piece in enumerate(pieces)),
+        scenarios=total,
+        exact=mode is None,
+        single=single,
+    )

@@ -8,7 +8,7 @@ from .energy import EnergyResult, EnergyStats, evaluate_energy
 from .idle import IdleResult, delta_vs_idle, evaluate_idle, idle_needed
 from .markov import MarkovHorizon, MarkovResult, MarkovUav, markov_report
 from .simulate import SwitchReport, simulate_scenario
-from .summary import MissionResult, UavResult, evaluate, exact_mean_tp, scenario_rows
+from .summary import MissionResult, UavResult, evaluate, exact_mean_tp, mission_result, plan, scenario_rows
 
 __all__ = [
     "AssignmentReport",
@@ -32,6 +32,8 @@ __all__ = [
     "exact_mean_tp",
     "idle_needed",
     "markov_report",
+    "mission_result",
+    "plan",
     "scenario_rows",
     "screen_collisions",
     "screen_flights",

@@ -12,9 +12,11 @@ from ..costs import CostModel, time_costs
 from ..mission import Mission
 from ..scenario import (
     EngineOptions,
+    ScenarioPlan,
     ScenarioStats,
     evaluate_scenarios,
     mean_tp,
+    plan_scenarios,
     scenario_table,
 )
 
@@ -95,10 +97,29 @@ def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack
     """
     model = time_costs(mission) if costs is None else costs
     stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
+    return mission_result(mission, model, stats)
+
+
+def mission_result(mission: Mission, model: CostModel, stats: ScenarioStats) -> MissionResult:
+    """A mission's report from the statistics of its cost model's K sets (one engine run)."""
     per_uav, formation = model.split(stats)
     uavs = [UavResult(name, model.points[i], per_uav[i]) for i, name in enumerate(model.names)]
-    sampled = options.get("sample") is not None
-    return MissionResult(mission.scenario_count, uavs, formation, sampled=sampled, standby=mission.standby)
+    return MissionResult(mission.scenario_count, uavs, formation, sampled=not stats.exact, standby=mission.standby)
+
+
+def plan(mission: Mission, costs: CostModel | None = None, *, tasks: int | None = None, **options: Any) -> ScenarioPlan:
+    """The tasks of :func:`evaluate` with the same arguments (see :func:`sdfast.plan_scenarios`):
+    ``mission_result(mission, costs, plan.merge(partials))`` is its report.
+
+    Parameters
+    ----------
+    tasks : int, optional, keyword-only
+        About this many tasks (default: about 10^8 scenarios each).
+    **options
+        ``max_scenarios``, ``sample``, ``seed``, ``bins``, ``hist_range``.
+    """
+    model = time_costs(mission) if costs is None else costs
+    return plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
 
 
 def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:

@@ -90,6 +90,7 @@ mod _core {
         let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
         m.add("STATUS_MESSAGES", messages)?;
         m.add("STATUS_SUCCESS", success)?;
+        m.add("PIECE_SCENARIOS", crate::scenario::PIECE_SCENARIOS)?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }
