@@ -40,6 +40,8 @@ from .analyses import (
     screen_collisions,
     screen_flights,
     simulate_scenario,
+    SweepResult,
+    sweep,
 )
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
@@ -146,5 +148,7 @@ __all__ = [
     "stationary_distribution",
     "straight_separation",
     "sufficient_speed",
+    "sweep",
+    "SweepResult",
     "time_costs",
 ]

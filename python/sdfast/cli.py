@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TextIO
 
@@ -16,7 +17,9 @@ import numpy as np
 
 from . import __version__, examples
 from .analyses import (
+    SWEEPABLE,
     MissionResult,
+    SweepResult,
     assignment_report,
     delta_vs_idle,
     evaluate,
@@ -27,6 +30,7 @@ from .analyses import (
     screen_collisions,
     screen_flights,
     simulate_scenario,
+    sweep,
 )
 from .costs import standby_points
 from .mission import STANDBY_CHOICES, Mission
@@ -141,14 +145,15 @@ def rows_json(t: dict[str, np.ndarray]) -> list[dict[str, Any]]:
 class _Progress:
     """A progress bar on stderr, shown only when stderr is a terminal."""
 
-    def __init__(self) -> None:
+    def __init__(self, unit: str = "scenarios") -> None:
         self.active = sys.stderr.isatty()
+        self.unit = unit
 
     def __call__(self, done: int, total: int) -> None:
         if self.active:
             frac = done / total if total else 1.0
             bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r  [{bar:<30}] {100 * frac:5.1f} %  {done}/{total} scenarios")
+            sys.stderr.write(f"\r  [{bar:<30}] {100 * frac:5.1f} %  {done}/{total} {self.unit}")
             sys.stderr.flush()
 
     def close(self) -> None:
@@ -157,11 +162,22 @@ class _Progress:
 
 
 def _evaluate(mission: Mission, args: argparse.Namespace) -> MissionResult:
-    progress = _Progress()
+    progress = _Progress("tasks" if args.executor is not None else "scenarios")
     try:
-        return evaluate(mission, max_scenarios=args.max_scenarios, sample=args.sample, seed=args.seed, progress=progress)
+        return evaluate(mission, progress=progress, **_engine(args))
     finally:
         progress.close()
+
+
+def _engine(args: argparse.Namespace) -> dict[str, Any]:
+    """The engine options of the command line: sample, limits, and where the tasks run."""
+    return {
+        "max_scenarios": args.max_scenarios,
+        "sample": args.sample,
+        "seed": args.seed,
+        "executor": args.executor,
+        "workers": args.task_threads,
+    }
 
 
 def print_choices(mission: Mission, results: dict[str, MissionResult], out: TextIO) -> None:
@@ -180,7 +196,7 @@ def print_choices(mission: Mission, results: dict[str, MissionResult], out: Text
 
 def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, Any]:
     """The sections whose inputs the mission has: idle, energy, markov, collisions."""
-    opts = {"max_scenarios": args.max_scenarios, "sample": args.sample, "seed": args.seed}
+    opts = _engine(args)
     out: dict[str, Any] = {}
     if mission.idle_time is not None:
         out["idle"] = evaluate_idle(mission, **opts)
@@ -430,6 +446,101 @@ def simulate(args: argparse.Namespace) -> None:
         print(f"  plot: {args.plot}")
 
 
+def _vary(text: str) -> tuple[str, list[float]]:
+    """``NAME=a:b:n`` (n values from a to b) or ``NAME=v1,v2,...`` (``inf`` allowed)."""
+    name, sep, spec = text.partition("=")
+    name = name.strip()
+    if not sep or not spec:
+        raise UsageError(f"--vary: expected NAME=VALUES, e.g. leader_speed=3:8:11 or idle_time=30,60,inf; got {text!r}")
+    if name not in SWEEPABLE:
+        raise UsageError(f"--vary: {name!r} is not a number a sweep can vary (one of {', '.join(SWEEPABLE)})")
+    try:
+        if ":" in spec:
+            lo, hi, n = spec.split(":")
+            count = int(n)
+            if count < 1:
+                raise ValueError
+            values = [float(v) for v in np.linspace(float(lo), float(hi), count)]
+        else:
+            values = [float(v) for v in spec.split(",")]
+    except ValueError:
+        raise UsageError(f"--vary: {name}: expected START:STOP:COUNT or comma-separated numbers, got {spec!r}") from None
+    if any(math.isnan(v) for v in values):
+        raise UsageError(f"--vary: {name}: NaN is not a value")
+    return name, values
+
+
+def print_sweep(m: Mission, res: SweepResult, title: str, out: TextIO) -> None:
+    """One line per point: the values, the formation's t0, mean t_p and Delta_avgT, and each
+    UAV's Delta_avgT."""
+    print(f"{title}: {len(res.points)} points over {', '.join(res.parameters)}; the formation is ready when its last UAV arrives", file=out)
+    names = list(res.parameters)
+    head = "".join(f"{n:>16}" for n in names) + f"{'t0 (s)':>10}{'mean tp (s)':>13}{'Delta_avgT':>12}"
+    head += "".join(f"{u + ' Delta':>16}" for u in m.names)
+    print("  " + head, file=out)
+    for point, r in zip(res.points, res.results):
+        f = r.rows()[-1][1]
+        line = "".join(f"{point[n]:>16g}" for n in names) + f"{f.t0:>10.2f}{f.tp_mean:>13.2f}{_pct(f.delta_avg):>12}"
+        line += "".join(f"{_pct(u.stats.delta_avg):>16}" for u in r.uavs)
+        print("  " + line, file=out)
+    print("  Delta_avgT: mean of Delta_time = (tp - t0) / tp over the scenarios, > 0 where the two-stage strategy is faster.", file=out)
+
+
+def sweep_command(args: argparse.Namespace) -> None:
+    _writable(args.json, "--json")
+    _writable(args.plot, "--plot")
+    mission = _load(args.mission)
+    _check_count(mission, args)
+    grid: dict[str, list[float]] = {}
+    for text in args.vary:
+        name, values = _vary(text)
+        if name in grid:
+            raise UsageError(f"--vary: {name} is given twice")
+        grid[name] = values
+    res = sweep(mission, grid, **_engine(args))
+    if args.json is not None:
+        _write_json(res.as_dict(), args.json)
+        if args.json == "-":
+            return
+    print_sweep(mission, res, Path(args.mission).name, sys.stdout)
+    if args.plot:
+        from .plot import plot_sweep
+
+        plot_sweep(res, args.plot)
+        print(f"  plot: {args.plot}")
+
+
+@contextlib.contextmanager
+def _cluster(args: argparse.Namespace) -> Iterator[None]:
+    """``--scheduler`` / ``--local-cluster``: a Dask client for the run, closed after it
+    (which cancels what is still running); the tasks then go through its executor."""
+    args.executor, args.task_threads = None, None
+    address, processes = getattr(args, "scheduler", None), getattr(args, "local_cluster", None)
+    if address is None and processes is None:
+        yield
+        return
+    from . import dask as sdask  # the distributed extra
+
+    if processes is not None:
+        if processes < 1:
+            raise UsageError(f"--local-cluster: expected at least one worker process, got {processes}")
+        client = sdask.local_cluster(processes)
+        args.task_threads = sdask.threads_per_task(processes)
+    else:
+        try:
+            client = sdask.Client(address, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise UsageError(f"--scheduler: cannot reach {address} ({exc})") from None
+    try:
+        args.executor = client.get_executor(retries=2)
+        yield
+    finally:
+        cluster = getattr(client, "cluster", None) if processes is not None else None
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
 def demo() -> None:
     """The thesis' Example 4 mission with its tables, then Example 3's scenario 1 | 2-3-4-1."""
     m4 = _load("example4")
@@ -467,6 +578,12 @@ def list_examples(args: argparse.Namespace) -> None:
         print(f"  {name:<10}{examples.describe(name)}")
 
 
+def _cluster_flags(p: argparse.ArgumentParser) -> None:
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--scheduler", metavar="ADDRESS", help="run the scenario tasks on a running Dask cluster (tcp://HOST:8786)")
+    g.add_argument("--local-cluster", type=int, metavar="N", help="start a Dask LocalCluster of N worker processes for the run")
+
+
 MISSION_HELP = "mission file (TOML), or the name of a shipped mission (see: sdfast examples)"
 
 
@@ -490,6 +607,22 @@ def build_parser() -> argparse.ArgumentParser:
         help="how standby points are chosen (overrides the file; 'all' compares the choices)",
     )
     p.add_argument("--plot", metavar="PATH", help="draw the formations, SD points and Delta histograms (PNG)")
+    _cluster_flags(p)
+    w = sub.add_parser("sweep", help="evaluate a mission at every point of a grid of its numbers")
+    w.add_argument("mission", help=MISSION_HELP)
+    w.add_argument(
+        "--vary",
+        action="append",
+        required=True,
+        metavar="NAME=VALUES",
+        help=f"a number to vary ({', '.join(SWEEPABLE)}): START:STOP:COUNT or v1,v2,... (inf: unset); repeat for a grid",
+    )
+    w.add_argument("--json", metavar="PATH", help="write the rows as JSON ('-' for stdout)")
+    w.add_argument("--plot", metavar="PATH", help="draw Delta_avgT against the first parameter (PNG)")
+    w.add_argument("--max-scenarios", type=int, default=DEFAULT_MAX_SCENARIOS, metavar="N", help="refuse larger exhaustive runs")
+    w.add_argument("--sample", type=int, metavar="N", help="Monte Carlo over N uniform scenarios per point instead")
+    w.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
+    _cluster_flags(w)
     q = sub.add_parser("simulate", help="fly one scenario with the UAV model (turn-rate limit, delay)")
     q.add_argument("mission", help=MISSION_HELP + "; 2-D slots")
     q.add_argument("--scenario", required=True, help="start, then the commands: e.g. 1,1,3,2,1")
@@ -521,7 +654,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise UsageError("--table shows one standby choice; pick one with --standby")
             if args.plot and args.standby == "all":
                 raise UsageError("--plot shows one standby choice; pick one with --standby")
-            run(args)
+            with _cluster(args):
+                run(args)
+        elif args.command == "sweep":
+            with _cluster(args):
+                sweep_command(args)
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly, as other command-line tools do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

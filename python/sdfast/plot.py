@@ -131,3 +131,30 @@ def plot_scenario(
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot_sweep(result: Any, path: str | Path) -> None:
+    """Delta_avgT of the formation (the last UAV to arrive) against the first varied
+    parameter, one line per value of the second (the others, if any, in the labels)."""
+    plt = _pyplot()
+    names = result.parameters
+    first, rest = names[0], names[1:]
+    lines: dict[tuple[float, ...], list[tuple[float, float]]] = {}
+    for point, res in zip(result.points, result.results):
+        key = tuple(point[n] for n in rest)
+        s = res.rows()[-1][1]
+        lines.setdefault(key, []).append((point[first], np.nan if s.delta_avg is None else 100 * s.delta_avg))
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for key, xy in lines.items():
+        xs, ys = zip(*xy)
+        label = ", ".join(f"{n} = {v:g}" for n, v in zip(rest, key)) or None
+        ax.plot(xs, ys, marker="o", label=label)
+    ax.set_xlabel(first)
+    ax.set_ylabel("Delta_avgT of the formation (%)")
+    ax.set_title("Mean saving of the two-stage strategy", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    if rest:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -18,6 +18,7 @@ tasks' folded in task order, here or through any executor: the same bits either 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 from collections import Counter
@@ -485,7 +486,7 @@ class ScenarioPlan:
             if not callable(mapper):
                 raise TypeError(f"executor: expected an object with an order-preserving map, got {type(executor).__name__}")
             _refuse_forking(executor)
-            results = mapper(run_task, self.tasks)
+            results = mapper(functools.partial(run_task, workers=workers), self.tasks)
         partials = []
         for p in results:
             partials.append(p)

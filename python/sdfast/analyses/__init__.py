@@ -8,6 +8,7 @@ from .energy import EnergyResult, EnergyStats, evaluate_energy
 from .idle import IdleResult, delta_vs_idle, evaluate_idle, idle_needed
 from .markov import MarkovHorizon, MarkovResult, MarkovUav, markov_report
 from .simulate import SwitchReport, simulate_scenario
+from .sweep import SWEEPABLE, SweepResult, sweep
 from .summary import MissionResult, UavResult, evaluate, exact_mean_tp, mission_result, plan, scenario_rows
 
 __all__ = [
@@ -37,5 +38,8 @@ __all__ = [
     "scenario_rows",
     "screen_collisions",
     "screen_flights",
+    "sweep",
+    "SWEEPABLE",
+    "SweepResult",
     "simulate_scenario",
 ]
