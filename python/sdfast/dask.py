@@ -15,7 +15,7 @@ import os
 import sys
 from collections.abc import Callable
 from functools import partial
-from typing import Any, Unpack
+from typing import Any
 
 try:
     from distributed import Client, LocalCluster, as_completed
@@ -27,7 +27,7 @@ from .analyses.summary import MissionResult, mission_result
 from .costs import CostModel, time_costs
 from .errors import SdfastError
 from .mission import Mission
-from .scenario import EngineOptions, ScenarioPlan, ScenarioStats, plan_scenarios, run_task
+from .scenario import ScenarioPlan, ScenarioStats, plan_scenarios, run_task
 
 __all__ = ["evaluate_on", "local_cluster", "run_plan", "threads_per_task"]
 
@@ -116,14 +116,12 @@ def evaluate_on(
     retries: int = 2,
     workers: int | None = None,
     progress: bool | Callable[[int, int], object] = True,
-    **options: Unpack[EngineOptions],
+    **options: Any,
 ) -> MissionResult:
     """:func:`sdfast.evaluate` with its tasks on a Dask cluster (see :func:`run_plan`).
 
     ``options``: ``max_scenarios``, ``sample``, ``seed``, ``bins``, ``hist_range``.
     """
-    for key in ("executor", "workers", "progress"):
-        options.pop(key, None)  # type: ignore[misc]
     model = time_costs(mission) if costs is None else costs
     plan = plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
     return mission_result(mission, model, run_plan(client, plan, retries=retries, workers=workers, progress=progress))

@@ -422,9 +422,9 @@ def run_task(task: ScenarioTask, workers: int | None = None, progress: Callable[
         raise TypeError(f"task: expected a ScenarioTask, got {type(task).__name__}")
     n = workers_count(workers)
     # Arrays that travelled (pickled, or as a cluster's buffers) may arrive unaligned.
-    costs = tuple(np.require(a, np.float64, ["C", "A"]) for a in task.costs)
+    c, c0 = (np.require(a, np.float64, ["C", "A"]) for a in task.costs)
     try:
-        raw = _core.run_piece(task.problem, costs, task.hist, task.sample, task.piece, n, progress)
+        raw = _core.run_piece(task.problem, (c, c0), task.hist, task.sample, task.piece, n, progress)
     except SdfastError as exc:
         raise SdfastError(f"task {task.index}: {exc}") from None
     return PartialStats(task.index, task.digest, raw)

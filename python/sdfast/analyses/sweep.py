@@ -102,7 +102,7 @@ def sweep(mission: Mission, values: Mapping[str, Any], **options: Unpack[EngineO
     points, results = [], []
     for combo in itertools.product(*grid.values()):
         point = dict(zip(names, combo))
-        changes = {k: (None if k in _INF_IS_NONE and math.isinf(v) else v) for k, v in point.items()}
+        changes: dict[str, Any] = {k: (None if k in _INF_IS_NONE and math.isinf(v) else v) for k, v in point.items()}
         m = dataclasses.replace(mission, **changes)
         costs = time_costs(m, idle_time=m.idle_time) if m.idle_time is not None else None
         points.append(point)
