@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import sys
+import uuid
 from collections.abc import Callable
 from functools import partial
 from typing import Any
@@ -87,7 +88,9 @@ def run_plan(
     report = _Bar() if progress is True else (progress or None)
     if report is not None and not callable(report):
         raise TypeError(f"progress: expected a bool or a callable, got {type(progress).__name__}")
-    keys = [f"sdfast-{plan.digest[:16]}-{t.index}" for t in plan.tasks]
+    # A fresh token per call: each call runs its tasks (the results would be the same bits).
+    token = uuid.uuid4().hex[:12]
+    keys = [f"sdfast-{plan.digest[:16]}-{token}-{t.index}" for t in plan.tasks]
     futures = client.map(partial(run_task, workers=workers), plan.tasks, key=keys, retries=retries, pure=False)
     index = {f.key: i for i, f in enumerate(futures)}
     partials = []
