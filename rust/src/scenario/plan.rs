@@ -79,14 +79,7 @@ pub fn run_piece(
 fn piece_size(p: &Problem, mode: Mode, piece: Piece) -> Result<u64> {
     match mode {
         Mode::Exhaustive => {
-            let tasks = plan_tasks(p);
-            let Some(part) = tasks.get(piece.first..piece.last) else {
-                return fail(
-                    "task",
-                    format!("no tasks {}..{} in this plan", piece.first, piece.last),
-                );
-            };
-            let n: u128 = part.iter().map(|t| p.count_task(t)).sum();
+            let n: u128 = piece_tasks(p, piece)?.iter().map(|t| p.count_task(t)).sum();
             Ok(u64::try_from(n).unwrap_or(u64::MAX))
         }
         Mode::Sampled(d) => {
@@ -94,6 +87,24 @@ fn piece_size(p: &Problem, mode: Mode, piece: Piece) -> Result<u64> {
             Ok(b.min(d.samples).saturating_sub(a))
         }
     }
+}
+
+/// The command-prefix tasks of an exhaustive piece.
+fn piece_tasks(p: &Problem, piece: Piece) -> Result<Vec<super::enumerate::Task>> {
+    let mut tasks = plan_tasks(p);
+    if piece.first > piece.last || piece.last > tasks.len() {
+        return fail(
+            "task",
+            format!(
+                "no tasks {}..{} in this plan of {}",
+                piece.first,
+                piece.last,
+                tasks.len()
+            ),
+        );
+    }
+    tasks.truncate(piece.last);
+    Ok(tasks.split_off(piece.first))
 }
 
 fn run_piece_with(
@@ -112,16 +123,7 @@ fn run_piece_with(
         );
     }
     match mode {
-        Mode::Exhaustive => {
-            let tasks = plan_tasks(p);
-            let Some(part) = tasks.get(piece.first..piece.last) else {
-                return fail(
-                    "task",
-                    format!("no tasks {}..{} in this plan", piece.first, piece.last),
-                );
-            };
-            evaluate_range(p, c, h, part, threads, on_chunk)
-        }
+        Mode::Exhaustive => evaluate_range(p, c, h, &piece_tasks(p, piece)?, threads, on_chunk),
         Mode::Sampled(d) => {
             let chunks = d.samples.div_ceil(CHUNK) as usize;
             if piece.last > chunks {

@@ -255,7 +255,7 @@ impl Stats {
         out.extend((bins as u64).to_le_bytes());
         for s in stats {
             out.push(s.varying as u8);
-            for v in s.floats() {
+            for v in s.clone().float_fields() {
                 out.extend(v.to_le_bytes());
             }
             for v in [s.count, s.pathological, s.faster].iter().chain(&s.hist) {
@@ -308,7 +308,10 @@ impl Stats {
             } else {
                 Stats::new(f[0], h)
             };
-            s.set_floats(&f);
+            s.float_fields()
+                .into_iter()
+                .zip(f)
+                .for_each(|(v, x)| *v = x);
             (s.count, s.pathological, s.faster) = (
                 w.next().unwrap_or(0),
                 w.next().unwrap_or(0),
@@ -321,47 +324,24 @@ impl Stats {
     }
 
     /// The float fields, in the layout's order.
-    fn floats(&self) -> [f64; 15] {
+    fn float_fields(&mut self) -> [&mut f64; 15] {
         [
-            self.t0,
-            self.t0_sum,
-            self.t0_min,
-            self.t0_max,
-            self.d_sum,
-            self.d_sq_sum,
-            self.d_min,
-            self.d_max,
-            self.tp_sum,
-            self.tp_sq_sum,
-            self.tp_min,
-            self.tp_max,
-            self.tp_min_pos,
-            self.inv_sum,
-            self.inv_sq_sum,
+            &mut self.t0,
+            &mut self.t0_sum,
+            &mut self.t0_min,
+            &mut self.t0_max,
+            &mut self.d_sum,
+            &mut self.d_sq_sum,
+            &mut self.d_min,
+            &mut self.d_max,
+            &mut self.tp_sum,
+            &mut self.tp_sq_sum,
+            &mut self.tp_min,
+            &mut self.tp_max,
+            &mut self.tp_min_pos,
+            &mut self.inv_sum,
+            &mut self.inv_sq_sum,
         ]
-    }
-
-    fn set_floats(&mut self, f: &[f64; 15]) {
-        [
-            self.t0,
-            self.t0_sum,
-            self.t0_min,
-            self.t0_max,
-            self.d_sum,
-            self.d_sq_sum,
-            self.d_min,
-            self.d_max,
-            self.tp_sum,
-            self.tp_sq_sum,
-            self.tp_min,
-            self.tp_max,
-            self.tp_min_pos,
-            self.inv_sum,
-            self.inv_sq_sum,
-        ] = [
-            f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12], f[13],
-            f[14],
-        ];
     }
 }
 
