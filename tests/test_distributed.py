@@ -193,3 +193,16 @@ def test_sweep_errors_name_the_parameter():
         sdfast.sweep(m, {"leader_speed": "fast"})
     assert "--vary" in one_error_line(run("sweep", "example4", "--vary", "leader_speed"))
     assert "twice" in one_error_line(run("sweep", "example4", "--vary", "leader_speed=1,2", "--vary", "leader_speed=3"))
+
+
+def test_an_interrupt_cancels_what_is_still_running(client):
+    c, c0 = random_costs(seed=9)
+    plan = sdfast.plan_scenarios(c, c0, H, tasks=6)
+
+    def stop(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sdfast.dask.run_plan(client, plan, progress=stop)
+    ours = [k for k in client.futures if str(k).startswith(f"sdfast-{plan.digest[:16]}")]
+    assert ours == []
