@@ -337,7 +337,7 @@ def test_progress_is_reported():
         ((np.ones((2, 2)), np.ones(3), [1]), {}, ValueError, "standby_costs: expected shape"),
         ((-np.ones((2, 2)), np.ones(2), [1]), {}, ValueError, "transition_costs: every cost must be finite and >= 0"),
         ((np.ones((2, 2)), np.full(2, np.nan), [1]), {}, ValueError, "standby_costs: every cost"),
-        ((np.ones((2, 2)), np.ones(2), [1]), {"bins": 0}, ValueError, "bins: expected a positive integer"),
+        ((np.ones((2, 2)), np.ones(2), [1]), {"bins": 0}, ValueError, "bins: expected 1..10,000,000 bins"),
         ((np.ones((2, 2)), np.ones(2), [1]), {"hist_range": (1, 0)}, ValueError, "hist_range"),
         ((np.ones((2, 2)), np.ones(2), [1]), {"sample": 0}, ValueError, "sample: expected a positive"),
         ((np.ones((2, 2)), np.ones(2), [1]), {"sample": 5, "seed": "x"}, TypeError, "seed: expected an integer"),

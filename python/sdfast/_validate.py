@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -36,6 +37,8 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     if kind == "O":
         try:
             return arr.astype(np.float64)
+        except OverflowError:
+            raise SdfastError(f"{name}: a number is beyond the float range (about 1.8e308)") from None
         except (TypeError, ValueError):
             pass
     raise TypeError(f"{name}: expected real numbers, got an array of dtype {arr.dtype}")
@@ -112,6 +115,10 @@ def positive_int(value: Any, name: str) -> int:
     return integer(value, name, low=1)
 
 
+#: More threads than this are refused: each is an operating-system thread with its own stack.
+MAX_WORKERS = 1024
+
+
 def workers_count(value: Any) -> int | None:
     """``workers=``: None or -1 for every core, else a positive thread count."""
     if value is None:
@@ -121,7 +128,16 @@ def workers_count(value: Any) -> int | None:
         return None
     if n < 1:
         raise SdfastError(f"workers: must be a positive thread count or -1 (all cores), got {n}")
+    if n > MAX_WORKERS:
+        raise SdfastError(f"workers: {n} threads is more than {MAX_WORKERS}; this machine has {os.cpu_count()} cores")
     return n
+
+
+def callback(value: Any, name: str) -> Any:
+    """None, or a callable (a progress callback)."""
+    if value is not None and not callable(value):
+        raise TypeError(f"{name}: expected a callable {name}(done, total), got {_type_name(value)}")
+    return value
 
 
 def boolean(value: Any, name: str) -> bool:
@@ -165,3 +181,11 @@ def speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple
     vm = real(max_speed, "max_speed", allow_inf=True)
     a = optional_real(acceleration, "acceleration", allow_inf=True)
     return vl, vm, a
+
+
+def representable(result: np.ndarray, name: str, what: str) -> np.ndarray:
+    """A result computed from finite input, refused when some value is beyond the float range
+    (an infinity or NaN is never passed off as an answer)."""
+    if not np.all(np.isfinite(result)):
+        raise SdfastError(f"{name}: a {what} beyond the float range (about 1.8e308) for this input")
+    return result

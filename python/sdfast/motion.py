@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import speeds, vectors
+from ._validate import representable, speeds, vectors
 from .errors import SdfastError
 
 
@@ -59,4 +59,4 @@ def move_time(
     """
     rows, batch = vectors(displacements, "displacements")
     vl, vm, a = speeds(leader_speed, max_speed, acceleration)
-    return _core.move_time(rows, vl, vm, a).reshape(batch)
+    return representable(_core.move_time(rows, vl, vm, a), "displacements", "move time").reshape(batch)

@@ -31,6 +31,7 @@ import numpy as np
 from . import _core
 from ._validate import (
     as_float_array,
+    callback,
     finite_array,
     formations,
     integer,
@@ -38,6 +39,9 @@ from ._validate import (
     workers_count,
 )
 from .errors import SdfastError
+
+#: The most histogram bins (8 bytes each per cost set and per task).
+MAX_BINS = 10_000_000
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
@@ -81,6 +85,8 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     int
         A Python int of any size.
     """
+    if n_formations is not None:
+        n_formations = integer(n_formations, "n_formations", low=1)
     h = formations(commands, "commands", n_formations)
     m = n_formations if n_formations is not None else max(h) + 1
     s = range(m) if starts is None else set(formations(starts, "starts", m))
@@ -229,8 +235,8 @@ def _problem(commands: Any, starts: Any, m: int) -> tuple[list[int], list[int]]:
 def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     """``(lo, hi, bins)`` of a Delta_time histogram."""
     bins = integer(bins, "bins")
-    if bins < 1:
-        raise SdfastError(f"bins: expected a positive integer, got {bins}")
+    if not 1 <= bins <= MAX_BINS:
+        raise SdfastError(f"bins: expected 1..{MAX_BINS:,} bins, got {bins}")
     try:
         lo_, hi_ = hist_range
     except (TypeError, ValueError):
@@ -309,6 +315,7 @@ def evaluate_scenarios(
     hist = histogram_spec(bins, hist_range)
     edges = bin_edges(hist)
     n_workers = workers_count(workers)
+    progress = callback(progress, "progress")
     seed = integer(seed, "seed")
     if sample is not None:
         sample = integer(sample, "sample")
@@ -421,6 +428,7 @@ def run_task(task: ScenarioTask, workers: int | None = None, progress: Callable[
     if not isinstance(task, ScenarioTask):
         raise TypeError(f"task: expected a ScenarioTask, got {type(task).__name__}")
     n = workers_count(workers)
+    progress = callback(progress, "progress")
     # Arrays that travelled (pickled, or as a cluster's buffers) may arrive unaligned.
     c, c0 = (np.require(a, np.float64, ["C", "A"]) for a in task.costs)
     try:
@@ -477,8 +485,7 @@ class ScenarioPlan:
         ``concurrent.futures`` executors, ``distributed.Client.get_executor()``), or here one
         after another when None, then :meth:`merge`. ``progress(tasks done, tasks)`` after
         each task's result arrives."""
-        if progress is not None and not callable(progress):
-            raise TypeError(f"progress: expected a callable progress(done, total), got {type(progress).__name__}")
+        progress = callback(progress, "progress")
         if executor is None:
             results: Iterable[PartialStats] = (run_task(t, workers) for t in self.tasks)
         else:

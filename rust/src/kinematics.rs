@@ -10,6 +10,27 @@
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
+/// The most steps a flight may take (its delay line, or a simulated switch), and the most
+/// recorded samples: beyond them the memory or the time would be out of proportion, and the
+/// request is refused with the count it asked for.
+const MAX_STEPS: f64 = 1e8;
+const MAX_RECORDED: f64 = 1e7;
+
+/// `what` in steps of `dt`, refused beyond `limit` steps.
+fn check_steps(name: &str, what: &str, duration: f64, dt: f64, limit: f64) -> Result<()> {
+    let steps = duration / dt;
+    if steps > limit {
+        return Err(Error::new(
+            name,
+            format!(
+                "{what} of {duration} s in steps of {dt} s would take {steps:.3e} steps (at most \
+                 {limit:.0e}): use a larger dt"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The UAV's limits and the autopilot's timing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
@@ -33,6 +54,7 @@ impl Model {
         if !(self.delay.is_finite() && self.delay >= 0.0) {
             return bad("delay", "finite and >= 0", self.delay);
         }
+        check_steps("delay", "a delay", self.delay, self.dt, MAX_STEPS)?;
         if !(self.omega_max > 0.0) {
             return bad("omega_max", "> 0 (inf for no limit)", self.omega_max);
         }
@@ -401,6 +423,22 @@ pub fn simulate_switches(
     record: bool,
 ) -> Result<Vec<Switch>> {
     model.check()?;
+    if !(guidance.time_limit.is_finite() && guidance.time_limit > 0.0) {
+        return Err(Error::new(
+            "time_limit",
+            format!("must be finite and > 0, got {}", guidance.time_limit),
+        ));
+    }
+    check_steps("dt", "a switch", guidance.time_limit, model.dt, MAX_STEPS)?;
+    if record {
+        check_steps(
+            "dt",
+            "a recorded switch",
+            guidance.time_limit,
+            model.dt,
+            MAX_RECORDED,
+        )?;
+    }
     if starts.len() != targets.len() || !starts.len().is_multiple_of(2) {
         return Err(Error::new(
             "target",

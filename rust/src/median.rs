@@ -272,6 +272,22 @@ where
         self.pts.clear();
         self.q.clear();
         self.orig.clear();
+        // Weights relative to the largest: sums and centroids stay in range whatever their
+        // scale (the median does not depend on it; the objective is scaled back at the end).
+        let mut largest = 0.0f64;
+        for j in 0..m {
+            let qj = w.map_or(1.0, |w| w[j]);
+            if !(qj.is_finite() && qj >= 0.0) {
+                return Err(Error::new(
+                    "weights",
+                    format!(
+                        "{}weight {j} is {qj}; weights must be finite and >= 0",
+                        set_label(set)
+                    ),
+                ));
+            }
+            largest = largest.max(qj);
+        }
         let mut total = 0.0;
         let mut centroid = self.zeros();
         for j in 0..m {
@@ -285,16 +301,7 @@ where
                     ),
                 ));
             }
-            let qj = w.map_or(1.0, |w| w[j]);
-            if !(qj.is_finite() && qj >= 0.0) {
-                return Err(Error::new(
-                    "weights",
-                    format!(
-                        "{}weight {j} is {qj}; weights must be finite and >= 0",
-                        set_label(set)
-                    ),
-                ));
-            }
+            let qj = w.map_or(1.0, |w| w[j]) / largest;
             if qj > 0.0 {
                 let p = Vector::<D>::from_column_slice_generic(self.dim, U1, row);
                 centroid.axpy(qj, &p, 1.0);
@@ -304,7 +311,7 @@ where
                 self.orig.push(j);
             }
         }
-        if total <= 0.0 {
+        if !(largest > 0.0) {
             return Err(Error::new(
                 "weights",
                 format!(
@@ -322,7 +329,8 @@ where
         }
         let n = self.pts.len();
         self.f_at.resize(n, 0.0);
-        Ok((centroid, total))
+        // The caller's total weight, to scale the objective back.
+        Ok((centroid, total * largest))
     }
 
     fn vertex_check(&self, k: usize) -> VertexInfo<D> {
@@ -731,7 +739,9 @@ where
         let mut i = 0;
         while i < self.order.len() {
             let head = self.order[i];
-            let mut j = i;
+            // The head always counts: every pass moves on, whatever the data.
+            cum += self.q[head];
+            let mut j = i + 1;
             while j < self.order.len() && t[self.order[j]] - t[head] <= snap {
                 cum += self.q[self.order[j]];
                 j += 1;
@@ -891,6 +901,16 @@ where
     // Back from centred coordinates: lin . x gains lin . centroid.
     sol.fun = (sol.fun + work.lin.dot(&centroid)) * total;
     sol.gap *= total;
+    if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {
+        return Err(Error::new(
+            "points",
+            format!(
+                "{}the objective or the point is beyond the float range (about 1.8e308) for \
+                 these points and weights",
+                set_label(set)
+            ),
+        ));
+    }
     Ok(sol)
 }
 

@@ -85,8 +85,8 @@ impl Speeds {
     /// Leader-frame speed along direction `u` (any non-zero vector; x is along the leader's
     /// velocity): `s(u) = -V_l u_x + sqrt(V_max^2 - V_l^2 (1 - u_x^2))` for unit `u`.
     pub fn relative_speed(&self, u: &[f64]) -> f64 {
-        let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
-        self.speed_along(u[0] / norm)
+        let (dx, lateral2, _) = split(u);
+        self.speed_along(dx / (dx * dx + lateral2).sqrt())
     }
 
     /// [`Speeds::relative_speed`] along a unit direction whose x component is `ux`.
@@ -98,8 +98,8 @@ impl Speeds {
     /// Move time of displacement `d` at constant speed:
     /// `tau(d) = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lateral|^2)) / k`, `k = V_max^2 - V_l^2`.
     pub fn move_time(&self, d: &[f64]) -> f64 {
-        let (dx, lateral2) = split(d);
-        self.move_time_split(dx, lateral2)
+        let (dx, lateral2, scale) = split(d);
+        scale * self.move_time_split(dx, lateral2)
     }
 
     /// [`Speeds::move_time`] of a displacement given by its x component and the squared
@@ -130,20 +130,32 @@ impl Speeds {
     /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set
     /// (rest to rest at leader-frame speed `V = s(u)`), else [`Speeds::move_time`].
     pub fn switch_time(&self, d: &[f64]) -> f64 {
-        let (dx, lateral2) = split(d);
-        self.switch_time_split(dx, lateral2)
+        let (dx, lateral2, scale) = split(d);
+        if scale == 1.0 || self.accel.is_none() {
+            return scale * self.switch_time_split(dx, lateral2);
+        }
+        // The trapezoidal profile is not homogeneous: scale the distance back, not the time.
+        let unit = (dx * dx + lateral2).sqrt();
+        self.trapezoid(scale * unit, dx / unit)
     }
 
     /// [`Speeds::switch_time`] of a displacement given as in [`Speeds::move_time_split`].
     pub fn switch_time_split(&self, dx: f64, lateral2: f64) -> f64 {
-        let Some(a) = self.accel else {
+        if self.accel.is_none() {
             return self.move_time_split(dx, lateral2);
-        };
+        }
         let dist = (dx * dx + lateral2).sqrt();
         if dist == 0.0 {
             return 0.0;
         }
-        let v = self.speed_along(dx / dist);
+        self.trapezoid(dist, dx / dist)
+    }
+
+    /// Rest to rest over `dist` along a direction whose x component is `ux`, at the
+    /// acceleration (thesis section 3.3).
+    fn trapezoid(&self, dist: f64, ux: f64) -> f64 {
+        let a = self.accel.unwrap_or(f64::INFINITY);
+        let v = self.speed_along(ux);
         if dist >= v * v / a {
             dist / v + v / a
         } else {
@@ -152,9 +164,22 @@ impl Speeds {
     }
 }
 
-/// A displacement's x component and the squared length of the rest.
-fn split(d: &[f64]) -> (f64, f64) {
-    (d[0], d[1..].iter().map(|v| v * v).sum())
+/// A displacement's x component and the squared length of the rest, with the factor they were
+/// divided by: 1, or a power of two near the largest component when its square would overflow
+/// or underflow (move times are homogeneous, `tau(c d) = c tau(d)`, so the caller multiplies
+/// back; exact, since the factor is a power of two).
+fn split(d: &[f64]) -> (f64, f64, f64) {
+    let largest = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = if (1e-150..=1e150).contains(&largest) || largest == 0.0 || !largest.is_finite() {
+        1.0
+    } else {
+        2f64.powi(largest.log2().floor() as i32)
+    };
+    if scale == 1.0 {
+        return (d[0], d[1..].iter().map(|v| v * v).sum(), 1.0);
+    }
+    let lateral2 = d[1..].iter().map(|v| (v / scale) * (v / scale)).sum();
+    (d[0] / scale, lateral2, scale)
 }
 
 /// `f` applied to each row of `d` (rows of `dim` numbers), in parallel for large inputs.

@@ -1,0 +1,67 @@
+"""Hostile input gets a clear TypeError or ValueError naming the argument, never a panic, a
+hang, a leaked exception of another type or an infinity passed off as an answer: one
+regression test per example found so far."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sdfast
+
+SPEEDS = {"leader_speed": 5.0, "max_speed": 20.0}
+C, C0, H = np.ones((3, 3)) - np.eye(3), np.ones(3), [1, 2, 3]
+
+
+def refused(exc, match, fn, *args, **kwargs):
+    with pytest.raises(exc, match=match):
+        fn(*args, **kwargs)
+
+
+def test_step_counts_beyond_memory_are_refused_up_front():
+    # delay / dt beyond 2^63 once panicked on an index; 10^10 steps would take the machine.
+    refused(ValueError, "^delay: .*steps", sdfast.integrate, [0, 0, 0], [0.1, 0.2], dt=1.0, speed=1.0, delay=1e19)
+    refused(ValueError, "^delay: .*steps", sdfast.integrate, [0, 0, 0], [0.1, 0.2], dt=1e-8, speed=1.0, delay=100.0)
+    kw = dict(omega_max=0.5, **SPEEDS)
+    refused(ValueError, "^delay: ", sdfast.simulate_switch, [0, 0], [100, 0], delay=1e19, **kw)
+    refused(ValueError, "^dt: .*steps", sdfast.simulate_switch, [0, 0], [100, 0], dt=1e-9, **kw)
+    refused(ValueError, "^dt: .*steps", sdfast.simulate_switch, [0, 0], [1e8, 0], **kw)
+
+
+def test_weights_and_coordinates_near_the_float_limit():
+    # A weight of 1e308 once overflowed the centroid and hung the 1-D median.
+    assert sdfast.geometric_median([[3.0]], [1e308]).x.tolist() == [3.0]
+    assert sdfast.geometric_median([[3.0], [4.0]], [1e308, 1.0]).x.tolist() == [3.0]
+    # An objective of about 2e308 cannot be represented: refused, not inf.
+    refused(ValueError, "^points: .*float range", sdfast.geometric_median, [[0.0, 0], [1, 0], [0, 1]], [1e308] * 3)
+
+
+def test_move_times_do_not_overflow_in_their_squares():
+    big = sdfast.move_time([1e200, 1e200], **SPEEDS)
+    assert math.isclose(big, 1e200 * sdfast.move_time([1.0, 1.0], **SPEEDS), rel_tol=1e-15)
+    tiny = sdfast.move_time([3e-300, 4e-300], leader_speed=0.0, max_speed=1.0)
+    assert math.isclose(tiny, 5e-300, rel_tol=1e-15)
+    assert sdfast.move_time([-1e-300, 0.0], **SPEEDS) > 0
+    assert math.isclose(sdfast.relative_speed([1e200, 1e200], **SPEEDS), sdfast.relative_speed([1, 1], **SPEEDS), rel_tol=1e-15)
+    # The trapezoidal profile (not homogeneous): |d| / V + V / a with V the speed along +x.
+    v = sdfast.relative_speed([1.0, 0.0], **SPEEDS)
+    accel = sdfast.move_time([1e200, 0.0], acceleration=2.0, **SPEEDS)
+    assert math.isclose(accel, 1e200 / v + v / 2.0, rel_tol=1e-12)
+    refused(ValueError, "^displacements: .*float range", sdfast.move_time, [1e308, 1e308], leader_speed=0.0, max_speed=1e-10)
+
+
+def test_python_values_of_every_kind_are_named():
+    refused(ValueError, "^displacements: .*float range", sdfast.move_time, [10**400, 1], **SPEEDS)
+    refused(ValueError, "^leader_speed: ", sdfast.move_time, [1.0, 2.0], leader_speed=10**400, max_speed=20.0)
+    refused(TypeError, "^progress: ", sdfast.evaluate_scenarios, C, C0, H, progress=1)
+    refused(TypeError, "^n_formations: ", sdfast.count_scenarios, [1, 2], n_formations="3")
+    refused(TypeError, "^n_formations: ", sdfast.count_scenarios, [1, 1], n_formations=True)
+    refused(TypeError, "^max_scenarios: ", sdfast.evaluate_scenarios, C, C0, H, max_scenarios="x")
+    refused(TypeError, "^hist_range: ", sdfast.evaluate_scenarios, C, C0, H, hist_range=(1,))
+    refused(TypeError, "^leader_speed: ", sdfast.sufficient_speed, [1.0], [0.5], leader_speed="x")
+    refused(ValueError, "^weights: ", sdfast.geometric_median, [[0, 0], [1, 1], [2, 0]], [1, 2])
+
+
+def test_requests_out_of_proportion_are_refused():
+    refused(ValueError, "^bins: ", sdfast.evaluate_scenarios, C, C0, H, bins=10**12)
+    refused(ValueError, "^workers: ", sdfast.evaluate_scenarios, C, C0, H, workers=10_000)
