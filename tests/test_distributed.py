@@ -170,8 +170,8 @@ def test_sweep_rows_equal_separate_runs(tmp_path, monkeypatch):
         alone = json.loads(single.read_text())
         assert row["formation"] == alone["formation"] and row["uavs"] == alone["uavs"]
     # The plot names its axes.
-    saved = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda self, *a, **k: saved.append(self))
+    saved, save = [], matplotlib.figure.Figure.savefig
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda self, *a, **k: (saved.append(self), save(self, *a, **k)))
     m = sdfast.load_mission(sdfast.examples.resolve("example4"))
     from sdfast.plot import plot_sweep
 

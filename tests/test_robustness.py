@@ -65,3 +65,33 @@ def test_python_values_of_every_kind_are_named():
 def test_requests_out_of_proportion_are_refused():
     refused(ValueError, "^bins: ", sdfast.evaluate_scenarios, C, C0, H, bins=10**12)
     refused(ValueError, "^workers: ", sdfast.evaluate_scenarios, C, C0, H, workers=10_000)
+
+
+def test_mission_files_that_are_not_missions(tmp_path):
+    p = tmp_path / "m.toml"
+    p.write_bytes(b"leader_speed = 5.0\n# caf\xe9\n")
+    refused(sdfast.MissionError, r"not UTF-8 text \(byte 24 is 0xe9\)", sdfast.load_mission, p)
+    p.write_text("a = " + "[" * 100_000 + "]" * 100_000)
+    refused(sdfast.MissionError, "nested too deeply", sdfast.load_mission, p)
+
+
+def test_json_output_is_valid_json_and_files_are_written_whole(tmp_path, monkeypatch):
+    import json
+
+    from sdfast import cli
+
+    out = tmp_path / "doc.json"
+    cli._write_json({"x": math.inf, "y": [1.0, math.nan]}, str(out))
+    assert json.loads(out.read_text()) == {"x": None, "y": [1.0, None]}
+    assert [f.name for f in tmp_path.iterdir()] == ["doc.json"]
+
+    def fail(tmp):
+        tmp.write_text("half")
+        raise KeyboardInterrupt
+
+    from sdfast._files import write_atomically
+
+    with pytest.raises(KeyboardInterrupt):
+        write_atomically(out, fail)
+    assert json.loads(out.read_text()) == {"x": None, "y": [1.0, None]}  # the old file, whole
+    assert [f.name for f in tmp_path.iterdir()] == ["doc.json"]

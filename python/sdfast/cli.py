@@ -9,6 +9,7 @@ import json
 import math
 import os
 import sys
+import warnings
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TextIO
@@ -32,6 +33,7 @@ from .analyses import (
     simulate_scenario,
     sweep,
 )
+from ._files import write_atomically
 from .costs import standby_points
 from .mission import STANDBY_CHOICES, Mission
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
@@ -369,13 +371,24 @@ def run(args: argparse.Namespace) -> None:
         print(f"  plot: {args.plot}")
 
 
+def _finite(doc: Any) -> Any:
+    """``doc`` with every NaN or infinity as None: JSON has no such numbers."""
+    if isinstance(doc, float):
+        return doc if math.isfinite(doc) else None
+    if isinstance(doc, dict):
+        return {k: _finite(v) for k, v in doc.items()}
+    if isinstance(doc, (list, tuple)):
+        return [_finite(v) for v in doc]
+    return doc
+
+
 def _write_json(doc: dict[str, object], target: str) -> None:
-    text = json.dumps(doc, indent=2)
+    text = json.dumps(_finite(doc), indent=2, allow_nan=False)
     if target == "-":
         print(text)
         return
     try:
-        Path(target).write_text(text + "\n", encoding="utf-8")
+        write_atomically(Path(target), lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))
     except OSError as exc:
         raise UsageError(f"--json: cannot write {target} ({exc.strerror or exc})") from None
 
@@ -636,6 +649,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # The command line reports in its own words: numpy's warnings would come before them.
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -278,13 +278,22 @@ class Mission:
         """Load a mission file; errors name the field, as ``uav[1].slots[2]: ...``."""
         p = Path(path)
         try:
-            text = p.read_text(encoding="utf-8")
+            size = p.stat().st_size
+            if size > MAX_FILE_BYTES:
+                raise MissionError(f"{path}: {size:,} bytes is not a mission file (at most {MAX_FILE_BYTES:,})")
+            raw = p.read_bytes()
         except OSError as exc:
             raise MissionError(f"{path}: cannot read the mission file ({exc.strerror or exc})") from None
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise MissionError(f"{path}: not UTF-8 text (byte {exc.start} is {raw[exc.start]:#04x})") from None
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise MissionError(f"{path}: not valid TOML ({exc})") from None
+        except RecursionError:
+            raise MissionError(f"{path}: nested too deeply to be a mission file") from None
         return cls.from_dict(data)
 
     @classmethod
@@ -450,6 +459,10 @@ def _from_formations(data: dict[str, Any]) -> tuple[np.ndarray, list[str], list[
         raise MissionError(f"uavs: {len(names)} UAVs, but each formation has {n} slots (one per UAV)")
     slots = np.array(points, dtype=float).transpose(1, 0, 2)  # (M, N, D) -> (N, M, D)
     return slots, names, fnames
+
+
+#: Mission files larger than this are refused before they are read.
+MAX_FILE_BYTES = 64 * 1024 * 1024
 
 
 def load_mission(path: str | Path) -> Mission:

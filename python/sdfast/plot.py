@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ._files import write_atomically
+
 if TYPE_CHECKING:
     from .analyses import MissionResult, SwitchReport
     from .mission import Mission
@@ -92,7 +94,7 @@ def plot_mission(
         ax3.grid(True, alpha=0.3)
         _legend_outside(ax3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
     plt.close(fig)
 
 
@@ -129,7 +131,7 @@ def plot_scenario(
     if title:
         fig.suptitle(title)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
-    fig.savefig(path, dpi=120)
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
     plt.close(fig)
 
 
@@ -156,5 +158,5 @@ def plot_sweep(result: Any, path: str | Path) -> None:
     if rest:
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
     plt.close(fig)
