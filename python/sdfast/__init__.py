@@ -47,7 +47,7 @@ from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
 from .energy import Aircraft, optimal_return_speed, power_required
-from .errors import MissionError, SdfastError
+from .errors import InternalError, MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
 from .markov import check_transition, formation_distributions, stationary_distribution
 from .median import geometric_median
@@ -85,6 +85,7 @@ __all__ = [
     "EnergyStats",
     "FormationStandbyResult",
     "IdleResult",
+    "InternalError",
     "MarkovHorizon",
     "MarkovResult",
     "MarkovSpec",

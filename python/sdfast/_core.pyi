@@ -11,6 +11,7 @@ STATUS_SUCCESS: list[bool]
 PIECE_SCENARIOS: int
 
 class SdfastError(ValueError): ...
+class InternalError(RuntimeError): ...
 
 _F64: TypeAlias = npt.NDArray[np.float64]
 _Hist: TypeAlias = tuple[float, float, int]  # lo, hi, bins

@@ -35,6 +35,7 @@ from .analyses import (
 )
 from ._files import write_atomically
 from .costs import standby_points
+from .errors import InternalError
 from .mission import STANDBY_CHOICES, Mission
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 
@@ -689,4 +690,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except KeyboardInterrupt:
         print("sdfast: interrupted", file=sys.stderr)
         return 130
+    except InternalError as exc:
+        print(f"sdfast: {exc}", file=sys.stderr)
+        return 70
     return 0

@@ -1,7 +1,7 @@
 //! Bindings of slot assignment (crate::assign).
 
 use super::median::shape;
-use super::{detached, to_py};
+use super::{detached, guarded, to_py};
 use crate::assign::{self, Objective};
 use crate::motion::Speeds;
 use crate::parallel::Run;
@@ -26,37 +26,39 @@ pub(super) fn assign_batch<'py>(
     objective: &str,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (b, n, d) = (start.shape()[0], start.shape()[1], start.shape()[2]);
-    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
-    let objective = Objective::parse(objective).map_err(to_py)?;
-    let (a, t) = (start.as_slice()?, target.as_slice()?);
-    let found = if b <= 1 {
-        // One problem: fast enough that the GIL stays held.
-        assign::assign_batch(a, t, (n, d), &speeds, objective, Run::threads(Some(1)))
-            .map_err(to_py)?
-    } else {
-        detached(py, workers, None, |run| {
-            assign::assign_batch(a, t, (n, d), &speeds, objective, run)
-        })?
-    };
-    let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
-    let out = PyDict::new(py);
-    out.set_item(
-        "perm",
-        Array2::from_shape_vec((b, n), perm)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    out.set_item(
-        "times",
-        Array2::from_shape_vec((b, n), found.times)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    out.set_item("makespan", found.makespan.into_pyarray(py))?;
-    out.set_item("total", found.total.into_pyarray(py))?;
-    out.set_item("unique", found.unique.into_pyarray(py))?;
-    Ok(out)
+    guarded("assign_batch", || {
+        let (b, n, d) = (start.shape()[0], start.shape()[1], start.shape()[2]);
+        let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+        let objective = Objective::parse(objective).map_err(to_py)?;
+        let (a, t) = (start.as_slice()?, target.as_slice()?);
+        let found = if b <= 1 {
+            // One problem: fast enough that the GIL stays held.
+            assign::assign_batch(a, t, (n, d), &speeds, objective, Run::threads(Some(1)))
+                .map_err(to_py)?
+        } else {
+            detached(py, workers, None, |run| {
+                assign::assign_batch(a, t, (n, d), &speeds, objective, run)
+            })?
+        };
+        let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
+        let out = PyDict::new(py);
+        out.set_item(
+            "perm",
+            Array2::from_shape_vec((b, n), perm)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "times",
+            Array2::from_shape_vec((b, n), found.times)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item("makespan", found.makespan.into_pyarray(py))?;
+        out.set_item("total", found.total.into_pyarray(py))?;
+        out.set_item("unique", found.unique.into_pyarray(py))?;
+        Ok(out)
+    })
 }
 
 /// One assignment: `start`, `target` (N, D). Returns a dict: perm (N,), times (N,), makespan,
@@ -69,23 +71,25 @@ pub(super) fn assign_one<'py>(
     speeds: (f64, f64, Option<f64>),
     objective: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (n, d) = (start.shape()[0], start.shape()[1]);
-    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
-    let objective = Objective::parse(objective).map_err(to_py)?;
-    // SAFETY: the GIL stays held for the whole call and nothing here writes to either array,
-    // so no code can change them while the slices live. This skips rust-numpy's borrow
-    // tracking, a third of the cost of a small call; the batch binding keeps it.
-    let (a, t) = unsafe { (start.as_slice()?, target.as_slice()?) };
-    let mut perm = vec![0usize; n];
-    let mut times = vec![0.0; n];
-    let found = assign::assign_one(a, t, (n, d), &speeds, objective, &mut perm, &mut times)
-        .map_err(to_py)?;
-    let out = PyDict::new(py);
-    let perm = PyArray1::from_iter(py, perm.iter().map(|&j| j as i64));
-    out.set_item(intern!(py, "perm"), perm)?;
-    out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &times))?;
-    out.set_item(intern!(py, "makespan"), found.makespan)?;
-    out.set_item(intern!(py, "total"), found.total)?;
-    out.set_item(intern!(py, "unique"), found.unique)?;
-    Ok(out)
+    guarded("assign_one", || {
+        let (n, d) = (start.shape()[0], start.shape()[1]);
+        let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+        let objective = Objective::parse(objective).map_err(to_py)?;
+        // SAFETY: the GIL stays held for the whole call and nothing here writes to either array,
+        // so no code can change them while the slices live. This skips rust-numpy's borrow
+        // tracking, a third of the cost of a small call; the batch binding keeps it.
+        let (a, t) = unsafe { (start.as_slice()?, target.as_slice()?) };
+        let mut perm = vec![0usize; n];
+        let mut times = vec![0.0; n];
+        let found = assign::assign_one(a, t, (n, d), &speeds, objective, &mut perm, &mut times)
+            .map_err(to_py)?;
+        let out = PyDict::new(py);
+        let perm = PyArray1::from_iter(py, perm.iter().map(|&j| j as i64));
+        out.set_item(intern!(py, "perm"), perm)?;
+        out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &times))?;
+        out.set_item(intern!(py, "makespan"), found.makespan)?;
+        out.set_item(intern!(py, "total"), found.total)?;
+        out.set_item(intern!(py, "unique"), found.unique)?;
+        Ok(out)
+    })
 }

@@ -1,5 +1,6 @@
 //! Bindings of the exact least separations (crate::collision).
 
+use super::guarded;
 use crate::collision;
 use numpy::{
     IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
@@ -25,10 +26,12 @@ pub(super) fn min_separation<'py>(
     times: PyReadonlyArray1<'py, f64>,
     positions: PyReadonlyArray3<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (n, d) = (positions.shape()[1], positions.shape()[2]);
-    let (t, p) = (times.as_slice()?, positions.as_slice()?);
-    let found = py.detach(|| collision::min_separation(t, p, n, d));
-    separations(py, found)
+    guarded("min_separation", || {
+        let (n, d) = (positions.shape()[1], positions.shape()[2]);
+        let (t, p) = (times.as_slice()?, positions.as_slice()?);
+        let found = py.detach(|| collision::min_separation(t, p, n, d));
+        separations(py, found)
+    })
 }
 
 /// The same for straight-line flights from (N, D) to (N, D) in durations (N,), all from time 0.
@@ -40,8 +43,10 @@ pub(super) fn straight_separation<'py>(
     end: PyReadonlyArray2<'py, f64>,
     duration: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = start.shape()[1];
-    let (a, b, t) = (start.as_slice()?, end.as_slice()?, duration.as_slice()?);
-    let found = py.detach(|| collision::straight_separation(a, b, t, d));
-    separations(py, found)
+    guarded("straight_separation", || {
+        let d = start.shape()[1];
+        let (a, b, t) = (start.as_slice()?, end.as_slice()?, duration.as_slice()?);
+        let found = py.detach(|| collision::straight_separation(a, b, t, d));
+        separations(py, found)
+    })
 }

@@ -1,6 +1,6 @@
 //! Bindings of the power model and the energy-optimal return speed (crate::energy).
 
-use super::to_py;
+use super::{guarded, to_py};
 use crate::energy::{self, Aircraft};
 use crate::motion::Speeds;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -21,17 +21,21 @@ pub(super) fn power_required<'py>(
     speed: PyReadonlyArray1<'py, f64>,
     constants: AircraftArgs,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let power = aircraft(constants)?
-        .power_at(speed.as_slice()?)
-        .map_err(to_py)?;
-    Ok(power.into_pyarray(py))
+    guarded("power_required", || {
+        let power = aircraft(constants)?
+            .power_at(speed.as_slice()?)
+            .map_err(to_py)?;
+        Ok(power.into_pyarray(py))
+    })
 }
 
 /// The speed of least power (thesis eq. 5.7).
 #[pyfunction]
 #[pyo3(signature = (constants,))]
 pub(super) fn min_power_speed(constants: AircraftArgs) -> PyResult<f64> {
-    Ok(aircraft(constants)?.min_power_speed())
+    guarded("min_power_speed", || {
+        Ok(aircraft(constants)?.min_power_speed())
+    })
 }
 
 /// Energy-optimal Earth speed of each return flight: displacements (N, D) -> (N,).
@@ -45,9 +49,11 @@ pub(super) fn optimal_return_speed<'py>(
     idle_time: f64,
     constants: AircraftArgs,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let ac = aircraft(constants)?;
-    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
-    let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
-    let out = py.detach(|| energy::optimal_return_speeds(&ac, &speeds, x, d, idle_time));
-    Ok(out.map_err(to_py)?.into_pyarray(py))
+    guarded("optimal_return_speed", || {
+        let ac = aircraft(constants)?;
+        let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
+        let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
+        let out = py.detach(|| energy::optimal_return_speeds(&ac, &speeds, x, d, idle_time));
+        Ok(out.map_err(to_py)?.into_pyarray(py))
+    })
 }

@@ -1,7 +1,7 @@
 //! Bindings of the delayed unicycle integrator and the guided switch (crate::kinematics).
 
 use super::median::shape;
-use super::{detached, to_py};
+use super::{detached, guarded, to_py};
 use crate::kinematics::{self, Guidance, Model, State};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -34,19 +34,21 @@ pub(super) fn integrate_batch<'py>(
     v_cmd: PyReadonlyArray2<'py, f64>,
     history: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    let (b, n) = (starts.shape()[0], u.shape()[1]);
-    let s0: Vec<State> = starts
-        .as_slice()?
-        .chunks(4)
-        .map(|r| State::new(r[0], r[1], r[2], r[3]))
-        .collect();
-    let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
-    let mut out = vec![0.0; 3 * b * (n + 1)];
-    py.detach(|| kinematics::fly_batch(&model(uav), &s0, u, v, h, &mut out))
-        .map_err(to_py)?;
-    // The buffer moves into numpy: no copy.
-    let states = Array3::from_shape_vec((b, n + 1, 3), out).map_err(shape)?;
-    Ok(states.into_pyarray(py))
+    guarded("integrate_batch", || {
+        let (b, n) = (starts.shape()[0], u.shape()[1]);
+        let s0: Vec<State> = starts
+            .as_slice()?
+            .chunks(4)
+            .map(|r| State::new(r[0], r[1], r[2], r[3]))
+            .collect();
+        let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
+        let mut out = vec![0.0; 3 * b * (n + 1)];
+        py.detach(|| kinematics::fly_batch(&model(uav), &s0, u, v, h, &mut out))
+            .map_err(to_py)?;
+        // The buffer moves into numpy: no copy.
+        let states = Array3::from_shape_vec((b, n + 1, 3), out).map_err(shape)?;
+        Ok(states.into_pyarray(py))
+    })
 }
 
 /// Simulated switches between leader-frame slots: starts and targets (B, 2). Returns a dict:
@@ -63,36 +65,38 @@ pub(super) fn simulate_switch_batch<'py>(
     targets: PyReadonlyArray2<'py, f64>,
     record: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (leader_speed, heading_gain, speed_gain, arrival_radius, time_limit) = guidance;
-    let guidance = Guidance {
-        leader_speed,
-        heading_gain,
-        speed_gain,
-        arrival_radius,
-        time_limit,
-    };
-    let (a, b) = (starts.as_slice()?, targets.as_slice()?);
-    let runs = detached(py, None, None, |_| {
-        kinematics::simulate_switches(&model(uav), &guidance, a, b, record)
-    })?;
-    let out = PyDict::new(py);
-    let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
-    let times: Vec<f64> = runs
-        .iter()
-        .map(|r| r.arrival.unwrap_or(f64::INFINITY))
-        .collect();
-    out.set_item("arrived", arrived.into_pyarray(py))?;
-    out.set_item("arrival_time", times.into_pyarray(py))?;
-    let mut samples = Vec::with_capacity(runs.len());
-    for r in &runs {
-        let flat: Vec<f64> = r
-            .samples
+    guarded("simulate_switch_batch", || {
+        let (leader_speed, heading_gain, speed_gain, arrival_radius, time_limit) = guidance;
+        let guidance = Guidance {
+            leader_speed,
+            heading_gain,
+            speed_gain,
+            arrival_radius,
+            time_limit,
+        };
+        let (a, b) = (starts.as_slice()?, targets.as_slice()?);
+        let runs = detached(py, None, None, |_| {
+            kinematics::simulate_switches(&model(uav), &guidance, a, b, record)
+        })?;
+        let out = PyDict::new(py);
+        let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
+        let times: Vec<f64> = runs
             .iter()
-            .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
+            .map(|r| r.arrival.unwrap_or(f64::INFINITY))
             .collect();
-        let series = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(shape)?;
-        samples.push(series.into_pyarray(py));
-    }
-    out.set_item("samples", samples)?;
-    Ok(out)
+        out.set_item("arrived", arrived.into_pyarray(py))?;
+        out.set_item("arrival_time", times.into_pyarray(py))?;
+        let mut samples = Vec::with_capacity(runs.len());
+        for r in &runs {
+            let flat: Vec<f64> = r
+                .samples
+                .iter()
+                .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
+                .collect();
+            let series = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(shape)?;
+            samples.push(series.into_pyarray(py));
+        }
+        out.set_item("samples", samples)?;
+        Ok(out)
+    })
 }

@@ -1,6 +1,6 @@
 //! Bindings of the geometric median (crate::median).
 
-use super::{detached, to_py};
+use super::{detached, guarded, to_py};
 use crate::median::{self, Options, Sets, Solution, Weights};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
@@ -76,17 +76,19 @@ pub(super) fn geometric_median_batch<'py>(
     options: OptionArgs,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let batch = sets(&points, &weights)?;
-    let (n_sets, d) = (points.shape()[0], batch.d);
-    let opts = solver_options(options);
-    let (mut x, mut segment) = (vec![0.0; n_sets * d], vec![0.0; n_sets * 2 * d]);
-    let sols = detached(py, workers, None, |run| {
-        median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)
-    })?;
-    let out = batch_dict(py, x, d, &sols)?;
-    let seg = Array3::from_shape_vec((n_sets, 2, d), segment).map_err(shape)?;
-    out.set_item("segment", seg.into_pyarray(py))?;
-    Ok(out)
+    guarded("geometric_median_batch", || {
+        let batch = sets(&points, &weights)?;
+        let (n_sets, d) = (points.shape()[0], batch.d);
+        let opts = solver_options(options);
+        let (mut x, mut segment) = (vec![0.0; n_sets * d], vec![0.0; n_sets * 2 * d]);
+        let sols = detached(py, workers, None, |run| {
+            median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)
+        })?;
+        let out = batch_dict(py, x, d, &sols)?;
+        let seg = Array3::from_shape_vec((n_sets, 2, d), segment).map_err(shape)?;
+        out.set_item("segment", seg.into_pyarray(py))?;
+        Ok(out)
+    })
 }
 
 /// Geometric median of one set: points (M, D), weights None or (M,). Returns a dict of x (D,),
@@ -100,32 +102,34 @@ pub(super) fn geometric_median_single<'py>(
     weights: Option<PyReadonlyArray1<'py, f64>>,
     options: OptionArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (d, pts) = (points.shape()[1], points.as_slice()?);
-    let w = weights.as_ref().map(|w| w.as_slice()).transpose()?;
-    let opts = solver_options(options);
-    let run = || median::geometric_median(pts, w, d, &opts);
-    let (x, segment, s) = if pts.len() > 4096 {
-        py.detach(run)
-    } else {
-        run()
-    }
-    .map_err(to_py)?;
-    let segment = Array2::from_shape_vec((2, d), segment).map_err(shape)?;
-    let items: [(&str, Bound<'py, PyAny>); 8] = [
-        ("x", x.into_pyarray(py).into_any()),
-        ("segment", segment.into_pyarray(py).into_any()),
-        ("fun", s.fun.into_pyobject(py)?.into_any()),
-        ("gap", s.gap.into_pyobject(py)?.into_any()),
-        ("nit", s.nit.into_pyobject(py)?.into_any()),
-        ("vertex", s.vertex.into_pyobject(py)?.into_any()),
-        ("unique", s.unique.into_pyobject(py)?.to_owned().into_any()),
-        ("status", (s.status as u8).into_pyobject(py)?.into_any()),
-    ];
-    let out = PyDict::new(py);
-    for (key, value) in items {
-        out.set_item(key, value)?;
-    }
-    Ok(out)
+    guarded("geometric_median_single", || {
+        let (d, pts) = (points.shape()[1], points.as_slice()?);
+        let w = weights.as_ref().map(|w| w.as_slice()).transpose()?;
+        let opts = solver_options(options);
+        let run = || median::geometric_median(pts, w, d, &opts);
+        let (x, segment, s) = if pts.len() > 4096 {
+            py.detach(run)
+        } else {
+            run()
+        }
+        .map_err(to_py)?;
+        let segment = Array2::from_shape_vec((2, d), segment).map_err(shape)?;
+        let items: [(&str, Bound<'py, PyAny>); 8] = [
+            ("x", x.into_pyarray(py).into_any()),
+            ("segment", segment.into_pyarray(py).into_any()),
+            ("fun", s.fun.into_pyobject(py)?.into_any()),
+            ("gap", s.gap.into_pyobject(py)?.into_any()),
+            ("nit", s.nit.into_pyobject(py)?.into_any()),
+            ("vertex", s.vertex.into_pyobject(py)?.into_any()),
+            ("unique", s.unique.into_pyobject(py)?.to_owned().into_any()),
+            ("status", (s.status as u8).into_pyobject(py)?.into_any()),
+        ];
+        let out = PyDict::new(py);
+        for (key, value) in items {
+            out.set_item(key, value)?;
+        }
+        Ok(out)
+    })
 }
 
 /// A shape mismatch between the core's output and the array it fills (a bug, not bad input).

@@ -14,7 +14,7 @@ mod standby;
 use crate::error::Error;
 use crate::parallel::Run;
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
@@ -23,6 +23,28 @@ create_exception!(
     PyValueError,
     "A value that sdfast cannot work with; the message names the argument."
 );
+
+create_exception!(
+    _core,
+    InternalError,
+    PyRuntimeError,
+    "A bug in sdfast (a panic of its core), named by the function it happened in."
+);
+
+/// A binding's body, with a panic (a bug: no input should cause one) raised as an
+/// `InternalError` naming the function instead of unwinding into Python.
+pub(crate) fn guarded<T>(name: &str, body: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        Err(InternalError::new_err(format!(
+            "{name}: internal error in sdfast's core ({what}); please report it with the input"
+        )))
+    })
+}
 
 /// The one mapping from the core's error to Python.
 pub(crate) fn to_py(e: Error) -> PyErr {
@@ -80,12 +102,14 @@ mod _core {
     #[pymodule_export]
     use super::standby::{standby_formation, standby_time_batch};
     #[pymodule_export]
-    use super::SdfastError;
+    use super::{InternalError, SdfastError};
     use crate::median::Status;
     use pyo3::prelude::*;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        // A panic is reported once, as an InternalError (see `guarded`), not also on stderr.
+        std::panic::set_hook(Box::new(|_| {}));
         let messages: Vec<&str> = Status::ALL.iter().map(|s| s.message()).collect();
         let success: Vec<bool> = Status::ALL.iter().map(|s| s.success()).collect();
         m.add("STATUS_MESSAGES", messages)?;

@@ -1,6 +1,6 @@
 //! Bindings of leader-frame speeds and move times (crate::motion).
 
-use super::to_py;
+use super::{guarded, to_py};
 use crate::motion::Speeds;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -14,9 +14,12 @@ pub(super) fn relative_speed<'py>(
     leader_speed: f64,
     max_speed: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
-    let (u, d) = (directions.as_slice()?, directions.shape()[1]);
-    Ok(py.detach(|| speeds.relative_speeds(u, d)).into_pyarray(py))
+    guarded("relative_speed", || {
+        let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
+        let (u, d) = (directions.as_slice()?, directions.shape()[1]);
+        at_least_one_coordinate("directions", d)?;
+        Ok(py.detach(|| speeds.relative_speeds(u, d)).into_pyarray(py))
+    })
 }
 
 /// Move time of each displacement: displacements (N, D) -> (N,); trapezoidal with an acceleration.
@@ -29,7 +32,20 @@ pub(super) fn move_time<'py>(
     max_speed: f64,
     acceleration: Option<f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(to_py)?;
-    let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
-    Ok(py.detach(|| speeds.switch_times(x, d)).into_pyarray(py))
+    guarded("move_time", || {
+        let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(to_py)?;
+        let (x, d) = (displacements.as_slice()?, displacements.shape()[1]);
+        at_least_one_coordinate("displacements", d)?;
+        Ok(py.detach(|| speeds.switch_times(x, d)).into_pyarray(py))
+    })
+}
+
+fn at_least_one_coordinate(name: &str, d: usize) -> PyResult<()> {
+    if d == 0 {
+        return Err(to_py(crate::error::Error::new(
+            name,
+            "vectors need at least one coordinate (D = 0)",
+        )));
+    }
+    Ok(())
 }

@@ -2,7 +2,7 @@
 //! Markov chains, per-scenario rows and the exact mean of t_p.
 
 use super::median::shape;
-use super::{detached, to_py};
+use super::{detached, guarded, to_py};
 use crate::scenario::{self, Chain, Costs, Draws, HistSpec, Mode, Piece, Problem, Stats};
 use numpy::ndarray::Array2;
 use numpy::{
@@ -82,13 +82,17 @@ pub(super) fn scenario_stats<'py>(
     workers: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (problem, costs) = problem_and_costs(&problem, &costs)?;
-    let h = HistSpec::from(hist);
-    let stats = detached(py, workers, progress.as_ref(), |run| match sample {
-        None => scenario::evaluate(&problem, &costs, &h, run),
-        Some(samples) => scenario::monte_carlo(&problem, &costs, &h, Draws { samples, seed }, run),
-    })?;
-    stats_dict(py, &stats)
+    guarded("scenario_stats", || {
+        let (problem, costs) = problem_and_costs(&problem, &costs)?;
+        let h = HistSpec::from(hist);
+        let stats = detached(py, workers, progress.as_ref(), |run| match sample {
+            None => scenario::evaluate(&problem, &costs, &h, run),
+            Some(samples) => {
+                scenario::monte_carlo(&problem, &costs, &h, Draws { samples, seed }, run)
+            }
+        })?;
+        stats_dict(py, &stats)
+    })
 }
 
 /// Monte Carlo statistics of Markov command chains (paired costs), as `scenario_stats`;
@@ -104,22 +108,24 @@ pub(super) fn markov_monte_carlo<'py>(
     hist: (f64, f64, usize),
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (trans, standby) = costs;
-    let (k, m) = (trans.shape()[0], trans.shape()[1]);
-    let costs = Costs::paired(k, m, trans.as_slice()?, standby.as_slice()?).map_err(to_py)?;
-    let chain = Chain {
-        transition: transition.as_slice()?,
-        start: chain.0,
-        steps: chain.1,
-    };
-    let draws = Draws {
-        samples: draws.0,
-        seed: draws.1,
-    };
-    let stats = detached(py, workers, None, |run| {
-        scenario::markov_monte_carlo(&costs, &chain, &HistSpec::from(hist), draws, run)
-    })?;
-    stats_dict(py, &stats)
+    guarded("markov_monte_carlo", || {
+        let (trans, standby) = costs;
+        let (k, m) = (trans.shape()[0], trans.shape()[1]);
+        let costs = Costs::paired(k, m, trans.as_slice()?, standby.as_slice()?).map_err(to_py)?;
+        let chain = Chain {
+            transition: transition.as_slice()?,
+            start: chain.0,
+            steps: chain.1,
+        };
+        let draws = Draws {
+            samples: draws.0,
+            seed: draws.1,
+        };
+        let stats = detached(py, workers, None, |run| {
+            scenario::markov_monte_carlo(&costs, &chain, &HistSpec::from(hist), draws, run)
+        })?;
+        stats_dict(py, &stats)
+    })
 }
 
 /// Every scenario in order, as a dict: start (N,), sequence (N, L), values (N, width): t_p
@@ -131,25 +137,27 @@ pub(super) fn scenario_rows<'py>(
     problem: ProblemArgs,
     costs: CostArgs<'py>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (problem, costs) = problem_and_costs(&problem, &costs)?;
-    let (l, width) = (problem.len(), costs.width());
-    let (s, seqs, values) = py.detach(|| scenario::scenario_rows(&problem, &costs));
-    let n = s.len();
-    let out = PyDict::new(py);
-    out.set_item("start", s.into_pyarray(py))?;
-    out.set_item(
-        "sequence",
-        Array2::from_shape_vec((n, l), seqs)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    out.set_item(
-        "values",
-        Array2::from_shape_vec((n, width), values)
-            .map_err(shape)?
-            .into_pyarray(py),
-    )?;
-    Ok(out)
+    guarded("scenario_rows", || {
+        let (problem, costs) = problem_and_costs(&problem, &costs)?;
+        let (l, width) = (problem.len(), costs.width());
+        let (s, seqs, values) = py.detach(|| scenario::scenario_rows(&problem, &costs));
+        let n = s.len();
+        let out = PyDict::new(py);
+        out.set_item("start", s.into_pyarray(py))?;
+        out.set_item(
+            "sequence",
+            Array2::from_shape_vec((n, l), seqs)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "values",
+            Array2::from_shape_vec((n, width), values)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        Ok(out)
+    })
 }
 
 /// Exact mean of t_p over all scenarios, per cost set (K,).
@@ -160,19 +168,23 @@ pub(super) fn scenario_mean_tp<'py>(
     problem: ProblemArgs,
     trans: PyReadonlyArray3<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let (m, commands, starts) = problem;
-    let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
-    let k = trans.shape()[0];
-    let costs = Costs::new(k, m, trans.as_slice()?, &vec![0.0; k * m]).map_err(to_py)?;
-    Ok(costs.mean_tp(&problem).into_pyarray(py))
+    guarded("scenario_mean_tp", || {
+        let (m, commands, starts) = problem;
+        let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
+        let k = trans.shape()[0];
+        let costs = Costs::new(k, m, trans.as_slice()?, &vec![0.0; k * m]).map_err(to_py)?;
+        Ok(costs.mean_tp(&problem).into_pyarray(py))
+    })
 }
 
 /// A validated row-stochastic matrix (M, M): raises naming the entry or row.
 #[pyfunction]
 #[pyo3(signature = (transition,))]
 pub(super) fn check_transition(transition: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
-    let m = transition.shape()[0];
-    scenario::check_transition(transition.as_slice()?, m).map_err(to_py)
+    guarded("check_transition", || {
+        let m = transition.shape()[0];
+        scenario::check_transition(transition.as_slice()?, m).map_err(to_py)
+    })
 }
 
 /// A run's mode from Python: None (exhaustive) or (samples, seed).
@@ -191,10 +203,12 @@ pub(super) fn plan_pieces(
     sample: Option<(u64, u64)>,
     per_piece: u64,
 ) -> PyResult<Vec<(usize, usize)>> {
-    let (m, commands, starts) = problem;
-    let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
-    let pieces = scenario::plan_pieces(&problem, mode(sample), per_piece).map_err(to_py)?;
-    Ok(pieces.iter().map(|p| (p.first, p.last)).collect())
+    guarded("plan_pieces", || {
+        let (m, commands, starts) = problem;
+        let problem = Problem::new(m, &commands, &starts).map_err(to_py)?;
+        let pieces = scenario::plan_pieces(&problem, mode(sample), per_piece).map_err(to_py)?;
+        Ok(pieces.iter().map(|p| (p.first, p.last)).collect())
+    })
 }
 
 /// One piece's statistics, encoded as bytes (GIL released; progress and Ctrl-C between
@@ -212,16 +226,18 @@ pub(super) fn run_piece<'py>(
     workers: Option<usize>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyBytes>> {
-    let (problem, costs) = problem_and_costs(&problem, &costs)?;
-    let h = HistSpec::from(hist);
-    let piece = Piece {
-        first: piece.0,
-        last: piece.1,
-    };
-    let stats = detached(py, workers, progress.as_ref(), |run| {
-        scenario::run_piece(&problem, &costs, &h, mode(sample), piece, run)
-    })?;
-    Ok(PyBytes::new(py, &Stats::encode(&stats)))
+    guarded("run_piece", || {
+        let (problem, costs) = problem_and_costs(&problem, &costs)?;
+        let h = HistSpec::from(hist);
+        let piece = Piece {
+            first: piece.0,
+            last: piece.1,
+        };
+        let stats = detached(py, workers, progress.as_ref(), |run| {
+            scenario::run_piece(&problem, &costs, &h, mode(sample), piece, run)
+        })?;
+        Ok(PyBytes::new(py, &Stats::encode(&stats)))
+    })
 }
 
 /// Pieces' encoded statistics folded in the order given: the run's statistics, as
@@ -233,12 +249,14 @@ pub(super) fn merge_pieces<'py>(
     hist: (f64, f64, usize),
     parts: Vec<Bound<'py, PyBytes>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let h = HistSpec::from(hist);
-    let decoded: Vec<Vec<Stats>> = parts
-        .iter()
-        .map(|b| Stats::decode(b.as_bytes(), &h))
-        .collect::<crate::error::Result<_>>()
-        .map_err(to_py)?;
-    let stats = scenario::fold_pieces(&decoded).map_err(to_py)?;
-    stats_dict(py, &stats)
+    guarded("merge_pieces", || {
+        let h = HistSpec::from(hist);
+        let decoded: Vec<Vec<Stats>> = parts
+            .iter()
+            .map(|b| Stats::decode(b.as_bytes(), &h))
+            .collect::<crate::error::Result<_>>()
+            .map_err(to_py)?;
+        let stats = scenario::fold_pieces(&decoded).map_err(to_py)?;
+        stats_dict(py, &stats)
+    })
 }

@@ -1,7 +1,7 @@
 //! Bindings of the time-optimal and formation-level standby points (crate::standby).
 
 use super::median::{batch_dict, sets, shape, solver_options, OptionArgs};
-use super::{detached, to_py};
+use super::{detached, guarded, to_py};
 use crate::motion::Speeds;
 use crate::standby;
 use numpy::ndarray::Array2;
@@ -24,14 +24,16 @@ pub(super) fn standby_time_batch<'py>(
     options: OptionArgs,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let batch = sets(&points, &weights)?;
-    let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
-    let opts = solver_options(options);
-    let mut x = vec![0.0; points.shape()[0] * batch.d];
-    let sols = detached(py, workers, None, |run| {
-        standby::time_standby_batch(batch, &speeds, &opts, &mut x, run)
-    })?;
-    batch_dict(py, x, batch.d, &sols)
+    guarded("standby_time_batch", || {
+        let batch = sets(&points, &weights)?;
+        let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+        let opts = solver_options(options);
+        let mut x = vec![0.0; points.shape()[0] * batch.d];
+        let sols = detached(py, workers, None, |run| {
+            standby::time_standby_batch(batch, &speeds, &opts, &mut x, run)
+        })?;
+        batch_dict(py, x, batch.d, &sols)
+    })
 }
 
 /// The formation-level objective at the standby points x (N, D) of slots (N, M, D) with
@@ -47,18 +49,20 @@ pub(super) fn standby_formation<'py>(
     x: PyReadonlyArray2<'py, f64>,
     descend: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
-    let (n, m, d) = (slots.shape()[0], slots.shape()[1], slots.shape()[2]);
-    let (s, qs) = (slots.as_slice()?, q.as_slice()?);
-    let mut x = x.as_slice()?.to_vec();
-    let f = if descend {
-        py.detach(|| standby::formation_standby(s, qs, n, m, d, &speeds, &mut x))
-    } else {
-        standby::formation_time(s, qs, &x, n, m, d, &speeds)
-    };
-    let out = PyDict::new(py);
-    let x = Array2::from_shape_vec((n, d), x).map_err(shape)?;
-    out.set_item("x", x.into_pyarray(py))?;
-    out.set_item("fun", f)?;
-    Ok(out)
+    guarded("standby_formation", || {
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let (n, m, d) = (slots.shape()[0], slots.shape()[1], slots.shape()[2]);
+        let (s, qs) = (slots.as_slice()?, q.as_slice()?);
+        let mut x = x.as_slice()?.to_vec();
+        let f = if descend {
+            py.detach(|| standby::formation_standby(s, qs, n, m, d, &speeds, &mut x))
+        } else {
+            standby::formation_time(s, qs, &x, n, m, d, &speeds)
+        };
+        let out = PyDict::new(py);
+        let x = Array2::from_shape_vec((n, d), x).map_err(shape)?;
+        out.set_item("x", x.into_pyarray(py))?;
+        out.set_item("fun", f)?;
+        Ok(out)
+    })
 }
