@@ -95,3 +95,16 @@ def test_json_output_is_valid_json_and_files_are_written_whole(tmp_path, monkeyp
         write_atomically(out, fail)
     assert json.loads(out.read_text()) == {"x": None, "y": [1.0, None]}  # the old file, whole
     assert [f.name for f in tmp_path.iterdir()] == ["doc.json"]
+
+
+def test_long_command_lists_are_counted_and_refused_quickly():
+    import time
+
+    start = time.perf_counter()
+    refused(ValueError, r"^about 2\.3e286267 scenarios exceed max_scenarios", sdfast.evaluate_scenarios, C, C0, [1, 2, 3] * 200_000)
+    assert time.perf_counter() - start < 30  # once minutes: an exact count nobody asked for
+    from sdfast.scenario import count_text
+
+    assert count_text(2**5000) == "about 1.4e1505"  # beyond Python's 4300-digit str limit
+    assert count_text(10**15) == str(10**15)
+    assert sdfast.count_scenarios([1, 1, 2, 3]) == 3 * 12

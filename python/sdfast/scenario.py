@@ -48,11 +48,14 @@ DEFAULT_MAX_SCENARIOS = 2_000_000_000
 
 
 def count_text(n: int) -> str:
-    """A scenario count for people: exact up to 10^15, else ``about 4.3e429``."""
+    """A scenario count for people: exact up to 10^15, else ``about 4.3e429`` (from the
+    count's bits: a count of any size, without converting it to decimal)."""
     if n <= 10**15:
         return str(n)
-    digits = len(str(n)) - 1
-    return f"about {n // 10 ** (digits - 1) / 10:.1f}e{digits}"
+    shift = max(0, n.bit_length() - 64)
+    exponent10 = math.log10(n >> shift) + shift * math.log10(2)
+    digits = math.floor(exponent10)
+    return f"about {10 ** (exponent10 - digits):.1f}e{digits}"
 
 
 class EngineOptions(TypedDict, total=False):
@@ -90,10 +93,7 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     h = formations(commands, "commands", n_formations)
     m = n_formations if n_formations is not None else max(h) + 1
     s = range(m) if starts is None else set(formations(starts, "starts", m))
-    count = math.factorial(len(h))
-    for n in Counter(h).values():
-        count //= math.factorial(n)
-    return len(s) * count
+    return len(s) * _multinomial(h)
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,6 +232,33 @@ def _problem(commands: Any, starts: Any, m: int) -> tuple[list[int], list[int]]:
     return h, s
 
 
+def _within_limit(h: list[int], s: list[int], limit: Any, name: str) -> int:
+    """The exact scenario count of 0-based commands ``h`` and starts ``s``, refused above
+    ``limit``; a long H far above it is refused from a logarithm alone (its exact count would
+    take seconds)."""
+    limit = integer(limit, name)
+    log10_count = math.log10(len(s)) + (math.lgamma(len(h) + 1) - sum(math.lgamma(n + 1) for n in Counter(h).values())) / math.log(10)
+    if len(h) > 10_000 and log10_count > math.log10(max(limit, 1)) + 1:
+        exponent = math.floor(log10_count)
+        shown = f"about {10 ** (log10_count - exponent):.1f}e{exponent}"
+    else:
+        n = len(s) * _multinomial(h)
+        if n <= limit:
+            return n
+        shown = count_text(n)
+    hint = "use evaluate_scenarios for statistics" if name == "max_rows" else "or pass sample=N for a Monte Carlo estimate"
+    raise SdfastError(f"{shown} scenarios exceed {name}={limit}: raise {name}, {hint}")
+
+
+def _multinomial(h: list[int]) -> int:
+    """``L! / prod n_j!``, as a product of binomials (far faster than factorials for long H)."""
+    count, placed = 1, 0
+    for n in Counter(h).values():
+        placed += n
+        count *= math.comb(placed, n)
+    return count
+
+
 def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     """``(lo, hi, bins)`` of a Delta_time histogram."""
     bins = integer(bins, "bins")
@@ -324,13 +351,7 @@ def evaluate_scenarios(
         raw = _core.scenario_stats((m, h, s), (c, c0), hist, sample, seed % 2**64, n_workers, progress)
         out = stats_from_core(raw, edges, exact=False)
     else:
-        n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
-        limit = integer(max_scenarios, "max_scenarios")
-        if n > limit:
-            raise SdfastError(
-                f"{count_text(n)} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass "
-                f"sample=N for a Monte Carlo estimate (mean_tp gives the exact mean of t_p)"
-            )
+        _within_limit(h, s, max_scenarios, "max_scenarios")
         raw = _core.scenario_stats((m, h, s), (c, c0), hist, None, 0, n_workers, progress)
         out = stats_from_core(raw, edges, exact=True)
     return out.select(0) if single else out
@@ -351,9 +372,7 @@ def scenario_table(
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
-    n = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
-    if n > integer(max_rows, "max_rows"):
-        raise SdfastError(f"{n} scenarios exceed max_rows={max_rows}: use evaluate_scenarios for statistics")
+    _within_limit(h, s, max_rows, "max_rows")
     rows = _core.scenario_rows((m, h, s), (c, c0))
     k = c.shape[0]
     tp = rows["values"][:, :k]
@@ -556,10 +575,7 @@ def plan_scenarios(
         total = sample
         mode: tuple[int, int] | None = (sample, seed % 2**64)
     else:
-        total = count_scenarios([x + 1 for x in h], [x + 1 for x in s], n_formations=m)
-        limit = integer(max_scenarios, "max_scenarios")
-        if total > limit:
-            raise SdfastError(f"{count_text(total)} scenarios exceed max_scenarios={limit}: raise max_scenarios, or pass sample=N")
+        total = _within_limit(h, s, max_scenarios, "max_scenarios")
         mode = None
     if tasks is None:
         per_task = SCENARIOS_PER_TASK
