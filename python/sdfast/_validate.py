@@ -158,6 +158,8 @@ def choice(value: Any, name: str, options: Sequence[str]) -> str:
 
 def formations(values: Any, name: str, m: int | None) -> list[int]:
     """A non-empty sequence of formation numbers (from 1) as 0-based ints, below M when known."""
+    if isinstance(values, np.ndarray) and values.ndim != 1:
+        raise TypeError(f"{name}: expected a sequence of formation numbers, got an array of shape {values.shape}")
     if isinstance(values, (str, bytes)) or not isinstance(values, Sequence | np.ndarray):
         raise TypeError(f"{name}: expected a sequence of formation numbers, got {_type_name(values)}")
     out = []

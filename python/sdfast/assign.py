@@ -71,7 +71,7 @@ def assign(
     """
     a = as_float_array(start, "start")  # the core refuses NaN and infinity
     b = as_float_array(target, "target")
-    if objective not in OBJECTIVES:
+    if not (isinstance(objective, str) and objective in OBJECTIVES):
         objective = choice(objective, "objective", OBJECTIVES)
     if a.ndim < 2:
         raise SdfastError(f"start: expected shape (..., N, D), got {a.shape}")

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._validate import as_float_array, finite_array
+from ._validate import as_float_array, finite_array, representable
 from .errors import SdfastError
 
 
@@ -74,6 +74,7 @@ def min_separation(positions: object, times: object = None) -> Separation:
     if np.any(np.diff(t) < 0):
         raise SdfastError("times: must be non-decreasing")
     r = _core.min_separation(np.ascontiguousarray(t), np.ascontiguousarray(p))
+    representable(r["distance"], "positions", "separation")
     return _square(p.shape[1], r["distance"], r["time"])
 
 
@@ -97,4 +98,5 @@ def straight_separation(start: object, end: object, duration: object) -> Separat
     if np.any(moving & (dur == 0)):
         raise SdfastError("duration: a UAV that moves needs a positive duration")
     r = _core.straight_separation(np.ascontiguousarray(a), np.ascontiguousarray(b), np.ascontiguousarray(dur))
+    representable(r["distance"], "end", "separation (for these start and end points)")
     return _square(a.shape[0], r["distance"], r["time"])

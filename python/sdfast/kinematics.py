@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, finite_array, positive_float, real
+from ._validate import as_float_array, finite_array, positive_float, real, representable
 from .errors import SdfastError
 from .motion import move_time
 
@@ -109,7 +109,7 @@ def integrate(
         np.ascontiguousarray(vc).reshape(b, vc.shape[-1]),
         np.ascontiguousarray(hist).reshape(b, hist.shape[-1]),
     )
-    return out.reshape(batch + (n + 1, 3))
+    return representable(out, "dt", "position (the flight's length for this dt and speed)").reshape(batch + (n + 1, 3))
 
 
 class SwitchResult(OptimizeResult):

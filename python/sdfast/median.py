@@ -113,7 +113,8 @@ def geometric_median(
             raise SdfastError("weights: expected shape (..., M), got a scalar")
         try:
             batch = np.broadcast_shapes(batch, w.shape[:-1])
-            np.broadcast_shapes((m,), w.shape[-1:])
+            if w.shape[-1] not in (1, m):
+                raise ValueError
         except ValueError:
             raise SdfastError(
                 f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"

@@ -97,6 +97,8 @@ def _number(value: Any, where: str, *, positive: bool = False) -> float:
 
 
 def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
+    if isinstance(value, np.ndarray) and value.ndim == 1:
+        value = value.tolist()
     if not isinstance(value, (list, tuple)) or not value:
         raise MissionError(f"{where}: expected a non-empty list of formation numbers")
     out = []
@@ -217,7 +219,12 @@ class Mission:
 
     def __post_init__(self) -> None:
         try:
-            slots = np.array(self.slots, dtype=float)
+            raw = np.asarray(self.slots)
+            if raw.dtype.kind == "c":
+                raise MissionError("slots: expected real coordinates, got complex numbers")
+            slots = raw.astype(float)
+        except OverflowError:
+            raise MissionError("slots: a coordinate is beyond the float range (about 1.8e308)") from None
         except (TypeError, ValueError):
             raise MissionError("slots: expected an array of numbers of shape (N, M, D)") from None
         if slots.ndim != 3 or 0 in slots.shape or slots.shape[2] not in (2, 3):
@@ -235,9 +242,9 @@ class Mission:
             move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed, acceleration=self.acceleration)
         except SdfastError as exc:
             raise MissionError(str(exc)) from None
-        set_(self, "commands", _int_list(list(self.commands), "commands", m))
+        set_(self, "commands", _int_list(self.commands, "commands", m))
         if self.starts is not None:
-            set_(self, "starts", tuple(sorted(set(_int_list(list(self.starts), "starts", m)))))
+            set_(self, "starts", tuple(sorted(set(_int_list(self.starts, "starts", m)))))
         set_(self, "names", _labels(self.names, "names", n, "UAV"))
         set_(self, "formation_names", _labels(self.formation_names, "formation_names", m, "formation"))
         if self.assignment not in ASSIGNMENT_CHOICES:

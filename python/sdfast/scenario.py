@@ -408,11 +408,17 @@ def sufficient_speed(d_p: Any, d_0: Any, *, leader_speed: float) -> np.ndarray:
     (Approach 1) and ``d_0`` (Approach 2). Returns that bound; infinite when ``d_p <= d_0``
     (no speed guarantees it)."""
     dp, d0 = finite_array(d_p, "d_p"), finite_array(d_0, "d_0")
-    if np.any(dp < 0) or np.any(d0 < 0):
-        raise SdfastError("d_p, d_0: distances must be finite and >= 0")
+    for name, v in (("d_p", dp), ("d_0", d0)):
+        if np.any(v < 0):
+            raise SdfastError(f"{name}: distances must be finite and >= 0")
     vl = real(leader_speed, "leader_speed", low=0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound = np.where(dp > d0, (dp + d0) / np.where(dp > d0, dp - d0, 1.0) * vl, np.inf)
+    some = dp > d0
+    # (d_p + d_0) / (d_p - d_0) as (1 + r) / (1 - r), r = d_0 / d_p < 1: no overflowing sum.
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        r = np.where(some, d0 / np.where(some, dp, 1.0), 0.0)
+        bound = np.where(some, (1.0 + r) / (1.0 - r) * vl, np.inf)
+    if np.any(some & ~np.isfinite(bound)):
+        raise SdfastError("leader_speed: the bound is beyond the float range (d_0 within rounding of d_p)")
     return bound
 
 

@@ -91,8 +91,11 @@ impl Speeds {
 
     /// [`Speeds::relative_speed`] along a unit direction whose x component is `ux`.
     fn speed_along(&self, ux: f64) -> f64 {
+        // sqrt(V_max^2 - V_l^2 (1 - u_x^2)) as V_max sqrt(1 - r^2 (1 - u_x^2)), r = V_l / V_max
+        // < 1: no square of a speed, so no overflow at any speed.
         let (vl, vm) = (self.leader, self.max);
-        -vl * ux + (vm * vm - vl * vl * (1.0 - ux * ux)).sqrt()
+        let r = vl / vm;
+        -vl * ux + vm * (1.0 - r * r * (1.0 - ux * ux)).sqrt()
     }
 
     /// Move time of displacement `d` at constant speed:
@@ -105,12 +108,15 @@ impl Speeds {
     /// [`Speeds::move_time`] of a displacement given by its x component and the squared
     /// length of the rest.
     pub fn move_time_split(&self, dx: f64, lateral2: f64) -> f64 {
-        let (vl, vm) = (self.leader, self.max);
-        let k = vm * vm - vl * vl;
-        let root = (vm * vm * dx * dx + k * lateral2).sqrt();
-        // Never below 0 (a zero displacement costs 0; tiny ones whose squares underflow would
-        // round below), written without a branch so that loops of it vectorize; NaN stays NaN.
-        let t = (vl * dx + root) / k;
+        // tau = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lat|^2)) / k divided through by V_max^2:
+        // (r d_x + sqrt(d_x^2 + (1 - r^2) |d_lat|^2)) / (V_max (1 - r^2)), r = V_l / V_max, free
+        // of squared speeds. Never below 0 (a zero displacement costs 0; tiny ones whose
+        // squares underflow would round below), written without a branch so that loops of it
+        // vectorize; NaN stays NaN.
+        let r = self.leader / self.max;
+        let k = 1.0 - r * r;
+        let root = (dx * dx + k * lateral2).sqrt();
+        let t = (r * dx + root) / (self.max * k);
         if t < 0.0 {
             0.0
         } else {
@@ -173,7 +179,8 @@ fn split(d: &[f64]) -> (f64, f64, f64) {
     let scale = if (1e-150..=1e150).contains(&largest) || largest == 0.0 || !largest.is_finite() {
         1.0
     } else {
-        2f64.powi(largest.log2().floor() as i32)
+        // A normal power of two (2^-1074 would have no reciprocal).
+        2f64.powi((largest.log2().floor() as i32).clamp(-1022, 1023))
     };
     if scale == 1.0 {
         return (d[0], d[1..].iter().map(|v| v * v).sum(), 1.0);

@@ -1,0 +1,141 @@
+"""Fuzz: every public function, one argument at a time replaced by a hostile value, with one
+oracle: a result whose numbers are all finite, or a TypeError / ValueError whose message
+starts with the name of an argument (``name:``, ``name[3]:``). Anything else (another
+exception, a panic, an infinity or NaN passed off as an answer) fails.
+
+Each test draws a number of cases per profile: about 10^4 inputs in all with the ``ci``
+profile, 10^5 with ``thorough``.
+"""
+
+import math
+import os
+import re
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import sdfast
+
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
+EXAMPLES = {"ci": 700, "dev": 100, "thorough": 7000}.get(PROFILE, 700)
+FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=PROFILE != "thorough",
+                suppress_health_check=list(HealthCheck))  # fmt: skip
+
+NAMED = re.compile(r"^[A-Za-z_][A-Za-z_0-9.]*(\[[^\]]*\])*(\.[A-Za-z_0-9]+)*:")
+
+# Hostile values: numbers at and beyond the edges, wrong types, and arrays of every odd kind.
+EDGE = [math.nan, math.inf, -math.inf, -0.0, 0.0, 5e-324, 1e-300, 1e300, -1e300, 1.7e308, 10**400, -(10**400),
+        True, False, "3", "", b"x", 1j, None, object(), [], (), {}, [[]], [1, [2]], -1, 2**63, 10**6]  # fmt: skip
+ARRAYS = [
+    np.array([]), np.zeros((0, 2)), np.array(3.0), np.full((2, 2), np.nan), np.full((3, 2), np.inf),
+    np.array([[1e308, -1e308], [1e308, 1e308]]), np.array([[5e-324, 0.0], [0.0, 5e-324]]),
+    np.ones((2, 2), dtype=np.float16), np.ones((2, 2), dtype=">f8"), np.asfortranarray(np.ones((3, 2))),
+    np.ones((4, 2))[::2], np.ones((2, 2), dtype=complex), np.array([["a", "b"]]), np.ones((1, 1, 1, 1, 1, 1, 1, 2)),
+    np.array([[1, 2], [3]], dtype=object), np.ones((2, 2), dtype=bool),
+]  # fmt: skip
+
+
+def readonly(a):
+    a = np.array(a, copy=True)
+    a.flags.writeable = False
+    return a
+
+
+ARRAYS.append(readonly(np.ones((3, 2))))
+hostile = st.one_of(
+    st.sampled_from(EDGE),
+    st.sampled_from(ARRAYS),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(min_value=-(10**30), max_value=10**30),
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4),
+)
+
+SQ = [[0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]]
+S = {"leader_speed": 5.0, "max_speed": 20.0}
+C, C0 = np.ones((3, 3)) - np.eye(3), np.array([1.0, 2.0, 3.0])
+MISSION = dict(slots=[SQ, [[0.0, -1000.0], [1000.0, -1000.0], [-1000.0, 0.0]]], commands=[1, 1, 2, 3], **S)
+
+# name -> (function, valid keyword arguments); positional arguments are given by keyword too.
+CALLS = {
+    "geometric_median": (sdfast.geometric_median, {"points": SQ, "weights": [0.5, 0.25, 0.25]}),
+    "standby_point": (sdfast.standby_point, {"points": SQ, "weights": [0.5, 0.25, 0.25], "objective": "time", **S}),
+    "formation_standby": (sdfast.formation_standby, {"slots": [SQ, SQ], "weights": [0.5, 0.25, 0.25], **S}),
+    "move_time": (sdfast.move_time, {"displacements": [[1.0, 2.0]], "acceleration": None, **S}),
+    "relative_speed": (sdfast.relative_speed, {"directions": [[1.0, 2.0]], **S}),
+    "assign": (sdfast.assign, {"start": SQ, "target": SQ[::-1], "objective": "bottleneck", **S}),
+    "evaluate_scenarios": (sdfast.evaluate_scenarios, {"transition_costs": C, "standby_costs": C0, "commands": [1, 2, 3], "bins": 8}),
+    "count_scenarios": (sdfast.count_scenarios, {"commands": [1, 1, 2], "starts": [1, 2]}),
+    "mean_tp": (sdfast.mean_tp, {"transition_costs": C, "commands": [1, 2, 3]}),
+    "scenario_table": (sdfast.scenario_table, {"transition_costs": C, "standby_costs": C0, "commands": [1, 2, 3]}),
+    "sufficient_speed": (sdfast.sufficient_speed, {"d_p": [2.0], "d_0": [1.0], "leader_speed": 5.0}),
+    "integrate": (sdfast.integrate, {"state0": [0.0, 0.0, 0.0], "u": [0.1, 0.2], "dt": 0.5, "speed": 10.0, "delay": 0.3}),
+    "min_separation": (sdfast.min_separation, {"positions": [[[0.0, 0.0], [1.0, 1.0]], [[5.0, 0.0], [5.0, 1.0]]]}),
+    "straight_separation": (sdfast.straight_separation, {"start": [[0.0, 0.0], [10.0, 0.0]], "end": [[10.0, 0.0], [0.0, 1.0]], "duration": [2.0, 2.0]}),
+    "Mission": (sdfast.Mission, MISSION),
+}
+
+
+# Documented infinities: no speed guarantees the saving; a UAV's distance to itself.
+INFINITE_ALLOWED = {"sufficient_speed"}
+
+
+def check_result(value, where):
+    """Every number in a result is finite (NaN only where a field is documented as undefined:
+    None, or a NaN in a statistics array for an all-pathological set is not expected here)."""
+    if isinstance(value, (bool, str, type(None), sdfast.Mission)):
+        return
+    if isinstance(value, (int, float, np.floating, np.integer)):
+        assert math.isfinite(float(value)), f"{where}: {value!r} passed off as an answer"
+        return
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fc":
+            assert np.all(np.isfinite(value)), f"{where}: non-finite values in {value!r}"
+        return
+    if isinstance(value, dict):
+        for k, v in value.items():
+            if k in ("gap",) and isinstance(v, float) and math.isnan(v):
+                continue  # no certificate (documented), not an answer
+            check_result(v, f"{where}.{k}")
+        return
+    if isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            check_result(v, f"{where}[{i}]")
+        return
+    if isinstance(value, sdfast.Separation):
+        off = ~np.eye(len(value.distance), dtype=bool)
+        check_result(value.distance[off], f"{where}.distance")
+        return
+    if hasattr(value, "__dataclass_fields__"):
+        for k in value.__dataclass_fields__:
+            v = getattr(value, k)
+            if v is None or (k.startswith("delta") and isinstance(v, float) and math.isnan(v)):
+                continue
+            check_result(v, f"{where}.{k}")
+
+
+def oracle(fn, kwargs, where):
+    try:
+        out = fn(**kwargs)
+    except (TypeError, ValueError) as exc:
+        assert NAMED.match(str(exc)), f"{where}: {type(exc).__name__} naming no argument: {exc}"
+        return
+    if where.split("(")[0] in INFINITE_ALLOWED:
+        out = np.where(np.isinf(out), 0.0, out)
+    check_result(out, where)
+
+
+@pytest.mark.parametrize("name", sorted(CALLS))
+@FUZZ
+@given(data=st.data())
+def test_one_hostile_argument(name, data):
+    fn, valid = CALLS[name]
+    key = data.draw(st.sampled_from(sorted(valid)), label="argument")
+    value = data.draw(hostile, label="value")
+    oracle(fn, {**valid, key: value}, f"{name}({key}={value!r:.80})")
+
+
+def test_the_valid_calls_succeed():
+    for name, (fn, valid) in CALLS.items():
+        check_result(fn(**valid), name)
