@@ -139,3 +139,73 @@ def test_one_hostile_argument(name, data):
 def test_the_valid_calls_succeed():
     for name, (fn, valid) in CALLS.items():
         check_result(fn(**valid), name)
+
+
+# ---------------------------------------------------------------- mission files and the CLI
+
+from sdfast import cli  # noqa: E402
+
+GOOD_FILE = (sdfast.examples.path("example4")).read_bytes()
+FIELDS = ["leader_speed", "max_speed", "commands", "starts", "acceleration", "standby", "idle_time",
+          "assignment", "safety_distance", "slots", "name"]  # fmt: skip
+TOML_VALUES = ["nan", "inf", "-1", "0", "1e400", '"x"', "true", "[]", "[[1, 2], [3]]", "{a = 1}", "1979-05-27",
+               '"\\u00e9"', "[1, 2, 3]", "99999999999999999999"]  # fmt: skip
+
+
+@st.composite
+def mutated_files(draw):
+    text = GOOD_FILE
+    how = draw(st.sampled_from(["flip", "truncate", "field", "insert"]))
+    if how == "flip":
+        for _ in range(draw(st.integers(1, 4))):
+            i = draw(st.integers(0, len(text) - 1))
+            text = text[:i] + bytes([draw(st.integers(0, 255))]) + text[i + 1 :]
+    elif how == "truncate":
+        text = text[: draw(st.integers(0, len(text)))]
+    elif how == "field":
+        field, value = draw(st.sampled_from(FIELDS)), draw(st.sampled_from(TOML_VALUES))
+        lines = [ln for ln in text.decode().splitlines() if not ln.startswith(field)]
+        text = (f"{field} = {value}\n" + "\n".join(lines) + "\n").encode()
+    else:
+        text = text + draw(st.sampled_from([b"\n[[uav]]\n", b"\nunknown = 1\n", b"\n[aircraft]\nmass = -1\n", b"\xff\xfe"]))
+    return text
+
+
+def run_cli(args, capsys):
+    code = cli.main(args)
+    err = capsys.readouterr().err
+    return code, err
+
+
+@FUZZ
+@given(text=mutated_files(), command=st.sampled_from([["run"], ["run", "--sample", "100"], ["sweep", "--vary", "leader_speed=1,2"]]))
+def test_mutated_mission_files(tmp_path_factory, capsys, text, command):
+    path = tmp_path_factory.mktemp("m") / "mission.toml"
+    path.write_bytes(text)
+    args = [command[0], str(path), *command[1:], "--json", str(path.with_suffix(".json"))]
+    code, err = run_cli(args, capsys)
+    assert code in (0, 2), (code, err)
+    if code == 2:
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), err
+    else:
+        import json
+
+        json.loads(path.with_suffix(".json").read_text())  # valid JSON: no NaN or Infinity
+
+
+@FUZZ
+@given(args=st.lists(st.sampled_from(["run", "simulate", "sweep", "example4", "--sample", "-1", "0", "1e300", "nan", "--dt",
+                                      "--scenario", "1,2", "--vary", "x=1", "--json", "-", "--seed", "abc", "--max-scenarios",
+                                      "--local-cluster", "--omega-max", "--delay", "inf", "--standby", "all", "--table"]),  # fmt: skip
+                     max_size=6))
+def test_command_lines(capsys, args):
+    try:
+        code, err = run_cli(args, capsys)
+    except SystemExit as exc:  # --help and --version exit on their own
+        assert exc.code == 0
+        return
+    assert code in (0, 2), (args, code, err)
+    if code == 2:
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), (args, err)
