@@ -108,3 +108,9 @@ def test_long_command_lists_are_counted_and_refused_quickly():
     assert count_text(2**5000) == "about 1.4e1505"  # beyond Python's 4300-digit str limit
     assert count_text(10**15) == str(10**15)
     assert sdfast.count_scenarios([1, 1, 2, 3]) == 3 * 12
+
+
+def test_points_of_many_coordinates_are_refused_not_ground_through():
+    rng = np.random.default_rng(0)
+    refused(ValueError, "^points: 3000 coordinates per point is more than 512", sdfast.geometric_median, rng.uniform(size=(5, 3000)))
+    assert sdfast.geometric_median(rng.uniform(size=(5, 40))).success

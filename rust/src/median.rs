@@ -117,6 +117,23 @@ fn no_dimensions() -> Error {
     Error::new("points", "points need at least one coordinate (D = 0)")
 }
 
+/// The most coordinates a point may have: a Newton step solves a D x D system (D^3 work, D^2
+/// memory), so far larger D would take minutes or all the memory.
+pub const MAX_DIMENSIONS: usize = 512;
+
+fn check_dimensions(d: usize) -> Result<()> {
+    if d == 0 {
+        return Err(no_dimensions());
+    }
+    if d > MAX_DIMENSIONS {
+        return Err(Error::new(
+            "points",
+            format!("{d} coordinates per point is more than {MAX_DIMENSIONS} (Newton steps are cubic in D)"),
+        ));
+    }
+    Ok(())
+}
+
 /// Weights of a batch: equal, one vector shared by every set, or one vector per set.
 #[derive(Clone, Copy, Debug)]
 pub enum Weights<'a> {
@@ -1014,9 +1031,7 @@ pub fn fermat_weber_batch(
     if m == 0 {
         return Err(no_points());
     }
-    if d == 0 {
-        return Err(no_dimensions());
-    }
+    check_dimensions(d)?;
     let n_sets = x.len() / d;
     if x.len() != n_sets * d || points.len() != n_sets * m * d || segment.len() != 2 * n_sets * d {
         return Err(Error::new(
@@ -1085,9 +1100,7 @@ pub fn geometric_median(
     d: usize,
     opts: &Options,
 ) -> Result<(Vec<f64>, Vec<f64>, Solution)> {
-    if d == 0 {
-        return Err(no_dimensions());
-    }
+    check_dimensions(d)?;
     let m = points.len() / d;
     let mut x = vec![0.0; d];
     let mut segment = vec![0.0; 2 * d];
