@@ -114,3 +114,10 @@ def test_points_of_many_coordinates_are_refused_not_ground_through():
     rng = np.random.default_rng(0)
     refused(ValueError, "^points: 3000 coordinates per point is more than 512", sdfast.geometric_median, rng.uniform(size=(5, 3000)))
     assert sdfast.geometric_median(rng.uniform(size=(5, 40))).success
+
+
+def test_mission_times_beyond_the_float_range_are_refused():
+    big = np.full((3, 3), 1e308)
+    refused(ValueError, "^transition_costs: mission times", sdfast.evaluate_scenarios, big, np.ones(3), H)
+    refused(ValueError, "^standby_costs: mission times", sdfast.evaluate_scenarios, C, np.full(3, 1e308), H)
+    refused(ValueError, "^standby_costs: a mission time", sdfast.scenario_table, C, [0.0, 9e307, 9e307], H)

@@ -32,6 +32,7 @@ from . import _core
 from ._validate import (
     as_float_array,
     callback,
+    representable,
     finite_array,
     formations,
     integer,
@@ -178,6 +179,9 @@ def _se(sq_sum: np.ndarray, total: np.ndarray, n: np.ndarray) -> np.ndarray:
 
 def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) -> ScenarioStats:
     """The statistics of K cost sets from the core's sums (arrays of K)."""
+    for key, name in (("tp_sum", "transition_costs"), ("tp_max", "transition_costs"), ("t0", "standby_costs"), ("t0_max", "standby_costs")):
+        if not np.all(np.isfinite(raw[key])):
+            raise SdfastError(f"{name}: mission times (or their sums over the scenarios) beyond the float range (about 1.8e308)")
     n = raw["count"].astype(float)
     regular = n - raw["pathological"]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -375,8 +379,10 @@ def scenario_table(
     _within_limit(h, s, max_rows, "max_rows")
     rows = _core.scenario_rows((m, h, s), (c, c0))
     k = c.shape[0]
-    tp = rows["values"][:, :k]
-    t0 = rows["values"][:, k:] if c0.ndim == 3 else c0 @ np.bincount(h, minlength=m)
+    tp = representable(rows["values"][:, :k], "transition_costs", "mission time")
+    with np.errstate(over="ignore", invalid="ignore"):
+        t0 = rows["values"][:, k:] if c0.ndim == 3 else c0 @ np.bincount(h, minlength=m)
+    representable(t0, "standby_costs", "mission time")
     with np.errstate(divide="ignore", invalid="ignore"):
         regular = tp >= np.finfo(float).tiny  # as the engine: subnormal t_p counts as 0
         delta = np.where(regular, (tp - t0) / np.where(regular, tp, 1.0), np.nan)
