@@ -349,8 +349,6 @@ class Mission:
         )
 
     # ------------------------------------------------------------------ derived values
-        shape: tuple[int, int] | None = None
-    # ------------------------------------------------------------------ derived values
 
     @property
     def n_uavs(self) -> int:
