@@ -199,12 +199,16 @@ def test_mutated_mission_files(tmp_path_factory, capsys, text, command):
                                       "--scenario", "1,2", "--vary", "x=1", "--json", "-", "--seed", "abc", "--max-scenarios",
                                       "--local-cluster", "--omega-max", "--delay", "inf", "--standby", "all", "--table"]),  # fmt: skip
                      max_size=6))
-def test_command_lines(capsys, args):
+def test_command_lines(capsys, tmp_path_factory, args):
+    here = os.getcwd()
+    os.chdir(tmp_path_factory.mktemp("cwd"))  # what a command writes stays out of the tree
     try:
         code, err = run_cli(args, capsys)
     except SystemExit as exc:  # --help and --version exit on their own
         assert exc.code == 0
         return
+    finally:
+        os.chdir(here)
     assert code in (0, 2), (args, code, err)
     if code == 2:
         lines = err.strip().splitlines()
