@@ -121,3 +121,12 @@ def test_mission_times_beyond_the_float_range_are_refused():
     refused(ValueError, "^transition_costs: mission times", sdfast.evaluate_scenarios, big, np.ones(3), H)
     refused(ValueError, "^standby_costs: mission times", sdfast.evaluate_scenarios, C, np.full(3, 1e308), H)
     refused(ValueError, "^standby_costs: a mission time", sdfast.scenario_table, C, [0.0, 9e307, 9e307], H)
+
+
+def test_errors_travel_between_processes():
+    # A task's error must reach the process that waits for it (pools, clusters).
+    import pickle
+
+    for exc in (sdfast.SdfastError("x: y"), sdfast.MissionError("slots: z"), sdfast.InternalError("f: w")):
+        back = pickle.loads(pickle.dumps(exc))
+        assert type(back) is type(exc) and str(back) == str(exc)

@@ -18,14 +18,14 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
-    _core,
+    sdfast._core,
     SdfastError,
     PyValueError,
     "A value that sdfast cannot work with; the message names the argument."
 );
 
 create_exception!(
-    _core,
+    sdfast._core,
     InternalError,
     PyRuntimeError,
     "A bug in sdfast (a panic of its core), named by the function it happened in."
