@@ -116,6 +116,16 @@ fn lesser(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The smallest of `values` (never NaN) and its first index, without branches.
+fn argmin(values: impl Iterator<Item = f64>) -> (f64, usize) {
+    let (mut low, mut at) = (f64::INFINITY, 0);
+    for (j, v) in values.enumerate() {
+        at = pick(v < low, j, at);
+        low = lesser(low, v);
+    }
+    (low, at)
+}
+
 /// The larger of two numbers that are never NaN (see [`lesser`]).
 fn greater(a: f64, b: f64) -> f64 {
     if a > b {
@@ -175,12 +185,7 @@ impl MinSum {
                 .for_each(|(vj, &c)| *vj = lesser(*vj, c));
         }
         for (i, row) in cost.chunks_exact(n).enumerate() {
-            let (mut low, mut at) = (inf, 0);
-            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate() {
-                let r = c - vj;
-                at = pick(r < low, j, at);
-                low = lesser(low, r);
-            }
+            let (low, at) = argmin(row.iter().zip(v.iter()).map(|(&c, &vj)| c - vj));
             u[i] = low;
             if row_of[at] == NONE {
                 row_of[at] = i;
@@ -398,11 +403,7 @@ impl Bottleneck {
         }
         t = label.iter().fold(t, |a, &l| greater(a, l));
         for (i, row) in cost.chunks_exact(n).enumerate() {
-            let (mut low, mut at) = (inf, 0);
-            for (j, &c) in row.iter().enumerate() {
-                at = pick(c < low, j, at);
-                low = lesser(low, c);
-            }
+            let (low, at) = argmin(row.iter().copied());
             if low <= t && row_of[at] == NONE {
                 row_of[at] = i;
                 col_of[i] = at;
