@@ -130,3 +130,45 @@ def test_errors_travel_between_processes():
     for exc in (sdfast.SdfastError("x: y"), sdfast.MissionError("slots: z"), sdfast.InternalError("f: w")):
         back = pickle.loads(pickle.dumps(exc))
         assert type(back) is type(exc) and str(back) == str(exc)
+
+
+@pytest.mark.parametrize("offset", [1e6, 1e9, 1e12, 1e14])
+def test_certificates_hold_far_from_the_origin(offset):
+    # Four points near (1e15, 1e15) with unit spread once got a gap of 1e-16 for a point 5 %
+    # worse than the optimum: the points were scaled before they were centred. Far from the
+    # origin x can only be returned to an ulp of the offset; the gap must say so.
+    from sdfast import reference
+
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        local = rng.normal(size=(4, 2))
+        far = offset + local
+        local = far - offset  # the same points, exactly, near the origin
+        q = np.full(4, 0.25)
+        near = sdfast.standby_point(local, objective="time", **SPEEDS)
+        got = sdfast.standby_point(far, objective="time", **SPEEDS)
+        excess = reference.expected_time(local, q, got.x - offset, **SPEEDS) - near.time
+        assert excess <= got.gap + near.gap + 1e-15
+        assert got.success
+        median_near = sdfast.geometric_median(local)
+        median_far = sdfast.geometric_median(far)
+        fun_at_x = float(np.sum(np.linalg.norm(local - (median_far.x - offset), axis=1)))
+        assert fun_at_x - median_near.fun <= median_far.gap + median_near.gap + 1e-14
+        assert abs(fun_at_x - median_far.fun) <= median_far.gap + 1e-14
+
+
+@pytest.mark.parametrize("magnitude", [1e-300, 1e-200, 1e200, 1e300])
+def test_medians_at_extreme_magnitudes_scale_back(magnitude):
+    # Points at 1e154-1e300 once gave fun = inf (squared distances overflowed), points at
+    # 1e-297 fun = 0 (they underflowed); the objective is representable in both.
+    unit = np.random.default_rng(3).normal(size=(6, 3))
+    small = sdfast.geometric_median(unit)
+    got = sdfast.geometric_median(unit * magnitude)
+    assert math.isclose(got.fun, small.fun * magnitude, rel_tol=1e-12)
+    assert np.allclose(got.x / magnitude, small.x, rtol=1e-9, atol=1e-9)
+    t_small = sdfast.standby_point(unit, objective="time", **SPEEDS)
+    t_big = sdfast.standby_point(unit * magnitude, objective="time", **SPEEDS)
+    assert math.isclose(t_big.time, t_small.time * magnitude, rel_tol=1e-12)
+    # A spread of 1e-190 about a point at 1e-180: scaled up inside, not lost in squares.
+    cluster = sdfast.geometric_median(1e-180 + unit * 1e-190)
+    assert math.isclose(cluster.fun, small.fun * 1e-190, rel_tol=1e-6)

@@ -4,6 +4,7 @@
 //! closed forms, and batches of many sets in parallel.
 
 use crate::error::{Error, Result};
+use crate::motion::safe_scale;
 use crate::parallel::Run;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
@@ -204,6 +205,40 @@ where
     has_lin: bool,
 }
 
+/// How a loaded set relates to the caller's: a caller's point is `(centroid + inner * u) *
+/// outer` for a working point `u`. `outer` (a power of two near the largest coordinate) keeps
+/// the centroid in range, `inner` (one near the centred extent) keeps squared distances in
+/// range; both are 1 for coordinates and spreads within 1e-150..1e150, so ordinary data is
+/// not touched, and dividing by them is exact.
+struct Frame<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    centroid: Vector<D>,
+    outer: f64,
+    inner: f64,
+    /// The caller's total weight, to scale the objective back.
+    total: f64,
+}
+
+impl<D: Dim> Frame<D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    /// A working point in the caller's coordinates, written to `out`; returns how far
+    /// rounding moved it, in working units.
+    fn to_caller(&self, u: &Vector<D>, out: &mut [f64]) -> f64 {
+        let mut shift = 0.0;
+        for ((o, c), v) in out.iter_mut().zip(self.centroid.iter()).zip(u.iter()) {
+            let local = v * self.inner;
+            let x = c + local;
+            shift += (((x - c) - local) / self.inner).powi(2);
+            *o = x * self.outer;
+        }
+        shift.sqrt()
+    }
+}
+
 /// What the vertex test found at data point `k`.
 struct VertexInfo<D: Dim>
 where
@@ -277,13 +312,8 @@ where
         Vector::<D>::zeros_generic(self.dim, U1)
     }
 
-    /// Validate and load one set; returns the weighted centroid and the total weight.
-    fn load(
-        &mut self,
-        pts: &[f64],
-        w: Option<&[f64]>,
-        set: Option<usize>,
-    ) -> Result<(Vector<D>, f64)> {
+    /// Validate and load one set, centred on its weighted centroid and scaled (see [`Frame`]).
+    fn load(&mut self, pts: &[f64], w: Option<&[f64]>, set: Option<usize>) -> Result<Frame<D>> {
         let d = self.dim.value();
         let m = pts.len() / d;
         self.pts.clear();
@@ -305,29 +335,6 @@ where
             }
             largest = largest.max(qj);
         }
-        let mut total = 0.0;
-        let mut centroid = self.zeros();
-        for j in 0..m {
-            let row = &pts[j * d..(j + 1) * d];
-            if !row.iter().all(|v| v.is_finite()) {
-                return Err(Error::new(
-                    "points",
-                    format!(
-                        "{}point {j} has a NaN or infinite coordinate",
-                        set_label(set)
-                    ),
-                ));
-            }
-            let qj = w.map_or(1.0, |w| w[j]) / largest;
-            if qj > 0.0 {
-                let p = Vector::<D>::from_column_slice_generic(self.dim, U1, row);
-                centroid.axpy(qj, &p, 1.0);
-                total += qj;
-                self.pts.push(p);
-                self.q.push(qj);
-                self.orig.push(j);
-            }
-        }
         if !(largest > 0.0) {
             return Err(Error::new(
                 "weights",
@@ -337,17 +344,59 @@ where
                 ),
             ));
         }
+        let mut biggest = 0.0f64;
+        for (j, row) in pts.chunks(d).enumerate() {
+            if !row.iter().all(|v| v.is_finite()) {
+                return Err(Error::new(
+                    "points",
+                    format!(
+                        "{}point {j} has a NaN or infinite coordinate",
+                        set_label(set)
+                    ),
+                ));
+            }
+            biggest = row.iter().fold(biggest, |b, v| b.max(v.abs()));
+        }
+        let outer = safe_scale(biggest);
+        let mut total = 0.0;
+        let mut centroid = self.zeros();
+        for (j, row) in pts.chunks(d).enumerate() {
+            let qj = w.map_or(1.0, |w| w[j]) / largest;
+            if qj > 0.0 {
+                let mut p = Vector::<D>::from_column_slice_generic(self.dim, U1, row);
+                if outer != 1.0 {
+                    p /= outer;
+                }
+                centroid.axpy(qj, &p, 1.0);
+                total += qj;
+                self.pts.push(p);
+                self.q.push(qj);
+                self.orig.push(j);
+            }
+        }
         centroid /= total;
+        let mut extent = 0.0f64;
+        for p in self.pts.iter_mut() {
+            *p -= &centroid;
+            extent = extent.max(p.amax());
+        }
+        let inner = safe_scale(extent);
         self.qp = self.zeros();
         for (p, qj) in self.pts.iter_mut().zip(self.q.iter_mut()) {
-            *p -= &centroid;
+            if inner != 1.0 {
+                *p /= inner;
+            }
             *qj /= total;
             self.qp.axpy(*qj, p, 1.0);
         }
         let n = self.pts.len();
         self.f_at.resize(n, 0.0);
-        // The caller's total weight, to scale the objective back.
-        Ok((centroid, total * largest))
+        Ok(Frame {
+            centroid,
+            outer,
+            inner,
+            total: total * largest,
+        })
     }
 
     fn vertex_check(&self, k: usize) -> VertexInfo<D> {
@@ -888,7 +937,7 @@ fn solve_one<D: Dim>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let (centroid, total) = work.load(pts, w, set)?;
+    let frame = work.load(pts, w, set)?;
     work.has_lin = !linear.is_empty();
     work.lin = if work.has_lin {
         Vector::<D>::from_column_slice_generic(work.dim, U1, linear)
@@ -898,9 +947,9 @@ where
     let mut xc = work.zeros();
     let mut seg = [work.zeros(), work.zeros()];
     let mut sol = work.solve(opts, &mut xc, &mut seg);
+    let d = work.dim.value();
     if sol.vertex >= 0 {
-        // A vertex answer is the caller's data point exactly, not a round trip through the centroid.
-        let d = work.dim.value();
+        // A vertex answer is the caller's data point exactly, not a round trip through the frame.
         let v = sol.vertex as usize;
         x.copy_from_slice(&pts[v * d..(v + 1) * d]);
         if sol.unique {
@@ -908,16 +957,25 @@ where
             segment[d..].copy_from_slice(&pts[v * d..(v + 1) * d]);
         }
     } else {
-        x.copy_from_slice((xc + &centroid).as_slice());
+        // Adding the centroid back rounds x (by up to half an ulp of the centroid): the gap
+        // must cover the objective at the returned point, which is Lipschitz with constant
+        // 1 + |lin| per unit weight.
+        let shift = frame.to_caller(&xc, x);
+        sol.gap += (1.0 + work.lin.norm()) * shift;
+        if sol.status == Status::Converged
+            && !work.converged(sol.gap, work.distance_part(sol.fun, &xc))
+        {
+            sol.status = Status::RoundingLimit;
+        }
     }
     if !(sol.vertex >= 0 && sol.unique) {
-        let d = work.dim.value();
-        segment[..d].copy_from_slice((&seg[0] + &centroid).as_slice());
-        segment[d..].copy_from_slice((&seg[1] + &centroid).as_slice());
+        frame.to_caller(&seg[0], &mut segment[..d]);
+        frame.to_caller(&seg[1], &mut segment[d..]);
     }
-    // Back from centred coordinates: lin . x gains lin . centroid.
-    sol.fun = (sol.fun + work.lin.dot(&centroid)) * total;
-    sol.gap *= total;
+    // Back to the caller's units: lin . x gains lin . centroid.
+    // Left to right, so that no product of the factors alone overflows.
+    sol.fun = (sol.fun * frame.inner + work.lin.dot(&frame.centroid)) * frame.outer * frame.total;
+    sol.gap = sol.gap * frame.inner * frame.outer * frame.total;
     if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {
         return Err(Error::new(
             "points",

@@ -170,18 +170,24 @@ impl Speeds {
     }
 }
 
+/// 1, or a power of two near `largest` when numbers of that size would overflow or underflow
+/// in their squares (outside 1e-150..1e150): dividing by it is exact, and squares of the
+/// quotients stay in range. Never a subnormal (2^-1074 would have no reciprocal).
+pub fn safe_scale(largest: f64) -> f64 {
+    if (1e-150..=1e150).contains(&largest) || largest == 0.0 || !largest.is_finite() {
+        1.0
+    } else {
+        2f64.powi((largest.log2().floor() as i32).clamp(-1022, 1023))
+    }
+}
+
 /// A displacement's x component and the squared length of the rest, with the factor they were
 /// divided by: 1, or a power of two near the largest component when its square would overflow
 /// or underflow (move times are homogeneous, `tau(c d) = c tau(d)`, so the caller multiplies
 /// back; exact, since the factor is a power of two).
 fn split(d: &[f64]) -> (f64, f64, f64) {
     let largest = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let scale = if (1e-150..=1e150).contains(&largest) || largest == 0.0 || !largest.is_finite() {
-        1.0
-    } else {
-        // A normal power of two (2^-1074 would have no reciprocal).
-        2f64.powi((largest.log2().floor() as i32).clamp(-1022, 1023))
-    };
+    let scale = safe_scale(largest);
     if scale == 1.0 {
         return (d[0], d[1..].iter().map(|v| v * v).sum(), 1.0);
     }

@@ -12,7 +12,7 @@
 //!   time-optimal points.
 
 use crate::error::Result;
-use crate::median::{fermat_weber_batch, Options, Sets, Solution};
+use crate::median::{fermat_weber_batch, Options, Sets, Solution, Status};
 use crate::motion::Speeds;
 use crate::parallel::Run;
 use rayon::prelude::*;
@@ -56,15 +56,31 @@ pub fn time_standby_batch(
     } = sets;
     let (vl, vm) = (speeds.leader(), speeds.max());
     let constant = Speeds::new(vl, vm, None)?;
-    let k = vm * vm - vl * vl;
-    let scale: Vec<f64> = (0..d).map(|a| if a == 0 { vm } else { k.sqrt() }).collect();
+    // Scaled by A / V_max = diag(1, sqrt(1 - r^2)), r = V_l / V_max (no squares of the speeds,
+    // so no overflow), after centring each set on the middle of its bounding box: scaling raw
+    // coordinates far from the origin would round away the set's own spread.
+    let r = vl / vm;
+    let lateral = ((1.0 - r) * (1.0 + r)).sqrt();
+    let scale: Vec<f64> = (0..d).map(|a| if a == 0 { 1.0 } else { lateral }).collect();
+    let centres: Vec<f64> = (0..x.len() / d)
+        .flat_map(|i| {
+            let set = &points[i * m * d..(i + 1) * m * d];
+            (0..d).map(move |a| {
+                let column = set.chunks(d).map(|p| p[a]);
+                let lo = column.clone().fold(f64::INFINITY, f64::min);
+                let hi = column.fold(f64::NEG_INFINITY, f64::max);
+                // Halves first: the midpoint of -1e308 and 1e308 stays finite.
+                lo / 2.0 + hi / 2.0
+            })
+        })
+        .collect();
     let q_pts: Vec<f64> = points
         .iter()
         .enumerate()
-        .map(|(i, v)| v * scale[i % d])
+        .map(|(i, v)| (v - centres[i / (m * d) * d + i % d]) * scale[i % d])
         .collect();
     let mut linear = vec![0.0; d];
-    linear[0] = -vl / vm;
+    linear[0] = -r;
     let mut seg = vec![0.0; x.len() * 2];
     let scaled = Sets {
         points: &q_pts,
@@ -72,20 +88,35 @@ pub fn time_standby_batch(
     };
     let workers = run.workers;
     let mut sols = fermat_weber_batch(scaled, &linear, opts, x, &mut seg, run)?;
-    x.iter_mut()
-        .enumerate()
-        .for_each(|(i, v)| *v /= scale[i % d]);
+    // Seconds per unit of the scaled objective, and the Lipschitz constant of tau (its
+    // steepest direction is straight behind, at V_max - V_l).
+    let seconds = 1.0 / (vm * (1.0 - r) * (1.0 + r));
+    let lipschitz = 1.0 / (vm * (1.0 - r));
     for (i, sol) in sols.iter_mut().enumerate() {
         let pts = &points[i * m * d..(i + 1) * m * d];
+        let xi = &mut x[i * d..(i + 1) * d];
+        let centre = &centres[i * d..(i + 1) * d];
+        let mut shift = 0.0;
         if sol.vertex >= 0 {
             // The caller's data point exactly, not a round trip through the scaling.
             let v = sol.vertex as usize;
-            x[i * d..(i + 1) * d].copy_from_slice(&pts[v * d..(v + 1) * d]);
+            xi.copy_from_slice(&pts[v * d..(v + 1) * d]);
+        } else {
+            for a in 0..d {
+                let local = xi[a] / scale[a];
+                xi[a] = local + centre[a];
+                shift += ((xi[a] - centre[a]) - local).powi(2);
+            }
         }
         let q = weights.values(i, m);
         let total: f64 = q.iter().sum();
-        sol.fun = expected_time(pts, &q, &x[i * d..(i + 1) * d], &constant);
-        sol.gap /= k * total;
+        sol.fun = expected_time(pts, &q, xi, &constant);
+        // Adding the centre back rounds x: the gap covers the time at the returned point.
+        let rounding = lipschitz * shift.sqrt();
+        sol.gap = sol.gap * seconds / total + rounding;
+        if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
+            sol.status = Status::RoundingLimit;
+        }
     }
     if speeds.acceleration().is_some() {
         let refine = |(i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
