@@ -232,10 +232,10 @@ where
         for ((o, c), v) in out.iter_mut().zip(self.centroid.iter()).zip(u.iter()) {
             let local = v * self.inner;
             let x = c + local;
-            shift += (((x - c) - local) / self.inner).powi(2);
+            shift += ((x - c) - local).powi(2);
             *o = x * self.outer;
         }
-        shift.sqrt()
+        shift.sqrt() / self.inner
     }
 }
 
