@@ -172,3 +172,41 @@ def test_medians_at_extreme_magnitudes_scale_back(magnitude):
     # A spread of 1e-190 about a point at 1e-180: scaled up inside, not lost in squares.
     cluster = sdfast.geometric_median(1e-180 + unit * 1e-190)
     assert math.isclose(cluster.fun, small.fun * 1e-190, rel_tol=1e-6)
+
+
+def test_ratios_and_histograms_beyond_the_float_range_are_refused():
+    # 1 - t0/tp with t0/tp = 1e600 was reported as Delta = -inf; a histogram over +-1e308
+    # had NaN and infinite edges.
+    tiny = np.full((3, 3), 1e-300) - 1e-300 * np.eye(3)
+    refused(ValueError, "^standby_costs: Delta_time", sdfast.evaluate_scenarios, tiny, np.full(3, 1e300), H)
+    refused(ValueError, "^hist_range: ", sdfast.evaluate_scenarios, C, C0, H, hist_range=(-1e308, 1e308))
+    refused(ValueError, "^hist_range: ", sdfast.evaluate_scenarios, C, C0, H, hist_range=(0.0, 1e-300))
+    edges = sdfast.evaluate_scenarios(C, C0, H, bins=4, hist_range=(-1e12, 1.0)).bin_edges
+    assert np.all(np.isfinite(edges)) and np.all(np.diff(edges) > 0)
+
+
+def test_long_markov_horizons_are_summed_not_tabulated():
+    # steps = 10^9 once built a (10^9, M) table and drew 10^14 commands.
+    t = np.array([[0.2, 0.5, 0.3], [0.5, 0.2, 0.3], [0.4, 0.4, 0.2]])
+    short = sdfast.formation_distributions(t, 2, 50).sum(axis=0)
+    assert np.allclose(sdfast.formation_visits(t, 2, 50), short, rtol=1e-13)
+    long = sdfast.formation_visits(t, 1, 10**9)
+    assert np.allclose(long / 10**9, sdfast.stationary_distribution(t), rtol=1e-6)
+    refused(ValueError, "^steps: .*GB", sdfast.formation_distributions, t, 1, 10**9)
+    mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    import dataclasses
+
+    long_chain = dataclasses.replace(mission, markov=dataclasses.replace(mission.markov, steps=10**9))
+    refused(ValueError, "^steps: .*commands to draw", sdfast.markov_report, long_chain)
+
+
+def test_separations_near_the_float_limit():
+    # Relative positions near 1e200 once overflowed in their squares (inf reported).
+    t = np.array([0.0, 1.0])
+    p = np.zeros((2, 2, 2))
+    p[:, 0, 0], p[:, 1, 0], p[:, 1, 1] = 1e200, -1e200, [0.0, 1e200]
+    assert math.isclose(sdfast.min_separation(p, t).distance[0, 1], 2e200, rel_tol=1e-15)
+    crossing = np.zeros((2, 2, 1))
+    crossing[:, 1, 0] = [1e308, -1e308]  # passes through the other UAV half-way
+    sep = sdfast.min_separation(crossing, t)
+    assert sep.distance[0, 1] == 0.0 and sep.time[0, 1] == 0.5

@@ -49,7 +49,7 @@ from .costs import CostModel, assignment_costs, energy_costs, standby_points, st
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
-from .markov import check_transition, formation_distributions, stationary_distribution
+from .markov import check_transition, formation_distributions, formation_visits, stationary_distribution
 from .median import geometric_median
 from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
@@ -121,6 +121,7 @@ __all__ = [
     "examples",
     "exact_mean_tp",
     "formation_distributions",
+    "formation_visits",
     "formation_standby",
     "formation_time",
     "geometric_median",

@@ -40,14 +40,30 @@ def stationary_distribution(transition: object) -> np.ndarray:
     return pi / pi.sum()
 
 
-def formation_distributions(transition: object, start: int, steps: int) -> np.ndarray:
-    """``(steps, M)``: the distribution of the current formation before each of ``steps``
-    commands, from formation ``start`` (numbered from 1): ``e_start T^k``, k = 0..steps-1."""
+#: Largest ``steps * M`` that :func:`formation_distributions` returns (8 bytes each: 800 MB).
+MAX_DISTRIBUTION_ENTRIES = 10**8
+
+
+def _chain_start(transition: object, start: object, steps: object) -> tuple[np.ndarray, int, int]:
     t = check_transition(transition)
     m = t.shape[0]
-    start, steps = integer(start, "start"), integer(steps, "steps", low=1)
-    if not 1 <= start <= m:
-        raise SdfastError(f"start: formation {start} does not exist (formations are numbered 1..{m})")
+    first, count = integer(start, "start"), integer(steps, "steps", low=1)
+    if not 1 <= first <= m:
+        raise SdfastError(f"start: formation {first} does not exist (formations are numbered 1..{m})")
+    return t, first, count
+
+
+def formation_distributions(transition: object, start: int, steps: int) -> np.ndarray:
+    """``(steps, M)``: the distribution of the current formation before each of ``steps``
+    commands, from formation ``start`` (numbered from 1): ``e_start T^k``, k = 0..steps-1.
+    For long horizons use :func:`formation_visits`, which needs no table."""
+    t, start, steps = _chain_start(transition, start, steps)
+    m = t.shape[0]
+    if steps * m > MAX_DISTRIBUTION_ENTRIES:
+        raise SdfastError(
+            f"steps: {steps} x {m} distributions would need {steps * m * 8 / 1e9:.3g} GB; "
+            f"at most {MAX_DISTRIBUTION_ENTRIES} entries (formation_visits sums them without a table)"
+        )
     p = np.zeros(m)
     p[start - 1] = 1.0
     out = np.empty((steps, m))
@@ -55,3 +71,23 @@ def formation_distributions(transition: object, start: int, steps: int) -> np.nd
         out[k] = p
         p = p @ t
     return out
+
+
+def formation_visits(transition: object, start: int, steps: int) -> np.ndarray:
+    """``(M,)``: the expected number of commands given in each formation over ``steps``
+    commands from ``start``, ``sum_k e_start T^k`` (k = 0..steps-1): the column sums of
+    :func:`formation_distributions`, in O(M^3 log steps) by doubling, for any horizon."""
+    t, start, steps = _chain_start(transition, start, steps)
+    m = t.shape[0]
+    # (sum of T^k for k < n, T^n) for the block of n = 2^j commands, and for the r done so far.
+    block_sum, block_power = np.eye(m), t.copy()
+    done_sum, done_power = np.zeros((m, m)), np.eye(m)
+    while steps:
+        if steps & 1:
+            done_sum = done_sum + done_power @ block_sum
+            done_power = done_power @ block_power
+        steps >>= 1
+        if steps:
+            block_sum = block_sum + block_power @ block_sum
+            block_power = block_power @ block_power
+    return done_sum[start - 1].copy()

@@ -184,6 +184,12 @@ def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) 
             raise SdfastError(f"{name}: mission times (or their sums over the scenarios) beyond the float range (about 1.8e308)")
     n = raw["count"].astype(float)
     regular = n - raw["pathological"]
+    ratios = [raw["delta_sum"], raw["delta_min"]] + ([] if exact else [raw["delta_sq_sum"]])
+    if not all(np.all(np.isfinite(v[regular > 0])) for v in ratios):
+        raise SdfastError(
+            "standby_costs: Delta_time = 1 - t0/tp (or its sums and squares over the scenarios) is beyond "
+            "the float range: the two approaches' times differ by a factor near 1e154 or more"
+        )
     with np.errstate(divide="ignore", invalid="ignore"):
         defined = regular > 0
         delta_avg = np.where(defined, raw["delta_sum"] / regular, np.nan)
@@ -263,6 +269,10 @@ def _multinomial(h: list[int]) -> int:
     return count
 
 
+#: Largest |bound| of a Delta_time histogram (Delta_time = 1 - t0/tp is at most 1).
+HIST_LIMIT = 1e12
+
+
 def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     """``(lo, hi, bins)`` of a Delta_time histogram."""
     bins = integer(bins, "bins")
@@ -275,6 +285,12 @@ def histogram_spec(bins: Any, hist_range: Any) -> tuple[float, float, int]:
     lo, hi = real(lo_, "hist_range[0]"), real(hi_, "hist_range[1]")
     if not lo < hi:
         raise SdfastError(f"hist_range: expected finite lo < hi, got {hist_range!r}")
+    # Edges are rounded to 12 decimals (see bin_edges): they must stay distinct and finite.
+    if max(abs(lo), abs(hi)) > HIST_LIMIT or (hi - lo) / bins < 1e-10:
+        raise SdfastError(
+            f"hist_range: expected bounds within +-{HIST_LIMIT:g} and bins at least 1e-10 wide "
+            f"(Delta_time is at most 1), got {hist_range!r} with {bins} bins"
+        )
     return lo, hi, bins
 
 

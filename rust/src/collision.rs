@@ -3,10 +3,17 @@
 //! Between two knots the relative position is linear, so its least length has a closed form:
 //! no time sampling.
 
+use crate::motion::safe_scale;
+
 /// Least `|r0 + (r1 - r0) s|` over `s` in `[0, 1]`: the distance and the `s` where it occurs.
+/// Worked in units of a power of two near the largest component, so that neither squares nor
+/// `r1 - r0` overflow (or underflow) when the distance itself is representable.
 pub fn segment_min(r0: &[f64], r1: &[f64]) -> (f64, f64) {
+    let scale = safe_scale(r0.iter().chain(r1).fold(0.0f64, |m, v| m.max(v.abs())));
+    let inv = 1.0 / scale;
     let (mut vv, mut rv) = (0.0, 0.0);
     for (a, b) in r0.iter().zip(r1) {
+        let (a, b) = (a * inv, b * inv);
         let v = b - a;
         vv += v * v;
         rv += a * v;
@@ -20,11 +27,12 @@ pub fn segment_min(r0: &[f64], r1: &[f64]) -> (f64, f64) {
         .iter()
         .zip(r1)
         .map(|(a, b)| {
+            let (a, b) = (a * inv, b * inv);
             let x = a + (b - a) * s;
             x * x
         })
         .sum();
-    (d2.sqrt(), s)
+    (scale * d2.sqrt(), s)
 }
 
 /// Pairs `(i, j)`, `i < j`, in the order `(0, 1), (0, 2), ..., (1, 2), ...`.

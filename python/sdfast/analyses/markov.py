@@ -13,7 +13,7 @@ from .. import _core
 from .._validate import workers_count
 from ..costs import move_times, points_for, transition_costs, with_formation
 from ..errors import MissionError, SdfastError
-from ..markov import formation_distributions, stationary_distribution
+from ..markov import formation_visits, stationary_distribution
 from ..mission import Mission
 from ..scenario import ScenarioStats, bin_edges, stats_from_core
 
@@ -148,7 +148,7 @@ def markov_report(mission: Mission, *, workers: int | None = None) -> MarkovResu
     horizons: list[MarkovHorizon | None] = [None] * n
     formation_horizon = None
     if spec.steps is not None:
-        visits = formation_distributions(t, spec.start, spec.steps).sum(axis=0)  # (M,)
+        visits = formation_visits(t, spec.start, spec.steps)  # (M,)
         trans, a2 = with_formation(c), with_formation(c_rows)
         a2_single = with_formation(np.broadcast_to(c_single[:, None, :], c.shape))
         exact = {

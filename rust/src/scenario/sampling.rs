@@ -67,6 +67,8 @@ pub struct Draws {
 /// Draws per seeded chunk, and chunks between two calls of the progress callback.
 pub(super) const CHUNK: u64 = 1 << 14;
 const CHUNKS_PER_STEP: u64 = 256;
+/// Most commands a Markov Monte Carlo draws (samples x steps).
+const MAX_CHAIN_COMMANDS: f64 = 1e10;
 
 /// Monte Carlo chunks `chunks` of 2^14 draws, chunk i with an RNG seeded from `seed` and i,
 /// merged in chunk order: reproducible whatever the thread count. `draw(rng, n, sink)`
@@ -164,6 +166,17 @@ pub fn markov_monte_carlo(
     }
     if steps == 0 {
         return fail("steps", "at least one command is needed");
+    }
+    let commands = draws.samples as f64 * steps as f64;
+    if commands > MAX_CHAIN_COMMANDS {
+        return fail(
+            "steps",
+            format!(
+                "{} chains of {steps} commands are {commands:.3e} commands to draw, more than \
+                 {MAX_CHAIN_COMMANDS:e} (about a minute); take fewer samples or steps",
+                draws.samples
+            ),
+        );
     }
     if !c.is_paired() {
         // t_0 = sum c0[h_k] varies with the chain: Approach 2 needs its transition matrix.

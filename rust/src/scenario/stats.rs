@@ -346,11 +346,14 @@ impl Stats {
 }
 
 pub(super) fn check_hist(h: &HistSpec) -> Result<()> {
-    if !(h.lo.is_finite() && h.hi.is_finite() && h.lo < h.hi) || h.bins == 0 {
+    // The bin scale bins / (hi - lo) must be finite too (a width beyond the float range, or
+    // a subnormal one, would make every bin index NaN or infinite).
+    let scale = h.bins as f64 / (h.hi - h.lo);
+    if !(h.lo.is_finite() && h.hi.is_finite() && h.lo < h.hi && scale.is_finite()) || h.bins == 0 {
         return fail(
             "histogram",
             format!(
-                "needs finite lo < hi and at least one bin, got [{}, {}) with {} bins",
+                "needs finite lo < hi, a finite width and at least one bin, got [{}, {}) with {} bins",
                 h.lo, h.hi, h.bins
             ),
         );
