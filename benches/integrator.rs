@@ -4,6 +4,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::kinematics::{fly_batch, Model, State};
+use sdfast::parallel::Stop;
 
 fn integrator(c: &mut Criterion) {
     let (b, n) = (1000, 6000);
@@ -34,7 +35,9 @@ fn integrator(c: &mut Criterion) {
                 .unwrap();
             group.bench_function(format!("{name}_{label}"), |bch| {
                 bch.iter(|| {
-                    pool.install(|| fly_batch(&model, &starts, &u, &v, &[], &mut out).unwrap())
+                    pool.install(|| {
+                        fly_batch(&model, &starts, &u, &v, &[], &mut out, Stop::never()).unwrap()
+                    })
                 })
             });
         }

@@ -1,6 +1,7 @@
 //! The integrator on its own: closed forms and step splitting.
 
 use sdfast::kinematics::{advance, fly, simulate_switch, Guidance, Model, State};
+use sdfast::parallel::Stop;
 
 fn model(delay: f64) -> Model {
     Model {
@@ -44,7 +45,9 @@ fn fractional_delay_shifts_the_turn() {
         &v,
         &[],
         &mut out,
-    );
+        Stop::never(),
+    )
+    .unwrap();
     for k in 0..=100 {
         let t = k as f64 * 0.01;
         let expected = (t - 0.5 - 0.123).max(0.0) * 0.5;
@@ -69,7 +72,7 @@ fn guided_switch_arrives_near_the_straight_line_time() {
         v_max: 20.0,
         accel_max: f64::INFINITY,
     };
-    let r = simulate_switch(&m, &g, [0.0, 1000.0], [1000.0, 0.0], false);
+    let r = simulate_switch(&m, &g, [0.0, 1000.0], [1000.0, 0.0], false, Stop::never()).unwrap();
     let t = r.arrival.unwrap();
     assert!((t - 87.5702).abs() < 0.5, "{t}");
 }

@@ -6,7 +6,7 @@ use sdfast::assign::{assign_batch, Objective};
 use sdfast::kinematics::{fly_batch, simulate_switches, Guidance, Model, State};
 use sdfast::median::{geometric_median_batch, Options, Sets, Weights};
 use sdfast::motion::Speeds;
-use sdfast::parallel::Run;
+use sdfast::parallel::{Run, Stop};
 use sdfast::scenario::{evaluate, Costs, HistSpec, Problem};
 
 /// Any f64: ordinary numbers, and the edges drawn often.
@@ -49,14 +49,14 @@ proptest! {
         let model = Model { dt, delay, omega_max: omega, v_min: 0.0, v_max: f64::INFINITY, accel_max: f64::INFINITY };
         let n = u.len();
         let mut out = vec![0.0; 3 * (n + 1)];
-        let _ = fly_batch(&model, &[State::new(0.0, 0.0, 0.0, v)], &u, &[v], &[], &mut out);
+        let _ = fly_batch(&model, &[State::new(0.0, 0.0, 0.0, v)], &u, &[v], &[], &mut out, Stop::never());
     }
 
     #[test]
     fn simulated_switches(dt in 0.01..1.0f64, delay in any_f64(), omega in any_f64(), limit in any_f64(), target in prop::collection::vec(any_f64(), 2)) {
         let model = Model { dt, delay, omega_max: omega, v_min: 0.0, v_max: 30.0, accel_max: f64::INFINITY };
         let g = Guidance { leader_speed: 5.0, heading_gain: 1.0, speed_gain: 0.1, arrival_radius: 1.0, time_limit: limit.abs().min(50.0) };
-        let _ = simulate_switches(&model, &g, &[0.0, 0.0], &target, false);
+        let _ = simulate_switches(&model, &g, &[0.0, 0.0], &target, false, Stop::never());
     }
 
     #[test]

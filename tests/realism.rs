@@ -3,6 +3,7 @@
 use sdfast::collision::{min_separation, segment_min, straight_separation};
 use sdfast::energy::{optimal_return_speed, Aircraft};
 use sdfast::motion::Speeds;
+use sdfast::parallel::Stop;
 
 fn aircraft() -> Aircraft {
     Aircraft::new(40.0, 0.6, 1.225, 0.03, 0.9, 8.0, 0.0).unwrap()
@@ -50,11 +51,13 @@ fn separations_by_hand() {
         &[10.0, 0.0, 0.0, 0.0],
         &[2.0, 2.0],
         2,
-    );
+        Stop::never(),
+    )
+    .unwrap();
     assert!(found[0].0 < 1e-12 && (found[0].1 - 1.0).abs() < 1e-12);
     // Three UAVs standing still: the pairs in order (0,1), (0,2), (1,2).
     let pos = [0.0, 0.0, 3.0, 0.0, 0.0, 4.0];
-    let found = min_separation(&[0.0], &pos, 3, 2);
+    let found = min_separation(&[0.0], &pos, 3, 2, Stop::never()).unwrap();
     let d: Vec<f64> = found.iter().map(|x| x.0).collect();
     assert_eq!(d, vec![3.0, 4.0, 5.0]);
 }

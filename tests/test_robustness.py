@@ -210,3 +210,31 @@ def test_separations_near_the_float_limit():
     crossing[:, 1, 0] = [1e308, -1e308]  # passes through the other UAV half-way
     sep = sdfast.min_separation(crossing, t)
     assert sep.distance[0, 1] == 0.0 and sep.time[0, 1] == 0.5
+
+
+LONG_CALLS = {
+    # 9e7 steps of a switch that never arrives (several seconds).
+    "flight": "sdfast.simulate_switch([0, 0], [1e9, 0], leader_speed=5.0, max_speed=20.0, omega_max=0.5, "
+              "dt=0.01, time_limit=9e5, record=False)",
+    # 2e4 samples of 300 UAVs: 9e8 segment minima.
+    "separation": "sdfast.min_separation(np.random.default_rng(0).normal(size=(20_000, 300, 2)))",
+}
+
+
+@pytest.mark.parametrize("call", sorted(LONG_CALLS))
+def test_ctrl_c_stops_long_calls_without_chunks(call):
+    # One long flight has no chunks to pause between: it ran to its end before Ctrl-C counted.
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = f"import numpy as np, sdfast\nprint('ready', flush=True)\n{LONG_CALLS[call]}\nprint('finished')"
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline() == "ready\n"
+    time.sleep(0.8)
+    start = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert "KeyboardInterrupt" in err and "finished" not in out
+    assert time.perf_counter() - start < 1.5

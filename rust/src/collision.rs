@@ -3,7 +3,9 @@
 //! Between two knots the relative position is linear, so its least length has a closed form:
 //! no time sampling.
 
+use crate::error::Result;
 use crate::motion::safe_scale;
+use crate::parallel::{interrupted, Stop};
 
 /// Least `|r0 + (r1 - r0) s|` over `s` in `[0, 1]`: the distance and the `s` where it occurs.
 /// Worked in units of a power of two near the largest component, so that neither squares nor
@@ -43,12 +45,22 @@ pub fn pairs(n: usize) -> impl Iterator<Item = (usize, usize)> {
 /// Minimum separation of every pair over paths given at shared knot times: `times` (T,),
 /// non-decreasing; `pos` (T, N, D) row-major. Positions are linear between knots. Returns,
 /// per pair in [`pairs`] order, the least distance and the time it occurs (the first such).
-pub fn min_separation(times: &[f64], pos: &[f64], n: usize, d: usize) -> Vec<(f64, f64)> {
+/// Fails with [`interrupted`] when `stop` is requested (polled once a pair).
+pub fn min_separation(
+    times: &[f64],
+    pos: &[f64],
+    n: usize,
+    d: usize,
+    stop: &Stop,
+) -> Result<Vec<(f64, f64)>> {
     let at = |k: usize, i: usize| &pos[(k * n + i) * d..(k * n + i + 1) * d];
     let mut r0 = vec![0.0; d];
     let mut r1 = vec![0.0; d];
     pairs(n)
         .map(|(i, j)| {
+            if stop.requested() {
+                return Err(interrupted());
+            }
             let mut best = (f64::INFINITY, times.first().copied().unwrap_or(0.0));
             for k in 0..times.len() {
                 let next = (k + 1).min(times.len() - 1);
@@ -61,7 +73,7 @@ pub fn min_separation(times: &[f64], pos: &[f64], n: usize, d: usize) -> Vec<(f6
                     best = (dist, times[k] + s * (times[next] - times[k]));
                 }
             }
-            best
+            Ok(best)
         })
         .collect()
 }
@@ -74,7 +86,8 @@ pub fn straight_separation(
     to: &[f64],
     duration: &[f64],
     d: usize,
-) -> Vec<(f64, f64)> {
+    stop: &Stop,
+) -> Result<Vec<(f64, f64)>> {
     let n = duration.len();
     let mut times: Vec<f64> = std::iter::once(0.0)
         .chain(duration.iter().copied())
@@ -95,5 +108,5 @@ pub fn straight_separation(
             }
         }
     }
-    min_separation(&times, &pos, n, d)
+    min_separation(&times, &pos, n, d, stop)
 }

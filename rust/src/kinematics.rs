@@ -8,6 +8,7 @@
 //! delay need not be a multiple of the step) and where the speed reaches its command.
 
 use crate::error::{Error, Result};
+use crate::parallel::{interrupted, Stop, POLL_STEPS};
 use rayon::prelude::*;
 
 /// The most steps a flight may take (its delay line, or a simulated switch), and the most
@@ -196,7 +197,7 @@ fn advance_toward(s: &State, w: f64, v_cmd: f64, accel_max: f64, h: f64) -> Stat
 /// speed commands `v_cmd` (one per step, or one for the whole flight; clipped to
 /// [v_min, v_max]), commands before t = 0 in
 /// `history` (most recent last; missing ones are 0). Writes `n + 1` rows `(x, y, psi)` to `out`
-/// and returns the final state.
+/// and returns the final state; stops early with [`interrupted`] when `stop` is requested.
 pub fn fly(
     model: &Model,
     start: State,
@@ -204,7 +205,8 @@ pub fn fly(
     v_cmd: &[f64],
     history: &[f64],
     out: &mut [f64],
-) -> State {
+    stop: &Stop,
+) -> Result<State> {
     let (whole, frac) = model.delay_split();
     let clip = |c: f64| c.clamp(-model.omega_max, model.omega_max);
     // Command in force at step index k (may be negative: the history).
@@ -224,6 +226,9 @@ pub fn fly(
     out[..3].copy_from_slice(&[s.x, s.y, s.psi]);
     let per_step = v_cmd.len() > 1;
     for k in 0..u.len() {
+        if k % POLL_STEPS == POLL_STEPS - 1 && stop.requested() {
+            return Err(interrupted());
+        }
         let vc = v_cmd[if per_step { k } else { 0 }].clamp(model.v_min, model.v_max);
         // During step k the UAV turns at u[k - whole - 1] for frac * dt, then at u[k - whole].
         let late = command(k as isize - whole as isize);
@@ -236,13 +241,13 @@ pub fn fly(
         }
         out[3 * (k + 1)..3 * (k + 2)].copy_from_slice(&[s.x, s.y, s.psi]);
     }
-    s
+    Ok(s)
 }
 
 /// A batch of open-loop flights: `starts` (B states), `u` (B x n, row-major), `v_cmd` (B x n,
 /// or B: one speed command per UAV),
 /// `history` (B x h, may be empty). Writes (B x (n + 1) x 3) rows `(x, y, psi)`. Parallel
-/// over UAVs.
+/// over UAVs; `stop` as in [`fly`].
 pub fn fly_batch(
     model: &Model,
     starts: &[State],
@@ -250,6 +255,7 @@ pub fn fly_batch(
     v_cmd: &[f64],
     history: &[f64],
     out: &mut [f64],
+    stop: &Stop,
 ) -> Result<()> {
     model.check()?;
     let b = starts.len();
@@ -277,17 +283,18 @@ pub fn fly_batch(
             &v_cmd[i * nv..(i + 1) * nv],
             &history[i * h..(i + 1) * h],
             o,
-        );
+            stop,
+        )
+        .map(drop)
     };
     if b > 1 {
         out.par_chunks_mut(3 * (n + 1))
             .enumerate()
             .with_min_len(4)
-            .for_each(run);
+            .try_for_each(run)
     } else {
-        out.chunks_mut(3 * (n + 1)).enumerate().for_each(run);
+        out.chunks_mut(3 * (n + 1)).enumerate().try_for_each(run)
     }
-    Ok(())
 }
 
 /// Guidance of a follower from one slot of the leader frame to another: pursuit of the target
@@ -331,14 +338,16 @@ fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Fly from leader-frame slot `start` to slot `target` (2-D), starting in formation: heading 0
-/// at the leader's speed, no turn commands before t = 0. Records every step when `record`.
+/// at the leader's speed, no turn commands before t = 0. Records every step when `record`;
+/// `stop` as in [`fly`].
 pub fn simulate_switch(
     model: &Model,
     g: &Guidance,
     start: [f64; 2],
     target: [f64; 2],
     record: bool,
-) -> Switch {
+    stop: &Stop,
+) -> Result<Switch> {
     let (whole, frac) = model.delay_split();
     let mut past = std::collections::VecDeque::from(vec![0.0; whole + 1]);
     let mut s = State::new(
@@ -361,15 +370,18 @@ pub fn simulate_switch(
         });
     }
     for k in 0..steps {
+        if k % POLL_STEPS == POLL_STEPS - 1 && stop.requested() {
+            return Err(interrupted());
+        }
         let t = k as f64 * model.dt;
         let (tx, ty) = (target[0] + g.leader_speed * t, target[1]);
         let (ex, ey) = (tx - s.x, ty - s.y);
         let dist = ex.hypot(ey);
         if dist <= g.arrival_radius {
-            return Switch {
+            return Ok(Switch {
                 arrival: Some(t),
                 samples,
-            };
+            });
         }
         let vc = (g.leader_speed + g.speed_gain * dist).clamp(model.v_min, model.v_max);
         // Pursuit in the leader frame: head where the Earth velocity s u + V_l e_x points, s the
@@ -410,7 +422,7 @@ pub fn simulate_switch(
     let t_end = steps as f64 * model.dt;
     let (tx, ty) = (target[0] + g.leader_speed * t_end, target[1]);
     let arrival = ((tx - s.x).hypot(ty - s.y) <= g.arrival_radius).then_some(t_end);
-    Switch { arrival, samples }
+    Ok(Switch { arrival, samples })
 }
 
 /// Simulated switches from `starts[i]` to `targets[i]` (leader-frame points, `2 n` numbers
@@ -421,6 +433,7 @@ pub fn simulate_switches(
     starts: &[f64],
     targets: &[f64],
     record: bool,
+    stop: &Stop,
 ) -> Result<Vec<Switch>> {
     model.check()?;
     if !(guidance.time_limit.is_finite() && guidance.time_limit > 0.0) {
@@ -445,9 +458,9 @@ pub fn simulate_switches(
             "expected one 2-D target per 2-D start",
         ));
     }
-    Ok(starts
+    starts
         .par_chunks(2)
         .zip(targets.par_chunks(2))
-        .map(|(p, q)| simulate_switch(model, guidance, [p[0], p[1]], [q[0], q[1]], record))
-        .collect())
+        .map(|(p, q)| simulate_switch(model, guidance, [p[0], p[1]], [q[0], q[1]], record, stop))
+        .collect()
 }

@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 
 /// Called after each chunk of long work with `(done, total)`; returning false stops the work,
@@ -14,6 +15,31 @@ pub type Progress<'a> = &'a mut dyn FnMut(u64, u64) -> bool;
 pub fn interrupted() -> Error {
     Error::new("progress", "the work was stopped between chunks")
 }
+
+/// A request to stop, shared between whoever watches for Ctrl-C and work that cannot pause
+/// between chunks (one long flight): such work polls [`Stop::requested`] every few thousand
+/// steps and then fails with [`interrupted`].
+#[derive(Debug, Default)]
+pub struct Stop(AtomicBool);
+
+impl Stop {
+    /// A stop that nobody requests, for callers that do not watch.
+    pub fn never() -> &'static Stop {
+        static NEVER: Stop = Stop(AtomicBool::new(false));
+        &NEVER
+    }
+
+    pub fn request(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    pub fn requested(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// Steps between two polls of a [`Stop`] (a power of two, for a mask).
+pub const POLL_STEPS: usize = 1 << 14;
 
 /// Whether `workers` asks for more than the calling thread (None: every core).
 fn is_parallel(workers: Option<usize>) -> bool {

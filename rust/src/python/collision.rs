@@ -1,6 +1,6 @@
 //! Bindings of the exact least separations (crate::collision).
 
-use super::guarded;
+use super::{guarded, watched};
 use crate::collision;
 use numpy::{
     IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
@@ -29,7 +29,10 @@ pub(super) fn min_separation<'py>(
     guarded("min_separation", || {
         let (n, d) = (positions.shape()[1], positions.shape()[2]);
         let (t, p) = (times.as_slice()?, positions.as_slice()?);
-        let found = py.detach(|| collision::min_separation(t, p, n, d));
+        let steps = (n * n.saturating_sub(1) / 2) as f64 * t.len() as f64;
+        let found = watched(py, steps, |stop| {
+            collision::min_separation(t, p, n, d, stop)
+        })?;
         separations(py, found)
     })
 }
@@ -46,7 +49,11 @@ pub(super) fn straight_separation<'py>(
     guarded("straight_separation", || {
         let d = start.shape()[1];
         let (a, b, t) = (start.as_slice()?, end.as_slice()?, duration.as_slice()?);
-        let found = py.detach(|| collision::straight_separation(a, b, t, d));
+        let n = t.len() as f64;
+        let steps = n * n * (n + 1.0) / 2.0;
+        let found = watched(py, steps, |stop| {
+            collision::straight_separation(a, b, t, d, stop)
+        })?;
         separations(py, found)
     })
 }

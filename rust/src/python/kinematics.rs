@@ -1,7 +1,7 @@
 //! Bindings of the delayed unicycle integrator and the guided switch (crate::kinematics).
 
 use super::median::shape;
-use super::{detached, guarded, to_py};
+use super::{guarded, watched};
 use crate::kinematics::{self, Guidance, Model, State};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -43,8 +43,9 @@ pub(super) fn integrate_batch<'py>(
             .collect();
         let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
         let mut out = vec![0.0; 3 * b * (n + 1)];
-        py.detach(|| kinematics::fly_batch(&model(uav), &s0, u, v, h, &mut out))
-            .map_err(to_py)?;
+        watched(py, (b * n) as f64, |stop| {
+            kinematics::fly_batch(&model(uav), &s0, u, v, h, &mut out, stop)
+        })?;
         // The buffer moves into numpy: no copy.
         let states = Array3::from_shape_vec((b, n + 1, 3), out).map_err(shape)?;
         Ok(states.into_pyarray(py))
@@ -75,8 +76,11 @@ pub(super) fn simulate_switch_batch<'py>(
             time_limit,
         };
         let (a, b) = (starts.as_slice()?, targets.as_slice()?);
-        let runs = detached(py, None, None, |_| {
-            kinematics::simulate_switches(&model(uav), &guidance, a, b, record)
+        let model = model(uav);
+        // At most time_limit / dt steps a switch (fewer when it arrives).
+        let steps = (a.len() / 2) as f64 * (guidance.time_limit / model.dt);
+        let runs = watched(py, steps, |stop| {
+            kinematics::simulate_switches(&model, &guidance, a, b, record, stop)
         })?;
         let out = PyDict::new(py);
         let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();

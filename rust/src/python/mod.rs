@@ -12,10 +12,12 @@ mod scenario;
 mod standby;
 
 use crate::error::Error;
-use crate::parallel::Run;
+use crate::parallel::{Run, Stop};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use std::sync::mpsc::{channel, RecvTimeoutError};
+use std::time::Duration;
 
 create_exception!(
     sdfast._core,
@@ -74,6 +76,53 @@ pub(crate) fn detached<T: Send>(
         };
         work(Run::with_progress(workers, &mut between))
     });
+    match failure {
+        Some(e) => Err(e),
+        None => out.map_err(to_py),
+    }
+}
+
+/// Work of about this many steps or more runs watched (see [`watched`]); below it, a thread
+/// would cost more than the work.
+pub(crate) const WATCHED_STEPS: f64 = (1u64 << 20) as f64;
+
+/// Run `work` with the GIL released, watched for Ctrl-C: for work that cannot pause between
+/// chunks (one long flight), it runs on a thread of its own while this one takes the GIL
+/// every 50 ms to check for signals, and on an exception requests `work`'s [`Stop`], waits
+/// for it to end and raises. `steps` estimates the work; small work runs directly, unwatched.
+pub(crate) fn watched<T: Send>(
+    py: Python<'_>,
+    steps: f64,
+    work: impl FnOnce(&Stop) -> crate::error::Result<T> + Send,
+) -> PyResult<T> {
+    if steps < WATCHED_STEPS {
+        return py.detach(|| work(Stop::never())).map_err(to_py);
+    }
+    let stop = Stop::default();
+    let mut failure: Option<PyErr> = None;
+    let joined = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = channel::<()>();
+            let stop = &stop;
+            let worker = scope.spawn(move || {
+                let _done = done; // dropped when the work ends, even by a panic
+                work(stop)
+            });
+            while let Err(RecvTimeoutError::Timeout) =
+                finished.recv_timeout(Duration::from_millis(50))
+            {
+                if failure.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        failure = Some(e);
+                        stop.request();
+                    }
+                }
+            }
+            worker.join()
+        })
+    });
+    // A panic in the work goes on to `guarded`, as if it had happened on this thread.
+    let out = joined.unwrap_or_else(|payload| std::panic::resume_unwind(payload));
     match failure {
         Some(e) => Err(e),
         None => out.map_err(to_py),
