@@ -4,7 +4,8 @@ starts with the name of an argument (``name:``, ``name[3]:``). Anything else (an
 exception, a panic, an infinity or NaN passed off as an answer) fails.
 
 Each test draws a number of cases per profile: about 10^4 inputs in all with the ``ci``
-profile, 10^5 with ``thorough``.
+profile, 10^5 with ``thorough``. Every call runs in a child process (tests/sandbox.py): a
+crash or a hang fails its test, with the input, instead of ending the run.
 """
 
 import math
@@ -17,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import sdfast
+from sandbox import Sandbox
 
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
 EXAMPLES = {"ci": 700, "dev": 100, "thorough": 7000}.get(PROFILE, 700)
@@ -126,14 +128,38 @@ def oracle(fn, kwargs, where):
     check_result(out, where)
 
 
+@pytest.fixture(scope="module")
+def sandbox():
+    box = Sandbox()
+    yield box
+    box.close()
+
+
+def api_call(name, kwargs, where):
+    """The oracle on one call of a public function (run in the sandbox)."""
+    oracle(CALLS[name][0], kwargs, where)
+
+
 @pytest.mark.parametrize("name", sorted(CALLS))
 @FUZZ
 @given(data=st.data())
-def test_one_hostile_argument(name, data):
-    fn, valid = CALLS[name]
+def test_one_hostile_argument(sandbox, name, data):
+    valid = CALLS[name][1]
     key = data.draw(st.sampled_from(sorted(valid)), label="argument")
     value = data.draw(hostile, label="value")
-    oracle(fn, {**valid, key: value}, f"{name}({key}={value!r:.80})")
+    sandbox.call(__name__, "api_call", name, {**valid, key: value}, f"{name}({key}={value!r:.80})")
+
+
+def test_the_sandbox_reports_crashes_and_hangs():
+    box = Sandbox(timeout=2.0)
+    try:
+        with pytest.raises(AssertionError, match="died .*exit code"):
+            box.call("os", "_exit", 3)
+        with pytest.raises(AssertionError, match="a hang"):
+            box.call("time", "sleep", 30)
+        assert box.call("math", "sqrt", 4.0) == 2.0  # a fresh child after each
+    finally:
+        box.close()
 
 
 def test_the_valid_calls_succeed():
@@ -171,19 +197,31 @@ def mutated_files(draw):
     return text
 
 
-def run_cli(args, capsys):
-    code = cli.main(args)
-    err = capsys.readouterr().err
-    return code, err
+def cli_call(args, cwd):
+    """``sdfast ARGS`` in ``cwd`` (run in the sandbox): the exit code and what went to stderr."""
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    here = os.getcwd()
+    os.chdir(cwd)  # what a command writes stays out of the tree
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            code = cli.main(args)
+    except SystemExit as exc:  # --help and --version exit on their own
+        code = "exit 0" if exc.code == 0 else f"exit {exc.code}"
+    finally:
+        os.chdir(here)
+    return code, err.getvalue()
 
 
 @FUZZ
 @given(text=mutated_files(), command=st.sampled_from([["run"], ["run", "--sample", "100"], ["sweep", "--vary", "leader_speed=1,2"]]))
-def test_mutated_mission_files(tmp_path_factory, capsys, text, command):
+def test_mutated_mission_files(sandbox, tmp_path_factory, text, command):
     path = tmp_path_factory.mktemp("m") / "mission.toml"
     path.write_bytes(text)
     args = [command[0], str(path), *command[1:], "--json", str(path.with_suffix(".json"))]
-    code, err = run_cli(args, capsys)
+    code, err = sandbox.call(__name__, "cli_call", args, str(path.parent))
     assert code in (0, 2), (code, err)
     if code == 2:
         lines = err.strip().splitlines()
@@ -199,17 +237,9 @@ def test_mutated_mission_files(tmp_path_factory, capsys, text, command):
                                       "--scenario", "1,2", "--vary", "x=1", "--json", "-", "--seed", "abc", "--max-scenarios",
                                       "--local-cluster", "--omega-max", "--delay", "inf", "--standby", "all", "--table"]),  # fmt: skip
                      max_size=6))
-def test_command_lines(capsys, tmp_path_factory, args):
-    here = os.getcwd()
-    os.chdir(tmp_path_factory.mktemp("cwd"))  # what a command writes stays out of the tree
-    try:
-        code, err = run_cli(args, capsys)
-    except SystemExit as exc:  # --help and --version exit on their own
-        assert exc.code == 0
-        return
-    finally:
-        os.chdir(here)
-    assert code in (0, 2), (args, code, err)
+def test_command_lines(sandbox, tmp_path_factory, args):
+    code, err = sandbox.call(__name__, "cli_call", args, str(tmp_path_factory.mktemp("cwd")))
+    assert code in (0, 2, "exit 0"), (args, code, err)
     if code == 2:
         lines = err.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("sdfast: error:"), (args, err)
