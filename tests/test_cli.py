@@ -153,6 +153,7 @@ def test_run_plot(tmp_path):
         (["simulate", EXAMPLE4, "--scenario", "1"], "--scenario: expected a start and at least one command"),
         (["simulate", EXAMPLE4, "--scenario", "1,4"], "--scenario: formation 4 does not exist (the mission has formations 1..3)"),
         (["simulate", EXAMPLE4, "--scenario", "1,2", "--dt", "0"], "dt: must be finite and > 0"),
+        (["simulate", EXAMPLE4, "--scenario", "1,2", "--dt", "1e300"], "dt: a step of 1e+300 s is longer than"),
         (["run", EXAMPLE4, "--plot", "x.png", "--standby", "all"], "--plot shows one standby choice"),
     ],
 )

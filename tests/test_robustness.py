@@ -238,3 +238,36 @@ def test_ctrl_c_stops_long_calls_without_chunks(call):
     out, err = proc.communicate(timeout=120)
     assert "KeyboardInterrupt" in err and "finished" not in out
     assert time.perf_counter() - start < 1.5
+
+
+def test_flights_with_limits_out_of_proportion():
+    import tomllib
+
+    kw = dict(omega_max=0.5, max_speed=20.0)
+    # Barely faster than the leader: the default time limit is 10^9 s and more; refused up
+    # front rather than flown for hours.
+    refused(ValueError, "^dt: .*steps", sdfast.simulate_switch, [0, 0], [100, 0], leader_speed=20.0 - 1e-6, **kw)
+    # A step longer than the whole switch is no simulation.
+    refused(ValueError, "^dt: a step of 1e\\+300 s", sdfast.simulate_switch, [0, 0], [100, 0], leader_speed=5.0, dt=1e300, **kw)
+    # A long idle time once set every return flight's time limit: 10^11 steps refused. The
+    # return stops, as a switch does, once it would have given up on its own.
+    data = tomllib.loads(sdfast.examples.path("realism").read_text())
+    data["idle_time"] = 1e9
+    legs = sdfast.simulate_scenario(sdfast.Mission.from_dict(data), 1, [2, 3], omega_max=0.5)
+    assert all(math.isfinite(leg.simulated) for leg in legs)
+    assert all(leg.arrived for leg in legs)
+
+
+def test_integrate_commands_of_the_wrong_shape_are_named():
+    # An empty or mismatched u once raised IndexError. No commands: the flight is its start.
+    assert sdfast.integrate([1.0, 2.0, 0.5], [], dt=0.1, speed=1.0).tolist() == [[1.0, 2.0, 0.5]]
+    refused(ValueError, "^(u|state0): ", sdfast.integrate, [[0, 0, 0]] * 3, np.zeros((2, 4)), dt=0.1, speed=1.0)
+
+
+def test_subnormal_weights_give_the_answer_of_their_ratios():
+    # Weights of 5e-324 once underflowed in the expected time (reported as 0 s).
+    points = [[0.0, 0.0], [100.0, 0.0], [0.0, 100.0], [300.0, 300.0]]
+    for objective in ("time", "distance"):
+        tiny = sdfast.standby_point(points, [5e-324, 1e-323, 5e-324, 5e-324], objective=objective, **SPEEDS)
+        plain = sdfast.standby_point(points, [1.0, 2.0, 1.0, 1.0], objective=objective, **SPEEDS)
+        assert np.allclose(tiny.x, plain.x, rtol=1e-9) and math.isclose(tiny.time, plain.time, rel_tol=1e-9)

@@ -80,7 +80,10 @@ def integrate(
     cmd = as_float_array(u, "u")
     if cmd.ndim < 1:
         raise SdfastError("u: expected shape (..., n) of turn-rate commands")
-    batch = np.broadcast_shapes(s0.shape[:-1], cmd.shape[:-1])
+    try:
+        batch = np.broadcast_shapes(s0.shape[:-1], cmd.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"u: shape {cmd.shape} does not broadcast against state0's {s0.shape} (leading dimensions are UAVs)") from None
     n = cmd.shape[-1]
     vc = as_float_array(speed, "speed")
     # One speed per UAV stays (..., 1): the core reads it for every step without a copy per step.
@@ -89,7 +92,10 @@ def integrate(
         vc = np.broadcast_to(vc if per_step else vc[..., None], batch + ((n,) if per_step else (1,)))
     except ValueError:
         raise SdfastError(f"speed: expected a number or shape (..., {n}), got {np.shape(speed)}") from None
-    v0 = vc[..., 0] if speed0 is None else np.broadcast_to(as_float_array(speed0, "speed0"), batch)
+    try:
+        v0 = vc[..., 0] if speed0 is None else np.broadcast_to(as_float_array(speed0, "speed0"), batch)
+    except ValueError:
+        raise SdfastError(f"speed0: expected a number or shape {batch}, got {np.shape(speed0)}") from None
     hist = np.zeros(batch + (0,)) if history is None else as_float_array(history, "history")
     try:
         hist = np.broadcast_to(hist, batch + hist.shape[-1:])
@@ -128,6 +134,12 @@ class SwitchResult(OptimizeResult):
         Earth-frame positions (n, 2), the leader-frame path (n, 2), heading, speed and turn
         rate (n,); for a batch, lists with one array per switch (batch order, flattened).
     """
+
+
+def default_time_limit(ideal: Any) -> float:
+    """How long :func:`simulate_switch` flies before it gives up, by default: 10 x the
+    (largest) straight-line time ``ideal`` + 60 s."""
+    return float(10 * np.max(ideal) + 60)
 
 
 def simulate_switch(
@@ -186,7 +198,7 @@ def simulate_switch(
         raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
     vl, vm = real(leader_speed, "leader_speed"), real(max_speed, "max_speed")
     ideal = move_time(b - a, leader_speed=vl, max_speed=vm)
-    limit = float(10 * np.max(ideal) + 60) if time_limit is None else positive_float(time_limit, "time_limit")
+    limit = default_time_limit(ideal) if time_limit is None else positive_float(time_limit, "time_limit")
     radius = positive_float(arrival_radius, "arrival_radius")
     lo = vl if v_min is None else real(v_min, "v_min")
     keep = batch == () if record is None else bool(record)

@@ -47,6 +47,7 @@ class StandbyResult(OptimizeResult):
 
 def _expected_time(points: np.ndarray, q: np.ndarray, x: np.ndarray, vl: float, vm: float, a: float | None) -> np.ndarray:
     t = move_time(points - x[..., None, :], leader_speed=vl, max_speed=vm, acceleration=a)
+    q = q / np.max(q, axis=-1, keepdims=True)  # relative to the largest: subnormal ones underflow
     return np.sum(q * t, axis=-1) / np.sum(q, axis=-1)
 
 

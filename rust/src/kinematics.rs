@@ -7,7 +7,7 @@
 //! integrator is exact for its model: a step is split where the delayed command switches (the
 //! delay need not be a multiple of the step) and where the speed reaches its command.
 
-use crate::error::{Error, Result};
+use crate::error::{number, Error, Result};
 use crate::parallel::{interrupted, Stop, POLL_STEPS};
 use rayon::prelude::*;
 
@@ -24,8 +24,10 @@ fn check_steps(name: &str, what: &str, duration: f64, dt: f64, limit: f64) -> Re
         return Err(Error::new(
             name,
             format!(
-                "{what} of {duration} s in steps of {dt} s would take {steps:.3e} steps (at most \
-                 {limit:.0e}): use a larger dt"
+                "{what} of {} s in steps of {} s would take {steps:.3e} steps (at most \
+                 {limit:.0e}): use a larger dt",
+                number(duration),
+                number(dt)
             ),
         ));
     }
@@ -440,6 +442,16 @@ pub fn simulate_switches(
         return Err(Error::new(
             "time_limit",
             format!("must be finite and > 0, got {}", guidance.time_limit),
+        ));
+    }
+    if model.dt > guidance.time_limit {
+        return Err(Error::new(
+            "dt",
+            format!(
+                "a step of {} s is longer than the switch's time limit of {} s",
+                number(model.dt),
+                number(guidance.time_limit)
+            ),
         ));
     }
     check_steps("dt", "a switch", guidance.time_limit, model.dt, MAX_STEPS)?;

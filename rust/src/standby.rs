@@ -20,7 +20,9 @@ use rayon::prelude::*;
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
 pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
     let d = x.len();
-    let total: f64 = q.iter().sum();
+    // Weights relative to the largest: subnormal weights would underflow in their products.
+    let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
+    let total: f64 = q.iter().map(|w| w / largest).sum();
     let mut diff = vec![0.0; d];
     points
         .chunks(d)
@@ -30,7 +32,7 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
                 .zip(p)
                 .zip(x)
                 .for_each(|((o, a), b)| *o = a - b);
-            w * speeds.switch_time(&diff)
+            (w / largest) * speeds.switch_time(&diff)
         })
         .sum::<f64>()
         / total
@@ -109,7 +111,9 @@ pub fn time_standby_batch(
             }
         }
         let q = weights.values(i, m);
-        let total: f64 = q.iter().sum();
+        let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
+        // The solver's gap is in the caller's weights: per unit weight, scaled as above.
+        let total: f64 = q.iter().map(|w| w / largest).sum::<f64>() * largest;
         sol.fun = expected_time(pts, &q, xi, &constant);
         // Adding the centre back rounds x: the gap covers the time at the returned point.
         let rounding = lipschitz * shift.sqrt();
@@ -147,12 +151,20 @@ pub fn time_standby_batch(
     Ok(sols)
 }
 
+/// Rounds of a compass search at most. Halving from 5 % of the span to 1e-10 of it takes 29
+/// rounds and every move strictly decreases the objective, so searches end after a few
+/// hundred rounds; the cap bounds the loop whatever rounding does.
+const COMPASS_ROUNDS: usize = 100_000;
+
 /// Compass search from `x`: the best of +-step along each axis, halving the step when none
-/// improves, until it is below `tol`.
+/// improves, until it is below `tol` (or [`COMPASS_ROUNDS`] rounds).
 fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) -> f64 {
     let mut fx = f(x);
     let mut trial = x.to_vec();
-    while step > tol {
+    for _ in 0..COMPASS_ROUNDS {
+        if !(step > tol) {
+            break;
+        }
         let mut moved = false;
         for a in 0..x.len() {
             for sign in [1.0, -1.0] {

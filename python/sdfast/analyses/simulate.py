@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import formations
 from ..costs import move_times, return_flights, standby_points
 from ..errors import MissionError
-from ..kinematics import simulate_switch
+from ..kinematics import default_time_limit, simulate_switch
 from ..mission import Mission
 
 
@@ -91,6 +91,10 @@ def simulate_scenario(
             return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
         if np.linalg.norm(p1 - p0) <= arrival_radius:
             return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, True, counts, np.array([p0]))
+        # A return flight stops when the idle time runs out, or (a long idle time) when the
+        # switch would have given up on its own.
+        if limit is not None:
+            limit = min(limit, default_time_limit(ideal))
         r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
         sim = r.arrival_time if r.arrived or limit is None else float(limit)
         return SwitchReport(mission.names[i], approach, a, b, ideal, sim, bool(r.arrived), counts, r.leader)
