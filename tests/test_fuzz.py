@@ -75,6 +75,7 @@ CALLS = {
     "integrate": (sdfast.integrate, {"state0": [0.0, 0.0, 0.0], "u": [0.1, 0.2], "dt": 0.5, "speed": 10.0, "delay": 0.3}),
     "min_separation": (sdfast.min_separation, {"positions": [[[0.0, 0.0], [1.0, 1.0]], [[5.0, 0.0], [5.0, 1.0]]]}),
     "straight_separation": (sdfast.straight_separation, {"start": [[0.0, 0.0], [10.0, 0.0]], "end": [[10.0, 0.0], [0.0, 1.0]], "duration": [2.0, 2.0]}),
+    "formation_visits": (sdfast.formation_visits, {"transition": [[0.2, 0.8], [0.6, 0.4]], "start": 1, "steps": 10**6}),
     "Mission": (sdfast.Mission, MISSION),
 }
 

@@ -193,6 +193,11 @@ def test_long_markov_horizons_are_summed_not_tabulated():
     long = sdfast.formation_visits(t, 1, 10**9)
     assert np.allclose(long / 10**9, sdfast.stationary_distribution(t), rtol=1e-6)
     refused(ValueError, "^steps: .*GB", sdfast.formation_distributions, t, 1, 10**9)
+    # Squaring alone raised rounding to the power of the horizon (the fuzz suite found visits
+    # of inf at 4e19 commands): rows are restored to their sums after every product.
+    for huge in (2**62, 39048629503597362051, 2**1022):
+        assert np.allclose(sdfast.formation_visits(t, 1, huge) / huge, sdfast.stationary_distribution(t), rtol=1e-12)
+    refused(ValueError, "^steps: at most 2\\^1023", sdfast.formation_visits, t, 1, 10**400)
     mission = sdfast.load_mission(sdfast.examples.path("realism"))
     import dataclasses
 

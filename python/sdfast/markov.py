@@ -79,15 +79,24 @@ def formation_visits(transition: object, start: int, steps: int) -> np.ndarray:
     :func:`formation_distributions`, in O(M^3 log steps) by doubling, for any horizon."""
     t, start, steps = _chain_start(transition, start, steps)
     m = t.shape[0]
+    if steps >= 2**1023:
+        raise SdfastError("steps: at most 2^1023 commands (the visit counts are floats)")
     # (sum of T^k for k < n, T^n) for the block of n = 2^j commands, and for the r done so far.
-    block_sum, block_power = np.eye(m), t.copy()
-    done_sum, done_power = np.zeros((m, m)), np.eye(m)
+    # Rows of T^n sum to 1 and rows of the sums to n: restoring that after every product keeps
+    # rounding from growing with n (squaring alone would raise it to the power n).
+    def rows(a: np.ndarray, total: float) -> np.ndarray:
+        return a * (total / a.sum(axis=1, keepdims=True))
+
+    block_sum, block_power, block_len = np.eye(m), t.copy(), 1.0
+    done_sum, done_power, done_len = np.zeros((m, m)), np.eye(m), 0.0
     while steps:
         if steps & 1:
-            done_sum = done_sum + done_power @ block_sum
-            done_power = done_power @ block_power
+            done_len += block_len
+            done_sum = rows(done_sum + done_power @ block_sum, done_len)
+            done_power = rows(done_power @ block_power, 1.0)
         steps >>= 1
         if steps:
-            block_sum = block_sum + block_power @ block_sum
-            block_power = block_power @ block_power
+            block_len *= 2.0
+            block_sum = rows(block_sum + block_power @ block_sum, block_len)
+            block_power = rows(block_power @ block_power, 1.0)
     return done_sum[start - 1].copy()
