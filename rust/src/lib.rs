@@ -11,6 +11,7 @@ pub mod motion;
 pub mod parallel;
 pub mod scenario;
 pub mod standby;
+pub mod turn;
 
 #[cfg(feature = "python")]
 mod python;

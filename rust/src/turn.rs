@@ -1,0 +1,435 @@
+//! Turn-aware move times (docs/model.md, "Turn-aware move times"): a fixed-wing UAV at speed
+//! `V` turns on circles of radius `R = V / omega_max`, so a switch is a Dubins path flown
+//! against a target that moves with the leader.
+//!
+//! The UAV starts at the origin of the Earth frame heading along +x (in formation); the slot
+//! is at `d + V_l t e_x` at time `t`. For each word (CSC and CCC with the leader's heading at
+//! the end, CS and CC with any heading) the time is the smallest `s` with
+//! `L_word(g(s)) = V s`, `g(s)` the target's position then: found by scanning `s` from the
+//! straight-line time (a lower bound: no path is shorter than the straight line) to a time by
+//! which the first word has surely arrived, and bisecting the first bracket where some word's
+//! length falls below `V s`. A word's length is continuous in `s` except where one of its
+//! turning angles wraps past a full turn; a bracket around such a jump is recognized (the
+//! length does not meet `V s` there) and passed over.
+
+use crate::error::{Error, Result};
+use crate::motion::Speeds;
+use rayon::prelude::*;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// What the UAV must match on arrival.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Heading {
+    /// The target's position on the leader's heading: in formation.
+    Matched,
+    /// The target's position, on any heading (a lower bound of the matched time).
+    Free,
+}
+
+/// One piece of a path: a left turn (+1), a right turn (-1) or a straight line (0), and its
+/// length (m). An unused piece has length 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Piece {
+    pub turn: i8,
+    pub length: f64,
+}
+
+/// A turn-aware switch: its time (s), the straight flight of the actuator delay (s, part of
+/// `time`), then up to three pieces flown at the UAV's speed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnPath {
+    pub time: f64,
+    pub delay: f64,
+    pub pieces: [Piece; 3],
+}
+
+impl TurnPath {
+    /// The word, from the pieces that are flown: "LSR", "RS", "S", or "" for no move.
+    pub fn word(&self) -> String {
+        self.pieces
+            .iter()
+            .filter(|p| p.length > 0.0)
+            .map(|p| match p.turn {
+                1 => 'L',
+                -1 => 'R',
+                _ => 'S',
+            })
+            .collect()
+    }
+}
+
+/// The UAV and its leader for turn-aware times, validated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Turning {
+    speeds: Speeds,
+    omega_max: f64,
+    delay: f64,
+    heading: Heading,
+}
+
+/// Turning angles this close below a full turn are no turn: rounding in `atan2` of a target
+/// straight ahead must not become a loop.
+const FULL_TURN_SNAP: f64 = 1e-9;
+/// Grid intervals of the scan for the first bracket, and halvings of an interval where a
+/// word appears, vanishes or wraps.
+const SCAN: usize = 64;
+const SPLITS: u32 = 48;
+
+/// A word's `h(s) = V s - L(g(s))` and its path, where it exists.
+type Gap = Option<(f64, [Piece; 3])>;
+
+/// `a` in `[0, 2 pi)`, with angles within [`FULL_TURN_SNAP`] of a full turn taken as 0.
+fn wrap(a: f64) -> f64 {
+    let r = a.rem_euclid(TAU);
+    if r >= TAU - FULL_TURN_SNAP {
+        0.0
+    } else {
+        r
+    }
+}
+
+fn angle(v: [f64; 2]) -> f64 {
+    v[1].atan2(v[0])
+}
+
+fn norm(v: [f64; 2]) -> f64 {
+    v[0].hypot(v[1])
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn along(c: [f64; 2], r: f64, a: f64) -> [f64; 2] {
+    [c[0] + r * a.cos(), c[1] + r * a.sin()]
+}
+
+/// `sqrt(d^2 - r^2)` without cancelling for `d` near `r`; None when `d < r`.
+fn leg(d: f64, r: f64) -> Option<f64> {
+    (d >= r).then(|| ((d - r) * (d + r)).sqrt())
+}
+
+/// Three pieces from turns (+1, -1, 0) and angles or lengths: arcs are `angle * r`.
+fn pieces(turns: [i8; 3], amounts: [f64; 3], r: f64) -> [Piece; 3] {
+    let mut out = [Piece::default(); 3];
+    for (o, (&turn, &a)) in out.iter_mut().zip(turns.iter().zip(&amounts)) {
+        *o = Piece {
+            turn,
+            length: if turn == 0 { a } else { a * r },
+        };
+    }
+    out
+}
+
+/// Word ids: the matched words, then (free heading) the words to a point.
+const MATCHED_WORDS: usize = 8;
+const WORDS: usize = MATCHED_WORDS + 6;
+
+/// The paths of every word from the origin on heading 0 to `g` that exists there:
+/// `f(id, pieces)`, `id < WORDS` naming the word (and variant) whatever else exists. Matched:
+/// CSC and CCC words ending on heading 0. Free: the same (a path ending on heading 0 ends on
+/// some heading), and CS and CC words ending at `g` on any heading. Left circles are centred
+/// at `+r` in y of the point they start or end at, right circles at `-r`.
+fn each_word(g: [f64; 2], r: f64, heading: Heading, mut f: impl FnMut(usize, [Piece; 3])) {
+    matched_words(g, r, &mut f);
+    if heading == Heading::Free {
+        point_words(g, r, |id, p| f(MATCHED_WORDS + id, p));
+    }
+}
+
+/// CSC and CCC words to `g` on heading 0 (ids 0..8).
+fn matched_words(g: [f64; 2], r: f64, mut f: impl FnMut(usize, [Piece; 3])) {
+    let (left0, right0) = ([0.0, r], [0.0, -r]);
+    let (left1, right1) = ([g[0], g[1] + r], [g[0], g[1] - r]);
+    // LSL and RSR: outer tangents, parallel to the line of the centres (which is g).
+    let (phi, dist) = (angle(g), norm(g));
+    f(0, pieces([1, 0, 1], [wrap(phi), dist, wrap(-phi)], r));
+    f(1, pieces([-1, 0, -1], [wrap(-phi), dist, wrap(phi)], r));
+    // LSR and RSL: inner tangents, the straight line at atan2(2r, l) to the centres'.
+    let v = sub(right1, left0);
+    if let Some(l) = leg(norm(v), 2.0 * r) {
+        let psi = angle(v) + (2.0 * r).atan2(l);
+        f(2, pieces([1, 0, -1], [wrap(psi), l, wrap(psi)], r));
+    }
+    let v = sub(left1, right0);
+    if let Some(l) = leg(norm(v), 2.0 * r) {
+        let psi = angle(v) - (2.0 * r).atan2(l);
+        f(3, pieces([-1, 0, 1], [wrap(-psi), l, wrap(-psi)], r));
+    }
+    // LRL and RLR: a middle circle touching both end circles (centres 2r apart).
+    let dist = norm(g);
+    if dist > 0.0 && dist <= 4.0 * r {
+        let gamma = (dist / (4.0 * r)).acos();
+        for (variant, s) in [(0, 1.0), (1, -1.0)] {
+            let phi12 = angle(g) + s * gamma;
+            let mid = along(left0, 2.0 * r, phi12);
+            let (psi1, psi2) = (phi12 + FRAC_PI_2, angle(sub(left1, mid)) - FRAC_PI_2);
+            f(
+                4 + variant,
+                pieces([1, -1, 1], [wrap(psi1), wrap(psi1 - psi2), wrap(-psi2)], r),
+            );
+            let mid = along(right0, 2.0 * r, phi12);
+            let (psi1, psi2) = (phi12 - FRAC_PI_2, angle(sub(right1, mid)) + FRAC_PI_2);
+            f(
+                6 + variant,
+                pieces([-1, 1, -1], [wrap(-psi1), wrap(psi2 - psi1), wrap(psi2)], r),
+            );
+        }
+    }
+}
+
+/// CS and CC words to the point `g`, any heading (ids 0..6).
+fn point_words(g: [f64; 2], r: f64, mut f: impl FnMut(usize, [Piece; 3])) {
+    let (left0, right0) = ([0.0, r], [0.0, -r]);
+    // LS and RS: the tangent from the first circle through g.
+    let v = sub(g, left0);
+    if let Some(l) = leg(norm(v), r) {
+        let psi = angle(v) + r.atan2(l);
+        f(0, pieces([1, 0, 0], [wrap(psi), l, 0.0], r));
+    }
+    let v = sub(g, right0);
+    if let Some(l) = leg(norm(v), r) {
+        let psi = angle(v) - r.atan2(l);
+        f(1, pieces([-1, 0, 0], [wrap(-psi), l, 0.0], r));
+    }
+    // LR and RL: g on a second circle whose centre is 2r from the first's.
+    for (first, c1, turn) in [(2, left0, 1i8), (4, right0, -1i8)] {
+        let v = sub(g, c1);
+        let dist = norm(v);
+        if !(dist >= r && dist <= 3.0 * r && dist > 0.0) {
+            continue;
+        }
+        // Where the circles (c1, 2r) and (g, r) cross.
+        let along_v = (dist * dist + 3.0 * r * r) / (2.0 * dist);
+        let across = ((2.0 * r - along_v) * (2.0 * r + along_v)).max(0.0).sqrt();
+        for (variant, s) in [(0, 1.0), (1, -1.0)] {
+            let phi12 = angle(v) + s * across.atan2(along_v);
+            let mid = along(c1, 2.0 * r, phi12);
+            if turn == 1 {
+                let (psi1, psi_end) = (phi12 + FRAC_PI_2, angle(sub(g, mid)) - FRAC_PI_2);
+                f(
+                    first + variant,
+                    pieces([1, -1, 0], [wrap(psi1), wrap(psi1 - psi_end), 0.0], r),
+                );
+            } else {
+                let (psi1, psi_end) = (phi12 - FRAC_PI_2, angle(sub(mid, g)) - FRAC_PI_2);
+                f(
+                    first + variant,
+                    pieces([-1, 1, 0], [wrap(-psi1), wrap(psi_end - psi1), 0.0], r),
+                );
+            }
+        }
+    }
+}
+
+fn length(p: &[Piece; 3]) -> f64 {
+    p.iter().map(|q| q.length).sum()
+}
+
+impl Turning {
+    /// `omega_max > 0` (inf: turns on the spot), `delay >= 0` finite, and the speeds of
+    /// [`Speeds::new`] without acceleration (`max_speed` is the UAV's speed `V`).
+    pub fn new(speeds: Speeds, omega_max: f64, delay: f64, heading: Heading) -> Result<Self> {
+        if speeds.acceleration().is_some() {
+            return Err(Error::new(
+                "acceleration",
+                "turn-aware times fly at max_speed throughout (no acceleration profile)",
+            ));
+        }
+        if !(omega_max > 0.0) {
+            return Err(Error::new(
+                "omega_max",
+                format!("must be > 0 (inf for turns on the spot), got {omega_max}"),
+            ));
+        }
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(Error::new(
+                "delay",
+                format!("must be finite and >= 0, got {delay}"),
+            ));
+        }
+        Ok(Turning {
+            speeds,
+            omega_max,
+            delay,
+            heading,
+        })
+    }
+
+    /// The turn radius `V / omega_max` (0 when the UAV turns on the spot).
+    pub fn radius(&self) -> f64 {
+        self.speeds.max() / self.omega_max
+    }
+
+    /// The fastest path for the leader-frame displacement `d` (slot minus UAV).
+    pub fn path(&self, d: [f64; 2]) -> Result<TurnPath> {
+        if !(d[0].is_finite() && d[1].is_finite()) {
+            return Err(Error::new(
+                "displacements",
+                "must be finite (NaN or infinity found)",
+            ));
+        }
+        if d == [0.0, 0.0] {
+            return Ok(TurnPath::default());
+        }
+        let (vl, v) = (self.speeds.leader(), self.speeds.max());
+        let tau = self.speeds.move_time(&d);
+        if d[1] == 0.0 && d[0] > 0.0 && tau <= self.delay {
+            // Straight ahead: caught before the UAV could have turned.
+            let mut path = TurnPath {
+                time: tau,
+                delay: tau,
+                ..TurnPath::default()
+            };
+            path.pieces[0] = Piece {
+                turn: 0,
+                length: 0.0,
+            };
+            return Ok(path);
+        }
+        // After the delay the UAV is V T_d further along x, the slot V_l T_d.
+        let start = [d[0] - (v - vl) * self.delay, d[1]];
+        let found = self.after_delay(start)?;
+        Ok(TurnPath {
+            time: self.delay + found.time,
+            delay: self.delay,
+            pieces: found.pieces,
+        })
+    }
+
+    /// The fastest path from the origin on heading 0 to the slot at `start + V_l s e_x`.
+    fn after_delay(&self, start: [f64; 2]) -> Result<TurnPath> {
+        let (v, r) = (self.speeds.max(), self.radius());
+        let lo = self.speeds.move_time(&start);
+        let hi = (norm(start) + (2.0 * TAU + 1.0) * r) / (v - self.speeds.leader());
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Err(Error::new(
+                "displacements",
+                "the switch time is beyond the float range for this displacement and turn radius",
+            ));
+        }
+        let mut prev = self.gaps(start, lo);
+        // A word as long as the straight line (one with no turn that matters) arrives at once.
+        if let Some(p) = prev.iter().flatten().find(|(h, _)| h.abs() <= self.tol(lo)) {
+            return Ok(self.arrival(lo, p.1));
+        }
+        let step = (hi - lo) / SCAN as f64;
+        let mut a = lo;
+        for k in 1..=SCAN {
+            let b = if k == SCAN { hi } else { lo + step * k as f64 };
+            let next = self.gaps(start, b);
+            let best = (0..WORDS)
+                .filter_map(|w| self.first_root(start, w, (a, prev[w]), (b, next[w]), SPLITS))
+                .min_by(|x, y| x.0.total_cmp(&y.0));
+            if let Some((time, pieces)) = best {
+                return Ok(self.arrival(time, pieces));
+            }
+            prev = next;
+            a = b;
+        }
+        Err(Error::new(
+            "displacements",
+            "no turn-aware path found (a bug: the first word always arrives by the scan's end)",
+        ))
+    }
+
+    fn arrival(&self, time: f64, pieces: [Piece; 3]) -> TurnPath {
+        TurnPath {
+            time,
+            delay: 0.0,
+            pieces,
+        }
+    }
+
+    /// Rounding allowance on `V s = L`.
+    fn tol(&self, s: f64) -> f64 {
+        1e-9 * (self.speeds.max() * s + self.radius())
+    }
+
+    /// `h(s) = V s - L(g(s))` and the path of every word that exists at `g(s)`, by id.
+    fn gaps(&self, start: [f64; 2], s: f64) -> [Gap; WORDS] {
+        let mut out = [None; WORDS];
+        let g = [start[0] + self.speeds.leader() * s, start[1]];
+        let v = self.speeds.max();
+        each_word(g, self.radius(), self.heading, |id, p| {
+            out[id] = Some((v * s - length(&p), p))
+        });
+        out
+    }
+
+    /// The first root of word `w`'s `h` on `[a, b]`, given its value at both ends (None where
+    /// the word does not exist). An interval where the word appears or vanishes, or where one
+    /// of its turning angles wraps (a jump of a full turn in its length), is halved up to
+    /// `depth` times, left half first, so that each root is bracketed where `h` is continuous.
+    fn first_root(
+        &self,
+        start: [f64; 2],
+        w: usize,
+        a: (f64, Gap),
+        b: (f64, Gap),
+        depth: u32,
+    ) -> Option<(f64, [Piece; 3])> {
+        match (a.1, b.1) {
+            (None, None) => None,
+            (Some((ha, pa)), Some((hb, pb))) if self.continuous(&pa, &pb) => (ha < 0.0
+                && hb >= 0.0)
+                .then(|| self.refine(start, w, a.0, b.0))
+                .flatten(),
+            _ if depth == 0 => None,
+            _ => {
+                let m = 0.5 * (a.0 + b.0);
+                if !(m > a.0 && m < b.0) {
+                    return None;
+                }
+                let mid = (m, self.gaps(start, m)[w]);
+                self.first_root(start, w, a, mid, depth - 1)
+                    .or_else(|| self.first_root(start, w, mid, b, depth - 1))
+            }
+        }
+    }
+
+    /// Whether a word's paths at two times are on one continuous branch: no turning angle
+    /// changed by a quarter turn or more (a wrap changes one by nearly a full turn).
+    fn continuous(&self, a: &[Piece; 3], b: &[Piece; 3]) -> bool {
+        let r = self.radius();
+        a.iter()
+            .zip(b)
+            .all(|(p, q)| p.turn == 0 || r == 0.0 || (p.length - q.length).abs() < FRAC_PI_2 * r)
+    }
+
+    /// Bisection for word `w` on `[a, b]`, where its `h` goes from negative to >= 0; None
+    /// when the word vanishes inside or its length jumps there (no root).
+    fn refine(
+        &self,
+        start: [f64; 2],
+        w: usize,
+        mut a: f64,
+        mut b: f64,
+    ) -> Option<(f64, [Piece; 3])> {
+        let mut at_b = self.gaps(start, b)[w]?;
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if !(m > a && m < b) {
+                break;
+            }
+            let (hm, pm) = self.gaps(start, m)[w]?;
+            if hm >= 0.0 {
+                (b, at_b) = (m, (hm, pm));
+            } else {
+                a = m;
+            }
+        }
+        (at_b.0.abs() <= self.tol(b)).then_some((b, at_b.1))
+    }
+
+    /// [`Turning::path`] of each row of `d` (`n x 2`), in parallel.
+    pub fn paths(&self, d: &[f64]) -> Result<Vec<TurnPath>> {
+        if !d.len().is_multiple_of(2) {
+            return Err(Error::new("displacements", "expected rows of 2 numbers"));
+        }
+        d.par_chunks(2)
+            .with_min_len(256)
+            .map(|row| self.path([row[0], row[1]]))
+            .collect()
+    }
+}
