@@ -195,3 +195,23 @@ fn no_turn_then_straight_path_beats_the_free_time() {
         }
     }
 }
+
+#[test]
+fn a_uav_that_cannot_slow_down_loses_time_in_a_loop() {
+    // One metre ahead of its slot, with the leader at 13 m/s and the UAV at 20: it flies a
+    // full circle (2 pi r) and catches up on the leader's heading, V s = (V_l s - 1) + 2 pi r.
+    // On any heading it does better, turning in on the slot.
+    let t = turning(13.0, 20.0, 0.5, 0.0, Heading::Matched);
+    let path = t.path([-1.0, 0.0]).unwrap();
+    let want = (TAU * t.radius() - 1.0) / 7.0;
+    assert!(
+        (path.time - want).abs() <= 1e-9 * want,
+        "{path:?} against {want}"
+    );
+    assert_eq!(path.pieces[0].turn.abs(), 1);
+    assert!((path.pieces[0].length - TAU * t.radius()).abs() < 1e-9);
+    let free = turning(13.0, 20.0, 0.5, 0.0, Heading::Free)
+        .path([-1.0, 0.0])
+        .unwrap();
+    assert!(free.time < path.time);
+}

@@ -53,6 +53,7 @@ from .markov import check_transition, formation_distributions, formation_visits,
 from .median import geometric_median
 from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
+from .turn import TurnResult, turn_time
 from .scenario import (
     PartialStats,
     ScenarioPlan,
@@ -132,6 +133,8 @@ __all__ = [
     "min_separation",
     "mission_result",
     "move_time",
+    "turn_time",
+    "TurnResult",
     "optimal_return_speed",
     "plan",
     "plan_scenarios",

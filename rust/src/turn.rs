@@ -14,6 +14,7 @@
 
 use crate::error::{Error, Result};
 use crate::motion::Speeds;
+use crate::parallel::{interrupted, Stop};
 use rayon::prelude::*;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -80,7 +81,7 @@ type Gap = Option<(f64, [Piece; 3])>;
 
 /// `a` in `[0, 2 pi)`, with angles within [`FULL_TURN_SNAP`] of a full turn taken as 0.
 fn wrap(a: f64) -> f64 {
-    let r = a.rem_euclid(TAU);
+    let r = a.rem_euclid(TAU) + 0.0; // + 0.0: no -0.0
     if r >= TAU - FULL_TURN_SNAP {
         0.0
     } else {
@@ -276,16 +277,11 @@ impl Turning {
         let tau = self.speeds.move_time(&d);
         if d[1] == 0.0 && d[0] > 0.0 && tau <= self.delay {
             // Straight ahead: caught before the UAV could have turned.
-            let mut path = TurnPath {
+            return Ok(TurnPath {
                 time: tau,
                 delay: tau,
                 ..TurnPath::default()
-            };
-            path.pieces[0] = Piece {
-                turn: 0,
-                length: 0.0,
-            };
-            return Ok(path);
+            });
         }
         // After the delay the UAV is V T_d further along x, the slot V_l T_d.
         let start = [d[0] - (v - vl) * self.delay, d[1]];
@@ -301,7 +297,9 @@ impl Turning {
     fn after_delay(&self, start: [f64; 2]) -> Result<TurnPath> {
         let (v, r) = (self.speeds.max(), self.radius());
         let lo = self.speeds.move_time(&start);
-        let hi = (norm(start) + (2.0 * TAU + 1.0) * r) / (v - self.speeds.leader());
+        // By then LSL (LS) has a continuous branch (its turning angles wrap at most once, where
+        // the slot passes straight through the start) whose h has passed a full loop: a root.
+        let mut hi = (norm(start) + (4.0 * TAU + 1.0) * r) / (v - self.speeds.leader());
         if !(lo.is_finite() && hi.is_finite()) {
             return Err(Error::new(
                 "displacements",
@@ -313,23 +311,32 @@ impl Turning {
         if let Some(p) = prev.iter().flatten().find(|(h, _)| h.abs() <= self.tol(lo)) {
             return Ok(self.arrival(lo, p.1));
         }
-        let step = (hi - lo) / SCAN as f64;
         let mut a = lo;
-        for k in 1..=SCAN {
-            let b = if k == SCAN { hi } else { lo + step * k as f64 };
-            let next = self.gaps(start, b);
-            let best = (0..WORDS)
-                .filter_map(|w| self.first_root(start, w, (a, prev[w]), (b, next[w]), SPLITS))
-                .min_by(|x, y| x.0.total_cmp(&y.0));
-            if let Some((time, pieces)) = best {
-                return Ok(self.arrival(time, pieces));
+        // The scan is extended (twice as far, a few times) should rounding leave it empty.
+        for _ in 0..4 {
+            let step = (hi - a) / SCAN as f64;
+            let first = a;
+            for k in 1..=SCAN {
+                let b = if k == SCAN {
+                    hi
+                } else {
+                    first + step * k as f64
+                };
+                let next = self.gaps(start, b);
+                let best = (0..WORDS)
+                    .filter_map(|w| self.first_root(start, w, (a, prev[w]), (b, next[w]), SPLITS))
+                    .min_by(|x, y| x.0.total_cmp(&y.0));
+                if let Some((time, pieces)) = best {
+                    return Ok(self.arrival(time, pieces));
+                }
+                prev = next;
+                a = b;
             }
-            prev = next;
-            a = b;
+            hi = 2.0 * hi - lo;
         }
         Err(Error::new(
             "displacements",
-            "no turn-aware path found (a bug: the first word always arrives by the scan's end)",
+            "no turn-aware path found (a bug: the scan should always find one)",
         ))
     }
 
@@ -357,10 +364,13 @@ impl Turning {
         out
     }
 
-    /// The first root of word `w`'s `h` on `[a, b]`, given its value at both ends (None where
-    /// the word does not exist). An interval where the word appears or vanishes, or where one
-    /// of its turning angles wraps (a jump of a full turn in its length), is halved up to
-    /// `depth` times, left half first, so that each root is bracketed where `h` is continuous.
+    /// The first time on `[a, b]` where word `w`'s `h` reaches a whole number of full loops
+    /// `k 2 pi r` (k >= 0) from below, given `h` at both ends (None where the word does not
+    /// exist): flown with k loops added to its first turn, the word then arrives exactly. A UAV
+    /// that cannot slow down loses time that way when the slot is too close behind it. An
+    /// interval where the word appears or vanishes, or where one of its turning angles wraps
+    /// (a jump of a full turn in its length), is halved up to `depth` times, left half first,
+    /// so that each root is bracketed where `h` is continuous.
     fn first_root(
         &self,
         start: [f64; 2],
@@ -371,10 +381,21 @@ impl Turning {
     ) -> Option<(f64, [Piece; 3])> {
         match (a.1, b.1) {
             (None, None) => None,
-            (Some((ha, pa)), Some((hb, pb))) if self.continuous(&pa, &pb) => (ha < 0.0
-                && hb >= 0.0)
-                .then(|| self.refine(start, w, a.0, b.0))
-                .flatten(),
+            (Some((ha, pa)), Some((hb, pb))) if self.continuous(&pa, &pb) => {
+                let lap = TAU * self.radius();
+                let loops = if ha < 0.0 {
+                    0.0
+                } else if lap > 0.0 {
+                    (ha / lap).floor() + 1.0
+                } else {
+                    return None;
+                };
+                let (time, mut pieces) = (hb >= loops * lap)
+                    .then(|| self.refine(start, w, a.0, b.0, loops * lap))
+                    .flatten()?;
+                pieces[0].length += loops * lap;
+                Some((time, pieces))
+            }
             _ if depth == 0 => None,
             _ => {
                 let m = 0.5 * (a.0 + b.0);
@@ -397,14 +418,15 @@ impl Turning {
             .all(|(p, q)| p.turn == 0 || r == 0.0 || (p.length - q.length).abs() < FRAC_PI_2 * r)
     }
 
-    /// Bisection for word `w` on `[a, b]`, where its `h` goes from negative to >= 0; None
-    /// when the word vanishes inside or its length jumps there (no root).
+    /// Bisection for word `w` on `[a, b]`, where its `h` goes from below `level` to at least
+    /// it; None when the word vanishes inside or its length jumps there (no root).
     fn refine(
         &self,
         start: [f64; 2],
         w: usize,
         mut a: f64,
         mut b: f64,
+        level: f64,
     ) -> Option<(f64, [Piece; 3])> {
         let mut at_b = self.gaps(start, b)[w]?;
         for _ in 0..200 {
@@ -413,23 +435,29 @@ impl Turning {
                 break;
             }
             let (hm, pm) = self.gaps(start, m)[w]?;
-            if hm >= 0.0 {
+            if hm >= level {
                 (b, at_b) = (m, (hm, pm));
             } else {
                 a = m;
             }
         }
-        (at_b.0.abs() <= self.tol(b)).then_some((b, at_b.1))
+        ((at_b.0 - level).abs() <= self.tol(b)).then_some((b, at_b.1))
     }
 
-    /// [`Turning::path`] of each row of `d` (`n x 2`), in parallel.
-    pub fn paths(&self, d: &[f64]) -> Result<Vec<TurnPath>> {
+    /// [`Turning::path`] of each row of `d` (`n x 2`), in parallel; fails with
+    /// [`interrupted`] when `stop` is requested.
+    pub fn paths(&self, d: &[f64], stop: &Stop) -> Result<Vec<TurnPath>> {
         if !d.len().is_multiple_of(2) {
             return Err(Error::new("displacements", "expected rows of 2 numbers"));
         }
         d.par_chunks(2)
-            .with_min_len(256)
-            .map(|row| self.path([row[0], row[1]]))
+            .with_min_len(64)
+            .map(|row| {
+                if stop.requested() {
+                    return Err(interrupted());
+                }
+                self.path([row[0], row[1]])
+            })
             .collect()
     }
 }

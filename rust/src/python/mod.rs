@@ -10,6 +10,7 @@ mod median;
 mod motion;
 mod scenario;
 mod standby;
+mod turn;
 
 use crate::error::Error;
 use crate::parallel::{Run, Stop};
@@ -150,6 +151,8 @@ mod _core {
     };
     #[pymodule_export]
     use super::standby::{standby_formation, standby_time_batch};
+    #[pymodule_export]
+    use super::turn::turn_time_batch;
     #[pymodule_export]
     use super::{InternalError, SdfastError};
     use crate::median::Status;

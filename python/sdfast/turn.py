@@ -1,0 +1,102 @@
+"""Turn-aware move times (docs/model.md, "Turn-aware move times"): a fixed-wing UAV turns on
+circles of radius ``max_speed / omega_max``, so a switch is a Dubins path flown against a
+slot that moves with the leader."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import OptimizeResult
+from ._validate import choice, finite_array, positive_float, real, speeds
+from .errors import SdfastError
+from .motion import move_time
+
+HEADINGS = ("matched", "free")
+
+
+class TurnResult(OptimizeResult):
+    """Result of :func:`sdfast.turn_time`.
+
+    Attributes
+    ----------
+    time : float or ndarray
+        Seconds from the command until the UAV is at the slot (on the leader's heading when
+        ``heading="matched"``).
+    word : str or ndarray of str
+        The pieces flown after the delay: "LSR", "RS", "S" (straight), "" (no move).
+    segments : ndarray, shape (..., 3, 2), or (..., 4, 2) with a delay
+        For each piece in order its turn rate (``+omega_max`` left, ``-omega_max`` right, 0
+        straight) and its duration (s); unused pieces last it 0 s. With ``delay > 0`` the first
+        row is the straight flight of the delay.
+    straight_time : float or ndarray
+        The straight-line time ``tau(target - start)`` of :func:`sdfast.move_time`, a lower
+        bound of ``time``.
+    """
+
+
+def turn_time(
+    start: Any,
+    target: Any,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    omega_max: float,
+    heading: str = "matched",
+    delay: float = 0.0,
+) -> TurnResult:
+    """Least time from leader-frame point ``start`` to slot ``target`` for a UAV that flies at
+    ``max_speed`` and turns at most at ``omega_max``.
+
+    The UAV starts in formation (heading along the leader's velocity, +x); the slot moves with
+    the leader. It flies at ``max_speed`` throughout, cannot turn during the first ``delay``
+    seconds, and arrives at the slot's position on the leader's heading (``"matched"``: then it
+    is in formation) or on any heading (``"free"``, a lower bound). As ``omega_max`` grows the
+    time tends to the straight-line time; a zero displacement costs 0.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (..., 2)
+        Leader-frame points (m); leading dimensions are a batch (broadcast).
+    leader_speed, max_speed : float, keyword-only
+        ``0 <= leader_speed < max_speed`` (m/s, Earth frame).
+    omega_max : float, keyword-only
+        Largest turn rate (rad/s), > 0; ``inf`` turns on the spot.
+    heading : {"matched", "free"}, keyword-only
+    delay : float, keyword-only
+        Actuator delay (s), >= 0: the UAV flies straight that long before it can turn.
+
+    Returns
+    -------
+    TurnResult
+    """
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    for name, arr in (("start", a), ("target", b)):
+        if arr.shape[-1:] != (2,):
+            raise SdfastError(f"{name}: expected shape (..., 2) (2-D leader-frame points), got {arr.shape}")
+    try:
+        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    omega = positive_float(omega_max, "omega_max", allow_inf=True)
+    matched = choice(heading, "heading", HEADINGS) == "matched"
+    wait = real(delay, "delay", low=0.0)
+    d = np.ascontiguousarray(np.broadcast_to(b - a, batch + (2,))).reshape(-1, 2)
+    r = _core.turn_time_batch(d, vl, vm, omega, wait, matched)
+    rates = r["turn"] * (0.0 if np.isinf(omega) else omega)
+    segments = np.stack([rates, r["length"] / vm], axis=-1)  # (n, 3, 2)
+    if wait > 0:
+        first = np.stack([np.zeros_like(r["delay"]), r["delay"]], axis=-1)[:, None, :]
+        segments = np.concatenate([first, segments], axis=1)
+    straight = move_time(d, leader_speed=vl, max_speed=vm)
+    single = batch == ()
+    words = np.array(r["word"], dtype=object)
+    return TurnResult(
+        time=float(r["time"][0]) if single else r["time"].reshape(batch),
+        word=str(words[0]) if single else words.reshape(batch),
+        segments=segments[0] if single else segments.reshape(batch + segments.shape[1:]),
+        straight_time=float(straight[0]) if single else straight.reshape(batch),
+    )
