@@ -73,8 +73,8 @@ pub struct Turning {
 const FULL_TURN_SNAP: f64 = 1e-9;
 /// Grid intervals of the scan for the first bracket, and halvings of an interval where a
 /// word appears, vanishes or wraps.
-const SCAN: usize = 64;
-const SPLITS: u32 = 48;
+const SCAN: usize = 32;
+const SPLITS: u32 = 24;
 
 /// A word's `h(s) = V s - L(g(s))` and its path, where it exists.
 type Gap = Option<(f64, [Piece; 3])>;
@@ -126,100 +126,117 @@ fn pieces(turns: [i8; 3], amounts: [f64; 3], r: f64) -> [Piece; 3] {
 const MATCHED_WORDS: usize = 8;
 const WORDS: usize = MATCHED_WORDS + 6;
 
-/// The paths of every word from the origin on heading 0 to `g` that exists there:
-/// `f(id, pieces)`, `id < WORDS` naming the word (and variant) whatever else exists. Matched:
-/// CSC and CCC words ending on heading 0. Free: the same (a path ending on heading 0 ends on
-/// some heading), and CS and CC words ending at `g` on any heading. Left circles are centred
-/// at `+r` in y of the point they start or end at, right circles at `-r`.
-fn each_word(g: [f64; 2], r: f64, heading: Heading, mut f: impl FnMut(usize, [Piece; 3])) {
-    matched_words(g, r, &mut f);
-    if heading == Heading::Free {
-        point_words(g, r, |id, p| f(MATCHED_WORDS + id, p));
+/// Words of a heading: the matched words; for a free heading also the words to a point.
+fn word_count(heading: Heading) -> usize {
+    match heading {
+        Heading::Matched => MATCHED_WORDS,
+        Heading::Free => WORDS,
     }
 }
 
-/// CSC and CCC words to `g` on heading 0 (ids 0..8).
-fn matched_words(g: [f64; 2], r: f64, mut f: impl FnMut(usize, [Piece; 3])) {
+/// The path of word `id` from the origin on heading 0 to `g`, if it exists there. Ids
+/// `0..MATCHED_WORDS` are the CSC and CCC words ending on heading 0 (LSL, RSR, LSR, RSL, two
+/// LRL, two RLR); the rest (free heading: a path ending on heading 0 ends on some heading
+/// too) are the CS and CC words ending at `g` on any heading (LS, RS, two LR, two RL). Left
+/// circles are centred at `+r` in y of the point they start or end at, right circles at `-r`.
+fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
     let (left0, right0) = ([0.0, r], [0.0, -r]);
     let (left1, right1) = ([g[0], g[1] + r], [g[0], g[1] - r]);
-    // LSL and RSR: outer tangents, parallel to the line of the centres (which is g).
-    let (phi, dist) = (angle(g), norm(g));
-    f(0, pieces([1, 0, 1], [wrap(phi), dist, wrap(-phi)], r));
-    f(1, pieces([-1, 0, -1], [wrap(-phi), dist, wrap(phi)], r));
-    // LSR and RSL: inner tangents, the straight line at atan2(2r, l) to the centres'.
-    let v = sub(right1, left0);
-    if let Some(l) = leg(norm(v), 2.0 * r) {
-        let psi = angle(v) + (2.0 * r).atan2(l);
-        f(2, pieces([1, 0, -1], [wrap(psi), l, wrap(psi)], r));
-    }
-    let v = sub(left1, right0);
-    if let Some(l) = leg(norm(v), 2.0 * r) {
-        let psi = angle(v) - (2.0 * r).atan2(l);
-        f(3, pieces([-1, 0, 1], [wrap(-psi), l, wrap(-psi)], r));
-    }
-    // LRL and RLR: a middle circle touching both end circles (centres 2r apart).
-    let dist = norm(g);
-    if dist > 0.0 && dist <= 4.0 * r {
-        let gamma = (dist / (4.0 * r)).acos();
-        for (variant, s) in [(0, 1.0), (1, -1.0)] {
-            let phi12 = angle(g) + s * gamma;
-            let mid = along(left0, 2.0 * r, phi12);
-            let (psi1, psi2) = (phi12 + FRAC_PI_2, angle(sub(left1, mid)) - FRAC_PI_2);
-            f(
-                4 + variant,
-                pieces([1, -1, 1], [wrap(psi1), wrap(psi1 - psi2), wrap(-psi2)], r),
-            );
-            let mid = along(right0, 2.0 * r, phi12);
-            let (psi1, psi2) = (phi12 - FRAC_PI_2, angle(sub(right1, mid)) + FRAC_PI_2);
-            f(
-                6 + variant,
-                pieces([-1, 1, -1], [wrap(-psi1), wrap(psi2 - psi1), wrap(psi2)], r),
-            );
+    // The two variants of CCC and CC words: the middle circle on either side.
+    let side = if id % 2 == 0 { 1.0 } else { -1.0 };
+    match id {
+        // LSL and RSR: outer tangents, parallel to the line of the centres (which is g).
+        0 => Some(pieces(
+            [1, 0, 1],
+            [wrap(angle(g)), norm(g), wrap(-angle(g))],
+            r,
+        )),
+        1 => Some(pieces(
+            [-1, 0, -1],
+            [wrap(-angle(g)), norm(g), wrap(angle(g))],
+            r,
+        )),
+        // LSR and RSL: inner tangents, the straight line at atan2(2r, l) to the centres'.
+        2 => {
+            let v = sub(right1, left0);
+            let l = leg(norm(v), 2.0 * r)?;
+            let psi = angle(v) + (2.0 * r).atan2(l);
+            Some(pieces([1, 0, -1], [wrap(psi), l, wrap(psi)], r))
         }
-    }
-}
-
-/// CS and CC words to the point `g`, any heading (ids 0..6).
-fn point_words(g: [f64; 2], r: f64, mut f: impl FnMut(usize, [Piece; 3])) {
-    let (left0, right0) = ([0.0, r], [0.0, -r]);
-    // LS and RS: the tangent from the first circle through g.
-    let v = sub(g, left0);
-    if let Some(l) = leg(norm(v), r) {
-        let psi = angle(v) + r.atan2(l);
-        f(0, pieces([1, 0, 0], [wrap(psi), l, 0.0], r));
-    }
-    let v = sub(g, right0);
-    if let Some(l) = leg(norm(v), r) {
-        let psi = angle(v) - r.atan2(l);
-        f(1, pieces([-1, 0, 0], [wrap(-psi), l, 0.0], r));
-    }
-    // LR and RL: g on a second circle whose centre is 2r from the first's.
-    for (first, c1, turn) in [(2, left0, 1i8), (4, right0, -1i8)] {
-        let v = sub(g, c1);
-        let dist = norm(v);
-        if !(dist >= r && dist <= 3.0 * r && dist > 0.0) {
-            continue;
+        3 => {
+            let v = sub(left1, right0);
+            let l = leg(norm(v), 2.0 * r)?;
+            let psi = angle(v) - (2.0 * r).atan2(l);
+            Some(pieces([-1, 0, 1], [wrap(-psi), l, wrap(-psi)], r))
         }
-        // Where the circles (c1, 2r) and (g, r) cross.
-        let along_v = (dist * dist + 3.0 * r * r) / (2.0 * dist);
-        let across = ((2.0 * r - along_v) * (2.0 * r + along_v)).max(0.0).sqrt();
-        for (variant, s) in [(0, 1.0), (1, -1.0)] {
-            let phi12 = angle(v) + s * across.atan2(along_v);
-            let mid = along(c1, 2.0 * r, phi12);
-            if turn == 1 {
-                let (psi1, psi_end) = (phi12 + FRAC_PI_2, angle(sub(g, mid)) - FRAC_PI_2);
-                f(
-                    first + variant,
-                    pieces([1, -1, 0], [wrap(psi1), wrap(psi1 - psi_end), 0.0], r),
-                );
+        // LRL and RLR: a middle circle touching both end circles (centres 2r apart).
+        4..=7 => {
+            let dist = norm(g);
+            if !(dist > 0.0 && dist <= 4.0 * r) {
+                return None;
+            }
+            let phi12 = angle(g) + side * (dist / (4.0 * r)).acos();
+            if id < 6 {
+                let mid = along(left0, 2.0 * r, phi12);
+                let (psi1, psi2) = (phi12 + FRAC_PI_2, angle(sub(left1, mid)) - FRAC_PI_2);
+                Some(pieces(
+                    [1, -1, 1],
+                    [wrap(psi1), wrap(psi1 - psi2), wrap(-psi2)],
+                    r,
+                ))
             } else {
-                let (psi1, psi_end) = (phi12 - FRAC_PI_2, angle(sub(mid, g)) - FRAC_PI_2);
-                f(
-                    first + variant,
-                    pieces([-1, 1, 0], [wrap(-psi1), wrap(psi_end - psi1), 0.0], r),
-                );
+                let mid = along(right0, 2.0 * r, phi12);
+                let (psi1, psi2) = (phi12 - FRAC_PI_2, angle(sub(right1, mid)) + FRAC_PI_2);
+                Some(pieces(
+                    [-1, 1, -1],
+                    [wrap(-psi1), wrap(psi2 - psi1), wrap(psi2)],
+                    r,
+                ))
             }
         }
+        // LS and RS: the tangent from the first circle through g.
+        8 => {
+            let v = sub(g, left0);
+            let l = leg(norm(v), r)?;
+            let psi = angle(v) + r.atan2(l);
+            Some(pieces([1, 0, 0], [wrap(psi), l, 0.0], r))
+        }
+        9 => {
+            let v = sub(g, right0);
+            let l = leg(norm(v), r)?;
+            let psi = angle(v) - r.atan2(l);
+            Some(pieces([-1, 0, 0], [wrap(-psi), l, 0.0], r))
+        }
+        // LR and RL: g on a second circle whose centre is 2r from the first's.
+        10..=13 => {
+            let c1 = if id < 12 { left0 } else { right0 };
+            let v = sub(g, c1);
+            let dist = norm(v);
+            if !(dist >= r && dist <= 3.0 * r && dist > 0.0) {
+                return None;
+            }
+            // Where the circles (c1, 2r) and (g, r) cross.
+            let along_v = (dist * dist + 3.0 * r * r) / (2.0 * dist);
+            let across = ((2.0 * r - along_v) * (2.0 * r + along_v)).max(0.0).sqrt();
+            let phi12 = angle(v) + side * across.atan2(along_v);
+            let mid = along(c1, 2.0 * r, phi12);
+            if id < 12 {
+                let (psi1, psi_end) = (phi12 + FRAC_PI_2, angle(sub(g, mid)) - FRAC_PI_2);
+                Some(pieces(
+                    [1, -1, 0],
+                    [wrap(psi1), wrap(psi1 - psi_end), 0.0],
+                    r,
+                ))
+            } else {
+                let (psi1, psi_end) = (phi12 - FRAC_PI_2, angle(sub(mid, g)) - FRAC_PI_2);
+                Some(pieces(
+                    [-1, 1, 0],
+                    [wrap(-psi1), wrap(psi_end - psi1), 0.0],
+                    r,
+                ))
+            }
+        }
+        _ => None,
     }
 }
 
@@ -323,7 +340,7 @@ impl Turning {
                     first + step * k as f64
                 };
                 let next = self.gaps(start, b);
-                let best = (0..WORDS)
+                let best = (0..word_count(self.heading))
                     .filter_map(|w| self.first_root(start, w, (a, prev[w]), (b, next[w]), SPLITS))
                     .min_by(|x, y| x.0.total_cmp(&y.0));
                 if let Some((time, pieces)) = best {
@@ -356,12 +373,17 @@ impl Turning {
     /// `h(s) = V s - L(g(s))` and the path of every word that exists at `g(s)`, by id.
     fn gaps(&self, start: [f64; 2], s: f64) -> [Gap; WORDS] {
         let mut out = [None; WORDS];
-        let g = [start[0] + self.speeds.leader() * s, start[1]];
-        let v = self.speeds.max();
-        each_word(g, self.radius(), self.heading, |id, p| {
-            out[id] = Some((v * s - length(&p), p))
-        });
+        for (w, o) in out.iter_mut().enumerate().take(word_count(self.heading)) {
+            *o = self.gap(start, w, s);
+        }
         out
+    }
+
+    /// `h(s)` and the path of word `w` alone.
+    fn gap(&self, start: [f64; 2], w: usize, s: f64) -> Gap {
+        let g = [start[0] + self.speeds.leader() * s, start[1]];
+        let p = word(w, g, self.radius())?;
+        Some((self.speeds.max() * s - length(&p), p))
     }
 
     /// The first time on `[a, b]` where word `w`'s `h` reaches a whole number of full loops
@@ -397,12 +419,14 @@ impl Turning {
                 Some((time, pieces))
             }
             _ if depth == 0 => None,
+            // Appearing below the level: a root inside would need h to rise and fall back.
+            (None, Some((hb, _))) if hb < 0.0 => None,
             _ => {
                 let m = 0.5 * (a.0 + b.0);
                 if !(m > a.0 && m < b.0) {
                     return None;
                 }
-                let mid = (m, self.gaps(start, m)[w]);
+                let mid = (m, self.gap(start, w, m));
                 self.first_root(start, w, a, mid, depth - 1)
                     .or_else(|| self.first_root(start, w, mid, b, depth - 1))
             }
@@ -418,8 +442,10 @@ impl Turning {
             .all(|(p, q)| p.turn == 0 || r == 0.0 || (p.length - q.length).abs() < FRAC_PI_2 * r)
     }
 
-    /// Bisection for word `w` on `[a, b]`, where its `h` goes from below `level` to at least
-    /// it; None when the word vanishes inside or its length jumps there (no root).
+    /// The root of word `w`'s `h - level` on `[a, b]`, where it goes from negative to >= 0:
+    /// regula falsi with the Illinois step (superlinear; halving a stale end's value keeps
+    /// the bracket shrinking from both sides), falling back to halving when an interpolated
+    /// point leaves the bracket. None when the word vanishes inside or its length jumps there.
     fn refine(
         &self,
         start: [f64; 2],
@@ -428,20 +454,40 @@ impl Turning {
         mut b: f64,
         level: f64,
     ) -> Option<(f64, [Piece; 3])> {
-        let mut at_b = self.gaps(start, b)[w]?;
+        let mut fa = self.gap(start, w, a)?.0 - level;
+        let (hb, mut pb) = self.gap(start, w, b)?;
+        // fa and fb weight the interpolation (halved when stale); at_b is h - level at b.
+        let mut fb = hb - level;
+        let mut at_b = fb;
+        let mut kept = 0i8; // which end stayed last time: -1 a, +1 b
         for _ in 0..200 {
-            let m = 0.5 * (a + b);
-            if !(m > a && m < b) {
+            if at_b <= 1e-3 * self.tol(b) {
                 break;
             }
-            let (hm, pm) = self.gaps(start, m)[w]?;
-            if hm >= level {
-                (b, at_b) = (m, (hm, pm));
+            let mut m = b - fb * (b - a) / (fb - fa);
+            if !(m > a && m < b) {
+                m = 0.5 * (a + b);
+                if !(m > a && m < b) {
+                    break;
+                }
+            }
+            let (hm, pm) = self.gap(start, w, m)?;
+            let fm = hm - level;
+            if fm >= 0.0 {
+                (b, fb, at_b, pb) = (m, fm, fm, pm);
+                if kept == -1 {
+                    fa *= 0.5;
+                }
+                kept = -1;
             } else {
-                a = m;
+                (a, fa) = (m, fm);
+                if kept == 1 {
+                    fb *= 0.5;
+                }
+                kept = 1;
             }
         }
-        ((at_b.0 - level).abs() <= self.tol(b)).then_some((b, at_b.1))
+        (at_b <= self.tol(b)).then_some((b, pb))
     }
 
     /// [`Turning::path`] of each row of `d` (`n x 2`), in parallel; fails with
