@@ -38,6 +38,7 @@ from .costs import standby_points
 from .errors import InternalError
 from .mission import STANDBY_CHOICES, Mission
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
+from .turn import HEADINGS
 
 
 class UsageError(Exception):
@@ -76,6 +77,9 @@ def _pct(v: float | None) -> str:
 def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> None:
     starts = m.starts if m.starts is not None else tuple(range(1, m.n_formations + 1))
     accel = f"acceleration {m.acceleration:g} m/s^2" if m.acceleration else "no acceleration"
+    if m.omega_max is not None:
+        accel += (f", turns at most {m.omega_max:g} rad/s (radius {m.max_speed / m.omega_max:g} m at max_speed), "
+                  f"{m.heading} heading, delay {m.delay:g} s")  # fmt: skip
     how = f"a sample of {res.uavs[0].stats.scenarios}" if res.sampled else "all"
     print(f"{title}: {m.n_uavs} UAVs, {m.n_formations} formations, commands H = {m.commands}, starts {starts}", file=out)
     print(
@@ -313,6 +317,25 @@ def print_assignment(rep: Any, out: TextIO, switches: bool = False) -> None:
             print(f"  {f'{sw.origin} -> {sw.target}':<10}{sw.makespan:>14.2f}  {moves}", file=out)
 
 
+def _with_turns(mission: Mission, args: argparse.Namespace) -> Mission:
+    """The mission with the command line's --omega-max, --heading and --delay, if given."""
+    given = {k: getattr(args, k) for k in ("omega_max", "heading", "delay") if getattr(args, k) is not None}
+    return dataclasses.replace(mission, **given) if given else mission
+
+
+def straight_line(mission: Mission) -> Mission:
+    """The mission without turn limits: every flight on its straight leader-frame line."""
+    return dataclasses.replace(mission, omega_max=None, heading="matched", delay=0.0)
+
+
+def print_straight_line(turning: MissionResult, straight: MissionResult, out: TextIO) -> None:
+    """Delta_avgT with turn-aware and with straight-line costs, row by row."""
+    print("\n  the same mission priced without turns (every flight on its straight leader-frame line)", file=out)
+    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'turn-aware Delta_avgT':>22}", file=out)
+    for (name, s), (_, t) in zip(straight.rows(), turning.rows()):
+        print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(t.delta_avg):>22}", file=out)
+
+
 def _check_count(mission: Mission, args: argparse.Namespace) -> None:
     """An exhaustive run larger than --max-scenarios is refused before it starts."""
     n = mission.scenario_count
@@ -326,7 +349,7 @@ def _check_count(mission: Mission, args: argparse.Namespace) -> None:
 def run(args: argparse.Namespace) -> None:
     _writable(args.json, "--json")
     _writable(args.plot, "--plot")
-    mission = _load(args.mission)
+    mission = _with_turns(_load(args.mission), args)
     _check_count(mission, args)
     if args.standby == "all":
         results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
@@ -344,16 +367,21 @@ def run(args: argparse.Namespace) -> None:
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
     res = _evaluate(mission, args)
+    straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args)
     sections = realism_sections(mission, args)
     table = scenario_rows(mission) if args.table else None
     if args.json is not None:
         doc = {**res.as_dict(), **realism_json(sections)}
+        if straight is not None:
+            doc["straight_line"] = {k: v for k, v in straight.as_dict().items() if k in ("uavs", "formation")}
         if table is not None:
             doc.update(row_columns=[*mission.names, "formation"], rows=rows_json(table))
         _write_json(doc, args.json)
         if args.json == "-":
             return
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
+    if straight is not None:
+        print_straight_line(res, straight, sys.stdout)
     print_realism(mission, sections, sys.stdout)
     if table is not None:
         print(file=sys.stdout)
@@ -621,6 +649,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="how standby points are chosen (overrides the file; 'all' compares the choices)",
     )
     p.add_argument("--plot", metavar="PATH", help="draw the formations, SD points and Delta histograms (PNG)")
+    p.add_argument("--omega-max", type=float, metavar="RAD_S", help="turn-rate limit: turn-aware times (overrides the file)")
+    p.add_argument("--heading", choices=HEADINGS, help="with --omega-max: arrive on the leader's heading (matched) or any (free)")
+    p.add_argument("--delay", type=float, metavar="S", help="with --omega-max: actuator delay before a turn, s")
     _cluster_flags(p)
     w = sub.add_parser("sweep", help="evaluate a mission at every point of a grid of its numbers")
     w.add_argument("mission", help=MISSION_HELP)

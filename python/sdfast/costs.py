@@ -29,6 +29,7 @@ from .mission import Mission
 from .motion import move_time
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
+from .turn import turn_time
 
 
 class SwitchSpeeds(TypedDict):
@@ -46,7 +47,14 @@ def switch_speeds(mission: Mission) -> SwitchSpeeds:
 
 def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -> np.ndarray:
     """Seconds to fly leader-frame displacements ``d`` (..., D): at ``max_speed`` with the
-    mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant."""
+    mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant.
+    With the mission's ``omega_max``: turn-aware times at that speed (:func:`sdfast.turn_time`,
+    from and to formation heading, the mission's ``heading`` and ``delay``)."""
+    if mission.omega_max is not None:
+        turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
+                         max_speed=mission.max_speed if speed is None else speed,
+                         omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
+        return np.asarray(turn.time, dtype=float)
     if speed is not None:
         return move_time(d, leader_speed=mission.leader_speed, max_speed=speed)
     return move_time(d, **switch_speeds(mission))

@@ -12,6 +12,9 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     idle_time = 70.0          # optional, s: finite idle time, needed for the energy
     return_speed = 20.0       # optional, m/s or "optimal" (needs [aircraft]); default max_speed
     safety_distance = 50.0    # optional, m: screen every switch for close approaches
+    omega_max = 0.5           # optional, rad/s: turn-aware times (2-D slots; see docs/model.md)
+    heading = "matched"       # optional, with omega_max: "matched" (default) or "free"
+    delay = 0.2               # optional, s, with omega_max: actuator delay before a turn
     [aircraft]                # optional: power required, thesis eq. 3.21 (no defaults)
     weight = 40.0             # N
     wing_area = 0.6           # m^2
@@ -46,6 +49,7 @@ from .errors import MissionError, SdfastError
 from .markov import check_transition
 from .motion import move_time
 from .scenario import count_scenarios
+from .turn import HEADINGS
 
 STANDBY_CHOICES = ("distance", "time", "formation")
 #: "fixed": UAV i always takes its own slot (the thesis); otherwise the UAVs are interchangeable
@@ -67,6 +71,9 @@ _KEYS = {
     "formation",
     "uavs",
     "assignment",
+    "omega_max",
+    "heading",
+    "delay",
 }
 _FORMATION_KEYS = {"name", "slots"}
 _UAV_KEYS = {"name", "slots"}
@@ -199,6 +206,13 @@ class Mission:
         :func:`sdfast.assignment_report`).
     formation_names : sequence of str, optional
         Names of the formations (default "formation 1", ...).
+    omega_max : float, optional
+        Turn-rate limit (rad/s): every flight the cost model prices is then a turn-aware time
+        (:func:`sdfast.turn_time`, 2-D slots) instead of the straight-line one.
+    heading : str
+        With ``omega_max``: "matched" (default: arrive in formation) or "free".
+    delay : float
+        With ``omega_max``: actuator delay (s) before the first turn of every flight.
     """
 
     slots: np.ndarray
@@ -216,6 +230,9 @@ class Mission:
     safety_distance: float | None = None
     assignment: str = "fixed"
     formation_names: tuple[str, ...] = field(default=())
+    omega_max: float | None = None
+    heading: str = "matched"
+    delay: float = 0.0
 
     def __post_init__(self) -> None:
         try:
@@ -264,6 +281,7 @@ class Mission:
                 raise MissionError(
                     f"markov.transition: expected {m} x {m} (one row per formation), got {self.markov.transition.shape}"
                 )
+        self._check_turns()
         rs = self.return_speed
         if isinstance(rs, str):
             if rs != "optimal":
@@ -277,6 +295,26 @@ class Mission:
                     f"return_speed: must be in (leader_speed, max_speed] = ({self.leader_speed:g}, {self.max_speed:g}], got {rs}"
                 )
             set_(self, "return_speed", v)
+
+    def _check_turns(self) -> None:
+        set_ = object.__setattr__
+        if self.heading not in HEADINGS:
+            raise MissionError(f"heading: expected one of {', '.join(HEADINGS)}, got {self.heading!r}")
+        set_(self, "delay", _number(self.delay, "delay"))
+        if self.omega_max is None:
+            if self.heading != "matched" or self.delay != 0.0:
+                raise MissionError("omega_max: heading and delay describe turns; give omega_max too")
+            return
+        set_(self, "omega_max", _number(self.omega_max, "omega_max", positive=True))
+        if self.slots.shape[2] != 2:
+            raise MissionError("omega_max: turn-aware times need 2-D slots")
+        # Not yet turn-aware: these would price or screen straight flights beside turning ones.
+        for name, value in (("acceleration", self.acceleration), ("idle_time", self.idle_time),
+                            ("safety_distance", self.safety_distance)):  # fmt: skip
+            if value is not None:
+                raise MissionError(f"omega_max: turn-aware times do not combine with {name} yet")
+        if self.assignment != "fixed":
+            raise MissionError("omega_max: turn-aware times do not combine with assignment yet")
 
     # ------------------------------------------------------------------ loading
 
@@ -346,6 +384,9 @@ class Mission:
             safety_distance=data.get("safety_distance"),
             assignment=data.get("assignment", "fixed"),
             formation_names=tuple(fnames),
+            omega_max=data.get("omega_max"),
+            heading=data.get("heading", "matched"),
+            delay=data.get("delay", 0.0),
         )
 
     # ------------------------------------------------------------------ derived values
