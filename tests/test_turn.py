@@ -5,10 +5,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sdfast
+from sdfast import reference
 
 KW = {"leader_speed": 5.0, "max_speed": 20.0, "omega_max": 0.5}
 
@@ -95,3 +96,87 @@ def test_bad_input_is_named(kwargs, exc, match):
     args = {"start": [0.0, 0.0], "target": [10.0, 5.0], **KW, **kwargs}
     with pytest.raises(exc, match=match):
         sdfast.turn_time(**args)
+
+
+@settings(max_examples=40)
+@given(
+    d=st.tuples(st.floats(-300, 300), st.floats(-300, 300)),
+    leader=st.floats(0.0, 15.0),
+    delay=st.sampled_from([0.0, 0.6]),
+)
+def test_matched_times_agree_with_the_reference(d, leader, delay):
+    # sdfast.reference: the classic normalized Dubins formulas and a brute-force root search
+    # (a grid of 3000 times: a coarser one misses the narrow windows where a CCC word exists).
+    want = reference.turn_time(np.array(d), leader, 20.0, 0.5, delay)
+    got = sdfast.turn_time([0.0, 0.0], d, leader_speed=leader, max_speed=20.0, omega_max=0.5, delay=delay).time
+    assert got == pytest.approx(want, rel=1e-7, abs=1e-9)
+
+
+def turning_mission(**extra):
+    rng = np.random.default_rng(11)
+    slots = rng.uniform(-150, 150, size=(2, 3, 2))
+    return sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(1, 2, 3, 3), **{"omega_max": 0.3, **extra})
+
+
+def test_missions_price_every_flight_with_turns():
+    from sdfast import costs
+
+    for heading in ("matched", "free"):
+        mission = turning_mission(heading=heading, delay=0.4)
+        slots = mission.slots
+        c = costs.transition_costs(mission)
+        sd = costs.standby_points(mission)
+        c0 = costs.standby_costs(mission, sd)
+        kw = {"leader_speed": 5.0, "max_speed": 20.0, "omega_max": 0.3, "heading": heading, "delay": 0.4}
+        for i in range(2):
+            for a in range(3):
+                assert c[i, a, a] == 0.0
+                for b in range(3):
+                    assert c[i, a, b] == sdfast.turn_time(slots[i, a], slots[i, b], **kw).time
+                    if heading == "matched" and a != b:
+                        assert c[i, a, b] == pytest.approx(
+                            reference.turn_time(slots[i, b] - slots[i, a], 5.0, 20.0, 0.3, 0.4), rel=1e-7
+                        )
+                assert c0[i, a] == sdfast.turn_time(sd[i], slots[i, a], **kw).time
+        # The scenario statistics are the engine's on those costs.
+        result = sdfast.evaluate(mission)
+        for i, uav in enumerate(result.uavs):
+            stats = sdfast.evaluate_scenarios(c[i], c0[i], list(mission.commands))
+            assert uav.stats.delta_avg == pytest.approx(stats.delta_avg, rel=1e-12)
+            assert uav.stats.tp_mean == pytest.approx(stats.tp_mean, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        ({"idle_time": 30.0}, "^omega_max: .*idle_time"),
+        ({"acceleration": 2.0}, "^omega_max: .*acceleration"),
+        ({"safety_distance": 5.0}, "^omega_max: .*safety_distance"),
+        ({"assignment": "bottleneck"}, "^omega_max: .*assignment"),
+        ({"heading": "sideways"}, "^heading: "),
+        ({"delay": -1.0}, "^delay: "),
+        ({"omega_max": 0.0}, "^omega_max: "),
+    ],
+)
+def test_turning_missions_refuse_what_is_not_turn_aware_yet(extra, match):
+    with pytest.raises(ValueError, match=match):
+        turning_mission(**extra)
+    with pytest.raises(ValueError, match="^omega_max: heading and delay"):
+        sdfast.Mission(slots=np.zeros((1, 2, 2)) + [[0, 0], [1, 1]], leader_speed=5.0, max_speed=20.0, commands=(1, 2),
+                       heading="free")  # fmt: skip
+
+
+def test_run_shows_the_straight_line_pricing_beside(capsys):
+    from sdfast.cli import main
+
+    assert main(["run", "example4", "--omega-max", "0.05", "--delay", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "turns at most 0.05 rad/s (radius 400 m at max_speed), matched heading, delay 0.5 s" in out
+    assert "priced without turns" in out and "turn-aware Delta_avgT" in out
+    assert main(["run", "example4", "--omega-max", "0.05", "--json", "-"]) == 0
+    import json
+
+    doc = json.loads(capsys.readouterr().out)
+    plain = sdfast.evaluate(sdfast.load_mission(sdfast.examples.path("example4")))
+    assert doc["straight_line"]["formation"]["delta_avg"] == pytest.approx(plain.formation.delta_avg, rel=1e-12)
+    assert doc["formation"]["delta_avg"] != pytest.approx(plain.formation.delta_avg, rel=1e-3)

@@ -356,3 +356,94 @@ def assigned_costs(slots: np.ndarray, standby: np.ndarray, leader_speed: float, 
                   for a in range(m)])
     c0 = np.array([assignment(standby, slots[:, b], leader_speed, max_speed, None, objective)[0] for b in range(m)])
     return c, c0
+
+
+def _mod(a: float) -> float:
+    return a % (2 * np.pi)
+
+
+def dubins_words(dx: float, dy: float, radius: float) -> dict[str, float]:
+    """Lengths (m) of the Dubins words from ``(0, 0)`` heading 0 to ``(dx, dy)`` heading 0,
+    by the classic normalized formulas (Shkel and Lumelsky): ``d = D / r``, both headings
+    ``-theta`` relative to the line of the ends. The CCC words in both variants (middle arc
+    longer and shorter than a half turn). Words that do not exist are left out."""
+    dist, theta = float(np.hypot(dx, dy)) / radius, float(np.arctan2(dy, dx))
+    a = b = _mod(-theta)
+    sa, sb, ca, cb, cab = np.sin(a), np.sin(b), np.cos(a), np.cos(b), np.cos(a - b)
+    out: dict[str, float] = {}
+    p2 = 2 + dist**2 - 2 * cab + 2 * dist * (sa - sb)
+    if p2 >= 0:
+        tmp = np.arctan2(cb - ca, dist + sa - sb)
+        out["LSL"] = _mod(-a + tmp) + np.sqrt(p2) + _mod(b - tmp)
+    p2 = 2 + dist**2 - 2 * cab + 2 * dist * (sb - sa)
+    if p2 >= 0:
+        tmp = np.arctan2(ca - cb, dist - sa + sb)
+        out["RSR"] = _mod(a - tmp) + np.sqrt(p2) + _mod(-b + tmp)
+    p2 = -2 + dist**2 + 2 * cab + 2 * dist * (sa + sb)
+    if p2 >= 0:
+        p = np.sqrt(p2)
+        tmp = np.arctan2(-ca - cb, dist + sa + sb) - np.arctan2(-2.0, p)
+        out["LSR"] = _mod(-a + tmp) + p + _mod(-b + tmp)
+    p2 = -2 + dist**2 + 2 * cab - 2 * dist * (sa + sb)
+    if p2 >= 0:
+        p = np.sqrt(p2)
+        tmp = np.arctan2(ca + cb, dist - sa - sb) - np.arctan2(2.0, p)
+        out["RSL"] = _mod(a - tmp) + p + _mod(b - tmp)
+    c = (6 - dist**2 + 2 * cab + 2 * dist * (sa - sb)) / 8
+    if abs(c) <= 1:
+        for k, p in enumerate((_mod(2 * np.pi - np.arccos(c)), float(np.arccos(c)))):
+            t = _mod(a - np.arctan2(ca - cb, dist - sa + sb) + p / 2)
+            out[f"RLR{k}"] = t + p + _mod(a - b - t + p)
+    c = (6 - dist**2 + 2 * cab + 2 * dist * (sb - sa)) / 8
+    if abs(c) <= 1:
+        for k, p in enumerate((_mod(2 * np.pi - np.arccos(c)), float(np.arccos(c)))):
+            t = _mod(-a - np.arctan2(ca - cb, dist + sa - sb) + p / 2)
+            out[f"LRL{k}"] = t + p + _mod(b - a - t + p)
+    return {w: radius * v for w, v in out.items()}
+
+
+def turn_time(d: np.ndarray, leader_speed: float, max_speed: float, omega_max: float, delay: float = 0.0,
+              grid: int = 3000) -> float:
+    """Turn-aware time, matched heading (docs/model.md): after the straight flight of the delay,
+    the least ``s`` with ``V s = L_word(d' + V_l s e_x) + k 2 pi r`` for some word and k >= 0,
+    found by brute force: every word's ``V s - L`` on a grid of ``grid`` times from the
+    straight-line time, the first level crossed between two neighbours with no jump in
+    between, refined by bisection."""
+    d = np.asarray(d, dtype=float)
+    vl, v, r = leader_speed, max_speed, max_speed / omega_max
+    if not np.any(d):
+        return 0.0
+    if d[1] == 0 and d[0] > 0 and move_time(d, vl, v) <= delay:
+        return move_time(d, vl, v)
+    start = d - [(v - vl) * delay, 0.0]
+    lap = 2 * np.pi * r
+
+    def h(word: str, s: float) -> float:
+        length = dubins_words(start[0] + vl * s, start[1], r).get(word)
+        return np.nan if length is None else v * s - length
+
+    lo = move_time(start, vl, v)
+    hi = (np.hypot(*start) + (8 * np.pi + 1) * r) / (v - vl)
+    words = ("LSL", "RSR", "LSR", "RSL", "RLR0", "RLR1", "LRL0", "LRL1")
+    if any(abs(h(w, lo)) <= 1e-9 * (v * lo + r) for w in words):
+        return delay + lo  # as long as the straight line: no turn needed
+    s = np.linspace(lo, hi, grid)
+    lengths = [dubins_words(start[0] + vl * x, start[1], r) for x in s]
+    best = np.inf
+    for word in words:
+        values = np.array([v * x - ls.get(word, np.nan) for x, ls in zip(s, lengths)])
+        for i in range(grid - 1):
+            h0, h1 = values[i], values[i + 1]
+            if not (np.isfinite(h0) and np.isfinite(h1)) or abs(h1 - h0) > np.pi * r:
+                continue  # missing, or a turning angle wrapped
+            level = 0.0 if h0 < 0 else (np.floor(h0 / lap) + 1) * lap
+            if h1 < level:
+                continue
+            a, b = s[i], s[i + 1]
+            for _ in range(100):
+                m = 0.5 * (a + b)
+                a, b = (a, m) if h(word, m) >= level else (m, b)
+            if abs(h(word, b) - level) <= 1e-6 * (v * b + r):
+                best = min(best, b)
+            break
+    return delay + best
