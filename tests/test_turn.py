@@ -180,3 +180,23 @@ def test_run_shows_the_straight_line_pricing_beside(capsys):
     plain = sdfast.evaluate(sdfast.load_mission(sdfast.examples.path("example4")))
     assert doc["straight_line"]["formation"]["delta_avg"] == pytest.approx(plain.formation.delta_avg, rel=1e-12)
     assert doc["formation"]["delta_avg"] != pytest.approx(plain.formation.delta_avg, rel=1e-3)
+
+
+def test_no_simulated_switch_beats_the_free_heading_time():
+    # Flown at constant speed under the guidance law, a switch to a slot beyond the turning
+    # circles (|d| >= 4 r) arrives within the arrival radius no sooner than the turn-aware
+    # free-heading time less the radius' share, radius / (V - V_l), and a step. (Closer in, a
+    # pursuit can pass within the radius long before an exact intercept: docs/model.md.)
+    rng = np.random.default_rng(0)
+    flown_count = 0
+    while flown_count < 60:
+        a, b = rng.uniform(-300, 300, 2), rng.uniform(-300, 300, 2)
+        if np.hypot(*(b - a)) < 4 * 40.0:
+            continue
+        kw = {"leader_speed": rng.uniform(0, 12), "max_speed": 20.0, "omega_max": 0.5}
+        delay = float(rng.choice([0.0, 0.3]))
+        flown = sdfast.simulate_switch(a, b, delay=delay, dt=0.01, v_min=20.0, record=False, **kw)
+        free = sdfast.turn_time(a, b, heading="free", delay=delay, **kw)
+        if flown.arrived:
+            flown_count += 1
+            assert flown.arrival_time >= free.time - 5.0 / (20.0 - kw["leader_speed"]) - 0.01

@@ -454,14 +454,14 @@ def simulate(args: argparse.Namespace) -> None:
     label = f"{start} | " + "-".join(map(str, sequence))
     print(f"{Path(args.mission).name}: scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s, "
           f"step {args.dt:g} s, arrival within {args.arrival_radius:g} m; standby: {mission.standby}")
-    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{'simulated (s)':>15}{'extra':>9}")
+    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{'turns (s)':>10}{'simulated (s)':>15}{'extra':>9}")
     for r in reports:
         frm = "SD" if r.origin == 0 else str(r.origin)
         to = "SD" if r.target == 0 else str(r.target)
         sim = f"{r.simulated:.2f}" if r.arrived else "no arrival"
         extra = f"{r.simulated - r.ideal:+.2f}" if r.arrived else "-"
         note = "" if r.counts else "  (idle time)"
-        print(f"  {r.uav:<10}{r.approach:>9}  {frm + ' -> ' + to:<10}{r.ideal:>11.2f}{sim:>15}{extra:>9}{note}")
+        print(f"  {r.uav:<10}{r.approach:>9}  {frm + ' -> ' + to:<10}{r.ideal:>11.2f}{r.turn:>10.2f}{sim:>15}{extra:>9}{note}")
     if mission.safety_distance is not None:
         c = screen_flights(reports, args.dt, mission.safety_distance)
         least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
@@ -478,7 +478,8 @@ def simulate(args: argparse.Namespace) -> None:
         t0 = [sum(r.ideal for r in mine if r.approach == 2), sum(r.simulated for r in mine if r.approach == 2)]
         delta = [_pct((a - b) / a) if a > 0 and np.isfinite(a) and np.isfinite(b) else "-" for a, b in zip(tp, t0)]
         print(f"  {name:<10}{tp[0]:>11.2f}{tp[1]:>10.2f}{t0[0]:>11.2f}{t0[1]:>10.2f}{delta[0]:>13}{delta[1]:>11}")
-    print("  ideal: the straight-line times the scenario engine prices; sim: the UAV model flown (s).")
+    print("  ideal: the times the scenario engine prices; turns: the least time at this turn limit and delay,")
+    print("  arriving in formation (sdfast.turn_time); sim: the UAV model flown under the guidance law (s).")
     print("  Delta = (t_p - t_0) / t_p, > 0 where the two-stage strategy is faster; idle-time legs do not count.")
     if args.plot:
         from .plot import plot_scenario

@@ -124,7 +124,7 @@ fn pieces(turns: [i8; 3], amounts: [f64; 3], r: f64) -> [Piece; 3] {
 
 /// Word ids: the matched words, then (free heading) the words to a point.
 const MATCHED_WORDS: usize = 8;
-const WORDS: usize = MATCHED_WORDS + 6;
+const WORDS: usize = MATCHED_WORDS + 10;
 
 /// Words of a heading: the matched words; for a free heading also the words to a point.
 fn word_count(heading: Heading) -> usize {
@@ -137,13 +137,14 @@ fn word_count(heading: Heading) -> usize {
 /// The path of word `id` from the origin on heading 0 to `g`, if it exists there. Ids
 /// `0..MATCHED_WORDS` are the CSC and CCC words ending on heading 0 (LSL, RSR, LSR, RSL, two
 /// LRL, two RLR); the rest (free heading: a path ending on heading 0 ends on some heading
-/// too) are the CS and CC words ending at `g` on any heading (LS, RS, two LR, two RL). Left
+/// too) are the CS, CC and SC words ending at `g` on any heading (LS, RS, two LR, two RL, two
+/// SL, two SR: a straight start loses time where a turn at once would arrive early). Left
 /// circles are centred at `+r` in y of the point they start or end at, right circles at `-r`.
 fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
     let (left0, right0) = ([0.0, r], [0.0, -r]);
     let (left1, right1) = ([g[0], g[1] + r], [g[0], g[1] - r]);
     // The two variants of CCC and CC words: the middle circle on either side.
-    let side = if id % 2 == 0 { 1.0 } else { -1.0 };
+    let side = if id.is_multiple_of(2) { 1.0 } else { -1.0 };
     match id {
         // LSL and RSR: outer tangents, parallel to the line of the centres (which is g).
         0 => Some(pieces(
@@ -235,6 +236,24 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
                     r,
                 ))
             }
+        }
+        // SL and SR: straight on until the slot's position is on the turning circle (losing
+        // time where a turn at once would arrive early), then the turn.
+        14..=17 => {
+            let (centre_y, turn) = if id < 16 { (r, 1i8) } else { (-r, -1i8) };
+            let off = g[1] - centre_y;
+            let chord = leg(r, off.abs())?;
+            let straight = g[0] - side * chord;
+            if !(straight >= 0.0) {
+                return None;
+            }
+            let at = angle(sub(g, [straight, centre_y]));
+            let theta = if turn == 1 {
+                wrap(at + FRAC_PI_2)
+            } else {
+                wrap(FRAC_PI_2 - at)
+            };
+            Some(pieces([0, turn, 0], [straight, theta, 0.0], r))
         }
         _ => None,
     }
@@ -415,7 +434,9 @@ impl Turning {
                 let (time, mut pieces) = (hb >= loops * lap)
                     .then(|| self.refine(start, w, a.0, b.0, loops * lap))
                     .flatten()?;
-                pieces[0].length += loops * lap;
+                if let Some(turn) = pieces.iter_mut().find(|p| p.turn != 0) {
+                    turn.length += loops * lap;
+                }
                 Some((time, pieces))
             }
             _ if depth == 0 => None,

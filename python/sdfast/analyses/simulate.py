@@ -16,19 +16,23 @@ from ..costs import move_times, return_flights, standby_points
 from ..errors import MissionError
 from ..kinematics import default_time_limit, simulate_switch
 from ..mission import Mission
+from ..turn import turn_time
 
 
 @dataclass(frozen=True, eq=False)
 class SwitchReport:
     """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
-    the straight-line time ``ideal``, the simulated ``simulated`` time (inf if it did not arrive
-    within the time limit), whether it counts in mission time, and its leader-frame path."""
+    the cost model's time ``ideal``, the turn-aware time ``turn`` at the simulation's turn
+    limit and delay (:func:`sdfast.turn_time`, matched heading), the simulated ``simulated``
+    time (inf if it did not arrive within the time limit), whether it counts in mission time,
+    and its leader-frame path."""
 
     uav: str
     approach: int
     origin: int
     target: int
     ideal: float
+    turn: float
     simulated: float
     arrived: bool
     counts: bool
@@ -87,17 +91,18 @@ def simulate_scenario(
         # The cost model's time: switches as the scenario engine prices them (acceleration
         # included), return flights at their own constant speed.
         ideal = float(move_times(mission, p1 - p0) if counts else move_times(mission, p1 - p0, speed=speed))
+        turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max, delay=delay).time
         if limit is not None and limit <= 0:  # no idle time: the UAV stays
-            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, ideal == 0.0, counts, np.array([p0]))
+            return SwitchReport(mission.names[i], approach, a, b, ideal, turn, 0.0, ideal == 0.0, counts, np.array([p0]))
         if np.linalg.norm(p1 - p0) <= arrival_radius:
-            return SwitchReport(mission.names[i], approach, a, b, ideal, 0.0, True, counts, np.array([p0]))
+            return SwitchReport(mission.names[i], approach, a, b, ideal, turn, 0.0, True, counts, np.array([p0]))
         # A return flight stops when the idle time runs out, or (a long idle time) when the
         # switch would have given up on its own.
         if limit is not None:
             limit = min(limit, default_time_limit(ideal))
         r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
         sim = r.arrival_time if r.arrived or limit is None else float(limit)
-        return SwitchReport(mission.names[i], approach, a, b, ideal, sim, bool(r.arrived), counts, r.leader)
+        return SwitchReport(mission.names[i], approach, a, b, ideal, turn, sim, bool(r.arrived), counts, r.leader)
 
     reports = []
     vm = mission.max_speed
