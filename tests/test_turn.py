@@ -200,3 +200,27 @@ def test_no_simulated_switch_beats_the_free_heading_time():
         if flown.arrived:
             flown_count += 1
             assert flown.arrival_time >= free.time - 5.0 / (20.0 - kw["leader_speed"]) - 0.01
+
+
+def test_turn_aware_standby_points_are_never_worse_than_where_they_start():
+    rng = np.random.default_rng(5)
+    slots = rng.uniform(-120, 120, size=(4, 3, 2))
+    q = np.array([0.5, 0.3, 0.2])
+    r = sdfast.turn_standby(slots, q, **KW)
+    assert r.x.shape == (4, 2) and r.time.shape == (4,)
+    for i in range(4):
+        def expected(x, i=i):
+            return float(q @ sdfast.turn_time(x, slots[i], **KW).time)
+
+        assert r.time[i] == pytest.approx(expected(r.x[i]), rel=1e-12)
+        assert r.time[i] <= expected(r.start[i]) * (1 + 1e-12)
+        for slot in slots[i]:
+            assert r.time[i] <= expected(slot) * (1 + 1e-12)
+    mission = turning_mission(standby="time")
+    from sdfast import costs
+
+    points = costs.standby_points(mission)
+    refined = sdfast.turn_standby(mission.slots, mission.weights, leader_speed=5.0, max_speed=20.0, omega_max=0.3)
+    assert np.array_equal(points, refined.x)
+    with pytest.raises(ValueError, match="^points: "):
+        sdfast.turn_standby(np.zeros((3, 3)), **KW)

@@ -53,7 +53,7 @@ from .markov import check_transition, formation_distributions, formation_visits,
 from .median import geometric_median
 from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
-from .turn import TurnResult, turn_time
+from .turn import TurnResult, TurnStandbyResult, turn_standby, turn_time
 from .scenario import (
     PartialStats,
     ScenarioPlan,
@@ -135,6 +135,8 @@ __all__ = [
     "move_time",
     "turn_time",
     "TurnResult",
+    "turn_standby",
+    "TurnStandbyResult",
     "optimal_return_speed",
     "plan",
     "plan_scenarios",

@@ -38,6 +38,15 @@ def move_time(displacements: _F64, leader_speed: float, max_speed: float, accele
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...
+def turn_standby_batch(
+    points: _F64,
+    weights: _F64,
+    speeds: tuple[float, float],
+    omega_max: float,
+    delay: float,
+    matched: bool,
+    start: _F64,
+) -> dict[str, Any]: ...
 def power_required(speed: _F64, constants: tuple[float, float, float, float, float, float, float]) -> _F64: ...
 def min_power_speed(constants: tuple[float, float, float, float, float, float, float]) -> float: ...
 def optimal_return_speed(

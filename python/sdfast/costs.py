@@ -29,7 +29,7 @@ from .mission import Mission
 from .motion import move_time
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
-from .turn import turn_time
+from .turn import turn_standby, turn_time
 
 
 class SwitchSpeeds(TypedDict):
@@ -69,11 +69,15 @@ def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignR
 def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndarray:
     """Standby points (N, D) for formation probabilities ``weights`` (M,): "distance" (the
     weighted geometric median), "time" (least expected switch time, with the mission's
-    acceleration) or "formation" (all UAVs together, constant speed)."""
+    acceleration, or turn-aware with its ``omega_max``: a local optimum) or "formation" (all
+    UAVs together, constant speed, straight lines)."""
     vl, vm = mission.leader_speed, mission.max_speed
     if objective == "distance":
         return geometric_median(mission.slots, weights).x
     if objective == "time":
+        if mission.omega_max is not None:  # then refined for the turn-aware expected time
+            return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
+                                heading=mission.heading, delay=mission.delay).x  # fmt: skip
         return standby_point(
             mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=mission.acceleration
         ).x

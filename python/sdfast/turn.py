@@ -100,3 +100,75 @@ def turn_time(
         segments=segments[0] if single else segments.reshape(batch + segments.shape[1:]),
         straight_time=float(straight[0]) if single else straight.reshape(batch),
     )
+
+
+class TurnStandbyResult(OptimizeResult):
+    """Result of :func:`sdfast.turn_standby`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (..., 2)
+        The standby points: the best local optimum found of the expected turn-aware time.
+    time : float or ndarray
+        The expected turn-aware switch time from them, ``sum_j q_j T(P_j - x)`` (s).
+    start : ndarray, shape (..., 2)
+        Where the refinement started (the straight-line time-optimal points by default).
+    """
+
+
+def turn_standby(
+    points: Any,
+    weights: Any = None,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    omega_max: float,
+    heading: str = "matched",
+    delay: float = 0.0,
+    start: Any = None,
+    workers: int | None = None,
+) -> TurnStandbyResult:
+    """Standby points for turn-aware switch times: the expected time ``sum_j q_j T(P_j - x)``
+    with T of :func:`turn_time` (the UAV waits at x in formation, heading along +x) is not
+    convex, so ``start`` (default: :func:`sdfast.standby_point` for time, on straight lines) and
+    the slots themselves are refined by compass search and the best local optimum is returned.
+
+    Parameters
+    ----------
+    points : array_like, shape (..., M, 2)
+        Slots in the leader frame; leading dimensions are a batch.
+    weights : array_like, shape (..., M), optional
+        How often each slot is commanded (normalized internally); default equal.
+    leader_speed, max_speed, omega_max, heading, delay : keyword-only
+        As in :func:`turn_time`.
+    start : array_like, shape (..., 2), optional
+    workers : int, optional
+        Threads for the straight-line start points.
+    """
+    from .standby import standby_point  # the straight-line start
+
+    pts = finite_array(points, "points")
+    if pts.ndim < 2 or pts.shape[-1] != 2 or pts.shape[-2] == 0:
+        raise SdfastError(f"points: expected shape (..., M, 2) with M >= 1 (2-D slots), got {pts.shape}")
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    omega = positive_float(omega_max, "omega_max", allow_inf=True)
+    matched = choice(heading, "heading", HEADINGS) == "matched"
+    wait = real(delay, "delay", low=0.0)
+    first = standby_point(pts, weights, leader_speed=vl, max_speed=vm, objective="time", workers=workers).x
+    if start is not None:
+        first = finite_array(start, "start")
+        if first.shape != pts.shape[:-2] + (2,):
+            raise SdfastError(f"start: expected shape {pts.shape[:-2] + (2,)}, got {first.shape}")
+    batch, m = pts.shape[:-2], pts.shape[-2]
+    w = np.ones(m) if weights is None else finite_array(weights, "weights")  # checked by standby_point
+    q = np.ascontiguousarray(np.broadcast_to(w, batch + (m,)), dtype=float).reshape(-1, m)
+    r = _core.turn_standby_batch(
+        np.ascontiguousarray(pts).reshape(-1, m, 2), q, (vl, vm), omega, wait, matched,
+        np.ascontiguousarray(first, dtype=float).reshape(-1, 2),
+    )  # fmt: skip
+    single = batch == ()
+    return TurnStandbyResult(
+        x=r["x"][0] if single else r["x"].reshape(batch + (2,)),
+        time=float(r["fun"][0]) if single else r["fun"].reshape(batch),
+        start=np.asarray(first),
+    )

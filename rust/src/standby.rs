@@ -19,6 +19,11 @@ use rayon::prelude::*;
 
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
 pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
+    expected(points, q, x, &|d| speeds.switch_time(d))
+}
+
+/// Any switch time `time(P_j - x)` summed with weights `q`, per unit weight.
+pub fn expected(points: &[f64], q: &[f64], x: &[f64], time: &dyn Fn(&[f64]) -> f64) -> f64 {
     let d = x.len();
     // Weights relative to the largest: subnormal weights would underflow in their products.
     let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
@@ -32,7 +37,7 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
                 .zip(p)
                 .zip(x)
                 .for_each(|((o, a), b)| *o = a - b);
-            (w / largest) * speeds.switch_time(&diff)
+            (w / largest) * time(&diff)
         })
         .sum::<f64>()
         / total
@@ -185,15 +190,29 @@ fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) ->
     fx
 }
 
-/// Standby point of one set with the acceleration profile (not convex): the data points and
-/// `start` (the constant-speed optimum) are refined by compass search; returns the best point
-/// and its expected time. A local optimum among those candidates.
+/// Standby point of one set with the acceleration profile (not convex): see [`local_standby`].
 pub fn accel_standby(
     points: &[f64],
     q: &[f64],
     d: usize,
     speeds: &Speeds,
     start: &[f64],
+) -> (Vec<f64>, f64) {
+    local_standby(points, q, d, start, &|diff| speeds.switch_time(diff), 1e-10)
+}
+
+/// Standby point of one set for a switch time that is not convex in the displacement (the
+/// acceleration profile, turn-aware times): the data points and `start` (a convex optimum)
+/// are refined by compass search on the expected `time`, down to steps of `rtol` times the
+/// set's span; returns the best point and its expected time. A local optimum among those
+/// candidates.
+pub fn local_standby(
+    points: &[f64],
+    q: &[f64],
+    d: usize,
+    start: &[f64],
+    time: &dyn Fn(&[f64]) -> f64,
+    rtol: f64,
 ) -> (Vec<f64>, f64) {
     let span = points
         .chunks(d)
@@ -205,11 +224,11 @@ pub fn accel_standby(
         .fold(0.0f64, f64::max)
         .sqrt()
         .max(1e-300);
-    let f = |x: &[f64]| expected_time(points, q, x, speeds);
+    let f = |x: &[f64]| expected(points, q, x, time);
     let mut best = (start.to_vec(), f64::INFINITY);
     for cand in std::iter::once(start).chain(points.chunks(d)) {
         let mut x = cand.to_vec();
-        let fx = compass(&f, &mut x, 0.05 * span, 1e-10 * span);
+        let fx = compass(&f, &mut x, 0.05 * span, rtol * span);
         if fx < best.1 {
             best = (x, fx);
         }

@@ -3,11 +3,14 @@
 use super::median::shape;
 use super::{guarded, to_py, watched};
 use crate::motion::Speeds;
+use crate::parallel::interrupted;
+use crate::standby;
 use crate::turn::{Heading, Turning};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rayon::prelude::*;
 
 /// Turn-aware switches for displacements (N, 2): a dict of time (N,), delay (N,) (the straight
 /// flight before the first turn), turn (N, 3) (+1 left, -1 right, 0 straight), length (N, 3)
@@ -73,6 +76,68 @@ pub(super) fn turn_time_batch<'py>(
                 .into_pyarray(py),
         )?;
         out.set_item("word", paths.iter().map(|p| p.word()).collect::<Vec<_>>())?;
+        Ok(out)
+    })
+}
+
+/// Standby points for turn-aware times: slot sets points (B, M, 2) with weights (B, M), each
+/// refined from start (B, 2) by [`standby::local_standby`] on the expected turn-aware time.
+/// Returns a dict: x (B, 2), fun (B,) the expected time (s).
+#[pyfunction]
+#[pyo3(signature = (points, weights, speeds, omega_max, delay, matched, start))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn turn_standby_batch<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray3<'py, f64>,
+    weights: PyReadonlyArray2<'py, f64>,
+    speeds: (f64, f64),
+    omega_max: f64,
+    delay: f64,
+    matched: bool,
+    start: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("turn_standby_batch", || {
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let heading = if matched {
+            Heading::Matched
+        } else {
+            Heading::Free
+        };
+        let turning = Turning::new(speeds, omega_max, delay, heading).map_err(to_py)?;
+        let (b, m) = (points.shape()[0], points.shape()[1]);
+        let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
+        // Thousands of turn-aware times per set.
+        let found = watched(py, (b * m) as f64 * 1e5, |stop| {
+            (0..b)
+                .into_par_iter()
+                .map(|i| {
+                    if stop.requested() {
+                        return Err(interrupted());
+                    }
+                    let time =
+                        |d: &[f64]| turning.path([d[0], d[1]]).map_or(f64::INFINITY, |t| t.time);
+                    Ok(standby::local_standby(
+                        &p[i * m * 2..(i + 1) * m * 2],
+                        &q[i * m..(i + 1) * m],
+                        2,
+                        &x0[i * 2..(i + 1) * 2],
+                        &time,
+                        // Turn-aware times are solved to 1e-9: finer steps would chase noise.
+                        1e-6,
+                    ))
+                })
+                .collect::<crate::error::Result<Vec<_>>>()
+        })?;
+        let out = PyDict::new(py);
+        let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.clone()).collect();
+        let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
+        out.set_item(
+            "x",
+            Array2::from_shape_vec((b, 2), x)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item("fun", fun.into_pyarray(py))?;
         Ok(out)
     })
 }
