@@ -77,6 +77,7 @@ CALLS = {
     "straight_separation": (sdfast.straight_separation, {"start": [[0.0, 0.0], [10.0, 0.0]], "end": [[10.0, 0.0], [0.0, 1.0]], "duration": [2.0, 2.0]}),
     "formation_visits": (sdfast.formation_visits, {"transition": [[0.2, 0.8], [0.6, 0.4]], "start": 1, "steps": 10**6}),
     "turn_time": (sdfast.turn_time, {"start": [0.0, 0.0], "target": [[-50.0, 30.0], [80.0, 0.0]], "omega_max": 0.5, "delay": 0.5, "heading": "matched", **S}),
+    "turn_standby": (sdfast.turn_standby, {"points": SQ, "weights": [0.5, 0.25, 0.25], "omega_max": 0.5, "heading": "free", **S}),
     "Mission": (sdfast.Mission, MISSION),
 }
 

@@ -279,6 +279,14 @@ impl Turning {
                 format!("must be > 0 (inf for turns on the spot), got {omega_max}"),
             ));
         }
+        if !(speeds.max() / omega_max).is_finite() {
+            return Err(Error::new(
+                "omega_max",
+                format!(
+                    "{omega_max} rad/s makes the turn radius max_speed / omega_max beyond the float range"
+                ),
+            ));
+        }
         if !(delay.is_finite() && delay >= 0.0) {
             return Err(Error::new(
                 "delay",

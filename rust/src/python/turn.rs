@@ -128,6 +128,12 @@ pub(super) fn turn_standby_batch<'py>(
                 })
                 .collect::<crate::error::Result<Vec<_>>>()
         })?;
+        if found.iter().any(|(_, f)| !f.is_finite()) {
+            return Err(to_py(crate::error::Error::new(
+                "points",
+                "the expected turn-aware time is beyond the float range for these slots",
+            )));
+        }
         let out = PyDict::new(py);
         let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.clone()).collect();
         let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
