@@ -149,7 +149,8 @@ def test_missions_price_every_flight_with_turns():
 @pytest.mark.parametrize(
     ("extra", "match"),
     [
-        ({"idle_time": 30.0}, "^omega_max: .*idle_time"),
+        ({"idle_time": 30.0, "return_speed": "optimal", "aircraft": sdfast.Aircraft(40.0, 0.6, 1.225, 0.03, 0.9, 8.0)},
+         "^omega_max: .*optimal"),
         ({"acceleration": 2.0}, "^omega_max: .*acceleration"),
         ({"safety_distance": 5.0}, "^omega_max: .*safety_distance"),
         ({"assignment": "bottleneck"}, "^omega_max: .*assignment"),
@@ -224,3 +225,30 @@ def test_turn_aware_standby_points_are_never_worse_than_where_they_start():
     assert np.array_equal(points, refined.x)
     with pytest.raises(ValueError, match="^points: "):
         sdfast.turn_standby(np.zeros((3, 3)), **KW)
+
+
+def test_returns_cut_short_by_the_idle_time_end_on_their_arcs():
+    from sdfast import costs
+
+    slots = np.array([[[0.0, 0.0], [600.0, 0.0]], [[0.0, 300.0], [-400.0, 300.0]]])
+    mission = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(1, 2), idle_time=10.0,
+                             omega_max=0.1)  # fmt: skip
+    sd = np.array([[900.0, 0.0], [-400.0, 600.0]])
+    flights = costs.return_flights(mission, sd, 10.0)
+    # Straight ahead from (600, 0): no turn, 10 s at 20 m/s against the leader's 5.
+    assert flights.reach[0, 1] == pytest.approx([600.0 + 15.0 * 10.0, 0.0], abs=1e-9)
+    # From (-400, 300) to (-400, 600), 300 m to the left: 10 s along its turn-aware path (exact
+    # arcs of radius 200 m), the leader frame sliding back by 5 m/s.
+    path = sdfast.turn_time([-400.0, 300.0], [-400.0, 600.0], leader_speed=5.0, max_speed=20.0, omega_max=0.1)
+    x, y, h, left = -400.0, 300.0, 0.0, 10.0
+    for rate, duration in path.segments:
+        step = min(duration, left)
+        left -= step
+        if rate == 0:
+            x, y = x + 20.0 * step * np.cos(h), y + 20.0 * step * np.sin(h)
+        else:
+            h1 = h + rate * step
+            x, y, h = x + 20.0 / rate * (np.sin(h1) - np.sin(h)), y + 20.0 / rate * (np.cos(h) - np.cos(h1)), h1
+    assert flights.time[1, 1] > 10.0 and path.word[0] == "L"
+    assert flights.reach[1, 1] == pytest.approx([x - 50.0, y], abs=1e-6)
+    assert all(math.isfinite(s.delta_avg) for s in sdfast.evaluate_idle(mission).stats)

@@ -22,6 +22,7 @@ import numpy as np
 
 from .assign import AssignResult, assign
 from .energy import optimal_return_speed
+from .kinematics import integrate
 from ._validate import finite_array
 from .errors import MissionError, SdfastError
 from .median import geometric_median
@@ -135,7 +136,27 @@ def return_flights(mission: Mission, standby: np.ndarray, idle_time: float | Non
     flown = np.minimum(time, idle)
     with np.errstate(invalid="ignore", divide="ignore"):
         share = np.where(time > 0, flown / np.where(time > 0, time, 1.0), 1.0)
-    return ReturnFlights(speed, time, flown, slots + share[..., None] * d)
+    reach = slots + share[..., None] * d
+    if mission.omega_max is not None:
+        for i, j in zip(*np.nonzero(time > idle)):
+            reach[i, j] = _along_turns(mission, slots[i, j], standby[i], float(speed[i, j]), idle)
+    return ReturnFlights(speed, time, flown, reach)
+
+
+def _along_turns(mission: Mission, start: np.ndarray, target: np.ndarray, speed: float, t: float) -> np.ndarray:
+    """Where a turn-aware flight from ``start`` toward ``target`` at ``speed`` is after ``t``
+    seconds, in the leader frame: its segments flown by the integrator."""
+    assert mission.omega_max is not None  # only called for turning missions
+    path = turn_time(start, target, leader_speed=mission.leader_speed, max_speed=speed, omega_max=mission.omega_max,
+                     heading=mission.heading, delay=mission.delay)  # fmt: skip
+    state, left = np.array([start[0], start[1], 0.0]), t
+    for rate, duration in path.segments:
+        step = min(float(duration), left)
+        if step > 0:
+            state = integrate(state, [rate], dt=step, speed=speed)[-1]
+        left -= step
+    # The integrator flies in the Earth frame, which the leader frame left behind at V_l t.
+    return np.array([state[0] - mission.leader_speed * t, state[1]])
 
 
 def occurring_pairs(mission: Mission) -> list[tuple[int, int]]:
