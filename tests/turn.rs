@@ -69,6 +69,14 @@ fn flown_paths_end_in_the_moving_slot() {
                 miss <= 1e-6 * (1.0 + v * path.time),
                 "{d:?} {heading:?} {path:?}: missed by {miss}"
             );
+            // point_at: the start at 0, the slot (leader frame) from the arrival on.
+            let at_end = t.point_at(&path, path.time + 1.0);
+            let miss = (at_end[0] - d[0]).hypot(at_end[1] - d[1]);
+            assert!(
+                miss <= 1e-6 * (1.0 + v * path.time),
+                "point_at missed by {miss}"
+            );
+            assert_eq!(t.point_at(&path, 0.0), [0.0, 0.0]);
             if heading == Heading::Matched {
                 let off = h.rem_euclid(TAU).min(TAU - h.rem_euclid(TAU));
                 assert!(off <= 1e-7, "{d:?} {path:?}: heading {h}");

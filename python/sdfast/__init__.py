@@ -53,7 +53,7 @@ from .markov import check_transition, formation_distributions, formation_visits,
 from .median import geometric_median
 from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
-from .turn import TurnResult, TurnStandbyResult, turn_standby, turn_time
+from .turn import TurnResult, TurnStandbyResult, turn_path, turn_standby, turn_time
 from .scenario import (
     PartialStats,
     ScenarioPlan,
@@ -136,6 +136,7 @@ __all__ = [
     "turn_time",
     "TurnResult",
     "turn_standby",
+    "turn_path",
     "TurnStandbyResult",
     "optimal_return_speed",
     "plan",

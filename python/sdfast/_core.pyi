@@ -38,6 +38,9 @@ def move_time(displacements: _F64, leader_speed: float, max_speed: float, accele
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...
+def turn_path_points(
+    displacements: _F64, times: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
+) -> _F64: ...
 def turn_standby_batch(
     points: _F64,
     weights: _F64,

@@ -22,7 +22,6 @@ import numpy as np
 
 from .assign import AssignResult, assign
 from .energy import optimal_return_speed
-from .kinematics import integrate
 from ._validate import finite_array
 from .errors import MissionError, SdfastError
 from .median import geometric_median
@@ -30,7 +29,7 @@ from .mission import Mission
 from .motion import move_time
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
-from .turn import turn_standby, turn_time
+from .turn import turn_path, turn_standby, turn_time
 
 
 class SwitchSpeeds(TypedDict):
@@ -145,18 +144,10 @@ def return_flights(mission: Mission, standby: np.ndarray, idle_time: float | Non
 
 def _along_turns(mission: Mission, start: np.ndarray, target: np.ndarray, speed: float, t: float) -> np.ndarray:
     """Where a turn-aware flight from ``start`` toward ``target`` at ``speed`` is after ``t``
-    seconds, in the leader frame: its segments flown by the integrator."""
+    seconds (leader frame)."""
     assert mission.omega_max is not None  # only called for turning missions
-    path = turn_time(start, target, leader_speed=mission.leader_speed, max_speed=speed, omega_max=mission.omega_max,
-                     heading=mission.heading, delay=mission.delay)  # fmt: skip
-    state, left = np.array([start[0], start[1], 0.0]), t
-    for rate, duration in path.segments:
-        step = min(float(duration), left)
-        if step > 0:
-            state = integrate(state, [rate], dt=step, speed=speed)[-1]
-        left -= step
-    # The integrator flies in the Earth frame, which the leader frame left behind at V_l t.
-    return np.array([state[0] - mission.leader_speed * t, state[1]])
+    return turn_path(start, target, [t], leader_speed=mission.leader_speed, max_speed=speed,
+                     omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)[0]  # fmt: skip
 
 
 def occurring_pairs(mission: Mission) -> list[tuple[int, int]]:

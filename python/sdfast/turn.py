@@ -172,3 +172,40 @@ def turn_standby(
         time=float(r["fun"][0]) if single else r["fun"].reshape(batch),
         start=np.asarray(first),
     )
+
+
+def turn_path(
+    start: Any,
+    target: Any,
+    times: Any,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    omega_max: float,
+    heading: str = "matched",
+    delay: float = 0.0,
+) -> np.ndarray:
+    """Leader-frame points along the turn-aware paths of :func:`turn_time`: for ``start``,
+    ``target`` (..., 2) and ``times`` (T,) in seconds after the command, the points
+    (..., T, 2); from its arrival on a UAV is at its slot. Drawn or screened, these are the
+    paths the turn-aware times price."""
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    for name, arr in (("start", a), ("target", b)):
+        if arr.shape[-1:] != (2,):
+            raise SdfastError(f"{name}: expected shape (..., 2) (2-D leader-frame points), got {arr.shape}")
+    t = finite_array(times, "times")
+    if t.ndim != 1:
+        raise SdfastError(f"times: expected shape (T,), got {t.shape}")
+    try:
+        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    omega = positive_float(omega_max, "omega_max", allow_inf=True)
+    matched = choice(heading, "heading", HEADINGS) == "matched"
+    wait = real(delay, "delay", low=0.0)
+    a_rows = np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(-1, 2)
+    d = np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(-1, 2) - a_rows
+    rows = np.ascontiguousarray(np.broadcast_to(t, (len(d), len(t))))
+    rel = _core.turn_path_points(np.ascontiguousarray(d), rows, vl, vm, omega, wait, matched)
+    return (rel + a_rows[:, None, :]).reshape(batch + (len(t), 2))

@@ -45,6 +45,30 @@ pub struct TurnPath {
 }
 
 impl TurnPath {
+    /// Where the UAV is `t` seconds after the command, in the leader frame relative to its
+    /// start: flying the delay and the pieces at `v` on circles of radius `r` (the exact arc
+    /// formulas), in the Earth frame less the leader's `v_l t`; after `time`, at the slot.
+    pub fn point_at(&self, t: f64, v_l: f64, v: f64, r: f64) -> [f64; 2] {
+        let t = t.clamp(0.0, self.time);
+        let (mut x, mut y, mut h) = (v * self.delay.min(t), 0.0, 0.0f64);
+        let mut left = t - self.delay.min(t);
+        for p in &self.pieces {
+            let length = (p.length / v).min(left) * v;
+            left -= length / v;
+            if p.turn == 0 || r == 0.0 {
+                x += length * h.cos();
+                y += length * h.sin();
+            } else {
+                let s = f64::from(p.turn);
+                let h1 = h + s * length / r;
+                x += s * r * (h1.sin() - h.sin());
+                y += s * r * (h.cos() - h1.cos());
+                h = h1;
+            }
+        }
+        [x - v_l * t, y]
+    }
+
     /// The word, from the pieces that are flown: "LSR", "RS", "S", or "" for no move.
     pub fn word(&self) -> String {
         self.pieces
@@ -299,6 +323,11 @@ impl Turning {
             delay,
             heading,
         })
+    }
+
+    /// [`TurnPath::point_at`] of this UAV's path.
+    pub fn point_at(&self, path: &TurnPath, t: f64) -> [f64; 2] {
+        path.point_at(t, self.speeds.leader(), self.speeds.max(), self.radius())
     }
 
     /// The turn radius `V / omega_max` (0 when the UAV turns on the spot).

@@ -152,7 +152,7 @@ mod _core {
     #[pymodule_export]
     use super::standby::{standby_formation, standby_time_batch};
     #[pymodule_export]
-    use super::turn::{turn_standby_batch, turn_time_batch};
+    use super::turn::{turn_path_points, turn_standby_batch, turn_time_batch};
     #[pymodule_export]
     use super::{InternalError, SdfastError};
     use crate::median::Status;

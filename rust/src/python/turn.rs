@@ -7,7 +7,7 @@ use crate::parallel::interrupted;
 use crate::standby;
 use crate::turn::{Heading, Turning};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray3, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -145,5 +145,44 @@ pub(super) fn turn_standby_batch<'py>(
         )?;
         out.set_item("fun", fun.into_pyarray(py))?;
         Ok(out)
+    })
+}
+
+/// Points along turn-aware paths: for displacements (N, 2) and times (N, T) (seconds after the
+/// command, each row its own), the leader-frame point relative to the start (N, T, 2); after
+/// its arrival a UAV is at its slot.
+#[pyfunction]
+#[pyo3(signature = (displacements, times, leader_speed, max_speed, omega_max, delay, matched))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn turn_path_points<'py>(
+    py: Python<'py>,
+    displacements: PyReadonlyArray2<'py, f64>,
+    times: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    omega_max: f64,
+    delay: f64,
+    matched: bool,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    guarded("turn_path_points", || {
+        let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
+        let heading = if matched {
+            Heading::Matched
+        } else {
+            Heading::Free
+        };
+        let turning = Turning::new(speeds, omega_max, delay, heading).map_err(to_py)?;
+        let (n, t) = (times.shape()[0], times.shape()[1]);
+        let (d, ts) = (displacements.as_slice()?, times.as_slice()?);
+        let paths = watched(py, n as f64 * 1e3, |stop| turning.paths(d, stop))?;
+        let mut out = vec![0.0; n * t * 2];
+        for (i, path) in paths.iter().enumerate() {
+            for k in 0..t {
+                let p = turning.point_at(path, ts[i * t + k]);
+                out[(i * t + k) * 2..(i * t + k) * 2 + 2].copy_from_slice(&p);
+            }
+        }
+        let points = numpy::ndarray::Array3::from_shape_vec((n, t, 2), out).map_err(shape)?;
+        Ok(points.into_pyarray(py))
     })
 }
