@@ -1,6 +1,7 @@
 """sdfast.turn_time: the segments, flown by the integrator, reach the moving slot; shapes,
 bounds and bad input."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -152,7 +153,6 @@ def test_missions_price_every_flight_with_turns():
         ({"idle_time": 30.0, "return_speed": "optimal", "aircraft": sdfast.Aircraft(40.0, 0.6, 1.225, 0.03, 0.9, 8.0)},
          "^omega_max: .*optimal"),
         ({"acceleration": 2.0}, "^omega_max: .*acceleration"),
-        ({"safety_distance": 5.0}, "^omega_max: .*safety_distance"),
         ({"assignment": "bottleneck"}, "^omega_max: .*assignment"),
         ({"heading": "sideways"}, "^heading: "),
         ({"delay": -1.0}, "^delay: "),
@@ -252,3 +252,23 @@ def test_returns_cut_short_by_the_idle_time_end_on_their_arcs():
     assert flights.time[1, 1] > 10.0 and path.word[0] == "L"
     assert flights.reach[1, 1] == pytest.approx([x - 50.0, y], abs=1e-6)
     assert all(math.isfinite(s.delta_avg) for s in sdfast.evaluate_idle(mission).stats)
+
+
+def test_collision_screening_follows_the_arcs():
+    # Approach 1's switch 1 -> 2 screened along the turn-aware arcs, against the same paths
+    # sampled independently (and far more densely) with sdfast.turn_path.
+    slots = np.array([[[0.0, 0.0], [-50.0, 80.0]], [[0.0, 60.0], [40.0, -30.0]]])
+    plain = sdfast.Mission(slots=slots, leader_speed=5.0, max_speed=20.0, commands=(1, 2), safety_distance=1e6)
+    turning = dataclasses.replace(plain, omega_max=0.1)
+
+    def switch_1_2(result):
+        return next(c.separation for c in result.conflicts if (c.approach, c.origin, c.target) == (1, 1, 2))
+
+    kw = {"leader_speed": 5.0, "max_speed": 20.0, "omega_max": 0.1}
+    longest = max(sdfast.turn_time(slots[i, 0], slots[i, 1], **kw).time for i in range(2))
+    times = np.linspace(0, longest, 40001)
+    a = sdfast.turn_path(slots[0, 0], slots[0, 1], times, **kw)
+    b = sdfast.turn_path(slots[1, 0], slots[1, 1], times, **kw)
+    dense = float(np.min(np.hypot(*(a - b).T)))
+    assert switch_1_2(sdfast.screen_collisions(turning)) == pytest.approx(dense, abs=5e-3)
+    assert switch_1_2(sdfast.screen_collisions(plain)) != pytest.approx(dense, abs=1.0)  # the arcs matter

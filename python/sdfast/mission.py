@@ -309,9 +309,8 @@ class Mission:
         if self.slots.shape[2] != 2:
             raise MissionError("omega_max: turn-aware times need 2-D slots")
         # Not yet turn-aware: these would price or screen straight flights beside turning ones.
-        for name, value in (("acceleration", self.acceleration), ("safety_distance", self.safety_distance)):
-            if value is not None:
-                raise MissionError(f"omega_max: turn-aware times do not combine with {name} yet")
+        if self.acceleration is not None:
+            raise MissionError("omega_max: turn-aware times do not combine with acceleration yet")
         if self.return_speed == "optimal":
             raise MissionError('omega_max: turn-aware times do not combine with return_speed = "optimal" yet')
         if self.assignment != "fixed":

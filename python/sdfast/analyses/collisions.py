@@ -17,6 +17,7 @@ from ..collision import min_separation, straight_separation
 from ..costs import assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
+from ..turn import turn_path
 from .simulate import SwitchReport
 
 
@@ -100,6 +101,30 @@ def _targets(mission: Mission, start: np.ndarray, target: np.ndarray) -> np.ndar
     return target[assigned(mission, start, target).perm]
 
 
+#: Sampling step (s) of turn-aware paths for screening: chords of arcs flown at V and omega
+#: stray from them by at most V omega step^2 / 8 (3 mm at 20 m/s and 0.5 rad/s).
+SAMPLE_STEP = 0.05
+MAX_SAMPLES = 200_000
+
+
+def _separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: np.ndarray,
+                speed: np.ndarray) -> np.ndarray:  # fmt: skip
+    """Least separation (N, N) of the UAVs flying from ``start`` toward ``end`` (N, D) for
+    ``duration`` (N,) seconds at ``speed`` (N,), all from time 0, then staying: straight lines
+    (exact), or with the mission's ``omega_max`` its turn-aware paths, sampled every
+    :data:`SAMPLE_STEP` seconds and joined by segments."""
+    if mission.omega_max is None:
+        return straight_separation(start, end, duration).distance
+    horizon = float(np.max(duration, initial=0.0))
+    times = np.linspace(0.0, horizon, min(MAX_SAMPLES, int(math.ceil(horizon / SAMPLE_STEP)) + 1))
+    points = np.stack([
+        turn_path(start[i], end[i], np.minimum(times, duration[i]), leader_speed=mission.leader_speed,
+                  max_speed=float(speed[i]), omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)
+        for i in range(len(start))
+    ], axis=1)  # fmt: skip
+    return min_separation(points, times).distance
+
+
 def _screen(mission: Mission, limit: float) -> CollisionResult:
     slots = mission.slots
     free = mission.assignment != "fixed"
@@ -108,6 +133,8 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
     conflicts: list[Conflict] = []
     least = math.inf
     switches = 0
+
+    full = np.full(n, mission.max_speed)
 
     def fly(start: np.ndarray, end: np.ndarray) -> np.ndarray:
         return move_times(mission, end - start, speed=mission.max_speed)
@@ -126,7 +153,7 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
             switches += 1
             p0 = slots[:, a]
             p1 = _targets(mission, p0, slots[:, b])
-            check(straight_separation(p0, p1, fly(p0, p1)).distance, a, b, 1)
+            check(_separation(mission, p0, p1, fly(p0, p1), full), a, b, 1)
         if a not in back:
             # The return flights from a's slots to the standby points (assigned ones with
             # interchangeable UAVs), cut at the idle time.
@@ -135,11 +162,13 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
             flights = return_flights(dataclasses.replace(mission, slots=slots[order]), sd, mission.idle_time)
             undo = np.argsort(order)  # back to the UAVs' order
             reach, flown = flights.reach[undo, a], flights.flown[undo, a]
-            back[a] = (straight_separation(slots[:, a], reach, flown).distance, reach)
+            # Toward the standby points (the reach where the idle time cut a flight short).
+            toward = reach if mission.omega_max is None else sd[undo]
+            back[a] = (_separation(mission, slots[:, a], toward, flown, flights.speed[undo, a]), reach)
         switches += 1
         x = back[a][1]
         to = _targets(mission, x, slots[:, b])
-        out = straight_separation(x, to, fly(x, to)).distance
+        out = _separation(mission, x, to, fly(x, to), full)
         check(np.minimum(back[a][0], out), a, b, 2)
     return CollisionResult(limit, least, conflicts, switches)
 
