@@ -484,8 +484,8 @@ def simulate(args: argparse.Namespace) -> None:
     if args.plot:
         from .plot import plot_scenario
 
-        title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s"
-        plot_scenario(mission, standby_points(mission), reports, args.plot, title=title)
+        title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s (dashed: turn-aware paths)"
+        plot_scenario(mission, standby_points(mission), reports, args.plot, title=title, turns=(args.omega_max, args.delay))
         print(f"  plot: {args.plot}")
 
 

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._files import write_atomically
+from .turn import turn_path
 
 if TYPE_CHECKING:
     from .analyses import MissionResult, SwitchReport
@@ -105,12 +106,20 @@ def _leg_label(r: SwitchReport) -> str:
 
 
 def plot_scenario(
-    mission: Mission, standby: np.ndarray, reports: list[SwitchReport], path: str | Path, *, title: str = ""
+    mission: Mission,
+    standby: np.ndarray,
+    reports: list[SwitchReport],
+    path: str | Path,
+    *,
+    title: str = "",
+    turns: tuple[float, float] | None = None,
 ) -> None:
     """Leader-frame paths of every UAV for both approaches, side by side on shared axes: slots
     and SD points (``standby``, (N, D)) marked, each leg in its own colour with its
     formations in the legend, an arrow at its end and a dot at its start; dotted legs are
-    return flights in idle time. ``title`` names the scenario and the UAV model."""
+    return flights in idle time. With ``turns`` = (omega_max, delay), each counted leg's
+    turn-aware path (:func:`sdfast.turn_path`) is drawn thin and dashed beside it. ``title``
+    names the scenario and the UAV model."""
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(14, 7), sharex=True, sharey=True)
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -122,10 +131,19 @@ def plot_scenario(
             p = r.path
             ax.plot(p[:, 0], p[:, 1], "-" if r.counts else ":", lw=1.2, color=colour, label=f"{k + 1}. {_leg_label(r)}")
             ax.plot(p[0, 0], p[0, 1], ".", ms=6, color=colour)
+            if turns is not None and r.counts:
+                i = mission.names.index(r.uav)
+                target = standby[i] if r.target == 0 else mission.slots[i, r.target - 1]
+                times = np.linspace(0.0, r.turn, 400)
+                ideal = turn_path(p[0], target[:2], times, leader_speed=mission.leader_speed, max_speed=mission.max_speed,
+                                  omega_max=turns[0], delay=turns[1])  # fmt: skip
+                ax.plot(ideal[:, 0], ideal[:, 1], "--", lw=0.7, color=colour)
             tail = p[max(0, len(p) - 8)]
             ax.annotate("", xy=(p[-1, 0], p[-1, 1]), xytext=(tail[0], tail[1]), arrowprops={"arrowstyle": "->", "color": colour})
         ax.set_aspect("equal", adjustable="box")  # shared axes: the box adjusts, not the limits
         how = "slot to slot" if approach == 1 else "via the SD points (dotted: return in idle time)"
+        if turns is not None:
+            how += "; dashed: turn-aware path"
         ax.set_title(f"Approach {approach}: {how}", fontsize=10)
         _legend_outside(ax)
     if title:
