@@ -118,7 +118,13 @@ fn angle(v: [f64; 2]) -> f64 {
 }
 
 fn norm(v: [f64; 2]) -> f64 {
-    v[0].hypot(v[1])
+    // hypot only where squares could overflow or underflow: it costs several times more.
+    let big = v[0].abs().max(v[1].abs());
+    if (1e-150..1e150).contains(&big) {
+        (v[0] * v[0] + v[1] * v[1]).sqrt()
+    } else {
+        v[0].hypot(v[1])
+    }
 }
 
 fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
@@ -171,16 +177,12 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
     let side = if id.is_multiple_of(2) { 1.0 } else { -1.0 };
     match id {
         // LSL and RSR: outer tangents, parallel to the line of the centres (which is g).
-        0 => Some(pieces(
-            [1, 0, 1],
-            [wrap(angle(g)), norm(g), wrap(-angle(g))],
-            r,
-        )),
-        1 => Some(pieces(
-            [-1, 0, -1],
-            [wrap(-angle(g)), norm(g), wrap(angle(g))],
-            r,
-        )),
+        0 | 1 => {
+            let turn = if id == 0 { 1.0 } else { -1.0 };
+            let phi = turn * angle(g);
+            let t = turn as i8;
+            Some(pieces([t, 0, t], [wrap(phi), norm(g), wrap(-phi)], r))
+        }
         // LSR and RSL: inner tangents, the straight line at atan2(2r, l) to the centres'.
         2 => {
             let v = sub(right1, left0);
