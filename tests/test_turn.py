@@ -179,6 +179,11 @@ def test_run_shows_the_straight_line_pricing_beside(capsys):
 
     doc = json.loads(capsys.readouterr().out)
     plain = sdfast.evaluate(sdfast.load_mission(sdfast.examples.path("example4")))
+    assert main(["run", "example4", "--omega-max", "0.05", "--standby", "all"]) == 0
+    assert "the same choices priced without turns" in capsys.readouterr().out
+    assert main(["run", "example4", "--omega-max", "0.05", "--standby", "all", "--json", "-"]) == 0
+    every = json.loads(capsys.readouterr().out)
+    assert every["straight_line"]["distance"]["formation"]["delta_avg"] == pytest.approx(plain.formation.delta_avg, rel=1e-12)
     assert doc["straight_line"]["formation"]["delta_avg"] == pytest.approx(plain.formation.delta_avg, rel=1e-12)
     assert doc["formation"]["delta_avg"] != pytest.approx(plain.formation.delta_avg, rel=1e-3)
 

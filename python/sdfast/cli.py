@@ -353,14 +353,24 @@ def run(args: argparse.Namespace) -> None:
     _check_count(mission, args)
     if args.standby == "all":
         results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
+        plain = None
+        if mission.omega_max is not None:
+            plain = {c: _evaluate(straight_line(dataclasses.replace(mission, standby=c)), args) for c in STANDBY_CHOICES}
         if args.json is not None:
-            _write_json({"standby": "all", "choices": {c: r.as_dict() for c, r in results.items()}}, args.json)
+            doc: dict[str, Any] = {"standby": "all", "choices": {c: r.as_dict() for c, r in results.items()}}
+            if plain is not None:
+                doc["straight_line"] = {c: {k: v for k, v in r.as_dict().items() if k in ("uavs", "formation")}
+                                        for c, r in plain.items()}  # fmt: skip
+            _write_json(doc, args.json)
             if args.json == "-":
                 return
         print_summary(mission, results["distance"], Path(args.mission).name, sys.stdout)
         print(file=sys.stdout)
         print("  standby choices side by side (distance: the thesis; time and formation: least expected time)")
         print_choices(mission, results, sys.stdout)
+        if plain is not None:
+            print("\n  the same choices priced without turns (every flight on its straight leader-frame line)")
+            print_choices(mission, plain, sys.stdout)
         if any(v is not None for v in (mission.idle_time, mission.aircraft, mission.markov, mission.safety_distance)):
             print("  (idle, energy, Markov and collision sections: run with one --standby choice)")
         return
