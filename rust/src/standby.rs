@@ -157,13 +157,20 @@ pub fn time_standby_batch(
 }
 
 /// Rounds of a compass search at most. Halving from 5 % of the span to 1e-10 of it takes 29
-/// rounds and every move strictly decreases the objective, so searches end after a few
-/// hundred rounds; the cap bounds the loop whatever rounding does.
+/// rounds, every move strictly decreases the objective and stays in the search box (so at
+/// most about 60 moves an axis per step size); the cap bounds the loop whatever rounding does.
 const COMPASS_ROUNDS: usize = 100_000;
 
-/// Compass search from `x`: the best of +-step along each axis, halving the step when none
-/// improves, until it is below `tol` (or [`COMPASS_ROUNDS`] rounds).
-fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) -> f64 {
+/// Compass search from `x` within the box `[lo, hi]` (per axis): the best of +-step along
+/// each axis, halving the step when none improves, until it is below `tol` (or
+/// [`COMPASS_ROUNDS`] rounds).
+fn compass(
+    f: &dyn Fn(&[f64]) -> f64,
+    x: &mut [f64],
+    (lo, hi): (&[f64], &[f64]),
+    mut step: f64,
+    tol: f64,
+) -> f64 {
     let mut fx = f(x);
     let mut trial = x.to_vec();
     for _ in 0..COMPASS_ROUNDS {
@@ -175,6 +182,9 @@ fn compass(f: &dyn Fn(&[f64]) -> f64, x: &mut [f64], mut step: f64, tol: f64) ->
             for sign in [1.0, -1.0] {
                 trial.copy_from_slice(x);
                 trial[a] += sign * step;
+                if !(trial[a] >= lo[a] && trial[a] <= hi[a]) {
+                    continue;
+                }
                 let ft = f(&trial);
                 if ft < fx {
                     fx = ft;
@@ -225,10 +235,17 @@ pub fn local_standby(
         .sqrt()
         .max(1e-300);
     let f = |x: &[f64]| expected(points, q, x, time);
+    // The search stays within a span of the slots' bounding box (and of the start).
+    let bound = |pick: fn(f64, f64) -> f64, margin: f64| -> Vec<f64> {
+        (0..d)
+            .map(|a| points.chunks(d).map(|p| p[a]).fold(start[a], pick) + margin)
+            .collect()
+    };
+    let (lo, hi) = (bound(f64::min, -span), bound(f64::max, span));
     let mut best = (start.to_vec(), f64::INFINITY);
     for cand in std::iter::once(start).chain(points.chunks(d)) {
         let mut x = cand.to_vec();
-        let fx = compass(&f, &mut x, 0.05 * span, rtol * span);
+        let fx = compass(&f, &mut x, (&lo, &hi), 0.05 * span, rtol * span);
         if fx < best.1 {
             best = (x, fx);
         }
