@@ -17,6 +17,30 @@ from .motion import move_time
 HEADINGS = ("matched", "free")
 
 
+def _pairs(start: Any, target: Any) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
+    """Validated 2-D ``start`` and ``target`` points (..., 2): the starts and the
+    displacements as rows (n, 2), and the broadcast batch shape."""
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    for name, arr in (("start", a), ("target", b)):
+        if arr.shape[-1:] != (2,):
+            raise SdfastError(f"{name}: expected shape (..., 2) (2-D leader-frame points), got {arr.shape}")
+    try:
+        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
+    a_rows = np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(-1, 2)
+    d = np.ascontiguousarray(np.broadcast_to(b, batch + (2,)).reshape(-1, 2) - a_rows)
+    return a_rows, d, batch
+
+
+def _turning(leader_speed: Any, max_speed: Any, omega_max: Any, heading: Any, delay: Any) -> tuple[float, float, float, float, bool]:
+    """Validated ``(leader_speed, max_speed, omega_max, delay, matched)`` for the core."""
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    omega = positive_float(omega_max, "omega_max", allow_inf=True)
+    matched = choice(heading, "heading", HEADINGS) == "matched"
+    return vl, vm, omega, real(delay, "delay", low=0.0), matched
+
+
 class TurnResult(OptimizeResult):
     """Result of :func:`sdfast.turn_time`.
 
@@ -72,19 +96,8 @@ def turn_time(
     -------
     TurnResult
     """
-    a, b = finite_array(start, "start"), finite_array(target, "target")
-    for name, arr in (("start", a), ("target", b)):
-        if arr.shape[-1:] != (2,):
-            raise SdfastError(f"{name}: expected shape (..., 2) (2-D leader-frame points), got {arr.shape}")
-    try:
-        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
-    except ValueError:
-        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
-    vl, vm, _ = speeds(leader_speed, max_speed)
-    omega = positive_float(omega_max, "omega_max", allow_inf=True)
-    matched = choice(heading, "heading", HEADINGS) == "matched"
-    wait = real(delay, "delay", low=0.0)
-    d = np.ascontiguousarray(np.broadcast_to(b - a, batch + (2,))).reshape(-1, 2)
+    _, d, batch = _pairs(start, target)
+    vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
     r = _core.turn_time_batch(d, vl, vm, omega, wait, matched)
     rates = r["turn"] * (0.0 if np.isinf(omega) else omega)
     segments = np.stack([rates, r["length"] / vm], axis=-1)  # (n, 3, 2)
@@ -150,10 +163,7 @@ def turn_standby(
     pts = finite_array(points, "points")
     if pts.ndim < 2 or pts.shape[-1] != 2 or pts.shape[-2] == 0:
         raise SdfastError(f"points: expected shape (..., M, 2) with M >= 1 (2-D slots), got {pts.shape}")
-    vl, vm, _ = speeds(leader_speed, max_speed)
-    omega = positive_float(omega_max, "omega_max", allow_inf=True)
-    matched = choice(heading, "heading", HEADINGS) == "matched"
-    wait = real(delay, "delay", low=0.0)
+    vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
     first = standby_point(pts, weights, leader_speed=vl, max_speed=vm, objective="time", workers=workers).x
     if start is not None:
         first = finite_array(start, "start")
@@ -189,23 +199,11 @@ def turn_path(
     ``target`` (..., 2) and ``times`` (T,) in seconds after the command, the points
     (..., T, 2); from its arrival on a UAV is at its slot. Drawn or screened, these are the
     paths the turn-aware times price."""
-    a, b = finite_array(start, "start"), finite_array(target, "target")
-    for name, arr in (("start", a), ("target", b)):
-        if arr.shape[-1:] != (2,):
-            raise SdfastError(f"{name}: expected shape (..., 2) (2-D leader-frame points), got {arr.shape}")
+    a_rows, d, batch = _pairs(start, target)
     t = finite_array(times, "times")
     if t.ndim != 1:
         raise SdfastError(f"times: expected shape (T,), got {t.shape}")
-    try:
-        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
-    except ValueError:
-        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
-    vl, vm, _ = speeds(leader_speed, max_speed)
-    omega = positive_float(omega_max, "omega_max", allow_inf=True)
-    matched = choice(heading, "heading", HEADINGS) == "matched"
-    wait = real(delay, "delay", low=0.0)
-    a_rows = np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(-1, 2)
-    d = np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(-1, 2) - a_rows
+    vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
     rows = np.ascontiguousarray(np.broadcast_to(t, (len(d), len(t))))
-    rel = _core.turn_path_points(np.ascontiguousarray(d), rows, vl, vm, omega, wait, matched)
+    rel = _core.turn_path_points(d, rows, vl, vm, omega, wait, matched)
     return (rel + a_rows[:, None, :]).reshape(batch + (len(t), 2))

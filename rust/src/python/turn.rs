@@ -12,6 +12,17 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
+/// The validated UAV for turn-aware times: (leader_speed, max_speed), and the rest.
+fn turning(speeds: (f64, f64), omega_max: f64, delay: f64, matched: bool) -> PyResult<Turning> {
+    let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+    let heading = if matched {
+        Heading::Matched
+    } else {
+        Heading::Free
+    };
+    Turning::new(speeds, omega_max, delay, heading).map_err(to_py)
+}
+
 /// Turn-aware switches for displacements (N, 2): a dict of time (N,), delay (N,) (the straight
 /// flight before the first turn), turn (N, 3) (+1 left, -1 right, 0 straight), length (N, 3)
 /// in metres, and word (N strings).
@@ -27,13 +38,7 @@ pub(super) fn turn_time_batch<'py>(
     matched: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("turn_time_batch", || {
-        let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
-        let heading = if matched {
-            Heading::Matched
-        } else {
-            Heading::Free
-        };
-        let turning = Turning::new(speeds, omega_max, delay, heading).map_err(to_py)?;
+        let turning = turning((leader_speed, max_speed), omega_max, delay, matched)?;
         let n = displacements.shape()[0];
         let d = displacements.as_slice()?;
         // A path costs a few thousand floating-point operations.
@@ -97,13 +102,7 @@ pub(super) fn turn_standby_batch<'py>(
     start: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("turn_standby_batch", || {
-        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
-        let heading = if matched {
-            Heading::Matched
-        } else {
-            Heading::Free
-        };
-        let turning = Turning::new(speeds, omega_max, delay, heading).map_err(to_py)?;
+        let turning = turning((speeds.0, speeds.1), omega_max, delay, matched)?;
         let (b, m) = (points.shape()[0], points.shape()[1]);
         let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
         // Thousands of turn-aware times per set.
@@ -165,13 +164,7 @@ pub(super) fn turn_path_points<'py>(
     matched: bool,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     guarded("turn_path_points", || {
-        let speeds = Speeds::new(leader_speed, max_speed, None).map_err(to_py)?;
-        let heading = if matched {
-            Heading::Matched
-        } else {
-            Heading::Free
-        };
-        let turning = Turning::new(speeds, omega_max, delay, heading).map_err(to_py)?;
+        let turning = turning((leader_speed, max_speed), omega_max, delay, matched)?;
         let (n, t) = (times.shape()[0], times.shape()[1]);
         let (d, ts) = (displacements.as_slice()?, times.as_slice()?);
         let paths = watched(py, n as f64 * 1e3, |stop| turning.paths(d, stop))?;
