@@ -105,7 +105,19 @@ type Gap = Option<(f64, [Piece; 3])>;
 
 /// `a` in `[0, 2 pi)`, with angles within [`FULL_TURN_SNAP`] of a full turn taken as 0.
 fn wrap(a: f64) -> f64 {
-    let r = a.rem_euclid(TAU) + 0.0; // + 0.0: no -0.0
+    // Sums of a few atan2 values need one or two exact steps of a full turn (Sterbenz), the
+    // same as rem_euclid without its division loop.
+    let r = if (-2.0 * TAU..2.0 * TAU).contains(&a) {
+        let r = if a < 0.0 { a + TAU } else { a };
+        let r = if r < 0.0 { r + TAU } else { r };
+        if r >= TAU {
+            r - TAU
+        } else {
+            r
+        }
+    } else {
+        a.rem_euclid(TAU)
+    } + 0.0; // + 0.0: no -0.0
     if r >= TAU - FULL_TURN_SNAP {
         0.0
     } else {
@@ -131,8 +143,26 @@ fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] - b[0], a[1] - b[1]]
 }
 
-fn along(c: [f64; 2], r: f64, a: f64) -> [f64; 2] {
-    [c[0] + r * a.cos(), c[1] + r * a.sin()]
+/// The complex product `a b`: its angle is the sum of theirs (mod a full turn), one atan2
+/// instead of two.
+fn rotate(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+}
+
+/// `v` turned by the angle of `b`, where `|b| = |v| = n` (divided first: no overflow); the
+/// angle 0 when both are 0.
+fn turned(v: [f64; 2], b: [f64; 2], n: f64) -> [f64; 2] {
+    if n > 0.0 {
+        rotate(v, [b[0] / n, b[1] / n])
+    } else {
+        [1.0, 0.0]
+    }
+}
+
+/// The point `r` from `c` along the direction of `u` (of length `len`).
+fn toward(c: [f64; 2], r: f64, u: [f64; 2], len: f64) -> [f64; 2] {
+    let k = r / len;
+    [c[0] + k * u[0], c[1] + k * u[1]]
 }
 
 /// `sqrt(d^2 - r^2)` without cancelling for `d` near `r`; None when `d < r`.
@@ -156,11 +186,12 @@ fn pieces(turns: [i8; 3], amounts: [f64; 3], r: f64) -> [Piece; 3] {
 const MATCHED_WORDS: usize = 8;
 const WORDS: usize = MATCHED_WORDS + 10;
 
-/// Words of a heading: the matched words; for a free heading also the words to a point.
-fn word_count(heading: Heading) -> usize {
+/// Word ids of a heading: the matched words; for a free heading also the words to a point
+/// (they alone miss some exact intercepts, where a final turn lengthens a path just enough).
+fn word_ids(heading: Heading) -> std::ops::Range<usize> {
     match heading {
-        Heading::Matched => MATCHED_WORDS,
-        Heading::Free => WORDS,
+        Heading::Matched => 0..MATCHED_WORDS,
+        Heading::Free => 0..WORDS,
     }
 }
 
@@ -183,17 +214,19 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
             let t = turn as i8;
             Some(pieces([t, 0, t], [wrap(phi), norm(g), wrap(-phi)], r))
         }
-        // LSR and RSL: inner tangents, the straight line at atan2(2r, l) to the centres'.
+        // LSR and RSL: inner tangents, the straight line at atan2(+-2r, l) to the centres'.
         2 => {
             let v = sub(right1, left0);
-            let l = leg(norm(v), 2.0 * r)?;
-            let psi = angle(v) + (2.0 * r).atan2(l);
+            let n = norm(v);
+            let l = leg(n, 2.0 * r)?;
+            let psi = angle(turned(v, [l, 2.0 * r], n));
             Some(pieces([1, 0, -1], [wrap(psi), l, wrap(psi)], r))
         }
         3 => {
             let v = sub(left1, right0);
-            let l = leg(norm(v), 2.0 * r)?;
-            let psi = angle(v) - (2.0 * r).atan2(l);
+            let n = norm(v);
+            let l = leg(n, 2.0 * r)?;
+            let psi = angle(turned(v, [l, -2.0 * r], n));
             Some(pieces([-1, 0, 1], [wrap(-psi), l, wrap(-psi)], r))
         }
         // LRL and RLR: a middle circle touching both end circles (centres 2r apart).
@@ -202,9 +235,12 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
             if !(dist > 0.0 && dist <= 4.0 * r) {
                 return None;
             }
-            let phi12 = angle(g) + side * (dist / (4.0 * r)).acos();
+            // The first centre to the middle one: g turned by acos(dist / 4r) either way.
+            let cos = dist / (4.0 * r);
+            let to_mid = rotate(g, [cos, side * ((1.0 - cos) * (1.0 + cos)).sqrt()]);
+            let (len, phi12) = (dist, angle(to_mid));
             if id < 6 {
-                let mid = along(left0, 2.0 * r, phi12);
+                let mid = toward(left0, 2.0 * r, to_mid, len);
                 let (psi1, psi2) = (phi12 + FRAC_PI_2, angle(sub(left1, mid)) - FRAC_PI_2);
                 Some(pieces(
                     [1, -1, 1],
@@ -212,7 +248,7 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
                     r,
                 ))
             } else {
-                let mid = along(right0, 2.0 * r, phi12);
+                let mid = toward(right0, 2.0 * r, to_mid, len);
                 let (psi1, psi2) = (phi12 - FRAC_PI_2, angle(sub(right1, mid)) + FRAC_PI_2);
                 Some(pieces(
                     [-1, 1, -1],
@@ -224,14 +260,16 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
         // LS and RS: the tangent from the first circle through g.
         8 => {
             let v = sub(g, left0);
-            let l = leg(norm(v), r)?;
-            let psi = angle(v) + r.atan2(l);
+            let n = norm(v);
+            let l = leg(n, r)?;
+            let psi = angle(turned(v, [l, r], n));
             Some(pieces([1, 0, 0], [wrap(psi), l, 0.0], r))
         }
         9 => {
             let v = sub(g, right0);
-            let l = leg(norm(v), r)?;
-            let psi = angle(v) - r.atan2(l);
+            let n = norm(v);
+            let l = leg(n, r)?;
+            let psi = angle(turned(v, [l, -r], n));
             Some(pieces([-1, 0, 0], [wrap(-psi), l, 0.0], r))
         }
         // LR and RL: g on a second circle whose centre is 2r from the first's.
@@ -245,8 +283,10 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
             // Where the circles (c1, 2r) and (g, r) cross.
             let along_v = (dist * dist + 3.0 * r * r) / (2.0 * dist);
             let across = ((2.0 * r - along_v) * (2.0 * r + along_v)).max(0.0).sqrt();
-            let phi12 = angle(v) + side * across.atan2(along_v);
-            let mid = along(c1, 2.0 * r, phi12);
+            // |(along_v, across)| = 2r: to_mid is as long as v.
+            let to_mid = rotate(v, [along_v / (2.0 * r), side * across / (2.0 * r)]);
+            let phi12 = angle(to_mid);
+            let mid = toward(c1, 2.0 * r, to_mid, dist);
             if id < 12 {
                 let (psi1, psi_end) = (phi12 + FRAC_PI_2, angle(sub(g, mid)) - FRAC_PI_2);
                 Some(pieces(
@@ -398,9 +438,16 @@ impl Turning {
                     first + step * k as f64
                 };
                 let next = self.gaps(start, b);
-                let best = (0..word_count(self.heading))
-                    .filter_map(|w| self.first_root(start, w, (a, prev[w]), (b, next[w]), SPLITS))
-                    .min_by(|x, y| x.0.total_cmp(&y.0));
+                // Each word searched only up to the earliest root found so far.
+                let mut best: Option<(f64, [Piece; 3])> = None;
+                for w in word_ids(self.heading) {
+                    let before = best.map_or(b, |(time, _)| time);
+                    let found =
+                        self.first_root(start, w, (a, &prev[w]), (b, &next[w]), before, SPLITS);
+                    if let Some(found) = found.filter(|f| best.is_none() || f.0 < before) {
+                        best = Some(found);
+                    }
+                }
                 if let Some((time, pieces)) = best {
                     return Ok(self.arrival(time, pieces));
                 }
@@ -431,8 +478,8 @@ impl Turning {
     /// `h(s) = V s - L(g(s))` and the path of every word that exists at `g(s)`, by id.
     fn gaps(&self, start: [f64; 2], s: f64) -> [Gap; WORDS] {
         let mut out = [None; WORDS];
-        for (w, o) in out.iter_mut().enumerate().take(word_count(self.heading)) {
-            *o = self.gap(start, w, s);
+        for w in word_ids(self.heading) {
+            out[w] = self.gap(start, w, s);
         }
         out
     }
@@ -450,16 +497,21 @@ impl Turning {
     /// that cannot slow down loses time that way when the slot is too close behind it. An
     /// interval where the word appears or vanishes, or where one of its turning angles wraps
     /// (a jump of a full turn in its length), is halved up to `depth` times, left half first,
-    /// so that each root is bracketed where `h` is continuous.
+    /// so that each root is bracketed where `h` is continuous. Roots after `before` (a time
+    /// another word has arrived by) need not be found: None.
     fn first_root(
         &self,
         start: [f64; 2],
         w: usize,
-        a: (f64, Gap),
-        b: (f64, Gap),
+        a: (f64, &Gap),
+        b: (f64, &Gap),
+        before: f64,
         depth: u32,
     ) -> Option<(f64, [Piece; 3])> {
-        match (a.1, b.1) {
+        if a.0 > before {
+            return None;
+        }
+        match (*a.1, *b.1) {
             (None, None) => None,
             (Some((ha, pa)), Some((hb, pb))) if self.continuous(&pa, &pb) => {
                 let lap = TAU * self.radius();
@@ -471,7 +523,7 @@ impl Turning {
                     return None;
                 };
                 let (time, mut pieces) = (hb >= loops * lap)
-                    .then(|| self.refine(start, w, a.0, b.0, loops * lap))
+                    .then(|| self.refine(start, w, (a.0, ha), (b.0, hb, pb), loops * lap, before))
                     .flatten()?;
                 if let Some(turn) = pieces.iter_mut().find(|p| p.turn != 0) {
                     turn.length += loops * lap;
@@ -486,9 +538,10 @@ impl Turning {
                 if !(m > a.0 && m < b.0) {
                     return None;
                 }
-                let mid = (m, self.gap(start, w, m));
-                self.first_root(start, w, a, mid, depth - 1)
-                    .or_else(|| self.first_root(start, w, mid, b, depth - 1))
+                let mid_gap = self.gap(start, w, m);
+                let mid = (m, &mid_gap);
+                self.first_root(start, w, a, mid, before, depth - 1)
+                    .or_else(|| self.first_root(start, w, mid, b, before, depth - 1))
             }
         }
     }
@@ -505,17 +558,19 @@ impl Turning {
     /// The root of word `w`'s `h - level` on `[a, b]`, where it goes from negative to >= 0:
     /// regula falsi with the Illinois step (superlinear; halving a stale end's value keeps
     /// the bracket shrinking from both sides), falling back to halving when an interpolated
-    /// point leaves the bracket. None when the word vanishes inside or its length jumps there.
+    /// point leaves the bracket. None when the word vanishes inside or its length jumps there,
+    /// or when the root is surely after `before`.
+    /// `a` and `b` come with `h` there (and the path at `b`).
     fn refine(
         &self,
         start: [f64; 2],
         w: usize,
-        mut a: f64,
-        mut b: f64,
+        (mut a, ha): (f64, f64),
+        (mut b, hb, mut pb): (f64, f64, [Piece; 3]),
         level: f64,
+        before: f64,
     ) -> Option<(f64, [Piece; 3])> {
-        let mut fa = self.gap(start, w, a)?.0 - level;
-        let (hb, mut pb) = self.gap(start, w, b)?;
+        let mut fa = ha - level;
         // fa and fb weight the interpolation (halved when stale); at_b is h - level at b.
         let mut fb = hb - level;
         let mut at_b = fb;
@@ -523,6 +578,9 @@ impl Turning {
         for _ in 0..200 {
             if at_b <= 1e-3 * self.tol(b) {
                 break;
+            }
+            if a > before {
+                return None;
             }
             let mut m = b - fb * (b - a) / (fb - fa);
             if !(m > a && m < b) {
