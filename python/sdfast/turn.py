@@ -16,6 +16,16 @@ from .motion import move_time
 
 HEADINGS = ("matched", "free")
 
+# Word names by code: each of the three pieces a base-4 digit, 0 unflown, 1 L, 2 R, 3 S.
+_WORD_NAMES = np.array(["".join("LRS"[(c >> k & 3) - 1] for k in (4, 2, 0) if c >> k & 3) for c in range(64)], dtype=object)
+
+
+def _words(turn: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """The words of paths, from the pieces that are flown: "LSR", "RS", "S", or "" for no
+    move."""
+    digits = np.where(length > 0, np.choose(turn.astype(np.int64) + 1, [2, 3, 1]), 0)
+    return _WORD_NAMES[digits @ np.array([16, 4, 1])]
+
 
 def _pairs(start: Any, target: Any) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
     """Validated 2-D ``start`` and ``target`` points (..., 2): the starts and the
@@ -106,7 +116,7 @@ def turn_time(
         segments = np.concatenate([first, segments], axis=1)
     straight = move_time(d, leader_speed=vl, max_speed=vm)
     single = batch == ()
-    words = np.array(r["word"], dtype=object)
+    words = _words(r["turn"], r["length"])
     return TurnResult(
         time=float(r["time"][0]) if single else r["time"].reshape(batch),
         word=str(words[0]) if single else words.reshape(batch),

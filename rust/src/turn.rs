@@ -4,10 +4,10 @@
 //!
 //! The UAV starts at the origin of the Earth frame heading along +x (in formation); the slot
 //! is at `d + V_l t e_x` at time `t`. For each word (CSC and CCC with the leader's heading at
-//! the end, CS and CC with any heading) the time is the smallest `s` with
+//! the end, CS, CC and SC with any heading) the time is the smallest `s` with
 //! `L_word(g(s)) = V s`, `g(s)` the target's position then: found by scanning `s` from the
 //! straight-line time (a lower bound: no path is shorter than the straight line) to a time by
-//! which the first word has surely arrived, and bisecting the first bracket where some word's
+//! which the first word has surely arrived, and refining the first bracket where some word's
 //! length falls below `V s`. A word's length is continuous in `s` except where one of its
 //! turning angles wraps past a full turn; a bracket around such a jump is recognized (the
 //! length does not meet `V s` there) and passed over.
@@ -67,19 +67,6 @@ impl TurnPath {
             }
         }
         [x - v_l * t, y]
-    }
-
-    /// The word, from the pieces that are flown: "LSR", "RS", "S", or "" for no move.
-    pub fn word(&self) -> String {
-        self.pieces
-            .iter()
-            .filter(|p| p.length > 0.0)
-            .map(|p| match p.turn {
-                1 => 'L',
-                -1 => 'R',
-                _ => 'S',
-            })
-            .collect()
     }
 }
 
@@ -182,18 +169,18 @@ fn pieces(turns: [i8; 3], amounts: [f64; 3], r: f64) -> [Piece; 3] {
     out
 }
 
-/// Word ids: the matched words, then (free heading) the words to a point.
+/// Word ids: the matched words, then (free heading) the words to a point: first the
+/// shortest paths to a point (CS, CC), then SC.
 const MATCHED_WORDS: usize = 8;
+const SHORTEST_TO_POINT: std::ops::Range<usize> = MATCHED_WORDS..MATCHED_WORDS + 6;
 const WORDS: usize = MATCHED_WORDS + 10;
-
-/// Word ids of a heading: the matched words; for a free heading also the words to a point
-/// (they alone miss some exact intercepts, where a final turn lengthens a path just enough).
-fn word_ids(heading: Heading) -> std::ops::Range<usize> {
-    match heading {
-        Heading::Matched => 0..MATCHED_WORDS,
-        Heading::Free => 0..WORDS,
-    }
-}
+/// The words whose length changes at most as fast as the slot moves (CSC, CS, SC: the
+/// derivative of the length by the end point is the direction of the last straight or
+/// turn's tangent); CCC and CC have none such bound near their degenerate shapes.
+const MONOTONE: [bool; WORDS] = [
+    true, true, true, true, false, false, false, false, true, true, false, false, false, false,
+    true, true, true, true,
+];
 
 /// The path of word `id` from the origin on heading 0 to `g`, if it exists there. Ids
 /// `0..MATCHED_WORDS` are the CSC and CCC words ending on heading 0 (LSL, RSR, LSR, RSL, two
@@ -410,6 +397,23 @@ impl Turning {
 
     /// The fastest path from the origin on heading 0 to the slot at `start + V_l s e_x`.
     fn after_delay(&self, start: [f64; 2]) -> Result<TurnPath> {
+        if self.heading == Heading::Matched {
+            return Ok(self.scan(start, 0..MATCHED_WORDS)?.0);
+        }
+        // CS and CC first. They are the shortest paths to a point, so while each of them is
+        // longer than V s, every word is: another word can only arrive earlier where one of
+        // them has h >= 0 before their first root, and then all words are searched together.
+        let (path, doubt) = self.scan(start, SHORTEST_TO_POINT)?;
+        if !doubt {
+            return Ok(path);
+        }
+        Ok(self.scan(start, 0..WORDS)?.0)
+    }
+
+    /// The first root among `words`, and whether some word had `h >= 0` at a time it was
+    /// looked at before that root, or the root's interval held a word that appears,
+    /// vanishes or wraps (the words then need not have been the shortest throughout).
+    fn scan(&self, start: [f64; 2], words: std::ops::Range<usize>) -> Result<(TurnPath, bool)> {
         let (v, r) = (self.speeds.max(), self.radius());
         let lo = self.speeds.move_time(&start);
         // By then LSL (LS) has a continuous branch (its turning angles wrap at most once, where
@@ -421,12 +425,13 @@ impl Turning {
                 "the switch time is beyond the float range for this displacement and turn radius",
             ));
         }
-        let mut prev = self.gaps(start, lo);
+        let mut prev = self.gaps(start, lo, words.clone());
         // A word as long as the straight line (one with no turn that matters) arrives at once.
         if let Some(p) = prev.iter().flatten().find(|(h, _)| h.abs() <= self.tol(lo)) {
-            return Ok(self.arrival(lo, p.1));
+            return Ok((self.arrival(lo, p.1), false));
         }
         let mut a = lo;
+        let mut doubt = false;
         // The scan is extended (twice as far, a few times) should rounding leave it empty.
         for _ in 0..4 {
             let step = (hi - a) / SCAN as f64;
@@ -437,10 +442,10 @@ impl Turning {
                 } else {
                     first + step * k as f64
                 };
-                let next = self.gaps(start, b);
+                let next = self.gaps(start, b, words.clone());
                 // Each word searched only up to the earliest root found so far.
                 let mut best: Option<(f64, [Piece; 3])> = None;
-                for w in word_ids(self.heading) {
+                for w in words.clone() {
                     let before = best.map_or(b, |(time, _)| time);
                     let found =
                         self.first_root(start, w, (a, &prev[w]), (b, &next[w]), before, SPLITS);
@@ -449,8 +454,14 @@ impl Turning {
                     }
                 }
                 if let Some((time, pieces)) = best {
-                    return Ok(self.arrival(time, pieces));
+                    let branches = words.clone().all(|w| match (prev[w], next[w]) {
+                        (None, None) => true,
+                        (Some((_, pa)), Some((_, pb))) => self.continuous(&pa, &pb),
+                        _ => false,
+                    });
+                    return Ok((self.arrival(time, pieces), doubt || !branches));
                 }
+                doubt |= next.iter().flatten().any(|(h, _)| *h >= 0.0);
                 prev = next;
                 a = b;
             }
@@ -475,10 +486,10 @@ impl Turning {
         1e-9 * (self.speeds.max() * s + self.radius())
     }
 
-    /// `h(s) = V s - L(g(s))` and the path of every word that exists at `g(s)`, by id.
-    fn gaps(&self, start: [f64; 2], s: f64) -> [Gap; WORDS] {
+    /// `h(s) = V s - L(g(s))` and the path of each of `words` that exists at `g(s)`, by id.
+    fn gaps(&self, start: [f64; 2], s: f64, words: std::ops::Range<usize>) -> [Gap; WORDS] {
         let mut out = [None; WORDS];
-        for w in word_ids(self.heading) {
+        for w in words {
             out[w] = self.gap(start, w, s);
         }
         out
@@ -533,6 +544,7 @@ impl Turning {
             _ if depth == 0 => None,
             // Appearing below the level: a root inside would need h to rise and fall back.
             (None, Some((hb, _))) if hb < 0.0 => None,
+            _ if MONOTONE[w] && !self.may_cross(a.0, a.1, b.0, b.1) => None,
             _ => {
                 let m = 0.5 * (a.0 + b.0);
                 if !(m > a.0 && m < b.0) {
@@ -544,6 +556,19 @@ impl Turning {
                     .or_else(|| self.first_root(start, w, mid, b, before, depth - 1))
             }
         }
+    }
+
+    /// For a word whose `h` rises at most at `V + V_l` (its length changes at most as fast as
+    /// the slot moves), whether it can reach a level on the branch it is on at `a` or on the
+    /// one at `b` (an interval with one appearance, disappearance or wrap).
+    fn may_cross(&self, a: f64, ga: &Gap, b: f64, gb: &Gap) -> bool {
+        let reach = (self.speeds.max() + self.speeds.leader()) * (b - a) + self.tol(b);
+        let level_within = |lo: f64, hi: f64| {
+            let lap = TAU * self.radius();
+            hi >= 0.0 && (lo <= 0.0 || (lap > 0.0 && (lo / lap).ceil() * lap <= hi))
+        };
+        ga.is_some_and(|(ha, _)| level_within(ha, ha + reach))
+            || gb.is_some_and(|(hb, _)| level_within(hb - reach, hb))
     }
 
     /// Whether a word's paths at two times are on one continuous branch: no turning angle

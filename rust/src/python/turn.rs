@@ -25,7 +25,7 @@ fn turning(speeds: (f64, f64), omega_max: f64, delay: f64, matched: bool) -> PyR
 
 /// Turn-aware switches for displacements (N, 2): a dict of time (N,), delay (N,) (the straight
 /// flight before the first turn), turn (N, 3) (+1 left, -1 right, 0 straight), length (N, 3)
-/// in metres, and word (N strings).
+/// in metres.
 #[pyfunction]
 #[pyo3(signature = (displacements, leader_speed, max_speed, omega_max, delay, matched))]
 pub(super) fn turn_time_batch<'py>(
@@ -80,7 +80,6 @@ pub(super) fn turn_time_batch<'py>(
                 .map_err(shape)?
                 .into_pyarray(py),
         )?;
-        out.set_item("word", paths.iter().map(|p| p.word()).collect::<Vec<_>>())?;
         Ok(out)
     })
 }
