@@ -111,6 +111,35 @@ fn bounded_by_the_straight_line_and_free_below_matched() {
 }
 
 #[test]
+fn free_heading_finds_a_final_turn_that_arrives_first() {
+    // Slots close behind a fast leader: a UAV ending on a turn (LRL, RSR) meets the slot long
+    // before any turn-then-straight or two-turn path does (by 17 s at d = (-16, 18)), so the
+    // free heading must search the matched words there too.
+    let mut found = 0;
+    for omega in [0.5, 1.0] {
+        let free = turning(8.0, 10.0, omega, 0.0, Heading::Free);
+        let matched = turning(8.0, 10.0, omega, 0.0, Heading::Matched);
+        for x in (-40..=40).step_by(2) {
+            for y in (-40..=40).step_by(2) {
+                let d = [f64::from(x), f64::from(y)];
+                let (f, m) = (free.path(d).unwrap(), matched.path(d).unwrap());
+                assert!(
+                    m.time >= f.time - 1e-9 * (1.0 + f.time),
+                    "{d:?} at {omega} rad/s: matched {} < free {}",
+                    m.time,
+                    f.time
+                );
+                found += usize::from(f.pieces.iter().all(|p| p.length > 0.0) && f.time == m.time);
+            }
+        }
+    }
+    assert!(
+        found > 0,
+        "no case where a three-piece matched word is the free answer"
+    );
+}
+
+#[test]
 fn still_leader_gives_dubins_distances() {
     let mut rng = StdRng::seed_from_u64(3);
     for _ in 0..3000 {
