@@ -1,10 +1,12 @@
 //! The scenario engine on its own: counts, task plans, tail tables and Monte Carlo.
 
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
 use sdfast::motion::Speeds;
 use sdfast::parallel::Run;
 use sdfast::scenario::{
-    evaluate, evaluate_tasks, markov_monte_carlo, monte_carlo, plan, plan_tasks, scenario_rows,
-    Chain, Costs, Draws, HistSpec, Problem,
+    evaluate, evaluate_tasks, evaluate_tasks_with, markov_monte_carlo, monte_carlo, plan,
+    plan_tasks, scenario_rows, Chain, Costs, Draws, HistSpec, Kernel, Problem, Stats,
 };
 
 fn setup(m: usize, commands: &[usize]) -> (Problem, Costs) {
@@ -275,4 +277,60 @@ fn pieces_folded_in_order_equal_the_whole_run_and_survive_encoding() {
     }
     assert!(Stats::decode(b"SDFS1junk", &HIST).is_err());
     assert!(plan_pieces(&p, Mode::Exhaustive, 0).is_err());
+}
+
+#[test]
+fn columns_kernel_gives_the_scalar_bits() {
+    // K = 1..12 (whole groups of four and remainders), 17 and 20 (no tail table), M = 24 (no
+    // tail table either), sets with zero costs (pathological scenarios), histograms that
+    // scenarios under- and overflow, and one whose bins are 1e-9 wide.
+    let mut rng = StdRng::seed_from_u64(17);
+    let ks = (1..=12).chain([17, 20]);
+    for (case, k) in ks.chain([3, 5, 9]).enumerate() {
+        let m = if case >= 14 {
+            24
+        } else {
+            rng.random_range(2..=5)
+        };
+        let len = if m == 24 { 4 } else { rng.random_range(2..=8) };
+        let commands: Vec<usize> = (0..len).map(|i| i % m).collect();
+        let starts: Vec<usize> = (0..m).collect();
+        let p = Problem::new(m, &commands, &starts).unwrap();
+        let mut cost = |zero: bool| {
+            if zero || rng.random_bool(0.1) {
+                0.0
+            } else {
+                rng.random_range(0.0..100.0)
+            }
+        };
+        let trans: Vec<f64> = (0..k * m * m).map(|i| cost(i / (m * m) == 1)).collect();
+        let standby: Vec<f64> = (0..k * m).map(|_| cost(false)).collect();
+        let c = Costs::new(k, m, &trans, &standby).unwrap();
+        let h = match case % 3 {
+            0 => HistSpec {
+                lo: -1.0,
+                hi: 1.0,
+                bins: 40,
+            },
+            1 => HistSpec {
+                lo: -0.2,
+                hi: 0.3,
+                bins: 7,
+            },
+            _ => HistSpec {
+                lo: 0.1,
+                hi: 0.1 + 1e-7,
+                bins: 100,
+            },
+        };
+        let tasks = plan_tasks(&p);
+        let scalar = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Scalar).unwrap();
+        let columns = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Columns).unwrap();
+        assert_eq!(
+            Stats::encode(&scalar),
+            Stats::encode(&columns),
+            "K = {k}, M = {m}, H = {commands:?}"
+        );
+        assert!(scalar.iter().all(|s| s.count == p.count().unwrap() as u64));
+    }
 }

@@ -1,6 +1,7 @@
 //! Exhaustive enumeration: the task plan, the depth-first walk over the distinct permutations
 //! of H with its tail tables, and the statistics of every scenario.
 
+use super::columns::{Columns, Kernel};
 use super::costs::Costs;
 use super::problem::Problem;
 use super::stats::{check_hist, HistSpec, Stats, StatsSink};
@@ -53,10 +54,21 @@ pub fn plan(p: &Problem, min_tasks: usize) -> Vec<Task> {
 /// scenario, with few unpredictable branches.
 /// What the enumeration feeds: one scenario (its sequence and `t_p` per cost set), or a run of
 /// scenarios that share the time `acc` of a prefix and differ in their last three commands
-/// (`tails`, cost-set values of each ordering one after another; no sequences).
+/// (`tails`, cost-set values of each ordering one after another, `stride` apart; no
+/// sequences).
 trait Sink {
     fn one(&mut self, seq: &[u8], tp: &[f64]);
-    fn many(&mut self, acc: &[f64], tails: &[f64]);
+    fn many(&mut self, acc: &[f64], tails: &[f64], stride: usize);
+}
+
+impl Sink for Columns {
+    fn one(&mut self, _seq: &[u8], tp: &[f64]) {
+        Columns::one(self, tp);
+    }
+
+    fn many(&mut self, acc: &[f64], tails: &[f64], _stride: usize) {
+        Columns::many(self, acc, tails);
+    }
 }
 
 impl Sink for StatsSink {
@@ -64,7 +76,7 @@ impl Sink for StatsSink {
         self.record(tp);
     }
 
-    fn many(&mut self, acc: &[f64], tails: &[f64]) {
+    fn many(&mut self, acc: &[f64], tails: &[f64], _stride: usize) {
         if acc.len() > self.0.len() {
             if let [st] = self.0.as_mut_slice() {
                 // One paired set: a tight loop over (t_p, t_0) tails.
@@ -106,8 +118,8 @@ impl<F: FnMut(&[u8], &[f64])> Sink for Visit<F> {
         (self.0)(seq, tp);
     }
 
-    fn many(&mut self, acc: &[f64], tails: &[f64]) {
-        for tail in tails.chunks_exact(acc.len()) {
+    fn many(&mut self, acc: &[f64], tails: &[f64], stride: usize) {
+        for tail in tails.chunks_exact(stride) {
             let tp: Vec<f64> = acc.iter().zip(tail).map(|(a, t)| a + t).collect();
             (self.0)(&[], &tp);
         }
@@ -177,6 +189,7 @@ impl<S: Sink> Dfs<'_, S> {
             self.sink.many(
                 &self.acc[depth * k..(depth + 1) * k],
                 table.tails(last, &sorted[..n]),
+                table.stride,
             );
             return;
         }
@@ -220,7 +233,8 @@ impl<S: Sink> Dfs<'_, S> {
 /// same commands.
 struct TailTable {
     m: usize,
-    k: usize,
+    /// Values per tail: K, or more with zeros after them (whole groups for [`Columns`]).
+    stride: usize,
     r: usize,
     /// Index of the first tail of key `last m^r + (sorted commands in base m)`, and the count.
     first: Vec<u32>,
@@ -231,7 +245,7 @@ struct TailTable {
 impl TailTable {
     /// None when even the 3-command table would be large (many formations or cost sets): the
     /// enumeration then runs to the leaves.
-    fn new(p: &Problem, c: &Costs) -> Option<Self> {
+    fn new(p: &Problem, c: &Costs, kernel: Kernel) -> Option<Self> {
         const MAX_KEYS: usize = 1 << 18;
         let (m, k) = (p.m, c.width);
         let fits = |r: usize| {
@@ -244,9 +258,14 @@ impl TailTable {
             return None;
         }
         let keys = m.pow(r as u32 + 1);
+        let stride = if columns(c, kernel) {
+            Columns::padded(k)
+        } else {
+            k
+        };
         let mut t = TailTable {
             m,
-            k,
+            stride,
             r,
             first: vec![0; keys],
             len: vec![0; keys],
@@ -256,7 +275,7 @@ impl TailTable {
         loop {
             for last in 0..m as u8 {
                 let key = t.key(last, &multiset);
-                t.first[key] = (t.vals.len() / k) as u32;
+                t.first[key] = (t.vals.len() / stride) as u32;
                 let mut perm = multiset.clone();
                 loop {
                     for s in 0..k {
@@ -268,6 +287,7 @@ impl TailTable {
                         }
                         t.vals.push(time);
                     }
+                    t.vals.extend(std::iter::repeat_n(0.0, stride - k));
                     t.len[key] += 1;
                     if !next_permutation(&mut perm) {
                         break;
@@ -294,8 +314,8 @@ impl TailTable {
     #[inline]
     fn tails(&self, last: u8, sorted: &[u8]) -> &[f64] {
         let key = self.key(last, sorted);
-        let from = self.first[key] as usize * self.k;
-        &self.vals[from..from + self.len[key] as usize * self.k]
+        let from = self.first[key] as usize * self.stride;
+        &self.vals[from..from + self.len[key] as usize * self.stride]
     }
 }
 
@@ -372,6 +392,11 @@ fn for_each_scenario<S: Sink>(
     dfs.run(depth, last);
 }
 
+/// Whether `kernel` runs these costs as [`Columns`]: several cost sets with a fixed `t_0`.
+fn columns(c: &Costs, kernel: Kernel) -> bool {
+    kernel == Kernel::Columns && !c.is_paired() && c.k() > 1 && Columns::available()
+}
+
 /// Per-task statistics of `tasks`, in task order (the tasks run in parallel).
 fn run_tasks(
     p: &Problem,
@@ -379,10 +404,16 @@ fn run_tasks(
     tasks: &[Task],
     tails: Option<&TailTable>,
     h: &HistSpec,
+    kernel: Kernel,
 ) -> Vec<Vec<Stats>> {
     tasks
         .par_iter()
         .map(|task| {
+            if columns(c, kernel) {
+                let mut sink = Columns::new(c.fresh_stats(p, h));
+                for_each_scenario(p, c, task, tails, &mut sink);
+                return sink.into_stats();
+            }
             let mut sink = StatsSink(c.fresh_stats(p, h));
             for_each_scenario(p, c, task, tails, &mut sink);
             sink.0
@@ -400,10 +431,24 @@ fn fold_into(total: &mut [Stats], per_task: &[Vec<Stats>]) {
 
 /// Exhaustive statistics of the given tasks, one `Stats` per cost set (merged in task order).
 pub fn evaluate_tasks(p: &Problem, c: &Costs, tasks: &[Task], h: &HistSpec) -> Result<Vec<Stats>> {
+    evaluate_tasks_with(p, c, tasks, h, Kernel::from_env())
+}
+
+/// [`evaluate_tasks`] with the statistics kernel given (the results are the same bits).
+pub fn evaluate_tasks_with(
+    p: &Problem,
+    c: &Costs,
+    tasks: &[Task],
+    h: &HistSpec,
+    kernel: Kernel,
+) -> Result<Vec<Stats>> {
     check_hist(h)?;
-    let tails = TailTable::new(p, c);
+    let tails = TailTable::new(p, c, kernel);
     let mut total = c.fresh_stats(p, h);
-    fold_into(&mut total, &run_tasks(p, c, tasks, tails.as_ref(), h));
+    fold_into(
+        &mut total,
+        &run_tasks(p, c, tasks, tails.as_ref(), h, kernel),
+    );
     Ok(total)
 }
 
@@ -437,17 +482,19 @@ pub(super) fn evaluate_range(
     check_hist(h)?;
     let scenarios: u128 = tasks.iter().map(|t| p.count_task(t)).sum();
     let pieces = if scenarios < 10_000_000 { 1 } else { 100 };
-    let tails = TailTable::new(p, c);
+    let kernel = Kernel::from_env();
+    let tails = TailTable::new(p, c, kernel);
     let mut stats = c.fresh_stats(p, h);
     for part in tasks.chunks(tasks.len().div_ceil(pieces).max(1)) {
         let parallel = threads.is_parallel();
         let per_task = threads.install(|| {
             if parallel {
-                run_tasks(p, c, part, tails.as_ref(), h)
+                run_tasks(p, c, part, tails.as_ref(), h, kernel)
             } else {
                 part.iter()
                     .map(|task| {
-                        run_tasks(p, c, std::slice::from_ref(task), tails.as_ref(), h).remove(0)
+                        let one = std::slice::from_ref(task);
+                        run_tasks(p, c, one, tails.as_ref(), h, kernel).remove(0)
                     })
                     .collect()
             }

@@ -3,7 +3,7 @@
 use crate::error::{fail, Result};
 
 /// Below this `t_p` counts as 0 (pathological): `1/t_p` of a subnormal overflows.
-const MIN_TP: f64 = f64::MIN_POSITIVE;
+pub(super) const MIN_TP: f64 = f64::MIN_POSITIVE;
 
 /// Histogram of `Delta_time` on `[lo, hi)` with `bins` equal bins plus an underflow and an
 /// overflow bin.
@@ -100,6 +100,17 @@ impl Stats {
             hist_top: h.bins as f64,
             hist_hi: h.hi,
         }
+    }
+
+    /// The histogram's constants shared by every set with the same histogram: the bin
+    /// offset, the last bin and the upper edge.
+    pub(super) fn hist_constants(&self) -> (f64, f64, f64) {
+        (self.bin_a, self.hist_top, self.hist_hi)
+    }
+
+    /// `t_0` times the bin scale.
+    pub(super) fn bin_b(&self) -> f64 {
+        self.bin_b
     }
 
     /// Statistics for scenarios whose `t_0` varies (paired costs).
