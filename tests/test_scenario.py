@@ -3,6 +3,7 @@ the exact mean, Monte Carlo, and every error path."""
 
 import dataclasses
 import math
+import os
 from importlib import resources
 
 import numpy as np
@@ -351,3 +352,38 @@ def test_bad_scenario_input(args, kwargs, exc, text):
 def test_table_refuses_too_many_rows():
     with pytest.raises(ValueError, match="exceed max_rows=10"):
         sdfast.scenario_table(np.ones((3, 3)), np.ones(3), [1, 2, 3], max_rows=10)
+
+
+def _bits(stats: sdfast.ScenarioStats) -> list[bytes]:
+    """Every field of a result as bytes: equal bits, not just equal values."""
+    out = []
+    for field in dataclasses.fields(stats):
+        value = getattr(stats, field.name)
+        out.append(field.name.encode() + np.asarray(value if value is not None else np.nan).tobytes())
+    return out
+
+
+@given(
+    k=st.integers(1, 12),
+    m=st.integers(2, 4),
+    length=st.integers(2, 7),
+    seed=st.integers(0, 2**32 - 1),
+    zeros=st.floats(0.0, 0.5),
+    window=st.sampled_from([(-1.0, 1.0, 40), (-0.1, 0.4, 7), (0.2, 0.2 + 1e-9, 5)]),
+)
+def test_columns_kernel_gives_the_scalar_bits(k, m, length, seed, zeros, window):
+    # K cost sets with a standby vector go through the engine four at a time where the
+    # processor has AVX2; SDFAST_KERNEL=scalar forces one at a time, the reference.
+    rng = np.random.default_rng(seed)
+    c = rng.uniform(0, 100, (k, m, m)) * (rng.random((k, m, m)) > zeros)
+    c0 = rng.uniform(0, 100, (k, m)) * (rng.random((k, m)) > zeros)
+    commands = [1 + i % m for i in range(length)]
+    lo, hi, bins = window
+    run = lambda: sdfast.evaluate_scenarios(c, c0, commands, bins=bins, hist_range=(lo, hi))  # noqa: E731
+    columns = run()
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        scalar = run()
+    finally:
+        del os.environ["SDFAST_KERNEL"]
+    assert _bits(columns) == _bits(scalar)
