@@ -1,10 +1,12 @@
 """Scenario-engine timings: sdfast's exhaustive engine against the NumPy brute force in
 `sdfast.reference` and a `more_itertools.distinct_permutations` loop, in one process.
 
-    python benches/scenario.py [--repeat 3] [--json benches/results/scenario.json]
+    python benches/scenario.py [--repeat 3] [--kernels] [--json benches/results/scenario.json]
 
 The full target case (H = (1,1,2,2,3,3,4,4,5,5,6,6,7), 7 starts, 681,080,400 scenarios) runs
-with sdfast only; the alternatives run on a smaller H and are reported per scenario.
+with sdfast only; the alternatives run on a smaller H and are reported per scenario. With
+``--kernels``, K = 1, 2, 4 and 11 cost sets on the full case with the scalar kernel
+(``SDFAST_KERNEL=scalar``) and the default one, side by side (several minutes).
 """
 
 from __future__ import annotations
@@ -33,8 +35,38 @@ def more_itertools_total(c: np.ndarray, commands: list[int]) -> float:
     return total
 
 
+def kernel_rows(repeat: int) -> list[dict]:
+    """K random cost sets (10 UAVs and the formation at K = 11) on the full case, each kernel."""
+    rng = np.random.default_rng(0)
+    big = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7]
+    n = sdfast.count_scenarios(big)
+    rows = []
+    for k in (1, 2, 4, 11):
+        c = rng.uniform(10, 100, size=(k, 7, 7))
+        for x in c:
+            np.fill_diagonal(x, 0)
+        c0 = rng.uniform(10, 60, size=(k, 7))
+        for kernel in ("scalar", "columns"):
+            if kernel == "scalar":
+                os.environ["SDFAST_KERNEL"] = "scalar"
+            try:
+                t = median_time(lambda: sdfast.evaluate_scenarios(c, c0, big), repeat)
+            finally:
+                os.environ.pop("SDFAST_KERNEL", None)
+            rows.append({"k": k, "kernel": kernel, "seconds": t, "scenarios_per_second": n / t,
+                         "cost_set_scenarios_per_second": k * n / t})
+            print(f"  K = {k:2d} {kernel:8s} {t:8.2f} s  {n / t:10.3g} scenarios/s  {k * n / t:10.3g} cost-set scenarios/s")
+    return rows
+
+
 def main() -> None:
-    args = bench_parser(__doc__, "scenario", repeat=3).parse_args()
+    parser = bench_parser(__doc__, "scenario", repeat=3)
+    parser.add_argument("--kernels", action="store_true", help="the K table, scalar and columns kernels")
+    args = parser.parse_args()
+    if args.kernels:
+        print(f"H13, 7 starts, medians of {args.repeat}")
+        save({"kernels": kernel_rows(args.repeat)}, args.json.with_name("scenario_kernels.json"))
+        return
     rng = np.random.default_rng(0)
     rows = []
 
