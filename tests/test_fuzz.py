@@ -78,6 +78,9 @@ CALLS = {
     "formation_visits": (sdfast.formation_visits, {"transition": [[0.2, 0.8], [0.6, 0.4]], "start": 1, "steps": 10**6}),
     "turn_time": (sdfast.turn_time, {"start": [0.0, 0.0], "target": [[-50.0, 30.0], [80.0, 0.0]], "omega_max": 0.5, "delay": 0.5, "heading": "matched", **S}),
     "turn_standby": (sdfast.turn_standby, {"points": SQ, "weights": [0.5, 0.25, 0.25], "omega_max": 0.5, "heading": "free", **S}),
+    "density.polygon": (sdfast.density.polygon, {"vertices": SQ}),
+    "density.gaussian": (sdfast.density.gaussian, {"mean": [1.0, 2.0], "sd": [3.0, 4.0], "lo": [-5.0, -5.0], "hi": [5.0, 5.0]}),
+    "standby_for": (sdfast.standby_for, {"density": sdfast.density.box([0.0, 0.0], [1.0, 2.0]), "objective": "time", "tol": 1e-4, "max_level": 4, **S}),
     "Mission": (sdfast.Mission, MISSION),
 }
 
@@ -89,7 +92,7 @@ INFINITE_ALLOWED = {"sufficient_speed"}
 def check_result(value, where):
     """Every number in a result is finite (NaN only where a field is documented as undefined:
     None, or a NaN in a statistics array for an all-pathological set is not expected here)."""
-    if isinstance(value, (bool, str, type(None), sdfast.Mission)):
+    if isinstance(value, (bool, str, type(None), sdfast.Mission, sdfast.density.Density)):
         return
     if isinstance(value, (int, float, np.floating, np.integer)):
         assert math.isfinite(float(value)), f"{where}: {value!r} passed off as an answer"

@@ -10,7 +10,7 @@ Layers: :mod:`sdfast.mission` (a mission as data) -> :mod:`sdfast.costs` (the co
 the scenario engine (:func:`evaluate_scenarios`) -> :mod:`sdfast.analyses` (reports).
 """
 
-from . import examples
+from . import density, examples
 from ._core import __version__
 from ._result import MedianResult, OptimizeResult
 from .analyses import (
@@ -46,6 +46,7 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
+from .density import DensityStandbyResult, standby_for
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
@@ -82,6 +83,7 @@ __all__ = [
     "CollisionResult",
     "Conflict",
     "CostModel",
+    "DensityStandbyResult",
     "EnergyResult",
     "EnergyStats",
     "FormationStandbyResult",
@@ -119,6 +121,7 @@ __all__ = [
     "evaluate_energy",
     "evaluate_idle",
     "evaluate_scenarios",
+    "density",
     "examples",
     "exact_mean_tp",
     "formation_distributions",
@@ -133,6 +136,7 @@ __all__ = [
     "min_separation",
     "mission_result",
     "move_time",
+    "standby_for",
     "turn_time",
     "TurnResult",
     "turn_standby",

@@ -447,3 +447,30 @@ def turn_time(d: np.ndarray, leader_speed: float, max_speed: float, omega_max: f
                 best = min(best, b)
             break
     return delay + best
+
+
+def polygon_grid(vertices: np.ndarray, n: int) -> np.ndarray:
+    """The centres of an n x n grid of cells over the polygon's bounding box that lie inside
+    the polygon (even-odd ray casting): equal-weight samples of the uniform density."""
+    v = np.asarray(vertices, dtype=float)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    h = (hi - lo) / n
+    gx, gy = np.meshgrid(lo[0] + h[0] * (np.arange(n) + 0.5), lo[1] + h[1] * (np.arange(n) + 0.5))
+    x, y = gx.ravel(), gy.ravel()
+    inside = np.zeros(x.shape, dtype=bool)
+    for (x1, y1), (x2, y2) in zip(v, np.roll(v, -1, axis=0)):
+        crosses = (y1 > y) != (y2 > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            at = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+        inside ^= crosses & (x < at)
+    return np.column_stack([x[inside], y[inside]])
+
+
+def grid_minimum(samples: np.ndarray, centre: np.ndarray, half_width: float, n: int) -> tuple[np.ndarray, float]:
+    """The candidate of least mean distance to ``samples`` on an n x n grid of candidates
+    within ``half_width`` of ``centre``, and that mean distance."""
+    t = np.linspace(-half_width, half_width, n)
+    cand = np.stack(np.meshgrid(centre[0] + t, centre[1] + t), axis=-1).reshape(-1, 2)
+    f = np.array([np.mean(np.linalg.norm(samples - c, axis=1)) for c in cand])
+    i = int(np.argmin(f))
+    return cand[i], float(f[i])

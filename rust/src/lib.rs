@@ -3,6 +3,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod assign;
 pub mod collision;
+pub mod density;
 pub mod energy;
 pub mod error;
 pub mod kinematics;

@@ -4,6 +4,7 @@
 
 mod assign;
 mod collision;
+mod density;
 mod energy;
 mod kinematics;
 mod median;
@@ -136,6 +137,8 @@ mod _core {
     use super::assign::{assign_batch, assign_one};
     #[pymodule_export]
     use super::collision::{min_separation, straight_separation};
+    #[pymodule_export]
+    use super::density::{density_cubature, density_standby};
     #[pymodule_export]
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
     #[pymodule_export]

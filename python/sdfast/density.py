@@ -1,0 +1,145 @@
+"""Slots drawn from a continuous set (docs/model.md, "Slot densities"): a uniform box or
+polygon, a Gaussian truncated to a box, or weighted nodes (the finite case), and the standby
+point of such a density, by deterministic cubature feeding the weighted median solvers.
+
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> sd = sdfast.standby_for(sector)        # the spatial median, E|X - x| least
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import OptimizeResult
+from ._validate import choice, finite_array, integer, positive_float, speeds
+from .errors import SdfastError
+
+OBJECTIVES = ("distance", "time")
+
+
+@dataclass(frozen=True, eq=False)
+class Density:
+    """A probability density of one UAV's slot; make one with :func:`box`, :func:`polygon`,
+    :func:`gaussian` or :func:`nodes`."""
+
+    kind: str
+    parts: tuple[np.ndarray, ...]
+    dim: int
+
+    def cubature(self, level: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Nodes ``(n, dim)`` and weights ``(n,)`` summing to 1 of cubature level ``level``:
+        boxes and Gaussians split each axis into ``2**level`` cells with 3 Gauss-Legendre
+        points each, polygons cut each triangle into ``4**level`` with 9 points each; nodes
+        are themselves at every level."""
+        level = integer(level, "level", low=0)
+        r = _core.density_cubature(self.kind, self._lists(), self.dim, min(level, 2**31))
+        return r["points"], r["weights"]
+
+    def _lists(self) -> list[list[float]]:
+        return [p.ravel().tolist() for p in self.parts]
+
+
+def _made(kind: str, parts: tuple[np.ndarray, ...], dim: int) -> Density:
+    """The density, checked by the core (level 0 is cheap)."""
+    density = Density(kind, parts, dim)
+    density.cubature(0)
+    return density
+
+
+def _vector(value: Any, name: str) -> np.ndarray:
+    arr = finite_array(value, name)
+    if arr.ndim != 1 or arr.size == 0:
+        raise SdfastError(f"{name}: expected a 1-D array of at least one number, got shape {arr.shape}")
+    return arr
+
+
+def box(lo: Any, hi: Any) -> Density:
+    """Uniform over the box ``lo <= x <= hi`` (each axis; any dimension)."""
+    a, b = _vector(lo, "lo"), _vector(hi, "hi")
+    return _made("box", (a, b), a.size)
+
+
+def polygon(vertices: Any) -> Density:
+    """Uniform over a simple polygon, ``vertices`` (n, 2) in order (either orientation)."""
+    v = finite_array(vertices, "vertices")
+    if v.ndim != 2 or v.shape[1] != 2:
+        raise SdfastError(f"vertices: expected shape (n, 2), got {v.shape}")
+    return _made("polygon", (v,), 2)
+
+
+def gaussian(mean: Any, sd: Any, *, lo: Any, hi: Any) -> Density:
+    """Independent normal axes with ``mean`` and standard deviations ``sd``, truncated to the
+    box ``lo <= x <= hi``."""
+    parts = tuple(_vector(x, n) for x, n in ((mean, "mean"), (sd, "sd"), (lo, "lo"), (hi, "hi")))
+    return _made("gaussian", parts, parts[2].size)
+
+
+def nodes(points: Any, weights: Any = None) -> Density:
+    """Point masses: ``points`` (n, D) with ``weights`` (n,) (default equal; any positive
+    total): the finite model of the thesis."""
+    p = finite_array(points, "points")
+    if p.ndim != 2 or p.shape[0] == 0 or p.shape[1] == 0:
+        raise SdfastError(f"points: expected shape (n, D) with n, D >= 1, got {p.shape}")
+    w = np.ones(p.shape[0]) if weights is None else finite_array(weights, "weights")
+    if w.shape != (p.shape[0],):
+        raise SdfastError(f"weights: expected shape ({p.shape[0]},) (one per point), got {w.shape}")
+    return _made("nodes", (p, w), p.shape[1])
+
+
+class DensityStandbyResult(OptimizeResult):
+    """Result of :func:`sdfast.standby_for`.
+
+    Attributes
+    ----------
+    x : ndarray, shape (D,)
+        The standby point.
+    fun : float
+        The objective there on the finest level's nodes: ``E |X - x|`` (m) or
+        ``E tau(X - x)`` (s).
+    gap : float
+        The solver's certified gap on those nodes (the discrete problem).
+    cubature_error : float
+        ``|fun - fun of the level before|``, the estimate of the cubature's error (0 for
+        nodes).
+    level, nodes : int
+        The finest cubature level taken and its number of nodes.
+    converged : bool
+        Whether two levels agreed to ``tol`` before ``max_level`` or the node cap.
+    """
+
+
+def standby_for(
+    density: Density,
+    *,
+    objective: str = "distance",
+    leader_speed: float | None = None,
+    max_speed: float | None = None,
+    tol: float = 1e-6,
+    max_level: int = 12,
+) -> DensityStandbyResult:
+    """The standby point of a slot density.
+
+    ``objective="distance"``: the point of least expected distance ``E |X - x|`` (the
+    spatial median of the density); ``"time"``: of least expected straight-line switch time
+    ``E tau(X - x)`` (needs ``leader_speed`` and ``max_speed``). Cubature levels 0, 1, ...
+    are solved until the objective of two in a row agrees to ``tol`` (relative), up to
+    ``max_level`` or about 4 x 10^6 nodes.
+    """
+    if not isinstance(density, Density):
+        raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
+    objective = choice(objective, "objective", OBJECTIVES)
+    tol = positive_float(tol, "tol")
+    max_level = integer(max_level, "max_level", low=0)
+    pair = None
+    if objective == "time":
+        if leader_speed is None or max_speed is None:
+            raise SdfastError("leader_speed: objective 'time' needs leader_speed and max_speed")
+        vl, vm, _ = speeds(leader_speed, max_speed)
+        pair = (vl, vm)
+    r = _core.density_standby(density.kind, density._lists(), density.dim, objective, pair, tol, min(max_level, 64))
+    return DensityStandbyResult(r)

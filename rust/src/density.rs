@@ -1,0 +1,413 @@
+//! Slots drawn from a continuous set (docs/model.md, "Slot densities"): a uniform box (any D),
+//! a uniform polygon (2-D), a Gaussian truncated to a box, or weighted nodes (the finite
+//! case). Deterministic cubature turns a density into weighted nodes, so the existing weighted
+//! solvers (median, time-optimal standby) give its standby point; levels are refined until two
+//! agree.
+
+use crate::error::{Error, Result};
+use crate::median::{geometric_median_batch, Options, Sets, Solution, Weights};
+use crate::motion::Speeds;
+use crate::parallel::Run;
+use crate::standby::time_standby_batch;
+use gauss_quad::legendre::GaussLegendre;
+
+/// Gauss-Legendre points per cell and axis (exact for degree 5 on each cell).
+const POINTS: usize = 3;
+/// Most nodes a level may have: finer levels are not taken.
+pub const MAX_NODES: usize = 1 << 22;
+
+/// A probability density of one UAV's slot.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Density {
+    /// Uniform over the box `[lo, hi]` (each axis).
+    Box { lo: Vec<f64>, hi: Vec<f64> },
+    /// Uniform over a simple polygon (vertices in order).
+    Polygon(Vec<[f64; 2]>),
+    /// Independent normal axes (`mean`, `sd`) truncated to the box `[lo, hi]`.
+    Gaussian {
+        mean: Vec<f64>,
+        sd: Vec<f64>,
+        lo: Vec<f64>,
+        hi: Vec<f64>,
+    },
+    /// Point masses: `points` (n x d) with `weights` (summing to anything positive).
+    Nodes {
+        points: Vec<f64>,
+        weights: Vec<f64>,
+        d: usize,
+    },
+}
+
+fn check_box(lo: &[f64], hi: &[f64]) -> Result<()> {
+    if lo.is_empty() || lo.len() != hi.len() {
+        return Err(Error::new(
+            "hi",
+            format!(
+                "expected as many upper bounds as lower bounds (at least one), got {} and {}",
+                lo.len(),
+                hi.len()
+            ),
+        ));
+    }
+    if lo.iter().chain(hi).any(|v| !v.is_finite()) {
+        return Err(Error::new("lo", "the box's bounds must be finite"));
+    }
+    if lo.iter().zip(hi).any(|(a, b)| !(a < b)) {
+        return Err(Error::new(
+            "hi",
+            "every upper bound must exceed its lower bound",
+        ));
+    }
+    Ok(())
+}
+
+/// Twice the signed area of a polygon (shoelace).
+fn twice_area(v: &[[f64; 2]]) -> f64 {
+    (0..v.len())
+        .map(|i| {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            a[0] * b[1] - a[1] * b[0]
+        })
+        .sum()
+}
+
+fn triangle_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
+}
+
+impl Density {
+    pub fn new_box(lo: Vec<f64>, hi: Vec<f64>) -> Result<Self> {
+        check_box(&lo, &hi)?;
+        Ok(Density::Box { lo, hi })
+    }
+
+    /// A simple polygon with at least three vertices and a positive area (self-intersecting
+    /// outlines are refused: their triangles would not cover them once).
+    pub fn new_polygon(vertices: Vec<[f64; 2]>) -> Result<Self> {
+        if vertices.len() < 3 {
+            return Err(Error::new(
+                "vertices",
+                format!(
+                    "a polygon needs at least 3 vertices, got {}",
+                    vertices.len()
+                ),
+            ));
+        }
+        if vertices.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Error::new(
+                "vertices",
+                "must be finite (NaN or infinity found)",
+            ));
+        }
+        let area = 0.5 * twice_area(&vertices).abs();
+        let tri = Density::triangles(&vertices)?;
+        let covered: f64 = tri.iter().map(|t| triangle_area(t[0], t[1], t[2])).sum();
+        if !(area > 0.0) || (covered - area).abs() > 1e-9 * area {
+            return Err(Error::new(
+                "vertices",
+                "must outline a simple polygon with a positive area (no crossing edges)",
+            ));
+        }
+        Ok(Density::Polygon(vertices))
+    }
+
+    pub fn new_gaussian(mean: Vec<f64>, sd: Vec<f64>, lo: Vec<f64>, hi: Vec<f64>) -> Result<Self> {
+        check_box(&lo, &hi)?;
+        if mean.len() != lo.len() || sd.len() != lo.len() {
+            return Err(Error::new(
+                "mean",
+                format!(
+                    "expected {} values for mean and sd (one per axis of the box), got {} and {}",
+                    lo.len(),
+                    mean.len(),
+                    sd.len()
+                ),
+            ));
+        }
+        if mean.iter().any(|v| !v.is_finite()) {
+            return Err(Error::new("mean", "must be finite"));
+        }
+        if sd.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(Error::new(
+                "sd",
+                "every standard deviation must be finite and > 0",
+            ));
+        }
+        Ok(Density::Gaussian { mean, sd, lo, hi })
+    }
+
+    pub fn new_nodes(points: Vec<f64>, weights: Vec<f64>, d: usize) -> Result<Self> {
+        if d == 0 || points.is_empty() || points.len() != weights.len() * d {
+            return Err(Error::new(
+                "weights",
+                "expected one weight per point (at least one point)",
+            ));
+        }
+        if points.iter().any(|v| !v.is_finite()) {
+            return Err(Error::new(
+                "points",
+                "must be finite (NaN or infinity found)",
+            ));
+        }
+        if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0))
+            || !weights.iter().any(|&w| w > 0.0)
+        {
+            return Err(Error::new(
+                "weights",
+                "must be finite and >= 0, with at least one > 0",
+            ));
+        }
+        Ok(Density::Nodes { points, weights, d })
+    }
+
+    /// The dimension of the slots.
+    pub fn dim(&self) -> usize {
+        match self {
+            Density::Box { lo, .. } | Density::Gaussian { lo, .. } => lo.len(),
+            Density::Polygon(_) => 2,
+            Density::Nodes { d, .. } => *d,
+        }
+    }
+
+    fn triangles(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>> {
+        let flat: Vec<f64> = vertices.iter().flatten().copied().collect();
+        let index = earcutr::earcut(&flat, &[], 2)
+            .map_err(|_| Error::new("vertices", "could not be cut into triangles"))?;
+        Ok(index
+            .chunks_exact(3)
+            .map(|t| [vertices[t[0]], vertices[t[1]], vertices[t[2]]])
+            .collect())
+    }
+
+    /// Nodes (n x d, row-major) and weights summing to 1 of cubature level `level`: boxes
+    /// and Gaussians split each axis into `2^level` cells with 3 Gauss-Legendre points each,
+    /// polygons cut each triangle into `4^level` with 9 collapsed Gauss points each; nodes are
+    /// themselves at every level.
+    pub fn cubature(&self, level: u32) -> Result<(Vec<f64>, Vec<f64>)> {
+        let d = self.dim();
+        let too_many = |n: f64| {
+            Error::new(
+                "level",
+                format!(
+                    "level {level} needs {n:.3e} nodes, more than {MAX_NODES}: ask for less precision"
+                ),
+            )
+        };
+        let (points, mut weights) = match self {
+            Density::Nodes {
+                points, weights, ..
+            } => (points.clone(), weights.clone()),
+            Density::Box { lo, hi } => {
+                let per_axis = POINTS as f64 * 2f64.powi(level as i32);
+                if per_axis.powi(d as i32) > MAX_NODES as f64 {
+                    return Err(too_many(per_axis.powi(d as i32)));
+                }
+                tensor(lo, hi, level, |_, _| 1.0)
+            }
+            Density::Gaussian { mean, sd, lo, hi } => {
+                let per_axis = POINTS as f64 * 2f64.powi(level as i32);
+                if per_axis.powi(d as i32) > MAX_NODES as f64 {
+                    return Err(too_many(per_axis.powi(d as i32)));
+                }
+                tensor(lo, hi, level, |a, x| {
+                    let z = (x - mean[a]) / sd[a];
+                    (-0.5 * z * z).exp()
+                })
+            }
+            Density::Polygon(vertices) => {
+                let tri = Density::triangles(vertices)?;
+                let n = tri.len() as f64 * 4f64.powi(level as i32) * (POINTS * POINTS) as f64;
+                if n > MAX_NODES as f64 {
+                    return Err(too_many(n));
+                }
+                polygon_nodes(&tri, level)
+            }
+        };
+        let total: f64 = weights.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            return Err(Error::new(
+                "density",
+                "its cubature weights vanish (a Gaussian far outside its box?)",
+            ));
+        }
+        weights.iter_mut().for_each(|w| *w /= total);
+        Ok((points, weights))
+    }
+}
+
+/// The Gauss-Legendre rule on `[0, 1]`: (node, weight) pairs.
+fn unit_rule() -> Vec<(f64, f64)> {
+    let rule = GaussLegendre::new(POINTS.try_into().expect("POINTS > 0"));
+    rule.iter()
+        .map(|(x, w)| (0.5 * (x + 1.0), 0.5 * w))
+        .collect()
+}
+
+/// Tensor composite Gauss-Legendre over the box, each node weighted by `factor(axis, x)` per
+/// axis (1 for a uniform box).
+fn tensor(
+    lo: &[f64],
+    hi: &[f64],
+    level: u32,
+    factor: impl Fn(usize, f64) -> f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let rule = unit_rule();
+    let cells = 1usize << level;
+    let axes: Vec<Vec<(f64, f64)>> = (0..lo.len())
+        .map(|a| {
+            let h = (hi[a] - lo[a]) / cells as f64;
+            (0..cells)
+                .flat_map(|c| {
+                    let start = lo[a] + h * c as f64;
+                    rule.iter().map(move |&(x, w)| (start + h * x, h * w))
+                })
+                .map(|(x, w)| (x, w * factor(a, x)))
+                .collect()
+        })
+        .collect();
+    let n: usize = axes.iter().map(Vec::len).product();
+    let d = lo.len();
+    let (mut points, mut weights) = (Vec::with_capacity(n * d), Vec::with_capacity(n));
+    for i in 0..n {
+        let (mut rest, mut w) = (i, 1.0);
+        for axis in &axes {
+            let (x, wa) = axis[rest % axis.len()];
+            rest /= axis.len();
+            points.push(x);
+            w *= wa;
+        }
+        weights.push(w);
+    }
+    (points, weights)
+}
+
+/// Each triangle cut `level` times into four by its midpoints, with the collapsed (Duffy)
+/// tensor rule on each: barycentric `(1 - u, u (1 - v), u v)`, Jacobian `2 A u`.
+fn polygon_nodes(triangles: &[[[f64; 2]; 3]], level: u32) -> (Vec<f64>, Vec<f64>) {
+    let mut tri = triangles.to_vec();
+    for _ in 0..level {
+        let mid = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        tri = tri
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+                [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    let rule = unit_rule();
+    let (mut points, mut weights) = (vec![], vec![]);
+    for &[a, b, c] in &tri {
+        let area = triangle_area(a, b, c);
+        for &(u, wu) in &rule {
+            for &(v, wv) in &rule {
+                let (l1, l2) = (u * (1.0 - v), u * v);
+                let l0 = 1.0 - u;
+                points.push(l0 * a[0] + l1 * b[0] + l2 * c[0]);
+                points.push(l0 * a[1] + l1 * b[1] + l2 * c[1]);
+                weights.push(2.0 * area * u * wu * wv);
+            }
+        }
+    }
+    (points, weights)
+}
+
+/// What a standby point minimizes over the density.
+#[derive(Clone, Copy, Debug)]
+pub enum Objective {
+    /// `E |X - x|`: the spatial median of the density.
+    Distance,
+    /// `E tau(X - x)`: the expected straight-line switch time.
+    Time(Speeds),
+}
+
+/// A density's standby point and how well it is known.
+#[derive(Clone, Debug)]
+pub struct DensityStandby {
+    pub x: Vec<f64>,
+    /// The objective at `x` on the finest level's nodes (m or s).
+    pub fun: f64,
+    /// The solver's certified gap on those nodes (the discrete problem).
+    pub gap: f64,
+    /// `|fun - fun of the level before|`: the cubature's error estimate (0 for nodes).
+    pub cubature_error: f64,
+    /// The finest level taken, and its number of nodes.
+    pub level: u32,
+    pub nodes: usize,
+    /// Whether two levels agreed to `tol` (relative) before `max_level` or the node cap.
+    pub converged: bool,
+}
+
+fn solve(
+    points: &[f64],
+    weights: &[f64],
+    d: usize,
+    objective: Objective,
+    x: &mut [f64],
+) -> Result<Solution> {
+    let sets = Sets {
+        points,
+        weights: Weights::Shared(weights),
+        m: weights.len(),
+        d,
+    };
+    let opts = Options {
+        tol: 1e-10,
+        ..Options::default()
+    };
+    let run = Run::threads(None);
+    let sol = match objective {
+        Objective::Distance => {
+            let mut segment = vec![0.0; 2 * d];
+            geometric_median_batch(sets, &opts, x, &mut segment, run)?
+        }
+        Objective::Time(speeds) => time_standby_batch(sets, &speeds, &opts, x, run)?,
+    };
+    Ok(sol[0])
+}
+
+/// The standby point of `density` for `objective`: levels 0, 1, ... until the objective of two
+/// levels in a row agrees to `tol` (relative), or `max_level`, or the node cap.
+pub fn standby_for(
+    density: &Density,
+    objective: Objective,
+    tol: f64,
+    max_level: u32,
+) -> Result<DensityStandby> {
+    if !(tol.is_finite() && tol > 0.0) {
+        return Err(Error::new(
+            "tol",
+            format!("must be finite and > 0, got {tol}"),
+        ));
+    }
+    let d = density.dim();
+    let mut best: Option<DensityStandby> = None;
+    for level in 0..=max_level {
+        let (points, weights) = match density.cubature(level) {
+            Ok(nodes) => nodes,
+            Err(e) if level > 0 && e.argument == "level" => break,
+            Err(e) => return Err(e),
+        };
+        let mut x = vec![0.0; d];
+        let sol = solve(&points, &weights, d, objective, &mut x)?;
+        let error = best
+            .as_ref()
+            .map_or(f64::INFINITY, |b| (sol.fun - b.fun).abs());
+        let exact = matches!(density, Density::Nodes { .. });
+        let found = DensityStandby {
+            x,
+            fun: sol.fun,
+            gap: sol.gap,
+            cubature_error: if exact { 0.0 } else { error },
+            level,
+            nodes: weights.len(),
+            converged: exact || error <= tol * sol.fun.abs(),
+        };
+        let done = found.converged;
+        best = Some(found);
+        if done {
+            break;
+        }
+    }
+    Ok(best.expect("level 0 is always solved"))
+}

@@ -1,0 +1,141 @@
+"""Slot densities: standby points of continuous sets of slots by cubature."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sdfast
+from hypothesis import given
+from hypothesis import strategies as st
+from sdfast import reference as ref
+
+SPEEDS = {"leader_speed": 5.0, "max_speed": 20.0}
+# A non-symmetric pentagon (a sector-like search area), metres.
+PENTAGON = np.array([[0.0, 0.0], [300.0, -80.0], [420.0, 40.0], [250.0, 160.0], [60.0, 90.0]])
+
+
+@given(st.integers(1, 8), st.integers(0, 2**32 - 1))
+def test_nodes_are_the_finite_model(n, seed):
+    rng = np.random.default_rng(seed)
+    pts, w = rng.normal(size=(n, 2)) * 50, rng.uniform(0.1, 1.0, n)
+    sd = sdfast.standby_for(sdfast.density.nodes(pts, w))
+    med = sdfast.geometric_median(pts, w)
+    assert np.allclose(sd.x, med.x, atol=1e-6 * (1 + np.abs(pts).max()))
+    assert math.isclose(sd.fun, med.fun / w.sum(), rel_tol=1e-9, abs_tol=1e-12)
+    assert sd.cubature_error == 0.0 and sd.converged and sd.level == 0
+
+
+def test_square_median_is_its_centre_with_the_closed_form_mean_distance():
+    sd = sdfast.standby_for(sdfast.density.box([-1.0, -1.0], [1.0, 1.0]), tol=1e-8)
+    exact = (math.sqrt(2) + math.asinh(1)) / 3  # E|X| over the square of side 2
+    assert np.allclose(sd.x, 0.0, atol=1e-9)
+    assert sd.converged
+    assert abs(sd.fun - exact) <= 10 * sd.cubature_error + 1e-12
+
+
+def test_a_disk_like_polygon_has_its_median_at_the_centre():
+    t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    disk = sdfast.density.polygon(np.column_stack([3 + 10 * np.cos(t), -2 + 10 * np.sin(t)]))
+    sd = sdfast.standby_for(disk)
+    assert np.allclose(sd.x, [3.0, -2.0], atol=1e-4)
+
+
+def test_mirror_images_give_mirrored_points_and_symmetric_shapes_points_on_their_axis():
+    a = sdfast.standby_for(sdfast.density.polygon(PENTAGON))
+    b = sdfast.standby_for(sdfast.density.polygon(PENTAGON * [1, -1]))
+    assert np.allclose(a.x, b.x * [1, -1], atol=1e-3)
+    kite = sdfast.density.polygon([[0, 0], [200, -60], [300, 0], [200, 60]])
+    # The cubature is not symmetric itself: the point is on the axis to its accuracy.
+    assert abs(sdfast.standby_for(kite, tol=1e-8).x[1]) < 1e-3
+
+
+def test_a_still_leader_makes_time_and_distance_the_same_point():
+    density = sdfast.density.polygon(PENTAGON)
+    d = sdfast.standby_for(density)
+    t = sdfast.standby_for(density, objective="time", leader_speed=0.0, max_speed=20.0)
+    assert np.allclose(d.x, t.x, atol=1e-3)
+    assert math.isclose(t.fun, d.fun / 20.0, rel_tol=1e-6)
+
+
+def test_a_moving_leader_moves_the_time_point_forward():
+    density = sdfast.density.box([0.0, -100.0], [400.0, 100.0])
+    d = sdfast.standby_for(density)
+    t = sdfast.standby_for(density, objective="time", **SPEEDS)
+    # Slots ahead are slow to reach (V - V_l), behind fast (V + V_l): wait further ahead.
+    assert t.x[0] > d.x[0] + 1.0
+    assert abs(t.x[1]) < 1e-6
+
+
+def test_a_non_symmetric_polygon_against_a_fine_grid():
+    sd = sdfast.standby_for(sdfast.density.polygon(PENTAGON), tol=1e-8)
+    samples = ref.polygon_grid(PENTAGON, 400)
+    best, f_best = ref.grid_minimum(samples, sd.x, 2.0, 21)
+    f_sd = float(np.mean(np.linalg.norm(samples - sd.x, axis=1)))
+    # The grid's own error (cells of about 1 m) dominates the comparison.
+    print(f"grid objective at the SD point {f_sd:.6f}, grid best {f_best:.6f} at {best}, cubature {sd.fun:.6f}")
+    assert f_sd <= f_best + 1e-3
+    assert abs(f_sd - sd.fun) < 2e-3 * sd.fun
+
+
+def test_levels_converge_and_weights_sum_to_one():
+    density = sdfast.density.polygon(PENTAGON)
+    x = np.array([200.0, 40.0])
+    values = []
+    for level in range(5):
+        p, w = density.cubature(level)
+        assert math.isclose(w.sum(), 1.0, rel_tol=1e-12)
+        values.append(float(np.sum(w * np.linalg.norm(p - x, axis=1))))
+    steps = np.abs(np.diff(values))
+    assert steps[-1] < steps[0] / 20
+
+
+def test_a_symmetric_gaussian_has_its_median_at_its_mean():
+    g = sdfast.density.gaussian([10.0, -5.0], [30.0, 20.0], lo=[-80.0, -95.0], hi=[100.0, 85.0])
+    sd = sdfast.standby_for(g)
+    assert np.allclose(sd.x, [10.0, -5.0], atol=1e-6)
+    # Truncated far out, it is a (nearly) plain normal: E|X - mean| is known in 1-D.
+    line = sdfast.density.gaussian([0.0], [1.0], lo=[-12.0], hi=[12.0])
+    assert math.isclose(sdfast.standby_for(line, tol=1e-10).fun, math.sqrt(2 / math.pi), rel_tol=1e-7)
+
+
+def test_boxes_in_three_dimensions():
+    sd = sdfast.standby_for(sdfast.density.box([0.0, 0.0, 0.0], [1.0, 2.0, 3.0]), tol=1e-5)
+    assert np.allclose(sd.x, [0.5, 1.0, 1.5], atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "make, text",
+    [
+        (lambda: sdfast.density.polygon([[0, 0], [1, 1], [1, 0], [0, 1]]), "vertices: must outline a simple polygon"),
+        (lambda: sdfast.density.polygon([[0, 0], [1, 1]]), "vertices: a polygon needs at least 3"),
+        (lambda: sdfast.density.polygon([[0, 0], [1, 1], [2, 2]]), "vertices: must outline"),
+        (lambda: sdfast.density.box([0, 0], [1, 0]), "hi: every upper bound must exceed"),
+        (lambda: sdfast.density.box([0, 0], [1]), "hi: expected as many"),
+        (lambda: sdfast.density.gaussian([0], [0.0], lo=[-1], hi=[1]), "sd: every standard deviation"),
+        (lambda: sdfast.density.gaussian([0, 0], [1], lo=[-1, -1], hi=[1, 1]), "mean: expected 2 values"),
+        (lambda: sdfast.density.nodes([[0, 0]], [-1.0]), "weights: must be finite and >= 0"),
+        (lambda: sdfast.density.nodes([[0, 0]], [1.0, 2.0]), "weights: expected shape (1,)"),
+        (lambda: sdfast.density.box([0, np.nan], [1, 1]), "lo: "),
+        (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), objective="time"), "leader_speed: objective 'time' needs"),
+        (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), objective="energy"), "objective: "),
+        (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), tol=0.0), "tol: "),
+        (lambda: sdfast.density.box([0, 0, 0], [1, 1, 1]).cubature(9), "level: level 9 needs"),
+        (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), objective="time", leader_speed=30.0, max_speed=20.0), "max_speed"),
+    ],
+)
+def test_bad_input_is_a_clear_error(make, text):
+    with pytest.raises(sdfast.SdfastError, match=text.replace("(", r"\(").replace(")", r"\)")):
+        make()
+
+
+def test_not_a_density_is_a_type_error():
+    with pytest.raises(TypeError, match="density: expected an sdfast.density.Density"):
+        sdfast.standby_for([[0, 0], [1, 1]])
+
+
+def test_the_finest_level_stops_at_the_node_cap():
+    # A 4-D box cannot reach tol 1e-15 within the cap: the best level is returned, not converged.
+    sd = sdfast.standby_for(sdfast.density.box([0.0] * 4, [1.0] * 4), tol=1e-15)
+    assert not sd.converged and sd.nodes <= 2**22 and sd.level >= 3
