@@ -139,3 +139,82 @@ def test_the_finest_level_stops_at_the_node_cap():
     # A 4-D box cannot reach tol 1e-15 within the cap: the best level is returned, not converged.
     sd = sdfast.standby_for(sdfast.density.box([0.0] * 4, [1.0] * 4), tol=1e-15)
     assert not sd.converged and sd.nodes <= 2**22 and sd.level >= 3
+
+
+def _enumerate(points, q, start, sd, horizon):
+    """Every sequence of node indices with its probability: exact E t0, E tp, E Delta and the
+    share where Approach 2 is faster."""
+    import itertools
+
+    tau = lambda a, b: ref.move_time(np.asarray(b) - np.asarray(a), **SPEEDS)  # noqa: E731
+    e_t0 = e_tp = e_delta = e_fast = 0.0
+    for seq in itertools.product(range(len(points)), repeat=horizon):
+        prob = float(np.prod(q[list(seq)]))
+        t0 = sum(tau(sd, points[i]) for i in seq)
+        tp, prev = 0.0, start
+        for i in seq:
+            tp += tau(prev, points[i])
+            prev = points[i]
+        e_t0, e_tp = e_t0 + prob * t0, e_tp + prob * tp
+        e_delta += prob * (1 - t0 / tp)
+        e_fast += prob * (t0 < tp)
+    return e_t0, e_tp, e_delta, e_fast
+
+
+def test_nodes_give_the_finite_model_of_commands():
+    points = np.array([[0.0, 0.0], [300.0, 50.0], [-100.0, 200.0]])
+    q = np.array([0.5, 0.3, 0.2])
+    start, horizon = np.array([50.0, -40.0]), 4
+    r = sdfast.evaluate_density(sdfast.density.nodes(points, q * 7), start=start, horizon=horizon, samples=200_000, **SPEEDS)
+    e_t0, e_tp, e_delta, e_fast = _enumerate(points, q, start, r.standby, horizon)
+    assert math.isclose(r.t0_mean, e_t0, rel_tol=1e-12) and math.isclose(r.tp_mean, e_tp, rel_tol=1e-12)
+    assert r.t0_error == 0.0 and r.tp_error == 0.0
+    assert abs(r.delta_avg - e_delta) < 5 * r.delta_avg_se
+    assert abs(r.faster_share - e_fast) < 5 * r.faster_share_se
+    # The same expectation from the project's Markov chain with identical rows (i.i.d.
+    # commands) from the start formation.
+    # No formation sits at the start point: it is formation 1, never commanded.
+    m = len(points)
+    pts = np.vstack([start, points])
+    t = np.zeros((m + 1, m + 1))
+    t[:, 1:] = q
+    c = np.array([[ref.move_time(pts[b] - pts[a], **SPEEDS) for b in range(m + 1)] for a in range(m + 1)])
+    dist = sdfast.formation_distributions(t, start=1, steps=horizon)
+    assert math.isclose(float(np.sum(dist @ (t * c))), r.tp_mean, rel_tol=1e-12)
+
+
+def test_monte_carlo_agrees_with_the_cubature_and_is_reproducible():
+    sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    args = dict(start=[200.0, 0.0], horizon=6, samples=50_000, seed=3, **SPEEDS)
+    r = sdfast.evaluate_density(sector, **args)
+    assert abs(r.mc_t0_mean - r.t0_mean) < 5 * r.mc_t0_se + r.t0_error
+    assert abs(r.mc_tp_mean - r.tp_mean) < 5 * r.mc_tp_se + r.tp_error
+    assert r.tp_error < 1e-3 * r.tp_mean
+    again = sdfast.evaluate_density(sector, **args)
+    assert all(np.array_equal(again[k], r[k]) for k in r)
+    other = sdfast.evaluate_density(sector, **{**args, "seed": 4})
+    assert other.delta_avg != r.delta_avg
+
+
+def test_the_standby_point_of_a_density_saves_time_on_a_long_horizon():
+    box = sdfast.density.box([-200.0, -200.0], [200.0, 200.0])
+    r = sdfast.evaluate_density(box, start=[0.0, 0.0], horizon=20, samples=20_000, **SPEEDS)
+    # Waiting near the middle beats flying slot to slot: E t0 < E tp and Delta > 0.
+    assert r.t0_mean < r.tp_mean and r.delta_avg > 0 and r.faster_share > 0.5
+
+
+@pytest.mark.parametrize(
+    "kwargs, text",
+    [
+        ({"start": [0.0]}, "start: expected 2 coordinates"),
+        ({"horizon": 0}, "horizon: must be >= 1"),
+        ({"standby": [1.0, 2.0, 3.0]}, "standby: expected 2 coordinates"),
+        ({"samples": -1}, "samples: must be >= 0"),
+        ({"samples": 10**12}, "samples: "),
+        ({"max_speed": 4.0}, "max_speed"),
+    ],
+)
+def test_bad_savings_input_is_a_clear_error(kwargs, text):
+    args = {"start": [0.0, 0.0], "horizon": 3, "samples": 10, **SPEEDS, **kwargs}
+    with pytest.raises(sdfast.SdfastError, match=text):
+        sdfast.evaluate_density(sdfast.density.box([0.0, 0.0], [1.0, 1.0]), **args)

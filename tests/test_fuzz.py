@@ -81,6 +81,7 @@ CALLS = {
     "density.polygon": (sdfast.density.polygon, {"vertices": SQ}),
     "density.gaussian": (sdfast.density.gaussian, {"mean": [1.0, 2.0], "sd": [3.0, 4.0], "lo": [-5.0, -5.0], "hi": [5.0, 5.0]}),
     "standby_for": (sdfast.standby_for, {"density": sdfast.density.box([0.0, 0.0], [1.0, 2.0]), "objective": "time", "tol": 1e-4, "max_level": 4, **S}),
+    "evaluate_density": (sdfast.evaluate_density, {"density": sdfast.density.polygon(SQ), "start": [0.0, 0.0], "horizon": 3, "samples": 100, "seed": 1, **S}),
     "Mission": (sdfast.Mission, MISSION),
 }
 

@@ -46,7 +46,7 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
-from .density import DensityStandbyResult, standby_for
+from .density import DensitySavingsResult, DensityStandbyResult, evaluate_density, standby_for
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
@@ -83,6 +83,7 @@ __all__ = [
     "CollisionResult",
     "Conflict",
     "CostModel",
+    "DensitySavingsResult",
     "DensityStandbyResult",
     "EnergyResult",
     "EnergyStats",
@@ -118,6 +119,7 @@ __all__ = [
     "assignment_costs",
     "energy_costs",
     "evaluate",
+    "evaluate_density",
     "evaluate_energy",
     "evaluate_idle",
     "evaluate_scenarios",

@@ -45,6 +45,17 @@ def density_standby(
     tol: float,
     max_level: int,
 ) -> dict[str, Any]: ...
+def density_savings(
+    kind: str,
+    parts: list[list[float]],
+    dim: int,
+    start: list[float],
+    standby: list[float],
+    horizon: int,
+    speeds: tuple[float, float],
+    samples: int,
+    seed: int,
+) -> dict[str, Any]: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...

@@ -143,3 +143,76 @@ def standby_for(
         pair = (vl, vm)
     r = _core.density_standby(density.kind, density._lists(), density.dim, objective, pair, tol, min(max_level, 64))
     return DensityStandbyResult(r)
+
+
+class DensitySavingsResult(OptimizeResult):
+    """Result of :func:`sdfast.evaluate_density`.
+
+    Attributes
+    ----------
+    standby : ndarray, shape (D,)
+        Where Approach 2 waits.
+    t0_mean, tp_mean : float
+        Exact expectations by cubature: ``E t_0 = L E tau(X - SD)`` and
+        ``E t_p = E tau(X - start) + (L - 1) E tau(X' - X)`` (X, X' independent draws).
+    t0_error, tp_error : float
+        Their changes from the next coarser cubature levels: the error estimates (0 for
+        nodes).
+    delta_avg, delta_avg_se : float
+        Monte Carlo mean of ``Delta = 1 - t_0 / t_p`` and its standard error (NaN when every
+        scenario has ``t_p = 0``).
+    faster_share, faster_share_se : float
+        Share of scenarios where Approach 2 is faster, and its standard error.
+    mc_t0_mean, mc_t0_se, mc_tp_mean, mc_tp_se : float
+        The Monte Carlo means of ``t_0`` and ``t_p`` with standard errors (a check of the
+        exact ones).
+    samples, pathological : int
+        Scenarios drawn, and those with ``t_p = 0`` (left out of Delta).
+    level, pair_level : int
+        The cubature levels of the single and the pair expectations.
+    """
+
+
+def evaluate_density(
+    density: Density,
+    *,
+    start: Any,
+    horizon: int,
+    leader_speed: float,
+    max_speed: float,
+    standby: Any = None,
+    samples: int = 100_000,
+    seed: int = 0,
+) -> DensitySavingsResult:
+    """Approach 1 (stay) against Approach 2 (wait at the standby point) when each of
+    ``horizon`` commands sends the UAV to a slot drawn independently from ``density`` (the
+    continuous analogue of the shuffled command multiset), from the leader-frame point
+    ``start``.
+
+    ``standby`` defaults to the density's time-optimal standby point
+    (:func:`sdfast.standby_for` with ``objective="time"``). The expected times are exact by
+    cubature; Delta and the share where Approach 2 is faster come from a seeded, parallel
+    Monte Carlo of ``samples`` scenarios (the same result for any thread count).
+    """
+    if not isinstance(density, Density):
+        raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    s = _vector(start, "start")
+    if s.size != density.dim:
+        raise SdfastError(f"start: expected {density.dim} coordinates (the density's dimension), got {s.size}")
+    horizon = integer(horizon, "horizon", low=1)
+    samples = integer(samples, "samples", low=0)
+    seed = integer(seed, "seed", low=0)
+    if samples > 10**10 or horizon * max(samples, 1) > 10**11:
+        raise SdfastError(f"samples: {samples} scenarios of {horizon} commands are more than 10^11 draws")
+    if seed >= 2**64:
+        raise SdfastError(f"seed: must be below 2^64, got {seed}")
+    if standby is None:
+        sd = standby_for(density, objective="time", leader_speed=vl, max_speed=vm).x
+    else:
+        sd = _vector(standby, "standby")
+        if sd.size != density.dim:
+            raise SdfastError(f"standby: expected {density.dim} coordinates, got {sd.size}")
+    r = _core.density_savings(density.kind, density._lists(), density.dim, s.tolist(), sd.tolist(), horizon, (vl, vm), samples, seed)
+    r["standby"] = np.asarray(sd, dtype=float)
+    return DensitySavingsResult(r)

@@ -7,9 +7,13 @@
 use crate::error::{Error, Result};
 use crate::median::{geometric_median_batch, Options, Sets, Solution, Weights};
 use crate::motion::Speeds;
-use crate::parallel::Run;
+use crate::parallel::{interrupted, Run, Stop};
 use crate::standby::time_standby_batch;
 use gauss_quad::legendre::GaussLegendre;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use rand_distr::{Distribution, Normal};
+use rayon::prelude::*;
 
 /// Gauss-Legendre points per cell and axis (exact for degree 5 on each cell).
 const POINTS: usize = 3;
@@ -410,4 +414,314 @@ pub fn standby_for(
         }
     }
     Ok(best.expect("level 0 is always solved"))
+}
+
+/// Draws from a density (for the Monte Carlo of mission times).
+pub struct Sampler<'a> {
+    density: &'a Density,
+    /// Polygon triangles and their cumulative areas; node cumulative weights.
+    triangles: Vec<[[f64; 2]; 3]>,
+    cumulative: Vec<f64>,
+}
+
+/// Normal proposals tried per axis before a truncated Gaussian is declared unsampleable.
+const MAX_TRIES: usize = 1_000_000;
+
+impl<'a> Sampler<'a> {
+    pub fn new(density: &'a Density) -> Result<Self> {
+        let (mut triangles, mut cumulative) = (vec![], vec![]);
+        match density {
+            Density::Polygon(v) => {
+                triangles = Density::triangles(v)?;
+                let mut total = 0.0;
+                for t in &triangles {
+                    total += triangle_area(t[0], t[1], t[2]);
+                    cumulative.push(total);
+                }
+            }
+            Density::Nodes { weights, .. } => {
+                let mut total = 0.0;
+                for w in weights {
+                    total += w;
+                    cumulative.push(total);
+                }
+            }
+            _ => {}
+        }
+        Ok(Sampler {
+            density,
+            triangles,
+            cumulative,
+        })
+    }
+
+    /// The index `i` with `cumulative[i - 1] <= u * total < cumulative[i]`.
+    fn pick(&self, rng: &mut impl Rng) -> usize {
+        let total = *self.cumulative.last().expect("at least one piece");
+        let u = rng.random::<f64>() * total;
+        self.cumulative
+            .partition_point(|&c| c <= u)
+            .min(self.cumulative.len() - 1)
+    }
+
+    /// One point into `out` (d values).
+    pub fn draw(&self, rng: &mut impl Rng, out: &mut [f64]) -> Result<()> {
+        match self.density {
+            Density::Box { lo, hi } => {
+                for (o, (a, b)) in out.iter_mut().zip(lo.iter().zip(hi)) {
+                    *o = a + (b - a) * rng.random::<f64>();
+                }
+            }
+            Density::Polygon(_) => {
+                let [a, b, c] = self.triangles[self.pick(rng)];
+                let (mut r1, mut r2) = (rng.random::<f64>(), rng.random::<f64>());
+                if r1 + r2 > 1.0 {
+                    (r1, r2) = (1.0 - r1, 1.0 - r2);
+                }
+                for k in 0..2 {
+                    out[k] = a[k] + r1 * (b[k] - a[k]) + r2 * (c[k] - a[k]);
+                }
+            }
+            Density::Gaussian { mean, sd, lo, hi } => {
+                for (k, o) in out.iter_mut().enumerate() {
+                    let normal = Normal::new(mean[k], sd[k])
+                        .map_err(|_| Error::new("sd", "not a valid normal distribution"))?;
+                    *o = (0..MAX_TRIES)
+                        .map(|_| normal.sample(rng))
+                        .find(|x| (lo[k]..=hi[k]).contains(x))
+                        .ok_or_else(|| {
+                            Error::new(
+                                "lo",
+                                format!(
+                                    "the box holds too little of the Gaussian to sample it on axis {k} (under 1 in {MAX_TRIES} draws)"
+                                ),
+                            )
+                        })?;
+                }
+            }
+            Density::Nodes { points, d, .. } => {
+                let i = self.pick(rng);
+                out.copy_from_slice(&points[i * d..(i + 1) * d]);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A mission of `horizon` commands drawn independently from a density, from `start`.
+#[derive(Clone, Debug)]
+pub struct DensityMission<'a> {
+    pub density: &'a Density,
+    pub start: &'a [f64],
+    pub standby: &'a [f64],
+    pub horizon: usize,
+    pub speeds: Speeds,
+}
+
+/// Exact expectations by cubature, and the Monte Carlo of the ratio statistics.
+#[derive(Clone, Debug, Default)]
+pub struct DensitySavings {
+    /// `E t_0 = L E tau(X - SD)` and `E t_p = E tau(X - start) + (L - 1) E tau(X' - X)`.
+    pub t0_mean: f64,
+    pub tp_mean: f64,
+    /// Their changes from the next coarser levels: the cubature error estimates.
+    pub t0_error: f64,
+    pub tp_error: f64,
+    /// The cubature levels used for single and pair expectations, and the pair level's nodes.
+    pub level: u32,
+    pub pair_level: u32,
+    /// Monte Carlo: mean Delta and its standard error, the share where Approach 2 is faster,
+    /// and t_0, t_p means with standard errors.
+    pub samples: u64,
+    pub delta_avg: f64,
+    pub delta_avg_se: f64,
+    pub faster_share: f64,
+    pub faster_share_se: f64,
+    pub mc_t0_mean: f64,
+    pub mc_t0_se: f64,
+    pub mc_tp_mean: f64,
+    pub mc_tp_se: f64,
+    /// Scenarios with `t_p = 0` (left out of Delta).
+    pub pathological: u64,
+}
+
+/// Nodes of a pair expectation: at most this many (the double sum is their square).
+const PAIR_NODES: usize = 4096;
+/// Monte Carlo scenarios per seeded chunk (the result does not depend on the threads).
+const CHUNK: u64 = 1 << 14;
+
+impl DensityMission<'_> {
+    fn tau(&self, a: &[f64], b: &[f64], diff: &mut [f64]) -> f64 {
+        for ((o, x), y) in diff.iter_mut().zip(b).zip(a) {
+            *o = x - y;
+        }
+        self.speeds.move_time(diff)
+    }
+
+    /// The finest level with at most `cap` nodes (level 0 at least).
+    fn nodes_within(&self, cap: usize, max_level: u32) -> Result<(u32, usize)> {
+        let mut best = None;
+        for level in 0..=max_level {
+            match self.density.cubature(level) {
+                Ok((_, w)) if w.len() <= cap || best.is_none() => {
+                    best = Some((level, w.len()));
+                    if matches!(self.density, Density::Nodes { .. }) {
+                        break;
+                    }
+                }
+                Ok(_) => break,
+                Err(e) if best.is_some() && e.argument == "level" => break,
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(best.expect("level 0"))
+    }
+
+    /// Exact expectations by cubature (single sums on up to [`MAX_NODES`] / 16 nodes, the
+    /// pair sum on up to [`PAIR_NODES`]), then `samples` Monte Carlo scenarios from `seed`.
+    pub fn evaluate(&self, samples: u64, seed: u64, stop: &Stop) -> Result<DensitySavings> {
+        let d = self.density.dim();
+        if self.start.len() != d || self.standby.len() != d {
+            return Err(Error::new(
+                "start",
+                format!("expected {d} coordinates for start and standby (the density's dimension)"),
+            ));
+        }
+        if self.horizon == 0 {
+            return Err(Error::new("horizon", "must be at least 1 command"));
+        }
+        let l = self.horizon as f64;
+        // (E tau(X - SD), E tau(X - start)) and E tau(X' - X) on a level's nodes.
+        let singles = |level: u32| -> Result<(f64, f64)> {
+            let (p, w) = self.density.cubature(level)?;
+            let mut diff = vec![0.0; d];
+            let mut expect = |from: &[f64]| -> f64 {
+                p.chunks(d)
+                    .zip(&w)
+                    .map(|(x, wi)| wi * self.tau(from, x, &mut diff))
+                    .sum::<f64>()
+            };
+            Ok((expect(self.standby), expect(self.start)))
+        };
+        let pairs = |level: u32| -> Result<f64> {
+            let (q, v) = self.density.cubature(level)?;
+            Ok(q.par_chunks(d)
+                .zip(&v)
+                .map(|(a, va)| {
+                    let mut diff = vec![0.0; d];
+                    va * q
+                        .chunks(d)
+                        .zip(&v)
+                        .map(|(b, vb)| vb * self.tau(a, b, &mut diff))
+                        .sum::<f64>()
+                })
+                .sum())
+        };
+        let (level, pair_level) = (
+            self.nodes_within(MAX_NODES / 16, 12)?.0,
+            self.nodes_within(PAIR_NODES, 12)?.0,
+        );
+        let ((e_standby, e_start), e_pair) = (singles(level)?, pairs(pair_level)?);
+        let (t0_mean, tp_mean) = (l * e_standby, e_start + (l - 1.0) * e_pair);
+        let (t0_error, tp_error) = if matches!(self.density, Density::Nodes { .. }) {
+            (0.0, 0.0)
+        } else {
+            let ((c_standby, c_start), c_pair) = (
+                singles(level.saturating_sub(1))?,
+                pairs(pair_level.saturating_sub(1))?,
+            );
+            (
+                (t0_mean - l * c_standby).abs(),
+                (tp_mean - c_start - (l - 1.0) * c_pair).abs(),
+            )
+        };
+        let mut out = DensitySavings {
+            t0_mean,
+            tp_mean,
+            t0_error,
+            tp_error,
+            level,
+            pair_level,
+            ..DensitySavings::default()
+        };
+        if samples > 0 {
+            self.monte_carlo(samples, seed, stop, &mut out)?;
+        }
+        Ok(out)
+    }
+
+    fn monte_carlo(
+        &self,
+        samples: u64,
+        seed: u64,
+        stop: &Stop,
+        out: &mut DensitySavings,
+    ) -> Result<()> {
+        let d = self.density.dim();
+        let sampler = Sampler::new(self.density)?;
+        let chunks = samples.div_ceil(CHUNK);
+        // Per chunk: n, pathological, faster, sums of Delta, Delta^2, t0, t0^2, tp, tp^2.
+        let parts: Vec<(u64, u64, u64, [f64; 6])> = (0..chunks)
+            .into_par_iter()
+            .map(|c| -> Result<(u64, u64, u64, [f64; 6])> {
+                if stop.requested() {
+                    return Err(interrupted());
+                }
+                let mut rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                let n = CHUNK.min(samples - c * CHUNK);
+                let (mut x, mut prev, mut diff) = (vec![0.0; d], self.start.to_vec(), vec![0.0; d]);
+                let (mut bad, mut faster, mut s) = (0u64, 0u64, [0.0; 6]);
+                for _ in 0..n {
+                    prev.copy_from_slice(self.start);
+                    let (mut t0, mut tp) = (0.0, 0.0);
+                    for _ in 0..self.horizon {
+                        sampler.draw(&mut rng, &mut x)?;
+                        t0 += self.tau(self.standby, &x, &mut diff);
+                        tp += self.tau(&prev, &x, &mut diff);
+                        prev.copy_from_slice(&x);
+                    }
+                    faster += u64::from(t0 < tp);
+                    s[2] += t0;
+                    s[3] += t0 * t0;
+                    s[4] += tp;
+                    s[5] += tp * tp;
+                    if tp >= f64::MIN_POSITIVE {
+                        let delta = 1.0 - t0 / tp;
+                        s[0] += delta;
+                        s[1] += delta * delta;
+                    } else {
+                        bad += 1;
+                    }
+                }
+                Ok((n, bad, faster, s))
+            })
+            .collect::<Result<_>>()?;
+        let (mut n, mut bad, mut faster, mut s) = (0u64, 0u64, 0u64, [0.0; 6]);
+        for (pn, pb, pf, ps) in parts {
+            n += pn;
+            bad += pb;
+            faster += pf;
+            s.iter_mut().zip(ps).for_each(|(a, b)| *a += b);
+        }
+        let mean_se = |sum: f64, sq: f64, k: u64| {
+            let k = k as f64;
+            let mean = sum / k;
+            let var = (sq / k - mean * mean).max(0.0);
+            (mean, (var / k).sqrt())
+        };
+        let regular = n - bad;
+        (out.delta_avg, out.delta_avg_se) = if regular > 0 {
+            mean_se(s[0], s[1], regular)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        let share = faster as f64 / n as f64;
+        out.faster_share = share;
+        out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
+        (out.mc_t0_mean, out.mc_t0_se) = mean_se(s[2], s[3], n);
+        (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
+        out.samples = n;
+        out.pathological = bad;
+        Ok(())
+    }
 }

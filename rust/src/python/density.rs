@@ -1,8 +1,8 @@
 //! Bindings of the slot densities (crate::density).
 
 use super::median::shape;
-use super::{guarded, to_py};
-use crate::density::{standby_for, Density, Objective};
+use super::{guarded, to_py, watched};
+use crate::density::{standby_for, Density, DensityMission, Objective};
 use crate::motion::Speeds;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -86,6 +86,61 @@ pub(super) fn density_standby<'py>(
         out.set_item("level", found.level)?;
         out.set_item("nodes", found.nodes)?;
         out.set_item("converged", found.converged)?;
+        Ok(out)
+    })
+}
+
+/// Expected mission times under a density (cubature) and the Monte Carlo of Delta: `horizon`
+/// commands drawn independently, from `start`, Approach 2 waiting at `standby`. Returns a
+/// dict of [`crate::density::DensitySavings`]'s fields.
+#[pyfunction]
+#[pyo3(signature = (kind, parts, dim, start, standby, horizon, speeds, samples, seed))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn density_savings<'py>(
+    py: Python<'py>,
+    kind: &str,
+    parts: Vec<Vec<f64>>,
+    dim: usize,
+    start: Vec<f64>,
+    standby: Vec<f64>,
+    horizon: usize,
+    speeds: (f64, f64),
+    samples: u64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("density_savings", || {
+        let density = density(kind, parts, dim)?;
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let mission = DensityMission {
+            density: &density,
+            start: &start,
+            standby: &standby,
+            horizon,
+            speeds,
+        };
+        let steps = samples as f64 * horizon as f64 * 2.0 + 1.7e7;
+        let r = watched(py, steps, |stop| mission.evaluate(samples, seed, stop))?;
+        let out = PyDict::new(py);
+        for (key, value) in [
+            ("t0_mean", r.t0_mean),
+            ("tp_mean", r.tp_mean),
+            ("t0_error", r.t0_error),
+            ("tp_error", r.tp_error),
+            ("delta_avg", r.delta_avg),
+            ("delta_avg_se", r.delta_avg_se),
+            ("faster_share", r.faster_share),
+            ("faster_share_se", r.faster_share_se),
+            ("mc_t0_mean", r.mc_t0_mean),
+            ("mc_t0_se", r.mc_t0_se),
+            ("mc_tp_mean", r.mc_tp_mean),
+            ("mc_tp_se", r.mc_tp_se),
+        ] {
+            out.set_item(key, value)?;
+        }
+        out.set_item("samples", r.samples)?;
+        out.set_item("pathological", r.pathological)?;
+        out.set_item("level", r.level)?;
+        out.set_item("pair_level", r.pair_level)?;
         Ok(out)
     })
 }
