@@ -122,6 +122,8 @@ def test_boxes_in_three_dimensions():
         (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), objective="energy"), "objective: "),
         (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), tol=0.0), "tol: "),
         (lambda: sdfast.density.box([0, 0, 0], [1, 1, 1]).cubature(9), "level: level 9 needs"),
+        (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), max_level=0), "max_level: must be >= 1"),
+        (lambda: sdfast.standby_for(sdfast.density.box([0.0] * 12, [1.0] * 12)), "density: its cubature needs more than"),
         (lambda: sdfast.standby_for(sdfast.density.box([0], [1]), objective="time", leader_speed=30.0, max_speed=20.0), "max_speed"),
     ],
 )
@@ -210,7 +212,7 @@ def test_the_standby_point_of_a_density_saves_time_on_a_long_horizon():
         ({"horizon": 0}, "horizon: must be >= 1"),
         ({"standby": [1.0, 2.0, 3.0]}, "standby: expected 2 coordinates"),
         ({"samples": -1}, "samples: must be >= 0"),
-        ({"samples": 10**12}, "samples: "),
+        ({"samples": 10**12}, "samples: .* more than max_draws"),
         ({"max_speed": 4.0}, "max_speed"),
     ],
 )
@@ -218,3 +220,49 @@ def test_bad_savings_input_is_a_clear_error(kwargs, text):
     args = {"start": [0.0, 0.0], "horizon": 3, "samples": 10, **SPEEDS, **kwargs}
     with pytest.raises(sdfast.SdfastError, match=text):
         sdfast.evaluate_density(sdfast.density.box([0.0, 0.0], [1.0, 1.0]), **args)
+
+
+V_FORMATION = np.array([[0.0, 0.0], [-30.0, 30.0], [-30.0, -30.0], [-60.0, 60.0], [-60.0, -60.0]])
+
+
+def test_a_fixed_family_is_its_base_formation():
+    r = sdfast.standby_for_family(sdfast.family(V_FORMATION), samples=50)
+    assert np.allclose(r.x, V_FORMATION, atol=1e-9) and np.allclose(r.fun, 0.0, atol=1e-9)
+
+
+def test_a_family_and_its_sampler_give_the_same_points():
+    fam = sdfast.family(V_FORMATION, scale=(0.5, 2.0), rotation=(-0.3, 0.3))
+    a = sdfast.standby_for_family(fam, samples=2000, seed=5)
+    b = sdfast.standby_for_family(fam.sample, samples=2000, seed=5)
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.fun_se, b.fun_se)
+
+
+def test_an_annulus_of_slots_has_its_median_at_the_leader_and_the_error_bar_shrinks():
+    annulus = sdfast.family([[100.0, 0.0]], scale=(0.2, 1.0), rotation=(-np.pi, np.pi))
+    small, big = (sdfast.standby_for_family(annulus, samples=n, seed=1) for n in (10_000, 100_000))
+    assert np.linalg.norm(big.x[0]) < 2.0 and math.isclose(big.fun[0], 60.0, rel_tol=1e-2)
+    ratio = small.fun_se[0] / big.fun_se[0]
+    assert 0.8 * math.sqrt(10) < ratio < 1.25 * math.sqrt(10)
+
+
+def test_formation_standby_points_of_a_family_are_no_slower_than_the_per_uav_ones():
+    fam = sdfast.family(V_FORMATION, scale=(0.5, 2.0), rotation=(-0.3, 0.3))
+    r = sdfast.standby_for_family(fam, objective="time", samples=20_000, formation_samples=100, **SPEEDS)
+    drawn = np.transpose(fam.sample(np.random.default_rng(0), 20_000), (1, 0, 2))
+    per_uav = sdfast.move_time(drawn - r.x[:, None, :], **SPEEDS).max(axis=0).mean()
+    assert r.formation_time <= per_uav + 3 * r.formation_time_se
+
+
+@pytest.mark.parametrize(
+    "call, error, text",
+    [
+        (lambda: sdfast.standby_for_family(lambda rng, n: np.zeros((n, 2)), samples=10), sdfast.SdfastError, "formations: the sampler must return"),
+        (lambda: sdfast.standby_for_family([[0, 0]], samples=10), TypeError, "formations: expected"),
+        (lambda: sdfast.standby_for_family(sdfast.family(V_FORMATION), formation_samples=5), sdfast.SdfastError, "leader_speed: formation standby"),
+        (lambda: sdfast.family(V_FORMATION, scale=(2.0, 1.0)), sdfast.SdfastError, "scale: expected \\(low, high\\)"),
+        (lambda: sdfast.family([[0.0], [1.0]]), sdfast.SdfastError, "base: expected shape"),
+    ],
+)
+def test_bad_family_input_is_a_clear_error(call, error, text):
+    with pytest.raises(error, match=text):
+        call()

@@ -82,6 +82,7 @@ CALLS = {
     "density.gaussian": (sdfast.density.gaussian, {"mean": [1.0, 2.0], "sd": [3.0, 4.0], "lo": [-5.0, -5.0], "hi": [5.0, 5.0]}),
     "standby_for": (sdfast.standby_for, {"density": sdfast.density.box([0.0, 0.0], [1.0, 2.0]), "objective": "time", "tol": 1e-4, "max_level": 4, **S}),
     "evaluate_density": (sdfast.evaluate_density, {"density": sdfast.density.polygon(SQ), "start": [0.0, 0.0], "horizon": 3, "samples": 100, "seed": 1, **S}),
+    "standby_for_family": (sdfast.standby_for_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "objective": "time", "samples": 500, "seed": 2, "formation_samples": 3, **S}),
     "Mission": (sdfast.Mission, MISSION),
 }
 
@@ -93,7 +94,7 @@ INFINITE_ALLOWED = {"sufficient_speed"}
 def check_result(value, where):
     """Every number in a result is finite (NaN only where a field is documented as undefined:
     None, or a NaN in a statistics array for an all-pathological set is not expected here)."""
-    if isinstance(value, (bool, str, type(None), sdfast.Mission, sdfast.density.Density)):
+    if isinstance(value, (bool, str, type(None), sdfast.Mission, sdfast.density.Density, sdfast.density.Family)):
         return
     if isinstance(value, (int, float, np.floating, np.integer)):
         assert math.isfinite(float(value)), f"{where}: {value!r} passed off as an answer"

@@ -46,7 +46,15 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
-from .density import DensitySavingsResult, DensityStandbyResult, evaluate_density, standby_for
+from .density import (
+    DensitySavingsResult,
+    DensityStandbyResult,
+    FamilyStandbyResult,
+    evaluate_density,
+    family,
+    standby_for,
+    standby_for_family,
+)
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .kinematics import SwitchResult, integrate, simulate_switch
@@ -125,6 +133,8 @@ __all__ = [
     "evaluate_scenarios",
     "density",
     "examples",
+    "family",
+    "FamilyStandbyResult",
     "exact_mean_tp",
     "formation_distributions",
     "formation_visits",
@@ -139,6 +149,7 @@ __all__ = [
     "mission_result",
     "move_time",
     "standby_for",
+    "standby_for_family",
     "turn_time",
     "TurnResult",
     "turn_standby",

@@ -10,6 +10,7 @@ point of such a density, by deterministic cubature feeding the weighted median s
 from __future__ import annotations
 
 from dataclasses import dataclass
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -18,6 +19,8 @@ from . import _core
 from ._result import OptimizeResult
 from ._validate import choice, finite_array, integer, positive_float, speeds
 from .errors import SdfastError
+from .motion import move_time
+from .standby import formation_standby, standby_point
 
 OBJECTIVES = ("distance", "time")
 
@@ -128,13 +131,13 @@ def standby_for(
     spatial median of the density); ``"time"``: of least expected straight-line switch time
     ``E tau(X - x)`` (needs ``leader_speed`` and ``max_speed``). Cubature levels 0, 1, ...
     are solved until the objective of two in a row agrees to ``tol`` (relative), up to
-    ``max_level`` or about 4 x 10^6 nodes.
+    ``max_level`` (at least 1: two levels give the error estimate) or about 4 x 10^6 nodes.
     """
     if not isinstance(density, Density):
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
     objective = choice(objective, "objective", OBJECTIVES)
     tol = positive_float(tol, "tol")
-    max_level = integer(max_level, "max_level", low=0)
+    max_level = integer(max_level, "max_level", low=1)
     pair = None
     if objective == "time":
         if leader_speed is None or max_speed is None:
@@ -183,6 +186,7 @@ def evaluate_density(
     standby: Any = None,
     samples: int = 100_000,
     seed: int = 0,
+    max_draws: int = 10**8,
 ) -> DensitySavingsResult:
     """Approach 1 (stay) against Approach 2 (wait at the standby point) when each of
     ``horizon`` commands sends the UAV to a slot drawn independently from ``density`` (the
@@ -192,7 +196,9 @@ def evaluate_density(
     ``standby`` defaults to the density's time-optimal standby point
     (:func:`sdfast.standby_for` with ``objective="time"``). The expected times are exact by
     cubature; Delta and the share where Approach 2 is faster come from a seeded, parallel
-    Monte Carlo of ``samples`` scenarios (the same result for any thread count).
+    Monte Carlo of ``samples`` scenarios (the same result for any thread count). Runs of
+    more than ``max_draws`` drawn slots (``samples * horizon``, several seconds) are refused
+    unless it is raised.
     """
     if not isinstance(density, Density):
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
@@ -203,8 +209,11 @@ def evaluate_density(
     horizon = integer(horizon, "horizon", low=1)
     samples = integer(samples, "samples", low=0)
     seed = integer(seed, "seed", low=0)
-    if samples > 10**10 or horizon * max(samples, 1) > 10**11:
-        raise SdfastError(f"samples: {samples} scenarios of {horizon} commands are more than 10^11 draws")
+    max_draws = integer(max_draws, "max_draws", low=0)
+    if samples * horizon > max_draws:
+        raise SdfastError(
+            f"samples: {samples} scenarios of {horizon} commands are {samples * horizon} draws, more than max_draws = {max_draws}"
+        )
     if seed >= 2**64:
         raise SdfastError(f"seed: must be below 2^64, got {seed}")
     if standby is None:
@@ -216,3 +225,119 @@ def evaluate_density(
     r = _core.density_savings(density.kind, density._lists(), density.dim, s.tolist(), sd.tolist(), horizon, (vl, vm), samples, seed)
     r["standby"] = np.asarray(sd, dtype=float)
     return DensitySavingsResult(r)
+
+
+@dataclass(frozen=True, eq=False)
+class Family:
+    """A formation drawn at random: the base formation's slots (N, D) scaled by
+    ``s ~ U[scale]`` and turned by ``theta ~ U[rotation]`` (radians, counter-clockwise in
+    the x-y plane, about the leader); make one with :func:`family`."""
+
+    base: np.ndarray
+    scale: tuple[float, float]
+    rotation: tuple[float, float]
+
+    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` formations, (n, N, D)."""
+        s = rng.uniform(*self.scale, size=n) if self.scale[0] < self.scale[1] else np.full(n, self.scale[0])
+        t = rng.uniform(*self.rotation, size=n) if self.rotation[0] < self.rotation[1] else np.full(n, self.rotation[0])
+        out = self.base[None] * s[:, None, None]
+        x, y = out[..., 0].copy(), out[..., 1].copy()
+        c, si = np.cos(t)[:, None], np.sin(t)[:, None]
+        out[..., 0], out[..., 1] = c * x - si * y, si * x + c * y
+        return out
+
+
+def _interval(value: Any, name: str) -> tuple[float, float]:
+    arr = finite_array(value, name)
+    if arr.shape != (2,) or not arr[0] <= arr[1]:
+        raise SdfastError(f"{name}: expected (low, high) with low <= high, got {value!r}")
+    return float(arr[0]), float(arr[1])
+
+
+def family(base: Any, *, scale: Any = (1.0, 1.0), rotation: Any = (0.0, 0.0)) -> Family:
+    """A formation family: ``base`` (N, D >= 2) scaled uniformly within ``scale`` and turned
+    uniformly within ``rotation`` (radians) about the leader."""
+    b = finite_array(base, "base")
+    if b.ndim != 2 or b.shape[0] == 0 or b.shape[1] < 2:
+        raise SdfastError(f"base: expected shape (N, D) with N >= 1 slots and D >= 2, got {b.shape}")
+    return Family(b, _interval(scale, "scale"), _interval(rotation, "rotation"))
+
+
+class FamilyStandbyResult(OptimizeResult):
+    """Result of :func:`sdfast.standby_for_family`: sample-average approximations.
+
+    Attributes
+    ----------
+    x : ndarray, shape (N, D)
+        Each UAV's standby point for ``objective`` on the sampled formations.
+    fun, fun_se : ndarray, shape (N,)
+        Its objective (mean distance, m, or mean switch time, s) on the samples, and the
+        standard error of that mean.
+    formation_x : ndarray, shape (N, D), or None
+        The standby points of the whole formation (least expected time until the last UAV
+        arrives, :func:`sdfast.formation_standby` on the first ``formation_samples``
+        formations); None unless asked for.
+    formation_time, formation_time_se : float or None
+        That expected time on all the samples, and its standard error.
+    samples : int
+    """
+
+
+def standby_for_family(
+    formations: Family | Callable[[np.random.Generator, int], Any],
+    *,
+    objective: str = "distance",
+    leader_speed: float | None = None,
+    max_speed: float | None = None,
+    samples: int = 100_000,
+    seed: int = 0,
+    formation_samples: int = 0,
+) -> FamilyStandbyResult:
+    """Standby points for formations drawn at random: a :func:`family`, or any sampler
+    ``f(rng, n) -> (n, N, D)``, by the sample-average approximation over ``samples``
+    formations from ``seed``, per UAV for ``objective`` ("distance" or "time").
+
+    With ``formation_samples > 0`` (and speeds) also the whole formation's standby points,
+    fitted on that many of the formations (the formation-level solver takes about 5 ms per
+    formation) and timed on all of them; the per-UAV points replace them where they do
+    better on all the samples, so they are never worse there.
+    """
+    objective = choice(objective, "objective", OBJECTIVES)
+    samples = integer(samples, "samples", low=1)
+    formation_samples = min(integer(formation_samples, "formation_samples", low=0), samples)
+    seed = integer(seed, "seed", low=0)
+    if samples > 10**7:
+        raise SdfastError(f"samples: at most 10^7 formations, got {samples}")
+    has_speeds = leader_speed is not None and max_speed is not None
+    if objective == "time" and not has_speeds:
+        raise SdfastError("leader_speed: objective 'time' needs leader_speed and max_speed")
+    rng = np.random.default_rng(seed)
+    if isinstance(formations, Family):
+        drawn = formations.sample(rng, samples)
+    elif callable(formations):
+        drawn = finite_array(formations(rng, samples), "formations")
+        if drawn.ndim != 3 or drawn.shape[0] != samples or 0 in drawn.shape:
+            raise SdfastError(f"formations: the sampler must return ({samples}, N, D), got shape {drawn.shape}")
+    else:
+        raise TypeError(f"formations: expected an sdfast.density.Family or a sampler f(rng, n), got {type(formations).__name__}")
+    per_uav = np.ascontiguousarray(np.transpose(drawn, (1, 0, 2)))  # (N, n, D)
+    v = speeds(leader_speed, max_speed) if has_speeds else (0.0, 1.0, None)
+    kw = {"leader_speed": v[0], "max_speed": v[1]}
+    x = standby_point(per_uav, objective=objective, leader_speed=v[0], max_speed=v[1]).x
+    cost = np.linalg.norm(per_uav - x[:, None, :], axis=-1) if objective == "distance" else move_time(per_uav - x[:, None, :], **kw)
+    out = FamilyStandbyResult(
+        x=x, fun=cost.mean(axis=1), fun_se=cost.std(axis=1) / np.sqrt(samples),
+        formation_x=None, formation_time=None, formation_time_se=None, samples=samples,
+    )
+    if formation_samples > 0:
+        if not has_speeds:
+            raise SdfastError("leader_speed: formation standby points need leader_speed and max_speed")
+        fit = np.ascontiguousarray(per_uav[:, :formation_samples])
+        f = formation_standby(fit, np.full(formation_samples, 1.0 / formation_samples), leader_speed=v[0], max_speed=v[1])
+        # Fitted on a part, judged on all: the per-UAV points when they do better there.
+        lasts = [move_time(per_uav - p[:, None, :], **kw).max(axis=0) for p in (f.x, x)]
+        best = int(np.argmin([t.mean() for t in lasts]))
+        last = lasts[best]
+        out.update(formation_x=(f.x, x)[best], formation_time=float(last.mean()), formation_time_se=float(last.std() / np.sqrt(samples)))
+    return out

@@ -386,7 +386,8 @@ pub fn standby_for(
     }
     let d = density.dim();
     let mut best: Option<DensityStandby> = None;
-    for level in 0..=max_level {
+    // Two levels at least: their difference is the error estimate.
+    for level in 0..=max_level.max(1) {
         let (points, weights) = match density.cubature(level) {
             Ok(nodes) => nodes,
             Err(e) if level > 0 && e.argument == "level" => break,
@@ -413,7 +414,16 @@ pub fn standby_for(
             break;
         }
     }
-    Ok(best.expect("level 0 is always solved"))
+    let best = best.expect("level 0 is always solved");
+    if best.cubature_error.is_infinite() {
+        return Err(Error::new(
+            "density",
+            format!(
+                "its cubature needs more than {MAX_NODES} nodes at level 1 in {d} dimensions, so its error cannot be estimated: give nodes instead"
+            ),
+        ));
+    }
+    Ok(best)
 }
 
 /// Draws from a density (for the Monte Carlo of mission times).
