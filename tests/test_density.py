@@ -266,3 +266,52 @@ def test_formation_standby_points_of_a_family_are_no_slower_than_the_per_uav_one
 def test_bad_family_input_is_a_clear_error(call, error, text):
     with pytest.raises(error, match=text):
         call()
+
+
+def test_one_uav_formation_is_the_uav_and_the_last_uav_sets_the_pace():
+    sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    args = dict(horizon=5, samples=30_000, seed=2, **SPEEDS)
+    alone = sdfast.evaluate_density(sector, start=[200.0, 0.0], **args)
+    one = sdfast.evaluate_formation_density([sector], start=[[200.0, 0.0]], **args)
+    assert one.delta_avg == alone.delta_avg and one.tp_mean == alone.mc_tp_mean
+    other = sdfast.density.box([-300.0, 50.0], [-100.0, 250.0])
+    two = sdfast.evaluate_formation_density([sector, other], start=[[200.0, 0.0], [-200.0, 150.0]], **args)
+    # Each command waits for the slower UAV: at least the first UAV's own times.
+    assert two.t0_mean >= alone.mc_t0_mean - 5 * alone.mc_t0_se
+    assert two.tp_mean >= alone.mc_tp_mean - 5 * alone.mc_tp_se
+
+
+def test_formation_nodes_against_enumeration():
+    import itertools
+
+    a = np.array([[0.0, 0.0], [200.0, 50.0]])
+    b = np.array([[-100.0, 100.0], [-50.0, -120.0], [30.0, 30.0]])
+    qa, qb = np.array([0.6, 0.4]), np.array([0.2, 0.5, 0.3])
+    start, sd, horizon = np.array([[10.0, 0.0], [-20.0, 0.0]]), np.array([[100.0, 20.0], [-40.0, 0.0]]), 2
+    tau = lambda p, q: ref.move_time(np.asarray(q) - np.asarray(p), **SPEEDS)  # noqa: E731
+    e_delta = e_t0 = 0.0
+    for seq_a in itertools.product(range(2), repeat=horizon):
+        for seq_b in itertools.product(range(3), repeat=horizon):
+            prob = float(np.prod(qa[list(seq_a)]) * np.prod(qb[list(seq_b)]))
+            t0 = sum(max(tau(sd[0], a[i]), tau(sd[1], b[j])) for i, j in zip(seq_a, seq_b))
+            tp, pa, pb = 0.0, start[0], start[1]
+            for i, j in zip(seq_a, seq_b):
+                tp += max(tau(pa, a[i]), tau(pb, b[j]))
+                pa, pb = a[i], b[j]
+            e_delta += prob * (1 - t0 / tp)
+            e_t0 += prob * t0
+    r = sdfast.evaluate_formation_density(
+        [sdfast.density.nodes(a, qa), sdfast.density.nodes(b, qb)], start=start, standby=sd, horizon=horizon, samples=200_000, **SPEEDS
+    )
+    assert abs(r.delta_avg - e_delta) < 5 * r.delta_avg_se
+    assert abs(r.t0_mean - e_t0) < 5 * r.t0_se
+
+
+def test_bad_formation_density_input():
+    box = sdfast.density.box([0.0, 0.0], [1.0, 1.0])
+    with pytest.raises(TypeError, match="densities: expected a non-empty list"):
+        sdfast.evaluate_formation_density(box, start=[[0, 0]], horizon=2, **SPEEDS)
+    with pytest.raises(sdfast.SdfastError, match="start: expected shape \\(2, 2\\)"):
+        sdfast.evaluate_formation_density([box, box], start=[[0, 0]], horizon=2, **SPEEDS)
+    with pytest.raises(sdfast.SdfastError, match="densities: every UAV's density needs the same dimension"):
+        sdfast.evaluate_formation_density([box, sdfast.density.box([0.0], [1.0])], start=[[0, 0], [0, 0]], horizon=2, **SPEEDS)

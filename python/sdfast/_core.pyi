@@ -56,6 +56,15 @@ def density_savings(
     samples: int,
     seed: int,
 ) -> dict[str, Any]: ...
+def density_formation(
+    uavs: list[tuple[str, list[list[float]], int]],
+    starts: list[list[float]],
+    standbys: list[list[float]],
+    horizon: int,
+    speeds: tuple[float, float],
+    samples: int,
+    seed: int,
+) -> dict[str, Any]: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...

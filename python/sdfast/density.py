@@ -341,3 +341,67 @@ def standby_for_family(
         last = lasts[best]
         out.update(formation_x=(f.x, x)[best], formation_time=float(last.mean()), formation_time_se=float(last.std() / np.sqrt(samples)))
     return out
+
+
+class FormationDensityResult(OptimizeResult):
+    """Result of :func:`sdfast.evaluate_formation_density` (Monte Carlo estimates).
+
+    Attributes
+    ----------
+    standby : ndarray, shape (N, D)
+        Where each UAV waits.
+    t0_mean, t0_se, tp_mean, tp_se : float
+        The formation's mission times (each command lasts until its last UAV arrives) and
+        their standard errors.
+    delta_avg, delta_avg_se, faster_share, faster_share_se : float
+        Delta_avgT and the share where waiting at the standby points is faster, with
+        standard errors.
+    samples, pathological : int
+    """
+
+
+def evaluate_formation_density(
+    densities: Any,
+    *,
+    start: Any,
+    horizon: int,
+    leader_speed: float,
+    max_speed: float,
+    standby: Any = None,
+    samples: int = 100_000,
+    seed: int = 0,
+    max_draws: int = 10**8,
+) -> FormationDensityResult:
+    """:func:`evaluate_density` for a formation: UAV i's slots drawn independently from
+    ``densities[i]``, starting from ``start[i]`` and waiting at ``standby[i]`` (default: each
+    density's time-optimal standby point); each command lasts until the last UAV arrives. A
+    seeded, parallel Monte Carlo of ``samples`` scenarios; ``max_draws`` bounds
+    ``samples * horizon * N``."""
+    ds = list(densities) if isinstance(densities, (list, tuple)) else None
+    if not ds or not all(isinstance(d, Density) for d in ds):
+        raise TypeError("densities: expected a non-empty list of sdfast.density.Density, one per UAV")
+    dim = ds[0].dim
+    if any(d.dim != dim for d in ds):
+        raise SdfastError(f"densities: every UAV's density needs the same dimension, got {[d.dim for d in ds]}")
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    s = finite_array(start, "start")
+    if s.shape != (len(ds), dim):
+        raise SdfastError(f"start: expected shape ({len(ds)}, {dim}) (one point per UAV), got {s.shape}")
+    horizon = integer(horizon, "horizon", low=1)
+    samples = integer(samples, "samples", low=1)
+    seed = integer(seed, "seed", low=0)
+    max_draws = integer(max_draws, "max_draws", low=0)
+    if samples * horizon * len(ds) > max_draws:
+        raise SdfastError(f"samples: {samples} scenarios of {horizon} commands for {len(ds)} UAVs are more than max_draws = {max_draws} draws")
+    if seed >= 2**64:
+        raise SdfastError(f"seed: must be below 2^64, got {seed}")
+    if standby is None:
+        sd = np.array([standby_for(d, objective="time", leader_speed=vl, max_speed=vm).x for d in ds])
+    else:
+        sd = finite_array(standby, "standby")
+        if sd.shape != s.shape:
+            raise SdfastError(f"standby: expected shape {s.shape} (one point per UAV), got {sd.shape}")
+    uavs = [(d.kind, d._lists(), d.dim) for d in ds]
+    r = _core.density_formation(uavs, s.tolist(), sd.tolist(), horizon, (vl, vm), samples, seed)
+    r["standby"] = sd
+    return FormationDensityResult(r)

@@ -667,71 +667,118 @@ impl DensityMission<'_> {
         stop: &Stop,
         out: &mut DensitySavings,
     ) -> Result<()> {
-        let d = self.density.dim();
-        let sampler = Sampler::new(self.density)?;
-        let chunks = samples.div_ceil(CHUNK);
-        // Per chunk: n, pathological, faster, sums of Delta, Delta^2, t0, t0^2, tp, tp^2.
-        let parts: Vec<(u64, u64, u64, [f64; 6])> = (0..chunks)
-            .into_par_iter()
-            .map(|c| -> Result<(u64, u64, u64, [f64; 6])> {
-                if stop.requested() {
-                    return Err(interrupted());
-                }
-                let mut rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-                let n = CHUNK.min(samples - c * CHUNK);
-                let (mut x, mut prev, mut diff) = (vec![0.0; d], self.start.to_vec(), vec![0.0; d]);
-                let (mut bad, mut faster, mut s) = (0u64, 0u64, [0.0; 6]);
-                for _ in 0..n {
-                    prev.copy_from_slice(self.start);
-                    let (mut t0, mut tp) = (0.0, 0.0);
-                    for _ in 0..self.horizon {
-                        sampler.draw(&mut rng, &mut x)?;
-                        t0 += self.tau(self.standby, &x, &mut diff);
-                        tp += self.tau(&prev, &x, &mut diff);
-                        prev.copy_from_slice(&x);
-                    }
-                    faster += u64::from(t0 < tp);
-                    s[2] += t0;
-                    s[3] += t0 * t0;
-                    s[4] += tp;
-                    s[5] += tp * tp;
-                    if tp >= f64::MIN_POSITIVE {
-                        let delta = 1.0 - t0 / tp;
-                        s[0] += delta;
-                        s[1] += delta * delta;
-                    } else {
-                        bad += 1;
-                    }
-                }
-                Ok((n, bad, faster, s))
-            })
-            .collect::<Result<_>>()?;
-        let (mut n, mut bad, mut faster, mut s) = (0u64, 0u64, 0u64, [0.0; 6]);
-        for (pn, pb, pf, ps) in parts {
-            n += pn;
-            bad += pb;
-            faster += pf;
-            s.iter_mut().zip(ps).for_each(|(a, b)| *a += b);
-        }
-        let mean_se = |sum: f64, sq: f64, k: u64| {
-            let k = k as f64;
-            let mean = sum / k;
-            let var = (sq / k - mean * mean).max(0.0);
-            (mean, (var / k).sqrt())
+        let uav = Uav {
+            sampler: Sampler::new(self.density)?,
+            start: self.start,
+            standby: self.standby,
         };
-        let regular = n - bad;
-        (out.delta_avg, out.delta_avg_se) = if regular > 0 {
-            mean_se(s[0], s[1], regular)
-        } else {
-            (f64::NAN, f64::NAN)
-        };
-        let share = faster as f64 / n as f64;
-        out.faster_share = share;
-        out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
-        (out.mc_t0_mean, out.mc_t0_se) = mean_se(s[2], s[3], n);
-        (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
-        out.samples = n;
-        out.pathological = bad;
-        Ok(())
+        monte_carlo(
+            &[uav],
+            self.horizon,
+            &self.speeds,
+            (samples, seed),
+            stop,
+            out,
+        )
     }
+}
+
+/// One UAV of a Monte Carlo: where its slots come from, where it starts and where it waits.
+pub struct Uav<'a> {
+    pub sampler: Sampler<'a>,
+    pub start: &'a [f64],
+    pub standby: &'a [f64],
+}
+
+/// `samples` scenarios of `horizon` commands, each sending every UAV to a slot drawn from its
+/// density; a command's time is the last UAV's (one UAV: its own). Delta, the share where
+/// waiting is faster and the means of t_0 and t_p go into `out`, with standard errors. Chunks
+/// of [`CHUNK`] scenarios seeded by their index: any thread count gives the same result.
+pub fn monte_carlo(
+    uavs: &[Uav],
+    horizon: usize,
+    speeds: &Speeds,
+    (samples, seed): (u64, u64),
+    stop: &Stop,
+    out: &mut DensitySavings,
+) -> Result<()> {
+    let d = uavs.first().map_or(0, |u| u.start.len());
+    let tau = |a: &[f64], b: &[f64], diff: &mut [f64]| {
+        for ((o, x), y) in diff.iter_mut().zip(b).zip(a) {
+            *o = x - y;
+        }
+        speeds.move_time(diff)
+    };
+    let chunks = samples.div_ceil(CHUNK);
+    // Per chunk: n, pathological, faster, sums of Delta, Delta^2, t0, t0^2, tp, tp^2.
+    let parts: Vec<(u64, u64, u64, [f64; 6])> = (0..chunks)
+        .into_par_iter()
+        .map(|c| -> Result<(u64, u64, u64, [f64; 6])> {
+            if stop.requested() {
+                return Err(interrupted());
+            }
+            let mut rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let n = CHUNK.min(samples - c * CHUNK);
+            let (mut x, mut diff) = (vec![0.0; d], vec![0.0; d]);
+            let mut prev: Vec<f64> = uavs.iter().flat_map(|u| u.start.to_vec()).collect();
+            let (mut bad, mut faster, mut s) = (0u64, 0u64, [0.0; 6]);
+            for _ in 0..n {
+                for (p, u) in prev.chunks_mut(d).zip(uavs) {
+                    p.copy_from_slice(u.start);
+                }
+                let (mut t0, mut tp) = (0.0, 0.0);
+                for _ in 0..horizon {
+                    let (mut c0, mut cp) = (0.0f64, 0.0f64);
+                    for (p, u) in prev.chunks_mut(d).zip(uavs) {
+                        u.sampler.draw(&mut rng, &mut x)?;
+                        c0 = c0.max(tau(u.standby, &x, &mut diff));
+                        cp = cp.max(tau(p, &x, &mut diff));
+                        p.copy_from_slice(&x);
+                    }
+                    t0 += c0;
+                    tp += cp;
+                }
+                faster += u64::from(t0 < tp);
+                s[2] += t0;
+                s[3] += t0 * t0;
+                s[4] += tp;
+                s[5] += tp * tp;
+                if tp >= f64::MIN_POSITIVE {
+                    let delta = 1.0 - t0 / tp;
+                    s[0] += delta;
+                    s[1] += delta * delta;
+                } else {
+                    bad += 1;
+                }
+            }
+            Ok((n, bad, faster, s))
+        })
+        .collect::<Result<_>>()?;
+    let (mut n, mut bad, mut faster, mut s) = (0u64, 0u64, 0u64, [0.0; 6]);
+    for (pn, pb, pf, ps) in parts {
+        n += pn;
+        bad += pb;
+        faster += pf;
+        s.iter_mut().zip(ps).for_each(|(a, b)| *a += b);
+    }
+    let mean_se = |sum: f64, sq: f64, k: u64| {
+        let k = k as f64;
+        let mean = sum / k;
+        let var = (sq / k - mean * mean).max(0.0);
+        (mean, (var / k).sqrt())
+    };
+    let regular = n - bad;
+    (out.delta_avg, out.delta_avg_se) = if regular > 0 {
+        mean_se(s[0], s[1], regular)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    let share = faster as f64 / n as f64;
+    out.faster_share = share;
+    out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
+    (out.mc_t0_mean, out.mc_t0_se) = mean_se(s[2], s[3], n);
+    (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
+    out.samples = n;
+    out.pathological = bad;
+    Ok(())
 }

@@ -2,7 +2,9 @@
 
 use super::median::shape;
 use super::{guarded, to_py, watched};
-use crate::density::{standby_for, Density, DensityMission, Objective};
+use crate::density::{
+    monte_carlo, standby_for, Density, DensityMission, DensitySavings, Objective, Sampler, Uav,
+};
 use crate::motion::Speeds;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -141,6 +143,64 @@ pub(super) fn density_savings<'py>(
         out.set_item("pathological", r.pathological)?;
         out.set_item("level", r.level)?;
         out.set_item("pair_level", r.pair_level)?;
+        Ok(out)
+    })
+}
+
+/// The formation's Monte Carlo under per-UAV densities: `uavs` of (kind, parts, dim), each
+/// with its start and standby point; a command's time is the last UAV's. Returns a dict of
+/// the Monte Carlo fields of [`DensitySavings`].
+#[pyfunction]
+#[pyo3(signature = (uavs, starts, standbys, horizon, speeds, samples, seed))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn density_formation<'py>(
+    py: Python<'py>,
+    uavs: Vec<(String, Vec<Vec<f64>>, usize)>,
+    starts: Vec<Vec<f64>>,
+    standbys: Vec<Vec<f64>>,
+    horizon: usize,
+    speeds: (f64, f64),
+    samples: u64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("density_formation", || {
+        let densities = uavs
+            .into_iter()
+            .map(|(kind, parts, dim)| density(&kind, parts, dim))
+            .collect::<PyResult<Vec<_>>>()?;
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let flights = densities
+            .iter()
+            .zip(starts.iter().zip(&standbys))
+            .map(|(d, (start, standby))| {
+                Ok(Uav {
+                    sampler: Sampler::new(d)?,
+                    start,
+                    standby,
+                })
+            })
+            .collect::<crate::error::Result<Vec<_>>>()
+            .map_err(to_py)?;
+        let steps = samples as f64 * (horizon * flights.len()) as f64 * 2.0;
+        let mut r = DensitySavings::default();
+        watched(py, steps, |stop| {
+            monte_carlo(&flights, horizon, &speeds, (samples, seed), stop, &mut r)
+        })?;
+        let out = PyDict::new(py);
+        for (key, value) in [
+            ("delta_avg", r.delta_avg),
+            ("delta_avg_se", r.delta_avg_se),
+            ("faster_share", r.faster_share),
+            ("faster_share_se", r.faster_share_se),
+            ("t0_mean", r.mc_t0_mean),
+            ("t0_se", r.mc_t0_se),
+            ("tp_mean", r.mc_tp_mean),
+            ("tp_se", r.mc_tp_se),
+        ] {
+            out.set_item(key, value)?;
+        }
+        out.set_item("samples", r.samples)?;
+        out.set_item("pathological", r.pathological)?;
         Ok(out)
     })
 }
