@@ -633,6 +633,7 @@ impl DensityMission<'_> {
         );
         let ((e_standby, e_start), e_pair) = (singles(level)?, pairs(pair_level)?);
         let (t0_mean, tp_mean) = (l * e_standby, e_start + (l - 1.0) * e_pair);
+        check_times(&[t0_mean, tp_mean])?;
         let (t0_error, tp_error) = if matches!(self.density, Density::Nodes { .. }) {
             (0.0, 0.0)
         } else {
@@ -780,5 +781,17 @@ pub fn monte_carlo(
     (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
     out.samples = n;
     out.pathological = bad;
-    Ok(())
+    check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
+}
+
+/// Mission times beyond the float range are refused, never reported as infinite.
+fn check_times(values: &[f64]) -> Result<()> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::new(
+            "start",
+            "the mission times are beyond the float range for these points (start, standby and slots)",
+        ))
+    }
 }
