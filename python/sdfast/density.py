@@ -148,6 +148,23 @@ def standby_for(
     return DensityStandbyResult(r)
 
 
+def _run_size(horizon: Any, samples: Any, seed: Any, max_draws: Any, *, uavs: int, min_samples: int) -> tuple[int, int, int]:
+    """A Monte Carlo's horizon, scenarios and seed, checked: at most ``max_draws`` drawn slots
+    (``samples * horizon * uavs``), a seed below 2^64."""
+    horizon = integer(horizon, "horizon", low=1)
+    samples = integer(samples, "samples", low=min_samples)
+    seed = integer(seed, "seed", low=0)
+    max_draws = integer(max_draws, "max_draws", low=0)
+    if samples * horizon * uavs > max_draws:
+        raise SdfastError(
+            f"samples: {samples} scenarios of {horizon} commands for {uavs} UAV(s) are "
+            f"{samples * horizon * uavs} draws, more than max_draws = {max_draws}"
+        )
+    if seed >= 2**64:
+        raise SdfastError(f"seed: must be below 2^64, got {seed}")
+    return horizon, samples, seed
+
+
 class DensitySavingsResult(OptimizeResult):
     """Result of :func:`sdfast.evaluate_density`.
 
@@ -206,16 +223,7 @@ def evaluate_density(
     s = _vector(start, "start")
     if s.size != density.dim:
         raise SdfastError(f"start: expected {density.dim} coordinates (the density's dimension), got {s.size}")
-    horizon = integer(horizon, "horizon", low=1)
-    samples = integer(samples, "samples", low=0)
-    seed = integer(seed, "seed", low=0)
-    max_draws = integer(max_draws, "max_draws", low=0)
-    if samples * horizon > max_draws:
-        raise SdfastError(
-            f"samples: {samples} scenarios of {horizon} commands are {samples * horizon} draws, more than max_draws = {max_draws}"
-        )
-    if seed >= 2**64:
-        raise SdfastError(f"seed: must be below 2^64, got {seed}")
+    horizon, samples, seed = _run_size(horizon, samples, seed, max_draws, uavs=1, min_samples=0)
     if standby is None:
         sd = standby_for(density, objective="time", leader_speed=vl, max_speed=vm).x
     else:
@@ -387,14 +395,7 @@ def evaluate_formation_density(
     s = finite_array(start, "start")
     if s.shape != (len(ds), dim):
         raise SdfastError(f"start: expected shape ({len(ds)}, {dim}) (one point per UAV), got {s.shape}")
-    horizon = integer(horizon, "horizon", low=1)
-    samples = integer(samples, "samples", low=1)
-    seed = integer(seed, "seed", low=0)
-    max_draws = integer(max_draws, "max_draws", low=0)
-    if samples * horizon * len(ds) > max_draws:
-        raise SdfastError(f"samples: {samples} scenarios of {horizon} commands for {len(ds)} UAVs are more than max_draws = {max_draws} draws")
-    if seed >= 2**64:
-        raise SdfastError(f"seed: must be below 2^64, got {seed}")
+    horizon, samples, seed = _run_size(horizon, samples, seed, max_draws, uavs=len(ds), min_samples=1)
     if standby is None:
         sd = np.array([standby_for(d, objective="time", leader_speed=vl, max_speed=vm).x for d in ds])
     else:

@@ -562,10 +562,7 @@ const CHUNK: u64 = 1 << 14;
 
 impl DensityMission<'_> {
     fn tau(&self, a: &[f64], b: &[f64], diff: &mut [f64]) -> f64 {
-        for ((o, x), y) in diff.iter_mut().zip(b).zip(a) {
-            *o = x - y;
-        }
-        self.speeds.move_time(diff)
+        switch_time(&self.speeds, a, b, diff)
     }
 
     /// The finest level with at most `cap` nodes (level 0 at least).
@@ -684,6 +681,14 @@ impl DensityMission<'_> {
     }
 }
 
+/// The straight-line time from `a` to `b`, with `diff` as scratch space for `b - a`.
+fn switch_time(speeds: &Speeds, a: &[f64], b: &[f64], diff: &mut [f64]) -> f64 {
+    for ((o, x), y) in diff.iter_mut().zip(b).zip(a) {
+        *o = x - y;
+    }
+    speeds.move_time(diff)
+}
+
 /// One UAV of a Monte Carlo: where its slots come from, where it starts and where it waits.
 pub struct Uav<'a> {
     pub sampler: Sampler<'a>,
@@ -704,12 +709,7 @@ pub fn monte_carlo(
     out: &mut DensitySavings,
 ) -> Result<()> {
     let d = uavs.first().map_or(0, |u| u.start.len());
-    let tau = |a: &[f64], b: &[f64], diff: &mut [f64]| {
-        for ((o, x), y) in diff.iter_mut().zip(b).zip(a) {
-            *o = x - y;
-        }
-        speeds.move_time(diff)
-    };
+    let tau = |a: &[f64], b: &[f64], diff: &mut [f64]| switch_time(speeds, a, b, diff);
     let chunks = samples.div_ceil(CHUNK);
     // Per chunk: n, pathological, faster, sums of Delta, Delta^2, t0, t0^2, tp, tp^2.
     let parts: Vec<(u64, u64, u64, [f64; 6])> = (0..chunks)
