@@ -309,9 +309,12 @@ def test_formation_nodes_against_enumeration():
 
 def test_bad_formation_density_input():
     box = sdfast.density.box([0.0, 0.0], [1.0, 1.0])
-    with pytest.raises(sdfast.SdfastError, match="start: the mission times are beyond the float range"):
+    with pytest.raises(sdfast.SdfastError, match="start: points up to 1e\\+308 m from the leader: the Monte Carlo takes points within 5e\\+149 m"):
         sdfast.evaluate_formation_density([box, box], start=[[1e308, -1e308], [0, 0]], horizon=2, samples=1000, **SPEEDS)
-    with pytest.raises(sdfast.SdfastError, match="start: the mission times are beyond the float range"):
+    far = sdfast.density.box([0.0, 0.0], [1e200, 1.0])
+    with pytest.raises(sdfast.SdfastError, match="density: points up to 1e\\+200 m"):
+        sdfast.evaluate_formation_density([box, far], start=[[0, 0], [0, 0]], horizon=2, samples=1000, **SPEEDS)
+    with pytest.raises(sdfast.SdfastError, match="start: points up to 1e\\+308 m"):
         sdfast.evaluate_density(box, start=[1e308, -1e308], horizon=2, samples=1000, **SPEEDS)
     with pytest.raises(TypeError, match="densities: expected a non-empty list"):
         sdfast.evaluate_formation_density(box, start=[[0, 0]], horizon=2, **SPEEDS)

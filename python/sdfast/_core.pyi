@@ -58,8 +58,20 @@ def density_savings(
 ) -> dict[str, Any]: ...
 def density_formation(
     uavs: list[tuple[str, list[list[float]], int]],
-    starts: list[list[float]],
-    standbys: list[list[float]],
+    starts: list[float],
+    standbys: list[float],
+    horizon: int,
+    speeds: tuple[float, float],
+    samples: int,
+    seed: int,
+) -> dict[str, Any]: ...
+def density_family(
+    base: list[float],
+    dim: int,
+    scale: tuple[float, float],
+    rotation: tuple[float, float],
+    starts: list[float],
+    standbys: list[float],
     horizon: int,
     speeds: tuple[float, float],
     samples: int,

@@ -188,6 +188,9 @@ class DensitySavingsResult(OptimizeResult):
         exact ones).
     samples, pathological : int
         Scenarios drawn, and those with ``t_p = 0`` (left out of Delta).
+    delta_hist, delta_edges, delta_below : ndarray, ndarray, int
+        The Monte Carlo's Delta histogram: counts on 100 bins between the edges -1 ... 1, and
+        the count of scenarios with Delta below -1.
     level, pair_level : int
         The cubature levels of the single and the pair expectations.
     """
@@ -269,7 +272,12 @@ def family(base: Any, *, scale: Any = (1.0, 1.0), rotation: Any = (0.0, 0.0)) ->
     b = finite_array(base, "base")
     if b.ndim != 2 or b.shape[0] == 0 or b.shape[1] < 2:
         raise SdfastError(f"base: expected shape (N, D) with N >= 1 slots and D >= 2, got {b.shape}")
-    return Family(b, _interval(scale, "scale"), _interval(rotation, "rotation"))
+    sc, rot = _interval(scale, "scale"), _interval(rotation, "rotation")
+    if sc[0] < 0:
+        raise SdfastError(f"scale: a scale must be >= 0, got {sc}")
+    if rot[1] - rot[0] > 2 * np.pi:
+        raise SdfastError(f"rotation: the range spans more than a full turn (2 pi), got {rot}")
+    return Family(b, sc, rot)
 
 
 class FamilyStandbyResult(OptimizeResult):
@@ -365,6 +373,8 @@ class FormationDensityResult(OptimizeResult):
         Delta_avgT and the share where waiting at the standby points is faster, with
         standard errors.
     samples, pathological : int
+    delta_hist, delta_edges, delta_below : ndarray, ndarray, int
+        The Delta histogram, as in :class:`DensitySavingsResult`.
     """
 
 
@@ -403,6 +413,44 @@ def evaluate_formation_density(
         if sd.shape != s.shape:
             raise SdfastError(f"standby: expected shape {s.shape} (one point per UAV), got {sd.shape}")
     uavs = [(d.kind, d._lists(), d.dim) for d in ds]
-    r = _core.density_formation(uavs, s.tolist(), sd.tolist(), horizon, (vl, vm), samples, seed)
+    r = _core.density_formation(uavs, s.ravel().tolist(), sd.ravel().tolist(), horizon, (vl, vm), samples, seed)
+    r["standby"] = sd
+    return FormationDensityResult(r)
+
+
+def evaluate_family(
+    formations: Family,
+    *,
+    horizon: int,
+    leader_speed: float,
+    max_speed: float,
+    start: Any = None,
+    standby: Any = None,
+    samples: int = 100_000,
+    seed: int = 0,
+    max_draws: int = 10**8,
+) -> FormationDensityResult:
+    """:func:`evaluate_formation_density` for a :func:`family`: every command draws one
+    scale and one rotation for the whole formation. ``start`` defaults to the base
+    formation, ``standby`` to the per-UAV time-optimal points of
+    :func:`standby_for_family` (``samples`` formations from ``seed``)."""
+    if not isinstance(formations, Family):
+        raise TypeError(f"formations: expected an sdfast.density.Family, got {type(formations).__name__}")
+    vl, vm, _ = speeds(leader_speed, max_speed)
+    shape = formations.base.shape
+    s = formations.base if start is None else finite_array(start, "start")
+    if s.shape != shape:
+        raise SdfastError(f"start: expected shape {shape} (one point per UAV), got {s.shape}")
+    horizon, samples, seed = _run_size(horizon, samples, seed, max_draws, uavs=shape[0], min_samples=1)
+    if standby is None:
+        sd = standby_for_family(formations, objective="time", leader_speed=vl, max_speed=vm, samples=min(samples, 10**5), seed=seed).x
+    else:
+        sd = finite_array(standby, "standby")
+        if sd.shape != shape:
+            raise SdfastError(f"standby: expected shape {shape} (one point per UAV), got {sd.shape}")
+    r = _core.density_family(
+        formations.base.ravel().tolist(), shape[1], formations.scale, formations.rotation,
+        s.ravel().tolist(), sd.ravel().tolist(), horizon, (vl, vm), samples, seed,
+    )  # fmt: skip
     r["standby"] = sd
     return FormationDensityResult(r)

@@ -173,6 +173,18 @@ impl Density {
         }
     }
 
+    /// The largest coordinate magnitude of any slot it gives.
+    fn reach(&self) -> f64 {
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        match self {
+            Density::Box { lo, hi } | Density::Gaussian { lo, hi, .. } => {
+                largest(lo).max(largest(hi))
+            }
+            Density::Polygon(v) => largest(v.as_flattened()),
+            Density::Nodes { points, .. } => largest(points),
+        }
+    }
+
     fn triangles(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>> {
         let flat: Vec<f64> = vertices.iter().flatten().copied().collect();
         let index = earcutr::earcut(&flat, &[], 2)
@@ -553,6 +565,9 @@ pub struct DensitySavings {
     pub mc_tp_se: f64,
     /// Scenarios with `t_p = 0` (left out of Delta).
     pub pathological: u64,
+    /// Delta's histogram: [`HIST_BINS`] bins on [[`HIST_LOW`], 1], and the count below.
+    pub delta_hist: Vec<u64>,
+    pub delta_below: u64,
 }
 
 /// Nodes of a pair expectation: at most this many (the double sum is their square).
@@ -665,19 +680,14 @@ impl DensityMission<'_> {
         stop: &Stop,
         out: &mut DensitySavings,
     ) -> Result<()> {
-        let uav = Uav {
-            sampler: Sampler::new(self.density)?,
-            start: self.start,
-            standby: self.standby,
+        let formations = Formations::Independent(vec![Sampler::new(self.density)?]);
+        let flights = Flights {
+            starts: self.start,
+            standbys: self.standby,
+            horizon: self.horizon,
+            speeds: &self.speeds,
         };
-        monte_carlo(
-            &[uav],
-            self.horizon,
-            &self.speeds,
-            (samples, seed),
-            stop,
-            out,
-        )
+        monte_carlo(&formations, &flights, (samples, seed), stop, out)
     }
 }
 
@@ -689,79 +699,358 @@ fn switch_time(speeds: &Speeds, a: &[f64], b: &[f64], diff: &mut [f64]) -> f64 {
     speeds.move_time(diff)
 }
 
-/// One UAV of a Monte Carlo: where its slots come from, where it starts and where it waits.
-pub struct Uav<'a> {
-    pub sampler: Sampler<'a>,
-    pub start: &'a [f64],
-    pub standby: &'a [f64],
+/// A formation drawn at random: the base formation (`n` slots of `d >= 2` coordinates)
+/// scaled by `s ~ U[scale]` and turned by `theta ~ U[rotation]` (radians, counter-clockwise in
+/// the x-y plane) about the leader.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Family {
+    base: Vec<f64>,
+    /// The base formation by axis: `axes[a][i]` is axis a of slot i.
+    axes: Vec<Vec<f64>>,
+    d: usize,
+    scale: (f64, f64),
+    rotation: (f64, f64),
 }
+
+impl Family {
+    pub fn new(base: Vec<f64>, d: usize, scale: (f64, f64), rotation: (f64, f64)) -> Result<Self> {
+        if d < 2 || base.is_empty() || base.len() % d != 0 {
+            return Err(Error::new(
+                "base",
+                format!(
+                    "expected N >= 1 slots of D >= 2 coordinates, got {} numbers in dimension {d}",
+                    base.len()
+                ),
+            ));
+        }
+        if base.iter().any(|v| !v.is_finite()) {
+            return Err(Error::new("base", "contains NaN or infinity"));
+        }
+        let interval = |(lo, hi): (f64, f64), name: &str| -> Result<()> {
+            if lo.is_finite() && hi.is_finite() && lo <= hi {
+                Ok(())
+            } else {
+                Err(Error::new(
+                    name,
+                    "expected (low, high), finite, with low <= high",
+                ))
+            }
+        };
+        interval(scale, "scale")?;
+        interval(rotation, "rotation")?;
+        if scale.0 < 0.0 {
+            return Err(Error::new("scale", "a scale must be >= 0"));
+        }
+        if rotation.1 - rotation.0 > std::f64::consts::TAU {
+            return Err(Error::new(
+                "rotation",
+                "the range spans more than a full turn (2 pi)",
+            ));
+        }
+        let axes = (0..d)
+            .map(|a| base.iter().skip(a).step_by(d).copied().collect())
+            .collect();
+        Ok(Family {
+            base,
+            axes,
+            d,
+            scale,
+            rotation,
+        })
+    }
+
+    pub fn uavs(&self) -> usize {
+        self.base.len() / self.d
+    }
+
+    /// The largest coordinate magnitude of any slot it gives (a turn keeps x^2 + y^2).
+    fn reach(&self) -> f64 {
+        self.base.chunks(self.d).fold(0.0f64, |m, b| {
+            let rest = b[2..].iter().fold(0.0f64, |r, z| r.max(z.abs()));
+            m.max(b[0].hypot(b[1]).max(rest) * self.scale.1)
+        })
+    }
+
+    /// One formation, by axis: slot i's axis a into `out[a][at + i]`.
+    pub fn draw(&self, rng: &mut impl Rng, out: &mut [Vec<f64>], at: usize) {
+        let mut uniform = |(lo, hi): (f64, f64)| {
+            if lo < hi {
+                lo + (hi - lo) * rng.random::<f64>()
+            } else {
+                lo
+            }
+        };
+        let s = uniform(self.scale);
+        let (sin, cos) = uniform(self.rotation).sin_cos();
+        let n = self.uavs();
+        let (xy, rest) = out.split_at_mut(2);
+        let (xs, ys) = xy.split_at_mut(1);
+        let (xs, ys) = (&mut xs[0][at..at + n], &mut ys[0][at..at + n]);
+        for ((ox, oy), (bx, by)) in xs
+            .iter_mut()
+            .zip(ys)
+            .zip(self.axes[0].iter().zip(&self.axes[1]))
+        {
+            let (x, y) = (s * bx, s * by);
+            *ox = cos * x - sin * y;
+            *oy = sin * x + cos * y;
+        }
+        for (o, b) in rest.iter_mut().zip(&self.axes[2..]) {
+            for (ok, bk) in o[at..at + n].iter_mut().zip(b) {
+                *ok = s * bk;
+            }
+        }
+    }
+}
+
+/// Where a Monte Carlo's formations come from.
+pub enum Formations<'a> {
+    /// Each UAV's slot from its own density, independently.
+    Independent(Vec<Sampler<'a>>),
+    /// The whole formation at once.
+    Family(&'a Family),
+}
+
+impl Formations<'_> {
+    fn uavs(&self) -> usize {
+        match self {
+            Formations::Independent(s) => s.len(),
+            Formations::Family(f) => f.uavs(),
+        }
+    }
+
+    fn dim(&self) -> usize {
+        match self {
+            Formations::Independent(s) => s.first().map_or(0, |s| s.density.dim()),
+            Formations::Family(f) => f.d,
+        }
+    }
+
+    fn reach(&self) -> f64 {
+        match self {
+            Formations::Independent(s) => s.iter().fold(0.0, |m, s| m.max(s.density.reach())),
+            Formations::Family(f) => f.reach(),
+        }
+    }
+
+    /// One formation, by axis: UAV i's slot into `out[a][at + i]`; `point` is scratch space
+    /// for one slot.
+    fn draw(
+        &self,
+        rng: &mut impl Rng,
+        out: &mut [Vec<f64>],
+        at: usize,
+        point: &mut [f64],
+    ) -> Result<()> {
+        match self {
+            Formations::Independent(samplers) => {
+                for (i, s) in samplers.iter().enumerate() {
+                    s.draw(rng, point)?;
+                    for (axis, &v) in out.iter_mut().zip(point.iter()) {
+                        axis[at + i] = v;
+                    }
+                }
+            }
+            Formations::Family(f) => f.draw(rng, out, at),
+        }
+        Ok(())
+    }
+}
+
+/// The flights of a Monte Carlo: every UAV's start and standby point (n x d values each),
+/// the horizon and the speeds.
+pub struct Flights<'a> {
+    pub starts: &'a [f64],
+    pub standbys: &'a [f64],
+    pub horizon: usize,
+    pub speeds: &'a Speeds,
+}
+
+/// Largest coordinate magnitude a Monte Carlo takes: differences then stay within 1e150 m,
+/// where move_time needs no rescaling (below that only displacements under 1e-150 m, whose
+/// times are immaterial, round differently).
+const MAX_REACH: f64 = 5e149;
+
+fn largest(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Commands drawn and timed together: drawing a block before timing it lets the draws of
+/// one command overlap the arithmetic of another, and the flight times become loops over
+/// contiguous arrays that the compiler vectorizes.
+const BLOCK: usize = 32;
+
+/// A block of commands of one scenario, by axis (structure of arrays: `slots[a][k]` is axis a
+/// of slot k, slot `c * n + i` UAV i's in command c, command 0 the one before the block).
+struct Block {
+    n: usize,
+    d: usize,
+    /// Scratch space for one slot.
+    point: Vec<f64>,
+    slots: Vec<Vec<f64>>,
+    /// The standby points repeated for every command of a block.
+    standbys: Vec<Vec<f64>>,
+    dx: Vec<f64>,
+    lateral2: Vec<f64>,
+    times: Vec<f64>,
+}
+
+impl Block {
+    fn new(flights: &Flights, n: usize, d: usize) -> Self {
+        let standbys = (0..d)
+            .map(|a| {
+                (0..BLOCK * n)
+                    .map(|k| flights.standbys[(k % n) * d + a])
+                    .collect()
+            })
+            .collect();
+        let flat = vec![0.0; 2 * BLOCK * n];
+        Block {
+            n,
+            d,
+            point: vec![0.0; d],
+            slots: vec![vec![0.0; (BLOCK + 1) * n]; d],
+            standbys,
+            dx: flat.clone(),
+            lateral2: flat.clone(),
+            times: flat,
+        }
+    }
+
+    /// A new scenario: the UAVs at `starts` (row-major).
+    fn start(&mut self, starts: &[f64]) {
+        for (i, p) in starts.chunks(self.d).enumerate() {
+            for (axis, &v) in self.slots.iter_mut().zip(p) {
+                axis[i] = v;
+            }
+        }
+    }
+
+    /// Draws `commands` formations after command 0, in the scenario's order.
+    fn draw(&mut self, formations: &Formations, rng: &mut impl Rng, commands: usize) -> Result<()> {
+        for c in 1..=commands {
+            formations.draw(rng, &mut self.slots, c * self.n, &mut self.point)?;
+        }
+        Ok(())
+    }
+
+    /// Per command of the block, the time until the last UAV arrives from its standby point
+    /// and from its last slot; then the block's last command becomes command 0.
+    fn command_times(
+        &mut self,
+        speeds: &Speeds,
+        commands: usize,
+    ) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let (n, m) = (self.n, commands * self.n);
+        // Flight k < m goes from a standby point, flight m + k from the last slot, to slot n + k:
+        // the x components, then the squares of the rest summed axis by axis (move_time's order).
+        let (dx, lateral2) = (&mut self.dx[..2 * m], &mut self.lateral2[..2 * m]);
+        lateral2.fill(0.0);
+        for (a, (slots, standbys)) in self.slots.iter().zip(&self.standbys).enumerate() {
+            let to = &slots[n..n + m];
+            let out = if a == 0 { &mut *dx } else { &mut *lateral2 };
+            let (from_standby, from_last) = out.split_at_mut(m);
+            for (out, from) in [(from_standby, &standbys[..m]), (from_last, &slots[..m])] {
+                let pairs = out.iter_mut().zip(from.iter().zip(to));
+                if a == 0 {
+                    pairs.for_each(|(o, (f, t))| *o = t - f);
+                } else {
+                    pairs.for_each(|(o, (f, t))| *o += (t - f) * (t - f));
+                }
+            }
+        }
+        let times = &mut self.times[..2 * m];
+        for (t, (&x, &l)) in times.iter_mut().zip(dx.iter().zip(lateral2.iter())) {
+            *t = speeds.move_time_split(x, l);
+        }
+        for axis in &mut self.slots {
+            axis.copy_within(m..m + n, 0);
+        }
+        let longest = |c: &[f64]| c.iter().fold(0.0f64, |acc, &t| acc.max(t));
+        let (standby, last) = times.split_at(m);
+        standby
+            .chunks(n)
+            .zip(last.chunks(n))
+            .map(move |(a, b)| (longest(a), longest(b)))
+    }
+}
+
+/// Bins of the Delta histogram on [`HIST_LOW`, 1]; Delta below goes to `delta_below`.
+pub const HIST_BINS: usize = 100;
+pub const HIST_LOW: f64 = -1.0;
 
 /// `samples` scenarios of `horizon` commands, each sending every UAV to a slot drawn from its
 /// density; a command's time is the last UAV's (one UAV: its own). Delta, the share where
 /// waiting is faster and the means of t_0 and t_p go into `out`, with standard errors. Chunks
 /// of [`CHUNK`] scenarios seeded by their index: any thread count gives the same result.
 pub fn monte_carlo(
-    uavs: &[Uav],
-    horizon: usize,
-    speeds: &Speeds,
+    formations: &Formations,
+    flights: &Flights,
     (samples, seed): (u64, u64),
     stop: &Stop,
     out: &mut DensitySavings,
 ) -> Result<()> {
-    let d = uavs.first().map_or(0, |u| u.start.len());
-    let tau = |a: &[f64], b: &[f64], diff: &mut [f64]| switch_time(speeds, a, b, diff);
+    let (n_uavs, d) = (formations.uavs(), formations.dim());
+    if flights.starts.len() != n_uavs * d || flights.standbys.len() != n_uavs * d {
+        return Err(Error::new(
+            "start",
+            format!("expected {n_uavs} points of {d} coordinates for the starts and the standby points (one per UAV)"),
+        ));
+    }
+    if flights.horizon == 0 {
+        return Err(Error::new("horizon", "must be at least 1 command"));
+    }
+    // Flight times are computed without move_time's rescaling, so squares must not overflow.
+    for (name, reach) in [
+        ("density", formations.reach()),
+        ("start", largest(flights.starts)),
+        ("standby", largest(flights.standbys)),
+    ] {
+        if !(reach <= MAX_REACH) {
+            return Err(Error::new(
+                name,
+                format!(
+                    "points up to {} m from the leader: the Monte Carlo takes points within {} m",
+                    crate::error::number(reach),
+                    crate::error::number(MAX_REACH)
+                ),
+            ));
+        }
+    }
     let chunks = samples.div_ceil(CHUNK);
-    // Per chunk: n, pathological, faster, sums of Delta, Delta^2, t0, t0^2, tp, tp^2.
-    let parts: Vec<(u64, u64, u64, [f64; 6])> = (0..chunks)
+    let parts: Vec<Part> = (0..chunks)
         .into_par_iter()
-        .map(|c| -> Result<(u64, u64, u64, [f64; 6])> {
+        .map(|c| -> Result<Part> {
             if stop.requested() {
                 return Err(interrupted());
             }
             let mut rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let n = CHUNK.min(samples - c * CHUNK);
-            let (mut x, mut diff) = (vec![0.0; d], vec![0.0; d]);
-            let mut prev: Vec<f64> = uavs.iter().flat_map(|u| u.start.to_vec()).collect();
-            let (mut bad, mut faster, mut s) = (0u64, 0u64, [0.0; 6]);
-            for _ in 0..n {
-                for (p, u) in prev.chunks_mut(d).zip(uavs) {
-                    p.copy_from_slice(u.start);
-                }
+            let mut part = Part::new(CHUNK.min(samples - c * CHUNK));
+            let mut block = Block::new(flights, n_uavs, d);
+            for _ in 0..part.n {
                 let (mut t0, mut tp) = (0.0, 0.0);
-                for _ in 0..horizon {
-                    let (mut c0, mut cp) = (0.0f64, 0.0f64);
-                    for (p, u) in prev.chunks_mut(d).zip(uavs) {
-                        u.sampler.draw(&mut rng, &mut x)?;
-                        c0 = c0.max(tau(u.standby, &x, &mut diff));
-                        cp = cp.max(tau(p, &x, &mut diff));
-                        p.copy_from_slice(&x);
+                let mut left = flights.horizon;
+                block.start(flights.starts);
+                while left > 0 {
+                    let commands = left.min(BLOCK);
+                    block.draw(formations, &mut rng, commands)?;
+                    for (c0, cp) in block.command_times(flights.speeds, commands) {
+                        t0 += c0;
+                        tp += cp;
                     }
-                    t0 += c0;
-                    tp += cp;
+                    left -= commands;
                 }
-                faster += u64::from(t0 < tp);
-                s[2] += t0;
-                s[3] += t0 * t0;
-                s[4] += tp;
-                s[5] += tp * tp;
-                if tp >= f64::MIN_POSITIVE {
-                    let delta = 1.0 - t0 / tp;
-                    s[0] += delta;
-                    s[1] += delta * delta;
-                } else {
-                    bad += 1;
-                }
+                part.add(t0, tp);
             }
-            Ok((n, bad, faster, s))
+            Ok(part)
         })
         .collect::<Result<_>>()?;
-    let (mut n, mut bad, mut faster, mut s) = (0u64, 0u64, 0u64, [0.0; 6]);
-    for (pn, pb, pf, ps) in parts {
-        n += pn;
-        bad += pb;
-        faster += pf;
-        s.iter_mut().zip(ps).for_each(|(a, b)| *a += b);
+    let mut total = Part::new(0);
+    for p in &parts {
+        total.merge(p);
     }
+    let s = total.sums;
+    let (n, bad, faster) = (total.n, total.bad, total.faster);
     let mean_se = |sum: f64, sq: f64, k: u64| {
         let k = k as f64;
         let mean = sum / k;
@@ -781,7 +1070,71 @@ pub fn monte_carlo(
     (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
     out.samples = n;
     out.pathological = bad;
+    out.delta_hist = total.hist;
+    out.delta_below = total.below;
     check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
+}
+
+/// One chunk's sums: scenarios, pathological ones (t_p = 0), those where waiting is faster,
+/// sums of Delta, Delta^2, t0, t0^2, tp, tp^2, and the Delta histogram.
+struct Part {
+    n: u64,
+    bad: u64,
+    faster: u64,
+    sums: [f64; 6],
+    hist: Vec<u64>,
+    below: u64,
+}
+
+impl Part {
+    fn new(n: u64) -> Self {
+        Part {
+            n,
+            bad: 0,
+            faster: 0,
+            sums: [0.0; 6],
+            hist: vec![0; HIST_BINS],
+            below: 0,
+        }
+    }
+
+    fn add(&mut self, t0: f64, tp: f64) {
+        let s = &mut self.sums;
+        self.faster += u64::from(t0 < tp);
+        s[2] += t0;
+        s[3] += t0 * t0;
+        s[4] += tp;
+        s[5] += tp * tp;
+        if tp >= f64::MIN_POSITIVE {
+            let delta = 1.0 - t0 / tp;
+            s[0] += delta;
+            s[1] += delta * delta;
+            if delta < HIST_LOW {
+                self.below += 1;
+            } else {
+                let bin = (delta - HIST_LOW) / (1.0 - HIST_LOW) * HIST_BINS as f64;
+                self.hist[(bin as usize).min(HIST_BINS - 1)] += 1;
+            }
+        } else {
+            self.bad += 1;
+        }
+    }
+
+    /// Folded in chunk order, so the sums do not depend on the threads.
+    fn merge(&mut self, other: &Part) {
+        self.n += other.n;
+        self.bad += other.bad;
+        self.faster += other.faster;
+        self.sums
+            .iter_mut()
+            .zip(other.sums)
+            .for_each(|(a, b)| *a += b);
+        self.hist
+            .iter_mut()
+            .zip(&other.hist)
+            .for_each(|(a, b)| *a += b);
+        self.below += other.below;
+    }
 }
 
 /// Mission times beyond the float range are refused, never reported as infinite.
@@ -793,5 +1146,97 @@ fn check_times(values: &[f64]) -> Result<()> {
             "start",
             "the mission times are beyond the float range for these points (start, standby and slots)",
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One chunk's scenarios the plain way: row-major slots, one `move_time` per flight.
+    fn plain_means(
+        formations: &Formations,
+        flights: &Flights,
+        samples: u64,
+        seed: u64,
+    ) -> (f64, f64) {
+        let (n, d) = (formations.uavs(), formations.dim());
+        let mut rng = StdRng::seed_from_u64(seed);
+        let mut axes = vec![vec![0.0; n]; d];
+        let mut point = vec![0.0; d];
+        let (mut s0, mut sp) = (0.0, 0.0);
+        for _ in 0..samples {
+            let mut prev = flights.starts.to_vec();
+            let (mut t0, mut tp) = (0.0, 0.0);
+            for _ in 0..flights.horizon {
+                formations.draw(&mut rng, &mut axes, 0, &mut point).unwrap();
+                let (mut c0, mut cp) = (0.0f64, 0.0f64);
+                for i in 0..n {
+                    let slot: Vec<f64> = (0..d).map(|a| axes[a][i]).collect();
+                    let time = |from: &[f64]| {
+                        let diff: Vec<f64> = slot.iter().zip(from).map(|(s, f)| s - f).collect();
+                        flights.speeds.move_time(&diff)
+                    };
+                    c0 = c0.max(time(&flights.standbys[i * d..(i + 1) * d]));
+                    cp = cp.max(time(&prev[i * d..(i + 1) * d]));
+                    prev[i * d..(i + 1) * d].copy_from_slice(&slot);
+                }
+                t0 += c0;
+                tp += cp;
+            }
+            s0 += t0;
+            sp += tp;
+        }
+        (s0 / samples as f64, sp / samples as f64)
+    }
+
+    #[test]
+    fn blocks_give_the_bits_of_the_plain_loop() {
+        let speeds = Speeds::new(5.0, 20.0, None).unwrap();
+        let family = Family::new(
+            vec![0.0, 0.0, 1.0, -40.0, 30.0, 0.0, -40.0, -30.0, 5.0],
+            3,
+            (0.5, 2.0),
+            (-0.4, 0.9),
+        )
+        .unwrap();
+        let (boxed, polygon) = (
+            Density::new_box(vec![-10.0, 0.0], vec![30.0, 80.0]).unwrap(),
+            Density::new_polygon(vec![[0.0, 0.0], [100.0, -20.0], [60.0, 50.0]]).unwrap(),
+        );
+        let independent = Formations::Independent(vec![
+            Sampler::new(&boxed).unwrap(),
+            Sampler::new(&polygon).unwrap(),
+        ]);
+        let cases: [(Formations, Vec<f64>, Vec<f64>); 2] = [
+            (
+                Formations::Family(&family),
+                vec![1.0, 2.0, 3.0, -30.0, 20.0, 0.0, -50.0, -20.0, 0.0],
+                vec![0.0, 0.0, 0.0, -35.0, 10.0, 1.0, -35.0, -10.0, 2.0],
+            ),
+            (
+                independent,
+                vec![0.0, 0.0, 50.0, 10.0],
+                vec![10.0, 40.0, 55.0, 12.0],
+            ),
+        ];
+        for (formations, starts, standbys) in &cases {
+            // 70 commands: two full blocks and a partial one.
+            for horizon in [1, BLOCK, 70] {
+                let flights = Flights {
+                    starts,
+                    standbys,
+                    horizon,
+                    speeds: &speeds,
+                };
+                let mut out = DensitySavings::default();
+                monte_carlo(formations, &flights, (50, 7), Stop::never(), &mut out).unwrap();
+                let (t0, tp) = plain_means(formations, &flights, 50, 7);
+                assert_eq!(out.mc_t0_mean.to_bits(), t0.to_bits(), "horizon {horizon}");
+                assert_eq!(out.mc_tp_mean.to_bits(), tp.to_bits(), "horizon {horizon}");
+                let binned: u64 = out.delta_hist.iter().sum();
+                assert_eq!(binned + out.delta_below, 50 - out.pathological);
+            }
+        }
     }
 }

@@ -116,7 +116,7 @@ impl Speeds {
         let r = self.leader / self.max;
         let k = 1.0 - r * r;
         let root = (dx * dx + k * lateral2).sqrt();
-        let t = (r * dx + root) / (self.max * k);
+        let t = (r * dx + root) * (1.0 / (self.max * k));
         if t < 0.0 {
             0.0
         } else {

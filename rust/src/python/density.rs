@@ -3,7 +3,8 @@
 use super::median::shape;
 use super::{guarded, to_py, watched};
 use crate::density::{
-    monte_carlo, standby_for, Density, DensityMission, DensitySavings, Objective, Sampler, Uav,
+    monte_carlo, standby_for, Density, DensityMission, DensitySavings, Family, Flights, Formations,
+    Objective, Sampler, HIST_BINS, HIST_LOW,
 };
 use crate::motion::Speeds;
 use numpy::ndarray::Array2;
@@ -139,12 +140,60 @@ pub(super) fn density_savings<'py>(
         ] {
             out.set_item(key, value)?;
         }
-        out.set_item("samples", r.samples)?;
-        out.set_item("pathological", r.pathological)?;
         out.set_item("level", r.level)?;
         out.set_item("pair_level", r.pair_level)?;
+        set_histogram(&out, r)?;
         Ok(out)
     })
+}
+
+/// The Monte Carlo fields of [`DensitySavings`] as a dict, with Delta's histogram.
+fn monte_carlo_dict<'py>(py: Python<'py>, r: DensitySavings) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (key, value) in [
+        ("delta_avg", r.delta_avg),
+        ("delta_avg_se", r.delta_avg_se),
+        ("faster_share", r.faster_share),
+        ("faster_share_se", r.faster_share_se),
+        ("t0_mean", r.mc_t0_mean),
+        ("t0_se", r.mc_t0_se),
+        ("tp_mean", r.mc_tp_mean),
+        ("tp_se", r.mc_tp_se),
+    ] {
+        out.set_item(key, value)?;
+    }
+    set_histogram(&out, r)?;
+    Ok(out)
+}
+
+/// `samples`, `pathological` and Delta's histogram: `delta_hist` counts on `delta_edges`,
+/// `delta_below` the count under the first edge.
+fn set_histogram(out: &Bound<'_, PyDict>, r: DensitySavings) -> PyResult<()> {
+    let py = out.py();
+    out.set_item("samples", r.samples)?;
+    out.set_item("pathological", r.pathological)?;
+    out.set_item("delta_hist", r.delta_hist.into_pyarray(py))?;
+    out.set_item("delta_below", r.delta_below)?;
+    let edges: Vec<f64> = (0..=HIST_BINS)
+        .map(|k| HIST_LOW + (1.0 - HIST_LOW) * k as f64 / HIST_BINS as f64)
+        .collect();
+    out.set_item("delta_edges", edges.into_pyarray(py))?;
+    Ok(())
+}
+
+/// Runs a formation Monte Carlo with the GIL released and Ctrl-C watched.
+fn formation_run<'py>(
+    py: Python<'py>,
+    formations: &Formations,
+    flights: &Flights,
+    (samples, seed): (u64, u64),
+) -> PyResult<Bound<'py, PyDict>> {
+    let steps = samples as f64 * (flights.horizon * flights.starts.len()) as f64;
+    let mut r = DensitySavings::default();
+    watched(py, steps, |stop| {
+        monte_carlo(formations, flights, (samples, seed), stop, &mut r)
+    })?;
+    monte_carlo_dict(py, r)
 }
 
 /// The formation's Monte Carlo under per-UAV densities: `uavs` of (kind, parts, dim), each
@@ -156,8 +205,8 @@ pub(super) fn density_savings<'py>(
 pub(super) fn density_formation<'py>(
     py: Python<'py>,
     uavs: Vec<(String, Vec<Vec<f64>>, usize)>,
-    starts: Vec<Vec<f64>>,
-    standbys: Vec<Vec<f64>>,
+    starts: Vec<f64>,
+    standbys: Vec<f64>,
     horizon: usize,
     speeds: (f64, f64),
     samples: u64,
@@ -169,38 +218,53 @@ pub(super) fn density_formation<'py>(
             .map(|(kind, parts, dim)| density(&kind, parts, dim))
             .collect::<PyResult<Vec<_>>>()?;
         let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
-        let flights = densities
+        let samplers = densities
             .iter()
-            .zip(starts.iter().zip(&standbys))
-            .map(|(d, (start, standby))| {
-                Ok(Uav {
-                    sampler: Sampler::new(d)?,
-                    start,
-                    standby,
-                })
-            })
+            .map(Sampler::new)
             .collect::<crate::error::Result<Vec<_>>>()
             .map_err(to_py)?;
-        let steps = samples as f64 * (horizon * flights.len()) as f64 * 2.0;
-        let mut r = DensitySavings::default();
-        watched(py, steps, |stop| {
-            monte_carlo(&flights, horizon, &speeds, (samples, seed), stop, &mut r)
-        })?;
-        let out = PyDict::new(py);
-        for (key, value) in [
-            ("delta_avg", r.delta_avg),
-            ("delta_avg_se", r.delta_avg_se),
-            ("faster_share", r.faster_share),
-            ("faster_share_se", r.faster_share_se),
-            ("t0_mean", r.mc_t0_mean),
-            ("t0_se", r.mc_t0_se),
-            ("tp_mean", r.mc_tp_mean),
-            ("tp_se", r.mc_tp_se),
-        ] {
-            out.set_item(key, value)?;
-        }
-        out.set_item("samples", r.samples)?;
-        out.set_item("pathological", r.pathological)?;
-        Ok(out)
+        let flights = Flights {
+            starts: &starts,
+            standbys: &standbys,
+            horizon,
+            speeds: &speeds,
+        };
+        formation_run(
+            py,
+            &Formations::Independent(samplers),
+            &flights,
+            (samples, seed),
+        )
+    })
+}
+
+/// The formation's Monte Carlo under a family: `base` (n x d, flat) scaled within `scale`
+/// and turned within `rotation` once per command; as [`density_formation`] otherwise.
+#[pyfunction]
+#[pyo3(signature = (base, dim, scale, rotation, starts, standbys, horizon, speeds, samples, seed))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn density_family<'py>(
+    py: Python<'py>,
+    base: Vec<f64>,
+    dim: usize,
+    scale: (f64, f64),
+    rotation: (f64, f64),
+    starts: Vec<f64>,
+    standbys: Vec<f64>,
+    horizon: usize,
+    speeds: (f64, f64),
+    samples: u64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("density_family", || {
+        let family = Family::new(base, dim, scale, rotation).map_err(to_py)?;
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let flights = Flights {
+            starts: &starts,
+            standbys: &standbys,
+            horizon,
+            speeds: &speeds,
+        };
+        formation_run(py, &Formations::Family(&family), &flights, (samples, seed))
     })
 }
