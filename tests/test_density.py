@@ -322,3 +322,66 @@ def test_bad_formation_density_input():
         sdfast.evaluate_formation_density([box, box], start=[[0, 0]], horizon=2, **SPEEDS)
     with pytest.raises(sdfast.SdfastError, match="densities: every UAV's density needs the same dimension"):
         sdfast.evaluate_formation_density([box, sdfast.density.box([0.0], [1.0])], start=[[0, 0], [0, 0]], horizon=2, **SPEEDS)
+
+
+def test_a_family_mission_against_numpy():
+    fam = sdfast.family(V_FORMATION, scale=(0.5, 2.0), rotation=(-0.6, 0.4))
+    start = V_FORMATION * 1.2
+    sd = sdfast.standby_for_family(fam, objective="time", samples=20_000, **SPEEDS).x
+    r = sdfast.evaluate_family(fam, horizon=6, start=start, standby=sd, samples=100_000, seed=3, **SPEEDS)
+    t0, tp = ref.family_mission_times(V_FORMATION, fam.scale, fam.rotation, start, sd, 6, 100_000, np.random.default_rng(9), **SPEEDS)
+    delta = 1 - t0 / tp
+    for ours, se, theirs in [(r.t0_mean, r.t0_se, t0), (r.tp_mean, r.tp_se, tp), (r.delta_avg, r.delta_avg_se, delta)]:
+        both = math.hypot(se, theirs.std() / math.sqrt(theirs.size))
+        assert abs(ours - theirs.mean()) < 5 * both
+    assert abs(r.faster_share - (t0 < tp).mean()) < 5 * math.hypot(r.faster_share_se, 0.5 / math.sqrt(t0.size))
+    # The histogram holds every scenario, and its mean is Delta's within half a bin.
+    assert r.delta_hist.sum() + r.delta_below == r.samples - r.pathological
+    centres = (r.delta_edges[1:] + r.delta_edges[:-1]) / 2
+    if r.delta_below == 0:
+        assert abs((r.delta_hist * centres).sum() / r.delta_hist.sum() - r.delta_avg) <= (r.delta_edges[1] - r.delta_edges[0]) / 2
+
+
+def test_a_fixed_family_mission_is_exact():
+    fam = sdfast.family(V_FORMATION, scale=(1.5, 1.5), rotation=(0.3, 0.3))
+    slots = fam.sample(np.random.default_rng(0), 1)[0]
+    start = np.zeros_like(V_FORMATION)
+    sd = V_FORMATION + 7.0
+    r = sdfast.evaluate_family(fam, horizon=4, start=start, standby=sd, samples=1000, **SPEEDS)
+    t0 = 4 * sdfast.move_time(slots - sd, **SPEEDS).max()
+    tp = sdfast.move_time(slots - start, **SPEEDS).max()
+    assert math.isclose(r.t0_mean, t0, rel_tol=1e-12) and math.isclose(r.tp_mean, tp, rel_tol=1e-12)
+    assert r.t0_se < 1e-9 * t0 and r.tp_se < 1e-9 * tp
+
+
+def test_the_family_default_standby_points_are_its_time_optimal_ones():
+    fam = sdfast.family(V_FORMATION, scale=(0.5, 2.0), rotation=(-0.3, 0.3))
+    r = sdfast.evaluate_family(fam, horizon=3, samples=2000, **SPEEDS)
+    sd = sdfast.standby_for_family(fam, objective="time", samples=2000, **SPEEDS).x
+    assert np.array_equal(r.standby, sd)
+    assert np.array_equal(sdfast.evaluate_family(fam, horizon=3, samples=2000, standby=sd, start=V_FORMATION, **SPEEDS).delta_hist, r.delta_hist)
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, text",
+    [
+        ({"formations": "V"}, TypeError, "formations: expected an sdfast.density.Family"),
+        ({"start": [[0, 0]]}, sdfast.SdfastError, "start: expected shape \\(5, 2\\)"),
+        ({"standby": np.zeros((5, 3))}, sdfast.SdfastError, "standby: expected shape \\(5, 2\\)"),
+        ({"samples": 10**8}, sdfast.SdfastError, "samples: .* more than max_draws"),
+        ({"horizon": 0}, sdfast.SdfastError, "horizon"),
+    ],
+)
+def test_bad_family_mission_input_is_a_clear_error(kwargs, error, text):
+    args = {"formations": sdfast.family(V_FORMATION, scale=(0.5, 2.0)), "horizon": 3, "samples": 100, **SPEEDS, **kwargs}
+    with pytest.raises(error, match=text):
+        sdfast.evaluate_family(**args)
+
+
+@pytest.mark.parametrize(
+    "kwargs, text",
+    [({"scale": (-1.0, 1.0)}, "scale: a scale must be >= 0"), ({"rotation": (-4.0, 3.0)}, "rotation: the range spans more than a full turn")],
+)
+def test_negative_scales_and_rotations_beyond_a_turn_are_refused(kwargs, text):
+    with pytest.raises(sdfast.SdfastError, match=text):
+        sdfast.family(V_FORMATION, **kwargs)

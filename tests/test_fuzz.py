@@ -84,6 +84,7 @@ CALLS = {
     "evaluate_density": (sdfast.evaluate_density, {"density": sdfast.density.polygon(SQ), "start": [0.0, 0.0], "horizon": 3, "samples": 100, "seed": 1, **S}),
     "standby_for_family": (sdfast.standby_for_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "objective": "time", "samples": 500, "seed": 2, "formation_samples": 3, **S}),
     "evaluate_formation_density": (sdfast.evaluate_formation_density, {"densities": [sdfast.density.polygon(SQ), sdfast.density.box([0.0, 0.0], [5.0, 5.0])], "start": [[0.0, 0.0], [1.0, 1.0]], "horizon": 2, "samples": 100, "seed": 1, **S}),
+    "evaluate_family": (sdfast.evaluate_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "start": SQ, "standby": SQ, "horizon": 3, "samples": 100, "seed": 1, **S}),
     "Mission": (sdfast.Mission, MISSION),
 }
 

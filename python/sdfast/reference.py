@@ -474,3 +474,27 @@ def grid_minimum(samples: np.ndarray, centre: np.ndarray, half_width: float, n: 
     f = np.array([np.mean(np.linalg.norm(samples - c, axis=1)) for c in cand])
     i = int(np.argmin(f))
     return cand[i], float(f[i])
+
+
+def family_mission_times(base: np.ndarray, scale: tuple[float, float], rotation: tuple[float, float],
+                         start: np.ndarray, standby: np.ndarray, horizon: int, samples: int, rng: np.random.Generator,
+                         leader_speed: float, max_speed: float) -> tuple[np.ndarray, np.ndarray]:
+    """t_0 and t_p of ``samples`` scenarios of a formation family, drawn with numpy: every
+    command scales the base by ``U[scale]`` and turns it by ``U[rotation]`` about the leader;
+    a command lasts until its last UAV arrives (closed-form move time, thesis eq. 3.7)."""
+    s = rng.uniform(*scale, size=(samples, horizon))
+    t = rng.uniform(*rotation, size=(samples, horizon))
+    c, si = np.cos(t)[..., None], np.sin(t)[..., None]
+    x, y = s[..., None] * base[:, 0], s[..., None] * base[:, 1]
+    slots = np.stack([c * x - si * y, si * x + c * y], axis=-1)  # (samples, horizon, N, 2)
+    if base.shape[1] > 2:
+        slots = np.concatenate([slots, s[..., None, None] * base[:, 2:]], axis=-1)
+
+    def tau(d: np.ndarray) -> np.ndarray:
+        k = max_speed**2 - leader_speed**2
+        return (leader_speed * d[..., 0] + np.sqrt(max_speed**2 * d[..., 0] ** 2 + k * (d[..., 1:] ** 2).sum(-1))) / k
+
+    t0 = tau(slots - standby).max(axis=-1).sum(axis=-1)
+    before = np.concatenate([np.broadcast_to(start, (samples, 1) + start.shape), slots[:, :-1]], axis=1)
+    tp = tau(slots - before).max(axis=-1).sum(axis=-1)
+    return t0, tp

@@ -1049,25 +1049,17 @@ pub fn monte_carlo(
     for p in &parts {
         total.merge(p);
     }
-    let s = total.sums;
     let (n, bad, faster) = (total.n, total.bad, total.faster);
-    let mean_se = |sum: f64, sq: f64, k: u64| {
-        let k = k as f64;
-        let mean = sum / k;
-        let var = (sq / k - mean * mean).max(0.0);
-        (mean, (var / k).sqrt())
-    };
-    let regular = n - bad;
-    (out.delta_avg, out.delta_avg_se) = if regular > 0 {
-        mean_se(s[0], s[1], regular)
+    (out.delta_avg, out.delta_avg_se) = if n > bad {
+        total.delta.mean_se()
     } else {
         (f64::NAN, f64::NAN)
     };
     let share = faster as f64 / n as f64;
     out.faster_share = share;
     out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
-    (out.mc_t0_mean, out.mc_t0_se) = mean_se(s[2], s[3], n);
-    (out.mc_tp_mean, out.mc_tp_se) = mean_se(s[4], s[5], n);
+    (out.mc_t0_mean, out.mc_t0_se) = total.t0.mean_se();
+    (out.mc_tp_mean, out.mc_tp_se) = total.tp.mean_se();
     out.samples = n;
     out.pathological = bad;
     out.delta_hist = total.hist;
@@ -1075,13 +1067,53 @@ pub fn monte_carlo(
     check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
 }
 
-/// One chunk's sums: scenarios, pathological ones (t_p = 0), those where waiting is faster,
-/// sums of Delta, Delta^2, t0, t0^2, tp, tp^2, and the Delta histogram.
+/// A sample's count, sum and squared deviations (Welford's updates, Chan's merge: no
+/// cancellation of a sum of squares, so a constant sample has a standard error of ~0).
+#[derive(Clone, Copy, Default)]
+struct Moments {
+    n: u64,
+    sum: f64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Moments {
+    fn add(&mut self, x: f64) {
+        self.n += 1;
+        self.sum += x;
+        let before = x - self.mean;
+        self.mean += before / self.n as f64;
+        self.m2 += before * (x - self.mean);
+    }
+
+    fn merge(&mut self, other: &Moments) {
+        let n = self.n + other.n;
+        if other.n > 0 {
+            let gap = other.mean - self.mean;
+            let (a, b) = (self.n as f64, other.n as f64);
+            self.mean += gap * b / n as f64;
+            self.m2 += other.m2 + gap * gap * a * b / n as f64;
+        }
+        self.n = n;
+        self.sum += other.sum;
+    }
+
+    /// The mean (the sum over the count) and its standard error.
+    fn mean_se(&self) -> (f64, f64) {
+        let k = self.n as f64;
+        (self.sum / k, (self.m2 / k / k).sqrt())
+    }
+}
+
+/// One chunk's scenarios, those with t_p = 0 (pathological) and those where waiting is
+/// faster; the moments of Delta, t0 and tp, and the Delta histogram.
 struct Part {
     n: u64,
     bad: u64,
     faster: u64,
-    sums: [f64; 6],
+    delta: Moments,
+    t0: Moments,
+    tp: Moments,
     hist: Vec<u64>,
     below: u64,
 }
@@ -1092,23 +1124,21 @@ impl Part {
             n,
             bad: 0,
             faster: 0,
-            sums: [0.0; 6],
+            delta: Moments::default(),
+            t0: Moments::default(),
+            tp: Moments::default(),
             hist: vec![0; HIST_BINS],
             below: 0,
         }
     }
 
     fn add(&mut self, t0: f64, tp: f64) {
-        let s = &mut self.sums;
         self.faster += u64::from(t0 < tp);
-        s[2] += t0;
-        s[3] += t0 * t0;
-        s[4] += tp;
-        s[5] += tp * tp;
+        self.t0.add(t0);
+        self.tp.add(tp);
         if tp >= f64::MIN_POSITIVE {
             let delta = 1.0 - t0 / tp;
-            s[0] += delta;
-            s[1] += delta * delta;
+            self.delta.add(delta);
             if delta < HIST_LOW {
                 self.below += 1;
             } else {
@@ -1120,15 +1150,14 @@ impl Part {
         }
     }
 
-    /// Folded in chunk order, so the sums do not depend on the threads.
+    /// Folded in chunk order, so the results do not depend on the threads.
     fn merge(&mut self, other: &Part) {
         self.n += other.n;
         self.bad += other.bad;
         self.faster += other.faster;
-        self.sums
-            .iter_mut()
-            .zip(other.sums)
-            .for_each(|(a, b)| *a += b);
+        self.delta.merge(&other.delta);
+        self.t0.merge(&other.t0);
+        self.tp.merge(&other.tp);
         self.hist
             .iter_mut()
             .zip(&other.hist)
