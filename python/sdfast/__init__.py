@@ -45,6 +45,7 @@ from .analyses import (
 )
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
+from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
 from .density import (
     DensitySavingsResult,
@@ -149,6 +150,9 @@ __all__ = [
     "geometric_median",
     "integrate",
     "load_mission",
+    "ContinuousMission",
+    "ContinuousResult",
+    "evaluate_continuous",
     "markov_report",
     "mean_tp",
     "min_separation",

@@ -36,7 +36,8 @@ from .analyses import (
 from ._files import write_atomically
 from .costs import standby_points
 from .errors import InternalError
-from .mission import STANDBY_CHOICES, Mission
+from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
+from .mission import STANDBY_CHOICES, Mission, is_continuous, read_mission_file
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 from .turn import HEADINGS
 
@@ -51,8 +52,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _load(mission: str) -> Mission:
-    """A mission file, or a shipped mission by name (``example4``)."""
-    return Mission.from_toml(examples.resolve(mission))
+    """A mission file, or a shipped mission by name (``example4``), with listed slots."""
+    found = _load_any(mission)
+    if isinstance(found, ContinuousMission):
+        raise UsageError(f"{mission}: its slots are regions or a family; sdfast run evaluates such missions")
+    return found
+
+
+def _load_any(mission: str) -> Mission | ContinuousMission:
+    """A mission with listed slots, or one with slot regions or a family."""
+    data = read_mission_file(examples.resolve(mission))
+    return ContinuousMission.from_dict(data) if is_continuous(data) else Mission.from_dict(data)
 
 
 def _writable(path: str | None, flag: str) -> None:
@@ -346,10 +356,74 @@ def _check_count(mission: Mission, args: argparse.Namespace) -> None:
         )
 
 
+def _pm(value: float, error: float, unit: str = "", scale: float = 1.0) -> str:
+    """``value ± error`` (``-`` for an undefined value)."""
+    if not math.isfinite(value):
+        return "-"
+    return f"{scale * value:.2f} ± {scale * error:.2f}{unit}"
+
+
+def print_continuous(m: ContinuousMission, res: ContinuousResult, title: str, out: TextIO) -> None:
+    """Standby points and expected savings of a mission with slot regions or a family."""
+    how = "regions (independently per UAV)" if res.kind == "regions" else "a formation family (all UAVs at once)"
+    print(f"{title}: {m.n_uavs} UAVs, slots drawn from {how}, every command an independent draw; horizon {m.horizon} commands", file=out)
+    print(
+        f"leader {m.leader_speed:g} m/s, followers up to {m.max_speed:g} m/s; standby: {m.standby}; "
+        f"Monte Carlo of {m.samples} scenarios (seed {m.seed})",
+        file=out,
+    )
+    print(f"  {'':<12}{'SD position (m)':<22}{'SD error':>10}{'E t0 (s)':>18}{'E tp (s)':>18}{'Delta_avgT':>20}{'A2 faster':>20}", file=out)
+    rows = [(u.name, _point(u.standby), f"{u.standby_error:.2g}", u) for u in res.uavs]
+    for name, where, err, r in [*rows, ("formation", "(last UAV to arrive)", "", res.formation)]:
+        print(
+            f"  {name:<12}{where:<22}{err:>10}{_pm(r.t0_mean, r.t0_error):>18}{_pm(r.tp_mean, r.tp_error):>18}"
+            f"{_pm(r.delta_avg, r.delta_avg_se, ' %', 100):>20}{_pm(r.faster_share, r.faster_share_se, ' %', 100):>20}",
+            file=out,
+        )
+    exact = "UAV rows: exact expectations by cubature ± their error estimates; " if res.kind == "regions" else ""
+    sd_error = "the cubature error of its objective" if res.kind == "regions" else "the standard error of its sample-average objective"
+    print(
+        f"  E t0: Approach 2's expected mission time (via the SD points); E tp: Approach 1's (staying put).\n"
+        f"  {exact}Monte Carlo rows ± one standard error. SD error: {sd_error}.\n"
+        f"  Delta_avgT: mean of Delta_time = 1 - t0/tp; A2 faster: share of scenarios with t0 < tp.",
+        file=out,
+    )
+
+
+def run_continuous(mission: ContinuousMission, args: argparse.Namespace) -> None:
+    """``sdfast run`` of a mission with slot regions or a family."""
+    for flag, given in (("--table", args.table), ("--omega-max", args.omega_max), ("--heading", args.heading),
+                        ("--delay", args.delay), ("--executor", args.executor)):  # fmt: skip
+        if given:
+            raise UsageError(f"{flag}: not available for a mission with slot regions or a family")
+    if args.standby is not None and args.standby not in ("distance", "time"):
+        raise UsageError(f"--standby: a mission with slot regions or a family takes distance or time, got {args.standby}")
+    changes: dict[str, Any] = {"seed": args.seed}
+    if args.standby is not None:
+        changes["standby"] = args.standby
+    if args.sample is not None:
+        changes["samples"] = args.sample
+    mission = dataclasses.replace(mission, **changes)
+    res = evaluate_continuous(mission)
+    if args.json is not None:
+        _write_json({"continuous": res.as_dict()}, args.json)
+        if args.json == "-":
+            return
+    print_continuous(mission, res, Path(args.mission).name, sys.stdout)
+    if args.plot:
+        from .plot import plot_continuous
+
+        plot_continuous(mission, res, args.plot)
+        print(f"  plot: {args.plot}")
+
+
 def run(args: argparse.Namespace) -> None:
     _writable(args.json, "--json")
     _writable(args.plot, "--plot")
-    mission = _with_turns(_load(args.mission), args)
+    loaded = _load_any(args.mission)
+    if isinstance(loaded, ContinuousMission):
+        return run_continuous(loaded, args)
+    mission = _with_turns(loaded, args)
     _check_count(mission, args)
     if args.standby == "all":
         results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
@@ -645,7 +719,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"sdfast {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.add_parser("demo", help="the thesis' Example 4 mission and Example 3's scenario")
-    e = sub.add_parser("examples", help="list the shipped missions (example3, example4, realism), or copy them")
+    e = sub.add_parser("examples", help="list the shipped missions (example3, example4, realism, ...), or copy them")
     e.add_argument("--copy", metavar="DIR", help="copy the shipped missions into DIR")
     p = sub.add_parser("run", help="compare Approach 1 and Approach 2 over every scenario of a mission file")
     p.add_argument("mission", help=MISSION_HELP)

@@ -321,24 +321,11 @@ class Mission:
     @classmethod
     def from_toml(cls, path: str | Path) -> Mission:
         """Load a mission file; errors name the field, as ``uav[1].slots[2]: ...``."""
-        p = Path(path)
-        try:
-            size = p.stat().st_size
-            if size > MAX_FILE_BYTES:
-                raise MissionError(f"{path}: {size:,} bytes is not a mission file (at most {MAX_FILE_BYTES:,})")
-            raw = p.read_bytes()
-        except OSError as exc:
-            raise MissionError(f"{path}: cannot read the mission file ({exc.strerror or exc})") from None
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise MissionError(f"{path}: not UTF-8 text (byte {exc.start} is {raw[exc.start]:#04x})") from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise MissionError(f"{path}: not valid TOML ({exc})") from None
-        except RecursionError:
-            raise MissionError(f"{path}: nested too deeply to be a mission file") from None
+        data = read_mission_file(path)
+        if is_continuous(data):
+            raise MissionError(
+                f"{path}: its slots are regions or a family: load it with sdfast.ContinuousMission.from_toml"
+            )
         return cls.from_dict(data)
 
     @classmethod
@@ -509,6 +496,36 @@ def _from_formations(data: dict[str, Any]) -> tuple[np.ndarray, list[str], list[
 
 #: Mission files larger than this are refused before they are read.
 MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+def read_mission_file(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a mission file, or a MissionError naming the file."""
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise MissionError(f"{path}: {size:,} bytes is not a mission file (at most {MAX_FILE_BYTES:,})")
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise MissionError(f"{path}: cannot read the mission file ({exc.strerror or exc})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise MissionError(f"{path}: not UTF-8 text (byte {exc.start} is {raw[exc.start]:#04x})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise MissionError(f"{path}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise MissionError(f"{path}: nested too deeply to be a mission file") from None
+
+
+def is_continuous(data: dict[str, Any]) -> bool:
+    """Whether a parsed mission file draws its slots from regions or a family (a
+    :class:`sdfast.ContinuousMission`) rather than listing them."""
+    uavs = data.get("uav")
+    regions = isinstance(uavs, list) and any(isinstance(u, dict) and "region" in u for u in uavs)
+    return "family" in data or regions
 
 
 def load_mission(path: str | Path) -> Mission:

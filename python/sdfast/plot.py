@@ -178,3 +178,53 @@ def plot_sweep(result: Any, path: str | Path) -> None:
     fig.tight_layout()
     write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
     plt.close(fig)
+
+
+def plot_continuous(mission: Any, result: Any, path: str | Path) -> None:
+    """A mission with slot regions or a family (:class:`sdfast.ContinuousMission`): each UAV's
+    region (shaded polygon or box; Gaussians and nodes as cubature nodes sized by weight) or a
+    cloud of the family's slots, the SD points and the starts (x-y, leader frame), and the
+    formation's Delta_time histogram from the Monte Carlo."""
+    plt = _pyplot()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13, 6))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    if mission.family is not None:
+        drawn = mission.family.sample(np.random.default_rng(mission.seed), 300)
+    for i, (name, u) in enumerate(zip(mission.names, result.uavs)):
+        color = colors[i % len(colors)]
+        if mission.family is not None:
+            ax1.plot(drawn[:, i, 0], drawn[:, i, 1], ".", ms=2, alpha=0.4, color=color, label=f"{name} slots (300 draws)")
+        else:
+            region = mission.regions[i]
+            if region.kind in ("polygon", "box"):
+                if region.kind == "polygon":
+                    outline = region.parts[0]
+                else:
+                    (x0, y0), (x1, y1) = region.parts[0][:2], region.parts[1][:2]
+                    outline = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+                ax1.fill(outline[:, 0], outline[:, 1], alpha=0.25, color=color, label=f"{name} region ({region.kind})")
+            else:
+                points, weights = region.cubature(1 if region.kind == "gaussian" else 0)
+                ax1.scatter(points[:, 0], points[:, 1], s=2000 * weights, alpha=0.4, color=color, label=f"{name} region ({region.kind})")
+        ax1.plot(*u.standby[:2], "*", ms=14, color=color, mec="k", label=f"{name} SD ({mission.standby})")
+        ax1.plot(*mission.start[i, :2], "s", ms=6, color=color, mec="k")
+    ax1.plot(0, 0, "k^", ms=10, label="leader (squares: starts)")
+    ax1.set_xlabel("x, along the leader's velocity (m)" + (" (3-D drawn as x-y)" if mission.start.shape[1] == 3 else ""))
+    ax1.set_ylabel("y (m)")
+    ax1.set_aspect("equal", adjustable="datalim")
+    ax1.grid(True, alpha=0.3)
+    ax1.set_title("Slot regions and standby points (leader frame)")
+    _legend_outside(ax1)
+    f = result.formation
+    ax2.stairs(f.delta_hist, 100 * f.delta_edges, fill=True, alpha=0.5, label="formation (last UAV to arrive)")
+    ax2.axvline(0.0, color="k", lw=0.8)
+    ax2.axvline(100 * f.delta_avg, color="r", ls="--", lw=1, label=f"Delta_avgT = {100 * f.delta_avg:.2f} %")
+    below = f" ({f.delta_below} below -100 %)" if f.delta_below else ""
+    ax2.set_title(f"Delta_time over {result.samples} Monte Carlo scenarios of {result.horizon} commands{below}", fontsize=10)
+    ax2.set_xlabel(DELTA_LABEL)
+    ax2.set_ylabel("scenarios per bin")
+    ax2.grid(True, alpha=0.3)
+    _legend_outside(ax2)
+    fig.tight_layout()
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
+    plt.close(fig)

@@ -1,0 +1,325 @@
+"""Missions whose slots come from a continuous set (docs/model.md, "Slot densities"): each
+UAV's slot drawn from its own region, or the whole formation from a family; every command an
+independent draw, ``horizon`` commands from ``start``.
+
+A mission file with ``region`` in its ``[[uav]]`` tables, or with a ``[family]`` table::
+
+    leader_speed = 5.0
+    max_speed = 20.0
+    horizon = 10                  # commands per scenario
+    start = [[0, 0], [-30, 30]]   # one point per UAV (a family's default: its base)
+    standby = "time"              # optional: "distance" (default) or "time"
+    samples = 100000              # optional: Monte Carlo scenarios
+    seed = 0                      # optional
+    [[uav]]
+    name = "scout"
+    region = { polygon = [[0, 0], [400, -100], [400, 100]] }
+    [[uav]]
+    region = { box = [[-300, 50], [-100, 250]] }      # lo, hi
+    # or region = { gaussian = { mean = [..], sd = [..], lo = [..], hi = [..] } }
+    # or region = { nodes = [[x, y], ...], weights = [...] }
+
+or, instead of the ``[[uav]]`` regions, ``[family]`` with ``base`` (N slots), ``scale``
+(low, high) and ``rotation`` (low, high, radians) and ``[[uav]]`` tables with names only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._result import OptimizeResult
+from ._validate import integer
+from .density import (
+    OBJECTIVES,
+    Density,
+    Family,
+    box,
+    evaluate_density,
+    evaluate_family,
+    evaluate_formation_density,
+    family,
+    gaussian,
+    nodes,
+    polygon,
+    standby_for,
+    standby_for_family,
+)
+from .errors import MissionError, SdfastError
+from .mission import is_continuous, read_mission_file
+from .motion import move_time
+
+_KEYS = {"leader_speed", "max_speed", "horizon", "start", "standby", "samples", "seed", "uav", "family"}
+_FAMILY_KEYS = {"base", "scale", "rotation"}
+_REGIONS = {"polygon", "box", "gaussian", "nodes"}
+#: Most drawn slots (scenarios x commands x UAVs) a mission file may ask for.
+MAX_DRAWS = 10**9
+
+
+@dataclass(frozen=True, eq=False)
+class ContinuousMission:
+    """N UAVs whose slots are drawn at every command: from ``regions`` (one density per UAV,
+    independent) or from ``family`` (the whole formation at once), ``horizon`` commands from
+    ``start`` (N, D).
+
+    ``standby``: "distance" (the spatial median of each UAV's slots) or "time" (least expected
+    switch time); ``samples`` Monte Carlo scenarios from ``seed``.
+    """
+
+    leader_speed: float
+    max_speed: float
+    horizon: int
+    start: np.ndarray
+    regions: tuple[Density, ...] | None = None
+    family: Family | None = None
+    names: tuple[str, ...] = field(default=())
+    standby: str = "distance"
+    samples: int = 100_000
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        if (self.regions is None) == (self.family is None):
+            raise MissionError("uav: give a region for every UAV or a [family] table (one of the two)")
+        dim = self.family.base.shape[1] if self.family is not None else self.regions[0].dim  # type: ignore[index]
+        count = self.family.base.shape[0] if self.family is not None else len(self.regions)  # type: ignore[arg-type]
+        if self.regions is not None and any(r.dim != dim for r in self.regions):
+            raise MissionError(f"uav: every region needs the same dimension, got {[r.dim for r in self.regions]}")
+        start = np.asarray(self.start, dtype=float)
+        if start.shape != (count, dim) or not np.all(np.isfinite(start)):
+            raise MissionError(f"start: expected {count} points of {dim} finite coordinates (one per UAV), got shape {start.shape}")
+        set_(self, "start", start)
+        names = tuple(self.names) or tuple(f"UAV {i + 1}" for i in range(count))
+        if len(names) != count or not all(isinstance(n, str) for n in names):
+            raise MissionError(f"uav: expected {count} names, one per UAV")
+        set_(self, "names", names)
+        if self.standby not in OBJECTIVES:
+            raise MissionError(f"standby: expected one of {', '.join(OBJECTIVES)}, got {self.standby!r}")
+        for name, low in (("horizon", 1), ("samples", 1), ("seed", 0)):
+            try:
+                set_(self, name, integer(getattr(self, name), name, low=low))
+            except (TypeError, SdfastError):
+                raise MissionError(f"{name}: expected an integer >= {low}, got {getattr(self, name)!r}") from None
+        if self.seed >= 2**64:
+            raise MissionError(f"seed: must be below 2^64, got {self.seed}")
+        if self.samples * self.horizon * count > MAX_DRAWS:
+            raise MissionError(
+                f"samples: {self.samples} scenarios of {self.horizon} commands for {count} UAVs are more than "
+                f"{MAX_DRAWS:.0e} drawn slots"
+            )
+        try:
+            move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed)
+        except (TypeError, SdfastError) as exc:
+            raise MissionError(str(exc)) from None
+
+    @property
+    def n_uavs(self) -> int:
+        return len(self.names)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> ContinuousMission:
+        """Load a mission file with slot regions or a family; errors name the field."""
+        data = read_mission_file(path)
+        if not is_continuous(data):
+            raise MissionError(f"{path}: no region or [family]: its slots are listed, load it with sdfast.load_mission")
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ContinuousMission:
+        """Build from the parsed contents of a mission file with regions or a family."""
+        unknown = sorted(set(data) - _KEYS)
+        if unknown:
+            raise MissionError(
+                f"{unknown[0]}: not a key of a mission with slot regions or a family (expected {', '.join(sorted(_KEYS))})"
+            )
+        for key in ("leader_speed", "max_speed", "horizon"):
+            if key not in data:
+                raise MissionError(f"{key}: missing")
+        uavs = data.get("uav", [])
+        if not isinstance(uavs, list) or not all(isinstance(u, dict) for u in uavs):
+            raise MissionError("uav: expected [[uav]] tables")
+        fam = regions = None
+        if "family" in data:
+            fam = _family(data["family"])
+            for i, u in enumerate(uavs):
+                extra = sorted(set(u) - {"name"})
+                if extra:
+                    raise MissionError(f"uav[{i}].{extra[0]}: with a [family] table the UAVs have names only")
+            if uavs and len(uavs) != fam.base.shape[0]:
+                raise MissionError(f"uav: {len(uavs)} UAVs, but family.base has {fam.base.shape[0]} slots (one per UAV)")
+        else:
+            regions = tuple(_region(u, i) for i, u in enumerate(uavs))
+        names = tuple(_name(u, i) for i, u in enumerate(uavs))
+        if "start" in data:
+            start = _array(data["start"], "start")
+        elif fam is not None:
+            start = fam.base
+        else:
+            raise MissionError("start: missing (one point per UAV, where the first command finds it)")
+        try:
+            return cls(
+                leader_speed=data["leader_speed"],
+                max_speed=data["max_speed"],
+                horizon=data["horizon"],
+                start=start,
+                regions=regions,
+                family=fam,
+                names=names,
+                standby=data.get("standby", "distance"),
+                samples=data.get("samples", 100_000),
+                seed=data.get("seed", 0),
+            )
+        except (TypeError, ValueError) as exc:
+            raise MissionError(str(exc)) from None
+
+
+def _name(u: dict[str, Any], i: int) -> str:
+    name = u.get("name", f"UAV {i + 1}")
+    if not isinstance(name, str):
+        raise MissionError(f"uav[{i}].name: expected a string")
+    return name
+
+
+def _array(value: Any, where: str) -> np.ndarray:
+    """Numbers (nested lists) as an array, or an error naming ``where``."""
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise MissionError(f"{where}: expected numbers (nested lists of equal length)") from None
+    if not np.all(np.isfinite(arr)):
+        raise MissionError(f"{where}: contains NaN or infinity")
+    return arr
+
+
+def _region(u: dict[str, Any], i: int) -> Density:
+    """UAV i's density from its ``region`` table: polygon, box, gaussian or nodes (+ weights)."""
+    where = f"uav[{i}]"
+    extra = sorted(set(u) - {"name", "region"})
+    if extra:
+        raise MissionError(f"{where}.{extra[0]}: unknown key (expected name, region)")
+    region = u.get("region")
+    if not isinstance(region, dict):
+        raise MissionError(f"{where}.region: missing (every UAV needs a region: polygon, box, gaussian or nodes)")
+    kinds = sorted(set(region) & _REGIONS)
+    allowed = {"nodes", "weights"} if kinds == ["nodes"] else set(kinds)
+    if len(kinds) != 1 or set(region) - allowed:
+        raise MissionError(f"{where}.region: expected one of polygon, box, gaussian, nodes (+ weights), got {sorted(region)}")
+    kind = kinds[0]
+    at = f"{where}.region.{kind}"
+    try:
+        if kind == "polygon":
+            return polygon(_array(region["polygon"], at))
+        if kind == "box":
+            corners = _array(region["box"], at)
+            if corners.ndim != 2 or corners.shape[0] != 2:
+                raise MissionError(f"{at}: expected [lo, hi], two points")
+            return box(corners[0], corners[1])
+        if kind == "gaussian":
+            g = region["gaussian"]
+            keys = {"mean", "sd", "lo", "hi"}
+            if not isinstance(g, dict) or set(g) != keys:
+                raise MissionError(f"{at}: expected a table with mean, sd, lo and hi")
+            return gaussian(*(_array(g[k], f"{at}.{k}") for k in ("mean", "sd")), lo=_array(g["lo"], f"{at}.lo"), hi=_array(g["hi"], f"{at}.hi"))
+        weights = _array(region["weights"], f"{where}.region.weights") if "weights" in region else None
+        return nodes(_array(region["nodes"], at), weights)
+    except MissionError:
+        raise
+    except (TypeError, ValueError) as exc:
+        raise MissionError(f"{at}: {exc}") from None
+
+
+def _family(table: Any) -> Family:
+    if not isinstance(table, dict):
+        raise MissionError("family: expected a table with base, scale and rotation")
+    extra = sorted(set(table) - _FAMILY_KEYS)
+    if extra:
+        raise MissionError(f"family.{extra[0]}: unknown key (expected base, scale, rotation)")
+    if "base" not in table:
+        raise MissionError("family.base: missing (the formation's N slots)")
+    args = {k: _array(table[k], f"family.{k}") for k in ("scale", "rotation") if k in table}
+    try:
+        return family(_array(table["base"], "family.base"), **args)
+    except (TypeError, ValueError) as exc:
+        raise MissionError(f"family.{exc}") from None
+
+
+class ContinuousResult(OptimizeResult):
+    """Result of :func:`evaluate_continuous`.
+
+    Attributes
+    ----------
+    kind : str
+        "regions" or "family".
+    uavs : list of OptimizeResult
+        Per UAV: ``name``, ``standby`` (D,), ``standby_error`` (the cubature error of the
+        standby objective, or the standard error of the sample average), and the savings
+        ``t0_mean``, ``t0_error``, ``tp_mean``, ``tp_error`` (exact by cubature with error
+        estimates for regions; Monte Carlo with standard errors for a family),
+        ``delta_avg``, ``delta_avg_se``, ``faster_share``, ``faster_share_se``.
+    formation : OptimizeResult
+        The same fields for the formation (each command lasts until its last UAV arrives;
+        Monte Carlo) and its Delta histogram: ``delta_hist``, ``delta_edges``, ``delta_below``.
+    """
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain numbers and lists (the JSON key ``continuous``)."""
+
+        def plain(r: Any) -> dict[str, Any]:
+            return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in r.items()}
+
+        return {
+            "kind": self.kind, "horizon": self.horizon, "standby_objective": self.standby_objective,
+            "samples": self.samples, "seed": self.seed,
+            "uavs": [plain(u) for u in self.uavs], "formation": plain(self.formation),
+        }  # fmt: skip
+
+
+_FIELDS = ("delta_avg", "delta_avg_se", "faster_share", "faster_share_se")
+
+
+def evaluate_continuous(mission: ContinuousMission) -> ContinuousResult:
+    """Standby points and the savings of the two-stage strategy for a mission with slot
+    regions or a family: per UAV and for the formation."""
+    if not isinstance(mission, ContinuousMission):
+        raise TypeError(f"mission: expected an sdfast.ContinuousMission, got {type(mission).__name__}")
+    m = mission
+    speeds: dict[str, Any] = {"leader_speed": m.leader_speed, "max_speed": m.max_speed}
+    run: dict[str, Any] = {"horizon": m.horizon, "samples": m.samples, "seed": m.seed, "max_draws": MAX_DRAWS}
+    uavs = []
+    f: Any
+    if m.regions is not None:
+        kw = speeds if m.standby == "time" else {}
+        for name, region, start in zip(m.names, m.regions, m.start):
+            sd = standby_for(region, objective=m.standby, **kw)
+            r: Any = evaluate_density(region, start=start, standby=sd.x, **speeds, **run)
+            uavs.append(OptimizeResult(
+                name=name, standby=sd.x, standby_error=sd.cubature_error,
+                t0_mean=r.t0_mean, t0_error=r.t0_error, tp_mean=r.tp_mean, tp_error=r.tp_error,
+                **{k: r[k] for k in _FIELDS},
+            ))  # fmt: skip
+        standby = np.array([u.standby for u in uavs])
+        f = evaluate_formation_density(list(m.regions), start=m.start, standby=standby, **speeds, **run)
+    else:
+        assert m.family is not None
+        sd_fit = standby_for_family(m.family, objective=m.standby, samples=min(m.samples, 10**5), seed=m.seed, **speeds)
+        for i, name in enumerate(m.names):
+            one = family(m.family.base[i : i + 1], scale=m.family.scale, rotation=m.family.rotation)
+            r = evaluate_family(one, start=m.start[i : i + 1], standby=sd_fit.x[i : i + 1], **speeds, **run)
+            uavs.append(OptimizeResult(
+                name=name, standby=sd_fit.x[i], standby_error=float(sd_fit.fun_se[i]),
+                t0_mean=r.t0_mean, t0_error=r.t0_se, tp_mean=r.tp_mean, tp_error=r.tp_se,
+                **{k: r[k] for k in _FIELDS},
+            ))  # fmt: skip
+        f = evaluate_family(m.family, start=m.start, standby=sd_fit.x, **speeds, **run)
+    formation = OptimizeResult(
+        t0_mean=f.t0_mean, t0_error=f.t0_se, tp_mean=f.tp_mean, tp_error=f.tp_se,
+        delta_hist=f.delta_hist, delta_edges=f.delta_edges, delta_below=f.delta_below,
+        **{k: f[k] for k in _FIELDS},
+    )  # fmt: skip
+    return ContinuousResult(
+        kind="regions" if m.regions is not None else "family", horizon=m.horizon, standby_objective=m.standby,
+        samples=m.samples, seed=m.seed, uavs=uavs, formation=formation,
+    )  # fmt: skip
