@@ -110,9 +110,11 @@ class DensityStandbyResult(OptimizeResult):
         ``|fun - fun of the level before|``, the estimate of the cubature's error (0 for
         nodes).
     level, nodes : int
-        The finest cubature level taken and its number of nodes.
+        The finest cubature level taken and its number of nodes (0 and 0 for a uniform
+        polygon's distance objective, which is solved in closed form).
     converged : bool
-        Whether two levels agreed to ``tol`` before ``max_level`` or the node cap.
+        Whether two levels agreed to ``tol`` before ``max_level`` or the node cap (closed
+        form: whether the certified gap is within ``tol``).
     """
 
 
@@ -132,6 +134,11 @@ def standby_for(
     ``E tau(X - x)`` (needs ``leader_speed`` and ``max_speed``). Cubature levels 0, 1, ...
     are solved until the objective of two in a row agrees to ``tol`` (relative), up to
     ``max_level`` (at least 1: two levels give the error estimate) or about 4 x 10^6 nodes.
+
+    A uniform polygon's expected distance has a closed form (sums over its edges), so its
+    spatial median is found by Newton's method on the exact objective instead: ``fun`` is
+    exact, ``gap`` certified (``|grad| x`` the distance to the farthest vertex; the objective
+    is convex) and ``cubature_error`` 0.
     """
     if not isinstance(density, Density):
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")

@@ -396,6 +396,9 @@ pub fn standby_for(
             format!("must be finite and > 0, got {tol}"),
         ));
     }
+    if let (Density::Polygon(vertices), Objective::Distance) = (density, objective) {
+        return polygon_median(vertices, tol);
+    }
     let d = density.dim();
     let mut best: Option<DensityStandby> = None;
     // Two levels at least: their difference is the error estimate.
@@ -436,6 +439,115 @@ pub fn standby_for(
         ));
     }
     Ok(best)
+}
+
+/// `(integral of |y - x| dA, integral of (y - x) / |y - x| dA)` over a simple polygon, in
+/// closed form: the polygon is the signed sum of the triangles (x, v_i, v_i+1), and over a
+/// triangle with its apex at x, in polar coordinates about x with the far edge on the line at
+/// distance h, `int r dA = [h rho s / 6 + h^3 asinh(s / h) / 6]` and
+/// `int u dA = [h^2 asinh(s / h) / 2] n + [h rho / 2] e` between the edge's ends, where s is
+/// the position along the edge (direction e) from the foot of the perpendicular (direction
+/// n), and rho the distance from x.
+fn polygon_moments(vertices: &[[f64; 2]], x: [f64; 2]) -> (f64, [f64; 2]) {
+    let (mut dist, mut unit) = (0.0, [0.0; 2]);
+    for (k, &a) in vertices.iter().enumerate() {
+        let b = vertices[(k + 1) % vertices.len()];
+        let (pa, pb) = ([a[0] - x[0], a[1] - x[1]], [b[0] - x[0], b[1] - x[1]]);
+        let edge = [pb[0] - pa[0], pb[1] - pa[1]];
+        let length = edge[0].hypot(edge[1]);
+        let cross = pa[0] * pb[1] - pa[1] * pb[0];
+        if length == 0.0 || cross == 0.0 {
+            continue; // a degenerate triangle: nothing to add
+        }
+        let e = [edge[0] / length, edge[1] / length];
+        let sign = cross.signum();
+        let h = cross.abs() / length;
+        // The foot of the perpendicular is at pa - (pa . e) e; n points from x to it.
+        let sa = pa[0] * e[0] + pa[1] * e[1];
+        let n = [(pa[0] - sa * e[0]) / h, (pa[1] - sa * e[1]) / h];
+        let sb = sa + length;
+        let (ra, rb) = (pa[0].hypot(pa[1]), pb[0].hypot(pb[1]));
+        let (asa, asb) = ((sa / h).asinh(), (sb / h).asinh());
+        dist += sign * (h * (rb * sb - ra * sa) / 6.0 + h * h * h * (asb - asa) / 6.0);
+        let (along_n, along_e) = (h * h * (asb - asa) / 2.0, h * (rb - ra) / 2.0);
+        for c in 0..2 {
+            unit[c] += sign * (along_n * n[c] + along_e * e[c]);
+        }
+    }
+    (dist, unit)
+}
+
+/// The spatial median of a uniform polygon by Newton's method on the closed-form expected
+/// distance (its gradient exact, its Hessian by central differences of the gradient), with
+/// a backtracking line search. The certified gap is `|grad f| max_v |v - x|`: f is convex and
+/// the median lies in the polygon's convex hull.
+fn polygon_median(vertices: &[[f64; 2]], tol: f64) -> Result<DensityStandby> {
+    // Signed, as the moments are: either orientation gives the same positive ratios.
+    let area = twice_area(vertices) / 2.0;
+    let f = |x: [f64; 2]| polygon_moments(vertices, x).0 / area;
+    let grad = |x: [f64; 2]| {
+        let u = polygon_moments(vertices, x).1;
+        [-u[0] / area, -u[1] / area]
+    };
+    let reach = |x: [f64; 2]| {
+        vertices
+            .iter()
+            .fold(0.0f64, |m, v| m.max((v[0] - x[0]).hypot(v[1] - x[1])))
+    };
+    let n = vertices.len() as f64;
+    let mut x = vertices
+        .iter()
+        .fold([0.0; 2], |c, v| [c[0] + v[0] / n, c[1] + v[1] / n]);
+    let size = reach(x);
+    let mut fx = f(x);
+    for _ in 0..100 {
+        let g = grad(x);
+        let step = 1e-6 * size;
+        let mut hess = [[0.0; 2]; 2];
+        for c in 0..2 {
+            let (mut up, mut down) = (x, x);
+            up[c] += step;
+            down[c] -= step;
+            let (gu, gd) = (grad(up), grad(down));
+            for r in 0..2 {
+                hess[r][c] = (gu[r] - gd[r]) / (2.0 * step);
+            }
+        }
+        let det = hess[0][0] * hess[1][1] - hess[0][1] * hess[1][0];
+        let mut dx = if det > 0.0 && hess[0][0] > 0.0 {
+            [
+                -(hess[1][1] * g[0] - hess[0][1] * g[1]) / det,
+                -(hess[0][0] * g[1] - hess[1][0] * g[0]) / det,
+            ]
+        } else {
+            [-g[0] * size, -g[1] * size] // steepest descent where the Hessian is not usable
+        };
+        let mut moved = false;
+        for _ in 0..60 {
+            let trial = [x[0] + dx[0], x[1] + dx[1]];
+            let ft = f(trial);
+            if ft <= fx {
+                moved = ft < fx || trial != x;
+                (x, fx) = (trial, ft);
+                break;
+            }
+            dx = [dx[0] / 2.0, dx[1] / 2.0];
+        }
+        if !moved || dx[0].hypot(dx[1]) <= 1e-14 * size {
+            break;
+        }
+    }
+    let g = grad(x);
+    let gap = g[0].hypot(g[1]) * reach(x);
+    Ok(DensityStandby {
+        x: x.to_vec(),
+        fun: fx,
+        gap,
+        cubature_error: 0.0,
+        level: 0,
+        nodes: 0,
+        converged: gap <= tol * fx.abs(),
+    })
 }
 
 /// Draws from a density (for the Monte Carlo of mission times).
@@ -1266,6 +1378,79 @@ mod tests {
                 let binned: u64 = out.delta_hist.iter().sum();
                 assert_eq!(binned + out.delta_below, 50 - out.pathological);
             }
+        }
+    }
+
+    #[test]
+    fn the_closed_form_polygon_moments_match_fine_cubature_and_their_own_gradient() {
+        // A non-convex hexagon, clockwise, and points inside, outside, on a vertex and an edge.
+        let vertices = vec![
+            [0.0, 0.0],
+            [-20.0, 150.0],
+            [120.0, 90.0],
+            [60.0, 40.0],
+            [200.0, 10.0],
+            [150.0, -60.0],
+        ];
+        let density = Density::new_polygon(vertices.clone()).unwrap();
+        let (points, weights) = density.cubature(6).unwrap();
+        let area = twice_area(&vertices).abs() / 2.0;
+        for x in [
+            [50.0, 20.0],
+            [-100.0, 300.0],
+            [0.0, 0.0],
+            [100.0, -30.0],
+            [80.0, 60.0],
+        ] {
+            let (dist, unit) = polygon_moments(&vertices, x);
+            let (dist, unit) = (-dist / area, [-unit[0] / area, -unit[1] / area]); // clockwise
+            let (mut want, mut want_unit) = (0.0, [0.0; 2]);
+            for (p, w) in points.chunks(2).zip(&weights) {
+                let r = (p[0] - x[0]).hypot(p[1] - x[1]);
+                want += w * r;
+                if r > 0.0 {
+                    want_unit[0] += w * (p[0] - x[0]) / r;
+                    want_unit[1] += w * (p[1] - x[1]) / r;
+                }
+            }
+            assert!((dist - want).abs() < 1e-6 * want, "{x:?}: {dist} vs {want}");
+            for c in 0..2 {
+                assert!(
+                    (unit[c] - want_unit[c]).abs() < 1e-5,
+                    "{x:?}: {unit:?} vs {want_unit:?}"
+                );
+                // The gradient of the mean distance is minus the mean unit vector.
+                let step = 1e-4;
+                let (mut up, mut down) = (x, x);
+                up[c] += step;
+                down[c] -= step;
+                let slope = (polygon_moments(&vertices, up).0 - polygon_moments(&vertices, down).0)
+                    / (-area * 2.0 * step);
+                assert!(
+                    (slope + unit[c]).abs() < 1e-6,
+                    "{x:?}: {slope} vs {}",
+                    -unit[c]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_polygon_median_is_certified_and_beats_its_neighbours() {
+        let vertices = vec![
+            [0.0, 0.0],
+            [300.0, -80.0],
+            [420.0, 40.0],
+            [250.0, 160.0],
+            [60.0, 90.0],
+        ];
+        let found = polygon_median(&vertices, 1e-12).unwrap();
+        assert!(found.converged && found.gap < 1e-9 * found.fun);
+        let area = twice_area(&vertices) / 2.0;
+        let f = |x: [f64; 2]| polygon_moments(&vertices, x).0 / area;
+        let x = [found.x[0], found.x[1]];
+        for (dx, dy) in [(1e-3, 0.0), (-1e-3, 0.0), (0.0, 1e-3), (0.0, -1e-3)] {
+            assert!(f([x[0] + dx, x[1] + dy]) > found.fun);
         }
     }
 }
