@@ -385,3 +385,20 @@ def test_bad_family_mission_input_is_a_clear_error(kwargs, error, text):
 def test_negative_scales_and_rotations_beyond_a_turn_are_refused(kwargs, text):
     with pytest.raises(sdfast.SdfastError, match=text):
         sdfast.family(V_FORMATION, **kwargs)
+
+
+def test_the_avx2_and_portable_monte_carlo_give_the_same_bits():
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import sdfast; f = sdfast.family([[0, 0], [-30, 30], [-30, -30]], scale=(0.5, 2), rotation=(-0.3, 0.3)); "
+        "r = sdfast.evaluate_family(f, horizon=40, samples=3000, seed=5, leader_speed=5, max_speed=20); "
+        "print(r.t0_mean.hex(), r.tp_mean.hex(), r.delta_avg.hex(), r.delta_avg_se.hex())"
+    )
+    outs = [
+        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env={**os.environ, **env}).stdout
+        for env in ({}, {"SDFAST_KERNEL": "scalar"})
+    ]
+    assert outs[0] == outs[1] and outs[0].strip()

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::median::{geometric_median_batch, Options, Sets, Solution, Weights};
 use crate::motion::Speeds;
 use crate::parallel::{interrupted, Run, Stop};
+use crate::scenario::Kernel;
 use crate::standby::time_standby_batch;
 use gauss_quad::legendre::GaussLegendre;
 use rand::rngs::StdRng;
@@ -826,7 +827,7 @@ pub struct Family {
 
 impl Family {
     pub fn new(base: Vec<f64>, d: usize, scale: (f64, f64), rotation: (f64, f64)) -> Result<Self> {
-        if d < 2 || base.is_empty() || base.len() % d != 0 {
+        if d < 2 || base.is_empty() || !base.len().is_multiple_of(d) {
             return Err(Error::new(
                 "base",
                 format!(
@@ -884,6 +885,7 @@ impl Family {
     }
 
     /// One formation, by axis: slot i's axis a into `out[a][at + i]`.
+    #[inline(always)]
     pub fn draw(&self, rng: &mut impl Rng, out: &mut [Vec<f64>], at: usize) {
         let mut uniform = |(lo, hi): (f64, f64)| {
             if lo < hi {
@@ -947,6 +949,7 @@ impl Formations<'_> {
 
     /// One formation, by axis: UAV i's slot into `out[a][at + i]`; `point` is scratch space
     /// for one slot.
+    #[inline(always)]
     fn draw(
         &self,
         rng: &mut impl Rng,
@@ -1039,6 +1042,7 @@ impl Block {
     }
 
     /// Draws `commands` formations after command 0, in the scenario's order.
+    #[inline(always)]
     fn draw(&mut self, formations: &Formations, rng: &mut impl Rng, commands: usize) -> Result<()> {
         for c in 1..=commands {
             formations.draw(rng, &mut self.slots, c * self.n, &mut self.point)?;
@@ -1048,6 +1052,7 @@ impl Block {
 
     /// Per command of the block, the time until the last UAV arrives from its standby point
     /// and from its last slot; then the block's last command becomes command 0.
+    #[inline(always)]
     fn command_times(
         &mut self,
         speeds: &Speeds,
@@ -1136,25 +1141,9 @@ pub fn monte_carlo(
             if stop.requested() {
                 return Err(interrupted());
             }
-            let mut rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let mut part = Part::new(CHUNK.min(samples - c * CHUNK));
-            let mut block = Block::new(flights, n_uavs, d);
-            for _ in 0..part.n {
-                let (mut t0, mut tp) = (0.0, 0.0);
-                let mut left = flights.horizon;
-                block.start(flights.starts);
-                while left > 0 {
-                    let commands = left.min(BLOCK);
-                    block.draw(formations, &mut rng, commands)?;
-                    for (c0, cp) in block.command_times(flights.speeds, commands) {
-                        t0 += c0;
-                        tp += cp;
-                    }
-                    left -= commands;
-                }
-                part.add(t0, tp);
-            }
-            Ok(part)
+            let n = CHUNK.min(samples - c * CHUNK);
+            let rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            run_chunk(formations, flights, n, rng)
         })
         .collect::<Result<_>>()?;
     let mut total = Part::new(0);
@@ -1177,6 +1166,55 @@ pub fn monte_carlo(
     out.delta_hist = total.hist;
     out.delta_below = total.below;
     check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
+}
+
+/// `n` scenarios from `rng`: compiled twice, for AVX2 (twice the lanes for the flight
+/// times, picked at run time) and for any x86-64; no FMA, so both give the same bits.
+fn run_chunk(formations: &Formations, flights: &Flights, n: u64, rng: StdRng) -> Result<Part> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && Kernel::from_env() == Kernel::Columns {
+        // SAFETY: the processor has AVX2 (checked just above).
+        return unsafe { run_chunk_avx2(formations, flights, n, rng) };
+    }
+    run_chunk_portable(formations, flights, n, rng)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_chunk_avx2(
+    formations: &Formations,
+    flights: &Flights,
+    n: u64,
+    rng: StdRng,
+) -> Result<Part> {
+    run_chunk_portable(formations, flights, n, rng)
+}
+
+#[inline(always)]
+fn run_chunk_portable(
+    formations: &Formations,
+    flights: &Flights,
+    n: u64,
+    mut rng: StdRng,
+) -> Result<Part> {
+    let mut part = Part::new(n);
+    let mut block = Block::new(flights, formations.uavs(), formations.dim());
+    for _ in 0..n {
+        let (mut t0, mut tp) = (0.0, 0.0);
+        let mut left = flights.horizon;
+        block.start(flights.starts);
+        while left > 0 {
+            let commands = left.min(BLOCK);
+            block.draw(formations, &mut rng, commands)?;
+            for (c0, cp) in block.command_times(flights.speeds, commands) {
+                t0 += c0;
+                tp += cp;
+            }
+            left -= commands;
+        }
+        part.add(t0, tp);
+    }
+    Ok(part)
 }
 
 /// A sample's count, sum and squared deviations (Welford's updates, Chan's merge: no

@@ -107,6 +107,7 @@ impl Speeds {
 
     /// [`Speeds::move_time`] of a displacement given by its x component and the squared
     /// length of the rest.
+    #[inline]
     pub fn move_time_split(&self, dx: f64, lateral2: f64) -> f64 {
         // tau = (V_l d_x + sqrt(V_max^2 d_x^2 + k |d_lat|^2)) / k divided through by V_max^2:
         // (r d_x + sqrt(d_x^2 + (1 - r^2) |d_lat|^2)) / (V_max (1 - r^2)), r = V_l / V_max, free
