@@ -258,6 +258,7 @@ def test_formation_standby_points_of_a_family_are_no_slower_than_the_per_uav_one
     [
         (lambda: sdfast.standby_for_family(lambda rng, n: np.zeros((n, 2)), samples=10), sdfast.SdfastError, "formations: the sampler must return"),
         (lambda: sdfast.standby_for_family([[0, 0]], samples=10), TypeError, "formations: expected"),
+        (lambda: sdfast.standby_for_family(lambda rng, n: np.full((n, 2, 2), np.nan), samples=10), sdfast.SdfastError, "formations: "),
         (lambda: sdfast.standby_for_family(sdfast.family(V_FORMATION), formation_samples=5), sdfast.SdfastError, "leader_speed: formation standby"),
         (lambda: sdfast.family(V_FORMATION, scale=(2.0, 1.0)), sdfast.SdfastError, "scale: expected \\(low, high\\)"),
         (lambda: sdfast.family([[0.0], [1.0]]), sdfast.SdfastError, "base: expected shape"),
