@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import sdfast
@@ -108,9 +108,33 @@ def test_bad_input_is_named(kwargs, exc, match):
 def test_matched_times_agree_with_the_reference(d, leader, delay):
     # sdfast.reference: the classic normalized Dubins formulas and a brute-force root search
     # (a grid of 3000 times: a coarser one misses the narrow windows where a CCC word exists).
+    # Slots within the core's arrival tolerance (1e-9 of the turn radius) count as reached,
+    # where the exact model needs a full loop to come back level with them.
+    assume(math.hypot(*d) > 1e-6)
     want = reference.turn_time(np.array(d), leader, 20.0, 0.5, delay)
-    got = sdfast.turn_time([0.0, 0.0], d, leader_speed=leader, max_speed=20.0, omega_max=0.5, delay=delay).time
-    assert got == pytest.approx(want, rel=1e-7, abs=1e-9)
+    got = sdfast.turn_time([0.0, 0.0], d, leader_speed=leader, max_speed=20.0, omega_max=0.5, delay=delay)
+    if got.time < want - 1e-6 * want:
+        # The reference's time grid can miss a narrow window of a word: then the core's path,
+        # flown arc by arc, must end on the slot, level with the leader, at the time it gives.
+        end, heading = fly_arcs(got.segments, 20.0)
+        assert np.allclose(end - [leader * got.time, 0.0], d, atol=1e-6) and abs(math.remainder(heading, 2 * math.pi)) < 1e-9
+    else:
+        assert got.time == pytest.approx(want, rel=1e-7, abs=1e-9)
+
+
+def fly_arcs(segments, speed):
+    """Earth-frame end point and heading after (turn rate, duration) pieces at ``speed`` from
+    the origin on heading 0, by the exact arc formulas."""
+    x = y = heading = 0.0
+    for rate, duration in segments:
+        if rate == 0:
+            x, y = x + speed * duration * math.cos(heading), y + speed * duration * math.sin(heading)
+        else:
+            turned = heading + rate * duration
+            x += speed / rate * (math.sin(turned) - math.sin(heading))
+            y -= speed / rate * (math.cos(turned) - math.cos(heading))
+            heading = turned
+    return np.array([x, y]), heading
 
 
 def turning_mission(**extra):
