@@ -181,13 +181,22 @@ fn set_histogram(out: &Bound<'_, PyDict>, r: DensitySavings) -> PyResult<()> {
     Ok(())
 }
 
-/// Runs a formation Monte Carlo with the GIL released and Ctrl-C watched.
+/// Runs a formation Monte Carlo with the GIL released and Ctrl-C watched: every UAV from
+/// its start (`starts`, row-major), Approach 2 waiting at `standbys`.
 fn formation_run<'py>(
     py: Python<'py>,
     formations: &Formations,
-    flights: &Flights,
+    (starts, standbys): (&[f64], &[f64]),
+    (horizon, speeds): (usize, (f64, f64)),
     (samples, seed): (u64, u64),
 ) -> PyResult<Bound<'py, PyDict>> {
+    let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+    let flights = &Flights {
+        starts,
+        standbys,
+        horizon,
+        speeds: &speeds,
+    };
     let steps = samples as f64 * (flights.horizon * flights.starts.len()) as f64;
     let mut r = DensitySavings::default();
     watched(py, steps, |stop| {
@@ -217,22 +226,17 @@ pub(super) fn density_formation<'py>(
             .into_iter()
             .map(|(kind, parts, dim)| density(&kind, parts, dim))
             .collect::<PyResult<Vec<_>>>()?;
-        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
         let samplers = densities
             .iter()
             .map(Sampler::new)
             .collect::<crate::error::Result<Vec<_>>>()
             .map_err(to_py)?;
-        let flights = Flights {
-            starts: &starts,
-            standbys: &standbys,
-            horizon,
-            speeds: &speeds,
-        };
+        let formations = Formations::Independent(samplers);
         formation_run(
             py,
-            &Formations::Independent(samplers),
-            &flights,
+            &formations,
+            (&starts, &standbys),
+            (horizon, speeds),
             (samples, seed),
         )
     })
@@ -258,13 +262,13 @@ pub(super) fn density_family<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("density_family", || {
         let family = Family::new(base, dim, scale, rotation).map_err(to_py)?;
-        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
-        let flights = Flights {
-            starts: &starts,
-            standbys: &standbys,
-            horizon,
-            speeds: &speeds,
-        };
-        formation_run(py, &Formations::Family(&family), &flights, (samples, seed))
+        let formations = Formations::Family(&family);
+        formation_run(
+            py,
+            &formations,
+            (&starts, &standbys),
+            (horizon, speeds),
+            (samples, seed),
+        )
     })
 }
