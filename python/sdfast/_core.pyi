@@ -1,6 +1,6 @@
 # Types of the Rust extension (rust/src/python/); checked by mypy.stubtest in the tests.
 from collections.abc import Callable
-from typing import Any, TypeAlias
+from typing import Any, TypeVar, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -18,6 +18,9 @@ _Hist: TypeAlias = tuple[float, float, int]  # lo, hi, bins
 _Options: TypeAlias = tuple[float, int, bool]  # tol, max_iter, closed_form
 _Problem: TypeAlias = tuple[int, list[int], list[int]]  # M, commands, starts (0-based)
 _Model: TypeAlias = tuple[float, float, float, float, float, float]  # dt, delay, omega_max, v_min, v_max, accel_max
+
+_R = TypeVar("_R")
+
 
 def geometric_median_batch(
     points: _F64, weights: _F64 | None, options: _Options, workers: int | None
@@ -135,8 +138,8 @@ def assign_batch(
     start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str, workers: int | None = None
 ) -> dict[str, Any]: ...
 def assign_one(
-    start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str
-) -> dict[str, Any]: ...
+    start: Any, target: Any, speeds: tuple[float, float, float | None], objective: str, result: type[_R]
+) -> _R | None: ...
 def plan_pieces(problem: _Problem, sample: tuple[int, int] | None, per_piece: int) -> list[tuple[int, int]]: ...
 def run_piece(
     problem: _Problem,

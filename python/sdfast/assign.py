@@ -69,6 +69,12 @@ def assign(
         ``perm``, ``times``, ``makespan``, ``total``, ``unique``: arrays of the batch's shape,
         scalars for one problem.
     """
+    if type(leader_speed) is float and type(max_speed) is float and acceleration is None and type(objective) is str and objective in OBJECTIVES:
+        # One problem of float64 arrays, the common small call: the core takes it as it is
+        # (None when it needs converting or checking here first).
+        found = _core.assign_one(start, target, (leader_speed, max_speed, None), objective, AssignResult)
+        if found is not None:
+            return found
     a = as_float_array(start, "start")  # the core refuses NaN and infinity
     b = as_float_array(target, "target")
     if not (isinstance(objective, str) and objective in OBJECTIVES):
@@ -79,10 +85,10 @@ def assign(
         raise SdfastError(f"target: expected N = {a.shape[-2]} slots of D = {a.shape[-1]} (one per UAV), got shape {b.shape}")
     v = speeds(leader_speed, max_speed, acceleration)
     threads = None if workers is None else workers_count(workers)
-    if a.ndim == 2 and b.ndim == 2:  # one problem: the common small call, kept lean
-        r = _core.assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), v, objective)
-        r["objective"] = objective
-        return AssignResult(r)
+    if a.ndim == 2 and b.ndim == 2:
+        one = _core.assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), v, objective, AssignResult)
+        assert one is not None  # converted: float64, contiguous, one shape
+        return one
     n, d = a.shape[-2:]
     try:
         batch = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])

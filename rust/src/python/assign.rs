@@ -11,7 +11,7 @@ use numpy::{
 };
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString, PyType};
 
 /// Optimal assignments of a batch: `start`, `target` (B, N, D); `speeds` (leader_speed,
 /// max_speed, acceleration). Returns a dict: perm (B, N), times (B, N), makespan, total,
@@ -61,35 +61,59 @@ pub(super) fn assign_batch<'py>(
     })
 }
 
-/// One assignment: `start`, `target` (N, D). Returns a dict: perm (N,), times (N,), makespan,
-/// total (floats), unique (bool). The GIL stays held: one problem is a few microseconds.
+/// One assignment: `start`, `target` (N, D) float64 C-contiguous arrays of one shape, made
+/// into an instance of `result` (a dict type: perm (N,), times (N,), makespan, total, unique,
+/// objective). None when the arrays are not already like that (the caller converts them).
+/// The GIL stays held: one problem is a few microseconds.
 #[pyfunction]
 pub(super) fn assign_one<'py>(
     py: Python<'py>,
-    start: &Bound<'py, PyArray2<f64>>,
-    target: &Bound<'py, PyArray2<f64>>,
+    start: &Bound<'py, PyAny>,
+    target: &Bound<'py, PyAny>,
     speeds: (f64, f64, Option<f64>),
-    objective: &str,
-) -> PyResult<Bound<'py, PyDict>> {
+    objective: &Bound<'py, PyString>,
+    result: &Bound<'py, PyType>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
     guarded("assign_one", || {
+        let (Ok(start), Ok(target)) = (
+            start.cast::<PyArray2<f64>>(),
+            target.cast::<PyArray2<f64>>(),
+        ) else {
+            return Ok(None);
+        };
         let (n, d) = (start.shape()[0], start.shape()[1]);
+        if target.shape() != [n, d] || !start.is_c_contiguous() || !target.is_c_contiguous() {
+            return Ok(None);
+        }
         let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
-        let objective = Objective::parse(objective).map_err(to_py)?;
+        let parsed = Objective::parse(objective.to_str()?).map_err(to_py)?;
         // SAFETY: the GIL stays held for the whole call and nothing here writes to either array,
         // so no code can change them while the slices live. This skips rust-numpy's borrow
         // tracking, a third of the cost of a small call; the batch binding keeps it.
         let (a, t) = unsafe { (start.as_slice()?, target.as_slice()?) };
-        let mut perm = vec![0usize; n];
-        let mut times = vec![0.0; n];
-        let found = assign::assign_one(a, t, (n, d), &speeds, objective, &mut perm, &mut times)
-            .map_err(to_py)?;
-        let out = PyDict::new(py);
+        let mut perm = [0usize; SMALL];
+        let mut times = [0.0; SMALL];
+        let (mut perm_heap, mut times_heap) = (vec![], vec![]);
+        let (perm, times) = if n <= SMALL {
+            (&mut perm[..n], &mut times[..n])
+        } else {
+            perm_heap.resize(n, 0);
+            times_heap.resize(n, 0.0);
+            (&mut perm_heap[..], &mut times_heap[..])
+        };
+        let found =
+            assign::assign_one(a, t, (n, d), &speeds, parsed, perm, times).map_err(to_py)?;
+        let out = result.call0()?;
         let perm = PyArray1::from_iter(py, perm.iter().map(|&j| j as i64));
         out.set_item(intern!(py, "perm"), perm)?;
-        out.set_item(intern!(py, "times"), PyArray1::from_slice(py, &times))?;
+        out.set_item(intern!(py, "times"), PyArray1::from_slice(py, times))?;
         out.set_item(intern!(py, "makespan"), found.makespan)?;
         out.set_item(intern!(py, "total"), found.total)?;
         out.set_item(intern!(py, "unique"), found.unique)?;
-        Ok(out)
+        out.set_item(intern!(py, "objective"), objective)?;
+        Ok(Some(out))
     })
 }
+
+/// Problems up to this size keep their outputs on the stack.
+const SMALL: usize = 16;
