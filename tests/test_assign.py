@@ -121,14 +121,15 @@ def test_batches_equal_singles():
 
 def test_every_input_form_gives_the_fast_paths_answer():
     rng = np.random.default_rng(8)
-    a, b = rng.uniform(-300, 300, (8, 2)), rng.uniform(-300, 300, (8, 2))
+    # Whole metres, so that float32 and int copies hold the same numbers.
+    a, b = rng.integers(-300, 300, (8, 2)).astype(float), rng.integers(-300, 300, (8, 2)).astype(float)
     fast = sdfast.assign(a, b, leader_speed=5.0, max_speed=20.0)  # float64 arrays: straight to the core
     assert isinstance(fast, sdfast.AssignResult) and fast.objective == "bottleneck" and fast.perm.dtype == np.int64
     wide = np.repeat(a, 2, axis=1)[:, ::2]  # a non-contiguous view of the same numbers
     for start, target, speeds in [
         (a.tolist(), b.tolist(), SPEEDS),
         (wide, b, {"leader_speed": 5.0, "max_speed": 20.0}),
-        (a.astype(np.float32).astype(np.float64), b, {"leader_speed": 5, "max_speed": 20}),
+        (a.astype(np.float32), b.astype(np.int64), {"leader_speed": 5, "max_speed": 20}),
         (a[None], b[None], {"leader_speed": 5.0, "max_speed": 20.0}),
     ]:
         other = sdfast.assign(start, target, **speeds)
