@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 import sdfast
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linear_sum_assignment
 
@@ -70,6 +70,30 @@ def test_bottleneck_and_sum_against_every_permutation(problem):
     # Reported times are the cost model's.
     np.testing.assert_array_equal(bott.times, c[np.arange(len(c)), bott.perm])
     assert sorted(bott.perm.tolist()) == list(range(len(c)))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(24, 80), st.integers(0, 2**32 - 1), st.booleans())
+def test_large_bottleneck_tie_breaks_against_scipy(n, seed, lattice):
+    # From 24 UAVs on, the tie-break's few edges under the makespan are searched entry by
+    # entry; its sum must be scipy's least sum over those edges, and uniqueness must hold on
+    # lattices full of ties.
+    rng = np.random.default_rng(seed)
+    if lattice:
+        a, b = rng.integers(0, 6, (n, 2)) * 100.0, rng.integers(0, 6, (n, 2)) * 100.0
+    else:
+        a, b = rng.uniform(-1000, 1000, (n, 2)), rng.uniform(-1000, 1000, (n, 2))
+    c = costs(a, b, None)
+    r = sdfast.assign(a, b, **SPEEDS)
+    masked = np.where(c <= r.makespan, c, np.inf)
+    rows, cols = linear_sum_assignment(masked)
+    assert r.total == pytest.approx(masked[rows, cols].sum(), rel=1e-12, abs=1e-9)
+    assert r.makespan == max(c[np.arange(n), r.perm]) and sorted(r.perm.tolist()) == list(range(n))
+    assert not r.unique or not lattice or len({tuple(p) for p in a}) == n  # repeated points tie
+    # The bottleneck itself: no assignment under it (scipy finds none below the makespan).
+    below = np.where(c < r.makespan, c, np.inf)
+    with pytest.raises(ValueError):
+        linear_sum_assignment(below)
 
 
 @given(problems())

@@ -15,6 +15,8 @@
 use crate::error::{Error, Result};
 use crate::motion::Speeds;
 use crate::parallel::Run;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// What the assignment minimizes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -152,7 +154,17 @@ struct MinSum {
     /// The tight edges (zero reduced cost): every optimal assignment uses only those.
     tight: Edges,
     cycles: CycleSearch,
+    /// A sparse matrix's finite entries by row (row i's are `entries[first[i]..first[i + 1]]`),
+    /// and the search's queue of columns.
+    first: Vec<usize>,
+    entries: Vec<(usize, f64)>,
+    queue: BinaryHeap<Reverse<(u64, usize)>>,
 }
+
+/// Matrices from this size on whose finite entries are at most this share are searched by
+/// their entries (a bottleneck's tie-break keeps about a fifth of a 64 x 64 matrix).
+const SPARSE_FROM: usize = 24;
+const SPARSE_SHARE: f64 = 0.5;
 
 impl MinSum {
     /// Solve the `n x n` matrix `cost` (row-major; `INFINITY` forbids an edge; a perfect
@@ -176,6 +188,18 @@ impl MinSum {
         // `dist[n]` stands for "no column" (rows not yet assigned) in the potential update.
         self.dist.resize(n + 1, inf);
         self.closed.resize(n, 0.0);
+        let finite = cost.iter().filter(|c| c.is_finite()).count();
+        let sparse = n >= SPARSE_FROM && (finite as f64) <= SPARSE_SHARE * (n * n) as f64;
+        if sparse {
+            self.first.clear();
+            self.entries.clear();
+            for row in cost.chunks_exact(n) {
+                self.first.push(self.entries.len());
+                let finite = row.iter().enumerate().filter(|(_, c)| c.is_finite());
+                self.entries.extend(finite.map(|(j, &c)| (j, c)));
+            }
+            self.first.push(self.entries.len());
+        }
         let (u, v, dist) = (&mut self.u, &mut self.v, &mut self.dist);
         let (col_of, row_of, path) = (&mut self.col_of, &mut self.row_of, &mut self.path);
         let closed = &mut self.closed;
@@ -200,24 +224,50 @@ impl MinSum {
             closed.fill(0.0);
             let (mut i, mut reach) = (cur, 0.0);
             let sink = loop {
-                let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
-                let (mut best, mut at) = (u64::MAX, NONE);
-                let (vs, dist, path) = (&v[..n], &mut dist[..n], &mut path[..n]);
-                let (shut, owners) = (&closed[..n], &row_of[..n]);
-                for j in 0..n {
-                    // A scanned column (`shut` infinite) keeps its distance.
-                    let r = reach + row[j] - ui - vs[j] + shut[j];
-                    path[j] = pick(r < dist[j], i, path[j]);
-                    let d = lesser(dist[j], r);
-                    dist[j] = d;
-                    // The nearest unscanned column, a free one on a tie (the path ends sooner).
-                    let key = pick(shut[j] == 0.0, rank(d, owners[j]), u64::MAX);
-                    at = pick(key < best, j, at);
-                    best = best.min(key);
-                }
+                let at = if sparse {
+                    // Relax row i's entries, then the nearest unscanned column off the queue
+                    // (the same order as the dense scan: by distance, a free column first).
+                    let ui = u[i];
+                    for &(j, c) in &self.entries[self.first[i]..self.first[i + 1]] {
+                        let r = reach + c - ui - v[j];
+                        if closed[j] == 0.0 && r < dist[j] {
+                            dist[j] = r;
+                            path[j] = i;
+                            self.queue.push(Reverse((rank(r, row_of[j]), j)));
+                        }
+                    }
+                    loop {
+                        let Reverse((key, j)) = self
+                            .queue
+                            .pop()
+                            .expect("a perfect matching exists among the finite entries");
+                        if closed[j] == 0.0 && key == rank(dist[j], row_of[j]) {
+                            break j;
+                        }
+                    }
+                } else {
+                    let (ui, row) = (u[i], &cost[i * n..(i + 1) * n]);
+                    let (mut best, mut at) = (u64::MAX, NONE);
+                    let (vs, dist, path) = (&v[..n], &mut dist[..n], &mut path[..n]);
+                    let (shut, owners) = (&closed[..n], &row_of[..n]);
+                    for j in 0..n {
+                        // A scanned column (`shut` infinite) keeps its distance.
+                        let r = reach + row[j] - ui - vs[j] + shut[j];
+                        path[j] = pick(r < dist[j], i, path[j]);
+                        let d = lesser(dist[j], r);
+                        dist[j] = d;
+                        // The nearest unscanned column, a free one on a tie (the path ends
+                        // sooner).
+                        let key = pick(shut[j] == 0.0, rank(d, owners[j]), u64::MAX);
+                        at = pick(key < best, j, at);
+                        best = best.min(key);
+                    }
+                    at
+                };
                 reach = dist[at];
                 closed[at] = inf;
                 if row_of[at] == NONE {
+                    self.queue.clear();
                     break at;
                 }
                 i = row_of[at];
@@ -367,9 +417,74 @@ struct Bottleneck {
     from: Vec<usize>,
     /// 0 for a column not yet scanned in this row's search, infinity once scanned.
     closed: Vec<f64>,
+    /// The edges within the lower bound, and a search's columns seen and rows to visit.
+    within: Edges,
+    seen: Vec<u64>,
+    rows: Vec<usize>,
 }
 
 impl Bottleneck {
+    /// Augmenting paths within the threshold `t` for every free row that has one.
+    fn match_within(&mut self, n: usize, cost: &[f64], t: f64) {
+        self.within.reset(n);
+        for (i, row) in cost.chunks_exact(n).enumerate() {
+            let words = self.within.row_mut(i);
+            for (j, &c) in row.iter().enumerate() {
+                words[j / 64] |= ((c <= t) as u64) << (j % 64);
+            }
+        }
+        for r in 0..n {
+            if self.col_of[r] == NONE {
+                self.augment_within(n, r);
+            }
+        }
+    }
+
+    /// An augmenting path from the free row `r` over the `within` edges alone (a breadth-first
+    /// search a word of columns at a time), applied if found.
+    fn augment_within(&mut self, n: usize, r: usize) -> bool {
+        let words = self.within.words;
+        self.seen.clear();
+        self.seen.resize(words, 0);
+        self.rows.clear();
+        self.rows.push(r);
+        let mut next = 0;
+        while next < self.rows.len() {
+            let i = self.rows[next];
+            next += 1;
+            for w in 0..words {
+                let mut fresh = self.within.bits[i * words + w] & !self.seen[w];
+                self.seen[w] |= fresh;
+                while fresh != 0 {
+                    let j = w * 64 + fresh.trailing_zeros() as usize;
+                    fresh &= fresh - 1;
+                    self.from[j] = i;
+                    if self.row_of[j] == NONE {
+                        self.flip(j, r);
+                        return true;
+                    }
+                    self.rows.push(self.row_of[j]);
+                }
+            }
+        }
+        debug_assert!(self.rows.len() <= n);
+        false
+    }
+
+    /// Augment back from the free column `j` along `from` to the row `r`.
+    fn flip(&mut self, mut j: usize, r: usize) {
+        loop {
+            let i = self.from[j];
+            let next = self.col_of[i];
+            self.row_of[j] = i;
+            self.col_of[i] = j;
+            if i == r {
+                break;
+            }
+            j = next;
+        }
+    }
+
     /// The least `t` among the values of `cost` (`n x n`, row-major; `INFINITY` forbids an
     /// edge) for which the edges `c <= t` hold a perfect matching, which must exist.
     ///
@@ -385,13 +500,7 @@ impl Bottleneck {
         self.label.clear();
         self.label.resize(n, inf);
         self.closed.resize(n, 0.0);
-        let (col_of, row_of, label, from, closed) = (
-            &mut self.col_of,
-            &mut self.row_of,
-            &mut self.label,
-            &mut self.from,
-            &mut self.closed,
-        );
+        let (col_of, row_of, label) = (&mut self.col_of, &mut self.row_of, &mut self.label);
         // `label` holds the columns' least entries here.
         let mut t = f64::NEG_INFINITY;
         for row in cost.chunks_exact(n) {
@@ -409,6 +518,19 @@ impl Bottleneck {
                 col_of[i] = at;
             }
         }
+        // Rows left free first take augmenting paths within the lower bound (cheap: a word of
+        // columns at a time); only those that need a larger threshold take the minimax search.
+        // Small matrices leave too few rows free to pay for the edge words.
+        if n >= SPARSE_FROM {
+            self.match_within(n, cost, t);
+        }
+        let (col_of, row_of, label, from, closed) = (
+            &mut self.col_of,
+            &mut self.row_of,
+            &mut self.label,
+            &mut self.from,
+            &mut self.closed,
+        );
         for r in 0..n {
             if col_of[r] != NONE {
                 continue;
