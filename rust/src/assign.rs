@@ -602,17 +602,20 @@ impl Solver {
     fn load(&mut self, start: &[f64], target: &[f64], d: usize, speeds: &Speeds, squared: bool) {
         // Each pair's x offset and squared lateral distance first, then the times in one pass
         // that the compiler vectorizes.
-        self.dx.clear();
-        self.lateral2.clear();
-        for a in start.chunks_exact(d) {
-            for b in target.chunks_exact(d) {
-                self.dx.push(b[0] - a[0]);
-                let rest = a[1..].iter().zip(&b[1..]);
-                self.lateral2
-                    .push(rest.map(|(p, q)| (q - p) * (q - p)).sum());
-            }
+        // Sized first and written in place: pushes would store each length back to memory.
+        let m = (start.len() / d) * (target.len() / d);
+        self.dx.resize(m, 0.0);
+        self.lateral2.resize(m, 0.0);
+        let pairs = start
+            .chunks_exact(d)
+            .flat_map(|a| target.chunks_exact(d).map(move |b| (a, b)));
+        let out = self.dx.iter_mut().zip(self.lateral2.iter_mut());
+        for ((dx, lateral2), (a, b)) in out.zip(pairs) {
+            *dx = b[0] - a[0];
+            let rest = a[1..].iter().zip(&b[1..]);
+            *lateral2 = rest.map(|(p, q)| (q - p) * (q - p)).sum();
         }
-        self.cost.resize(self.dx.len(), 0.0);
+        self.cost.resize(m, 0.0);
         speeds.switch_times_split(&self.dx, &self.lateral2, &mut self.cost);
         self.squared.clear();
         if squared {
