@@ -86,6 +86,8 @@ CALLS = {
     "evaluate_formation_density": (sdfast.evaluate_formation_density, {"densities": [sdfast.density.polygon(SQ), sdfast.density.box([0.0, 0.0], [5.0, 5.0])], "start": [[0.0, 0.0], [1.0, 1.0]], "horizon": 2, "samples": 100, "seed": 1, **S}),
     "evaluate_family": (sdfast.evaluate_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "start": SQ, "standby": SQ, "horizon": 3, "samples": 100, "seed": 1, **S}),
     "Mission": (sdfast.Mission, MISSION),
+    "ContinuousMission": (sdfast.ContinuousMission, {"leader_speed": 5.0, "max_speed": 20.0, "horizon": 3, "start": SQ,
+                                                     "family": sdfast.family(SQ, scale=(0.5, 1.5)), "samples": 200}),
 }
 
 
@@ -182,15 +184,19 @@ def test_the_valid_calls_succeed():
 from sdfast import cli  # noqa: E402
 
 GOOD_FILE = (sdfast.examples.path("example4")).read_bytes()
+# Missions with slot regions or a family, with small Monte Carlo runs.
+CONTINUOUS_FILES = [sdfast.examples.path(name).read_bytes().replace(b"samples = 100000", b"samples = 500")
+                    for name in ("sector", "vfamily")]  # fmt: skip
 FIELDS = ["leader_speed", "max_speed", "commands", "starts", "acceleration", "standby", "idle_time",
-          "assignment", "safety_distance", "slots", "name"]  # fmt: skip
+          "assignment", "safety_distance", "slots", "name", "horizon", "start", "samples", "seed", "region",
+          "base", "scale", "rotation"]  # fmt: skip
 TOML_VALUES = ["nan", "inf", "-1", "0", "1e400", '"x"', "true", "[]", "[[1, 2], [3]]", "{a = 1}", "1979-05-27",
                '"\\u00e9"', "[1, 2, 3]", "99999999999999999999"]  # fmt: skip
 
 
 @st.composite
 def mutated_files(draw):
-    text = GOOD_FILE
+    text = draw(st.sampled_from([GOOD_FILE, *CONTINUOUS_FILES]))
     how = draw(st.sampled_from(["flip", "truncate", "field", "insert"]))
     if how == "flip":
         for _ in range(draw(st.integers(1, 4))):

@@ -84,12 +84,20 @@ class ContinuousMission:
         set_ = object.__setattr__
         if (self.regions is None) == (self.family is None):
             raise MissionError("uav: give a region for every UAV or a [family] table (one of the two)")
+        if self.family is not None and not isinstance(self.family, Family):
+            raise TypeError(f"family: expected an sdfast.density.Family, got {type(self.family).__name__}")
+        if self.regions is not None:
+            if not isinstance(self.regions, (tuple, list)) or not self.regions or not all(isinstance(r, Density) for r in self.regions):
+                raise TypeError("regions: expected a non-empty sequence of sdfast.density.Density, one per UAV")
+            set_(self, "regions", tuple(self.regions))
+        if not isinstance(self.standby, str):
+            raise TypeError(f"standby: expected a string, got {type(self.standby).__name__}")
         dim = self.family.base.shape[1] if self.family is not None else self.regions[0].dim  # type: ignore[index]
         count = self.family.base.shape[0] if self.family is not None else len(self.regions)  # type: ignore[arg-type]
         if self.regions is not None and any(r.dim != dim for r in self.regions):
             raise MissionError(f"uav: every region needs the same dimension, got {[r.dim for r in self.regions]}")
-        start = np.asarray(self.start, dtype=float)
-        if start.shape != (count, dim) or not np.all(np.isfinite(start)):
+        start = _array(self.start, "start")
+        if start.shape != (count, dim):
             raise MissionError(f"start: expected {count} points of {dim} finite coordinates (one per UAV), got shape {start.shape}")
         set_(self, "start", start)
         names = tuple(self.names) or tuple(f"UAV {i + 1}" for i in range(count))
