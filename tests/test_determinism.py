@@ -44,6 +44,13 @@ horizon = sdfast.markov_report(mission, workers=workers).formation_horizon
 out.append(digest(horizon.stay_mc, horizon.per_formation_mc, horizon.delta_avg, horizon.histogram))
 med = sdfast.geometric_median(rng.normal(size=(150_000, 8, 3)), rng.random((150_000, 8)), workers=workers)
 out.append(digest(med.x, med.fun, med.gap, med.nit))
+# Slot densities: cubature sums (the pair sum runs in parallel) and the seeded Monte Carlo.
+sector = sdfast.density.polygon([[0, 0], [400, -100], [420, 0], [400, 100]])
+dens = sdfast.evaluate_density(sector, start=[200.0, 0.0], horizon=5, samples=70_000, seed=3, leader_speed=5.0, max_speed=20.0)
+out.append(digest(dens.t0_mean, dens.tp_mean, dens.t0_error, dens.tp_error, dens.delta_avg, dens.delta_avg_se, dens.delta_hist))
+fam = sdfast.family(slots[:, 0], scale=(0.5, 2.0), rotation=(-0.3, 0.3))
+f = sdfast.evaluate_family(fam, horizon=5, samples=70_000, seed=4, leader_speed=5.0, max_speed=20.0)
+out.append(digest(f.t0_mean, f.t0_se, f.tp_mean, f.delta_avg, f.delta_avg_se, f.faster_share, f.delta_hist, f.standby))
 print(" ".join(out))
 """
 
@@ -58,7 +65,7 @@ def run(threads: int, workers: str) -> list[str]:
 
 def test_bits_do_not_depend_on_the_thread_count_or_workers():
     reference = run(1, "none")
-    assert len(reference) == 6
+    assert len(reference) == 8
     for threads, workers in ((2, "none"), (8, "none"), (2, "1"), (2, "3")):
         assert run(threads, workers) == reference, (threads, workers)
 

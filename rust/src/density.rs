@@ -740,7 +740,10 @@ impl DensityMission<'_> {
         };
         let pairs = |level: u32| -> Result<f64> {
             let (q, v) = self.density.cubature(level)?;
-            Ok(q.par_chunks(d)
+            // Each node's row in parallel, then the rows summed in order: a parallel sum's
+            // order would depend on the threads' timing, and so would its last bits.
+            let rows: Vec<f64> = q
+                .par_chunks(d)
                 .zip(&v)
                 .map(|(a, va)| {
                     let mut diff = vec![0.0; d];
@@ -750,7 +753,8 @@ impl DensityMission<'_> {
                         .map(|(b, vb)| vb * self.tau(a, b, &mut diff))
                         .sum::<f64>()
                 })
-                .sum())
+                .collect();
+            Ok(rows.iter().sum())
         };
         let (level, pair_level) = (
             self.nodes_within(MAX_NODES / 16, 12)?.0,
