@@ -94,6 +94,11 @@ def test_large_bottleneck_tie_breaks_against_scipy(n, seed, lattice):
     below = np.where(c < r.makespan, c, np.inf)
     with pytest.raises(ValueError):
         linear_sum_assignment(below)
+    # The sum objective breaks its ties by the makespan (the same search on the optimal edges).
+    summ = sdfast.assign(a, b, objective="sum", **SPEEDS)
+    rows, cols = linear_sum_assignment(c)
+    assert summ.total == pytest.approx(c[rows, cols].sum(), rel=1e-12, abs=1e-9)
+    assert summ.makespan <= c[rows, cols].max() * (1 + 1e-12) and summ.makespan >= r.makespan
 
 
 @given(problems())

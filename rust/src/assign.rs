@@ -404,9 +404,11 @@ impl CycleSearch {
 }
 
 /// The least makespan and an assignment that reaches it, with buffers kept from one problem
-/// to the next. Rows join one at a time along a minimax augmenting path (Dijkstra with the
-/// largest edge as the path's length): the threshold only grows, to the least value that lets
-/// the new row in, and every matched edge stays within it. O(N^3); thresholds are the stored
+/// to the next. Rows join one at a time along a minimax augmenting path (the path whose
+/// largest edge is least): the threshold only grows, to the least value that lets the new row
+/// in, and every matched edge stays within it. From [`SPARSE_FROM`] rows, free rows first try
+/// paths within the lower bound over edge bit words, and the minimax paths grow like Prim's
+/// tree; smaller matrices take a branch-free Dijkstra. O(N^3); thresholds are the stored
 /// values.
 #[derive(Default)]
 struct Bottleneck {
@@ -438,6 +440,96 @@ impl Bottleneck {
                 self.augment_within(n, r);
             }
         }
+    }
+
+    /// The augmenting path from the free row `r` whose largest edge is least, applied;
+    /// returns the threshold, raised to that edge if it was below. Grown like Prim's tree:
+    /// every reached row lowers the columns' labels (their least edge from a reached row) in
+    /// one pass, every column within the threshold joins at once (a free one ends the path),
+    /// and when none is left within it the threshold rises to the least label. The passes
+    /// carry no chain of comparisons from column to column.
+    fn minimax_path(&mut self, n: usize, cost: &[f64], r: usize, mut t: f64) -> f64 {
+        let inf = f64::INFINITY;
+        self.label.fill(inf);
+        // 0 for a column not reached yet, infinity once reached (added to its label).
+        self.closed.fill(0.0);
+        self.rows.clear();
+        self.rows.push(r);
+        let free = 'grow: loop {
+            while let Some(i) = self.rows.pop() {
+                let row = &cost[i * n..(i + 1) * n];
+                let (label, from, shut) =
+                    (&mut self.label[..n], &mut self.from[..n], &self.closed[..n]);
+                for j in 0..n {
+                    let w = row[j] + shut[j];
+                    from[j] = pick(w < label[j], i, from[j]);
+                    label[j] = lesser(label[j], w);
+                }
+            }
+            let mut lowest = inf;
+            for j in 0..n {
+                let l = self.label[j] + self.closed[j];
+                if l <= t {
+                    self.closed[j] = inf;
+                    if self.row_of[j] == NONE {
+                        break 'grow j;
+                    }
+                    self.rows.push(self.row_of[j]);
+                } else {
+                    lowest = lesser(lowest, l);
+                }
+            }
+            if self.rows.is_empty() {
+                // A perfect matching within the finite entries exists: some label is finite.
+                assert!(lowest < inf, "no augmenting path within the finite entries");
+                t = lowest;
+            }
+        };
+        self.flip(free, r);
+        t
+    }
+
+    /// [`Bottleneck::minimax_path`] by Dijkstra with a path's largest edge as its length, one
+    /// branch-free scan of every column per step: faster on small matrices, whose data-dependent
+    /// branches would mispredict.
+    fn minimax_path_dense(&mut self, n: usize, cost: &[f64], r: usize, mut t: f64) -> f64 {
+        let inf = f64::INFINITY;
+        let (row_of, label, from, closed) = (
+            &mut self.row_of,
+            &mut self.label,
+            &mut self.from,
+            &mut self.closed,
+        );
+        label.fill(inf);
+        closed.fill(0.0);
+        let (mut row, mut reach) = (r, f64::NEG_INFINITY);
+        let free = loop {
+            let (mut best, mut at) = (u64::MAX, NONE);
+            let costs = &cost[row * n..(row + 1) * n];
+            let (label, from) = (&mut label[..n], &mut from[..n]);
+            let (shut, owners) = (&closed[..n], &row_of[..n]);
+            for j in 0..n {
+                // A path's length is its largest edge; a scanned column (`shut` infinite)
+                // keeps its label.
+                let w = greater(reach, costs[j]) + shut[j];
+                from[j] = pick(w < label[j], row, from[j]);
+                let l = lesser(label[j], w);
+                label[j] = l;
+                // Within the threshold every path is as good: a free column wins there.
+                let key = pick(shut[j] == 0.0, rank(greater(l, t), owners[j]), u64::MAX);
+                at = pick(key < best, j, at);
+                best = best.min(key);
+            }
+            closed[at] = inf;
+            if row_of[at] == NONE {
+                t = greater(t, label[at]);
+                break at;
+            }
+            row = row_of[at];
+            reach = label[at];
+        };
+        self.flip(free, r);
+        t
     }
 
     /// An augmenting path from the free row `r` over the `within` edges alone (a breadth-first
@@ -524,56 +616,13 @@ impl Bottleneck {
         if n >= SPARSE_FROM {
             self.match_within(n, cost, t);
         }
-        let (col_of, row_of, label, from, closed) = (
-            &mut self.col_of,
-            &mut self.row_of,
-            &mut self.label,
-            &mut self.from,
-            &mut self.closed,
-        );
         for r in 0..n {
-            if col_of[r] != NONE {
-                continue;
-            }
-            label.fill(inf);
-            closed.fill(0.0);
-            let (mut row, mut reach) = (r, f64::NEG_INFINITY);
-            let free = loop {
-                let (mut best, mut at) = (u64::MAX, NONE);
-                let costs = &cost[row * n..(row + 1) * n];
-                let (label, from) = (&mut label[..n], &mut from[..n]);
-                let (shut, owners) = (&closed[..n], &row_of[..n]);
-                for j in 0..n {
-                    // A path's length is its largest edge; a scanned column (`shut` infinite)
-                    // keeps its label.
-                    let w = greater(reach, costs[j]) + shut[j];
-                    from[j] = pick(w < label[j], row, from[j]);
-                    let l = lesser(label[j], w);
-                    label[j] = l;
-                    // Within the threshold every path is as good: a free column wins there.
-                    let key = pick(shut[j] == 0.0, rank(greater(l, t), owners[j]), u64::MAX);
-                    at = pick(key < best, j, at);
-                    best = best.min(key);
-                }
-                closed[at] = inf;
-                if row_of[at] == NONE {
-                    t = greater(t, label[at]);
-                    break at;
-                }
-                row = row_of[at];
-                reach = label[at];
-            };
-            // Augment back along the path to row r.
-            let mut j = free;
-            loop {
-                let i = from[j];
-                let next = col_of[i];
-                row_of[j] = i;
-                col_of[i] = j;
-                if i == r {
-                    break;
-                }
-                j = next;
+            if self.col_of[r] == NONE {
+                t = if n >= SPARSE_FROM {
+                    self.minimax_path(n, cost, r, t)
+                } else {
+                    self.minimax_path_dense(n, cost, r, t)
+                };
             }
         }
         t
