@@ -1,7 +1,7 @@
 //! Exhaustive enumeration: the task plan, the depth-first walk over the distinct permutations
 //! of H with its tail tables, and the statistics of every scenario.
 
-use super::columns::{Columns, Kernel};
+use super::columns::{Columns, Kernel, Levels};
 use super::costs::Costs;
 use super::problem::Problem;
 use super::stats::{check_hist, HistSpec, Stats, StatsSink};
@@ -52,22 +52,36 @@ pub fn plan(p: &Problem, min_tasks: usize) -> Vec<Task> {
 /// lexicographic order. The values still available sit in an ascending linked list, so no level
 /// scans all M formations, and the last two positions are unrolled: O(1) amortized per
 /// scenario, with few unpredictable branches.
-/// What the enumeration feeds: one scenario (its sequence and `t_p` per cost set), or a run of
-/// scenarios that share the time `acc` of a prefix and differ in their last three commands
-/// (`tails`, cost-set values of each ordering one after another, `stride` apart; no
-/// sequences).
-trait Sink {
-    fn one(&mut self, seq: &[u8], tp: &[f64]);
-    fn many(&mut self, acc: &[f64], tails: &[f64], stride: usize);
+/// The orderings of the commands a prefix leaves, from a [`TailTable`]: each ordering's
+/// values per cost set one after another (`stride` apart), and the least and the greatest
+/// value of each cost set over the orderings (`ends`, `2 * stride` values).
+#[derive(Clone, Copy)]
+pub(super) struct TailRun<'a> {
+    pub vals: &'a [f64],
+    pub ends: &'a [f64],
 }
 
-impl Sink for Columns {
+impl TailRun<'_> {
+    fn stride(&self) -> usize {
+        self.ends.len() / 2
+    }
+}
+
+/// What the enumeration feeds: one scenario (its sequence and `t_p` per cost set), or a run of
+/// scenarios that share the time `acc` of a prefix and differ in their last commands (`acc`
+/// plus each of `run`'s tails; no sequences).
+trait Sink {
+    fn one(&mut self, seq: &[u8], tp: &[f64]);
+    fn many(&mut self, acc: &[f64], run: TailRun<'_>);
+}
+
+impl Sink for Columns<'_> {
     fn one(&mut self, _seq: &[u8], tp: &[f64]) {
         Columns::one(self, tp);
     }
 
-    fn many(&mut self, acc: &[f64], tails: &[f64], _stride: usize) {
-        Columns::many(self, acc, tails);
+    fn many(&mut self, acc: &[f64], run: TailRun<'_>) {
+        Columns::many(self, acc, run);
     }
 }
 
@@ -76,7 +90,8 @@ impl Sink for StatsSink {
         self.record(tp);
     }
 
-    fn many(&mut self, acc: &[f64], tails: &[f64], _stride: usize) {
+    fn many(&mut self, acc: &[f64], run: TailRun<'_>) {
+        let tails = run.vals;
         if acc.len() > self.0.len() {
             if let [st] = self.0.as_mut_slice() {
                 // One paired set: a tight loop over (t_p, t_0) tails.
@@ -118,8 +133,8 @@ impl<F: FnMut(&[u8], &[f64])> Sink for Visit<F> {
         (self.0)(seq, tp);
     }
 
-    fn many(&mut self, acc: &[f64], tails: &[f64], stride: usize) {
-        for tail in tails.chunks_exact(stride) {
+    fn many(&mut self, acc: &[f64], run: TailRun<'_>) {
+        for tail in run.vals.chunks_exact(run.stride()) {
             let tp: Vec<f64> = acc.iter().zip(tail).map(|(a, t)| a + t).collect();
             (self.0)(&[], &tp);
         }
@@ -189,7 +204,6 @@ impl<S: Sink> Dfs<'_, S> {
             self.sink.many(
                 &self.acc[depth * k..(depth + 1) * k],
                 table.tails(last, &sorted[..n]),
-                table.stride,
             );
             return;
         }
@@ -236,9 +250,13 @@ struct TailTable {
     /// Values per tail: K, or more with zeros after them (whole groups for [`Columns`]).
     stride: usize,
     r: usize,
-    /// Index of the first tail of key `last m^r + (sorted commands in base m)`, and the count.
+    /// Where the block of key `last m^r + (sorted commands in base m)` starts (in strides),
+    /// and its count of tails.
     first: Vec<u32>,
     len: Vec<u8>,
+    /// Per key, a block: each cost set's least tail, then each one's greatest (a stride each;
+    /// `t -> fl(acc + t)` is monotone, so a run's extremes of `t_p` are `acc` plus these), then
+    /// the tails.
     vals: Vec<f64>,
 }
 
@@ -276,6 +294,8 @@ impl TailTable {
             for last in 0..m as u8 {
                 let key = t.key(last, &multiset);
                 t.first[key] = (t.vals.len() / stride) as u32;
+                let from = t.vals.len();
+                t.vals.resize(from + 2 * stride, 0.0);
                 let mut perm = multiset.clone();
                 loop {
                     for s in 0..k {
@@ -291,6 +311,16 @@ impl TailTable {
                     t.len[key] += 1;
                     if !next_permutation(&mut perm) {
                         break;
+                    }
+                }
+                let (ends, tails) = t.vals[from..].split_at_mut(2 * stride);
+                let (lo, hi) = ends.split_at_mut(stride);
+                lo[..k].fill(f64::INFINITY);
+                hi[..k].fill(f64::NEG_INFINITY);
+                for tail in tails.chunks_exact(stride) {
+                    for s in 0..k {
+                        lo[s] = lo[s].min(tail[s]);
+                        hi[s] = hi[s].max(tail[s]);
                     }
                 }
             }
@@ -312,10 +342,14 @@ impl TailTable {
     }
 
     #[inline]
-    fn tails(&self, last: u8, sorted: &[u8]) -> &[f64] {
+    fn tails(&self, last: u8, sorted: &[u8]) -> TailRun<'_> {
         let key = self.key(last, sorted);
         let from = self.first[key] as usize * self.stride;
-        &self.vals[from..from + self.len[key] as usize * self.stride]
+        let (ends, tails) = self.vals[from..].split_at(2 * self.stride);
+        TailRun {
+            vals: &tails[..self.len[key] as usize * self.stride],
+            ends,
+        }
     }
 }
 
@@ -397,20 +431,43 @@ fn columns(c: &Costs, kernel: Kernel) -> bool {
     kernel == Kernel::Columns && !c.is_paired() && c.k() > 1 && Columns::available()
 }
 
+/// What every task of a run shares: the tail table, the kernel and, for the columns kernel,
+/// the bins' levels.
+struct Shared {
+    tails: Option<TailTable>,
+    kernel: Kernel,
+    levels: Option<Levels>,
+}
+
+impl Shared {
+    fn new(p: &Problem, c: &Costs, h: &HistSpec, kernel: Kernel) -> Self {
+        let levels = columns(c, kernel).then(|| Levels::new(&c.fresh_stats(p, h)));
+        Shared {
+            tails: TailTable::new(p, c, kernel),
+            kernel,
+            levels,
+        }
+    }
+}
+
 /// Per-task statistics of `tasks`, in task order (the tasks run in parallel).
 fn run_tasks(
     p: &Problem,
     c: &Costs,
     tasks: &[Task],
-    tails: Option<&TailTable>,
+    shared: &Shared,
     h: &HistSpec,
-    kernel: Kernel,
 ) -> Vec<Vec<Stats>> {
+    let tails = shared.tails.as_ref();
     tasks
         .par_iter()
         .map(|task| {
-            if columns(c, kernel) {
-                let mut sink = Columns::new(c.fresh_stats(p, h));
+            if columns(c, shared.kernel) {
+                let levels = shared
+                    .levels
+                    .as_ref()
+                    .expect("levels for the columns kernel");
+                let mut sink = Columns::new(c.fresh_stats(p, h), levels);
                 for_each_scenario(p, c, task, tails, &mut sink);
                 return sink.into_stats();
             }
@@ -443,12 +500,9 @@ pub fn evaluate_tasks_with(
     kernel: Kernel,
 ) -> Result<Vec<Stats>> {
     check_hist(h)?;
-    let tails = TailTable::new(p, c, kernel);
+    let shared = Shared::new(p, c, h, kernel);
     let mut total = c.fresh_stats(p, h);
-    fold_into(
-        &mut total,
-        &run_tasks(p, c, tasks, tails.as_ref(), h, kernel),
-    );
+    fold_into(&mut total, &run_tasks(p, c, tasks, &shared, h));
     Ok(total)
 }
 
@@ -482,19 +536,18 @@ pub(super) fn evaluate_range(
     check_hist(h)?;
     let scenarios: u128 = tasks.iter().map(|t| p.count_task(t)).sum();
     let pieces = if scenarios < 10_000_000 { 1 } else { 100 };
-    let kernel = Kernel::from_env();
-    let tails = TailTable::new(p, c, kernel);
+    let shared = Shared::new(p, c, h, Kernel::from_env());
     let mut stats = c.fresh_stats(p, h);
     for part in tasks.chunks(tasks.len().div_ceil(pieces).max(1)) {
         let parallel = threads.is_parallel();
         let per_task = threads.install(|| {
             if parallel {
-                run_tasks(p, c, part, tails.as_ref(), h, kernel)
+                run_tasks(p, c, part, &shared, h)
             } else {
                 part.iter()
                     .map(|task| {
                         let one = std::slice::from_ref(task);
-                        run_tasks(p, c, one, tails.as_ref(), h, kernel).remove(0)
+                        run_tasks(p, c, one, &shared, h).remove(0)
                     })
                     .collect()
             }

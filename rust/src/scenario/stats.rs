@@ -176,15 +176,39 @@ impl Stats {
             if tp < self.tp_min_pos {
                 self.tp_min_pos = tp;
             }
-            // Bin 1 + (Delta - lo) * scale with Delta = 1 - t_0/t_p, clamped, no branches: bin 0
-            // is the underflow (Delta < lo), the last bin is closed (Delta = hi counts in it, as
-            // in numpy) and the one after it is the overflow (Delta > hi).
-            let pos = (self.bin_a - self.bin_b * inv).max(0.0).min(self.hist_top);
-            let over = (1.0 - self.t0 * inv > self.hist_hi) as usize;
-            self.hist[pos as i64 as usize + over] += 1;
+            let bin = self.bin_of(inv);
+            self.hist[bin] += 1;
         } else {
             self.pathological += 1;
         }
+    }
+
+    /// The histogram bin of a regular scenario (`t_p >= MIN_TP`) from `inv = 1/t_p` (fixed
+    /// `t_0`): 1 + (Delta - lo) * scale with Delta = 1 - t_0/t_p, clamped, no branches. Bin 0
+    /// is the underflow (Delta < lo), the last bin is closed (Delta = hi counts in it, as in
+    /// numpy) and the one after it is the overflow (Delta > hi). Every step rounds
+    /// monotonically, so the bin never falls as `t_p` grows.
+    #[inline(always)]
+    pub(super) fn bin_of(&self, inv: f64) -> usize {
+        let pos = (self.bin_a - self.bin_b * inv).max(0.0).min(self.hist_top);
+        pos as i64 as usize + self.is_over(inv) as usize
+    }
+
+    /// Whether a regular scenario's Delta is beyond the histogram (`inv = 1/t_p`).
+    #[inline(always)]
+    fn is_over(&self, inv: f64) -> bool {
+        1.0 - self.t0 * inv > self.hist_hi
+    }
+
+    /// The least regular `t_p` whose bin is at least `bin`, from `from` on (see
+    /// [`first_tp`]).
+    pub(super) fn bin_start(&self, bin: usize, from: f64) -> f64 {
+        first_tp(from, |inv| self.bin_of(inv) >= bin)
+    }
+
+    /// The least regular `t_p` whose Delta is beyond the histogram (see [`first_tp`]).
+    pub(super) fn over_start(&self) -> f64 {
+        first_tp(MIN_TP, |inv| self.is_over(inv))
     }
 
     pub fn merge(&mut self, o: &Stats) {
@@ -370,6 +394,30 @@ pub(super) fn check_hist(h: &HistSpec) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The least `t_p >= from` (a regular one) for which `holds(1/t_p)`, a test that never turns
+/// false as `t_p` grows, or infinity if none: a bisection over the floats' bits (positive
+/// floats are ordered as their bits), exact, so `holds(1/t_p)` is `t_p >= first_tp(..)`.
+pub(super) fn first_tp(from: f64, holds: impl Fn(f64) -> bool) -> f64 {
+    let at = |bits: u64| holds(1.0 / f64::from_bits(bits));
+    let (mut lo, mut hi) = (from.to_bits(), f64::MAX.to_bits());
+    if at(lo) {
+        return from;
+    }
+    if !at(hi) {
+        return f64::INFINITY;
+    }
+    // The least that holds is in (lo, hi].
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if at(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f64::from_bits(hi)
 }
 
 /// Statistics per cost set.
