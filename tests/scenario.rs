@@ -281,16 +281,12 @@ fn pieces_folded_in_order_equal_the_whole_run_and_survive_encoding() {
 
 #[test]
 fn columns_kernel_shortcuts_give_the_scalar_bits() {
-    // Runs of up to 24 tails (four commands left of seven formations), whose bins span none
+    // Runs of tails whose bins span none
     // to many (from one bin to 2000, more than get bin starts), reach the underflow, the last
     // bin and the overflow or stay inside, with scales up to 1e15 per unit of Delta (positions
     // a fraction of a bin off); sets with t_0 = 0 (Delta = 1), and costs spread narrowly
     // (runs in one bin) or widely.
     let mut rng = StdRng::seed_from_u64(29);
-    let m = 7;
-    let commands = [0, 0, 1, 1, 2, 3, 4, 5, 6];
-    let starts: Vec<usize> = (0..m).collect();
-    let p = Problem::new(m, &commands, &starts).unwrap();
     let windows = [
         (-1.0, 1.0, 1),
         (-1.0, 1.0, 4),
@@ -300,8 +296,16 @@ fn columns_kernel_shortcuts_give_the_scalar_bits() {
         (0.3, 0.3 + 1e-12, 1000),
         (-0.5, 0.5, 100),
     ];
+    // Four commands left (runs of up to 24), and five for the larger problem (up to 120).
+    let problems = [
+        (7, vec![0, 0, 1, 1, 2, 3, 4, 5, 6]),
+        (5, vec![0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4]),
+    ];
     for (case, &(lo, hi, bins)) in windows.iter().enumerate() {
-        for spread in [0.01, 1.0, 20.0] {
+        for (spread, (m, commands)) in [0.01, 1.0, 20.0].into_iter().zip(problems.iter().cycle()) {
+            let m = *m;
+            let starts: Vec<usize> = (0..m).collect();
+            let p = Problem::new(m, commands, &starts).unwrap();
             let k = rng.random_range(2..=12);
             let mut cost = || 10.0 + spread * rng.random_range(0.0..1.0);
             let trans: Vec<f64> = (0..k * m * m).map(|_| cost()).collect();

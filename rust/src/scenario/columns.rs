@@ -46,6 +46,8 @@ pub(super) struct Columns<'a> {
     hist: Vec<u64>,
     bins: usize,
     count: u64,
+    /// A run's slots, per scenario and lane (see `avx2::binned`).
+    slots: Vec<[i32; LANES]>,
     /// One scenario's padded values (ones past K), and a run of one tail of zeros.
     vals: Vec<f64>,
     zeros: Vec<f64>,
@@ -83,8 +85,8 @@ const MAX_SPAN: usize = 3;
 /// Histograms of at most this many slots get bin starts (a bisection per bin and set).
 const MAX_LEVEL_BINS: usize = 1024;
 
-/// The most scenarios in a run (the orderings of four commands) binned at once.
-const MAX_RUN: usize = 24;
+/// The most scenarios in a run (the orderings of five commands).
+const MAX_RUN: usize = 120;
 
 impl Levels {
     /// From fresh fixed-`t_0` statistics (all with the same histogram).
@@ -170,6 +172,7 @@ impl<'a> Columns<'a> {
             bins,
             // Padding columns see t_p = 1: an ordinary scenario, so that a group's shortcuts
             // (see `avx2::run`) need no mask.
+            slots: vec![[0; LANES]; MAX_RUN],
             vals: vec![1.0; padded],
             zeros: vec![0.0; 2 * padded],
         }
@@ -380,6 +383,7 @@ mod avx2 {
             };
             let a = _mm256_loadu_pd(acc.as_ptr().add(g * LANES));
             let hist = &mut c.hist[g * LANES * row..(g + 1) * LANES * row];
+            let at = &mut c.slots[..];
             let ends = run.ends.as_ptr().add(g * LANES);
             let least = _mm256_add_pd(a, _mm256_loadu_pd(ends));
             let most = _mm256_add_pd(a, _mm256_loadu_pd(ends.add(stride)));
@@ -419,11 +423,17 @@ mod avx2 {
                             (0..LANES).any(|j| low[j] + span[j] >= top) || overflows != 0;
                         match (low_edge, high_edge) {
                             (false, false) => {
-                                binned::<false, false>(&k, &mut s, &run, hist, levels)
+                                binned::<false, false>(&k, &mut s, &run, hist, at, levels)
                             }
-                            (true, false) => binned::<true, false>(&k, &mut s, &run, hist, levels),
-                            (false, true) => binned::<false, true>(&k, &mut s, &run, hist, levels),
-                            (true, true) => binned::<true, true>(&k, &mut s, &run, hist, levels),
+                            (true, false) => {
+                                binned::<true, false>(&k, &mut s, &run, hist, at, levels)
+                            }
+                            (false, true) => {
+                                binned::<false, true>(&k, &mut s, &run, hist, at, levels)
+                            }
+                            (true, true) => {
+                                binned::<true, true>(&k, &mut s, &run, hist, at, levels)
+                            }
                         }
                     }
                 }
@@ -510,10 +520,10 @@ mod avx2 {
         s: &mut State,
         run: &Lanes,
         hist: &mut [u64],
+        at: &mut [[i32; LANES]],
         levels: &Levels,
     ) {
         let over = _mm256_loadu_pd(levels.over.as_ptr().add(run.group * LANES));
-        let mut at = [[0i32; LANES]; MAX_RUN];
         let mut sums = s.sums;
         for (t, slots) in at.iter_mut().enumerate().take(run.scenarios) {
             let tp = run.tp(t);
@@ -534,11 +544,22 @@ mod avx2 {
             _mm_storeu_si128(slots.as_mut_ptr().cast(), slot);
         }
         s.sums = sums;
+        // A lane whose run stays in one bin (a padding column, t_0 = 0, a narrow spread) adds
+        // once: one increment per scenario to the same count would be a chain through memory.
+        let mut spread = [true; LANES];
+        for (lane, &span) in run.span.iter().enumerate() {
+            if span == 0 {
+                hist[lane * k.row + run.low[lane] as usize] += run.scenarios as u64;
+                spread[lane] = false;
+            }
+        }
         for slots in &at[..run.scenarios] {
-            for &i in slots {
-                // SAFETY: a bin is at most the histogram's last plus one for the overflow:
-                // within the group.
-                *hist.get_unchecked_mut(i as u32 as usize) += 1;
+            for (&i, &spread) in slots.iter().zip(&spread) {
+                if spread {
+                    // SAFETY: a bin is at most the histogram's last plus one for the overflow:
+                    // within the group.
+                    *hist.get_unchecked_mut(i as u32 as usize) += 1;
+                }
             }
         }
     }

@@ -191,7 +191,7 @@ impl<S: Sink> Dfs<'_, S> {
         let head = self.next[self.left.len()];
         if let Some(table) = self.tails.filter(|t| depth + t.r == l) {
             // The commands left, ascending, then every ordering from the table.
-            let mut sorted = [0u8; 4];
+            let mut sorted = [0u8; 5];
             let (mut n, mut v) = (0, head);
             while v != NIL {
                 for _ in 0..self.left[v as usize] {
@@ -241,7 +241,7 @@ impl<S: Sink> Dfs<'_, S> {
     }
 }
 
-/// Every way to finish from formation `last` with the last `r` commands (r = 3 or 4) left, by
+/// Every way to finish from formation `last` with the last `r` commands (r = 3 to 5) left, by
 /// the multiset of those commands: the time of each ordering per cost set. The enumeration's
 /// last `r` levels become a loop over a short array, shared by every prefix that leaves the
 /// same commands.
@@ -262,25 +262,32 @@ struct TailTable {
 
 impl TailTable {
     /// None when even the 3-command table would be large (many formations or cost sets): the
-    /// enumeration then runs to the leaves.
+    /// enumeration then runs to the leaves. The table is computed once per run; five commands
+    /// only for large runs of few formations.
     fn new(p: &Problem, c: &Costs, kernel: Kernel) -> Option<Self> {
         const MAX_KEYS: usize = 1 << 18;
+        // Five commands: at most 16 MB of tails (they stream from the caches), built only for
+        // runs of at least 64 times as many scenarios as the table has tails.
+        const MAX_BYTES: usize = 16 << 20;
         let (m, k) = (p.m, c.width);
-        let fits = |r: usize| {
-            p.len() >= r
-                && m.checked_pow(r as u32 + 1)
-                    .is_some_and(|keys| keys <= MAX_KEYS)
-        };
-        let r = [4usize, 3].into_iter().find(|&r| fits(r))?;
         if k > 16 {
             return None;
         }
-        let keys = m.pow(r as u32 + 1);
         let stride = if columns(c, kernel) {
             Columns::padded(k)
         } else {
             k
         };
+        let count = p.count().unwrap_or(u128::MAX);
+        let fits = |r: usize| {
+            p.len() >= r
+                && m.checked_pow(r as u32 + 1).is_some_and(|keys| {
+                    keys <= MAX_KEYS
+                        && (r < 5 || (keys * stride * 8 <= MAX_BYTES && count >= 64 * keys as u128))
+                })
+        };
+        let r = [5usize, 4, 3].into_iter().find(|&r| fits(r))?;
+        let keys = m.pow(r as u32 + 1);
         let mut t = TailTable {
             m,
             stride,
