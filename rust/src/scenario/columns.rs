@@ -291,16 +291,19 @@ mod avx2 {
     }
 
     impl Sums {
-        /// One regular scenario's sums; its inverse.
+        /// One regular scenario's sums; its inverse. `F`: compared with `t_0` (else the
+        /// run's count is added after it).
         #[inline(always)]
-        fn add(&mut self, k: &Consts, t0: __m256d, tp: __m256d) -> __m256d {
+        fn add<const F: bool>(&mut self, k: &Consts, t0: __m256d, tp: __m256d) -> __m256d {
             // SAFETY: the callers run with AVX2 (`run` is its only way in).
             unsafe {
                 self.sum = _mm256_add_pd(self.sum, tp);
                 self.sq = _mm256_add_pd(self.sq, _mm256_mul_pd(tp, tp));
-                // Comparison masks are all ones (-1) where true: subtracting counts them.
-                let fast = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_LT_OQ>(t0, tp));
-                self.faster = _mm256_sub_epi64(self.faster, fast);
+                if F {
+                    // Comparison masks are all ones (-1) where true: subtracting counts them.
+                    let fast = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_LT_OQ>(t0, tp));
+                    self.faster = _mm256_sub_epi64(self.faster, fast);
+                }
                 let inv = _mm256_div_pd(k.one, tp);
                 self.inv_sum = _mm256_add_pd(self.inv_sum, inv);
                 self.inv_sq = _mm256_add_pd(self.inv_sq, _mm256_mul_pd(inv, inv));
@@ -405,37 +408,17 @@ mod avx2 {
             if _mm256_movemask_pd(regular) != 0xF || scenarios > MAX_RUN {
                 every(&k, &mut s, &run, hist);
             } else {
-                let starts = (!levels.starts.is_empty()).then_some(levels);
-                match (span.into_iter().max().unwrap_or(0), starts) {
-                    (0, _) => counted::<0>(&k, &mut s, &run, hist, levels),
-                    (1, Some(l)) => counted::<1>(&k, &mut s, &run, hist, l),
-                    (2, Some(l)) => counted::<2>(&k, &mut s, &run, hist, l),
-                    (3, Some(l)) => counted::<3>(&k, &mut s, &run, hist, l),
-                    _ => {
-                        // The run's lowest and highest slots tell which clamps it needs
-                        // (positions only grow with t_p). A bin past 0 from the overflow
-                        // alone says nothing of the position, so any overflow needs both.
-                        let over = _mm256_loadu_pd(levels.over.as_ptr().add(g * LANES));
-                        let overflows = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(most, over));
-                        let top = c.bins as i32 - 2;
-                        let low_edge = low.contains(&0) || overflows != 0;
-                        let high_edge =
-                            (0..LANES).any(|j| low[j] + span[j] >= top) || overflows != 0;
-                        match (low_edge, high_edge) {
-                            (false, false) => {
-                                binned::<false, false>(&k, &mut s, &run, hist, at, levels)
-                            }
-                            (true, false) => {
-                                binned::<true, false>(&k, &mut s, &run, hist, at, levels)
-                            }
-                            (false, true) => {
-                                binned::<false, true>(&k, &mut s, &run, hist, at, levels)
-                            }
-                            (true, true) => {
-                                binned::<true, true>(&k, &mut s, &run, hist, at, levels)
-                            }
-                        }
-                    }
+                // t_0 < t_p holds in all of a lane's run or in none of it (t_p only grows
+                // from its least to its most) in most runs: then it is counted once.
+                let fast_least = _mm256_cmp_pd::<_CMP_LT_OQ>(s.t0, least);
+                let fast_most = _mm256_cmp_pd::<_CMP_LT_OQ>(s.t0, most);
+                if _mm256_movemask_pd(fast_least) == _mm256_movemask_pd(fast_most) {
+                    in_regular_run::<false>(&k, &mut s, &run, hist, at, levels, most);
+                    let n = _mm256_set1_epi64x(scenarios as i64);
+                    let fast = _mm256_and_si256(_mm256_castpd_si256(fast_least), n);
+                    s.sums.faster = _mm256_add_epi64(s.sums.faster, fast);
+                } else {
+                    in_regular_run::<true>(&k, &mut s, &run, hist, at, levels, most);
                 }
                 s.lo = _mm256_min_pd(least, s.lo);
                 s.hi = _mm256_max_pd(most, s.hi);
@@ -457,12 +440,53 @@ mod avx2 {
         }
     }
 
+    /// A run whose least `t_p` is regular in every lane (`most`: its greatest): counted when
+    /// its bins span few, else binned with the clamps it needs. `F`: whether each scenario is
+    /// compared with `t_0`.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn in_regular_run<const F: bool>(
+        k: &Consts,
+        s: &mut State,
+        run: &Lanes,
+        hist: &mut [u64],
+        at: &mut [[i32; LANES]],
+        levels: &Levels,
+        most: __m256d,
+    ) {
+        let (low, span) = (run.low, run.span);
+        let starts = (!levels.starts.is_empty()).then_some(levels);
+        match (span.into_iter().max().unwrap_or(0), starts) {
+            (0, _) => counted::<0, F>(k, s, run, hist, levels),
+            (1, Some(l)) => counted::<1, F>(k, s, run, hist, l),
+            (2, Some(l)) => counted::<2, F>(k, s, run, hist, l),
+            (3, Some(l)) => counted::<3, F>(k, s, run, hist, l),
+            _ => {
+                // The run's lowest and highest slots tell which clamps it needs
+                // (positions only grow with t_p). A bin past 0 from the overflow
+                // alone says nothing of the position, so any overflow needs both.
+                let over = _mm256_loadu_pd(levels.over.as_ptr().add(run.group * LANES));
+                let overflows = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(most, over));
+                let top = k.row as i32 - 3;
+                let low_edge = low.contains(&0) || overflows != 0;
+                let high_edge = (0..LANES).any(|j| low[j] + span[j] >= top) || overflows != 0;
+                match (low_edge, high_edge) {
+                    (false, false) => binned::<false, false, F>(k, s, run, hist, at, levels),
+                    (true, false) => binned::<true, false, F>(k, s, run, hist, at, levels),
+                    (false, true) => binned::<false, true, F>(k, s, run, hist, at, levels),
+                    (true, true) => binned::<true, true, F>(k, s, run, hist, at, levels),
+                }
+            }
+        }
+    }
+
     /// A run of regular scenarios whose bins span at most `S` beyond each lane's lowest:
     /// per scenario the sums and `S` comparisons with the starts of the next bins; the
     /// histogram after the run.
     #[target_feature(enable = "avx2")]
-    #[inline]
-    unsafe fn counted<const S: usize>(
+    #[inline(never)]
+    unsafe fn counted<const S: usize, const F: bool>(
         k: &Consts,
         s: &mut State,
         run: &Lanes,
@@ -481,7 +505,7 @@ mod avx2 {
         let mut sums = s.sums;
         for t in 0..run.scenarios {
             let tp = run.tp(t);
-            sums.add(k, s.t0, tp);
+            sums.add::<F>(k, s.t0, tp);
             for j in 0..S {
                 let up = _mm256_castpd_si256(_mm256_cmp_pd::<_CMP_GE_OQ>(tp, starts[j]));
                 above[j] = _mm256_sub_epi64(above[j], up);
@@ -514,8 +538,8 @@ mod avx2 {
     /// top and the overflow is added. Without them (bins grow with `t_p`: a run's bins lie
     /// between those of its ends) the clamps change nothing and are left out.
     #[target_feature(enable = "avx2")]
-    #[inline]
-    unsafe fn binned<const LOW: bool, const HIGH: bool>(
+    #[inline(never)]
+    unsafe fn binned<const LOW: bool, const HIGH: bool, const F: bool>(
         k: &Consts,
         s: &mut State,
         run: &Lanes,
@@ -527,7 +551,7 @@ mod avx2 {
         let mut sums = s.sums;
         for (t, slots) in at.iter_mut().enumerate().take(run.scenarios) {
             let tp = run.tp(t);
-            let inv = sums.add(k, s.t0, tp);
+            let inv = sums.add::<F>(k, s.t0, tp);
             // As `Stats::bin_of`: the clamped position truncated, plus one past the top.
             let mut pos = _mm256_sub_pd(k.bin_a, _mm256_mul_pd(s.bin_b, inv));
             if LOW {
@@ -566,7 +590,7 @@ mod avx2 {
 
     /// Everything per scenario, masks included: [`Stats::record`] in each lane.
     #[target_feature(enable = "avx2")]
-    #[inline]
+    #[inline(never)]
     unsafe fn every(k: &Consts, s: &mut State, run: &Lanes, hist: &mut [u64]) {
         let mut m = s.sums;
         for t in 0..run.scenarios {
