@@ -440,14 +440,14 @@ fn columns(c: &Costs, kernel: Kernel) -> bool {
 
 /// What every task of a run shares: the tail table, the kernel and, for the columns kernel,
 /// the bins' levels.
-struct Shared {
+pub(super) struct Shared {
     tails: Option<TailTable>,
     kernel: Kernel,
     levels: Option<Levels>,
 }
 
 impl Shared {
-    fn new(p: &Problem, c: &Costs, h: &HistSpec, kernel: Kernel) -> Self {
+    pub(super) fn new(p: &Problem, c: &Costs, h: &HistSpec, kernel: Kernel) -> Self {
         let levels = columns(c, kernel).then(|| Levels::new(&c.fresh_stats(p, h)));
         Shared {
             tails: TailTable::new(p, c, kernel),
@@ -530,8 +530,9 @@ pub fn plan_tasks(p: &Problem) -> Vec<Task> {
 }
 
 /// The statistics of tasks `tasks[range]` of [`plan_tasks`], folded in task order from fresh
-/// statistics, on `threads` in about 100 chunks (one for runs under 10^7 scenarios).
-/// `on_chunk(scenarios)` runs after each chunk.
+/// statistics, on `threads` in chunks of at least 64 tasks (at most 100 chunks; one for runs
+/// under 10^7 scenarios), so that the threads rarely wait for each other at a chunk's end.
+/// `on_chunk(scenarios)` runs after each chunk. `shared`: the run's tables, if built already.
 pub(super) fn evaluate_range(
     p: &Problem,
     c: &Costs,
@@ -539,22 +540,34 @@ pub(super) fn evaluate_range(
     tasks: &[Task],
     threads: &Run,
     on_chunk: &mut dyn FnMut(u64) -> Result<()>,
+    shared: Option<&Shared>,
 ) -> Result<Vec<Stats>> {
     check_hist(h)?;
     let scenarios: u128 = tasks.iter().map(|t| p.count_task(t)).sum();
-    let pieces = if scenarios < 10_000_000 { 1 } else { 100 };
-    let shared = Shared::new(p, c, h, Kernel::from_env());
+    let chunks = if scenarios < 10_000_000 {
+        1
+    } else {
+        (tasks.len() / 64).clamp(1, 100)
+    };
+    let built;
+    let shared = match shared {
+        Some(s) => s,
+        None => {
+            built = Shared::new(p, c, h, Kernel::from_env());
+            &built
+        }
+    };
     let mut stats = c.fresh_stats(p, h);
-    for part in tasks.chunks(tasks.len().div_ceil(pieces).max(1)) {
+    for part in tasks.chunks(tasks.len().div_ceil(chunks).max(1)) {
         let parallel = threads.is_parallel();
         let per_task = threads.install(|| {
             if parallel {
-                run_tasks(p, c, part, &shared, h)
+                run_tasks(p, c, part, shared, h)
             } else {
                 part.iter()
                     .map(|task| {
                         let one = std::slice::from_ref(task);
-                        run_tasks(p, c, one, &shared, h).remove(0)
+                        run_tasks(p, c, one, shared, h).remove(0)
                     })
                     .collect()
             }

@@ -3,8 +3,9 @@
 //! the run's statistics are the pieces' folded in piece order. The local run uses the same
 //! pieces and the same fold, so every executor gives the same bits.
 
+use super::columns::Kernel;
 use super::costs::Costs;
-use super::enumerate::{evaluate_range, plan_tasks};
+use super::enumerate::{evaluate_range, plan_tasks, Shared};
 use super::problem::Problem;
 use super::sampling::{sample_range, Draws, CHUNK};
 use super::stats::{HistSpec, Stats};
@@ -73,7 +74,7 @@ pub fn run_piece(
         done += n;
         run.report(done, total)
     };
-    run_piece_with(p, c, h, mode, piece, &threads, &mut on_chunk)
+    run_piece_with(p, c, h, mode, piece, &threads, &mut on_chunk, None)
 }
 
 fn piece_size(p: &Problem, mode: Mode, piece: Piece) -> Result<u64> {
@@ -107,6 +108,8 @@ fn piece_tasks(p: &Problem, piece: Piece) -> Result<Vec<super::enumerate::Task>>
     Ok(tasks.split_off(piece.first))
 }
 
+/// `shared`: the run's tables for an exhaustive piece, if built already.
+#[allow(clippy::too_many_arguments)]
 fn run_piece_with(
     p: &Problem,
     c: &Costs,
@@ -115,6 +118,7 @@ fn run_piece_with(
     piece: Piece,
     threads: &Run,
     on_chunk: &mut dyn FnMut(u64) -> Result<()>,
+    shared: Option<&Shared>,
 ) -> Result<Vec<Stats>> {
     if piece.first > piece.last {
         return fail(
@@ -123,7 +127,10 @@ fn run_piece_with(
         );
     }
     match mode {
-        Mode::Exhaustive => evaluate_range(p, c, h, &piece_tasks(p, piece)?, threads, on_chunk),
+        Mode::Exhaustive => {
+            let tasks = piece_tasks(p, piece)?;
+            evaluate_range(p, c, h, &tasks, threads, on_chunk, shared)
+        }
         Mode::Sampled(d) => {
             let chunks = d.samples.div_ceil(CHUNK) as usize;
             if piece.last > chunks {
@@ -183,6 +190,14 @@ pub fn run_all(
         done += n;
         run.report(done, total)
     };
+    // The tail table and the bins' levels once for every piece.
+    let shared = match mode {
+        Mode::Exhaustive => {
+            super::stats::check_hist(h)?;
+            Some(Shared::new(p, c, h, Kernel::from_env()))
+        }
+        Mode::Sampled(_) => None,
+    };
     let mut parts = Vec::with_capacity(pieces.len());
     for &piece in &pieces {
         parts.push(run_piece_with(
@@ -193,6 +208,7 @@ pub fn run_all(
             piece,
             &threads,
             &mut on_chunk,
+            shared.as_ref(),
         )?);
     }
     fold_pieces(&parts)
