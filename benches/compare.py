@@ -113,7 +113,7 @@ def median_rows(sets: int, repeat: int, skipped: list[str]) -> list[Row]:
     return rows
 
 
-def scenario_rows(repeat: int, skipped: list[str]) -> list[Row]:
+def scenario_rows(repeat: int, skipped: list[str], quick: bool) -> list[Row]:
     rng = np.random.default_rng(1)
     c = rng.uniform(10, 100, size=(7, 7))
     np.fill_diagonal(c, 0)
@@ -127,6 +127,23 @@ def scenario_rows(repeat: int, skipped: list[str]) -> list[Row]:
     big = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7]
     add("scenarios: H13, 7 starts", "sdfast", sdfast.count_scenarios(big),
         median_time(lambda: sdfast.evaluate_scenarios(c, c0, big), repeat))
+    # A mission's cost sets (10 UAVs and the formation) in one pass: four at a time in one
+    # register against one at a time (the reference kernel, which gives the same bits).
+    k_case = [1, 1, 2, 2, 3, 3, 4, 5, 6] if quick else big
+    ck = rng.uniform(10, 100, size=(11, 7, 7))
+    for x in ck:
+        np.fill_diagonal(x, 0)
+    ck0 = rng.uniform(10, 60, size=(11, 7))
+    workload = f"scenarios x 11 cost sets: H{len(k_case)}, 7 starts"
+    n = sdfast.count_scenarios(k_case, n_formations=7)
+    add(workload, "sdfast (cost sets four at a time)", n,
+        median_time(lambda: sdfast.evaluate_scenarios(ck, ck0, k_case), repeat))
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        add(workload, "sdfast, one cost set at a time (SDFAST_KERNEL=scalar)", n,
+            median_time(lambda: sdfast.evaluate_scenarios(ck, ck0, k_case), repeat))
+    finally:
+        os.environ.pop("SDFAST_KERNEL", None)
     small = [1, 1, 2, 2, 3, 3, 4, 5, 6]
     n = sdfast.count_scenarios(small, n_formations=7)
     add("scenarios: H9, 7 starts", "sdfast", n, median_time(lambda: sdfast.evaluate_scenarios(c, c0, small), repeat))
@@ -198,7 +215,7 @@ def main() -> None:
     repeat = 3 if args.quick else 7
     skipped: list[str] = []
     rows = median_rows(20_000 if args.quick else 100_000, repeat, skipped)
-    rows += scenario_rows(1 if args.quick else 3, skipped)
+    rows += scenario_rows(1 if args.quick else 3, skipped, args.quick)
     rows += integrator_rows(1 if args.quick else 3, 6000 if args.quick else 60_000, skipped)
     grow = growth(1 if args.quick else 3)
 

@@ -279,6 +279,16 @@ fn pieces_folded_in_order_equal_the_whole_run_and_survive_encoding() {
     assert!(plan_pieces(&p, Mode::Exhaustive, 0).is_err());
 }
 
+/// The columns kernel gives the scalar kernel's bits on every task of the plan; the scalar
+/// statistics.
+fn kernels_agree(p: &Problem, c: &Costs, h: &HistSpec, case: &str) -> Vec<Stats> {
+    let tasks = plan_tasks(p);
+    let scalar = evaluate_tasks_with(p, c, &tasks, h, Kernel::Scalar).unwrap();
+    let columns = evaluate_tasks_with(p, c, &tasks, h, Kernel::Columns).unwrap();
+    assert_eq!(Stats::encode(&scalar), Stats::encode(&columns), "{case}");
+    scalar
+}
+
 #[test]
 fn columns_kernel_shortcuts_give_the_scalar_bits() {
     // Runs of tails whose bins span none
@@ -320,13 +330,11 @@ fn columns_kernel_shortcuts_give_the_scalar_bits() {
                 .collect();
             let c = Costs::new(k, m, &trans, &standby).unwrap();
             let h = HistSpec { lo, hi, bins };
-            let tasks = plan_tasks(&p);
-            let scalar = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Scalar).unwrap();
-            let columns = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Columns).unwrap();
-            assert_eq!(
-                Stats::encode(&scalar),
-                Stats::encode(&columns),
-                "case {case}, spread {spread}, K = {k}"
+            kernels_agree(
+                &p,
+                &c,
+                &h,
+                &format!("case {case}, spread {spread}, K = {k}"),
             );
         }
     }
@@ -376,14 +384,7 @@ fn columns_kernel_gives_the_scalar_bits() {
                 bins: 100,
             },
         };
-        let tasks = plan_tasks(&p);
-        let scalar = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Scalar).unwrap();
-        let columns = evaluate_tasks_with(&p, &c, &tasks, &h, Kernel::Columns).unwrap();
-        assert_eq!(
-            Stats::encode(&scalar),
-            Stats::encode(&columns),
-            "K = {k}, M = {m}, H = {commands:?}"
-        );
+        let scalar = kernels_agree(&p, &c, &h, &format!("K = {k}, M = {m}, H = {commands:?}"));
         assert!(scalar.iter().all(|s| s.count == p.count().unwrap() as u64));
     }
 }

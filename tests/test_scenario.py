@@ -363,6 +363,17 @@ def _bits(stats: sdfast.ScenarioStats) -> list[bytes]:
     return out
 
 
+def _assert_kernels_agree(run) -> None:
+    """The default kernel and the reference (SDFAST_KERNEL=scalar) give the same bits."""
+    columns = run()
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        scalar = run()
+    finally:
+        del os.environ["SDFAST_KERNEL"]
+    assert _bits(columns) == _bits(scalar)
+
+
 @given(
     k=st.integers(1, 12),
     m=st.integers(2, 4),
@@ -380,10 +391,26 @@ def test_columns_kernel_gives_the_scalar_bits(k, m, length, seed, zeros, window)
     commands = [1 + i % m for i in range(length)]
     lo, hi, bins = window
     run = lambda: sdfast.evaluate_scenarios(c, c0, commands, bins=bins, hist_range=(lo, hi))  # noqa: E731
-    columns = run()
-    os.environ["SDFAST_KERNEL"] = "scalar"
-    try:
-        scalar = run()
-    finally:
-        del os.environ["SDFAST_KERNEL"]
-    assert _bits(columns) == _bits(scalar)
+    _assert_kernels_agree(run)
+
+
+@given(
+    k=st.integers(1, 12),
+    m=st.sampled_from([3, 4]),
+    seed=st.integers(0, 2**32 - 1),
+    spread=st.sampled_from([0.001, 0.1, 1.0, 10.0]),
+    standby=st.floats(0.0, 3.0),
+    window=st.sampled_from([(-1.0, 1.0, 1), (-1.0, 1.0, 3), (-1.0, 1.0, 40), (-0.5, 0.99, 2000),
+                            (0.2, 0.2 + 1e-8, 50)]),
+)
+def test_columns_kernel_shortcuts_give_the_scalar_bits(k, m, seed, spread, standby, window):
+    # Long runs (the last five of twelve commands: up to 60 orderings) with narrow or wide
+    # spreads of t_p: runs in one bin or a few (counted by comparisons) or many (binned), at
+    # the histogram's edges or inside, t_0 below, inside or above the run's t_p.
+    rng = np.random.default_rng(seed)
+    c = 10.0 + spread * rng.random((k, m, m))
+    c0 = standby * 10.0 * (1.0 + spread * rng.random((k, m)))
+    commands = [1 + i % m for i in range(12)]
+    lo, hi, bins = window
+    run = lambda: sdfast.evaluate_scenarios(c, c0, commands, bins=bins, hist_range=(lo, hi))  # noqa: E731
+    _assert_kernels_agree(run)

@@ -279,11 +279,13 @@ impl TailTable {
             k
         };
         let count = p.count().unwrap_or(u128::MAX);
+        // The same choice for either kernel (the grouping of additions sets the last bits).
+        let padded = Columns::padded(k);
         let fits = |r: usize| {
             p.len() >= r
                 && m.checked_pow(r as u32 + 1).is_some_and(|keys| {
                     keys <= MAX_KEYS
-                        && (r < 5 || (keys * stride * 8 <= MAX_BYTES && count >= 64 * keys as u128))
+                        && (r < 5 || (keys * padded * 8 <= MAX_BYTES && count >= 64 * keys as u128))
                 })
         };
         let r = [5usize, 4, 3].into_iter().find(|&r| fits(r))?;
