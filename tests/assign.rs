@@ -153,3 +153,27 @@ fn bad_input_is_an_error_naming_the_argument() {
     .unwrap_err();
     assert_eq!(e.argument, "target");
 }
+
+#[test]
+fn switch_times_in_a_loop_give_each_move_times_bits() {
+    // The loop is compiled for AVX2 too (picked at run time); without fused multiply-adds
+    // every element has the bits of one move_time_split call, including 0, tiny and huge
+    // displacements, and with an acceleration.
+    let mut rng = StdRng::seed_from_u64(5);
+    let mut dx: Vec<f64> = (0..203).map(|_| rng.random_range(-1e3..1e3)).collect();
+    let mut lateral2: Vec<f64> = (0..203).map(|_| rng.random_range(0.0..1e6)).collect();
+    dx.extend([0.0, -0.0, 1e-300, -1e-300, 1e150, -1e150]);
+    lateral2.extend([0.0, 0.0, 1e-300, 0.0, 1e300, 0.0]);
+    for accel in [None, Some(2.5)] {
+        let speeds = Speeds::new(5.0, 20.0, accel).unwrap();
+        let mut out = vec![0.0; dx.len()];
+        speeds.switch_times_split(&dx, &lateral2, &mut out);
+        for ((&x, &l), &t) in dx.iter().zip(&lateral2).zip(&out) {
+            assert_eq!(
+                t.to_bits(),
+                speeds.switch_time_split(x, l).to_bits(),
+                "{x} {l}"
+            );
+        }
+    }
+}

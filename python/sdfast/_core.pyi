@@ -138,7 +138,13 @@ def assign_batch(
     start: _F64, target: _F64, speeds: tuple[float, float, float | None], objective: str, workers: int | None = None
 ) -> dict[str, Any]: ...
 def assign_one(
-    start: Any, target: Any, speeds: tuple[float, float, float | None], objective: str, result: type[_R]
+    start: Any,
+    target: Any,
+    leader_speed: float,
+    max_speed: float,
+    acceleration: float | None,
+    objective: str,
+    result: type[_R],
 ) -> _R | None: ...
 def plan_pieces(problem: _Problem, sample: tuple[int, int] | None, per_piece: int) -> list[tuple[int, int]]: ...
 def run_piece(

@@ -14,6 +14,9 @@ from .errors import SdfastError
 
 OBJECTIVES = ("bottleneck", "sum", "capt")
 
+# The one-problem call, looked up once: it is a few microseconds.
+_assign_one = _core.assign_one
+
 
 class AssignResult(OptimizeResult):
     """Result of :func:`sdfast.assign`.
@@ -72,7 +75,7 @@ def assign(
     if type(leader_speed) is float and type(max_speed) is float and acceleration is None and type(objective) is str and objective in OBJECTIVES:
         # One problem of float64 arrays, the common small call: the core takes it as it is
         # (None when it needs converting or checking here first).
-        found = _core.assign_one(start, target, (leader_speed, max_speed, None), objective, AssignResult)
+        found = _assign_one(start, target, leader_speed, max_speed, None, objective, AssignResult)
         if found is not None:
             return found
     a = as_float_array(start, "start")  # the core refuses NaN and infinity
@@ -86,7 +89,7 @@ def assign(
     v = speeds(leader_speed, max_speed, acceleration)
     threads = None if workers is None else workers_count(workers)
     if a.ndim == 2 and b.ndim == 2:
-        one = _core.assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), v, objective, AssignResult)
+        one = _assign_one(np.ascontiguousarray(a), np.ascontiguousarray(b), *v, objective, AssignResult)
         assert one is not None  # converted: float64, contiguous, one shape
         return one
     n, d = a.shape[-2:]

@@ -82,14 +82,6 @@ impl Assignments {
         self.total.push(s.total);
         self.unique.push(s.unique);
     }
-
-    fn append(&mut self, mut other: Assignments) {
-        self.perm.append(&mut other.perm);
-        self.times.append(&mut other.times);
-        self.makespan.append(&mut other.makespan);
-        self.total.append(&mut other.total);
-        self.unique.append(&mut other.unique);
-    }
 }
 
 const NONE: usize = usize::MAX;
@@ -158,7 +150,8 @@ struct MinSum {
     /// and the search's queue of columns.
     first: Vec<usize>,
     entries: Vec<(usize, f64)>,
-    queue: BinaryHeap<Reverse<(u64, usize)>>,
+    /// Entries `key << 64 | column`: one integer comparison orders them by key, then column.
+    queue: BinaryHeap<Reverse<u128>>,
 }
 
 /// Matrices from this size on whose finite entries are at most this share are searched by
@@ -188,8 +181,10 @@ impl MinSum {
         // `dist[n]` stands for "no column" (rows not yet assigned) in the potential update.
         self.dist.resize(n + 1, inf);
         self.closed.resize(n, 0.0);
-        let finite = cost.iter().filter(|c| c.is_finite()).count();
-        let sparse = n >= SPARSE_FROM && (finite as f64) <= SPARSE_SHARE * (n * n) as f64;
+        let sparse = n >= SPARSE_FROM && {
+            let finite = cost.iter().filter(|c| c.is_finite()).count();
+            (finite as f64) <= SPARSE_SHARE * (n * n) as f64
+        };
         if sparse {
             self.first.clear();
             self.entries.clear();
@@ -203,13 +198,28 @@ impl MinSum {
         let (u, v, dist) = (&mut self.u, &mut self.v, &mut self.dist);
         let (col_of, row_of, path) = (&mut self.col_of, &mut self.row_of, &mut self.path);
         let closed = &mut self.closed;
-        for row in cost.chunks_exact(n) {
-            v.iter_mut()
-                .zip(row)
-                .for_each(|(vj, &c)| *vj = lesser(*vj, c));
+        // A sparse matrix's infinite entries change no minimum: its passes take the entries.
+        let (first, entries) = (&self.first, &self.entries);
+        let row_entries = |i: usize| &entries[first[i]..first[i + 1]];
+        if sparse {
+            for &(j, c) in entries.iter() {
+                v[j] = lesser(v[j], c);
+            }
+        } else {
+            for row in cost.chunks_exact(n) {
+                v.iter_mut()
+                    .zip(row)
+                    .for_each(|(vj, &c)| *vj = lesser(*vj, c));
+            }
         }
         for (i, row) in cost.chunks_exact(n).enumerate() {
-            let (low, at) = argmin(row.iter().zip(v.iter()).map(|(&c, &vj)| c - vj));
+            let (low, at) = if sparse {
+                // The first least, as over the whole row (an entry's column grows).
+                let (low, k) = argmin(row_entries(i).iter().map(|&(j, c)| c - v[j]));
+                (low, row_entries(i)[k].0)
+            } else {
+                argmin(row.iter().zip(v.iter()).map(|(&c, &vj)| c - vj))
+            };
             u[i] = low;
             if row_of[at] == NONE {
                 row_of[at] = i;
@@ -233,14 +243,16 @@ impl MinSum {
                         if closed[j] == 0.0 && r < dist[j] {
                             dist[j] = r;
                             path[j] = i;
-                            self.queue.push(Reverse((rank(r, row_of[j]), j)));
+                            let key = (rank(r, row_of[j]) as u128) << 64 | j as u128;
+                            self.queue.push(Reverse(key));
                         }
                     }
                     loop {
-                        let Reverse((key, j)) = self
+                        let Reverse(entry) = self
                             .queue
                             .pop()
                             .expect("a perfect matching exists among the finite entries");
+                        let (key, j) = ((entry >> 64) as u64, entry as u64 as usize);
                         if closed[j] == 0.0 && key == rank(dist[j], row_of[j]) {
                             break j;
                         }
@@ -299,6 +311,13 @@ impl MinSum {
         self.tight.reset(n);
         for (i, (row, &ui)) in cost.chunks_exact(n).zip(u.iter()).enumerate() {
             let words = self.tight.row_mut(i);
+            if sparse {
+                // An infinite entry is never tight.
+                for &(j, c) in &self.entries[self.first[i]..self.first[i + 1]] {
+                    words[j / 64] |= ((c - ui - v[j] <= tol) as u64) << (j % 64);
+                }
+                continue;
+            }
             for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate() {
                 words[j / 64] |= ((c - ui - vj <= tol) as u64) << (j % 64);
             }
@@ -858,14 +877,28 @@ pub fn assign_batch(
     check_points(start, target, n, d)?;
     let size = n * d;
     let batch = start.len() / size;
-    // Problems `first..last`, one solver for all of them.
-    let task = |first: usize, last: usize| -> Result<Assignments> {
-        let mut out = Assignments::for_problems(last - first, n);
+    // Every problem's outputs written in place (allocated zeroed: the pages are touched by
+    // the tasks that fill them, not copied from parts).
+    let mut out = Assignments {
+        perm: vec![0; batch * n],
+        times: vec![0.0; batch * n],
+        makespan: vec![0.0; batch],
+        total: vec![0.0; batch],
+        unique: vec![false; batch],
+    };
+    // Problems `first..` into their outputs, one solver for all of them.
+    let task = |first: usize, part: Part| -> Result<()> {
         with_solver(n, |solver| {
-            let Assignments { perm, times, .. } = &mut out;
-            let mut summaries = Vec::with_capacity(last - first);
-            let slots = perm.chunks_exact_mut(n).zip(times.chunks_exact_mut(n));
-            for (k, (p, t)) in (first..last).zip(slots) {
+            let slots = part
+                .perm
+                .chunks_exact_mut(n)
+                .zip(part.times.chunks_exact_mut(n));
+            let summaries = part
+                .makespan
+                .iter_mut()
+                .zip(part.total.iter_mut())
+                .zip(part.unique);
+            for (k, ((p, t), ((makespan, total), unique))) in (first..).zip(slots.zip(summaries)) {
                 let span = k * size..(k + 1) * size;
                 solver.load(
                     &start[span.clone()],
@@ -874,27 +907,65 @@ pub fn assign_batch(
                     speeds,
                     objective == Objective::Capt,
                 );
-                summaries.push(solver.solve(n, objective, p, t)?);
+                let s = solver.solve(n, objective, p, t)?;
+                (*makespan, *total, *unique) = (s.makespan, s.total, s.unique);
             }
-            summaries.into_iter().for_each(|s| out.push(s));
             Ok(())
-        })?;
-        Ok(out)
+        })
     };
-    let mut out = Assignments::default();
+    let parallel = run.is_parallel();
     let mut first = 0;
     while first < batch {
         let last = (first + CHUNK).min(batch);
-        let tasks = (last - first).div_ceil(TASK);
-        let parts = run.map_indices(0..tasks, |t| {
-            let a = first + t * TASK;
-            task(a, (a + TASK).min(last))
+        let parts: Vec<(usize, Part)> = out
+            .parts(first..last, n)
+            .enumerate()
+            .map(|(t, part)| (first + t * TASK, part))
+            .collect();
+        let done: Vec<Result<()>> = run.install(|| {
+            if parallel {
+                use rayon::prelude::*;
+                parts
+                    .into_par_iter()
+                    .map(|(a, part)| task(a, part))
+                    .collect()
+            } else {
+                parts.into_iter().map(|(a, part)| task(a, part)).collect()
+            }
         })?;
-        for part in parts {
-            out.append(part?);
-        }
+        done.into_iter().collect::<Result<()>>()?;
         first = last;
         run.report(first as u64, batch as u64)?;
     }
     Ok(out)
+}
+
+/// One task's share of a batch's outputs: [`TASK`] problems (fewer at the end).
+struct Part<'a> {
+    perm: &'a mut [usize],
+    times: &'a mut [f64],
+    makespan: &'a mut [f64],
+    total: &'a mut [f64],
+    unique: &'a mut [bool],
+}
+
+impl Assignments {
+    /// The outputs of problems `range` of `n` UAVs, cut into tasks' parts.
+    fn parts(&mut self, range: std::ops::Range<usize>, n: usize) -> impl Iterator<Item = Part<'_>> {
+        let (a, b) = (range.start, range.end);
+        let perm = self.perm[a * n..b * n].chunks_mut(TASK * n);
+        let times = self.times[a * n..b * n].chunks_mut(TASK * n);
+        let makespan = self.makespan[a..b].chunks_mut(TASK);
+        let total = self.total[a..b].chunks_mut(TASK);
+        let unique = self.unique[a..b].chunks_mut(TASK);
+        perm.zip(times).zip(makespan.zip(total).zip(unique)).map(
+            |((perm, times), ((makespan, total), unique))| Part {
+                perm,
+                times,
+                makespan,
+                total,
+                unique,
+            },
+        )
+    }
 }

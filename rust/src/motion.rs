@@ -127,11 +127,31 @@ impl Speeds {
 
     /// [`Speeds::switch_time_split`] of every pair `(dx[i], lateral2[i])`, into `out`.
     pub fn switch_times_split(&self, dx: &[f64], lateral2: &[f64], out: &mut [f64]) {
-        let pairs = out.iter_mut().zip(dx.iter().zip(lateral2));
-        match self.accel {
-            None => pairs.for_each(|(o, (&x, &l))| *o = self.move_time_split(x, l)),
-            Some(_) => pairs.for_each(|(o, (&x, &l))| *o = self.switch_time_split(x, l)),
+        if self.accel.is_some() {
+            let pairs = out.iter_mut().zip(dx.iter().zip(lateral2));
+            pairs.for_each(|(o, (&x, &l))| *o = self.switch_time_split(x, l));
+            return;
         }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { self.move_times_avx2(dx, lateral2, out) };
+        }
+        self.move_times(dx, lateral2, out);
+    }
+
+    /// [`Speeds::move_time_split`] of every pair: a loop the compiler vectorizes.
+    #[inline(always)]
+    fn move_times(&self, dx: &[f64], lateral2: &[f64], out: &mut [f64]) {
+        let pairs = out.iter_mut().zip(dx.iter().zip(lateral2));
+        pairs.for_each(|(o, (&x, &l))| *o = self.move_time_split(x, l));
+    }
+
+    /// [`Speeds::move_times`] four at a time (no fused multiply-adds: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn move_times_avx2(&self, dx: &[f64], lateral2: &[f64], out: &mut [f64]) {
+        self.move_times(dx, lateral2, out);
     }
 
     /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set

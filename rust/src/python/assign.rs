@@ -40,7 +40,8 @@ pub(super) fn assign_batch<'py>(
                 assign::assign_batch(a, t, (n, d), &speeds, objective, run)
             })?
         };
-        let perm: Vec<i64> = found.perm.iter().map(|&j| j as i64).collect();
+        // By value: the collection reuses the allocation (usize and i64 are one size).
+        let perm: Vec<i64> = found.perm.into_iter().map(|j| j as i64).collect();
         let out = PyDict::new(py);
         out.set_item(
             "perm",
@@ -64,13 +65,17 @@ pub(super) fn assign_batch<'py>(
 /// One assignment: `start`, `target` (N, D) float64 C-contiguous arrays of one shape, made
 /// into an instance of `result` (a dict type: perm (N,), times (N,), makespan, total, unique,
 /// objective). None when the arrays are not already like that (the caller converts them).
-/// The GIL stays held: one problem is a few microseconds.
+/// The GIL stays held: one problem is a few microseconds; the speeds come as separate
+/// arguments (no tuple to build and take apart).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn assign_one<'py>(
     py: Python<'py>,
     start: &Bound<'py, PyAny>,
     target: &Bound<'py, PyAny>,
-    speeds: (f64, f64, Option<f64>),
+    leader_speed: f64,
+    max_speed: f64,
+    acceleration: Option<f64>,
     objective: &Bound<'py, PyString>,
     result: &Bound<'py, PyType>,
 ) -> PyResult<Option<Bound<'py, PyAny>>> {
@@ -85,7 +90,7 @@ pub(super) fn assign_one<'py>(
         if target.shape() != [n, d] || !start.is_c_contiguous() || !target.is_c_contiguous() {
             return Ok(None);
         }
-        let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+        let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(to_py)?;
         let parsed = Objective::parse(objective.to_str()?).map_err(to_py)?;
         // SAFETY: the GIL stays held for the whole call and nothing here writes to either array,
         // so no code can change them while the slices live. This skips rust-numpy's borrow
@@ -104,13 +109,23 @@ pub(super) fn assign_one<'py>(
         let found =
             assign::assign_one(a, t, (n, d), &speeds, parsed, perm, times).map_err(to_py)?;
         let out = result.call0()?;
-        let perm = PyArray1::from_iter(py, perm.iter().map(|&j| j as i64));
-        out.set_item(intern!(py, "perm"), perm)?;
-        out.set_item(intern!(py, "times"), PyArray1::from_slice(py, times))?;
-        out.set_item(intern!(py, "makespan"), found.makespan)?;
-        out.set_item(intern!(py, "total"), found.total)?;
-        out.set_item(intern!(py, "unique"), found.unique)?;
-        out.set_item(intern!(py, "objective"), objective)?;
+        // The result type is a dict: its items are set as a dict's (no generic lookup).
+        let dict = out.cast::<PyDict>()?;
+        let mut wide = [0i64; SMALL];
+        let perm = if n <= SMALL {
+            wide.iter_mut()
+                .zip(perm.iter())
+                .for_each(|(w, &j)| *w = j as i64);
+            PyArray1::from_slice(py, &wide[..n])
+        } else {
+            PyArray1::from_iter(py, perm.iter().map(|&j| j as i64))
+        };
+        dict.set_item(intern!(py, "perm"), perm)?;
+        dict.set_item(intern!(py, "times"), PyArray1::from_slice(py, times))?;
+        dict.set_item(intern!(py, "makespan"), found.makespan)?;
+        dict.set_item(intern!(py, "total"), found.total)?;
+        dict.set_item(intern!(py, "unique"), found.unique)?;
+        dict.set_item(intern!(py, "objective"), objective)?;
         Ok(Some(out))
     })
 }
