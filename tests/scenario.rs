@@ -297,9 +297,13 @@ fn columns_kernel_shortcuts_give_the_scalar_bits() {
     // a fraction of a bin off); sets with t_0 = 0 (Delta = 1), and costs spread narrowly
     // (runs in one bin) or widely.
     let mut rng = StdRng::seed_from_u64(29);
+    // Bins' starts (the counted runs) are found for runs of 2^16 scenarios per bin: the
+    // coarse histograms take that path here.
     let windows = [
         (-1.0, 1.0, 1),
         (-1.0, 1.0, 4),
+        (0.2, 0.8, 6),
+        (-1.0, 1.0, 20),
         (-1.0, 1.0, 40),
         (-3.0, 0.5, 40),
         (0.0, 0.9, 2000),
@@ -319,13 +323,13 @@ fn columns_kernel_shortcuts_give_the_scalar_bits() {
             let k = rng.random_range(2..=12);
             let mut cost = || 10.0 + spread * rng.random_range(0.0..1.0);
             let trans: Vec<f64> = (0..k * m * m).map(|_| cost()).collect();
+            // Set 0 has t_0 = 0 (Delta = 1); the others a Delta near 1/2, or below the
+            // histogram (standby costs far above the moves) for one set in three.
             let standby: Vec<f64> = (0..k * m)
-                .map(|i| {
-                    if i < m {
-                        0.0
-                    } else {
-                        60.0 + spread * rng.random_range(0.0..3.0)
-                    }
+                .map(|i| match (i / m) % 3 {
+                    _ if i < m => 0.0,
+                    1 => 60.0 + spread * rng.random_range(0.0..3.0),
+                    _ => 0.5 * (10.0 + spread * rng.random_range(0.0..1.0)),
                 })
                 .collect();
             let c = Costs::new(k, m, &trans, &standby).unwrap();

@@ -74,7 +74,8 @@ pub(super) struct Levels {
     /// Per column (whole groups), the least `t_p` whose Delta is beyond the histogram.
     over: Vec<f64>,
     /// `starts[column * row + b]`: the least `t_p` whose bin is at least `b` (infinity past
-    /// the histogram); empty for histograms of more than [`MAX_LEVEL_BINS`] slots.
+    /// the histogram); empty for histograms of more than [`MAX_LEVEL_BINS`] slots and for
+    /// small runs.
     starts: Vec<f64>,
     row: usize,
 }
@@ -89,8 +90,11 @@ const MAX_LEVEL_BINS: usize = 1024;
 const MAX_RUN: usize = 120;
 
 impl Levels {
-    /// From fresh fixed-`t_0` statistics (all with the same histogram).
-    pub(super) fn new(stats: &[Stats]) -> Levels {
+    /// From fresh fixed-`t_0` statistics (all with the same histogram), for a run of
+    /// `scenarios`: the bins' starts only for runs of at least 2^16 scenarios per bin, whose
+    /// work dwarfs the bisections (64 steps per bin and set, each about as dear as ten
+    /// scenarios of a set).
+    pub(super) fn new(stats: &[Stats], scenarios: u128) -> Levels {
         let padded = Columns::padded(stats.len());
         let mut over = vec![f64::INFINITY; padded];
         for (o, st) in over.iter_mut().zip(stats) {
@@ -98,7 +102,7 @@ impl Levels {
         }
         let bins = stats[0].hist.len();
         let row = bins + MAX_SPAN;
-        if bins > MAX_LEVEL_BINS {
+        if bins > MAX_LEVEL_BINS || scenarios < (bins as u128) << 16 {
             return Levels {
                 over,
                 starts: vec![],

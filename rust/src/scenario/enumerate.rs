@@ -450,7 +450,8 @@ pub(super) struct Shared {
 
 impl Shared {
     pub(super) fn new(p: &Problem, c: &Costs, h: &HistSpec, kernel: Kernel) -> Self {
-        let levels = columns(c, kernel).then(|| Levels::new(&c.fresh_stats(p, h)));
+        let scenarios = p.count().unwrap_or(u128::MAX);
+        let levels = columns(c, kernel).then(|| Levels::new(&c.fresh_stats(p, h), scenarios));
         Shared {
             tails: TailTable::new(p, c, kernel),
             kernel,
