@@ -10,6 +10,8 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
 use rayon::prelude::*;
 
+mod lanes;
+
 /// Two points closer than this, relative to the set's scale, are one point.
 const COINCIDENT_RTOL: f64 = 1e-14;
 /// Off-line (off-plane) residual, relative to the scale, below which points are collinear (coplanar).
@@ -1052,6 +1054,40 @@ where
     }
 }
 
+/// Sets per block of the lanes kernel (each block runs on one thread, four sets in flight).
+const LANES_BLOCK: usize = 256;
+
+/// Sets `first..first + x.len() / 3` of a batch by the lanes kernel, in blocks.
+#[allow(clippy::too_many_arguments)]
+fn lanes_batch(
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    opts: &Options,
+    first: usize,
+    x: &mut [f64],
+    segment: &mut [f64],
+    parallel: bool,
+) -> Vec<Result<Solution>> {
+    let block = |(b, (xs, ss)): (usize, (&mut [f64], &mut [f64]))| {
+        lanes::solve_block(points, weights, m, opts, first + b * LANES_BLOCK, xs, ss)
+    };
+    let blocks: Vec<Vec<Result<Solution>>> = if parallel {
+        x.par_chunks_mut(LANES_BLOCK * 3)
+            .zip(segment.par_chunks_mut(LANES_BLOCK * 6))
+            .enumerate()
+            .map(block)
+            .collect()
+    } else {
+        x.chunks_mut(LANES_BLOCK * 3)
+            .zip(segment.chunks_mut(LANES_BLOCK * 6))
+            .enumerate()
+            .map(block)
+            .collect()
+    };
+    blocks.into_iter().flatten().collect()
+}
+
 /// Weighted geometric median of each set of a batch.
 ///
 /// `x` receives `(n_sets, d)` and `segment` `(n_sets, 2, d)` (both ends equal to `x` when the
@@ -1127,6 +1163,9 @@ pub fn fermat_weber_batch(
     {
         let span = (first, n_sets);
         let chunk = || match d {
+            3 if lanes::applies(m, d, linear, n_sets) => {
+                lanes_batch(points, weights, m, opts, first, xs, ss, parallel)
+            }
             2 => batch_impl(U2, points, weights, linear, m, opts, span, xs, ss, parallel),
             3 => batch_impl(U3, points, weights, linear, m, opts, span, xs, ss, parallel),
             _ => batch_impl(

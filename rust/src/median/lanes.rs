@@ -1,0 +1,915 @@
+//! Several 3-D sets in flight per thread, the batch's common case: four sets advance together,
+//! one per SIMD lane, each stops when its own certificate says so, and its lane is refilled
+//! with the next set. The one-set path is a chain of dependent steps (square root, division,
+//! 3 x 3 solve, next point); four independent chains keep the processor busy.
+//!
+//! Every operation is the one-set path's ([`Work`]), in the same order and with nalgebra's
+//! orders of addition (no fused multiply-adds), so each set gets the one-set path's bits. A set
+//! that leaves the common case goes to the one-set path from scratch, which defines every
+//! result: a weight that is zero or not finite, a coordinate that is not finite, a scale
+//! outside 1e-150..1e150, collinear points, an iterate at a data point, a Newton system that
+//! does not factor, the iteration cap, or an answer beyond the float range.
+
+// Loops index several lane-wide arrays at once, as the one-set formulas do.
+#![allow(clippy::needless_range_loop)]
+
+use super::{
+    solve_one, Options, Solution, Status, Weights, Work, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR,
+    ROUNDING_RTOL, SCREEN_MAX,
+};
+use crate::error::Result;
+use crate::motion::safe_scale;
+use nalgebra::U3;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+const LANES: usize = 4;
+/// The most points a set may have here: sets this small are screened for an optimal vertex.
+const MAX_POINTS: usize = SCREEN_MAX;
+/// The fewest: three and four points have closed forms.
+const MIN_POINTS: usize = 5;
+
+/// Whether a batch's sets take the lanes: 3-D, no linear term, 5 to 32 points, more than one
+/// set, and not `SDFAST_KERNEL=scalar` (the reference, for benchmarks and checks).
+pub(super) fn applies(m: usize, d: usize, linear: &[f64], n_sets: usize) -> bool {
+    d == 3
+        && linear.is_empty()
+        && (MIN_POINTS..=MAX_POINTS).contains(&m)
+        && n_sets > 1
+        && crate::scenario::Kernel::from_env() != crate::scenario::Kernel::Scalar
+}
+
+/// One value per lane.
+#[derive(Clone, Copy, Debug)]
+struct V([f64; LANES]);
+
+type Mask = [bool; LANES];
+
+impl V {
+    #[inline(always)]
+    fn splat(v: f64) -> V {
+        V([v; LANES])
+    }
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> V {
+        V(self.0.map(f))
+    }
+    #[inline(always)]
+    fn zip(self, o: V, f: impl Fn(f64, f64) -> f64) -> V {
+        V(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> V {
+        self.map(f64::sqrt)
+    }
+    #[inline(always)]
+    fn max(self, o: V) -> V {
+        self.zip(o, f64::max)
+    }
+    #[inline(always)]
+    fn min(self, o: V) -> V {
+        self.zip(o, f64::min)
+    }
+    #[inline(always)]
+    fn abs(self) -> V {
+        self.map(f64::abs)
+    }
+    #[inline(always)]
+    fn le(self, o: V) -> Mask {
+        std::array::from_fn(|l| self.0[l] <= o.0[l])
+    }
+    #[inline(always)]
+    fn lt(self, o: V) -> Mask {
+        std::array::from_fn(|l| self.0[l] < o.0[l])
+    }
+    /// `self` where `m` holds, else `o`.
+    #[inline(always)]
+    fn or(self, m: Mask, o: V) -> V {
+        V(std::array::from_fn(
+            |l| if m[l] { self.0[l] } else { o.0[l] },
+        ))
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                self.zip(o, |a, b| a $op b)
+            }
+        }
+        impl $tr<f64> for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: f64) -> V {
+                self.map(|a| a $op o)
+            }
+        }
+        impl $tr<V> for f64 {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                o.map(|b| self $op b)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        self.map(|a| -a)
+    }
+}
+
+type P3 = [V; 3];
+
+#[inline(always)]
+fn sub3(a: &P3, b: &P3) -> P3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// nalgebra's dot product of 3-vectors: `(a0 b0 + a1 b1) + a2 b2`.
+#[inline(always)]
+fn dot3(a: &P3, b: &P3) -> V {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// nalgebra's norm of a 3-vector (its squared norm is `0 + dot`, the same bits).
+#[inline(always)]
+fn norm3(a: &P3) -> V {
+    dot3(a, a).sqrt()
+}
+
+/// `lin . v` with the one-set path's zero linear term: a signed zero, as it computes it.
+#[inline(always)]
+fn zero_dot(v: &P3) -> V {
+    dot3(&[V::splat(0.0); 3], v)
+}
+
+fn select3(a: &P3, m: Mask, b: &P3) -> P3 {
+    [a[0].or(m, b[0]), a[1].or(m, b[1]), a[2].or(m, b[2])]
+}
+
+/// [`Work::evaluate`] at one point per lane, over every data point: a lane whose point is
+/// within `snap` of a data point (which the one-set path leaves out of the derivatives) is
+/// handed to the one-set path instead.
+#[derive(Clone, Copy)]
+struct Eval {
+    f: V,
+    g: P3,
+    winv: V,
+    /// Lower triangle in the one-set loop's order: (0,0), (1,0), (1,1), (2,0), (2,1), (2,2).
+    outer: [V; 6],
+    maxd: V,
+    dnear: V,
+}
+
+impl Eval {
+    fn select(&self, m: Mask, o: &Eval) -> Eval {
+        Eval {
+            f: self.f.or(m, o.f),
+            g: select3(&self.g, m, &o.g),
+            winv: self.winv.or(m, o.winv),
+            outer: std::array::from_fn(|k| self.outer[k].or(m, o.outer[k])),
+            maxd: self.maxd.or(m, o.maxd),
+            dnear: self.dnear.or(m, o.dnear),
+        }
+    }
+}
+
+/// `lin . v` for one set's point, as [`zero_dot`].
+fn zero_dot1(v: &[f64; 3]) -> f64 {
+    0.0 * v[0] + 0.0 * v[1] + 0.0 * v[2]
+}
+
+/// Where a set in the lanes came from: the caller's frame is its centroid alone (unit scale
+/// factors), and the caller's total weight; the stopping rule's rounding floor.
+#[derive(Clone, Copy)]
+struct Frame {
+    set: usize,
+    centroid: [f64; 3],
+    total: f64,
+    floor: f64,
+}
+
+/// A set after its set-up: what the one-set path holds when it starts to iterate (centred
+/// points, normalized weights, the point stepped off the best data point).
+#[derive(Clone, Copy)]
+struct Ready {
+    pts: [[f64; 3]; MAX_POINTS],
+    q: [f64; MAX_POINTS],
+    qp: [f64; 3],
+    snap: f64,
+    scale: f64,
+    x: [f64; 3],
+    frame: Frame,
+}
+
+/// The batch's data and the outputs of one block of its sets.
+struct Block<'a> {
+    points: &'a [f64],
+    weights: Weights<'a>,
+    m: usize,
+    opts: &'a Options,
+    /// The block's first set in the batch.
+    first: usize,
+    x: &'a mut [f64],
+    segment: &'a mut [f64],
+    out: Vec<Option<Result<Solution>>>,
+    work: Work<U3>,
+    /// Sets handed to the one-set path.
+    handed_over: usize,
+}
+
+impl Block<'_> {
+    /// Set `i` of the block by the one-set path, from scratch.
+    fn one_set(&mut self, i: usize) {
+        let (k, m) = (self.first + i, self.m);
+        self.handed_over += 1;
+        self.out[i] = Some(solve_one(
+            &mut self.work,
+            &self.points[k * m * 3..(k + 1) * m * 3],
+            self.weights.of(k, m),
+            &[],
+            Some(k),
+            self.opts,
+            &mut self.x[i * 3..(i + 1) * 3],
+            &mut self.segment[i * 6..(i + 1) * 6],
+        ));
+    }
+
+    /// A lane's answer, `xc` in working coordinates or the caller's data point
+    /// `sol.vertex`, taken back to the caller's units as `solve_one` does (its unit frame's
+    /// factors of 1 left out: multiplying by 1 is exact).
+    fn finish(&mut self, frame: &Frame, xc: [f64; 3], mut sol: Solution) {
+        let (i, m) = (frame.set, self.m);
+        let k = self.first + i;
+        let mut x = [0.0; 3];
+        if sol.vertex >= 0 {
+            let v = sol.vertex as usize;
+            x.copy_from_slice(&self.points[(k * m + v) * 3..(k * m + v + 1) * 3]);
+        } else {
+            let mut shift = 0.0;
+            for c in 0..3 {
+                x[c] = frame.centroid[c] + xc[c];
+                shift += ((x[c] - frame.centroid[c]) - xc[c]).powi(2);
+            }
+            // The objective is Lipschitz with constant 1 + |lin| = 1 per unit weight.
+            sol.gap += shift.sqrt();
+            let distance = sol.fun - zero_dot1(&xc);
+            if sol.status == Status::Converged
+                && !(sol.gap <= (self.opts.tol * distance).max(frame.floor))
+            {
+                sol.status = Status::RoundingLimit;
+            }
+        }
+        sol.fun = (sol.fun + zero_dot1(&frame.centroid)) * frame.total;
+        sol.gap *= frame.total;
+        if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {
+            // The one-set path reports it.
+            return self.one_set(i);
+        }
+        self.x[i * 3..(i + 1) * 3].copy_from_slice(&x);
+        self.segment[i * 6..i * 6 + 3].copy_from_slice(&x);
+        self.segment[i * 6 + 3..(i + 1) * 6].copy_from_slice(&x);
+        self.out[i] = Some(Ok(sol));
+    }
+}
+
+/// The certified gap from a (sub)gradient `g` at `x`, without a linear term
+/// ([`Work::gap_from`]).
+#[inline(always)]
+fn gap_from(g: &P3, f: V, x: &P3, maxd: V, qp: &P3) -> V {
+    let gn = norm3(g);
+    let rel = sub3(x, qp);
+    let kuhn = (gn * f + dot3(g, &rel)) / (1.0 + gn);
+    (gn * maxd).min(kuhn).max(V::splat(0.0))
+}
+
+/// Newton's step `H^-1 g` with nalgebra's Cholesky factorization and triangular solves of
+/// `H = winv I - outer`, and where it exists (the factorization succeeded, the step is finite).
+#[inline(always)]
+fn newton_step(e: &Eval) -> (P3, Mask) {
+    let (o, w, g) = (&e.outer, e.winv, &e.g);
+    let (m00, m10, m11) = (-o[0] + w, -o[1], -o[2] + w);
+    let (m20, m21, m22) = (-o[3], -o[4], -o[5] + w);
+    // Column by column: (-L_jk) L_k + column j, then the root and the division.
+    let l00 = m00.sqrt();
+    let (l10, l20) = (m10 / l00, m20 / l00);
+    let m11 = -l10 * l10 + m11;
+    let l11 = m11.sqrt();
+    let m21 = -l10 * l20 + m21;
+    let l21 = m21 / l11;
+    let m22 = -l21 * l21 + (-l20 * l20 + m22);
+    let l22 = m22.sqrt();
+    // L c = g: coeff = b_i / L_ii, then b_k += (-coeff) L_ki.
+    let c0 = g[0] / l00;
+    let b1 = -c0 * l10 + g[1];
+    let b2 = -c0 * l20 + g[2];
+    let c1 = b1 / l11;
+    let c2 = (-c1 * l21 + b2) / l22;
+    // L^T y = c, with a dynamic view's dot product: 0 + L_ki y_k in order.
+    let y2 = (c2 - 0.0) / l22;
+    let y1 = (c1 - (0.0 + l21 * y2)) / l11;
+    let y0 = (c0 - (0.0 + l10 * y1 + l20 * y2)) / l00;
+    let ok = std::array::from_fn(|l| {
+        let positive = m00.0[l] > 0.0 && m11.0[l] > 0.0 && m22.0[l] > 0.0;
+        positive && y0.0[l].is_finite() && y1.0[l].is_finite() && y2.0[l].is_finite()
+    });
+    ([y0, y1, y2], ok)
+}
+
+/// The sets in the lanes, their points lane-major.
+struct Lanes {
+    n: usize,
+    pts: [P3; MAX_POINTS],
+    q: [V; MAX_POINTS],
+    qp: P3,
+    snap: V,
+    scale: V,
+    floor: V,
+    x: P3,
+    cur: Eval,
+    nit: [u32; LANES],
+    flat: [u32; LANES],
+    frame: [Option<Frame>; LANES],
+}
+
+impl Lanes {
+    fn new(n: usize) -> Lanes {
+        let zero = V::splat(0.0);
+        Lanes {
+            n,
+            pts: [[zero; 3]; MAX_POINTS],
+            q: [zero; MAX_POINTS],
+            qp: [zero; 3],
+            // Empty lanes compute on a harmless set: every point at 0 with weight 0.
+            snap: zero,
+            scale: zero,
+            floor: zero,
+            x: [V::splat(1.0); 3],
+            cur: Eval {
+                f: zero,
+                g: [zero; 3],
+                winv: V::splat(1.0),
+                outer: [zero; 6],
+                maxd: zero,
+                dnear: V::splat(1.0),
+            },
+            nit: [0; LANES],
+            flat: [0; LANES],
+            frame: [None; LANES],
+        }
+    }
+
+    fn fill(&mut self, l: usize, r: &Ready) {
+        for j in 0..self.n {
+            for c in 0..3 {
+                self.pts[j][c].0[l] = r.pts[j][c];
+            }
+            self.q[j].0[l] = r.q[j];
+        }
+        for c in 0..3 {
+            self.qp[c].0[l] = r.qp[c];
+            self.x[c].0[l] = r.x[c];
+        }
+        self.snap.0[l] = r.snap;
+        self.scale.0[l] = r.scale;
+        self.floor.0[l] = r.frame.floor;
+        self.nit[l] = 0;
+        self.flat[l] = 0;
+        self.frame[l] = Some(r.frame);
+    }
+
+    /// [`Work::evaluate`] of every lane at its point of `x`, every data point included.
+    #[inline(always)]
+    fn evaluate(&self, x: &P3) -> Eval {
+        let zero = V::splat(0.0);
+        let mut e = Eval {
+            f: zero,
+            g: [zero; 3],
+            winv: zero,
+            outer: [zero; 6],
+            maxd: zero,
+            dnear: V::splat(f64::INFINITY),
+        };
+        for (p, &q) in self.pts[..self.n].iter().zip(&self.q[..self.n]) {
+            let diff = sub3(x, p);
+            let d = norm3(&diff);
+            e.f = e.f + q * d;
+            e.maxd = e.maxd.max(d);
+            e.dnear = d.or(d.lt(e.dnear), e.dnear);
+            let w = q / d;
+            for c in 0..3 {
+                e.g[c] = w * diff[c] + e.g[c];
+            }
+            e.winv = e.winv + w;
+            let cw = w / (d * d);
+            let mut k = 0;
+            for a in 0..3 {
+                let ca = cw * diff[a];
+                for b in 0..=a {
+                    e.outer[k] = e.outer[k] + ca * diff[b];
+                    k += 1;
+                }
+            }
+        }
+        // `f += lin . x` and `g += lin`, lin = 0.
+        e.f = e.f + zero_dot(x);
+        for c in 0..3 {
+            e.g[c] = e.g[c] + 0.0;
+        }
+        e
+    }
+}
+
+/// Sets `sets` of the block up in lanes: load (centred, normalized), the scale, the
+/// collinearity test, the screening and the vertex test at the best data point. Each answers
+/// at its vertex, goes to the one-set path, or is pushed to `ready`.
+#[inline(always)]
+fn set_up(block: &mut Block, sets: std::ops::Range<usize>, ready: &mut Vec<Ready>) {
+    let (m, opts) = (block.m, block.opts);
+    let real = sets.len();
+    let zero = V::splat(0.0);
+    let mut ok = [true; LANES];
+    let mut pts = [[zero; 3]; MAX_POINTS];
+    let mut q = [zero; MAX_POINTS];
+    let mut largest = zero;
+    for l in 0..LANES {
+        // Spare lanes repeat the group's first set.
+        let k = block.first + sets.start + if l < real { l } else { 0 };
+        let p = &block.points[k * m * 3..(k + 1) * m * 3];
+        let w = block.weights.of(k, m);
+        let mut biggest = 0.0f64;
+        for j in 0..m {
+            let qj = w.map_or(1.0, |w| w[j]);
+            ok[l] &= qj.is_finite() && qj > 0.0;
+            largest.0[l] = largest.0[l].max(qj);
+            q[j].0[l] = qj;
+            for c in 0..3 {
+                let v = p[j * 3 + c];
+                ok[l] &= v.is_finite();
+                biggest = biggest.max(v.abs());
+                pts[j][c].0[l] = v;
+            }
+        }
+        ok[l] &= safe_scale(biggest) == 1.0;
+    }
+    // Load: weights relative to the largest, the weighted centroid, centred points.
+    let mut centroid = [zero; 3];
+    let mut total = zero;
+    for j in 0..m {
+        q[j] = q[j] / largest;
+        for l in 0..LANES {
+            ok[l] &= q[j].0[l] > 0.0;
+        }
+        for c in 0..3 {
+            centroid[c] = q[j] * pts[j][c] + centroid[c];
+        }
+        total = total + q[j];
+    }
+    for c in centroid.iter_mut() {
+        *c = *c / total;
+    }
+    let mut extent = zero;
+    for p in pts[..m].iter_mut() {
+        for c in 0..3 {
+            p[c] = p[c] - centroid[c];
+            extent = extent.max(p[c].abs());
+        }
+    }
+    let mut qp = [zero; 3];
+    for (p, qj) in pts[..m].iter().zip(q[..m].iter_mut()) {
+        *qj = *qj / total;
+        for c in 0..3 {
+            qp[c] = *qj * p[c] + qp[c];
+        }
+    }
+    // The scale, and the collinearity test along the farthest point.
+    let mut scale2 = zero;
+    let mut e = [zero; 3];
+    for p in &pts[..m] {
+        let farther = scale2.lt(dot3(p, p));
+        scale2 = dot3(p, p).or(farther, scale2);
+        e = select3(p, farther, &e);
+    }
+    let scale = scale2.sqrt();
+    let snap = COINCIDENT_RTOL * scale;
+    let floor = GAP_FLOOR * scale;
+    for c in e.iter_mut() {
+        *c = *c / scale;
+    }
+    let mut off_line2 = zero;
+    for p in &pts[..m] {
+        let s = dot3(p, &e);
+        let r = [p[0] - e[0] * s, p[1] - e[1] * s, p[2] - e[2] * s];
+        off_line2 = off_line2.max(dot3(&r, &r));
+    }
+    let flat = FLAT_RTOL * scale;
+    let collinear = off_line2.le(flat * flat);
+    for l in 0..LANES {
+        ok[l] &= safe_scale(extent.0[l]) == 1.0 && extent.0[l] > 0.0 && !collinear[l];
+    }
+    // Screening: the data point with the least objective.
+    let mut fk = [zero; MAX_POINTS];
+    for a in 0..m {
+        for b in 0..a {
+            let d = norm3(&sub3(&pts[a], &pts[b]));
+            fk[a] = fk[a] + q[b] * d;
+            fk[b] = fk[b] + q[a] * d;
+        }
+    }
+    let mut best = [0usize; LANES];
+    let mut least = [f64::INFINITY; LANES];
+    for (j, f) in fk[..m].iter().enumerate() {
+        for l in 0..LANES {
+            if f.0[l] < least[l] {
+                (best[l], least[l]) = (j, f.0[l]);
+            }
+        }
+    }
+    // The vertex test there.
+    let pk: P3 = std::array::from_fn(|c| V(std::array::from_fn(|l| pts[best[l]][c].0[l])));
+    let mut r = [V::splat(-0.0); 3];
+    let (mut eta, mut wsum, mut maxd) = (zero, zero, zero);
+    let mut f = zero_dot(&pk);
+    let mut first = [usize::MAX; LANES];
+    for (j, (p, &qj)) in pts[..m].iter().zip(&q[..m]).enumerate() {
+        let diff = sub3(p, &pk);
+        let d = norm3(&diff);
+        f = f + qj * d;
+        maxd = maxd.max(d);
+        let at = d.le(snap);
+        eta = (eta + qj).or(at, eta);
+        for l in 0..LANES {
+            if at[l] {
+                first[l] = first[l].min(j);
+            }
+        }
+        let w = qj / d;
+        for c in 0..3 {
+            r[c] = r[c].or(at, w * diff[c] + r[c]);
+        }
+        wsum = wsum.or(at, wsum + w);
+    }
+    let rn = norm3(&r);
+    let shorten = -((1.0 - eta / rn).max(zero));
+    let g = [r[0] * shorten, r[1] * shorten, r[2] * shorten];
+    let gap = zero.or(rn.le(eta), gap_from(&g, f, &pk, maxd, &qp));
+    let distance = f - zero_dot(&pk);
+    let converged = gap.le((opts.tol * distance).max(floor));
+    let step = (rn - eta) / (rn * wsum);
+    let start = [
+        pk[0] + r[0] * step,
+        pk[1] + r[1] * step,
+        pk[2] + r[2] * step,
+    ];
+    for l in 0..real {
+        let i = sets.start + l;
+        if !ok[l] {
+            block.one_set(i);
+            continue;
+        }
+        let frame = Frame {
+            set: i,
+            centroid: std::array::from_fn(|c| centroid[c].0[l]),
+            total: total.0[l] * largest.0[l],
+            floor: floor.0[l],
+        };
+        if converged[l] {
+            let sol = Solution {
+                fun: f.0[l],
+                gap: gap.0[l],
+                nit: 0,
+                vertex: first[l] as i64,
+                unique: true,
+                status: Status::Vertex,
+            };
+            block.finish(&frame, [0.0; 3], sol);
+            continue;
+        }
+        let mut set = Ready {
+            pts: [[0.0; 3]; MAX_POINTS],
+            q: [0.0; MAX_POINTS],
+            qp: std::array::from_fn(|c| qp[c].0[l]),
+            snap: snap.0[l],
+            scale: scale.0[l],
+            x: std::array::from_fn(|c| start[c].0[l]),
+            frame,
+        };
+        for j in 0..m {
+            set.pts[j] = std::array::from_fn(|c| pts[j][c].0[l]);
+            set.q[j] = q[j].0[l];
+        }
+        ready.push(set);
+    }
+}
+
+/// The block's sets, four in flight: each lane iterates as [`Work::iterate`] does for a
+/// screened set, and takes the next set up when its own finishes.
+#[inline(always)]
+fn run(block: &mut Block) {
+    let count = block.x.len() / 3;
+    let (tol, max_iter) = (block.opts.tol, block.opts.max_iter);
+    let mut lanes = Lanes::new(block.m);
+    let mut ready: Vec<Ready> = Vec::with_capacity(LANES);
+    let mut next = 0;
+    loop {
+        // The certificate at each lane's point, and Newton's step for those that go on.
+        let (x, cur) = (lanes.x, lanes.cur);
+        let gap = gap_from(&cur.g, cur.f, &x, cur.maxd, &lanes.qp);
+        let noise = (4.0 * f64::EPSILON) * (norm3(&x) + lanes.scale) * cur.winv * cur.maxd;
+        let distance = cur.f - zero_dot(&x);
+        let converged = gap.le((tol * distance).max(lanes.floor));
+        let (dx, newton) = newton_step(&cur);
+        for l in 0..LANES {
+            let Some(frame) = lanes.frame[l] else {
+                continue;
+            };
+            let at_point = cur.dnear.0[l] <= lanes.snap.0[l];
+            if !at_point && converged[l] {
+                let sol = Solution {
+                    fun: cur.f.0[l],
+                    gap: gap.0[l],
+                    nit: lanes.nit[l],
+                    vertex: -1,
+                    unique: true,
+                    status: Status::Converged,
+                };
+                block.finish(&frame, std::array::from_fn(|c| x[c].0[l]), sol);
+            } else if at_point || lanes.nit[l] >= max_iter || !newton[l] {
+                // A vertex test, the iteration cap or a Weiszfeld step alone: the one-set path.
+                block.one_set(frame.set);
+            } else {
+                lanes.nit[l] += 1;
+                continue;
+            }
+            lanes.frame[l] = None;
+        }
+        // Empty lanes take the next sets; their first evaluation is at their start.
+        let mut fresh = [false; LANES];
+        for (l, is_fresh) in fresh.iter_mut().enumerate() {
+            if lanes.frame[l].is_some() {
+                continue;
+            }
+            while ready.is_empty() && next < count {
+                let group = next..(next + LANES).min(count);
+                next = group.end;
+                set_up(block, group, &mut ready);
+            }
+            if let Some(set) = ready.pop() {
+                lanes.fill(l, &set);
+                *is_fresh = true;
+            }
+        }
+        if lanes.frame.iter().all(Option::is_none) {
+            break;
+        }
+        let newton_x = select3(&lanes.x, fresh, &sub3(&x, &dx));
+        let en = lanes.evaluate(&newton_x);
+        // Newton with a sufficient decrease, else the better of Newton and Weiszfeld.
+        let f = cur.f;
+        let slack = (8.0 * f64::EPSILON) * (distance + zero_dot(&x).abs());
+        let decrement = dot3(&cur.g, &dx);
+        let sufficient = en.f.le(f - 0.25 * decrement + slack);
+        let old: Mask = std::array::from_fn(|l| lanes.frame[l].is_some() && !fresh[l]);
+        let (x_new, next_eval) = if (0..LANES).any(|l| old[l] && !sufficient[l]) {
+            let wx: P3 = std::array::from_fn(|c| x[c] - cur.g[c] / cur.winv);
+            let ew = lanes.evaluate(&wx);
+            let keep: Mask =
+                std::array::from_fn(|l| sufficient[l] || en.f.0[l] <= ew.f.0[l] + slack.0[l]);
+            (select3(&newton_x, keep, &wx), en.select(keep, &ew))
+        } else {
+            (newton_x, en)
+        };
+        // Level steps are accepted near the optimum, but not a run of them.
+        for l in 0..LANES {
+            if !old[l] {
+                continue;
+            }
+            if !(next_eval.f.0[l] < f.0[l]) {
+                lanes.flat[l] += 1;
+                if lanes.flat[l] > 2 || next_eval.f.0[l] > f.0[l] + slack.0[l] {
+                    let limit = noise.0[l].max(ROUNDING_RTOL * distance.0[l]);
+                    let status = if gap.0[l] <= limit {
+                        Status::RoundingLimit
+                    } else {
+                        Status::Stalled
+                    };
+                    let sol = Solution {
+                        fun: f.0[l],
+                        gap: gap.0[l],
+                        nit: lanes.nit[l],
+                        vertex: -1,
+                        unique: true,
+                        status,
+                    };
+                    if let Some(frame) = lanes.frame[l].take() {
+                        block.finish(&frame, std::array::from_fn(|c| x[c].0[l]), sol);
+                    }
+                }
+            } else {
+                lanes.flat[l] = 0;
+            }
+        }
+        lanes.x = select3(&newton_x, fresh, &x_new);
+        lanes.cur = en.select(fresh, &next_eval);
+    }
+}
+
+/// The one-set answers of the batch's sets `first..first + x.len() / 3` (see [`applies`]).
+pub(super) fn solve_block(
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    opts: &Options,
+    first: usize,
+    x: &mut [f64],
+    segment: &mut [f64],
+) -> Vec<Result<Solution>> {
+    solve_block_counted(points, weights, m, opts, first, x, segment).0
+}
+
+/// [`solve_block`], and how many sets went to the one-set path.
+fn solve_block_counted(
+    points: &[f64],
+    weights: Weights,
+    m: usize,
+    opts: &Options,
+    first: usize,
+    x: &mut [f64],
+    segment: &mut [f64],
+) -> (Vec<Result<Solution>>, usize) {
+    assert!((MIN_POINTS..=MAX_POINTS).contains(&m) && x.len().is_multiple_of(3));
+    let count = x.len() / 3;
+    let mut block = Block {
+        points,
+        weights,
+        m,
+        opts,
+        first,
+        x,
+        segment,
+        out: (0..count).map(|_| None).collect(),
+        work: Work::new(U3),
+        handed_over: 0,
+    };
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2 (checked just above).
+        unsafe { run_avx2(&mut block) };
+    } else {
+        run(&mut block);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    run(&mut block);
+    let out = block
+        .out
+        .into_iter()
+        .map(|r| r.expect("every set answered"));
+    (out.collect(), block.handed_over)
+}
+
+/// [`run`] with four-wide registers: the same operations, so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_avx2(block: &mut Block) {
+    run(block)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+
+    /// Each set by the one-set path.
+    fn one_at_a_time(
+        points: &[f64],
+        weights: Weights,
+        m: usize,
+        opts: &Options,
+        x: &mut [f64],
+        segment: &mut [f64],
+    ) -> Vec<Result<Solution>> {
+        let mut work = Work::new(U3);
+        (0..x.len() / 3)
+            .map(|k| {
+                solve_one(
+                    &mut work,
+                    &points[k * m * 3..(k + 1) * m * 3],
+                    weights.of(k, m),
+                    &[],
+                    Some(k),
+                    opts,
+                    &mut x[k * 3..(k + 1) * 3],
+                    &mut segment[k * 6..(k + 1) * 6],
+                )
+            })
+            .collect()
+    }
+
+    fn bits(r: &Result<Solution>) -> String {
+        match r {
+            Ok(s) => format!(
+                "{:x} {:x} {} {} {} {:?}",
+                s.fun.to_bits(),
+                s.gap.to_bits(),
+                s.nit,
+                s.vertex,
+                s.unique,
+                s.status
+            ),
+            Err(e) => format!("{e:?}"),
+        }
+    }
+
+    /// A batch of `sets` sets of `m` points of one kind (see the match below).
+    fn batch(rng: &mut StdRng, kind: usize, sets: usize, m: usize) -> (Vec<f64>, Vec<f64>) {
+        let scale = [1.0, 1e-3, 1e4, 1e-200, 1e200, 1.0][kind % 6];
+        let mut pts: Vec<f64> = (0..sets * m * 3)
+            .map(|_| scale * rng.random_range(-1.0..1.0))
+            .collect();
+        let mut w: Vec<f64> = (0..sets * m).map(|_| rng.random_range(0.01..1.0)).collect();
+        for k in 0..sets {
+            let p = &mut pts[k * m * 3..(k + 1) * m * 3];
+            let q = &mut w[k * m..(k + 1) * m];
+            match rng.random_range(0..13) {
+                // A heavy point: optimal at a vertex.
+                0 => q[rng.random_range(0..m)] = 10.0,
+                // Collinear, or coplanar.
+                1 => p
+                    .chunks_mut(3)
+                    .for_each(|r| (r[1], r[2]) = (2.0 * r[0], -r[0])),
+                2 => p.chunks_mut(3).for_each(|r| r[2] = 0.5),
+                // Coincident points, a point at the optimum's side.
+                3 => {
+                    let (a, b) = p.split_at_mut(3);
+                    b[..3].copy_from_slice(a);
+                }
+                4 => q[0] = 0.0,
+                5 => q[1] = f64::NAN,
+                6 => p[4] = f64::INFINITY,
+                7 => q[2] = -1.0,
+                8 => p.iter_mut().for_each(|v| *v = 0.25),
+                9 => q[0] = 1e-320,
+                // Far from the origin: adding the centroid back costs the tolerance.
+                10 => p.iter_mut().for_each(|v| *v += 1e9),
+                _ => {}
+            }
+        }
+        (pts, w)
+    }
+
+    #[test]
+    fn lanes_give_each_set_the_one_set_bits() {
+        let mut rng = StdRng::seed_from_u64(11);
+        let tols = [1e-12, 1e-3, 1e-16, 1e-8];
+        let (mut total, mut total_handed) = (0, 0);
+        for case in 0..400 {
+            let m = MIN_POINTS + case % (MAX_POINTS - MIN_POINTS + 1);
+            let sets = if case % 5 == 0 { 300 } else { 1 + case % 17 };
+            let (pts, w) = batch(&mut rng, case, sets, m);
+            let opts = Options {
+                tol: tols[case % 4],
+                max_iter: [1000, 0, 1, 3, 1000][case % 5] as u32,
+                closed_form: true,
+            };
+            let weights = match case % 3 {
+                0 => Weights::PerSet(&w),
+                1 => Weights::Equal,
+                _ => Weights::Shared(&w[..m]),
+            };
+            let (mut x1, mut s1) = (vec![0.0; sets * 3], vec![0.0; sets * 6]);
+            let (mut x2, mut s2) = (x1.clone(), s1.clone());
+            let (lanes, handed) = solve_block_counted(&pts, weights, m, &opts, 0, &mut x1, &mut s1);
+            total_handed += handed;
+            total += sets;
+            let one = one_at_a_time(&pts, weights, m, &opts, &mut x2, &mut s2);
+            for k in 0..sets {
+                assert_eq!(bits(&lanes[k]), bits(&one[k]), "case {case}, set {k}");
+                if one[k].is_ok() {
+                    let b = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        b(&x1[k * 3..k * 3 + 3]),
+                        b(&x2[k * 3..k * 3 + 3]),
+                        "case {case}, set {k}"
+                    );
+                    assert_eq!(
+                        b(&s1[k * 6..k * 6 + 6]),
+                        b(&s2[k * 6..k * 6 + 6]),
+                        "case {case}, set {k}"
+                    );
+                }
+            }
+        }
+        eprintln!("{total_handed} of {total} sets handed over");
+    }
+}
