@@ -153,6 +153,7 @@ fn zero_dot(v: &P3) -> V {
     dot3(&[V::splat(0.0); 3], v)
 }
 
+#[inline(always)]
 fn select3(a: &P3, m: Mask, b: &P3) -> P3 {
     [a[0].or(m, b[0]), a[1].or(m, b[1]), a[2].or(m, b[2])]
 }
@@ -172,6 +173,7 @@ struct Eval {
 }
 
 impl Eval {
+    #[inline(always)]
     fn select(&self, m: Mask, o: &Eval) -> Eval {
         Eval {
             f: self.f.or(m, o.f),
@@ -199,17 +201,41 @@ struct Frame {
     floor: f64,
 }
 
-/// A set after its set-up: what the one-set path holds when it starts to iterate (centred
-/// points, normalized weights, the point stepped off the best data point).
-#[derive(Clone, Copy)]
-struct Ready {
-    pts: [[f64; 3]; MAX_POINTS],
-    q: [f64; MAX_POINTS],
-    qp: [f64; 3],
-    snap: f64,
-    scale: f64,
-    x: [f64; 3],
-    frame: Frame,
+/// Four sets after their set-up: what the one-set path holds when it starts to iterate
+/// (centred points, normalized weights, the point stepped off the best data point), lane-major
+/// as in [`Lanes`], until each ready set has moved to a lane.
+struct Group {
+    pts: [P3; MAX_POINTS],
+    q: [V; MAX_POINTS],
+    qp: P3,
+    snap: V,
+    scale: V,
+    start: P3,
+    frame: [Frame; LANES],
+    /// The group's lanes whose sets wait for a lane of their own.
+    ready: Vec<usize>,
+}
+
+impl Group {
+    fn new() -> Group {
+        let zero = V::splat(0.0);
+        let frame = Frame {
+            set: 0,
+            centroid: [0.0; 3],
+            total: 0.0,
+            floor: 0.0,
+        };
+        Group {
+            pts: [[zero; 3]; MAX_POINTS],
+            q: [zero; MAX_POINTS],
+            qp: [zero; 3],
+            snap: zero,
+            scale: zero,
+            start: [zero; 3],
+            frame: [frame; LANES],
+            ready: Vec::with_capacity(LANES),
+        }
+    }
 }
 
 /// The batch's data and the outputs of one block of its sets.
@@ -369,23 +395,25 @@ impl Lanes {
         }
     }
 
-    fn fill(&mut self, l: usize, r: &Ready) {
+    /// Lane `l` takes the set in lane `k` of the group.
+    #[inline(always)]
+    fn fill(&mut self, l: usize, group: &Group, k: usize) {
         for j in 0..self.n {
             for c in 0..3 {
-                self.pts[j][c].0[l] = r.pts[j][c];
+                self.pts[j][c].0[l] = group.pts[j][c].0[k];
             }
-            self.q[j].0[l] = r.q[j];
+            self.q[j].0[l] = group.q[j].0[k];
         }
         for c in 0..3 {
-            self.qp[c].0[l] = r.qp[c];
-            self.x[c].0[l] = r.x[c];
+            self.qp[c].0[l] = group.qp[c].0[k];
+            self.x[c].0[l] = group.start[c].0[k];
         }
-        self.snap.0[l] = r.snap;
-        self.scale.0[l] = r.scale;
-        self.floor.0[l] = r.frame.floor;
+        self.snap.0[l] = group.snap.0[k];
+        self.scale.0[l] = group.scale.0[k];
+        self.floor.0[l] = group.frame[k].floor;
         self.nit[l] = 0;
         self.flat[l] = 0;
-        self.frame[l] = Some(r.frame);
+        self.frame[l] = Some(group.frame[k]);
     }
 
     /// [`Work::evaluate`] of every lane at its point of `x`, every data point included.
@@ -432,15 +460,14 @@ impl Lanes {
 
 /// Sets `sets` of the block up in lanes: load (centred, normalized), the scale, the
 /// collinearity test, the screening and the vertex test at the best data point. Each answers
-/// at its vertex, goes to the one-set path, or is pushed to `ready`.
+/// at its vertex, goes to the one-set path, or waits in `group` for a lane.
 #[inline(always)]
-fn set_up(block: &mut Block, sets: std::ops::Range<usize>, ready: &mut Vec<Ready>) {
+fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     let (m, opts) = (block.m, block.opts);
     let real = sets.len();
     let zero = V::splat(0.0);
     let mut ok = [true; LANES];
-    let mut pts = [[zero; 3]; MAX_POINTS];
-    let mut q = [zero; MAX_POINTS];
+    let Group { pts, q, .. } = group;
     let mut largest = zero;
     for l in 0..LANES {
         // Spare lanes repeat the group's first set.
@@ -595,21 +622,13 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, ready: &mut Vec<Ready
             block.finish(&frame, [0.0; 3], sol);
             continue;
         }
-        let mut set = Ready {
-            pts: [[0.0; 3]; MAX_POINTS],
-            q: [0.0; MAX_POINTS],
-            qp: std::array::from_fn(|c| qp[c].0[l]),
-            snap: snap.0[l],
-            scale: scale.0[l],
-            x: std::array::from_fn(|c| start[c].0[l]),
-            frame,
-        };
-        for j in 0..m {
-            set.pts[j] = std::array::from_fn(|c| pts[j][c].0[l]);
-            set.q[j] = q[j].0[l];
-        }
-        ready.push(set);
+        group.frame[l] = frame;
+        group.ready.push(l);
     }
+    group.qp = qp;
+    group.snap = snap;
+    group.scale = scale;
+    group.start = start;
 }
 
 /// The block's sets, four in flight: each lane iterates as [`Work::iterate`] does for a
@@ -619,7 +638,7 @@ fn run(block: &mut Block) {
     let count = block.x.len() / 3;
     let (tol, max_iter) = (block.opts.tol, block.opts.max_iter);
     let mut lanes = Lanes::new(block.m);
-    let mut ready: Vec<Ready> = Vec::with_capacity(LANES);
+    let mut group = Group::new();
     let mut next = 0;
     loop {
         // The certificate at each lane's point, and Newton's step for those that go on.
@@ -659,13 +678,13 @@ fn run(block: &mut Block) {
             if lanes.frame[l].is_some() {
                 continue;
             }
-            while ready.is_empty() && next < count {
-                let group = next..(next + LANES).min(count);
-                next = group.end;
-                set_up(block, group, &mut ready);
+            while group.ready.is_empty() && next < count {
+                let sets = next..(next + LANES).min(count);
+                next = sets.end;
+                set_up(block, sets, &mut group);
             }
-            if let Some(set) = ready.pop() {
-                lanes.fill(l, &set);
+            if let Some(k) = group.ready.pop() {
+                lanes.fill(l, &group, k);
                 *is_fresh = true;
             }
         }
