@@ -20,6 +20,7 @@ use super::{
 use crate::error::Result;
 use crate::motion::safe_scale;
 use nalgebra::U3;
+use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 const LANES: usize = 4;
@@ -28,103 +29,213 @@ const MAX_POINTS: usize = SCREEN_MAX;
 /// The fewest: three and four points have closed forms.
 const MIN_POINTS: usize = 5;
 
-/// Whether a batch's sets take the lanes: 3-D, no linear term, 5 to 32 points, more than one
-/// set, and not `SDFAST_KERNEL=scalar` (the reference, for benchmarks and checks).
+/// Whether a batch's sets take the lanes: a processor with AVX2, 3-D, no linear term, 5 to 32
+/// points, more than one set, and not `SDFAST_KERNEL=scalar` (the reference, for benchmarks
+/// and checks).
 pub(super) fn applies(m: usize, d: usize, linear: &[f64], n_sets: usize) -> bool {
-    d == 3
+    std::arch::is_x86_feature_detected!("avx2")
+        && d == 3
         && linear.is_empty()
         && (MIN_POINTS..=MAX_POINTS).contains(&m)
         && n_sets > 1
         && crate::scenario::Kernel::from_env() != crate::scenario::Kernel::Scalar
 }
 
-/// One value per lane.
+/// `[f(0), .., f(LANES - 1)]`, always inlined (so it is compiled for its caller's registers).
+#[inline(always)]
+fn each<T>(mut f: impl FnMut(usize) -> T) -> [T; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// `[f(0), f(1), f(2)]`, always inlined.
+#[inline(always)]
+fn each3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
+    [f(0), f(1), f(2)]
+}
+
+/// One value per lane: a 256-bit register. Every function here is always inlined into
+/// [`run_avx2`], compiled for AVX2, the only place they run (the caller checks the processor).
 #[derive(Clone, Copy, Debug)]
-struct V([f64; LANES]);
+#[repr(transparent)]
+struct V(__m256d);
 
-type Mask = [bool; LANES];
+/// One test per lane: all ones where it holds.
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+struct Mask(__m256d);
 
+// SAFETY (every `unsafe` block of V and Mask): AVX2 intrinsics on registers, reached only
+// from `run_avx2`, which runs only where the processor has AVX2.
 impl V {
     #[inline(always)]
     fn splat(v: f64) -> V {
-        V([v; LANES])
+        V(unsafe { _mm256_set1_pd(v) })
+    }
+    /// Lane l is `v[l]`.
+    #[inline(always)]
+    fn new(v: [f64; LANES]) -> V {
+        V(unsafe { _mm256_set_pd(v[3], v[2], v[1], v[0]) })
     }
     #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> V {
-        V(self.0.map(f))
-    }
-    #[inline(always)]
-    fn zip(self, o: V, f: impl Fn(f64, f64) -> f64) -> V {
-        V(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+    fn at(self, l: usize) -> f64 {
+        let v: [f64; LANES] = unsafe { std::mem::transmute(self.0) };
+        v[l]
     }
     #[inline(always)]
     fn sqrt(self) -> V {
-        self.map(f64::sqrt)
+        V(unsafe { _mm256_sqrt_pd(self.0) })
     }
+    /// `f64::max` in each lane: the other value where this one is NaN; this one on ties
+    /// (as the compiler lowers it for one number: `isnan(a) ? b : (b > a ? b : a)`).
     #[inline(always)]
     fn max(self, o: V) -> V {
-        self.zip(o, f64::max)
+        unsafe {
+            let m = _mm256_max_pd(o.0, self.0);
+            V(_mm256_blendv_pd(
+                m,
+                o.0,
+                _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0),
+            ))
+        }
     }
+    /// `f64::min` in each lane, as [`V::max`].
     #[inline(always)]
     fn min(self, o: V) -> V {
-        self.zip(o, f64::min)
+        unsafe {
+            let m = _mm256_min_pd(o.0, self.0);
+            V(_mm256_blendv_pd(
+                m,
+                o.0,
+                _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0),
+            ))
+        }
     }
     #[inline(always)]
     fn abs(self) -> V {
-        self.map(f64::abs)
+        V(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
     }
     #[inline(always)]
     fn le(self, o: V) -> Mask {
-        std::array::from_fn(|l| self.0[l] <= o.0[l])
+        Mask(unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, o.0) })
     }
     #[inline(always)]
     fn lt(self, o: V) -> Mask {
-        std::array::from_fn(|l| self.0[l] < o.0[l])
+        Mask(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0) })
+    }
+    /// Finite and > 0.
+    #[inline(always)]
+    fn finite_positive(self) -> Mask {
+        V::splat(0.0).lt(self).and(self.finite())
+    }
+    #[inline(always)]
+    fn finite(self) -> Mask {
+        self.abs().le(V::splat(f64::MAX))
     }
     /// `self` where `m` holds, else `o`.
     #[inline(always)]
     fn or(self, m: Mask, o: V) -> V {
-        V(std::array::from_fn(
-            |l| if m[l] { self.0[l] } else { o.0[l] },
-        ))
+        V(unsafe { _mm256_blendv_pd(o.0, self.0, m.0) })
+    }
+    /// Every lane holds lane `k` of `self`.
+    #[inline(always)]
+    fn broadcast(self, k: usize) -> V {
+        unsafe {
+            let pair = (2 * k) as i32;
+            let idx = _mm256_setr_epi32(
+                pair,
+                pair + 1,
+                pair,
+                pair + 1,
+                pair,
+                pair + 1,
+                pair,
+                pair + 1,
+            );
+            V(_mm256_castps_pd(_mm256_permutevar8x32_ps(
+                _mm256_castpd_ps(self.0),
+                idx,
+            )))
+        }
+    }
+}
+
+impl Mask {
+    #[inline(always)]
+    fn new(b: [bool; LANES]) -> Mask {
+        let all = |b: bool| -(b as i64);
+        Mask(unsafe {
+            _mm256_castsi256_pd(_mm256_set_epi64x(
+                all(b[3]),
+                all(b[2]),
+                all(b[1]),
+                all(b[0]),
+            ))
+        })
+    }
+    /// Lane `l` alone.
+    #[inline(always)]
+    fn lane(l: usize) -> Mask {
+        let mut b = [false; LANES];
+        b[l] = true;
+        Mask::new(b)
+    }
+    #[inline(always)]
+    fn bits(self) -> u32 {
+        unsafe { _mm256_movemask_pd(self.0) as u32 }
+    }
+    #[inline(always)]
+    fn has(self, l: usize) -> bool {
+        self.bits() >> l & 1 == 1
+    }
+    #[inline(always)]
+    fn and(self, o: Mask) -> Mask {
+        Mask(unsafe { _mm256_and_pd(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn either(self, o: Mask) -> Mask {
+        Mask(unsafe { _mm256_or_pd(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn not(self) -> Mask {
+        Mask(unsafe { _mm256_xor_pd(self.0, _mm256_castsi256_pd(_mm256_set1_epi64x(-1))) })
     }
 }
 
 macro_rules! lane_op {
-    ($tr:ident, $f:ident, $op:tt) => {
+    ($tr:ident, $f:ident, $intrinsic:ident) => {
         impl $tr for V {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: V) -> V {
-                self.zip(o, |a, b| a $op b)
+                V(unsafe { $intrinsic(self.0, o.0) })
             }
         }
         impl $tr<f64> for V {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: f64) -> V {
-                self.map(|a| a $op o)
+                self.$f(V::splat(o))
             }
         }
         impl $tr<V> for f64 {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: V) -> V {
-                o.map(|b| self $op b)
+                V::splat(self).$f(o)
             }
         }
     };
 }
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
+lane_op!(Add, add, _mm256_add_pd);
+lane_op!(Sub, sub, _mm256_sub_pd);
+lane_op!(Mul, mul, _mm256_mul_pd);
+lane_op!(Div, div, _mm256_div_pd);
 
 impl Neg for V {
     type Output = V;
     #[inline(always)]
     fn neg(self) -> V {
-        self.map(|a| -a)
+        V(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
     }
 }
 
@@ -179,7 +290,13 @@ impl Eval {
             f: self.f.or(m, o.f),
             g: select3(&self.g, m, &o.g),
             winv: self.winv.or(m, o.winv),
-            outer: std::array::from_fn(|k| self.outer[k].or(m, o.outer[k])),
+            outer: {
+                let mut outer = o.outer;
+                for (k, v) in outer.iter_mut().enumerate() {
+                    *v = self.outer[k].or(m, *v);
+                }
+                outer
+            },
             maxd: self.maxd.or(m, o.maxd),
             dnear: self.dnear.or(m, o.dnear),
         }
@@ -345,10 +462,9 @@ fn newton_step(e: &Eval) -> (P3, Mask) {
     let y2 = (c2 - 0.0) / l22;
     let y1 = (c1 - (0.0 + l21 * y2)) / l11;
     let y0 = (c0 - (0.0 + l10 * y1 + l20 * y2)) / l00;
-    let ok = std::array::from_fn(|l| {
-        let positive = m00.0[l] > 0.0 && m11.0[l] > 0.0 && m22.0[l] > 0.0;
-        positive && y0.0[l].is_finite() && y1.0[l].is_finite() && y2.0[l].is_finite()
-    });
+    let zero = V::splat(0.0);
+    let positive = zero.lt(m00).and(zero.lt(m11)).and(zero.lt(m22));
+    let ok = positive.and(y0.finite()).and(y1.finite()).and(y2.finite());
     ([y0, y1, y2], ok)
 }
 
@@ -398,19 +514,22 @@ impl Lanes {
     /// Lane `l` takes the set in lane `k` of the group.
     #[inline(always)]
     fn fill(&mut self, l: usize, group: &Group, k: usize) {
+        // Lane k of each group vector, broadcast, blended into lane l: all in registers.
+        let into = Mask::lane(l);
+        let take = |to: &mut V, from: V| *to = from.broadcast(k).or(into, *to);
         for j in 0..self.n {
             for c in 0..3 {
-                self.pts[j][c].0[l] = group.pts[j][c].0[k];
+                take(&mut self.pts[j][c], group.pts[j][c]);
             }
-            self.q[j].0[l] = group.q[j].0[k];
+            take(&mut self.q[j], group.q[j]);
         }
         for c in 0..3 {
-            self.qp[c].0[l] = group.qp[c].0[k];
-            self.x[c].0[l] = group.start[c].0[k];
+            take(&mut self.qp[c], group.qp[c]);
+            take(&mut self.x[c], group.start[c]);
         }
-        self.snap.0[l] = group.snap.0[k];
-        self.scale.0[l] = group.scale.0[k];
-        self.floor.0[l] = group.frame[k].floor;
+        take(&mut self.snap, group.snap);
+        take(&mut self.scale, group.scale);
+        take(&mut self.floor, V::splat(group.frame[k].floor));
         self.nit[l] = 0;
         self.flat[l] = 0;
         self.frame[l] = Some(group.frame[k]);
@@ -466,42 +585,37 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     let (m, opts) = (block.m, block.opts);
     let real = sets.len();
     let zero = V::splat(0.0);
-    let mut ok = [true; LANES];
     let Group { pts, q, .. } = group;
-    let mut largest = zero;
-    for l in 0..LANES {
-        // Spare lanes repeat the group's first set.
-        let k = block.first + sets.start + if l < real { l } else { 0 };
-        let p = &block.points[k * m * 3..(k + 1) * m * 3];
-        let w = block.weights.of(k, m);
-        let mut biggest = 0.0f64;
-        for j in 0..m {
-            let qj = w.map_or(1.0, |w| w[j]);
-            ok[l] &= qj.is_finite() && qj > 0.0;
-            largest.0[l] = largest.0[l].max(qj);
-            q[j].0[l] = qj;
-            for c in 0..3 {
-                let v = p[j * 3 + c];
-                ok[l] &= v.is_finite();
-                biggest = biggest.max(v.abs());
-                pts[j][c].0[l] = v;
-            }
-        }
-        ok[l] &= safe_scale(biggest) == 1.0;
+    // Spare lanes repeat the group's first set.
+    let sets_of: [usize; LANES] = each(|l| block.first + sets.start + if l < real { l } else { 0 });
+    let p: [&[f64]; LANES] = each(|l| &block.points[sets_of[l] * m * 3..(sets_of[l] + 1) * m * 3]);
+    let w: [Option<&[f64]>; LANES] = each(|l| block.weights.of(sets_of[l], m));
+    // Lane vectors built from each set's numbers, in registers (a lane-by-lane store read
+    // back whole would wait for the stores); `bad` where a weight is not finite and > 0 or a
+    // coordinate is not finite.
+    let weight = |j: usize| V::new(each(|l| w[l].map_or(1.0, |w| w[j])));
+    let (mut bad, mut largest) = (Mask::new([false; LANES]), zero);
+    for j in 0..m {
+        let qj = weight(j);
+        bad = bad.either(qj.finite_positive().not());
+        largest = largest.max(qj);
     }
     // Load: weights relative to the largest, the weighted centroid, centred points.
-    let mut centroid = [zero; 3];
-    let mut total = zero;
+    let (mut biggest, mut centroid, mut total) = (zero, [zero; 3], zero);
     for j in 0..m {
-        q[j] = q[j] / largest;
-        for l in 0..LANES {
-            ok[l] &= q[j].0[l] > 0.0;
-        }
+        let qj = weight(j) / largest;
+        bad = bad.either(qj.finite_positive().not());
         for c in 0..3 {
-            centroid[c] = q[j] * pts[j][c] + centroid[c];
+            let v = V::new(each(|l| p[l][j * 3 + c]));
+            bad = bad.either(v.finite().not());
+            biggest = biggest.max(v.abs());
+            centroid[c] = qj * v + centroid[c];
+            pts[j][c] = v;
         }
-        total = total + q[j];
+        total = total + qj;
+        q[j] = qj;
     }
+    let mut ok = each(|l| !bad.has(l) && safe_scale(biggest.at(l)) == 1.0);
     for c in centroid.iter_mut() {
         *c = *c / total;
     }
@@ -542,7 +656,7 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     let flat = FLAT_RTOL * scale;
     let collinear = off_line2.le(flat * flat);
     for l in 0..LANES {
-        ok[l] &= safe_scale(extent.0[l]) == 1.0 && extent.0[l] > 0.0 && !collinear[l];
+        ok[l] &= safe_scale(extent.at(l)) == 1.0 && extent.at(l) > 0.0 && !collinear.has(l);
     }
     // Screening: the data point with the least objective.
     let mut fk = [zero; MAX_POINTS];
@@ -553,21 +667,18 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
             fk[b] = fk[b] + q[a] * d;
         }
     }
-    let mut best = [0usize; LANES];
-    let mut least = [f64::INFINITY; LANES];
-    for (j, f) in fk[..m].iter().enumerate() {
-        for l in 0..LANES {
-            if f.0[l] < least[l] {
-                (best[l], least[l]) = (j, f.0[l]);
-            }
-        }
+    // The first least, as `argmin`: the vertex test there.
+    let (mut least, mut pk) = (V::splat(f64::INFINITY), pts[0]);
+    for (f, p) in fk[..m].iter().zip(&pts[..m]) {
+        let better = f.lt(least);
+        least = f.or(better, least);
+        pk = select3(p, better, &pk);
     }
-    // The vertex test there.
-    let pk: P3 = std::array::from_fn(|c| V(std::array::from_fn(|l| pts[best[l]][c].0[l])));
     let mut r = [V::splat(-0.0); 3];
     let (mut eta, mut wsum, mut maxd) = (zero, zero, zero);
     let mut f = zero_dot(&pk);
-    let mut first = [usize::MAX; LANES];
+    // The smallest index of the points at the vertex.
+    let mut first = V::splat(f64::INFINITY);
     for (j, (p, &qj)) in pts[..m].iter().zip(&q[..m]).enumerate() {
         let diff = sub3(p, &pk);
         let d = norm3(&diff);
@@ -575,11 +686,7 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
         maxd = maxd.max(d);
         let at = d.le(snap);
         eta = (eta + qj).or(at, eta);
-        for l in 0..LANES {
-            if at[l] {
-                first[l] = first[l].min(j);
-            }
-        }
+        first = first.min(V::splat(j as f64)).or(at, first);
         let w = qj / d;
         for c in 0..3 {
             r[c] = r[c].or(at, w * diff[c] + r[c]);
@@ -606,16 +713,16 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
         }
         let frame = Frame {
             set: i,
-            centroid: std::array::from_fn(|c| centroid[c].0[l]),
-            total: total.0[l] * largest.0[l],
-            floor: floor.0[l],
+            centroid: each3(|c| centroid[c].at(l)),
+            total: total.at(l) * largest.at(l),
+            floor: floor.at(l),
         };
-        if converged[l] {
+        if converged.has(l) {
             let sol = Solution {
-                fun: f.0[l],
-                gap: gap.0[l],
+                fun: f.at(l),
+                gap: gap.at(l),
                 nit: 0,
-                vertex: first[l] as i64,
+                vertex: first.at(l) as i64,
                 unique: true,
                 status: Status::Vertex,
             };
@@ -631,47 +738,127 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     group.start = start;
 }
 
-/// The block's sets, four in flight: each lane iterates as [`Work::iterate`] does for a
-/// screened set, and takes the next set up when its own finishes.
-#[inline(always)]
-fn run(block: &mut Block) {
-    let count = block.x.len() / 3;
-    let (tol, max_iter) = (block.opts.tol, block.opts.max_iter);
-    let mut lanes = Lanes::new(block.m);
-    let mut group = Group::new();
-    let mut next = 0;
-    loop {
-        // The certificate at each lane's point, and Newton's step for those that go on.
-        let (x, cur) = (lanes.x, lanes.cur);
-        let gap = gap_from(&cur.g, cur.f, &x, cur.maxd, &lanes.qp);
-        let noise = (4.0 * f64::EPSILON) * (norm3(&x) + lanes.scale) * cur.winv * cur.maxd;
+/// What one trip of the iteration computes at the lanes' points before moving on.
+struct Trip {
+    x: P3,
+    cur: Eval,
+    gap: V,
+    noise: V,
+    distance: V,
+    dx: P3,
+}
+
+impl Lanes {
+    /// The certificate at each lane's point and Newton's step: lanes whose set converged
+    /// finish, lanes that leave the common case go to the one-set path, the others go on.
+    #[inline(always)]
+    fn certify(&mut self, block: &mut Block) -> Trip {
+        let (x, cur) = (self.x, self.cur);
+        let gap = gap_from(&cur.g, cur.f, &x, cur.maxd, &self.qp);
+        let noise = (4.0 * f64::EPSILON) * (norm3(&x) + self.scale) * cur.winv * cur.maxd;
         let distance = cur.f - zero_dot(&x);
-        let converged = gap.le((tol * distance).max(lanes.floor));
+        let converged = gap.le((block.opts.tol * distance).max(self.floor));
         let (dx, newton) = newton_step(&cur);
         for l in 0..LANES {
-            let Some(frame) = lanes.frame[l] else {
+            let Some(frame) = self.frame[l] else {
                 continue;
             };
-            let at_point = cur.dnear.0[l] <= lanes.snap.0[l];
-            if !at_point && converged[l] {
+            let at_point = cur.dnear.at(l) <= self.snap.at(l);
+            if !at_point && converged.has(l) {
                 let sol = Solution {
-                    fun: cur.f.0[l],
-                    gap: gap.0[l],
-                    nit: lanes.nit[l],
+                    fun: cur.f.at(l),
+                    gap: gap.at(l),
+                    nit: self.nit[l],
                     vertex: -1,
                     unique: true,
                     status: Status::Converged,
                 };
-                block.finish(&frame, std::array::from_fn(|c| x[c].0[l]), sol);
-            } else if at_point || lanes.nit[l] >= max_iter || !newton[l] {
+                block.finish(&frame, each3(|c| x[c].at(l)), sol);
+            } else if at_point || self.nit[l] >= block.opts.max_iter || !newton.has(l) {
                 // A vertex test, the iteration cap or a Weiszfeld step alone: the one-set path.
                 block.one_set(frame.set);
             } else {
-                lanes.nit[l] += 1;
+                self.nit[l] += 1;
                 continue;
             }
-            lanes.frame[l] = None;
+            self.frame[l] = None;
         }
+        Trip {
+            x,
+            cur,
+            gap,
+            noise,
+            distance,
+            dx,
+        }
+    }
+
+    /// The next point of each lane that goes on (Newton with a sufficient decrease, else the
+    /// better of Newton and Weiszfeld), and the first evaluation of each `fresh` lane's set
+    /// at its start.
+    #[inline(always)]
+    fn advance(&mut self, t: &Trip, fresh: Mask, block: &mut Block) {
+        let (x, cur) = (&t.x, &t.cur);
+        let newton_x = select3(&self.x, fresh, &sub3(x, &t.dx));
+        let en = self.evaluate(&newton_x);
+        let f = cur.f;
+        let slack = (8.0 * f64::EPSILON) * (t.distance + zero_dot(x).abs());
+        let decrement = dot3(&cur.g, &t.dx);
+        let sufficient = en.f.le(f - 0.25 * decrement + slack);
+        let old = each(|l| self.frame[l].is_some() && !fresh.has(l));
+        let (x_new, next) = if (0..LANES).any(|l| old[l] && !sufficient.has(l)) {
+            let wx: P3 = each3(|c| x[c] - cur.g[c] / cur.winv);
+            let ew = self.evaluate(&wx);
+            let keep = sufficient.either(en.f.le(ew.f + slack));
+            (select3(&newton_x, keep, &wx), en.select(keep, &ew))
+        } else {
+            (newton_x, en)
+        };
+        // Level steps are accepted near the optimum, but not a run of them.
+        for l in 0..LANES {
+            if !old[l] {
+                continue;
+            }
+            if next.f.at(l) < f.at(l) {
+                self.flat[l] = 0;
+                continue;
+            }
+            self.flat[l] += 1;
+            if self.flat[l] > 2 || next.f.at(l) > f.at(l) + slack.at(l) {
+                let limit = t.noise.at(l).max(ROUNDING_RTOL * t.distance.at(l));
+                let status = if t.gap.at(l) <= limit {
+                    Status::RoundingLimit
+                } else {
+                    Status::Stalled
+                };
+                let sol = Solution {
+                    fun: f.at(l),
+                    gap: t.gap.at(l),
+                    nit: self.nit[l],
+                    vertex: -1,
+                    unique: true,
+                    status,
+                };
+                if let Some(frame) = self.frame[l].take() {
+                    block.finish(&frame, each3(|c| x[c].at(l)), sol);
+                }
+            }
+        }
+        self.x = select3(&newton_x, fresh, &x_new);
+        self.cur = en.select(fresh, &next);
+    }
+}
+
+/// The block's sets, [`LANES`] in flight: each lane iterates as [`Work::iterate`] does for a
+/// screened set, and takes the next set up when its own finishes.
+#[inline(always)]
+fn run(block: &mut Block) {
+    let count = block.x.len() / 3;
+    let mut lanes = Lanes::new(block.m);
+    let mut group = Group::new();
+    let mut next = 0;
+    loop {
+        let trip = lanes.certify(block);
         // Empty lanes take the next sets; their first evaluation is at their start.
         let mut fresh = [false; LANES];
         for (l, is_fresh) in fresh.iter_mut().enumerate() {
@@ -691,55 +878,7 @@ fn run(block: &mut Block) {
         if lanes.frame.iter().all(Option::is_none) {
             break;
         }
-        let newton_x = select3(&lanes.x, fresh, &sub3(&x, &dx));
-        let en = lanes.evaluate(&newton_x);
-        // Newton with a sufficient decrease, else the better of Newton and Weiszfeld.
-        let f = cur.f;
-        let slack = (8.0 * f64::EPSILON) * (distance + zero_dot(&x).abs());
-        let decrement = dot3(&cur.g, &dx);
-        let sufficient = en.f.le(f - 0.25 * decrement + slack);
-        let old: Mask = std::array::from_fn(|l| lanes.frame[l].is_some() && !fresh[l]);
-        let (x_new, next_eval) = if (0..LANES).any(|l| old[l] && !sufficient[l]) {
-            let wx: P3 = std::array::from_fn(|c| x[c] - cur.g[c] / cur.winv);
-            let ew = lanes.evaluate(&wx);
-            let keep: Mask =
-                std::array::from_fn(|l| sufficient[l] || en.f.0[l] <= ew.f.0[l] + slack.0[l]);
-            (select3(&newton_x, keep, &wx), en.select(keep, &ew))
-        } else {
-            (newton_x, en)
-        };
-        // Level steps are accepted near the optimum, but not a run of them.
-        for l in 0..LANES {
-            if !old[l] {
-                continue;
-            }
-            if !(next_eval.f.0[l] < f.0[l]) {
-                lanes.flat[l] += 1;
-                if lanes.flat[l] > 2 || next_eval.f.0[l] > f.0[l] + slack.0[l] {
-                    let limit = noise.0[l].max(ROUNDING_RTOL * distance.0[l]);
-                    let status = if gap.0[l] <= limit {
-                        Status::RoundingLimit
-                    } else {
-                        Status::Stalled
-                    };
-                    let sol = Solution {
-                        fun: f.0[l],
-                        gap: gap.0[l],
-                        nit: lanes.nit[l],
-                        vertex: -1,
-                        unique: true,
-                        status,
-                    };
-                    if let Some(frame) = lanes.frame[l].take() {
-                        block.finish(&frame, std::array::from_fn(|c| x[c].0[l]), sol);
-                    }
-                }
-            } else {
-                lanes.flat[l] = 0;
-            }
-        }
-        lanes.x = select3(&newton_x, fresh, &x_new);
-        lanes.cur = en.select(fresh, &next_eval);
+        lanes.advance(&trip, Mask::new(fresh), block);
     }
 }
 
@@ -780,15 +919,9 @@ fn solve_block_counted(
         work: Work::new(U3),
         handed_over: 0,
     };
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2 (checked just above).
-        unsafe { run_avx2(&mut block) };
-    } else {
-        run(&mut block);
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    run(&mut block);
+    assert!(std::arch::is_x86_feature_detected!("avx2"));
+    // SAFETY: the processor has AVX2 (asserted just above).
+    unsafe { run_avx2(&mut block) };
     let out = block
         .out
         .into_iter()
@@ -796,8 +929,7 @@ fn solve_block_counted(
     (out.collect(), block.handed_over)
 }
 
-/// [`run`] with four-wide registers: the same operations, so the same bits.
-#[cfg(target_arch = "x86_64")]
+/// [`run`] compiled for AVX2, which every lane operation needs.
 #[target_feature(enable = "avx2")]
 unsafe fn run_avx2(block: &mut Block) {
     run(block)

@@ -10,6 +10,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1, U2, U3};
 use rayon::prelude::*;
 
+#[cfg(target_arch = "x86_64")]
 mod lanes;
 
 /// Two points closer than this, relative to the set's scale, are one point.
@@ -1054,10 +1055,12 @@ where
     }
 }
 
+#[cfg(target_arch = "x86_64")]
 /// Sets per block of the lanes kernel (each block runs on one thread, four sets in flight).
 const LANES_BLOCK: usize = 256;
 
 /// Sets `first..first + x.len() / 3` of a batch by the lanes kernel, in blocks.
+#[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
 fn lanes_batch(
     points: &[f64],
@@ -1163,6 +1166,7 @@ pub fn fermat_weber_batch(
     {
         let span = (first, n_sets);
         let chunk = || match d {
+            #[cfg(target_arch = "x86_64")]
             3 if lanes::applies(m, d, linear, n_sets) => {
                 lanes_batch(points, weights, m, opts, first, xs, ss, parallel)
             }
