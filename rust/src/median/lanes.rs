@@ -59,6 +59,27 @@ fn each3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
 #[repr(transparent)]
 struct V(__m256d);
 
+/// `new` where `m` holds, else `old`, as an instruction the compiler cannot turn into a
+/// masked store (which AMD processors take about ten cycles for: refills spent most of their
+/// time there).
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn blend(old: V, new: V, m: Mask) -> V {
+    let out: __m256d;
+    // SAFETY: registers only, no memory, no flags.
+    unsafe {
+        std::arch::asm!(
+            "vblendvpd {out}, {old}, {new}, {m}",
+            out = lateout(ymm_reg) out,
+            old = in(ymm_reg) old.0,
+            new = in(ymm_reg) new.0,
+            m = in(ymm_reg) m.0,
+            options(pure, nomem, nostack, preserves_flags),
+        );
+    }
+    V(out)
+}
+
 /// One test per lane: all ones where it holds.
 #[derive(Clone, Copy, Debug)]
 #[repr(transparent)]
@@ -516,7 +537,8 @@ impl Lanes {
     fn fill(&mut self, l: usize, group: &Group, k: usize) {
         // Lane k of each group vector, broadcast, blended into lane l: all in registers.
         let into = Mask::lane(l);
-        let take = |to: &mut V, from: V| *to = from.broadcast(k).or(into, *to);
+        // SAFETY: reached only from `run_avx2` (AVX2).
+        let take = |to: &mut V, from: V| *to = unsafe { blend(*to, from.broadcast(k), into) };
         for j in 0..self.n {
             for c in 0..3 {
                 take(&mut self.pts[j][c], group.pts[j][c]);
