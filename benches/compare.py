@@ -52,6 +52,12 @@ def median_rows(sets: int, repeat: int, skipped: list[str]) -> list[Row]:
                      "unit": "set", "accuracy": acc, "note": note})
 
     add("sdfast (weighted)", median_time(lambda: sdfast.geometric_median(pts, w), repeat), sets, res.x, True)
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        add("sdfast (weighted), one set at a time (SDFAST_KERNEL=scalar)",
+            median_time(lambda: sdfast.geometric_median(pts, w), repeat), sets, res.x, True)
+    finally:
+        os.environ.pop("SDFAST_KERNEL", None)
     add("sdfast (unweighted)", median_time(lambda: sdfast.geometric_median(pts), repeat), sets,
         sdfast.geometric_median(pts).x, False)
     try:

@@ -3,7 +3,8 @@
     python benches/median.py [--sets 100000] [--repeat 7] [--json benches/results/median.json]
 
 Workloads (with their targets): 10^5 weighted sets of 8 points in 3-D to the default
-tolerance, and one 4-point set per call from Python. Alternatives: the NumPy reference
+tolerance (four sets in flight per thread, and one at a time with ``SDFAST_KERNEL=scalar``),
+and one 4-point set per call from Python. Alternatives: the NumPy reference
 (always) and, when installed, hdmedians (unweighted, looped) and scipy's Nelder-Mead (the
 thesis' fminsearch). Slow alternatives run on a subset and are reported per set. Medians
 over repeated runs; the machine is shared, so ratios matter more than absolute figures.
@@ -60,6 +61,17 @@ def main() -> None:
     row("batch 8x3 weighted", "sdfast", t / args.sets, f"{args.sets} sets in {t * 1e3:.1f} ms")
     t1 = median_time(lambda: sdfast.geometric_median(pts, w, workers=1), args.repeat)
     row("batch 8x3 weighted", "sdfast workers=1", t1 / args.sets, f"{args.sets} sets in {t1 * 1e3:.1f} ms")
+    # The same batch one set at a time (the reference path; by default four sets in flight per
+    # thread where the processor has AVX2).
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        t = median_time(lambda: sdfast.geometric_median(pts, w), args.repeat)
+        t1 = median_time(lambda: sdfast.geometric_median(pts, w, workers=1), args.repeat)
+    finally:
+        os.environ.pop("SDFAST_KERNEL", None)
+    row("batch 8x3 weighted", "sdfast, one set at a time", t / args.sets, f"SDFAST_KERNEL=scalar: {t * 1e3:.1f} ms")
+    row("batch 8x3 weighted", "sdfast, one set at a time, workers=1", t1 / args.sets,
+        f"SDFAST_KERNEL=scalar: {t1 * 1e3:.1f} ms")
     t = median_time(lambda: [reference.geometric_median(pts[i], w[i]) for i in range(subset)], 3)
     row("batch 8x3 weighted", "sdfast.reference (NumPy)", t / subset, f"looped over {subset} sets")
     try:

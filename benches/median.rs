@@ -1,5 +1,5 @@
 //! Criterion benches of the geometric-median kernel: the batch of the performance target
-//! (10^5 weighted sets of 8 points in 3-D), single small sets, and the time-optimal standby
+//! (10^5 weighted sets of 8 points in 3-D, four in flight per thread and one at a time), single small sets, and the time-optimal standby
 //! point on the same batch.
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use rand::rngs::StdRng;
@@ -22,7 +22,19 @@ fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("median_batch");
     group.throughput(Throughput::Elements(sets as u64));
     group.sample_size(20);
-    for (name, workers) in [("1e5x8x3_parallel", None), ("1e5x8x3_serial", Some(1))] {
+    // Four sets in flight per thread (where the processor has AVX2), then one at a time.
+    let cases = [
+        ("1e5x8x3_parallel", None, false),
+        ("1e5x8x3_serial", Some(1), false),
+        ("1e5x8x3_parallel_one_set", None, true),
+        ("1e5x8x3_serial_one_set", Some(1), true),
+    ];
+    for (name, workers, one_set) in cases {
+        if one_set {
+            std::env::set_var("SDFAST_KERNEL", "scalar");
+        } else {
+            std::env::remove_var("SDFAST_KERNEL");
+        }
         group.bench_function(name, |b| {
             b.iter_batched_ref(
                 || (vec![0.0; sets * d], vec![0.0; sets * 2 * d]),
@@ -45,6 +57,7 @@ fn batch(c: &mut Criterion) {
             )
         });
     }
+    std::env::remove_var("SDFAST_KERNEL");
     group.finish();
 }
 

@@ -1,6 +1,7 @@
 """sdfast.geometric_median against the NumPy reference, optimality, invariances and the thesis' cases."""
 
 import doctest
+import os
 
 import numpy as np
 import pytest
@@ -105,6 +106,51 @@ def test_batch_equals_one_set_at_a_time(seed, d, m, b):
         one = sdfast.geometric_median(pts[i], w[i])
         for key in ("x", "fun", "gap", "nit", "vertex", "unique", "segment", "success", "status", "message"):
             assert np.array_equal(batch[key][i], one[key]), key
+
+
+def _bits(res):
+    return {k: np.asarray(res[k]).tobytes() for k in ("x", "fun", "gap", "nit", "vertex", "unique", "segment", "status")}
+
+
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    m=st.sampled_from([3, 4, 5, 6, 8, 11, 16, 32, 33]),
+    b=st.integers(2, 41),
+    kind=st.sampled_from(["random", "vertex", "collinear", "coincident", "zero weight", "far", "tiny", "huge"]),
+    tol=st.sampled_from([1e-12, 1e-3, 1e-15]),
+    max_iter=st.sampled_from([1000, 1, 2, 3]),
+)
+def test_sets_in_flight_give_the_one_set_bits(seed, m, b, kind, tol, max_iter):
+    # 3-D batches of 5 to 32 points run four sets in flight per thread (where the processor has
+    # AVX2); SDFAST_KERNEL=scalar forces one at a time, the reference. Batches of every size
+    # mod 8; vertex optima, collinear and coincident points, zero weights, sets far from the
+    # origin (status 6), iteration caps (status 4) and loose tolerances (the first iteration).
+    rng = np.random.default_rng(seed)
+    pts = rng.normal(size=(b, m, 3))
+    w = rng.uniform(0.01, 1.0, size=(b, m))
+    pick = rng.random(b) < 0.5
+    if kind == "vertex":
+        w[pick, 0] = 10.0
+    elif kind == "collinear":
+        pts[pick] = pts[pick][:, :, :1] * np.array([1.0, 2.0, -1.0])
+    elif kind == "coincident":
+        pts[pick, 1] = pts[pick, 0]
+    elif kind == "zero weight":
+        w[pick, 0] = 0.0
+    elif kind == "far":
+        pts[pick] += 1e9
+    elif kind == "tiny":
+        pts[pick] *= 1e-200
+    elif kind == "huge":
+        pts[pick] *= 1e200
+    run = lambda: sdfast.geometric_median(pts, w, tol=tol, max_iter=max_iter)  # noqa: E731
+    in_flight = _bits(run())
+    os.environ["SDFAST_KERNEL"] = "scalar"
+    try:
+        one_at_a_time = _bits(run())
+    finally:
+        del os.environ["SDFAST_KERNEL"]
+    assert in_flight == one_at_a_time
 
 
 def test_batch_shapes_and_broadcasting():
