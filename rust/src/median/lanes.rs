@@ -106,30 +106,24 @@ impl V {
     fn sqrt(self) -> V {
         V(unsafe { _mm256_sqrt_pd(self.0) })
     }
-    /// `f64::max` in each lane: the other value where this one is NaN; this one on ties
-    /// (as the compiler lowers it for one number: `isnan(a) ? b : (b > a ? b : a)`).
+    /// `f64::max` in each lane, as the compiler lowers it for one number:
+    /// `isnan(a) ? b : (b > a ? b : a)` (so the same bits, signed zeros included).
     #[inline(always)]
     fn max(self, o: V) -> V {
-        unsafe {
-            let m = _mm256_max_pd(o.0, self.0);
-            V(_mm256_blendv_pd(
-                m,
-                o.0,
-                _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0),
-            ))
-        }
+        self.unless_nan(o, V(unsafe { _mm256_max_pd(o.0, self.0) }))
     }
     /// `f64::min` in each lane, as [`V::max`].
     #[inline(always)]
     fn min(self, o: V) -> V {
-        unsafe {
-            let m = _mm256_min_pd(o.0, self.0);
-            V(_mm256_blendv_pd(
-                m,
-                o.0,
-                _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0),
-            ))
-        }
+        self.unless_nan(o, V(unsafe { _mm256_min_pd(o.0, self.0) }))
+    }
+    /// `o` where `self` is NaN, else `picked`.
+    #[inline(always)]
+    fn unless_nan(self, o: V, picked: V) -> V {
+        o.or(
+            Mask(unsafe { _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0) }),
+            picked,
+        )
     }
     #[inline(always)]
     fn abs(self) -> V {
