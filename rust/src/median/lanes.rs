@@ -333,6 +333,15 @@ struct Frame {
     floor: f64,
 }
 
+/// Asks for `data` in the cache (a hint: nothing is read or written).
+#[inline(always)]
+fn prefetch(data: &[f64]) {
+    for line in data.chunks(8) {
+        // SAFETY: a prefetch of an address inside `data`; it cannot fault.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(line.as_ptr().cast()) };
+    }
+}
+
 /// Four sets after their set-up: what the one-set path holds when it starts to iterate
 /// (centred points, normalized weights, the point stepped off the best data point), lane-major
 /// as in [`Lanes`], until each ready set has moved to a lane.
@@ -606,6 +615,15 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     let sets_of: [usize; LANES] = each(|l| block.first + sets.start + if l < real { l } else { 0 });
     let p: [&[f64]; LANES] = each(|l| &block.points[sets_of[l] * m * 3..(sets_of[l] + 1) * m * 3]);
     let w: [Option<&[f64]>; LANES] = each(|l| block.weights.of(sets_of[l], m));
+    // The next group's numbers are fetched while this one is set up.
+    let ahead = (block.first + sets.end)..(block.first + sets.end + LANES);
+    let end = (block.first + block.x.len() / 3).min(ahead.end);
+    if ahead.start < end {
+        prefetch(&block.points[ahead.start * m * 3..end * m * 3]);
+        if let Weights::PerSet(w) = block.weights {
+            prefetch(&w[ahead.start * m..end * m]);
+        }
+    }
     // Lane vectors built from each set's numbers, in registers (a lane-by-lane store read
     // back whole would wait for the stores); `bad` where a weight is not finite and > 0 or a
     // coordinate is not finite.
