@@ -17,7 +17,7 @@ use super::{
     solve_one, Options, Solution, Status, Weights, Work, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR,
     ROUNDING_RTOL, SCREEN_MAX,
 };
-use crate::error::Result;
+use crate::error::Error;
 use crate::motion::safe_scale;
 use nalgebra::U3;
 use std::arch::x86_64::*;
@@ -389,7 +389,9 @@ struct Block<'a> {
     first: usize,
     x: &'a mut [f64],
     segment: &'a mut [f64],
-    out: Vec<Option<Result<Solution>>>,
+    sols: &'a mut [Solution],
+    /// The first set (in the batch) whose input is bad, and why.
+    error: Option<(usize, Error)>,
     work: Work<U3>,
     /// Sets handed to the one-set path.
     handed_over: usize,
@@ -400,7 +402,7 @@ impl Block<'_> {
     fn one_set(&mut self, i: usize) {
         let (k, m) = (self.first + i, self.m);
         self.handed_over += 1;
-        self.out[i] = Some(solve_one(
+        let r = solve_one(
             &mut self.work,
             &self.points[k * m * 3..(k + 1) * m * 3],
             self.weights.of(k, m),
@@ -409,7 +411,16 @@ impl Block<'_> {
             self.opts,
             &mut self.x[i * 3..(i + 1) * 3],
             &mut self.segment[i * 6..(i + 1) * 6],
-        ));
+        );
+        match r {
+            Ok(sol) => self.sols[i] = sol,
+            // Sets are answered out of order: keep the first bad one's error.
+            Err(e) => {
+                if self.error.as_ref().is_none_or(|(first, _)| k < *first) {
+                    self.error = Some((k, e));
+                }
+            }
+        }
     }
 
     /// A lane's answer, `xc` in working coordinates or the caller's data point
@@ -446,7 +457,7 @@ impl Block<'_> {
         self.x[i * 3..(i + 1) * 3].copy_from_slice(&x);
         self.segment[i * 6..i * 6 + 3].copy_from_slice(&x);
         self.segment[i * 6 + 3..(i + 1) * 6].copy_from_slice(&x);
-        self.out[i] = Some(Ok(sol));
+        self.sols[i] = sol;
     }
 }
 
@@ -916,7 +927,9 @@ fn run(block: &mut Block) {
     }
 }
 
-/// The one-set answers of the batch's sets `first..first + x.len() / 3` (see [`applies`]).
+/// The one-set answers of the batch's sets `first..first + x.len() / 3` (see [`applies`]),
+/// written to `x`, `segment` and `sols`; or the first bad set's index and error.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn solve_block(
     points: &[f64],
     weights: Weights,
@@ -925,11 +938,13 @@ pub(super) fn solve_block(
     first: usize,
     x: &mut [f64],
     segment: &mut [f64],
-) -> Vec<Result<Solution>> {
-    solve_block_counted(points, weights, m, opts, first, x, segment).0
+    sols: &mut [Solution],
+) -> std::result::Result<(), (usize, Error)> {
+    solve_block_counted(points, weights, m, opts, first, x, segment, sols).0
 }
 
 /// [`solve_block`], and how many sets went to the one-set path.
+#[allow(clippy::too_many_arguments)]
 fn solve_block_counted(
     points: &[f64],
     weights: Weights,
@@ -938,9 +953,9 @@ fn solve_block_counted(
     first: usize,
     x: &mut [f64],
     segment: &mut [f64],
-) -> (Vec<Result<Solution>>, usize) {
-    assert!((MIN_POINTS..=MAX_POINTS).contains(&m) && x.len().is_multiple_of(3));
-    let count = x.len() / 3;
+    sols: &mut [Solution],
+) -> (std::result::Result<(), (usize, Error)>, usize) {
+    assert!((MIN_POINTS..=MAX_POINTS).contains(&m) && x.len() == 3 * sols.len());
     let mut block = Block {
         points,
         weights,
@@ -949,18 +964,15 @@ fn solve_block_counted(
         first,
         x,
         segment,
-        out: (0..count).map(|_| None).collect(),
+        sols,
+        error: None,
         work: Work::new(U3),
         handed_over: 0,
     };
     assert!(std::arch::is_x86_feature_detected!("avx2"));
     // SAFETY: the processor has AVX2 (asserted just above).
     unsafe { run_avx2(&mut block) };
-    let out = block
-        .out
-        .into_iter()
-        .map(|r| r.expect("every set answered"));
-    (out.collect(), block.handed_over)
+    (block.error.map_or(Ok(()), Err), block.handed_over)
 }
 
 /// [`run`] compiled for AVX2, which every lane operation needs.
@@ -972,6 +984,7 @@ unsafe fn run_avx2(block: &mut Block) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::Result;
     use rand::rngs::StdRng;
     use rand::{Rng, SeedableRng};
 
@@ -1074,13 +1087,23 @@ mod tests {
             };
             let (mut x1, mut s1) = (vec![0.0; sets * 3], vec![0.0; sets * 6]);
             let (mut x2, mut s2) = (x1.clone(), s1.clone());
-            let (lanes, handed) = solve_block_counted(&pts, weights, m, &opts, 0, &mut x1, &mut s1);
+            let mut sols = vec![Solution::UNSET; sets];
+            let (first_error, handed) =
+                solve_block_counted(&pts, weights, m, &opts, 0, &mut x1, &mut s1, &mut sols);
             total_handed += handed;
             total += sets;
             let one = one_at_a_time(&pts, weights, m, &opts, &mut x2, &mut s2);
+            let first_bad = one.iter().position(|r| r.is_err());
+            match (&first_error, first_bad) {
+                (Err((k, e)), Some(b)) => {
+                    assert_eq!((*k, format!("{e:?}")), (b, bits(&one[b])), "case {case}")
+                }
+                (Ok(()), None) => {}
+                _ => panic!("case {case}: {first_error:?} against {first_bad:?}"),
+            }
             for k in 0..sets {
-                assert_eq!(bits(&lanes[k]), bits(&one[k]), "case {case}, set {k}");
                 if one[k].is_ok() {
+                    assert_eq!(bits(&Ok(sols[k])), bits(&one[k]), "case {case}, set {k}");
                     let b = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                     assert_eq!(
                         b(&x1[k * 3..k * 3 + 3]),

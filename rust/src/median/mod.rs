@@ -109,6 +109,18 @@ pub struct Solution {
     pub status: Status,
 }
 
+impl Solution {
+    /// A place for an answer not written yet (batches write their answers in place).
+    pub const UNSET: Solution = Solution {
+        fun: f64::NAN,
+        gap: f64::NAN,
+        nit: 0,
+        vertex: -1,
+        unique: true,
+        status: Status::MaxIter,
+    };
+}
+
 fn set_label(set: Option<usize>) -> String {
     set.map_or(String::new(), |s| format!("set {s}, "))
 }
@@ -1005,7 +1017,16 @@ fn check_options(opts: &Options) -> Result<()> {
 /// Sets per chunk of a batch: after each chunk the progress callback runs (Ctrl-C, progress).
 pub const CHUNK_SETS: usize = 1 << 16;
 
-/// Solve sets `first..first + x.len() / d` of a batch of `n_sets` (for error messages).
+/// A set's index in the batch and its error: a batch reports the first bad set's.
+type SetError = (usize, Error);
+
+/// The error of the first bad set among some sets' outcomes.
+fn first_error(errors: impl Iterator<Item = SetError>) -> std::result::Result<(), SetError> {
+    errors.min_by_key(|(i, _)| *i).map_or(Ok(()), Err)
+}
+
+/// Solve sets `first..first + x.len() / d` of a batch of `n_sets` (for error messages),
+/// writing each answer in place.
 #[allow(clippy::too_many_arguments)]
 fn batch_impl<D: Dim + Copy + Send + Sync>(
     dim: D,
@@ -1017,41 +1038,41 @@ fn batch_impl<D: Dim + Copy + Send + Sync>(
     (first, n_sets): (usize, usize),
     x: &mut [f64],
     segment: &mut [f64],
+    sols: &mut [Solution],
     parallel: bool,
-) -> Vec<Result<Solution>>
+) -> std::result::Result<(), SetError>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let d = dim.value();
     let single = n_sets == 1;
-    let run = |work: &mut Work<D>, (i, (xi, si)): (usize, (&mut [f64], &mut [f64]))| {
+    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Solution));
+    let run = |work: &mut Work<D>, (i, ((xi, si), sol)): Item| {
         let i = first + i;
         let set = if single { None } else { Some(i) };
-        solve_one(
-            work,
-            &points[i * m * d..(i + 1) * m * d],
-            weights.of(i, m),
-            linear,
-            set,
-            opts,
-            xi,
-            si,
-        )
+        let pts = &points[i * m * d..(i + 1) * m * d];
+        *sol = solve_one(work, pts, weights.of(i, m), linear, set, opts, xi, si)
+            .map_err(|e| (i, e))?;
+        Ok(())
     };
     if parallel && x.len() > d {
-        x.par_chunks_mut(d)
+        let errors = x
+            .par_chunks_mut(d)
             .zip(segment.par_chunks_mut(2 * d))
+            .zip(sols.par_iter_mut())
             .enumerate()
             .with_min_len(64)
             .map_init(|| Work::new(dim), run)
-            .collect()
+            .filter_map(std::result::Result::err)
+            .collect::<Vec<_>>();
+        first_error(errors.into_iter())
     } else {
         let mut work = Work::new(dim);
-        x.chunks_mut(d)
+        let items = x
+            .chunks_mut(d)
             .zip(segment.chunks_mut(2 * d))
-            .enumerate()
-            .map(|item| run(&mut work, item))
-            .collect()
+            .zip(sols.iter_mut());
+        items.enumerate().try_for_each(|item| run(&mut work, item))
     }
 }
 
@@ -1070,25 +1091,42 @@ fn lanes_batch(
     first: usize,
     x: &mut [f64],
     segment: &mut [f64],
+    sols: &mut [Solution],
     parallel: bool,
-) -> Vec<Result<Solution>> {
-    let block = |(b, (xs, ss)): (usize, (&mut [f64], &mut [f64]))| {
-        lanes::solve_block(points, weights, m, opts, first + b * LANES_BLOCK, xs, ss)
+) -> std::result::Result<(), SetError> {
+    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [Solution]));
+    let block = |(b, ((xs, ss), out)): Item| {
+        lanes::solve_block(
+            points,
+            weights,
+            m,
+            opts,
+            first + b * LANES_BLOCK,
+            xs,
+            ss,
+            out,
+        )
     };
-    let blocks: Vec<Vec<Result<Solution>>> = if parallel {
-        x.par_chunks_mut(LANES_BLOCK * 3)
+    if parallel {
+        let errors = x
+            .par_chunks_mut(LANES_BLOCK * 3)
             .zip(segment.par_chunks_mut(LANES_BLOCK * 6))
+            .zip(sols.par_chunks_mut(LANES_BLOCK))
             .enumerate()
             .map(block)
-            .collect()
+            .filter_map(std::result::Result::err)
+            .collect::<Vec<_>>();
+        first_error(errors.into_iter())
     } else {
-        x.chunks_mut(LANES_BLOCK * 3)
-            .zip(segment.chunks_mut(LANES_BLOCK * 6))
+        let blocks = x
+            .chunks_mut(LANES_BLOCK * 3)
+            .zip(segment.chunks_mut(LANES_BLOCK * 6));
+        let errors = blocks
+            .zip(sols.chunks_mut(LANES_BLOCK))
             .enumerate()
-            .map(block)
-            .collect()
-    };
-    blocks.into_iter().flatten().collect()
+            .map(block);
+        first_error(errors.filter_map(std::result::Result::err))
+    }
 }
 
 /// Weighted geometric median of each set of a batch.
@@ -1158,20 +1196,25 @@ pub fn fermat_weber_batch(
         ));
     }
     let parallel = run.is_parallel();
-    let mut sols = Vec::with_capacity(n_sets);
+    let mut sols = vec![Solution::UNSET; n_sets];
     let mut first = 0;
-    for (xs, ss) in x
+    for ((xs, ss), out) in x
         .chunks_mut(CHUNK_SETS * d)
         .zip(segment.chunks_mut(CHUNK_SETS * 2 * d))
+        .zip(sols.chunks_mut(CHUNK_SETS))
     {
         let span = (first, n_sets);
         let chunk = || match d {
             #[cfg(target_arch = "x86_64")]
             3 if lanes::applies(m, d, linear, n_sets) => {
-                lanes_batch(points, weights, m, opts, first, xs, ss, parallel)
+                lanes_batch(points, weights, m, opts, first, xs, ss, out, parallel)
             }
-            2 => batch_impl(U2, points, weights, linear, m, opts, span, xs, ss, parallel),
-            3 => batch_impl(U3, points, weights, linear, m, opts, span, xs, ss, parallel),
+            2 => batch_impl(
+                U2, points, weights, linear, m, opts, span, xs, ss, out, parallel,
+            ),
+            3 => batch_impl(
+                U3, points, weights, linear, m, opts, span, xs, ss, out, parallel,
+            ),
             _ => batch_impl(
                 Dyn(d),
                 points,
@@ -1182,12 +1225,11 @@ pub fn fermat_weber_batch(
                 span,
                 xs,
                 ss,
+                out,
                 parallel,
             ),
         };
-        for r in run.install(chunk)? {
-            sols.push(r?);
-        }
+        run.install(chunk)?.map_err(|(_, e)| e)?;
         first += xs.len() / d;
         run.report(first as u64, n_sets as u64)?;
     }
