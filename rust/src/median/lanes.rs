@@ -174,25 +174,33 @@ impl V {
     }
 }
 
+/// The mask of each set of lanes, by its bits (a load: a mask built from single-lane stores
+/// would wait for them).
+const MASKS: [[i64; LANES]; 1 << LANES] = {
+    let mut masks = [[0; LANES]; 1 << LANES];
+    let mut bits = 0;
+    while bits < 1 << LANES {
+        let mut l = 0;
+        while l < LANES {
+            masks[bits][l] = -((bits >> l & 1) as i64);
+            l += 1;
+        }
+        bits += 1;
+    }
+    masks
+};
+
 impl Mask {
+    /// The lanes whose bits are set.
     #[inline(always)]
-    fn new(b: [bool; LANES]) -> Mask {
-        let all = |b: bool| -(b as i64);
-        Mask(unsafe {
-            _mm256_castsi256_pd(_mm256_set_epi64x(
-                all(b[3]),
-                all(b[2]),
-                all(b[1]),
-                all(b[0]),
-            ))
-        })
+    fn from_bits(bits: u32) -> Mask {
+        let m = &MASKS[bits as usize & ((1 << LANES) - 1)];
+        Mask(unsafe { _mm256_castsi256_pd(_mm256_loadu_si256(m.as_ptr().cast())) })
     }
     /// Lane `l` alone.
     #[inline(always)]
     fn lane(l: usize) -> Mask {
-        let mut b = [false; LANES];
-        b[l] = true;
-        Mask::new(b)
+        Mask::from_bits(1 << l)
     }
     #[inline(always)]
     fn bits(self) -> u32 {
@@ -639,7 +647,7 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     // back whole would wait for the stores); `bad` where a weight is not finite and > 0 or a
     // coordinate is not finite.
     let weight = |j: usize| V::new(each(|l| w[l].map_or(1.0, |w| w[j])));
-    let (mut bad, mut largest) = (Mask::new([false; LANES]), zero);
+    let (mut bad, mut largest) = (Mask::from_bits(0), zero);
     for j in 0..m {
         let qj = weight(j);
         bad = bad.either(qj.finite_positive().not());
@@ -923,7 +931,8 @@ fn run(block: &mut Block) {
         if lanes.frame.iter().all(Option::is_none) {
             break;
         }
-        lanes.advance(&trip, Mask::new(fresh), block);
+        let fresh = (0..LANES).fold(0, |bits, l| bits | (fresh[l] as u32) << l);
+        lanes.advance(&trip, Mask::from_bits(fresh), block);
     }
 }
 
