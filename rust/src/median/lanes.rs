@@ -937,24 +937,10 @@ fn run(block: &mut Block) {
 }
 
 /// The one-set answers of the batch's sets `first..first + x.len() / 3` (see [`applies`]),
-/// written to `x`, `segment` and `sols`; or the first bad set's index and error.
+/// written to `x`, `segment` and `sols`, or the first bad set's index and error; and how many
+/// sets went to the one-set path.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve_block(
-    points: &[f64],
-    weights: Weights,
-    m: usize,
-    opts: &Options,
-    first: usize,
-    x: &mut [f64],
-    segment: &mut [f64],
-    sols: &mut [Solution],
-) -> std::result::Result<(), (usize, Error)> {
-    solve_block_counted(points, weights, m, opts, first, x, segment, sols).0
-}
-
-/// [`solve_block`], and how many sets went to the one-set path.
-#[allow(clippy::too_many_arguments)]
-fn solve_block_counted(
     points: &[f64],
     weights: Weights,
     m: usize,
@@ -1098,7 +1084,7 @@ mod tests {
             let (mut x2, mut s2) = (x1.clone(), s1.clone());
             let mut sols = vec![Solution::UNSET; sets];
             let (first_error, handed) =
-                solve_block_counted(&pts, weights, m, &opts, 0, &mut x1, &mut s1, &mut sols);
+                solve_block(&pts, weights, m, &opts, 0, &mut x1, &mut s1, &mut sols);
             total_handed += handed;
             total += sets;
             let one = one_at_a_time(&pts, weights, m, &opts, &mut x2, &mut s2);

@@ -1106,6 +1106,7 @@ fn lanes_batch(
             ss,
             out,
         )
+        .0
     };
     if parallel {
         let errors = x
