@@ -481,3 +481,17 @@ def test_bad_weights_in_a_batch_name_the_set():
     big[66_000, 1, 0] = np.nan
     with pytest.raises(ValueError, match="points: set 66000, point 1"):
         sdfast.geometric_median(big)
+    # 3-D sets of 8 points (four in flight per thread, in blocks on both threads): the
+    # first bad set in order is named, whichever thread meets it first.
+    pts = np.random.default_rng(1).normal(size=(10_000, 8, 3))
+    pts[9_000, 2, 1] = np.inf
+    pts[5_000, 4, 0] = np.nan
+    pts[300, 7, 2] = np.nan
+    with pytest.raises(ValueError, match="points: set 300, point 7"):
+        sdfast.geometric_median(pts)
+    good = np.random.default_rng(2).normal(size=(10_000, 8, 3))
+    w = np.ones((10_000, 8))
+    w[7_000, 3] = -1.0
+    w[9_500, 0] = np.nan
+    with pytest.raises(ValueError, match="weights: set 7000, weight 3"):
+        sdfast.geometric_median(good, w)
