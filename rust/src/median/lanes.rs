@@ -80,6 +80,13 @@ unsafe fn blend(old: V, new: V, m: Mask) -> V {
     V(out)
 }
 
+/// The lanes `into` of `to` take lane `k` of `from` (a broadcast and a blend, in registers).
+#[inline(always)]
+fn take_lane(to: &mut V, from: V, k: usize, into: Mask) {
+    // SAFETY: reached only from `run_avx2` (AVX2).
+    *to = unsafe { blend(*to, from.broadcast(k), into) };
+}
+
 /// One test per lane: all ones where it holds.
 #[derive(Clone, Copy, Debug)]
 #[repr(transparent)]
@@ -350,15 +357,53 @@ fn prefetch(data: &[f64]) {
     }
 }
 
-/// Four sets after their set-up: what the one-set path holds when it starts to iterate
-/// (centred points, normalized weights, the point stepped off the best data point), lane-major
-/// as in [`Lanes`], until each ready set has moved to a lane.
-struct Group {
+/// Four loaded sets, lane-major: each lane's centred points, normalized weights, `sum_j q_j
+/// P_j`, the distance below which two points are one and the set's scale.
+#[derive(Clone, Copy)]
+struct Loaded {
     pts: [P3; MAX_POINTS],
     q: [V; MAX_POINTS],
     qp: P3,
     snap: V,
     scale: V,
+}
+
+impl Loaded {
+    fn new() -> Loaded {
+        let zero = V::splat(0.0);
+        Loaded {
+            pts: [[zero; 3]; MAX_POINTS],
+            q: [zero; MAX_POINTS],
+            qp: [zero; 3],
+            snap: zero,
+            scale: zero,
+        }
+    }
+
+    /// Lane `l` takes lane `k` of `from`'s first `n` points.
+    #[inline(always)]
+    fn take(&mut self, l: usize, from: &Loaded, k: usize, n: usize) {
+        let into = Mask::lane(l);
+        let take = |to: &mut V, from: V| take_lane(to, from, k, into);
+        for j in 0..n {
+            for c in 0..3 {
+                take(&mut self.pts[j][c], from.pts[j][c]);
+            }
+            take(&mut self.q[j], from.q[j]);
+        }
+        for c in 0..3 {
+            take(&mut self.qp[c], from.qp[c]);
+        }
+        take(&mut self.snap, from.snap);
+        take(&mut self.scale, from.scale);
+    }
+}
+
+/// Four sets after their set-up: what the one-set path holds when it starts to iterate
+/// (the loaded sets and the point stepped off the best data point), until each ready set has
+/// moved to a lane.
+struct Group {
+    sets: Loaded,
     start: P3,
     frame: [Frame; LANES],
     /// The group's lanes whose sets wait for a lane of their own.
@@ -375,11 +420,7 @@ impl Group {
             floor: 0.0,
         };
         Group {
-            pts: [[zero; 3]; MAX_POINTS],
-            q: [zero; MAX_POINTS],
-            qp: [zero; 3],
-            snap: zero,
-            scale: zero,
+            sets: Loaded::new(),
             start: [zero; 3],
             frame: [frame; LANES],
             ready: Vec::with_capacity(LANES),
@@ -514,11 +555,7 @@ fn newton_step(e: &Eval) -> (P3, Mask) {
 /// The sets in the lanes, their points lane-major.
 struct Lanes {
     n: usize,
-    pts: [P3; MAX_POINTS],
-    q: [V; MAX_POINTS],
-    qp: P3,
-    snap: V,
-    scale: V,
+    sets: Loaded,
     floor: V,
     x: P3,
     cur: Eval,
@@ -532,12 +569,8 @@ impl Lanes {
         let zero = V::splat(0.0);
         Lanes {
             n,
-            pts: [[zero; 3]; MAX_POINTS],
-            q: [zero; MAX_POINTS],
-            qp: [zero; 3],
             // Empty lanes compute on a harmless set: every point at 0 with weight 0.
-            snap: zero,
-            scale: zero,
+            sets: Loaded::new(),
             floor: zero,
             x: [V::splat(1.0); 3],
             cur: Eval {
@@ -558,21 +591,12 @@ impl Lanes {
     #[inline(always)]
     fn fill(&mut self, l: usize, group: &Group, k: usize) {
         // Lane k of each group vector, broadcast, blended into lane l: all in registers.
+        self.sets.take(l, &group.sets, k, self.n);
         let into = Mask::lane(l);
-        // SAFETY: reached only from `run_avx2` (AVX2).
-        let take = |to: &mut V, from: V| *to = unsafe { blend(*to, from.broadcast(k), into) };
-        for j in 0..self.n {
-            for c in 0..3 {
-                take(&mut self.pts[j][c], group.pts[j][c]);
-            }
-            take(&mut self.q[j], group.q[j]);
-        }
+        let take = |to: &mut V, from: V| take_lane(to, from, k, into);
         for c in 0..3 {
-            take(&mut self.qp[c], group.qp[c]);
             take(&mut self.x[c], group.start[c]);
         }
-        take(&mut self.snap, group.snap);
-        take(&mut self.scale, group.scale);
         take(&mut self.floor, V::splat(group.frame[k].floor));
         self.nit[l] = 0;
         self.flat[l] = 0;
@@ -591,7 +615,8 @@ impl Lanes {
             maxd: zero,
             dnear: V::splat(f64::INFINITY),
         };
-        for (p, &q) in self.pts[..self.n].iter().zip(&self.q[..self.n]) {
+        let sets = &self.sets;
+        for (p, &q) in sets.pts[..self.n].iter().zip(&sets.q[..self.n]) {
             let diff = sub3(x, p);
             let d = norm3(&diff);
             e.f = e.f + q * d;
@@ -629,7 +654,7 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
     let (m, opts) = (block.m, block.opts);
     let real = sets.len();
     let zero = V::splat(0.0);
-    let Group { pts, q, .. } = group;
+    let Loaded { pts, q, .. } = &mut group.sets;
     // Spare lanes repeat the group's first set.
     let sets_of: [usize; LANES] = each(|l| block.first + sets.start + if l < real { l } else { 0 });
     let p: [&[f64]; LANES] = each(|l| &block.points[sets_of[l] * m * 3..(sets_of[l] + 1) * m * 3]);
@@ -785,9 +810,9 @@ fn set_up(block: &mut Block, sets: std::ops::Range<usize>, group: &mut Group) {
         group.frame[l] = frame;
         group.ready.push(l);
     }
-    group.qp = qp;
-    group.snap = snap;
-    group.scale = scale;
+    group.sets.qp = qp;
+    group.sets.snap = snap;
+    group.sets.scale = scale;
     group.start = start;
 }
 
@@ -807,8 +832,8 @@ impl Lanes {
     #[inline(always)]
     fn certify(&mut self, block: &mut Block) -> Trip {
         let (x, cur) = (self.x, self.cur);
-        let gap = gap_from(&cur.g, cur.f, &x, cur.maxd, &self.qp);
-        let noise = (4.0 * f64::EPSILON) * (norm3(&x) + self.scale) * cur.winv * cur.maxd;
+        let gap = gap_from(&cur.g, cur.f, &x, cur.maxd, &self.sets.qp);
+        let noise = (4.0 * f64::EPSILON) * (norm3(&x) + self.sets.scale) * cur.winv * cur.maxd;
         let distance = cur.f - zero_dot(&x);
         let converged = gap.le((block.opts.tol * distance).max(self.floor));
         let (dx, newton) = newton_step(&cur);
@@ -816,7 +841,7 @@ impl Lanes {
             let Some(frame) = self.frame[l] else {
                 continue;
             };
-            let at_point = cur.dnear.at(l) <= self.snap.at(l);
+            let at_point = cur.dnear.at(l) <= self.sets.snap.at(l);
             if !at_point && converged.has(l) {
                 let sol = Solution {
                     fun: cur.f.at(l),
