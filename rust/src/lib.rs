@@ -6,6 +6,7 @@ pub mod collision;
 pub mod density;
 pub mod energy;
 pub mod error;
+pub mod flight;
 pub mod kinematics;
 pub mod median;
 pub mod motion;

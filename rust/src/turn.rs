@@ -188,7 +188,7 @@ const MONOTONE: [bool; WORDS] = [
 /// too) are the CS, CC and SC words ending at `g` on any heading (LS, RS, two LR, two RL, two
 /// SL, two SR: a straight start loses time where a turn at once would arrive early). Left
 /// circles are centred at `+r` in y of the point they start or end at, right circles at `-r`.
-fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
+pub(crate) fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
     let (left0, right0) = ([0.0, r], [0.0, -r]);
     let (left1, right1) = ([g[0], g[1] + r], [g[0], g[1] - r]);
     // The two variants of CCC and CC words: the middle circle on either side.
@@ -312,7 +312,7 @@ fn word(id: usize, g: [f64; 2], r: f64) -> Option<[Piece; 3]> {
     }
 }
 
-fn length(p: &[Piece; 3]) -> f64 {
+pub(crate) fn length(p: &[Piece; 3]) -> f64 {
     p.iter().map(|q| q.length).sum()
 }
 

@@ -1,0 +1,692 @@
+//! The aircraft model's switch plans (docs/model.md, "The aircraft model"): Earth speed in
+//! `[min_speed, max_speed]` changing at most at `acceleration`, turn rate at most
+//! `omega_max` commanded through the actuator delay, climb rate at most `climb_rate`.
+//!
+//! A plan is a word of three phases, each flyable by construction:
+//! 1. straight on the leader's heading, the speed ramping at full rate from the slot speed to
+//!    a turning speed `V_c` (and on at `V_c` until the delay has passed: no turn before it);
+//! 2. a Dubins word flown at `V_c` on circles of radius `V_c / omega_max` to a point on the
+//!    slot's line, heading 0 (matched) or to the slot itself (free heading: LS, RS);
+//! 3. matched: straight on heading 0, the least-time speed profile that takes up the rest of
+//!    the leader-frame shift and ends at the slot speed; free: the final straight of the word
+//!    flown at a speed profile that arrives with the slot.
+//!
+//! Phase 3 absorbs the timing, so no word needs the exact intercept of a constant-speed
+//! flight: the planner searches the turning speed and the point where phase 2 ends.
+//! Straight ahead or behind the plan is the least-time speed profile alone.
+
+use super::profile::{least_time, Profile};
+use crate::error::{Error, Result};
+use crate::turn::{length, word, Heading, Piece};
+
+/// Word codes of a plan (`Plan::word`), in this order: speed only, the matched words (the
+/// Dubins word of phase 2), the free-heading words to a point.
+pub const WORD_NAMES: [&str; 11] = [
+    "S", "LSL", "RSR", "LSR", "RSL", "LRL", "LRL'", "RLR", "RLR'", "LS", "RS",
+];
+/// The most pieces a plan has: the delay split off, ramp and hold, three turns or lines,
+/// ramp, hold, ramp, and a final hold.
+pub const MAX_PIECES: usize = 12;
+
+/// One piece of a plan: turn rate (rad/s, + left), rate of change of the speed (m/s^2),
+/// climb rate (m/s), duration (s). A piece of zero duration is an instant change (only
+/// without an acceleration or a climb limit): its speed column is then the jump in speed
+/// (m/s), its climb column the jump in altitude (m).
+pub type Segment = [f64; 4];
+
+/// A switch plan: its time, a certified lower bound on the least time of the model, the
+/// word, and its pieces in flight order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub time: f64,
+    pub bound: f64,
+    pub word: u8,
+    pub segments: Vec<Segment>,
+}
+
+/// The aircraft and its leader, validated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aircraft {
+    pub(super) leader: f64,
+    pub(super) max: f64,
+    pub(super) min: f64,
+    pub(super) accel: Option<f64>,
+    pub(super) omega: f64,
+    pub(super) delay: f64,
+    pub(super) climb: Option<f64>,
+    pub(super) heading: Heading,
+}
+
+/// Where phase 1 ends: its ramp time, its whole duration and its length.
+#[derive(Clone, Copy, Debug)]
+struct Start {
+    ramp: f64,
+    time: f64,
+    length: f64,
+}
+
+/// A horizontal candidate plan before it is written as pieces.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    time: f64,
+    word: u8,
+    vc: f64,
+    start: Start,
+    pieces: [Piece; 3],
+    /// Phase 3 in relative speed `w = V - V_l` from `V_c - V_l`.
+    last: Profile,
+    /// Whether the plan ends at the slot speed (matched plans do; free ones end at the peak).
+    slot_speed_end: bool,
+}
+
+fn positive_or_none(name: &str, v: Option<f64>) -> Result<()> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::new(
+            name,
+            format!("must be finite and > 0 (or None for no limit), got {x}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+impl Aircraft {
+    /// `0 <= leader_speed < max_speed`, `0 <= min_speed <= max_speed` (default: the leader's
+    /// speed, clamped into the envelope), `omega_max` finite and `> 0`, `delay >= 0`,
+    /// `acceleration` and `climb_rate` finite and `> 0` when given.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        leader_speed: f64,
+        max_speed: f64,
+        min_speed: Option<f64>,
+        acceleration: Option<f64>,
+        omega_max: f64,
+        delay: f64,
+        climb_rate: Option<f64>,
+        heading: Heading,
+    ) -> Result<Self> {
+        // The same checks and messages as the straight-line model's.
+        crate::motion::Speeds::new(leader_speed, max_speed, None)?;
+        let min = min_speed.unwrap_or(leader_speed.min(max_speed));
+        if !(min.is_finite() && min >= 0.0 && min <= max_speed) {
+            return Err(Error::new(
+                "min_speed",
+                format!("must be finite, >= 0 and <= max_speed ({max_speed}), got {min}"),
+            ));
+        }
+        positive_or_none("acceleration", acceleration)?;
+        positive_or_none("climb_rate", climb_rate)?;
+        if !(omega_max.is_finite() && omega_max > 0.0) {
+            return Err(Error::new(
+                "omega_max",
+                format!("must be finite and > 0 for the aircraft model, got {omega_max}"),
+            ));
+        }
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(Error::new(
+                "delay",
+                format!("must be finite and >= 0, got {delay}"),
+            ));
+        }
+        Ok(Aircraft {
+            leader: leader_speed,
+            max: max_speed,
+            min,
+            accel: acceleration,
+            omega: omega_max,
+            delay,
+            climb: climb_rate,
+            heading,
+        })
+    }
+
+    /// The speed of a UAV in its slot: the leader's, clamped into the envelope.
+    pub fn slot_speed(&self) -> f64 {
+        self.leader.clamp(self.min, self.max)
+    }
+
+    pub fn heading(&self) -> Heading {
+        self.heading
+    }
+
+    /// Relative-speed bounds `[V_min - V_l, V_max - V_l]`.
+    fn w_bounds(&self) -> (f64, f64) {
+        (self.min - self.leader, self.max - self.leader)
+    }
+
+    /// Phase 1 for turning speed `vc`.
+    fn start(&self, vc: f64) -> Start {
+        let v0 = self.slot_speed();
+        let ramp = self.accel.map_or(0.0, |a| (vc - v0).abs() / a);
+        let time = ramp.max(self.delay);
+        let length = 0.5 * (v0 + vc) * ramp + vc * (time - ramp);
+        Start { ramp, time, length }
+    }
+
+    /// The turning speeds tried: a grid over the envelope (turning needs a speed > 0) and the
+    /// slot speed.
+    fn turn_speeds(&self) -> Vec<f64> {
+        let lo = self.min.max(0.02 * self.max);
+        if self.max - lo <= 1e-12 * self.max {
+            return vec![self.max];
+        }
+        let mut out: Vec<f64> = (0..7)
+            .map(|k| lo + (self.max - lo) * k as f64 / 6.0)
+            .collect();
+        let v0 = self.slot_speed();
+        if v0 > lo && v0 < self.max {
+            out.push(v0);
+        }
+        out
+    }
+
+    /// The least-time horizontal plan for the leader-frame displacement `d`.
+    fn horizontal(&self, d: [f64; 2]) -> Result<Candidate> {
+        let matched = self.best_matched(d);
+        let best = match self.heading {
+            Heading::Matched => matched,
+            Heading::Free => {
+                let free = self.best_free(d, matched.map_or(f64::INFINITY, |c| c.time));
+                match (matched, free) {
+                    (Some(m), Some(f)) if f.time < m.time => Some(f),
+                    (m, f) => m.or(f),
+                }
+            }
+        };
+        best.ok_or_else(|| {
+            Error::new(
+                "target",
+                "no plan found for this displacement (a bug: please report the input)",
+            )
+        })
+    }
+
+    /// Straight ahead or behind: the speed profile alone, ending at the slot speed
+    /// (`matched`) or at any speed.
+    fn straight(&self, d: [f64; 2], matched: bool) -> Option<Candidate> {
+        if d[1] != 0.0 {
+            return None;
+        }
+        let w0 = self.slot_speed() - self.leader;
+        let (lo, hi) = self.w_bounds();
+        let last = if matched {
+            least_time(w0, w0, d[0], lo, hi, self.accel)?
+        } else {
+            free_end(w0, d[0], lo, hi, self.accel)?
+        };
+        Some(Candidate {
+            time: last.duration(),
+            word: 0,
+            vc: self.slot_speed(),
+            start: Start {
+                ramp: 0.0,
+                time: 0.0,
+                length: 0.0,
+            },
+            pieces: [Piece::default(); 3],
+            last,
+            slot_speed_end: matched,
+        })
+    }
+
+    /// A matched candidate with word `w` (0..8 of `turn::word`) at turning speed `vc`, phase 2
+    /// ending `u` metres ahead of the slot's line start (`d_x + u` in the Earth frame).
+    fn matched_at(&self, d: [f64; 2], w: usize, vc: f64, st: &Start, u: f64) -> Option<Candidate> {
+        let r = vc / self.omega;
+        let g = [d[0] + u - st.length, d[1]];
+        let pieces = word(w, g, r)?;
+        let tb = length(&pieces) / vc;
+        let shift = self.leader * (st.time + tb) - u;
+        let w0 = vc - self.leader;
+        let w1 = self.slot_speed() - self.leader;
+        let (lo, hi) = self.w_bounds();
+        let last = least_time(w0, w1, shift, lo, hi, self.accel)?;
+        let time = st.time + tb + last.duration();
+        time.is_finite().then_some(Candidate {
+            time,
+            word: w as u8 + 1,
+            vc,
+            start: *st,
+            pieces,
+            last,
+            slot_speed_end: true,
+        })
+    }
+
+    /// The best of word `w` at speed `vc`: the point where phase 2 ends searched on a grid,
+    /// from the intercept with no phase 3 shift, and refined by golden sections.
+    fn matched_word(&self, d: [f64; 2], w: usize, vc: f64) -> Option<Candidate> {
+        let st = self.start(vc);
+        let r = vc / self.omega;
+        let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
+        let eval = |u: f64| self.matched_at(d, w, vc, &st, u);
+        let time = |u: f64| eval(u).map_or(f64::INFINITY, |c| c.time);
+        let mut best: Option<(f64, Candidate)> = None;
+        let mut keep = |u: f64, c: Option<Candidate>| {
+            if let Some(c) = c {
+                if best.is_none_or(|(_, b)| c.time < b.time) {
+                    best = Some((u, c));
+                }
+            }
+        };
+        // The intercept of a constant-speed flight (no shift left for phase 3).
+        let mut u = self.leader * st.time;
+        for _ in 0..40 {
+            let g = [d[0] + u - st.length, d[1]];
+            let Some(p) = word(w, g, r) else { break };
+            let next = self.leader * (st.time + length(&p) / vc);
+            let done = (next - u).abs() <= 1e-13 * (span + next.abs());
+            u = next;
+            if done {
+                keep(u, eval(u));
+                break;
+            }
+        }
+        // The grid: from well behind the slot to where the leader is after flying the span.
+        let (u_lo, u_hi) = (
+            self.leader * st.time - span,
+            self.leader * (st.time + 3.0 * span / vc) + span,
+        );
+        const GRID: usize = 40;
+        let step = (u_hi - u_lo) / GRID as f64;
+        let mut grid = [f64::INFINITY; GRID + 1];
+        for (k, g) in grid.iter_mut().enumerate() {
+            let u = u_lo + step * k as f64;
+            let c = eval(u);
+            *g = c.map_or(f64::INFINITY, |c| c.time);
+            keep(u, c);
+        }
+        // Golden sections around the two best grid points.
+        let mut order: Vec<usize> = (0..=GRID).filter(|&k| grid[k].is_finite()).collect();
+        order.sort_by(|&a, &b| grid[a].total_cmp(&grid[b]));
+        for &k in order.iter().take(2) {
+            let (mut a, mut b) = (
+                u_lo + step * (k as f64 - 1.0),
+                u_lo + step * (k as f64 + 1.0),
+            );
+            const G: f64 = 0.618_033_988_749_894_9;
+            let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
+            let (mut f1, mut f2) = (time(x1), time(x2));
+            for _ in 0..48 {
+                if f1 <= f2 {
+                    (b, x2, f2) = (x2, x1, f1);
+                    x1 = b - G * (b - a);
+                    f1 = time(x1);
+                } else {
+                    (a, x1, f1) = (x1, x2, f2);
+                    x2 = a + G * (b - a);
+                    f2 = time(x2);
+                }
+            }
+            let u = if f1 <= f2 { x1 } else { x2 };
+            keep(u, eval(u));
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// The best matched plan over the words and the turning speeds.
+    fn best_matched(&self, d: [f64; 2]) -> Option<Candidate> {
+        let mut best = self.straight(d, true);
+        let better = |best: &Option<Candidate>, c: &Candidate| best.is_none_or(|b| c.time < b.time);
+        let speeds = self.turn_speeds();
+        let mut best_word = None;
+        for &vc in &speeds {
+            for w in 0..8 {
+                if let Some(c) = self.matched_word(d, w, vc) {
+                    if better(&best, &c) {
+                        best_word = Some(w);
+                        best = Some(c);
+                    }
+                }
+            }
+        }
+        // Golden sections on the turning speed for the best word, between its neighbours.
+        if let (Some(w), Some(b)) = (best_word, best) {
+            let lo = self.min.max(0.02 * self.max);
+            let spacing = (self.max - lo) / 6.0;
+            let (mut a, mut c) = ((b.vc - spacing).max(lo), (b.vc + spacing).min(self.max));
+            if c > a {
+                let time = |v: f64| self.matched_word(d, w, v).map_or(f64::INFINITY, |c| c.time);
+                const G: f64 = 0.618_033_988_749_894_9;
+                let (mut x1, mut x2) = (c - G * (c - a), a + G * (c - a));
+                let (mut f1, mut f2) = (time(x1), time(x2));
+                for _ in 0..24 {
+                    if f1 <= f2 {
+                        (c, x2, f2) = (x2, x1, f1);
+                        x1 = c - G * (c - a);
+                        f1 = time(x1);
+                    } else {
+                        (a, x1, f1) = (x1, x2, f2);
+                        x2 = a + G * (c - a);
+                        f2 = time(x2);
+                    }
+                }
+                let v = if f1 <= f2 { x1 } else { x2 };
+                if let Some(found) = self.matched_word(d, w, v) {
+                    if better(&best, &found) {
+                        best = Some(found);
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// A free-heading candidate: LS or RS (`w` 8 or 9) at turning speed `vc` arriving at time
+    /// `t`, its last straight flown at a speed profile that ends at the slot then.
+    fn free_at(&self, d: [f64; 2], w: usize, vc: f64, st: &Start, t: f64) -> Option<Candidate> {
+        let r = vc / self.omega;
+        let g = [d[0] + self.leader * t - st.length, d[1]];
+        let pieces = word(w, g, r)?;
+        let arc = pieces[0].length / vc;
+        let rest = t - st.time - arc;
+        if !(rest >= 0.0) {
+            return None;
+        }
+        let (lo, hi) = (self.min, self.max);
+        let last = exact_length(vc, pieces[1].length, rest, lo, hi, self.accel)?;
+        // As a profile of relative speed.
+        let vl = self.leader;
+        let mut pieces = pieces;
+        pieces[1].length = 0.0; // flown by `last`
+        Some(Candidate {
+            time: t,
+            word: w as u8 + 1,
+            vc,
+            start: *st,
+            pieces,
+            last: Profile {
+                peak: last.peak - vl,
+                ..last
+            },
+            slot_speed_end: false,
+        })
+    }
+
+    /// The best free-heading word plan arriving before `limit`: the earliest arrival on a
+    /// grid of times, refined by bisection (the later end always flyable).
+    fn best_free(&self, d: [f64; 2], limit: f64) -> Option<Candidate> {
+        let mut best = self.straight(d, false);
+        let limit = best.map_or(limit, |b| b.time.min(limit));
+        if !limit.is_finite() {
+            return best;
+        }
+        for vc in self.turn_speeds() {
+            let st = self.start(vc);
+            for w in [8, 9] {
+                const GRID: usize = 48;
+                let mut prev = st.time;
+                for k in 1..=GRID {
+                    let t = st.time + (limit - st.time) * k as f64 / GRID as f64;
+                    if let Some(mut c) = self.free_at(d, w, vc, &st, t) {
+                        let (mut a, mut b) = (prev, t);
+                        for _ in 0..40 {
+                            let m = 0.5 * (a + b);
+                            match self.free_at(d, w, vc, &st, m) {
+                                Some(found) => {
+                                    c = found;
+                                    b = m;
+                                }
+                                None => a = m,
+                            }
+                        }
+                        if best.is_none_or(|x| c.time < x.time) {
+                            best = Some(c);
+                        }
+                        break;
+                    }
+                    prev = t;
+                }
+            }
+        }
+        best
+    }
+
+    /// The plan for the leader-frame displacement `d` (slot minus UAV, 2 or 3 numbers).
+    pub fn plan(&self, d: &[f64]) -> Result<Plan> {
+        if !d.iter().all(|x| x.is_finite()) {
+            return Err(Error::new(
+                "target",
+                "must be finite (NaN or infinity found)",
+            ));
+        }
+        let dz = if d.len() == 3 { d[2] } else { 0.0 };
+        let flat = [d[0], d[1]];
+        let climb_time = match self.climb {
+            Some(c) => dz.abs() / c,
+            None => 0.0,
+        };
+        let mut cand = if flat == [0.0, 0.0] {
+            None
+        } else {
+            Some(self.horizontal(flat)?)
+        };
+        let mut time = cand.map_or(0.0, |c| c.time);
+        // A climb that outlasts the horizontal plan: the UAV holds its slot speed at the end
+        // of a matched plan (zero leader-frame shift) until it has climbed.
+        let mut extra = 0.0;
+        if climb_time > time {
+            let holds = self.slot_speed() == self.leader;
+            if !holds {
+                return Err(Error::new(
+                    "target",
+                    "a climb longer than the horizontal switch needs the UAV to hold its slot \
+                     speed, and the leader's speed is outside [min_speed, max_speed]",
+                ));
+            }
+            if cand.is_some_and(|c| !c.slot_speed_end) {
+                cand = Some(
+                    Aircraft {
+                        heading: Heading::Matched,
+                        ..*self
+                    }
+                    .horizontal(flat)?,
+                );
+            }
+            extra = climb_time - cand.map_or(0.0, |c| c.time);
+            time = climb_time;
+        }
+        let bound = super::bound::lower_bound(self, flat, time).max(climb_time);
+        let segments = self.segments(cand.as_ref(), extra, dz, time);
+        Ok(Plan {
+            time,
+            bound: bound.min(time),
+            word: cand.map_or(0, |c| c.word),
+            segments,
+        })
+    }
+
+    /// The pieces of a plan in flight order, with the delay split off as a piece of its own.
+    fn segments(&self, cand: Option<&Candidate>, extra: f64, dz: f64, time: f64) -> Vec<Segment> {
+        let climb = if time > 0.0 { dz / time } else { 0.0 };
+        let mut out: Vec<Segment> = Vec::with_capacity(MAX_PIECES);
+        let mut push = |turn: f64, accel: f64, dur: f64| {
+            if dur > 0.0 {
+                out.push([turn, accel, climb, dur]);
+            }
+        };
+        let v0 = self.slot_speed();
+        if let Some(c) = cand {
+            let a = self.accel.unwrap_or(0.0);
+            let sign = |x: f64| {
+                if x > 0.0 {
+                    1.0
+                } else if x < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            };
+            // Phase 1.
+            push(0.0, a * sign(c.vc - v0), c.start.ramp);
+            push(0.0, 0.0, c.start.time - c.start.ramp);
+            // Phase 2.
+            for p in &c.pieces {
+                push(f64::from(p.turn) * self.omega, 0.0, p.length / c.vc);
+            }
+            // Phase 3.
+            let w0 = c.vc - self.leader;
+            let w1 = if c.slot_speed_end {
+                v0 - self.leader
+            } else {
+                c.last.peak
+            };
+            push(0.0, a * sign(c.last.peak - w0), c.last.t1);
+            push(0.0, 0.0, c.last.hold);
+            push(0.0, a * sign(w1 - c.last.peak), c.last.t2);
+        }
+        push(0.0, 0.0, extra);
+        if self.accel.is_none() {
+            out = self.with_jumps(out, cand);
+        }
+        if self.climb.is_none() && time == 0.0 && dz != 0.0 {
+            out.push([0.0, 0.0, dz, 0.0]);
+        }
+        split_at(out, self.delay)
+    }
+
+    /// Without an acceleration limit, the speed changes at once: zero-duration pieces whose
+    /// speed column is the jump, before each piece flown at another speed.
+    fn with_jumps(&self, pieces: Vec<Segment>, cand: Option<&Candidate>) -> Vec<Segment> {
+        let Some(c) = cand else { return pieces };
+        let vl = self.leader;
+        let v0 = self.slot_speed();
+        // The speed of each phase: V_c through phases 1 and 2, then the peak, then the end.
+        let mut speeds: Vec<f64> = Vec::new();
+        let mut t = 0.0;
+        let phase2_end = c.start.time + c.pieces.iter().map(|p| p.length).sum::<f64>() / c.vc;
+        let last_end = phase2_end + c.last.hold;
+        for p in &pieces {
+            let mid = t + 0.5 * p[3];
+            speeds.push(if mid < phase2_end {
+                c.vc
+            } else if mid < last_end {
+                c.last.peak + vl
+            } else {
+                v0
+            });
+            t += p[3];
+        }
+        let mut out = Vec::with_capacity(pieces.len() + 4);
+        let mut v = v0;
+        for (p, s) in pieces.iter().zip(speeds) {
+            if s != v {
+                out.push([0.0, s - v, 0.0, 0.0]);
+                v = s;
+            }
+            out.push(*p);
+        }
+        if v != v0 && c.slot_speed_end {
+            out.push([0.0, v0 - v, 0.0, 0.0]);
+        }
+        out
+    }
+}
+
+/// `pieces` with the piece that spans `delay` split there (the delay a piece of its own).
+fn split_at(pieces: Vec<Segment>, delay: f64) -> Vec<Segment> {
+    if delay <= 0.0 {
+        return pieces;
+    }
+    let mut out = Vec::with_capacity(pieces.len() + 1);
+    let mut t = 0.0;
+    for p in pieces {
+        if t < delay && t + p[3] > delay {
+            let first = delay - t;
+            out.push([p[0], p[1], p[2], first]);
+            out.push([p[0], p[1], p[2], p[3] - first]);
+        } else {
+            out.push(p);
+        }
+        t += p[3];
+    }
+    out
+}
+
+/// Free end speed along a straight: the least time for a leader-frame shift from relative
+/// speed `w0`, ramping at full rate toward the extreme and holding there.
+fn free_end(w0: f64, shift: f64, lo: f64, hi: f64, accel: Option<f64>) -> Option<Profile> {
+    if shift == 0.0 {
+        return Some(Profile {
+            t1: 0.0,
+            peak: w0,
+            hold: 0.0,
+            t2: 0.0,
+        });
+    }
+    let (edge, dir) = if shift > 0.0 { (hi, 1.0) } else { (lo, -1.0) };
+    let Some(a) = accel else {
+        let hold = shift / edge;
+        return (edge != 0.0 && hold >= 0.0).then_some(Profile {
+            t1: 0.0,
+            peak: edge,
+            hold,
+            t2: 0.0,
+        });
+    };
+    // w(t) = w0 + dir a t: shift w0 t + dir a t^2 / 2.
+    let disc = w0 * w0 + 2.0 * a * shift * dir;
+    if disc >= 0.0 {
+        let t = (-dir * w0 + disc.sqrt()) / a;
+        let peak = w0 + dir * a * t;
+        if t >= 0.0 && (peak - edge) * dir <= 0.0 {
+            return Some(Profile {
+                t1: t,
+                peak,
+                hold: 0.0,
+                t2: 0.0,
+            });
+        }
+    }
+    let t1 = (edge - w0) * dir / a;
+    let hold = (shift - (edge * edge - w0 * w0) * dir / (2.0 * a)) / edge;
+    (t1 >= 0.0 && edge != 0.0 && hold >= 0.0).then_some(Profile {
+        t1,
+        peak: edge,
+        hold,
+        t2: 0.0,
+    })
+}
+
+/// A straight of `len` metres flown in exactly `dur` seconds from Earth speed `v`: ramp at
+/// full rate to a speed in `[lo, hi]` and hold it (any end speed). None when out of reach.
+fn exact_length(
+    v: f64,
+    len: f64,
+    dur: f64,
+    lo: f64,
+    hi: f64,
+    accel: Option<f64>,
+) -> Option<Profile> {
+    if dur == 0.0 {
+        return (len == 0.0).then_some(Profile {
+            t1: 0.0,
+            peak: v,
+            hold: 0.0,
+            t2: 0.0,
+        });
+    }
+    let excess = len - v * dur;
+    let Some(a) = accel else {
+        let peak = len / dur;
+        return (peak >= lo && peak <= hi).then_some(Profile {
+            t1: 0.0,
+            peak,
+            hold: dur,
+            t2: 0.0,
+        });
+    };
+    // Ramp for t1, hold the rest: excess = dir a t1 (dur - t1/2).
+    let dir = if excess >= 0.0 { 1.0 } else { -1.0 };
+    let disc = dur * dur - 2.0 * excess.abs() / a;
+    if disc < 0.0 {
+        return None;
+    }
+    let t1 = dur - disc.sqrt();
+    let peak = v + dir * a * t1;
+    (peak >= lo && peak <= hi).then_some(Profile {
+        t1,
+        peak,
+        hold: dur - t1,
+        t2: 0.0,
+    })
+}

@@ -1,0 +1,163 @@
+//! A certified lower bound on the least switch time of the aircraft model (docs/model.md,
+//! "The aircraft model", "Lower bounds").
+//!
+//! At time `t` of a switch that ends at `T`, the heading is within `Psi(t)` of the leader's
+//! (it starts there, turns at most at `omega_max` once the delay has passed, and for matched
+//! heading must be back by `T`), and the speed within `[V_lo(t), V_hi(t)]` (the envelope, the
+//! acceleration from the slot speed, and for matched heading back to it by `T`). So for every
+//! unit vector `u`, `u . D(T) <= int_0^T max { u . V (cos psi, sin psi) } dt`, where `D(T)` is
+//! the Earth displacement to the slot at `T`. A time interval `[T_a, T_b]` is excluded when one
+//! of a fan of directions violates an upper estimate of that inequality valid for every `T` in
+//! it (each quantity taken at its most permissive over the interval, the integrand over each
+//! piece of a quadrature at its largest). The bound is the start of the first interval that
+//! cannot be excluded, found by halving. Every relaxation only enlarges what is reachable, so
+//! the bound never exceeds the time of any flyable plan, including plans of a smaller
+//! envelope.
+
+use super::aircraft::Aircraft;
+use crate::turn::Heading;
+use std::f64::consts::PI;
+
+/// Directions of the fan (angles `k pi / FAN` from the leader's heading, on the side of the
+/// slot), quadrature pieces, and the halvings and tests spent on one bound.
+const FAN: usize = 24;
+const PIECES: usize = 64;
+const DEPTH: u32 = 14;
+const TESTS: usize = 400;
+
+struct Fan {
+    cos: [f64; FAN + 1],
+    sin: [f64; FAN + 1],
+}
+
+impl Fan {
+    fn new() -> Self {
+        let mut f = Fan {
+            cos: [0.0; FAN + 1],
+            sin: [0.0; FAN + 1],
+        };
+        for k in 0..=FAN {
+            let (s, c) = (k as f64 * PI / FAN as f64).sin_cos();
+            f.cos[k] = c;
+            f.sin[k] = s;
+        }
+        f
+    }
+}
+
+/// The bound for the horizontal leader-frame displacement `d`, searched up to `plan` (the
+/// time of a flyable plan, which it can never exceed).
+pub fn lower_bound(ac: &Aircraft, d: [f64; 2], plan: f64) -> f64 {
+    if d == [0.0, 0.0] || !(plan > 0.0) {
+        return 0.0;
+    }
+    // No Earth velocity is faster than max_speed: the straight-line time.
+    let speeds = crate::motion::Speeds::new(ac.leader, ac.max, None).expect("validated");
+    let straight = speeds.move_time(&d).min(plan);
+    let fan = Fan::new();
+    let mut tests = 0usize;
+    let mut first = |a: f64, b: f64| first_open(ac, &fan, d, a, b, DEPTH, &mut tests);
+    // Eight intervals up to the plan, each halved while it can be excluded in part.
+    let n = 8;
+    for k in 0..n {
+        let a = straight + (plan - straight) * k as f64 / n as f64;
+        let b = straight + (plan - straight) * (k + 1) as f64 / n as f64;
+        if let Some(t) = first(a, b) {
+            return t;
+        }
+    }
+    plan
+}
+
+/// The start of the first part of `[a, b]` that cannot be excluded (None: all of it is).
+fn first_open(
+    ac: &Aircraft,
+    fan: &Fan,
+    d: [f64; 2],
+    a: f64,
+    b: f64,
+    depth: u32,
+    tests: &mut usize,
+) -> Option<f64> {
+    if *tests >= TESTS {
+        return Some(a);
+    }
+    *tests += 1;
+    if excluded(ac, fan, d, a, b) {
+        return None;
+    }
+    if depth == 0 {
+        return Some(a);
+    }
+    let m = 0.5 * (a + b);
+    if !(m > a && m < b) {
+        return Some(a);
+    }
+    first_open(ac, fan, d, a, m, depth - 1, tests)
+        .or_else(|| first_open(ac, fan, d, m, b, depth - 1, tests))
+}
+
+/// Whether no switch can end at any `T` in `[ta, tb]`.
+fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], ta: f64, tb: f64) -> bool {
+    let matched = ac.heading == Heading::Matched;
+    let v0 = ac.slot_speed();
+    // Quadrature pieces: [0, ta] and [ta, tb], at least one each.
+    let before = ((PIECES as f64 * ta / tb).round() as usize).clamp(1, PIECES - 1);
+    let mut reach = [0.0f64; FAN + 1];
+    for j in 0..PIECES {
+        let (s, e, tail) = if j < before {
+            (
+                ta * j as f64 / before as f64,
+                ta * (j + 1) as f64 / before as f64,
+                false,
+            )
+        } else {
+            let k = (j - before) as f64;
+            let m = (PIECES - before) as f64;
+            (ta + (tb - ta) * k / m, ta + (tb - ta) * (k + 1.0) / m, true)
+        };
+        let dt = e - s;
+        if !(dt > 0.0) {
+            continue;
+        }
+        // The largest heading error and speed range anywhere on the piece, for any T <= tb.
+        let mut psi = ac.omega * (e - ac.delay).max(0.0);
+        let (mut hi, mut lo) = (ac.max, ac.min);
+        if let Some(acc) = ac.accel {
+            hi = hi.min(v0 + acc * e);
+            lo = lo.max(v0 - acc * e);
+        }
+        if matched {
+            psi = psi.min(ac.omega * (tb - s));
+            if let Some(acc) = ac.accel {
+                hi = hi.min(v0 + acc * (tb - s));
+                lo = lo.max(v0 - acc * (tb - s));
+            }
+        }
+        let lo = lo.max(0.0);
+        let psi = psi.min(PI);
+        let (sp, cp) = psi.sin_cos();
+        for k in 0..=FAN {
+            let phi = k as f64 * PI / FAN as f64;
+            // cos of the least angle between the direction and a reachable heading.
+            let c = if phi <= psi {
+                1.0
+            } else {
+                fan.cos[k] * cp + fan.sin[k] * sp
+            };
+            let rate = if c >= 0.0 { hi * c } else { lo * c };
+            reach[k] += if tail { rate.max(0.0) } else { rate } * dt;
+        }
+    }
+    let dy = d[1].abs();
+    let scale = d[0].abs() + dy + ac.max * tb;
+    for k in 0..=FAN {
+        let (c, s) = (fan.cos[k], fan.sin[k]);
+        // The slot's Earth displacement along the direction, at its smallest over [ta, tb].
+        let need = c * d[0] + s * dy + ac.leader * (c * ta).min(c * tb);
+        if reach[k] + 1e-9 * scale < need {
+            return true;
+        }
+    }
+    false
+}

@@ -1,0 +1,72 @@
+//! The flight of a plan's pieces: the exact closed-form motion of the kinematic model over
+//! each piece of constant turn rate, acceleration and climb rate (`kinematics::advance`).
+
+use super::aircraft::Segment;
+use crate::kinematics::{advance, State};
+
+/// Where a flight of pieces ends, in the leader frame relative to its start, and what it
+/// did on the way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Flown {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    /// Heading at the end (rad, from the leader's; not wrapped).
+    pub psi: f64,
+    pub speed: f64,
+    pub time: f64,
+    /// The least and the largest speed on the way (speeds are linear within a piece).
+    pub min_speed: f64,
+    pub max_speed: f64,
+    /// The largest |turn rate| and |climb rate| flown for a positive time, and the time of
+    /// the first turn.
+    pub max_turn: f64,
+    pub max_climb: f64,
+    pub first_turn: f64,
+}
+
+/// Fly `segments` from the slot state: heading 0 at `speed`, the leader along +x at
+/// `leader_speed`. Zero-duration pieces are instant changes of speed and altitude.
+pub fn fly_segments(segments: &[Segment], leader_speed: f64, speed: f64) -> Flown {
+    let mut st = State::new(0.0, 0.0, 0.0, speed);
+    let (mut z, mut t) = (0.0, 0.0);
+    let mut out = Flown {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        psi: 0.0,
+        speed,
+        time: 0.0,
+        min_speed: speed,
+        max_speed: speed,
+        max_turn: 0.0,
+        max_climb: 0.0,
+        first_turn: f64::INFINITY,
+    };
+    for &[turn, accel, climb, dur] in segments {
+        if dur == 0.0 {
+            st = State::new(st.x, st.y, st.psi, st.v + accel);
+            z += climb;
+        } else {
+            if turn != 0.0 && t < out.first_turn {
+                out.first_turn = t;
+            }
+            st = advance(&st, turn, accel, dur);
+            z += climb * dur;
+            t += dur;
+            out.max_turn = out.max_turn.max(turn.abs());
+            out.max_climb = out.max_climb.max(climb.abs());
+        }
+        out.min_speed = out.min_speed.min(st.v);
+        out.max_speed = out.max_speed.max(st.v);
+    }
+    Flown {
+        x: st.x - leader_speed * t,
+        y: st.y,
+        z,
+        psi: st.psi,
+        speed: st.v,
+        time: t,
+        ..out
+    }
+}
