@@ -165,7 +165,7 @@ impl Aircraft {
     /// The turning speeds tried: a grid over the envelope (turning needs a speed > 0) and the
     /// slot speed.
     fn turn_speeds(&self) -> Vec<f64> {
-        let lo = self.min.max(0.02 * self.max);
+        let lo = self.turn_floor();
         if self.max - lo <= 1e-12 * self.max {
             return vec![self.max];
         }
@@ -177,6 +177,11 @@ impl Aircraft {
             out.push(v0);
         }
         out
+    }
+
+    /// The slowest turning speed tried (turning needs a speed above 0).
+    fn turn_floor(&self) -> f64 {
+        self.min.max(0.02 * self.max)
     }
 
     /// The least-time horizontal plan for the leader-frame displacement `d`.
@@ -252,23 +257,27 @@ impl Aircraft {
         })
     }
 
-    /// The best of word `w` at speed `vc`: the point where phase 2 ends searched on a grid,
-    /// from the intercept with no phase 3 shift, and refined by golden sections.
-    fn matched_word(&self, d: [f64; 2], w: usize, vc: f64) -> Option<Candidate> {
+    /// [`Aircraft::matched_at`] with phase 2 ending `xi` metres ahead of where phase 1 ends
+    /// (a parameter that keeps its meaning as the turning speed changes).
+    fn matched_xi(&self, d: [f64; 2], w: usize, vc: f64, xi: f64) -> Option<Candidate> {
+        let st = self.start(vc);
+        self.matched_at(d, w, vc, &st, xi + st.length - d[0])
+    }
+
+    /// Word `w` at speed `vc` on a coarse grid of end points, and the intercept of a
+    /// constant-speed flight (no shift left for phase 3): the best, with its `xi`.
+    fn matched_coarse(&self, d: [f64; 2], w: usize, vc: f64) -> Option<(f64, Candidate)> {
         let st = self.start(vc);
         let r = vc / self.omega;
         let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
-        let eval = |u: f64| self.matched_at(d, w, vc, &st, u);
-        let time = |u: f64| eval(u).map_or(f64::INFINITY, |c| c.time);
         let mut best: Option<(f64, Candidate)> = None;
-        let mut keep = |u: f64, c: Option<Candidate>| {
-            if let Some(c) = c {
+        let mut keep = |u: f64| {
+            if let Some(c) = self.matched_at(d, w, vc, &st, u) {
                 if best.is_none_or(|(_, b)| c.time < b.time) {
-                    best = Some((u, c));
+                    best = Some((u + d[0] - st.length, c));
                 }
             }
         };
-        // The intercept of a constant-speed flight (no shift left for phase 3).
         let mut u = self.leader * st.time;
         for _ in 0..40 {
             let g = [d[0] + u - st.length, d[1]];
@@ -277,94 +286,72 @@ impl Aircraft {
             let done = (next - u).abs() <= 1e-13 * (span + next.abs());
             u = next;
             if done {
-                keep(u, eval(u));
+                keep(u);
                 break;
             }
         }
-        // The grid: from well behind the slot to where the leader is after flying the span.
+        // From well behind the slot to where the leader is after flying the span.
         let (u_lo, u_hi) = (
             self.leader * st.time - span,
             self.leader * (st.time + 3.0 * span / vc) + span,
         );
-        const GRID: usize = 40;
-        let step = (u_hi - u_lo) / GRID as f64;
-        let mut grid = [f64::INFINITY; GRID + 1];
-        for (k, g) in grid.iter_mut().enumerate() {
-            let u = u_lo + step * k as f64;
-            let c = eval(u);
-            *g = c.map_or(f64::INFINITY, |c| c.time);
-            keep(u, c);
+        for k in 0..=COARSE {
+            keep(u_lo + (u_hi - u_lo) * k as f64 / COARSE as f64);
         }
-        // Golden sections around the two best grid points.
-        let mut order: Vec<usize> = (0..=GRID).filter(|&k| grid[k].is_finite()).collect();
-        order.sort_by(|&a, &b| grid[a].total_cmp(&grid[b]));
-        for &k in order.iter().take(2) {
-            let (mut a, mut b) = (
-                u_lo + step * (k as f64 - 1.0),
-                u_lo + step * (k as f64 + 1.0),
-            );
-            const G: f64 = 0.618_033_988_749_894_9;
-            let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
-            let (mut f1, mut f2) = (time(x1), time(x2));
-            for _ in 0..48 {
-                if f1 <= f2 {
-                    (b, x2, f2) = (x2, x1, f1);
-                    x1 = b - G * (b - a);
-                    f1 = time(x1);
-                } else {
-                    (a, x1, f1) = (x1, x2, f2);
-                    x2 = a + G * (b - a);
-                    f2 = time(x2);
-                }
-            }
-            let u = if f1 <= f2 { x1 } else { x2 };
-            keep(u, eval(u));
-        }
-        best.map(|(_, c)| c)
+        best
     }
 
-    /// The best matched plan over the words and the turning speeds.
+    /// Word `w` at speed `vc`: the coarse grid, then golden sections around its best.
+    fn matched_word(&self, d: [f64; 2], w: usize, vc: f64) -> Option<Candidate> {
+        let (xi, best) = self.matched_coarse(d, w, vc)?;
+        let r = vc / self.omega;
+        let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
+        let h = 2.0 * span * (2.0 + self.leader / vc) / COARSE as f64;
+        let (_, c) = golden(xi - h, xi + h, 20, |x| self.matched_xi(d, w, vc, x));
+        Some(c.filter(|c| c.time < best.time).unwrap_or(best))
+    }
+
+    /// The best matched plan over the words and the turning speeds: every word on the coarse
+    /// grid of speeds, then golden sections on the speed for the three best words.
     fn best_matched(&self, d: [f64; 2]) -> Option<Candidate> {
-        let mut best = self.straight(d, true);
-        let better = |best: &Option<Candidate>, c: &Candidate| best.is_none_or(|b| c.time < b.time);
         let speeds = self.turn_speeds();
-        let mut best_word = None;
+        let mut coarse: Vec<(usize, Candidate)> = Vec::new();
         for &vc in &speeds {
             for w in 0..8 {
-                if let Some(c) = self.matched_word(d, w, vc) {
-                    if better(&best, &c) {
-                        best_word = Some(w);
-                        best = Some(c);
-                    }
+                if let Some((_, c)) = self.matched_coarse(d, w, vc) {
+                    coarse.push((w, c));
                 }
             }
         }
-        // Golden sections on the turning speed for the best word, between its neighbours.
-        if let (Some(w), Some(b)) = (best_word, best) {
-            let lo = self.min.max(0.02 * self.max);
-            let spacing = (self.max - lo) / 6.0;
-            let (mut a, mut c) = ((b.vc - spacing).max(lo), (b.vc + spacing).min(self.max));
-            if c > a {
-                let time = |v: f64| self.matched_word(d, w, v).map_or(f64::INFINITY, |c| c.time);
-                const G: f64 = 0.618_033_988_749_894_9;
-                let (mut x1, mut x2) = (c - G * (c - a), a + G * (c - a));
-                let (mut f1, mut f2) = (time(x1), time(x2));
-                for _ in 0..24 {
-                    if f1 <= f2 {
-                        (c, x2, f2) = (x2, x1, f1);
-                        x1 = c - G * (c - a);
-                        f1 = time(x1);
-                    } else {
-                        (a, x1, f1) = (x1, x2, f2);
-                        x2 = a + G * (c - a);
-                        f2 = time(x2);
-                    }
-                }
-                let v = if f1 <= f2 { x1 } else { x2 };
-                if let Some(found) = self.matched_word(d, w, v) {
-                    if better(&best, &found) {
-                        best = Some(found);
-                    }
+        coarse.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        let mut best = self.straight(d, true);
+        let better = |best: &Option<Candidate>, c: &Candidate| {
+            // Ties go to the straight flight (a word whose turns are all of zero length).
+            best.is_none_or(|b| c.time < b.time * (1.0 - 1e-12))
+        };
+        let v_lo = self.turn_floor();
+        let spacing = (self.max - v_lo) / (speeds.len().max(2) - 1) as f64;
+        let mut tried: Vec<usize> = Vec::new();
+        for &(w, c) in &coarse {
+            if tried.len() == 3 {
+                break;
+            }
+            if tried.contains(&w) {
+                continue;
+            }
+            tried.push(w);
+            let found = if spacing > 0.0 {
+                let (a, b) = ((c.vc - spacing).max(v_lo), (c.vc + spacing).min(self.max));
+                golden(a, b, 14, |v| self.matched_word(d, w, v)).1
+            } else {
+                self.matched_word(d, w, c.vc)
+            };
+            for c in [Some(c), self.matched_word(d, w, c.vc), found]
+                .into_iter()
+                .flatten()
+            {
+                if better(&best, &c) {
+                    best = Some(c);
                 }
             }
         }
@@ -413,13 +400,13 @@ impl Aircraft {
         for vc in self.turn_speeds() {
             let st = self.start(vc);
             for w in [8, 9] {
-                const GRID: usize = 48;
+                const GRID: usize = 24;
                 let mut prev = st.time;
                 for k in 1..=GRID {
                     let t = st.time + (limit - st.time) * k as f64 / GRID as f64;
                     if let Some(mut c) = self.free_at(d, w, vc, &st, t) {
                         let (mut a, mut b) = (prev, t);
-                        for _ in 0..40 {
+                        for _ in 0..32 {
                             let m = 0.5 * (a + b);
                             match self.free_at(d, w, vc, &st, m) {
                                 Some(found) => {
@@ -482,8 +469,9 @@ impl Aircraft {
                     .horizontal(flat)?,
                 );
             }
-            extra = climb_time - cand.map_or(0.0, |c| c.time);
-            time = climb_time;
+            let flat_time = cand.map_or(0.0, |c| c.time);
+            time = climb_time.max(flat_time);
+            extra = time - flat_time;
         }
         let bound = super::bound::lower_bound(self, flat, time).max(climb_time);
         let segments = self.segments(cand.as_ref(), extra, dz, time);
@@ -579,6 +567,39 @@ impl Aircraft {
             out.push([0.0, v0 - v, 0.0, 0.0]);
         }
         out
+    }
+}
+
+/// End points on the coarse grid of a matched word.
+const COARSE: usize = 16;
+
+/// Golden-section search of `f`'s time on `[a, b]`: the argument and candidate of the best
+/// point evaluated.
+fn golden(
+    mut a: f64,
+    mut b: f64,
+    steps: usize,
+    f: impl Fn(f64) -> Option<Candidate>,
+) -> (f64, Option<Candidate>) {
+    const G: f64 = 0.618_033_988_749_894_9;
+    let time = |c: &Option<Candidate>| c.map_or(f64::INFINITY, |c| c.time);
+    let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
+    let (mut c1, mut c2) = (f(x1), f(x2));
+    for _ in 0..steps {
+        if time(&c1) <= time(&c2) {
+            (b, x2, c2) = (x2, x1, c1);
+            x1 = b - G * (b - a);
+            c1 = f(x1);
+        } else {
+            (a, x1, c1) = (x1, x2, c2);
+            x2 = a + G * (b - a);
+            c2 = f(x2);
+        }
+    }
+    if time(&c1) <= time(&c2) {
+        (x1, c1)
+    } else {
+        (x2, c2)
     }
 }
 

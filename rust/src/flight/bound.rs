@@ -21,9 +21,9 @@ use std::f64::consts::PI;
 /// Directions of the fan (angles `k pi / FAN` from the leader's heading, on the side of the
 /// slot), quadrature pieces, and the halvings and tests spent on one bound.
 const FAN: usize = 24;
-const PIECES: usize = 64;
-const DEPTH: u32 = 14;
-const TESTS: usize = 400;
+const PIECES: usize = 48;
+const DEPTH: u32 = 11;
+const TESTS: usize = 160;
 
 struct Fan {
     cos: [f64; FAN + 1],
@@ -97,7 +97,9 @@ fn first_open(
         .or_else(|| first_open(ac, fan, d, m, b, depth - 1, tests))
 }
 
-/// Whether no switch can end at any `T` in `[ta, tb]`.
+/// Whether no switch can end at any `T` in `[ta, tb]`: along some direction `u`, the
+/// closing speed on the slot integrated up to `T` falls short of `u . d` for every such `T`
+/// (up to `ta` as it is, from `ta` to `tb` only where it is positive).
 fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], ta: f64, tb: f64) -> bool {
     let matched = ac.heading == Heading::Matched;
     let v0 = ac.slot_speed();
@@ -120,44 +122,42 @@ fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], ta: f64, tb: f64) -> bool {
         if !(dt > 0.0) {
             continue;
         }
-        // The largest heading error and speed range anywhere on the piece, for any T <= tb.
+        // The largest heading error anywhere on the piece, for any T <= tb (the tent
+        // min(omega (t - T_d), omega (T - t)) is at most its two ends' limits).
         let mut psi = ac.omega * (e - ac.delay).max(0.0);
-        let (mut hi, mut lo) = (ac.max, ac.min);
-        if let Some(acc) = ac.accel {
-            hi = hi.min(v0 + acc * e);
-            lo = lo.max(v0 - acc * e);
-        }
         if matched {
             psi = psi.min(ac.omega * (tb - s));
-            if let Some(acc) = ac.accel {
-                hi = hi.min(v0 + acc * (tb - s));
-                lo = lo.max(v0 - acc * (tb - s));
+        }
+        // The speed ceiling min(V_max, V_0 + a t, V_0 + a (T - t)) is concave and the floor
+        // convex: the midpoint rule over-estimates the integral of the one and
+        // under-estimates the other's (Jensen).
+        let mid = 0.5 * (s + e);
+        let (mut hi, mut lo) = (ac.max, ac.min);
+        if let Some(acc) = ac.accel {
+            hi = hi.min(v0 + acc * mid);
+            lo = lo.max(v0 - acc * mid);
+            if matched {
+                hi = hi.min(v0 + acc * (tb - mid));
+                lo = lo.max(v0 - acc * (tb - mid));
             }
         }
-        let lo = lo.max(0.0);
-        let psi = psi.min(PI);
-        let (sp, cp) = psi.sin_cos();
-        for k in 0..=FAN {
-            let phi = k as f64 * PI / FAN as f64;
-            // cos of the least angle between the direction and a reachable heading.
-            let c = if phi <= psi {
-                1.0
-            } else {
-                fan.cos[k] * cp + fan.sin[k] * sp
-            };
-            let rate = if c >= 0.0 { hi * c } else { lo * c };
-            reach[k] += if tail { rate.max(0.0) } else { rate } * dt;
+        let (hi, lo) = (hi * dt, lo.max(0.0) * dt);
+        let (sp, cp) = psi.min(PI).sin_cos();
+        for ((r, &c), &s) in reach.iter_mut().zip(&fan.cos).zip(&fan.sin) {
+            let leader = ac.leader * c;
+            // cos of the least angle between the direction and a reachable heading: 1 when
+            // the direction is within psi (its angle's cosine at least cos psi).
+            let c = if c >= cp { 1.0 } else { c * cp + s * sp };
+            // Closing speed on the slot along the direction (the slot moves at V_l e_x).
+            let rate = if c >= 0.0 { hi * c } else { lo * c } - leader * dt;
+            *r += if tail { rate.max(0.0) } else { rate };
         }
     }
     let dy = d[1].abs();
     let scale = d[0].abs() + dy + ac.max * tb;
-    for k in 0..=FAN {
-        let (c, s) = (fan.cos[k], fan.sin[k]);
-        // The slot's Earth displacement along the direction, at its smallest over [ta, tb].
-        let need = c * d[0] + s * dy + ac.leader * (c * ta).min(c * tb);
-        if reach[k] + 1e-9 * scale < need {
-            return true;
-        }
-    }
-    false
+    reach
+        .iter()
+        .zip(&fan.cos)
+        .zip(&fan.sin)
+        .any(|((r, &c), &s)| r + 1e-9 * scale < c * d[0] + s * dy)
 }
