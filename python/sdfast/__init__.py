@@ -61,6 +61,7 @@ from .density import (
 )
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
+from .flight import PlanResult, fly_segments, plan_switch
 from .kinematics import SwitchResult, integrate, simulate_switch
 from .markov import check_transition, formation_distributions, formation_visits, stationary_distribution
 from .median import geometric_median
@@ -161,6 +162,9 @@ __all__ = [
     "standby_for",
     "standby_for_family",
     "turn_time",
+    "plan_switch",
+    "PlanResult",
+    "fly_segments",
     "TurnResult",
     "turn_standby",
     "turn_path",

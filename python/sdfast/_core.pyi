@@ -9,6 +9,7 @@ __version__: str
 STATUS_MESSAGES: list[str]
 STATUS_SUCCESS: list[bool]
 PIECE_SCENARIOS: int
+PLAN_WORDS: list[str]
 
 class SdfastError(ValueError): ...
 class InternalError(RuntimeError): ...
@@ -79,6 +80,17 @@ def density_family(
     speeds: tuple[float, float],
     samples: int,
     seed: int,
+) -> dict[str, Any]: ...
+def plan_switch_batch(
+    displacements: _F64,
+    leader_speed: float,
+    max_speed: float,
+    min_speed: float | None,
+    acceleration: float | None,
+    omega_max: float,
+    delay: float,
+    climb_rate: float | None,
+    matched: bool,
 ) -> dict[str, Any]: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool

@@ -6,6 +6,7 @@ mod assign;
 mod collision;
 mod density;
 mod energy;
+mod flight;
 mod kinematics;
 mod median;
 mod motion;
@@ -144,6 +145,8 @@ mod _core {
     #[pymodule_export]
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
     #[pymodule_export]
+    use super::flight::plan_switch_batch;
+    #[pymodule_export]
     use super::kinematics::{integrate_batch, simulate_switch_batch};
     #[pymodule_export]
     use super::median::{geometric_median_batch, geometric_median_single};
@@ -172,6 +175,7 @@ mod _core {
         m.add("STATUS_MESSAGES", messages)?;
         m.add("STATUS_SUCCESS", success)?;
         m.add("PIECE_SCENARIOS", crate::scenario::PIECE_SCENARIOS)?;
+        m.add("PLAN_WORDS", crate::flight::WORD_NAMES.to_vec())?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

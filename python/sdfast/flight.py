@@ -1,0 +1,169 @@
+"""Switch plans of the aircraft model (docs/model.md, "The aircraft model"): a UAV whose
+Earth speed stays in ``[min_speed, max_speed]`` and changes at most at ``acceleration``, that
+turns at most at ``omega_max`` through an actuator delay and climbs at most at
+``climb_rate``, flies from its slot state to a slot that moves with the leader."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._result import OptimizeResult
+from ._validate import choice, finite_array, optional_real, positive_float, real, speeds
+from .errors import SdfastError
+
+HEADINGS = ("matched", "free")
+#: Plan words by code: "S" (speed changes only), the Dubins words of the turning phase
+#: (matched), and the words to a point of free heading.
+WORDS: tuple[str, ...] = tuple(_core.PLAN_WORDS)
+
+
+class PlanResult(OptimizeResult):
+    """Result of :func:`sdfast.plan_switch`.
+
+    Attributes
+    ----------
+    time : float or ndarray
+        Seconds from the command until the UAV holds the slot (matched heading: at the slot's
+        position with the leader's heading and the slot speed; free: at the position).
+    bound : float or ndarray
+        A certified lower bound on the least time of the model (no flyable plan is faster).
+    gap : float or ndarray
+        ``time - bound`` (s).
+    word : str or ndarray of str
+        The plan's shape: "S" for speed changes only, else the Dubins word of its turns
+        ("LSR", "LRL'", ... for matched heading; "LS", "RS" for free heading).
+    segments : ndarray, shape (..., S, 4)
+        Per piece in flight order: turn rate (rad/s, + left), rate of change of the speed
+        (m/s^2), climb rate (m/s), duration (s), flown from the slot state. The first piece
+        is the delay (no turn). Unused rows are zero. Without an acceleration (or climb)
+        limit a speed (altitude) change is a piece of zero duration whose second (third)
+        column is the jump in m/s (m).
+    start_speed : float
+        The slot speed the flight starts from: the leader's, clamped into the envelope.
+    """
+
+
+def plan_switch(
+    start: Any,
+    target: Any,
+    *,
+    leader_speed: float,
+    max_speed: float,
+    min_speed: float | None = None,
+    acceleration: float | None = None,
+    omega_max: float,
+    delay: float = 0.0,
+    climb_rate: float | None = None,
+    heading: str = "matched",
+) -> PlanResult:
+    """Plan the switch from leader-frame point ``start`` to slot ``target`` under the aircraft
+    model, with a certified lower bound on its least time.
+
+    The UAV starts in its slot state (the leader's heading, the slot speed) and must end in
+    it at the moving slot (``heading="matched"``) or reach the slot's position on any
+    heading and speed (``"free"``). Plans are flyable: their pieces, flown by the kinematic
+    model, stay in the envelope, turn only after the delay, and reach the slot to 1e-6 m.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (..., D)
+        Leader-frame points (m), D = 2 or 3 (z up); leading dimensions are a batch
+        (broadcast).
+    leader_speed, max_speed : float, keyword-only
+        ``0 <= leader_speed < max_speed`` (m/s, Earth frame).
+    min_speed : float, optional
+        Slowest Earth speed (stall), ``0 <= min_speed <= max_speed``; default the leader's
+        speed (the UAV can always hold its slot).
+    acceleration : float, optional
+        Largest rate of change of the speed (m/s^2); None: speed changes at once.
+    omega_max : float, keyword-only
+        Largest turn rate (rad/s), finite and > 0.
+    delay : float, optional
+        Actuator delay of the turn command (s), >= 0.
+    climb_rate : float, optional
+        Largest climb or sink rate (m/s) for 3-D slots; None: altitude changes at once.
+    heading : {"matched", "free"}, optional
+
+    Returns
+    -------
+    PlanResult
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([0, 0], [5, 0], leader_speed=15, max_speed=25, min_speed=12,
+    ...                        acceleration=2, omega_max=0.5, delay=0.2)
+    >>> round(p.time, 3), p.word        # 2 sqrt(d / a): speed up, slow down
+    (3.162, 'S')
+    """
+    a = finite_array(start, "start")
+    b = finite_array(target, "target")
+    for name, arr in (("start", a), ("target", b)):
+        if arr.ndim < 1 or arr.shape[-1] not in (2, 3):
+            raise SdfastError(f"{name}: expected shape (..., 2) or (..., 3) (leader-frame points), got {arr.shape}")
+    if a.shape[-1] != b.shape[-1]:
+        raise SdfastError(f"target: points of {b.shape[-1]} coordinates against start's {a.shape[-1]}")
+    dim = a.shape[-1]
+    try:
+        batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    except ValueError:
+        raise SdfastError(f"target: shape {b.shape} does not broadcast against start's {a.shape}") from None
+    d = np.ascontiguousarray(np.broadcast_to(b, batch + (dim,)).reshape(-1, dim) - np.broadcast_to(a, batch + (dim,)).reshape(-1, dim))
+    if not np.all(np.isfinite(d)):
+        raise SdfastError("target: target - start is beyond the float range")
+    vl, vm, accel = speeds(leader_speed, max_speed, acceleration)
+    vmin = optional_real(min_speed, "min_speed")
+    omega = positive_float(omega_max, "omega_max")
+    wait = real(delay, "delay", low=0.0)
+    climb = optional_real(climb_rate, "climb_rate")
+    matched = choice(heading, "heading", HEADINGS) == "matched"
+    r = _core.plan_switch_batch(d, vl, vm, vmin, accel, omega, wait, climb, matched)
+    words = np.array(WORDS, dtype=object)[r["word"]]
+    single = batch == ()
+    seg = r["segments"]
+
+    def shaped(x: np.ndarray) -> Any:
+        return float(x[0]) if single else x.reshape(batch)
+
+    slot_speed = min(max(vl, vl if vmin is None else vmin), vm)
+    return PlanResult(
+        time=shaped(r["time"]),
+        bound=shaped(r["bound"]),
+        gap=shaped(r["time"] - r["bound"]),
+        word=str(words[0]) if single else words.reshape(batch),
+        segments=seg[0] if single else seg.reshape(batch + seg.shape[1:]),
+        start_speed=slot_speed,
+    )
+
+
+def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> np.ndarray:
+    """Fly a plan's pieces with NumPy (an independent check of the core): the leader-frame
+    end point ``(x, y, z)``, the heading (rad) and the speed, as an array of 5 numbers.
+
+    Each piece is flown in closed form: constant turn rate ``w`` and acceleration ``a`` give
+    ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature (exact
+    to rounding for the pieces of a plan, which never turn and accelerate at once).
+    """
+    seg = finite_array(segments, "segments").reshape(-1, 4)
+    vl = real(leader_speed, "leader_speed", low=0.0)
+    v = real(start_speed, "start_speed", low=0.0)
+    nodes, weights = np.polynomial.legendre.leggauss(64)
+    x = y = z = psi = t = 0.0
+    for w, a, climb, dur in seg:
+        if dur == 0.0:
+            v += a
+            z += climb
+            continue
+        s = 0.5 * dur * (nodes + 1.0)
+        speed = v + a * s
+        ang = psi + w * s
+        x += 0.5 * dur * float(np.sum(weights * speed * np.cos(ang)))
+        y += 0.5 * dur * float(np.sum(weights * speed * np.sin(ang)))
+        z += climb * dur
+        psi += w * dur
+        v += a * dur
+        t += dur
+    return np.array([x - vl * t, y, z, psi, v])

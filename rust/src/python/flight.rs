@@ -1,0 +1,98 @@
+//! Bindings of the aircraft model's switch plans (crate::flight).
+
+use super::median::shape;
+use super::{guarded, watched};
+use crate::flight::{Aircraft, MAX_PIECES};
+use crate::parallel::interrupted;
+use crate::turn::Heading;
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+/// Plans for leader-frame displacements (N, D), D = 2 or 3: a dict of time (N,), bound (N,),
+/// word (N,) (codes into `flight::WORD_NAMES`), segments (N, MAX_PIECES, 4) padded with
+/// zero rows, and pieces (N,) the count of rows used.
+#[pyfunction]
+#[pyo3(signature = (displacements, leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn plan_switch_batch<'py>(
+    py: Python<'py>,
+    displacements: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    min_speed: Option<f64>,
+    acceleration: Option<f64>,
+    omega_max: f64,
+    delay: f64,
+    climb_rate: Option<f64>,
+    matched: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("plan_switch_batch", || {
+        let heading = if matched {
+            Heading::Matched
+        } else {
+            Heading::Free
+        };
+        let ac = Aircraft::new(
+            leader_speed,
+            max_speed,
+            min_speed,
+            acceleration,
+            omega_max,
+            delay,
+            climb_rate,
+            heading,
+        )
+        .map_err(super::to_py)?;
+        let (n, dim) = (displacements.shape()[0], displacements.shape()[1]);
+        let d = displacements.as_slice()?;
+        // A plan costs about 10^5 floating-point operations.
+        let plans = watched(py, n as f64 * 1e5, |stop| {
+            d.par_chunks(dim.max(1))
+                .with_min_len(4)
+                .map(|row| {
+                    if stop.requested() {
+                        return Err(interrupted());
+                    }
+                    ac.plan(row)
+                })
+                .collect::<crate::error::Result<Vec<_>>>()
+        })?;
+        let mut segments = vec![0.0; n * MAX_PIECES * 4];
+        for (i, p) in plans.iter().enumerate() {
+            for (k, s) in p.segments.iter().take(MAX_PIECES).enumerate() {
+                segments[(i * MAX_PIECES + k) * 4..][..4].copy_from_slice(s);
+            }
+        }
+        let out = PyDict::new(py);
+        let column =
+            |f: &dyn Fn(&crate::flight::Plan) -> f64| -> Vec<f64> { plans.iter().map(f).collect() };
+        out.set_item("time", column(&|p| p.time).into_pyarray(py))?;
+        out.set_item("bound", column(&|p| p.bound).into_pyarray(py))?;
+        out.set_item(
+            "word",
+            plans
+                .iter()
+                .map(|p| p.word)
+                .collect::<Vec<u8>>()
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "pieces",
+            plans
+                .iter()
+                .map(|p| p.segments.len() as u8)
+                .collect::<Vec<u8>>()
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "segments",
+            Array3::from_shape_vec((n, MAX_PIECES, 4), segments)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        Ok(out)
+    })
+}

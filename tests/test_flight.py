@@ -1,0 +1,85 @@
+"""The aircraft model's plans from Python: flown independently by NumPy they reach the slot;
+their bounds never exceed another planner's flyable times; the closed forms hold."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import sdfast
+
+FIXED_WING = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, delay=0.2)
+coord = st.floats(-150, 150, allow_nan=False)
+
+
+@given(x=coord, y=coord, z=st.floats(-20, 20), three=st.booleans(), heading=st.sampled_from(["matched", "free"]),
+       climb=st.sampled_from([None, 2.0]), accel=st.sampled_from([None, 2.0]))
+def test_numpy_flight_reaches_the_slot(x, y, z, three, heading, climb, accel):
+    target = [x, y, z] if three else [x, y]
+    kw = dict(FIXED_WING, acceleration=accel, climb_rate=climb, heading=heading)
+    p = sdfast.plan_switch(np.zeros(len(target)), target, **kw)
+    end = sdfast.fly_segments(p.segments, leader_speed=15.0, start_speed=p.start_speed)
+    scale = 1 + sum(abs(c) for c in target)
+    assert np.allclose(end[: len(target)], target, rtol=0, atol=1e-6 * scale)
+    assert math.isclose(p.segments[:, 3].sum(), p.time, rel_tol=1e-9, abs_tol=1e-12)
+    assert 0 <= p.bound <= p.time and p.gap == pytest.approx(p.time - p.bound)
+    if heading == "matched":
+        assert abs(math.remainder(end[3], 2 * math.pi)) < 1e-9 and end[4] == pytest.approx(15.0)
+
+
+@given(x=coord, y=coord, heading=st.sampled_from(["matched", "free"]))
+def test_bound_never_exceeds_a_constant_speed_plan(x, y, heading):
+    # turn_time flies at max_speed from the start: flyable here when speed changes are instant.
+    kw = dict(leader_speed=15.0, max_speed=25.0, omega_max=0.5, heading=heading)
+    other = sdfast.turn_time([0, 0], [x, y], **kw).time
+    p = sdfast.plan_switch([0, 0], [x, y], min_speed=12.0, delay=0.0, **kw)
+    assert p.bound <= other * (1 + 1e-9)
+
+
+def test_fixed_wing_cases_are_priced_by_slowing_down_not_looping():
+    behind = sdfast.plan_switch([0, 0], [-5, 0], **FIXED_WING)
+    ahead = sdfast.plan_switch([0, 0], [5, 0], **FIXED_WING)
+    side = sdfast.plan_switch([0, 0], [5, 0.6], **FIXED_WING)
+    # 15 -> 12 -> 15 m/s: ramps of 1.5 s cover 4.5 m, the last 0.5 m at 3 m/s
+    assert behind.time == pytest.approx(3.0 + 0.5 / 3.0, rel=1e-12)
+    assert ahead.time == pytest.approx(2 * math.sqrt(5 / 2), rel=1e-12)
+    assert side.time - ahead.time < 0.5
+    assert ahead.word == "S" and behind.word == "S"
+
+
+def test_batches_broadcast_and_match_single_calls():
+    rng = np.random.default_rng(1)
+    targets = rng.uniform(-80, 80, size=(3, 4, 2))
+    batch = sdfast.plan_switch([0, 0], targets, **FIXED_WING)
+    assert batch.time.shape == (3, 4) and batch.segments.shape[:2] == (3, 4)
+    one = sdfast.plan_switch([0, 0], targets[2, 1], **FIXED_WING)
+    assert batch.time[2, 1] == one.time and batch.word[2, 1] == one.word
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        (dict(min_speed=30.0), "min_speed"),
+        (dict(omega_max=math.inf), "omega_max"),
+        (dict(acceleration=-1.0), "acceleration"),
+        (dict(climb_rate=0.0), "climb_rate"),
+        (dict(delay=-1.0), "delay"),
+        (dict(heading="sideways"), "heading"),
+    ],
+)
+def test_bad_values_name_the_argument(kw, name):
+    with pytest.raises(ValueError, match=name):
+        sdfast.plan_switch([0, 0], [10, 0], **dict(FIXED_WING, **kw))
+
+
+def test_bad_shapes_and_types():
+    with pytest.raises(ValueError, match="target"):
+        sdfast.plan_switch([0, 0], [1, 2, 3, 4], **FIXED_WING)
+    with pytest.raises(ValueError, match="target"):
+        sdfast.plan_switch([0, 0], [1, 2, 3], **FIXED_WING)
+    with pytest.raises(TypeError, match="omega_max"):
+        sdfast.plan_switch([0, 0], [1, 2], **dict(FIXED_WING, omega_max="fast"))
