@@ -92,6 +92,19 @@ def plan_switch_batch(
     climb_rate: float | None,
     matched: bool,
 ) -> dict[str, Any]: ...
+def aircraft_standby_batch(
+    points: _F64,
+    weights: _F64,
+    start: _F64,
+    leader_speed: float,
+    max_speed: float,
+    min_speed: float | None,
+    acceleration: float | None,
+    omega_max: float,
+    delay: float,
+    climb_rate: float | None,
+    matched: bool,
+) -> dict[str, Any]: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...

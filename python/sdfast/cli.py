@@ -37,7 +37,7 @@ from ._files import write_atomically
 from .costs import standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
-from .mission import STANDBY_CHOICES, Mission, is_continuous, read_mission_file
+from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 from .turn import HEADINGS
 
@@ -90,6 +90,12 @@ def print_summary(m: Mission, res: MissionResult, title: str, out: TextIO) -> No
     if m.omega_max is not None:
         accel += (f", turns at most {m.omega_max:g} rad/s (radius {m.max_speed / m.omega_max:g} m at max_speed), "
                   f"{m.heading} heading, delay {m.delay:g} s")  # fmt: skip
+    if m.model == "aircraft":
+        low = m.leader_speed if m.min_speed is None else m.min_speed
+        climb = "" if m.climb_rate is None else f", climb at most {m.climb_rate:g} m/s"
+        accel += f"; priced by the aircraft model (Earth speed {low:g}-{m.max_speed:g} m/s{climb})"
+    else:
+        accel += "; priced by the thesis' model"
     how = f"a sample of {res.uavs[0].stats.scenarios}" if res.sampled else "all"
     print(f"{title}: {m.n_uavs} UAVs, {m.n_formations} formations, commands H = {m.commands}, starts {starts}", file=out)
     print(
@@ -329,18 +335,21 @@ def print_assignment(rep: Any, out: TextIO, switches: bool = False) -> None:
 
 def _with_turns(mission: Mission, args: argparse.Namespace) -> Mission:
     """The mission with the command line's --omega-max, --heading and --delay, if given."""
-    given = {k: getattr(args, k) for k in ("omega_max", "heading", "delay") if getattr(args, k) is not None}
+    given = {k: getattr(args, k) for k in ("omega_max", "heading", "delay", "model") if getattr(args, k, None) is not None}
     return dataclasses.replace(mission, **given) if given else mission
 
 
 def straight_line(mission: Mission) -> Mission:
-    """The mission without turn limits: every flight on its straight leader-frame line."""
-    return dataclasses.replace(mission, omega_max=None, heading="matched", delay=0.0)
+    """The mission without turn limits, under the thesis' model: every flight on its straight
+    leader-frame line."""
+    return dataclasses.replace(mission, omega_max=None, heading="matched", delay=0.0, model="thesis",
+                               min_speed=None, climb_rate=None)  # fmt: skip
 
 
 def print_straight_line(turning: MissionResult, straight: MissionResult, out: TextIO) -> None:
     """Delta_avgT with turn-aware and with straight-line costs, row by row."""
-    print("\n  the same mission priced without turns (every flight on its straight leader-frame line)", file=out)
+    print("\n  the same mission priced by the thesis' model without turns (every flight on its straight "
+          "leader-frame line)", file=out)  # fmt: skip
     print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'turn-aware Delta_avgT':>22}", file=out)
     for (name, s), (_, t) in zip(straight.rows(), turning.rows()):
         print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(t.delta_avg):>22}", file=out)
@@ -737,6 +746,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--omega-max", type=float, metavar="RAD_S", help="turn-rate limit: turn-aware times (overrides the file)")
     p.add_argument("--heading", choices=HEADINGS, help="with --omega-max: arrive on the leader's heading (matched) or any (free)")
     p.add_argument("--delay", type=float, metavar="S", help="with --omega-max: actuator delay before a turn, s")
+    p.add_argument("--model", choices=MODEL_CHOICES, help="price flights by the thesis' model or the aircraft model (overrides the file)")
     _cluster_flags(p)
     w = sub.add_parser("sweep", help="evaluate a mission at every point of a grid of its numbers")
     w.add_argument("mission", help=MISSION_HELP)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import TypedDict
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -29,6 +29,7 @@ from .mission import Mission
 from .motion import move_time
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
+from .flight import aircraft_standby, plan_switch, position_at
 from .turn import turn_path, turn_standby, turn_time
 
 
@@ -45,11 +46,26 @@ def switch_speeds(mission: Mission) -> SwitchSpeeds:
     return {"leader_speed": mission.leader_speed, "max_speed": mission.max_speed, "acceleration": mission.acceleration}
 
 
+def aircraft_model(mission: Mission, *, speed: float | None = None) -> dict[str, Any]:
+    """The keywords of :func:`sdfast.plan_switch` for the mission's aircraft; ``speed`` (a
+    return speed) caps the envelope below ``max_speed``."""
+    top = mission.max_speed if speed is None else speed
+    low = mission.leader_speed if mission.min_speed is None else mission.min_speed
+    return {"leader_speed": mission.leader_speed, "max_speed": top, "min_speed": min(low, top),
+            "acceleration": mission.acceleration, "omega_max": mission.omega_max, "delay": mission.delay,
+            "climb_rate": mission.climb_rate, "heading": mission.heading}  # fmt: skip
+
+
 def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -> np.ndarray:
     """Seconds to fly leader-frame displacements ``d`` (..., D): at ``max_speed`` with the
     mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant.
     With the mission's ``omega_max``: turn-aware times at that speed (:func:`sdfast.turn_time`,
-    from and to formation heading, the mission's ``heading`` and ``delay``)."""
+    from and to formation heading, the mission's ``heading`` and ``delay``). With ``model =
+    "aircraft"``: the plan times of :func:`sdfast.plan_switch` (``speed`` caps the envelope)."""
+    if mission.model == "aircraft":
+        d = np.asarray(d, dtype=float)
+        plan = plan_switch(np.zeros(d.shape[-1]), d, **aircraft_model(mission, speed=speed))
+        return np.asarray(plan.time, dtype=float)
     if mission.omega_max is not None:
         turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
                          max_speed=mission.max_speed if speed is None else speed,
@@ -74,6 +90,8 @@ def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndar
     vl, vm = mission.leader_speed, mission.max_speed
     if objective == "distance":
         return geometric_median(mission.slots, weights).x
+    if mission.model == "aircraft":
+        return _aircraft_points(mission, weights, objective)
     if objective == "time":
         if mission.omega_max is not None:  # then refined for the turn-aware expected time
             return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
@@ -82,6 +100,27 @@ def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndar
             mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=mission.acceleration
         ).x
     return formation_standby(mission.slots, weights, leader_speed=vl, max_speed=vm).x
+
+
+def _aircraft_points(mission: Mission, weights: np.ndarray, objective: str) -> np.ndarray:
+    """Standby points optimized for the aircraft model that prices them. "time": each UAV's
+    expected plan time, refined by compass search from the straight-line time-optimal point.
+    "formation": the best, by the formation's expected time ``sum_b q_b max_i T_i`` under the
+    model, of the straight-line formation points, the distance points and the "time" points
+    (so never worse than the distance points)."""
+    vl, vm, n = mission.leader_speed, mission.max_speed, mission.n_uavs
+    start = standby_point(mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time").x
+    q = np.broadcast_to(weights, mission.slots.shape[:2])
+    timed, _ = aircraft_standby(mission.slots, q, start, **aircraft_model(mission))
+    if objective == "time":
+        return timed
+    candidates = [formation_standby(mission.slots, weights, leader_speed=vl, max_speed=vm).x,
+                  geometric_median(mission.slots, weights).x, timed]  # fmt: skip
+
+    def formation_time(points: np.ndarray) -> float:
+        return float(weights @ standby_costs(mission, points).max(axis=0)) if n else 0.0
+
+    return min(candidates, key=formation_time)
 
 
 def standby_points(mission: Mission) -> np.ndarray:
@@ -136,7 +175,13 @@ def return_flights(mission: Mission, standby: np.ndarray, idle_time: float | Non
     with np.errstate(invalid="ignore", divide="ignore"):
         share = np.where(time > 0, flown / np.where(time > 0, time, 1.0), 1.0)
     reach = slots + share[..., None] * d
-    if mission.omega_max is not None:
+    if mission.model == "aircraft":
+        for i, j in zip(*np.nonzero(time > idle)):
+            kw = aircraft_model(mission, speed=float(speed[i, j]))
+            plan = plan_switch(slots[i, j], standby[i], **kw)
+            at = position_at(plan.segments, idle, leader_speed=vl, start_speed=plan.start_speed)
+            reach[i, j] = slots[i, j] + at[: slots.shape[-1]]
+    elif mission.omega_max is not None:
         for i, j in zip(*np.nonzero(time > idle)):
             reach[i, j] = _along_turns(mission, slots[i, j], standby[i], float(speed[i, j]), idle)
     return ReturnFlights(speed, time, flown, reach)

@@ -167,3 +167,34 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> n
         v += a * dur
         t += dur
     return np.array([x - vl * t, y, z, psi, v])
+
+
+def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float) -> np.ndarray:
+    """Where a plan's flight is ``t`` seconds after the command (leader frame, relative to its
+    start, ``(x, y[, z])`` for 2-D or 3-D use): its pieces flown for ``t`` seconds (all of
+    them when ``t`` is at least the plan's time)."""
+    seg = finite_array(segments, "segments").reshape(-1, 4)
+    left = real(t, "t", low=0.0, allow_inf=True)
+    cut = []
+    for piece in seg:
+        if left <= 0.0 and piece[3] > 0.0:
+            break
+        cut.append([piece[0], piece[1], piece[2], min(piece[3], left)])
+        left -= piece[3]
+    return fly_segments(np.array(cut).reshape(-1, 4), leader_speed=leader_speed, start_speed=start_speed)[:3]
+
+
+def aircraft_standby(
+    points: np.ndarray, weights: np.ndarray, start: np.ndarray, **model: Any
+) -> tuple[np.ndarray, np.ndarray]:
+    """Standby points (B, D) of slot sets ``points`` (B, M, D) with ``weights`` (B, M) for the
+    expected plan time under the aircraft ``model`` keywords of :func:`plan_switch`, each
+    refined from ``start`` (B, D) by a compass search (a local optimum); and that time (B,)."""
+    kw = dict(model)
+    matched = kw.pop("heading", "matched") == "matched"
+    r = _core.aircraft_standby_batch(
+        np.ascontiguousarray(points, dtype=float), np.ascontiguousarray(weights, dtype=float),
+        np.ascontiguousarray(start, dtype=float), kw["leader_speed"], kw["max_speed"], kw.get("min_speed"),
+        kw.get("acceleration"), kw["omega_max"], kw.get("delay", 0.0), kw.get("climb_rate"), matched,
+    )  # fmt: skip
+    return r["x"], r["fun"]

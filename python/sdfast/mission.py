@@ -15,6 +15,9 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     omega_max = 0.5           # optional, rad/s: turn-aware times (2-D slots; see docs/model.md)
     heading = "matched"       # optional, with omega_max: "matched" (default) or "free"
     delay = 0.2               # optional, s, with omega_max: actuator delay before a turn
+    model = "aircraft"        # optional: "thesis" (default) or "aircraft" (needs omega_max)
+    min_speed = 12.0          # optional, m/s, aircraft model: stall (default leader_speed)
+    climb_rate = 3.0          # optional, m/s, aircraft model: 3-D slots (default no limit)
     [aircraft]                # optional: power required, thesis eq. 3.21 (no defaults)
     weight = 40.0             # N
     wing_area = 0.6           # m^2
@@ -52,6 +55,9 @@ from .scenario import count_scenarios
 from .turn import HEADINGS
 
 STANDBY_CHOICES = ("distance", "time", "formation")
+#: "thesis": straight lines (turn-aware words with omega_max) at max_speed, the thesis' leader-
+#: frame acceleration profile; "aircraft": the aircraft model of :func:`sdfast.plan_switch`.
+MODEL_CHOICES = ("thesis", "aircraft")
 #: "fixed": UAV i always takes its own slot (the thesis); otherwise the UAVs are interchangeable
 #: and every switch is assigned by that objective (see :func:`sdfast.assign`).
 ASSIGNMENT_CHOICES = ("fixed", "bottleneck", "sum", "capt")
@@ -74,6 +80,9 @@ _KEYS = {
     "omega_max",
     "heading",
     "delay",
+    "model",
+    "min_speed",
+    "climb_rate",
 }
 _FORMATION_KEYS = {"name", "slots"}
 _UAV_KEYS = {"name", "slots"}
@@ -213,6 +222,15 @@ class Mission:
         With ``omega_max``: "matched" (default: arrive in formation) or "free".
     delay : float
         With ``omega_max``: actuator delay (s) before the first turn of every flight.
+    model : str
+        "thesis" (default): the thesis' straight lines and leader-frame acceleration profile
+        (turn-aware words with ``omega_max``). "aircraft": every flight is priced by
+        :func:`sdfast.plan_switch` (speed envelope, Earth-frame acceleration, turns through
+        the delay, climb rate); needs ``omega_max``.
+    min_speed : float, optional
+        Aircraft model: the slowest Earth speed (m/s); default ``leader_speed``.
+    climb_rate : float, optional
+        Aircraft model: the largest climb rate (m/s) for 3-D slots; default no limit.
     """
 
     slots: np.ndarray
@@ -233,6 +251,9 @@ class Mission:
     omega_max: float | None = None
     heading: str = "matched"
     delay: float = 0.0
+    model: str = "thesis"
+    min_speed: float | None = None
+    climb_rate: float | None = None
 
     def __post_init__(self) -> None:
         try:
@@ -298,6 +319,20 @@ class Mission:
 
     def _check_turns(self) -> None:
         set_ = object.__setattr__
+        if self.model not in MODEL_CHOICES:
+            raise MissionError(f"model: expected one of {', '.join(MODEL_CHOICES)}, got {self.model!r}")
+        aircraft = self.model == "aircraft"
+        for name in ("min_speed", "climb_rate"):
+            value = getattr(self, name)
+            if value is not None:
+                if not aircraft:
+                    raise MissionError(f'{name}: describes the aircraft model; set model = "aircraft" too')
+                set_(self, name, _number(value, name, positive=name == "climb_rate"))
+        if aircraft:
+            if self.omega_max is None:
+                raise MissionError('model: "aircraft" needs omega_max (the turn-rate limit, rad/s)')
+            if self.min_speed is not None and not self.min_speed <= self.max_speed:
+                raise MissionError(f"min_speed: must be <= max_speed ({self.max_speed:g}), got {self.min_speed:g}")
         if self.heading not in HEADINGS:
             raise MissionError(f"heading: expected one of {', '.join(HEADINGS)}, got {self.heading!r}")
         set_(self, "delay", _number(self.delay, "delay"))
@@ -306,6 +341,14 @@ class Mission:
                 raise MissionError("omega_max: heading and delay describe turns; give omega_max too")
             return
         set_(self, "omega_max", _number(self.omega_max, "omega_max", positive=True))
+        if aircraft:
+            # The aircraft model prices 3-D slots, acceleration and free heading; these are
+            # not yet priced through it.
+            if self.return_speed == "optimal":
+                raise MissionError('model: "aircraft" does not combine with return_speed = "optimal" yet')
+            if self.assignment != "fixed":
+                raise MissionError('model: "aircraft" does not combine with assignment yet')
+            return
         if self.slots.shape[2] != 2:
             raise MissionError("omega_max: turn-aware times need 2-D slots")
         # Not yet turn-aware: these would price or screen straight flights beside turning ones.
@@ -374,6 +417,9 @@ class Mission:
             omega_max=data.get("omega_max"),
             heading=data.get("heading", "matched"),
             delay=data.get("delay", 0.0),
+            model=data.get("model", "thesis"),
+            min_speed=data.get("min_speed"),
+            climb_rate=data.get("climb_rate"),
         )
 
     # ------------------------------------------------------------------ derived values

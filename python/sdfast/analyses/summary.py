@@ -59,6 +59,8 @@ class MissionResult:
     formation: ScenarioStats | None
     sampled: bool = False
     standby: str = "distance"
+    #: The model that priced every flight: "thesis" or "aircraft".
+    model: str = "thesis"
 
     def rows(self) -> list[tuple[str, ScenarioStats]]:
         """``(name, statistics)`` of every UAV, then ``("formation", ...)`` when present."""
@@ -71,6 +73,7 @@ class MissionResult:
         return {
             "scenarios": self.scenarios,
             "standby": self.standby,
+            "model": self.model,
             "sampled": self.sampled,
             "uavs": [u.as_dict() for u in self.uavs],
             "formation": None if self.formation is None else stats_keys(self.formation),
@@ -104,7 +107,8 @@ def mission_result(mission: Mission, model: CostModel, stats: ScenarioStats) -> 
     """A mission's report from the statistics of its cost model's K sets (one engine run)."""
     per_uav, formation = model.split(stats)
     uavs = [UavResult(name, model.points[i], per_uav[i]) for i, name in enumerate(model.names)]
-    return MissionResult(mission.scenario_count, uavs, formation, sampled=not stats.exact, standby=mission.standby)
+    return MissionResult(mission.scenario_count, uavs, formation, sampled=not stats.exact, standby=mission.standby,
+                         model=mission.model)  # fmt: skip
 
 
 def plan(mission: Mission, costs: CostModel | None = None, *, tasks: int | None = None, **options: Any) -> ScenarioPlan:

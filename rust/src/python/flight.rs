@@ -4,9 +4,10 @@ use super::median::shape;
 use super::{guarded, watched};
 use crate::flight::{Aircraft, MAX_PIECES};
 use crate::parallel::interrupted;
+use crate::standby;
 use crate::turn::Heading;
-use numpy::ndarray::Array3;
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{IntoPyArray, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -93,6 +94,79 @@ pub(super) fn plan_switch_batch<'py>(
                 .map_err(shape)?
                 .into_pyarray(py),
         )?;
+        Ok(out)
+    })
+}
+
+/// Standby points for the aircraft model: slot sets points (B, M, D) with weights (B, M),
+/// each refined from start (B, D) by [`standby::local_standby`] on the expected plan time
+/// (the UAV waiting there in its slot state). Returns a dict: x (B, D), fun (B,) (s).
+#[pyfunction]
+#[pyo3(signature = (points, weights, start, leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn aircraft_standby_batch<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray3<'py, f64>,
+    weights: PyReadonlyArray2<'py, f64>,
+    start: PyReadonlyArray2<'py, f64>,
+    leader_speed: f64,
+    max_speed: f64,
+    min_speed: Option<f64>,
+    acceleration: Option<f64>,
+    omega_max: f64,
+    delay: f64,
+    climb_rate: Option<f64>,
+    matched: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("aircraft_standby_batch", || {
+        let heading = if matched {
+            Heading::Matched
+        } else {
+            Heading::Free
+        };
+        let ac = Aircraft::new(
+            leader_speed,
+            max_speed,
+            min_speed,
+            acceleration,
+            omega_max,
+            delay,
+            climb_rate,
+            heading,
+        )
+        .map_err(super::to_py)?;
+        let (b, m, dim) = (points.shape()[0], points.shape()[1], points.shape()[2]);
+        let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
+        // Hundreds of plans per set.
+        let found = watched(py, (b * m) as f64 * 1e7, |stop| {
+            (0..b)
+                .into_par_iter()
+                .map(|i| {
+                    if stop.requested() {
+                        return Err(interrupted());
+                    }
+                    let time = |d: &[f64]| ac.plan(d).map_or(f64::INFINITY, |p| p.time);
+                    Ok(standby::local_standby(
+                        &p[i * m * dim..(i + 1) * m * dim],
+                        &q[i * m..(i + 1) * m],
+                        dim,
+                        &x0[i * dim..(i + 1) * dim],
+                        &time,
+                        1e-6,
+                    ))
+                })
+                .collect::<crate::error::Result<Vec<_>>>()
+        })?;
+        let out = PyDict::new(py);
+        let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.clone()).collect();
+        let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
+        out.set_item(
+            "x",
+            Array2::from_shape_vec((b, dim), x)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item("fun", fun.into_pyarray(py))?;
         Ok(out)
     })
 }
