@@ -1,0 +1,103 @@
+"""Missions priced by the aircraft model: the combinations the thesis' model refused now
+run, standby points are optimized for the model that prices them, and the thesis' numbers
+stay the default."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import sdfast
+from sdfast.costs import standby_costs, standby_points, transition_costs
+
+FIXED_WING = sdfast.load_mission(sdfast.examples.path("fixed_wing"))
+
+
+def formation_time(mission: sdfast.Mission, points: np.ndarray) -> float:
+    return float(mission.weights @ standby_costs(mission, points).max(axis=0))
+
+
+def test_transitions_are_plan_times():
+    c = transition_costs(FIXED_WING)
+    i, a, b = 2, 0, 3
+    kw = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, delay=0.2)
+    plan = sdfast.plan_switch(FIXED_WING.slots[i, a], FIXED_WING.slots[i, b], **kw)
+    assert c[i, a, b] == plan.time
+    assert np.all(np.diagonal(c, axis1=1, axis2=2) == 0)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        dict(),  # turns, min_speed and acceleration together
+        dict(heading="free"),
+        dict(acceleration=None),
+        dict(idle_time=3.0),
+        dict(standby="time"),
+        dict(standby="formation"),
+    ],
+)
+def test_every_combination_runs(changes):
+    m = dataclasses.replace(FIXED_WING, **changes)
+    res = sdfast.evaluate(m)
+    assert res.model == "aircraft" and res.as_dict()["model"] == "aircraft"
+    assert np.isfinite(res.formation.delta_avg)
+
+
+def test_three_d_layers_with_a_climb_limit():
+    slots = FIXED_WING.slots
+    layers = np.concatenate([slots, 10.0 * np.arange(slots.shape[0])[:, None, None].repeat(slots.shape[1], 1)], axis=2)
+    layers[:, 1::2, 2] *= -1  # alternate formations change layer
+    m = dataclasses.replace(FIXED_WING, slots=layers, climb_rate=2.0)
+    res = sdfast.evaluate(m)
+    c = transition_costs(m)
+    # A change of 20 m of altitude at 2 m/s takes at least 10 s.
+    dz = np.abs(layers[:, :, None, 2] - layers[:, None, :, 2])
+    assert np.all(c >= dz / 2.0 - 1e-9)
+    assert np.isfinite(res.formation.delta_avg)
+
+
+def test_standby_points_are_optimized_for_the_pricing_model():
+    distance = standby_points(dataclasses.replace(FIXED_WING, standby="distance"))
+    timed = standby_points(dataclasses.replace(FIXED_WING, standby="time"))
+    formation = standby_points(dataclasses.replace(FIXED_WING, standby="formation"))
+    q = FIXED_WING.weights
+    per_uav = lambda pts: standby_costs(FIXED_WING, pts) @ q  # noqa: E731
+    assert np.all(per_uav(timed) <= per_uav(distance) + 1e-9)
+    assert formation_time(FIXED_WING, formation) <= formation_time(FIXED_WING, distance) + 1e-9
+
+
+def test_the_thesis_model_stays_the_default():
+    m = sdfast.load_mission(sdfast.examples.path("example4"))
+    assert m.model == "thesis"
+    res = sdfast.evaluate(m)
+    assert res.uavs[0].stats.delta_avg == pytest.approx(0.1399, abs=5e-5)
+    assert res.uavs[1].stats.delta_avg == pytest.approx(0.4290, abs=5e-5)
+
+
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        (dict(omega_max=None, heading="matched", delay=0.0), "omega_max"),
+        (dict(model="glider"), "model"),
+        (dict(model="thesis"), "min_speed"),
+        (dict(min_speed=30.0), "min_speed"),
+        (dict(climb_rate=-1.0), "climb_rate"),
+    ],
+)
+def test_bad_model_settings_name_the_field(changes, match):
+    with pytest.raises(sdfast.MissionError, match=match):
+        dataclasses.replace(FIXED_WING, **changes)
+
+
+def test_cli_says_which_model_priced_the_run():
+    out = subprocess.run([sys.executable, "-m", "sdfast", "run", "fixed_wing"], capture_output=True, text=True, check=True)
+    assert "priced by the aircraft model" in out.stdout
+    doc = subprocess.run([sys.executable, "-m", "sdfast", "run", "example4", "--json", "-"], capture_output=True,
+                         text=True, check=True)  # fmt: skip
+    assert json.loads(doc.stdout)["model"] == "thesis"
