@@ -81,7 +81,19 @@ fn check_flight(env: &Env, ac: &Aircraft, heading: Heading, d: &[f64], plan: &Pl
         "{d:?}: turned at {}",
         f.first_turn
     );
+    assert!(
+        plan.segments.len() <= sdfast::flight::MAX_PIECES,
+        "{d:?}: {plan:?}"
+    );
     for s in &plan.segments {
+        // Zero-duration pieces are jumps, only where the model has no limit.
+        if s[3] == 0.0 {
+            assert!(
+                (s[1] == 0.0 || env.accel.is_none()) && (s[2] == 0.0 || env.climb.is_none()),
+                "{d:?}: {s:?}"
+            );
+            assert!(s[0] == 0.0, "{d:?}: {s:?}");
+        }
         if let Some(a) = env.accel {
             assert!(
                 s[1].abs() <= a * (1.0 + 1e-12) || s[3] == 0.0,
@@ -137,7 +149,7 @@ fn env_strategy() -> impl Strategy<Value = Env> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(150))]
+    #![proptest_config(ProptestConfig::with_cases(2000))]
 
     #[test]
     fn every_plan_flies(env in env_strategy(), x in -120.0..120.0f64, y in -120.0..120.0f64,

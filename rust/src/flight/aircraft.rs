@@ -73,6 +73,8 @@ struct Candidate {
     vc: f64,
     start: Start,
     pieces: [Piece; 3],
+    /// The straight before phase 2's turns (SL, SR; else empty), in relative speed.
+    first: Profile,
     /// Phase 3 in relative speed `w = V - V_l` from `V_c - V_l`.
     last: Profile,
     /// Whether the plan ends at the slot speed (matched plans do; free ones end at the peak).
@@ -169,8 +171,8 @@ impl Aircraft {
         if self.max - lo <= 1e-12 * self.max {
             return vec![self.max];
         }
-        let mut out: Vec<f64> = (0..7)
-            .map(|k| lo + (self.max - lo) * k as f64 / 6.0)
+        let mut out: Vec<f64> = (0..SPEEDS)
+            .map(|k| lo + (self.max - lo) * k as f64 / (SPEEDS - 1) as f64)
             .collect();
         let v0 = self.slot_speed();
         if v0 > lo && v0 < self.max {
@@ -228,6 +230,7 @@ impl Aircraft {
                 length: 0.0,
             },
             pieces: [Piece::default(); 3],
+            first: still(self.slot_speed() - self.leader),
             last,
             slot_speed_end: matched,
         })
@@ -252,6 +255,7 @@ impl Aircraft {
             vc,
             start: *st,
             pieces,
+            first: still(vc - self.leader),
             last,
             slot_speed_end: true,
         })
@@ -295,8 +299,12 @@ impl Aircraft {
             self.leader * st.time - span,
             self.leader * (st.time + 3.0 * span / vc) + span,
         );
-        for k in 0..=COARSE {
-            keep(u_lo + (u_hi - u_lo) * k as f64 / COARSE as f64);
+        // At most half a turning radius apart: word lengths change shape on that scale.
+        let n = ((u_hi - u_lo) / (0.5 * r))
+            .ceil()
+            .clamp(COARSE as f64, 4.0 * COARSE as f64) as usize;
+        for k in 0..=n {
+            keep(u_lo + (u_hi - u_lo) * k as f64 / n as f64);
         }
         best
     }
@@ -306,17 +314,19 @@ impl Aircraft {
         let (xi, best) = self.matched_coarse(d, w, vc)?;
         let r = vc / self.omega;
         let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
-        let h = 2.0 * span * (2.0 + self.leader / vc) / COARSE as f64;
+        let n = (2.0 * span * (1.0 + 1.5 * self.leader / vc) / (0.5 * r))
+            .ceil()
+            .clamp(COARSE as f64, 4.0 * COARSE as f64);
+        let h = 2.0 * span * (1.0 + 1.5 * self.leader / vc) / n;
         let (_, c) = golden(xi - h, xi + h, 20, |x| self.matched_xi(d, w, vc, x));
         Some(c.filter(|c| c.time < best.time).unwrap_or(best))
     }
 
-    /// The best matched plan over the words and the turning speeds: every word on the coarse
-    /// grid of speeds, then golden sections on the speed for the three best words.
-    fn best_matched(&self, d: [f64; 2]) -> Option<Candidate> {
-        let speeds = self.turn_speeds();
+    /// The best matched candidates of the coarse search, one per (word, turning speed), best
+    /// first.
+    fn matched_starts(&self, d: [f64; 2], speeds: &[f64]) -> Vec<(usize, Candidate)> {
         let mut coarse: Vec<(usize, Candidate)> = Vec::new();
-        for &vc in &speeds {
+        for &vc in speeds {
             for w in 0..8 {
                 if let Some((_, c)) = self.matched_coarse(d, w, vc) {
                     coarse.push((w, c));
@@ -324,6 +334,14 @@ impl Aircraft {
             }
         }
         coarse.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        coarse
+    }
+
+    /// The best matched plan over the words and the turning speeds: every word on the coarse
+    /// grid of speeds, then golden sections on the speed from the best (word, speed) pairs.
+    fn best_matched(&self, d: [f64; 2]) -> Option<Candidate> {
+        let speeds = self.turn_speeds();
+        let coarse = self.matched_starts(d, &speeds);
         let mut best = self.straight(d, true);
         let better = |best: &Option<Candidate>, c: &Candidate| {
             // Ties go to the straight flight (a word whose turns are all of zero length).
@@ -331,15 +349,7 @@ impl Aircraft {
         };
         let v_lo = self.turn_floor();
         let spacing = (self.max - v_lo) / (speeds.len().max(2) - 1) as f64;
-        let mut tried: Vec<usize> = Vec::new();
-        for &(w, c) in &coarse {
-            if tried.len() == 3 {
-                break;
-            }
-            if tried.contains(&w) {
-                continue;
-            }
-            tried.push(w);
+        for &(w, c) in coarse.iter().take(REFINED) {
             let found = if spacing > 0.0 {
                 let (a, b) = ((c.vc - spacing).max(v_lo), (c.vc + spacing).min(self.max));
                 golden(a, b, 14, |v| self.matched_word(d, w, v)).1
@@ -358,70 +368,126 @@ impl Aircraft {
         best
     }
 
-    /// A free-heading candidate: LS or RS (`w` 8 or 9) at turning speed `vc` arriving at time
-    /// `t`, its last straight flown at a speed profile that ends at the slot then.
-    fn free_at(&self, d: [f64; 2], w: usize, vc: f64, st: &Start, t: f64) -> Option<Candidate> {
+    /// The free-heading plan LS (`side` +1) or RS (-1) at turning speed `vc` that arrives at
+    /// time `t`: at that time one word reaches the slot's position (the tangent from the
+    /// turning circle), and its straight is flown at a profile that takes exactly the time
+    /// left, after `loops` full loops added to its turn (a loop keeps the word continuous
+    /// where its turn wraps past a full turn). With it, its margin: how far the straight's
+    /// length is from what such a profile can fly (m, <= 0 where it can; continuous in `t`
+    /// where the word exists).
+    #[allow(clippy::too_many_arguments)]
+    fn free_at(
+        &self,
+        d: [f64; 2],
+        side: f64,
+        loops: f64,
+        vc: f64,
+        st: &Start,
+        t: f64,
+    ) -> (f64, Option<Candidate>) {
         let r = vc / self.omega;
         let g = [d[0] + self.leader * t - st.length, d[1]];
-        let pieces = word(w, g, r)?;
-        let arc = pieces[0].length / vc;
-        let rest = t - st.time - arc;
+        let Some(mut pieces) = word(if side > 0.0 { 8 } else { 9 }, g, r) else {
+            return (f64::INFINITY, None);
+        };
+        pieces[0].length += loops * std::f64::consts::TAU * r;
+        let rest = t - st.time - pieces[0].length / vc;
         if !(rest >= 0.0) {
-            return None;
+            return (f64::INFINITY, None);
         }
-        let (lo, hi) = (self.min, self.max);
-        let last = exact_length(vc, pieces[1].length, rest, lo, hi, self.accel)?;
-        // As a profile of relative speed.
-        let vl = self.leader;
-        let mut pieces = pieces;
-        pieces[1].length = 0.0; // flown by `last`
-        Some(Candidate {
+        let len = pieces[1].length;
+        let reach = |edge: f64| match self.accel {
+            None => edge * rest,
+            Some(a) => {
+                let ramp = ((edge - vc).abs() / a).min(rest);
+                let v_end = vc + (edge - vc).signum() * a * ramp;
+                0.5 * (vc + v_end) * ramp + edge * (rest - ramp)
+            }
+        };
+        let margin = (len - reach(self.max)).max(reach(self.min) - len);
+        let Some(last) = exact_length(vc, len, rest, self.min, self.max, self.accel) else {
+            return (margin.max(f64::MIN_POSITIVE), None);
+        };
+        let candidate = Candidate {
             time: t,
-            word: w as u8 + 1,
+            word: side_word(side),
             vc,
             start: *st,
-            pieces,
+            pieces: [pieces[0], Piece::default(), Piece::default()],
+            first: still(vc - self.leader),
             last: Profile {
-                peak: last.peak - vl,
+                peak: last.peak - self.leader,
                 ..last
             },
             slot_speed_end: false,
-        })
+        };
+        (margin.min(0.0), Some(candidate))
     }
 
-    /// The best free-heading word plan arriving before `limit`: the earliest arrival on a
-    /// grid of times, refined by bisection (the later end always flyable).
+    /// The earliest LS or RS plan before `limit`: the first time its margin reaches 0 on a
+    /// grid of times (a dip between grid points refined by golden sections), then bisection
+    /// to the start of that window (the later end always flyable).
+    fn free_first(
+        &self,
+        d: [f64; 2],
+        side: f64,
+        loops: f64,
+        vc: f64,
+        limit: f64,
+    ) -> Option<Candidate> {
+        let st = self.start(vc);
+        let (t0, t1) = (st.time, limit);
+        if !(t1 > t0) {
+            return None;
+        }
+        const TIMES: usize = 64;
+        let time = |k: usize| t0 + (t1 - t0) * k as f64 / TIMES as f64;
+        let margin = |t: f64| self.free_at(d, side, loops, vc, &st, t).0;
+        let m: Vec<f64> = (0..=TIMES).map(|k| margin(time(k))).collect();
+        for k in 1..=TIMES {
+            let dip =
+                k < TIMES && m[k] > 0.0 && m[k].is_finite() && m[k] <= m[k - 1] && m[k] <= m[k + 1];
+            let found = if m[k] <= 0.0 {
+                Some(time(k))
+            } else if dip {
+                let t = golden_min(time(k - 1), time(k + 1), 40, margin);
+                (margin(t) <= 0.0).then_some(t)
+            } else {
+                None
+            };
+            let Some(mut b) = found else { continue };
+            let mut a = time(k - 1);
+            let mut c = self.free_at(d, side, loops, vc, &st, b).1?;
+            for _ in 0..48 {
+                let mid = 0.5 * (a + b);
+                match self.free_at(d, side, loops, vc, &st, mid).1 {
+                    Some(found) => {
+                        c = found;
+                        b = mid;
+                    }
+                    None => a = mid,
+                }
+            }
+            return Some(c);
+        }
+        None
+    }
+
+    /// The best free-heading plan before `limit`: the straight flight, and LS and RS at
+    /// every turning speed (each search ending at the best found so far).
     fn best_free(&self, d: [f64; 2], limit: f64) -> Option<Candidate> {
         let mut best = self.straight(d, false);
-        let limit = best.map_or(limit, |b| b.time.min(limit));
+        let mut limit = best.map_or(limit, |b| b.time.min(limit));
         if !limit.is_finite() {
             return best;
         }
         for vc in self.turn_speeds() {
-            let st = self.start(vc);
-            for w in [8, 9] {
-                const GRID: usize = 24;
-                let mut prev = st.time;
-                for k in 1..=GRID {
-                    let t = st.time + (limit - st.time) * k as f64 / GRID as f64;
-                    if let Some(mut c) = self.free_at(d, w, vc, &st, t) {
-                        let (mut a, mut b) = (prev, t);
-                        for _ in 0..32 {
-                            let m = 0.5 * (a + b);
-                            match self.free_at(d, w, vc, &st, m) {
-                                Some(found) => {
-                                    c = found;
-                                    b = m;
-                                }
-                                None => a = m,
-                            }
-                        }
-                        if best.is_none_or(|x| c.time < x.time) {
-                            best = Some(c);
-                        }
-                        break;
+            for (side, loops) in [(1.0, 0.0), (-1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)] {
+                if let Some(c) = self.free_first(d, side, loops, vc, limit) {
+                    if best.is_none_or(|b| c.time < b.time) {
+                        limit = c.time;
+                        best = Some(c);
                     }
-                    prev = t;
                 }
             }
         }
@@ -485,93 +551,83 @@ impl Aircraft {
 
     /// The pieces of a plan in flight order, with the delay split off as a piece of its own.
     fn segments(&self, cand: Option<&Candidate>, extra: f64, dz: f64, time: f64) -> Vec<Segment> {
-        let climb = if time > 0.0 { dz / time } else { 0.0 };
-        let mut out: Vec<Segment> = Vec::with_capacity(MAX_PIECES);
-        let mut push = |turn: f64, accel: f64, dur: f64| {
-            if dur > 0.0 {
-                out.push([turn, accel, climb, dur]);
-            }
-        };
         let v0 = self.slot_speed();
+        let mut out = Pieces {
+            out: Vec::with_capacity(MAX_PIECES),
+            speed: v0,
+            accel: self.accel,
+            climb: if time > 0.0 { dz / time } else { 0.0 },
+        };
         if let Some(c) = cand {
-            let a = self.accel.unwrap_or(0.0);
-            let sign = |x: f64| {
-                if x > 0.0 {
-                    1.0
-                } else if x < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            };
-            // Phase 1.
-            push(0.0, a * sign(c.vc - v0), c.start.ramp);
-            push(0.0, 0.0, c.start.time - c.start.ramp);
+            let vl = self.leader;
+            // Phase 1, then the straight before the turns (free heading's SL and SR).
+            out.ramp(c.vc, c.start.ramp);
+            out.hold(0.0, c.start.time - c.start.ramp);
+            out.profile(&c.first, vl, c.vc);
             // Phase 2.
             for p in &c.pieces {
-                push(f64::from(p.turn) * self.omega, 0.0, p.length / c.vc);
+                out.hold(f64::from(p.turn) * self.omega, p.length / c.vc);
             }
             // Phase 3.
-            let w0 = c.vc - self.leader;
-            let w1 = if c.slot_speed_end {
-                v0 - self.leader
+            let end = if c.slot_speed_end {
+                v0
             } else {
-                c.last.peak
+                c.last.peak + vl
             };
-            push(0.0, a * sign(c.last.peak - w0), c.last.t1);
-            push(0.0, 0.0, c.last.hold);
-            push(0.0, a * sign(w1 - c.last.peak), c.last.t2);
+            out.profile(&c.last, vl, end);
         }
-        push(0.0, 0.0, extra);
-        if self.accel.is_none() {
-            out = self.with_jumps(out, cand);
-        }
+        out.hold(0.0, extra);
+        let mut out = out.out;
         if self.climb.is_none() && time == 0.0 && dz != 0.0 {
             out.push([0.0, 0.0, dz, 0.0]);
         }
         split_at(out, self.delay)
     }
+}
 
-    /// Without an acceleration limit, the speed changes at once: zero-duration pieces whose
-    /// speed column is the jump, before each piece flown at another speed.
-    fn with_jumps(&self, pieces: Vec<Segment>, cand: Option<&Candidate>) -> Vec<Segment> {
-        let Some(c) = cand else { return pieces };
-        let vl = self.leader;
-        let v0 = self.slot_speed();
-        // The speed of each phase: V_c through phases 1 and 2, then the peak, then the end.
-        let mut speeds: Vec<f64> = Vec::new();
-        let mut t = 0.0;
-        let phase2_end = c.start.time + c.pieces.iter().map(|p| p.length).sum::<f64>() / c.vc;
-        let last_end = phase2_end + c.last.hold;
-        for p in &pieces {
-            let mid = t + 0.5 * p[3];
-            speeds.push(if mid < phase2_end {
-                c.vc
-            } else if mid < last_end {
-                c.last.peak + vl
-            } else {
-                v0
-            });
-            t += p[3];
-        }
-        let mut out = Vec::with_capacity(pieces.len() + 4);
-        let mut v = v0;
-        for (p, s) in pieces.iter().zip(speeds) {
-            if s != v {
-                out.push([0.0, s - v, 0.0, 0.0]);
-                v = s;
+/// A plan's pieces as they are written: the speed they leave the UAV at, and without an
+/// acceleration limit the jumps (zero-duration pieces) between speeds.
+struct Pieces {
+    out: Vec<Segment>,
+    speed: f64,
+    accel: Option<f64>,
+    climb: f64,
+}
+
+impl Pieces {
+    /// Straight on, the speed going to `to` over `dur` (at once without a limit).
+    fn ramp(&mut self, to: f64, dur: f64) {
+        match self.accel {
+            Some(a) if dur > 0.0 => {
+                let dir = if to > self.speed { 1.0 } else { -1.0 };
+                self.out.push([0.0, dir * a, self.climb, dur]);
             }
-            out.push(*p);
+            None if to != self.speed => self.out.push([0.0, to - self.speed, 0.0, 0.0]),
+            _ => {}
         }
-        if v != v0 && c.slot_speed_end {
-            out.push([0.0, v0 - v, 0.0, 0.0]);
+        self.speed = to;
+    }
+
+    /// At the current speed, turning at `turn` for `dur`.
+    fn hold(&mut self, turn: f64, dur: f64) {
+        if dur > 0.0 {
+            self.out.push([turn, 0.0, self.climb, dur]);
         }
-        out
+    }
+
+    /// A straight speed profile in relative speeds (`V_l` added back) ending at `end`.
+    fn profile(&mut self, p: &Profile, vl: f64, end: f64) {
+        self.ramp(p.peak + vl, p.t1);
+        self.hold(0.0, p.hold);
+        self.ramp(end, p.t2);
     }
 }
 
-/// End points on the coarse grid of a matched word.
+/// End points on the coarse grid of a matched word, (word, speed) pairs refined, and turning
+/// speeds on the coarse grid.
 const COARSE: usize = 16;
+const REFINED: usize = 8;
+const SPEEDS: usize = 11;
 
 /// Golden-section search of `f`'s time on `[a, b]`: the argument and candidate of the best
 /// point evaluated.
@@ -603,6 +659,48 @@ fn golden(
     }
 }
 
+/// The argument of the least `f` found by golden sections on `[a, b]`.
+fn golden_min(mut a: f64, mut b: f64, steps: usize, f: impl Fn(f64) -> f64) -> f64 {
+    const G: f64 = 0.618_033_988_749_894_9;
+    let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..steps {
+        if f1 <= f2 {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - G * (b - a);
+            f1 = f(x1);
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + G * (b - a);
+            f2 = f(x2);
+        }
+    }
+    if f1 <= f2 {
+        x1
+    } else {
+        x2
+    }
+}
+
+/// No profile: staying at relative speed `w`.
+fn still(w: f64) -> Profile {
+    Profile {
+        t1: 0.0,
+        peak: w,
+        hold: 0.0,
+        t2: 0.0,
+    }
+}
+
+/// The word code of LS (`side` +1) or RS (-1).
+fn side_word(side: f64) -> u8 {
+    if side > 0.0 {
+        9
+    } else {
+        10
+    }
+}
+
 /// `pieces` with the piece that spans `delay` split there (the delay a piece of its own).
 fn split_at(pieces: Vec<Segment>, delay: f64) -> Vec<Segment> {
     if delay <= 0.0 {
@@ -611,8 +709,9 @@ fn split_at(pieces: Vec<Segment>, delay: f64) -> Vec<Segment> {
     let mut out = Vec::with_capacity(pieces.len() + 1);
     let mut t = 0.0;
     for p in pieces {
-        if t < delay && t + p[3] > delay {
-            let first = delay - t;
+        let first = delay - t;
+        // Both parts flown for a positive time: a piece of zero duration is a jump.
+        if first > 0.0 && p[3] - first > 0.0 {
             out.push([p[0], p[1], p[2], first]);
             out.push([p[0], p[1], p[2], p[3] - first]);
         } else {
