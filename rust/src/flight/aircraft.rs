@@ -424,25 +424,21 @@ impl Aircraft {
         (margin.min(0.0), Some(candidate))
     }
 
-    /// The earliest LS or RS plan before `limit`: the first time its margin reaches 0 on a
-    /// grid of times (a dip between grid points refined by golden sections), then bisection
-    /// to the start of that window (the later end always flyable).
+    /// The earliest plan of a free-heading family before `limit`, given `at(t)`: its margin
+    /// and plan arriving at `t` (see [`Aircraft::free_at`]). The first time the margin
+    /// reaches 0 on a grid of times from `t0` (a dip between grid points refined by golden
+    /// sections), then bisection to the start of that window (the later end always flyable).
     fn free_first(
-        &self,
-        d: [f64; 2],
-        side: f64,
-        loops: f64,
-        vc: f64,
+        t0: f64,
         limit: f64,
+        at: impl Fn(f64) -> (f64, Option<Candidate>),
     ) -> Option<Candidate> {
-        let st = self.start(vc);
-        let (t0, t1) = (st.time, limit);
-        if !(t1 > t0) {
+        if !(limit > t0) {
             return None;
         }
         const TIMES: usize = 64;
-        let time = |k: usize| t0 + (t1 - t0) * k as f64 / TIMES as f64;
-        let margin = |t: f64| self.free_at(d, side, loops, vc, &st, t).0;
+        let time = |k: usize| t0 + (limit - t0) * k as f64 / TIMES as f64;
+        let margin = |t: f64| at(t).0;
         let m: Vec<f64> = (0..=TIMES).map(|k| margin(time(k))).collect();
         for k in 1..=TIMES {
             let dip =
@@ -457,10 +453,10 @@ impl Aircraft {
             };
             let Some(mut b) = found else { continue };
             let mut a = time(k - 1);
-            let mut c = self.free_at(d, side, loops, vc, &st, b).1?;
+            let mut c = at(b).1?;
             for _ in 0..48 {
                 let mid = 0.5 * (a + b);
-                match self.free_at(d, side, loops, vc, &st, mid).1 {
+                match at(mid).1 {
                     Some(found) => {
                         c = found;
                         b = mid;
@@ -473,8 +469,55 @@ impl Aircraft {
         None
     }
 
-    /// The best free-heading plan before `limit`: the straight flight, and LS and RS at
-    /// every turning speed (each search ending at the best found so far).
+    /// The free-heading plan SL or SR (`id` 14..18 of `turn::word`: straight on until the
+    /// slot's position is on the turning circle, then the turn) at turning speed `vc`
+    /// arriving at `t`: the straight is flown with a speed bump or dip back to `vc` that takes
+    /// the time the turn leaves. With its margin, as [`Aircraft::free_at`].
+    fn free_straight_first(
+        &self,
+        d: [f64; 2],
+        id: usize,
+        vc: f64,
+        st: &Start,
+        t: f64,
+    ) -> (f64, Option<Candidate>) {
+        let r = vc / self.omega;
+        let g = [d[0] + self.leader * t - st.length, d[1]];
+        let Some(pieces) = word(id, g, r) else {
+            return (f64::INFINITY, None);
+        };
+        let rest = t - st.time - pieces[1].length / vc;
+        if !(rest >= 0.0) {
+            return (f64::INFINITY, None);
+        }
+        let len = pieces[0].length;
+        let (short, long) = round_trip_reach(vc, rest, self.min, self.max, self.accel);
+        let margin = (len - long).max(short - len);
+        let Some(first) = round_trip(vc, len, rest, self.min, self.max, self.accel) else {
+            return (margin.max(f64::MIN_POSITIVE), None);
+        };
+        let mut arc = pieces;
+        arc[0] = pieces[1];
+        arc[1] = Piece::default();
+        let candidate = Candidate {
+            time: t,
+            word: side_word(if id < 16 { 1.0 } else { -1.0 }),
+            vc,
+            start: *st,
+            pieces: arc,
+            first: Profile {
+                peak: first.peak - self.leader,
+                ..first
+            },
+            last: still(vc - self.leader),
+            slot_speed_end: false,
+        };
+        (margin.min(0.0), Some(candidate))
+    }
+
+    /// The best free-heading plan before `limit`: the straight flight, and LS and RS (with and
+    /// without a loop), SL and SR at every turning speed (each search ending at the best
+    /// found so far).
     fn best_free(&self, d: [f64; 2], limit: f64) -> Option<Candidate> {
         let mut best = self.straight(d, false);
         let mut limit = best.map_or(limit, |b| b.time.min(limit));
@@ -482,8 +525,18 @@ impl Aircraft {
             return best;
         }
         for vc in self.turn_speeds() {
-            for (side, loops) in [(1.0, 0.0), (-1.0, 0.0), (1.0, 1.0), (-1.0, 1.0)] {
-                if let Some(c) = self.free_first(d, side, loops, vc, limit) {
+            let st = self.start(vc);
+            for family in 0..8 {
+                let found = if family < 4 {
+                    let (side, loops) = ([1.0, -1.0][family % 2], (family / 2) as f64);
+                    Self::free_first(st.time, limit, |t| self.free_at(d, side, loops, vc, &st, t))
+                } else {
+                    let id = 10 + family;
+                    Self::free_first(st.time, limit, |t| {
+                        self.free_straight_first(d, id, vc, &st, t)
+                    })
+                };
+                if let Some(c) = found {
                     if best.is_none_or(|b| c.time < b.time) {
                         limit = c.time;
                         best = Some(c);
@@ -680,6 +733,54 @@ fn golden_min(mut a: f64, mut b: f64, steps: usize, f: impl Fn(f64) -> f64) -> f
     } else {
         x2
     }
+}
+
+/// The shortest and the longest straight flown in `dur` seconds from Earth speed `v` back to
+/// `v`, the speed in `[lo, hi]`: a dip or a bump at full rate.
+fn round_trip_reach(v: f64, dur: f64, lo: f64, hi: f64, accel: Option<f64>) -> (f64, f64) {
+    match accel {
+        None => (lo * dur, hi * dur),
+        Some(a) => {
+            let area = |room: f64| {
+                let delta = room.min(0.5 * a * dur).max(0.0);
+                delta * (dur - delta / a)
+            };
+            (v * dur - area(v - lo), v * dur + area(hi - v))
+        }
+    }
+}
+
+/// A straight of `len` metres flown in exactly `dur` seconds from Earth speed `v` back to
+/// `v`: a bump (or dip) at full rate to a speed in `[lo, hi]`, held, and back. None when out
+/// of reach.
+fn round_trip(v: f64, len: f64, dur: f64, lo: f64, hi: f64, accel: Option<f64>) -> Option<Profile> {
+    if dur == 0.0 {
+        return (len == 0.0).then_some(still(v));
+    }
+    let Some(a) = accel else {
+        let peak = len / dur;
+        return (peak >= lo && peak <= hi).then_some(Profile {
+            t1: 0.0,
+            peak,
+            hold: dur,
+            t2: 0.0,
+        });
+    };
+    // The area between the profile and v: delta (dur - delta / a) = |len - v dur|.
+    let excess = len - v * dur;
+    let disc = a * a * dur * dur - 4.0 * a * excess.abs();
+    if disc < 0.0 {
+        return None;
+    }
+    let delta = 0.5 * (a * dur - disc.sqrt());
+    let peak = v + delta.copysign(excess);
+    let ramp = delta / a;
+    (peak >= lo && peak <= hi).then_some(Profile {
+        t1: ramp,
+        peak,
+        hold: (dur - 2.0 * ramp).max(0.0),
+        t2: ramp,
+    })
 }
 
 /// No profile: staying at relative speed `w`.
