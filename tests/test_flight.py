@@ -83,3 +83,31 @@ def test_bad_shapes_and_types():
         sdfast.plan_switch([0, 0], [1, 2, 3], **FIXED_WING)
     with pytest.raises(TypeError, match="omega_max"):
         sdfast.plan_switch([0, 0], [1, 2], **dict(FIXED_WING, omega_max="fast"))
+
+
+TRACK = dict(leader_speed=15.0, max_speed=25.0, v_min=12.0, accel_max=2.0, omega_max=0.5, delay=0.2, dt=0.01,
+             arrival_radius=1.0)  # fmt: skip
+
+
+def test_the_simulator_flies_the_plan_and_holds_the_slot():
+    rng = np.random.default_rng(5)
+    starts, targets = rng.uniform(-80, 80, (200, 2)), rng.uniform(-80, 80, (200, 2))
+    r = sdfast.simulate_switch(starts, targets, guidance="plan", **TRACK)
+    assert r.arrived.all()
+    # flown against planned: within 2 % + 0.5 s on formation-scale switches
+    assert np.mean(np.abs(r.arrival_time - r.plan_time) <= 0.02 * r.plan_time + 0.5) >= 0.95
+
+
+def test_plan_guidance_honours_v_min_and_arrives_on_heading():
+    r = sdfast.simulate_switch([0, 0], [-5, 0], guidance="plan", **TRACK)
+    assert r.arrived and r.speed.min() >= 12.0 - 1e-9 and r.speed.min() < 13.0
+    i = np.searchsorted(r.t, r.arrival_time)
+    assert abs(math.remainder(r.heading[i], 2 * math.pi)) <= 0.1 and abs(r.speed[i] - 15.0) <= 0.5
+    assert np.hypot(*(r.leader[i] - [-5, 0])) <= 1.0
+
+
+def test_plan_guidance_bad_settings_name_the_argument():
+    with pytest.raises(ValueError, match="guidance"):
+        sdfast.simulate_switch([0, 0], [5, 0], guidance="chase", **TRACK)
+    with pytest.raises(ValueError, match="hold_time"):
+        sdfast.simulate_switch([0, 0], [5, 0], guidance="plan", hold_time=-1.0, **TRACK)

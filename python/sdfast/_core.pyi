@@ -105,6 +105,16 @@ def aircraft_standby_batch(
     climb_rate: float | None,
     matched: bool,
 ) -> dict[str, Any]: ...
+def track_plan_batch(
+    starts: _F64,
+    targets: _F64,
+    segments: _F64,
+    uav: tuple[float, float, float, float, float, float],
+    leader_speed: float,
+    arrival: tuple[float, float, float, float, bool],
+    time_limit: _F64,
+    record: bool,
+) -> dict[str, Any]: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...

@@ -10,9 +10,12 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, finite_array, positive_float, real, representable
+from ._validate import as_float_array, choice, finite_array, positive_float, real, representable
 from .errors import SdfastError
 from .motion import move_time
+
+
+GUIDANCES = ("pursuit", "plan")
 
 
 def uav_model(
@@ -129,6 +132,8 @@ class SwitchResult(OptimizeResult):
         Seconds; inf where the time limit came first.
     ideal_time : float or ndarray
         The straight-line time ``tau(target - start)``.
+    plan_time : float, ndarray or None
+        With ``guidance="plan"``: the time of the plan flown (else None).
     t, earth, leader, heading, speed, turn_rate : ndarray, list of ndarray, or None
         The recorded flight (``record=True``; by default for a single switch): times (n,),
         Earth-frame positions (n, 2), the leader-frame path (n, 2), heading, speed and turn
@@ -158,6 +163,11 @@ def simulate_switch(
     speed_gain: float = 0.5,
     time_limit: float | None = None,
     record: bool | None = None,
+    guidance: str = "pursuit",
+    heading: str = "matched",
+    speed_tolerance: float = 0.5,
+    heading_tolerance: float = 0.1,
+    hold_time: float = 1.0,
 ) -> SwitchResult:
     """Fly a follower from one leader-frame slot to another under a guidance law.
 
@@ -166,6 +176,15 @@ def simulate_switch(
     command ``heading_gain * heading error`` (pure pursuit), speed command ``leader_speed +
     speed_gain * distance``, both through the delayed, limited model of :func:`integrate`. It
     has arrived when it is within ``arrival_radius`` of the slot.
+
+    With ``guidance="plan"`` it flies the aircraft model's plan of :func:`sdfast.plan_switch`
+    for the same limits (``v_min`` its ``min_speed``, ``accel_max`` its ``acceleration``):
+    each step's turn command is the plan's turn rate one delay later, with feedback on the
+    heading, cross-track and along-track errors against the plan's reference flight, and the
+    slot after it. It has arrived when it *holds* the slot: within ``arrival_radius``, within
+    ``speed_tolerance`` of the slot speed and ``heading_tolerance`` of the leader's heading
+    (matched heading), continuously for ``hold_time`` seconds; the arrival time is the start
+    of that hold.
 
     Parameters
     ----------
@@ -183,6 +202,13 @@ def simulate_switch(
         Give up after this long (default: 10 x the straight-line time + 60 s).
     record : bool, optional, keyword-only
         Keep the time series (default: for a single switch only).
+    guidance : {"pursuit", "plan"}, keyword-only
+        Pure pursuit (default) or tracking the aircraft model's plan.
+    heading : {"matched", "free"}, keyword-only
+        With ``guidance="plan"``: the plan's heading at arrival; free heading arrives when
+        within the radius.
+    speed_tolerance, heading_tolerance, hold_time : float, keyword-only
+        With ``guidance="plan"``: what holding the slot means (m/s, rad, s).
 
     Returns
     -------
@@ -203,6 +229,26 @@ def simulate_switch(
     lo = vl if v_min is None else real(v_min, "v_min")
     keep = batch == () if record is None else bool(record)
     n = int(np.prod(batch))
+    mode = choice(guidance, "guidance", GUIDANCES)
+    if mode == "plan":
+        from .flight import plan_switch  # the flight module builds on this one's model
+
+        accel = real(accel_max, "accel_max", allow_inf=True)
+        plan = plan_switch(a, b, leader_speed=vl, max_speed=vm, min_speed=lo, omega_max=omega_max,
+                           acceleration=None if math.isinf(accel) else accel, delay=delay, heading=heading)  # fmt: skip
+        plan_time = np.asarray(plan.time, dtype=float).reshape(-1)
+        limits = (np.full(n, positive_float(time_limit, "time_limit")) if time_limit is not None
+                  else 3 * np.broadcast_to(plan_time, (n,)) + 30.0)  # fmt: skip
+        arrival = (radius, positive_float(speed_tolerance, "speed_tolerance"),
+                   positive_float(heading_tolerance, "heading_tolerance"), real(hold_time, "hold_time", low=0.0),
+                   heading == "matched")  # fmt: skip
+        r = _core.track_plan_batch(
+            np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(n, 2),
+            np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),
+            np.ascontiguousarray(plan.segments).reshape(n, -1, 4),
+            uav_model(dt, delay, omega_max, lo, vm, accel_max), vl, arrival, np.ascontiguousarray(limits), keep,
+        )  # fmt: skip
+        return _switch_result(r, batch, ideal, vl, keep, plan_time=plan_time)
     guidance = (vl, real(heading_gain, "heading_gain"), real(speed_gain, "speed_gain"), radius, limit)
     r = _core.simulate_switch_batch(
         guidance,
@@ -211,11 +257,18 @@ def simulate_switch(
         np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),
         keep,
     )
+    return _switch_result(r, batch, ideal, vl, keep)
+
+
+def _switch_result(r: dict[str, Any], batch: tuple[int, ...], ideal: Any, vl: float, keep: bool,
+                   plan_time: np.ndarray | None = None) -> SwitchResult:  # fmt: skip
+    """The :class:`SwitchResult` of the core's dict ``r``."""
     single = batch == ()
     out = SwitchResult(
         arrived=bool(r["arrived"][0]) if single else r["arrived"].reshape(batch),
         arrival_time=float(r["arrival_time"][0]) if single else r["arrival_time"].reshape(batch),
         ideal_time=float(ideal) if single else ideal,
+        plan_time=None if plan_time is None else (float(plan_time[0]) if single else plan_time.reshape(batch)),
         t=None,
         earth=None,
         leader=None,

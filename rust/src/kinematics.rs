@@ -14,11 +14,17 @@ use rayon::prelude::*;
 /// The most steps a flight may take (its delay line, or a simulated switch), and the most
 /// recorded samples: beyond them the memory or the time would be out of proportion, and the
 /// request is refused with the count it asked for.
-const MAX_STEPS: f64 = 1e8;
-const MAX_RECORDED: f64 = 1e7;
+pub(crate) const MAX_STEPS: f64 = 1e8;
+pub(crate) const MAX_RECORDED: f64 = 1e7;
 
 /// `what` in steps of `dt`, refused beyond `limit` steps.
-fn check_steps(name: &str, what: &str, duration: f64, dt: f64, limit: f64) -> Result<()> {
+pub(crate) fn check_steps(
+    name: &str,
+    what: &str,
+    duration: f64,
+    dt: f64,
+    limit: f64,
+) -> Result<()> {
     let steps = duration / dt;
     if steps > limit {
         return Err(Error::new(
@@ -81,7 +87,7 @@ impl Model {
     }
 
     /// The delay in whole steps and the remainder: `delay = whole * dt + frac * dt`.
-    fn delay_split(&self) -> (usize, f64) {
+    pub(crate) fn delay_split(&self) -> (usize, f64) {
         let steps = self.delay / self.dt;
         let whole = (steps + 1e-12).floor();
         let frac = (steps - whole).max(0.0);
@@ -176,7 +182,7 @@ pub fn advance(st: &State, w: f64, a: f64, h: f64) -> State {
 
 /// Advance over `h` at turn rate `w` while the speed goes toward `v_cmd` at `accel_max`,
 /// splitting where it arrives.
-fn advance_toward(s: &State, w: f64, v_cmd: f64, accel_max: f64, h: f64) -> State {
+pub(crate) fn advance_toward(s: &State, w: f64, v_cmd: f64, accel_max: f64, h: f64) -> State {
     let gap = v_cmd - s.v;
     if gap == 0.0 {
         return advance(s, w, 0.0, h);
@@ -334,7 +340,7 @@ pub struct Switch {
     pub samples: Vec<Sample>,
 }
 
-fn wrap_angle(a: f64) -> f64 {
+pub(crate) fn wrap_angle(a: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor()
 }

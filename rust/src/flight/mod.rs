@@ -7,6 +7,7 @@ pub mod aircraft;
 pub mod bound;
 pub mod fly;
 pub mod profile;
+pub mod track;
 
 pub use aircraft::{Aircraft, Plan, Segment, MAX_PIECES, WORD_NAMES};
 pub use fly::{fly_segments, Flown};

@@ -2,12 +2,15 @@
 
 use super::median::shape;
 use super::{guarded, watched};
+use crate::flight::track::{check_tracking, track_plan, Arrival};
 use crate::flight::{Aircraft, MAX_PIECES};
 use crate::parallel::interrupted;
 use crate::standby;
 use crate::turn::Heading;
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -168,5 +171,70 @@ pub(super) fn aircraft_standby_batch<'py>(
         )?;
         out.set_item("fun", fun.into_pyarray(py))?;
         Ok(out)
+    })
+}
+
+/// Tracked flights of plans: starts and targets (N, 2), the plans' segments (N, S, 4), the
+/// model (dt, delay, omega_max, v_min, v_max, accel_max), the leader's speed, the arrival
+/// (radius, speed_tol, heading_tol, hold, matched) and a time limit per switch (N,). A dict
+/// of arrived (N,), arrival_time (N,), samples (list of (T, 6) arrays when `record`).
+#[pyfunction]
+#[pyo3(signature = (starts, targets, segments, uav, leader_speed, arrival, time_limit, record))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn track_plan_batch<'py>(
+    py: Python<'py>,
+    starts: PyReadonlyArray2<'py, f64>,
+    targets: PyReadonlyArray2<'py, f64>,
+    segments: PyReadonlyArray3<'py, f64>,
+    uav: super::kinematics::ModelArgs,
+    leader_speed: f64,
+    arrival: (f64, f64, f64, f64, bool),
+    time_limit: PyReadonlyArray1<'py, f64>,
+    record: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("track_plan_batch", || {
+        let model = super::kinematics::model(uav);
+        let (radius, speed_tol, heading_tol, hold, matched) = arrival;
+        let arrival = Arrival {
+            radius,
+            speed_tol,
+            heading_tol,
+            hold,
+            matched,
+        };
+        let (a, b, seg, limits) = (
+            starts.as_slice()?,
+            targets.as_slice()?,
+            segments.as_slice()?,
+            time_limit.as_slice()?,
+        );
+        let pieces = segments.shape()[1];
+        let longest = limits.iter().cloned().fold(0.0, f64::max);
+        check_tracking(&model, &arrival, longest, record).map_err(super::to_py)?;
+        let steps = limits.iter().sum::<f64>() / model.dt;
+        let runs = watched(py, steps, |stop| {
+            (0..limits.len())
+                .into_par_iter()
+                .map(|i| {
+                    let plan: Vec<[f64; 4]> = seg[i * pieces * 4..(i + 1) * pieces * 4]
+                        .chunks(4)
+                        .map(|c| [c[0], c[1], c[2], c[3]])
+                        .filter(|c| c.iter().any(|&x| x != 0.0))
+                        .collect();
+                    track_plan(
+                        &model,
+                        leader_speed,
+                        &plan,
+                        [a[2 * i], a[2 * i + 1]],
+                        [b[2 * i], b[2 * i + 1]],
+                        &arrival,
+                        limits[i],
+                        record,
+                        stop,
+                    )
+                })
+                .collect::<crate::error::Result<Vec<_>>>()
+        })?;
+        super::kinematics::switches_dict(py, &runs)
     })
 }

@@ -9,9 +9,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// The UAV model from Python: (dt, delay, omega_max, v_min, v_max, accel_max).
-type ModelArgs = (f64, f64, f64, f64, f64, f64);
+pub(super) type ModelArgs = (f64, f64, f64, f64, f64, f64);
 
-fn model((dt, delay, omega_max, v_min, v_max, accel_max): ModelArgs) -> Model {
+pub(super) fn model((dt, delay, omega_max, v_min, v_max, accel_max): ModelArgs) -> Model {
     Model {
         dt,
         delay,
@@ -82,25 +82,34 @@ pub(super) fn simulate_switch_batch<'py>(
         let runs = watched(py, steps, |stop| {
             kinematics::simulate_switches(&model, &guidance, a, b, record, stop)
         })?;
-        let out = PyDict::new(py);
-        let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
-        let times: Vec<f64> = runs
-            .iter()
-            .map(|r| r.arrival.unwrap_or(f64::INFINITY))
-            .collect();
-        out.set_item("arrived", arrived.into_pyarray(py))?;
-        out.set_item("arrival_time", times.into_pyarray(py))?;
-        let mut samples = Vec::with_capacity(runs.len());
-        for r in &runs {
-            let flat: Vec<f64> = r
-                .samples
-                .iter()
-                .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
-                .collect();
-            let series = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(shape)?;
-            samples.push(series.into_pyarray(py));
-        }
-        out.set_item("samples", samples)?;
-        Ok(out)
+        switches_dict(py, &runs)
     })
+}
+
+/// The result of simulated switches as a dict: arrived (N,), arrival_time (N,) (inf where
+/// not), samples (a (T, 6) array per switch: t, x, y, psi, v, omega).
+pub(super) fn switches_dict<'py>(
+    py: Python<'py>,
+    runs: &[kinematics::Switch],
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let arrived: Vec<bool> = runs.iter().map(|r| r.arrival.is_some()).collect();
+    let times: Vec<f64> = runs
+        .iter()
+        .map(|r| r.arrival.unwrap_or(f64::INFINITY))
+        .collect();
+    out.set_item("arrived", arrived.into_pyarray(py))?;
+    out.set_item("arrival_time", times.into_pyarray(py))?;
+    let mut samples = Vec::with_capacity(runs.len());
+    for r in runs {
+        let flat: Vec<f64> = r
+            .samples
+            .iter()
+            .flat_map(|s| [s.t, s.x, s.y, s.psi, s.v, s.omega])
+            .collect();
+        let series = Array2::from_shape_vec((r.samples.len(), 6), flat).map_err(shape)?;
+        samples.push(series.into_pyarray(py));
+    }
+    out.set_item("samples", samples)?;
+    Ok(out)
 }

@@ -145,7 +145,7 @@ mod _core {
     #[pymodule_export]
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
     #[pymodule_export]
-    use super::flight::{aircraft_standby_batch, plan_switch_batch};
+    use super::flight::{aircraft_standby_batch, plan_switch_batch, track_plan_batch};
     #[pymodule_export]
     use super::kinematics::{integrate_batch, simulate_switch_batch};
     #[pymodule_export]
