@@ -101,3 +101,29 @@ def test_cli_says_which_model_priced_the_run():
     doc = subprocess.run([sys.executable, "-m", "sdfast", "run", "example4", "--json", "-"], capture_output=True,
                          text=True, check=True)  # fmt: skip
     assert json.loads(doc.stdout)["model"] == "thesis"
+
+
+def test_flown_costs_agree_with_planned_ones():
+    planned = sdfast.evaluate(FIXED_WING)
+    flown = sdfast.evaluate(FIXED_WING, sdfast.flown_costs(FIXED_WING))
+    for (_, p), (_, f) in zip(planned.rows(), flown.rows()):
+        assert abs(f.delta_avg - p.delta_avg) < 0.02
+        # a flown switch arrives within 2 % + 0.5 s of its plan: so do the mission times
+        assert abs(f.tp_mean - p.tp_mean) <= 0.02 * p.tp_mean + 0.5 * len(FIXED_WING.commands)
+
+
+def test_flown_costs_need_the_aircraft_model():
+    with pytest.raises(sdfast.MissionError, match="aircraft"):
+        sdfast.flown_costs(sdfast.load_mission(sdfast.examples.path("example4")))
+
+
+def test_cli_flown_prints_and_writes_both():
+    out = subprocess.run([sys.executable, "-m", "sdfast", "run", "fixed_wing", "--flown"], capture_output=True,
+                         text=True, check=True)  # fmt: skip
+    assert "priced by flying every switch" in out.stdout
+    doc = subprocess.run([sys.executable, "-m", "sdfast", "run", "fixed_wing", "--flown", "--json", "-"],
+                         capture_output=True, text=True, check=True)  # fmt: skip
+    data = json.loads(doc.stdout)
+    assert data["flown"]["formation"]["delta_avg"] == pytest.approx(data["formation"]["delta_avg"], abs=0.02)
+    bad = subprocess.run([sys.executable, "-m", "sdfast", "run", "example4", "--flown"], capture_output=True, text=True)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--flown" in bad.stderr

@@ -46,7 +46,7 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
-from .costs import CostModel, assignment_costs, energy_costs, standby_points, standby_set, time_costs
+from .costs import CostModel, assignment_costs, energy_costs, flown_costs, standby_points, standby_set, time_costs
 from .density import (
     DensitySavingsResult,
     DensityStandbyResult,
@@ -190,4 +190,5 @@ __all__ = [
     "sweep",
     "SweepResult",
     "time_costs",
+    "flown_costs",
 ]

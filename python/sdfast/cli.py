@@ -34,7 +34,7 @@ from .analyses import (
     sweep,
 )
 from ._files import write_atomically
-from .costs import standby_points
+from .costs import flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
@@ -190,6 +190,26 @@ def _evaluate(mission: Mission, args: argparse.Namespace) -> MissionResult:
         return evaluate(mission, progress=progress, **_engine(args))
     finally:
         progress.close()
+
+
+def _evaluate_flown(mission: Mission, args: argparse.Namespace) -> MissionResult:
+    """The mission priced by flying every switch (the simulator tracking each plan)."""
+    if mission.model != "aircraft":
+        raise UsageError('--flown: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
+    progress = _Progress("tasks" if args.executor is not None else "scenarios")
+    try:
+        return evaluate(mission, flown_costs(mission), progress=progress, **_engine(args))
+    finally:
+        progress.close()
+
+
+def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO) -> None:
+    """Delta_avgT from planned and from flown switch times, row by row."""
+    print("\n  the same mission priced by flying every switch (the simulator tracking each plan until it "
+          "holds the slot)", file=out)  # fmt: skip
+    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'planned Delta_avgT':>20}", file=out)
+    for (name, f), (_, p) in zip(flown.rows(), planned.rows()):
+        print(f"  {name:<12}{f.t0:>9.2f}{f.tp_mean:>12.2f}{_pct(f.delta_avg):>12}   {_pct(p.delta_avg):>20}", file=out)
 
 
 def _engine(args: argparse.Namespace) -> dict[str, Any]:
@@ -461,12 +481,15 @@ def run(args: argparse.Namespace) -> None:
         mission = dataclasses.replace(mission, standby=args.standby)
     res = _evaluate(mission, args)
     straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args)
+    flown = _evaluate_flown(mission, args) if args.flown else None
     sections = realism_sections(mission, args)
     table = scenario_rows(mission) if args.table else None
     if args.json is not None:
         doc = {**res.as_dict(), **realism_json(sections)}
         if straight is not None:
             doc["straight_line"] = {k: v for k, v in straight.as_dict().items() if k in ("uavs", "formation")}
+        if flown is not None:
+            doc["flown"] = {k: v for k, v in flown.as_dict().items() if k in ("uavs", "formation")}
         if table is not None:
             doc.update(row_columns=[*mission.names, "formation"], rows=rows_json(table))
         _write_json(doc, args.json)
@@ -475,6 +498,8 @@ def run(args: argparse.Namespace) -> None:
     print_summary(mission, res, Path(args.mission).name, sys.stdout)
     if straight is not None:
         print_straight_line(res, straight, sys.stdout)
+    if flown is not None:
+        print_flown(res, flown, sys.stdout)
     print_realism(mission, sections, sys.stdout)
     if table is not None:
         print(file=sys.stdout)
@@ -746,6 +771,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--omega-max", type=float, metavar="RAD_S", help="turn-rate limit: turn-aware times (overrides the file)")
     p.add_argument("--heading", choices=HEADINGS, help="with --omega-max: arrive on the leader's heading (matched) or any (free)")
     p.add_argument("--delay", type=float, metavar="S", help="with --omega-max: actuator delay before a turn, s")
+    p.add_argument("--flown", action="store_true", help="also price every switch by flying it (aircraft model): flown Delta beside planned")
     p.add_argument("--model", choices=MODEL_CHOICES, help="price flights by the thesis' model or the aircraft model (overrides the file)")
     _cluster_flags(p)
     w = sub.add_parser("sweep", help="evaluate a mission at every point of a grid of its numbers")

@@ -277,6 +277,53 @@ def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time
     return CostModel(mission.names, c, c0, sd)
 
 
+#: How a flown switch arrives: within this radius (m), slot speed and heading within these
+#: tolerances (m/s, rad), held this long (s), in steps of FLOWN_DT (s).
+FLOWN_ARRIVAL = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
+FLOWN_DT = 0.01
+
+
+def flown_times(mission: Mission, d: np.ndarray) -> np.ndarray:
+    """Seconds to fly leader-frame displacements ``d`` (..., D) in the simulator, tracking the
+    aircraft model's plan until the UAV holds its slot (:func:`sdfast.simulate_switch` with
+    ``guidance="plan"``, :data:`FLOWN_ARRIVAL`). In 3-D the horizontal flight is flown and the
+    vertical channel (decoupled, at the plan's constant climb rate) adds nothing beyond the
+    climb time ``|dz| / climb_rate``."""
+    from .kinematics import simulate_switch  # the simulator builds on the cost model's plans
+
+    if mission.model != "aircraft":
+        raise MissionError('model: flown costs fly the aircraft model\'s plans; set model = "aircraft"')
+    kw = aircraft_model(mission)
+    d = np.asarray(d, dtype=float)
+    flat = d[..., :2].reshape(-1, 2)
+    accel = math.inf if kw["acceleration"] is None else kw["acceleration"]
+    run = simulate_switch(np.zeros(2), flat, leader_speed=kw["leader_speed"], max_speed=kw["max_speed"],
+                          v_min=kw["min_speed"], accel_max=accel, omega_max=kw["omega_max"], delay=kw["delay"],
+                          heading=kw["heading"], guidance="plan", dt=FLOWN_DT, record=False,
+                          **FLOWN_ARRIVAL)  # fmt: skip
+    times = np.asarray(run.arrival_time, dtype=float).reshape(d.shape[:-1])
+    if not np.all(np.isfinite(times)):
+        raise MissionError("a flown switch did not arrive in its time limit (3 x its plan time + 30 s)")
+    if d.shape[-1] == 3 and mission.climb_rate is not None:
+        times = np.maximum(times, np.abs(d[..., 2]) / mission.climb_rate)
+    return times
+
+
+def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostModel:
+    """:func:`time_costs` with every switch priced by flying it (:func:`flown_times`): the
+    transitions and the flights from the standby points, or with the mission's finite idle
+    time from where the (planned) return flights are when the command comes."""
+    sd = standby_points(mission) if standby is None else standby
+    slots = mission.slots
+    c = with_formation(flown_times(mission, slots[:, None, :, :] - slots[:, :, None, :]))
+    if mission.idle_time is None:
+        c0 = with_formation(flown_times(mission, slots - sd[:, None, :]))
+    else:
+        reach = return_flights(mission, sd, mission.idle_time).reach
+        c0 = with_formation(flown_times(mission, slots[:, None, :, :] - reach[:, :, None, :]))
+    return CostModel(mission.names, c, c0, sd)
+
+
 def energy_idle_time(mission: Mission) -> float:
     """The idle time of a mission whose energy can be computed, or a MissionError naming
     what is missing."""
