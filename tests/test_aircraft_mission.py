@@ -127,3 +127,22 @@ def test_cli_flown_prints_and_writes_both():
     assert data["flown"]["formation"]["delta_avg"] == pytest.approx(data["formation"]["delta_avg"], abs=0.02)
     bad = subprocess.run([sys.executable, "-m", "sdfast", "run", "example4", "--flown"], capture_output=True, text=True)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--flown" in bad.stderr
+
+
+def test_assignment_under_the_aircraft_model_is_the_brute_force_optimum():
+    import itertools
+
+    from sdfast.costs import assigned, move_times
+
+    m = dataclasses.replace(FIXED_WING, assignment="bottleneck")
+    a, b = m.slots[:, 3], m.slots[:, 1]
+    c = move_times(m, b[None, :, :] - a[:, None, :])
+    res = assigned(m, a, b)
+    key = lambda p: (max(c[i, p[i]] for i in range(4)), sum(c[i, p[i]] for i in range(4)))  # noqa: E731
+    best = min(itertools.permutations(range(4)), key=key)
+    assert res.makespan == pytest.approx(key(best)[0]) and res.total == pytest.approx(key(best)[1])
+
+
+def test_collisions_are_screened_along_the_plans():
+    res = sdfast.screen_collisions(dataclasses.replace(FIXED_WING, safety_distance=10.0))
+    assert np.isfinite(res.as_dict()["min_separation"]) and res.switches > 0

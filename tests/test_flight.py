@@ -111,3 +111,14 @@ def test_plan_guidance_bad_settings_name_the_argument():
         sdfast.simulate_switch([0, 0], [5, 0], guidance="chase", **TRACK)
     with pytest.raises(ValueError, match="hold_time"):
         sdfast.simulate_switch([0, 0], [5, 0], guidance="plan", hold_time=-1.0, **TRACK)
+
+
+@given(x=coord, y=coord, frac=st.lists(st.floats(0, 1.3), min_size=1, max_size=6))
+def test_plan_path_agrees_with_the_numpy_flight(x, y, frac):
+    kw = dict(FIXED_WING, omega_max=0.5)
+    p = sdfast.plan_switch([1.0, 2.0], [x, y], **kw)
+    times = np.sort(np.array(frac) * max(p.time, 1e-9))
+    pts = sdfast.flight.plan_path([1.0, 2.0], [x, y], times, **kw)
+    for t, q in zip(times, pts):
+        want = np.array([1.0, 2.0]) + sdfast.flight.position_at(p.segments, t, leader_speed=15.0, start_speed=p.start_speed)[:2]
+        assert np.allclose(q, want, atol=1e-6 * (1 + abs(x) + abs(y)))

@@ -9,7 +9,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, choice, speeds, workers_count
+from ._validate import as_float_array, choice, finite_array, speeds, workers_count
 from .errors import SdfastError
 
 OBJECTIVES = ("bottleneck", "sum", "capt")
@@ -106,5 +106,35 @@ def assign(
         makespan=r["makespan"].reshape(batch),
         total=r["total"].reshape(batch),
         unique=r["unique"].reshape(batch),
+        objective=objective,
+    )
+
+
+def assign_times(costs: Any, *, objective: str = "bottleneck", squared: Any = None) -> AssignResult:
+    """Optimal assignments for given switch times: ``costs`` (..., N, N), ``costs[i, j]`` the
+    time for UAV i to reach slot j (any model, as the aircraft model's plan times), with the
+    objectives of :func:`assign` (``squared``: the squared distances CAPT minimizes, needed
+    for ``objective="capt"``)."""
+    c = finite_array(costs, "costs")
+    if c.ndim < 2 or c.shape[-1] != c.shape[-2] or c.shape[-1] == 0:
+        raise SdfastError(f"costs: expected shape (..., N, N) with N >= 1, got {c.shape}")
+    objective = choice(objective, "objective", OBJECTIVES)
+    if objective == "capt" and squared is None:
+        raise SdfastError('squared: objective "capt" needs the squared distances')
+    q = c if squared is None else finite_array(squared, "squared")
+    if q.shape != c.shape:
+        raise SdfastError(f"squared: expected the shape of costs {c.shape}, got {q.shape}")
+    batch, n = c.shape[:-2], c.shape[-1]
+    k = int(np.prod(batch))
+    r = _core.assign_cost_batch(np.ascontiguousarray(c).reshape(k, n, n), np.ascontiguousarray(q).reshape(k, n, n),
+                                objective)  # fmt: skip
+    single = batch == ()
+    shaped = (lambda x, tail=(): x.reshape(tail) if single else x.reshape(batch + tail))  # noqa: E731
+    return AssignResult(
+        perm=shaped(r["perm"], (n,)),
+        times=shaped(r["times"], (n,)),
+        makespan=float(r["makespan"][0]) if single else r["makespan"].reshape(batch),
+        total=float(r["total"][0]) if single else r["total"].reshape(batch),
+        unique=bool(r["unique"][0]) if single else r["unique"].reshape(batch),
         objective=objective,
     )

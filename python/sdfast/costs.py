@@ -20,7 +20,7 @@ from typing import Any, TypedDict
 
 import numpy as np
 
-from .assign import AssignResult, assign
+from .assign import AssignResult, assign, assign_times
 from .energy import optimal_return_speed
 from ._validate import finite_array
 from .errors import MissionError, SdfastError
@@ -78,7 +78,13 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
 
 def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignResult:
     """The mission's assignment (its ``assignment`` objective) of UAVs at ``start`` to the
-    slots ``target``, (..., N, D) each, timed like every switch (acceleration included)."""
+    slots ``target``, (..., N, D) each, timed like every switch (acceleration included; with
+    ``model = "aircraft"`` by its plan times)."""
+    if mission.model == "aircraft":
+        start, target = np.asarray(start, dtype=float), np.asarray(target, dtype=float)
+        d = target[..., None, :, :] - start[..., :, None, :]  # UAV i to slot j
+        times = move_times(mission, d)
+        return assign_times(times, objective=mission.assignment, squared=np.sum(d * d, axis=-1))
     return assign(start, target, objective=mission.assignment, **switch_speeds(mission))
 
 

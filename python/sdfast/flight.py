@@ -18,6 +18,8 @@ HEADINGS = ("matched", "free")
 #: Plan words by code: "S" (speed changes only), the Dubins words of the turning phase
 #: (matched), and the words to a point of free heading.
 WORDS: tuple[str, ...] = tuple(_core.PLAN_WORDS)
+#: Rows of a plan's ``segments``.
+MAX_PIECES = 12
 
 
 class PlanResult(OptimizeResult):
@@ -177,7 +179,8 @@ def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: fl
     left = real(t, "t", low=0.0, allow_inf=True)
     cut = []
     for piece in seg:
-        if left <= 0.0 and piece[3] > 0.0:
+        # Past the cut: nothing more (a jump exactly at the cut still counts).
+        if left < 0.0 or (left == 0.0 and piece[3] > 0.0):
             break
         cut.append([piece[0], piece[1], piece[2], min(piece[3], left)])
         left -= piece[3]
@@ -198,3 +201,21 @@ def aircraft_standby(
         kw.get("acceleration"), kw["omega_max"], kw.get("delay", 0.0), kw.get("climb_rate"), matched,
     )  # fmt: skip
     return r["x"], r["fun"]
+
+
+def plan_path(start: Any, target: Any, times: Any, **model: Any) -> np.ndarray:
+    """Leader-frame points ``(..., T, D)`` of the aircraft model's plans from ``start`` to
+    ``target`` (..., D) at ``times`` (T,) seconds after the command (ascending; after its
+    arrival a UAV holds its slot). ``model``: the keywords of :func:`plan_switch`."""
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    t = finite_array(times, "times").reshape(-1)
+    if np.any(np.diff(t) < 0) or np.any(t < 0):
+        raise SdfastError("times: must be >= 0 and ascending")
+    plan = plan_switch(a, b, **model)
+    dim = a.shape[-1]
+    batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
+    seg = np.ascontiguousarray(plan.segments).reshape(-1, MAX_PIECES, 4)
+    speeds = np.full(seg.shape[0], plan.start_speed)
+    rel = _core.plan_points_batch(seg, speeds, float(model["leader_speed"]), np.ascontiguousarray(t))
+    starts = np.broadcast_to(a, batch + (dim,)).reshape(-1, 1, dim)
+    return (starts + rel[..., :dim]).reshape(batch + (len(t), dim))

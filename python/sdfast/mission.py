@@ -346,8 +346,6 @@ class Mission:
             # not yet priced through it.
             if self.return_speed == "optimal":
                 raise MissionError('model: "aircraft" does not combine with return_speed = "optimal" yet')
-            if self.assignment != "fixed":
-                raise MissionError('model: "aircraft" does not combine with assignment yet')
             return
         if self.slots.shape[2] != 2:
             raise MissionError("omega_max: turn-aware times need 2-D slots")

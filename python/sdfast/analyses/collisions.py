@@ -14,9 +14,10 @@ import numpy as np
 
 from .._validate import positive_float
 from ..collision import min_separation, straight_separation
-from ..costs import assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
+from ..costs import aircraft_model, assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
+from ..flight import plan_path
 from ..turn import turn_path
 from .simulate import SwitchReport
 
@@ -115,11 +116,26 @@ def _separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: 
     :data:`SAMPLE_STEP` seconds and joined by segments."""
     if mission.omega_max is None:
         return straight_separation(start, end, duration).distance
+    if mission.model == "aircraft":
+        return _plan_separation(mission, start, end, duration, speed)
     horizon = float(np.max(duration, initial=0.0))
     times = np.linspace(0.0, horizon, min(MAX_SAMPLES, int(math.ceil(horizon / SAMPLE_STEP)) + 1))
     points = np.stack([
         turn_path(start[i], end[i], np.minimum(times, duration[i]), leader_speed=mission.leader_speed,
                   max_speed=float(speed[i]), omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)
+        for i in range(len(start))
+    ], axis=1)  # fmt: skip
+    return min_separation(points, times).distance
+
+
+def _plan_separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: np.ndarray,
+                     speed: np.ndarray) -> np.ndarray:  # fmt: skip
+    """:func:`_separation` along the aircraft model's plans (each capped at its speed), the
+    flights sampled every :data:`SAMPLE_STEP` seconds up to ``duration`` and then held."""
+    horizon = float(np.max(duration, initial=0.0))
+    times = np.linspace(0.0, horizon, min(MAX_SAMPLES, int(math.ceil(horizon / SAMPLE_STEP)) + 1))
+    points = np.stack([
+        plan_path(start[i], end[i], np.minimum(times, duration[i]), **aircraft_model(mission, speed=float(speed[i])))
         for i in range(len(start))
     ], axis=1)  # fmt: skip
     return min_separation(points, times).distance

@@ -70,3 +70,45 @@ pub fn fly_segments(segments: &[Segment], leader_speed: f64, speed: f64) -> Flow
         ..out
     }
 }
+
+/// Leader-frame points (relative to the start, `(x, y, z)`) of the flight of `segments` at
+/// each of `times` (s after the command, ascending); after the flight's end the UAV holds the
+/// point it reached (the slot, which moves with the leader).
+pub fn points_at(
+    segments: &[Segment],
+    leader_speed: f64,
+    speed: f64,
+    times: &[f64],
+) -> Vec<[f64; 3]> {
+    let mut out = Vec::with_capacity(times.len());
+    let mut st = State::new(0.0, 0.0, 0.0, speed);
+    let (mut z, mut t0) = (0.0, 0.0);
+    let mut pieces = segments.iter().peekable();
+    for &t in times {
+        // Whole pieces that end by t.
+        while let Some(&&[turn, accel, climb, dur]) = pieces.peek() {
+            if t0 + dur > t {
+                break;
+            }
+            if dur == 0.0 {
+                st = State::new(st.x, st.y, st.psi, st.v + accel);
+                z += climb;
+            } else {
+                st = advance(&st, turn, accel, dur);
+                z += climb * dur;
+                t0 += dur;
+            }
+            pieces.next();
+        }
+        let (p, zz, at) = match pieces.peek() {
+            Some(&&[turn, accel, climb, _]) if t > t0 => {
+                let h = t - t0;
+                (advance(&st, turn, accel, h), z + climb * h, t)
+            }
+            _ => (st, z, t0),
+        };
+        // Holding the end point: in the leader frame it stays where the flight ended.
+        out.push([p.x - leader_speed * at, p.y, zz]);
+    }
+    out
+}

@@ -10,4 +10,4 @@ pub mod profile;
 pub mod track;
 
 pub use aircraft::{Aircraft, Plan, Segment, MAX_PIECES, WORD_NAMES};
-pub use fly::{fly_segments, Flown};
+pub use fly::{fly_segments, points_at, Flown};

@@ -12,6 +12,7 @@ use numpy::{
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyType};
+use rayon::prelude::*;
 
 /// Optimal assignments of a batch: `start`, `target` (B, N, D); `speeds` (leader_speed,
 /// max_speed, acceleration). Returns a dict: perm (B, N), times (B, N), makespan, total,
@@ -40,25 +41,7 @@ pub(super) fn assign_batch<'py>(
                 assign::assign_batch(a, t, (n, d), &speeds, objective, run)
             })?
         };
-        // By value: the collection reuses the allocation (usize and i64 are one size).
-        let perm: Vec<i64> = found.perm.into_iter().map(|j| j as i64).collect();
-        let out = PyDict::new(py);
-        out.set_item(
-            "perm",
-            Array2::from_shape_vec((b, n), perm)
-                .map_err(shape)?
-                .into_pyarray(py),
-        )?;
-        out.set_item(
-            "times",
-            Array2::from_shape_vec((b, n), found.times)
-                .map_err(shape)?
-                .into_pyarray(py),
-        )?;
-        out.set_item("makespan", found.makespan.into_pyarray(py))?;
-        out.set_item("total", found.total.into_pyarray(py))?;
-        out.set_item("unique", found.unique.into_pyarray(py))?;
-        Ok(out)
+        assignments_dict(py, b, n, found)
     })
 }
 
@@ -132,3 +115,74 @@ pub(super) fn assign_one<'py>(
 
 /// Problems up to this size keep their outputs on the stack.
 const SMALL: usize = 16;
+
+/// Assignments as a dict: perm (B, N), times (B, N), makespan, total, unique (B,).
+fn assignments_dict<'py>(
+    py: Python<'py>,
+    b: usize,
+    n: usize,
+    found: assign::Assignments,
+) -> PyResult<Bound<'py, PyDict>> {
+    // By value: the collection reuses the allocation (usize and i64 are one size).
+    let perm: Vec<i64> = found.perm.into_iter().map(|j| j as i64).collect();
+    let out = PyDict::new(py);
+    out.set_item(
+        "perm",
+        Array2::from_shape_vec((b, n), perm)
+            .map_err(shape)?
+            .into_pyarray(py),
+    )?;
+    out.set_item(
+        "times",
+        Array2::from_shape_vec((b, n), found.times)
+            .map_err(shape)?
+            .into_pyarray(py),
+    )?;
+    out.set_item("makespan", found.makespan.into_pyarray(py))?;
+    out.set_item("total", found.total.into_pyarray(py))?;
+    out.set_item("unique", found.unique.into_pyarray(py))?;
+    Ok(out)
+}
+
+/// Assignments for time matrices costs (B, N, N) (UAV i to slot j) and, for CAPT, squared
+/// distances (B, N, N): every problem by `assign::assign_costs`, in parallel.
+#[pyfunction]
+#[pyo3(signature = (costs, squared, objective))]
+pub(super) fn assign_cost_batch<'py>(
+    py: Python<'py>,
+    costs: PyReadonlyArray3<'py, f64>,
+    squared: PyReadonlyArray3<'py, f64>,
+    objective: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("assign_cost_batch", || {
+        let (b, n) = (costs.shape()[0], costs.shape()[1]);
+        let objective = Objective::parse(objective).map_err(to_py)?;
+        let (c, q) = (costs.as_slice()?, squared.as_slice()?);
+        let parts = py
+            .detach(|| {
+                (0..b)
+                    .into_par_iter()
+                    .map(|k| {
+                        let span = k * n * n..(k + 1) * n * n;
+                        assign::assign_costs(n, &c[span.clone()], &q[span], objective)
+                    })
+                    .collect::<crate::error::Result<Vec<_>>>()
+            })
+            .map_err(to_py)?;
+        let mut found = assign::Assignments {
+            perm: Vec::with_capacity(b * n),
+            times: Vec::with_capacity(b * n),
+            makespan: Vec::with_capacity(b),
+            total: Vec::with_capacity(b),
+            unique: Vec::with_capacity(b),
+        };
+        for p in parts {
+            found.perm.extend(p.perm);
+            found.times.extend(p.times);
+            found.makespan.extend(p.makespan);
+            found.total.extend(p.total);
+            found.unique.extend(p.unique);
+        }
+        assignments_dict(py, b, n, found)
+    })
+}

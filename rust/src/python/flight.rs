@@ -238,3 +238,39 @@ pub(super) fn track_plan_batch<'py>(
         super::kinematics::switches_dict(py, &runs)
     })
 }
+
+/// Points of plan flights: segments (N, S, 4) flown from slot speeds (N,) with the leader at
+/// `leader_speed`, at times (T,) ascending: leader-frame points relative to each start
+/// (N, T, 3).
+#[pyfunction]
+#[pyo3(signature = (segments, speeds, leader_speed, times))]
+pub(super) fn plan_points_batch<'py>(
+    py: Python<'py>,
+    segments: PyReadonlyArray3<'py, f64>,
+    speeds: PyReadonlyArray1<'py, f64>,
+    leader_speed: f64,
+    times: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+    guarded("plan_points_batch", || {
+        let (n, s) = (segments.shape()[0], segments.shape()[1]);
+        let (seg, v, t) = (segments.as_slice()?, speeds.as_slice()?, times.as_slice()?);
+        let points: Vec<f64> = py.detach(|| {
+            (0..n)
+                .into_par_iter()
+                .flat_map_iter(|i| {
+                    let plan: Vec<[f64; 4]> = seg[i * s * 4..(i + 1) * s * 4]
+                        .chunks(4)
+                        .map(|c| [c[0], c[1], c[2], c[3]])
+                        .filter(|c| c.iter().any(|&x| x != 0.0))
+                        .collect();
+                    crate::flight::points_at(&plan, leader_speed, v[i], t)
+                        .into_iter()
+                        .flatten()
+                })
+                .collect()
+        });
+        Ok(Array3::from_shape_vec((n, t.len(), 3), points)
+            .map_err(shape)?
+            .into_pyarray(py))
+    })
+}

@@ -135,7 +135,7 @@ pub(crate) fn watched<T: Send>(
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::assign::{assign_batch, assign_one};
+    use super::assign::{assign_batch, assign_cost_batch, assign_one};
     #[pymodule_export]
     use super::collision::{min_separation, straight_separation};
     #[pymodule_export]
@@ -145,7 +145,9 @@ mod _core {
     #[pymodule_export]
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
     #[pymodule_export]
-    use super::flight::{aircraft_standby_batch, plan_switch_batch, track_plan_batch};
+    use super::flight::{
+        aircraft_standby_batch, plan_points_batch, plan_switch_batch, track_plan_batch,
+    };
     #[pymodule_export]
     use super::kinematics::{integrate_batch, simulate_switch_batch};
     #[pymodule_export]
