@@ -249,9 +249,9 @@ def simulate_switch(
             uav_model(dt, delay, omega_max, lo, vm, accel_max), vl, arrival, np.ascontiguousarray(limits), keep,
         )  # fmt: skip
         return _switch_result(r, batch, ideal, vl, keep, plan_time=plan_time)
-    guidance = (vl, real(heading_gain, "heading_gain"), real(speed_gain, "speed_gain"), radius, limit)
+    pursuit = (vl, real(heading_gain, "heading_gain"), real(speed_gain, "speed_gain"), radius, limit)
     r = _core.simulate_switch_batch(
-        guidance,
+        pursuit,
         uav_model(dt, delay, omega_max, lo, vm, accel_max),
         np.ascontiguousarray(np.broadcast_to(a, batch + (2,))).reshape(n, 2),
         np.ascontiguousarray(np.broadcast_to(b, batch + (2,))).reshape(n, 2),

@@ -7,13 +7,14 @@ pub mod density;
 pub mod energy;
 pub mod error;
 pub mod flight;
+// The thesis' straight-line and turn-aware models, under the names they have always had.
+pub use flight::straight as motion;
+pub use flight::turn;
 pub mod kinematics;
 pub mod median;
-pub mod motion;
 pub mod parallel;
 pub mod scenario;
 pub mod standby;
-pub mod turn;
 
 #[cfg(feature = "python")]
 mod python;

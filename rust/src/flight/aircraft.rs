@@ -15,7 +15,9 @@
 //! flight: the planner searches the turning speed and the point where phase 2 ends.
 //! Straight ahead or behind the plan is the least-time speed profile alone.
 
-use super::profile::{least_time, Profile};
+use super::profile::{
+    exact_length, free_end, least_time, round_trip, round_trip_reach, still, Profile,
+};
 use crate::error::{Error, Result};
 use crate::turn::{length, word, Heading, Piece};
 
@@ -735,64 +737,6 @@ fn golden_min(mut a: f64, mut b: f64, steps: usize, f: impl Fn(f64) -> f64) -> f
     }
 }
 
-/// The shortest and the longest straight flown in `dur` seconds from Earth speed `v` back to
-/// `v`, the speed in `[lo, hi]`: a dip or a bump at full rate.
-fn round_trip_reach(v: f64, dur: f64, lo: f64, hi: f64, accel: Option<f64>) -> (f64, f64) {
-    match accel {
-        None => (lo * dur, hi * dur),
-        Some(a) => {
-            let area = |room: f64| {
-                let delta = room.min(0.5 * a * dur).max(0.0);
-                delta * (dur - delta / a)
-            };
-            (v * dur - area(v - lo), v * dur + area(hi - v))
-        }
-    }
-}
-
-/// A straight of `len` metres flown in exactly `dur` seconds from Earth speed `v` back to
-/// `v`: a bump (or dip) at full rate to a speed in `[lo, hi]`, held, and back. None when out
-/// of reach.
-fn round_trip(v: f64, len: f64, dur: f64, lo: f64, hi: f64, accel: Option<f64>) -> Option<Profile> {
-    if dur == 0.0 {
-        return (len == 0.0).then_some(still(v));
-    }
-    let Some(a) = accel else {
-        let peak = len / dur;
-        return (peak >= lo && peak <= hi).then_some(Profile {
-            t1: 0.0,
-            peak,
-            hold: dur,
-            t2: 0.0,
-        });
-    };
-    // The area between the profile and v: delta (dur - delta / a) = |len - v dur|.
-    let excess = len - v * dur;
-    let disc = a * a * dur * dur - 4.0 * a * excess.abs();
-    if disc < 0.0 {
-        return None;
-    }
-    let delta = 0.5 * (a * dur - disc.sqrt());
-    let peak = v + delta.copysign(excess);
-    let ramp = delta / a;
-    (peak >= lo && peak <= hi).then_some(Profile {
-        t1: ramp,
-        peak,
-        hold: (dur - 2.0 * ramp).max(0.0),
-        t2: ramp,
-    })
-}
-
-/// No profile: staying at relative speed `w`.
-fn still(w: f64) -> Profile {
-    Profile {
-        t1: 0.0,
-        peak: w,
-        hold: 0.0,
-        t2: 0.0,
-    }
-}
-
 /// The word code of LS (`side` +1) or RS (-1).
 fn side_word(side: f64) -> u8 {
     if side > 0.0 {
@@ -821,93 +765,4 @@ fn split_at(pieces: Vec<Segment>, delay: f64) -> Vec<Segment> {
         t += p[3];
     }
     out
-}
-
-/// Free end speed along a straight: the least time for a leader-frame shift from relative
-/// speed `w0`, ramping at full rate toward the extreme and holding there.
-fn free_end(w0: f64, shift: f64, lo: f64, hi: f64, accel: Option<f64>) -> Option<Profile> {
-    if shift == 0.0 {
-        return Some(Profile {
-            t1: 0.0,
-            peak: w0,
-            hold: 0.0,
-            t2: 0.0,
-        });
-    }
-    let (edge, dir) = if shift > 0.0 { (hi, 1.0) } else { (lo, -1.0) };
-    let Some(a) = accel else {
-        let hold = shift / edge;
-        return (edge != 0.0 && hold >= 0.0).then_some(Profile {
-            t1: 0.0,
-            peak: edge,
-            hold,
-            t2: 0.0,
-        });
-    };
-    // w(t) = w0 + dir a t: shift w0 t + dir a t^2 / 2.
-    let disc = w0 * w0 + 2.0 * a * shift * dir;
-    if disc >= 0.0 {
-        let t = (-dir * w0 + disc.sqrt()) / a;
-        let peak = w0 + dir * a * t;
-        if t >= 0.0 && (peak - edge) * dir <= 0.0 {
-            return Some(Profile {
-                t1: t,
-                peak,
-                hold: 0.0,
-                t2: 0.0,
-            });
-        }
-    }
-    let t1 = (edge - w0) * dir / a;
-    let hold = (shift - (edge * edge - w0 * w0) * dir / (2.0 * a)) / edge;
-    (t1 >= 0.0 && edge != 0.0 && hold >= 0.0).then_some(Profile {
-        t1,
-        peak: edge,
-        hold,
-        t2: 0.0,
-    })
-}
-
-/// A straight of `len` metres flown in exactly `dur` seconds from Earth speed `v`: ramp at
-/// full rate to a speed in `[lo, hi]` and hold it (any end speed). None when out of reach.
-fn exact_length(
-    v: f64,
-    len: f64,
-    dur: f64,
-    lo: f64,
-    hi: f64,
-    accel: Option<f64>,
-) -> Option<Profile> {
-    if dur == 0.0 {
-        return (len == 0.0).then_some(Profile {
-            t1: 0.0,
-            peak: v,
-            hold: 0.0,
-            t2: 0.0,
-        });
-    }
-    let excess = len - v * dur;
-    let Some(a) = accel else {
-        let peak = len / dur;
-        return (peak >= lo && peak <= hi).then_some(Profile {
-            t1: 0.0,
-            peak,
-            hold: dur,
-            t2: 0.0,
-        });
-    };
-    // Ramp for t1, hold the rest: excess = dir a t1 (dur - t1/2).
-    let dir = if excess >= 0.0 { 1.0 } else { -1.0 };
-    let disc = dur * dur - 2.0 * excess.abs() / a;
-    if disc < 0.0 {
-        return None;
-    }
-    let t1 = dur - disc.sqrt();
-    let peak = v + dir * a * t1;
-    (peak >= lo && peak <= hi).then_some(Profile {
-        t1,
-        peak,
-        hold: dur - t1,
-        t2: 0.0,
-    })
 }

@@ -1,13 +1,18 @@
-//! Flights of the aircraft model (docs/model.md, "The aircraft model"): switch plans with a
-//! certified lower bound, the speed profiles they are made of, and the flight of a plan's
-//! pieces. The straight-line model of the thesis lives in `crate::motion` and its
-//! turn-aware words in `crate::turn`; the planner builds on both.
+//! Every flight formula of sdfast, in one place (docs/model.md): the thesis' straight-line
+//! move times and leader-frame acceleration profile (`straight`, also `crate::motion`), its
+//! turn-aware Dubins words against a moving slot (`turn`, also `crate::turn`), and the
+//! aircraft model: least-time speed profiles (`profile`), switch plans with a certified lower
+//! bound (`aircraft`, `bound`), the flight of a plan's pieces (`fly`) and the guidance that
+//! tracks a plan through the kinematic model (`track`). The integrator's primitives live in
+//! `crate::kinematics`; the cost model prices every flight through this module.
 
 pub mod aircraft;
 pub mod bound;
 pub mod fly;
 pub mod profile;
+pub mod straight;
 pub mod track;
+pub mod turn;
 
 pub use aircraft::{Aircraft, Plan, Segment, MAX_PIECES, WORD_NAMES};
 pub use fly::{fly_segments, points_at, Flown};
