@@ -155,7 +155,9 @@ pub(super) fn aircraft_standby_batch<'py>(
                         dim,
                         &x0[i * dim..(i + 1) * dim],
                         &time,
-                        1e-6,
+                        // 1e-4 of the slots' span (1.6 cm over 160 m): a plan's time has kinks
+                        // in the slot, and finer steps cost halvings, not precision that matters.
+                        1e-4,
                     ))
                 })
                 .collect::<crate::error::Result<Vec<_>>>()
