@@ -146,3 +146,23 @@ def test_assignment_under_the_aircraft_model_is_the_brute_force_optimum():
 def test_collisions_are_screened_along_the_plans():
     res = sdfast.screen_collisions(dataclasses.replace(FIXED_WING, safety_distance=10.0))
     assert np.isfinite(res.as_dict()["min_separation"]) and res.switches > 0
+
+
+AIRCRAFT = sdfast.Aircraft(weight=40.0, wing_area=0.6, air_density=1.225, cd0=0.03, span_efficiency=0.9, aspect_ratio=8.0)
+
+
+def test_plan_energy_is_power_times_time_at_each_speed():
+    from sdfast.flight import plan_energy
+
+    # 40 m ahead with instant speed changes: jump to 25 m/s, 40 / 10 = 4 s, jump back.
+    p = sdfast.plan_switch([0, 0], [40, 0], leader_speed=15.0, max_speed=25.0, min_speed=12.0, omega_max=0.5)
+    assert p.time == pytest.approx(4.0)
+    assert plan_energy(p.segments, 15.0, AIRCRAFT.power) == pytest.approx(float(AIRCRAFT.power(np.array([25.0]))[0]) * 4.0)
+    assert plan_energy(p.segments, 15.0, AIRCRAFT.power, until=1.0) == pytest.approx(float(AIRCRAFT.power(np.array([25.0]))[0]))
+
+
+@pytest.mark.parametrize("return_speed", [None, 20.0, "optimal"])
+def test_energy_under_the_aircraft_model(return_speed):
+    m = dataclasses.replace(FIXED_WING, acceleration=None, aircraft=AIRCRAFT, idle_time=5.0, return_speed=return_speed)
+    res = sdfast.evaluate_energy(m).as_dict()
+    assert all(np.isfinite(u["delta_avg"]) for u in res["uavs"])

@@ -29,7 +29,7 @@ from .mission import Mission
 from .motion import move_time
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
-from .flight import aircraft_standby, plan_switch, position_at
+from .flight import aircraft_standby, plan_energy, plan_switch, position_at
 from .turn import turn_path, turn_standby, turn_time
 
 
@@ -353,12 +353,65 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     t_i = energy_idle_time(mission)
     assert mission.aircraft is not None  # energy_idle_time checks it
     sd = standby_points(mission) if standby is None else standby
+    if mission.model == "aircraft":
+        return _aircraft_energy_costs(mission, sd, t_i)
     flights = return_flights(mission, sd, t_i)
     p_hold, p_max = (float(p) for p in mission.aircraft.power(np.array([mission.leader_speed, mission.max_speed])))
     p_ret = mission.aircraft.power(flights.speed)
     e1 = p_hold * t_i + p_max * transition_costs(mission)
     idle = p_ret * flights.flown + p_hold * (t_i - flights.flown)  # (N, M), per formation before
     e2 = idle[:, :, None] + p_max * from_points(mission, flights.reach)
+    return CostModel(mission.names, e1, e2, sd, unit="J", formation=False)
+
+
+def flight_energy(mission: Mission, start: np.ndarray, target: np.ndarray, *, speed: float | None = None,
+                  until: Any = None) -> np.ndarray:  # fmt: skip
+    """Energy (J) of the aircraft model's plans from ``start`` to ``target`` (..., D), each
+    capped at ``speed``, for at most ``until`` seconds: the power at each piece's speed times
+    its duration (:func:`sdfast.flight.plan_energy`)."""
+    assert mission.aircraft is not None
+    plan = plan_switch(start, target, **aircraft_model(mission, speed=speed))
+    return plan_energy(plan.segments, np.full(np.shape(plan.time), plan.start_speed), mission.aircraft.power,
+                       until=until)  # fmt: skip
+
+
+def _aircraft_energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> CostModel:
+    """:func:`energy_costs` with every flight a plan of the aircraft model, its energy the
+    power at each piece's speed times its duration. The optimal return speed is, per return
+    flight, the best of 16 speed caps in (slot speed, max_speed]: the least idle-period energy
+    among the caps that arrive within the idle time, ``max_speed`` when none does."""
+    assert mission.aircraft is not None
+    slots, vl = mission.slots, mission.leader_speed
+    p_hold = float(mission.aircraft.power(np.array([vl]))[0])
+    e1 = p_hold * t_i + flight_energy(mission, slots[:, :, None, :], slots[:, None, :, :])
+
+    def returns(cap: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Idle-period energy, where the flight is when the command comes, and whether it
+        arrived, for return flights capped at ``cap``."""
+        plan = plan_switch(slots, np.broadcast_to(sd[:, None, :], slots.shape), **aircraft_model(mission, speed=cap))
+        flown = np.minimum(plan.time, t_i)
+        speed0 = np.full(plan.time.shape, plan.start_speed)
+        idle = plan_energy(plan.segments, speed0, mission.aircraft.power, until=flown) + p_hold * (t_i - flown)
+        reach = slots.copy()
+        for i, j in zip(*np.nonzero(plan.time > t_i)):
+            at = position_at(plan.segments[i, j], t_i, leader_speed=vl, start_speed=plan.start_speed)
+            reach[i, j] = slots[i, j] + at[: slots.shape[-1]]
+        reach[plan.time <= t_i] = np.broadcast_to(sd[:, None, :], slots.shape)[plan.time <= t_i]
+        return idle, reach, plan.time <= t_i
+
+    if mission.return_speed == "optimal":
+        low = max(vl, vl if mission.min_speed is None else mission.min_speed)
+        caps = list(np.linspace(low, mission.max_speed, 17)[1:])
+    else:
+        caps = [mission.max_speed if mission.return_speed is None else float(mission.return_speed)]
+    idle, reach, arrived = returns(float(caps[-1]))  # max_speed (or the given speed): the fallback
+    score = np.where(arrived, idle, np.inf)
+    for cap in caps[:-1]:
+        i2, r2, a2 = returns(float(cap))
+        better = np.where(a2, i2, np.inf) < score
+        idle, score = np.where(better, i2, idle), np.where(better, i2, score)
+        reach = np.where(better[..., None], r2, reach)
+    e2 = idle[:, :, None] + flight_energy(mission, reach[:, :, None, :], slots[:, None, :, :])
     return CostModel(mission.names, e1, e2, sd, unit="J", formation=False)
 
 

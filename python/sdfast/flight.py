@@ -219,3 +219,21 @@ def plan_path(start: Any, target: Any, times: Any, **model: Any) -> np.ndarray:
     rel = _core.plan_points_batch(seg, speeds, float(model["leader_speed"]), np.ascontiguousarray(t))
     starts = np.broadcast_to(a, batch + (dim,)).reshape(-1, 1, dim)
     return (starts + rel[..., :dim]).reshape(batch + (len(t), dim))
+
+
+def plan_energy(segments: Any, start_speed: Any, power: Any, *, until: Any = None) -> np.ndarray:
+    """Energy (J) of flying plans' ``segments`` (..., S, 4) from ``start_speed`` (...,) without
+    an acceleration limit (every piece at one speed, the speed changing in jumps), for at most
+    ``until`` seconds each (default the whole plan): ``sum_k P(v_k) dur_k``, ``power`` a
+    function of the speed (W), as :meth:`sdfast.Aircraft.power`."""
+    seg = finite_array(segments, "segments")
+    if np.any((seg[..., 3] > 0) & (seg[..., 1] != 0)):
+        raise SdfastError("segments: the energy model holds for unaccelerated flight (pieces that change speed found)")
+    dur = seg[..., 3]
+    jumps = np.where(dur == 0, seg[..., 1], 0.0)
+    v = np.asarray(start_speed, dtype=float)[..., None] + np.cumsum(jumps, axis=-1)
+    if until is not None:
+        start = np.cumsum(dur, axis=-1) - dur
+        dur = np.clip(np.asarray(until, dtype=float)[..., None] - start, 0.0, dur)
+    p = np.where(dur > 0, power(np.where(dur > 0, v, 1.0)), 0.0)
+    return np.sum(p * dur, axis=-1)

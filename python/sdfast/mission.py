@@ -342,10 +342,7 @@ class Mission:
             return
         set_(self, "omega_max", _number(self.omega_max, "omega_max", positive=True))
         if aircraft:
-            # The aircraft model prices 3-D slots, acceleration and free heading; these are
-            # not yet priced through it.
-            if self.return_speed == "optimal":
-                raise MissionError('model: "aircraft" does not combine with return_speed = "optimal" yet')
+            # The aircraft model prices 3-D slots, acceleration, free heading and assignment.
             return
         if self.slots.shape[2] != 2:
             raise MissionError("omega_max: turn-aware times need 2-D slots")
