@@ -166,3 +166,11 @@ def test_energy_under_the_aircraft_model(return_speed):
     m = dataclasses.replace(FIXED_WING, acceleration=None, aircraft=AIRCRAFT, idle_time=5.0, return_speed=return_speed)
     res = sdfast.evaluate_energy(m).as_dict()
     assert all(np.isfinite(u["delta_avg"]) for u in res["uavs"])
+
+
+def test_simulated_scenarios_fly_the_plans():
+    reports = sdfast.simulate_scenario(FIXED_WING, 1, [4, 2, 5], omega_max=0.5, delay=0.2, arrival_radius=1.0)
+    counted = [r for r in reports if r.counts and r.ideal > 0]
+    assert counted and all(r.arrived for r in counted)
+    # the cost model's time of a leg is its plan's; the flight holds the slot within 2 % + 0.5 s
+    assert all(abs(r.simulated - r.turn) <= 0.02 * r.turn + 0.5 and r.turn == pytest.approx(r.ideal) for r in counted)

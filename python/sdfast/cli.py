@@ -37,6 +37,7 @@ from ._files import write_atomically
 from .costs import flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
+from .kinematics import GUIDANCES
 from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
 from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 from .turn import HEADINGS
@@ -560,19 +561,25 @@ def simulate(args: argparse.Namespace) -> None:
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
     start, *sequence = _scenario(args.scenario, mission.n_formations)
+    omega = args.omega_max if args.omega_max is not None else (mission.omega_max or 0.5)
+    delay = args.delay if args.delay is not None else mission.delay
+    args.omega_max, args.delay = omega, delay
     reports = simulate_scenario(
         mission,
         start,
         sequence,
-        omega_max=args.omega_max,
-        delay=args.delay,
+        omega_max=omega,
+        delay=delay,
         dt=args.dt,
         arrival_radius=args.arrival_radius,
+        guidance=args.guidance,
     )
     label = f"{start} | " + "-".join(map(str, sequence))
     print(f"{Path(args.mission).name}: scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s, "
           f"step {args.dt:g} s, arrival within {args.arrival_radius:g} m; standby: {mission.standby}")
-    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{'turns (s)':>10}{'simulated (s)':>15}{'extra':>9}")
+    planned = (args.guidance or ("plan" if mission.model == "aircraft" else "pursuit")) == "plan"
+    column = "plan (s)" if planned else "turns (s)"
+    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{column:>10}{'simulated (s)':>15}{'extra':>9}")
     for r in reports:
         frm = "SD" if r.origin == 0 else str(r.origin)
         to = "SD" if r.target == 0 else str(r.target)
@@ -792,8 +799,10 @@ def build_parser() -> argparse.ArgumentParser:
     q = sub.add_parser("simulate", help="fly one scenario with the UAV model (turn-rate limit, delay)")
     q.add_argument("mission", help=MISSION_HELP + "; 2-D slots")
     q.add_argument("--scenario", required=True, help="start, then the commands: e.g. 1,1,3,2,1")
-    q.add_argument("--omega-max", type=float, default=0.5, help="turn-rate limit, rad/s (default 0.5)")
-    q.add_argument("--delay", type=float, default=0.0, help="actuator delay, s (default 0)")
+    q.add_argument("--omega-max", type=float, help="turn-rate limit, rad/s (default the mission's, else 0.5)")
+    q.add_argument("--delay", type=float, help="actuator delay, s (default the mission's, else 0)")
+    q.add_argument("--guidance", choices=GUIDANCES,
+                   help="pursuit, or fly the aircraft model's plans (default for model = \"aircraft\")")  # fmt: skip
     q.add_argument("--dt", type=float, default=0.01, help="autopilot step, s (default 0.01)")
     q.add_argument("--arrival-radius", type=float, default=5.0, help="arrival distance, m (default 5)")
     q.add_argument("--standby", choices=STANDBY_CHOICES, help="how standby points are chosen (overrides the file)")

@@ -16,6 +16,7 @@ from ..costs import move_times, return_flights, standby_points
 from ..errors import MissionError
 from ..kinematics import default_time_limit, simulate_switch
 from ..mission import Mission
+from ..flight import plan_switch
 from ..turn import turn_time
 
 
@@ -56,6 +57,7 @@ def simulate_scenario(
     accel_max: float | None = None,
     heading_gain: float = 2.0,
     speed_gain: float = 0.5,
+    guidance: str | None = None,
 ) -> list[SwitchReport]:
     """Fly one scenario for every UAV with both approaches: Approach 1 switches from
     slot to slot; Approach 2 flies back to the SD point in the idle time before each command
@@ -67,7 +69,11 @@ def simulate_scenario(
 
     ``ideal`` is the cost model's time of each leg: a switch as the scenario engine prices it
     (with the mission's acceleration), a return flight at its constant return speed; so the
-    ideal sums of a scenario are its ``t_p`` and (long idle) ``t_0`` in :func:`sdfast.scenario_rows`."""
+    ideal sums of a scenario are its ``t_p`` and (long idle) ``t_0`` in :func:`sdfast.scenario_rows`.
+
+    ``guidance``: "pursuit", or "plan" (the default for ``model = "aircraft"``): every leg
+    flies the aircraft model's plan (:func:`sdfast.simulate_switch` with ``guidance="plan"``,
+    the mission's ``min_speed`` and heading), and ``turn`` is the plan's time."""
     if mission.slots.shape[2] != 2:
         raise MissionError("slots: flight simulation needs 2-D slots")
     m = mission.n_formations
@@ -75,7 +81,10 @@ def simulate_scenario(
     sd = standby_points(mission)
     back_speed = return_flights(mission, sd, mission.idle_time).speed  # (N, M)
     accel = (mission.acceleration or math.inf) if accel_max is None else accel_max
+    mode = guidance if guidance is not None else ("plan" if mission.model == "aircraft" else "pursuit")
+    low = mission.leader_speed if mission.min_speed is None else mission.min_speed
     common: dict[str, Any] = {
+        "guidance": mode,
         "leader_speed": mission.leader_speed,
         "omega_max": omega_max,
         "delay": delay,
@@ -91,7 +100,14 @@ def simulate_scenario(
         # The cost model's time: switches as the scenario engine prices them (acceleration
         # included), return flights at their own constant speed.
         ideal = float(move_times(mission, p1 - p0) if counts else move_times(mission, p1 - p0, speed=speed))
-        turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max, delay=delay).time
+        if mode == "plan":
+            turn = plan_switch(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, min_speed=min(low, speed),
+                               acceleration=None if math.isinf(accel) else accel, omega_max=omega_max, delay=delay,
+                               heading=mission.heading).time  # fmt: skip
+            extra = {"v_min": min(low, speed), "heading": mission.heading}
+        else:
+            turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max, delay=delay).time
+            extra = {}
         if limit is not None and limit <= 0:  # no idle time: the UAV stays
             return SwitchReport(mission.names[i], approach, a, b, ideal, turn, 0.0, ideal == 0.0, counts, np.array([p0]))
         if np.linalg.norm(p1 - p0) <= arrival_radius:
@@ -100,7 +116,7 @@ def simulate_scenario(
         # switch would have given up on its own.
         if limit is not None:
             limit = min(limit, default_time_limit(ideal))
-        r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common)
+        r = simulate_switch(p0, p1, max_speed=speed, time_limit=limit, **common, **extra)
         sim = r.arrival_time if r.arrived or limit is None else float(limit)
         return SwitchReport(mission.names[i], approach, a, b, ideal, turn, sim, bool(r.arrived), counts, r.leader)
 
