@@ -351,7 +351,17 @@ impl Aircraft {
         };
         let v_lo = self.turn_floor();
         let spacing = (self.max - v_lo) / (speeds.len().max(2) - 1) as f64;
-        for &(w, c) in coarse.iter().take(REFINED) {
+        // The best pairs overall, and each word's best speed (a word can vanish at a grid
+        // speed where a slightly different one would still fly it well).
+        let mut picked: Vec<(usize, Candidate)> = coarse.iter().take(REFINED).copied().collect();
+        for w in 0..8 {
+            if let Some(&(_, c)) = coarse.iter().find(|(x, _)| *x == w) {
+                if !picked.iter().any(|(x, p)| *x == w && p.vc == c.vc) {
+                    picked.push((w, c));
+                }
+            }
+        }
+        for &(w, c) in &picked {
             let found = if spacing > 0.0 {
                 let (a, b) = ((c.vc - spacing).max(v_lo), (c.vc + spacing).min(self.max));
                 golden(a, b, 14, |v| self.matched_word(d, w, v)).1
