@@ -369,7 +369,7 @@ def straight_line(mission: Mission) -> Mission:
 
 def print_straight_line(turning: MissionResult, straight: MissionResult, out: TextIO) -> None:
     """Delta_avgT with turn-aware and with straight-line costs, row by row."""
-    print("\n  the same mission priced by the thesis' model without turns (every flight on its straight "
+    print("\n  the same mission priced without turns, by the thesis' model (every flight on its straight "
           "leader-frame line)", file=out)  # fmt: skip
     print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'turn-aware Delta_avgT':>22}", file=out)
     for (name, s), (_, t) in zip(straight.rows(), turning.rows()):

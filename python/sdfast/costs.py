@@ -380,9 +380,10 @@ def _aircraft_energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> Cost
     power at each piece's speed times its duration. The optimal return speed is, per return
     flight, the best of 16 speed caps in (slot speed, max_speed]: the least idle-period energy
     among the caps that arrive within the idle time, ``max_speed`` when none does."""
-    assert mission.aircraft is not None
+    aircraft = mission.aircraft
+    assert aircraft is not None
     slots, vl = mission.slots, mission.leader_speed
-    p_hold = float(mission.aircraft.power(np.array([vl]))[0])
+    p_hold = float(aircraft.power(np.array([vl]))[0])
     e1 = p_hold * t_i + flight_energy(mission, slots[:, :, None, :], slots[:, None, :, :])
 
     def returns(cap: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -391,7 +392,7 @@ def _aircraft_energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> Cost
         plan = plan_switch(slots, np.broadcast_to(sd[:, None, :], slots.shape), **aircraft_model(mission, speed=cap))
         flown = np.minimum(plan.time, t_i)
         speed0 = np.full(plan.time.shape, plan.start_speed)
-        idle = plan_energy(plan.segments, speed0, mission.aircraft.power, until=flown) + p_hold * (t_i - flown)
+        idle = plan_energy(plan.segments, speed0, aircraft.power, until=flown) + p_hold * (t_i - flown)
         reach = slots.copy()
         for i, j in zip(*np.nonzero(plan.time > t_i)):
             at = position_at(plan.segments[i, j], t_i, leader_speed=vl, start_speed=plan.start_speed)

@@ -104,7 +104,7 @@ def simulate_scenario(
             turn = plan_switch(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, min_speed=min(low, speed),
                                acceleration=None if math.isinf(accel) else accel, omega_max=omega_max, delay=delay,
                                heading=mission.heading).time  # fmt: skip
-            extra = {"v_min": min(low, speed), "heading": mission.heading}
+            extra: dict[str, Any] = {"v_min": min(low, speed), "heading": mission.heading}
         else:
             turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max, delay=delay).time
             extra = {}
