@@ -8,8 +8,10 @@ use crate::error::{Error, Result};
 use gauss_quad::legendre::GaussLegendre;
 use rayon::prelude::*;
 
+mod family;
 mod savings;
 mod standby;
+pub use family::*;
 pub use savings::*;
 pub use standby::*;
 

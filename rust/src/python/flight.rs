@@ -15,6 +15,21 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
+/// The validated aircraft: speeds (leader, max, min, acceleration), turns and climb (omega_max,
+/// delay, climb_rate), and the heading at arrival.
+fn aircraft(
+    (leader, max, min, accel): (f64, f64, Option<f64>, Option<f64>),
+    (omega_max, delay, climb): (f64, f64, Option<f64>),
+    matched: bool,
+) -> PyResult<Aircraft> {
+    let heading = if matched {
+        Heading::Matched
+    } else {
+        Heading::Free
+    };
+    Aircraft::new(leader, max, min, accel, omega_max, delay, climb, heading).map_err(super::to_py)
+}
+
 /// Plans for leader-frame displacements (N, D), D = 2 or 3: a dict of time (N,), bound (N,),
 /// word (N,) (codes into `flight::WORD_NAMES`), segments (N, MAX_PIECES, 4) padded with
 /// zero rows, and pieces (N,) the count of rows used.
@@ -34,22 +49,11 @@ pub(super) fn plan_switch_batch<'py>(
     matched: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("plan_switch_batch", || {
-        let heading = if matched {
-            Heading::Matched
-        } else {
-            Heading::Free
-        };
-        let ac = Aircraft::new(
-            leader_speed,
-            max_speed,
-            min_speed,
-            acceleration,
-            omega_max,
-            delay,
-            climb_rate,
-            heading,
-        )
-        .map_err(super::to_py)?;
+        let ac = aircraft(
+            (leader_speed, max_speed, min_speed, acceleration),
+            (omega_max, delay, climb_rate),
+            matched,
+        )?;
         let (n, dim) = (displacements.shape()[0], displacements.shape()[1]);
         let d = displacements.as_slice()?;
         // A plan costs about 10^5 floating-point operations.
@@ -122,22 +126,11 @@ pub(super) fn aircraft_standby_batch<'py>(
     matched: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("aircraft_standby_batch", || {
-        let heading = if matched {
-            Heading::Matched
-        } else {
-            Heading::Free
-        };
-        let ac = Aircraft::new(
-            leader_speed,
-            max_speed,
-            min_speed,
-            acceleration,
-            omega_max,
-            delay,
-            climb_rate,
-            heading,
-        )
-        .map_err(super::to_py)?;
+        let ac = aircraft(
+            (leader_speed, max_speed, min_speed, acceleration),
+            (omega_max, delay, climb_rate),
+            matched,
+        )?;
         let (b, m, dim) = (points.shape()[0], points.shape()[1], points.shape()[2]);
         let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
         // Hundreds of plans per set.
