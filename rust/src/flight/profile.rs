@@ -162,6 +162,18 @@ pub fn free_end(w0: f64, shift: f64, lo: f64, hi: f64, accel: Option<f64>) -> Op
     })
 }
 
+/// Without an acceleration limit: `len` metres in `dur` seconds at the one speed `len / dur`
+/// (jumped to and held), when it is in `[lo, hi]`.
+fn steady(len: f64, dur: f64, lo: f64, hi: f64) -> Option<Profile> {
+    let peak = len / dur;
+    (peak >= lo && peak <= hi).then_some(Profile {
+        t1: 0.0,
+        peak,
+        hold: dur,
+        t2: 0.0,
+    })
+}
+
 /// A straight of `len` metres flown in exactly `dur` seconds from Earth speed `v`: ramp at
 /// full rate to a speed in `[lo, hi]` and hold it (any end speed). None when out of reach.
 pub fn exact_length(
@@ -182,13 +194,7 @@ pub fn exact_length(
     }
     let excess = len - v * dur;
     let Some(a) = accel else {
-        let peak = len / dur;
-        return (peak >= lo && peak <= hi).then_some(Profile {
-            t1: 0.0,
-            peak,
-            hold: dur,
-            t2: 0.0,
-        });
+        return steady(len, dur, lo, hi);
     };
     // Ramp for t1, hold the rest: excess = dir a t1 (dur - t1/2).
     let dir = if excess >= 0.0 { 1.0 } else { -1.0 };
@@ -236,13 +242,7 @@ pub fn round_trip(
         return (len == 0.0).then_some(still(v));
     }
     let Some(a) = accel else {
-        let peak = len / dur;
-        return (peak >= lo && peak <= hi).then_some(Profile {
-            t1: 0.0,
-            peak,
-            hold: dur,
-            t2: 0.0,
-        });
+        return steady(len, dur, lo, hi);
     };
     // The area between the profile and v: delta (dur - delta / a) = |len - v dur|.
     let excess = len - v * dur;

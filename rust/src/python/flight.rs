@@ -7,13 +7,22 @@ use crate::flight::{Aircraft, MAX_PIECES};
 use crate::parallel::interrupted;
 use crate::standby;
 use crate::turn::Heading;
-use numpy::ndarray::{Array2, Array3};
+use numpy::ndarray::Array3;
 use numpy::{
     IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+
+/// Plan `i`'s pieces from rows of `pieces` segments (N, pieces, 4), less the zero padding.
+fn plan_rows(seg: &[f64], i: usize, pieces: usize) -> Vec<[f64; 4]> {
+    seg[i * pieces * 4..(i + 1) * pieces * 4]
+        .chunks(4)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .filter(|c| c.iter().any(|&x| x != 0.0))
+        .collect()
+}
 
 /// The validated aircraft: speeds (leader, max, min, acceleration), turns and climb (omega_max,
 /// delay, climb_rate), and the heading at arrival.
@@ -155,17 +164,7 @@ pub(super) fn aircraft_standby_batch<'py>(
                 })
                 .collect::<crate::error::Result<Vec<_>>>()
         })?;
-        let out = PyDict::new(py);
-        let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.clone()).collect();
-        let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
-        out.set_item(
-            "x",
-            Array2::from_shape_vec((b, dim), x)
-                .map_err(shape)?
-                .into_pyarray(py),
-        )?;
-        out.set_item("fun", fun.into_pyarray(py))?;
-        Ok(out)
+        super::turn::standby_dict(py, &found, dim)
     })
 }
 
@@ -211,11 +210,7 @@ pub(super) fn track_plan_batch<'py>(
             (0..limits.len())
                 .into_par_iter()
                 .map(|i| {
-                    let plan: Vec<[f64; 4]> = seg[i * pieces * 4..(i + 1) * pieces * 4]
-                        .chunks(4)
-                        .map(|c| [c[0], c[1], c[2], c[3]])
-                        .filter(|c| c.iter().any(|&x| x != 0.0))
-                        .collect();
+                    let plan = plan_rows(seg, i, pieces);
                     track_plan(
                         &model,
                         leader_speed,
@@ -253,11 +248,7 @@ pub(super) fn plan_points_batch<'py>(
             (0..n)
                 .into_par_iter()
                 .flat_map_iter(|i| {
-                    let plan: Vec<[f64; 4]> = seg[i * s * 4..(i + 1) * s * 4]
-                        .chunks(4)
-                        .map(|c| [c[0], c[1], c[2], c[3]])
-                        .filter(|c| c.iter().any(|&x| x != 0.0))
-                        .collect();
+                    let plan = plan_rows(seg, i, s);
                     crate::flight::points_at(&plan, leader_speed, v[i], t)
                         .into_iter()
                         .flatten()

@@ -132,18 +132,27 @@ pub(super) fn turn_standby_batch<'py>(
                 "the expected turn-aware time is beyond the float range for these slots",
             )));
         }
-        let out = PyDict::new(py);
-        let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.clone()).collect();
-        let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
-        out.set_item(
-            "x",
-            Array2::from_shape_vec((b, 2), x)
-                .map_err(shape)?
-                .into_pyarray(py),
-        )?;
-        out.set_item("fun", fun.into_pyarray(py))?;
-        Ok(out)
+        standby_dict(py, &found, 2)
     })
+}
+
+/// Standby points found per set, `(x, expected time)`, as a dict: x (B, dim), fun (B,).
+pub(super) fn standby_dict<'py>(
+    py: Python<'py>,
+    found: &[(Vec<f64>, f64)],
+    dim: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let x: Vec<f64> = found.iter().flat_map(|(x, _)| x.iter().copied()).collect();
+    let fun: Vec<f64> = found.iter().map(|(_, f)| *f).collect();
+    out.set_item(
+        "x",
+        Array2::from_shape_vec((found.len(), dim), x)
+            .map_err(shape)?
+            .into_pyarray(py),
+    )?;
+    out.set_item("fun", fun.into_pyarray(py))?;
+    Ok(out)
 }
 
 /// Points along turn-aware paths: for displacements (N, 2) and times (N, T) (seconds after the
