@@ -61,6 +61,7 @@ from .density import (
 )
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
+from .avoid import Deconfliction, deconflict
 from .flight import PlanResult, fly_segments, plan_switch
 from .kinematics import SwitchResult, integrate, simulate_switch
 from .markov import check_transition, formation_distributions, formation_visits, stationary_distribution
@@ -191,4 +192,6 @@ __all__ = [
     "SweepResult",
     "time_costs",
     "flown_costs",
+    "deconflict",
+    "Deconfliction",
 ]

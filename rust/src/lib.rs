@@ -2,6 +2,7 @@
 // Checks such as `!(x > 0.0)` are meant to reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod assign;
+pub mod avoid;
 pub mod collision;
 pub mod density;
 pub mod energy;

@@ -152,6 +152,19 @@ impl Aircraft {
         self.heading
     }
 
+    /// `(leader_speed, min_speed, max_speed)`.
+    pub fn speeds(&self) -> (f64, f64, f64) {
+        (self.leader, self.min, self.max)
+    }
+
+    /// The same aircraft with its top speed capped at `top` (within `[min_speed, max_speed]`).
+    pub fn capped(&self, top: f64) -> Aircraft {
+        Aircraft {
+            max: top.clamp(self.min, self.max),
+            ..*self
+        }
+    }
+
     /// Relative-speed bounds `[V_min - V_l, V_max - V_l]`.
     fn w_bounds(&self) -> (f64, f64) {
         (self.min - self.leader, self.max - self.leader)

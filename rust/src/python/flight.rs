@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 /// Plan `i`'s pieces from rows of `pieces` segments (N, pieces, 4), less the zero padding.
-fn plan_rows(seg: &[f64], i: usize, pieces: usize) -> Vec<[f64; 4]> {
+pub(super) fn plan_rows(seg: &[f64], i: usize, pieces: usize) -> Vec<[f64; 4]> {
     seg[i * pieces * 4..(i + 1) * pieces * 4]
         .chunks(4)
         .map(|c| [c[0], c[1], c[2], c[3]])

@@ -3,6 +3,7 @@
 //! registers them all and maps core errors to Python exceptions in one place.
 
 mod assign;
+mod avoid;
 mod collision;
 mod density;
 mod energy;
@@ -136,6 +137,8 @@ pub(crate) fn watched<T: Send>(
 mod _core {
     #[pymodule_export]
     use super::assign::{assign_batch, assign_cost_batch, assign_one};
+    #[pymodule_export]
+    use super::avoid::{deconflict_batch, safe_path_points};
     #[pymodule_export]
     use super::collision::{min_separation, straight_separation};
     #[pymodule_export]

@@ -1,0 +1,241 @@
+"""Collision-free reconfiguration (docs/model.md, "Collision-free reconfiguration"): one
+switch of N UAVs planned so that every pair, and every UAV and the leader, stay at least
+``safety_distance`` apart at every instant, by prioritized planning in space-time."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._validate import boolean, choice, finite_array, integer, optional_real, positive_float, real, speeds
+from .errors import SdfastError
+from .flight import HEADINGS, WORDS
+
+
+@dataclass(frozen=True, eq=False)
+class Deconfliction:
+    """A switch planned without collisions (:func:`sdfast.deconflict`).
+
+    Attributes
+    ----------
+    start, target : ndarray, shape (N, D)
+        Leader-frame start and target of each UAV.
+    delay : ndarray, shape (N,)
+        Departure delay (s): how long each UAV waits in its slot (at the leader's velocity)
+        before it flies its plan.
+    time : ndarray, shape (N,)
+        Flight time after the delay (s); ``arrival = delay + time``.
+    segments : ndarray, shape (N, S, 4) or None
+        The aircraft model's pieces of each plan after its delay (turn rate, speed change,
+        climb rate, duration, as :func:`sdfast.plan_switch`), zero-padded; None for the
+        thesis' straight lines (each UAV flies its line in ``time`` seconds).
+    word : tuple of str or None
+        Each plan's word (aircraft model).
+    max_speed : ndarray, shape (N,)
+        The top speed each plan was made with: ``max_speed`` unless a slower plan was needed
+        to clear a start or a target no wait clears.
+    waited_for : tuple
+        For each UAV, the UAV (index) or ``"leader"`` whose conflict set its delay last, or
+        None when it left at once.
+    makespan, free_makespan : float
+        When the last UAV arrives (s), with avoidance and with every UAV leaving at once on
+        its least-time plan.
+    min_separation : float
+        The least distance between any two UAVs (and the leader) over the switch: a certified
+        lower bound, within 1e-6 m of the attained closest approach.
+    closest_pair : tuple
+        The pair at the least separation (indices, or "leader").
+    closest_time : float
+        When it occurs (s after the command).
+    safety_distance : float
+    model : str
+        "aircraft" or "thesis" (straight lines).
+    """
+
+    start: np.ndarray
+    target: np.ndarray
+    delay: np.ndarray
+    time: np.ndarray
+    segments: np.ndarray | None
+    word: tuple[str, ...] | None
+    max_speed: np.ndarray
+    waited_for: tuple[int | str | None, ...]
+    makespan: float
+    free_makespan: float
+    min_separation: float
+    closest_pair: tuple[int | str, int | str]
+    closest_time: float
+    safety_distance: float
+    model: str
+    leader_speed: float
+    start_speed: float
+    acceleration: float | None
+
+    @property
+    def arrival(self) -> np.ndarray:
+        """When each UAV arrives (s): ``delay + time``."""
+        return self.delay + self.time
+
+    def positions(self, times: Any) -> np.ndarray:
+        """Leader-frame positions (N, T, D) of every UAV at ``times`` (T,) seconds after the
+        command: the flights the separation was certified on (waiting, then the plan, then
+        holding the target)."""
+        t = finite_array(times, "times").reshape(-1)
+        n, dim = self.start.shape
+        pad = np.zeros((n, 3))
+        a, b = pad.copy(), pad.copy()
+        a[:, :dim], b[:, :dim] = self.start, self.target
+        seg = np.zeros((n, 1, 4)) if self.segments is None else self.segments
+        p = _core.safe_path_points(a, b, np.ascontiguousarray(self.delay), np.ascontiguousarray(self.time),
+                                   np.ascontiguousarray(seg), self.leader_speed, self.start_speed, self.acceleration,
+                                   self.segments is None, np.ascontiguousarray(t))  # fmt: skip
+        return p[..., :dim]
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "uavs": [{"start",
+        "target", "delay", "time", "segments"}]}`` (segments without padding; None for
+        straight lines)."""
+        uavs = []
+        for i in range(self.start.shape[0]):
+            seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
+            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(),
+                         "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
+        return {"makespan": self.makespan, "free_makespan": self.free_makespan,
+                "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
+                "uavs": uavs}  # fmt: skip
+
+
+def _model(leader_speed: Any, max_speed: Any, min_speed: Any, acceleration: Any, omega_max: Any, delay: Any,
+           climb_rate: Any, heading: Any) -> dict[str, Any]:  # fmt: skip
+    vl, vm, accel = speeds(leader_speed, max_speed, acceleration)
+    return {"leader_speed": vl, "max_speed": vm, "min_speed": optional_real(min_speed, "min_speed"),
+            "acceleration": accel, "omega_max": None if omega_max is None else positive_float(omega_max, "omega_max"),
+            "delay": real(delay, "delay", low=0.0), "climb_rate": optional_real(climb_rate, "climb_rate"),
+            "matched": choice(heading, "heading", HEADINGS) == "matched"}  # fmt: skip
+
+
+def _order(priority: Any, n: int) -> list[int] | None:
+    if priority is None:
+        return None
+    if isinstance(priority, (str, bytes)) or not hasattr(priority, "__len__"):
+        raise TypeError(f"priority: expected a sequence of UAV indices, got {type(priority).__name__}")
+    order = [integer(v, f"priority[{i}]") for i, v in enumerate(priority)]
+    if sorted(order) != list(range(n)):
+        raise SdfastError(f"priority: expected each UAV index 0..{n - 1} once, got {order}")
+    return order
+
+
+def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: float, *, leader: bool,
+                    order: list[int] | None, model: dict[str, Any]) -> list[Deconfliction | str]:  # fmt: skip
+    """Safe plans of B switches, ``start``, ``target`` (B, N, D) validated: a
+    :class:`Deconfliction` each, or the message of a switch that cannot be planned."""
+    r = _core.deconflict_batch(np.ascontiguousarray(start, dtype=float), np.ascontiguousarray(target, dtype=float),
+                               safety_distance, leader, order, model["leader_speed"], model["max_speed"],
+                               model["min_speed"], model["acceleration"], model["omega_max"], model["delay"],
+                               model["climb_rate"], model["matched"])  # fmt: skip
+    n = start.shape[1]
+    vl = model["leader_speed"]
+    low = vl if model["min_speed"] is None else model["min_speed"]
+    slot_speed = min(max(vl, low), model["max_speed"])
+    lines = model["omega_max"] is None
+    words = np.array(WORDS, dtype=object)
+
+    def name(j: int) -> int | str:
+        return "leader" if j == n else int(j)
+
+    out: list[Deconfliction | str] = []
+    for k, err in enumerate(r["error"]):
+        if err:
+            out.append(err)
+            continue
+        waited = tuple(None if j < 0 else name(int(j)) for j in r["waited_for"][k])
+        out.append(Deconfliction(
+            start=start[k].copy(), target=target[k].copy(), delay=r["delay"][k], time=r["time"][k],
+            segments=None if lines else r["segments"][k], word=None if lines else tuple(words[r["word"][k]]),
+            max_speed=r["max_speed"][k], waited_for=waited, makespan=float(r["makespan"][k]),
+            free_makespan=float(r["free_makespan"][k]), min_separation=float(r["min_separation"][k]),
+            closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
+            closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,
+            model="thesis" if lines else "aircraft", leader_speed=vl, start_speed=slot_speed,
+            acceleration=model["acceleration"],
+        ))  # fmt: skip
+    return out
+
+
+def deconflict(
+    start: Any,
+    target: Any,
+    *,
+    safety_distance: float,
+    leader: bool = True,
+    leader_speed: float,
+    max_speed: float,
+    min_speed: float | None = None,
+    acceleration: float | None = None,
+    omega_max: float | None = None,
+    delay: float = 0.0,
+    climb_rate: float | None = None,
+    heading: str = "matched",
+    priority: Any = None,
+) -> Deconfliction:
+    """Plan one switch of N UAVs so that every pair, and with ``leader`` every UAV and the
+    leader (at the leader-frame origin), stay at least ``safety_distance`` apart at every
+    instant.
+
+    Prioritized planning in space-time: in priority order (``priority``, default by index)
+    each UAV takes its least-time plan and the earliest departure delay (waiting in its slot,
+    to within 0.02 s) at which it keeps clear of the flights already planned, of the UAVs
+    still waiting at their starts and of the leader; when no wait clears it, slower plans of
+    the same aircraft are tried. It succeeds whenever the starts and the targets are pairwise
+    at least ``safety_distance`` apart (checked first) and each path clears the other UAVs'
+    starts and targets; a failure names the UAV and what its path passes.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (N, D)
+        Leader-frame points (m), D = 2 or 3.
+    safety_distance : float
+        Least distance to keep (m), > 0.
+    leader : bool, optional
+        Keep the distance from the leader too (default True).
+    leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, heading
+        The aircraft model's keywords (:func:`sdfast.plan_switch`); without ``omega_max`` the
+        thesis' straight lines (at constant leader-frame speed, or the trapezoid of section
+        3.3 with ``acceleration``).
+    priority : sequence of int, optional
+        The UAVs' indices in planning order (a permutation of ``0..N-1``).
+
+    Returns
+    -------
+    Deconfliction
+
+    Raises
+    ------
+    SdfastError
+        Starts or targets closer than ``safety_distance``, or a path no wait and no slower
+        plan clears (the message names the UAVs).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> swap = sdfast.deconflict([[0, 20], [0, -20]], [[0, -20], [0, 20]], safety_distance=10,
+    ...                          leader=False, leader_speed=0, max_speed=10)
+    >>> swap.delay.tolist(), round(swap.makespan, 2)
+    ([0.0, 0.0], 4.0)
+    """
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    if a.ndim != 2 or a.shape[1] not in (2, 3) or a.shape[0] == 0:
+        raise SdfastError(f"start: expected shape (N UAVs, 2 or 3), got {a.shape}")
+    if b.shape != a.shape:
+        raise SdfastError(f"target: expected shape {a.shape}, like start, got {b.shape}")
+    limit = positive_float(safety_distance, "safety_distance")
+    model = _model(leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, heading)
+    r = deconflict_many(a[None], b[None], limit, leader=boolean(leader, "leader"), order=_order(priority, a.shape[0]),
+                        model=model)[0]  # fmt: skip
+    if isinstance(r, str):
+        raise SdfastError(r)
+    return r

@@ -1,0 +1,439 @@
+//! Collision-free reconfiguration (docs/model.md, "Collision-free reconfiguration"):
+//! prioritized planning in space-time. UAVs are planned one at a time in priority order; each
+//! takes its least-time plan and the earliest departure delay (waiting in its slot, still in
+//! the leader frame) at which it keeps `safety_distance` from the flights already planned,
+//! from the UAVs not yet planned (waiting at their starts) and from the leader. When no wait
+//! clears it, slower envelopes of the same aircraft are tried (other paths in space).
+//!
+//! Guarantee (revised prioritized planning): when starts and targets are pairwise at least
+//! `safety_distance` apart and from the leader, and each UAV's path keeps that distance from
+//! the other UAVs' starts and targets, every UAV finds a delay: once the flights planned
+//! before it have ended, everything it must avoid is still, and its path clears all of it.
+//! The check of the starts and targets is made first; a path through another's start or
+//! target is reported by name.
+
+pub mod path;
+
+use crate::error::{Error, Result};
+use crate::flight::{Aircraft, Segment};
+use crate::motion::Speeds;
+pub use path::{closest, Closest, Path};
+use rayon::prelude::*;
+
+/// Who flies the switch: the aircraft model's plans, or the thesis' straight lines.
+#[derive(Clone, Copy, Debug)]
+pub enum Model {
+    Aircraft(Aircraft),
+    Line(Speeds),
+}
+
+/// One UAV's safe flight: its departure delay, its flight time after the delay, its pieces
+/// (aircraft model; none for straight lines), its plan's word, and the UAV (index; `n` for the
+/// leader) whose conflict set its delay last, if it waited.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Flight {
+    pub delay: f64,
+    pub time: f64,
+    pub segments: Vec<Segment>,
+    pub word: u8,
+    pub waited_for: Option<usize>,
+    /// The top speed of the envelope the plan was made in (below `max_speed` when a slower
+    /// plan was needed to clear a start or a target).
+    pub max_speed: f64,
+}
+
+/// A switch planned without collisions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deconflicted {
+    pub flights: Vec<Flight>,
+    /// When the last UAV arrives, with avoidance and without (every UAV leaving at once).
+    pub makespan: f64,
+    pub free_makespan: f64,
+    /// The least separation of any pair (the leader counted as UAV `n`), certified.
+    pub closest: Closest,
+    pub pair: (usize, usize),
+}
+
+/// Departure delays are searched in steps no finer than this (s): the earliest clear delay
+/// is found to within it.
+pub const DELAY_STEP: f64 = 0.02;
+/// Closest approaches are certified to this many metres.
+pub const TOLERANCE: f64 = 1e-6;
+/// Shares of the speed range above the leader's tried, in order, when the
+/// least-time plan cannot clear the others' starts or targets by waiting.
+const SLOWER: [f64; 4] = [1.0, 0.75, 0.5, 0.25];
+
+fn point(rows: &[f64], dim: usize, i: usize) -> [f64; 3] {
+    let r = &rows[i * dim..(i + 1) * dim];
+    [r[0], r[1], if dim == 3 { r[2] } else { 0.0 }]
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The name of UAV `i` of `n` in messages (`n` is the leader).
+fn who(i: usize, n: usize) -> String {
+    if i == n {
+        "the leader".to_string()
+    } else {
+        format!("UAV {i}")
+    }
+}
+
+/// A UAV's candidate flight leaving at once, with its plan's details.
+struct Candidate {
+    path: Path,
+    time: f64,
+    segments: Vec<Segment>,
+    word: u8,
+    max_speed: f64,
+}
+
+fn candidate(
+    model: &Model,
+    from: [f64; 3],
+    to: [f64; 3],
+    dim: usize,
+    share: f64,
+) -> Result<Candidate> {
+    let d: Vec<f64> = (0..dim).map(|c| to[c] - from[c]).collect();
+    match model {
+        Model::Line(speeds) => {
+            let time = speeds.switch_time(&d);
+            Ok(Candidate {
+                path: Path::line(from, to, time, speeds.acceleration()),
+                time,
+                segments: Vec::new(),
+                word: 0,
+                max_speed: speeds.max(),
+            })
+        }
+        Model::Aircraft(a) => {
+            let (leader, _, high) = a.speeds();
+            let top = leader + share * (high - leader);
+            let slower = a.capped(top);
+            let plan = slower.plan(&d)?;
+            Ok(Candidate {
+                path: Path::plane(from, &plan.segments, leader, slower.slot_speed()),
+                time: plan.time,
+                segments: plan.segments,
+                word: plan.word,
+                max_speed: top,
+            })
+        }
+    }
+}
+
+/// The first obstacle (in order) that `path` comes closer than `limit` to, with the distance
+/// attained there.
+fn first_conflict(path: &Path, obstacles: &[(usize, Path)], limit: f64) -> Option<(usize, f64)> {
+    obstacles.iter().find_map(|(who, o)| {
+        let c = closest(path, o, TOLERANCE, Some(limit));
+        (c.distance < limit || c.lower < limit).then_some((*who, c.distance))
+    })
+}
+
+/// The earliest delay at which `base` clears every obstacle, the obstacle it last waited
+/// for, or the obstacle that no wait clears. From `still_from` on every obstacle is still,
+/// so a conflict then is final. A conflict at distance `m` at delay `tau` persists for
+/// delays within `(limit - m) / V` of it (`V` bounds the path's speed): those are skipped.
+fn earliest(
+    base: &Path,
+    obstacles: &[(usize, Path)],
+    limit: f64,
+    still_from: f64,
+) -> std::result::Result<(f64, Option<usize>), usize> {
+    let mut tau = 0.0;
+    let mut waited = None;
+    loop {
+        let path = base.delayed(tau);
+        match first_conflict(&path, obstacles, limit) {
+            None => return Ok((tau, waited)),
+            Some((j, m)) => {
+                if tau >= still_from {
+                    return Err(j);
+                }
+                waited = Some(j);
+                let speed = base.speed_bound().max(f64::MIN_POSITIVE);
+                let step = ((limit - m) / speed).max(DELAY_STEP);
+                tau = (tau + step).min(still_from);
+            }
+        }
+    }
+}
+
+/// Check the precondition: starts, targets pairwise and from the leader at least `limit`.
+fn check_ends(
+    start: &[f64],
+    target: &[f64],
+    dim: usize,
+    n: usize,
+    limit: f64,
+    leader: bool,
+) -> Result<()> {
+    for (rows, name, verb) in [(start, "start", "start"), (target, "target", "end")] {
+        let pts: Vec<[f64; 3]> = (0..n).map(|i| point(rows, dim, i)).collect();
+        for i in 0..n {
+            let mut others: Vec<(usize, [f64; 3])> = (i + 1..n).map(|j| (j, pts[j])).collect();
+            if leader {
+                others.push((n, [0.0; 3]));
+            }
+            for (j, q) in others {
+                let d = dist(pts[i], q);
+                if d < limit {
+                    return Err(Error::new(
+                        name,
+                        format!(
+                            "UAV {i} and {} {verb} {d:.6} m apart, closer than safety_distance \
+                             ({limit} m): prioritized planning needs starts and targets at least \
+                             safety_distance apart (and from the leader)",
+                            who(j, n)
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Plan one switch of `n` UAVs from `start` to `target` (leader frame, rows of `dim` = 2 or 3
+/// numbers) keeping `limit` metres between every pair and, with `leader`, from the leader at
+/// the origin. `order` lists the UAVs by priority (default: by index).
+pub fn deconflict(
+    model: &Model,
+    start: &[f64],
+    target: &[f64],
+    dim: usize,
+    limit: f64,
+    leader: bool,
+    order: Option<&[usize]>,
+) -> Result<Deconflicted> {
+    if !(limit.is_finite() && limit > 0.0) {
+        return Err(Error::new(
+            "safety_distance",
+            format!("must be finite and > 0, got {limit}"),
+        ));
+    }
+    if let Model::Aircraft(a) = model {
+        if a.slot_speed() != a.speeds().0 {
+            return Err(Error::new(
+                "min_speed",
+                "waiting in the slot means flying at the leader's velocity: the leader's speed \
+                 must be within [min_speed, max_speed]",
+            ));
+        }
+    }
+    let n = start.len() / dim;
+    check_ends(start, target, dim, n, limit, leader)?;
+    let shares: &[f64] = match model {
+        Model::Aircraft(_) => &SLOWER,
+        Model::Line(_) => &SLOWER[..1],
+    };
+    // Plans do not depend on the order: each UAV's least-time plan is made once, in parallel,
+    // and slower ones only when needed.
+    let fastest: Vec<Candidate> = (0..n)
+        .into_par_iter()
+        .map(|k| candidate(model, point(start, dim, k), point(target, dim, k), dim, 1.0))
+        .collect::<Result<_>>()?;
+    let free_makespan = fastest.iter().map(|c| c.time).fold(0.0, f64::max);
+    let mut plans: Vec<Vec<Candidate>> = fastest.into_iter().map(|c| vec![c]).collect();
+    let mut order: Vec<usize> = match order {
+        Some(o) => o.to_vec(),
+        None => (0..n).collect(),
+    };
+    let mut tried = vec![order.clone()];
+    let done = loop {
+        match in_order(
+            model,
+            &order,
+            &mut plans,
+            shares,
+            (start, target, dim),
+            limit,
+            leader,
+        )? {
+            Ok(done) => break done,
+            Err(blocked) => {
+                // Priority rearrangement: a UAV whose path crosses another's start flies after
+                // it; one whose path crosses an earlier UAV's target flies before it.
+                let next = blocked.rearranged(&order, n);
+                match next {
+                    Some(o) if !tried.contains(&o) && tried.len() < MAX_ORDERS => {
+                        tried.push(o.clone());
+                        order = o;
+                    }
+                    _ => return Err(blocked.error(limit, n)),
+                }
+            }
+        }
+    };
+    let makespan = done
+        .iter()
+        .map(|(_, f)| f.delay + f.time)
+        .fold(0.0, f64::max);
+    let paths: Vec<Path> = done.iter().map(|(p, _)| p.clone()).collect();
+    let (closest_pair, pair) = least_separation(&paths, leader);
+    Ok(Deconflicted {
+        flights: done.into_iter().map(|(_, f)| f).collect(),
+        makespan,
+        free_makespan,
+        closest: closest_pair,
+        pair,
+    })
+}
+
+/// Priority orders tried before a switch is given up.
+const MAX_ORDERS: usize = 64;
+
+/// Why an order failed: UAV `uav`'s path passes `blocker`'s start (not yet planned) or
+/// target (planned before it), or the leader (`blocker == n`), whatever the wait.
+struct Blocked {
+    uav: usize,
+    blocker: usize,
+    start: bool,
+}
+
+impl Blocked {
+    /// The order to try next, or None when none helps (the leader is in the way).
+    fn rearranged(&self, order: &[usize], n: usize) -> Option<Vec<usize>> {
+        if self.blocker == n {
+            return None;
+        }
+        let (mover, before) = if self.start {
+            (self.blocker, self.uav)
+        } else {
+            (self.uav, self.blocker)
+        };
+        let mut o: Vec<usize> = order.iter().copied().filter(|&j| j != mover).collect();
+        let at = o.iter().position(|&j| j == before)?;
+        o.insert(at, mover);
+        Some(o)
+    }
+
+    fn error(&self, limit: f64, n: usize) -> Error {
+        let what = if self.blocker == n {
+            "the leader".to_string()
+        } else if self.start {
+            format!("UAV {}'s start", self.blocker)
+        } else {
+            format!("UAV {}'s target", self.blocker)
+        };
+        Error::new(
+            "safety_distance",
+            format!(
+                "UAV {}'s path passes within {limit} m of {what} at any departure delay, speed \
+                 and priority order: no wait clears it (prioritized planning needs each path to \
+                 keep safety_distance from the other UAVs' starts and targets)",
+                self.uav
+            ),
+        )
+    }
+}
+
+type Ends<'a> = (&'a [f64], &'a [f64], usize);
+
+/// Plan the UAVs in `order`: each UAV's path and flight (by UAV), or where it got stuck.
+/// `plans[k]` holds UAV k's candidates made so far (slower ones are added as needed).
+fn in_order(
+    model: &Model,
+    order: &[usize],
+    plans: &mut [Vec<Candidate>],
+    shares: &[f64],
+    (start, target, dim): Ends<'_>,
+    limit: f64,
+    leader: bool,
+) -> Result<std::result::Result<Vec<(Path, Flight)>, Blocked>> {
+    let n = order.len();
+    let mut planned: Vec<Option<(Path, Flight)>> = vec![None; n];
+    for (rank, &k) in order.iter().enumerate() {
+        // What k must avoid: the flights planned before it, the UAVs waiting to be planned,
+        // the leader.
+        let mut obstacles: Vec<(usize, Path)> = Vec::with_capacity(n + 1);
+        let mut still_from: f64 = 0.0;
+        for &j in &order[..rank] {
+            if let Some((p, _)) = &planned[j] {
+                still_from = still_from.max(p.end_time());
+                obstacles.push((j, p.clone()));
+            }
+        }
+        obstacles.extend(
+            order[rank + 1..]
+                .iter()
+                .map(|&j| (j, Path::still(point(start, dim, j)))),
+        );
+        if leader {
+            obstacles.push((n, Path::still([0.0; 3])));
+        }
+        let mut found = None;
+        let mut blocker = n;
+        for (s, &share) in shares.iter().enumerate() {
+            if plans[k].len() <= s {
+                let c = candidate(
+                    model,
+                    point(start, dim, k),
+                    point(target, dim, k),
+                    dim,
+                    share,
+                )?;
+                plans[k].push(c);
+            }
+            let c = &plans[k][s];
+            match earliest(&c.path, &obstacles, limit, still_from) {
+                Ok((delay, waited_for)) => {
+                    found = Some((s, delay, waited_for));
+                    break;
+                }
+                Err(j) => blocker = j,
+            }
+        }
+        let Some((s, delay, waited_for)) = found else {
+            return Ok(Err(Blocked {
+                uav: k,
+                blocker,
+                start: order[rank + 1..].contains(&blocker),
+            }));
+        };
+        let c = &plans[k][s];
+        let flight = Flight {
+            delay,
+            time: c.time,
+            segments: c.segments.clone(),
+            word: c.word,
+            waited_for,
+            max_speed: c.max_speed,
+        };
+        planned[k] = Some((c.path.delayed(delay), flight));
+    }
+    Ok(Ok(planned
+        .into_iter()
+        .map(|p| p.expect("every UAV planned"))
+        .collect()))
+}
+
+/// The certified least separation over every pair of `paths` (and the leader, still at the
+/// origin, as index `paths.len()`), with the pair.
+pub fn least_separation(paths: &[Path], leader: bool) -> (Closest, (usize, usize)) {
+    let n = paths.len();
+    let still = Path::still([0.0; 3]);
+    let mut best = (
+        Closest {
+            lower: f64::INFINITY,
+            distance: f64::INFINITY,
+            time: 0.0,
+        },
+        (0, 0),
+    );
+    let last = if leader { n + 1 } else { n };
+    for i in 0..n {
+        for j in i + 1..last {
+            let q = if j == n { &still } else { &paths[j] };
+            let c = closest(&paths[i], q, TOLERANCE, None);
+            if c.lower < best.0.lower {
+                best = (c, (i, j));
+            }
+        }
+    }
+    best
+}

@@ -1,0 +1,390 @@
+//! A UAV's flight in one switch as a function of time in the leader frame, and the certified
+//! least separation of two such flights (docs/model.md, "Collision-free reconfiguration").
+//!
+//! A path waits at its start (flying at the leader's velocity: still in the leader frame)
+//! until its departure delay, flies its pieces, then holds its end point. Between knots
+//! (piece boundaries) both flights of a pair are smooth with `|r''| <= A`, so their relative
+//! position `r` stays within `A w^2 / 8` of its chord over an interval of width `w`: the
+//! chord's closed-form closest approach less that margin is a lower bound, and bisection
+//! closes the gap to the achieved distance (branch and bound, quadratic convergence).
+
+use crate::collision::segment_min;
+use crate::flight::Segment;
+use crate::kinematics::{advance, State};
+
+/// How a piece moves.
+#[derive(Clone, Copy, Debug)]
+enum Motion {
+    /// A piece of the aircraft model: the Earth state at the knot (relative to the flight's
+    /// start, at `flown` seconds of flight) and the piece's turn rate, acceleration, climb.
+    Plane {
+        st: State,
+        flown: f64,
+        turn: f64,
+        accel: f64,
+        climb: f64,
+    },
+    /// A leader-frame straight line (the thesis' model): the distance along the line at the
+    /// knot, its rate and its rate of change.
+    Line { s: f64, u: f64, a: f64 },
+    /// Still in the leader frame: waiting in the slot, or holding the end point.
+    Still,
+}
+
+/// A piece of a path from its start time on: how it moves, where it starts (leader frame,
+/// absolute) and a bound on its acceleration.
+#[derive(Clone, Copy, Debug)]
+struct Knot {
+    t: f64,
+    at: [f64; 3],
+    motion: Motion,
+    accel: f64,
+}
+
+/// A UAV's leader-frame flight in one switch; see the module's comment.
+#[derive(Clone, Debug)]
+pub struct Path {
+    start: [f64; 3],
+    /// The line's unit direction (thesis' model).
+    dir: [f64; 3],
+    leader: f64,
+    knots: Vec<Knot>,
+    /// A bound on the leader-frame speed (m/s).
+    speed: f64,
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+impl Path {
+    /// A UAV that never moves in the leader frame (the leader, or a UAV waiting at `at`).
+    pub fn still(at: [f64; 3]) -> Self {
+        Path {
+            start: at,
+            dir: [0.0; 3],
+            leader: 0.0,
+            knots: vec![Knot {
+                t: 0.0,
+                at,
+                motion: Motion::Still,
+                accel: 0.0,
+            }],
+            speed: 0.0,
+        }
+    }
+
+    /// The flight of an aircraft plan's `segments` from `start`, leaving at once from the
+    /// slot state (heading 0 at `slot_speed`, the leader at `leader` m/s).
+    pub fn plane(start: [f64; 3], segments: &[Segment], leader: f64, slot_speed: f64) -> Self {
+        let mut st = State::new(0.0, 0.0, 0.0, slot_speed);
+        let (mut z, mut t) = (0.0, 0.0);
+        let mut top = slot_speed;
+        let mut knots = Vec::with_capacity(segments.len() + 1);
+        let mut climb_top: f64 = 0.0;
+        for &[turn, accel, climb, dur] in segments {
+            if dur == 0.0 {
+                // An instant change of speed or altitude (no limit on it).
+                st = State::new(st.x, st.y, st.psi, st.v + accel);
+                z += climb;
+                top = top.max(st.v);
+                continue;
+            }
+            let end = advance(&st, turn, accel, dur);
+            let vmax = st.v.max(end.v);
+            top = top.max(vmax);
+            climb_top = climb_top.max(climb.abs());
+            let at = add(start, [st.x - leader * t, st.y, z]);
+            knots.push(Knot {
+                t,
+                at,
+                motion: Motion::Plane {
+                    st,
+                    flown: t,
+                    turn,
+                    accel,
+                    climb,
+                },
+                accel: accel.hypot(vmax * turn),
+            });
+            st = end;
+            z += climb * dur;
+            t += dur;
+        }
+        knots.push(Knot {
+            t,
+            at: add(start, [st.x - leader * t, st.y, z]),
+            motion: Motion::Still,
+            accel: 0.0,
+        });
+        Path {
+            start,
+            dir: [0.0; 3],
+            leader,
+            knots,
+            speed: (top + leader).hypot(climb_top),
+        }
+    }
+
+    /// The thesis' straight line from `start` to `target` in `duration` seconds: at constant
+    /// leader-frame speed, or with `accel` its rest-to-rest trapezoid (section 3.3).
+    pub fn line(start: [f64; 3], target: [f64; 3], duration: f64, accel: Option<f64>) -> Self {
+        let d = [
+            target[0] - start[0],
+            target[1] - start[1],
+            target[2] - start[2],
+        ];
+        let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if dist == 0.0 || duration <= 0.0 {
+            return Path::still(target);
+        }
+        let dir = [d[0] / dist, d[1] / dist, d[2] / dist];
+        // Pieces (duration, rate at its start, acceleration).
+        let pieces: Vec<(f64, f64, f64)> = match accel {
+            None => vec![(duration, dist / duration, 0.0)],
+            Some(a) => {
+                // duration = dist / V + V / a (or 2 sqrt(dist / a) without a hold): the
+                // peak V solves a V^2 - a T V + a dist = 0 (the smaller root).
+                let disc = (a * duration).powi(2) - 4.0 * a * dist;
+                let peak = 0.5 * (a * duration - disc.max(0.0).sqrt());
+                let ramp = peak / a;
+                let hold = (duration - 2.0 * ramp).max(0.0);
+                vec![(ramp, 0.0, a), (hold, peak, 0.0), (ramp, peak, -a)]
+            }
+        };
+        let mut knots = Vec::with_capacity(4);
+        let (mut t, mut s) = (0.0, 0.0);
+        let mut top: f64 = 0.0;
+        for (dur, u, a) in pieces {
+            if dur <= 0.0 {
+                continue;
+            }
+            let at = add(start, [dir[0] * s, dir[1] * s, dir[2] * s]);
+            knots.push(Knot {
+                t,
+                at,
+                motion: Motion::Line { s, u, a },
+                accel: a.abs(),
+            });
+            top = top.max(u).max(u + a * dur);
+            s += u * dur + 0.5 * a * dur * dur;
+            t += dur;
+        }
+        knots.push(Knot {
+            t,
+            at: target,
+            motion: Motion::Still,
+            accel: 0.0,
+        });
+        Path {
+            start,
+            dir,
+            leader: 0.0,
+            knots,
+            speed: top,
+        }
+    }
+
+    /// The same flight leaving `delay` seconds after the command (waiting in its slot).
+    pub fn delayed(&self, delay: f64) -> Self {
+        let mut out = self.clone();
+        if delay > 0.0 && !matches!(self.knots[0].motion, Motion::Still) {
+            for k in &mut out.knots {
+                k.t += delay;
+            }
+            out.knots.insert(
+                0,
+                Knot {
+                    t: 0.0,
+                    at: self.start,
+                    motion: Motion::Still,
+                    accel: 0.0,
+                },
+            );
+        }
+        out
+    }
+
+    /// When the flight ends (it holds its end point from then on).
+    pub fn end_time(&self) -> f64 {
+        self.knots.last().map_or(0.0, |k| k.t)
+    }
+
+    /// A bound on the leader-frame speed (m/s).
+    pub fn speed_bound(&self) -> f64 {
+        self.speed
+    }
+
+    /// The knot times (piece starts, and the end).
+    fn times(&self) -> impl Iterator<Item = f64> + '_ {
+        self.knots.iter().map(|k| k.t)
+    }
+
+    /// The piece flown at time `t` (the last one starting at or before it).
+    fn piece(&self, t: f64) -> usize {
+        self.knots.partition_point(|k| k.t <= t).saturating_sub(1)
+    }
+
+    /// Position at `t` by piece `k`'s formula (extended to its end: the left limit there).
+    fn at_piece(&self, k: usize, t: f64) -> [f64; 3] {
+        let kn = &self.knots[k];
+        let h = t - kn.t;
+        match kn.motion {
+            Motion::Still => kn.at,
+            Motion::Line { s, u, a } => {
+                let s = s + u * h + 0.5 * a * h * h;
+                add(
+                    self.start,
+                    [self.dir[0] * s, self.dir[1] * s, self.dir[2] * s],
+                )
+            }
+            Motion::Plane {
+                st,
+                flown,
+                turn,
+                accel,
+                climb,
+            } => {
+                let p = advance(&st, turn, accel, h);
+                let z = kn.at[2] - self.start[2] + climb * h;
+                add(self.start, [p.x - self.leader * (flown + h), p.y, z])
+            }
+        }
+    }
+
+    /// Leader-frame position at time `t` (s after the command).
+    pub fn at(&self, t: f64) -> [f64; 3] {
+        self.at_piece(self.piece(t), t)
+    }
+}
+
+/// The least separation of a pair found by [`closest`]: `lower` is certified (no instant is
+/// closer), `distance` is attained at `time`, and `distance - lower` is at most the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Closest {
+    pub lower: f64,
+    pub distance: f64,
+    pub time: f64,
+}
+
+/// Intervals are not split below this width (s): what is left there counts at its bound.
+const MIN_WIDTH: f64 = 1e-9;
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(r: [f64; 3]) -> f64 {
+    (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt()
+}
+
+/// The least separation of `p` and `q` over all time, to within `tol` metres; with `below`
+/// set, the search stops as soon as some instant is closer than it (then `distance <
+/// below`), and intervals whose bound clears it are not refined further.
+pub fn closest(p: &Path, q: &Path, tol: f64, below: Option<f64>) -> Closest {
+    let mut cuts: Vec<f64> = p.times().chain(q.times()).collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let r_at = |kp: usize, kq: usize, t: f64| sub(q.at_piece(kq, t), p.at_piece(kp, t));
+    let last = *cuts.last().unwrap_or(&0.0);
+    // After the last knot both hold still.
+    let r_end = sub(q.at(last), p.at(last));
+    let mut best = Closest {
+        lower: f64::INFINITY,
+        distance: norm(r_end),
+        time: last,
+    };
+    let mut lower = best.distance;
+    // Stop at an instant closer than `below`; an interval whose bound reaches it is clear.
+    let (stop, clear) = match below {
+        Some(b) => (b, b),
+        None => (f64::NEG_INFINITY, f64::INFINITY),
+    };
+    let mut stack: Vec<(f64, f64, [f64; 3], [f64; 3])> = Vec::with_capacity(64);
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        let mid = 0.5 * (a + b);
+        let (kp, kq) = (p.piece(mid), q.piece(mid));
+        let accel = p.knots[kp].accel + q.knots[kq].accel;
+        stack.push((a, b, r_at(kp, kq, a), r_at(kp, kq, b)));
+        while let Some((a, b, ra, rb)) = stack.pop() {
+            let (chord, s) = segment_min(&ra, &rb);
+            let t = a + s * (b - a);
+            let d = norm(r_at(kp, kq, t));
+            if d < best.distance {
+                best.distance = d;
+                best.time = t;
+                if d < stop {
+                    best.lower = best.lower.min(lower).min(d);
+                    return best;
+                }
+            }
+            let bound = chord - accel * (b - a) * (b - a) / 8.0;
+            if bound >= best.distance - tol || bound >= clear || b - a <= MIN_WIDTH * b.max(1.0) {
+                lower = lower.min(bound.max(0.0));
+                continue;
+            }
+            let m = 0.5 * (a + b);
+            let rm = r_at(kp, kq, m);
+            stack.push((m, b, rm, rb));
+            stack.push((a, m, ra, rm));
+        }
+    }
+    best.lower = lower.min(best.distance);
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_lines_meet_where_the_closed_form_says() {
+        // Two straight lines crossing at the origin at the same time.
+        let p = Path::line([-10.0, 0.0, 0.0], [10.0, 0.0, 0.0], 2.0, None);
+        let q = Path::line([0.0, -10.0, 0.0], [0.0, 10.0, 0.0], 2.0, None);
+        let c = closest(&p, &q, 1e-9, None);
+        assert!(c.distance < 1e-9 && c.lower <= c.distance, "{c:?}");
+        assert!((c.time - 1.0).abs() < 1e-9);
+        // One second late, q waits and then passes behind: against dense sampling.
+        let late = q.delayed(1.0);
+        let c = closest(&p, &late, 1e-9, None);
+        let sampled = (0..=40_000)
+            .map(|i| {
+                let t = i as f64 * 1e-4;
+                norm(sub(late.at(t), p.at(t)))
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            c.lower <= sampled + 1e-12 && sampled - c.lower < 1e-6,
+            "{c:?} {sampled}"
+        );
+    }
+
+    #[test]
+    fn the_bound_holds_on_turning_flights() {
+        // A left turn at 20 m/s and 0.5 rad/s against a UAV waiting nearby.
+        let p = Path::plane([0.0; 3], &[[0.5, 0.0, 0.0, 6.0]], 15.0, 20.0);
+        let q = Path::still([10.0, 20.0, 0.0]);
+        let c = closest(&p, &q, 1e-7, None);
+        let sampled = (0..=60_000)
+            .map(|i| norm(sub(q.at(0.0), p.at(i as f64 * 1e-4))))
+            .fold(f64::INFINITY, f64::min);
+        assert!(c.lower <= sampled + 1e-12, "{c:?} {sampled}");
+        assert!(
+            c.distance - c.lower <= 1e-7 && c.distance >= sampled - 1e-6,
+            "{c:?} {sampled}"
+        );
+    }
+
+    #[test]
+    fn the_trapezoid_ends_at_its_target() {
+        let p = Path::line([0.0; 3], [30.0, 40.0, 0.0], 7.5, Some(2.0));
+        let end = p.at(7.5);
+        assert!(norm(sub(end, [30.0, 40.0, 0.0])) < 1e-9, "{end:?}");
+        assert_eq!(p.at(100.0), [30.0, 40.0, 0.0]);
+    }
+}

@@ -1,0 +1,214 @@
+//! Bindings of collision-free reconfiguration (crate::avoid).
+
+use super::median::shape;
+use super::{guarded, watched};
+use crate::avoid::{deconflict, Deconflicted, Model};
+use crate::flight::MAX_PIECES;
+use crate::motion::Speeds;
+use crate::parallel::interrupted;
+use crate::turn::Heading;
+use numpy::ndarray::{Array2, Array3, Array4};
+use numpy::{IntoPyArray, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+/// Rows of a safe flight's segments: a plan's, and the delay in front of it.
+const ROWS: usize = MAX_PIECES + 1;
+
+/// Safe plans of B switches of N UAVs: start and target (B, N, D) in the leader frame. The
+/// aircraft model with `omega_max`, else the thesis' straight lines. Returns a dict of
+/// delay, time, max_speed (B, N), waited_for (B, N; -1: no wait, N: the leader), word (B, N),
+/// segments (B, N, ROWS, 4) (the plan's pieces after the delay, zero-padded), makespan,
+/// free_makespan, min_separation (certified), closest (attained), closest_time (B,), pair
+/// (B, 2), and error (B strings, empty when the switch was planned).
+#[pyfunction]
+#[pyo3(signature = (start, target, safety_distance, leader, order, leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn deconflict_batch<'py>(
+    py: Python<'py>,
+    start: PyReadonlyArray3<'py, f64>,
+    target: PyReadonlyArray3<'py, f64>,
+    safety_distance: f64,
+    leader: bool,
+    order: Option<Vec<usize>>,
+    leader_speed: f64,
+    max_speed: f64,
+    min_speed: Option<f64>,
+    acceleration: Option<f64>,
+    omega_max: Option<f64>,
+    delay: f64,
+    climb_rate: Option<f64>,
+    matched: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("deconflict_batch", || {
+        let model = match omega_max {
+            Some(w) => {
+                let heading = if matched {
+                    Heading::Matched
+                } else {
+                    Heading::Free
+                };
+                Model::Aircraft(
+                    crate::flight::Aircraft::new(
+                        leader_speed,
+                        max_speed,
+                        min_speed,
+                        acceleration,
+                        w,
+                        delay,
+                        climb_rate,
+                        heading,
+                    )
+                    .map_err(super::to_py)?,
+                )
+            }
+            None => Model::Line(
+                Speeds::new(leader_speed, max_speed, acceleration).map_err(super::to_py)?,
+            ),
+        };
+        let sh = start.shape();
+        let (b, n, dim) = (sh[0], sh[1], sh[2]);
+        let (s, t) = (start.as_slice()?, target.as_slice()?);
+        let per = n * dim;
+        // A switch costs about N^2 closest-approach searches of ~10^3 operations, and N plans.
+        let steps = b as f64 * (n * n) as f64 * 1e4;
+        let runs: Vec<Result<Deconflicted, String>> = watched(py, steps, |stop| {
+            (0..b)
+                .into_par_iter()
+                .map(|k| {
+                    if stop.requested() {
+                        return Err(interrupted());
+                    }
+                    let (a, z) = (&s[k * per..(k + 1) * per], &t[k * per..(k + 1) * per]);
+                    Ok(
+                        deconflict(&model, a, z, dim, safety_distance, leader, order.as_deref())
+                            .map_err(|e| e.to_string()),
+                    )
+                })
+                .collect::<crate::error::Result<Vec<_>>>()
+        })?;
+        let nan = f64::NAN;
+        let (mut delay_, mut time, mut top) =
+            (vec![nan; b * n], vec![nan; b * n], vec![nan; b * n]);
+        let (mut waited, mut word) = (vec![-1i64; b * n], vec![0u8; b * n]);
+        let mut segments = vec![0.0; b * n * ROWS * 4];
+        let (mut makespan, mut free) = (vec![nan; b], vec![nan; b]);
+        let (mut lower, mut attained, mut when) = (vec![nan; b], vec![nan; b], vec![nan; b]);
+        let mut pair = vec![-1i64; b * 2];
+        let mut errors = Vec::with_capacity(b);
+        for (k, run) in runs.iter().enumerate() {
+            match run {
+                Err(e) => errors.push(e.clone()),
+                Ok(r) => {
+                    errors.push(String::new());
+                    for (i, f) in r.flights.iter().enumerate() {
+                        let at = k * n + i;
+                        delay_[at] = f.delay;
+                        time[at] = f.time;
+                        top[at] = f.max_speed;
+                        word[at] = f.word;
+                        waited[at] = f.waited_for.map_or(-1, |j| j as i64);
+                        for (row, seg) in f.segments.iter().take(ROWS).enumerate() {
+                            segments[(at * ROWS + row) * 4..][..4].copy_from_slice(seg);
+                        }
+                    }
+                    makespan[k] = r.makespan;
+                    free[k] = r.free_makespan;
+                    lower[k] = r.closest.lower;
+                    attained[k] = r.closest.distance;
+                    when[k] = r.closest.time;
+                    pair[2 * k] = r.pair.0 as i64;
+                    pair[2 * k + 1] = r.pair.1 as i64;
+                }
+            }
+        }
+        let out = PyDict::new(py);
+        let grid = |v: Vec<f64>| Array2::from_shape_vec((b, n), v).map_err(shape);
+        out.set_item("delay", grid(delay_)?.into_pyarray(py))?;
+        out.set_item("time", grid(time)?.into_pyarray(py))?;
+        out.set_item("max_speed", grid(top)?.into_pyarray(py))?;
+        out.set_item(
+            "waited_for",
+            Array2::from_shape_vec((b, n), waited)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "word",
+            Array2::from_shape_vec((b, n), word)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item(
+            "segments",
+            Array4::from_shape_vec((b, n, ROWS, 4), segments)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item("makespan", makespan.into_pyarray(py))?;
+        out.set_item("free_makespan", free.into_pyarray(py))?;
+        out.set_item("min_separation", lower.into_pyarray(py))?;
+        out.set_item("closest", attained.into_pyarray(py))?;
+        out.set_item("closest_time", when.into_pyarray(py))?;
+        out.set_item(
+            "pair",
+            Array2::from_shape_vec((b, 2), pair)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
+        out.set_item("error", errors)?;
+        Ok(out)
+    })
+}
+
+/// Leader-frame points (B, T, 3) of flights given by their start (B, 3), departure delay (B,),
+/// pieces (B, S, 4) (zero rows ignored) from the slot speed, at `times` (T,): the paths the
+/// separations were certified on. With `omega_max` None (straight lines) each row's `target`
+/// and `time` give the line instead.
+#[pyfunction]
+#[pyo3(signature = (start, target, delay, time, segments, leader_speed, slot_speed, acceleration, lines, times))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn safe_path_points<'py>(
+    py: Python<'py>,
+    start: numpy::PyReadonlyArray2<'py, f64>,
+    target: numpy::PyReadonlyArray2<'py, f64>,
+    delay: numpy::PyReadonlyArray1<'py, f64>,
+    time: numpy::PyReadonlyArray1<'py, f64>,
+    segments: PyReadonlyArray3<'py, f64>,
+    leader_speed: f64,
+    slot_speed: f64,
+    acceleration: Option<f64>,
+    lines: bool,
+    times: numpy::PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+    guarded("safe_path_points", || {
+        let (a, z) = (start.as_slice()?, target.as_slice()?);
+        let (wait, dur, seg, ts) = (
+            delay.as_slice()?,
+            time.as_slice()?,
+            segments.as_slice()?,
+            times.as_slice()?,
+        );
+        let b = wait.len();
+        let rows = segments.shape()[1];
+        let mut out = vec![0.0; b * ts.len() * 3];
+        for i in 0..b {
+            let p0 = [a[3 * i], a[3 * i + 1], a[3 * i + 2]];
+            let path = if lines {
+                let p1 = [z[3 * i], z[3 * i + 1], z[3 * i + 2]];
+                crate::avoid::Path::line(p0, p1, dur[i], acceleration)
+            } else {
+                let pieces = super::flight::plan_rows(seg, i, rows);
+                crate::avoid::Path::plane(p0, &pieces, leader_speed, slot_speed)
+            }
+            .delayed(wait[i]);
+            for (k, &t) in ts.iter().enumerate() {
+                out[(i * ts.len() + k) * 3..][..3].copy_from_slice(&path.at(t));
+            }
+        }
+        Ok(Array3::from_shape_vec((b, ts.len(), 3), out)
+            .map_err(shape)?
+            .into_pyarray(py))
+    })
+}
