@@ -38,6 +38,9 @@ class Deconfliction:
     max_speed : ndarray, shape (N,)
         The top speed each plan was made with: ``max_speed`` unless a slower plan was needed
         to clear a start or a target no wait clears.
+    via : ndarray, shape (N, D)
+        The point a detour passes through (NaN for a direct flight): the flight is then two
+        plans (or two straight legs), start to ``via`` and ``via`` to target.
     waited_for : tuple
         For each UAV, the UAV (index) or ``"leader"`` whose conflict set its delay last, or
         None when it left at once.
@@ -63,6 +66,7 @@ class Deconfliction:
     segments: np.ndarray | None
     word: tuple[str, ...] | None
     max_speed: np.ndarray
+    via: np.ndarray
     waited_for: tuple[int | str | None, ...]
     makespan: float
     free_makespan: float
@@ -72,6 +76,7 @@ class Deconfliction:
     safety_distance: float
     model: str
     leader_speed: float
+    top_speed: float
     start_speed: float
     acceleration: float | None
 
@@ -87,22 +92,24 @@ class Deconfliction:
         t = finite_array(times, "times").reshape(-1)
         n, dim = self.start.shape
         pad = np.zeros((n, 3))
-        a, b = pad.copy(), pad.copy()
-        a[:, :dim], b[:, :dim] = self.start, self.target
+        a, b, via = pad.copy(), pad.copy(), pad.copy()
+        a[:, :dim], b[:, :dim], via[:, :dim] = self.start, self.target, self.via
+        via[np.any(~np.isfinite(self.via), axis=1)] = np.nan
         seg = np.zeros((n, 1, 4)) if self.segments is None else self.segments
-        p = _core.safe_path_points(a, b, np.ascontiguousarray(self.delay), np.ascontiguousarray(self.time),
-                                   np.ascontiguousarray(seg), self.leader_speed, self.start_speed, self.acceleration,
-                                   self.segments is None, np.ascontiguousarray(t))  # fmt: skip
+        p = _core.safe_path_points(a, b, via, np.ascontiguousarray(self.delay), np.ascontiguousarray(self.time),
+                                   np.ascontiguousarray(seg), self.leader_speed, self.top_speed, self.start_speed,
+                                   self.acceleration, self.segments is None, np.ascontiguousarray(t))  # fmt: skip
         return p[..., :dim]
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "uavs": [{"start",
-        "target", "delay", "time", "segments"}]}`` (segments without padding; None for
-        straight lines)."""
+        "target", "via", "delay", "time", "segments"}]}`` (segments without padding; None for
+        straight lines; ``via`` None for a direct flight)."""
         uavs = []
         for i in range(self.start.shape[0]):
             seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
-            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(),
+            via = self.via[i].tolist() if np.all(np.isfinite(self.via[i])) else None
+            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
         return {"makespan": self.makespan, "free_makespan": self.free_makespan,
                 "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
@@ -156,11 +163,11 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
         out.append(Deconfliction(
             start=start[k].copy(), target=target[k].copy(), delay=r["delay"][k], time=r["time"][k],
             segments=None if lines else r["segments"][k], word=None if lines else tuple(words[r["word"][k]]),
-            max_speed=r["max_speed"][k], waited_for=waited, makespan=float(r["makespan"][k]),
+            max_speed=r["max_speed"][k], via=r["via"][k, :, : start.shape[2]], waited_for=waited, makespan=float(r["makespan"][k]),
             free_makespan=float(r["free_makespan"][k]), min_separation=float(r["min_separation"][k]),
             closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
             closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,
-            model="thesis" if lines else "aircraft", leader_speed=vl, start_speed=slot_speed,
+            model="thesis" if lines else "aircraft", leader_speed=vl, top_speed=model["max_speed"], start_speed=slot_speed,
             acceleration=model["acceleration"],
         ))  # fmt: skip
     return out

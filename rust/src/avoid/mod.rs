@@ -40,6 +40,8 @@ pub struct Flight {
     /// The top speed of the envelope the plan was made in (below `max_speed` when a slower
     /// plan was needed to clear a start or a target).
     pub max_speed: f64,
+    /// The point a detour passes through (the flight is then two plans, or two legs).
+    pub via: Option<[f64; 3]>,
 }
 
 /// A switch planned without collisions.
@@ -82,12 +84,14 @@ fn who(i: usize, n: usize) -> String {
 }
 
 /// A UAV's candidate flight leaving at once, with its plan's details.
+#[derive(Clone)]
 struct Candidate {
     path: Path,
     time: f64,
     segments: Vec<Segment>,
     word: u8,
     max_speed: f64,
+    via: Option<[f64; 3]>,
 }
 
 fn candidate(
@@ -96,34 +100,87 @@ fn candidate(
     to: [f64; 3],
     dim: usize,
     share: f64,
+    via: Option<[f64; 3]>,
 ) -> Result<Candidate> {
-    let d: Vec<f64> = (0..dim).map(|c| to[c] - from[c]).collect();
+    let disp = |p: [f64; 3], q: [f64; 3]| -> Vec<f64> { (0..dim).map(|c| q[c] - p[c]).collect() };
+    let points: Vec<[f64; 3]> = match via {
+        Some(v) => vec![from, v, to],
+        None => vec![from, to],
+    };
     match model {
         Model::Line(speeds) => {
-            let time = speeds.switch_time(&d);
+            let legs: Vec<f64> = points
+                .windows(2)
+                .map(|w| speeds.switch_time(&disp(w[0], w[1])))
+                .collect();
             Ok(Candidate {
-                path: Path::line(from, to, time, speeds.acceleration()),
-                time,
+                path: Path::polyline(&points, &legs, speeds.acceleration()),
+                time: legs.iter().sum(),
                 segments: Vec::new(),
                 word: 0,
                 max_speed: speeds.max(),
+                via,
             })
         }
         Model::Aircraft(a) => {
             let (leader, _, high) = a.speeds();
             let top = leader + share * (high - leader);
             let slower = a.capped(top);
-            let plan = slower.plan(&d)?;
+            // A detour is two plans: each ends in the slot state, where the next starts.
+            let mut segments = Vec::new();
+            let (mut time, mut word) = (0.0, None);
+            for w in points.windows(2) {
+                let plan = slower.plan(&disp(w[0], w[1]))?;
+                time += plan.time;
+                word.get_or_insert(plan.word);
+                segments.extend(plan.segments);
+            }
             Ok(Candidate {
-                path: Path::plane(from, &plan.segments, leader, slower.slot_speed()),
-                time: plan.time,
-                segments: plan.segments,
-                word: plan.word,
+                path: Path::plane(from, &segments, leader, slower.slot_speed()),
+                time,
+                segments,
+                word: word.unwrap_or(0),
                 max_speed: top,
+                via,
             })
         }
     }
 }
+
+/// Detour points around an obstacle at `c` that the straight flight from `from` to `to`
+/// cannot clear: beside it, away from the path first, at growing multiples of the safety
+/// distance; in 3-D also above and below it (altitude layers).
+fn detours(from: [f64; 3], to: [f64; 3], c: [f64; 3], limit: f64, dim: usize) -> Vec<[f64; 3]> {
+    let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+    let len = dx.hypot(dy);
+    let n = if len > 0.0 {
+        [-dy / len, dx / len]
+    } else {
+        [0.0, 1.0]
+    };
+    let side = (c[0] - from[0]) * n[0] + (c[1] - from[1]) * n[1];
+    // Around the side of the path the obstacle is not on (either when it is on the path).
+    let first = if side > 0.0 { -1.0 } else { 1.0 };
+    let mut out = Vec::new();
+    for k in DETOURS {
+        for s in [first, -first] {
+            out.push([
+                c[0] + s * k * limit * n[0],
+                c[1] + s * k * limit * n[1],
+                c[2],
+            ]);
+        }
+        if dim == 3 {
+            for s in [1.0, -1.0] {
+                out.push([c[0], c[1], c[2] + s * k * limit]);
+            }
+        }
+    }
+    out
+}
+
+/// Detour distances from an obstacle, in safety distances.
+const DETOURS: [f64; 3] = [1.5, 2.5, 4.0];
 
 /// The first obstacle (in order) that `path` comes closer than `limit` to, with the distance
 /// attained there.
@@ -235,7 +292,16 @@ pub fn deconflict(
     // and slower ones only when needed.
     let fastest: Vec<Candidate> = (0..n)
         .into_par_iter()
-        .map(|k| candidate(model, point(start, dim, k), point(target, dim, k), dim, 1.0))
+        .map(|k| {
+            candidate(
+                model,
+                point(start, dim, k),
+                point(target, dim, k),
+                dim,
+                1.0,
+                None,
+            )
+        })
         .collect::<Result<_>>()?;
     let free_makespan = fastest.iter().map(|c| c.time).fold(0.0, f64::max);
     let mut plans: Vec<Vec<Candidate>> = fastest.into_iter().map(|c| vec![c]).collect();
@@ -243,26 +309,28 @@ pub fn deconflict(
         Some(o) => o.to_vec(),
         None => (0..n).collect(),
     };
+    // Waiting, slower plans and priority rearrangement first; detours only when those fail.
+    let first = order.clone();
     let mut tried = vec![order.clone()];
+    let mut detour = false;
     let done = loop {
+        let ends = (start, target, dim);
         match in_order(
-            model,
-            &order,
-            &mut plans,
-            shares,
-            (start, target, dim),
-            limit,
-            leader,
+            model, &order, &mut plans, shares, ends, limit, leader, detour,
         )? {
             Ok(done) => break done,
             Err(blocked) => {
                 // Priority rearrangement: a UAV whose path crosses another's start flies after
                 // it; one whose path crosses an earlier UAV's target flies before it.
-                let next = blocked.rearranged(&order, n);
-                match next {
+                match blocked.rearranged(&order, n) {
                     Some(o) if !tried.contains(&o) && tried.len() < MAX_ORDERS => {
                         tried.push(o.clone());
                         order = o;
+                    }
+                    _ if !detour => {
+                        detour = true;
+                        order = first.clone();
+                        tried = vec![order.clone()];
                     }
                     _ => return Err(blocked.error(limit, n)),
                 }
@@ -335,15 +403,15 @@ impl Blocked {
 type Ends<'a> = (&'a [f64], &'a [f64], usize);
 
 /// Plan the UAVs in `order`: each UAV's path and flight (by UAV), or where it got stuck.
-/// `plans[k]` holds UAV k's candidates made so far (slower ones are added as needed).
+/// `plans[k]` holds UAV k's candidates made so far (slower ones are added as needed); with
+/// `detours_allowed`, a UAV that no wait and no slower plan clears tries detours.
 fn in_order(
     model: &Model,
     order: &[usize],
     plans: &mut [Vec<Candidate>],
     shares: &[f64],
     (start, target, dim): Ends<'_>,
-    limit: f64,
-    leader: bool,
+    (limit, leader, detours_allowed): (f64, bool, bool),
 ) -> Result<std::result::Result<Vec<(Path, Flight)>, Blocked>> {
     let n = order.len();
     let mut planned: Vec<Option<(Path, Flight)>> = vec![None; n];
@@ -376,6 +444,7 @@ fn in_order(
                     point(target, dim, k),
                     dim,
                     share,
+                    None,
                 )?;
                 plans[k].push(c);
             }
@@ -388,21 +457,46 @@ fn in_order(
                 Err(j) => blocker = j,
             }
         }
-        let Some((s, delay, waited_for)) = found else {
-            return Ok(Err(Blocked {
-                uav: k,
-                blocker,
-                start: order[rank + 1..].contains(&blocker),
-            }));
+        let blocked_start = order[rank + 1..].contains(&blocker);
+        let mut detour = None;
+        if found.is_none() && detours_allowed {
+            // Around what is in the way: a detour through a point beside it.
+            let (from, to) = (point(start, dim, k), point(target, dim, k));
+            let c = if blocker == n {
+                [0.0; 3]
+            } else if blocked_start {
+                point(start, dim, blocker)
+            } else {
+                point(target, dim, blocker)
+            };
+            for via in detours(from, to, c, limit, dim) {
+                let cand = candidate(model, from, to, dim, 1.0, Some(via))?;
+                if let Ok((delay, waited_for)) = earliest(&cand.path, &obstacles, limit, still_from)
+                {
+                    detour = Some((cand, delay, waited_for));
+                    break;
+                }
+            }
+        }
+        let (c, delay, waited_for) = match (found, detour) {
+            (Some((s, delay, waited_for)), _) => (plans[k][s].clone(), delay, waited_for),
+            (None, Some(d)) => d,
+            (None, None) => {
+                return Ok(Err(Blocked {
+                    uav: k,
+                    blocker,
+                    start: blocked_start,
+                }))
+            }
         };
-        let c = &plans[k][s];
         let flight = Flight {
             delay,
             time: c.time,
-            segments: c.segments.clone(),
+            segments: c.segments,
             word: c.word,
             waited_for,
             max_speed: c.max_speed,
+            via: c.via,
         };
         planned[k] = Some((c.path.delayed(delay), flight));
     }

@@ -24,9 +24,15 @@ enum Motion {
         accel: f64,
         climb: f64,
     },
-    /// A leader-frame straight line (the thesis' model): the distance along the line at the
-    /// knot, its rate and its rate of change.
-    Line { s: f64, u: f64, a: f64 },
+    /// A leader-frame straight leg (the thesis' model) from `from` along `dir`: the distance
+    /// along it at the knot, its rate and its rate of change.
+    Line {
+        from: [f64; 3],
+        dir: [f64; 3],
+        s: f64,
+        u: f64,
+        a: f64,
+    },
     /// Still in the leader frame: waiting in the slot, or holding the end point.
     Still,
 }
@@ -45,8 +51,6 @@ struct Knot {
 #[derive(Clone, Debug)]
 pub struct Path {
     start: [f64; 3],
-    /// The line's unit direction (thesis' model).
-    dir: [f64; 3],
     leader: f64,
     knots: Vec<Knot>,
     /// A bound on the leader-frame speed (m/s).
@@ -62,7 +66,6 @@ impl Path {
     pub fn still(at: [f64; 3]) -> Self {
         Path {
             start: at,
-            dir: [0.0; 3],
             leader: 0.0,
             knots: vec![Knot {
                 t: 0.0,
@@ -119,7 +122,6 @@ impl Path {
         });
         Path {
             start,
-            dir: [0.0; 3],
             leader,
             knots,
             speed: (top + leader).hypot(climb_top),
@@ -129,56 +131,64 @@ impl Path {
     /// The thesis' straight line from `start` to `target` in `duration` seconds: at constant
     /// leader-frame speed, or with `accel` its rest-to-rest trapezoid (section 3.3).
     pub fn line(start: [f64; 3], target: [f64; 3], duration: f64, accel: Option<f64>) -> Self {
-        let d = [
-            target[0] - start[0],
-            target[1] - start[1],
-            target[2] - start[2],
-        ];
-        let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        if dist == 0.0 || duration <= 0.0 {
-            return Path::still(target);
-        }
-        let dir = [d[0] / dist, d[1] / dist, d[2] / dist];
-        // Pieces (duration, rate at its start, acceleration).
-        let pieces: Vec<(f64, f64, f64)> = match accel {
-            None => vec![(duration, dist / duration, 0.0)],
-            Some(a) => {
-                // duration = dist / V + V / a (or 2 sqrt(dist / a) without a hold): the
-                // peak V solves a V^2 - a T V + a dist = 0 (the smaller root).
-                let disc = (a * duration).powi(2) - 4.0 * a * dist;
-                let peak = 0.5 * (a * duration - disc.max(0.0).sqrt());
-                let ramp = peak / a;
-                let hold = (duration - 2.0 * ramp).max(0.0);
-                vec![(ramp, 0.0, a), (hold, peak, 0.0), (ramp, peak, -a)]
-            }
-        };
-        let mut knots = Vec::with_capacity(4);
-        let (mut t, mut s) = (0.0, 0.0);
+        Path::polyline(&[start, target], &[duration], accel)
+    }
+
+    /// Straight legs through `points` (at least one), leg `i` flown in `durations[i]` seconds
+    /// as [`Path::line`] (with an acceleration, from rest to rest at every corner).
+    pub fn polyline(points: &[[f64; 3]], durations: &[f64], accel: Option<f64>) -> Self {
+        let mut knots = Vec::with_capacity(3 * durations.len() + 1);
+        let mut t = 0.0;
         let mut top: f64 = 0.0;
-        for (dur, u, a) in pieces {
-            if dur <= 0.0 {
+        for (leg, &duration) in points.windows(2).zip(durations) {
+            let (from, to) = (leg[0], leg[1]);
+            let d = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
+            let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if dist == 0.0 || duration <= 0.0 {
                 continue;
             }
-            let at = add(start, [dir[0] * s, dir[1] * s, dir[2] * s]);
-            knots.push(Knot {
-                t,
-                at,
-                motion: Motion::Line { s, u, a },
-                accel: a.abs(),
-            });
-            top = top.max(u).max(u + a * dur);
-            s += u * dur + 0.5 * a * dur * dur;
-            t += dur;
+            let dir = [d[0] / dist, d[1] / dist, d[2] / dist];
+            // Pieces (duration, rate at its start, acceleration).
+            let pieces: Vec<(f64, f64, f64)> = match accel {
+                None => vec![(duration, dist / duration, 0.0)],
+                Some(a) => {
+                    // duration = dist / V + V / a (or 2 sqrt(dist / a) without a hold): the
+                    // peak V solves V^2 - a T V + a dist = 0 (the smaller root).
+                    let disc = (a * duration).powi(2) - 4.0 * a * dist;
+                    let peak = 0.5 * (a * duration - disc.max(0.0).sqrt());
+                    let ramp = peak / a;
+                    let hold = (duration - 2.0 * ramp).max(0.0);
+                    vec![(ramp, 0.0, a), (hold, peak, 0.0), (ramp, peak, -a)]
+                }
+            };
+            let mut s = 0.0;
+            for (dur, u, a) in pieces {
+                if dur <= 0.0 {
+                    continue;
+                }
+                knots.push(Knot {
+                    t,
+                    at: add(from, [dir[0] * s, dir[1] * s, dir[2] * s]),
+                    motion: Motion::Line { from, dir, s, u, a },
+                    accel: a.abs(),
+                });
+                top = top.max(u).max(u + a * dur);
+                s += u * dur + 0.5 * a * dur * dur;
+                t += dur;
+            }
+        }
+        let end = *points.last().expect("a point");
+        if knots.is_empty() {
+            return Path::still(end);
         }
         knots.push(Knot {
             t,
-            at: target,
+            at: end,
             motion: Motion::Still,
             accel: 0.0,
         });
         Path {
-            start,
-            dir,
+            start: points[0],
             leader: 0.0,
             knots,
             speed: top,
@@ -231,12 +241,9 @@ impl Path {
         let h = t - kn.t;
         match kn.motion {
             Motion::Still => kn.at,
-            Motion::Line { s, u, a } => {
+            Motion::Line { from, dir, s, u, a } => {
                 let s = s + u * h + 0.5 * a * h * h;
-                add(
-                    self.start,
-                    [self.dir[0] * s, self.dir[1] * s, self.dir[2] * s],
-                )
+                add(from, [dir[0] * s, dir[1] * s, dir[2] * s])
             }
             Motion::Plane {
                 st,

@@ -1,0 +1,202 @@
+"""Collision-free reconfiguration of a whole mission (docs/model.md, "Collision-free
+reconfiguration"): every switch a scenario contains, for both approaches, planned with
+:func:`sdfast.deconflict`, and the mission's statistics with the safe flights' times beside
+those without avoidance."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..avoid import Deconfliction, deconflict_many
+from ..costs import CostModel, aircraft_model, occurring_pairs, standby_points, time_costs, with_formation
+from ..errors import MissionError
+from ..mission import Mission
+from ..scenario import ScenarioStats, evaluate_scenarios
+from .collisions import _positive
+from .summary import stats_keys
+
+
+@dataclass(frozen=True, eq=False)
+class AvoidedSwitch:
+    """One switch planned without collisions: from formation ``origin`` to ``target``
+    (numbered from 1; 0 is the standby points) in ``approach`` 1 or 2 (2: the flights to the
+    standby points, and the switches from them)."""
+
+    origin: int
+    target: int
+    approach: int
+    plan: Deconfliction
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"from": self.origin, "to": self.target, "approach": self.approach, **self.plan.as_dict()}
+
+
+@dataclass(frozen=True, eq=False)
+class AvoidanceReport:
+    """Every switch's safe plan, the least separation over the mission, and the formation's
+    statistics with avoidance (``safe``) and without (``free``: every UAV leaving at once)."""
+
+    safety_distance: float
+    model: str
+    switches: list[AvoidedSwitch]
+    min_separation: float
+    safe: ScenarioStats
+    free: ScenarioStats
+    standby: np.ndarray
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``safety_distance``, ``model``, ``min_separation``, ``formation``
+        (``{"avoidance": ..., "free": ...}``, each with the keys of ``--json``'s formation) and
+        ``switches``."""
+        least = self.min_separation if math.isfinite(self.min_separation) else None
+        return {"safety_distance": self.safety_distance, "model": self.model, "min_separation": least,
+                "standby": self.standby.tolist(),
+                "formation": {"avoidance": stats_keys(self.safe), "free": stats_keys(self.free)},
+                "switches": [s.as_dict() for s in self.switches]}  # fmt: skip
+
+
+def _model(mission: Mission) -> dict[str, Any]:
+    """The deconfliction keywords of the mission's flights."""
+    if mission.model == "aircraft":
+        kw = aircraft_model(mission)
+        return {**kw, "matched": kw.pop("heading") == "matched"}
+    if mission.omega_max is not None:
+        raise MissionError(
+            'omega_max: avoidance flies the thesis\' straight lines or the aircraft model; set model = "aircraft" '
+            "to avoid collisions with turns"
+        )
+    return {"leader_speed": mission.leader_speed, "max_speed": mission.max_speed, "min_speed": None,
+            "acceleration": mission.acceleration, "omega_max": None, "delay": 0.0, "climb_rate": None,
+            "matched": True}  # fmt: skip
+
+
+def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, rounds: int = 200) -> np.ndarray:
+    """Standby points (N, D) moved apart until every pair, and every point and the leader
+    (the origin), are at least ``limit`` apart: each violating pair is pushed apart
+    symmetrically along the line joining it (a point too close to the leader, radially),
+    to 1e-9 beyond the limit, for at most ``rounds`` sweeps. Points already clear are
+    returned unchanged."""
+    p = np.array(points, dtype=float)
+    goal = limit * (1 + 1e-9)
+    for _ in range(rounds):
+        moved = False
+        for i in range(len(p)):
+            if leader:
+                r = float(np.linalg.norm(p[i]))
+                if r < limit:
+                    u = p[i] / r if r > 0 else np.eye(p.shape[1])[0] * -1.0
+                    p[i] = u * goal
+                    moved = True
+            for j in range(i + 1, len(p)):
+                d = p[j] - p[i]
+                r = float(np.linalg.norm(d))
+                if r < limit:
+                    u = d / r if r > 0 else np.eye(p.shape[1])[1]
+                    mid = 0.5 * (p[i] + p[j])
+                    p[i], p[j] = mid - 0.5 * goal * u, mid + 0.5 * goal * u
+                    moved = True
+        if not moved:
+            return p
+    raise MissionError(f"safety_distance: the standby points cannot be moved {limit:g} m apart in {rounds} sweeps")
+
+
+def avoidance_report(mission: Mission, safety_distance: float | None = None, *, leader: bool = True) -> AvoidanceReport:
+    """Plan every switch of the mission without collisions and price the mission with the
+    safe flights.
+
+    Every switch some scenario contains is planned with :func:`sdfast.deconflict`: Approach
+    1's switches from slot to slot, Approach 2's flights from each formation to the standby
+    points (cut at the idle time when one is set) and its switches from there. The standby
+    points are first moved apart where they are closer than the safety distance to each
+    other or to the leader. Mission times then take each UAV's arrival (departure delay plus
+    flight) and the formation's makespan.
+
+    Parameters
+    ----------
+    mission : Mission
+        Fixed slots; the thesis' straight lines, or ``model = "aircraft"``.
+    safety_distance : float, optional
+        Default the mission's ``safety_distance``.
+    leader : bool, optional
+        Keep the distance from the leader too (default True).
+
+    Returns
+    -------
+    AvoidanceReport
+
+    Raises
+    ------
+    MissionError
+        No safety distance, interchangeable UAVs, turns without the aircraft model, or a
+        switch that cannot be planned (the message names the switch and the UAVs).
+    """
+    limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
+    if mission.assignment != "fixed":
+        raise MissionError("assignment: avoidance plans fixed slots; set assignment = \"fixed\"")
+    model = _model(mission)
+    slots, names = mission.slots, mission.names
+    sd = separated_standby(standby_points(mission), limit, leader=leader)
+    base = time_costs(mission, standby=sd, idle_time=mission.idle_time)
+    pairs = occurring_pairs(mission)
+    one = [(a, b) for a, b in pairs if a != b]
+    before = sorted({a for a, _ in pairs})
+    after = sorted({b for _, b in pairs})
+
+    def plan(starts: np.ndarray, targets: np.ndarray, labels: list[tuple[int, int, int]]) -> list[AvoidedSwitch]:
+        if not labels:
+            return []
+        runs = deconflict_many(starts, targets, limit, leader=leader, order=None, model=model)
+        out = []
+        for (o, t, approach), r in zip(labels, runs):
+            if isinstance(r, str):
+                where = f"{'standby points' if o == 0 else f'formation {o}'} -> {'standby points' if t == 0 else f'formation {t}'}"
+                msg = r.split(": ", 1)[-1]
+                for i, name in enumerate(names):
+                    msg = msg.replace(f"UAV {i}'", f"{name}'").replace(f"UAV {i} ", f"{name} ")
+                raise MissionError(f"safety_distance: approach {approach}, {where}: {msg}")
+            out.append(AvoidedSwitch(o, t, approach, r))
+        return out
+
+    switches = plan(np.stack([slots[:, a] for a, _ in one]) if one else np.empty(0),
+                    np.stack([slots[:, b] for _, b in one]) if one else np.empty(0),
+                    [(a + 1, b + 1, 1) for a, b in one])  # fmt: skip
+    back = plan(np.stack([slots[:, a] for a in before]), np.repeat(sd[None], len(before), axis=0),
+                [(a + 1, 0, 2) for a in before])  # fmt: skip
+    switches += back
+    c = np.array(base.transition[: len(names)])
+    for s in switches[: len(one)]:
+        c[:, s.origin - 1, s.target - 1] = s.plan.arrival
+    if mission.idle_time is None:
+        c0 = np.array(base.standby[: len(names)])
+        out = plan(np.repeat(sd[None], len(after), axis=0), np.stack([slots[:, b] for b in after]),
+                   [(0, b + 1, 2) for b in after])  # fmt: skip
+        for s in out:
+            c0[:, s.target - 1] = s.plan.arrival
+    else:
+        # Where each UAV is when the command comes: along its safe return flight.
+        reach = {s.origin - 1: s.plan.positions([mission.idle_time])[:, 0] for s in back}
+        c0 = np.array(base.standby[: len(names)])
+        todo = [(a, b) for a, b in pairs]
+        out = plan(np.stack([reach[a] for a, _ in todo]), np.stack([slots[:, b] for _, b in todo]),
+                   [(a + 1, b + 1, 2) for a, b in todo])  # fmt: skip
+        for (a, b), s in zip(todo, out):
+            c0[:, a, b] = s.plan.arrival
+    switches += out
+    safe_costs = CostModel(names, with_formation(c), with_formation(c0), sd)
+    safe = _formation(mission, safe_costs)
+    free = _formation(mission, time_costs(mission, idle_time=mission.idle_time))
+    least = min((s.plan.min_separation for s in switches), default=math.inf)
+    return AvoidanceReport(limit, mission.model, switches, least, safe, free, sd)
+
+
+def _formation(mission: Mission, costs: CostModel) -> ScenarioStats:
+    stats = evaluate_scenarios(costs.transition, costs.standby, mission.commands, mission.starts)
+    per_uav, formation = costs.split(stats)
+    return per_uav[0] if formation is None else formation
+
+
+__all__ = ["AvoidanceReport", "AvoidedSwitch", "avoidance_report", "separated_standby"]
