@@ -316,7 +316,12 @@ pub fn deconflict(
     let done = loop {
         let ends = (start, target, dim);
         match in_order(
-            model, &order, &mut plans, shares, ends, limit, leader, detour,
+            model,
+            &order,
+            &mut plans,
+            shares,
+            ends,
+            (limit, leader, detour),
         )? {
             Ok(done) => break done,
             Err(blocked) => {
