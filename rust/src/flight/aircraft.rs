@@ -29,6 +29,8 @@ pub const WORD_NAMES: [&str; 11] = [
 /// The most pieces a plan has: the delay split off, ramp and hold, three turns or lines,
 /// ramp, hold, ramp, and a final hold.
 pub const MAX_PIECES: usize = 12;
+/// A slot within this distance (m) is reached: a plan ends this close to it.
+pub const ARRIVED: f64 = 1e-6;
 
 /// One piece of a plan: turn rate (rad/s, + left), rate of change of the speed (m/s^2),
 /// climb rate (m/s), duration (s). A piece of zero duration is an instant change (only
@@ -209,7 +211,7 @@ impl Aircraft {
             Heading::Free => {
                 let free = self.best_free(d, matched.map_or(f64::INFINITY, |c| c.time));
                 match (matched, free) {
-                    (Some(m), Some(f)) if f.time < m.time => Some(f),
+                    (Some(m), Some(f)) if prefer(&f, &m) => Some(f),
                     (m, f) => m.or(f),
                 }
             }
@@ -358,10 +360,8 @@ impl Aircraft {
         let speeds = self.turn_speeds();
         let coarse = self.matched_starts(d, &speeds);
         let mut best = self.straight(d, true);
-        let better = |best: &Option<Candidate>, c: &Candidate| {
-            // Ties go to the straight flight (a word whose turns are all of zero length).
-            best.is_none_or(|b| c.time < b.time * (1.0 - 1e-12))
-        };
+        let better =
+            |best: &Option<Candidate>, c: &Candidate| best.as_ref().is_none_or(|b| prefer(c, b));
         let v_lo = self.turn_floor();
         let spacing = (self.max - v_lo) / (speeds.len().max(2) - 1) as f64;
         // The best pairs overall, and each word's best speed (a word can vanish at a grid
@@ -581,7 +581,13 @@ impl Aircraft {
             ));
         }
         let dz = if d.len() == 3 { d[2] } else { 0.0 };
-        let flat = [d[0], d[1]];
+        // A UAV this close to its slot is in it: plans reach the slot to this tolerance, and
+        // the least time of any lateral move jumps to the delay at zero.
+        let flat = if d[0].hypot(d[1]) <= ARRIVED {
+            [0.0, 0.0]
+        } else {
+            [d[0], d[1]]
+        };
         let climb_time = match self.climb {
             Some(c) => dz.abs() / c,
             None => 0.0,
@@ -758,6 +764,17 @@ fn golden_min(mut a: f64, mut b: f64, steps: usize, f: impl Fn(f64) -> f64) -> f
     } else {
         x2
     }
+}
+
+/// Plans within this share of each other's time are ties (mirror-image words, and the
+/// search's own rounding): a tie goes to the lower word code (the straight flight first), so
+/// that which word is chosen does not flip when a slot moves by a micrometre.
+const TIE: f64 = 1e-6;
+
+/// Whether `c` is preferred to `best`: faster beyond a tie, or tied with a lower word code.
+fn prefer(c: &Candidate, best: &Candidate) -> bool {
+    let tie = TIE * best.time.max(1.0);
+    c.time < best.time - tie || (c.time <= best.time + tie && c.word < best.word)
 }
 
 /// The word code of LS (`side` +1) or RS (-1).
