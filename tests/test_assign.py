@@ -331,7 +331,10 @@ def test_collision_screening_flies_the_assigned_switches():
     assert any(c.approach == 1 and c.separation < 1e-6 for c in crossing.conflicts)
     for objective in ("bottleneck", "capt"):
         free = sdfast.screen_collisions(dataclasses.replace(fixed, assignment=objective))
-        assert not [c for c in free.conflicts if c.approach == 1]  # parallel flights, 200 m apart
+        pairs = [c for c in free.conflicts if c.approach == 1 and "leader" not in c.uavs]
+        assert not pairs  # parallel flights, 200 m apart
+        # Both start 100 m beside the leader, inside the 150 m: the leader is screened too.
+        assert {c.uavs for c in free.conflicts if c.approach == 1} == {("UAV 1", "leader"), ("UAV 2", "leader")}
     both = sdfast.screen_collisions(dataclasses.replace(fixed, assignment="bottleneck"))
     assert both.by_objective == {"bottleneck": len(both.conflicts), "capt": len(sdfast.screen_collisions(dataclasses.replace(fixed, assignment="capt")).conflicts)}
     assert crossing.by_objective is None

@@ -86,6 +86,9 @@ BAD_FILES = {
         (["run", EXAMPLE4, "--sample", "0"], "sample: expected a positive"),
         (["run", EXAMPLE4, "--sample", "x"], "invalid int value"),
         (["run", EXAMPLE4, "--json", "/nonexistent/dir/out.json"], "--json: cannot write"),
+        (["run", EXAMPLE4, "--avoid"], "--avoid: needs a safety distance"),
+        (["run", EXAMPLE4, "--avoid", "--safety-distance", "-3"], "safety_distance: must be"),
+        (["run", EXAMPLE4, "--avoid", "--safety-distance", "100", "--omega-max", "0.1"], 'set model = "aircraft"'),
     ],
 )
 def test_bad_input_exits_2_with_one_line(tmp_path, args, text):
@@ -207,7 +210,8 @@ def test_run_prints_and_saves_the_realism_sections(tmp_path, capsys):
     assert len(doc["collisions"]["conflicts"]) == len(col.conflicts) > 0
     first = doc["collisions"]["conflicts"][0]
     assert set(first) == {"uavs", "from", "to", "approach", "separation"} and first["approach"] in (1, 2)
-    assert first["uavs"] == ["UAV 2", "UAV 3"] and 1 <= first["from"] <= 3
+    assert first["uavs"][0] in mission.names and first["uavs"][1] in (*mission.names, "leader") and 1 <= first["from"] <= 3
+    assert ["UAV 2", "UAV 3"] in [c["uavs"] for c in doc["collisions"]["conflicts"]]
     assert main(["run", REALISM]) == 0
     out = capsys.readouterr().out
     for text in ("finite idle time: 70 s", "energy (eq. 3.21", "Markov commands", "collision screening"):
@@ -248,3 +252,17 @@ def test_simulate_screens_the_flights_when_a_safety_distance_is_set(capsys):
     assert main(["simulate", REALISM, "--scenario", "2,3,1", "--dt", "0.05"]) == 0
     out = capsys.readouterr().out
     assert "simulated flights: least separation" in out and "legs below 1500 m" in out
+
+
+def test_run_avoid_prints_and_saves_the_safe_plans(tmp_path, capsys):
+    path = tmp_path / "avoid.json"
+    assert main(["run", "fixed_wing", "--avoid", "--safety-distance", "10", "--json", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "collision-free reconfiguration: safety distance 10 m" in out and "with avoidance" in out
+    doc = json.loads(path.read_text())["avoidance"]
+    rep = sdfast.avoidance_report(sdfast.load_mission(sdfast.examples.path("fixed_wing")), 10.0)
+    assert doc["formation"]["avoidance"]["delta_avg"] == pytest.approx(rep.safe.delta_avg)
+    assert doc["min_separation"] >= 10 and len(doc["switches"]) == len(rep.switches)
+    sw = doc["switches"][0]
+    assert {"from", "to", "approach", "makespan", "min_separation", "uavs"} <= set(sw)
+    assert {"start", "target", "delay", "segments"} <= set(sw["uavs"][0])

@@ -51,6 +51,10 @@ out.append(digest(dens.t0_mean, dens.tp_mean, dens.t0_error, dens.tp_error, dens
 fam = sdfast.family(slots[:, 0], scale=(0.5, 2.0), rotation=(-0.3, 0.3))
 f = sdfast.evaluate_family(fam, horizon=5, samples=70_000, seed=4, leader_speed=5.0, max_speed=20.0)
 out.append(digest(f.t0_mean, f.t0_se, f.tp_mean, f.delta_avg, f.delta_avg_se, f.faster_share, f.delta_hist, f.standby))
+# Collision-free switches: planned in parallel over switches, each one sequential.
+fw = sdfast.load_mission(sdfast.examples.path("fixed_wing"))
+rep = sdfast.avoidance_report(fw, 10.0)
+out.append(digest(*[s.plan.delay for s in rep.switches], *[s.plan.time for s in rep.switches], rep.safe.delta_avg))
 print(" ".join(out))
 """
 
@@ -65,7 +69,7 @@ def run(threads: int, workers: str) -> list[str]:
 
 def test_bits_do_not_depend_on_the_thread_count_or_workers():
     reference = run(1, "none")
-    assert len(reference) == 8
+    assert len(reference) == 9
     for threads, workers in ((2, "none"), (8, "none"), (2, "1"), (2, "3")):
         assert run(threads, workers) == reference, (threads, workers)
 

@@ -412,7 +412,10 @@ def test_collision_screening_of_example_4():
     assert all(c.separation < 1200.0 for c in below)
     assert res.min_separation == pytest.approx(min([c.separation for c in below], default=res.min_separation))
     again = sdfast.screen_collisions(mission, 1e5)
-    assert len(again.conflicts) == 2 * len([p for p in pairs if p[0] != p[1]]) + sum(1 for p in pairs if p[0] == p[1])
+    uav_pairs = [c for c in again.conflicts if "leader" not in c.uavs]
+    assert len(uav_pairs) == 2 * len([p for p in pairs if p[0] != p[1]]) + sum(1 for p in pairs if p[0] == p[1])
+    # Every UAV is screened against the leader too, in every switch.
+    assert len(again.conflicts) - len(uav_pairs) == mission.n_uavs * res.switches
     assert sdfast.screen_collisions(mission, 1.0).conflicts == []
     with pytest.raises(sdfast.MissionError, match="safety_distance"):
         sdfast.screen_collisions(example4())
@@ -493,7 +496,10 @@ def test_mission_input_errors():
 def test_edge_cases_one_uav_and_bad_matrix_shapes():
     one = sdfast.Mission([[[0.0, 100.0], [100.0, 0.0]]], 5.0, 20.0, (1, 2), safety_distance=10.0)
     res = sdfast.screen_collisions(one)
-    assert res.min_separation == math.inf and res.conflicts == [] and res.as_dict()["min_separation"] is None
+    # One UAV is still screened against the leader: its straight lines pass the origin no
+    # closer than the chord from (0, 100) to (100, 0), 100 / sqrt(2) m.
+    assert res.min_separation == pytest.approx(100 / math.sqrt(2)) and res.conflicts == []
+    assert sdfast.screen_collisions(one, 80.0).conflicts[0].uavs == ("UAV 1", "leader")
     s = sdfast.min_separation(np.zeros((3, 1, 2)))
     assert s.min == math.inf and s.pair is None
     c = np.ones((2, 3, 3))

@@ -15,6 +15,9 @@ from ._core import __version__
 from ._result import MedianResult, OptimizeResult
 from .analyses import (
     AssignmentReport,
+    AvoidanceReport,
+    AvoidedSwitch,
+    avoidance_report,
     Switch,
     assignment_report,
     CollisionResult,
@@ -194,4 +197,7 @@ __all__ = [
     "flown_costs",
     "deconflict",
     "Deconfliction",
+    "avoidance_report",
+    "AvoidanceReport",
+    "AvoidedSwitch",
 ]

@@ -117,6 +117,35 @@ def track_plan_batch(
 ) -> dict[str, Any]: ...
 def assign_cost_batch(costs: _F64, squared: _F64, objective: str) -> dict[str, Any]: ...
 def plan_points_batch(segments: _F64, speeds: _F64, leader_speed: float, times: _F64) -> _F64: ...
+def deconflict_batch(
+    start: _F64,
+    target: _F64,
+    safety_distance: float,
+    leader: bool,
+    order: list[int] | None,
+    leader_speed: float,
+    max_speed: float,
+    min_speed: float | None,
+    acceleration: float | None,
+    omega_max: float | None,
+    delay: float,
+    climb_rate: float | None,
+    matched: bool,
+) -> dict[str, Any]: ...
+def safe_path_points(
+    start: _F64,
+    target: _F64,
+    via: _F64,
+    delay: _F64,
+    time: _F64,
+    segments: _F64,
+    leader_speed: float,
+    max_speed: float,
+    slot_speed: float,
+    acceleration: float | None,
+    lines: bool,
+    times: _F64,
+) -> _F64: ...
 def turn_time_batch(
     displacements: _F64, leader_speed: float, max_speed: float, omega_max: float, delay: float, matched: bool
 ) -> dict[str, Any]: ...

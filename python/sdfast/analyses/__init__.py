@@ -3,6 +3,7 @@ scenarios, an optional :class:`~sdfast.costs.CostModel`) and returns a report, a
 dataclass with ``as_dict()`` (JSON-ready)."""
 
 from .assignment import AssignmentReport, Switch, assignment_report
+from .avoidance import AvoidanceReport, AvoidedSwitch, avoidance_report
 from .collisions import CollisionResult, Conflict, screen_collisions, screen_flights
 from .energy import EnergyResult, EnergyStats, evaluate_energy
 from .idle import IdleResult, delta_vs_idle, evaluate_idle, idle_needed
@@ -13,6 +14,9 @@ from .summary import MissionResult, UavResult, evaluate, exact_mean_tp, mission_
 
 __all__ = [
     "AssignmentReport",
+    "AvoidanceReport",
+    "AvoidedSwitch",
+    "avoidance_report",
     "Switch",
     "assignment_report",
     "CollisionResult",

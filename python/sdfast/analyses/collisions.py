@@ -77,7 +77,8 @@ class CollisionResult:
 
 def screen_collisions(mission: Mission, safety_distance: float | None = None) -> CollisionResult:
     """Check every switch that some scenario contains, for both approaches (Approach 2 with its
-    return flights, cut at the idle time when one is set). Each UAV flies its straight line at
+    return flights, cut at the idle time when one is set), every pair of UAVs and every UAV
+    and the leader (named ``"leader"`` in the conflicts). Each UAV flies its straight line at
     its own constant leader-frame speed (``max_speed``; ``return_speed`` for return flights),
     all starting together; the separations are exact (piecewise-linear relative motion).
 
@@ -110,12 +111,15 @@ MAX_SAMPLES = 200_000
 
 def _separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: np.ndarray,
                 speed: np.ndarray) -> np.ndarray:  # fmt: skip
-    """Least separation (N, N) of the UAVs flying from ``start`` toward ``end`` (N, D) for
-    ``duration`` (N,) seconds at ``speed`` (N,), all from time 0, then staying: straight lines
-    (exact), or with the mission's ``omega_max`` its turn-aware paths, sampled every
-    :data:`SAMPLE_STEP` seconds and joined by segments."""
+    """Least separation (N + 1, N + 1) of the UAVs flying from ``start`` toward ``end`` (N, D)
+    for ``duration`` (N,) seconds at ``speed`` (N,), all from time 0, then staying, and the
+    leader (last, at the leader-frame origin): straight lines (exact), or with the mission's
+    ``omega_max`` its turn-aware paths, sampled every :data:`SAMPLE_STEP` seconds and joined
+    by segments."""
     if mission.omega_max is None:
-        return straight_separation(start, end, duration).distance
+        origin = np.zeros((1, start.shape[1]))
+        return straight_separation(np.vstack([start, origin]), np.vstack([end, origin]),
+                                   np.append(duration, 0.0)).distance  # fmt: skip
     if mission.model == "aircraft":
         return _plan_separation(mission, start, end, duration, speed)
     horizon = float(np.max(duration, initial=0.0))
@@ -125,7 +129,13 @@ def _separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: 
                   max_speed=float(speed[i]), omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)
         for i in range(len(start))
     ], axis=1)  # fmt: skip
-    return min_separation(points, times).distance
+    return _with_leader(points, times)
+
+
+def _with_leader(points: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """:func:`min_separation` of sampled paths (T, N, D) and the leader, still at the origin."""
+    leader = np.zeros(points.shape[:1] + (1,) + points.shape[2:])
+    return min_separation(np.concatenate([points, leader], axis=1), times).distance
 
 
 def _plan_separation(mission: Mission, start: np.ndarray, end: np.ndarray, duration: np.ndarray,
@@ -138,7 +148,7 @@ def _plan_separation(mission: Mission, start: np.ndarray, end: np.ndarray, durat
         plan_path(start[i], end[i], np.minimum(times, duration[i]), **aircraft_model(mission, speed=float(speed[i])))
         for i in range(len(start))
     ], axis=1)  # fmt: skip
-    return min_separation(points, times).distance
+    return _with_leader(points, times)
 
 
 def _screen(mission: Mission, limit: float) -> CollisionResult:
@@ -155,13 +165,15 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
     def fly(start: np.ndarray, end: np.ndarray) -> np.ndarray:
         return move_times(mission, end - start, speed=mission.max_speed)
 
+    who = (*mission.names, "leader")
+
     def check(dist: np.ndarray, a: int, b: int, approach: int) -> None:
         nonlocal least
-        least = min(least, float(dist.min()) if n > 1 else math.inf)
-        for i in range(n):
-            for j in range(i + 1, n):
+        least = min(least, float(dist.min()))
+        for i in range(n + 1):
+            for j in range(i + 1, n + 1):
                 if dist[i, j] < limit:
-                    conflicts.append(Conflict((mission.names[i], mission.names[j]), a + 1, b + 1, approach, float(dist[i, j])))
+                    conflicts.append(Conflict((who[i], who[j]), a + 1, b + 1, approach, float(dist[i, j])))
 
     back: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per formation a: separations, reach
     for a, b in occurring_pairs(mission):

@@ -1,0 +1,197 @@
+"""The report sections of ``sdfast run`` beside the main summary: finite idle time, energy,
+Markov commands, collision screening, slot assignment, flown switches and collision-free
+reconfiguration (text and JSON)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any, TextIO
+
+import numpy as np
+
+from .analyses import (
+    MissionResult,
+    assignment_report,
+    evaluate_energy,
+    evaluate_idle,
+    markov_report,
+    screen_collisions,
+)
+from .analyses.avoidance import AvoidanceReport, avoidance_report
+from .mission import Mission
+
+
+def _point(x: np.ndarray) -> str:
+    return "(" + ", ".join(f"{v:.1f}" for v in x) + ")"
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{100 * v:.2f} %"
+
+
+def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO) -> None:
+    """Delta_avgT from planned and from flown switch times, row by row."""
+    print("\n  the same mission priced by flying every switch (the simulator tracking each plan until it "
+          "holds the slot)", file=out)  # fmt: skip
+    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'planned Delta_avgT':>20}", file=out)
+    for (name, f), (_, p) in zip(flown.rows(), planned.rows()):
+        print(f"  {name:<12}{f.t0:>9.2f}{f.tp_mean:>12.2f}{_pct(f.delta_avg):>12}   {_pct(p.delta_avg):>20}", file=out)
+
+
+def _engine(args: argparse.Namespace) -> dict[str, Any]:
+    """The engine options of the command line: sample, limits, and where the tasks run."""
+    return {
+        "max_scenarios": args.max_scenarios,
+        "sample": args.sample,
+        "seed": args.seed,
+        "executor": args.executor,
+        "workers": args.task_threads,
+    }
+
+
+def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, Any]:
+    """The sections whose inputs the mission has: idle, energy, markov, collisions."""
+    opts = _engine(args)
+    out: dict[str, Any] = {}
+    if mission.idle_time is not None:
+        out["idle"] = evaluate_idle(mission, **opts)
+    if mission.aircraft is not None:
+        out["energy"] = evaluate_energy(mission, **opts)
+    if mission.markov is not None:
+        out["markov"] = markov_report(mission)
+    if mission.safety_distance is not None:
+        out["collisions"] = screen_collisions(mission)
+    if mission.assignment != "fixed":
+        out["assignment"] = assignment_report(mission, **opts)
+    if getattr(args, "avoid", False):
+        out["avoidance"] = avoidance_report(mission)
+    return out
+
+
+def realism_json(sections: dict[str, Any]) -> dict[str, Any]:
+    """The JSON keys of the sections present (see the README): each report's ``as_dict()``."""
+    doc: dict[str, Any] = {}
+    if "energy" in sections:
+        doc["energy"] = sections["energy"].as_dict()["uavs"]
+    if "idle" in sections:
+        idle = sections["idle"].as_dict()
+        doc["idle"], doc["idle_time"] = idle["entries"], idle["idle_time"]
+    if "markov" in sections:
+        mk = sections["markov"].as_dict()
+        doc["markov"], doc["markov_model"] = mk["uavs"], mk["model"]
+    if "collisions" in sections:
+        doc["collisions"] = sections["collisions"].as_dict()
+    if "assignment" in sections:
+        doc["assignment"] = sections["assignment"].as_dict()
+    if "avoidance" in sections:
+        doc["avoidance"] = sections["avoidance"].as_dict()
+    return doc
+
+
+def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> None:
+    """The idle, energy, Markov and collision sections, when present."""
+    if "idle" in sections:
+        idle = sections["idle"]
+        print(f"\n  finite idle time: {idle.idle_time:g} s between commands (return flights cut short)", file=out)
+        print(f"  {'':<12}{'Delta_avgT':>12}{'mean t0 (s)':>13}{'idle needed (s)':>17}", file=out)
+        for name, s, need in zip(list(idle.names) + ["formation"], idle.stats, idle.idle_needed):
+            print(f"  {name:<12}{_pct(s.delta_avg):>12}{s.t0:>13.2f}{need:>17.2f}", file=out)
+        print("  idle needed: the longest return flight; from that idle time on, Delta_avgT is the long-idle one.", file=out)
+    if "energy" in sections:
+        rs = mission.return_speed
+        how = "optimal speed" if rs == "optimal" else f"{mission.max_speed if rs is None else rs:g} m/s"
+        print(f"\n  energy (eq. 3.21; idle {mission.idle_time:g} s, return flights at {how})", file=out)
+        print(
+            f"  {'':<12}{'A1 mean (kJ)':>14}{'A2 mean (kJ)':>14}{'Delta_avgP':>12}{'min Delta':>11}{'max Delta':>11}"
+            f"{'A2 less':>9}",
+            file=out,
+        )
+        for e in sections["energy"].uavs:
+            print(
+                f"  {e.name:<12}{e.approach1_mean / 1e3:>14.2f}{e.approach2_mean / 1e3:>14.2f}{_pct(e.delta_avg):>12}"
+                f"{_pct(e.delta_min):>11}{_pct(e.delta_max):>11}{_pct(e.less_share):>9}",
+                file=out,
+            )
+        print("  A1, A2: energy per scenario of each approach; Delta_power = (E1 - E2) / E1, > 0 where the", file=out)
+        print("  two-stage strategy uses less; A2 less: share of scenarios where it does.", file=out)
+    if "markov" in sections:
+        mk = sections["markov"]
+        pi = ", ".join(f"{p:.3f}" for p in mk.stationary)
+        print(f"\n  Markov commands: stationary distribution ({pi}); SD points minimize {mk.objective}", file=out)
+        print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'SD per formation (s)':>22}   expected per command", file=out)
+        for u in mk.uavs:
+            print(f"  {u.name:<12}{u.stay:>10.2f}{u.single:>12.2f}{u.per_formation:>22.2f}", file=out)
+        if mk.objective == "distance":
+            print("  (the points minimize expected distance, so on time an SD point per formation can lose to one SD", file=out)
+            print("  point; standby = \"time\" makes them minimize time)", file=out)
+        spec = mission.markov
+        if spec is not None and spec.steps is not None:
+            print(f"  horizon: {spec.steps} commands from formation {spec.start}, {spec.samples} chains", file=out)
+            print(f"  {'':<12}{'stay (s)':>10}{'one SD (s)':>12}{'per formation (s)':>19}{'Delta_time':>22}", file=out)
+            rows = [(u.name, u.horizon) for u in mk.uavs] + [("formation", mk.formation_horizon)]
+            for name, h in rows:
+                assert h is not None
+                delta = f"{_pct(h.delta_avg)} ± {100 * (h.delta_avg_se or 0):.2f} %"
+                print(f"  {name:<12}{h.stay:>10.2f}{h.single:>12.2f}{h.per_formation:>19.2f}{delta:>22}", file=out)
+            print("  expected seconds over the horizon; Delta_time (SD per formation, Monte Carlo ± one standard error)", file=out)
+    if "collisions" in sections:
+        c = sections["collisions"]
+        least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
+        print(
+            f"\n  collision screening: safety distance {c.safety_distance:g} m, {c.switches} switches; "
+            f"least separation {least}; {len(c.conflicts)} below",
+            file=out,
+        )
+        if c.by_objective is not None:
+            counts = ", ".join(f"{v} with {k}" for k, v in c.by_objective.items())
+            print(f"  assigned flights (interchangeable UAVs; UAV i: the one in slot i of the origin): {counts}", file=out)
+        for k in c.conflicts[:20]:
+            print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.origin} -> {k.target}, approach {k.approach}: {k.separation:.2f} m", file=out)
+        if len(c.conflicts) > 20:
+            print(f"    ... {len(c.conflicts) - 20} more (see --json)", file=out)
+        if c.conflicts and "avoidance" not in sections:
+            print("  --avoid plans every switch without them (departure delays, slower plans, detours)", file=out)
+    if "assignment" in sections:
+        print_assignment(sections["assignment"], out)
+    if "avoidance" in sections:
+        print_avoidance(sections["avoidance"], out)
+
+
+def print_assignment(rep: Any, out: TextIO, switches: bool = False) -> None:
+    """The formation with interchangeable UAVs beside fixed slots; with ``switches``, who
+    takes which slot in every switch."""
+    print(f"\n  interchangeable UAVs: every switch assigned for the least {rep.objective}", file=out)
+    print(f"  {'formation':<22}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}{'A2 faster':>11}", file=out)
+    for label, s in (("fixed slots", rep.fixed), (f"assigned ({rep.objective})", rep.formation)):
+        print(f"  {label:<22}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}{_pct(s.faster_share):>11}", file=out)
+    points = ", ".join(_point(p) for p in rep.standby)
+    print(f"  standby set (m): {points}", file=out)
+    if switches:
+        print(f"  {'switch':<10}{'makespan (s)':>14}  slot k of the first formation -> slot of the second", file=out)
+        for sw in rep.switches:
+            moves = ", ".join(f"{k + 1}->{int(j) + 1}" for k, j in enumerate(sw.perm))
+            print(f"  {f'{sw.origin} -> {sw.target}':<10}{sw.makespan:>14.2f}  {moves}", file=out)
+
+
+def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
+    """The formation with collision-free switches beside the free ones, and the switches
+    that had to wait or detour."""
+    least = f"{rep.min_separation:.2f} m" if math.isfinite(rep.min_separation) else "none (one UAV)"
+    print(f"\n  collision-free reconfiguration: safety distance {rep.safety_distance:g} m from every UAV and the "
+          f"leader, {len(rep.switches)} switches planned; least separation {least}", file=out)  # fmt: skip
+    print(f"  {'formation':<22}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}{'A2 faster':>11}", file=out)
+    for label, s in (("without avoidance", rep.free), ("with avoidance", rep.safe)):
+        print(f"  {label:<22}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}{_pct(s.faster_share):>11}", file=out)
+    slowed = [sw for sw in rep.switches if sw.plan.makespan > sw.plan.free_makespan + 1e-9]
+    print(f"  {len(slowed)} of {len(rep.switches)} switches are slower with avoidance (the slowest first):", file=out)
+
+    def where(k: int) -> str:
+        return "SD" if k == 0 else str(k)
+
+    for sw in sorted(slowed, key=lambda sw: sw.plan.free_makespan - sw.plan.makespan)[:5]:
+        p = sw.plan
+        waits = int(np.sum(p.delay > 0))
+        detours = int(np.sum(np.all(np.isfinite(p.via), axis=1)))
+        print(f"    {where(sw.origin)} -> {where(sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
+              f"{p.makespan:.2f} s ({waits} waited, {detours} detoured)", file=out)  # fmt: skip
