@@ -185,9 +185,12 @@ const DETOURS: [f64; 3] = [1.5, 2.5, 4.0];
 /// The first obstacle (in order) that `path` comes closer than `limit` to, with the distance
 /// attained there.
 fn first_conflict(path: &Path, obstacles: &[(usize, Path)], limit: f64) -> Option<(usize, f64)> {
-    obstacles.iter().find_map(|(who, o)| {
+    obstacles.iter().enumerate().find_map(|(k, (_, o))| {
+        if path.apart(o) >= limit {
+            return None;
+        }
         let c = closest(path, o, TOLERANCE, Some(limit));
-        (c.distance < limit || c.lower < limit).then_some((*who, c.distance))
+        (c.distance < limit || c.lower < limit).then_some((k, c.distance))
     })
 }
 
@@ -203,17 +206,21 @@ fn earliest(
 ) -> std::result::Result<(f64, Option<usize>), usize> {
     let mut tau = 0.0;
     let mut waited = None;
+    let speed = base.speed_bound().max(f64::MIN_POSITIVE);
     loop {
         let path = base.delayed(tau);
         match first_conflict(&path, obstacles, limit) {
             None => return Ok((tau, waited)),
-            Some((j, m)) => {
-                if tau >= still_from {
-                    return Err(j);
+            Some((k, m)) => {
+                let (j, o) = &obstacles[k];
+                // A still obstacle is in the way at every delay.
+                if tau >= still_from || o.is_still() {
+                    return Err(*j);
                 }
-                waited = Some(j);
-                let speed = base.speed_bound().max(f64::MIN_POSITIVE);
-                let step = ((limit - m) / speed).max(DELAY_STEP);
+                waited = Some(*j);
+                // The deepest point of the conflict sets how far it certainly persists.
+                let deepest = closest(&path, o, 1e-3 * limit, None).distance.min(m);
+                let step = ((limit - deepest) / speed).max(DELAY_STEP);
                 tau = (tau + step).min(still_from);
             }
         }
@@ -309,19 +316,21 @@ pub fn deconflict(
         Some(o) => o.to_vec(),
         None => (0..n).collect(),
     };
-    // Waiting, slower plans and priority rearrangement first; detours only when those fail.
+    // Stages, each with priority rearrangement: waiting alone; then slower plans; then
+    // detours. What costs no time is tried first.
     let first = order.clone();
     let mut tried = vec![order.clone()];
-    let mut detour = false;
+    let mut stage = 0;
     let done = loop {
         let ends = (start, target, dim);
+        let speeds = if stage == 0 { &shares[..1] } else { shares };
         match in_order(
             model,
             &order,
             &mut plans,
-            shares,
+            speeds,
             ends,
-            (limit, leader, detour),
+            (limit, leader, stage == 2),
         )? {
             Ok(done) => break done,
             Err(blocked) => {
@@ -332,8 +341,8 @@ pub fn deconflict(
                         tried.push(o.clone());
                         order = o;
                     }
-                    _ if !detour => {
-                        detour = true;
+                    _ if stage < 2 => {
+                        stage += 1;
                         order = first.clone();
                         tried = vec![order.clone()];
                     }

@@ -55,6 +55,8 @@ pub struct Path {
     knots: Vec<Knot>,
     /// A bound on the leader-frame speed (m/s).
     speed: f64,
+    /// A box (low, high corners) that holds every position of the flight, at any time.
+    bbox: ([f64; 3], [f64; 3]),
 }
 
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -74,7 +76,39 @@ impl Path {
                 accel: 0.0,
             }],
             speed: 0.0,
+            bbox: (at, at),
         }
+        .boxed()
+    }
+
+    /// The path with its box: each piece stays within its speed bound times its duration of
+    /// where it starts.
+    fn boxed(mut self) -> Self {
+        let (mut lo, mut hi) = (self.start, self.start);
+        for (k, kn) in self.knots.iter().enumerate() {
+            let reach = match self.knots.get(k + 1) {
+                Some(next) => self.speed * (next.t - kn.t),
+                None => 0.0,
+            };
+            for c in 0..3 {
+                lo[c] = lo[c].min(kn.at[c] - reach);
+                hi[c] = hi[c].max(kn.at[c] + reach);
+            }
+        }
+        self.bbox = (lo, hi);
+        self
+    }
+
+    /// A lower bound on the distance between any position of `self` and any of `other`.
+    pub fn apart(&self, other: &Path) -> f64 {
+        let mut g2 = 0.0;
+        for c in 0..3 {
+            let gap = (other.bbox.0[c] - self.bbox.1[c]).max(self.bbox.0[c] - other.bbox.1[c]);
+            if gap > 0.0 {
+                g2 += gap * gap;
+            }
+        }
+        g2.sqrt()
     }
 
     /// The flight of an aircraft plan's `segments` from `start`, leaving at once from the
@@ -125,7 +159,9 @@ impl Path {
             leader,
             knots,
             speed: (top + leader).hypot(climb_top),
+            bbox: (start, start),
         }
+        .boxed()
     }
 
     /// The thesis' straight line from `start` to `target` in `duration` seconds: at constant
@@ -192,7 +228,9 @@ impl Path {
             leader: 0.0,
             knots,
             speed: top,
+            bbox: (points[0], points[0]),
         }
+        .boxed()
     }
 
     /// The same flight leaving `delay` seconds after the command (waiting in its slot).
@@ -213,6 +251,11 @@ impl Path {
             );
         }
         out
+    }
+
+    /// Whether it never moves in the leader frame.
+    pub fn is_still(&self) -> bool {
+        self.knots.len() == 1
     }
 
     /// When the flight ends (it holds its end point from then on).

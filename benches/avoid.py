@@ -1,0 +1,68 @@
+"""Collision-free reconfiguration: sdfast.deconflict for 5, 10 and 20 UAVs (formation-scale
+switches between random formations on a 40 m grid, 10 m safety distance), the thesis'
+straight lines beside the aircraft model in the same run, with the share of its time spent
+on the plans alone; and whole missions' avoidance reports. Medians over the switches.
+Run: python benches/avoid.py [switches]"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+import sdfast
+from sdfast import examples
+
+AIRCRAFT = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, delay=0.2)
+LINES = dict(leader_speed=15.0, max_speed=25.0)
+
+
+def formation(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n slots on a 40 m grid behind and beside the leader (never on it)."""
+    side = int(np.ceil(np.sqrt(n))) + 2
+    cells = [(i, j) for i in range(side) for j in range(-side, side + 1) if (i, j) != (0, 0)]
+    pick = rng.choice(len(cells), n, replace=False)
+    return np.array([[-40.0 * cells[k][0], 40.0 * cells[k][1]] for k in pick])
+
+
+def timed(f) -> tuple[float, object]:
+    t0 = time.perf_counter()
+    try:
+        out = f()
+    except sdfast.SdfastError as exc:
+        out = exc
+    return time.perf_counter() - t0, out
+
+
+def main() -> None:
+    switches = int(sys.argv[1]) if len(sys.argv) > 1 else 15
+    rng = np.random.default_rng(28)
+    print(f"deconflict, median of {switches} random switches (ms per switch)")
+    print(f"{'UAVs':>5}{'lines':>10}{'aircraft':>10}{'its plans':>11}{'refused':>9}{'waited':>8}")
+    for n in (5, 10, 20):
+        cases = [(formation(rng, n), formation(rng, n)) for _ in range(switches)]
+        line_t, air_t, plan_t, refused, waited = [], [], [], 0, 0
+        for a, b in cases:
+            t, _ = timed(lambda: sdfast.deconflict(a, b, safety_distance=10, **LINES))
+            line_t.append(t)
+            t, r = timed(lambda: sdfast.deconflict(a, b, safety_distance=10, **AIRCRAFT))
+            air_t.append(t)
+            if isinstance(r, Exception):
+                refused += 1
+            else:
+                waited += int(np.any(r.delay > 0))
+            t, _ = timed(lambda: sdfast.plan_switch(a, b, **AIRCRAFT))
+            plan_t.append(t)
+        ms = lambda v: 1e3 * float(np.median(v))  # noqa: E731
+        print(f"{n:>5}{ms(line_t):>10.2f}{ms(air_t):>10.2f}{ms(plan_t):>11.2f}{refused:>9}{waited:>8}")
+    print("\navoidance_report (whole mission, every switch of both approaches)")
+    for name, limit in (("fixed_wing", 10.0), ("example4", 100.0), ("example4", 500.0)):
+        m = sdfast.load_mission(examples.path(name))
+        runs = [timed(lambda: sdfast.avoidance_report(m, limit)) for _ in range(3)]
+        rep = runs[0][1]
+        print(f"  {name:<11} {limit:>6g} m  {len(rep.switches):>3} switches  {np.median([t for t, _ in runs]):.3f} s")
+
+
+if __name__ == "__main__":
+    main()
