@@ -62,6 +62,27 @@ def main() -> None:
         runs = [timed(lambda: sdfast.avoidance_report(m, limit)) for _ in range(3)]
         rep = runs[0][1]
         print(f"  {name:<11} {limit:>6g} m  {len(rep.switches):>3} switches  {np.median([t for t, _ in runs]):.3f} s")
+    delta_table()
+
+
+def delta_table() -> None:
+    """The formation's Delta_avgT with and without avoidance, in both models."""
+    import dataclasses
+
+    print("\nDelta_avgT of the formation without / with avoidance (t0 with avoidance)")
+    aircraft = {"example4": dict(model="aircraft", omega_max=0.2), "shapes": dict(model="aircraft", omega_max=0.2),
+                "fixed_wing": {}}  # fmt: skip
+    for name, limits in (("example4", (100.0, 500.0)), ("shapes", (100.0, 500.0)), ("fixed_wing", (10.0, 20.0))):
+        base = sdfast.load_mission(examples.path(name))
+        thesis = dataclasses.replace(base, model="thesis", omega_max=None, min_speed=None, delay=0.0)
+        for label, m in (("thesis", thesis), ("aircraft", dataclasses.replace(base, **aircraft[name]))):
+            for limit in limits:
+                try:
+                    r = sdfast.avoidance_report(m, limit)
+                    row = f"{100 * r.free.delta_avg:6.2f} % / {100 * r.safe.delta_avg:6.2f} %   t0 {r.safe.t0:8.2f} s"
+                except sdfast.MissionError as exc:
+                    row = f"refused: {exc}"
+                print(f"  {name:<11}{label:<9}{limit:>6g} m   {row}")
 
 
 if __name__ == "__main__":

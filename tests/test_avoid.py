@@ -269,3 +269,16 @@ def test_refusals_name_what_to_change():
         avoidance_report(m)
     with pytest.raises(sdfast.MissionError, match='model = "aircraft"'):
         avoidance_report(dataclasses.replace(m, omega_max=0.1), 100.0)
+
+
+def test_interchangeable_uavs_fly_the_assigned_slots_safely():
+    m = sdfast.load_mission(examples.path("shapes"))
+    for objective in ("bottleneck", "capt"):
+        rep = avoidance_report(dataclasses.replace(m, assignment=objective), 500.0)
+        free = sdfast.evaluate(dataclasses.replace(m, assignment=objective), sdfast.assignment_costs(
+            dataclasses.replace(m, assignment=objective))).formation  # fmt: skip
+        assert rep.free.delta_avg == pytest.approx(free.delta_avg, abs=1e-12)
+        for s in rep.switches:
+            check(s.plan, 500.0, leader=True, speeds=dict(leader_speed=m.leader_speed, max_speed=m.max_speed))
+    with pytest.raises(sdfast.MissionError, match="idle_time"):
+        avoidance_report(dataclasses.replace(m, idle_time=30.0), 100.0)

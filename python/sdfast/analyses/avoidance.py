@@ -5,6 +5,7 @@ those without avoidance."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -12,7 +13,17 @@ from typing import Any
 import numpy as np
 
 from ..avoid import Deconfliction, deconflict_many
-from ..costs import CostModel, aircraft_model, occurring_pairs, standby_points, time_costs, with_formation
+from ..costs import (
+    CostModel,
+    aircraft_model,
+    assigned,
+    assignment_costs,
+    formation_points,
+    occurring_pairs,
+    standby_points,
+    standby_set,
+    time_costs,
+)
 from ..errors import MissionError
 from ..mission import Mission
 from ..scenario import ScenarioStats, evaluate_scenarios
@@ -118,7 +129,9 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     Parameters
     ----------
     mission : Mission
-        Fixed slots; the thesis' straight lines, or ``model = "aircraft"``.
+        The thesis' straight lines, or ``model = "aircraft"``. With interchangeable UAVs
+        (``assignment``) every switch flies the assignment's choice of slots (CAPT's, say),
+        from the standby set, with long idle times.
     safety_distance : float, optional
         Default the mission's ``safety_distance``.
     leader : bool, optional
@@ -131,25 +144,43 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     Raises
     ------
     MissionError
-        No safety distance, interchangeable UAVs, turns without the aircraft model, or a
-        switch that cannot be planned (the message names the switch and the UAVs).
+        No safety distance, interchangeable UAVs with a finite idle time, turns without the
+        aircraft model, or a switch that cannot be planned (the message names the switch and
+        the UAVs).
     """
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
-    if mission.assignment != "fixed":
-        raise MissionError("assignment: avoidance plans fixed slots; set assignment = \"fixed\"")
+    free_slots = mission.assignment != "fixed"
+    if free_slots and mission.idle_time is not None:
+        raise MissionError("idle_time: avoidance with interchangeable UAVs plans long idle times; leave idle_time unset")
     model = _model(mission)
     slots, names = mission.slots, mission.names
-    sd = separated_standby(standby_points(mission), limit, leader=leader)
-    base = time_costs(mission, standby=sd, idle_time=mission.idle_time)
+    forms = formation_points(mission)  # (M, N, D): formation a's slots
+
+    def src(a: int) -> np.ndarray:
+        """Where the UAVs are in formation a (row i: UAV i, or the UAV in slot i)."""
+        return forms[a] if free_slots else slots[:, a]
+
+    def toward(start: np.ndarray, b: int | None) -> np.ndarray:
+        """Where the UAVs at ``start`` fly to: formation b's slots, or the standby points."""
+        goal = sd if b is None else (forms[b] if free_slots else slots[:, b])
+        return goal[assigned(mission, start, goal).perm] if free_slots else goal
+
+    sd = separated_standby(standby_set(mission).points if free_slots else standby_points(mission), limit, leader=leader)
+    if free_slots:
+        base, free_costs = assignment_costs(mission, standby=sd), assignment_costs(mission)
+    else:
+        base = time_costs(mission, standby=sd, idle_time=mission.idle_time)
+        free_costs = time_costs(mission, idle_time=mission.idle_time)
     pairs = occurring_pairs(mission)
     one = [(a, b) for a, b in pairs if a != b]
     before = sorted({a for a, _ in pairs})
     after = sorted({b for _, b in pairs})
 
-    def plan(starts: np.ndarray, targets: np.ndarray, labels: list[tuple[int, int, int]]) -> list[AvoidedSwitch]:
+    def plan(starts: list[np.ndarray], labels: list[tuple[int, int, int]]) -> list[AvoidedSwitch]:
         if not labels:
             return []
-        runs = deconflict_many(starts, targets, limit, leader=leader, order=None, model=model)
+        targets = [toward(p, t - 1 if t else None) for p, (_, t, _) in zip(starts, labels)]
+        runs = deconflict_many(np.stack(starts), np.stack(targets), limit, leader=leader, order=None, model=model)
         out = []
         for (o, t, approach), r in zip(labels, runs):
             if isinstance(r, str):
@@ -161,34 +192,34 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
             out.append(AvoidedSwitch(o, t, approach, r))
         return out
 
-    switches = plan(np.stack([slots[:, a] for a, _ in one]) if one else np.empty(0),
-                    np.stack([slots[:, b] for _, b in one]) if one else np.empty(0),
-                    [(a + 1, b + 1, 1) for a, b in one])  # fmt: skip
-    back = plan(np.stack([slots[:, a] for a in before]), np.repeat(sd[None], len(before), axis=0),
-                [(a + 1, 0, 2) for a in before])  # fmt: skip
-    switches += back
-    c = np.array(base.transition[: len(names)])
-    for s in switches[: len(one)]:
-        c[:, s.origin - 1, s.target - 1] = s.plan.arrival
+    switches = plan([src(a) for a, _ in one], [(a + 1, b + 1, 1) for a, b in one])
+    back = plan([src(a) for a in before], [(a + 1, 0, 2) for a in before])
+    c, c0 = np.array(base.transition), np.array(base.standby)
+
+    def price(cost: np.ndarray, at: tuple[Any, ...], s: AvoidedSwitch) -> None:
+        # Per UAV its arrival, the formation its makespan; interchangeable UAVs: the makespan.
+        if free_slots:
+            cost[(0, *at)] = s.plan.makespan
+        else:
+            cost[(slice(len(names)), *at)] = s.plan.arrival
+            if cost.shape[0] > len(names):
+                cost[(-1, *at)] = s.plan.makespan
+
+    for s in switches:
+        price(c, (s.origin - 1, s.target - 1), s)
     if mission.idle_time is None:
-        c0 = np.array(base.standby[: len(names)])
-        out = plan(np.repeat(sd[None], len(after), axis=0), np.stack([slots[:, b] for b in after]),
-                   [(0, b + 1, 2) for b in after])  # fmt: skip
+        out = plan([sd for _ in after], [(0, b + 1, 2) for b in after])
         for s in out:
-            c0[:, s.target - 1] = s.plan.arrival
+            price(c0, (s.target - 1,), s)
     else:
         # Where each UAV is when the command comes: along its safe return flight.
         reach = {s.origin - 1: s.plan.positions([mission.idle_time])[:, 0] for s in back}
-        c0 = np.array(base.standby[: len(names)])
-        todo = [(a, b) for a, b in pairs]
-        out = plan(np.stack([reach[a] for a, _ in todo]), np.stack([slots[:, b] for _, b in todo]),
-                   [(a + 1, b + 1, 2) for a, b in todo])  # fmt: skip
-        for (a, b), s in zip(todo, out):
-            c0[:, a, b] = s.plan.arrival
-    switches += out
-    safe_costs = CostModel(names, with_formation(c), with_formation(c0), sd)
-    safe = _formation(mission, safe_costs)
-    free = _formation(mission, time_costs(mission, idle_time=mission.idle_time))
+        out = plan([reach[a] for a, _ in pairs], [(a + 1, b + 1, 2) for a, b in pairs])
+        for s in out:
+            price(c0, (s.origin - 1, s.target - 1), s)
+    switches += back + out
+    safe = _formation(mission, dataclasses.replace(base, transition=c, standby=c0))
+    free = _formation(mission, free_costs)
     least = min((s.plan.min_separation for s in switches), default=math.inf)
     return AvoidanceReport(limit, mission.model, switches, least, safe, free, sd)
 
