@@ -266,3 +266,13 @@ def test_run_avoid_prints_and_saves_the_safe_plans(tmp_path, capsys):
     sw = doc["switches"][0]
     assert {"from", "to", "approach", "makespan", "min_separation", "uavs"} <= set(sw)
     assert {"start", "target", "delay", "segments"} <= set(sw["uavs"][0])
+
+
+def test_simulate_avoid_prints_and_draws_the_safe_plans(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    png = tmp_path / "safe.png"
+    assert main(["simulate", "fixed_wing", "--scenario", "2,1,3", "--avoid", "--safety-distance", "10", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "collision-free (10 m from every UAV and the leader; the aircraft model)" in out
+    assert "2 -> 1" in out and "SD -> 3" in out and png.stat().st_size > 10_000
+    assert "--avoid: needs a safety distance" in one_error_line(run("simulate", "fixed_wing", "--scenario", "2,1", "--avoid"))

@@ -34,6 +34,7 @@ from .analyses import (
     sweep,
 )
 from ._files import write_atomically
+from .analyses.avoidance import avoid_scenario, separated_standby
 from .cli_sections import _engine, _pct, _point, print_assignment, print_flown, print_realism, realism_json, realism_sections
 from .costs import flown_costs, standby_points
 from .errors import InternalError
@@ -422,6 +423,8 @@ def simulate(args: argparse.Namespace) -> None:
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
     start, *sequence = _scenario(args.scenario, mission.n_formations)
+    if args.avoid:
+        return simulate_avoid(mission, start, sequence, args)
     omega = args.omega_max if args.omega_max is not None else (mission.omega_max or 0.5)
     delay = args.delay if args.delay is not None else mission.delay
     args.omega_max, args.delay = omega, delay
@@ -472,6 +475,32 @@ def simulate(args: argparse.Namespace) -> None:
 
         title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s (dashed: turn-aware paths)"
         plot_scenario(mission, standby_points(mission), reports, args.plot, title=title, turns=(args.omega_max, args.delay))
+        print(f"  plot: {args.plot}")
+
+
+def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argparse.Namespace) -> None:
+    """``simulate --avoid``: the scenario's collision-free plans, switch by switch."""
+    if args.safety_distance is not None:
+        mission = dataclasses.replace(mission, safety_distance=args.safety_distance)
+    if mission.safety_distance is None:
+        raise UsageError("--avoid: needs a safety distance (safety_distance in the mission, or --safety-distance)")
+    switches = avoid_scenario(mission, start, sequence)
+    label = f"{start} | " + "-".join(map(str, sequence))
+    print(f"{Path(args.mission).name}: scenario {label}, collision-free ({mission.safety_distance:g} m from every UAV and "
+          f"the leader; {'the aircraft model' if mission.model == 'aircraft' else 'straight lines'})")  # fmt: skip
+    print(f"  {'approach':>9}  {'switch':<10}{'free (s)':>10}{'safe (s)':>10}{'least (m)':>11}  waits (s)")
+    for sw in switches:
+        p = sw.plan
+        frm, to = ("SD" if sw.origin == 0 else str(sw.origin)), ("SD" if sw.target == 0 else str(sw.target))
+        waits = ", ".join(f"{n} {d:.2f}" for n, d in zip(mission.names, p.delay) if d > 0) or "-"
+        least = f"{p.min_separation:.2f}" if math.isfinite(p.min_separation) else "-"
+        print(f"  {sw.approach:>9}  {frm + ' -> ' + to:<10}{p.free_makespan:>10.2f}{p.makespan:>10.2f}{least:>11}  {waits}")
+    if args.plot:
+        from .plot import plot_safe_paths
+
+        sd = separated_standby(standby_points(mission), float(mission.safety_distance))
+        plot_safe_paths(mission, sd, switches, args.plot,
+                        title=f"scenario {label}, collision-free")  # fmt: skip
         print(f"  plot: {args.plot}")
 
 
@@ -670,6 +699,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--arrival-radius", type=float, default=5.0, help="arrival distance, m (default 5)")
     q.add_argument("--standby", choices=STANDBY_CHOICES, help="how standby points are chosen (overrides the file)")
     q.add_argument("--plot", metavar="PATH", help="draw the leader-frame paths (PNG)")
+    q.add_argument("--avoid", action="store_true", help="plan the scenario's switches without collisions (the safe plans, not the simulator)")
+    q.add_argument("--safety-distance", type=float, metavar="M", help="with --avoid: safety distance, m (overrides the file)")
     return parser
 
 

@@ -153,6 +153,38 @@ def plot_scenario(
     plt.close(fig)
 
 
+def plot_safe_paths(mission: Mission, standby: np.ndarray, switches: list[Any], path: str | Path, *,
+                    title: str = "") -> None:  # fmt: skip
+    """Leader-frame paths of collision-free switches (:func:`avoid_scenario`), both approaches
+    side by side: each UAV's flight in its own colour, a dot where it waits out a departure
+    delay, a cross at a detour's point."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(14, 7), sharex=True, sharey=True)
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, approach in zip(axes, (1, 2)):
+        _slots(ax, mission, standby)
+        for sw in (s for s in switches if s.approach == approach):
+            plan = sw.plan
+            times = np.linspace(0.0, plan.makespan, 400)
+            pts = plan.positions(times)
+            for i in range(len(pts)):
+                colour = cycle[i % len(cycle)]
+                ax.plot(pts[i, :, 0], pts[i, :, 1], "-", lw=1.1, color=colour)
+                if plan.delay[i] > 0:
+                    ax.plot(pts[i, 0, 0], pts[i, 0, 1], "o", ms=8, mfc="none", color=colour)
+                if np.all(np.isfinite(plan.via[i])):
+                    ax.plot(plan.via[i, 0], plan.via[i, 1], "x", ms=8, color=colour)
+        ax.set_aspect("equal", adjustable="box")
+        how = "slot to slot" if approach == 1 else "via the SD points"
+        ax.set_title(f"Approach {approach}: {how} (circles: waited; crosses: detours)", fontsize=10)
+        _legend_outside(ax)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
+    plt.close(fig)
+
+
 def plot_sweep(result: Any, path: str | Path) -> None:
     """Delta_avgT of the formation (the last UAV to arrive) against the first varied
     parameter, one line per value of the second (the others, if any, in the labels)."""

@@ -224,10 +224,39 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     return AvoidanceReport(limit, mission.model, switches, least, safe, free, sd)
 
 
+def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_distance: float | None = None, *,
+                   leader: bool = True) -> list[AvoidedSwitch]:  # fmt: skip
+    """The safe plans of one scenario (fixed slots): from formation ``start`` through
+    ``commands`` (numbered from 1), Approach 1 slot to slot and Approach 2 via the standby
+    points (moved apart where they are too close), in flight order."""
+    limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
+    model = _model(mission)
+    slots = mission.slots
+    sd = separated_standby(standby_points(mission), limit, leader=leader)
+    legs: list[tuple[int, int, int, np.ndarray, np.ndarray]] = []
+    here = start
+    for b in commands:
+        if b != here:
+            legs.append((here, b, 1, slots[:, here - 1], slots[:, b - 1]))
+        here = b
+    here = start
+    for b in commands:
+        legs += [(here, 0, 2, slots[:, here - 1], sd), (0, b, 2, sd, slots[:, b - 1])]
+        here = b
+    runs = deconflict_many(np.stack([leg[3] for leg in legs]), np.stack([leg[4] for leg in legs]), limit,
+                           leader=leader, order=None, model=model)  # fmt: skip
+    out = []
+    for (o, t, approach, _, _), r in zip(legs, runs):
+        if isinstance(r, str):
+            raise MissionError(f"safety_distance: approach {approach}, {o or 'SD'} -> {t or 'SD'}: {r.split(': ', 1)[-1]}")
+        out.append(AvoidedSwitch(o, t, approach, r))
+    return out
+
+
 def _formation(mission: Mission, costs: CostModel) -> ScenarioStats:
     stats = evaluate_scenarios(costs.transition, costs.standby, mission.commands, mission.starts)
     per_uav, formation = costs.split(stats)
     return per_uav[0] if formation is None else formation
 
 
-__all__ = ["AvoidanceReport", "AvoidedSwitch", "avoidance_report", "separated_standby"]
+__all__ = ["AvoidanceReport", "AvoidedSwitch", "avoid_scenario", "avoidance_report", "separated_standby"]
