@@ -229,10 +229,10 @@ def deconflict(
     Examples
     --------
     >>> import sdfast
-    >>> swap = sdfast.deconflict([[0, 20], [0, -20]], [[0, -20], [0, 20]], safety_distance=10,
-    ...                          leader=False, leader_speed=0, max_speed=10)
-    >>> swap.delay.tolist(), round(swap.makespan, 2)
-    ([0.0, 0.0], 4.0)
+    >>> crossing = sdfast.deconflict([[-20, 0], [0, -20]], [[20, 0], [0, 20]], safety_distance=10,
+    ...                              leader=False, leader_speed=0, max_speed=10)
+    >>> crossing.delay.round(2).tolist(), round(crossing.makespan, 2), crossing.waited_for
+    ([0.0, 1.42], 5.42, (None, 0))
     """
     a, b = finite_array(start, "start"), finite_array(target, "target")
     if a.ndim != 2 or a.shape[1] not in (2, 3) or a.shape[0] == 0:
