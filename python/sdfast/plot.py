@@ -46,6 +46,15 @@ def _slots(ax: Any, mission: Mission, sd: np.ndarray) -> None:
     ax.grid(True, alpha=0.3)
 
 
+def _save(plt: Any, fig: Any, path: str | Path, title: str) -> None:
+    """Title the figure, lay it out below the title and write it atomically."""
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
+    plt.close(fig)
+
+
 def _legend_outside(ax: Any) -> None:
     """The legend below the axes, off the data."""
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
@@ -146,11 +155,7 @@ def plot_scenario(
             how += "; dashed: turn-aware path"
         ax.set_title(f"Approach {approach}: {how}", fontsize=10)
         _legend_outside(ax)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
-    plt.close(fig)
+    _save(plt, fig, path, title)
 
 
 def plot_safe_paths(mission: Mission, standby: np.ndarray, switches: list[Any], path: str | Path, *,
@@ -178,11 +183,7 @@ def plot_safe_paths(mission: Mission, standby: np.ndarray, switches: list[Any], 
         how = "slot to slot" if approach == 1 else "via the SD points"
         ax.set_title(f"Approach {approach}: {how} (circles: waited; crosses: detours)", fontsize=10)
         _legend_outside(ax)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
-    plt.close(fig)
+    _save(plt, fig, path, title)
 
 
 def plot_sweep(result: Any, path: str | Path) -> None:

@@ -15,6 +15,7 @@
 //! flight: the planner searches the turning speed and the point where phase 2 ends.
 //! Straight ahead or behind the plan is the least-time speed profile alone.
 
+use super::pieces::{split_at, Pieces};
 use super::profile::{
     exact_length, free_end, least_time, round_trip, round_trip_reach, still, Profile,
 };
@@ -669,44 +670,6 @@ impl Aircraft {
     }
 }
 
-/// A plan's pieces as they are written: the speed they leave the UAV at, and without an
-/// acceleration limit the jumps (zero-duration pieces) between speeds.
-struct Pieces {
-    out: Vec<Segment>,
-    speed: f64,
-    accel: Option<f64>,
-    climb: f64,
-}
-
-impl Pieces {
-    /// Straight on, the speed going to `to` over `dur` (at once without a limit).
-    fn ramp(&mut self, to: f64, dur: f64) {
-        match self.accel {
-            Some(a) if dur > 0.0 => {
-                let dir = if to > self.speed { 1.0 } else { -1.0 };
-                self.out.push([0.0, dir * a, self.climb, dur]);
-            }
-            None if to != self.speed => self.out.push([0.0, to - self.speed, 0.0, 0.0]),
-            _ => {}
-        }
-        self.speed = to;
-    }
-
-    /// At the current speed, turning at `turn` for `dur`.
-    fn hold(&mut self, turn: f64, dur: f64) {
-        if dur > 0.0 {
-            self.out.push([turn, 0.0, self.climb, dur]);
-        }
-    }
-
-    /// A straight speed profile in relative speeds (`V_l` added back) ending at `end`.
-    fn profile(&mut self, p: &Profile, vl: f64, end: f64) {
-        self.ramp(p.peak + vl, p.t1);
-        self.hold(0.0, p.hold);
-        self.ramp(end, p.t2);
-    }
-}
-
 /// End points on the coarse grid of a matched word, (word, speed) pairs refined, and turning
 /// speeds on the coarse grid.
 const COARSE: usize = 16;
@@ -784,25 +747,4 @@ fn side_word(side: f64) -> u8 {
     } else {
         10
     }
-}
-
-/// `pieces` with the piece that spans `delay` split there (the delay a piece of its own).
-fn split_at(pieces: Vec<Segment>, delay: f64) -> Vec<Segment> {
-    if delay <= 0.0 {
-        return pieces;
-    }
-    let mut out = Vec::with_capacity(pieces.len() + 1);
-    let mut t = 0.0;
-    for p in pieces {
-        let first = delay - t;
-        // Both parts flown for a positive time: a piece of zero duration is a jump.
-        if first > 0.0 && p[3] - first > 0.0 {
-            out.push([p[0], p[1], p[2], first]);
-            out.push([p[0], p[1], p[2], p[3] - first]);
-        } else {
-            out.push(p);
-        }
-        t += p[3];
-    }
-    out
 }

@@ -9,6 +9,7 @@
 pub mod aircraft;
 pub mod bound;
 pub mod fly;
+mod pieces;
 pub mod profile;
 pub mod straight;
 pub mod track;

@@ -6,7 +6,6 @@ use crate::avoid::{deconflict, Deconflicted, Model, Path};
 use crate::flight::MAX_PIECES;
 use crate::motion::Speeds;
 use crate::parallel::interrupted;
-use crate::turn::Heading;
 use numpy::ndarray::{Array2, Array3, Array4};
 use numpy::{
     IntoPyArray, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
@@ -46,26 +45,11 @@ pub(super) fn deconflict_batch<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("deconflict_batch", || {
         let model = match omega_max {
-            Some(w) => {
-                let heading = if matched {
-                    Heading::Matched
-                } else {
-                    Heading::Free
-                };
-                Model::Aircraft(
-                    crate::flight::Aircraft::new(
-                        leader_speed,
-                        max_speed,
-                        min_speed,
-                        acceleration,
-                        w,
-                        delay,
-                        climb_rate,
-                        heading,
-                    )
-                    .map_err(super::to_py)?,
-                )
-            }
+            Some(w) => Model::Aircraft(super::flight::aircraft(
+                (leader_speed, max_speed, min_speed, acceleration),
+                (w, delay, climb_rate),
+                matched,
+            )?),
             None => Model::Line(
                 Speeds::new(leader_speed, max_speed, acceleration).map_err(super::to_py)?,
             ),

@@ -26,7 +26,7 @@ pub(super) fn plan_rows(seg: &[f64], i: usize, pieces: usize) -> Vec<[f64; 4]> {
 
 /// The validated aircraft: speeds (leader, max, min, acceleration), turns and climb (omega_max,
 /// delay, climb_rate), and the heading at arrival.
-fn aircraft(
+pub(super) fn aircraft(
     (leader, max, min, accel): (f64, f64, Option<f64>, Option<f64>),
     (omega_max, delay, climb): (f64, f64, Option<f64>),
     matched: bool,
