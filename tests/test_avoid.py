@@ -26,7 +26,7 @@ SLACK = 1e-3
 def _line_points(r: sdfast.Deconfliction, i: int, t: np.ndarray, accel: float | None, speeds: dict) -> np.ndarray:
     """NumPy flight of UAV i's straight legs (a detour is two legs, each rest to rest)."""
     via = r.via[i]
-    pts = [r.start[i]] + ([via] if np.all(np.isfinite(via)) else []) + [r.target[i]]
+    pts = [r.start[i]] + ([via] if via is not None else []) + [r.target[i]]
     out = np.repeat(r.start[i][None], len(t), axis=0).astype(float)
     t0 = r.delay[i]
     for p, q in zip(pts, pts[1:]):
@@ -124,9 +124,9 @@ def test_the_precondition_is_checked_first():
 def test_the_leader_in_the_way_is_passed_by_a_detour():
     kw = dict(leader_speed=5.0, max_speed=20.0)
     alone = sdfast.deconflict([[60, 0]], [[-60, 0]], safety_distance=15, leader=False, **kw)
-    assert np.all(np.isnan(alone.via)) and alone.min_separation == np.inf
+    assert alone.via == (None,) and alone.min_separation == np.inf
     r = sdfast.deconflict([[60, 0]], [[-60, 0]], safety_distance=15, **kw)
-    assert np.all(np.isfinite(r.via)) and r.makespan > alone.makespan
+    assert r.via[0] is not None and r.makespan > alone.makespan
     check(r, 15, leader=True, speeds=kw)
     accel = sdfast.deconflict([[60, 0]], [[-60, 0]], safety_distance=15, acceleration=3.0, **kw)
     check(accel, 15, leader=True, accel=3.0, speeds=kw)

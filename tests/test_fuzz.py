@@ -85,6 +85,11 @@ CALLS = {
     "standby_for_family": (sdfast.standby_for_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "objective": "time", "samples": 500, "seed": 2, "formation_samples": 3, **S}),
     "evaluate_formation_density": (sdfast.evaluate_formation_density, {"densities": [sdfast.density.polygon(SQ), sdfast.density.box([0.0, 0.0], [5.0, 5.0])], "start": [[0.0, 0.0], [1.0, 1.0]], "horizon": 2, "samples": 100, "seed": 1, **S}),
     "evaluate_family": (sdfast.evaluate_family, {"formations": sdfast.family(SQ, scale=(0.5, 1.5), rotation=(-0.2, 0.2)), "start": SQ, "standby": SQ, "horizon": 3, "samples": 100, "seed": 1, **S}),
+    "deconflict": (sdfast.deconflict, {"start": [[-20.0, 0.0], [0.0, -20.0]], "target": [[20.0, 0.0], [0.0, 20.0]],
+                                       "safety_distance": 10.0, "leader": False, **S}),
+    "deconflict_aircraft": (sdfast.deconflict, {"start": [[-40.0, 20.0], [-40.0, -20.0]], "target": [[-70.0, -20.0], [-70.0, 20.0]],
+                                                "safety_distance": 10.0, "leader_speed": 15.0, "max_speed": 25.0, "min_speed": 12.0,
+                                                "acceleration": 2.0, "omega_max": 0.5, "delay": 0.2}),
     "Mission": (sdfast.Mission, MISSION),
     "ContinuousMission": (sdfast.ContinuousMission, {"leader_speed": 5.0, "max_speed": 20.0, "horizon": 3, "start": SQ,
                                                      "family": sdfast.family(SQ, scale=(0.5, 1.5)), "samples": 200}),
@@ -126,6 +131,8 @@ def check_result(value, where):
             v = getattr(value, k)
             if v is None or (k.startswith("delta") and isinstance(v, float) and math.isnan(v)):
                 continue
+            if k == "min_separation" and v == math.inf:
+                continue  # documented: no pair to separate
             check_result(v, f"{where}.{k}")
 
 

@@ -38,9 +38,9 @@ class Deconfliction:
     max_speed : ndarray, shape (N,)
         The top speed each plan was made with: ``max_speed`` unless a slower plan was needed
         to clear a start or a target no wait clears.
-    via : ndarray, shape (N, D)
-        The point a detour passes through (NaN for a direct flight): the flight is then two
-        plans (or two straight legs), start to ``via`` and ``via`` to target.
+    via : tuple of (ndarray, shape (D,), or None)
+        Per UAV the point a detour passes through, None for a direct flight: the flight is
+        then two plans (or two straight legs), start to ``via`` and ``via`` to target.
     waited_for : tuple
         For each UAV, the UAV (index) or ``"leader"`` whose conflict set its delay last, or
         None when it left at once.
@@ -66,7 +66,7 @@ class Deconfliction:
     segments: np.ndarray | None
     word: tuple[str, ...] | None
     max_speed: np.ndarray
-    via: np.ndarray
+    via: tuple[np.ndarray | None, ...]
     waited_for: tuple[int | str | None, ...]
     makespan: float
     free_makespan: float
@@ -92,9 +92,12 @@ class Deconfliction:
         t = finite_array(times, "times").reshape(-1)
         n, dim = self.start.shape
         pad = np.zeros((n, 3))
-        a, b, via = pad.copy(), pad.copy(), pad.copy()
-        a[:, :dim], b[:, :dim], via[:, :dim] = self.start, self.target, self.via
-        via[np.any(~np.isfinite(self.via), axis=1)] = np.nan
+        a, b, via = pad.copy(), pad.copy(), np.full((n, 3), np.nan)
+        a[:, :dim], b[:, :dim] = self.start, self.target
+        for i, v in enumerate(self.via):
+            if v is not None:
+                via[i] = 0.0
+                via[i, :dim] = v
         seg = np.zeros((n, 1, 4)) if self.segments is None else self.segments
         p = _core.safe_path_points(a, b, via, np.ascontiguousarray(self.delay), np.ascontiguousarray(self.time),
                                    np.ascontiguousarray(seg), self.leader_speed, self.top_speed, self.start_speed,
@@ -108,7 +111,7 @@ class Deconfliction:
         uavs = []
         for i in range(self.start.shape[0]):
             seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
-            via = self.via[i].tolist() if np.all(np.isfinite(self.via[i])) else None
+            via = None if self.via[i] is None else self.via[i].tolist()
             uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
         return {"makespan": self.makespan, "free_makespan": self.free_makespan,
@@ -163,7 +166,8 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
         out.append(Deconfliction(
             start=start[k].copy(), target=target[k].copy(), delay=r["delay"][k], time=r["time"][k],
             segments=None if lines else r["segments"][k], word=None if lines else tuple(words[r["word"][k]]),
-            max_speed=r["max_speed"][k], via=r["via"][k, :, : start.shape[2]], waited_for=waited, makespan=float(r["makespan"][k]),
+            max_speed=r["max_speed"][k], via=tuple(v[: start.shape[2]].copy() if np.all(np.isfinite(v)) else None for v in r["via"][k]),
+            waited_for=waited, makespan=float(r["makespan"][k]),
             free_makespan=float(r["free_makespan"][k]), min_separation=float(r["min_separation"][k]),
             closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
             closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,

@@ -192,6 +192,6 @@ def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
     for sw in sorted(slowed, key=lambda sw: sw.plan.free_makespan - sw.plan.makespan)[:5]:
         p = sw.plan
         waits = int(np.sum(p.delay > 0))
-        detours = int(np.sum(np.all(np.isfinite(p.via), axis=1)))
+        detours = sum(v is not None for v in p.via)
         print(f"    {where(sw.origin)} -> {where(sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
               f"{p.makespan:.2f} s ({waits} waited, {detours} detoured)", file=out)  # fmt: skip

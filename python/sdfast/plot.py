@@ -177,8 +177,9 @@ def plot_safe_paths(mission: Mission, standby: np.ndarray, switches: list[Any], 
                 ax.plot(pts[i, :, 0], pts[i, :, 1], "-", lw=1.1, color=colour)
                 if plan.delay[i] > 0:
                     ax.plot(pts[i, 0, 0], pts[i, 0, 1], "o", ms=8, mfc="none", color=colour)
-                if np.all(np.isfinite(plan.via[i])):
-                    ax.plot(plan.via[i, 0], plan.via[i, 1], "x", ms=8, color=colour)
+                via = plan.via[i]
+                if via is not None:
+                    ax.plot(via[0], via[1], "x", ms=8, color=colour)
         ax.set_aspect("equal", adjustable="box")
         how = "slot to slot" if approach == 1 else "via the SD points"
         ax.set_title(f"Approach {approach}: {how} (circles: waited; crosses: detours)", fontsize=10)

@@ -102,6 +102,24 @@ fn candidate(
     share: f64,
     via: Option<[f64; 3]>,
 ) -> Result<Candidate> {
+    let c = candidate_flight(model, from, to, dim, share, via)?;
+    if !c.time.is_finite() {
+        return Err(Error::new(
+            "max_speed",
+            "a flight time beyond the float range for these speeds and distances",
+        ));
+    }
+    Ok(c)
+}
+
+fn candidate_flight(
+    model: &Model,
+    from: [f64; 3],
+    to: [f64; 3],
+    dim: usize,
+    share: f64,
+    via: Option<[f64; 3]>,
+) -> Result<Candidate> {
     let disp = |p: [f64; 3], q: [f64; 3]| -> Vec<f64> { (0..dim).map(|c| q[c] - p[c]).collect() };
     let points: Vec<[f64; 3]> = match via {
         Some(v) => vec![from, v, to],
@@ -207,7 +225,7 @@ fn earliest(
     let mut tau = 0.0;
     let mut waited = None;
     let speed = base.speed_bound().max(f64::MIN_POSITIVE);
-    loop {
+    for _ in 0..MAX_WAIT_STEPS {
         let path = base.delayed(tau);
         match first_conflict(&path, obstacles, limit) {
             None => return Ok((tau, waited)),
@@ -225,7 +243,14 @@ fn earliest(
             }
         }
     }
+    // No clear delay within the steps searched: counted as blocked by the last conflict.
+    Err(waited.unwrap_or(obstacles.len()))
 }
+
+/// The most delays tried for one flight.
+const MAX_WAIT_STEPS: usize = 20_000;
+/// Coordinates beyond this (m) are refused: the certified search works to 1e-6 m.
+pub const MAX_COORDINATE: f64 = 1e9;
 
 /// Check the precondition: starts, targets pairwise and from the leader at least `limit`.
 fn check_ends(
@@ -290,6 +315,14 @@ pub fn deconflict(
         }
     }
     let n = start.len() / dim;
+    for (rows, name) in [(start, "start"), (target, "target")] {
+        if let Some(x) = rows.iter().find(|x| !(x.abs() <= MAX_COORDINATE)) {
+            return Err(Error::new(
+                name,
+                format!("coordinates must be finite and within {MAX_COORDINATE:e} m of the leader, got {x}"),
+            ));
+        }
+    }
     check_ends(start, target, dim, n, limit, leader)?;
     let shares: &[f64] = match model {
         Model::Aircraft(_) => &SLOWER,

@@ -317,8 +317,10 @@ pub struct Closest {
     pub time: f64,
 }
 
-/// Intervals are not split below this width (s): what is left there counts at its bound.
+/// Intervals are not split below this width (s), and a search looks at no more than this
+/// many: what is left then counts at its bound (still certified, only less tight).
 const MIN_WIDTH: f64 = 1e-9;
+const MAX_INTERVALS: usize = 100_000;
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -351,6 +353,7 @@ pub fn closest(p: &Path, q: &Path, tol: f64, below: Option<f64>) -> Closest {
         None => (f64::NEG_INFINITY, f64::INFINITY),
     };
     let mut stack: Vec<(f64, f64, [f64; 3], [f64; 3])> = Vec::with_capacity(64);
+    let mut budget = MAX_INTERVALS;
     for w in cuts.windows(2) {
         let (a, b) = (w[0], w[1]);
         if b <= a {
@@ -373,7 +376,17 @@ pub fn closest(p: &Path, q: &Path, tol: f64, below: Option<f64>) -> Closest {
                 }
             }
             let bound = chord - accel * (b - a) * (b - a) / 8.0;
-            if bound >= best.distance - tol || bound >= clear || b - a <= MIN_WIDTH * b.max(1.0) {
+            budget = budget.saturating_sub(1);
+            if !bound.is_finite() {
+                // Beyond the float range: nothing is certified on this interval.
+                lower = 0.0;
+                continue;
+            }
+            if bound >= best.distance - tol
+                || bound >= clear
+                || b - a <= MIN_WIDTH * b.max(1.0)
+                || budget == 0
+            {
                 lower = lower.min(bound.max(0.0));
                 continue;
             }

@@ -196,12 +196,36 @@ impl Aircraft {
         if v0 > lo && v0 < self.max {
             out.push(v0);
         }
+        // A top speed far above the slot speed: the low speeds get a grid of their own.
+        let top = self.low_top();
+        if self.max > top {
+            out.extend((0..SPEEDS).map(|k| lo + (top - lo) * k as f64 / (SPEEDS - 1) as f64));
+        }
         out
     }
 
-    /// The slowest turning speed tried (turning needs a speed above 0).
+    /// The top of the low speeds' own grid (see [`Aircraft::turn_speeds`]).
+    fn low_top(&self) -> f64 {
+        4.0 * self.slot_speed().max(self.turn_floor())
+    }
+
+    /// How far around a coarse turning speed `v` golden sections search: one step of the
+    /// grid it came from.
+    fn refine_span(&self, v: f64, v_lo: f64, uniform: f64) -> f64 {
+        let top = self.low_top();
+        if self.max > top && v <= top {
+            (top - v_lo) / (SPEEDS - 1) as f64
+        } else {
+            uniform
+        }
+    }
+
+    /// The slowest turning speed tried: turning needs a speed above 0, and the slot speed is
+    /// always among the speeds tried (a top speed far above it must not lift them all).
     fn turn_floor(&self) -> f64 {
-        self.min.max(0.02 * self.max)
+        let slot = self.slot_speed();
+        let low = 0.02 * self.max;
+        self.min.max(if slot > 0.0 { low.min(slot) } else { low })
     }
 
     /// The least-time horizontal plan for the leader-frame displacement `d`.
@@ -364,7 +388,9 @@ impl Aircraft {
         let better =
             |best: &Option<Candidate>, c: &Candidate| best.as_ref().is_none_or(|b| prefer(c, b));
         let v_lo = self.turn_floor();
-        let spacing = (self.max - v_lo) / (speeds.len().max(2) - 1) as f64;
+        // The uniform grid's step (the slot speed counted in, as it always has been).
+        let n_grid = speeds.len() - if self.max > self.low_top() { SPEEDS } else { 0 };
+        let uniform = (self.max - v_lo) / (n_grid.max(2) - 1) as f64;
         // The best pairs overall, and each word's best speed (a word can vanish at a grid
         // speed where a slightly different one would still fly it well).
         let mut picked: Vec<(usize, Candidate)> = coarse.iter().take(REFINED).copied().collect();
@@ -376,6 +402,7 @@ impl Aircraft {
             }
         }
         for &(w, c) in &picked {
+            let spacing = self.refine_span(c.vc, v_lo, uniform);
             let found = if spacing > 0.0 {
                 let (a, b) = ((c.vc - spacing).max(v_lo), (c.vc + spacing).min(self.max));
                 golden(a, b, 14, |v| self.matched_word(d, w, v)).1
