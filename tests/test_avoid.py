@@ -282,3 +282,27 @@ def test_interchangeable_uavs_fly_the_assigned_slots_safely():
             check(s.plan, 500.0, leader=True, speeds=dict(leader_speed=m.leader_speed, max_speed=m.max_speed))
     with pytest.raises(sdfast.MissionError, match="idle_time"):
         avoidance_report(dataclasses.replace(m, idle_time=30.0), 100.0)
+
+
+def test_standby_points_keep_clear_of_each_other_the_leader_and_the_other_slots():
+    from sdfast.analyses.avoidance import mission_standby
+    from sdfast.costs import standby_points
+
+    m = sdfast.load_mission(examples.path("fixed_wing"))
+    sd0 = standby_points(m)
+    sd = mission_standby(m, sd0, 20.0)
+    n = len(sd)
+    for i in range(n):
+        others = np.concatenate([np.delete(sd, i, axis=0), np.zeros((1, 2))] + [m.slots[j] for j in range(n) if j != i])
+        assert np.linalg.norm(others - sd[i], axis=1).min() >= 20.0
+    # The constrained search never does worse than the repair it starts from.
+    keep_off = [np.concatenate([m.slots[j] for j in range(n) if j != i]) for i in range(n)]
+    repaired = separated_standby(sd0, 20.0, keep_off=keep_off)
+
+    def expected(points):
+        return sum(float(m.weights @ sdfast.move_time(m.slots[i] - points[i], leader_speed=15.0, max_speed=25.0))
+                   for i in range(n))  # fmt: skip
+
+    assert m.standby == "distance"
+    dist = lambda p: sum(float(m.weights @ np.linalg.norm(m.slots[i] - p[i], axis=1)) for i in range(n))  # noqa: E731
+    assert dist(sd) <= dist(repaired) + 1e-9 and expected(sd) > 0

@@ -34,7 +34,7 @@ from .analyses import (
     sweep,
 )
 from ._files import write_atomically
-from .analyses.avoidance import avoid_scenario, separated_standby
+from .analyses.avoidance import avoid_scenario, mission_standby
 from .cli_sections import _engine, _pct, _point, print_assignment, print_flown, print_realism, realism_json, realism_sections
 from .costs import flown_costs, standby_points
 from .errors import InternalError
@@ -498,7 +498,7 @@ def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argp
     if args.plot:
         from .plot import plot_safe_paths
 
-        sd = separated_standby(standby_points(mission), float(mission.safety_distance))
+        sd = mission_standby(mission, standby_points(mission), float(mission.safety_distance))
         plot_safe_paths(mission, sd, switches, args.plot,
                         title=f"scenario {label}, collision-free")  # fmt: skip
         print(f"  plot: {args.plot}")

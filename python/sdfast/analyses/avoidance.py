@@ -19,6 +19,7 @@ from ..costs import (
     assigned,
     assignment_costs,
     formation_points,
+    move_times,
     occurring_pairs,
     standby_points,
     standby_set,
@@ -85,34 +86,105 @@ def _model(mission: Mission) -> dict[str, Any]:
             "matched": True}  # fmt: skip
 
 
-def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, rounds: int = 200) -> np.ndarray:
-    """Standby points (N, D) moved apart until every pair, and every point and the leader
-    (the origin), are at least ``limit`` apart: each violating pair is pushed apart
-    symmetrically along the line joining it (a point too close to the leader, radially),
-    to 1e-9 beyond the limit, for at most ``rounds`` sweeps. Points already clear are
-    returned unchanged."""
+#: Points closer than this share of the safety distance count as coincident.
+TOUCHING = 1e-6
+
+
+def _repair(points: np.ndarray, limit: float, keep_off: list[np.ndarray], rounds: int = 200) -> tuple[np.ndarray, bool]:
+    """``points`` (N, D) moved until every pair and every point and its fixed obstacles
+    (``keep_off[i]``, (K, D)) are at least ``limit`` apart: each violating pair pushed apart
+    symmetrically along the line joining it, a point too close to an obstacle pushed away from
+    it (radially), to 1e-9 beyond the limit; and whether anything moved."""
     p = np.array(points, dtype=float)
     goal = limit * (1 + 1e-9)
+    moved_any = False
     for _ in range(rounds):
         moved = False
         for i in range(len(p)):
-            if leader:
-                r = float(np.linalg.norm(p[i]))
+            for c in keep_off[i]:
+                d = p[i] - c
+                r = float(np.linalg.norm(d))
                 if r < limit:
-                    u = p[i] / r if r > 0 else np.eye(p.shape[1])[0] * -1.0
-                    p[i] = u * goal
+                    # On (or within a micrometre of) the obstacle the direction is noise: a
+                    # fixed one (behind it) keeps the result from flipping.
+                    u = d / r if r > TOUCHING * limit else -np.eye(p.shape[1])[0]
+                    p[i] = c + u * goal
                     moved = True
             for j in range(i + 1, len(p)):
                 d = p[j] - p[i]
                 r = float(np.linalg.norm(d))
                 if r < limit:
-                    u = d / r if r > 0 else np.eye(p.shape[1])[1]
+                    u = d / r if r > TOUCHING * limit else np.eye(p.shape[1])[1]
                     mid = 0.5 * (p[i] + p[j])
                     p[i], p[j] = mid - 0.5 * goal * u, mid + 0.5 * goal * u
                     moved = True
+        moved_any |= moved
         if not moved:
-            return p
+            return p, moved_any
     raise MissionError(f"safety_distance: the standby points cannot be moved {limit:g} m apart in {rounds} sweeps")
+
+
+def _clear(p: np.ndarray, i: int, x: np.ndarray, limit: float, keep_off: list[np.ndarray]) -> bool:
+    """Whether point i at ``x`` keeps ``limit`` from the other points and its obstacles."""
+    others = np.delete(p, i, axis=0)
+    near = np.concatenate([others, keep_off[i]]) if len(keep_off[i]) else others
+    return bool(len(near) == 0 or np.min(np.linalg.norm(near - x, axis=1)) >= limit)
+
+
+def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, keep_off: list[np.ndarray] | None = None,
+                      cost: Any = None, max_evaluations: int = 2000) -> np.ndarray:  # fmt: skip
+    """Standby points (N, D) that keep ``limit`` metres from each other, from the leader (the
+    origin, with ``leader``) and from each point's obstacles ``keep_off[i]`` ((K, D): the
+    slots other UAVs fly to while it waits). Points already clear are returned unchanged.
+    Otherwise they are repaired (:func:`_repair`) and then, with ``cost(i, x)`` (UAV i's
+    objective at ``x``), improved by a compass search that keeps every constraint: a local
+    optimum under the constraint, never worse than the repair."""
+    p = np.array(points, dtype=float)
+    n, dim = p.shape
+    extra = [np.zeros((0, dim)) for _ in range(n)] if keep_off is None else [np.asarray(k, dtype=float).reshape(-1, dim) for k in keep_off]
+    if leader:
+        extra = [np.concatenate([k, np.zeros((1, dim))]) for k in extra]
+    p, moved = _repair(p, limit, extra)
+    if not moved or cost is None:
+        return p
+    best = [float(cost(i, p[i])) for i in range(n)]
+    step, evaluations = 0.5 * limit, 0
+    while step > 1e-3 * limit and evaluations < max_evaluations:
+        improved = False
+        for i in range(n):
+            for k in range(2 * dim):
+                x = p[i].copy()
+                x[k // 2] += step if k % 2 == 0 else -step
+                if not _clear(p, i, x, limit * (1 + 1e-9), extra):
+                    continue
+                c = float(cost(i, x))
+                evaluations += 1
+                if c < best[i]:
+                    p[i], best[i], improved = x, c, True
+        if not improved:
+            step *= 0.5
+    return p
+
+
+def mission_standby(mission: Mission, points: np.ndarray, limit: float, *, leader: bool = True) -> np.ndarray:
+    """The mission's standby points (N, D) made safe for avoidance (:func:`separated_standby`):
+    apart from each other and the leader, and (fixed slots) from the slots of the other UAVs;
+    improved for each UAV's expected time from them to its slots (distance for the thesis'
+    distance-optimal points)."""
+    slots, weights = mission.slots, mission.weights
+    free_slots = mission.assignment != "fixed"
+    n = len(points)
+    keep_off = None if free_slots else [np.concatenate([slots[j] for j in range(n) if j != i]) for i in range(n)]
+
+    def cost(i: int, x: np.ndarray) -> float:
+        d = slots[i] - x if not free_slots else formation_points(mission).reshape(-1, x.shape[0]) - x
+        if mission.standby == "distance":
+            w = weights if not free_slots else np.repeat(weights, n) / n
+            return float(w @ np.linalg.norm(d, axis=1))
+        w = weights if not free_slots else np.repeat(weights, n) / n
+        return float(w @ move_times(mission, d))
+
+    return separated_standby(points, limit, leader=leader, keep_off=keep_off, cost=cost)
 
 
 def avoidance_report(mission: Mission, safety_distance: float | None = None, *, leader: bool = True) -> AvoidanceReport:
@@ -122,9 +194,9 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     Every switch some scenario contains is planned with :func:`sdfast.deconflict`: Approach
     1's switches from slot to slot, Approach 2's flights from each formation to the standby
     points (cut at the idle time when one is set) and its switches from there. The standby
-    points are first moved apart where they are closer than the safety distance to each
-    other or to the leader. Mission times then take each UAV's arrival (departure delay plus
-    flight) and the formation's makespan.
+    points are first made safe (:func:`mission_standby`: apart from each other, the leader and
+    the other UAVs' slots, then improved under that constraint). Mission times then take each
+    UAV's arrival (departure delay plus flight) and the formation's makespan.
 
     Parameters
     ----------
@@ -165,7 +237,7 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
         goal = sd if b is None else (forms[b] if free_slots else slots[:, b])
         return goal[assigned(mission, start, goal).perm] if free_slots else goal
 
-    sd = separated_standby(standby_set(mission).points if free_slots else standby_points(mission), limit, leader=leader)
+    sd = mission_standby(mission, standby_set(mission).points if free_slots else standby_points(mission), limit, leader=leader)
     if free_slots:
         base, free_costs = assignment_costs(mission, standby=sd), assignment_costs(mission)
     else:
@@ -232,7 +304,7 @@ def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_dis
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
     model = _model(mission)
     slots = mission.slots
-    sd = separated_standby(standby_points(mission), limit, leader=leader)
+    sd = mission_standby(mission, standby_points(mission), limit, leader=leader)
     legs: list[tuple[int, int, int, np.ndarray, np.ndarray]] = []
     here = start
     for b in commands:
@@ -259,4 +331,4 @@ def _formation(mission: Mission, costs: CostModel) -> ScenarioStats:
     return per_uav[0] if formation is None else formation
 
 
-__all__ = ["AvoidanceReport", "AvoidedSwitch", "avoid_scenario", "avoidance_report", "separated_standby"]
+__all__ = ["AvoidanceReport", "AvoidedSwitch", "avoid_scenario", "avoidance_report", "mission_standby", "separated_standby"]
