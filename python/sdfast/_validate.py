@@ -97,17 +97,36 @@ def optional_real(value: Any, name: str, **limits: Any) -> float | None:
     return None if value is None else real(value, name, **limits)
 
 
-def integer(value: Any, name: str, *, low: int | None = None) -> int:
-    """An integer (bool refused; NumPy integers accepted), ``>= low`` when given."""
+#: The largest integer any parameter takes: what the core counts in (64-bit signed); and
+#: the largest iteration or level count (the core's 32-bit counters).
+MAX_INTEGER = 2**63 - 1
+MAX_COUNT32 = 2**32 - 1
+
+
+def integer(value: Any, name: str, *, low: int | None = None, high: int = MAX_INTEGER) -> int:
+    """An integer (bool refused; NumPy integers and Python ints of any size accepted),
+    ``>= low`` (default -2^63) and ``<= high`` (default 2^63 - 1: the core's 64-bit
+    counters)."""
     if isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name}: expected an integer, got bool")
     try:
         out = operator.index(value)
     except TypeError:
         raise TypeError(f"{name}: expected an integer, got {_type_name(value)}") from None
-    if low is not None and out < low:
-        raise SdfastError(f"{name}: must be >= {low}, got {out}")
+    floor = -MAX_INTEGER - 1 if low is None else low
+    if out < floor:
+        raise SdfastError(f"{name}: must be >= {floor}, got {_short(out)}")
+    if out > high:
+        raise SdfastError(f"{name}: must be <= {high}, got {_short(out)}")
     return out
+
+
+def _short(n: int) -> str:
+    """An integer for a message: in full up to 30 digits, else its size."""
+    digits = len(str(abs(n))) if abs(n) < 10**4000 else None
+    if digits is not None and digits <= 30:
+        return str(n)
+    return f"{'-' if n < 0 else ''}an integer of {digits or 'over 4000'} digits"
 
 
 def positive_int(value: Any, name: str) -> int:
@@ -183,6 +202,23 @@ def speeds(leader_speed: Any, max_speed: Any, acceleration: Any = None) -> tuple
     vm = real(max_speed, "max_speed", allow_inf=True)
     a = optional_real(acceleration, "acceleration", allow_inf=True)
     return vl, vm, a
+
+
+def json_value(v: Any) -> Any:
+    """A number as JSON holds it: None for NaN and infinities (JSON has neither), an int
+    exactly (as a string when it has more digits than Python converts by default, 4300)."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, int) and not isinstance(v, bool) and abs(v) >= 10**4000:
+        import sys
+
+        limit = sys.get_int_max_str_digits()
+        sys.set_int_max_str_digits(0)
+        try:
+            return str(v)
+        finally:
+            sys.set_int_max_str_digits(limit)
+    return v
 
 
 def representable(result: np.ndarray, name: str, what: str) -> np.ndarray:

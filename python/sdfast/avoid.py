@@ -111,7 +111,8 @@ class Deconfliction:
         uavs = []
         for i in range(self.start.shape[0]):
             seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
-            via = None if self.via[i] is None else self.via[i].tolist()
+            point = self.via[i]
+            via = None if point is None else point.tolist()
             uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
         return {"makespan": self.makespan, "free_makespan": self.free_makespan,

@@ -26,7 +26,7 @@ from ._validate import finite_array
 from .errors import MissionError, SdfastError
 from .median import geometric_median
 from .mission import Mission
-from .motion import move_time
+from .motion import times_of
 from .scenario import ScenarioStats
 from .standby import formation_standby, standby_point
 from .flight import aircraft_standby, plan_energy, plan_switch, position_at
@@ -72,8 +72,8 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
                          omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
         return np.asarray(turn.time, dtype=float)
     if speed is not None:
-        return move_time(d, leader_speed=mission.leader_speed, max_speed=speed)
-    return move_time(d, **switch_speeds(mission))
+        return times_of(d, "slots", leader_speed=mission.leader_speed, max_speed=speed)
+    return times_of(d, "slots", **switch_speeds(mission))
 
 
 def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignResult:

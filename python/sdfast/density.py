@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import choice, finite_array, integer, positive_float, speeds
+from ._validate import MAX_COUNT32, choice, finite_array, integer, positive_float, speeds
 from .errors import SdfastError
 from .motion import move_time
 from .standby import formation_standby, standby_point
@@ -39,7 +39,7 @@ class Density:
         boxes and Gaussians split each axis into ``2**level`` cells with 3 Gauss-Legendre
         points each, polygons cut each triangle into ``4**level`` with 9 points each; nodes
         are themselves at every level."""
-        level = integer(level, "level", low=0)
+        level = integer(level, "level", low=0, high=MAX_COUNT32)
         r = _core.density_cubature(self.kind, self._lists(), self.dim, min(level, 2**31))
         return r["points"], r["weights"]
 
@@ -144,7 +144,7 @@ def standby_for(
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
     objective = choice(objective, "objective", OBJECTIVES)
     tol = positive_float(tol, "tol")
-    max_level = integer(max_level, "max_level", low=1)
+    max_level = integer(max_level, "max_level", low=1, high=MAX_COUNT32)
     pair = None
     if objective == "time":
         if leader_speed is None or max_speed is None:

@@ -96,7 +96,11 @@ def integrate(
     except ValueError:
         raise SdfastError(f"speed: expected a number or shape (..., {n}), got {np.shape(speed)}") from None
     try:
-        v0 = vc[..., 0] if speed0 is None else np.broadcast_to(as_float_array(speed0, "speed0"), batch)
+        if speed0 is None:
+            # No commands: the flight is its initial state, whatever the speed.
+            v0 = vc[..., 0] if vc.shape[-1] else np.zeros(batch)
+        else:
+            v0 = np.broadcast_to(as_float_array(speed0, "speed0"), batch)
     except ValueError:
         raise SdfastError(f"speed0: expected a number or shape {batch}, got {np.shape(speed0)}") from None
     hist = np.zeros(batch + (0,)) if history is None else as_float_array(history, "history")

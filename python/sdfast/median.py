@@ -12,8 +12,9 @@ from ._result import MedianResult
 from ._validate import (
     as_float_array,
     boolean,
+    MAX_COUNT32,
+    integer,
     positive_float,
-    positive_int,
     workers_count,
 )
 from .errors import SdfastError
@@ -83,7 +84,7 @@ def geometric_median(
         raise SdfastError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
     m, d = pts.shape[-2:]  # the core refuses M = 0 and D = 0
     tol = positive_float(tol, "tol")
-    max_iter = positive_int(max_iter, "max_iter")
+    max_iter = integer(max_iter, "max_iter", low=1, high=MAX_COUNT32)
     n_workers = workers_count(workers)
     closed_form = boolean(closed_form, "closed_form")
     w = None if weights is None else as_float_array(weights, "weights")

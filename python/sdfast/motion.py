@@ -57,6 +57,14 @@ def move_time(
     ndarray, shape (...)
         Seconds; 0 for a zero displacement.
     """
-    rows, batch = vectors(displacements, "displacements")
+    return times_of(displacements, "displacements", leader_speed=leader_speed, max_speed=max_speed,
+                    acceleration=acceleration)  # fmt: skip
+
+
+def times_of(displacements: Any, name: str, *, leader_speed: float, max_speed: float,
+             acceleration: float | None = None) -> np.ndarray:  # fmt: skip
+    """:func:`move_time` whose messages name ``name``, the caller's argument the displacements
+    come from (``points``, ``slots``, ``target``): the user never passed ``displacements``."""
+    rows, batch = vectors(displacements, name)
     vl, vm, a = speeds(leader_speed, max_speed, acceleration)
-    return representable(_core.move_time(rows, vl, vm, a), "displacements", "move time").reshape(batch)
+    return representable(_core.move_time(rows, vl, vm, a), name, "move time").reshape(batch)

@@ -36,6 +36,7 @@ from ._validate import (
     finite_array,
     formations,
     integer,
+    json_value,
     real,
     workers_count,
 )
@@ -43,6 +44,23 @@ from .errors import SdfastError
 
 #: The most histogram bins (8 bytes each per cost set and per task).
 MAX_BINS = 10_000_000
+#: The memory a run's histograms may take (bytes), and what each bin of each cost set takes
+#: (measured: about 220 bytes with one set, 1,700 with several, on one or two threads; the
+#: engine keeps many histogram copies when it runs several sets).
+HISTOGRAM_BUDGET = 2 * 2**30
+BYTES_PER_BIN = {"one set": 220, "several sets": 1700}
+
+
+def check_histogram_memory(bins: int, sets: int) -> None:
+    """Refuse histograms whose memory would exceed the budget, with the figure they need."""
+    per_bin = BYTES_PER_BIN["one set" if sets == 1 else "several sets"]
+    need = (bins + 2) * sets * per_bin
+    if need > HISTOGRAM_BUDGET:
+        raise SdfastError(
+            f"bins: {bins:,} bins x {sets} cost sets need about {need / 2**30:.1f} GiB (about {per_bin:,} bytes "
+            f"per bin and set), over the {HISTOGRAM_BUDGET / 2**30:g} GiB budget; use fewer bins"
+        )
+
 
 #: Exhaustive runs above this many scenarios are refused unless ``max_scenarios`` is raised.
 DEFAULT_MAX_SCENARIOS = 2_000_000_000
@@ -93,8 +111,8 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
         n_formations = integer(n_formations, "n_formations", low=1)
     h = formations(commands, "commands", n_formations)
     m = n_formations if n_formations is not None else max(h) + 1
-    s = range(m) if starts is None else set(formations(starts, "starts", m))
-    return len(s) * _multinomial(h)
+    count = m if starts is None else len(set(formations(starts, "starts", m)))
+    return count * _multinomial(h)
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,7 +183,7 @@ class ScenarioStats:
                 return [plain(x) for x in v.tolist()] if v.ndim else plain(v.item())
             if isinstance(v, list):
                 return [plain(x) for x in v]
-            return None if isinstance(v, float) and math.isnan(v) else v
+            return json_value(v)
 
         return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
 
@@ -362,6 +380,7 @@ def evaluate_scenarios(
     hist = histogram_spec(bins, hist_range)
     edges = bin_edges(hist)
     n_workers = workers_count(workers)
+    check_histogram_memory(hist[2], c.shape[0])
     progress = callback(progress, "progress")
     seed = integer(seed, "seed")
     if sample is not None:

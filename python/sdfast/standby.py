@@ -12,14 +12,16 @@ from ._result import OptimizeResult
 from ._validate import (
     as_float_array,
     choice,
+    MAX_COUNT32,
+    integer,
     positive_float,
-    positive_int,
+    representable,
     speeds,
     workers_count,
 )
 from .errors import SdfastError
 from .median import batch_fields, geometric_median
-from .motion import move_time
+from .motion import move_time, times_of
 
 OBJECTIVES = ("distance", "time")
 
@@ -46,7 +48,7 @@ class StandbyResult(OptimizeResult):
 
 
 def _expected_time(points: np.ndarray, q: np.ndarray, x: np.ndarray, vl: float, vm: float, a: float | None) -> np.ndarray:
-    t = move_time(points - x[..., None, :], leader_speed=vl, max_speed=vm, acceleration=a)
+    t = times_of(points - x[..., None, :], "points", leader_speed=vl, max_speed=vm, acceleration=a)
     q = q / np.max(q, axis=-1, keepdims=True)  # relative to the largest: subnormal ones underflow
     return np.sum(q * t, axis=-1) / np.sum(q, axis=-1)
 
@@ -117,8 +119,9 @@ def standby_point(
     n_sets = int(np.prod(batch))
     p3 = np.ascontiguousarray(p).reshape(n_sets, m, d)
     q2 = np.ascontiguousarray(q).reshape(n_sets, m)
-    options = (positive_float(tol, "tol"), positive_int(max_iter, "max_iter"), True)
+    options = (positive_float(tol, "tol"), integer(max_iter, "max_iter", low=1, high=MAX_COUNT32), True)
     r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, workers_count(workers))
+    representable(np.asarray(r["fun"]), "points", "move time")
     f = batch_fields(r, batch)
     return StandbyResult(
         x=r["x"].reshape(batch + (d,)),

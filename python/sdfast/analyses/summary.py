@@ -8,6 +8,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._validate import json_value
 from ..costs import CostModel, time_costs
 from ..mission import Mission
 from ..scenario import (
@@ -71,7 +72,7 @@ class MissionResult:
         """The ``--json`` document: ``scenarios``, ``standby``, ``sampled``, ``uavs`` and
         ``formation`` (see the README)."""
         return {
-            "scenarios": self.scenarios,
+            "scenarios": json_value(self.scenarios),
             "standby": self.standby,
             "model": self.model,
             "sampled": self.sampled,
