@@ -44,10 +44,15 @@ def stationary_distribution(transition: object) -> np.ndarray:
 MAX_DISTRIBUTION_ENTRIES = 10**8
 
 
+#: An integer bound no horizon reaches (the horizon's own limit is checked where it applies).
+UNBOUNDED = 1 << 8192
+
+
 def _chain_start(transition: object, start: object, steps: object) -> tuple[np.ndarray, int, int]:
     t = check_transition(transition)
     m = t.shape[0]
-    first, count = integer(start, "start"), integer(steps, "steps", low=1)
+    # Horizons of any size: formation_visits sums them by doubling (and says its own limit).
+    first, count = integer(start, "start"), integer(steps, "steps", low=1, high=UNBOUNDED)
     if not 1 <= first <= m:
         raise SdfastError(f"start: formation {first} does not exist (formations are numbered 1..{m})")
     return t, first, count
