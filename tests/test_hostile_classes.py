@@ -36,9 +36,10 @@ def test_numpy_integers_pass_and_bools_are_refused():
 
 
 def test_histograms_out_of_proportion_are_refused_with_their_figure():
-    with pytest.raises(sdfast.SdfastError, match=r"^bins: 10,000,000 bins x 3 cost sets need about 47.5 GiB .* 2 GiB budget"):
+    with pytest.raises(sdfast.SdfastError, match=r"^bins: 10,000,000 bins x 3 cost sets need about 6.1 GiB .* 2 GiB budget"):
         sdfast.evaluate_scenarios(np.ones((3, 4, 4)), np.ones((3, 4)), [1, 2, 3, 4, 1, 2, 3], bins=10**7)
-    # Fewer bins fit.
+    # Fewer bins fit, in memory in proportion to them (the engine used to hold a histogram per
+    # task of a chunk: 4.7 GB for 10^6 bins of 3 sets).
     few = sdfast.evaluate_scenarios(np.ones((3, 4, 4)), np.ones((3, 4)), [1, 2, 3, 4, 1, 2, 3], bins=10**4)
     assert few.histogram.shape == (3, 10**4 + 2)
 

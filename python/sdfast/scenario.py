@@ -45,15 +45,15 @@ from .errors import SdfastError
 #: The most histogram bins (8 bytes each per cost set and per task).
 MAX_BINS = 10_000_000
 #: The memory a run's histograms may take (bytes), and what each bin of each cost set takes
-#: (measured: about 220 bytes with one set, 1,700 with several, on one or two threads; the
-#: engine keeps many histogram copies when it runs several sets).
+#: at most (measured: 40-220 bytes for 10^6-10^7 bins, one to three sets, one or two threads:
+#: a histogram per set in each running task and in the chunk's tasks waiting to be folded).
 HISTOGRAM_BUDGET = 2 * 2**30
-BYTES_PER_BIN = {"one set": 220, "several sets": 1700}
+BYTES_PER_BIN = 220
 
 
 def check_histogram_memory(bins: int, sets: int) -> None:
     """Refuse histograms whose memory would exceed the budget, with the figure they need."""
-    per_bin = BYTES_PER_BIN["one set" if sets == 1 else "several sets"]
+    per_bin = BYTES_PER_BIN
     need = (bins + 2) * sets * per_bin
     if need > HISTOGRAM_BUDGET:
         raise SdfastError(

@@ -561,7 +561,17 @@ pub(super) fn evaluate_range(
         }
     };
     let mut stats = c.fresh_stats(p, h);
-    for part in tasks.chunks(tasks.len().div_ceil(chunks).max(1)) {
+    // A chunk's per-task statistics are all held until they are folded: cap the chunk so that
+    // they fit in RETAINED_BYTES (one histogram per cost set and task), but never below one
+    // task per thread. The fold is in task order, so the bits do not depend on the chunks.
+    let per_task_bytes = (c.k() * (h.bins + 2) * 8).max(1);
+    let lanes = threads
+        .workers
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
+    let fit = (RETAINED_BYTES / per_task_bytes).max(lanes);
+    let size = tasks.len().div_ceil(chunks).max(1).min(fit);
+    for part in tasks.chunks(size) {
         let parallel = threads.is_parallel();
         let per_task = threads.install(|| {
             if parallel {
@@ -580,6 +590,9 @@ pub(super) fn evaluate_range(
     }
     Ok(stats)
 }
+
+/// The most bytes of per-task histograms a chunk holds before they are folded.
+const RETAINED_BYTES: usize = 256 << 20;
 
 /// Every scenario in order: starts `(N_s,)`, sequences `(N_s, L)`, `t_p` `(N_s, K)`.
 pub fn scenario_rows(p: &Problem, c: &Costs) -> (Vec<u8>, Vec<u8>, Vec<f64>) {
