@@ -35,7 +35,7 @@ from .analyses import (
 )
 from ._files import write_atomically
 from .analyses.avoidance import avoid_scenario, mission_standby
-from .cli_sections import _engine, _pct, _point, print_assignment, print_flown, print_realism, realism_json, realism_sections
+from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
 from .costs import flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
@@ -229,11 +229,8 @@ def straight_line(mission: Mission) -> Mission:
 
 def print_straight_line(turning: MissionResult, straight: MissionResult, out: TextIO) -> None:
     """Delta_avgT with turn-aware and with straight-line costs, row by row."""
-    print("\n  the same mission priced without turns, by the thesis' model (every flight on its straight "
-          "leader-frame line)", file=out)  # fmt: skip
-    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'turn-aware Delta_avgT':>22}", file=out)
-    for (name, s), (_, t) in zip(straight.rows(), turning.rows()):
-        print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(t.delta_avg):>22}", file=out)
+    title = "the same mission priced without turns, by the thesis' model (every flight on its straight leader-frame line)"
+    print_beside(straight, turning, title, "turn-aware Delta_avgT", 22, out)
 
 
 def _check_count(mission: Mission, args: argparse.Namespace) -> None:

@@ -30,13 +30,19 @@ def _pct(v: float | None) -> str:
     return "-" if v is None else f"{100 * v:.2f} %"
 
 
+def print_beside(shown: MissionResult, other: MissionResult, title: str, label: str, width: int, out: TextIO) -> None:
+    """``shown``'s rows (t0, mean tp, Delta_avgT) under ``title``, with ``other``'s Delta_avgT
+    beside each in a column ``label`` of ``width``."""
+    print(f"\n  {title}", file=out)
+    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {label:>{width}}", file=out)
+    for (name, s), (_, o) in zip(shown.rows(), other.rows()):
+        print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(o.delta_avg):>{width}}", file=out)
+
+
 def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO) -> None:
     """Delta_avgT from planned and from flown switch times, row by row."""
-    print("\n  the same mission priced by flying every switch (the simulator tracking each plan until it "
-          "holds the slot)", file=out)  # fmt: skip
-    print(f"  {'':<12}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}   {'planned Delta_avgT':>20}", file=out)
-    for (name, f), (_, p) in zip(flown.rows(), planned.rows()):
-        print(f"  {name:<12}{f.t0:>9.2f}{f.tp_mean:>12.2f}{_pct(f.delta_avg):>12}   {_pct(p.delta_avg):>20}", file=out)
+    title = "the same mission priced by flying every switch (the simulator tracking each plan until it holds the slot)"
+    print_beside(flown, planned, title, "planned Delta_avgT", 20, out)
 
 
 def _engine(args: argparse.Namespace) -> dict[str, Any]:

@@ -94,25 +94,9 @@ struct Candidate {
     via: Option<[f64; 3]>,
 }
 
+/// UAV k's flight from `from` to `to` (through `via` for a detour) leaving at once: the
+/// aircraft's plan with its top speed `share` of the way above the leader's, or a line.
 fn candidate(
-    model: &Model,
-    from: [f64; 3],
-    to: [f64; 3],
-    dim: usize,
-    share: f64,
-    via: Option<[f64; 3]>,
-) -> Result<Candidate> {
-    let c = candidate_flight(model, from, to, dim, share, via)?;
-    if !c.time.is_finite() {
-        return Err(Error::new(
-            "max_speed",
-            "a flight time beyond the float range for these speeds and distances",
-        ));
-    }
-    Ok(c)
-}
-
-fn candidate_flight(
     model: &Model,
     from: [f64; 3],
     to: [f64; 3],
@@ -125,20 +109,20 @@ fn candidate_flight(
         Some(v) => vec![from, v, to],
         None => vec![from, to],
     };
-    match model {
+    let c = match model {
         Model::Line(speeds) => {
             let legs: Vec<f64> = points
                 .windows(2)
                 .map(|w| speeds.switch_time(&disp(w[0], w[1])))
                 .collect();
-            Ok(Candidate {
+            Candidate {
                 path: Path::polyline(&points, &legs, speeds.acceleration()),
                 time: legs.iter().sum(),
                 segments: Vec::new(),
                 word: 0,
                 max_speed: speeds.max(),
                 via,
-            })
+            }
         }
         Model::Aircraft(a) => {
             let (leader, _, high) = a.speeds();
@@ -153,16 +137,23 @@ fn candidate_flight(
                 word.get_or_insert(plan.word);
                 segments.extend(plan.segments);
             }
-            Ok(Candidate {
+            Candidate {
                 path: Path::plane(from, &segments, leader, slower.slot_speed()),
                 time,
                 segments,
                 word: word.unwrap_or(0),
                 max_speed: top,
                 via,
-            })
+            }
         }
+    };
+    if !c.time.is_finite() {
+        return Err(Error::new(
+            "max_speed",
+            "a flight time beyond the float range for these speeds and distances",
+        ));
     }
+    Ok(c)
 }
 
 /// Detour points around an obstacle at `c` that the straight flight from `from` to `to`
