@@ -392,3 +392,45 @@ fn columns_kernel_gives_the_scalar_bits() {
         assert!(scalar.iter().all(|s| s.count == p.count().unwrap() as u64));
     }
 }
+
+#[test]
+fn sampled_pieces_cover_every_chunk_in_order_without_listing_them() {
+    use sdfast::scenario::{plan_pieces, Mode};
+    let p = Problem::new(4, &[0, 0, 1, 2, 3, 3, 1, 2], &[0, 1, 2, 3]).unwrap();
+    let chunk = 1u64 << 14;
+    for (samples, per_piece) in [
+        (1, 1),
+        (chunk, 1),
+        (chunk + 1, chunk),
+        (10 * chunk - 3, 3 * chunk + 1),
+        (100_000, 1_000),
+        (1 << 40, 1 << 30),
+    ] {
+        let mode = Mode::Sampled(Draws { samples, seed: 1 });
+        let pieces = plan_pieces(&p, mode, per_piece).unwrap();
+        let chunks = samples.div_ceil(chunk) as usize;
+        assert_eq!(pieces[0].first, 0);
+        assert_eq!(pieces.last().unwrap().last, chunks);
+        for w in pieces.windows(2) {
+            assert_eq!(w[0].last, w[1].first);
+            // Every piece but the last holds at least `per_piece` draws, and one chunk less
+            // would not.
+            let full = (w[0].last - w[0].first) as u64;
+            assert!(full * chunk >= per_piece && (full - 1) * chunk < per_piece);
+        }
+    }
+    // 10^14 draws in pieces of 10^8: a million pieces, planned at once (no list of chunks).
+    let huge = Mode::Sampled(Draws {
+        samples: 100_000_000_000_000,
+        seed: 1,
+    });
+    let pieces = plan_pieces(&p, huge, 100_000_000).unwrap();
+    let per = 100_000_000u64.div_ceil(chunk);
+    assert_eq!(
+        pieces.len() as u64,
+        100_000_000_000_000u64.div_ceil(chunk).div_ceil(per)
+    );
+    assert!(pieces.len() > 900_000);
+    let err = plan_pieces(&p, huge, 1).unwrap_err();
+    assert_eq!(err.argument, "tasks");
+}

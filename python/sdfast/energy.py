@@ -57,7 +57,10 @@ class Aircraft:
         """Power required (W) at each Earth speed (m/s, > 0); any shape."""
         v = as_float_array(speed, "speed")
         flat = np.ascontiguousarray(v.reshape(-1))
-        return _core.power_required(flat, self.constants()).reshape(v.shape)
+        watts = _core.power_required(flat, self.constants()).reshape(v.shape)
+        if not np.all(np.isfinite(watts)):
+            raise SdfastError("speed: the power at some speed is beyond the float range (about 1.8e308) with these aircraft constants")
+        return watts
 
     def min_power_speed(self) -> float:
         """The speed of least power, from the lift coefficient of thesis eq. 5.7."""

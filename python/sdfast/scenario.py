@@ -125,7 +125,8 @@ class ScenarioStats:
     normal float, 2.2e-308, where ``1/t_p`` overflows) and are None (NaN in arrays) when every
     scenario is pathological. ``t0`` is Approach 2's time (its mean when it varies by scenario,
     between ``t0_min`` and ``t0_max``). ``exact`` is False for Monte Carlo estimates, which
-    carry standard errors. ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
+    carry standard errors (None, NaN in arrays, below two samples or when the squared
+    times are beyond the float range). ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
     count first and an overflow count last.
     """
 
@@ -188,11 +189,19 @@ class ScenarioStats:
         return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
 
 
+_DELTA_BEYOND_RANGE = (
+    "standby_costs: Delta_time = 1 - t0/tp (or its sums and squares over the scenarios) is beyond "
+    "the float range: the two approaches' times differ by a factor near 1e154 or more"
+)
+
+
 def _se(sq_sum: np.ndarray, total: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """Standard errors of means from sums (NaN below two samples)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    """Standard errors of means from sums: NaN (None in one set's statistics) below two
+    samples, and where the sum of squares is beyond the float range (values above ~1e150)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         var = np.maximum(sq_sum / n - (total / n) ** 2, 0.0) * n / (n - 1)
-        return np.where(n >= 2, np.sqrt(var / n), np.nan)
+        se = np.sqrt(var / n)
+        return np.where((n >= 2) & np.isfinite(se), se, np.nan)
 
 
 def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) -> ScenarioStats:
@@ -204,10 +213,7 @@ def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) 
     regular = n - raw["pathological"]
     ratios = [raw["delta_sum"], raw["delta_min"]] + ([] if exact else [raw["delta_sq_sum"]])
     if not all(np.all(np.isfinite(v[regular > 0])) for v in ratios):
-        raise SdfastError(
-            "standby_costs: Delta_time = 1 - t0/tp (or its sums and squares over the scenarios) is beyond "
-            "the float range: the two approaches' times differ by a factor near 1e154 or more"
-        )
+        raise SdfastError(_DELTA_BEYOND_RANGE)
     with np.errstate(divide="ignore", invalid="ignore"):
         defined = regular > 0
         delta_avg = np.where(defined, raw["delta_sum"] / regular, np.nan)
@@ -418,9 +424,11 @@ def scenario_table(
     with np.errstate(over="ignore", invalid="ignore"):
         t0 = rows["values"][:, k:] if c0.ndim == 3 else c0 @ np.bincount(h, minlength=m)
     representable(t0, "standby_costs", "mission time")
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         regular = tp >= np.finfo(float).tiny  # as the engine: subnormal t_p counts as 0
         delta = np.where(regular, (tp - t0) / np.where(regular, tp, 1.0), np.nan)
+    if not np.all(np.isfinite(delta[regular])):
+        raise SdfastError(_DELTA_BEYOND_RANGE)
     out = {
         "start": rows["start"].astype(int) + 1,
         "sequence": rows["sequence"].astype(int) + 1,

@@ -62,13 +62,18 @@ impl Aircraft {
         })
     }
 
-    /// `P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W`, watts, V > 0.
+    /// `P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W`, watts, V > 0,
+    /// as its three terms `C_D0 rho V^3 S / 2 + C_D0,L V W + 2 W^2 / (S pi e AR rho V)`, each a
+    /// product of the constants' mantissas and a sum of their exponents: no intermediate
+    /// overflows or underflows (a weight of 5e-324 or a wing area of 1e300 is priced to the
+    /// last bits), only the result can.
     pub fn power(&self, v: f64) -> f64 {
-        let ws = self.weight / self.wing_area;
-        let rho = self.air_density;
         let induced = std::f64::consts::PI * self.span_efficiency * self.aspect_ratio;
-        (self.cd0 * rho * v * v * v / (2.0 * ws) + self.cd0l * v + 2.0 * ws / (induced * rho * v))
-            * self.weight
+        let (w, s, rho) = (self.weight, self.wing_area, self.air_density);
+        let parasitic = product(&[self.cd0, rho, v, v, v, s, 0.5], &[]);
+        let linear = product(&[self.cd0l, v, w], &[]);
+        let lift = product(&[2.0, w, w], &[s, induced, rho, v]);
+        parasitic + linear + lift
     }
 
     /// [`Aircraft::power`] at each speed; every speed must be finite and > 0.
@@ -90,6 +95,45 @@ impl Aircraft {
             * (self.cd0l + (self.cd0l * self.cd0l + 12.0 * self.cd0 / induced).sqrt());
         (2.0 * self.weight / self.wing_area / (self.air_density * cl)).sqrt()
     }
+}
+
+/// `x = m 2^e` with `m` in [1, 2) (exactly: a power of two scales without rounding).
+fn mantissa(x: f64) -> (f64, i32) {
+    if x == 0.0 || !x.is_finite() {
+        return (x, 0);
+    }
+    let e = (x.abs().log2().floor() as i32).clamp(-1074, 1023);
+    (times_power_of_two(x, -e), e)
+}
+
+/// `x 2^e` in two steps, so that neither power of two leaves the float range.
+fn times_power_of_two(x: f64, e: i32) -> f64 {
+    let half = e / 2;
+    x * 2f64.powi(half) * 2f64.powi(e - half)
+}
+
+/// `prod(up) / prod(down)` from the factors' mantissas and exponents: rounded as the direct
+/// products are (scaling by powers of two is exact) but free of intermediate overflow and
+/// underflow.
+fn product(up: &[f64], down: &[f64]) -> f64 {
+    let (mut m, mut e) = (1.0f64, 0i32);
+    for (&x, divide) in up
+        .iter()
+        .map(|x| (x, false))
+        .chain(down.iter().map(|x| (x, true)))
+    {
+        let (mx, ex) = mantissa(x);
+        if divide {
+            (m, e) = (m / mx, e - ex);
+        } else {
+            (m, e) = (m * mx, e + ex);
+        }
+        if m == 0.0 || !m.is_finite() {
+            return m;
+        }
+    }
+    // Beyond the float range either way, the steps below give 0 or inf as they should.
+    times_power_of_two(m, e.clamp(-2200, 2200))
 }
 
 /// Time of a return flight of displacement `d` at Earth speed `speed` (leader-frame straight

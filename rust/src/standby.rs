@@ -13,12 +13,26 @@
 
 use crate::error::Result;
 use crate::median::{fermat_weber_batch, Options, Sets, Solution, Status};
-use crate::motion::Speeds;
+use crate::motion::{safe_scale, Speeds};
 use crate::parallel::Run;
 use rayon::prelude::*;
 
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
 pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
+    if speeds.acceleration().is_none() {
+        // Constant-speed times are homogeneous: a set whose offsets are subnormal (or near
+        // overflow) is summed at unit scale and scaled back once, so the sum is not made of
+        // subnormal terms, each rounded to a few bits.
+        let largest = points
+            .chunks(x.len())
+            .flat_map(|p| p.iter().zip(x).map(|(a, b)| (a - b).abs()))
+            .fold(0.0f64, f64::max);
+        let s = safe_scale(largest);
+        if s != 1.0 {
+            let unit = |d: &[f64]| speeds.switch_time(&d.iter().map(|v| v / s).collect::<Vec<_>>());
+            return s * expected(points, q, x, &unit);
+        }
+    }
     expected(points, q, x, &|d| speeds.switch_time(d))
 }
 
@@ -103,7 +117,9 @@ pub fn time_standby_batch(
         let pts = &points[i * m * d..(i + 1) * m * d];
         let xi = &mut x[i * d..(i + 1) * d];
         let centre = &centres[i * d..(i + 1) * d];
-        let mut shift = 0.0;
+        // The rounding of each coordinate; its length from the largest (far from the origin
+        // the roundings' squares would overflow).
+        let mut shift = vec![0.0f64; d];
         if sol.vertex >= 0 {
             // The caller's data point exactly, not a round trip through the scaling.
             let v = sol.vertex as usize;
@@ -112,16 +128,22 @@ pub fn time_standby_batch(
             for a in 0..d {
                 let local = xi[a] / scale[a];
                 xi[a] = local + centre[a];
-                shift += ((xi[a] - centre[a]) - local).powi(2);
+                shift[a] = ((xi[a] - centre[a]) - local).abs();
             }
         }
+        let most = shift.iter().fold(0.0f64, |m, &e| m.max(e));
+        let shift_length = if most > 0.0 {
+            most * shift.iter().map(|e| (e / most).powi(2)).sum::<f64>().sqrt()
+        } else {
+            0.0
+        };
         let q = weights.values(i, m);
         let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
         // The solver's gap is in the caller's weights: per unit weight, scaled as above.
         let total: f64 = q.iter().map(|w| w / largest).sum::<f64>() * largest;
         sol.fun = expected_time(pts, &q, xi, &constant);
         // Adding the centre back rounds x: the gap covers the time at the returned point.
-        let rounding = lipschitz * shift.sqrt();
+        let rounding = lipschitz * shift_length;
         sol.gap = sol.gap * seconds / total + rounding;
         if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
             sol.status = Status::RoundingLimit;

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .._validate import workers_count
+from .._validate import json_value, workers_count
 from ..costs import move_times, points_for, transition_costs, with_formation
 from ..errors import MissionError, SdfastError
 from ..markov import formation_visits, stationary_distribution
@@ -48,7 +48,8 @@ class MarkovHorizon:
     bin_edges: list[float]
 
     def as_dict(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        """JSON-ready: None where a value is undefined."""
+        return {f.name: json_value(getattr(self, f.name)) for f in fields(self)}
 
 
 @dataclass(frozen=True, eq=False)

@@ -183,10 +183,19 @@ impl Speeds {
     fn trapezoid(&self, dist: f64, ux: f64) -> f64 {
         let a = self.accel.unwrap_or(f64::INFINITY);
         let v = self.speed_along(ux);
-        if dist >= v * v / a {
+        // At tiny accelerations `v^2/a` and `dist/a` overflow while the time does not: the
+        // rearranged forms then (the usual ones otherwise, for their bits).
+        let cruise_from = match v * v / a {
+            t if t.is_finite() => t,
+            _ => v * (v / a),
+        };
+        if dist >= cruise_from {
             dist / v + v / a
         } else {
-            2.0 * (dist / a).sqrt()
+            match dist / a {
+                q if q.is_finite() => 2.0 * q.sqrt(),
+                _ => 2.0 * (dist.sqrt() / a.sqrt()),
+            }
         }
     }
 }

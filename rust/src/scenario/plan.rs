@@ -38,12 +38,9 @@ pub fn plan_pieces(p: &Problem, mode: Mode, per_piece: u64) -> Result<Vec<Piece>
     }
     let sizes: Vec<u128> = match mode {
         Mode::Exhaustive => plan_tasks(p).iter().map(|t| p.count_task(t)).collect(),
-        Mode::Sampled(d) => {
-            let chunks = d.samples.div_ceil(CHUNK);
-            (0..chunks)
-                .map(|k| CHUNK.min(d.samples - k * CHUNK) as u128)
-                .collect()
-        }
+        // Every chunk but the last is full, so the pieces are arithmetic: no list of chunks
+        // (10^14 draws are 6 * 10^9 chunks).
+        Mode::Sampled(d) => return sampled_pieces(d.samples, per_piece),
     };
     let mut pieces = Vec::new();
     let (mut first, mut acc) = (0, 0u128);
@@ -55,6 +52,32 @@ pub fn plan_pieces(p: &Problem, mode: Mode, per_piece: u64) -> Result<Vec<Piece>
         }
     }
     Ok(pieces)
+}
+
+/// Most pieces a plan may have: its list stays under 256 MiB.
+pub const MAX_PIECES: u64 = 1 << 24;
+
+/// The pieces of `samples` draws in chunks of [`CHUNK`]: `ceil(per_piece / CHUNK)` chunks
+/// each, the last piece the rest (what grouping the chunks one by one gives).
+fn sampled_pieces(samples: u64, per_piece: u64) -> Result<Vec<Piece>> {
+    let chunks = samples.div_ceil(CHUNK);
+    let per = per_piece.div_ceil(CHUNK);
+    let count = chunks.div_ceil(per);
+    if count > MAX_PIECES {
+        return fail(
+            "tasks",
+            format!(
+                "{samples} draws in pieces of {per_piece} make {count} pieces, more than the \
+                 {MAX_PIECES} a plan may hold (ask for fewer tasks)"
+            ),
+        );
+    }
+    Ok((0..count)
+        .map(|k| Piece {
+            first: (k * per) as usize,
+            last: ((k + 1) * per).min(chunks) as usize,
+        })
+        .collect())
 }
 
 /// One piece's statistics, one `Stats` per cost set, folded in order from fresh ones; its
