@@ -36,7 +36,7 @@ from .analyses import (
 from ._files import write_atomically
 from .analyses.avoidance import avoid_scenario, mission_standby
 from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
-from .costs import flown_costs, standby_points
+from .costs import CostModel, flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .kinematics import GUIDANCES
@@ -179,10 +179,13 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-def _evaluate(mission: Mission, args: argparse.Namespace) -> MissionResult:
-    progress = _Progress("tasks" if args.executor is not None else "scenarios")
+def _evaluate(mission: Mission, args: argparse.Namespace, part: str = "scenarios", costs: CostModel | None = None) -> MissionResult:
+    """One engine run of the command (``part``: its folder of ``--checkpoint``)."""
+    opts = _engine(args, part)
+    by_task = any(opts.get(k) is not None for k in ("executor", "checkpoint", "tasks"))
+    progress = _Progress("tasks" if by_task else "scenarios")
     try:
-        return evaluate(mission, progress=progress, **_engine(args))
+        return evaluate(mission, costs, progress=progress, **opts)
     finally:
         progress.close()
 
@@ -191,11 +194,7 @@ def _evaluate_flown(mission: Mission, args: argparse.Namespace) -> MissionResult
     """The mission priced by flying every switch (the simulator tracking each plan)."""
     if mission.model != "aircraft":
         raise UsageError('--flown: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
-    progress = _Progress("tasks" if args.executor is not None else "scenarios")
-    try:
-        return evaluate(mission, flown_costs(mission), progress=progress, **_engine(args))
-    finally:
-        progress.close()
+    return _evaluate(mission, args, "flown", flown_costs(mission))
 
 
 def print_choices(mission: Mission, results: dict[str, MissionResult], out: TextIO) -> None:
@@ -315,10 +314,10 @@ def run(args: argparse.Namespace) -> None:
     if args.avoid and mission.safety_distance is None:
         raise UsageError("--avoid: needs a safety distance (safety_distance in the mission, or --safety-distance)")
     if args.standby == "all":
-        results = {c: _evaluate(dataclasses.replace(mission, standby=c), args) for c in STANDBY_CHOICES}
+        results = {c: _evaluate(dataclasses.replace(mission, standby=c), args, c) for c in STANDBY_CHOICES}
         plain = None
         if mission.omega_max is not None:
-            plain = {c: _evaluate(straight_line(dataclasses.replace(mission, standby=c)), args) for c in STANDBY_CHOICES}
+            plain = {c: _evaluate(straight_line(dataclasses.replace(mission, standby=c)), args, f"straight_line-{c}") for c in STANDBY_CHOICES}
         if args.json is not None:
             doc: dict[str, Any] = {"standby": "all", "choices": {c: r.as_dict() for c, r in results.items()}}
             if plain is not None:
@@ -340,7 +339,7 @@ def run(args: argparse.Namespace) -> None:
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
     res = _evaluate(mission, args)
-    straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args)
+    straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args, "straight_line")
     flown = _evaluate_flown(mission, args) if args.flown else None
     sections = realism_sections(mission, args)
     table = scenario_rows(mission) if args.table else None
@@ -656,6 +655,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-scenarios", type=int, default=DEFAULT_MAX_SCENARIOS, metavar="N", help="refuse larger exhaustive runs")
     p.add_argument("--sample", type=int, metavar="N", help="Monte Carlo over N uniform scenarios instead")
     p.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
+    p.add_argument("--checkpoint", metavar="DIR", help="keep every finished task in DIR; run again with it to resume after a crash")
+    p.add_argument("--tasks", type=int, metavar="N", help="cut each engine run into about N tasks (default: about 10^8 scenarios each)")
     p.add_argument(
         "--standby",
         choices=[*STANDBY_CHOICES, "all"],

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
@@ -45,31 +46,38 @@ def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO) -> No
     print_beside(flown, planned, title, "planned Delta_avgT", 20, out)
 
 
-def _engine(args: argparse.Namespace) -> dict[str, Any]:
-    """The engine options of the command line: sample, limits, and where the tasks run."""
-    return {
+def _engine(args: argparse.Namespace, part: str | None = None) -> dict[str, Any]:
+    """The engine options of the command line: sample, limits, where the tasks run, and
+    with ``--checkpoint DIR`` the checkpoint of this ``part`` of the run (``DIR/part``: each
+    engine run of one command keeps its own)."""
+    opts: dict[str, Any] = {
         "max_scenarios": args.max_scenarios,
         "sample": args.sample,
         "seed": args.seed,
         "executor": args.executor,
         "workers": args.task_threads,
     }
+    directory = getattr(args, "checkpoint", None)
+    if directory is not None and part is not None:
+        opts["checkpoint"] = Path(directory) / part
+    if getattr(args, "tasks", None) is not None:
+        opts["tasks"] = args.tasks
+    return opts
 
 
 def realism_sections(mission: Mission, args: argparse.Namespace) -> dict[str, Any]:
     """The sections whose inputs the mission has: idle, energy, markov, collisions."""
-    opts = _engine(args)
     out: dict[str, Any] = {}
     if mission.idle_time is not None:
-        out["idle"] = evaluate_idle(mission, **opts)
+        out["idle"] = evaluate_idle(mission, **_engine(args, "idle"))
     if mission.aircraft is not None:
-        out["energy"] = evaluate_energy(mission, **opts)
+        out["energy"] = evaluate_energy(mission, **_engine(args, "energy"))
     if mission.markov is not None:
         out["markov"] = markov_report(mission)
     if mission.safety_distance is not None:
         out["collisions"] = screen_collisions(mission)
     if mission.assignment != "fixed":
-        out["assignment"] = assignment_report(mission, **opts)
+        out["assignment"] = assignment_report(mission, **_engine(args, "assignment"))
     if getattr(args, "avoid", False):
         out["avoidance"] = avoidance_report(mission)
     return out

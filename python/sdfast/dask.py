@@ -70,6 +70,7 @@ def run_plan(
     retries: int = 2,
     workers: int | None = None,
     progress: bool | Callable[[int, int], object] = True,
+    checkpoint: Any = None,
 ) -> ScenarioStats:
     """Every task of ``plan`` as a future on ``client``, folded in task order.
 
@@ -81,6 +82,10 @@ def run_plan(
         Threads per task (None: every core of its worker's machine).
     progress : bool or callable
         A bar over tasks on stderr (True), none (False), or ``progress(done, total)``.
+    checkpoint : str or os.PathLike, optional
+        A directory on the client's machine that keeps every finished task as it arrives (see
+        :mod:`sdfast.checkpoint`): run again with it, only the missing tasks are sent, and the
+        result is the same bits.
     """
     if not isinstance(plan, ScenarioPlan):
         raise TypeError(f"plan: expected a ScenarioPlan, got {type(plan).__name__}")
@@ -88,22 +93,29 @@ def run_plan(
     report = _Bar() if progress is True else (progress or None)
     if report is not None and not callable(report):
         raise TypeError(f"progress: expected a bool or a callable, got {type(progress).__name__}")
+    store, partials = plan.resume(checkpoint)
+    finished = {p.index for p in partials}
+    todo = [t for t in plan.tasks if t.index not in finished]
+    if report is not None and partials:
+        report(len(partials), len(plan.tasks))
     # A fresh token per call: each call runs its tasks (the results would be the same bits).
     token = uuid.uuid4().hex[:12]
-    keys = [f"sdfast-{plan.digest[:16]}-{token}-{t.index}" for t in plan.tasks]
-    futures = client.map(partial(run_task, workers=workers), plan.tasks, key=keys, retries=retries, pure=False)
-    index = {f.key: i for i, f in enumerate(futures)}
-    partials = []
+    keys = [f"sdfast-{plan.digest[:16]}-{token}-{t.index}" for t in todo]
+    futures = client.map(partial(run_task, workers=workers), todo, key=keys, retries=retries, pure=False) if todo else []
+    index = {f.key: t.index for f, t in zip(futures, todo)}
     try:
         for fut in as_completed(futures):
             try:
-                partials.append(fut.result())
+                result = fut.result()
             except (SdfastError, TypeError):
                 raise
             except Exception as exc:
                 raise SdfastError(f"task {index[fut.key]}: failed on the cluster ({type(exc).__name__}: {exc})") from exc
+            partials.append(result)
+            if store is not None:
+                store.save(result.index, result.stats)
             if report is not None:
-                report(len(partials), len(futures))
+                report(len(partials), len(plan.tasks))
     except BaseException:
         client.cancel(futures)
         raise
@@ -119,12 +131,15 @@ def evaluate_on(
     retries: int = 2,
     workers: int | None = None,
     progress: bool | Callable[[int, int], object] = True,
+    checkpoint: Any = None,
     **options: Any,
 ) -> MissionResult:
-    """:func:`sdfast.evaluate` with its tasks on a Dask cluster (see :func:`run_plan`).
+    """:func:`sdfast.evaluate` with its tasks on a Dask cluster (see :func:`run_plan`, and
+    its ``checkpoint``).
 
     ``options``: ``max_scenarios``, ``sample``, ``seed``, ``bins``, ``hist_range``.
     """
     model = time_costs(mission) if costs is None else costs
     plan = plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
-    return mission_result(mission, model, run_plan(client, plan, retries=retries, workers=workers, progress=progress))
+    stats = run_plan(client, plan, retries=retries, workers=workers, progress=progress, checkpoint=checkpoint)
+    return mission_result(mission, model, stats)

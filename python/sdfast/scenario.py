@@ -18,17 +18,19 @@ tasks' folded in task order, here or through any executor: the same bits either 
 
 from __future__ import annotations
 
+import concurrent.futures
 import functools
 import hashlib
 import math
 from collections import Counter
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, fields
 from typing import Any, TypedDict
 
 import numpy as np
 
 from . import _core
+from .checkpoint import Checkpoint
 from ._validate import (
     as_float_array,
     callback,
@@ -89,6 +91,8 @@ class EngineOptions(TypedDict, total=False):
     workers: int | None
     progress: Callable[[int, int], object] | None
     executor: Any
+    tasks: int | None
+    checkpoint: Any
 
 
 def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None, *, n_formations: int | None = None) -> int:
@@ -339,6 +343,8 @@ def evaluate_scenarios(
     workers: int | None = None,
     progress: Callable[[int, int], object] | None = None,
     executor: Any = None,
+    tasks: int | None = None,
+    checkpoint: Any = None,
 ) -> ScenarioStats:
     """Statistics of Approach 1 against Approach 2 over every scenario (or a sample).
 
@@ -368,18 +374,25 @@ def evaluate_scenarios(
         Run the tasks of :func:`sdfast.plan_scenarios` through this object's order-preserving
         ``map`` (a ``concurrent.futures`` executor, ``distributed.Client.get_executor()``):
         the same bits as without one.
+    tasks : int, optional, keyword-only
+        With an executor or a checkpoint: about this many tasks (default: about 10^8
+        scenarios or draws each). The same counts, histograms and extremes for any value.
+    checkpoint : str or os.PathLike, optional, keyword-only
+        A directory that keeps every finished task (created if missing; see
+        :mod:`sdfast.checkpoint`): a run killed at any moment and started again with it skips
+        the finished tasks, and gives the same bits as an uninterrupted run.
 
     Returns
     -------
     ScenarioStats
         For (K, M, M) costs every per-set field is an array of K; ``.select(k)`` gives set k.
     """
-    if executor is not None:
+    if executor is not None or checkpoint is not None or tasks is not None:
         plan = plan_scenarios(
             transition_costs, standby_costs, commands, starts,
-            max_scenarios=max_scenarios, sample=sample, seed=seed, bins=bins, hist_range=hist_range,
+            max_scenarios=max_scenarios, sample=sample, seed=seed, bins=bins, hist_range=hist_range, tasks=tasks,
         )  # fmt: skip
-        return plan.run(executor, workers=workers, progress=progress)
+        return plan.run(executor, workers=workers, progress=progress, checkpoint=checkpoint)
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
@@ -554,26 +567,59 @@ class ScenarioPlan:
         *,
         workers: int | None = None,
         progress: Callable[[int, int], object] | None = None,
+        checkpoint: Any = None,
     ) -> ScenarioStats:
-        """Every task through ``executor.map`` (any order-preserving ``map``:
-        ``concurrent.futures`` executors, ``distributed.Client.get_executor()``), or here one
-        after another when None, then :meth:`merge`. ``progress(tasks done, tasks)`` after
-        each task's result arrives."""
+        """Every task through ``executor`` (a ``concurrent.futures`` executor,
+        ``distributed.Client.get_executor()``, or any object with an order-preserving
+        ``map``), or here one after another when None, then :meth:`merge`.
+        ``progress(tasks done, tasks)`` after each task's result arrives.
+
+        ``checkpoint``: a directory that keeps each finished task (see
+        :class:`sdfast.checkpoint.Checkpoint`); run again with it, the finished tasks are
+        skipped (and counted by ``progress`` from the start) and the result is the same bits.
+        """
         progress = callback(progress, "progress")
-        if executor is None:
-            results: Iterable[PartialStats] = (run_task(t, workers) for t in self.tasks)
-        else:
-            mapper = getattr(executor, "map", None)
-            if not callable(mapper):
-                raise TypeError(f"executor: expected an object with an order-preserving map, got {type(executor).__name__}")
-            _refuse_forking(executor)
-            results = mapper(functools.partial(run_task, workers=workers), self.tasks)
-        partials = []
-        for p in results:
+        store, partials = self.resume(checkpoint)
+        todo = [t for t in self.tasks if t.index not in {p.index for p in partials}]
+        if progress is not None and partials:
+            progress(len(partials), len(self.tasks))
+        for p in self._results(todo, executor, workers, ordered=store is None):
             partials.append(p)
+            if store is not None:
+                store.save(p.index, p.stats)
             if progress is not None:
                 progress(len(partials), len(self.tasks))
         return self.merge(partials)
+
+    def resume(self, checkpoint: Any) -> tuple[Checkpoint | None, list[PartialStats]]:
+        """The checkpoint directory of this plan (None without one) and the tasks it holds."""
+        if checkpoint is None:
+            return None, []
+        store = Checkpoint(checkpoint, self.digest, len(self.tasks))
+        return store, [PartialStats(i, self.digest, b) for i, b in sorted(store.finished().items())]
+
+    @staticmethod
+    def _results(tasks: list[ScenarioTask], executor: Any, workers: int | None, ordered: bool) -> Iterator[PartialStats]:
+        """The tasks' results, in task order, or (``ordered`` False, with an executor that
+        submits) as they finish, so that a checkpoint keeps every finished task."""
+        if executor is None:
+            yield from (run_task(t, workers) for t in tasks)
+            return
+        job = functools.partial(run_task, workers=workers)
+        submit, mapper = getattr(executor, "submit", None), getattr(executor, "map", None)
+        if not callable(mapper) and not callable(submit):
+            raise TypeError(f"executor: expected an object with an order-preserving map, got {type(executor).__name__}")
+        _refuse_forking(executor)
+        if ordered or not callable(submit):
+            yield from mapper(job, tasks)  # type: ignore[misc]
+            return
+        futures = [submit(job, t) for t in tasks]
+        try:
+            for fut in concurrent.futures.as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
 
 
 def _refuse_forking(executor: Any) -> None:
@@ -622,6 +668,7 @@ def plan_scenarios(
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
     hist = histogram_spec(bins, hist_range)
+    check_histogram_memory(hist[2], c.shape[0])
     seed = integer(seed, "seed")
     if sample is not None:
         sample = integer(sample, "sample")

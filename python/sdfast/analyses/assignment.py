@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Unpack
 
 import numpy as np
@@ -71,8 +72,15 @@ def assignment_report(
     free = dataclasses.replace(mission, assignment=name)
     chosen = standby_set(free)
     costs = assignment_costs(free, standby=chosen.points, idle_time=mission.idle_time)
-    result = evaluate(free, costs, **options)
-    fixed = evaluate(dataclasses.replace(mission, assignment="fixed"), **options)
+    # Two engine runs: a checkpoint directory keeps each in its own folder.
+    where = options.get("checkpoint")
+    rest: dict[str, Any] = {k: v for k, v in options.items() if k != "checkpoint"}
+
+    def part(name: str) -> Path | None:
+        return None if where is None else Path(where) / name
+
+    result = evaluate(free, costs, checkpoint=part("assigned"), **rest)
+    fixed = evaluate(dataclasses.replace(mission, assignment="fixed"), checkpoint=part("fixed"), **rest)
     assert result.formation is not None and fixed.formation is not None  # time costs have one
     plan = switch_assignments(free)
     m = mission.n_formations
