@@ -8,9 +8,13 @@ profile, 10^5 with ``thorough``. Every call runs in a child process (tests/sandb
 crash or a hang fails its test, with the input, instead of ending the run.
 """
 
+import inspect
+import json
 import math
 import os
 import re
+from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -46,18 +50,97 @@ def readonly(a):
 
 
 ARRAYS.append(readonly(np.ones((3, 2))))
-hostile = st.one_of(
-    st.sampled_from(EDGE),
-    st.sampled_from(ARRAYS),
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.integers(min_value=-(10**30), max_value=10**30),
-    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4),
-)
+TINY, HUGE = np.finfo(float).tiny, np.finfo(float).max
+signed = lambda f: st.tuples(f, st.booleans()).map(lambda t: -t[0] if t[1] else t[0])  # noqa: E731
+# Each class of hostile value by name: every argument of every call draws from all of them,
+# and the run counts how many inputs each class drew (FUZZ_COUNTS=path writes them as JSON).
+CLASSES = {
+    "edge values": st.sampled_from(EDGE),
+    "odd arrays": st.sampled_from(ARRAYS),
+    "any float": st.floats(allow_nan=True, allow_infinity=True),
+    "subnormal floats": signed(st.floats(min_value=5e-324, max_value=TINY, exclude_max=True)),
+    "near-overflow floats": signed(st.floats(min_value=1e300, max_value=HUGE)),
+    "integers": st.integers(min_value=-(10**30), max_value=10**30),
+    "integers beyond 64 bits": signed(st.integers(min_value=2**63, max_value=2**300)),
+    "numpy integers": st.sampled_from([np.int64(-1), np.int64(2**62), np.uint64(2**64 - 1), np.int32(7), np.int8(-3), np.bool_(True)]),
+    "sizes out of proportion": st.sampled_from([10**7, 10**8, 10**9, 2**31, 2**32, 10**12, 2**40, 10**15]),
+    "empty arrays": st.sampled_from([[], [[]], (), np.zeros(0), np.zeros((0, 2)), np.zeros((2, 0)), np.zeros((0, 0, 2)), np.zeros((0, 3, 3))]),
+    "float lists": st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4),
+}
+SCALES = [5e-324, 1e-320, 1e-310, 1e-300, 1e150, 1e200, 1e300, 1e307]
+DRAWN: Counter = Counter()
+
+
+# Counts whose run time grows with them by design (a Monte Carlo of 10^12 draws is a long run
+# the user asked for, not a hang): they draw every class but the sizes out of proportion,
+# which are for the arguments whose memory or work must be refused up front.
+RUN_LENGTHS = {"sample", "samples", "horizon", "max_scenarios", "max_rows", "formation_samples"}
+
+
+def hostile_for(valid, key=""):
+    """A hostile replacement of argument ``key`` whose valid value is ``valid``: any class, or
+    for a numeric argument the valid value scaled to subnormal or near-overflow magnitudes."""
+    classes = list(CLASSES.items())
+    if key in RUN_LENGTHS:
+        classes = [(n, s) for n, s in classes if n != "sizes out of proportion"]
+        # Below a long run, or refused (beyond 64 bits).
+        bounded = {
+            "integers": st.integers(-(10**30), 10**6) | st.integers(2**64, 10**30),
+            "numpy integers": st.sampled_from([np.int64(-1), np.int64(0), np.int32(7), np.int8(-3), np.bool_(True)]),
+        }
+        classes = [(n, bounded.get(n, s)) for n, s in classes]
+    numeric = not isinstance(valid, (bool, str)) and valid is not None and _is_numeric(valid)
+    if numeric:
+        scaled = st.sampled_from(SCALES).map(lambda k: _scaled(valid, k))
+        classes.append(("valid values scaled to extreme magnitudes", scaled))
+    return st.one_of([s.map(lambda v, name=name: (name, v)) for name, s in classes])
+
+
+def _scaled(valid, k):
+    with np.errstate(over="ignore", under="ignore"):
+        return np.asarray(valid, dtype=float) * k
+
+
+def _is_numeric(value):
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return a.size > 0 and bool(np.all(np.isfinite(a)))
+
+
+@pytest.fixture(scope="module", autouse=True)
+def drawn_counts():
+    """Write how many inputs each hostile class drew (FUZZ_COUNTS=path), after the module."""
+    yield
+    path = os.environ.get("FUZZ_COUNTS")
+    if path:
+        Path(path).write_text(json.dumps(dict(sorted(DRAWN.items())), indent=1))
+
 
 SQ = [[0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]]
 S = {"leader_speed": 5.0, "max_speed": 20.0}
 C, C0 = np.ones((3, 3)) - np.eye(3), np.array([1.0, 2.0, 3.0])
 MISSION = dict(slots=[SQ, [[0.0, -1000.0], [1000.0, -1000.0], [-1000.0, 0.0]]], commands=[1, 1, 2, 3], **S)
+
+AIRCRAFT = {"weight": 40.0, "wing_area": 0.6, "air_density": 1.225, "cd0": 0.03, "span_efficiency": 0.9, "aspect_ratio": 8.0}
+MARKOV = {"transition": [[0.2, 0.5, 0.3], [0.5, 0.2, 0.3], [0.4, 0.4, 0.2]], "steps": 4, "start": 1, "samples": 300}
+MISSION_FIELDS = set(inspect.signature(sdfast.Mission).parameters)
+
+
+def _on_mission(analysis, kwargs, aircraft=False, own=()):
+    """``analysis(Mission(...), **rest)``: the mission's fields, its aircraft constants and
+    Markov table built from the keywords of those names, the rest (and ``own``: the
+    analysis' own arguments of a field's name) passed to the analysis."""
+    fields = {k: v for k, v in kwargs.items() if k in MISSION_FIELDS and k not in own}
+    taken = (MISSION_FIELDS - set(own)) | (set(AIRCRAFT) if aircraft else set()) | (set(MARKOV) if "transition" in kwargs else set())
+    rest = {k: v for k, v in kwargs.items() if k not in taken}
+    if aircraft:
+        fields["aircraft"] = sdfast.Aircraft(**{k: kwargs[k] for k in AIRCRAFT})
+    if "transition" in kwargs:
+        fields["markov"] = sdfast.MarkovSpec(**{k: kwargs[k] for k in MARKOV})
+    return analysis(sdfast.Mission(**fields), **rest)
+
 
 # name -> (function, valid keyword arguments); positional arguments are given by keyword too.
 CALLS = {
@@ -94,6 +177,16 @@ CALLS = {
                                                 "safety_distance": 10.0, "leader_speed": 15.0, "max_speed": 25.0, "min_speed": 12.0,
                                                 "acceleration": 2.0, "omega_max": 0.5, "delay": 0.2}),
     "Mission": (sdfast.Mission, MISSION),
+    "power_required": (sdfast.power_required, {"speed": [5.0, 20.0], **AIRCRAFT}),
+    "evaluate": (lambda **kw: _on_mission(sdfast.evaluate, kw), {**MISSION, "sample": 300, "seed": 1, "bins": 8, "tasks": 2}),
+    "evaluate_exhaustive": (lambda **kw: _on_mission(sdfast.evaluate, kw), {**MISSION, "acceleration": 1.0, "max_scenarios": 100, "bins": 8}),
+    "evaluate_idle": (lambda **kw: _on_mission(sdfast.evaluate_idle, kw), {**MISSION, "idle_time": 70.0, "bins": 8}),
+    "evaluate_energy": (lambda **kw: _on_mission(sdfast.evaluate_energy, kw, aircraft=True), {**MISSION, **AIRCRAFT, "idle_time": 70.0}),
+    "markov_report": (lambda **kw: _on_mission(sdfast.markov_report, kw), {**MISSION, **MARKOV}),
+    "screen_collisions": (lambda **kw: _on_mission(sdfast.screen_collisions, kw), {**MISSION, "safety_distance": 100.0}),
+    "scenario_rows": (lambda **kw: _on_mission(sdfast.scenario_rows, kw), {**MISSION, "max_rows": 1000}),
+    "exact_mean_tp": (lambda **kw: _on_mission(sdfast.exact_mean_tp, kw), {**MISSION}),
+    "simulate_scenario": (lambda **kw: _on_mission(sdfast.simulate_scenario, kw, own=("omega_max",)), {**MISSION, "start": 1, "sequence": [2, 3], "omega_max": 0.5, "dt": 0.05}),
     "ContinuousMission": (sdfast.ContinuousMission, {"leader_speed": 5.0, "max_speed": 20.0, "horizon": 3, "start": SQ,
                                                      "family": sdfast.family(SQ, scale=(0.5, 1.5)), "samples": 200}),
 }
@@ -119,6 +212,8 @@ def check_result(value, where):
         for k, v in value.items():
             if k in ("gap",) and isinstance(v, float) and math.isnan(v):
                 continue  # no certificate (documented), not an answer
+            if k == "delta" and isinstance(v, np.ndarray):
+                v = np.nan_to_num(v, nan=0.0)  # NaN in pathological rows (documented)
             check_result(v, f"{where}.{k}")
         return
     if isinstance(value, (list, tuple)):
@@ -136,6 +231,8 @@ def check_result(value, where):
                 continue
             if k == "min_separation" and v == math.inf:
                 continue  # documented: no pair to separate
+            if k == "simulated" and getattr(value, "arrived", True) is False:
+                continue  # documented: inf for a flight that did not arrive in its time limit
             check_result(v, f"{where}.{k}")
 
 
@@ -168,7 +265,8 @@ def api_call(name, kwargs, where):
 def test_one_hostile_argument(sandbox, name, data):
     valid = CALLS[name][1]
     key = data.draw(st.sampled_from(sorted(valid)), label="argument")
-    value = data.draw(hostile, label="value")
+    kind, value = data.draw(hostile_for(valid[key], key), label="value")
+    DRAWN[kind] += 1
     sandbox.call(__name__, "api_call", name, {**valid, key: value}, f"{name}({key}={value!r:.80})")
 
 
@@ -180,6 +278,28 @@ def test_the_sandbox_reports_crashes_and_hangs():
         with pytest.raises(AssertionError, match="a hang"):
             box.call("time", "sleep", 30)
         assert box.call("math", "sqrt", 4.0) == 2.0  # a fresh child after each
+    finally:
+        box.close()
+
+
+def hog(megabytes, seconds):
+    """Hold ``megabytes`` of touched memory for ``seconds`` (the sandbox's memory watch)."""
+    import time
+
+    block = np.ones(megabytes * 2**20 // 8)
+    time.sleep(seconds)
+    return float(block[-1])
+
+
+def test_the_sandbox_reports_memory_out_of_proportion():
+    box = Sandbox(timeout=20.0, memory_limit=400 * 2**20)
+    try:
+        assert box.call(__name__, "hog", 10, 0.0) == 1.0
+        with pytest.raises(AssertionError, match=r"GiB resident, over the 0.390625 GiB limit"):
+            box.call(__name__, "hog", 600, 5.0)  # caught while it holds the memory
+        with pytest.raises(AssertionError, match=r"GiB resident, over"):
+            box.call(__name__, "hog", 600, 0.0)  # the watch, or the call's peak if it was quicker
+        assert box.call(__name__, "hog", 10, 0.0) == 1.0  # the peak is per call
     finally:
         box.close()
 
@@ -244,6 +364,7 @@ def cli_call(args, cwd):
 @FUZZ
 @given(text=mutated_files(), command=st.sampled_from([["run"], ["run", "--sample", "100"], ["sweep", "--vary", "leader_speed=1,2"]]))
 def test_mutated_mission_files(sandbox, tmp_path_factory, text, command):
+    DRAWN["mission files"] += 1
     path = tmp_path_factory.mktemp("m") / "mission.toml"
     path.write_bytes(text)
     args = [command[0], str(path), *command[1:], "--json", str(path.with_suffix(".json"))]
@@ -261,9 +382,15 @@ def test_mutated_mission_files(sandbox, tmp_path_factory, text, command):
 @FUZZ
 @given(args=st.lists(st.sampled_from(["run", "simulate", "sweep", "example4", "--sample", "-1", "0", "1e300", "nan", "--dt",
                                       "--scenario", "1,2", "--vary", "x=1", "--json", "-", "--seed", "abc", "--max-scenarios",
-                                      "--local-cluster", "--omega-max", "--delay", "inf", "--standby", "all", "--table"]),  # fmt: skip
+                                      "--local-cluster", "--omega-max", "--delay", "inf", "--standby", "all", "--table",
+                                      "--bins", "--workers", "--tasks", "--checkpoint", "10000000", "4294967296",
+                                      "99999999999999999999999", "-99999999999999999999999"]),  # fmt: skip
                      max_size=6))
 def test_command_lines(sandbox, tmp_path_factory, args):
+    # Sizes through the command line: --sample, --bins, --max-scenarios, --workers, --tasks
+    # with counts out of proportion and beyond 64 bits (runs of days, as --sample 10^14 is,
+    # are the user's to ask for and not drawn here).
+    DRAWN["command lines"] += 1
     code, err = sandbox.call(__name__, "cli_call", args, str(tmp_path_factory.mktemp("cwd")))
     assert code in (0, 2, "exit 0"), (args, code, err)
     if code == 2:

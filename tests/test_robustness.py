@@ -101,7 +101,7 @@ def test_long_command_lists_are_counted_and_refused_quickly():
     import time
 
     start = time.perf_counter()
-    refused(ValueError, r"^about 2\.3e286267 scenarios exceed max_scenarios", sdfast.evaluate_scenarios, C, C0, [1, 2, 3] * 200_000)
+    refused(ValueError, r"^max_scenarios: about 2\.3e286267 scenarios exceed max_scenarios", sdfast.evaluate_scenarios, C, C0, [1, 2, 3] * 200_000)
     assert time.perf_counter() - start < 30  # once minutes: an exact count nobody asked for
     from sdfast.scenario import count_text
 

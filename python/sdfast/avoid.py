@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from ._html import HtmlReport
 from . import _core
 from ._validate import boolean, choice, finite_array, integer, optional_real, positive_float, real, speeds
 from .errors import SdfastError
@@ -17,7 +18,7 @@ from .flight import HEADINGS, WORDS
 
 
 @dataclass(frozen=True, eq=False)
-class Deconfliction:
+class Deconfliction(HtmlReport):
     """A switch planned without collisions (:func:`sdfast.deconflict`).
 
     Attributes

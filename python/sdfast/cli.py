@@ -633,6 +633,8 @@ def list_examples(args: argparse.Namespace) -> None:
 
 
 def _cluster_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--bins", type=int, default=40, metavar="N", help="bins of the Delta_time histograms (default 40)")
+    p.add_argument("--workers", type=int, metavar="N", help="threads per engine run (default: every core; -1: every core)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--scheduler", metavar="ADDRESS", help="run the scenario tasks on a running Dask cluster (tcp://HOST:8786)")
     g.add_argument("--local-cluster", type=int, metavar="N", help="start a Dask LocalCluster of N worker processes for the run")

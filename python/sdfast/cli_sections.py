@@ -55,7 +55,8 @@ def _engine(args: argparse.Namespace, part: str | None = None) -> dict[str, Any]
         "sample": args.sample,
         "seed": args.seed,
         "executor": args.executor,
-        "workers": args.task_threads,
+        "bins": getattr(args, "bins", 40),
+        "workers": args.task_threads if getattr(args, "workers", None) is None else args.workers,
     }
     directory = getattr(args, "checkpoint", None)
     if directory is not None and part is not None:

@@ -11,13 +11,14 @@ from typing import Any
 
 import numpy as np
 
+from ._html import HtmlReport
 from . import _core
 from ._validate import as_float_array, finite_array, representable
 from .errors import SdfastError
 
 
 @dataclass(frozen=True, eq=False)
-class Separation:
+class Separation(HtmlReport):
     """Least distance between every pair of UAVs: ``distance[i, j]`` (m, symmetric, inf on the
     diagonal) and ``time[i, j]``, when it first occurs (s)."""
 

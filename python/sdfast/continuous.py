@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from ._html import HtmlReport
 from ._result import OptimizeResult
 from ._validate import integer
 from .density import (
@@ -254,7 +255,7 @@ def _family(table: Any) -> Family:
         raise MissionError(f"family.{exc}") from None
 
 
-class ContinuousResult(OptimizeResult):
+class ContinuousResult(OptimizeResult, HtmlReport):
     """Result of :func:`evaluate_continuous`.
 
     Attributes

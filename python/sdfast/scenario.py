@@ -29,6 +29,7 @@ from typing import Any, TypedDict
 
 import numpy as np
 
+from ._html import HtmlReport
 from . import _core
 from .checkpoint import Checkpoint
 from ._validate import (
@@ -120,7 +121,7 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
 
 
 @dataclass(frozen=True, eq=False)
-class ScenarioStats:
+class ScenarioStats(HtmlReport):
     """Statistics of the scenarios for one cost set (a UAV, or the formation), or for K cost
     sets at once: then every per-set field is an array of K (``histogram``: (K, bins + 2)),
     :meth:`select` gives one set's statistics and :meth:`per_set` all of them.
@@ -285,7 +286,7 @@ def _within_limit(h: list[int], s: list[int], limit: Any, name: str) -> int:
             return n
         shown = count_text(n)
     hint = "use evaluate_scenarios for statistics" if name == "max_rows" else "or pass sample=N for a Monte Carlo estimate"
-    raise SdfastError(f"{shown} scenarios exceed {name}={limit}: raise {name}, {hint}")
+    raise SdfastError(f"{name}: {shown} scenarios exceed {name}={limit}: raise {name}, {hint}")
 
 
 def _multinomial(h: list[int]) -> int:
@@ -426,7 +427,9 @@ def scenario_table(
     """One row per scenario, in order (start ascending, then the permutations of H in
     lexicographic order): ``start`` (N,), ``sequence`` (N, L), ``tp`` and ``delta`` (N,) or
     (N, K), and ``t0`` (scalar or (K,); per row, like ``tp``, when Approach 2 has transition
-    costs); formations numbered from 1."""
+    costs); formations numbered from 1. ``delta`` is NaN (undefined) in the pathological
+    rows, where ``tp`` is 0 or below the smallest normal float, as the statistics leave them
+    out."""
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
@@ -654,15 +657,14 @@ def plan_scenarios(
     bins: int = 40,
     hist_range: tuple[float, float] = (-1.0, 1.0),
 ) -> ScenarioPlan:
-    """The tasks of :func:`sdfast.evaluate_scenarios` with the same arguments.
+    """The tasks of :func:`sdfast.evaluate_scenarios` with the same arguments (the others
+    are as there).
 
     Parameters
     ----------
     tasks : int, optional, keyword-only
         About this many tasks (default: about 10^8 scenarios or draws each). Other task
         sizes give the same counts, histograms and extremes, and sums equal to rounding.
-    Other parameters
-        As in :func:`sdfast.evaluate_scenarios`.
     """
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]

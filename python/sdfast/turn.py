@@ -175,15 +175,18 @@ def turn_standby(
         raise SdfastError(f"points: expected shape (..., M, 2) with M >= 1 (2-D slots), got {pts.shape}")
     vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
     first = standby_point(pts, weights, leader_speed=vl, max_speed=vm, objective="time", workers=workers).x
+    m = pts.shape[-2]
+    w = np.ones(m) if weights is None else finite_array(weights, "weights")  # checked by standby_point
+    # The batch of the points and the weights broadcast together, as standby_point's.
+    batch = np.broadcast_shapes(pts.shape[:-2], w.shape[:-1])
     if start is not None:
         first = finite_array(start, "start")
-        if first.shape != pts.shape[:-2] + (2,):
-            raise SdfastError(f"start: expected shape {pts.shape[:-2] + (2,)}, got {first.shape}")
-    batch, m = pts.shape[:-2], pts.shape[-2]
-    w = np.ones(m) if weights is None else finite_array(weights, "weights")  # checked by standby_point
+        if first.shape != batch + (2,):
+            raise SdfastError(f"start: expected shape {batch + (2,)}, got {first.shape}")
     q = np.ascontiguousarray(np.broadcast_to(w, batch + (m,)), dtype=float).reshape(-1, m)
+    sets = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, 2))).reshape(-1, m, 2)
     r = _core.turn_standby_batch(
-        np.ascontiguousarray(pts).reshape(-1, m, 2), q, (vl, vm), omega, wait, matched,
+        sets, q, (vl, vm), omega, wait, matched,
         np.ascontiguousarray(first, dtype=float).reshape(-1, 2),
     )  # fmt: skip
     single = batch == ()

@@ -1,4 +1,17 @@
 //! sdfast core: pure-Rust numerics for two-stage UAV formation reconfiguration.
+//!
+//! ```
+//! use sdfast::median::{geometric_median, Options};
+//!
+//! // UAV 2 of the thesis' Example 4: one slot per formation, formation 1 commanded half the
+//! // time, so its slot is the weighted geometric median (a weight of 1/2 or more wins).
+//! let slots = [0.0, 1000.0, 1000.0, 1000.0, 1000.0, 0.0];
+//! let weights = [0.5, 0.25, 0.25];
+//! let (x, _segment, solution) = geometric_median(&slots, Some(&weights), 2, &Options::default()).unwrap();
+//! assert_eq!(x, vec![0.0, 1000.0]);
+//! assert_eq!(solution.vertex, 0);
+//! assert_eq!(solution.gap, 0.0);
+//! ```
 // Checks such as `!(x > 0.0)` are meant to reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 pub mod assign;

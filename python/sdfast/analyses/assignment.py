@@ -11,6 +11,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import choice
 from ..costs import assignment_costs, standby_set, switch_assignments
 from ..errors import MissionError
@@ -20,7 +21,7 @@ from .summary import evaluate, stats_keys
 
 
 @dataclass(frozen=True, eq=False)
-class Switch:
+class Switch(HtmlReport):
     """The assignment of one switch from formation ``origin`` to ``target`` (numbered from 1):
     the UAV in slot k of ``origin`` takes slot ``perm[k]`` of ``target`` (0-based slots)."""
 
@@ -34,7 +35,7 @@ class Switch:
 
 
 @dataclass(frozen=True, eq=False)
-class AssignmentReport:
+class AssignmentReport(HtmlReport):
     """The formation's statistics with interchangeable UAVs (``formation``) and with fixed slots
     (``fixed``, the thesis' points of the mission's ``standby`` choice), the ``objective``,
     the standby set (``standby``, N points) with the expected makespan of every start of its

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from .._html import HtmlReport
 from ..avoid import Deconfliction, deconflict_many
 from ..costs import (
     CostModel,
@@ -33,7 +34,7 @@ from .summary import stats_keys
 
 
 @dataclass(frozen=True, eq=False)
-class AvoidedSwitch:
+class AvoidedSwitch(HtmlReport):
     """One switch planned without collisions: from formation ``origin`` to ``target``
     (numbered from 1; 0 is the standby points) in ``approach`` 1 or 2 (2: the flights to the
     standby points, and the switches from them)."""
@@ -48,7 +49,7 @@ class AvoidedSwitch:
 
 
 @dataclass(frozen=True, eq=False)
-class AvoidanceReport:
+class AvoidanceReport(HtmlReport):
     """Every switch's safe plan, the least separation over the mission, and the formation's
     statistics with avoidance (``safe``) and without (``free``: every UAV leaving at once)."""
 

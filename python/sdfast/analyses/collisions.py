@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import positive_float
 from ..collision import min_separation, straight_separation
 from ..costs import aircraft_model, assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
@@ -32,7 +33,7 @@ def _positive(value: Any, name: str) -> float:
 
 
 @dataclass(frozen=True)
-class Conflict:
+class Conflict(HtmlReport):
     """Two UAVs closer than the safety distance during a switch from formation ``origin`` to
     ``target`` (numbered from 1) with ``approach`` 1 or 2 (2: the return flight to the SD
     points, then the switch from there)."""
@@ -54,7 +55,7 @@ class Conflict:
 
 
 @dataclass(frozen=True)
-class CollisionResult:
+class CollisionResult(HtmlReport):
     """The least separation over every screened switch, and every (pair, switch, approach)
     below ``safety_distance``."""
 

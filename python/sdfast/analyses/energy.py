@@ -8,6 +8,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._html import HtmlReport
 from ..costs import energy_costs
 from ..mission import Mission
 from ..scenario import EngineOptions, ScenarioStats
@@ -15,7 +16,7 @@ from .summary import evaluate
 
 
 @dataclass(frozen=True)
-class EnergyStats:
+class EnergyStats(HtmlReport):
     """One UAV's mission energy (J) over the scenarios: the mean, min and max for each
     approach, ``delta_*`` of ``Delta_power = (E_p - E_0)/E_p`` (thesis 3.25) and the share of
     scenarios where Approach 2 uses less."""
@@ -42,7 +43,7 @@ class EnergyStats:
 
 
 @dataclass(frozen=True, eq=False)
-class EnergyResult:
+class EnergyResult(HtmlReport):
     """The energy of every UAV (``uavs``) at the mission's idle time and return speed."""
 
     idle_time: float

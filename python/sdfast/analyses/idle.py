@@ -10,6 +10,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import real
 from ..costs import (
     formations_before,
@@ -37,7 +38,7 @@ def idle_needed(mission: Mission, standby: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class IdleResult:
+class IdleResult(HtmlReport):
     """Delta_avgT at a finite idle time, per UAV then the formation (``stats``, N + 1), with
     the idle time from which each equals the long-idle result (``idle_needed``, N + 1)."""
 

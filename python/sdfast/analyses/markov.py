@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .._html import HtmlReport
 from .. import _core
 from .._validate import json_value, workers_count
 from ..costs import move_times, points_for, transition_costs, with_formation
@@ -22,7 +23,7 @@ _HIST = (-1.0, 1.0, 40)
 
 
 @dataclass(frozen=True)
-class MarkovHorizon:
+class MarkovHorizon(HtmlReport):
     """A horizon of ``steps`` commands from formation ``start``: the exact expected seconds
     (``stay``, ``single``: one SD point, ``per_formation``: an SD point per current
     formation) and a Monte Carlo estimate over ``samples`` chains of Approach 1's mean
@@ -53,7 +54,7 @@ class MarkovHorizon:
 
 
 @dataclass(frozen=True, eq=False)
-class MarkovUav:
+class MarkovUav(HtmlReport):
     """One UAV under Markov commands: expected seconds per command (stationary regime) when
     staying put, with one SD point (weights: the stationary distribution) and with an SD point
     per current formation (weights: its row); the points; with a horizon, its
@@ -82,7 +83,7 @@ class MarkovUav:
 
 
 @dataclass(frozen=True, eq=False)
-class MarkovResult:
+class MarkovResult(HtmlReport):
     """Markov commands: the stationary distribution, the objective the SD points minimize
     ("distance" or "time"), one :class:`MarkovUav` per UAV, and with a horizon the
     formation's :class:`MarkovHorizon`."""

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import formations
 from ..costs import move_times, return_flights, standby_points
 from ..errors import MissionError
@@ -21,7 +22,7 @@ from ..turn import turn_time
 
 
 @dataclass(frozen=True, eq=False)
-class SwitchReport:
+class SwitchReport(HtmlReport):
     """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
     the cost model's time ``ideal``, the turn-aware time ``turn`` at the simulation's turn
     limit and delay (:func:`sdfast.turn_time`, matched heading), the simulated ``simulated``

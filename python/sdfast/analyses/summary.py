@@ -8,6 +8,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import json_value
 from ..costs import CostModel, time_costs
 from ..mission import Mission
@@ -38,7 +39,7 @@ def stats_keys(s: ScenarioStats) -> dict[str, Any]:
 
 
 @dataclass(frozen=True, eq=False)
-class UavResult:
+class UavResult(HtmlReport):
     """One UAV's standby point and scenario statistics."""
 
     name: str
@@ -50,7 +51,7 @@ class UavResult:
 
 
 @dataclass(frozen=True, eq=False)
-class MissionResult:
+class MissionResult(HtmlReport):
     """The scenario statistics of a mission, per UAV and for the formation (ready when its
     last UAV arrives; with one UAV, that UAV's statistics; None for cost sets without a
     formation, as energies)."""

@@ -11,6 +11,7 @@ from typing import Any, Unpack
 
 import numpy as np
 
+from .._html import HtmlReport
 from .._validate import real
 from ..costs import time_costs
 from ..errors import SdfastError
@@ -25,7 +26,7 @@ _INF_IS_NONE = ("acceleration", "idle_time", "safety_distance")
 
 
 @dataclass(frozen=True, eq=False)
-class SweepResult:
+class SweepResult(HtmlReport):
     """A sweep: the varied parameters, and per point (in grid order, the last parameter
     fastest) its values and its evaluation."""
 
