@@ -170,3 +170,46 @@ def test_the_notebook_runs_and_shows_reports_as_tables(tmp_path, monkeypatch):
     assert "<table" in shown["result.formation"]["text/html"]
     assert "text/html" not in shown['rows["tp"][:3]']  # arrays stay as they are
     assert (tmp_path / "example4.png").exists() and (tmp_path / "flight.png").exists()
+
+
+def _public():
+    import sdfast
+
+    return [(name, getattr(sdfast, name)) for name in sdfast.__all__ if name != "__version__"]
+
+
+def _sections(doc: str) -> set[str]:
+    return set(re.findall(r"^(\w[\w ]*)\n-{3,}$", doc, re.MULTILINE))
+
+
+@pytest.mark.parametrize(("name", "obj"), _public(), ids=[n for n, _ in _public()])
+def test_every_public_name_documents_its_sections(name, obj):
+    """numpydoc everywhere: a function has Parameters (if it takes any), Returns, Raises and
+    Examples; a class Attributes or Parameters, and Examples; a module Examples."""
+    import inspect
+
+    doc = inspect.getdoc(obj) or ""
+    found = _sections(doc)
+    if inspect.isclass(obj):
+        wanted = {"Examples"} | ({"Attributes"} if "Parameters" not in found else set())
+    elif inspect.ismodule(obj):
+        wanted = {"Examples"}
+    else:
+        takes = bool(inspect.signature(obj).parameters)
+        wanted = {"Returns", "Raises", "Examples"} | ({"Parameters"} if takes else set())
+    assert not wanted - found, f"sdfast.{name}: its docstring has no {sorted(wanted - found)} section"
+    assert ">>> " in doc, f"sdfast.{name}: its Examples show no >>> line"
+
+
+@pytest.mark.parametrize(("name", "obj"), _public(), ids=[n for n, _ in _public()])
+def test_docstring_examples_run_as_shown(name, obj):
+    import doctest
+
+    import numpy as np
+
+    flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+    finder, runner = doctest.DocTestFinder(exclude_empty=True), doctest.DocTestRunner(optionflags=flags)
+    out: list[str] = []
+    for test in finder.find(obj, f"sdfast.{name}", globs={"np": np}):
+        runner.run(test, out=out.append)
+    assert runner.failures == 0, "".join(out)

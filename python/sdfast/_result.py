@@ -57,4 +57,14 @@ class MedianResult(OptimizeResult):
         data point).
     message : str or ndarray of str
         The status in words.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.geometric_median([[0, 0], [2, 0], [1, 3]])   # three points: Torricelli
+    >>> r.success, r.status, r.message
+    (True, 2, 'closed form')
+    >>> r = sdfast.geometric_median([[0, 0], [2, 0], [1, 3], [5, 5], [4, -1]])  # Weiszfeld
+    >>> r.success, r.status, r.gap <= 1e-12 * r.fun
+    (True, 0, True)
     """

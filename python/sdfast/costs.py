@@ -130,7 +130,28 @@ def _aircraft_points(mission: Mission, weights: np.ndarray, objective: str) -> n
 
 
 def standby_points(mission: Mission) -> np.ndarray:
-    """Each UAV's standby (SD) point, (N, D), by the mission's ``standby`` choice."""
+    """Each UAV's standby (SD) point, (N, D), by the mission's ``standby`` choice.
+
+    Parameters
+    ----------
+    mission : Mission
+
+    Returns
+    -------
+    ndarray, shape (N, D)
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        Move times beyond the float range (for the time objectives).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> sdfast.standby_points(mission).tolist()
+    [[0.0, 1000.0], [0.0, -1000.0]]
+    """
     return points_for(mission, mission.weights, mission.standby)
 
 
@@ -245,6 +266,14 @@ class CostModel:
         "s" (times) or "J" (energies).
     formation : bool
         Whether the formation's cost set is included.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> model = sdfast.time_costs(mission)
+    >>> model.transition.shape, model.standby.shape, model.names, model.unit
+    ((3, 3, 3), (3, 3), ('UAV 2', 'UAV 3'), 's')
     """
 
     names: tuple[str, ...]
@@ -273,7 +302,35 @@ class CostModel:
 def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time: float | None = None) -> CostModel:
     """Mission time of both approaches, per UAV and for the formation. ``standby``: the SD
     points (default :func:`standby_points`). With ``idle_time``, the return flights are cut
-    at it and Approach 2 gets transition costs (the next switch starts where the UAV is)."""
+    at it and Approach 2 gets transition costs (the next switch starts where the UAV is).
+
+    Parameters
+    ----------
+    mission : Mission
+    standby : ndarray, shape (N, D), optional, keyword-only
+        The SD points; default :func:`sdfast.standby_points`.
+    idle_time : float, optional, keyword-only
+        Seconds between commands; default the long-idle model.
+
+    Returns
+    -------
+    CostModel
+        K = N + 1 sets (every UAV, then the formation: the last to arrive), seconds.
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        Standby points of the wrong shape, or times beyond the float range (named by the
+        mission's argument).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> model = sdfast.time_costs(mission)
+    >>> model.transition[2, 0].round(2).tolist()    # the formation, from formation 1
+    [0.0, 66.67, 87.57]
+    """
     sd = standby_points(mission) if standby is None else standby
     c = with_formation(transition_costs(mission))
     if idle_time is None:
@@ -318,7 +375,32 @@ def flown_times(mission: Mission, d: np.ndarray) -> np.ndarray:
 def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostModel:
     """:func:`time_costs` with every switch priced by flying it (:func:`flown_times`): the
     transitions and the flights from the standby points, or with the mission's finite idle
-    time from where the (planned) return flights are when the command comes."""
+    time from where the (planned) return flights are when the command comes.
+
+    Parameters
+    ----------
+    mission : Mission
+        With ``model = "aircraft"`` (its plans are what the simulator tracks).
+    standby : ndarray, shape (N, D), optional, keyword-only
+        The SD points; default :func:`sdfast.standby_points`.
+
+    Returns
+    -------
+    CostModel
+        As :func:`sdfast.time_costs`, from flown switches.
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission without the aircraft model, or 3-D slots the simulator cannot fly.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("fixed_wing"))
+    >>> sdfast.flown_costs(mission).transition.shape
+    (5, 5, 5)
+    """
     sd = standby_points(mission) if standby is None else standby
     slots = mission.slots
     c = with_formation(flown_times(mission, slots[:, None, :, :] - slots[:, :, None, :]))
@@ -349,7 +431,33 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     wait for the last UAV). Command b after formation a costs the idle period before it, then
     the switch: ``E1[a, b] = P(V_l) T_i + P(V_max) tau(P_b - P_a)`` and
     ``E2[a, b] = P(V_r) t_r + P(V_l) (T_i - t_r) + P(V_max) tau(P_b - X_a)``, with ``t_r`` the
-    return flight's time (cut at ``T_i``) and ``X_a`` where it ends."""
+    return flight's time (cut at ``T_i``) and ``X_a`` where it ends.
+
+    Parameters
+    ----------
+    mission : Mission
+        With an ``aircraft`` and an ``idle_time``.
+    standby : ndarray, shape (N, D), optional, keyword-only
+        The SD points; default :func:`sdfast.standby_points`.
+
+    Returns
+    -------
+    CostModel
+        N sets (no formation set: energies add up, they do not wait), joules.
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission without an aircraft or an idle time.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> model = sdfast.energy_costs(mission)
+    >>> model.unit, model.transition.shape, model.formation
+    ('J', (2, 3, 3), False)
+    """
     t_i = energy_idle_time(mission)
     assert mission.aircraft is not None  # energy_idle_time checks it
     sd = standby_points(mission) if standby is None else standby
@@ -463,7 +571,33 @@ def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
     every formation's slots) it alternates between the assignments for fixed points and the
     points for fixed assignments (the formation-level standby problem, at constant speed),
     keeping a step only when the exact objective improves; the best end point wins. With the
-    bottleneck objective it is never worse than the fixed assignment's points."""
+    bottleneck objective it is never worse than the fixed assignment's points.
+
+    Parameters
+    ----------
+    mission : Mission
+        With interchangeable UAVs (``assignment`` other than "fixed").
+    max_rounds : int, keyword-only
+        Alternations per start at most.
+
+    Returns
+    -------
+    StandbySet
+        ``points`` (N, D), ``objective`` (the expected makespan, s), ``starts``.
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission whose UAVs keep their slots.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    >>> chosen = sdfast.standby_set(mission)
+    >>> chosen.points.shape, chosen.objective <= min(chosen.starts.values()) + 1e-9
+    ((2, 2), True)
+    """
     _interchangeable(mission)
     q = mission.weights
     slots = mission.slots
@@ -499,7 +633,35 @@ def assignment_costs(mission: Mission, *, standby: np.ndarray | None = None, idl
     switch a -> b the assignment's makespan from a's slots to b's; Approach 2 the makespan from
     the standby set (default :func:`standby_set`) to b's slots, or, with ``idle_time``, from
     where the assigned return flights (a's slots to the standby set, cut at the idle time)
-    end."""
+    end.
+
+    Parameters
+    ----------
+    mission : Mission
+        With interchangeable UAVs.
+    standby : ndarray, shape (N, D), optional, keyword-only
+        The standby set; default :func:`sdfast.standby_set`.
+    idle_time : float, optional, keyword-only
+        Seconds between commands; default the long-idle model.
+
+    Returns
+    -------
+    CostModel
+        One cost set (the formation), seconds.
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission whose UAVs keep their slots.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    >>> model = sdfast.assignment_costs(mission)
+    >>> model.transition.shape, model.transition[0, 0].round(2).tolist()
+    ((1, 3, 3), [0.0, 66.67, 87.57])
+    """
     _interchangeable(mission)
     if standby is None:
         sd = standby_set(mission).points

@@ -20,7 +20,23 @@ from .errors import SdfastError
 class Aircraft:
     """The constants of eq. 3.21: weight W (N), wing area S (m^2), air density rho (kg/m^3),
     zero-lift drag coefficient C_D0, span efficiency e, aspect ratio AR, and the drag term
-    linear in lift C_D0,L (usually 0). All positive but ``cd0l >= 0``."""
+    linear in lift C_D0,L (usually 0). All positive but ``cd0l >= 0``.
+
+    Parameters
+    ----------
+    weight, wing_area, air_density, cd0, span_efficiency, aspect_ratio : float
+        Positive and finite.
+    cd0l : float
+        >= 0; default 0.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> plane = sdfast.Aircraft(weight=40.0, wing_area=0.6, air_density=1.225, cd0=0.03,
+    ...                         span_efficiency=0.9, aspect_ratio=8.0)
+    >>> plane.power([10.0, 20.0]).round(1).tolist(), round(plane.min_power_speed(), 2)
+    ([30.3, 97.8], 8.73)
+    """
 
     weight: float
     wing_area: float
@@ -83,7 +99,34 @@ def power_required(
         P(V) = [C_D0 rho V^3 / (2 W/S) + C_D0,L V + 2 (W/S) / (pi e AR rho V)] W
 
     Vectorized over ``speed`` (m/s, Earth frame, > 0). Raises ``SdfastError`` for a
-    non-positive physical constant (``cd0l`` may be 0)."""
+    non-positive physical constant (``cd0l`` may be 0).
+
+    Parameters
+    ----------
+    speed : array_like
+        Earth speeds (m/s), finite and > 0.
+    weight, wing_area, air_density, cd0, span_efficiency, aspect_ratio, cd0l : float, keyword-only
+        As in :class:`sdfast.Aircraft`.
+
+    Returns
+    -------
+    ndarray
+        Watts, the shape of ``speed``.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        A non-positive constant or speed, or a power beyond the float range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.power_required([10.0, 20.0], weight=40.0, wing_area=0.6, air_density=1.225, cd0=0.03,
+    ...                       span_efficiency=0.9, aspect_ratio=8.0).round(1).tolist()
+    [30.3, 97.8]
+    """
     return Aircraft(weight, wing_area, air_density, cd0, span_efficiency, aspect_ratio, cd0l).power(speed)
 
 
@@ -93,7 +136,38 @@ def optimal_return_speed(
     """The Earth speed in ``(leader_speed, max_speed]`` for each return flight (leader-frame
     displacement) that spends the least energy in the idle period, ``P(V) tau_V + P(V_l)
     (T_i - tau_V)``, among the speeds that arrive within ``idle_time`` (``inf``: no limit); ``max_speed`` when
-    none does (the flight then gets as far as it can) or the displacement is zero."""
+    none does (the flight then gets as far as it can) or the displacement is zero.
+
+    Parameters
+    ----------
+    displacements : array_like, shape (..., D)
+        Leader-frame return flights (to the SD point).
+    leader_speed, max_speed : float, keyword-only
+    idle_time : float, keyword-only
+        Seconds before the next command (``inf``: no limit).
+    aircraft : Aircraft, keyword-only
+
+    Returns
+    -------
+    ndarray, shape (...)
+        m/s.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric displacements, or an aircraft that is not an :class:`sdfast.Aircraft`.
+    SdfastError (a ValueError)
+        Bad speeds, a non-positive idle time.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> plane = sdfast.Aircraft(weight=40.0, wing_area=0.6, air_density=1.225, cd0=0.03,
+    ...                         span_efficiency=0.9, aspect_ratio=8.0)
+    >>> sdfast.optimal_return_speed([[-500.0, 0.0], [500.0, 0.0]], leader_speed=5.0, max_speed=20.0,
+    ...                             idle_time=70.0, aircraft=plane).round(2).tolist()
+    [8.08, 12.14]
+    """
     if not isinstance(aircraft, Aircraft):
         raise TypeError(f"aircraft: expected an sdfast.Aircraft, got {type(aircraft).__name__}")
     rows, batch = vectors(displacements, "displacements")

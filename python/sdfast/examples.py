@@ -1,5 +1,12 @@
 """The missions shipped with sdfast, by name: ``sdfast.examples.path("example4")``, and
-``sdfast run example4`` or ``sdfast examples --copy DIR`` on the command line."""
+``sdfast run example4`` or ``sdfast examples --copy DIR`` on the command line.
+
+Examples
+--------
+>>> import sdfast
+>>> sdfast.examples.names()[:2], sdfast.examples.path("example4").name
+(['example3', 'example4'], 'example4.toml')
+"""
 
 from __future__ import annotations
 

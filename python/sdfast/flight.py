@@ -45,6 +45,14 @@ class PlanResult(OptimizeResult):
         column is the jump in m/s (m).
     start_speed : float
         The slot speed the flight starts from: the leader's, clamped into the envelope.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
+    ...                        acceleration=2, omega_max=0.5, delay=0.2)
+    >>> round(p.time, 2), p.word, p.segments.shape, p.start_speed
+    (9.65, "LRL'", (12, 4), 15.0)
     """
 
 
@@ -92,6 +100,15 @@ def plan_switch(
     Returns
     -------
     PlanResult
+
+    Raises
+    ------
+    TypeError
+        Non-numeric positions.
+    SdfastError (a ValueError)
+        NaN or infinite positions, an envelope that is not ``0 < min_speed <= leader_speed <
+        max_speed``, a non-positive acceleration, turn rate or climb rate, a negative delay,
+        an unknown heading, or a plan beyond the float range.
 
     Examples
     --------
@@ -148,6 +165,36 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> n
     Each piece is flown in closed form: constant turn rate ``w`` and acceleration ``a`` give
     ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature (exact
     to rounding for the pieces of a plan, which never turn and accelerate at once).
+
+    Parameters
+    ----------
+    segments : array_like, shape (K, 4)
+        A plan's pieces (:attr:`sdfast.PlanResult.segments`).
+    leader_speed : float, keyword-only
+    start_speed : float, keyword-only
+        The plan's :attr:`sdfast.PlanResult.start_speed`.
+
+    Returns
+    -------
+    ndarray, shape (5,)
+        ``x, y, z, heading, speed`` at the end.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric segments.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, negative durations.
+
+    Examples
+    --------
+    Flown independently, a plan ends at its slot, on the leader's heading and speed:
+
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
+    ...                        acceleration=2, omega_max=0.5, delay=0.2)
+    >>> sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed).round(3).tolist()
+    [-40.0, 30.0, 0.0, 0.0, 15.0]
     """
     seg = finite_array(segments, "segments").reshape(-1, 4)
     vl = real(leader_speed, "leader_speed", low=0.0)

@@ -76,6 +76,24 @@ def integrate(
     -------
     ndarray, shape (..., n + 1, 3)
         ``(x, y, psi)`` at every step boundary, starting with ``state0``.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite states or commands, a non-positive ``dt``, negative
+        delay or limits, more than 10^8 steps.
+
+    Examples
+    --------
+    One UAV heading along x at 10 m/s, a turn-rate command of 0.1 rad/s for one second:
+
+    >>> import numpy as np
+    >>> import sdfast
+    >>> path = sdfast.integrate([0.0, 0.0, 0.0], np.full(100, 0.1), dt=0.01, speed=10.0)
+    >>> path.shape, path[-1].round(4).tolist()
+    ((101, 3), [9.9833, 0.4996, 0.1])
     """
     s0 = as_float_array(state0, "state0")
     if s0.ndim < 1 or s0.shape[-1] != 3:
@@ -142,6 +160,13 @@ class SwitchResult(OptimizeResult):
         The recorded flight (``record=True``; by default for a single switch): times (n,),
         Earth-frame positions (n, 2), the leader-frame path (n, 2), heading, speed and turn
         rate (n,); for a batch, lists with one array per switch (batch order, flattened).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.simulate_switch([0, 0], [-50, 30], leader_speed=15.0, max_speed=25.0, omega_max=0.5)
+    >>> r.leader[0].tolist(), r.leader.shape[1]
+    ([0.0, 0.0], 2)
     """
 
 
@@ -217,6 +242,21 @@ def simulate_switch(
     Returns
     -------
     SwitchResult
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input, or options of the wrong type.
+    SdfastError (a ValueError)
+        NaN or infinite positions, bad speeds or limits, an unknown guidance or heading, a
+        flight of more than 10^8 steps.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.simulate_switch([0, 0], [-50, 30], leader_speed=15.0, max_speed=25.0, omega_max=0.5)
+    >>> bool(r.arrived), round(float(r.arrival_time), 2)
+    (True, 27.29)
     """
     a = finite_array(start, "start")
     b = finite_array(target, "target")

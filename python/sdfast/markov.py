@@ -12,7 +12,30 @@ from .errors import SdfastError
 
 def check_transition(transition: object, n_formations: int | None = None) -> np.ndarray:
     """A validated row-stochastic matrix (M, M): square, of size ``n_formations`` when given,
-    entries finite and >= 0, rows summing to 1; errors name the entry or row."""
+    entries finite and >= 0, rows summing to 1; errors name the entry or row.
+
+    Parameters
+    ----------
+    transition : array_like, shape (M, M)
+    n_formations : int, optional
+
+    Returns
+    -------
+    ndarray, shape (M, M)
+
+    Raises
+    ------
+    TypeError
+        Non-numeric entries.
+    SdfastError (a ValueError)
+        Not square, of the wrong size, negative or non-finite entries, rows not summing to 1.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.check_transition([[0.2, 0.8], [0.6, 0.4]]).tolist()
+    [[0.2, 0.8], [0.6, 0.4]]
+    """
     t = as_float_array(transition, "transition")
     if t.ndim != 2 or t.shape[0] != t.shape[1] or t.shape[0] == 0:
         raise SdfastError(f"transition: expected a square matrix, got shape {t.shape}")
@@ -26,7 +49,28 @@ def check_transition(transition: object, n_formations: int | None = None) -> np.
 def stationary_distribution(transition: object) -> np.ndarray:
     """The stationary distribution ``pi = pi T`` of a row-stochastic matrix (M,).
 
-    Raises ``SdfastError`` when it is not unique (the chain has more than one closed class)."""
+    Raises ``SdfastError`` when it is not unique (the chain has more than one closed class).
+
+    Parameters
+    ----------
+    transition : array_like, shape (M, M)
+        Row-stochastic (see :func:`sdfast.check_transition`).
+
+    Returns
+    -------
+    ndarray, shape (M,)
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        An invalid matrix, or a chain with more than one closed class.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.stationary_distribution([[0.2, 0.8], [0.6, 0.4]]).round(4).tolist()
+    [0.4286, 0.5714]
+    """
     t = check_transition(transition)
     m = t.shape[0]
     a = t.T - np.eye(m)
@@ -61,7 +105,31 @@ def _chain_start(transition: object, start: object, steps: object) -> tuple[np.n
 def formation_distributions(transition: object, start: int, steps: int) -> np.ndarray:
     """``(steps, M)``: the distribution of the current formation before each of ``steps``
     commands, from formation ``start`` (numbered from 1): ``e_start T^k``, k = 0..steps-1.
-    For long horizons use :func:`formation_visits`, which needs no table."""
+    For long horizons use :func:`formation_visits`, which needs no table.
+
+    Parameters
+    ----------
+    transition : array_like, shape (M, M)
+    start : int
+        Formation number, from 1.
+    steps : int
+        Commands, >= 1 (the table has ``steps`` rows).
+
+    Returns
+    -------
+    ndarray, shape (steps, M)
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        An invalid matrix, start or step count, or a table out of proportion.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.formation_distributions([[0.2, 0.8], [0.6, 0.4]], 1, 3).round(2).tolist()
+    [[1.0, 0.0], [0.2, 0.8], [0.52, 0.48]]
+    """
     t, start, steps = _chain_start(transition, start, steps)
     m = t.shape[0]
     if steps * m > MAX_DISTRIBUTION_ENTRIES:
@@ -81,7 +149,31 @@ def formation_distributions(transition: object, start: int, steps: int) -> np.nd
 def formation_visits(transition: object, start: int, steps: int) -> np.ndarray:
     """``(M,)``: the expected number of commands given in each formation over ``steps``
     commands from ``start``, ``sum_k e_start T^k`` (k = 0..steps-1): the column sums of
-    :func:`formation_distributions`, in O(M^3 log steps) by doubling, for any horizon."""
+    :func:`formation_distributions`, in O(M^3 log steps) by doubling, for any horizon.
+
+    Parameters
+    ----------
+    transition : array_like, shape (M, M)
+    start : int
+        Formation number, from 1.
+    steps : int
+        Commands, >= 1, of any size.
+
+    Returns
+    -------
+    ndarray, shape (M,)
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        An invalid matrix, start or step count.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.formation_visits([[0.2, 0.8], [0.6, 0.4]], 1, 3).round(2).tolist()
+    [1.72, 1.28]
+    """
     t, start, steps = _chain_start(transition, start, steps)
     m = t.shape[0]
     if steps >= 2**1023:

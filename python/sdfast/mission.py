@@ -133,7 +133,21 @@ def _int_list(value: Any, where: str, m: int) -> tuple[int, ...]:
 class MarkovSpec:
     """A Markov command model: ``transition[a, b]`` is the probability that the command after
     formation a+1 is b+1 (rows sum to 1). With ``steps``, also a finite horizon of that many
-    commands from formation ``start`` (from 1), with ``samples`` Monte Carlo chains (seeded)."""
+    commands from formation ``start`` (from 1), with ``samples`` Monte Carlo chains (seeded).
+
+    Attributes
+    ----------
+    transition : ndarray, shape (M, M)
+    steps : int or None
+    start, samples, seed : int
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> spec = sdfast.MarkovSpec([[0.2, 0.8], [0.6, 0.4]], steps=4, start=1, samples=1000)
+    >>> spec.transition.shape, spec.steps
+    ((2, 2), 4)
+    """
 
     transition: np.ndarray
     steps: int | None = None
@@ -231,6 +245,16 @@ class Mission:
         Aircraft model: the slowest Earth speed (m/s); default ``leader_speed``.
     climb_rate : float, optional
         Aircraft model: the largest climb rate (m/s) for 3-D slots; default no limit.
+
+    Examples
+    --------
+    Example 4 written out (``sdfast.load_mission`` reads the same from a file):
+
+    >>> import sdfast
+    >>> m = sdfast.Mission(slots=[[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]],
+    ...                    commands=[1, 1, 2, 3], leader_speed=5.0, max_speed=20.0)
+    >>> m.names, m.n_formations, m.scenario_count
+    (('UAV 1', 'UAV 2'), 3, 36)
     """
 
     slots: np.ndarray
@@ -570,5 +594,28 @@ def is_continuous(data: dict[str, Any]) -> bool:
 
 
 def load_mission(path: str | Path) -> Mission:
-    """Load a mission file (see :class:`Mission` and the README for the schema)."""
+    """Load a mission file (see :class:`Mission` and the README for the schema).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A TOML file (at most 64 MiB).
+
+    Returns
+    -------
+    Mission
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A file that cannot be read or parsed, or a field that is missing or wrong (named with
+        its array positions, as ``uav[1].slots[2]``).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> mission.commands, mission.leader_speed, mission.max_speed
+    ((1, 1, 2, 3), 5.0, 20.0)
+    """
     return Mission.from_toml(path)

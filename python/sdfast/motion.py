@@ -25,6 +25,21 @@ def relative_speed(directions: Any, *, leader_speed: float, max_speed: float) ->
     -------
     ndarray, shape (...)
         Between ``max_speed - leader_speed`` (straight ahead) and ``max_speed + leader_speed``.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric directions.
+    SdfastError (a ValueError)
+        A zero vector, NaN or infinite values, or speeds outside ``0 <= leader_speed < max_speed``.
+
+    Examples
+    --------
+    Ahead, behind and abeam of the leader:
+
+    >>> import sdfast
+    >>> sdfast.relative_speed([[1, 0], [-1, 0], [0, 1]], leader_speed=5.0, max_speed=20.0).round(2).tolist()
+    [15.0, 25.0, 19.36]
     """
     rows, batch = vectors(directions, "directions")
     if np.any(np.all(rows == 0, axis=1)):
@@ -56,6 +71,22 @@ def move_time(
     -------
     ndarray, shape (...)
         Seconds; 0 for a zero displacement.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric displacements.
+    SdfastError (a ValueError)
+        NaN or infinite values, bad speeds, a non-positive acceleration, or a time beyond the
+        float range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.move_time([[1000, 0], [-1000, 0], [0, 1000]], leader_speed=5.0, max_speed=20.0).round(2).tolist()
+    [66.67, 40.0, 51.64]
+    >>> sdfast.move_time([[1000, 0]], leader_speed=5.0, max_speed=20.0, acceleration=3.0).round(2).tolist()
+    [71.67]
     """
     return times_of(displacements, "displacements", leader_speed=leader_speed, max_speed=max_speed,
                     acceleration=acceleration)  # fmt: skip

@@ -111,6 +111,21 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     -------
     int
         A Python int of any size.
+
+    Raises
+    ------
+    TypeError
+        Non-integer commands or starts.
+    SdfastError (a ValueError)
+        Formations below 1, an empty command list, or integers beyond 64 bits.
+
+    Examples
+    --------
+    The thesis' Example 4: H = (1, 1, 2, 3) from any of its 3 formations, or from formation 1.
+
+    >>> import sdfast
+    >>> sdfast.count_scenarios([1, 1, 2, 3]), sdfast.count_scenarios([1, 1, 2, 3], [1])
+    (36, 12)
     """
     if n_formations is not None:
         n_formations = integer(n_formations, "n_formations", low=1)
@@ -133,6 +148,32 @@ class ScenarioStats(HtmlReport):
     carry standard errors (None, NaN in arrays, below two samples or when the squared
     times are beyond the float range). ``histogram`` counts Delta_time in ``bin_edges``, with an underflow
     count first and an overflow count last.
+
+    Attributes
+    ----------
+    scenarios : int
+        Scenarios counted (or drawn).
+    t0, tp_mean, tp_min, tp_max : float or ndarray
+        Approach 2's time (its mean when it varies), Approach 1's mean and extremes, seconds.
+    delta_avg, delta_min, delta_max : float, ndarray or None
+        Mean and extremes of ``Delta_time = 1 - t0/tp`` over the regular scenarios.
+    faster_share : float or ndarray
+        Share of scenarios with ``t0 < tp``.
+    pathological : int or ndarray
+        Scenarios left out of the Delta statistics (``tp = 0``).
+    histogram, bin_edges : ndarray
+        Counts of Delta_time per bin, with underflow and overflow counts at the ends.
+    exact : bool
+        False for Monte Carlo estimates, which carry ``tp_mean_se`` and ``delta_avg_se``.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> s = sdfast.evaluate_scenarios(C, c0, [1, 2, 3])
+    >>> s.scenarios, s.t0, round(s.tp_mean, 4), round(s.delta_avg, 4)
+    (18, 4.5, 5.3333, 0.0932)
     """
 
     scenarios: int
@@ -387,6 +428,26 @@ def evaluate_scenarios(
     -------
     ScenarioStats
         For (K, M, M) costs every per-set field is an array of K; ``.select(k)`` gives set k.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric costs, non-integer commands, a callback or executor of the wrong kind.
+    SdfastError (a ValueError)
+        Wrong shapes, negative or non-finite costs, an exhaustive run above ``max_scenarios``,
+        a histogram over the memory budget, a checkpoint directory of another run.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> s = sdfast.evaluate_scenarios(C, c0, [1, 2, 3])
+    >>> s.scenarios, round(s.delta_avg, 4), round(s.faster_share, 4)
+    (18, 0.0932, 0.7222)
+    >>> mc = sdfast.evaluate_scenarios(C, c0, [1, 2, 3], sample=10_000, seed=1)
+    >>> mc.exact, mc.scenarios
+    (False, 10000)
     """
     if executor is not None or checkpoint is not None or tasks is not None:
         plan = plan_scenarios(
@@ -429,7 +490,36 @@ def scenario_table(
     (N, K), and ``t0`` (scalar or (K,); per row, like ``tp``, when Approach 2 has transition
     costs); formations numbered from 1. ``delta`` is NaN (undefined) in the pathological
     rows, where ``tp`` is 0 or below the smallest normal float, as the statistics leave them
-    out."""
+    out.
+
+    Parameters
+    ----------
+    transition_costs, standby_costs, commands, starts
+        As in :func:`sdfast.evaluate_scenarios`.
+    max_rows : int, keyword-only
+        More scenarios than this are refused (the table is held in memory).
+
+    Returns
+    -------
+    dict of ndarray
+        ``start``, ``sequence``, ``tp``, ``delta``, ``t0``.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric costs or non-integer commands.
+    SdfastError (a ValueError)
+        Wrong shapes or values, more than ``max_rows`` scenarios, a Delta beyond the float range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> rows = sdfast.scenario_table(C, c0, [1, 2, 3])
+    >>> rows["sequence"][0].tolist(), rows["tp"][:2].tolist(), rows["delta"][:2].tolist()
+    ([1, 2, 3], [3.0, 4.0], [-0.5, -0.125])
+    """
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]
     h, s = _problem(commands, starts, m)
@@ -459,7 +549,37 @@ def scenario_table(
 
 def mean_tp(transition_costs: Any, commands: Sequence[int], starts: Sequence[int] | None = None) -> Any:
     """Exact mean of Approach 1's time over every scenario, without enumerating them (see
-    docs/model.md, "Scenarios"): a float for (M, M) costs, (K,) for (K, M, M)."""
+    docs/model.md, "Scenarios"): a float for (M, M) costs, (K,) for (K, M, M).
+
+    Parameters
+    ----------
+    transition_costs : array_like, shape (M, M) or (K, M, M)
+        Approach 1's seconds between formations.
+    commands : sequence of int
+        The command multiset H (formations from 1).
+    starts : sequence of int, optional
+        Allowed start formations; default all.
+
+    Returns
+    -------
+    float or ndarray, shape (K,)
+        The mean of ``t_p`` over the scenarios, seconds.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric costs or non-integer commands.
+    SdfastError (a ValueError)
+        Wrong shapes, negative or non-finite costs, bad formations.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> round(sdfast.mean_tp(C, [1, 2, 3]), 4)
+    5.3333
+    """
     c = as_float_array(transition_costs, "transition_costs")
     c, _, single = check_costs(c, np.zeros(c.shape[:-1]) if c.ndim >= 2 else np.zeros(0))
     h, s = _problem(commands, starts, c.shape[1])
@@ -471,7 +591,33 @@ def sufficient_speed(d_p: Any, d_0: Any, *, leader_speed: float) -> np.ndarray:
     """Thesis 3.19: Approach 2 is faster (``t_0 < t_p``) whenever
     ``max_speed > (d_p + d_0) / (d_p - d_0) * leader_speed``, with the distance sums ``d_p``
     (Approach 1) and ``d_0`` (Approach 2). Returns that bound; infinite when ``d_p <= d_0``
-    (no speed guarantees it)."""
+    (no speed guarantees it).
+
+    Parameters
+    ----------
+    d_p, d_0 : array_like
+        Distance sums of Approach 1 and Approach 2, metres (broadcast together).
+    leader_speed : float, keyword-only
+        The leader's speed, >= 0.
+
+    Returns
+    -------
+    ndarray
+        The follower speed above which Approach 2 is faster, m/s.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Negative, NaN or infinite distances or speed.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.sufficient_speed([2.0, 1.0], [1.0, 1.0], leader_speed=5.0).tolist()
+    [15.0, inf]
+    """
     dp, d0 = finite_array(d_p, "d_p"), finite_array(d_0, "d_0")
     for name, v in (("d_p", dp), ("d_0", d0)):
         if np.any(v < 0):
@@ -493,7 +639,26 @@ SCENARIOS_PER_TASK: int = _core.PIECE_SCENARIOS
 
 @dataclass(frozen=True, eq=False)
 class ScenarioTask:
-    """One task of a :class:`ScenarioPlan`: picklable, run by :func:`run_task`."""
+    """One task of a :class:`ScenarioPlan`: picklable, run by :func:`run_task`.
+
+    Attributes
+    ----------
+    index : int
+        Its place in the plan.
+    digest : str
+        The plan's digest.
+    problem, costs, hist, sample, piece
+        Its inputs: the problem (M, H, starts), the cost sets, the histogram, the Monte Carlo
+        size and seed (None: exhaustive), and its range of command-prefix tasks or chunks.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]
+    >>> plan = sdfast.plan_scenarios(C, [1.0, 1.5, 2.0], [1, 2, 3], tasks=2)
+    >>> plan.tasks[0].index, plan.tasks[0].digest == plan.digest
+    (0, True)
+    """
 
     index: int
     digest: str
@@ -506,7 +671,24 @@ class ScenarioTask:
 
 @dataclass(frozen=True)
 class PartialStats:
-    """A task's statistics (plain bytes), with the task's index and its plan's digest."""
+    """A task's statistics (plain bytes), with the task's index and its plan's digest.
+
+    Attributes
+    ----------
+    index : int
+    digest : str
+    stats : bytes
+        Every sum, extreme, count and bin of every cost set (little-endian).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]
+    >>> plan = sdfast.plan_scenarios(C, [1.0, 1.5, 2.0], [1, 2, 3], tasks=2)
+    >>> part = sdfast.run_task(plan.tasks[1])
+    >>> part.index, part.digest == plan.digest, isinstance(part.stats, bytes)
+    (1, True, True)
+    """
 
     index: int
     digest: str
@@ -514,7 +696,39 @@ class PartialStats:
 
 
 def run_task(task: ScenarioTask, workers: int | None = None, progress: Callable[[int, int], object] | None = None) -> PartialStats:
-    """Run one task (GIL released; ``workers`` caps its threads, None: every core)."""
+    """Run one task (GIL released; ``workers`` caps its threads, None: every core).
+
+    Parameters
+    ----------
+    task : ScenarioTask
+        One of :attr:`sdfast.ScenarioPlan.tasks`.
+    workers : int, optional
+        Threads (None or -1: every core).
+    progress : callable, optional
+        ``progress(done, total)`` within the task.
+
+    Returns
+    -------
+    PartialStats
+        The task's statistics as bytes, for :meth:`sdfast.ScenarioPlan.merge`.
+
+    Raises
+    ------
+    TypeError
+        Not a ScenarioTask.
+    SdfastError (a ValueError)
+        A task whose inputs do not hold together (named by its index).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> plan = sdfast.plan_scenarios(C, c0, [1, 2, 3], tasks=2)
+    >>> parts = [sdfast.run_task(t) for t in plan.tasks]
+    >>> round(plan.merge(parts).delta_avg, 4)
+    0.0932
+    """
     if not isinstance(task, ScenarioTask):
         raise TypeError(f"task: expected a ScenarioTask, got {type(task).__name__}")
     n = workers_count(workers)
@@ -534,6 +748,27 @@ class ScenarioPlan:
 
     ``tasks`` run in any order anywhere (:func:`run_task`); :meth:`merge` checks that every
     task's result is there exactly once and from this plan, then folds them in task order.
+
+    Attributes
+    ----------
+    digest : str
+        BLAKE2b of everything that defines the run.
+    tasks : tuple of ScenarioTask
+    scenarios : int
+        Scenarios (or draws) of the run.
+    exact : bool
+        False for a Monte Carlo run.
+    single : bool
+        True for one cost set (scalar statistics).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]
+    >>> plan = sdfast.plan_scenarios(C, [1.0, 1.5, 2.0], [1, 2, 3], tasks=2)
+    >>> stats = plan.run()                      # here, one task after another
+    >>> round(stats.delta_avg, 4)
+    0.0932
     """
 
     digest: str
@@ -665,6 +900,25 @@ def plan_scenarios(
     tasks : int, optional, keyword-only
         About this many tasks (default: about 10^8 scenarios or draws each). Other task
         sizes give the same counts, histograms and extremes, and sums equal to rounding.
+
+    Returns
+    -------
+    ScenarioPlan
+        The tasks, in order, with the plan's digest.
+
+    Raises
+    ------
+    TypeError, SdfastError
+        As :func:`sdfast.evaluate_scenarios`; also a plan of more than 2^24 tasks.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> C = [[0, 2.0, 3.0], [2.0, 0, 1.0], [3.0, 1.0, 0]]   # seconds between formations
+    >>> c0 = [1.0, 1.5, 2.0]                                  # seconds from the SD point
+    >>> plan = sdfast.plan_scenarios(C, c0, [1, 2, 3], tasks=2)
+    >>> len(plan.tasks), plan.scenarios, plan.exact
+    (2, 18, True)
     """
     c, c0, single = check_costs(transition_costs, standby_costs)
     m = c.shape[1]

@@ -44,6 +44,14 @@ class StandbyResult(OptimizeResult):
         "distance" or "time".
     nit, vertex, success, status, message
         As in :class:`sdfast.MedianResult` (``vertex`` is -1 with an acceleration).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.standby_point([[0, 1000], [1000, 1000], [1000, 0]], [0.5, 0.25, 0.25],
+    ...                          objective="time", leader_speed=5.0, max_speed=20.0)
+    >>> r.x.round(1).tolist(), round(r.time, 2), r.success
+    ([828.9, 852.8], 32.26, True)
     """
 
 
@@ -92,6 +100,28 @@ def standby_point(
     Returns
     -------
     StandbyResult
+
+    Raises
+    ------
+    TypeError
+        Non-numeric points or weights, or options of the wrong type.
+    SdfastError (a ValueError)
+        Bad shapes or values (as :func:`sdfast.geometric_median`), speeds outside
+        ``0 <= leader_speed < max_speed``, an unknown objective, a non-positive acceleration,
+        or move times beyond the float range.
+
+    Examples
+    --------
+    UAV 2 of the thesis' Example 4: for distance its first slot (half the weight); for time a
+    point ahead, between the slots.
+
+    >>> import sdfast
+    >>> slots, q = [[0, 1000], [1000, 1000], [1000, 0]], [0.5, 0.25, 0.25]
+    >>> sdfast.standby_point(slots, q, leader_speed=5.0, max_speed=20.0).x.tolist()
+    [0.0, 1000.0]
+    >>> fast = sdfast.standby_point(slots, q, objective="time", leader_speed=5.0, max_speed=20.0)
+    >>> fast.x.round(1).tolist(), round(fast.time, 2)
+    ([828.9, 852.8], 32.26)
     """
     objective = choice(objective, "objective", OBJECTIVES)
     vl, vm, a = speeds(leader_speed, max_speed, acceleration)
@@ -150,6 +180,14 @@ class FormationStandbyResult(OptimizeResult):
         The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``.
     start : str
         The per-UAV choice the descent started from ("distance" or "time").
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> slots = [[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]]
+    >>> r = sdfast.formation_standby(slots, [0.5, 0.25, 0.25], leader_speed=5.0, max_speed=20.0)
+    >>> r.x.round(1).tolist(), round(r.time, 2), r.start
+    ([[336.8, 902.7], [336.8, -902.7]], 35.06, 'distance')
     """
 
 
@@ -162,10 +200,36 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     objective, so the result is never worse than the per-UAV choice. Constant speed (no
     acceleration).
 
+    Parameters
+    ----------
+    slots : array_like, shape (N, M, D)
+        Every UAV's slot in every formation (leader frame).
+    weights : array_like, shape (M,)
+        How often each formation is commanded (normalized internally).
+    leader_speed, max_speed : float, keyword-only
+        Earth-frame speeds, ``0 <= leader_speed < max_speed``.
+
     Returns
     -------
     FormationStandbyResult
         ``x`` (N, D), ``time`` (s), ``start``.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric slots or weights.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, negative or all-zero weights, bad speeds.
+
+    Examples
+    --------
+    Example 4's two UAVs: both points move ahead of their first slots, towards the others.
+
+    >>> import sdfast
+    >>> slots = [[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]]
+    >>> r = sdfast.formation_standby(slots, [0.5, 0.25, 0.25], leader_speed=5.0, max_speed=20.0)
+    >>> r.x.round(1).tolist()
+    [[336.8, 902.7], [336.8, -902.7]]
     """
     s, q = _formation_inputs(slots, weights)
     vl, vm, _ = speeds(leader_speed, max_speed)
@@ -191,7 +255,40 @@ def _formation_inputs(slots: Any, weights: Any) -> tuple[np.ndarray, np.ndarray]
 
 def formation_time(slots: Any, weights: Any, x: Any, *, leader_speed: float, max_speed: float) -> float:
     """The expected formation switch time ``sum_b q_b max_i tau_i(P_ib - x_i)`` at standby
-    points ``x`` (N, D)."""
+    points ``x`` (N, D).
+
+    Parameters
+    ----------
+    slots : array_like, shape (N, M, D)
+        Every UAV's slot in every formation (leader frame).
+    weights : array_like, shape (M,)
+        How often each formation is commanded (normalized internally).
+    x : array_like, shape (N, D)
+        One standby point per UAV.
+    leader_speed, max_speed : float, keyword-only
+        Earth-frame speeds, ``0 <= leader_speed < max_speed``.
+
+    Returns
+    -------
+    float
+        Seconds: the time until the formation's last UAV holds its slot, in expectation.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, bad weights or speeds.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> slots = [[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]]
+    >>> t = sdfast.formation_time(slots, [0.5, 0.25, 0.25], [[0, 1000], [0, -1000]],
+    ...                           leader_speed=5.0, max_speed=20.0)
+    >>> round(t, 2)
+    38.56
+    """
     s, q = _formation_inputs(slots, weights)
     vl, vm, _ = speeds(leader_speed, max_speed)
     pts = np.ascontiguousarray(as_float_array(x, "x"))

@@ -68,6 +68,13 @@ class TurnResult(OptimizeResult):
     straight_time : float or ndarray
         The straight-line time ``tau(target - start)`` of :func:`sdfast.move_time`, a lower
         bound of ``time``.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> t = sdfast.turn_time([0, 0], [-50, 30], leader_speed=15.0, max_speed=25.0, omega_max=0.5)
+    >>> t.word, bool(t.time >= t.straight_time)
+    ('RLR', True)
     """
 
 
@@ -105,6 +112,23 @@ def turn_time(
     Returns
     -------
     TurnResult
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        NaN or infinite positions, bad speeds, a non-positive ``omega_max``, a negative delay,
+        an unknown heading, a turn radius beyond the float range.
+
+    Examples
+    --------
+    A slot behind and to the left: the turn-aware time is ten times the straight line's.
+
+    >>> import sdfast
+    >>> t = sdfast.turn_time([0, 0], [-50, 30], leader_speed=15.0, max_speed=25.0, omega_max=0.5)
+    >>> round(float(t.time), 2), t.word, round(float(t.straight_time), 2)
+    (15.57, 'RLR', 1.59)
     """
     _, d, batch = _pairs(start, target)
     vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
@@ -136,6 +160,14 @@ class TurnStandbyResult(OptimizeResult):
         The expected turn-aware switch time from them, ``sum_j q_j T(P_j - x)`` (s).
     start : ndarray, shape (..., 2)
         Where the refinement started (the straight-line time-optimal points by default).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.turn_standby([[0, 1000], [1000, 1000], [1000, 0]], [0.5, 0.25, 0.25],
+    ...                         leader_speed=5.0, max_speed=20.0, omega_max=0.5)
+    >>> r.start.round(1).tolist()
+    [828.9, 852.8]
     """
 
 
@@ -167,6 +199,23 @@ def turn_standby(
     start : array_like, shape (..., 2), optional
     workers : int, optional
         Threads for the straight-line start points.
+
+    Returns
+    -------
+    TurnStandbyResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        As :func:`sdfast.standby_point` and :func:`sdfast.turn_time`; 2-D points only.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.turn_standby([[0, 1000], [1000, 1000], [1000, 0]], [0.5, 0.25, 0.25],
+    ...                         leader_speed=5.0, max_speed=20.0, omega_max=0.5)
+    >>> r.x.round(1).tolist(), round(r.time, 2)
+    ([745.7, 752.6], 36.97)
     """
     from .standby import standby_point  # the straight-line start
 
@@ -211,7 +260,32 @@ def turn_path(
     """Leader-frame points along the turn-aware paths of :func:`turn_time`: for ``start``,
     ``target`` (..., 2) and ``times`` (T,) in seconds after the command, the points
     (..., T, 2); from its arrival on a UAV is at its slot. Drawn or screened, these are the
-    paths the turn-aware times price."""
+    paths the turn-aware times price.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (..., 2)
+        Leader-frame positions.
+    times : array_like, shape (T,)
+        Seconds after the command, >= 0.
+    leader_speed, max_speed, omega_max, heading, delay : keyword-only
+        As in :func:`sdfast.turn_time`.
+
+    Returns
+    -------
+    ndarray, shape (..., T, 2)
+
+    Raises
+    ------
+    TypeError, SdfastError
+        As :func:`sdfast.turn_time`; also negative or non-finite times.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sdfast.turn_path([0, 0], [-50, 30], [0.0, 1.0, 100.0], leader_speed=15.0, max_speed=25.0, omega_max=0.5).round(1).tolist()
+    [[0.0, 0.0], [9.0, -6.1], [-50.0, 30.0]]
+    """
     a_rows, d, batch = _pairs(start, target)
     t = finite_array(times, "times")
     if t.ndim != 1:

@@ -19,7 +19,25 @@ from .summary import evaluate
 class EnergyStats(HtmlReport):
     """One UAV's mission energy (J) over the scenarios: the mean, min and max for each
     approach, ``delta_*`` of ``Delta_power = (E_p - E_0)/E_p`` (thesis 3.25) and the share of
-    scenarios where Approach 2 uses less."""
+    scenarios where Approach 2 uses less.
+
+    Attributes
+    ----------
+    name : str
+    approach1_mean, approach1_min, approach1_max, approach2_mean, approach2_min, approach2_max : float
+        Joules.
+    delta_avg, delta_min, delta_max : float or None
+    less_share : float
+    exact : bool
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> uav = sdfast.evaluate_energy(mission).uavs[0]
+    >>> bool(uav.approach2_mean < uav.approach1_mean), round(uav.less_share, 4)
+    (True, 0.75)
+    """
 
     name: str
     approach1_mean: float
@@ -44,7 +62,21 @@ class EnergyStats(HtmlReport):
 
 @dataclass(frozen=True, eq=False)
 class EnergyResult(HtmlReport):
-    """The energy of every UAV (``uavs``) at the mission's idle time and return speed."""
+    """The energy of every UAV (``uavs``) at the mission's idle time and return speed.
+
+    Attributes
+    ----------
+    uavs : list of EnergyStats
+    idle_time : float
+    return_speed : float or str
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> [u.name for u in sdfast.evaluate_energy(mission).uavs]
+    ['UAV 2', 'UAV 3']
+    """
 
     idle_time: float
     return_speed: float | str
@@ -79,7 +111,33 @@ def evaluate_energy(
     mission: Mission, *, standby: np.ndarray | None = None, **options: Unpack[EngineOptions]
 ) -> EnergyResult:
     """Energy of both approaches over every scenario (or a sample), per UAV; ``standby``: the
-    SD points (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`."""
+    SD points (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`.
+
+    Parameters
+    ----------
+    mission : Mission
+        With an ``aircraft`` and an ``idle_time``.
+    standby : ndarray, shape (N, D), optional, keyword-only
+    **options
+        As in :func:`sdfast.evaluate`.
+
+    Returns
+    -------
+    EnergyResult
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission without an aircraft or an idle time.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> uav = sdfast.evaluate_energy(mission).uavs[0]
+    >>> uav.name, round(uav.delta_avg, 4)
+    ('UAV 2', 0.0616)
+    """
     res = evaluate(mission, energy_costs(mission, standby=standby), **options)
     assert mission.idle_time is not None  # energy_costs checks it
     speed = mission.max_speed if mission.return_speed is None else mission.return_speed

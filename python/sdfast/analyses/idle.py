@@ -40,7 +40,23 @@ def idle_needed(mission: Mission, standby: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True, eq=False)
 class IdleResult(HtmlReport):
     """Delta_avgT at a finite idle time, per UAV then the formation (``stats``, N + 1), with
-    the idle time from which each equals the long-idle result (``idle_needed``, N + 1)."""
+    the idle time from which each equals the long-idle result (``idle_needed``, N + 1).
+
+    Attributes
+    ----------
+    idle_time : float
+    names : tuple of str
+    stats : list of ScenarioStats
+    idle_needed : ndarray, shape (N + 1,)
+        Seconds.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> sdfast.evaluate_idle(mission).idle_needed.round(1).tolist()
+    [60.9, 87.6, 87.6]
+    """
 
     idle_time: float
     names: tuple[str, ...]
@@ -87,7 +103,36 @@ def evaluate_idle(
 ) -> IdleResult:
     """Approach 1 against Approach 2 when the idle time is ``idle_time`` (default the
     mission's): Approach 2's costs become a transition matrix. ``standby``: the SD points
-    (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`."""
+    (default the mission's choice); ``options`` as in :func:`sdfast.evaluate`.
+
+    Parameters
+    ----------
+    mission : Mission
+    idle_time : float, optional
+        Seconds between commands; default the mission's.
+    standby : ndarray, shape (N, D), optional, keyword-only
+    **options
+        As in :func:`sdfast.evaluate`.
+
+    Returns
+    -------
+    IdleResult
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        No idle time given and none in the mission.
+    SdfastError (a ValueError)
+        A non-positive idle time.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> res = sdfast.evaluate_idle(mission)
+    >>> res.idle_time, round(res.stats[-1].delta_avg, 4)
+    (70.0, 0.2946)
+    """
     t = _idle_time(mission, idle_time)
     sd = standby_points(mission) if standby is None else standby
     res = evaluate(mission, time_costs(mission, standby=sd, idle_time=t), **options)
@@ -97,7 +142,34 @@ def evaluate_idle(
 def delta_vs_idle(
     mission: Mission, idle_times: Sequence[float] | np.ndarray, *, sample: int | None = None, seed: int = 0
 ) -> np.ndarray:
-    """(len(idle_times), N + 1): Delta_avgT at each idle time, per UAV and the formation."""
+    """(len(idle_times), N + 1): Delta_avgT at each idle time, per UAV and the formation.
+
+    Parameters
+    ----------
+    mission : Mission
+    idle_times : sequence of float
+        Seconds, > 0.
+    sample, seed : keyword-only
+        As in :func:`sdfast.evaluate`.
+
+    Returns
+    -------
+    ndarray, shape (len(idle_times), N + 1)
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        A non-positive or non-finite idle time.
+
+    Examples
+    --------
+    A short idle time cuts the return to standby and most of the saving:
+
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> sdfast.delta_vs_idle(mission, [10.0, 1000.0]).round(4).tolist()
+    [[0.0489, 0.0677, 0.0607], [0.1399, 0.429, 0.3562]]
+    """
     sd = standby_points(mission)
     rows = []
     for t in idle_times:

@@ -28,7 +28,28 @@ class MarkovHorizon(HtmlReport):
     (``stay``, ``single``: one SD point, ``per_formation``: an SD point per current
     formation) and a Monte Carlo estimate over ``samples`` chains of Approach 1's mean
     (``stay_mc``), Approach 2's (``per_formation_mc``) and of Delta_time, with per-formation
-    SD points."""
+    SD points.
+
+    Attributes
+    ----------
+    steps, start, samples : int
+    stay, single, per_formation : float
+        Exact expected seconds over the horizon.
+    stay_mc, stay_mc_se, per_formation_mc : float or None
+        The Monte Carlo means and standard error (None where undefined).
+    delta_avg, delta_avg_se, delta_min, delta_max : float or None
+    faster_share : float
+    pathological : int
+    histogram, bin_edges : list
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> h = sdfast.markov_report(mission).formation_horizon
+    >>> h.steps, h.samples, round(h.per_formation, 2)
+    (6, 100000, 244.46)
+    """
 
     steps: int
     start: int
@@ -58,7 +79,25 @@ class MarkovUav(HtmlReport):
     """One UAV under Markov commands: expected seconds per command (stationary regime) when
     staying put, with one SD point (weights: the stationary distribution) and with an SD point
     per current formation (weights: its row); the points; with a horizon, its
-    :class:`MarkovHorizon`."""
+    :class:`MarkovHorizon`.
+
+    Attributes
+    ----------
+    name : str
+    stay, single, per_formation : float
+        Expected seconds per command.
+    standby : ndarray, shape (D,)
+    standby_by_formation : ndarray, shape (M, D)
+    horizon : MarkovHorizon or None
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> uav = sdfast.markov_report(mission).uavs[0]
+    >>> round(uav.stay, 2), round(uav.per_formation, 2)
+    (46.86, 30.64)
+    """
 
     name: str
     stay: float
@@ -86,7 +125,23 @@ class MarkovUav(HtmlReport):
 class MarkovResult(HtmlReport):
     """Markov commands: the stationary distribution, the objective the SD points minimize
     ("distance" or "time"), one :class:`MarkovUav` per UAV, and with a horizon the
-    formation's :class:`MarkovHorizon`."""
+    formation's :class:`MarkovHorizon`.
+
+    Attributes
+    ----------
+    stationary : ndarray, shape (M,)
+    objective : str
+    uavs : list of MarkovUav
+    formation_horizon : MarkovHorizon or None
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> report = sdfast.markov_report(mission)
+    >>> [u.name for u in report.uavs], report.formation_horizon.steps
+    (['UAV 2', 'UAV 3'], 6)
+    """
 
     stationary: np.ndarray
     objective: str
@@ -128,7 +183,32 @@ def markov_report(mission: Mission, *, workers: int | None = None) -> MarkovResu
     """The Markov command model for every UAV (see :class:`MarkovUav`). The SD points
     minimize the mission's objective: distance for ``standby = "distance"``, else time. Each
     per-formation point is optimal for its row, and the single point and the slot itself are
-    among its candidates, so it is never worse than either on that objective."""
+    among its candidates, so it is never worse than either on that objective.
+
+    Parameters
+    ----------
+    mission : Mission
+        With a ``[markov]`` table.
+    workers : int, optional, keyword-only
+        Threads of the Monte Carlo horizon.
+
+    Returns
+    -------
+    MarkovResult
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission without a Markov table, or a chain without a unique stationary distribution.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> report = sdfast.markov_report(mission)
+    >>> report.objective, report.stationary.round(4).tolist()
+    ('distance', [0.3636, 0.3636, 0.2727])
+    """
     spec = mission.markov
     if spec is None:
         raise MissionError("markov: the mission has no [markov] table")

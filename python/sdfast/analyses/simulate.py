@@ -27,7 +27,28 @@ class SwitchReport(HtmlReport):
     the cost model's time ``ideal``, the turn-aware time ``turn`` at the simulation's turn
     limit and delay (:func:`sdfast.turn_time`, matched heading), the simulated ``simulated``
     time (inf if it did not arrive within the time limit), whether it counts in mission time,
-    and its leader-frame path."""
+    and its leader-frame path.
+
+    Attributes
+    ----------
+    uav : str
+    approach : int
+        1 or 2.
+    origin, target : int
+        Formation numbers; 0 is the SD point.
+    ideal, turn, simulated : float
+        Seconds: the cost model's, the turn-aware, and the flown time.
+    arrived, counts : bool
+    path : ndarray, shape (n, 2)
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> leg = sdfast.simulate_scenario(mission, 1, [2, 3], omega_max=0.5)[0]
+    >>> (leg.origin, leg.target, leg.arrived, leg.counts), leg.path.shape[1]
+    ((1, 2, True, True), 2)
+    """
 
     uav: str
     approach: int
@@ -74,7 +95,42 @@ def simulate_scenario(
 
     ``guidance``: "pursuit", or "plan" (the default for ``model = "aircraft"``): every leg
     flies the aircraft model's plan (:func:`sdfast.simulate_switch` with ``guidance="plan"``,
-    the mission's ``min_speed`` and heading), and ``turn`` is the plan's time."""
+    the mission's ``min_speed`` and heading), and ``turn`` is the plan's time.
+
+    Parameters
+    ----------
+    mission : Mission
+        2-D slots.
+    start : int
+        The start formation (from 1).
+    sequence : sequence of int
+        The commands, in order.
+    omega_max : float, keyword-only
+        Turn-rate limit (rad/s).
+    delay, dt, arrival_radius, accel_max, heading_gain, speed_gain : keyword-only
+        As in :func:`sdfast.simulate_switch`.
+    guidance : {"pursuit", "plan"}, optional, keyword-only
+
+    Returns
+    -------
+    list of SwitchReport
+        Every leg of every UAV, Approach 1's first.
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        3-D slots, or formations outside the mission.
+    SdfastError (a ValueError)
+        Bad simulation options (as :func:`sdfast.simulate_switch`).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> legs = sdfast.simulate_scenario(mission, 1, [2, 3], omega_max=0.5)
+    >>> len(legs), legs[0].uav, legs[0].approach, round(legs[0].ideal, 2), round(legs[0].simulated, 2)
+    (12, 'UAV 2', 1, 66.67, 68.25)
+    """
     if mission.slots.shape[2] != 2:
         raise MissionError("slots: flight simulation needs 2-D slots")
     m = mission.n_formations

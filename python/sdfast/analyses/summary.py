@@ -40,7 +40,22 @@ def stats_keys(s: ScenarioStats) -> dict[str, Any]:
 
 @dataclass(frozen=True, eq=False)
 class UavResult(HtmlReport):
-    """One UAV's standby point and scenario statistics."""
+    """One UAV's standby point and scenario statistics.
+
+    Attributes
+    ----------
+    name : str
+    standby : ndarray, shape (D,)
+    stats : ScenarioStats
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> uav = sdfast.evaluate(mission).uavs[0]
+    >>> uav.name, uav.standby.tolist(), round(uav.stats.t0, 2)
+    ('UAV 2', [0.0, 1000.0], 154.24)
+    """
 
     name: str
     standby: np.ndarray
@@ -54,7 +69,27 @@ class UavResult(HtmlReport):
 class MissionResult(HtmlReport):
     """The scenario statistics of a mission, per UAV and for the formation (ready when its
     last UAV arrives; with one UAV, that UAV's statistics; None for cost sets without a
-    formation, as energies)."""
+    formation, as energies).
+
+    Attributes
+    ----------
+    scenarios : int
+        The mission's scenario count (exact, any size).
+    uavs : list of UavResult
+    formation : ScenarioStats or None
+    sampled : bool
+        True for a Monte Carlo estimate.
+    standby, model : str
+        How the SD points were chosen, and which flight model priced the switches.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> res = sdfast.evaluate(mission)
+    >>> [(name, round(s.delta_avg, 4)) for name, s in res.rows()]
+    [('UAV 2', 0.1399), ('UAV 3', 0.429), ('formation', 0.3562)]
+    """
 
     scenarios: int
     uavs: list[UavResult]
@@ -99,6 +134,22 @@ def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack
     Returns
     -------
     MissionResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        As :func:`sdfast.evaluate_scenarios` (a mission problem as
+        :class:`sdfast.MissionError`).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> res = sdfast.evaluate(mission)
+    >>> res.scenarios, round(res.formation.delta_avg, 4)
+    (36, 0.3562)
+    >>> [(u.name, round(u.stats.t0, 2)) for u in res.uavs]
+    [('UAV 2', 154.24), ('UAV 3', 127.57)]
     """
     model = time_costs(mission) if costs is None else costs
     stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
@@ -106,7 +157,34 @@ def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack
 
 
 def mission_result(mission: Mission, model: CostModel, stats: ScenarioStats) -> MissionResult:
-    """A mission's report from the statistics of its cost model's K sets (one engine run)."""
+    """A mission's report from the statistics of its cost model's K sets (one engine run).
+
+    Parameters
+    ----------
+    mission : Mission
+    model : CostModel
+        The cost sets the statistics were computed from.
+    stats : ScenarioStats
+        Statistics of the model's K sets (from :func:`sdfast.evaluate_scenarios` or a plan).
+
+    Returns
+    -------
+    MissionResult
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        Statistics of another number of cost sets than the model's.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> model = sdfast.time_costs(mission)
+    >>> stats = sdfast.evaluate_scenarios(model.transition, model.standby, mission.commands)
+    >>> round(sdfast.mission_result(mission, model, stats).formation.delta_avg, 4)
+    0.3562
+    """
     per_uav, formation = model.split(stats)
     uavs = [UavResult(name, model.points[i], per_uav[i]) for i, name in enumerate(model.names)]
     return MissionResult(mission.scenario_count, uavs, formation, sampled=not stats.exact, standby=mission.standby,
@@ -123,6 +201,24 @@ def plan(mission: Mission, costs: CostModel | None = None, *, tasks: int | None 
         About this many tasks (default: about 10^8 scenarios each).
     **options
         ``max_scenarios``, ``sample``, ``seed``, ``bins``, ``hist_range``.
+
+    Returns
+    -------
+    ScenarioPlan
+
+    Raises
+    ------
+    TypeError, SdfastError
+        As :func:`sdfast.plan_scenarios`.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> plan = sdfast.plan(mission, tasks=4)
+    >>> res = sdfast.mission_result(mission, sdfast.time_costs(mission), plan.run())
+    >>> len(plan.tasks), round(res.formation.delta_avg, 4)
+    (4, 0.3562)
     """
     model = time_costs(mission) if costs is None else costs
     return plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
@@ -130,7 +226,35 @@ def plan(mission: Mission, costs: CostModel | None = None, *, tasks: int | None 
 
 def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
     """Per-scenario rows (see :func:`sdfast.scenario_table`); columns: every UAV, then the
-    formation (N + 1; with one UAV the formation's column repeats the UAV's)."""
+    formation (N + 1; with one UAV the formation's column repeats the UAV's).
+
+    Parameters
+    ----------
+    mission : Mission
+    costs : CostModel, optional
+        Default :func:`sdfast.time_costs`.
+    max_rows : int, keyword-only
+        More scenarios than this are refused.
+
+    Returns
+    -------
+    dict of ndarray
+        ``start``, ``sequence``, and ``tp``, ``delta``, ``t0`` with a column per UAV and the
+        formation.
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        More than ``max_rows`` scenarios, or times beyond the float range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> rows = sdfast.scenario_rows(mission)
+    >>> rows["tp"].shape, rows["tp"][0].round(2).tolist()
+    ((36, 3), [118.31, 158.51, 158.51])
+    """
     model = time_costs(mission) if costs is None else costs
     rows = scenario_table(model.transition, model.standby, mission.commands, mission.starts, max_rows=max_rows)
     for key in ("tp", "delta", "t0"):
@@ -140,6 +264,30 @@ def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows:
 
 def exact_mean_tp(mission: Mission, costs: CostModel | None = None) -> np.ndarray:
     """Exact mean of Approach 1's time per UAV and for the formation, (N + 1,), without
-    enumerating the scenarios."""
+    enumerating the scenarios.
+
+    Parameters
+    ----------
+    mission : Mission
+    costs : CostModel, optional
+        Default :func:`sdfast.time_costs`.
+
+    Returns
+    -------
+    ndarray, shape (N + 1,)
+        Seconds.
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        Times beyond the float range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> sdfast.exact_mean_tp(mission).round(2).tolist()
+    [191.67, 238.47, 254.02]
+    """
     model = time_costs(mission) if costs is None else costs
     return model.per_uav_and_formation(np.asarray(mean_tp(model.transition, mission.commands, mission.starts)))

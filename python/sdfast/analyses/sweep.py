@@ -28,7 +28,22 @@ _INF_IS_NONE = ("acceleration", "idle_time", "safety_distance")
 @dataclass(frozen=True, eq=False)
 class SweepResult(HtmlReport):
     """A sweep: the varied parameters, and per point (in grid order, the last parameter
-    fastest) its values and its evaluation."""
+    fastest) its values and its evaluation.
+
+    Attributes
+    ----------
+    parameters : tuple of str
+    points : list
+        Each point's values and its MissionResult.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> grid = sdfast.sweep(mission, {"leader_speed": [3.0, 5.0]})
+    >>> [(r["leader_speed"], round(r["formation delta_avg"], 4)) for r in grid.rows()]
+    [(3.0, 0.3874), (5.0, 0.3562)]
+    """
 
     parameters: tuple[str, ...]
     points: tuple[dict[str, float], ...]
@@ -93,6 +108,20 @@ def sweep(mission: Mission, values: Mapping[str, Any], **options: Unpack[EngineO
     SweepResult
         Each point's statistics: with a finite idle time, under that idle time (the return
         flights cut at it), else those of :func:`sdfast.evaluate`.
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        A parameter that cannot be swept, an empty or non-finite list of values, or a point
+        whose mission is invalid (named with its values).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> grid = sdfast.sweep(mission, {"leader_speed": [3.0, 5.0, 7.0]})
+    >>> [round(r["formation delta_avg"], 4) for r in grid.rows()]
+    [0.3874, 0.3562, 0.3245]
     """
     if not isinstance(mission, Mission):
         raise TypeError(f"mission: expected an sdfast.Mission, got {type(mission).__name__}")
