@@ -11,8 +11,13 @@ STATUS_SUCCESS: list[bool]
 PIECE_SCENARIOS: int
 PLAN_WORDS: list[str]
 
-class SdfastError(ValueError): ...
-class InternalError(RuntimeError): ...
+class SdfastError(ValueError):
+    """A value that sdfast cannot work with (a ``ValueError``); the message starts with the
+    argument's name (``name:``, ``name[3]:``)."""
+
+class InternalError(RuntimeError):
+    """A bug in sdfast (a panic of its core, whatever the input), named by the function it
+    happened in (a ``RuntimeError``); it never unwinds into Python."""
 
 _F64: TypeAlias = npt.NDArray[np.float64]
 _Hist: TypeAlias = tuple[float, float, int]  # lo, hi, bins

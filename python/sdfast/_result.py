@@ -6,7 +6,22 @@ from typing import Any
 
 
 class OptimizeResult(dict):  # type: ignore[type-arg]
-    """A dict whose keys are also attributes, like scipy's ``OptimizeResult``."""
+    """A dict whose keys are also attributes, like scipy's ``OptimizeResult``: the results of
+    the optimizers (:class:`MedianResult`, :class:`StandbyResult`, ...) are these.
+
+    Attributes
+    ----------
+    x, fun, success, status, message : Any
+        The usual keys of an optimizer's result (each optimizer documents its own); every
+        key is also an attribute.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.geometric_median([[0, 0], [2, 0]])
+    >>> r.x.tolist() == r["x"].tolist(), isinstance(r, dict)
+    (True, True)
+    """
 
     def __getattr__(self, name: str) -> Any:
         try:

@@ -34,6 +34,13 @@ class AssignResult(OptimizeResult):
     unique : bool or ndarray
         Whether no other assignment has the same objective values.
     objective : str
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> r = sdfast.assign([[0, 0], [100, 0]], [[100, 10], [0, 10]], leader_speed=5.0, max_speed=20.0)
+    >>> r.perm.tolist(), round(r.makespan, 2), r.unique
+    ([1, 0], 0.52, True)
     """
 
 
@@ -71,6 +78,23 @@ def assign(
     AssignResult
         ``perm``, ``times``, ``makespan``, ``total``, ``unique``: arrays of the batch's shape,
         scalars for one problem.
+
+    Raises
+    ------
+    TypeError
+        Non-numeric positions.
+    SdfastError (a ValueError)
+        Start and target sets of different shapes, NaN or infinite values, bad speeds, an
+        unknown objective.
+
+    Examples
+    --------
+    Two UAVs side by side swap to the slots just ahead of each other's:
+
+    >>> import sdfast
+    >>> r = sdfast.assign([[0, 0], [100, 0]], [[100, 10], [0, 10]], leader_speed=5.0, max_speed=20.0)
+    >>> r.perm.tolist(), round(r.total, 2)
+    ([1, 0], 1.03)
     """
     if type(leader_speed) is float and type(max_speed) is float and acceleration is None and type(objective) is str and objective in OBJECTIVES:
         # One problem of float64 arrays, the common small call: the core takes it as it is

@@ -58,6 +58,14 @@ class Deconfliction(HtmlReport):
     safety_distance : float
     model : str
         "aircraft" or "thesis" (straight lines).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> plan = sdfast.deconflict([[-20.0, 0.0], [0.0, -20.0]], [[20.0, 0.0], [0.0, 20.0]],
+    ...                          safety_distance=10.0, leader=False, leader_speed=5.0, max_speed=20.0)
+    >>> plan.delay.round(2).tolist(), plan.waited_for, bool(plan.min_separation >= 10.0)
+    ([0.0, 1.15], (None, 0), True)
     """
 
     start: np.ndarray

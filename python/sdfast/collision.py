@@ -20,7 +20,21 @@ from .errors import SdfastError
 @dataclass(frozen=True, eq=False)
 class Separation(HtmlReport):
     """Least distance between every pair of UAVs: ``distance[i, j]`` (m, symmetric, inf on the
-    diagonal) and ``time[i, j]``, when it first occurs (s)."""
+    diagonal) and ``time[i, j]``, when it first occurs (s).
+
+    Attributes
+    ----------
+    distance : ndarray, shape (N, N)
+    time : ndarray, shape (N, N)
+        NaN on the diagonal.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> s = sdfast.min_separation([[[0.0, 0.0], [10.0, 0.0]], [[5.0, 0.0], [5.0, 1.0]]], [0.0, 1.0])
+    >>> round(float(s.distance[0, 1]), 3), round(float(s.time[0, 1]), 3)
+    (0.995, 0.99)
+    """
 
     distance: np.ndarray
     time: np.ndarray
@@ -63,6 +77,26 @@ def min_separation(positions: object, times: object = None) -> Separation:
         ``positions[k, i]``: UAV i at time ``times[k]``; straight between samples.
     times : array_like, shape (T,), optional
         Non-decreasing sample times (default ``0, 1, ..., T-1``).
+
+    Returns
+    -------
+    Separation
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, decreasing times.
+
+    Examples
+    --------
+    Two UAVs crossing: they pass within a metre of each other just before t = 1 s.
+
+    >>> import sdfast
+    >>> s = sdfast.min_separation([[[0.0, 0.0], [10.0, 0.0]], [[5.0, 0.0], [5.0, 1.0]]], [0.0, 1.0])
+    >>> s.distance.round(3).tolist()
+    [[inf, 0.995], [0.995, inf]]
     """
     p = as_float_array(positions, "positions")
     if p.ndim != 3 or p.shape[0] == 0 or p.shape[2] == 0:
@@ -82,7 +116,32 @@ def min_separation(positions: object, times: object = None) -> Separation:
 def straight_separation(start: object, end: object, duration: object) -> Separation:
     """Least separation when every UAV flies a straight line from ``start[i]`` to ``end[i]``
     at constant speed in ``duration[i]`` seconds, all starting together, and then stays
-    (leader frame: shapes (N, D), (N, D), (N,))."""
+    (leader frame: shapes (N, D), (N, D), (N,)).
+
+    Parameters
+    ----------
+    start, end : array_like, shape (N, D)
+    duration : array_like, shape (N,)
+        Seconds, >= 0.
+
+    Returns
+    -------
+    Separation
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, negative durations.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> s = sdfast.straight_separation([[0.0, 0.0], [10.0, 0.0]], [[10.0, 0.0], [0.0, 1.0]], [2.0, 2.0])
+    >>> round(float(s.distance[0, 1]), 3), round(float(s.time[0, 1]), 3)
+    (0.499, 0.998)
+    """
     a, b = as_float_array(start, "start"), as_float_array(end, "end")
     dur = as_float_array(duration, "duration")
     if a.ndim != 2 or a.shape[1] == 0:

@@ -68,6 +68,26 @@ class ContinuousMission:
 
     ``standby``: "distance" (the spatial median of each UAV's slots) or "time" (least expected
     switch time); ``samples`` Monte Carlo scenarios from ``seed``.
+
+    Parameters
+    ----------
+    leader_speed, max_speed : float
+    horizon : int
+        Commands per scenario.
+    start : array_like, shape (N, D)
+    regions : sequence of Density, optional
+        One per UAV (or ``family``).
+    family : Family, optional
+    standby : {"distance", "time"}
+    samples, seed : int
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.ContinuousMission(leader_speed=5.0, max_speed=20.0, horizon=3, start=[[0.0, 1000.0]],
+    ...                                    family=sdfast.family([[0.0, 1000.0]], scale=(0.5, 1.5)), samples=2000)
+    >>> mission.horizon, mission.samples
+    (3, 2000)
     """
 
     leader_speed: float
@@ -271,6 +291,15 @@ class ContinuousResult(OptimizeResult, HtmlReport):
     formation : OptimizeResult
         The same fields for the formation (each command lasts until its last UAV arrives;
         Monte Carlo) and its Delta histogram: ``delta_hist``, ``delta_edges``, ``delta_below``.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.ContinuousMission(leader_speed=5.0, max_speed=20.0, horizon=3, start=[[0.0, 1000.0]],
+    ...                                    family=sdfast.family([[0.0, 1000.0]], scale=(0.5, 1.5)), samples=2000)
+    >>> r = sdfast.evaluate_continuous(mission)
+    >>> r.kind, r.uavs[0].name, round(r.uavs[0].delta_avg, 4)
+    ('family', 'UAV 1', 0.0624)
     """
 
     def as_dict(self) -> dict[str, Any]:
@@ -291,7 +320,32 @@ _FIELDS = ("delta_avg", "delta_avg_se", "faster_share", "faster_share_se")
 
 def evaluate_continuous(mission: ContinuousMission) -> ContinuousResult:
     """Standby points and the savings of the two-stage strategy for a mission with slot
-    regions or a family: per UAV and for the formation."""
+    regions or a family: per UAV and for the formation.
+
+    Parameters
+    ----------
+    mission : ContinuousMission
+
+    Returns
+    -------
+    ContinuousResult
+
+    Raises
+    ------
+    TypeError
+        Not a ContinuousMission.
+    SdfastError (a ValueError)
+        Run sizes out of proportion (as :func:`sdfast.evaluate_density`).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.ContinuousMission(leader_speed=5.0, max_speed=20.0, horizon=3, start=[[0.0, 1000.0]],
+    ...                                    family=sdfast.family([[0.0, 1000.0]], scale=(0.5, 1.5)), samples=2000)
+    >>> r = sdfast.evaluate_continuous(mission)
+    >>> r.samples, r.uavs[0].standby.round(1).tolist()
+    (2000, [0.0, 997.2])
+    """
     if not isinstance(mission, ContinuousMission):
         raise TypeError(f"mission: expected an sdfast.ContinuousMission, got {type(mission).__name__}")
     m = mission

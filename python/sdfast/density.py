@@ -2,9 +2,13 @@
 polygon, a Gaussian truncated to a box, or weighted nodes (the finite case), and the standby
 point of such a density, by deterministic cubature feeding the weighted median solvers.
 
-    >>> import sdfast
-    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
-    >>> sd = sdfast.standby_for(sector)        # the spatial median, E|X - x| least
+Examples
+--------
+>>> import sdfast
+>>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+>>> sd = sdfast.standby_for(sector)        # the spatial median, E|X - x| least
+>>> sd.x.round(1).tolist()
+[275.4, -0.0]
 """
 
 from __future__ import annotations
@@ -115,6 +119,14 @@ class DensityStandbyResult(OptimizeResult):
     converged : bool
         Whether two levels agreed to ``tol`` before ``max_level`` or the node cap (closed
         form: whether the certified gap is within ``tol``).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> r = sdfast.standby_for(sector)
+    >>> round(r.fun, 2), r.converged
+    (91.27, True)
     """
 
 
@@ -139,6 +151,39 @@ def standby_for(
     spatial median is found by Newton's method on the exact objective instead: ``fun`` is
     exact, ``gap`` certified (``|grad| x`` the distance to the farthest vertex; the objective
     is convex) and ``cubature_error`` 0.
+
+    Parameters
+    ----------
+    density : Density
+        From :mod:`sdfast.density` (``box``, ``polygon``, ``gaussian``, ``nodes``).
+    objective : {"distance", "time"}, keyword-only
+    leader_speed, max_speed : float, optional, keyword-only
+        Needed for the time objective.
+    tol : float, keyword-only
+        Relative agreement of two cubature levels.
+    max_level : int, keyword-only
+        The finest cubature level.
+
+    Returns
+    -------
+    DensityStandbyResult
+
+    Raises
+    ------
+    TypeError
+        A density that is not an :class:`sdfast.density.Density`.
+    SdfastError (a ValueError)
+        Missing or bad speeds for the time objective, a non-positive ``tol``, a level out of
+        range.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> sdfast.standby_for(sector).x.round(1).tolist()
+    [275.4, -0.0]
+    >>> sdfast.standby_for(sector, objective="time", leader_speed=5.0, max_speed=20.0).x.round(1).tolist()
+    [311.7, 0.0]
     """
     if not isinstance(density, Density):
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
@@ -200,6 +245,14 @@ class DensitySavingsResult(OptimizeResult):
         the count of scenarios with Delta below -1.
     level, pair_level : int
         The cubature levels of the single and the pair expectations.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> r = sdfast.evaluate_density(sector, start=[0.0, 0.0], horizon=3, samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> r.delta_hist.shape, bool(r.faster_share > 0.5)
+    ((100,), True)
     """
 
 
@@ -226,6 +279,35 @@ def evaluate_density(
     Monte Carlo of ``samples`` scenarios (the same result for any thread count). Runs of
     more than ``max_draws`` drawn slots (``samples * horizon``, several seconds) are refused
     unless it is raised.
+
+    Parameters
+    ----------
+    density : Density
+    start : array_like, shape (D,), keyword-only
+        Where the UAV is before the first command.
+    horizon : int, keyword-only
+        Commands per scenario.
+    leader_speed, max_speed : float, keyword-only
+    standby : array_like, shape (D,), optional, keyword-only
+        Default the time-optimal point of the density.
+    samples, seed, max_draws : int, keyword-only
+
+    Returns
+    -------
+    DensitySavingsResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        Bad density, shapes, speeds or run sizes (``samples * horizon`` above ``max_draws``).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> r = sdfast.evaluate_density(sector, start=[0.0, 0.0], horizon=3, samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> round(r.t0_mean, 2), round(r.tp_mean, 2), round(r.delta_avg, 4)
+    (13.41, 31.2, 0.5504)
     """
     if not isinstance(density, Density):
         raise TypeError(f"density: expected an sdfast.density.Density, got {type(density).__name__}")
@@ -275,7 +357,35 @@ def _interval(value: Any, name: str) -> tuple[float, float]:
 
 def family(base: Any, *, scale: Any = (1.0, 1.0), rotation: Any = (0.0, 0.0)) -> Family:
     """A formation family: ``base`` (N, D >= 2) scaled uniformly within ``scale`` and turned
-    uniformly within ``rotation`` (radians) about the leader."""
+    uniformly within ``rotation`` (radians) about the leader.
+
+    Parameters
+    ----------
+    base : array_like, shape (N, D)
+        The formation's slots (leader frame), D >= 2.
+    scale : (float, float), keyword-only
+        The uniform scale's range, > 0.
+    rotation : (float, float), keyword-only
+        The rotation's range (radians).
+
+    Returns
+    -------
+    Family
+
+    Raises
+    ------
+    TypeError
+        Non-numeric input.
+    SdfastError (a ValueError)
+        Wrong shapes, NaN or infinite values, an empty or reversed range, a non-positive scale.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> fam = sdfast.family([[0, 100], [0, -100]], scale=(0.5, 1.5), rotation=(-0.2, 0.2))
+    >>> fam.base.shape
+    (2, 2)
+    """
     b = finite_array(base, "base")
     if b.ndim != 2 or b.shape[0] == 0 or b.shape[1] < 2:
         raise SdfastError(f"base: expected shape (N, D) with N >= 1 slots and D >= 2, got {b.shape}")
@@ -304,6 +414,14 @@ class FamilyStandbyResult(OptimizeResult):
     formation_time, formation_time_se : float or None
         That expected time on all the samples, and its standard error.
     samples : int
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> fam = sdfast.family([[0, 100], [0, -100]], scale=(0.5, 1.5), rotation=(-0.2, 0.2))
+    >>> r = sdfast.standby_for_family(fam, objective="time", samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> r.samples, r.formation_x is None
+    (2000, True)
     """
 
 
@@ -325,6 +443,34 @@ def standby_for_family(
     fitted on that many of the formations (the formation-level solver takes about 5 ms per
     formation) and timed on all of them; the per-UAV points replace them where they do
     better on all the samples, so they are never worse there.
+
+    Parameters
+    ----------
+    formations : Family or callable
+        A :func:`sdfast.family`, or ``draw(rng, n)`` returning n formations (n, N, D).
+    objective : {"distance", "time"}, keyword-only
+    leader_speed, max_speed : float, optional, keyword-only
+    samples, seed : int, keyword-only
+        The formations drawn.
+    formation_samples : int, keyword-only
+        With > 0, also the formation-level points fitted on that many formations.
+
+    Returns
+    -------
+    FamilyStandbyResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        A bad family or callable result, bad speeds or sample counts.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> fam = sdfast.family([[0, 100], [0, -100]], scale=(0.5, 1.5), rotation=(-0.2, 0.2))
+    >>> r = sdfast.standby_for_family(fam, objective="time", samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> r.x.round(1).tolist()
+    [[8.0, 98.1], [7.1, -98.1]]
     """
     objective = choice(objective, "objective", OBJECTIVES)
     samples = integer(samples, "samples", low=1)
@@ -382,6 +528,14 @@ class FormationDensityResult(OptimizeResult):
     samples, pathological : int
     delta_hist, delta_edges, delta_below : ndarray, ndarray, int
         The Delta histogram, as in :class:`DensitySavingsResult`.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> fam = sdfast.family([[0, 100], [0, -100]], scale=(0.5, 1.5), rotation=(-0.2, 0.2))
+    >>> r = sdfast.evaluate_family(fam, horizon=3, samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> r.standby.shape, r.pathological
+    ((2, 2), 0)
     """
 
 
@@ -401,7 +555,37 @@ def evaluate_formation_density(
     ``densities[i]``, starting from ``start[i]`` and waiting at ``standby[i]`` (default: each
     density's time-optimal standby point); each command lasts until the last UAV arrives. A
     seeded, parallel Monte Carlo of ``samples`` scenarios; ``max_draws`` bounds
-    ``samples * horizon * N``."""
+    ``samples * horizon * N``.
+
+    Parameters
+    ----------
+    densities : sequence of Density
+        One per UAV.
+    start : array_like, shape (N, D), keyword-only
+    horizon : int, keyword-only
+    leader_speed, max_speed : float, keyword-only
+    standby : array_like, shape (N, D), optional, keyword-only
+    samples, seed, max_draws : int, keyword-only
+
+    Returns
+    -------
+    FormationDensityResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        Bad densities, shapes, speeds or run sizes.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> sector = sdfast.density.polygon([[0, 0], [400, -100], [400, 100]])
+    >>> r = sdfast.evaluate_formation_density([sector, sdfast.density.box([0, 0], [100, 100])],
+    ...                                       start=[[0.0, 0.0], [10.0, 10.0]], horizon=2,
+    ...                                       samples=1000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> round(r.delta_avg, 4), r.samples
+    (0.5991, 1000)
+    """
     ds = list(densities) if isinstance(densities, (list, tuple)) else None
     if not ds or not all(isinstance(d, Density) for d in ds):
         raise TypeError("densities: expected a non-empty list of sdfast.density.Density, one per UAV")
@@ -440,7 +624,33 @@ def evaluate_family(
     """:func:`evaluate_formation_density` for a :func:`family`: every command draws one
     scale and one rotation for the whole formation. ``start`` defaults to the base
     formation, ``standby`` to the per-UAV time-optimal points of
-    :func:`standby_for_family` (``samples`` formations from ``seed``)."""
+    :func:`standby_for_family` (``samples`` formations from ``seed``).
+
+    Parameters
+    ----------
+    formations : Family
+    horizon : int, keyword-only
+    leader_speed, max_speed : float, keyword-only
+    start, standby : array_like, shape (N, D), optional, keyword-only
+    samples, seed, max_draws : int, keyword-only
+
+    Returns
+    -------
+    FormationDensityResult
+
+    Raises
+    ------
+    TypeError, SdfastError
+        A bad family, shapes, speeds or run sizes.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> fam = sdfast.family([[0, 100], [0, -100]], scale=(0.5, 1.5), rotation=(-0.2, 0.2))
+    >>> r = sdfast.evaluate_family(fam, horizon=3, samples=2000, seed=1, leader_speed=5.0, max_speed=20.0)
+    >>> round(r.delta_avg, 4), r.samples
+    (0.2036, 2000)
+    """
     if not isinstance(formations, Family):
         raise TypeError(f"formations: expected an sdfast.density.Family, got {type(formations).__name__}")
     vl, vm, _ = speeds(leader_speed, max_speed)

@@ -23,7 +23,23 @@ from .summary import evaluate, stats_keys
 @dataclass(frozen=True, eq=False)
 class Switch(HtmlReport):
     """The assignment of one switch from formation ``origin`` to ``target`` (numbered from 1):
-    the UAV in slot k of ``origin`` takes slot ``perm[k]`` of ``target`` (0-based slots)."""
+    the UAV in slot k of ``origin`` takes slot ``perm[k]`` of ``target`` (0-based slots).
+
+    Attributes
+    ----------
+    origin, target : int
+    perm : ndarray, shape (N,)
+    makespan : float
+        Seconds until the last UAV arrives.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    >>> first = sdfast.assignment_report(mission).switches[0]
+    >>> first.origin, first.target, first.perm.tolist(), round(first.makespan, 2)
+    (1, 2, [1, 0], 66.67)
+    """
 
     origin: int
     target: int
@@ -39,7 +55,25 @@ class AssignmentReport(HtmlReport):
     """The formation's statistics with interchangeable UAVs (``formation``) and with fixed slots
     (``fixed``, the thesis' points of the mission's ``standby`` choice), the ``objective``,
     the standby set (``standby``, N points) with the expected makespan of every start of its
-    local search (``starts``), and the assignment of every switch (``switches``)."""
+    local search (``starts``), and the assignment of every switch (``switches``).
+
+    Attributes
+    ----------
+    objective : str
+    standby : ndarray, shape (N, D)
+    starts : dict
+    switches : list of Switch
+    formation, fixed : ScenarioStats
+        The formation's statistics with the assignment, and with fixed slots.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    >>> report = sdfast.assignment_report(mission)
+    >>> report.objective, len(report.switches)
+    ('bottleneck', 6)
+    """
 
     objective: str
     standby: np.ndarray
@@ -66,7 +100,34 @@ def assignment_report(
     """Approach 1 against Approach 2 for the formation when the UAVs are interchangeable and
     every switch is assigned by ``objective`` (default the mission's ``assignment``; "fixed"
     is refused here), beside the fixed assignment; ``options`` as in :func:`sdfast.evaluate`
-    (with the mission's ``idle_time``, return flights are assigned and cut at it)."""
+    (with the mission's ``idle_time``, return flights are assigned and cut at it).
+
+    Parameters
+    ----------
+    mission : Mission
+        With interchangeable UAVs.
+    objective : {"bottleneck", "total"}, optional, keyword-only
+        Default the mission's ``assignment``.
+    **options
+        As in :func:`sdfast.evaluate`.
+
+    Returns
+    -------
+    AssignmentReport
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission whose UAVs keep their slots (and no objective given).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("shapes"))
+    >>> report = sdfast.assignment_report(mission)
+    >>> bool(report.formation.delta_avg >= report.fixed.delta_avg)
+    True
+    """
     name = mission.assignment if objective is None else choice(objective, "objective", ASSIGNMENT_CHOICES[1:])
     if name == "fixed":
         raise MissionError("assignment: the mission keeps its fixed slots; set assignment (or pass objective=)")

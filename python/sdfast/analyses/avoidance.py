@@ -37,7 +37,21 @@ from .summary import stats_keys
 class AvoidedSwitch(HtmlReport):
     """One switch planned without collisions: from formation ``origin`` to ``target``
     (numbered from 1; 0 is the standby points) in ``approach`` 1 or 2 (2: the flights to the
-    standby points, and the switches from them)."""
+    standby points, and the switches from them).
+
+    Attributes
+    ----------
+    origin, target, approach : int
+    plan : Deconfliction
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> first = sdfast.avoidance_report(mission, 500.0).switches[0]
+    >>> first.origin, first.target, first.approach, round(first.plan.makespan, 2)
+    (1, 2, 1, 66.67)
+    """
 
     origin: int
     target: int
@@ -51,7 +65,27 @@ class AvoidedSwitch(HtmlReport):
 @dataclass(frozen=True, eq=False)
 class AvoidanceReport(HtmlReport):
     """Every switch's safe plan, the least separation over the mission, and the formation's
-    statistics with avoidance (``safe``) and without (``free``: every UAV leaving at once)."""
+    statistics with avoidance (``safe``) and without (``free``: every UAV leaving at once).
+
+    Attributes
+    ----------
+    safety_distance : float
+    model : str
+    switches : list of AvoidedSwitch
+    min_separation : float
+    safe, free : ScenarioStats
+        The formation's statistics with and without avoidance.
+    standby : ndarray, shape (N, D)
+        The standby points (kept the safety distance apart).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> report = sdfast.avoidance_report(mission, 500.0)
+    >>> bool(report.min_separation >= 500.0), round(report.safe.delta_avg, 4)
+    (True, 0.363)
+    """
 
     safety_distance: float
     model: str
@@ -220,6 +254,17 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
         No safety distance, interchangeable UAVs with a finite idle time, turns without the
         aircraft model, or a switch that cannot be planned (the message names the switch and
         the UAVs).
+
+    Examples
+    --------
+    At the thesis' scale (1 km spacing) a 500 m safety distance changes Approach 1 more than
+    Approach 2: the two-stage strategy gains.
+
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> report = sdfast.avoidance_report(mission, 500.0)
+    >>> round(report.free.delta_avg, 4), round(report.safe.delta_avg, 4)
+    (0.3562, 0.363)
     """
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
     free_slots = mission.assignment != "fixed"

@@ -36,7 +36,23 @@ def _positive(value: Any, name: str) -> float:
 class Conflict(HtmlReport):
     """Two UAVs closer than the safety distance during a switch from formation ``origin`` to
     ``target`` (numbered from 1) with ``approach`` 1 or 2 (2: the return flight to the SD
-    points, then the switch from there)."""
+    points, then the switch from there).
+
+    Attributes
+    ----------
+    uavs : tuple of str
+        The pair (a UAV's name, or "leader").
+    origin, target, approach : int
+    separation : float
+        The least distance during the switch (m).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> sdfast.screen_collisions(mission).conflicts[0]
+    Conflict(uavs=('UAV 2', 'leader'), origin=1, target=1, approach=2, separation=1000.0)
+    """
 
     uavs: tuple[str, str]
     origin: int
@@ -57,7 +73,25 @@ class Conflict(HtmlReport):
 @dataclass(frozen=True)
 class CollisionResult(HtmlReport):
     """The least separation over every screened switch, and every (pair, switch, approach)
-    below ``safety_distance``."""
+    below ``safety_distance``.
+
+    Attributes
+    ----------
+    safety_distance : float
+    min_separation : float
+    conflicts : list of Conflict
+    switches : int
+        Switches screened.
+    by_objective : dict or None
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> screen = sdfast.screen_collisions(mission)
+    >>> round(screen.min_separation, 1), len(screen.conflicts)
+    (447.2, 38)
+    """
 
     safety_distance: float
     min_separation: float
@@ -85,7 +119,32 @@ def screen_collisions(mission: Mission, safety_distance: float | None = None) ->
 
     With interchangeable UAVs (``assignment`` set) the screened flights are the assigned ones
     (UAV i is the one in slot i of the formation a switch starts from, the standby set holds
-    the waiting UAVs), and ``by_objective`` also counts the conflicts under CAPT's choice."""
+    the waiting UAVs), and ``by_objective`` also counts the conflicts under CAPT's choice.
+
+    Parameters
+    ----------
+    mission : Mission
+    safety_distance : float, optional
+        Metres; default the mission's.
+
+    Returns
+    -------
+    CollisionResult
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        No safety distance given and none in the mission.
+    SdfastError (a ValueError)
+        A non-positive safety distance.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
+    >>> sdfast.screen_collisions(mission, 100.0).conflicts
+    []
+    """
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
     result = _screen(mission, limit)
     if mission.assignment not in ("fixed", "capt"):
@@ -206,7 +265,35 @@ def screen_flights(reports: Sequence[SwitchReport], dt: float, safety_distance: 
     """Screen the simulated flights of :func:`sdfast.simulate_scenario` (its reports, sampled
     every ``dt`` seconds) the same way: for each leg, every UAV's leader-frame path from the
     leg's common start, joined by segments (a UAV that has arrived stays at its slot), the
-    exact least separation of every pair. Conflicts number the SD point 0."""
+    exact least separation of every pair. Conflicts number the SD point 0.
+
+    Parameters
+    ----------
+    reports : sequence of SwitchReport
+        From :func:`sdfast.simulate_scenario`.
+    dt : float
+        Seconds between the samples of the paths, > 0.
+    safety_distance : float
+        Metres, > 0.
+
+    Returns
+    -------
+    CollisionResult
+
+    Raises
+    ------
+    SdfastError (a ValueError)
+        A non-positive ``dt`` or safety distance, or reports of different missions.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("example4"))
+    >>> legs = sdfast.simulate_scenario(mission, 1, [2, 3], omega_max=0.5)
+    >>> screen = sdfast.screen_flights(legs, 0.5, 100.0)
+    >>> round(screen.min_separation, 1), screen.conflicts
+    (1108.7, [])
+    """
     limit = _positive(safety_distance, "safety_distance")
     dt = _positive(dt, "dt")
     names = list(dict.fromkeys(r.uav for r in reports))
