@@ -4,10 +4,11 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use sdfast::conic::formation_standby_conic;
 use sdfast::median::{geometric_median, geometric_median_batch, Options, Sets, Weights};
 use sdfast::motion::Speeds;
 use sdfast::parallel::Run;
-use sdfast::standby::time_standby_batch;
+use sdfast::standby::{formation_standby, time_standby_batch};
 
 fn random(n: usize, seed: u64) -> Vec<f64> {
     let mut rng = StdRng::seed_from_u64(seed);
@@ -108,5 +109,39 @@ fn standby(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, batch, single, standby);
+/// The formation-level standby points: the conic program (Clarabel, certified) beside the
+/// smoothed descent it replaces, from the slots of the first formation, at 5 x 7, 10 x 7 and
+/// 50 x 20 (UAVs x formations, 2-D slots 40 m apart on average).
+fn formation(c: &mut Criterion) {
+    let speeds = Speeds::new(15.0, 25.0, None).unwrap();
+    let mut group = c.benchmark_group("formation_standby");
+    for &(n, m) in &[(5usize, 7usize), (10, 7), (50, 20)] {
+        let d = 2;
+        let slots: Vec<f64> = random(n * m * d, 3)
+            .iter()
+            .map(|v| (v - 0.5) * 40.0 * (n as f64).sqrt())
+            .collect();
+        let mut q = random(m, 4);
+        let total: f64 = q.iter().sum();
+        q.iter_mut().for_each(|w| *w /= total);
+        let start: Vec<f64> = (0..n)
+            .flat_map(|i| slots[i * m * d..i * m * d + d].to_vec())
+            .collect();
+        group.bench_function(format!("conic_{n}x{m}"), |b| {
+            b.iter(|| formation_standby_conic(&slots, &q, n, m, d, &speeds).unwrap())
+        });
+        if n * m <= 100 {
+            group.bench_function(format!("descent_{n}x{m}"), |b| {
+                b.iter_batched_ref(
+                    || start.clone(),
+                    |x| formation_standby(&slots, &q, n, m, d, &speeds, x),
+                    BatchSize::SmallInput,
+                )
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, batch, single, standby, formation);
 criterion_main!(benches);

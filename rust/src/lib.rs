@@ -17,6 +17,7 @@
 pub mod assign;
 pub mod avoid;
 pub mod collision;
+pub mod conic;
 pub mod density;
 pub mod energy;
 pub mod error;

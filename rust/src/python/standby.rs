@@ -66,3 +66,35 @@ pub(super) fn standby_formation<'py>(
         Ok(out)
     })
 }
+
+/// Formation-level standby points of slots (N, M, D) with probabilities q (M,) by the conic
+/// program (crate::conic). Returns a dict: x (N, D), fun (the exact objective at x, s), gap,
+/// primal and dual (s), status (words), solved, iterations.
+#[pyfunction]
+#[pyo3(signature = (slots, q, speeds))]
+pub(super) fn standby_formation_conic<'py>(
+    py: Python<'py>,
+    slots: PyReadonlyArray3<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    speeds: (f64, f64),
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("standby_formation_conic", || {
+        let speeds = Speeds::new(speeds.0, speeds.1, None).map_err(to_py)?;
+        let (n, m, d) = (slots.shape()[0], slots.shape()[1], slots.shape()[2]);
+        let (s, qs) = (slots.as_slice()?, q.as_slice()?);
+        let sol = py
+            .detach(|| crate::conic::formation_standby_conic(s, qs, n, m, d, &speeds))
+            .map_err(to_py)?;
+        let out = PyDict::new(py);
+        let x = Array2::from_shape_vec((n, d), sol.x).map_err(shape)?;
+        out.set_item("x", x.into_pyarray(py))?;
+        out.set_item("fun", sol.time)?;
+        out.set_item("gap", sol.gap)?;
+        out.set_item("primal", sol.primal)?;
+        out.set_item("dual", sol.dual)?;
+        out.set_item("status", sol.status)?;
+        out.set_item("solved", sol.solved)?;
+        out.set_item("iterations", sol.iterations)?;
+        Ok(out)
+    })
+}
