@@ -90,7 +90,7 @@ def test_optimizers_return_the_same_keys_for_one_and_many():
     np.testing.assert_array_equal(recorded.leader[0], one.leader)
     slots = np.array([[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]], float)
     fs = sdfast.formation_standby(slots, [0.5, 0.25, 0.25], leader_speed=5.0, max_speed=20.0)
-    assert isinstance(fs, sdfast.OptimizeResult) and fs.x.shape == (2, 2) and fs.start in ("distance", "time")
+    assert isinstance(fs, sdfast.OptimizeResult) and fs.x.shape == (2, 2) and fs.method in ("conic", "distance", "time")
 
 
 def test_every_report_is_json_ready():

@@ -74,7 +74,7 @@ DRAWN: Counter = Counter()
 # Counts whose run time grows with them by design (a Monte Carlo of 10^12 draws is a long run
 # the user asked for, not a hang): they draw every class but the sizes out of proportion,
 # which are for the arguments whose memory or work must be refused up front.
-RUN_LENGTHS = {"sample", "samples", "horizon", "max_scenarios", "max_rows", "formation_samples"}
+RUN_LENGTHS = {"sample", "samples", "steps", "horizon", "max_scenarios", "max_rows", "formation_samples"}
 
 
 def hostile_for(valid, key=""):

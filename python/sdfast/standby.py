@@ -177,17 +177,30 @@ class FormationStandbyResult(OptimizeResult):
     x : ndarray, shape (N, D)
         Every UAV's standby point.
     time : float
-        The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``.
-    start : str
-        The per-UAV choice the descent started from ("distance" or "time").
+        The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``
+        (evaluated exactly at ``x``).
+    gap : float
+        Certified bound on ``time`` minus the optimum (s): ``time`` minus the conic solver's
+        dual objective, a lower bound of every point's time.
+    lower_bound : float
+        That dual objective (s).
+    success : bool
+        Whether the solver reached its tolerance ("solved" or "almost solved").
+    status : str
+        The solver's status in words.
+    nit : int
+        Interior-point iterations.
+    method : str
+        "conic", or the per-UAV choice ("distance", "time") when it was at least as good (a
+        per-UAV point can be optimal, and then exactly so).
 
     Examples
     --------
     >>> import sdfast
     >>> slots = [[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]]
     >>> r = sdfast.formation_standby(slots, [0.5, 0.25, 0.25], leader_speed=5.0, max_speed=20.0)
-    >>> r.x.round(1).tolist(), round(r.time, 2), r.start
-    ([[336.8, 902.7], [336.8, -902.7]], 35.06, 'distance')
+    >>> r.x.round(1).tolist(), round(r.time, 2), r.method, r.status, bool(r.gap <= 1e-6 * r.time)
+    ([[336.8, 902.5], [336.8, -902.5]], 35.06, 'conic', 'solved', True)
     """
 
 
@@ -195,10 +208,11 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     """Standby points of all UAVs together, minimizing the expected formation switch time
     ``sum_b q_b max_i tau_i(P_ib - x_i)`` (the formation is ready when its last UAV arrives).
 
-    Convex; minimized from the better of the per-UAV choices (distance, time) by gradient
-    descent on a smoothed max with a shrinking temperature, keeping the best point on the exact
-    objective, so the result is never worse than the per-UAV choice. Constant speed (no
-    acceleration).
+    Convex at constant speed, and a second-order cone program: one cone per (UAV, formation)
+    pair, ``k t_b - V_l d_x >= |(V_max d_x, sqrt(k) d_lat)|`` with ``d = P_ib - x_i``, and
+    an epigraph variable ``t_b`` per formation. Solved by Clarabel's interior-point method;
+    the dual objective certifies the gap. The per-UAV choices (distance, time) are compared
+    too, so the result is never worse than either. Constant speed (no acceleration).
 
     Parameters
     ----------
@@ -212,7 +226,7 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     Returns
     -------
     FormationStandbyResult
-        ``x`` (N, D), ``time`` (s), ``start``.
+        ``x`` (N, D), ``time`` (s), the certified ``gap``, the solver's ``status``.
 
     Raises
     ------
@@ -229,15 +243,25 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     >>> slots = [[[0, 1000], [1000, 1000], [1000, 0]], [[0, -1000], [1000, -1000], [-1000, 0]]]
     >>> r = sdfast.formation_standby(slots, [0.5, 0.25, 0.25], leader_speed=5.0, max_speed=20.0)
     >>> r.x.round(1).tolist()
-    [[336.8, 902.7], [336.8, -902.7]]
+    [[336.8, 902.5], [336.8, -902.5]]
     """
     s, q = _formation_inputs(slots, weights)
     vl, vm, _ = speeds(leader_speed, max_speed)
-    # Start from the better per-UAV choice on this objective: the result is never worse.
-    starts = {o: standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x for o in OBJECTIVES}
-    first = min(starts, key=lambda o: formation_time(s, q, starts[o], leader_speed=vl, max_speed=vm))
-    r = _core.standby_formation(s, q, (vl, vm), np.ascontiguousarray(starts[first]), True)
-    return FormationStandbyResult(x=r["x"], time=r["fun"], start=first)
+    r = _core.standby_formation_conic(s, q, (vl, vm))
+    candidates = {"conic": (r["x"], float(r["fun"]))}
+    for o in OBJECTIVES:
+        x = standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x
+        candidates[o] = (x, formation_time(s, q, x, leader_speed=vl, max_speed=vm))
+    # The conic optimum unless a per-UAV point is strictly better (within the tolerance).
+    method = min(candidates, key=lambda k: candidates[k][1])
+    x, time = candidates[method]
+    if not np.isfinite(time):
+        raise SdfastError("slots: a formation switch time beyond the float range for these slots and speeds")
+    bound = float(r["dual"])
+    return FormationStandbyResult(
+        x=x, time=time, gap=max(time - bound, 0.0), lower_bound=bound, success=bool(r["solved"]),
+        status=r["status"], nit=int(r["iterations"]), method=method,
+    )
 
 
 def _formation_inputs(slots: Any, weights: Any) -> tuple[np.ndarray, np.ndarray]:
