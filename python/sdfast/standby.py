@@ -180,8 +180,9 @@ class FormationStandbyResult(OptimizeResult):
         The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``
         (evaluated exactly at ``x``).
     gap : float
-        Certified bound on ``time`` minus the optimum (s): ``time`` minus the conic solver's
-        dual objective, a lower bound of every point's time.
+        Bound on ``time`` minus the optimum (s): ``time`` minus the conic solver's dual
+        objective, a lower bound of every point's time to the solver's feasibility tolerance
+        (1e-10 of the scaled problem).
     lower_bound : float
         That dual objective (s).
     success : bool
@@ -191,8 +192,8 @@ class FormationStandbyResult(OptimizeResult):
     nit : int
         Interior-point iterations.
     method : str
-        "conic", or the per-UAV choice ("distance", "time") when it was at least as good (a
-        per-UAV point can be optimal, and then exactly so).
+        "conic", or, when the solver stopped short, the per-UAV choice ("distance", "time")
+        that did better.
 
     Examples
     --------
@@ -211,8 +212,10 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     Convex at constant speed, and a second-order cone program: one cone per (UAV, formation)
     pair, ``k t_b - V_l d_x >= |(V_max d_x, sqrt(k) d_lat)|`` with ``d = P_ib - x_i``, and
     an epigraph variable ``t_b`` per formation. Solved by Clarabel's interior-point method;
-    the dual objective certifies the gap. The per-UAV choices (distance, time) are compared
-    too, so the result is never worse than either. Constant speed (no acceleration).
+    the dual objective certifies the gap, a bound for every point's time: the result is never
+    worse than any other standby points (the per-UAV choices among them) by more than
+    ``gap``. Should the solver stop short of its tolerance (its status says so), the better
+    per-UAV choice is returned if it is better. Constant speed (no acceleration).
 
     Parameters
     ----------
@@ -249,10 +252,12 @@ def formation_standby(slots: Any, weights: Any, *, leader_speed: float, max_spee
     vl, vm, _ = speeds(leader_speed, max_speed)
     r = _core.standby_formation_conic(s, q, (vl, vm))
     candidates = {"conic": (r["x"], float(r["fun"]))}
-    for o in OBJECTIVES:
-        x = standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x
-        candidates[o] = (x, formation_time(s, q, x, leader_speed=vl, max_speed=vm))
-    # The conic optimum unless a per-UAV point is strictly better (within the tolerance).
+    if not r["solved"]:
+        # No certificate: at least the better per-UAV choice (the dual bound is still valid
+        # as far as the solver got, and the gap says how far that is).
+        for o in OBJECTIVES:
+            x = standby_point(s, q, leader_speed=vl, max_speed=vm, objective=o).x
+            candidates[o] = (x, formation_time(s, q, x, leader_speed=vl, max_speed=vm))
     method = min(candidates, key=lambda k: candidates[k][1])
     x, time = candidates[method]
     if not np.isfinite(time):
