@@ -403,3 +403,19 @@ def test_the_avx2_and_portable_monte_carlo_give_the_same_bits():
         for env in ({}, {"SDFAST_KERNEL": "scalar"})
     ]
     assert outs[0] == outs[1] and outs[0].strip()
+
+
+def test_families_take_the_formation_standby_choice():
+    base = [[0.0, 40.0], [0.0, -40.0], [-40.0, 0.0]]
+    fam = sdfast.family(base, scale=(0.5, 1.5), rotation=(-0.3, 0.3))
+    results = {}
+    for choice in ("time", "formation"):
+        m = sdfast.ContinuousMission(leader_speed=15.0, max_speed=25.0, horizon=5, start=base, family=fam, samples=20000, standby=choice)
+        results[choice] = sdfast.evaluate_continuous(m)
+    # The same seeded scenarios: waiting for the whole formation is no slower for it.
+    time_t0, formation_t0 = results["time"].formation.t0_mean, results["formation"].formation.t0_mean
+    assert formation_t0 <= time_t0 + 3 * results["formation"].formation.t0_error
+    assert results["formation"].standby_objective == "formation"
+    region = sdfast.density.box([0.0, 0.0], [10.0, 10.0])
+    with pytest.raises(sdfast.MissionError, match='^standby: "formation" needs a family'):
+        sdfast.ContinuousMission(leader_speed=15.0, max_speed=25.0, horizon=2, start=[[0.0, 0.0]], regions=[region], standby="formation")

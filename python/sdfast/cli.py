@@ -276,14 +276,20 @@ def print_continuous(m: ContinuousMission, res: ContinuousResult, title: str, ou
     )
 
 
+def loaded_regions(mission: ContinuousMission) -> bool:
+    return mission.regions is not None
+
+
 def run_continuous(mission: ContinuousMission, args: argparse.Namespace) -> None:
     """``sdfast run`` of a mission with slot regions or a family."""
     for flag, given in (("--table", args.table), ("--omega-max", args.omega_max), ("--heading", args.heading),
                         ("--delay", args.delay), ("--executor", args.executor)):  # fmt: skip
         if given:
             raise UsageError(f"{flag}: not available for a mission with slot regions or a family")
-    if args.standby is not None and args.standby not in ("distance", "time"):
-        raise UsageError(f"--standby: a mission with slot regions or a family takes distance or time, got {args.standby}")
+    allowed = ("distance", "time") if loaded_regions(mission) else ("distance", "time", "formation")
+    if args.standby is not None and args.standby not in allowed:
+        raise UsageError(f"--standby: a mission with {'slot regions' if loaded_regions(mission) else 'a family'} takes "
+                         f"{', '.join(allowed)}, got {args.standby}")  # fmt: skip
     changes: dict[str, Any] = {"seed": args.seed}
     if args.standby is not None:
         changes["standby"] = args.standby

@@ -8,7 +8,7 @@ A mission file with ``region`` in its ``[[uav]]`` tables, or with a ``[family]``
     max_speed = 20.0
     horizon = 10                  # commands per scenario
     start = [[0, 0], [-30, 30]]   # one point per UAV (a family's default: its base)
-    standby = "time"              # optional: "distance" (default) or "time"
+    standby = "time"              # optional: "distance" (default), "time", or "formation" (families)
     samples = 100000              # optional: Monte Carlo scenarios
     seed = 0                      # optional
     [[uav]]
@@ -53,6 +53,11 @@ from .errors import MissionError, SdfastError
 from .mission import is_continuous, read_mission_file
 from .motion import move_time
 
+#: Standby choices: per UAV for distance or time, or for the whole formation (families only:
+#: the conic formation-level points fitted on FORMATION_FIT sampled formations).
+STANDBY_CHOICES = (*OBJECTIVES, "formation")
+FORMATION_FIT = 256
+
 _KEYS = {"leader_speed", "max_speed", "horizon", "start", "standby", "samples", "seed", "uav", "family"}
 _FAMILY_KEYS = {"base", "scale", "rotation"}
 _REGIONS = {"polygon", "box", "gaussian", "nodes"}
@@ -66,8 +71,10 @@ class ContinuousMission:
     independent) or from ``family`` (the whole formation at once), ``horizon`` commands from
     ``start`` (N, D).
 
-    ``standby``: "distance" (the spatial median of each UAV's slots) or "time" (least expected
-    switch time); ``samples`` Monte Carlo scenarios from ``seed``.
+    ``standby``: "distance" (the spatial median of each UAV's slots), "time" (least expected
+    switch time), or for a family "formation" (least expected time until the whole formation
+    holds its slots: the conic formation-level points, fitted on 256 sampled formations);
+    ``samples`` Monte Carlo scenarios from ``seed``.
 
     Parameters
     ----------
@@ -78,7 +85,7 @@ class ContinuousMission:
     regions : sequence of Density, optional
         One per UAV (or ``family``).
     family : Family, optional
-    standby : {"distance", "time"}
+    standby : {"distance", "time", "formation"}
     samples, seed : int
 
     Examples
@@ -125,8 +132,10 @@ class ContinuousMission:
         if len(names) != count or not all(isinstance(n, str) for n in names):
             raise MissionError(f"uav: expected {count} names, one per UAV")
         set_(self, "names", names)
-        if self.standby not in OBJECTIVES:
-            raise MissionError(f"standby: expected one of {', '.join(OBJECTIVES)}, got {self.standby!r}")
+        if self.standby not in STANDBY_CHOICES:
+            raise MissionError(f"standby: expected one of {', '.join(STANDBY_CHOICES)}, got {self.standby!r}")
+        if self.standby == "formation" and self.family is None:
+            raise MissionError('standby: "formation" needs a family (the formation moves as a whole); regions are independent, use "time"')
         for name, low in (("horizon", 1), ("samples", 1), ("seed", 0)):
             try:
                 set_(self, name, integer(getattr(self, name), name, low=low))
@@ -367,7 +376,12 @@ def evaluate_continuous(mission: ContinuousMission) -> ContinuousResult:
         f = evaluate_formation_density(list(m.regions), start=m.start, standby=standby, **speeds, **run)
     else:
         assert m.family is not None
-        sd_fit = standby_for_family(m.family, objective=m.standby, samples=min(m.samples, 10**5), seed=m.seed, **speeds)
+        fit = {"objective": "time", "formation_samples": min(m.samples, FORMATION_FIT)} if m.standby == "formation" else {"objective": m.standby}
+        sd_fit = standby_for_family(m.family, samples=min(m.samples, 10**5), seed=m.seed, **fit, **speeds)
+        if m.standby == "formation":
+            # The formation-level points (or the per-UAV ones where they did better on all
+            # the samples), with the per-UAV standard errors as the points' own.
+            sd_fit["x"] = sd_fit["formation_x"]
         for i, name in enumerate(m.names):
             one = family(m.family.base[i : i + 1], scale=m.family.scale, rotation=m.family.rotation)
             r = evaluate_family(one, start=m.start[i : i + 1], standby=sd_fit.x[i : i + 1], **speeds, **run)
