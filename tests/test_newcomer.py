@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 import sdfast
-from sdfast.scenario import count_text
+from sdfast.stats import count_text
 from shared import GOOD, one_error_line, run
 
 

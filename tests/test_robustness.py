@@ -103,7 +103,7 @@ def test_long_command_lists_are_counted_and_refused_quickly():
     start = time.perf_counter()
     refused(ValueError, r"^max_scenarios: about 2\.3e286267 scenarios exceed max_scenarios", sdfast.evaluate_scenarios, C, C0, [1, 2, 3] * 200_000)
     assert time.perf_counter() - start < 30  # once minutes: an exact count nobody asked for
-    from sdfast.scenario import count_text
+    from sdfast.stats import count_text
 
     assert count_text(2**5000) == "about 1.4e1505"  # beyond Python's 4300-digit str limit
     assert count_text(10**15) == str(10**15)

@@ -72,19 +72,9 @@ from .median import geometric_median
 from .mission import MarkovSpec, Mission, load_mission
 from .motion import move_time, relative_speed
 from .turn import TurnResult, TurnStandbyResult, turn_path, turn_standby, turn_time
-from .scenario import (
-    PartialStats,
-    ScenarioPlan,
-    ScenarioStats,
-    ScenarioTask,
-    count_scenarios,
-    evaluate_scenarios,
-    mean_tp,
-    plan_scenarios,
-    run_task,
-    scenario_table,
-    sufficient_speed,
-)
+from .scenario import evaluate_scenarios, mean_tp, scenario_table, sufficient_speed
+from .stats import ScenarioStats, count_scenarios
+from .tasks import PartialStats, ScenarioPlan, ScenarioTask, plan_scenarios, run_task
 from .standby import (
     FormationStandbyResult,
     StandbyResult,

@@ -41,7 +41,7 @@ from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .kinematics import GUIDANCES
 from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
-from .scenario import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
+from .stats import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
 from .turn import HEADINGS
 
 

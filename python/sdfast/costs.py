@@ -27,7 +27,7 @@ from .errors import MissionError, SdfastError
 from .median import geometric_median
 from .mission import Mission
 from .motion import times_of
-from .scenario import ScenarioStats
+from .stats import ScenarioStats
 from .standby import formation_standby, standby_point
 from .flight import aircraft_standby, plan_energy, plan_switch, position_at
 from .turn import turn_path, turn_standby, turn_time

@@ -28,7 +28,8 @@ from .analyses.summary import MissionResult, mission_result
 from .costs import CostModel, time_costs
 from .errors import SdfastError
 from .mission import Mission
-from .scenario import ScenarioPlan, ScenarioStats, plan_scenarios, run_task
+from .stats import ScenarioStats
+from .tasks import ScenarioPlan, plan_scenarios, run_task
 
 __all__ = ["evaluate_on", "local_cluster", "run_plan", "threads_per_task"]
 

@@ -51,7 +51,7 @@ from .energy import Aircraft
 from .errors import MissionError, SdfastError
 from .markov import check_transition
 from .motion import move_time
-from .scenario import count_scenarios
+from .stats import count_scenarios
 from .turn import HEADINGS
 
 STANDBY_CHOICES = ("distance", "time", "formation")

@@ -16,7 +16,7 @@ from .._validate import choice
 from ..costs import assignment_costs, standby_set, switch_assignments
 from ..errors import MissionError
 from ..mission import ASSIGNMENT_CHOICES, Mission
-from ..scenario import EngineOptions, ScenarioStats
+from ..stats import EngineOptions, ScenarioStats
 from .summary import evaluate, stats_keys
 
 

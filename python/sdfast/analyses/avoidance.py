@@ -28,7 +28,8 @@ from ..costs import (
 )
 from ..errors import MissionError
 from ..mission import Mission
-from ..scenario import ScenarioStats, evaluate_scenarios
+from ..scenario import evaluate_scenarios
+from ..stats import ScenarioStats
 from .collisions import _positive
 from .summary import stats_keys
 

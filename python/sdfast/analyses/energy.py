@@ -11,7 +11,7 @@ import numpy as np
 from .._html import HtmlReport
 from ..costs import energy_costs
 from ..mission import Mission
-from ..scenario import EngineOptions, ScenarioStats
+from ..stats import EngineOptions, ScenarioStats
 from .summary import evaluate
 
 

@@ -21,7 +21,7 @@ from ..costs import (
 )
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
-from ..scenario import EngineOptions, ScenarioStats
+from ..stats import EngineOptions, ScenarioStats
 from .summary import evaluate
 
 

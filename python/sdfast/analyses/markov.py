@@ -16,7 +16,7 @@ from ..costs import move_times, points_for, transition_costs, with_formation
 from ..errors import MissionError, SdfastError
 from ..markov import formation_visits, stationary_distribution
 from ..mission import Mission
-from ..scenario import ScenarioStats, bin_edges, stats_from_core
+from ..stats import ScenarioStats, bin_edges, stats_from_core
 
 #: The Delta_time histogram of the Monte Carlo estimate.
 _HIST = (-1.0, 1.0, 40)

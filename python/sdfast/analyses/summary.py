@@ -12,15 +12,9 @@ from .._html import HtmlReport
 from .._validate import json_value
 from ..costs import CostModel, time_costs
 from ..mission import Mission
-from ..scenario import (
-    EngineOptions,
-    ScenarioPlan,
-    ScenarioStats,
-    evaluate_scenarios,
-    mean_tp,
-    plan_scenarios,
-    scenario_table,
-)
+from ..scenario import evaluate_scenarios, mean_tp, scenario_table
+from ..stats import EngineOptions, ScenarioStats
+from ..tasks import ScenarioPlan, plan_scenarios
 
 
 def stats_keys(s: ScenarioStats) -> dict[str, Any]:

@@ -16,7 +16,7 @@ from .._validate import real
 from ..costs import time_costs
 from ..errors import SdfastError
 from ..mission import Mission
-from ..scenario import EngineOptions
+from ..stats import EngineOptions
 from .summary import MissionResult, evaluate
 
 #: The mission numbers a sweep may vary.
