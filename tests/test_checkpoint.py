@@ -87,7 +87,10 @@ def test_a_run_killed_partway_resumes_to_the_same_bytes(tmp_path, executor):
     assert code == -signal.SIGKILL
     kept = sorted(directory.glob("task-*.bin"))
     assert 5 <= len(kept) < tasks, len(kept)
+    # A write cut short by the kill leaves at most a temporary file, which the resume drops.
+    (directory / ".task-00000099.bin.1-deadbeef.tmp").write_bytes(b"half a task")
     code, resumed = _child(tmp_path, executor, directory, kill_after=0)
+    assert not list(directory.glob(".task-*.tmp"))
     assert code == 0 and resumed is not None
     # The progress bar starts at the resumed tasks and counts up to all of them.
     assert resumed["progress"][0] == [len(kept), tasks] and resumed["progress"][-1] == [tasks, tasks]

@@ -69,6 +69,9 @@ class Checkpoint:
             manifest = self.path / _MANIFEST
             if manifest.exists():
                 self._check(manifest)
+                # Temporary files of a run killed mid-write: never renamed, never read.
+                for stale in self.path.glob(".task-*.tmp"):
+                    stale.unlink(missing_ok=True)
             elif any(self.path.iterdir()):
                 raise SdfastError(f"{name}: {self.path} is not empty and holds no sdfast checkpoint; give a new or empty directory")
             else:
