@@ -78,8 +78,13 @@ fn the_certificate_holds_from_the_solvers_variables_alone() {
             (primal - dual).abs() <= 1e-8 * primal.abs().max(1.0),
             "{primal} {dual}"
         );
+        // The reported bound is the duals' objective less their residual's worth: below the
+        // solver's dual value, below the time at the returned points, and close to both.
+        assert!(sol.dual <= dual * seconds + 1e-12 * sol.time.abs() && sol.dual <= sol.time);
         assert!(
-            (sol.gap - (primal - dual) * seconds).abs() <= 1e-9 * sol.time.max(1e-300) + 1e-300
+            sol.gap == sol.time - sol.dual && sol.gap <= 1e-7 * sol.time.max(1e-300) + 1e-12,
+            "{}",
+            sol.gap
         );
         // The exact objective at the returned points is the primal value, to the tolerance.
         assert!(
@@ -116,6 +121,12 @@ fn never_worse_than_the_smoothed_descent() {
             conic.time <= descent + tolerance,
             "trial {trial}: conic {} > descent {descent}",
             conic.time
+        );
+        // The lower bound holds without any tolerance: no points do better than it.
+        assert!(
+            conic.dual <= descent && conic.dual <= conic.time,
+            "trial {trial}: bound {} above {descent}",
+            conic.dual
         );
         assert_eq!(
             conic.time,

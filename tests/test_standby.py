@@ -168,12 +168,12 @@ def test_formation_standby_is_never_worse_than_per_uav_choices(case):
     for objective in ("distance", "time"):
         per_uav = sdfast.standby_point(slots, q, objective=objective, **speeds).x
         other = sdfast.formation_time(slots, q, per_uav, **speeds)
-        # The dual bound holds for every point, to the solver's feasibility tolerance (1e-10
-        # of the scaled problem, whose unit is the slots' spread at top speed): no standby
-        # points beat the result by more than that.
+        # The dual bound holds for every point, whatever the duals' residual; the result is
+        # optimal to the solver's tolerance (1e-9 of the scaled problem, whose unit is the
+        # slots' spread at top speed).
         mid = (slots.max(axis=(0, 1)) + slots.min(axis=(0, 1))) / 2
         slack = 1e-8 * np.abs(slots - mid).max() / speeds["max_speed"] + 1e-12 * other
-        assert r.lower_bound <= other + slack and value <= other + slack
+        assert r.lower_bound <= other * (1 + 1e-12) and value <= other + slack
 
 
 def test_formation_standby_improves_example_4():

@@ -180,11 +180,11 @@ class FormationStandbyResult(OptimizeResult):
         The expected formation switch time from them, ``sum_b q_b max_i tau_i(P_ib - x_i)``
         (evaluated exactly at ``x``).
     gap : float
-        Bound on ``time`` minus the optimum (s): ``time`` minus the conic solver's dual
-        objective, a lower bound of every point's time to the solver's feasibility tolerance
-        (1e-10 of the scaled problem).
+        Certified bound on ``time`` minus the optimum (s): ``time`` minus ``lower_bound``.
     lower_bound : float
-        That dual objective (s).
+        A lower bound of every standby points' time (s): the solver's duals, projected into
+        their cones, less what their residual could be worth at an optimum (bounded from
+        ``time``), so it holds whatever the solver's accuracy.
     success : bool
         Whether the solver reached its tolerance ("solved" or "almost solved").
     status : str

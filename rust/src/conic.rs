@@ -40,6 +40,11 @@ pub struct Program {
     /// Coordinates `(p - centre) / length`; times `t V_max / length`.
     pub centre: Vec<f64>,
     pub length: f64,
+    pub uavs: usize,
+    pub formations: usize,
+    pub dim: usize,
+    /// `V_l / V_max`.
+    pub speed_ratio: f64,
 }
 
 /// The certified optimum (or what the solver reached, with its status).
@@ -49,9 +54,12 @@ pub struct ConicSolution {
     pub x: Vec<f64>,
     /// `sum_b q_b max_i tau_i(P_ib - x_i)` at `x`, seconds (exact evaluation).
     pub time: f64,
-    /// The solver's duality gap, `primal - dual` objective, in seconds (>= 0 up to rounding).
+    /// `time - dual`, seconds: how far `time` can be above the optimum.
     pub gap: f64,
+    /// The solver's primal objective, seconds.
     pub primal: f64,
+    /// A lower bound of the optimum from the solver's duals, valid whatever their residual
+    /// (see `dual_bound`), seconds.
     pub dual: f64,
     /// The solver's status in words ("solved", "almost solved", "max iterations", ...).
     pub status: &'static str,
@@ -163,7 +171,65 @@ pub fn program(
         cone_dim: d + 1,
         centre,
         length,
+        uavs: n,
+        formations: m,
+        dim: d,
+        speed_ratio: r,
     })
+}
+
+/// `(t, u)` projected onto the second-order cone `{t >= |u|}`.
+fn project_soc(v: &mut [f64]) {
+    let norm = v[1..].iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm <= v[0] {
+        return;
+    }
+    if norm <= -v[0] {
+        v.iter_mut().for_each(|x| *x = 0.0);
+        return;
+    }
+    let scale = (v[0] + norm) / 2.0;
+    v[0] = scale;
+    v[1..].iter_mut().for_each(|x| *x *= scale / norm);
+}
+
+/// A lower bound of the optimum from the solver's duals `y`, valid whatever their residual
+/// (scaled units; `best` is the objective at a feasible point, here the returned one).
+///
+/// With `y` projected into the (self-dual) cones, `y's >= 0` for every feasible slack
+/// `s = b - A z`, so every feasible `z` has `q'z >= q'z - y'(b - A z) = r'z - b'y` with
+/// `r = A'y + q`. At the optimum `z*`: `t*_f >= 0` (times) and `q't* <= best`, so
+/// `t*_f <= best / q_f`; and `tau >= |d| / (1 + V_l / V_max)` in these units, so each
+/// `|P_if - x*_i| <= (1 + r) t*_f`. Hence `|z*|_inf <= Z` below, and the optimum is at least
+/// `-b'y - |r|_1 Z`. Rounding of these sums is covered by a relative margin.
+fn dual_bound(p: &Program, y: &[f64], best: f64) -> f64 {
+    let mut y = y.to_vec();
+    y.chunks_mut(p.cone_dim).for_each(project_soc);
+    let mut r = p.q.clone();
+    for (col, out) in r.iter_mut().enumerate() {
+        for k in p.a.colptr[col]..p.a.colptr[col + 1] {
+            *out += p.a.nzval[k] * y[p.a.rowval[k]];
+        }
+    }
+    let residual: f64 = r.iter().map(|v| v.abs()).sum();
+    let by: f64 = p.b.iter().zip(&y).map(|(b, y)| b * y).sum();
+    // Formations with weight: t*_f <= best / q_f, and any one of them bounds every x*_i.
+    let r_speed = p.speed_ratio;
+    let weighted = (0..p.formations)
+        .map(|f| p.q[p.uavs * p.dim + f])
+        .filter(|&w| w > 0.0);
+    let t_weighted = weighted.clone().map(|w| best / w).fold(0.0f64, f64::max);
+    let t_closest = weighted.map(|w| best / w).fold(f64::INFINITY, f64::min);
+    let x_top = 1.0 + (1.0 + r_speed) * t_closest;
+    // Formations without weight: at an optimum their t_f can be the slowest of their times,
+    // at most |d| / (1 - r) with |d|_2 <= sqrt(D) (1 + x_top).
+    let t_free = (p.dim as f64).sqrt() * (1.0 + x_top) / (1.0 - r_speed);
+    let has_free = (0..p.formations).any(|f| p.q[p.uavs * p.dim + f] == 0.0);
+    let z_top = x_top
+        .max(t_weighted)
+        .max(if has_free { t_free } else { 0.0 });
+    let bound = -by - residual * z_top;
+    bound - 1e-12 * (by.abs() + residual * z_top + best.abs())
 }
 
 /// The formation-level standby points by the conic program; the statuses other than solved
@@ -204,12 +270,13 @@ pub fn formation_standby_conic(
         .map(|j| sol.x[j] * p.length + p.centre[j % d])
         .collect();
     let time = formation_time(slots, q, &x, n, m, d, speeds);
+    let dual = dual_bound(&p, &sol.z, time / seconds) * seconds;
     Ok(ConicSolution {
         x,
         time,
-        gap: (sol.obj_val - sol.obj_val_dual) * seconds,
+        gap: (time - dual).max(0.0),
         primal: sol.obj_val * seconds,
-        dual: sol.obj_val_dual * seconds,
+        dual,
         status,
         solved,
         iterations: sol.iterations,
