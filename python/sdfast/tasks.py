@@ -215,7 +215,8 @@ class ScenarioPlan:
         """
         progress = callback(progress, "progress")
         store, partials = self.resume(checkpoint)
-        todo = [t for t in self.tasks if t.index not in {p.index for p in partials}]
+        finished = {p.index for p in partials}
+        todo = [t for t in self.tasks if t.index not in finished]
         if progress is not None and partials:
             progress(len(partials), len(self.tasks))
         for p in self._results(todo, executor, workers, ordered=store is None):
