@@ -23,6 +23,25 @@ _MESSAGES = np.array(_core.STATUS_MESSAGES, dtype=object)
 _SUCCESS = np.array(_core.STATUS_SUCCESS, dtype=bool)
 
 
+def batch_shape(pts: np.ndarray, w: np.ndarray | None) -> tuple[int, ...]:
+    """The batch shape of point sets ``pts`` (..., M, D) with weights ``w`` (..., M) or None
+    broadcast against them; a clear error when they do not broadcast."""
+    batch: tuple[int, ...] = pts.shape[:-2]
+    if w is None:
+        return batch
+    if w.ndim == 0:
+        raise SdfastError("weights: expected shape (..., M), got a scalar")
+    try:
+        batch = np.broadcast_shapes(batch, w.shape[:-1])
+        if w.shape[-1] not in (1, pts.shape[-2]):
+            raise ValueError
+    except ValueError:
+        raise SdfastError(
+            f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
+        ) from None
+    return batch
+
+
 def geometric_median(
     points: Any,
     weights: Any = None,
@@ -108,18 +127,7 @@ def geometric_median(
             message=_core.STATUS_MESSAGES[status],
         )
 
-    batch: tuple[int, ...] = pts.shape[:-2]
-    if w is not None:
-        if w.ndim == 0:
-            raise SdfastError("weights: expected shape (..., M), got a scalar")
-        try:
-            batch = np.broadcast_shapes(batch, w.shape[:-1])
-            if w.shape[-1] not in (1, m):
-                raise ValueError
-        except ValueError:
-            raise SdfastError(
-                f"weights: shape {w.shape} does not broadcast against points' (..., M) = {pts.shape[:-1]}"
-            ) from None
+    batch = batch_shape(pts, w)
     if not batch and w is not None:  # one set, weights of shape (1, ..., 1, M) or (1,)
         return geometric_median(
             pts, np.broadcast_to(w, (m,)), tol=tol, max_iter=max_iter, workers=workers, closed_form=closed_form

@@ -20,7 +20,7 @@ from ._validate import (
     workers_count,
 )
 from .errors import SdfastError
-from .median import batch_fields, geometric_median
+from .median import batch_fields, batch_shape, geometric_median
 from .motion import move_time, times_of
 
 OBJECTIVES = ("distance", "time")
@@ -129,12 +129,13 @@ def standby_point(
     pts = as_float_array(points, "points")
     if pts.ndim < 2:
         raise SdfastError(f"points: expected shape (..., M, D), got an array of shape {pts.shape}")
-    med = geometric_median(pts, weights, tol=tol, max_iter=max_iter, workers=workers)
-    batch, (m, d) = med.x.shape[:-1], pts.shape[-2:]
-    w = np.ones(m) if weights is None else as_float_array(weights, "weights")
-    q = np.broadcast_to(w, batch + (m,))
-    p = np.broadcast_to(pts, batch + (m, d))
+    m, d = pts.shape[-2:]
+    w = None if weights is None else as_float_array(weights, "weights")
+    batch = batch_shape(pts, w)
     if objective == "distance":
+        med = geometric_median(pts, w, tol=tol, max_iter=max_iter, workers=workers)
+        q = np.broadcast_to(np.ones(m) if w is None else w, batch + (m,))
+        p = np.broadcast_to(pts, batch + (m, d))
         return StandbyResult(
             x=med.x,
             time=_scalar(_expected_time(p, q, med.x, vl, vm, a)),
@@ -146,11 +147,17 @@ def standby_point(
             status=med.status,
             message=med.message,
         )
-    n_sets = int(np.prod(batch))
-    p3 = np.ascontiguousarray(p).reshape(n_sets, m, d)
-    q2 = np.ascontiguousarray(q).reshape(n_sets, m)
     options = (positive_float(tol, "tol"), integer(max_iter, "max_iter", low=1, high=MAX_COUNT32), True)
-    r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, workers_count(workers))
+    n_workers = workers_count(workers)
+    n_sets = int(np.prod(batch))
+    p3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
+    if w is None:
+        q2 = None
+    elif all(s == 1 for s in w.shape[:-1]):
+        q2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
+    else:
+        q2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
+    r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, n_workers)
     representable(np.asarray(r["fun"]), "points", "move time")
     f = batch_fields(r, batch)
     return StandbyResult(

@@ -12,7 +12,7 @@
 //!   time-optimal points.
 
 use crate::error::Result;
-use crate::median::{fermat_weber_batch, Options, Sets, Solution, Status};
+use crate::median::{check_batch, fermat_weber_batch, Options, Sets, Solution, Status};
 use crate::motion::{safe_scale, Speeds};
 use crate::parallel::Run;
 use rayon::prelude::*;
@@ -33,16 +33,30 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
             return s * expected(points, q, x, &unit);
         }
     }
-    expected(points, q, x, &|d| speeds.switch_time(d))
+    weighted_sum(points, q, x, |d| speeds.switch_time(d))
 }
 
 /// Any switch time `time(P_j - x)` summed with weights `q`, per unit weight.
 pub fn expected(points: &[f64], q: &[f64], x: &[f64], time: &dyn Fn(&[f64]) -> f64) -> f64 {
+    weighted_sum(points, q, x, time)
+}
+
+/// [`expected`] for any `time` (inlined where it is known: the batches call it per set).
+#[inline]
+fn weighted_sum(points: &[f64], q: &[f64], x: &[f64], time: impl Fn(&[f64]) -> f64) -> f64 {
     let d = x.len();
     // Weights relative to the largest: subnormal weights would underflow in their products.
     let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
     let total: f64 = q.iter().map(|w| w / largest).sum();
-    let mut diff = vec![0.0; d];
+    // Small dimensions on the stack: no allocation per set.
+    let mut small = [0.0; 4];
+    let mut large = Vec::new();
+    let diff = if d <= small.len() {
+        &mut small[..d]
+    } else {
+        large.resize(d, 0.0);
+        &mut large[..]
+    };
     points
         .chunks(d)
         .zip(q)
@@ -51,10 +65,26 @@ pub fn expected(points: &[f64], q: &[f64], x: &[f64], time: &dyn Fn(&[f64]) -> f
                 .zip(p)
                 .zip(x)
                 .for_each(|((o, a), b)| *o = a - b);
-            (w / largest) * time(&diff)
+            (w / largest) * time(diff)
         })
         .sum::<f64>()
         / total
+}
+
+/// The middle of the bounding box of a set of points of `centre.len()` coordinates, into
+/// `centre`; `D` is that length when known at compile time (the loop is then unrolled), or 0.
+#[inline(always)]
+fn box_centre<const D: usize>(set: &[f64], centre: &mut [f64]) {
+    let d = if D == 0 { centre.len() } else { D };
+    for (a, c) in centre.iter_mut().enumerate() {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in set.chunks_exact(d) {
+            lo = lo.min(p[a]);
+            hi = hi.max(p[a]);
+        }
+        // Halves first: the midpoint of -1e308 and 1e308 stays finite.
+        *c = lo / 2.0 + hi / 2.0;
+    }
 }
 
 /// Time-optimal standby points of `n_sets` sets: the points `x`, and per set the solver's
@@ -69,6 +99,7 @@ pub fn time_standby_batch(
     x: &mut [f64],
     run: Run,
 ) -> Result<Vec<Solution>> {
+    let n_sets = check_batch(&sets, &[], opts, x.len())?;
     let Sets {
         points,
         weights,
@@ -83,23 +114,33 @@ pub fn time_standby_batch(
     let r = vl / vm;
     let lateral = ((1.0 - r) * (1.0 + r)).sqrt();
     let scale: Vec<f64> = (0..d).map(|a| if a == 0 { 1.0 } else { lateral }).collect();
-    let centres: Vec<f64> = (0..x.len() / d)
-        .flat_map(|i| {
-            let set = &points[i * m * d..(i + 1) * m * d];
-            (0..d).map(move |a| {
-                let column = set.chunks(d).map(|p| p[a]);
-                let lo = column.clone().fold(f64::INFINITY, f64::min);
-                let hi = column.fold(f64::NEG_INFINITY, f64::max);
-                // Halves first: the midpoint of -1e308 and 1e308 stays finite.
-                lo / 2.0 + hi / 2.0
-            })
-        })
-        .collect();
-    let q_pts: Vec<f64> = points
-        .iter()
-        .enumerate()
-        .map(|(i, v)| (v - centres[i / (m * d) * d + i % d]) * scale[i % d])
-        .collect();
+    let mut centres = vec![0.0; n_sets * d];
+    let mut q_pts = vec![0.0; points.len()];
+    let centre_and_scale = |(i, (centre, q)): (usize, (&mut [f64], &mut [f64]))| {
+        let set = &points[i * m * d..(i + 1) * m * d];
+        match d {
+            2 => box_centre::<2>(set, centre),
+            3 => box_centre::<3>(set, centre),
+            _ => box_centre::<0>(set, centre),
+        }
+        for (k, (o, v)) in q.iter_mut().zip(set).enumerate() {
+            *o = (v - centre[k % d]) * scale[k % d];
+        }
+    };
+    let workers = run.workers;
+    let pool = Run::threads(workers);
+    let parallel = pool.is_parallel();
+    pool.install(|| {
+        let sets = centres.chunks_mut(d).zip(q_pts.chunks_mut(m * d));
+        if parallel {
+            let sets = centres.par_chunks_mut(d).zip(q_pts.par_chunks_mut(m * d));
+            sets.enumerate()
+                .with_min_len(256)
+                .for_each(centre_and_scale);
+        } else {
+            sets.enumerate().for_each(centre_and_scale);
+        }
+    })?;
     let mut linear = vec![0.0; d];
     linear[0] = -r;
     let mut seg = vec![0.0; x.len() * 2];
@@ -107,19 +148,18 @@ pub fn time_standby_batch(
         points: &q_pts,
         ..sets
     };
-    let workers = run.workers;
     let mut sols = fermat_weber_batch(scaled, &linear, opts, x, &mut seg, run)?;
     // Seconds per unit of the scaled objective, and the Lipschitz constant of tau (its
     // steepest direction is straight behind, at V_max - V_l).
     let seconds = 1.0 / (vm * (1.0 - r) * (1.0 + r));
     let lipschitz = 1.0 / (vm * (1.0 - r));
-    for (i, sol) in sols.iter_mut().enumerate() {
+    let ones = vec![1.0; m];
+    let to_caller = |shift: &mut Vec<f64>, (i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
         let pts = &points[i * m * d..(i + 1) * m * d];
-        let xi = &mut x[i * d..(i + 1) * d];
         let centre = &centres[i * d..(i + 1) * d];
         // The rounding of each coordinate; its length from the largest (far from the origin
         // the roundings' squares would overflow).
-        let mut shift = vec![0.0f64; d];
+        shift.iter_mut().for_each(|e| *e = 0.0);
         if sol.vertex >= 0 {
             // The caller's data point exactly, not a round trip through the scaling.
             let v = sol.vertex as usize;
@@ -137,18 +177,31 @@ pub fn time_standby_batch(
         } else {
             0.0
         };
-        let q = weights.values(i, m);
+        let q = weights.of(i, m).unwrap_or(&ones);
         let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
         // The solver's gap is in the caller's weights: per unit weight, scaled as above.
         let total: f64 = q.iter().map(|w| w / largest).sum::<f64>() * largest;
-        sol.fun = expected_time(pts, &q, xi, &constant);
+        sol.fun = expected_time(pts, q, xi, &constant);
         // Adding the centre back rounds x: the gap covers the time at the returned point.
         let rounding = lipschitz * shift_length;
         sol.gap = sol.gap * seconds / total + rounding;
         if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
             sol.status = Status::RoundingLimit;
         }
-    }
+    };
+    pool.install(|| {
+        let scratch = || vec![0.0f64; d];
+        if parallel {
+            let sets = x.par_chunks_mut(d).zip(sols.par_iter_mut());
+            sets.enumerate()
+                .with_min_len(256)
+                .for_each_init(scratch, to_caller);
+        } else {
+            let mut shift = scratch();
+            let sets = x.chunks_mut(d).zip(sols.iter_mut()).enumerate();
+            sets.for_each(|item| to_caller(&mut shift, item));
+        }
+    })?;
     if speeds.acceleration().is_some() {
         let refine = |(i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
             let q = weights.values(i, m);
@@ -159,9 +212,7 @@ pub fn time_standby_batch(
             sol.gap = f64::NAN;
             sol.vertex = -1;
         };
-        let run = Run::threads(workers);
-        let parallel = run.is_parallel();
-        run.install(|| {
+        pool.install(|| {
             if parallel {
                 x.par_chunks_mut(d)
                     .zip(sols.par_iter_mut())

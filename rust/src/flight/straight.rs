@@ -10,6 +10,11 @@ pub struct Speeds {
     leader: f64,
     max: f64,
     accel: Option<f64>,
+    /// The constant-speed move time's constants, from the speeds once (see
+    /// [`Speeds::move_time_split`]): `r = V_l / V_max`, `k = 1 - r^2`, `1 / (V_max k)`.
+    r: f64,
+    k: f64,
+    per_length: f64,
 }
 
 impl Speeds {
@@ -58,10 +63,15 @@ impl Speeds {
                 ));
             }
         }
+        let r = leader_speed / max_speed;
+        let k = 1.0 - r * r;
         Ok(Speeds {
             leader: leader_speed,
             max: max_speed,
             accel: acceleration,
+            r,
+            k,
+            per_length: 1.0 / (max_speed * k),
         })
     }
 
@@ -114,10 +124,8 @@ impl Speeds {
         // of squared speeds. Never below 0 (a zero displacement costs 0; tiny ones whose
         // squares underflow would round below), written without a branch so that loops of it
         // vectorize; NaN stays NaN.
-        let r = self.leader / self.max;
-        let k = 1.0 - r * r;
-        let root = (dx * dx + k * lateral2).sqrt();
-        let t = (r * dx + root) * (1.0 / (self.max * k));
+        let root = (dx * dx + self.k * lateral2).sqrt();
+        let t = (self.r * dx + root) * self.per_length;
         if t < 0.0 {
             0.0
         } else {
@@ -156,6 +164,7 @@ impl Speeds {
 
     /// Move time with the trapezoidal profile of thesis section 3.3 when an acceleration is set
     /// (rest to rest at leader-frame speed `V = s(u)`), else [`Speeds::move_time`].
+    #[inline]
     pub fn switch_time(&self, d: &[f64]) -> f64 {
         let (dx, lateral2, scale) = split(d);
         if scale == 1.0 || self.accel.is_none() {
@@ -215,6 +224,7 @@ pub fn safe_scale(largest: f64) -> f64 {
 /// divided by: 1, or a power of two near the largest component when its square would overflow
 /// or underflow (move times are homogeneous, `tau(c d) = c tau(d)`, so the caller multiplies
 /// back; exact, since the factor is a power of two).
+#[inline]
 fn split(d: &[f64]) -> (f64, f64, f64) {
     let largest = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale = safe_scale(largest);

@@ -12,6 +12,8 @@ use rayon::prelude::*;
 
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+#[cfg(target_arch = "x86_64")]
+mod simd;
 
 /// Two points closer than this, relative to the set's scale, are one point.
 const COINCIDENT_RTOL: f64 = 1e-14;
@@ -1080,12 +1082,13 @@ where
 /// Sets per block of the lanes kernel (each block runs on one thread, four sets in flight).
 const LANES_BLOCK: usize = 256;
 
-/// Sets `first..first + x.len() / 3` of a batch by the lanes kernel, in blocks.
+/// Sets `first..first + x.len() / D` of a batch by the lanes kernel, in blocks.
 #[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
-fn lanes_batch(
+fn lanes_batch<const D: usize>(
     points: &[f64],
     weights: Weights,
+    linear: &[f64],
     m: usize,
     opts: &Options,
     first: usize,
@@ -1096,9 +1099,10 @@ fn lanes_batch(
 ) -> std::result::Result<(), SetError> {
     type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [Solution]));
     let block = |(b, ((xs, ss), out)): Item| {
-        lanes::solve_block(
+        lanes::solve_block::<D>(
             points,
             weights,
+            linear,
             m,
             opts,
             first + b * LANES_BLOCK,
@@ -1110,8 +1114,8 @@ fn lanes_batch(
     };
     if parallel {
         let errors = x
-            .par_chunks_mut(LANES_BLOCK * 3)
-            .zip(segment.par_chunks_mut(LANES_BLOCK * 6))
+            .par_chunks_mut(LANES_BLOCK * D)
+            .zip(segment.par_chunks_mut(LANES_BLOCK * 2 * D))
             .zip(sols.par_chunks_mut(LANES_BLOCK))
             .enumerate()
             .map(block)
@@ -1120,14 +1124,59 @@ fn lanes_batch(
         first_error(errors.into_iter())
     } else {
         let blocks = x
-            .chunks_mut(LANES_BLOCK * 3)
-            .zip(segment.chunks_mut(LANES_BLOCK * 6));
+            .chunks_mut(LANES_BLOCK * D)
+            .zip(segment.chunks_mut(LANES_BLOCK * 2 * D));
         let errors = blocks
             .zip(sols.chunks_mut(LANES_BLOCK))
             .enumerate()
             .map(block);
         first_error(errors.filter_map(std::result::Result::err))
     }
+}
+
+/// The checks of a batch before it is solved: the options, `m` and `d`, the buffers' sizes for
+/// the `n_sets` answers, the weights' and the linear term's. Returns `n_sets`.
+pub fn check_batch(sets: &Sets, linear: &[f64], opts: &Options, x_len: usize) -> Result<usize> {
+    let Sets {
+        points,
+        weights,
+        m,
+        d,
+    } = *sets;
+    check_options(opts)?;
+    if m == 0 {
+        return Err(no_points());
+    }
+    check_dimensions(d)?;
+    let n_sets = x_len / d;
+    if x_len != n_sets * d || points.len() != n_sets * m * d {
+        return Err(Error::new(
+            "points",
+            format!("buffer sizes do not match {n_sets} sets of {m} points in {d} dimensions"),
+        ));
+    }
+    let wlen_ok = match weights {
+        Weights::Equal => true,
+        Weights::Shared(w) => w.len() == m,
+        Weights::PerSet(w) => w.len() == n_sets * m,
+    };
+    if !wlen_ok {
+        return Err(Error::new(
+            "weights",
+            format!("expected {m} weights per set"),
+        ));
+    }
+    if !(linear.is_empty() || linear.len() == d) {
+        return Err(Error::new("linear", format!("expected {d} numbers")));
+    }
+    let ln = linear.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(ln < 1.0) {
+        return Err(Error::new(
+            "linear",
+            format!("its length must be below 1 (got {ln}): the objective would be unbounded"),
+        ));
+    }
+    Ok(n_sets)
 }
 
 /// Weighted geometric median of each set of a batch.
@@ -1157,45 +1206,19 @@ pub fn fermat_weber_batch(
     segment: &mut [f64],
     mut run: Run,
 ) -> Result<Vec<Solution>> {
+    let n_sets = check_batch(&sets, linear, opts, x.len())?;
+    if segment.len() != 2 * x.len() {
+        return Err(Error::new(
+            "segment",
+            format!("expected {} numbers", 2 * x.len()),
+        ));
+    }
     let Sets {
         points,
         weights,
         m,
         d,
     } = sets;
-    check_options(opts)?;
-    if m == 0 {
-        return Err(no_points());
-    }
-    check_dimensions(d)?;
-    let n_sets = x.len() / d;
-    if x.len() != n_sets * d || points.len() != n_sets * m * d || segment.len() != 2 * n_sets * d {
-        return Err(Error::new(
-            "points",
-            format!("buffer sizes do not match {n_sets} sets of {m} points in {d} dimensions"),
-        ));
-    }
-    let wlen_ok = match weights {
-        Weights::Equal => true,
-        Weights::Shared(w) => w.len() == m,
-        Weights::PerSet(w) => w.len() == n_sets * m,
-    };
-    if !wlen_ok {
-        return Err(Error::new(
-            "weights",
-            format!("expected {m} weights per set"),
-        ));
-    }
-    if !(linear.is_empty() || linear.len() == d) {
-        return Err(Error::new("linear", format!("expected {d} numbers")));
-    }
-    let ln = linear.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !(ln < 1.0) {
-        return Err(Error::new(
-            "linear",
-            format!("its length must be below 1 (got {ln}): the objective would be unbounded"),
-        ));
-    }
     let parallel = run.is_parallel();
     let mut sols = vec![Solution::UNSET; n_sets];
     let mut first = 0;
@@ -1207,9 +1230,13 @@ pub fn fermat_weber_batch(
         let span = (first, n_sets);
         let chunk = || match d {
             #[cfg(target_arch = "x86_64")]
-            3 if lanes::applies(m, d, linear, n_sets) => {
-                lanes_batch(points, weights, m, opts, first, xs, ss, out, parallel)
-            }
+            2 if lanes::applies(m, d, n_sets) => lanes_batch::<2>(
+                points, weights, linear, m, opts, first, xs, ss, out, parallel,
+            ),
+            #[cfg(target_arch = "x86_64")]
+            3 if lanes::applies(m, d, n_sets) => lanes_batch::<3>(
+                points, weights, linear, m, opts, first, xs, ss, out, parallel,
+            ),
             2 => batch_impl(
                 U2, points, weights, linear, m, opts, span, xs, ss, out, parallel,
             ),
