@@ -11,8 +11,9 @@
 //!   a shrinking temperature, keeping the best point by the exact objective, from the per-UAV
 //!   time-optimal points.
 
+use crate::error::Error;
 use crate::error::Result;
-use crate::median::{check_batch, fermat_weber_batch, Options, Sets, Solution, Status};
+use crate::median::{check_batch, fermat_weber_span, Options, Sets, Solution, Status, CHUNK_SETS};
 use crate::motion::{safe_scale, Speeds};
 use crate::parallel::Run;
 use rayon::prelude::*;
@@ -20,6 +21,9 @@ use rayon::prelude::*;
 /// `tau` (or the acceleration profile) summed with weights: the expected switch time from `x`.
 pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f64 {
     if speeds.acceleration().is_none() {
+        if let Some(t) = small_expected_time(points, q, x, speeds) {
+            return t;
+        }
         // Constant-speed times are homogeneous: a set whose offsets are subnormal (or near
         // overflow) is summed at unit scale and scaled back once, so the sum is not made of
         // subnormal terms, each rounded to a few bits.
@@ -34,6 +38,91 @@ pub fn expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> f
         }
     }
     weighted_sum(points, q, x, |d| speeds.switch_time(d))
+}
+
+/// The most points and coordinates of a set whose constant-speed expected time takes
+/// [`small_expected_time`].
+const SMALL_POINTS: usize = 32;
+const SMALL_DIMENSIONS: usize = 4;
+
+/// [`expected_time`] at constant speed of a small set whose displacements need no scaling
+/// (each one's largest component within 1e-150..1e150, or 0): the move times four at a time
+/// ([`Speeds::switch_times_split`]), summed as [`expected_time`] sums them, so the same bits.
+/// None for any other set.
+fn small_expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> Option<f64> {
+    let rel = RelativeWeights::of(q)?;
+    small_expected_time_with(points, &rel, x, speeds)
+}
+
+/// The larger of `m` and `v`, `m` when `v` is NaN: `f64::max` for the non-negative numbers
+/// and NaNs it is used on here, as a plain comparison (f64::max must also order signed zeros).
+#[inline(always)]
+fn larger(m: f64, v: f64) -> f64 {
+    if v > m {
+        v
+    } else {
+        m
+    }
+}
+
+/// Weights relative to the largest (subnormal weights would underflow in their products), and
+/// their sum: what [`expected`] computes of them, once for a set of at most [`SMALL_POINTS`].
+struct RelativeWeights {
+    largest: f64,
+    rel: [f64; SMALL_POINTS],
+    m: usize,
+    sum: f64,
+}
+
+impl RelativeWeights {
+    fn of(q: &[f64]) -> Option<RelativeWeights> {
+        if q.len() > SMALL_POINTS {
+            return None;
+        }
+        let largest = q.iter().fold(0.0f64, |m, &w| larger(m, w));
+        let mut rel = [0.0; SMALL_POINTS];
+        for (r, w) in rel.iter_mut().zip(q) {
+            *r = w / largest;
+        }
+        let sum = rel[..q.len()].iter().sum();
+        Some(RelativeWeights {
+            largest,
+            rel,
+            m: q.len(),
+            sum,
+        })
+    }
+}
+
+/// [`small_expected_time`] with the set's weights given relative to the largest.
+fn small_expected_time_with(
+    points: &[f64],
+    q: &RelativeWeights,
+    x: &[f64],
+    speeds: &Speeds,
+) -> Option<f64> {
+    let (d, m) = (x.len(), q.m);
+    if d == 0 || d > SMALL_DIMENSIONS || points.len() != m * d {
+        return None;
+    }
+    let (mut dx, mut lateral2) = ([0.0; SMALL_POINTS], [0.0; SMALL_POINTS]);
+    for (j, p) in points.chunks_exact(d).enumerate() {
+        let mut diff = [0.0; SMALL_DIMENSIONS];
+        let mut largest = 0.0f64;
+        for a in 0..d {
+            diff[a] = p[a] - x[a];
+            largest = larger(largest, diff[a].abs());
+        }
+        if !((1e-150..=1e150).contains(&largest) || largest == 0.0) {
+            return None;
+        }
+        dx[j] = diff[0];
+        lateral2[j] = diff[1..d].iter().map(|v| v * v).sum();
+    }
+    let mut t = [0.0; SMALL_POINTS];
+    speeds.switch_times_split(&dx[..m], &lateral2[..m], &mut t[..m]);
+    let sum: f64 = t[..m].iter().zip(&q.rel).map(|(t, w)| w * t).sum();
+    Some(sum / q.sum)
 }
 
 /// Any switch time `time(P_j - x)` summed with weights `q`, per unit weight.
@@ -71,19 +160,42 @@ fn weighted_sum(points: &[f64], q: &[f64], x: &[f64], time: impl Fn(&[f64]) -> f
         / total
 }
 
+/// Sets per piece of the time-optimal batch (see [`time_standby_batch`]).
+const PIECE_SETS: usize = 256;
+
+/// A thread's buffers for the pieces of the time-optimal batch.
+struct Scratch {
+    centres: Vec<f64>,
+    q_pts: Vec<f64>,
+    segment: Vec<f64>,
+    shift: Vec<f64>,
+}
+
 /// The middle of the bounding box of a set of points of `centre.len()` coordinates, into
-/// `centre`; `D` is that length when known at compile time (the loop is then unrolled), or 0.
+/// `centre`, and the points less it times `scale` (per axis), into `out`; `D` is the number of
+/// coordinates when known at compile time (the loops are then unrolled), or 0.
 #[inline(always)]
-fn box_centre<const D: usize>(set: &[f64], centre: &mut [f64]) {
+fn centre_and_scale<const D: usize>(
+    set: &[f64],
+    scale: &[f64],
+    centre: &mut [f64],
+    out: &mut [f64],
+) {
     let d = if D == 0 { centre.len() } else { D };
     for (a, c) in centre.iter_mut().enumerate() {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for p in set.chunks_exact(d) {
-            lo = lo.min(p[a]);
-            hi = hi.max(p[a]);
+            // Comparisons, not f64::min/max: a NaN coordinate is the solver's to report.
+            lo = if p[a] < lo { p[a] } else { lo };
+            hi = if p[a] > hi { p[a] } else { hi };
         }
         // Halves first: the midpoint of -1e308 and 1e308 stays finite.
         *c = lo / 2.0 + hi / 2.0;
+    }
+    for (o, p) in out.chunks_exact_mut(d).zip(set.chunks_exact(d)) {
+        for a in 0..d {
+            o[a] = (p[a] - centre[a]) * scale[a];
+        }
     }
 }
 
@@ -114,94 +226,143 @@ pub fn time_standby_batch(
     let r = vl / vm;
     let lateral = ((1.0 - r) * (1.0 + r)).sqrt();
     let scale: Vec<f64> = (0..d).map(|a| if a == 0 { 1.0 } else { lateral }).collect();
-    let mut centres = vec![0.0; n_sets * d];
-    let mut q_pts = vec![0.0; points.len()];
-    let centre_and_scale = |(i, (centre, q)): (usize, (&mut [f64], &mut [f64]))| {
-        let set = &points[i * m * d..(i + 1) * m * d];
-        match d {
-            2 => box_centre::<2>(set, centre),
-            3 => box_centre::<3>(set, centre),
-            _ => box_centre::<0>(set, centre),
-        }
-        for (k, (o, v)) in q.iter_mut().zip(set).enumerate() {
-            *o = (v - centre[k % d]) * scale[k % d];
-        }
-    };
-    let workers = run.workers;
-    let pool = Run::threads(workers);
-    let parallel = pool.is_parallel();
-    pool.install(|| {
-        let sets = centres.chunks_mut(d).zip(q_pts.chunks_mut(m * d));
-        if parallel {
-            let sets = centres.par_chunks_mut(d).zip(q_pts.par_chunks_mut(m * d));
-            sets.enumerate()
-                .with_min_len(256)
-                .for_each(centre_and_scale);
-        } else {
-            sets.enumerate().for_each(centre_and_scale);
-        }
-    })?;
     let mut linear = vec![0.0; d];
     linear[0] = -r;
-    let mut seg = vec![0.0; x.len() * 2];
-    let scaled = Sets {
-        points: &q_pts,
-        ..sets
-    };
-    let mut sols = fermat_weber_batch(scaled, &linear, opts, x, &mut seg, run)?;
     // Seconds per unit of the scaled objective, and the Lipschitz constant of tau (its
     // steepest direction is straight behind, at V_max - V_l).
     let seconds = 1.0 / (vm * (1.0 - r) * (1.0 + r));
     let lipschitz = 1.0 / (vm * (1.0 - r));
     let ones = vec![1.0; m];
-    let to_caller = |shift: &mut Vec<f64>, (i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
-        let pts = &points[i * m * d..(i + 1) * m * d];
-        let centre = &centres[i * d..(i + 1) * d];
-        // The rounding of each coordinate; its length from the largest (far from the origin
-        // the roundings' squares would overflow).
-        shift.iter_mut().for_each(|e| *e = 0.0);
-        if sol.vertex >= 0 {
-            // The caller's data point exactly, not a round trip through the scaling.
-            let v = sol.vertex as usize;
-            xi.copy_from_slice(&pts[v * d..(v + 1) * d]);
-        } else {
-            for a in 0..d {
-                let local = xi[a] / scale[a];
-                xi[a] = local + centre[a];
-                shift[a] = ((xi[a] - centre[a]) - local).abs();
+    let mut sols = vec![Solution::UNSET; n_sets];
+    // A piece of sets at a time, centred, solved and taken back while it is in the cache (a
+    // pass over the whole batch for each step would go to memory three times).
+    let piece = |scratch: &mut Scratch, (p, (xs, out)): (usize, (&mut [f64], &mut [Solution]))| {
+        let sets = p * PIECE_SETS..p * PIECE_SETS + out.len();
+        let raw = &points[sets.start * m * d..sets.end * m * d];
+        let (centres, q_pts) = (
+            &mut scratch.centres[..out.len() * d],
+            &mut scratch.q_pts[..raw.len()],
+        );
+        for (k, (centre, q)) in centres
+            .chunks_mut(d)
+            .zip(q_pts.chunks_mut(m * d))
+            .enumerate()
+        {
+            let set = &raw[k * m * d..(k + 1) * m * d];
+            match d {
+                2 => centre_and_scale::<2>(set, &scale, centre, q),
+                3 => centre_and_scale::<3>(set, &scale, centre, q),
+                _ => centre_and_scale::<0>(set, &scale, centre, q),
             }
         }
-        let most = shift.iter().fold(0.0f64, |m, &e| m.max(e));
-        let shift_length = if most > 0.0 {
-            most * shift.iter().map(|e| (e / most).powi(2)).sum::<f64>().sqrt()
-        } else {
-            0.0
+        let scaled = Sets {
+            points: q_pts,
+            weights: weights.span(sets.clone(), m),
+            m,
+            d,
         };
-        let q = weights.of(i, m).unwrap_or(&ones);
-        let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
-        // The solver's gap is in the caller's weights: per unit weight, scaled as above.
-        let total: f64 = q.iter().map(|w| w / largest).sum::<f64>() * largest;
-        sol.fun = expected_time(pts, q, xi, &constant);
-        // Adding the centre back rounds x: the gap covers the time at the returned point.
-        let rounding = lipschitz * shift_length;
-        sol.gap = sol.gap * seconds / total + rounding;
-        if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
-            sol.status = Status::RoundingLimit;
+        let segment = &mut scratch.segment[..2 * xs.len()];
+        let solved = fermat_weber_span(scaled, &linear, opts, (sets.start, n_sets), xs, segment)
+            .map_err(|e| (p, e))?;
+        for (k, ((xi, sol), solved)) in xs.chunks_mut(d).zip(out.iter_mut()).zip(solved).enumerate()
+        {
+            *sol = solved;
+            let i = sets.start + k;
+            let pts = &points[i * m * d..(i + 1) * m * d];
+            let centre = &centres[k * d..(k + 1) * d];
+            // The rounding of each coordinate; its length from the largest (far from the
+            // origin the roundings' squares would overflow).
+            let shift = &mut scratch.shift;
+            shift.fill(0.0);
+            if sol.vertex >= 0 {
+                // The caller's data point exactly, not a round trip through the scaling.
+                let v = sol.vertex as usize;
+                xi.copy_from_slice(&pts[v * d..(v + 1) * d]);
+            } else {
+                for a in 0..d {
+                    let local = xi[a] / scale[a];
+                    xi[a] = local + centre[a];
+                    shift[a] = ((xi[a] - centre[a]) - local).abs();
+                }
+            }
+            let most = shift.iter().fold(0.0f64, |m, &e| m.max(e));
+            let shift_length = if (1e-150..=1e150).contains(&most) {
+                shift.iter().map(|e| e * e).sum::<f64>().sqrt()
+            } else if most > 0.0 {
+                most * shift.iter().map(|e| (e / most).powi(2)).sum::<f64>().sqrt()
+            } else {
+                0.0
+            };
+            let q = weights.of(i, m).unwrap_or(&ones);
+            // The solver's gap is in the caller's weights: per unit weight, scaled as above.
+            let (total, fun) = match RelativeWeights::of(q) {
+                Some(rel) => (
+                    rel.sum * rel.largest,
+                    small_expected_time_with(pts, &rel, xi, &constant),
+                ),
+                None => {
+                    let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
+                    (q.iter().map(|w| w / largest).sum::<f64>() * largest, None)
+                }
+            };
+            sol.fun = fun.unwrap_or_else(|| expected_time(pts, q, xi, &constant));
+            // Adding the centre back rounds x: the gap covers the time at the returned point.
+            let rounding = lipschitz * shift_length;
+            sol.gap = sol.gap * seconds / total + rounding;
+            if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
+                sol.status = Status::RoundingLimit;
+            }
         }
+        Ok(())
     };
-    pool.install(|| {
-        let scratch = || vec![0.0f64; d];
-        if parallel {
-            let sets = x.par_chunks_mut(d).zip(sols.par_iter_mut());
-            sets.enumerate()
-                .with_min_len(256)
-                .for_each_init(scratch, to_caller);
-        } else {
-            let mut shift = scratch();
-            let sets = x.chunks_mut(d).zip(sols.iter_mut()).enumerate();
-            sets.for_each(|item| to_caller(&mut shift, item));
+    let scratch = || Scratch {
+        centres: vec![0.0; PIECE_SETS * d],
+        q_pts: vec![0.0; PIECE_SETS * m * d],
+        segment: vec![0.0; PIECE_SETS * 2 * d],
+        shift: vec![0.0; d],
+    };
+    let parallel = run.is_parallel();
+    let mut run = run;
+    let mut done = 0;
+    // Chunks of the batch between progress reports (and checks for an interruption).
+    for (xs, out) in x
+        .chunks_mut(CHUNK_SETS * d)
+        .zip(sols.chunks_mut(CHUNK_SETS))
+    {
+        let first_piece = done / PIECE_SETS;
+        let count = out.len();
+        let errors: Vec<(usize, Error)> = run.install(|| {
+            if parallel {
+                let pieces = xs
+                    .par_chunks_mut(PIECE_SETS * d)
+                    .zip(out.par_chunks_mut(PIECE_SETS));
+                pieces
+                    .enumerate()
+                    .map_init(scratch, |s, (p, piece_data)| {
+                        piece(s, (first_piece + p, piece_data))
+                    })
+                    .filter_map(std::result::Result::err)
+                    .collect()
+            } else {
+                let mut s = scratch();
+                let pieces = xs
+                    .chunks_mut(PIECE_SETS * d)
+                    .zip(out.chunks_mut(PIECE_SETS));
+                pieces
+                    .enumerate()
+                    .map(|(p, piece_data)| piece(&mut s, (first_piece + p, piece_data)))
+                    .filter_map(std::result::Result::err)
+                    .take(1)
+                    .collect()
+            }
+        })?;
+        // The first bad set's message: pieces are in the batch's order.
+        if let Some((_, e)) = errors.into_iter().min_by_key(|(p, _)| *p) {
+            return Err(e);
         }
-    })?;
+        done += count;
+        run.report(done as u64, n_sets as u64)?;
+    }
     if speeds.acceleration().is_some() {
         let refine = |(i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
             let q = weights.values(i, m);
@@ -212,7 +373,7 @@ pub fn time_standby_batch(
             sol.gap = f64::NAN;
             sol.vertex = -1;
         };
-        pool.install(|| {
+        run.install(|| {
             if parallel {
                 x.par_chunks_mut(d)
                     .zip(sols.par_iter_mut())
@@ -462,4 +623,51 @@ pub fn formation_standby(
     }
     x.copy_from_slice(&best);
     best_f
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+
+    /// The small sets' path gives the general path's bits, and leaves the sets it cannot
+    /// take to it (scaled displacements, NaN, too many points or coordinates).
+    #[test]
+    fn small_sets_give_the_general_bits() {
+        let mut rng = StdRng::seed_from_u64(3);
+        let speeds = Speeds::new(5.0, 20.0, None).unwrap();
+        let (mut taken, mut left) = (0, 0);
+        for case in 0..4000 {
+            let d = 1 + case % 5;
+            let m = 1 + case % 37;
+            let scale = [1.0, 1e-3, 1e6, 1e-160, 1e160, 1.0][case % 6];
+            let mut points: Vec<f64> = (0..m * d)
+                .map(|_| scale * rng.random_range(-1.0..1.0))
+                .collect();
+            let q: Vec<f64> = (0..m).map(|_| rng.random_range(0.0..1.0)).collect();
+            let mut x: Vec<f64> = (0..d)
+                .map(|_| scale * rng.random_range(-1.0..1.0))
+                .collect();
+            match case % 7 {
+                0 => x.copy_from_slice(&points[..d]),
+                1 => points[0] = f64::NAN,
+                2 => x[0] += 1e-155,
+                _ => {}
+            }
+            let general = weighted_sum(&points, &q, &x, |v| speeds.switch_time(v));
+            match small_expected_time(&points, &q, &x, &speeds) {
+                Some(t) => {
+                    taken += 1;
+                    assert_eq!(
+                        t.to_bits(),
+                        general.to_bits(),
+                        "case {case}: {t} against {general}"
+                    );
+                }
+                None => left += 1,
+            }
+        }
+        assert!(taken > 1000 && left > 100, "{taken} taken, {left} left");
+    }
 }

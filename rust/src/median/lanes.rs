@@ -198,7 +198,8 @@ impl<const D: usize> Group<D> {
     }
 }
 
-/// The batch's data and the outputs of one block of its sets.
+/// One block of a batch's sets: their data and outputs (set `i` of the block is set
+/// `first + i` of the batch, the index its messages name).
 struct Block<'a, const D: usize> {
     points: &'a [f64],
     weights: Weights<'a>,
@@ -206,7 +207,7 @@ struct Block<'a, const D: usize> {
     lin: Linear<D>,
     m: usize,
     opts: &'a Options,
-    /// The block's first set in the batch.
+    /// The block's first set in the batch (for messages).
     first: usize,
     x: &'a mut [f64],
     segment: &'a mut [f64],
@@ -225,8 +226,8 @@ impl<const D: usize> Block<'_, D> {
         self.handed_over += 1;
         let r = solve_one(
             &mut self.work,
-            &self.points[k * m * D..(k + 1) * m * D],
-            self.weights.of(k, m),
+            &self.points[i * m * D..(i + 1) * m * D],
+            self.weights.of(i, m),
             self.linear,
             Some(k),
             self.opts,
@@ -249,12 +250,11 @@ impl<const D: usize> Block<'_, D> {
     /// factors of 1 left out: multiplying by 1 is exact).
     fn finish(&mut self, frame: &Frame<D>, xc: [f64; D], mut sol: Solution) {
         let (i, m) = (frame.set, self.m);
-        let k = self.first + i;
         let lin = self.lin.v;
         let mut x = [0.0; D];
         if sol.vertex >= 0 {
             let v = sol.vertex as usize;
-            x.copy_from_slice(&self.points[(k * m + v) * D..(k * m + v + 1) * D]);
+            x.copy_from_slice(&self.points[(i * m + v) * D..(i * m + v + 1) * D]);
         } else {
             let mut shift = 0.0;
             for c in 0..D {
@@ -461,12 +461,12 @@ fn set_up<const D: usize>(
     let zero = V::splat(0.0);
     let Loaded { pts, q, .. } = &mut group.sets;
     // Spare lanes repeat the group's first set.
-    let sets_of: [usize; LANES] = each(|l| block.first + sets.start + if l < real { l } else { 0 });
+    let sets_of: [usize; LANES] = each(|l| sets.start + if l < real { l } else { 0 });
     let p: [&[f64]; LANES] = each(|l| &block.points[sets_of[l] * m * D..(sets_of[l] + 1) * m * D]);
     let w: [Option<&[f64]>; LANES] = each(|l| block.weights.of(sets_of[l], m));
     // The next group's numbers are fetched while this one is set up.
-    let ahead = (block.first + sets.end)..(block.first + sets.end + LANES);
-    let end = (block.first + block.x.len() / D).min(ahead.end);
+    let ahead = sets.end..(sets.end + LANES);
+    let end = (block.x.len() / D).min(ahead.end);
     if ahead.start < end {
         prefetch(&block.points[ahead.start * m * D..end * m * D]);
         if let Weights::PerSet(w) = block.weights {
@@ -774,9 +774,10 @@ fn run<const D: usize>(block: &mut Block<D>) {
     }
 }
 
-/// The one-set answers of the batch's sets `first..first + x.len() / D` (see [`applies`]),
-/// with the batch's `linear` term (empty for none), written to `x`, `segment` and `sols`, or
-/// the first bad set's index and error; and how many sets went to the one-set path.
+/// The one-set answers of the sets of `points` and `weights` (see [`applies`]), sets
+/// `first..first + x.len() / D` of their batch (the indices that messages name), with the
+/// batch's `linear` term (empty for none), written to `x`, `segment` and `sols`, or the first
+/// bad set's index in the batch and its error; and how many sets went to the one-set path.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve_block<const D: usize>(
     points: &[f64],

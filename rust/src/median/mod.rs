@@ -179,6 +179,14 @@ impl<'a> Weights<'a> {
         }
     }
 
+    /// The weights of sets `sets` of a batch of sets of `m` points, as a batch of their own.
+    pub fn span(&self, sets: std::ops::Range<usize>, m: usize) -> Weights<'a> {
+        match *self {
+            Weights::PerSet(w) => Weights::PerSet(&w[sets.start * m..sets.end * m]),
+            other => other,
+        }
+    }
+
     /// The weights of set `i` as numbers (ones when equal).
     pub fn values(&self, i: usize, m: usize) -> Vec<f64> {
         self.of(i, m).map_or_else(|| vec![1.0; m], <[f64]>::to_vec)
@@ -1027,8 +1035,8 @@ fn first_error(errors: impl Iterator<Item = SetError>) -> std::result::Result<()
     errors.min_by_key(|(i, _)| *i).map_or(Ok(()), Err)
 }
 
-/// Solve sets `first..first + x.len() / d` of a batch of `n_sets` (for error messages),
-/// writing each answer in place.
+/// Solve the sets of `points` and `weights`, sets `first..first + x.len() / d` of a batch of
+/// `n_sets` (the indices that messages name), writing each answer in place.
 #[allow(clippy::too_many_arguments)]
 fn batch_impl<D: Dim + Copy + Send + Sync>(
     dim: D,
@@ -1050,11 +1058,11 @@ where
     let single = n_sets == 1;
     type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Solution));
     let run = |work: &mut Work<D>, (i, ((xi, si), sol)): Item| {
-        let i = first + i;
-        let set = if single { None } else { Some(i) };
+        let k = first + i;
+        let set = if single { None } else { Some(k) };
         let pts = &points[i * m * d..(i + 1) * m * d];
         *sol = solve_one(work, pts, weights.of(i, m), linear, set, opts, xi, si)
-            .map_err(|e| (i, e))?;
+            .map_err(|e| (k, e))?;
         Ok(())
     };
     if parallel && x.len() > d {
@@ -1082,7 +1090,8 @@ where
 /// Sets per block of the lanes kernel (each block runs on one thread, four sets in flight).
 const LANES_BLOCK: usize = 256;
 
-/// Sets `first..first + x.len() / D` of a batch by the lanes kernel, in blocks.
+/// The sets of `points` and `weights` by the lanes kernel, in blocks: sets `first..first +
+/// x.len() / D` of their batch (for messages).
 #[cfg(target_arch = "x86_64")]
 #[allow(clippy::too_many_arguments)]
 fn lanes_batch<const D: usize>(
@@ -1099,13 +1108,14 @@ fn lanes_batch<const D: usize>(
 ) -> std::result::Result<(), SetError> {
     type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [Solution]));
     let block = |(b, ((xs, ss), out)): Item| {
+        let sets = b * LANES_BLOCK..b * LANES_BLOCK + out.len();
         lanes::solve_block::<D>(
-            points,
-            weights,
+            &points[sets.start * m * D..sets.end * m * D],
+            weights.span(sets.clone(), m),
             linear,
             m,
             opts,
-            first + b * LANES_BLOCK,
+            first + sets.start,
             xs,
             ss,
             out,
@@ -1227,40 +1237,93 @@ pub fn fermat_weber_batch(
         .zip(segment.chunks_mut(CHUNK_SETS * 2 * d))
         .zip(sols.chunks_mut(CHUNK_SETS))
     {
-        let span = (first, n_sets);
-        let chunk = || match d {
-            #[cfg(target_arch = "x86_64")]
-            2 if lanes::applies(m, d, n_sets) => lanes_batch::<2>(
-                points, weights, linear, m, opts, first, xs, ss, out, parallel,
-            ),
-            #[cfg(target_arch = "x86_64")]
-            3 if lanes::applies(m, d, n_sets) => lanes_batch::<3>(
-                points, weights, linear, m, opts, first, xs, ss, out, parallel,
-            ),
-            2 => batch_impl(
-                U2, points, weights, linear, m, opts, span, xs, ss, out, parallel,
-            ),
-            3 => batch_impl(
-                U3, points, weights, linear, m, opts, span, xs, ss, out, parallel,
-            ),
-            _ => batch_impl(
-                Dyn(d),
-                points,
-                weights,
-                linear,
-                m,
-                opts,
-                span,
-                xs,
-                ss,
-                out,
-                parallel,
-            ),
+        let count = out.len();
+        let local = Sets {
+            points: &points[first * m * d..(first + count) * m * d],
+            weights: weights.span(first..first + count, m),
+            m,
+            d,
         };
+        let chunk = || solve_span(local, linear, opts, (first, n_sets), xs, ss, out, parallel);
         run.install(chunk)?.map_err(|(_, e)| e)?;
         first += xs.len() / d;
         run.report(first as u64, n_sets as u64)?;
     }
+    Ok(sols)
+}
+
+/// The sets of `sets`, sets `first..first + x.len() / d` of a batch of `n_sets` (the indices
+/// that messages name; a batch of one set names none), solved in place: four in flight per
+/// thread where the lanes apply, else one at a time.
+#[allow(clippy::too_many_arguments)]
+fn solve_span(
+    sets: Sets,
+    linear: &[f64],
+    opts: &Options,
+    span: (usize, usize),
+    x: &mut [f64],
+    segment: &mut [f64],
+    sols: &mut [Solution],
+    parallel: bool,
+) -> std::result::Result<(), SetError> {
+    let Sets {
+        points,
+        weights,
+        m,
+        d,
+    } = sets;
+    let (first, n_sets) = span;
+    match d {
+        #[cfg(target_arch = "x86_64")]
+        2 if lanes::applies(m, d, n_sets) => lanes_batch::<2>(
+            points, weights, linear, m, opts, first, x, segment, sols, parallel,
+        ),
+        #[cfg(target_arch = "x86_64")]
+        3 if lanes::applies(m, d, n_sets) => lanes_batch::<3>(
+            points, weights, linear, m, opts, first, x, segment, sols, parallel,
+        ),
+        2 => batch_impl(
+            U2, points, weights, linear, m, opts, span, x, segment, sols, parallel,
+        ),
+        3 => batch_impl(
+            U3, points, weights, linear, m, opts, span, x, segment, sols, parallel,
+        ),
+        _ => batch_impl(
+            Dyn(d),
+            points,
+            weights,
+            linear,
+            m,
+            opts,
+            span,
+            x,
+            segment,
+            sols,
+            parallel,
+        ),
+    }
+}
+
+/// [`fermat_weber_batch`] of some sets of a larger batch, in the calling thread: `sets` are
+/// sets `first..first + x.len() / d` of a batch of `n_sets` (`span`), the indices its
+/// messages name. The answers are those of the whole batch's solve, bit for bit.
+pub fn fermat_weber_span(
+    sets: Sets,
+    linear: &[f64],
+    opts: &Options,
+    span: (usize, usize),
+    x: &mut [f64],
+    segment: &mut [f64],
+) -> Result<Vec<Solution>> {
+    let count = check_batch(&sets, linear, opts, x.len())?;
+    if segment.len() != 2 * x.len() || span.0 + count > span.1 {
+        return Err(Error::new(
+            "segment",
+            format!("expected {} numbers", 2 * x.len()),
+        ));
+    }
+    let mut sols = vec![Solution::UNSET; count];
+    solve_span(sets, linear, opts, span, x, segment, &mut sols, false).map_err(|(_, e)| e)?;
     Ok(sols)
 }
 
