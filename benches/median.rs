@@ -16,21 +16,24 @@ fn random(n: usize, seed: u64) -> Vec<f64> {
 }
 
 fn batch(c: &mut Criterion) {
-    let (sets, m, d) = (100_000, 8, 3);
-    let points = random(sets * m * d, 1);
-    let weights = random(sets * m, 2);
+    let (sets, m) = (100_000, 8);
     let opts = Options::default();
     let mut group = c.benchmark_group("median_batch");
     group.throughput(Throughput::Elements(sets as u64));
     group.sample_size(20);
-    // Four sets in flight per thread (where the processor has AVX2), then one at a time.
+    // Four sets in flight per thread (where the processor has AVX2), then one at a time; 3-D,
+    // and 2-D on two threads.
     let cases = [
-        ("1e5x8x3_parallel", None, false),
-        ("1e5x8x3_serial", Some(1), false),
-        ("1e5x8x3_parallel_one_set", None, true),
-        ("1e5x8x3_serial_one_set", Some(1), true),
+        ("1e5x8x3_parallel", 3, None, false),
+        ("1e5x8x3_serial", 3, Some(1), false),
+        ("1e5x8x3_parallel_one_set", 3, None, true),
+        ("1e5x8x3_serial_one_set", 3, Some(1), true),
+        ("1e5x8x2_parallel", 2, None, false),
+        ("1e5x8x2_parallel_one_set", 2, None, true),
     ];
-    for (name, workers, one_set) in cases {
+    for (name, d, workers, one_set) in cases {
+        let points = random(sets * m * d, 1);
+        let weights = random(sets * m, 2);
         if one_set {
             std::env::set_var("SDFAST_KERNEL", "scalar");
         } else {
@@ -75,37 +78,39 @@ fn single(c: &mut Criterion) {
     group.finish();
 }
 
-/// The time-optimal standby point on the same batch.
+/// The time-optimal standby point on the same batches (3-D and 2-D).
 fn standby(c: &mut Criterion) {
-    let (sets, m, d) = (100_000, 8, 3);
-    let points = random(sets * m * d, 1);
-    let weights = random(sets * m, 2);
+    let (sets, m) = (100_000, 8);
     let speeds = Speeds::new(5.0, 20.0, None).unwrap();
     let opts = Options::default();
     let mut group = c.benchmark_group("standby_time");
     group.throughput(Throughput::Elements(sets as u64));
     group.sample_size(10);
-    group.bench_function("1e5x8x3_parallel", |b| {
-        b.iter_batched_ref(
-            || vec![0.0; sets * d],
-            |x| {
-                time_standby_batch(
-                    Sets {
-                        points: &points,
-                        weights: Weights::PerSet(&weights),
-                        m,
-                        d,
-                    },
-                    &speeds,
-                    &opts,
-                    x,
-                    Run::threads(None),
-                )
-                .unwrap()
-            },
-            BatchSize::LargeInput,
-        )
-    });
+    for d in [3, 2] {
+        let points = random(sets * m * d, 1);
+        let weights = random(sets * m, 2);
+        group.bench_function(format!("1e5x8x{d}_parallel"), |b| {
+            b.iter_batched_ref(
+                || vec![0.0; sets * d],
+                |x| {
+                    time_standby_batch(
+                        Sets {
+                            points: &points,
+                            weights: Weights::PerSet(&weights),
+                            m,
+                            d,
+                        },
+                        &speeds,
+                        &opts,
+                        x,
+                        Run::threads(None),
+                    )
+                    .unwrap()
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
     group.finish();
 }
 

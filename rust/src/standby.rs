@@ -50,8 +50,11 @@ const SMALL_DIMENSIONS: usize = 4;
 /// ([`Speeds::switch_times_split`]), summed as [`expected_time`] sums them, so the same bits.
 /// None for any other set.
 fn small_expected_time(points: &[f64], q: &[f64], x: &[f64], speeds: &Speeds) -> Option<f64> {
-    let rel = RelativeWeights::of(q)?;
-    small_expected_time_with(points, &rel, x, speeds)
+    let mut small = SmallSet::new();
+    if !small.weigh(q) {
+        return None;
+    }
+    small.expected_time(points, x, speeds)
 }
 
 /// The larger of `m` and `v`, `m` when `v` is NaN: `f64::max` for the non-negative numbers
@@ -65,64 +68,71 @@ fn larger(m: f64, v: f64) -> f64 {
     }
 }
 
-/// Weights relative to the largest (subnormal weights would underflow in their products), and
-/// their sum: what [`expected`] computes of them, once for a set of at most [`SMALL_POINTS`].
-struct RelativeWeights {
-    largest: f64,
+/// A small set's weights relative to the largest (subnormal weights would underflow in their
+/// products) and their sum, as [`expected`] computes them, and the buffers of its move times:
+/// reused from set to set (a batch keeps one per thread).
+#[derive(Clone)]
+struct SmallSet {
     rel: [f64; SMALL_POINTS],
+    dx: [f64; SMALL_POINTS],
+    lateral2: [f64; SMALL_POINTS],
+    t: [f64; SMALL_POINTS],
     m: usize,
+    largest: f64,
     sum: f64,
 }
 
-impl RelativeWeights {
-    fn of(q: &[f64]) -> Option<RelativeWeights> {
-        if q.len() > SMALL_POINTS {
-            return None;
+impl SmallSet {
+    fn new() -> SmallSet {
+        SmallSet {
+            rel: [0.0; SMALL_POINTS],
+            dx: [0.0; SMALL_POINTS],
+            lateral2: [0.0; SMALL_POINTS],
+            t: [0.0; SMALL_POINTS],
+            m: 0,
+            largest: 0.0,
+            sum: 0.0,
         }
-        let largest = q.iter().fold(0.0f64, |m, &w| larger(m, w));
-        let mut rel = [0.0; SMALL_POINTS];
-        for (r, w) in rel.iter_mut().zip(q) {
-            *r = w / largest;
-        }
-        let sum = rel[..q.len()].iter().sum();
-        Some(RelativeWeights {
-            largest,
-            rel,
-            m: q.len(),
-            sum,
-        })
     }
-}
 
-/// [`small_expected_time`] with the set's weights given relative to the largest.
-fn small_expected_time_with(
-    points: &[f64],
-    q: &RelativeWeights,
-    x: &[f64],
-    speeds: &Speeds,
-) -> Option<f64> {
-    let (d, m) = (x.len(), q.m);
-    if d == 0 || d > SMALL_DIMENSIONS || points.len() != m * d {
-        return None;
-    }
-    let (mut dx, mut lateral2) = ([0.0; SMALL_POINTS], [0.0; SMALL_POINTS]);
-    for (j, p) in points.chunks_exact(d).enumerate() {
-        let mut diff = [0.0; SMALL_DIMENSIONS];
-        let mut largest = 0.0f64;
-        for a in 0..d {
-            diff[a] = p[a] - x[a];
-            largest = larger(largest, diff[a].abs());
+    /// Takes a set's weights; false when it has more than [`SMALL_POINTS`].
+    fn weigh(&mut self, q: &[f64]) -> bool {
+        if q.len() > SMALL_POINTS {
+            return false;
         }
-        if !((1e-150..=1e150).contains(&largest) || largest == 0.0) {
+        self.largest = q.iter().fold(0.0f64, |m, &w| larger(m, w));
+        for (r, w) in self.rel.iter_mut().zip(q) {
+            *r = w / self.largest;
+        }
+        self.m = q.len();
+        self.sum = self.rel[..q.len()].iter().sum();
+        true
+    }
+
+    /// [`small_expected_time`] of the weighed set's `points` from `x`.
+    fn expected_time(&mut self, points: &[f64], x: &[f64], speeds: &Speeds) -> Option<f64> {
+        let (d, m) = (x.len(), self.m);
+        if d == 0 || d > SMALL_DIMENSIONS || points.len() != m * d {
             return None;
         }
-        dx[j] = diff[0];
-        lateral2[j] = diff[1..d].iter().map(|v| v * v).sum();
+        for (j, p) in points.chunks_exact(d).enumerate() {
+            let mut diff = [0.0; SMALL_DIMENSIONS];
+            let mut largest = 0.0f64;
+            for a in 0..d {
+                diff[a] = p[a] - x[a];
+                largest = larger(largest, diff[a].abs());
+            }
+            if !((1e-150..=1e150).contains(&largest) || largest == 0.0) {
+                return None;
+            }
+            self.dx[j] = diff[0];
+            self.lateral2[j] = diff[1..d].iter().map(|v| v * v).sum();
+        }
+        let t = &mut self.t[..m];
+        speeds.switch_times_split(&self.dx[..m], &self.lateral2[..m], t);
+        let sum: f64 = t.iter().zip(&self.rel).map(|(t, w)| w * t).sum();
+        Some(sum / self.sum)
     }
-    let mut t = [0.0; SMALL_POINTS];
-    speeds.switch_times_split(&dx[..m], &lateral2[..m], &mut t[..m]);
-    let sum: f64 = t[..m].iter().zip(&q.rel).map(|(t, w)| w * t).sum();
-    Some(sum / q.sum)
 }
 
 /// Any switch time `time(P_j - x)` summed with weights `q`, per unit weight.
@@ -165,6 +175,7 @@ const PIECE_SETS: usize = 256;
 
 /// A thread's buffers for the pieces of the time-optimal batch.
 struct Scratch {
+    small: Box<SmallSet>,
     centres: Vec<f64>,
     q_pts: Vec<f64>,
     segment: Vec<f64>,
@@ -295,12 +306,13 @@ pub fn time_standby_batch(
             };
             let q = weights.of(i, m).unwrap_or(&ones);
             // The solver's gap is in the caller's weights: per unit weight, scaled as above.
-            let (total, fun) = match RelativeWeights::of(q) {
-                Some(rel) => (
-                    rel.sum * rel.largest,
-                    small_expected_time_with(pts, &rel, xi, &constant),
+            let small = &mut scratch.small;
+            let (total, fun) = match small.weigh(q) {
+                true => (
+                    small.sum * small.largest,
+                    small.expected_time(pts, xi, &constant),
                 ),
-                None => {
+                false => {
                     let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
                     (q.iter().map(|w| w / largest).sum::<f64>() * largest, None)
                 }
@@ -316,6 +328,7 @@ pub fn time_standby_batch(
         Ok(())
     };
     let scratch = || Scratch {
+        small: Box::new(SmallSet::new()),
         centres: vec![0.0; PIECE_SETS * d],
         q_pts: vec![0.0; PIECE_SETS * m * d],
         segment: vec![0.0; PIECE_SETS * 2 * d],
