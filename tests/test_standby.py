@@ -137,6 +137,20 @@ def test_batches_and_example_4():
     np.testing.assert_array_equal(t.x[1], slots[1, 0])
 
 
+@given(slot_sets(max_m=9), st.sampled_from([None, 0.5, 4.0]), st.sampled_from(["per set", "shared", "equal"]))
+def test_distance_standby_times_match_the_reference(case, a, weights):
+    """The distance objective's reported times (the core's batch of expected times) against the
+    reference's expected time at each returned point, for per-set, shared and equal weights."""
+    pts, w, vl, vm, rng = case
+    sets = np.stack([pts, pts[::-1] * 0.5, pts + 100.0])
+    q = {"per set": np.stack([w, w[::-1], np.ones_like(w)]), "shared": w, "equal": None}[weights]
+    r = sdfast.standby_point(sets, q, leader_speed=vl, max_speed=vm, acceleration=a)
+    for i in range(len(sets)):
+        qi = np.ones(len(w)) if q is None else (q if q.ndim == 1 else q[i])
+        want = ref.expected_time(sets[i], qi, r.x[i], vl, vm, a)
+        assert r.time[i] == pytest.approx(want, rel=1e-12, abs=1e-300)
+
+
 @given(slot_sets(dims=(2,), max_m=5), st.floats(0.5, 10.0))
 def test_acceleration_gives_a_local_optimum_among_the_candidates(case, a):
     pts, w, vl, vm, _ = case

@@ -39,6 +39,9 @@ def standby_time_batch(
     options: _Options,
     workers: int | None,
 ) -> dict[str, Any]: ...
+def expected_time_batch(
+    points: _F64, weights: _F64 | None, x: _F64, speeds: tuple[float, float, float | None], workers: int | None
+) -> _F64: ...
 def standby_formation(
     slots: _F64, q: _F64, speeds: tuple[float, float], x: _F64, descend: bool
 ) -> dict[str, Any]: ...

@@ -21,7 +21,7 @@ from ._validate import (
 )
 from .errors import SdfastError
 from .median import batch_fields, batch_shape, geometric_median
-from .motion import move_time, times_of
+from .motion import move_time
 
 OBJECTIVES = ("distance", "time")
 
@@ -55,10 +55,17 @@ class StandbyResult(OptimizeResult):
     """
 
 
-def _expected_time(points: np.ndarray, q: np.ndarray, x: np.ndarray, vl: float, vm: float, a: float | None) -> np.ndarray:
-    t = times_of(points - x[..., None, :], "points", leader_speed=vl, max_speed=vm, acceleration=a)
-    q = q / np.max(q, axis=-1, keepdims=True)  # relative to the largest: subnormal ones underflow
-    return np.sum(q * t, axis=-1) / np.sum(q, axis=-1)
+def _sets(pts: np.ndarray, w: np.ndarray | None, batch: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray | None]:
+    """The core's form of a batch: points (B, M, D) and weights None, (1, M) when one vector
+    serves every set, or (B, M)."""
+    m, d = pts.shape[-2:]
+    n_sets = int(np.prod(batch))
+    p3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
+    if w is None:
+        return p3, None
+    if all(s == 1 for s in w.shape[:-1]):
+        return p3, np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)
+    return p3, np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
 
 
 def standby_point(
@@ -132,13 +139,15 @@ def standby_point(
     m, d = pts.shape[-2:]
     w = None if weights is None else as_float_array(weights, "weights")
     batch = batch_shape(pts, w)
+    n_workers = workers_count(workers)
     if objective == "distance":
         med = geometric_median(pts, w, tol=tol, max_iter=max_iter, workers=workers)
-        q = np.broadcast_to(np.ones(m) if w is None else w, batch + (m,))
-        p = np.broadcast_to(pts, batch + (m, d))
+        p3, q2 = _sets(pts, w, batch)
+        x2 = np.ascontiguousarray(med.x).reshape(-1, d)
+        t = representable(_core.expected_time_batch(p3, q2, x2, (vl, vm, a), n_workers), "points", "move time")
         return StandbyResult(
             x=med.x,
-            time=_scalar(_expected_time(p, q, med.x, vl, vm, a)),
+            time=_scalar(t.reshape(batch)),
             gap=med.gap,
             objective="distance",
             nit=med.nit,
@@ -148,15 +157,7 @@ def standby_point(
             message=med.message,
         )
     options = (positive_float(tol, "tol"), integer(max_iter, "max_iter", low=1, high=MAX_COUNT32), True)
-    n_workers = workers_count(workers)
-    n_sets = int(np.prod(batch))
-    p3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
-    if w is None:
-        q2 = None
-    elif all(s == 1 for s in w.shape[:-1]):
-        q2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
-    else:
-        q2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
+    p3, q2 = _sets(pts, w, batch)
     r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, n_workers)
     representable(np.asarray(r["fun"]), "points", "move time")
     f = batch_fields(r, batch)

@@ -170,6 +170,37 @@ fn weighted_sum(points: &[f64], q: &[f64], x: &[f64], time: impl Fn(&[f64]) -> f
         / total
 }
 
+/// [`expected_time`] of each set of a batch from its point in `x` (`n_sets x d`), in parallel
+/// on `run`'s threads.
+pub fn expected_time_batch(sets: Sets, x: &[f64], speeds: &Speeds, run: Run) -> Result<Vec<f64>> {
+    let n_sets = check_batch(&sets, &[], &Options::default(), x.len())?;
+    let Sets {
+        points,
+        weights,
+        m,
+        d,
+    } = sets;
+    let ones = vec![1.0; m];
+    let one = |(i, t): (usize, &mut f64)| {
+        let pts = &points[i * m * d..(i + 1) * m * d];
+        let q = weights.of(i, m).unwrap_or(&ones);
+        *t = expected_time(pts, q, &x[i * d..(i + 1) * d], speeds);
+    };
+    let mut out = vec![0.0; n_sets];
+    let parallel = run.is_parallel();
+    run.install(|| {
+        if parallel {
+            out.par_iter_mut()
+                .enumerate()
+                .with_min_len(1024)
+                .for_each(one);
+        } else {
+            out.iter_mut().enumerate().for_each(one);
+        }
+    })?;
+    Ok(out)
+}
+
 /// Sets per piece of the time-optimal batch (see [`time_standby_batch`]).
 const PIECE_SETS: usize = 256;
 

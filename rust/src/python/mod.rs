@@ -163,7 +163,9 @@ mod _core {
         scenario_mean_tp, scenario_rows, scenario_stats,
     };
     #[pymodule_export]
-    use super::standby::{standby_formation, standby_formation_conic, standby_time_batch};
+    use super::standby::{
+        expected_time_batch, standby_formation, standby_formation_conic, standby_time_batch,
+    };
     #[pymodule_export]
     use super::turn::{turn_path_points, turn_standby_batch, turn_time_batch};
     #[pymodule_export]

@@ -36,6 +36,29 @@ pub(super) fn standby_time_batch<'py>(
     })
 }
 
+/// The expected switch time of each set of a batch from its standby point: points (B, M, D),
+/// weights None, (1, M) or (B, M), x (B, D). Returns the times (B,).
+#[pyfunction]
+#[pyo3(signature = (points, weights, x, speeds, workers))]
+pub(super) fn expected_time_batch<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray3<'py, f64>,
+    weights: Option<PyReadonlyArray2<'py, f64>>,
+    x: PyReadonlyArray2<'py, f64>,
+    speeds: (f64, f64, Option<f64>),
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    guarded("expected_time_batch", || {
+        let batch = sets(&points, &weights)?;
+        let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
+        let x = x.as_slice()?;
+        let t = detached(py, workers, None, |run| {
+            standby::expected_time_batch(batch, x, &speeds, run)
+        })?;
+        Ok(t.into_pyarray(py))
+    })
+}
+
 /// The formation-level objective at the standby points x (N, D) of slots (N, M, D) with
 /// probabilities q (M,), or with `descend` minimized from there. Returns a dict: x (N, D)
 /// and fun, the expected formation switch time.
