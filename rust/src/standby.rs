@@ -206,11 +206,87 @@ const PIECE_SETS: usize = 256;
 
 /// A thread's buffers for the pieces of the time-optimal batch.
 struct Scratch {
-    small: Box<SmallSet>,
+    times: PieceTimes,
     centres: Vec<f64>,
     q_pts: Vec<f64>,
     segment: Vec<f64>,
     shift: Vec<f64>,
+}
+
+/// The expected times of a piece of the time-optimal batch at its returned points, as
+/// [`expected_time`] computes them to the bit: each set's weights relative to the largest and
+/// its displacements, then every move time of the piece in one vector loop
+/// ([`Speeds::switch_times_split`]), then each set's weighted sum. A set whose displacements
+/// need scaling (see [`small_expected_time`]) is left to [`expected_time`].
+struct PieceTimes {
+    m: usize,
+    rel: Vec<f64>,
+    dx: Vec<f64>,
+    lateral2: Vec<f64>,
+    t: Vec<f64>,
+    /// Per set: the sum of its relative weights, its total weight, whether its displacements
+    /// are in range, and the rounding of its returned point.
+    sum: Vec<f64>,
+    total: Vec<f64>,
+    in_range: Vec<bool>,
+    shift_length: Vec<f64>,
+}
+
+impl PieceTimes {
+    fn new(sets: usize, m: usize) -> PieceTimes {
+        PieceTimes {
+            m,
+            rel: vec![0.0; sets * m],
+            dx: vec![0.0; sets * m],
+            lateral2: vec![0.0; sets * m],
+            t: vec![0.0; sets * m],
+            sum: vec![0.0; sets],
+            total: vec![0.0; sets],
+            in_range: vec![false; sets],
+            shift_length: vec![0.0; sets],
+        }
+    }
+
+    /// Set `k` of the piece: its points, weights and returned point `x`.
+    fn take(&mut self, k: usize, points: &[f64], q: &[f64], x: &[f64]) {
+        let (m, d) = (self.m, x.len());
+        let span = k * m..(k + 1) * m;
+        let largest = q.iter().fold(0.0f64, |m, &w| larger(m, w));
+        for (r, w) in self.rel[span.clone()].iter_mut().zip(q) {
+            *r = w / largest;
+        }
+        self.sum[k] = self.rel[span.clone()].iter().sum();
+        self.total[k] = self.sum[k] * largest;
+        let mut in_range = d <= SMALL_DIMENSIONS;
+        if in_range {
+            let rows = self.dx[span.clone()]
+                .iter_mut()
+                .zip(&mut self.lateral2[span]);
+            for ((dx, lateral2), p) in rows.zip(points.chunks_exact(d)) {
+                let mut diff = [0.0; SMALL_DIMENSIONS];
+                let mut most = 0.0f64;
+                for a in 0..d {
+                    diff[a] = p[a] - x[a];
+                    most = larger(most, diff[a].abs());
+                }
+                in_range &= (1e-150..=1e150).contains(&most) || most == 0.0;
+                *dx = diff[0];
+                *lateral2 = diff[1..d].iter().map(|v| v * v).sum();
+            }
+        }
+        self.in_range[k] = in_range;
+    }
+
+    /// Set `k`'s expected time once the move times are in, or None when it was out of range.
+    fn expected(&self, k: usize) -> Option<f64> {
+        let span = k * self.m..(k + 1) * self.m;
+        let sum: f64 = self.t[span.clone()]
+            .iter()
+            .zip(&self.rel[span])
+            .map(|(t, w)| w * t)
+            .sum();
+        self.in_range[k].then_some(sum / self.sum[k])
+    }
 }
 
 /// The middle of the bounding box of a set of points of `centre.len()` coordinates, into
@@ -306,6 +382,9 @@ pub fn time_standby_batch(
         let segment = &mut scratch.segment[..2 * xs.len()];
         let solved = fermat_weber_span(scaled, &linear, opts, (sets.start, n_sets), xs, segment)
             .map_err(|e| (p, e))?;
+        // Back to the caller's frame, each set's weights relative to the largest, and its
+        // displacements from its point; then the piece's move times in one vector loop.
+        let times = &mut scratch.times;
         for (k, ((xi, sol), solved)) in xs.chunks_mut(d).zip(out.iter_mut()).zip(solved).enumerate()
         {
             *sol = solved;
@@ -328,30 +407,30 @@ pub fn time_standby_batch(
                 }
             }
             let most = shift.iter().fold(0.0f64, |m, &e| m.max(e));
-            let shift_length = if (1e-150..=1e150).contains(&most) {
+            times.shift_length[k] = if (1e-150..=1e150).contains(&most) {
                 shift.iter().map(|e| e * e).sum::<f64>().sqrt()
             } else if most > 0.0 {
                 most * shift.iter().map(|e| (e / most).powi(2)).sum::<f64>().sqrt()
             } else {
                 0.0
             };
-            let q = weights.of(i, m).unwrap_or(&ones);
-            // The solver's gap is in the caller's weights: per unit weight, scaled as above.
-            let small = &mut scratch.small;
-            let (total, fun) = match small.weigh(q) {
-                true => (
-                    small.sum * small.largest,
-                    small.expected_time(pts, xi, &constant),
-                ),
-                false => {
-                    let largest = q.iter().fold(0.0f64, |m, &w| m.max(w));
-                    (q.iter().map(|w| w / largest).sum::<f64>() * largest, None)
+            times.take(k, pts, weights.of(i, m).unwrap_or(&ones), xi);
+        }
+        let n = out.len() * m;
+        constant.switch_times_split(&times.dx[..n], &times.lateral2[..n], &mut times.t[..n]);
+        for (k, (xi, sol)) in xs.chunks(d).zip(out.iter_mut()).enumerate() {
+            let i = sets.start + k;
+            sol.fun = match times.expected(k) {
+                Some(t) => t,
+                None => {
+                    let pts = &points[i * m * d..(i + 1) * m * d];
+                    expected_time(pts, weights.of(i, m).unwrap_or(&ones), xi, &constant)
                 }
             };
-            sol.fun = fun.unwrap_or_else(|| expected_time(pts, q, xi, &constant));
             // Adding the centre back rounds x: the gap covers the time at the returned point.
-            let rounding = lipschitz * shift_length;
-            sol.gap = sol.gap * seconds / total + rounding;
+            // The solver's gap is in the caller's weights: per unit weight, scaled as above.
+            let rounding = lipschitz * times.shift_length[k];
+            sol.gap = sol.gap * seconds / times.total[k] + rounding;
             if sol.status == Status::Converged && rounding > opts.tol * sol.fun {
                 sol.status = Status::RoundingLimit;
             }
@@ -359,7 +438,7 @@ pub fn time_standby_batch(
         Ok(())
     };
     let scratch = || Scratch {
-        small: Box::new(SmallSet::new()),
+        times: PieceTimes::new(PIECE_SETS, m),
         centres: vec![0.0; PIECE_SETS * d],
         q_pts: vec![0.0; PIECE_SETS * m * d],
         segment: vec![0.0; PIECE_SETS * 2 * d],
@@ -713,5 +792,46 @@ mod tests {
             }
         }
         assert!(taken > 1000 && left > 100, "{taken} taken, {left} left");
+    }
+
+    /// The batch's expected times (a piece's move times in one loop) are [`expected_time`]'s
+    /// bits at each returned point, in 2-D and 3-D, for sets of 3 to 40 points, at scales
+    /// whose displacements need scaling and whose do not.
+    #[test]
+    fn batch_times_are_the_expected_time_at_each_point() {
+        let mut rng = StdRng::seed_from_u64(4);
+        let speeds = Speeds::new(5.0, 20.0, None).unwrap();
+        for case in 0..24 {
+            let (d, m, sets) = (2 + case % 2, [3, 8, 40][case % 3], 300);
+            let scale = [1.0, 1e-155, 1e3, 1e155][case % 4];
+            let points: Vec<f64> = (0..sets * m * d)
+                .map(|_| scale * rng.random_range(-1.0..1.0))
+                .collect();
+            let w: Vec<f64> = (0..sets * m).map(|_| rng.random_range(0.0..1.0)).collect();
+            let mut x = vec![0.0; sets * d];
+            let batch = Sets {
+                points: &points,
+                weights: crate::median::Weights::PerSet(&w),
+                m,
+                d,
+            };
+            let sols = time_standby_batch(
+                batch,
+                &speeds,
+                &Options::default(),
+                &mut x,
+                Run::threads(Some(2)),
+            )
+            .unwrap();
+            for (k, sol) in sols.iter().enumerate() {
+                let want = expected_time(
+                    &points[k * m * d..(k + 1) * m * d],
+                    &w[k * m..(k + 1) * m],
+                    &x[k * d..(k + 1) * d],
+                    &speeds,
+                );
+                assert_eq!(sol.fun.to_bits(), want.to_bits(), "case {case}, set {k}");
+            }
+        }
     }
 }
