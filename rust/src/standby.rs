@@ -300,15 +300,29 @@ fn centre_and_scale<const D: usize>(
     out: &mut [f64],
 ) {
     let d = if D == 0 { centre.len() } else { D };
-    for (a, c) in centre.iter_mut().enumerate() {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in set.chunks_exact(d) {
-            // Comparisons, not f64::min/max: a NaN coordinate is the solver's to report.
-            lo = if p[a] < lo { p[a] } else { lo };
-            hi = if p[a] > hi { p[a] } else { hi };
+    if D == 0 {
+        for (a, c) in centre.iter_mut().enumerate() {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for p in set.chunks_exact(d) {
+                // Comparisons, not f64::min/max: a NaN coordinate is the solver's to report.
+                lo = if p[a] < lo { p[a] } else { lo };
+                hi = if p[a] > hi { p[a] } else { hi };
+            }
+            // Halves first: the midpoint of -1e308 and 1e308 stays finite.
+            *c = lo / 2.0 + hi / 2.0;
         }
-        // Halves first: the midpoint of -1e308 and 1e308 stays finite.
-        *c = lo / 2.0 + hi / 2.0;
+    } else {
+        // The same, in one pass over the set's rows (D independent chains).
+        let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+        for p in set.chunks_exact(D) {
+            for a in 0..D {
+                lo[a] = if p[a] < lo[a] { p[a] } else { lo[a] };
+                hi[a] = if p[a] > hi[a] { p[a] } else { hi[a] };
+            }
+        }
+        for a in 0..D {
+            centre[a] = lo[a] / 2.0 + hi[a] / 2.0;
+        }
     }
     for (o, p) in out.chunks_exact_mut(d).zip(set.chunks_exact(d)) {
         for a in 0..d {
