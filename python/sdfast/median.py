@@ -42,6 +42,19 @@ def batch_shape(pts: np.ndarray, w: np.ndarray | None) -> tuple[int, ...]:
     return batch
 
 
+def core_sets(pts: np.ndarray, w: np.ndarray | None, batch: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray | None]:
+    """The core's form of a batch of shape ``batch``: points (B, M, D) and weights None, (1, M)
+    when one vector serves every set, or (B, M)."""
+    m, d = pts.shape[-2:]
+    n_sets = int(np.prod(batch))
+    p3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
+    if w is None:
+        return p3, None
+    if all(s == 1 for s in w.shape[:-1]):
+        return p3, np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)
+    return p3, np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
+
+
 def geometric_median(
     points: Any,
     weights: Any = None,
@@ -133,14 +146,7 @@ def geometric_median(
             pts, np.broadcast_to(w, (m,)), tol=tol, max_iter=max_iter, workers=workers, closed_form=closed_form
         )
 
-    n_sets = int(np.prod(batch))
-    pts3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
-    if w is None:
-        w2 = None
-    elif all(s == 1 for s in w.shape[:-1]):
-        w2 = np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)  # one vector for all sets
-    else:
-        w2 = np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
+    pts3, w2 = core_sets(pts, w, batch)
     r = _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers)
     return MedianResult(
         x=r["x"].reshape(batch + (d,)),

@@ -20,7 +20,7 @@ from ._validate import (
     workers_count,
 )
 from .errors import SdfastError
-from .median import batch_fields, batch_shape, geometric_median
+from .median import batch_fields, batch_shape, core_sets, geometric_median
 from .motion import move_time
 
 OBJECTIVES = ("distance", "time")
@@ -53,19 +53,6 @@ class StandbyResult(OptimizeResult):
     >>> r.x.round(1).tolist(), round(r.time, 2), r.success
     ([828.9, 852.8], 32.26, True)
     """
-
-
-def _sets(pts: np.ndarray, w: np.ndarray | None, batch: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray | None]:
-    """The core's form of a batch: points (B, M, D) and weights None, (1, M) when one vector
-    serves every set, or (B, M)."""
-    m, d = pts.shape[-2:]
-    n_sets = int(np.prod(batch))
-    p3 = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, d))).reshape(n_sets, m, d)
-    if w is None:
-        return p3, None
-    if all(s == 1 for s in w.shape[:-1]):
-        return p3, np.ascontiguousarray(np.broadcast_to(w.reshape(-1), (m,))).reshape(1, m)
-    return p3, np.ascontiguousarray(np.broadcast_to(w, batch + (m,))).reshape(n_sets, m)
 
 
 def standby_point(
@@ -142,7 +129,7 @@ def standby_point(
     n_workers = workers_count(workers)
     if objective == "distance":
         med = geometric_median(pts, w, tol=tol, max_iter=max_iter, workers=workers)
-        p3, q2 = _sets(pts, w, batch)
+        p3, q2 = core_sets(pts, w, batch)
         x2 = np.ascontiguousarray(med.x).reshape(-1, d)
         t = representable(_core.expected_time_batch(p3, q2, x2, (vl, vm, a), n_workers), "points", "move time")
         return StandbyResult(
@@ -157,7 +144,7 @@ def standby_point(
             message=med.message,
         )
     options = (positive_float(tol, "tol"), integer(max_iter, "max_iter", low=1, high=MAX_COUNT32), True)
-    p3, q2 = _sets(pts, w, batch)
+    p3, q2 = core_sets(pts, w, batch)
     r = _core.standby_time_batch(p3, q2, (vl, vm, a), options, n_workers)
     representable(np.asarray(r["fun"]), "points", "move time")
     f = batch_fields(r, batch)
