@@ -3,9 +3,11 @@ batch, in 2-D and 3-D, four sets in flight per thread and one set at a time, in 
 
     python benches/batches.py [--sets 100000] [--repeat 9] [--json benches/results/batches.json]
 
-Each round times every case once, in turn, so that the machine's load (it is shared) falls on
-all of them alike; the figures are medians over the rounds. The target: the time-optimal batch
-within 1.3x the distance batch of the same shape.
+Each round times every case once, in turn (forward and backward in alternate rounds), so that
+the machine's load (it is shared) and the order fall on all of them alike; the figures are
+medians over the rounds; the ratio time / distance is the median over the rounds of the two
+cases' ratio in the same round. The target: the time-optimal batch within 1.3x the distance
+batch of the same shape.
 """
 
 from __future__ import annotations
@@ -48,22 +50,30 @@ def main() -> None:
             os.environ["SDFAST_KERNEL"] = "scalar"
         times: dict[str, list[float]] = {name: [] for name in work}
         try:
-            for _ in range(args.repeat):
-                for name, f in work.items():
+            for k in range(args.repeat):
+                # Forward and backward in turn: a case's cost depends on the one before it
+                # (the allocator's state after a larger or smaller batch), so each case
+                # follows each neighbour equally often.
+                order = list(work.items())
+                for name, f in order if k % 2 == 0 else order[::-1]:
                     start = time.perf_counter()
                     f()
                     times[name].append(time.perf_counter() - start)
         finally:
             os.environ.pop("SDFAST_KERNEL", None)
         for name in work:
-            rows.append({"case": name, "kernel": kernel, "ms": 1e3 * statistics.median(times[name])})
+            row = {"case": name, "kernel": kernel, "ms": 1e3 * statistics.median(times[name])}
+            if name.endswith("time"):
+                # Paired within each round (the load of the moment cancels), then the median.
+                dist = times[name.replace("time", "distance")]
+                row["ratio"] = statistics.median(t / s for t, s in zip(times[name], dist))
+            rows.append(row)
     ms = {(r["case"], r["kernel"]): r["ms"] for r in rows}
+    ratios = {r["case"]: r["ratio"] for r in rows if r["kernel"] == "lanes" and "ratio" in r}
     print(f"{args.sets} sets of 8 points, {os.cpu_count()} cores; medians of {args.repeat} rounds")
     print(f"{'case':14s} {'four in flight':>15s} {'one at a time':>14s} {'time / distance':>16s}")
     for name in work:
-        d = name.split()[0]
-        ratio = ms[(name, "lanes")] / ms[(f"{d} distance", "lanes")]
-        note = f"{ratio:15.2f}x" if name.endswith("time") else ""
+        note = f"{ratios[name]:15.2f}x" if name in ratios else ""
         print(f"{name:14s} {ms[(name, 'lanes')]:12.1f} ms {ms[(name, 'scalar')]:11.1f} ms {note}")
     save({"sets": args.sets, "repeat": args.repeat, "rows": rows}, args.json)
 
