@@ -314,8 +314,9 @@ struct TimeBatch<'a> {
 }
 
 impl TimeBatch<'_> {
-    /// Piece `p`: a piece of sets at a time, centred, solved and taken back while it is in the cache (a
-    /// pass over the whole batch for each step would go to memory three times).
+    /// Piece `p` of the batch (its points `xs`, its solutions `out`): centred, solved and
+    /// taken back while it is in the cache (a pass over the whole batch for each step would go
+    /// to memory three times).
     fn piece(
         &self,
         scratch: &mut Scratch,
