@@ -4,8 +4,8 @@ use nalgebra::Vector2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
-    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, Options, Sets,
-    Status, Weights,
+    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, unset_solutions,
+    Columns, Options, Sets, Solution, Status, Weights,
 };
 use sdfast::parallel::Run;
 
@@ -171,6 +171,63 @@ fn parallel_batch_equals_serial() {
     };
     assert_eq!(run(None), run(Some(1)));
     assert_eq!(run(None), run(Some(3)));
+}
+
+#[test]
+fn columns_hold_each_solutions_fields() {
+    // Several tasks' worth of sets: vertex answers, collinear sets and iterated ones.
+    let mut rng = StdRng::seed_from_u64(15);
+    let (sets, m, d) = (9000, 5, 2);
+    let mut pts: Vec<f64> = (0..sets * m * d).map(|_| rng.random::<f64>()).collect();
+    // Some sets collinear, some with a heavy point (vertex answers).
+    for i in (0..sets).step_by(7) {
+        for j in 0..m {
+            pts[(i * m + j) * d + 1] = 0.0;
+        }
+    }
+    let w: Vec<f64> = (0..sets * m)
+        .map(|k| {
+            if k % 55 == 0 {
+                50.0
+            } else {
+                rng.random::<f64>() + 0.01
+            }
+        })
+        .collect();
+    let (mut x, mut seg) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
+    let sets_of = Sets {
+        points: &pts,
+        weights: Weights::PerSet(&w),
+        m,
+        d,
+    };
+    let opts = Options::default();
+    let sols =
+        geometric_median_batch(sets_of, &opts, &mut x, &mut seg, Run::threads(None)).unwrap();
+    assert!(sols.iter().any(|s| s.vertex >= 0) && sols.iter().any(|s| s.vertex < 0));
+    for workers in [Some(1), None, Some(3)] {
+        let c = Run::threads(workers)
+            .install(|| Columns::of(&sols))
+            .unwrap();
+        assert_eq!(c.fun.len(), sets);
+        for (k, s) in sols.iter().enumerate() {
+            assert_eq!(c.fun[k].to_bits(), s.fun.to_bits());
+            assert_eq!(c.gap[k].to_bits(), s.gap.to_bits());
+            assert_eq!(c.nit[k], s.nit as i64);
+            assert_eq!(c.vertex[k], s.vertex);
+            assert_eq!(c.unique[k], s.unique);
+            assert_eq!(c.status[k], s.status as u8);
+        }
+    }
+    // Unset solutions are unset on one thread and on several.
+    for workers in [Some(1), Some(2)] {
+        let unset = unset_solutions(sets, &Run::threads(workers)).unwrap();
+        assert_eq!(unset.len(), sets);
+        let u = Solution::UNSET;
+        assert!(unset.iter().all(|s| s.fun.is_nan()
+            && s.gap.is_nan()
+            && (s.nit, s.vertex, s.unique, s.status) == (u.nit, u.vertex, u.unique, u.status)));
+    }
 }
 
 #[test]

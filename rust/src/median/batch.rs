@@ -15,6 +15,69 @@ use rayon::prelude::*;
 /// Sets per chunk of a batch: after each chunk the progress callback runs (Ctrl-C, progress).
 pub const CHUNK_SETS: usize = 1 << 16;
 
+/// `n` unset solutions, written by `run`'s threads when it has several: the pages of a large
+/// batch's result are first touched there, in parallel, not one after another in the caller.
+pub fn unset_solutions(n: usize, run: &Run) -> Result<Vec<Solution>> {
+    if !run.is_parallel() {
+        return Ok(vec![Solution::UNSET; n]);
+    }
+    run.install(|| {
+        (0..n)
+            .into_par_iter()
+            .with_min_len(COLUMN_SETS)
+            .map(|_| Solution::UNSET)
+            .collect()
+    })
+}
+
+/// Sets per task of [`unset_solutions`] and [`Columns::of`].
+const COLUMN_SETS: usize = 4096;
+
+/// The fields of a batch's solutions, a vector each (the arrays a caller hands on).
+pub struct Columns {
+    pub fun: Vec<f64>,
+    pub gap: Vec<f64>,
+    pub nit: Vec<i64>,
+    pub vertex: Vec<i64>,
+    pub unique: Vec<bool>,
+    pub status: Vec<u8>,
+}
+
+impl Columns {
+    /// The columns of `sols`, in one pass on the current thread pool: the columns are
+    /// allocated zeroed (untouched pages) and each task writes its part of all six.
+    pub fn of(sols: &[Solution]) -> Columns {
+        let n = sols.len();
+        let mut c = Columns {
+            fun: vec![0.0; n],
+            gap: vec![0.0; n],
+            nit: vec![0; n],
+            vertex: vec![0; n],
+            unique: vec![false; n],
+            status: vec![0; n],
+        };
+        let parts = sols
+            .par_chunks(COLUMN_SETS)
+            .zip(c.fun.par_chunks_mut(COLUMN_SETS))
+            .zip(c.gap.par_chunks_mut(COLUMN_SETS))
+            .zip(c.nit.par_chunks_mut(COLUMN_SETS))
+            .zip(c.vertex.par_chunks_mut(COLUMN_SETS))
+            .zip(c.unique.par_chunks_mut(COLUMN_SETS))
+            .zip(c.status.par_chunks_mut(COLUMN_SETS));
+        parts.for_each(|((((((s, fun), gap), nit), vertex), unique), status)| {
+            for (k, sol) in s.iter().enumerate() {
+                fun[k] = sol.fun;
+                gap[k] = sol.gap;
+                nit[k] = sol.nit as i64;
+                vertex[k] = sol.vertex;
+                unique[k] = sol.unique;
+                status[k] = sol.status as u8;
+            }
+        });
+        c
+    }
+}
+
 /// A set's index in the batch and its error: a batch reports the first bad set's.
 type SetError = (usize, Error);
 
@@ -218,7 +281,7 @@ pub fn fermat_weber_batch(
         d,
     } = sets;
     let parallel = run.is_parallel();
-    let mut sols = vec![Solution::UNSET; n_sets];
+    let mut sols = unset_solutions(n_sets, &run)?;
     let mut first = 0;
     for ((xs, ss), out) in x
         .chunks_mut(CHUNK_SETS * d)

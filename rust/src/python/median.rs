@@ -1,7 +1,8 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, guarded, to_py};
-use crate::median::{self, Options, Sets, Solution, Weights};
+use crate::median::{self, Columns, Options, Sets, Solution, Weights};
+use crate::parallel::Run;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
     IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
@@ -20,13 +21,10 @@ pub(super) fn solver_options((tol, max_iter, closed_form): OptionArgs) -> Option
     }
 }
 
-/// One field of every solution, as a numpy array.
-fn column<'py, T: numpy::Element>(
-    py: Python<'py>,
-    sols: &[Solution],
-    f: impl Fn(&Solution) -> T,
-) -> Bound<'py, numpy::PyArray1<T>> {
-    sols.iter().map(f).collect::<Vec<_>>().into_pyarray(py)
+/// The columns of a batch's solutions, built on `workers` threads (call it with the GIL
+/// released, as the batch itself).
+pub(super) fn columns(sols: &[Solution], workers: Option<usize>) -> crate::error::Result<Columns> {
+    Run::threads(workers).install(|| Columns::of(sols))
 }
 
 /// A batch result as a dict: `x` (B, D) and the solutions' `fun, gap, nit, vertex, unique,
@@ -35,17 +33,17 @@ pub(super) fn batch_dict<'py>(
     py: Python<'py>,
     x: Vec<f64>,
     d: usize,
-    sols: &[Solution],
+    columns: Columns,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    let x = Array2::from_shape_vec((sols.len(), d), x).map_err(shape)?;
+    let x = Array2::from_shape_vec((columns.fun.len(), d), x).map_err(shape)?;
     out.set_item("x", x.into_pyarray(py))?;
-    out.set_item("fun", column(py, sols, |s| s.fun))?;
-    out.set_item("gap", column(py, sols, |s| s.gap))?;
-    out.set_item("nit", column(py, sols, |s| s.nit as i64))?;
-    out.set_item("vertex", column(py, sols, |s| s.vertex))?;
-    out.set_item("unique", column(py, sols, |s| s.unique))?;
-    out.set_item("status", column(py, sols, |s| s.status as u8))?;
+    out.set_item("fun", columns.fun.into_pyarray(py))?;
+    out.set_item("gap", columns.gap.into_pyarray(py))?;
+    out.set_item("nit", columns.nit.into_pyarray(py))?;
+    out.set_item("vertex", columns.vertex.into_pyarray(py))?;
+    out.set_item("unique", columns.unique.into_pyarray(py))?;
+    out.set_item("status", columns.status.into_pyarray(py))?;
     Ok(out)
 }
 
@@ -81,10 +79,11 @@ pub(super) fn geometric_median_batch<'py>(
         let (n_sets, d) = (points.shape()[0], batch.d);
         let opts = solver_options(options);
         let (mut x, mut segment) = (vec![0.0; n_sets * d], vec![0.0; n_sets * 2 * d]);
-        let sols = detached(py, workers, None, |run| {
-            median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)
+        let cols = detached(py, workers, None, |run| {
+            let sols = median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)?;
+            columns(&sols, workers)
         })?;
-        let out = batch_dict(py, x, d, &sols)?;
+        let out = batch_dict(py, x, d, cols)?;
         let seg = Array3::from_shape_vec((n_sets, 2, d), segment).map_err(shape)?;
         out.set_item("segment", seg.into_pyarray(py))?;
         Ok(out)

@@ -1,6 +1,6 @@
 //! Bindings of the time-optimal and formation-level standby points (crate::standby).
 
-use super::median::{batch_dict, sets, shape, solver_options, OptionArgs};
+use super::median::{batch_dict, columns, sets, shape, solver_options, OptionArgs};
 use super::{detached, guarded, to_py};
 use crate::motion::Speeds;
 use crate::standby;
@@ -29,10 +29,11 @@ pub(super) fn standby_time_batch<'py>(
         let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
         let opts = solver_options(options);
         let mut x = vec![0.0; points.shape()[0] * batch.d];
-        let sols = detached(py, workers, None, |run| {
-            standby::time_standby_batch(batch, &speeds, &opts, &mut x, run)
+        let cols = detached(py, workers, None, |run| {
+            let sols = standby::time_standby_batch(batch, &speeds, &opts, &mut x, run)?;
+            columns(&sols, workers)
         })?;
-        batch_dict(py, x, batch.d, &sols)
+        batch_dict(py, x, batch.d, cols)
     })
 }
 

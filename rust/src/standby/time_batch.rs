@@ -4,7 +4,8 @@
 use super::{accel_standby, expected_time, larger, SMALL_DIMENSIONS};
 use crate::error::{Error, Result};
 use crate::median::{
-    check_batch, fermat_weber_span, Options, Sets, Solution, Status, Weights, CHUNK_SETS,
+    check_batch, fermat_weber_span, unset_solutions, Options, Sets, Solution, Status, Weights,
+    CHUNK_SETS,
 };
 use crate::motion::Speeds;
 use crate::parallel::Run;
@@ -214,7 +215,7 @@ pub fn time_standby_batch(
         seconds,
         ones,
     };
-    let mut sols = vec![Solution::UNSET; n_sets];
+    let mut sols = unset_solutions(n_sets, &run)?;
     let piece = |scratch: &mut Scratch, (p, (xs, out)): (usize, (&mut [f64], &mut [Solution]))| {
         batch.piece(scratch, p, xs, out)
     };
