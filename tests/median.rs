@@ -5,7 +5,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
     fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, unset_solutions,
-    Columns, Options, Sets, Solution, Status, Weights,
+    Options, Sets, Solution, SolutionColumns, Status, Weights,
 };
 use sdfast::parallel::Run;
 
@@ -207,7 +207,7 @@ fn columns_hold_each_solutions_fields() {
     assert!(sols.iter().any(|s| s.vertex >= 0) && sols.iter().any(|s| s.vertex < 0));
     for workers in [Some(1), None, Some(3)] {
         let c = Run::threads(workers)
-            .install(|| Columns::of(&sols))
+            .install(|| SolutionColumns::of(&sols))
             .unwrap();
         assert_eq!(c.fun.len(), sets);
         for (k, s) in sols.iter().enumerate() {

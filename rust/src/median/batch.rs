@@ -30,11 +30,11 @@ pub fn unset_solutions(n: usize, run: &Run) -> Result<Vec<Solution>> {
     })
 }
 
-/// Sets per task of [`unset_solutions`] and [`Columns::of`].
+/// Sets per task of [`unset_solutions`] and [`SolutionColumns::of`].
 const COLUMN_SETS: usize = 4096;
 
 /// The fields of a batch's solutions, a vector each (the arrays a caller hands on).
-pub struct Columns {
+pub struct SolutionColumns {
     pub fun: Vec<f64>,
     pub gap: Vec<f64>,
     pub nit: Vec<i64>,
@@ -43,12 +43,12 @@ pub struct Columns {
     pub status: Vec<u8>,
 }
 
-impl Columns {
+impl SolutionColumns {
     /// The columns of `sols`, in one pass on the current thread pool: the columns are
     /// allocated zeroed (untouched pages) and each task writes its part of all six.
-    pub fn of(sols: &[Solution]) -> Columns {
+    pub fn of(sols: &[Solution]) -> SolutionColumns {
         let n = sols.len();
-        let mut c = Columns {
+        let mut c = SolutionColumns {
             fun: vec![0.0; n],
             gap: vec![0.0; n],
             nit: vec![0; n],

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::parallel::Run;
 pub use batch::{
     check_batch, fermat_weber_batch, fermat_weber_span, geometric_median_batch, unset_solutions,
-    Columns, CHUNK_SETS,
+    SolutionColumns, CHUNK_SETS,
 };
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};

@@ -1,7 +1,7 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, guarded, to_py};
-use crate::median::{self, Columns, Options, Sets, Solution, Weights};
+use crate::median::{self, Options, Sets, Solution, SolutionColumns, Weights};
 use crate::parallel::Run;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
@@ -23,8 +23,11 @@ pub(super) fn solver_options((tol, max_iter, closed_form): OptionArgs) -> Option
 
 /// The columns of a batch's solutions, built on `workers` threads (call it with the GIL
 /// released, as the batch itself).
-pub(super) fn columns(sols: &[Solution], workers: Option<usize>) -> crate::error::Result<Columns> {
-    Run::threads(workers).install(|| Columns::of(sols))
+pub(super) fn columns(
+    sols: &[Solution],
+    workers: Option<usize>,
+) -> crate::error::Result<SolutionColumns> {
+    Run::threads(workers).install(|| SolutionColumns::of(sols))
 }
 
 /// A batch result as a dict: `x` (B, D) and the solutions' `fun, gap, nit, vertex, unique,
@@ -33,7 +36,7 @@ pub(super) fn batch_dict<'py>(
     py: Python<'py>,
     x: Vec<f64>,
     d: usize,
-    columns: Columns,
+    columns: SolutionColumns,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let x = Array2::from_shape_vec((columns.fun.len(), d), x).map_err(shape)?;
