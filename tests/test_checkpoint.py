@@ -3,7 +3,6 @@ LocalCluster), resumed from the same directory, and compared byte for byte with 
 uninterrupted run's JSON; the checkpoint's refusals."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
