@@ -58,8 +58,8 @@ impl PieceTimes {
     }
 
     /// The weights of the piece's `n` sets (`weights` of the piece's own, `ones` for equal
-    /// ones), each phase over every set before the next: the sets' chains of dependent steps
-    /// (the largest, the divisions, the sum) then overlap.
+    /// ones) relative to each set's largest, and their sums: each step over every set of the
+    /// piece before the next.
     fn weigh(&mut self, n: usize, weights: Weights, ones: &[f64]) {
         let m = self.m;
         let mut largest = [0.0; PIECE_SETS];
