@@ -51,9 +51,8 @@ def main() -> None:
         times: dict[str, list[float]] = {name: [] for name in work}
         try:
             for k in range(args.repeat):
-                # Forward and backward in turn: a case's cost depends on the one before it
-                # (the allocator's state after a larger or smaller batch), so each case
-                # follows each neighbour equally often.
+                # Forward and backward in turn: on this machine a case's time depends on the
+                # case run before it, so each case follows each neighbour equally often.
                 order = list(work.items())
                 for name, f in order if k % 2 == 0 else order[::-1]:
                     start = time.perf_counter()
