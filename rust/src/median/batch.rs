@@ -3,6 +3,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::lanes;
+use super::answers::{Answers, ColumnsMut, BLOCK_MAX};
 use super::{
     check_dimensions, check_options, no_points, solve_one, Options, Sets, Solution, Weights, Work,
 };
@@ -30,53 +31,8 @@ pub fn unset_solutions(n: usize, run: &Run) -> Result<Vec<Solution>> {
     })
 }
 
-/// Sets per task of [`unset_solutions`] and [`SolutionColumns::of`].
+/// Sets per task of [`unset_solutions`].
 const COLUMN_SETS: usize = 4096;
-
-/// The fields of a batch's solutions, a vector each (the arrays a caller hands on).
-pub struct SolutionColumns {
-    pub fun: Vec<f64>,
-    pub gap: Vec<f64>,
-    pub nit: Vec<i64>,
-    pub vertex: Vec<i64>,
-    pub unique: Vec<bool>,
-    pub status: Vec<u8>,
-}
-
-impl SolutionColumns {
-    /// The columns of `sols`, in one pass on the current thread pool: the columns are
-    /// allocated zeroed (untouched pages) and each task writes its part of all six.
-    pub fn of(sols: &[Solution]) -> SolutionColumns {
-        let n = sols.len();
-        let mut c = SolutionColumns {
-            fun: vec![0.0; n],
-            gap: vec![0.0; n],
-            nit: vec![0; n],
-            vertex: vec![0; n],
-            unique: vec![false; n],
-            status: vec![0; n],
-        };
-        let parts = sols
-            .par_chunks(COLUMN_SETS)
-            .zip(c.fun.par_chunks_mut(COLUMN_SETS))
-            .zip(c.gap.par_chunks_mut(COLUMN_SETS))
-            .zip(c.nit.par_chunks_mut(COLUMN_SETS))
-            .zip(c.vertex.par_chunks_mut(COLUMN_SETS))
-            .zip(c.unique.par_chunks_mut(COLUMN_SETS))
-            .zip(c.status.par_chunks_mut(COLUMN_SETS));
-        parts.for_each(|((((((s, fun), gap), nit), vertex), unique), status)| {
-            for (k, sol) in s.iter().enumerate() {
-                fun[k] = sol.fun;
-                gap[k] = sol.gap;
-                nit[k] = sol.nit as i64;
-                vertex[k] = sol.vertex;
-                unique[k] = sol.unique;
-                status[k] = sol.status as u8;
-            }
-        });
-        c
-    }
-}
 
 /// A set's index in the batch and its error: a batch reports the first bad set's.
 type SetError = (usize, Error);
@@ -85,6 +41,9 @@ type SetError = (usize, Error);
 fn first_error(errors: impl Iterator<Item = SetError>) -> std::result::Result<(), SetError> {
     errors.min_by_key(|(i, _)| *i).map_or(Ok(()), Err)
 }
+
+/// Sets per block of the one-set path (a thread's task).
+const ONE_SET_BLOCK: usize = 64;
 
 /// Solve the sets of `points` and `weights`, sets `first..first + x.len() / d` of a batch of
 /// `n_sets` (the indices that messages name), writing each answer in place.
@@ -99,7 +58,7 @@ fn batch_impl<D: Dim + Copy + Send + Sync>(
     (first, n_sets): (usize, usize),
     x: &mut [f64],
     segment: &mut [f64],
-    sols: &mut [Solution],
+    out: Answers,
     parallel: bool,
 ) -> std::result::Result<(), SetError>
 where
@@ -107,39 +66,49 @@ where
 {
     let d = dim.value();
     let single = n_sets == 1;
-    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Solution));
-    let run = |work: &mut Work<D>, (i, ((xi, si), sol)): Item| {
-        let k = first + i;
-        let set = if single { None } else { Some(k) };
-        let pts = &points[i * m * d..(i + 1) * m * d];
-        *sol = solve_one(work, pts, weights.of(i, m), linear, set, opts, xi, si)
-            .map_err(|e| (k, e))?;
-        Ok(())
+    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), Answers<'a>));
+    let block = |work: &mut Work<D>, (b, ((xs, ss), answers)): Item| {
+        answers.with_block(|sols| {
+            for (i, ((xi, si), sol)) in xs
+                .chunks_mut(d)
+                .zip(ss.chunks_mut(2 * d))
+                .zip(sols.iter_mut())
+                .enumerate()
+            {
+                let i = b * ONE_SET_BLOCK + i;
+                let k = first + i;
+                let set = if single { None } else { Some(k) };
+                let pts = &points[i * m * d..(i + 1) * m * d];
+                *sol = solve_one(work, pts, weights.of(i, m), linear, set, opts, xi, si)
+                    .map_err(|e| (k, e))?;
+            }
+            Ok(())
+        })
     };
+    let pieces = out.pieces(ONE_SET_BLOCK);
     if parallel && x.len() > d {
         let errors = x
-            .par_chunks_mut(d)
-            .zip(segment.par_chunks_mut(2 * d))
-            .zip(sols.par_iter_mut())
+            .par_chunks_mut(ONE_SET_BLOCK * d)
+            .zip(segment.par_chunks_mut(ONE_SET_BLOCK * 2 * d))
+            .zip(pieces.into_par_iter())
             .enumerate()
-            .with_min_len(64)
-            .map_init(|| Work::new(dim), run)
+            .map_init(|| Work::new(dim), block)
             .filter_map(std::result::Result::err)
             .collect::<Vec<_>>();
         first_error(errors.into_iter())
     } else {
         let mut work = Work::new(dim);
         let items = x
-            .chunks_mut(d)
-            .zip(segment.chunks_mut(2 * d))
-            .zip(sols.iter_mut());
-        items.enumerate().try_for_each(|item| run(&mut work, item))
+            .chunks_mut(ONE_SET_BLOCK * d)
+            .zip(segment.chunks_mut(ONE_SET_BLOCK * 2 * d))
+            .zip(pieces);
+        items.enumerate().try_for_each(|item| block(&mut work, item))
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 /// Sets per block of the lanes kernel (each block runs on one thread, four sets in flight).
-const LANES_BLOCK: usize = 256;
+const LANES_BLOCK: usize = BLOCK_MAX;
 
 /// The sets of `points` and `weights` by the lanes kernel, in blocks: sets `first..first +
 /// x.len() / D` of their batch (for messages).
@@ -154,30 +123,33 @@ fn lanes_batch<const D: usize>(
     first: usize,
     x: &mut [f64],
     segment: &mut [f64],
-    sols: &mut [Solution],
+    out: Answers,
     parallel: bool,
 ) -> std::result::Result<(), SetError> {
-    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut [Solution]));
-    let block = |(b, ((xs, ss), out)): Item| {
-        let sets = b * LANES_BLOCK..b * LANES_BLOCK + out.len();
-        lanes::solve_block::<D>(
-            &points[sets.start * m * D..sets.end * m * D],
-            weights.span(sets.clone(), m),
-            linear,
-            m,
-            opts,
-            first + sets.start,
-            xs,
-            ss,
-            out,
-        )
-        .0
+    type Item<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), Answers<'a>));
+    let block = |(b, ((xs, ss), answers)): Item| {
+        let sets = b * LANES_BLOCK..b * LANES_BLOCK + answers.len();
+        answers.with_block(|sols| {
+            lanes::solve_block::<D>(
+                &points[sets.start * m * D..sets.end * m * D],
+                weights.span(sets.clone(), m),
+                linear,
+                m,
+                opts,
+                first + sets.start,
+                xs,
+                ss,
+                sols,
+            )
+            .0
+        })
     };
+    let pieces = out.pieces(LANES_BLOCK);
     if parallel {
         let errors = x
             .par_chunks_mut(LANES_BLOCK * D)
             .zip(segment.par_chunks_mut(LANES_BLOCK * 2 * D))
-            .zip(sols.par_chunks_mut(LANES_BLOCK))
+            .zip(pieces.into_par_iter())
             .enumerate()
             .map(block)
             .filter_map(std::result::Result::err)
@@ -186,12 +158,9 @@ fn lanes_batch<const D: usize>(
     } else {
         let blocks = x
             .chunks_mut(LANES_BLOCK * D)
-            .zip(segment.chunks_mut(LANES_BLOCK * 2 * D));
-        let errors = blocks
-            .zip(sols.chunks_mut(LANES_BLOCK))
-            .enumerate()
-            .map(block);
-        first_error(errors.filter_map(std::result::Result::err))
+            .zip(segment.chunks_mut(LANES_BLOCK * 2 * D))
+            .zip(pieces);
+        first_error(blocks.enumerate().map(block).filter_map(std::result::Result::err))
     }
 }
 
@@ -265,8 +234,53 @@ pub fn fermat_weber_batch(
     opts: &Options,
     x: &mut [f64],
     segment: &mut [f64],
-    mut run: Run,
+    run: Run,
 ) -> Result<Vec<Solution>> {
+    let n_sets = check_batch(&sets, linear, opts, x.len())?;
+    let mut sols = unset_solutions(n_sets, &run)?;
+    fermat_weber_into(
+        sets,
+        linear,
+        opts,
+        x,
+        segment,
+        Answers::Solutions(&mut sols),
+        run,
+    )?;
+    Ok(sols)
+}
+
+/// [`geometric_median_batch`] with the answers' fields written to `columns` (each of the
+/// batch's length) instead of a vector of solutions: the caller's arrays are written in
+/// place by the threads that solve the sets.
+pub fn geometric_median_columns(
+    sets: Sets,
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+    columns: ColumnsMut,
+    run: Run,
+) -> Result<()> {
+    let n_sets = check_batch(&sets, &[], opts, x.len())?;
+    if columns.len() != Some(n_sets) {
+        return Err(Error::new(
+            "columns",
+            format!("expected {n_sets} answers in each column"),
+        ));
+    }
+    fermat_weber_into(sets, &[], opts, x, segment, Answers::Columns(columns), run)
+}
+
+/// [`fermat_weber_batch`] into `out` (of the batch's length).
+fn fermat_weber_into(
+    sets: Sets,
+    linear: &[f64],
+    opts: &Options,
+    x: &mut [f64],
+    segment: &mut [f64],
+    out: Answers,
+    mut run: Run,
+) -> Result<()> {
     let n_sets = check_batch(&sets, linear, opts, x.len())?;
     if segment.len() != 2 * x.len() {
         return Err(Error::new(
@@ -281,13 +295,12 @@ pub fn fermat_weber_batch(
         d,
     } = sets;
     let parallel = run.is_parallel();
-    let mut sols = unset_solutions(n_sets, &run)?;
     let mut first = 0;
-    for ((xs, ss), out) in x
+    let chunks = x
         .chunks_mut(CHUNK_SETS * d)
         .zip(segment.chunks_mut(CHUNK_SETS * 2 * d))
-        .zip(sols.chunks_mut(CHUNK_SETS))
-    {
+        .zip(out.pieces(CHUNK_SETS));
+    for ((xs, ss), out) in chunks {
         let count = out.len();
         let local = Sets {
             points: &points[first * m * d..(first + count) * m * d],
@@ -300,7 +313,7 @@ pub fn fermat_weber_batch(
         first += xs.len() / d;
         run.report(first as u64, n_sets as u64)?;
     }
-    Ok(sols)
+    Ok(())
 }
 
 /// The sets of `sets`, sets `first..first + x.len() / d` of a batch of `n_sets` (the indices
@@ -314,7 +327,7 @@ fn solve_span(
     span: (usize, usize),
     x: &mut [f64],
     segment: &mut [f64],
-    sols: &mut [Solution],
+    out: Answers,
     parallel: bool,
 ) -> std::result::Result<(), SetError> {
     let Sets {
@@ -327,17 +340,17 @@ fn solve_span(
     match d {
         #[cfg(target_arch = "x86_64")]
         2 if lanes::applies(m, d, n_sets) => lanes_batch::<2>(
-            points, weights, linear, m, opts, first, x, segment, sols, parallel,
+            points, weights, linear, m, opts, first, x, segment, out, parallel,
         ),
         #[cfg(target_arch = "x86_64")]
         3 if lanes::applies(m, d, n_sets) => lanes_batch::<3>(
-            points, weights, linear, m, opts, first, x, segment, sols, parallel,
+            points, weights, linear, m, opts, first, x, segment, out, parallel,
         ),
         2 => batch_impl(
-            U2, points, weights, linear, m, opts, span, x, segment, sols, parallel,
+            U2, points, weights, linear, m, opts, span, x, segment, out, parallel,
         ),
         3 => batch_impl(
-            U3, points, weights, linear, m, opts, span, x, segment, sols, parallel,
+            U3, points, weights, linear, m, opts, span, x, segment, out, parallel,
         ),
         _ => batch_impl(
             Dyn(d),
@@ -349,7 +362,7 @@ fn solve_span(
             span,
             x,
             segment,
-            sols,
+            out,
             parallel,
         ),
     }
@@ -374,6 +387,7 @@ pub fn fermat_weber_span(
         ));
     }
     let mut sols = vec![Solution::UNSET; count];
-    solve_span(sets, linear, opts, span, x, segment, &mut sols, false).map_err(|(_, e)| e)?;
+    let out = Answers::Solutions(&mut sols);
+    solve_span(sets, linear, opts, span, x, segment, out, false).map_err(|(_, e)| e)?;
     Ok(sols)
 }

@@ -297,55 +297,42 @@ fn gap_from<const D: usize>(lin: &Linear<D>, g: &P<D>, f: V, x: &P<D>, maxd: V, 
     ((1.0 - lam) * (f - lin.dot(qp)) + lam * dot(g, &rel)).max(zero)
 }
 
-/// Newton's step `H^-1 g` with nalgebra's Cholesky factorization and triangular solves of
-/// `H = winv I - outer`, and where it exists (the factorization succeeded, the step is finite).
+/// Newton's step `H^-1 g` of `H = winv I - outer` by its adjugate (one division, a short
+/// chain of dependent steps), and where it exists (H positive definite by its leading minors,
+/// the step finite): [`Work::newton_step`]'s 2-D and 3-D formulas in each lane.
 #[inline(always)]
 fn newton_step<const D: usize>(e: &Eval<D>) -> (P<D>, Mask) {
     let zero = V::splat(0.0);
-    // The lower triangle of H, row-major as `outer`.
-    let mut h = [[zero; D]; D];
-    let mut k = 0;
-    for a in 0..D {
-        for b in 0..=a {
-            h[a][b] = if a == b {
-                -e.outer[k] + e.winv
-            } else {
-                -e.outer[k]
-            };
-            k += 1;
-        }
-    }
-    // Column by column: (-L_jk) L_k + column j, then the root and the division.
-    let mut positive = Mask::from_bits((1 << LANES) - 1);
-    for j in 0..D {
-        for k in 0..j {
-            for i in j..D {
-                h[i][j] = -h[j][k] * h[i][k] + h[i][j];
-            }
-        }
-        positive = positive.and(zero.lt(h[j][j]));
-        h[j][j] = h[j][j].sqrt();
-        for i in j + 1..D {
-            h[i][j] = h[i][j] / h[j][j];
-        }
-    }
-    // L c = g: coeff = b_i / L_ii, then b_k += (-coeff) L_ki.
-    let mut c = e.g;
-    for i in 0..D {
-        c[i] = c[i] / h[i][i];
-        for k in i + 1..D {
-            c[k] = -c[i] * h[k][i] + c[k];
-        }
-    }
-    // L^T y = c, with a dynamic view's dot product: 0 + L_ki y_k in order.
-    let mut y = [zero; D];
-    for i in (0..D).rev() {
-        let mut acc = zero;
-        for k in i + 1..D {
-            acc = acc + h[k][i] * y[k];
-        }
-        y[i] = (c[i] - acc) / h[i][i];
-    }
+    let o = &e.outer;
+    let g = &e.g;
+    let h00 = -o[0] + e.winv;
+    let h10 = -o[1];
+    let h11 = -o[2] + e.winv;
+    let (y, positive) = if D == 2 {
+        let det = h00 * h11 - h10 * h10;
+        let y0 = (h11 * g[0] - h10 * g[1]) / det;
+        let y1 = (h00 * g[1] - h10 * g[0]) / det;
+        let mut y = [zero; D];
+        y[0] = y0;
+        y[1] = y1;
+        (y, zero.lt(h00).and(zero.lt(det)))
+    } else {
+        let h20 = -o[3];
+        let h21 = -o[4];
+        let h22 = -o[5] + e.winv;
+        let minor = h00 * h11 - h10 * h10;
+        let c00 = h11 * h22 - h21 * h21;
+        let c01 = h20 * h21 - h10 * h22;
+        let c02 = h10 * h21 - h11 * h20;
+        let c11 = h00 * h22 - h20 * h20;
+        let c12 = h10 * h20 - h00 * h21;
+        let det = h00 * c00 + h10 * c01 + h20 * c02;
+        let mut y = [zero; D];
+        y[0] = (c00 * g[0] + c01 * g[1] + c02 * g[2]) / det;
+        y[1] = (c01 * g[0] + c11 * g[1] + c12 * g[2]) / det;
+        y[2] = (c02 * g[0] + c12 * g[1] + minor * g[2]) / det;
+        (y, zero.lt(h00).and(zero.lt(minor)).and(zero.lt(det)))
+    };
     let ok = (0..D).fold(positive, |ok, i| ok.and(y[i].finite()));
     (y, ok)
 }

@@ -5,13 +5,15 @@
 
 use crate::error::{Error, Result};
 use crate::parallel::Run;
+pub use answers::{ColumnsMut, SolutionColumns};
 pub use batch::{
-    check_batch, fermat_weber_batch, fermat_weber_span, geometric_median_batch, unset_solutions,
-    SolutionColumns, CHUNK_SETS,
+    check_batch, fermat_weber_batch, fermat_weber_span, geometric_median_batch,
+    geometric_median_columns, unset_solutions, CHUNK_SETS,
 };
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector};
 
+mod answers;
 mod batch;
 mod work;
 use work::{solve_one, Work};

@@ -1,11 +1,11 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, guarded, to_py};
-use crate::median::{self, Options, Sets, Solution, SolutionColumns, Weights};
+use crate::median::{self, ColumnsMut, Options, Sets, Solution, SolutionColumns, Weights};
 use crate::parallel::Run;
-use numpy::ndarray::{Array2, Array3};
+use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -81,14 +81,42 @@ pub(super) fn geometric_median_batch<'py>(
         let batch = sets(&points, &weights)?;
         let (n_sets, d) = (points.shape()[0], batch.d);
         let opts = solver_options(options);
-        let (mut x, mut segment) = (vec![0.0; n_sets * d], vec![0.0; n_sets * 2 * d]);
-        let cols = detached(py, workers, None, |run| {
-            let sols = median::geometric_median_batch(batch, &opts, &mut x, &mut segment, run)?;
-            columns(&sols, workers)
-        })?;
-        let out = batch_dict(py, x, d, cols)?;
-        let seg = Array3::from_shape_vec((n_sets, 2, d), segment).map_err(shape)?;
-        out.set_item("segment", seg.into_pyarray(py))?;
+        // The result arrays, written in place by the threads that solve the sets.
+        let x = PyArray2::<f64>::zeros(py, [n_sets, d], false);
+        let segment = PyArray3::<f64>::zeros(py, [n_sets, 2, d], false);
+        let fun = PyArray1::<f64>::zeros(py, n_sets, false);
+        let gap = PyArray1::<f64>::zeros(py, n_sets, false);
+        let nit = PyArray1::<i64>::zeros(py, n_sets, false);
+        let vertex = PyArray1::<i64>::zeros(py, n_sets, false);
+        let unique = PyArray1::<bool>::zeros(py, n_sets, false);
+        let status = PyArray1::<u8>::zeros(py, n_sets, false);
+        {
+            let (mut xw, mut sw) = (x.readwrite(), segment.readwrite());
+            let (mut fw, mut gw) = (fun.readwrite(), gap.readwrite());
+            let (mut nw, mut vw) = (nit.readwrite(), vertex.readwrite());
+            let (mut uw, mut stw) = (unique.readwrite(), status.readwrite());
+            let columns = ColumnsMut {
+                fun: fw.as_slice_mut()?,
+                gap: gw.as_slice_mut()?,
+                nit: nw.as_slice_mut()?,
+                vertex: vw.as_slice_mut()?,
+                unique: uw.as_slice_mut()?,
+                status: stw.as_slice_mut()?,
+            };
+            let (xs, ss) = (xw.as_slice_mut()?, sw.as_slice_mut()?);
+            detached(py, workers, None, |run| {
+                median::geometric_median_columns(batch, &opts, xs, ss, columns, run)
+            })?;
+        }
+        let out = PyDict::new(py);
+        out.set_item("x", x)?;
+        out.set_item("segment", segment)?;
+        out.set_item("fun", fun)?;
+        out.set_item("gap", gap)?;
+        out.set_item("nit", nit)?;
+        out.set_item("vertex", vertex)?;
+        out.set_item("unique", unique)?;
+        out.set_item("status", status)?;
         Ok(out)
     })
 }
