@@ -29,8 +29,8 @@ _R = TypeVar("_R")
 
 
 def geometric_median_batch(
-    points: _F64, weights: _F64 | None, options: _Options, workers: int | None
-) -> dict[str, Any]: ...
+    points: _F64, weights: _F64 | None, options: _Options, workers: int | None, out: tuple[Any, ...]
+) -> None: ...
 def geometric_median_single(points: _F64, weights: _F64 | None, options: _Options) -> dict[str, Any]: ...
 def standby_time_batch(
     points: _F64,

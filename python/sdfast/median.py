@@ -147,12 +147,48 @@ def geometric_median(
         )
 
     pts3, w2 = core_sets(pts, w, batch)
-    r = _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers)
+    r = result_arrays(pts3.shape[0], d)
+    out = tuple(r[k] for k in ("x", "segment", "fun", "gap", "nit", "vertex", "unique", "status"))
+    _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers, out)
     return MedianResult(
         x=r["x"].reshape(batch + (d,)),
         segment=r["segment"].reshape(batch + (2, d)),
         **batch_fields(r, batch),
     )
+
+
+# A batch's result fields: name, dtype, shape after the batch's length (D stands for the
+# dimension).
+_FIELDS = (
+    ("x", np.float64, ("D",)),
+    ("segment", np.float64, (2, "D")),
+    ("fun", np.float64, ()),
+    ("gap", np.float64, ()),
+    ("nit", np.int64, ()),
+    ("vertex", np.int64, ()),
+    ("unique", np.bool_, ()),
+    ("status", np.uint8, ()),
+)
+
+
+def result_arrays(n_sets: int, d: int) -> dict[str, np.ndarray]:
+    """Empty arrays for a batch's results, for the core to write: views of one buffer, each
+    contiguous and 64-byte aligned. One large buffer gets huge pages from numpy (Linux), so
+    the solving threads' first writes fault far fewer pages than eight arrays would."""
+    shapes = {name: (n_sets,) + tuple(d if s == "D" else s for s in tail) for name, _, tail in _FIELDS}
+    if n_sets == 0:  # empty views would share one address, which the core takes for overlap
+        return {name: np.empty(shapes[name], dtype=dt) for name, dt, _ in _FIELDS}
+    sizes = {name: int(np.prod(shapes[name])) * np.dtype(dt).itemsize for name, dt, _ in _FIELDS}
+    offsets, total = {}, 0
+    for name, _, _ in _FIELDS:
+        offsets[name] = total
+        total += -(-sizes[name] // 64) * 64
+    buf = np.empty(total + 64, dtype=np.uint8)
+    start = -buf.ctypes.data % 64
+    return {
+        name: buf[start + offsets[name] : start + offsets[name] + sizes[name]].view(dt).reshape(shapes[name])
+        for name, dt, _ in _FIELDS
+    }
 
 
 def batch_fields(r: dict[str, np.ndarray], batch: tuple[int, ...]) -> dict[str, np.ndarray]:

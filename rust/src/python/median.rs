@@ -5,7 +5,8 @@ use crate::median::{self, ColumnsMut, Options, Sets, Solution, SolutionColumns, 
 use crate::parallel::Run;
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
+    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray1,
+    PyReadwriteArray2, PyReadwriteArray3, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -66,58 +67,49 @@ pub(super) fn sets<'a>(
     })
 }
 
-/// Geometric median of a batch: points (B, M, D), weights None, (1, M) or (B, M). Returns a
-/// dict: x (B, D), segment (B, 2, D), and fun, gap, nit, vertex, unique, status (B,).
+/// A batch's result arrays, written in place: x (B, D), segment (B, 2, D), and fun, gap,
+/// nit, vertex, unique, status (B,).
+type OutArrays<'py> = (
+    PyReadwriteArray2<'py, f64>,
+    PyReadwriteArray3<'py, f64>,
+    PyReadwriteArray1<'py, f64>,
+    PyReadwriteArray1<'py, f64>,
+    PyReadwriteArray1<'py, i64>,
+    PyReadwriteArray1<'py, i64>,
+    PyReadwriteArray1<'py, bool>,
+    PyReadwriteArray1<'py, u8>,
+);
+
+/// Geometric median of a batch: points (B, M, D), weights None, (1, M) or (B, M), written
+/// into the caller's arrays `out` (see [`OutArrays`]; contiguous, of the batch's length) by
+/// the threads that solve the sets.
 #[pyfunction]
-#[pyo3(signature = (points, weights, options, workers))]
+#[pyo3(signature = (points, weights, options, workers, out))]
 pub(super) fn geometric_median_batch<'py>(
     py: Python<'py>,
     points: PyReadonlyArray3<'py, f64>,
     weights: Option<PyReadonlyArray2<'py, f64>>,
     options: OptionArgs,
     workers: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+    out: OutArrays<'py>,
+) -> PyResult<()> {
     guarded("geometric_median_batch", || {
         let batch = sets(&points, &weights)?;
-        let (n_sets, d) = (points.shape()[0], batch.d);
         let opts = solver_options(options);
-        // The result arrays, written in place by the threads that solve the sets.
-        let x = PyArray2::<f64>::zeros(py, [n_sets, d], false);
-        let segment = PyArray3::<f64>::zeros(py, [n_sets, 2, d], false);
-        let fun = PyArray1::<f64>::zeros(py, n_sets, false);
-        let gap = PyArray1::<f64>::zeros(py, n_sets, false);
-        let nit = PyArray1::<i64>::zeros(py, n_sets, false);
-        let vertex = PyArray1::<i64>::zeros(py, n_sets, false);
-        let unique = PyArray1::<bool>::zeros(py, n_sets, false);
-        let status = PyArray1::<u8>::zeros(py, n_sets, false);
-        {
-            let (mut xw, mut sw) = (x.readwrite(), segment.readwrite());
-            let (mut fw, mut gw) = (fun.readwrite(), gap.readwrite());
-            let (mut nw, mut vw) = (nit.readwrite(), vertex.readwrite());
-            let (mut uw, mut stw) = (unique.readwrite(), status.readwrite());
-            let columns = ColumnsMut {
-                fun: fw.as_slice_mut()?,
-                gap: gw.as_slice_mut()?,
-                nit: nw.as_slice_mut()?,
-                vertex: vw.as_slice_mut()?,
-                unique: uw.as_slice_mut()?,
-                status: stw.as_slice_mut()?,
-            };
-            let (xs, ss) = (xw.as_slice_mut()?, sw.as_slice_mut()?);
-            detached(py, workers, None, |run| {
-                median::geometric_median_columns(batch, &opts, xs, ss, columns, run)
-            })?;
-        }
-        let out = PyDict::new(py);
-        out.set_item("x", x)?;
-        out.set_item("segment", segment)?;
-        out.set_item("fun", fun)?;
-        out.set_item("gap", gap)?;
-        out.set_item("nit", nit)?;
-        out.set_item("vertex", vertex)?;
-        out.set_item("unique", unique)?;
-        out.set_item("status", status)?;
-        Ok(out)
+        let (mut x, mut segment, mut fun, mut gap, mut nit, mut vertex, mut unique, mut status) =
+            out;
+        let columns = ColumnsMut {
+            fun: fun.as_slice_mut()?,
+            gap: gap.as_slice_mut()?,
+            nit: nit.as_slice_mut()?,
+            vertex: vertex.as_slice_mut()?,
+            unique: unique.as_slice_mut()?,
+            status: status.as_slice_mut()?,
+        };
+        let (x, segment) = (x.as_slice_mut()?, segment.as_slice_mut()?);
+        detached(py, workers, None, |run| {
+            median::geometric_median_columns(batch, &opts, x, segment, columns, run)
+        })
     })
 }
 
