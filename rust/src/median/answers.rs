@@ -67,7 +67,7 @@ pub struct ColumnsMut<'a> {
 
 impl<'a> ColumnsMut<'a> {
     /// The number of answers, or None when the columns' lengths differ.
-    pub fn len(&self) -> Option<usize> {
+    pub fn common_len(&self) -> Option<usize> {
         let n = self.fun.len();
         let lens = [
             self.gap.len(),
