@@ -407,8 +407,9 @@ impl<const D: usize> Lanes<D> {
             let diff = sub(x, p);
             let d = norm(&diff);
             e.f = e.f + q * d;
-            e.maxd = e.maxd.max(d);
-            e.dnear = d.or(d.lt(e.dnear), e.dnear);
+            // Running extremes from numbers: the instructions alone give the one-set bits.
+            e.maxd = e.maxd.running_max(d);
+            e.dnear = e.dnear.running_min(d);
             let w = q / d;
             for c in 0..D {
                 e.g[c] = w * diff[c] + e.g[c];

@@ -89,12 +89,24 @@ impl V {
     /// `isnan(a) ? b : (b > a ? b : a)` (so the same bits, signed zeros included).
     #[inline(always)]
     pub(super) fn max(self, o: V) -> V {
-        self.unless_nan(o, V(unsafe { _mm256_max_pd(o.0, self.0) }))
+        self.unless_nan(o, self.running_max(o))
     }
     /// `f64::min` in each lane, as [`V::max`].
     #[inline(always)]
     pub(super) fn min(self, o: V) -> V {
-        self.unless_nan(o, V(unsafe { _mm256_min_pd(o.0, self.0) }))
+        self.unless_nan(o, self.running_min(o))
+    }
+    /// [`V::max`] where `self` is not NaN (a running maximum started from a number): the
+    /// instruction alone, `o > self ? o : self`, which keeps `self` for a NaN `o` as
+    /// `f64::max` does.
+    #[inline(always)]
+    pub(super) fn running_max(self, o: V) -> V {
+        V(unsafe { _mm256_max_pd(o.0, self.0) })
+    }
+    /// [`V::min`] where `self` is not NaN, as [`V::running_max`]: `o < self ? o : self`.
+    #[inline(always)]
+    pub(super) fn running_min(self, o: V) -> V {
+        V(unsafe { _mm256_min_pd(o.0, self.0) })
     }
     /// `o` where `self` is NaN, else `picked`.
     #[inline(always)]

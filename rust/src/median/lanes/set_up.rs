@@ -4,7 +4,15 @@
 use super::{gap_from, prefetch, Block, Frame, Group, Loaded, MAX_POINTS};
 use crate::median::simd::{dot, each, each_of, norm, select, sub, Mask, LANES, P, V};
 use crate::median::{Solution, Status, Weights, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR};
-use crate::motion::safe_scale;
+
+/// The lanes where [`crate::motion::safe_scale`] of a size `v >= 0` (not NaN) is 1: `v` in
+/// 1e-150..=1e150, zero, or not finite.
+#[inline(always)]
+fn unit_scale(v: V) -> Mask {
+    let zero = V::splat(0.0);
+    let in_range = V::splat(1e-150).le(v).and(v.le(V::splat(1e150)));
+    in_range.either(v.le(zero)).either(v.finite().not())
+}
 
 /// Sets `sets` of the block up in lanes: load (centred, normalized), the scale, the
 /// collinearity test, the screening and the vertex test at the best data point. Each answers
@@ -35,29 +43,28 @@ pub(super) fn set_up<const D: usize>(
     // Lane vectors built from each set's numbers, in registers (a lane-by-lane store read
     // back whole would wait for the stores); `bad` where a weight is not finite and > 0 or a
     // coordinate is not finite.
-    let weight = |j: usize| V::new(each(|l| w[l].map_or(1.0, |w| w[j])));
     let (mut bad, mut largest) = (Mask::from_bits(0), zero);
-    for j in 0..m {
-        let qj = weight(j);
+    for (j, qj) in q[..m].iter_mut().enumerate() {
+        *qj = V::new(each(|l| w[l].map_or(1.0, |w| w[j])));
         bad = bad.either(qj.finite_positive().not());
-        largest = largest.max(qj);
+        largest = largest.running_max(*qj);
     }
     // Load: weights relative to the largest, the weighted centroid, centred points.
     let (mut biggest, mut centroid, mut total) = (zero, [zero; D], zero);
     for j in 0..m {
-        let qj = weight(j) / largest;
+        let qj = q[j] / largest;
         bad = bad.either(qj.finite_positive().not());
         for c in 0..D {
             let v = V::new(each(|l| p[l][j * D + c]));
             bad = bad.either(v.finite().not());
-            biggest = biggest.max(v.abs());
+            biggest = biggest.running_max(v.abs());
             centroid[c] = qj * v + centroid[c];
             pts[j][c] = v;
         }
         total = total + qj;
         q[j] = qj;
     }
-    let mut ok = each(|l| !bad.has(l) && safe_scale(biggest.at(l)) == 1.0);
+    let mut ok = bad.not().and(unit_scale(biggest));
     for c in centroid.iter_mut() {
         *c = *c / total;
     }
@@ -65,7 +72,7 @@ pub(super) fn set_up<const D: usize>(
     for p in pts[..m].iter_mut() {
         for c in 0..D {
             p[c] = p[c] - centroid[c];
-            extent = extent.max(p[c].abs());
+            extent = extent.running_max(p[c].abs());
         }
     }
     let mut qp = [zero; D];
@@ -93,13 +100,11 @@ pub(super) fn set_up<const D: usize>(
     for p in &pts[..m] {
         let s = dot(p, &e);
         let r: P<D> = each_of(zero, |c| p[c] - e[c] * s);
-        off_line2 = off_line2.max(dot(&r, &r));
+        off_line2 = off_line2.running_max(dot(&r, &r));
     }
     let flat = FLAT_RTOL * scale;
     let collinear = off_line2.le(flat * flat);
-    for l in 0..LANES {
-        ok[l] &= safe_scale(extent.at(l)) == 1.0 && extent.at(l) > 0.0 && !collinear.has(l);
-    }
+    ok = ok.and(unit_scale(extent)).and(zero.lt(extent)).and(collinear.not());
     // Screening: the data point with the least objective.
     let mut fk = [zero; MAX_POINTS];
     for a in 0..m {
@@ -130,10 +135,10 @@ pub(super) fn set_up<const D: usize>(
         let diff = sub(p, &pk);
         let d = norm(&diff);
         f = f + qj * d;
-        maxd = maxd.max(d);
+        maxd = maxd.running_max(d);
         let at = d.le(snap);
         eta = (eta + qj).or(at, eta);
-        first = first.min(V::splat(j as f64)).or(at, first);
+        first = first.running_min(V::splat(j as f64)).or(at, first);
         let w = qj / d;
         for c in 0..D {
             r[c] = r[c].or(at, w * diff[c] + r[c]);
@@ -150,7 +155,7 @@ pub(super) fn set_up<const D: usize>(
     let start: P<D> = each_of(zero, |c| pk[c] + r[c] * step);
     for l in 0..real {
         let i = sets.start + l;
-        if !ok[l] {
+        if !ok.has(l) {
             block.one_set(i);
             continue;
         }
