@@ -29,8 +29,15 @@ pub(super) fn set_up<const D: usize>(
     let Loaded { pts, q, .. } = &mut group.sets;
     // Spare lanes repeat the group's first set.
     let sets_of: [usize; LANES] = each(|l| sets.start + if l < real { l } else { 0 });
-    let p: [&[f64]; LANES] = each(|l| &block.points[sets_of[l] * m * D..(sets_of[l] + 1) * m * D]);
-    let w: [Option<&[f64]>; LANES] = each(|l| block.weights.of(sets_of[l], m));
+    // Each set's points and weights, sliced to their lengths (so that indices below them need
+    // no checks); equal weights are ones.
+    let (all, _) = block.points.as_chunks::<D>();
+    let p: [&[[f64; D]]; LANES] = each(|l| &all[sets_of[l] * m..][..m]);
+    let w: Option<[&[f64]; LANES]> = match block.weights {
+        Weights::Equal => None,
+        Weights::Shared(w) => Some(each(|_| &w[..m])),
+        Weights::PerSet(w) => Some(each(|l| &w[sets_of[l] * m..][..m])),
+    };
     // The next group's numbers are fetched while this one is set up.
     let ahead = sets.end..(sets.end + LANES);
     let end = (block.x.len() / D).min(ahead.end);
@@ -45,7 +52,7 @@ pub(super) fn set_up<const D: usize>(
     // coordinate is not finite.
     let (mut bad, mut largest) = (Mask::from_bits(0), zero);
     for (j, qj) in q[..m].iter_mut().enumerate() {
-        *qj = V::new(each(|l| w[l].map_or(1.0, |w| w[j])));
+        *qj = w.map_or(V::splat(1.0), |w| V::new(each(|l| w[l][j])));
         bad = bad.either(qj.finite_positive().not());
         largest = largest.running_max(*qj);
     }
@@ -55,7 +62,7 @@ pub(super) fn set_up<const D: usize>(
         let qj = q[j] / largest;
         bad = bad.either(qj.finite_positive().not());
         for c in 0..D {
-            let v = V::new(each(|l| p[l][j * D + c]));
+            let v = V::new(each(|l| p[l][j][c]));
             bad = bad.either(v.finite().not());
             biggest = biggest.running_max(v.abs());
             centroid[c] = qj * v + centroid[c];
@@ -108,11 +115,14 @@ pub(super) fn set_up<const D: usize>(
     // Screening: the data point with the least objective.
     let mut fk = [zero; MAX_POINTS];
     for a in 0..m {
+        // fk[a] is still 0 here (later points add to it later): its sum stays in a register.
+        let mut fa = fk[a];
         for b in 0..a {
             let d = norm(&sub(&pts[a], &pts[b]));
-            fk[a] = fk[a] + q[b] * d;
+            fa = fa + q[b] * d;
             fk[b] = fk[b] + q[a] * d;
         }
+        fk[a] = fa;
     }
     if lin.given {
         for (f, p) in fk[..m].iter_mut().zip(&pts[..m]) {
