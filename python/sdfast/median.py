@@ -19,9 +19,6 @@ from ._validate import (
 )
 from .errors import SdfastError
 
-_MESSAGES = np.array(_core.STATUS_MESSAGES, dtype=object)
-_SUCCESS = np.array(_core.STATUS_SUCCESS, dtype=bool)
-
 
 def batch_shape(pts: np.ndarray, w: np.ndarray | None) -> tuple[int, ...]:
     """The batch shape of point sets ``pts`` (..., M, D) with weights ``w`` (..., M) or None
@@ -157,11 +154,11 @@ def geometric_median(
     )
 
 
-# A batch's result fields: name, dtype, shape after the batch's length (D stands for the
-# dimension).
-_FIELDS = (
-    ("x", np.float64, ("D",)),
-    ("segment", np.float64, (2, "D")),
+# A batch's result fields: name, dtype, shape after the batch's length (-1 stands for the
+# dimension D).
+_FIELDS: tuple[tuple[str, type, tuple[int, ...]], ...] = (
+    ("x", np.float64, (-1,)),
+    ("segment", np.float64, (2, -1)),
     ("fun", np.float64, ()),
     ("gap", np.float64, ()),
     ("nit", np.int64, ()),
@@ -175,7 +172,9 @@ def result_arrays(n_sets: int, d: int) -> dict[str, np.ndarray]:
     """Empty arrays for a batch's results, for the core to write: views of one buffer, each
     contiguous and 64-byte aligned. One large buffer gets huge pages from numpy (Linux), so
     the solving threads' first writes fault far fewer pages than eight arrays would."""
-    shapes = {name: (n_sets,) + tuple(d if s == "D" else s for s in tail) for name, _, tail in _FIELDS}
+    shapes: dict[str, tuple[int, ...]] = {
+        name: (n_sets,) + tuple(d if s < 0 else s for s in tail) for name, _, tail in _FIELDS
+    }
     if n_sets == 0:  # empty views would share one address, which the core takes for overlap
         return {name: np.empty(shapes[name], dtype=dt) for name, dt, _ in _FIELDS}
     sizes = {name: int(np.prod(shapes[name])) * np.dtype(dt).itemsize for name, dt, _ in _FIELDS}
@@ -196,5 +195,6 @@ def batch_fields(r: dict[str, np.ndarray], batch: tuple[int, ...]) -> dict[str, 
     status's ``success`` and ``message``."""
     status = r["status"]
     out = {k: r[k].reshape(batch) for k in ("fun", "gap", "nit", "vertex", "unique", "status")}
-    out.update(success=_SUCCESS[status].reshape(batch), message=_MESSAGES[status].reshape(batch))
+    success, message = _core.status_fields(status.reshape(-1))
+    out.update(success=success.reshape(batch), message=message.reshape(batch))
     return out

@@ -1,9 +1,9 @@
 //! Batches of point sets: their checks, their chunks (progress and Ctrl-C between them), their
 //! threads, and the choice between four sets in flight ([`super::lanes`]) and one at a time.
 
+use super::answers::{Answers, ColumnsMut, BLOCK_MAX};
 #[cfg(target_arch = "x86_64")]
 use super::lanes;
-use super::answers::{Answers, ColumnsMut, BLOCK_MAX};
 use super::{
     check_dimensions, check_options, no_points, solve_one, Options, Sets, Solution, Weights, Work,
 };
@@ -102,7 +102,9 @@ where
             .chunks_mut(ONE_SET_BLOCK * d)
             .zip(segment.chunks_mut(ONE_SET_BLOCK * 2 * d))
             .zip(pieces);
-        items.enumerate().try_for_each(|item| block(&mut work, item))
+        items
+            .enumerate()
+            .try_for_each(|item| block(&mut work, item))
     }
 }
 
@@ -160,7 +162,12 @@ fn lanes_batch<const D: usize>(
             .chunks_mut(LANES_BLOCK * D)
             .zip(segment.chunks_mut(LANES_BLOCK * 2 * D))
             .zip(pieces);
-        first_error(blocks.enumerate().map(block).filter_map(std::result::Result::err))
+        first_error(
+            blocks
+                .enumerate()
+                .map(block)
+                .filter_map(std::result::Result::err),
+        )
     }
 }
 

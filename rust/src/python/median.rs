@@ -1,15 +1,15 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, guarded, to_py};
-use crate::median::{self, ColumnsMut, Options, Sets, Solution, SolutionColumns, Weights};
+use crate::median::{self, ColumnsMut, Options, Sets, Solution, SolutionColumns, Status, Weights};
 use crate::parallel::Run;
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray1,
+    IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray1,
     PyReadwriteArray2, PyReadwriteArray3, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 
 /// The solver's options from Python: (tol, max_iter, closed_form).
 pub(super) type OptionArgs = (f64, u32, bool);
@@ -111,6 +111,36 @@ pub(super) fn geometric_median_batch<'py>(
             median::geometric_median_columns(batch, &opts, x, segment, columns, run)
         })
     })
+}
+
+/// The `success` (bool) and `message` (object) arrays of a batch's status codes (B,): one
+/// pass each, the messages shared by reference (a numpy lookup of an object array takes
+/// several times as long).
+#[pyfunction]
+pub(super) fn status_fields<'py>(
+    py: Python<'py>,
+    status: PyReadonlyArray1<'py, u8>,
+) -> PyResult<(Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<Py<PyAny>>>)> {
+    let codes = status.as_slice()?;
+    if let Some(bad) = codes.iter().find(|&&k| usize::from(k) >= Status::ALL.len()) {
+        return Err(to_py(crate::error::Error::new(
+            "status",
+            format!("no status has the code {bad}"),
+        )));
+    }
+    let names: Vec<Py<PyAny>> = Status::ALL
+        .iter()
+        .map(|s| PyString::new(py, s.message()).into_any().unbind())
+        .collect();
+    let success: Vec<bool> = codes
+        .iter()
+        .map(|&k| Status::ALL[usize::from(k)].success())
+        .collect();
+    let message: Vec<Py<PyAny>> = codes
+        .iter()
+        .map(|&k| names[usize::from(k)].clone_ref(py))
+        .collect();
+    Ok((success.into_pyarray(py), PyArray1::from_vec(py, message)))
 }
 
 /// Geometric median of one set: points (M, D), weights None or (M,). Returns a dict of x (D,),

@@ -154,7 +154,7 @@ mod _core {
     #[pymodule_export]
     use super::kinematics::{integrate_batch, simulate_switch_batch};
     #[pymodule_export]
-    use super::median::{geometric_median_batch, geometric_median_single};
+    use super::median::{geometric_median_batch, geometric_median_single, status_fields};
     #[pymodule_export]
     use super::motion::{move_time, relative_speed};
     #[pymodule_export]

@@ -111,7 +111,10 @@ pub(super) fn set_up<const D: usize>(
     }
     let flat = FLAT_RTOL * scale;
     let collinear = off_line2.le(flat * flat);
-    ok = ok.and(unit_scale(extent)).and(zero.lt(extent)).and(collinear.not());
+    ok = ok
+        .and(unit_scale(extent))
+        .and(zero.lt(extent))
+        .and(collinear.not());
     // Screening: the data point with the least objective.
     let mut fk = [zero; MAX_POINTS];
     for a in 0..m {
