@@ -113,6 +113,9 @@ pub(super) fn geometric_median_batch<'py>(
     })
 }
 
+/// A batch's `success` (bool) and `message` (object) arrays.
+type StatusArrays<'py> = (Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<Py<PyAny>>>);
+
 /// The `success` (bool) and `message` (object) arrays of a batch's status codes (B,): one
 /// pass each, the messages shared by reference (a numpy lookup of an object array takes
 /// several times as long).
@@ -120,7 +123,7 @@ pub(super) fn geometric_median_batch<'py>(
 pub(super) fn status_fields<'py>(
     py: Python<'py>,
     status: PyReadonlyArray1<'py, u8>,
-) -> PyResult<(Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<Py<PyAny>>>)> {
+) -> PyResult<StatusArrays<'py>> {
     let codes = status.as_slice()?;
     if let Some(bad) = codes.iter().find(|&&k| usize::from(k) >= Status::ALL.len()) {
         return Err(to_py(crate::error::Error::new(
