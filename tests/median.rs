@@ -4,8 +4,9 @@ use nalgebra::Vector2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use sdfast::median::{
-    fermat_point, geometric_median, geometric_median_batch, quadrilateral_median, unset_solutions,
-    Options, Sets, Solution, SolutionColumns, Status, Weights,
+    fermat_point, geometric_median, geometric_median_batch, geometric_median_columns,
+    quadrilateral_median, unset_solutions, Options, Sets, Solution, SolutionColumns, Status,
+    Weights,
 };
 use sdfast::parallel::Run;
 
@@ -218,6 +219,43 @@ fn columns_hold_each_solutions_fields() {
             assert_eq!(c.unique[k], s.unique);
             assert_eq!(c.status[k], s.status as u8);
         }
+    }
+    // Written in place by the solving threads: the same bits for x, segment and every field,
+    // on the lanes (2-D, 3-D) and the one-set path (4-D), on any number of threads.
+    for d in [2, 3, 4] {
+        let m = 8;
+        let pts: Vec<f64> = (0..sets * m * d).map(|_| rng.random::<f64>()).collect();
+        let w: Vec<f64> = (0..sets * m).map(|_| rng.random::<f64>() + 0.01).collect();
+        let of = Sets {
+            points: &pts,
+            weights: Weights::PerSet(&w),
+            m,
+            d,
+        };
+        let (mut x, mut seg) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
+        let sols = geometric_median_batch(of, &opts, &mut x, &mut seg, Run::threads(Some(1)));
+        let sols = sols.unwrap();
+        let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+        for workers in [Some(1), None, Some(3)] {
+            let (mut xc, mut segc) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
+            let mut c = SolutionColumns::zeroed(sets);
+            let run = Run::threads(workers);
+            geometric_median_columns(of, &opts, &mut xc, &mut segc, c.columns(), run).unwrap();
+            assert_eq!((bits(&xc), bits(&segc)), (bits(&x), bits(&seg)));
+            let of_sols = SolutionColumns::of(&sols);
+            assert_eq!(
+                (bits(&c.fun), bits(&c.gap)),
+                (bits(&of_sols.fun), bits(&of_sols.gap))
+            );
+            assert_eq!((&c.nit, &c.vertex), (&of_sols.nit, &of_sols.vertex));
+            assert_eq!((&c.unique, &c.status), (&of_sols.unique, &of_sols.status));
+        }
+        // Columns of another length are refused, naming them.
+        let mut short = SolutionColumns::zeroed(sets - 1);
+        let (mut xc, mut segc) = (vec![0.0; sets * d], vec![0.0; sets * 2 * d]);
+        let run = Run::threads(Some(1));
+        let e = geometric_median_columns(of, &opts, &mut xc, &mut segc, short.columns(), run);
+        assert!(e.unwrap_err().to_string().starts_with("columns:"));
     }
     // Unset solutions are unset on one thread and on several.
     for workers in [Some(1), Some(2)] {

@@ -39,7 +39,8 @@ def standby_time_batch(
     speeds: tuple[float, float, float | None],
     options: _Options,
     workers: int | None,
-) -> dict[str, Any]: ...
+    out: tuple[Any, ...],
+) -> None: ...
 def expected_time_batch(
     points: _F64, weights: _F64 | None, x: _F64, speeds: tuple[float, float, float | None], workers: int | None
 ) -> _F64: ...

@@ -145,7 +145,7 @@ def geometric_median(
 
     pts3, w2 = core_sets(pts, w, batch)
     r = result_arrays(pts3.shape[0], d)
-    out = tuple(r[k] for k in ("x", "segment", "fun", "gap", "nit", "vertex", "unique", "status"))
+    out = tuple(r[k] for k in MEDIAN_FIELDS)
     _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers, out)
     return MedianResult(
         x=r["x"].reshape(batch + (d,)),
@@ -168,25 +168,31 @@ _FIELDS: tuple[tuple[str, type, tuple[int, ...]], ...] = (
 )
 
 
-def result_arrays(n_sets: int, d: int) -> dict[str, np.ndarray]:
-    """Empty arrays for a batch's results, for the core to write: views of one buffer, each
-    contiguous and 64-byte aligned. One large buffer gets huge pages from numpy (Linux), so
-    the solving threads' first writes fault far fewer pages than eight arrays would."""
+# The fields of a batch's result, in the order the core takes them.
+MEDIAN_FIELDS = ("x", "segment", "fun", "gap", "nit", "vertex", "unique", "status")
+
+
+def result_arrays(n_sets: int, d: int, names: tuple[str, ...] = MEDIAN_FIELDS) -> dict[str, np.ndarray]:
+    """Empty arrays for a batch's result fields ``names``, for the core to write: views of one
+    buffer, each contiguous and 64-byte aligned. One large buffer gets huge pages from numpy
+    (Linux), so the solving threads' first writes fault far fewer pages than eight arrays
+    would."""
+    fields = [(name, dt, tail) for name, dt, tail in _FIELDS if name in names]
     shapes: dict[str, tuple[int, ...]] = {
-        name: (n_sets,) + tuple(d if s < 0 else s for s in tail) for name, _, tail in _FIELDS
+        name: (n_sets,) + tuple(d if s < 0 else s for s in tail) for name, _, tail in fields
     }
     if n_sets == 0:  # empty views would share one address, which the core takes for overlap
-        return {name: np.empty(shapes[name], dtype=dt) for name, dt, _ in _FIELDS}
-    sizes = {name: int(np.prod(shapes[name])) * np.dtype(dt).itemsize for name, dt, _ in _FIELDS}
+        return {name: np.empty(shapes[name], dtype=dt) for name, dt, _ in fields}
+    sizes = {name: int(np.prod(shapes[name])) * np.dtype(dt).itemsize for name, dt, _ in fields}
     offsets, total = {}, 0
-    for name, _, _ in _FIELDS:
+    for name, _, _ in fields:
         offsets[name] = total
         total += -(-sizes[name] // 64) * 64
     buf = np.empty(total + 64, dtype=np.uint8)
     start = -buf.ctypes.data % 64
     return {
         name: buf[start + offsets[name] : start + offsets[name] + sizes[name]].view(dt).reshape(shapes[name])
-        for name, dt, _ in _FIELDS
+        for name, dt, _ in fields
     }
 
 

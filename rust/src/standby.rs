@@ -438,7 +438,7 @@ pub fn formation_standby(
 }
 
 mod time_batch;
-pub use time_batch::time_standby_batch;
+pub use time_batch::{time_standby_batch, time_standby_columns};
 
 #[cfg(test)]
 mod tests;

@@ -21,15 +21,7 @@ impl SolutionColumns {
     /// The columns of `sols`, in one pass on the current thread pool: the columns are
     /// allocated zeroed (untouched pages) and each task writes its part of all six.
     pub fn of(sols: &[Solution]) -> SolutionColumns {
-        let n = sols.len();
-        let mut c = SolutionColumns {
-            fun: vec![0.0; n],
-            gap: vec![0.0; n],
-            nit: vec![0; n],
-            vertex: vec![0; n],
-            unique: vec![false; n],
-            status: vec![0; n],
-        };
+        let mut c = SolutionColumns::zeroed(sols.len());
         let parts = sols
             .par_chunks(COLUMN_SETS)
             .zip(c.columns().pieces(COLUMN_SETS));
@@ -39,6 +31,18 @@ impl SolutionColumns {
             }
         });
         c
+    }
+
+    /// `n` answers' columns of zeros (untouched pages until written).
+    pub fn zeroed(n: usize) -> SolutionColumns {
+        SolutionColumns {
+            fun: vec![0.0; n],
+            gap: vec![0.0; n],
+            nit: vec![0; n],
+            vertex: vec![0; n],
+            unique: vec![false; n],
+            status: vec![0; n],
+        }
     }
 
     /// The columns as slices to write.
@@ -133,16 +137,16 @@ impl<'a> ColumnsMut<'a> {
 }
 
 /// Where a batch's answers go.
-pub enum Answers<'a> {
+pub(crate) enum Answers<'a> {
     Solutions(&'a mut [Solution]),
     Columns(ColumnsMut<'a>),
 }
 
 /// The most answers a block hands [`Answers::with_block`]'s work at once.
-pub(super) const BLOCK_MAX: usize = 256;
+pub(crate) const BLOCK_MAX: usize = 256;
 
 impl<'a> Answers<'a> {
-    pub(super) fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         match self {
             Answers::Solutions(s) => s.len(),
             Answers::Columns(c) => c.fun.len(),
@@ -150,7 +154,7 @@ impl<'a> Answers<'a> {
     }
 
     /// Answers `..k` and `k..`.
-    pub(super) fn split_at(self, k: usize) -> (Answers<'a>, Answers<'a>) {
+    pub(crate) fn split_at(self, k: usize) -> (Answers<'a>, Answers<'a>) {
         match self {
             Answers::Solutions(s) => {
                 let (a, b) = s.split_at_mut(k);
@@ -164,7 +168,7 @@ impl<'a> Answers<'a> {
     }
 
     /// Consecutive pieces of `size` answers (the last may be shorter; none when empty).
-    pub(super) fn pieces(self, size: usize) -> Vec<Answers<'a>> {
+    pub(crate) fn pieces(self, size: usize) -> Vec<Answers<'a>> {
         let mut out = Vec::with_capacity(self.len().div_ceil(size));
         let mut rest = self;
         while rest.len() > size {
@@ -180,7 +184,7 @@ impl<'a> Answers<'a> {
 
     /// `work` on this block's solutions (at most [`BLOCK_MAX`]): the caller's own, or a
     /// buffer in the cache whose answers are then written to the columns.
-    pub(super) fn with_block<R>(self, work: impl FnOnce(&mut [Solution]) -> R) -> R {
+    pub(crate) fn with_block<R>(self, work: impl FnOnce(&mut [Solution]) -> R) -> R {
         match self {
             Answers::Solutions(s) => work(s),
             Answers::Columns(mut c) => {

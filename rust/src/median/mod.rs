@@ -5,6 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::parallel::Run;
+pub(crate) use answers::{Answers, BLOCK_MAX};
 pub use answers::{ColumnsMut, SolutionColumns};
 pub use batch::{
     check_batch, fermat_weber_batch, fermat_weber_span, geometric_median_batch,

@@ -1,8 +1,7 @@
 //! Bindings of the geometric median (crate::median).
 
 use super::{detached, guarded, to_py};
-use crate::median::{self, ColumnsMut, Options, Sets, Solution, SolutionColumns, Status, Weights};
-use crate::parallel::Run;
+use crate::median::{self, ColumnsMut, Options, Sets, Status, Weights};
 use numpy::ndarray::Array2;
 use numpy::{
     IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray1,
@@ -20,35 +19,6 @@ pub(super) fn solver_options((tol, max_iter, closed_form): OptionArgs) -> Option
         max_iter,
         closed_form,
     }
-}
-
-/// The columns of a batch's solutions, built on `workers` threads (call it with the GIL
-/// released, as the batch itself).
-pub(super) fn columns(
-    sols: &[Solution],
-    workers: Option<usize>,
-) -> crate::error::Result<SolutionColumns> {
-    Run::threads(workers).install(|| SolutionColumns::of(sols))
-}
-
-/// A batch result as a dict: `x` (B, D) and the solutions' `fun, gap, nit, vertex, unique,
-/// status` (B,).
-pub(super) fn batch_dict<'py>(
-    py: Python<'py>,
-    x: Vec<f64>,
-    d: usize,
-    columns: SolutionColumns,
-) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    let x = Array2::from_shape_vec((columns.fun.len(), d), x).map_err(shape)?;
-    out.set_item("x", x.into_pyarray(py))?;
-    out.set_item("fun", columns.fun.into_pyarray(py))?;
-    out.set_item("gap", columns.gap.into_pyarray(py))?;
-    out.set_item("nit", columns.nit.into_pyarray(py))?;
-    out.set_item("vertex", columns.vertex.into_pyarray(py))?;
-    out.set_item("unique", columns.unique.into_pyarray(py))?;
-    out.set_item("status", columns.status.into_pyarray(py))?;
-    Ok(out)
 }
 
 /// Point sets (B, M, D) with weights None (equal), (1, M) (shared by every set) or (B, M).

@@ -4,8 +4,8 @@
 use super::{accel_standby, expected_time, larger, SMALL_DIMENSIONS};
 use crate::error::{Error, Result};
 use crate::median::{
-    check_batch, fermat_weber_span, unset_solutions, Options, Sets, Solution, Status, Weights,
-    CHUNK_SETS,
+    check_batch, fermat_weber_span, unset_solutions, Answers, ColumnsMut, Options, Sets, Solution,
+    Status, Weights, BLOCK_MAX, CHUNK_SETS,
 };
 use crate::motion::Speeds;
 use crate::parallel::Run;
@@ -13,6 +13,8 @@ use rayon::prelude::*;
 
 /// Sets per piece of the time-optimal batch (see [`time_standby_batch`]).
 const PIECE_SETS: usize = 256;
+// A piece's answers are one block of the batch's (`Answers::with_block`).
+const _: () = assert!(PIECE_SETS <= BLOCK_MAX);
 
 /// A thread's buffers for the pieces of the time-optimal batch.
 struct Scratch {
@@ -180,6 +182,41 @@ pub fn time_standby_batch(
     run: Run,
 ) -> Result<Vec<Solution>> {
     let n_sets = check_batch(&sets, &[], opts, x.len())?;
+    let mut sols = unset_solutions(n_sets, &run)?;
+    time_standby_into(sets, speeds, opts, x, Answers::Solutions(&mut sols), run)?;
+    Ok(sols)
+}
+
+/// [`time_standby_batch`] with the answers' fields written to `columns` (each of the batch's
+/// length): the caller's arrays are written in place by the threads that solve the sets.
+pub fn time_standby_columns(
+    sets: Sets,
+    speeds: &Speeds,
+    opts: &Options,
+    x: &mut [f64],
+    columns: ColumnsMut,
+    run: Run,
+) -> Result<()> {
+    let n_sets = check_batch(&sets, &[], opts, x.len())?;
+    if columns.common_len() != Some(n_sets) {
+        return Err(Error::new(
+            "columns",
+            format!("expected {n_sets} answers in each column"),
+        ));
+    }
+    time_standby_into(sets, speeds, opts, x, Answers::Columns(columns), run)
+}
+
+/// [`time_standby_batch`] into `out` (of the batch's length).
+fn time_standby_into(
+    sets: Sets,
+    speeds: &Speeds,
+    opts: &Options,
+    x: &mut [f64],
+    out: Answers,
+    run: Run,
+) -> Result<()> {
+    let n_sets = check_batch(&sets, &[], opts, x.len())?;
     let Sets {
         points,
         weights,
@@ -215,9 +252,26 @@ pub fn time_standby_batch(
         seconds,
         ones,
     };
-    let mut sols = unset_solutions(n_sets, &run)?;
-    let piece = |scratch: &mut Scratch, (p, (xs, out)): (usize, (&mut [f64], &mut [Solution]))| {
-        batch.piece(scratch, p, xs, out)
+    // With an acceleration, each constant-speed optimum of a piece is refined in the piece.
+    let refine = |i: usize, xi: &mut [f64], sol: &mut Solution| {
+        let q = weights.values(i, m);
+        let (best, time) = accel_standby(&points[i * m * d..(i + 1) * m * d], &q, d, speeds, xi);
+        xi.copy_from_slice(&best);
+        sol.fun = time;
+        sol.gap = f64::NAN;
+        sol.vertex = -1;
+    };
+    let accel = speeds.acceleration().is_some();
+    let piece = |scratch: &mut Scratch, (p, (xs, answers)): (usize, (&mut [f64], Answers))| {
+        answers.with_block(|sols| {
+            batch.piece(scratch, p, xs, sols)?;
+            if accel {
+                for (k, (xi, sol)) in xs.chunks_mut(d).zip(sols.iter_mut()).enumerate() {
+                    refine(p * PIECE_SETS + k, xi, sol);
+                }
+            }
+            Ok(())
+        })
     };
     let scratch = || Scratch {
         times: PieceTimes::new(PIECE_SETS, m),
@@ -230,32 +284,26 @@ pub fn time_standby_batch(
     let mut run = run;
     let mut done = 0;
     // Chunks of the batch between progress reports (and checks for an interruption).
-    for (xs, out) in x
-        .chunks_mut(CHUNK_SETS * d)
-        .zip(sols.chunks_mut(CHUNK_SETS))
-    {
+    for (xs, out) in x.chunks_mut(CHUNK_SETS * d).zip(out.pieces(CHUNK_SETS)) {
         let first_piece = done / PIECE_SETS;
         let count = out.len();
         let errors: Vec<(usize, Error)> = run.install(|| {
+            let pieces = xs
+                .chunks_mut(PIECE_SETS * d)
+                .zip(out.pieces(PIECE_SETS))
+                .enumerate()
+                .map(|(p, data)| (first_piece + p, data));
             if parallel {
-                let pieces = xs
-                    .par_chunks_mut(PIECE_SETS * d)
-                    .zip(out.par_chunks_mut(PIECE_SETS));
+                let pieces: Vec<_> = pieces.collect();
                 pieces
-                    .enumerate()
-                    .map_init(scratch, |s, (p, piece_data)| {
-                        piece(s, (first_piece + p, piece_data))
-                    })
+                    .into_par_iter()
+                    .map_init(scratch, piece)
                     .filter_map(std::result::Result::err)
                     .collect()
             } else {
                 let mut s = scratch();
-                let pieces = xs
-                    .chunks_mut(PIECE_SETS * d)
-                    .zip(out.chunks_mut(PIECE_SETS));
                 pieces
-                    .enumerate()
-                    .map(|(p, piece_data)| piece(&mut s, (first_piece + p, piece_data)))
+                    .map(|data| piece(&mut s, data))
                     .filter_map(std::result::Result::err)
                     .take(1)
                     .collect()
@@ -268,31 +316,7 @@ pub fn time_standby_batch(
         done += count;
         run.report(done as u64, n_sets as u64)?;
     }
-    if speeds.acceleration().is_some() {
-        let refine = |(i, (xi, sol)): (usize, (&mut [f64], &mut Solution))| {
-            let q = weights.values(i, m);
-            let (best, time) =
-                accel_standby(&points[i * m * d..(i + 1) * m * d], &q, d, speeds, xi);
-            xi.copy_from_slice(&best);
-            sol.fun = time;
-            sol.gap = f64::NAN;
-            sol.vertex = -1;
-        };
-        run.install(|| {
-            if parallel {
-                x.par_chunks_mut(d)
-                    .zip(sols.par_iter_mut())
-                    .enumerate()
-                    .for_each(refine);
-            } else {
-                x.chunks_mut(d)
-                    .zip(sols.iter_mut())
-                    .enumerate()
-                    .for_each(refine);
-            }
-        })?;
-    }
-    Ok(sols)
+    Ok(())
 }
 
 /// What every piece of a time-optimal batch shares (see [`time_standby_batch`]).
