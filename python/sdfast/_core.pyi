@@ -29,7 +29,7 @@ _R = TypeVar("_R")
 
 
 def geometric_median_batch(
-    points: _F64, weights: _F64 | None, options: _Options, workers: int | None, out: tuple[Any, ...]
+    points: _F64, weights: _F64 | None, options: _Options, workers: int | None, out: tuple[Any, Any, tuple[Any, ...]]
 ) -> None: ...
 def status_fields(status: Any) -> tuple[Any, Any]: ...
 def geometric_median_single(points: _F64, weights: _F64 | None, options: _Options) -> dict[str, Any]: ...
@@ -39,7 +39,7 @@ def standby_time_batch(
     speeds: tuple[float, float, float | None],
     options: _Options,
     workers: int | None,
-    out: tuple[Any, ...],
+    out: tuple[Any, tuple[Any, ...]],
 ) -> None: ...
 def expected_time_batch(
     points: _F64, weights: _F64 | None, x: _F64, speeds: tuple[float, float, float | None], workers: int | None

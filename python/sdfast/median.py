@@ -145,7 +145,7 @@ def geometric_median(
 
     pts3, w2 = core_sets(pts, w, batch)
     r = result_arrays(pts3.shape[0], d)
-    out = tuple(r[k] for k in MEDIAN_FIELDS)
+    out = (r["x"], r["segment"], tuple(r[k] for k in PER_SET_FIELDS))
     _core.geometric_median_batch(pts3, w2, (tol, max_iter, closed_form), n_workers, out)
     return MedianResult(
         x=r["x"].reshape(batch + (d,)),
@@ -168,8 +168,10 @@ _FIELDS: tuple[tuple[str, type, tuple[int, ...]], ...] = (
 )
 
 
-# The fields of a batch's result, in the order the core takes them.
-MEDIAN_FIELDS = ("x", "segment", "fun", "gap", "nit", "vertex", "unique", "status")
+# The per-set fields of a batch's result, in the order the core takes them, and all of a
+# median batch's.
+PER_SET_FIELDS = ("fun", "gap", "nit", "vertex", "unique", "status")
+MEDIAN_FIELDS = ("x", "segment") + PER_SET_FIELDS
 
 
 def result_arrays(n_sets: int, d: int, names: tuple[str, ...] = MEDIAN_FIELDS) -> dict[str, np.ndarray]:

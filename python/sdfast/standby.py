@@ -20,11 +20,8 @@ from ._validate import (
     workers_count,
 )
 from .errors import SdfastError
-from .median import batch_fields, batch_shape, core_sets, geometric_median, result_arrays
+from .median import PER_SET_FIELDS, batch_fields, batch_shape, core_sets, geometric_median, result_arrays
 from .motion import move_time
-
-# The time-optimal batch's result fields, in the order the core takes them.
-_TIME_FIELDS = ("x", "fun", "gap", "nit", "vertex", "unique", "status")
 
 OBJECTIVES = ("distance", "time")
 
@@ -148,8 +145,8 @@ def standby_point(
         )
     options = (positive_float(tol, "tol"), integer(max_iter, "max_iter", low=1, high=MAX_COUNT32), True)
     p3, q2 = core_sets(pts, w, batch)
-    r = result_arrays(p3.shape[0], d, _TIME_FIELDS)
-    _core.standby_time_batch(p3, q2, (vl, vm, a), options, n_workers, tuple(r[k] for k in _TIME_FIELDS))
+    r = result_arrays(p3.shape[0], d, ("x",) + PER_SET_FIELDS)
+    _core.standby_time_batch(p3, q2, (vl, vm, a), options, n_workers, (r["x"], tuple(r[k] for k in PER_SET_FIELDS)))
     representable(np.asarray(r["fun"]), "points", "move time")
     f = batch_fields(r, batch)
     return StandbyResult(

@@ -83,6 +83,17 @@ impl<'a> ColumnsMut<'a> {
         lens.iter().all(|&l| l == n).then_some(n)
     }
 
+    /// An error naming the columns unless each holds `n` answers.
+    pub(crate) fn check(&self, n: usize) -> crate::error::Result<()> {
+        if self.common_len() == Some(n) {
+            return Ok(());
+        }
+        Err(crate::error::Error::new(
+            "columns",
+            format!("expected {n} answers in each column"),
+        ))
+    }
+
     /// Answers `..k` and `k..`.
     fn split_at(self, k: usize) -> (ColumnsMut<'a>, ColumnsMut<'a>) {
         let (fun, fun2) = self.fun.split_at_mut(k);

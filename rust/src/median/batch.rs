@@ -269,12 +269,7 @@ pub fn geometric_median_columns(
     run: Run,
 ) -> Result<()> {
     let n_sets = check_batch(&sets, &[], opts, x.len())?;
-    if columns.common_len() != Some(n_sets) {
-        return Err(Error::new(
-            "columns",
-            format!("expected {n_sets} answers in each column"),
-        ));
-    }
+    columns.check(n_sets)?;
     fermat_weber_into(sets, &[], opts, x, segment, Answers::Columns(columns), run)
 }
 

@@ -37,11 +37,9 @@ pub(super) fn sets<'a>(
     })
 }
 
-/// A batch's result arrays, written in place: x (B, D), segment (B, 2, D), and fun, gap,
-/// nit, vertex, unique, status (B,).
-type OutArrays<'py> = (
-    PyReadwriteArray2<'py, f64>,
-    PyReadwriteArray3<'py, f64>,
+/// A batch's per-set result arrays, written in place: fun, gap, nit, vertex, unique, status
+/// (B,).
+pub(super) type FieldArrays<'py> = (
     PyReadwriteArray1<'py, f64>,
     PyReadwriteArray1<'py, f64>,
     PyReadwriteArray1<'py, i64>,
@@ -50,9 +48,23 @@ type OutArrays<'py> = (
     PyReadwriteArray1<'py, u8>,
 );
 
+/// The columns of `fields` to write (each contiguous).
+pub(super) fn field_columns<'a>(fields: &'a mut FieldArrays<'_>) -> PyResult<ColumnsMut<'a>> {
+    let (fun, gap, nit, vertex, unique, status) = fields;
+    Ok(ColumnsMut {
+        fun: fun.as_slice_mut()?,
+        gap: gap.as_slice_mut()?,
+        nit: nit.as_slice_mut()?,
+        vertex: vertex.as_slice_mut()?,
+        unique: unique.as_slice_mut()?,
+        status: status.as_slice_mut()?,
+    })
+}
+
 /// Geometric median of a batch: points (B, M, D), weights None, (1, M) or (B, M), written
-/// into the caller's arrays `out` (see [`OutArrays`]; contiguous, of the batch's length) by
-/// the threads that solve the sets.
+/// into the caller's arrays `out`: x (B, D), segment (B, 2, D) and the per-set fields
+/// ([`FieldArrays`]), contiguous and of the batch's length, by the threads that solve the
+/// sets.
 #[pyfunction]
 #[pyo3(signature = (points, weights, options, workers, out))]
 pub(super) fn geometric_median_batch<'py>(
@@ -61,21 +73,17 @@ pub(super) fn geometric_median_batch<'py>(
     weights: Option<PyReadonlyArray2<'py, f64>>,
     options: OptionArgs,
     workers: Option<usize>,
-    out: OutArrays<'py>,
+    out: (
+        PyReadwriteArray2<'py, f64>,
+        PyReadwriteArray3<'py, f64>,
+        FieldArrays<'py>,
+    ),
 ) -> PyResult<()> {
     guarded("geometric_median_batch", || {
         let batch = sets(&points, &weights)?;
         let opts = solver_options(options);
-        let (mut x, mut segment, mut fun, mut gap, mut nit, mut vertex, mut unique, mut status) =
-            out;
-        let columns = ColumnsMut {
-            fun: fun.as_slice_mut()?,
-            gap: gap.as_slice_mut()?,
-            nit: nit.as_slice_mut()?,
-            vertex: vertex.as_slice_mut()?,
-            unique: unique.as_slice_mut()?,
-            status: status.as_slice_mut()?,
-        };
+        let (mut x, mut segment, mut fields) = out;
+        let columns = field_columns(&mut fields)?;
         let (x, segment) = (x.as_slice_mut()?, segment.as_slice_mut()?);
         detached(py, workers, None, |run| {
             median::geometric_median_columns(batch, &opts, x, segment, columns, run)

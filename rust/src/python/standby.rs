@@ -1,34 +1,21 @@
 //! Bindings of the time-optimal and formation-level standby points (crate::standby).
 
-use super::median::{sets, shape, solver_options, OptionArgs};
+use super::median::{field_columns, sets, shape, solver_options, FieldArrays, OptionArgs};
 use super::{detached, guarded, to_py};
-use crate::median::ColumnsMut;
 use crate::motion::Speeds;
 use crate::standby;
 use numpy::ndarray::Array2;
 use numpy::{
-    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray1,
-    PyReadwriteArray2, PyUntypedArrayMethods,
+    IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyReadwriteArray2,
+    PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A time-optimal batch's result arrays, written in place: x (B, D), and fun (the expected
-/// time), gap, nit, vertex, unique, status (B,).
-type TimeArrays<'py> = (
-    PyReadwriteArray2<'py, f64>,
-    PyReadwriteArray1<'py, f64>,
-    PyReadwriteArray1<'py, f64>,
-    PyReadwriteArray1<'py, i64>,
-    PyReadwriteArray1<'py, i64>,
-    PyReadwriteArray1<'py, bool>,
-    PyReadwriteArray1<'py, u8>,
-);
-
 /// Time-optimal standby points of a batch: points (B, M, D), weights None, (1, M) or (B, M),
-/// written into the caller's arrays `out` ([`TimeArrays`]; contiguous, of the batch's length):
-/// x, and fun (the expected time), gap (s; NaN with acceleration), nit, vertex (-1 with
-/// acceleration), unique, status.
+/// written into the caller's arrays `out`: x (B, D) and the per-set fields ([`FieldArrays`]:
+/// fun the expected time, gap in s (NaN with acceleration), nit, vertex (-1 with
+/// acceleration), unique, status), contiguous and of the batch's length.
 #[pyfunction]
 #[pyo3(signature = (points, weights, speeds, options, workers, out))]
 pub(super) fn standby_time_batch<'py>(
@@ -38,21 +25,14 @@ pub(super) fn standby_time_batch<'py>(
     speeds: (f64, f64, Option<f64>),
     options: OptionArgs,
     workers: Option<usize>,
-    out: TimeArrays<'py>,
+    out: (PyReadwriteArray2<'py, f64>, FieldArrays<'py>),
 ) -> PyResult<()> {
     guarded("standby_time_batch", || {
         let batch = sets(&points, &weights)?;
         let speeds = Speeds::new(speeds.0, speeds.1, speeds.2).map_err(to_py)?;
         let opts = solver_options(options);
-        let (mut x, mut fun, mut gap, mut nit, mut vertex, mut unique, mut status) = out;
-        let columns = ColumnsMut {
-            fun: fun.as_slice_mut()?,
-            gap: gap.as_slice_mut()?,
-            nit: nit.as_slice_mut()?,
-            vertex: vertex.as_slice_mut()?,
-            unique: unique.as_slice_mut()?,
-            status: status.as_slice_mut()?,
-        };
+        let (mut x, mut fields) = out;
+        let columns = field_columns(&mut fields)?;
         let x = x.as_slice_mut()?;
         detached(py, workers, None, |run| {
             standby::time_standby_columns(batch, &speeds, &opts, x, columns, run)

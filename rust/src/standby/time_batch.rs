@@ -198,12 +198,7 @@ pub fn time_standby_columns(
     run: Run,
 ) -> Result<()> {
     let n_sets = check_batch(&sets, &[], opts, x.len())?;
-    if columns.common_len() != Some(n_sets) {
-        return Err(Error::new(
-            "columns",
-            format!("expected {n_sets} answers in each column"),
-        ));
-    }
+    columns.check(n_sets)?;
     time_standby_into(sets, speeds, opts, x, Answers::Columns(columns), run)
 }
 
