@@ -273,7 +273,8 @@ pub fn geometric_median_columns(
     fermat_weber_into(sets, &[], opts, x, segment, Answers::Columns(columns), run)
 }
 
-/// [`fermat_weber_batch`] into `out` (of the batch's length).
+/// [`fermat_weber_batch`] into `out`, for a batch its callers have checked ([`check_batch`])
+/// and whose length `out` has.
 fn fermat_weber_into(
     sets: Sets,
     linear: &[f64],
@@ -283,7 +284,7 @@ fn fermat_weber_into(
     out: Answers,
     mut run: Run,
 ) -> Result<()> {
-    let n_sets = check_batch(&sets, linear, opts, x.len())?;
+    let n_sets = out.len();
     if segment.len() != 2 * x.len() {
         return Err(Error::new(
             "segment",

@@ -202,7 +202,8 @@ pub fn time_standby_columns(
     time_standby_into(sets, speeds, opts, x, Answers::Columns(columns), run)
 }
 
-/// [`time_standby_batch`] into `out` (of the batch's length).
+/// [`time_standby_batch`] into `out`, for a batch its callers have checked ([`check_batch`])
+/// and whose length `out` has.
 fn time_standby_into(
     sets: Sets,
     speeds: &Speeds,
@@ -211,7 +212,7 @@ fn time_standby_into(
     out: Answers,
     run: Run,
 ) -> Result<()> {
-    let n_sets = check_batch(&sets, &[], opts, x.len())?;
+    let n_sets = out.len();
     let Sets {
         points,
         weights,
