@@ -4,7 +4,7 @@
 use dubins_paths::f64::DubinsPath;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
-use sdfast::flight::profile::least_time;
+use sdfast::flight::speed::Rates;
 use sdfast::flight::{fly_segments, Aircraft, Plan};
 use sdfast::turn::Heading;
 
@@ -33,6 +33,21 @@ impl Env {
         )
         .unwrap()
     }
+}
+
+/// The least-time straight profile's duration for a leader-frame `shift` from and to the
+/// leader's speed.
+fn straight_time(env: &Env, shift: f64) -> f64 {
+    let rates = Rates {
+        min: env.vmin,
+        max: env.vmax,
+        up: env.accel,
+        down: env.accel,
+    };
+    rates
+        .straight(env.vl, env.vl, shift, env.vl)
+        .unwrap()
+        .duration()
 }
 
 const FIXED_WING: Env = Env {
@@ -209,8 +224,8 @@ proptest! {
     fn a_slot_behind_is_never_worse_than_slowing_down(d in 0.1..60.0f64, y in -1.0..1.0f64) {
         let env = FIXED_WING;
         let plan = env.aircraft(Heading::Matched).plan(&[-d, 0.0]).unwrap();
-        let slow = least_time(0.0, 0.0, -d, env.vmin - env.vl, env.vmax - env.vl, env.accel).unwrap();
-        prop_assert!(plan.time <= slow.duration() * (1.0 + 1e-12));
+        let slow = straight_time(&env, -d);
+        prop_assert!(plan.time <= slow * (1.0 + 1e-12));
         // and a small lateral offset does not make it jump
         let near = env.aircraft(Heading::Matched).plan(&[-d, y]).unwrap();
         prop_assert!((near.time - plan.time).abs() <= 1.0, "{} vs {}", near.time, plan.time);
@@ -246,8 +261,8 @@ fn fixed_wing_cases() {
     // one 5 m ahead the bang-bang profile, and 0.6 m to the side changes almost nothing.
     let ac = FIXED_WING.aircraft(Heading::Matched);
     let behind = ac.plan(&[-5.0, 0.0]).unwrap();
-    let slow = least_time(0.0, 0.0, -5.0, -3.0, 10.0, Some(2.0)).unwrap();
-    assert!(behind.time <= slow.duration() + 1e-12);
+    let slow = straight_time(&FIXED_WING, -5.0);
+    assert!(behind.time <= slow + 1e-12);
     let ahead = ac.plan(&[5.0, 0.0]).unwrap();
     assert!((ahead.time - 2.0 * 2.5f64.sqrt()).abs() < 1e-12);
     let side = ac.plan(&[5.0, 0.6]).unwrap();

@@ -1,34 +1,27 @@
 //! The aircraft model's switch plans (docs/model.md, "The aircraft model"): Earth speed in
-//! `[min_speed, max_speed]` changing at most at `acceleration`, turn rate at most
-//! `omega_max` commanded through the actuator delay, climb rate at most `climb_rate`.
+//! `[min_speed, max_speed]` changing at most at `acceleration` (up) and `deceleration`
+//! (down), turn rate at most `omega_max` commanded through the actuator delay, climb rate at
+//! most `climb_rate`.
 //!
-//! A plan is a word of three phases, each flyable by construction:
-//! 1. straight on the leader's heading, the speed ramping at full rate from the slot speed to
-//!    a turning speed `V_c` (and on at `V_c` until the delay has passed: no turn before it);
-//! 2. a Dubins word flown at `V_c` on circles of radius `V_c / omega_max` to a point on the
-//!    slot's line, heading 0 (matched) or to the slot itself (free heading: LS, RS);
-//! 3. matched: straight on heading 0, the least-time speed profile that takes up the rest of
-//!    the leader-frame shift and ends at the slot speed; free: the final straight of the word
-//!    flown at a speed profile that arrives with the slot.
-//!
-//! Phase 3 absorbs the timing, so no word needs the exact intercept of a constant-speed
-//! flight: the planner searches the turning speed and the point where phase 2 ends.
-//! Straight ahead or behind the plan is the least-time speed profile alone.
+//! A plan is a word of the least-time structure (docs/model.md, "Least-time plans"): turns at
+//! the full rate and straights, flown while the speed follows a bang-bang profile, solved
+//! from closed-form pieces by Newton's method (`word`). Every word is flyable by
+//! construction; the plan is the earliest word that solves.
 
-use super::pieces::{split_at, Pieces};
-use super::profile::{
-    exact_length, free_end, least_time, round_trip, round_trip_reach, still, Profile,
-};
+use super::speed::{Bang, Profile, Rates};
+use super::word::{fly, Problem, Shape, Solved};
 use crate::error::{Error, Result};
-use crate::turn::{length, word, Heading, Piece};
+use crate::turn::Heading;
+use dubins_paths::f64::{Intermediate, PosRot};
+use dubins_paths::PathType;
+use std::f64::consts::TAU;
 
-/// Word codes of a plan (`Plan::word`), in this order: speed only, the matched words (the
-/// Dubins word of phase 2), the free-heading words to a point.
+/// Word codes of a plan (`Plan::word`): speed only, the matched words, the free-heading words.
 pub const WORD_NAMES: [&str; 11] = [
-    "S", "LSL", "RSR", "LSR", "RSL", "LRL", "LRL'", "RLR", "RLR'", "LS", "RS",
+    "S", "LSL", "RSR", "LSR", "RSL", "LRL", "RLR", "LS", "RS", "SL", "SR",
 ];
-/// The most pieces a plan has: the delay split off, ramp and hold, three turns or lines,
-/// ramp, hold, ramp, and a final hold.
+/// The most pieces a plan has: a jump, the delay and three heading pieces overlapping a
+/// speed profile of three pieces, a jump, and a final hold.
 pub const MAX_PIECES: usize = 12;
 /// A slot within this distance (m) is reached: a plan ends this close to it.
 pub const ARRIVED: f64 = 1e-6;
@@ -49,6 +42,14 @@ pub struct Plan {
     pub segments: Vec<Segment>,
 }
 
+/// Where a plan starts: the heading (rad, from the leader's) and the Earth speed. The slot
+/// state is heading 0 at the slot speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartState {
+    pub heading: f64,
+    pub speed: f64,
+}
+
 /// The aircraft and its leader, validated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aircraft {
@@ -56,34 +57,11 @@ pub struct Aircraft {
     pub(super) max: f64,
     pub(super) min: f64,
     pub(super) accel: Option<f64>,
+    pub(super) decel: Option<f64>,
     pub(super) omega: f64,
     pub(super) delay: f64,
     pub(super) climb: Option<f64>,
     pub(super) heading: Heading,
-}
-
-/// Where phase 1 ends: its ramp time, its whole duration and its length.
-#[derive(Clone, Copy, Debug)]
-struct Start {
-    ramp: f64,
-    time: f64,
-    length: f64,
-}
-
-/// A horizontal candidate plan before it is written as pieces.
-#[derive(Clone, Copy, Debug)]
-struct Candidate {
-    time: f64,
-    word: u8,
-    vc: f64,
-    start: Start,
-    pieces: [Piece; 3],
-    /// The straight before phase 2's turns (SL, SR; else empty), in relative speed.
-    first: Profile,
-    /// Phase 3 in relative speed `w = V - V_l` from `V_c - V_l`.
-    last: Profile,
-    /// Whether the plan ends at the slot speed (matched plans do; free ones end at the peak).
-    slot_speed_end: bool,
 }
 
 fn positive_or_none(name: &str, v: Option<f64>) -> Result<()> {
@@ -96,10 +74,21 @@ fn positive_or_none(name: &str, v: Option<f64>) -> Result<()> {
     }
 }
 
+/// The matched words in code order (codes 1..=6), with their Dubins types for first guesses.
+const MATCHED: [(Shape, PathType); 6] = [
+    (Shape::Csc(1, 1), PathType::LSL),
+    (Shape::Csc(-1, -1), PathType::RSR),
+    (Shape::Csc(1, -1), PathType::LSR),
+    (Shape::Csc(-1, 1), PathType::RSL),
+    (Shape::Ccc(1), PathType::LRL),
+    (Shape::Ccc(-1), PathType::RLR),
+];
+
 impl Aircraft {
     /// `0 <= leader_speed < max_speed`, `0 <= min_speed <= max_speed` (default: the leader's
     /// speed, clamped into the envelope), `omega_max` finite and `> 0`, `delay >= 0`,
-    /// `acceleration` and `climb_rate` finite and `> 0` when given.
+    /// `acceleration` and `climb_rate` finite and `> 0` when given. Slowing down is as fast
+    /// as speeding up unless [`Aircraft::with_deceleration`] says otherwise.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         leader_speed: f64,
@@ -139,6 +128,7 @@ impl Aircraft {
             max: max_speed,
             min,
             accel: acceleration,
+            decel: acceleration,
             omega: omega_max,
             delay,
             climb: climb_rate,
@@ -146,9 +136,33 @@ impl Aircraft {
         })
     }
 
+    /// The same aircraft slowing down at most at `deceleration` (m/s^2, finite and > 0); it
+    /// needs an acceleration limit (a pair of rates, or none).
+    pub fn with_deceleration(self, deceleration: f64) -> Result<Self> {
+        positive_or_none("acceleration", Some(deceleration))?;
+        if self.accel.is_none() {
+            return Err(Error::new(
+                "acceleration",
+                "a rate of slowing down needs a rate of speeding up too (give a pair)",
+            ));
+        }
+        Ok(Aircraft {
+            decel: Some(deceleration),
+            ..self
+        })
+    }
+
     /// The speed of a UAV in its slot: the leader's, clamped into the envelope.
     pub fn slot_speed(&self) -> f64 {
         self.leader.clamp(self.min, self.max)
+    }
+
+    /// The slot state: heading 0 at the slot speed.
+    pub fn slot_state(&self) -> StartState {
+        StartState {
+            heading: 0.0,
+            speed: self.slot_speed(),
+        }
     }
 
     pub fn heading(&self) -> Heading {
@@ -160,6 +174,11 @@ impl Aircraft {
         (self.leader, self.min, self.max)
     }
 
+    /// The rates of speeding up and slowing down (None: at once).
+    pub fn rates(&self) -> (Option<f64>, Option<f64>) {
+        (self.accel, self.decel)
+    }
+
     /// The same aircraft with its top speed capped at `top` (within `[min_speed, max_speed]`).
     pub fn capped(&self, top: f64) -> Aircraft {
         Aircraft {
@@ -168,79 +187,104 @@ impl Aircraft {
         }
     }
 
-    /// Relative-speed bounds `[V_min - V_l, V_max - V_l]`.
-    fn w_bounds(&self) -> (f64, f64) {
-        (self.min - self.leader, self.max - self.leader)
-    }
-
-    /// Phase 1 for turning speed `vc`.
-    fn start(&self, vc: f64) -> Start {
-        let v0 = self.slot_speed();
-        let ramp = self.accel.map_or(0.0, |a| (vc - v0).abs() / a);
-        let time = ramp.max(self.delay);
-        let length = 0.5 * (v0 + vc) * ramp + vc * (time - ramp);
-        Start { ramp, time, length }
-    }
-
-    /// The turning speeds tried: a grid over the envelope (turning needs a speed > 0) and the
-    /// slot speed.
-    fn turn_speeds(&self) -> Vec<f64> {
-        let lo = self.turn_floor();
-        if self.max - lo <= 1e-12 * self.max {
-            return vec![self.max];
-        }
-        let mut out: Vec<f64> = (0..SPEEDS)
-            .map(|k| lo + (self.max - lo) * k as f64 / (SPEEDS - 1) as f64)
-            .collect();
-        let v0 = self.slot_speed();
-        if v0 > lo && v0 < self.max {
-            out.push(v0);
-        }
-        // A top speed far above the slot speed: the low speeds get a grid of their own.
-        let top = self.low_top();
-        if self.max > top {
-            out.extend((0..SPEEDS).map(|k| lo + (top - lo) * k as f64 / (SPEEDS - 1) as f64));
-        }
-        out
-    }
-
-    /// The top of the low speeds' own grid (see [`Aircraft::turn_speeds`]).
-    fn low_top(&self) -> f64 {
-        4.0 * self.slot_speed().max(self.turn_floor())
-    }
-
-    /// How far around a coarse turning speed `v` golden sections search: one step of the
-    /// grid it came from.
-    fn refine_span(&self, v: f64, v_lo: f64, uniform: f64) -> f64 {
-        let top = self.low_top();
-        if self.max > top && v <= top {
-            (top - v_lo) / (SPEEDS - 1) as f64
-        } else {
-            uniform
+    pub(super) fn speed_rates(&self) -> Rates {
+        Rates {
+            min: self.min,
+            max: self.max,
+            up: self.accel,
+            down: self.decel,
         }
     }
 
-    /// The slowest turning speed tried: turning needs a speed above 0, and the slot speed is
-    /// always among the speeds tried (a top speed far above it must not lift them all).
-    fn turn_floor(&self) -> f64 {
-        let slot = self.slot_speed();
-        let low = 0.02 * self.max;
-        self.min.max(if slot > 0.0 { low.min(slot) } else { low })
+    /// Checks a start state against the envelope.
+    fn check_start(&self, s: &StartState) -> Result<()> {
+        if !s.heading.is_finite() {
+            return Err(Error::new(
+                "start_heading",
+                format!("must be finite, got {}", s.heading),
+            ));
+        }
+        let tol = 1e-12 * self.max;
+        if !(s.speed >= self.min - tol && s.speed <= self.max + tol) {
+            return Err(Error::new(
+                "start_speed",
+                format!(
+                    "must be in [min_speed, max_speed] = [{}, {}], got {}",
+                    self.min, self.max, s.speed
+                ),
+            ));
+        }
+        Ok(())
     }
 
-    /// The least-time horizontal plan for the leader-frame displacement `d`.
-    fn horizontal(&self, d: [f64; 2]) -> Result<Candidate> {
-        let matched = self.best_matched(d);
-        let best = match self.heading {
-            Heading::Matched => matched,
-            Heading::Free => {
-                let free = self.best_free(d, matched.map_or(f64::INFINITY, |c| c.time));
-                match (matched, free) {
-                    (Some(m), Some(f)) if prefer(&f, &m) => Some(f),
-                    (m, f) => m.or(f),
-                }
+    /// The problem of a horizontal switch by `d` from `start`, ending at the slot speed
+    /// (`matched`) or at any speed.
+    fn problem(&self, d: [f64; 2], start: &StartState, matched: bool) -> Problem {
+        Problem {
+            d,
+            leader: self.leader,
+            psi0: start.heading,
+            v0: start.speed.clamp(self.min, self.max),
+            v1: matched.then(|| self.slot_speed()),
+            omega: self.omega,
+            delay: self.delay,
+            rates: self.speed_rates(),
+        }
+    }
+
+    /// The earliest word of the least-time structure for the leader-frame displacement `d`.
+    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, Solved)> {
+        let mut best: Option<(u8, Solved)> = None;
+        let mut offer = |code: u8, s: Solved| {
+            if best.is_none_or(|(c, b)| prefer(s.time, code, b.time, c)) {
+                best = Some((code, s));
             }
         };
+        let matched = self.problem(d, start, true);
+        if let Some(s) = self.straight(&matched) {
+            offer(0, s);
+        }
+        // A matched plan is also a free-heading plan.
+        for (code, &(shape, path)) in MATCHED.iter().enumerate() {
+            for bang in [Bang::Rise, Bang::Fall] {
+                let mut guesses = self.matched_guesses(&matched, shape, path, bang);
+                guesses.extend(self.wiggles(&matched, shape));
+                let wiggles = self.wiggles(&matched, shape);
+                for (k, x0) in guesses {
+                    if let Some(s) = matched.solve(shape, bang, k, &x0) {
+                        offer(code as u8 + 1, s);
+                    }
+                }
+                // Three speed phases: the first switch a third unknown (CSC words, where the
+                // straight gives the costate's direction).
+                if matches!(shape, Shape::Csc(..)) && self.accel.is_some() {
+                    for (k, x0) in wiggles {
+                        let x = [x0[0], x0[1], 0.25 * x0[1]];
+                        if let Some(s) = matched.solve(shape, bang, k, &x) {
+                            offer(code as u8 + 1, s);
+                        }
+                    }
+                }
+            }
+        }
+        if self.heading == Heading::Free {
+            let free = self.problem(d, start, false);
+            if let Some(s) = self.straight(&free) {
+                offer(0, s);
+            }
+            for (code, shape) in [Shape::Cs(1), Shape::Cs(-1), Shape::Sc(1), Shape::Sc(-1)]
+                .into_iter()
+                .enumerate()
+            {
+                for bang in [Bang::Rise, Bang::Fall] {
+                    for (k, x0) in self.free_guesses(&free, shape, bang) {
+                        if let Some(s) = free.solve(shape, bang, k, &x0) {
+                            offer(code as u8 + 7, s);
+                        }
+                    }
+                }
+            }
+        }
         best.ok_or_else(|| {
             Error::new(
                 "target",
@@ -249,369 +293,233 @@ impl Aircraft {
         })
     }
 
-    /// Straight ahead or behind: the speed profile alone, ending at the slot speed
-    /// (`matched`) or at any speed.
-    fn straight(&self, d: [f64; 2], matched: bool) -> Option<Candidate> {
-        if d[1] != 0.0 {
+    /// The straight flight (speed changes only), where the slot is dead ahead or behind on
+    /// the start's heading 0.
+    fn straight(&self, p: &Problem) -> Option<Solved> {
+        if p.d[1] != 0.0 || p.psi0 != 0.0 {
             return None;
         }
-        let w0 = self.slot_speed() - self.leader;
-        let (lo, hi) = self.w_bounds();
-        let last = if matched {
-            least_time(w0, w0, d[0], lo, hi, self.accel)?
-        } else {
-            free_end(w0, d[0], lo, hi, self.accel)?
+        let (speed, bang) = match p.v1 {
+            Some(v1) => {
+                let prof = p.rates.straight(p.v0, v1, p.d[0], p.leader)?;
+                (prof, prof_bang(&prof))
+            }
+            None => {
+                let mut best: Option<(Profile, Bang)> = None;
+                for bang in [Bang::Rise, Bang::Fall] {
+                    if let Some(t) = p.rates.reach_time(p.v0, p.d[0], p.leader, bang) {
+                        if best.is_none_or(|(b, _)| t < b.duration()) {
+                            best = Some((p.rates.to_bound(p.v0, t, bang), bang));
+                        }
+                    }
+                }
+                best?
+            }
         };
-        Some(Candidate {
-            time: last.duration(),
-            word: 0,
-            vc: self.slot_speed(),
-            start: Start {
-                ramp: 0.0,
-                time: 0.0,
-                length: 0.0,
-            },
-            pieces: [Piece::default(); 3],
-            first: still(self.slot_speed() - self.leader),
-            last,
-            slot_speed_end: matched,
-        })
-    }
-
-    /// A matched candidate with word `w` (0..8 of `turn::word`) at turning speed `vc`, phase 2
-    /// ending `u` metres ahead of the slot's line start (`d_x + u` in the Earth frame).
-    fn matched_at(&self, d: [f64; 2], w: usize, vc: f64, st: &Start, u: f64) -> Option<Candidate> {
-        let r = vc / self.omega;
-        let g = [d[0] + u - st.length, d[1]];
-        let pieces = word(w, g, r)?;
-        let tb = length(&pieces) / vc;
-        let shift = self.leader * (st.time + tb) - u;
-        let w0 = vc - self.leader;
-        let w1 = self.slot_speed() - self.leader;
-        let (lo, hi) = self.w_bounds();
-        let last = least_time(w0, w1, shift, lo, hi, self.accel)?;
-        let time = st.time + tb + last.duration();
-        time.is_finite().then_some(Candidate {
+        // The delay changes nothing here: there is no turn.
+        let time = speed.duration();
+        Some(Solved {
+            shape: Shape::Cs(1),
+            bang,
+            three: false,
+            turns: [(0.0, time), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
+            speed,
             time,
-            word: w as u8 + 1,
-            vc,
-            start: *st,
-            pieces,
-            first: still(vc - self.leader),
-            last,
-            slot_speed_end: true,
         })
     }
 
-    /// [`Aircraft::matched_at`] with phase 2 ending `xi` metres ahead of where phase 1 ends
-    /// (a parameter that keeps its meaning as the turning speed changes).
-    fn matched_xi(&self, d: [f64; 2], w: usize, vc: f64, xi: f64) -> Option<Candidate> {
-        let st = self.start(vc);
-        self.matched_at(d, w, vc, &st, xi + st.length - d[0])
-    }
-
-    /// Word `w` at speed `vc` on a coarse grid of end points, and the intercept of a
-    /// constant-speed flight (no shift left for phase 3): the best, with its `xi`.
-    fn matched_coarse(&self, d: [f64; 2], w: usize, vc: f64) -> Option<(f64, Candidate)> {
-        let st = self.start(vc);
-        let r = vc / self.omega;
-        let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
-        let mut best: Option<(f64, Candidate)> = None;
-        let mut keep = |u: f64| {
-            if let Some(c) = self.matched_at(d, w, vc, &st, u) {
-                if best.is_none_or(|(_, b)| c.time < b.time) {
-                    best = Some((u + d[0] - st.length, c));
-                }
-            }
-        };
-        let mut u = self.leader * st.time;
-        for _ in 0..40 {
-            let g = [d[0] + u - st.length, d[1]];
-            let Some(p) = word(w, g, r) else { break };
-            let next = self.leader * (st.time + length(&p) / vc);
-            let done = (next - u).abs() <= 1e-13 * (span + next.abs());
-            u = next;
-            if done {
-                keep(u);
-                break;
-            }
-        }
-        // From well behind the slot to where the leader is after flying the span.
-        let (u_lo, u_hi) = (
-            self.leader * st.time - span,
-            self.leader * (st.time + 3.0 * span / vc) + span,
-        );
-        // At most half a turning radius apart: word lengths change shape on that scale.
-        let n = ((u_hi - u_lo) / (0.5 * r))
-            .ceil()
-            .clamp(COARSE as f64, 4.0 * COARSE as f64) as usize;
-        for k in 0..=n {
-            keep(u_lo + (u_hi - u_lo) * k as f64 / n as f64);
-        }
-        best
-    }
-
-    /// Word `w` at speed `vc`: the coarse grid, then golden sections around its best.
-    fn matched_word(&self, d: [f64; 2], w: usize, vc: f64) -> Option<Candidate> {
-        let (xi, best) = self.matched_coarse(d, w, vc)?;
-        let r = vc / self.omega;
-        let span = d[0].abs() + d[1].abs() + 4.0 * r + 1.0;
-        let n = (2.0 * span * (1.0 + 1.5 * self.leader / vc) / (0.5 * r))
-            .ceil()
-            .clamp(COARSE as f64, 4.0 * COARSE as f64);
-        let h = 2.0 * span * (1.0 + 1.5 * self.leader / vc) / n;
-        let (_, c) = golden(xi - h, xi + h, 20, |x| self.matched_xi(d, w, vc, x));
-        Some(c.filter(|c| c.time < best.time).unwrap_or(best))
-    }
-
-    /// The best matched candidates of the coarse search, one per (word, turning speed), best
-    /// first.
-    fn matched_starts(&self, d: [f64; 2], speeds: &[f64]) -> Vec<(usize, Candidate)> {
-        let mut coarse: Vec<(usize, Candidate)> = Vec::new();
-        for &vc in speeds {
-            for w in 0..8 {
-                if let Some((_, c)) = self.matched_coarse(d, w, vc) {
-                    coarse.push((w, c));
-                }
-            }
-        }
-        coarse.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
-        coarse
-    }
-
-    /// The best matched plan over the words and the turning speeds: every word on the coarse
-    /// grid of speeds, then golden sections on the speed from the best (word, speed) pairs.
-    fn best_matched(&self, d: [f64; 2]) -> Option<Candidate> {
-        let speeds = self.turn_speeds();
-        let coarse = self.matched_starts(d, &speeds);
-        let mut best = self.straight(d, true);
-        let better =
-            |best: &Option<Candidate>, c: &Candidate| best.as_ref().is_none_or(|b| prefer(c, b));
-        let v_lo = self.turn_floor();
-        // The uniform grid's step (the slot speed counted in, as it always has been).
-        let n_grid = speeds.len() - if self.max > self.low_top() { SPEEDS } else { 0 };
-        let uniform = (self.max - v_lo) / (n_grid.max(2) - 1) as f64;
-        // The best pairs overall, and each word's best speed (a word can vanish at a grid
-        // speed where a slightly different one would still fly it well).
-        let mut picked: Vec<(usize, Candidate)> = coarse.iter().take(REFINED).copied().collect();
-        for w in 0..8 {
-            if let Some(&(_, c)) = coarse.iter().find(|(x, _)| *x == w) {
-                if !picked.iter().any(|(x, p)| *x == w && p.vc == c.vc) {
-                    picked.push((w, c));
-                }
-            }
-        }
-        for &(w, c) in &picked {
-            let spacing = self.refine_span(c.vc, v_lo, uniform);
-            let found = if spacing > 0.0 {
-                let (a, b) = ((c.vc - spacing).max(v_lo), (c.vc + spacing).min(self.max));
-                golden(a, b, 14, |v| self.matched_word(d, w, v)).1
-            } else {
-                self.matched_word(d, w, c.vc)
-            };
-            for c in [Some(c), self.matched_word(d, w, c.vc), found]
-                .into_iter()
-                .flatten()
-            {
-                if better(&best, &c) {
-                    best = Some(c);
-                }
-            }
-        }
-        best
-    }
-
-    /// The free-heading plan LS (`side` +1) or RS (-1) at turning speed `vc` that arrives at
-    /// time `t`: at that time one word reaches the slot's position (the tangent from the
-    /// turning circle), and its straight is flown at a profile that takes exactly the time
-    /// left, after `loops` full loops added to its turn (a loop keeps the word continuous
-    /// where its turn wraps past a full turn). With it, its margin: how far the straight's
-    /// length is from what such a profile can fly (m, <= 0 where it can; continuous in `t`
-    /// where the word exists).
-    #[allow(clippy::too_many_arguments)]
-    fn free_at(
+    /// First guesses for a word: the times at which a constant-speed version of it (flown at
+    /// the mean speed of its speed profile) ends where the slot then is. `at(t)` gives that
+    /// version's time less `t`, and the unknowns and full turns it suggests. The first roots
+    /// after the straight-line time are bracketed on a geometric sequence of times and
+    /// refined by the secant method.
+    fn seeds(
         &self,
-        d: [f64; 2],
-        side: f64,
-        loops: f64,
-        vc: f64,
-        st: &Start,
-        t: f64,
-    ) -> (f64, Option<Candidate>) {
-        let r = vc / self.omega;
-        let g = [d[0] + self.leader * t - st.length, d[1]];
-        let Some(mut pieces) = word(if side > 0.0 { 8 } else { 9 }, g, r) else {
-            return (f64::INFINITY, None);
-        };
-        pieces[0].length += loops * std::f64::consts::TAU * r;
-        let rest = t - st.time - pieces[0].length / vc;
-        if !(rest >= 0.0) {
-            return (f64::INFINITY, None);
-        }
-        let len = pieces[1].length;
-        let reach = |edge: f64| match self.accel {
-            None => edge * rest,
-            Some(a) => {
-                let ramp = ((edge - vc).abs() / a).min(rest);
-                let v_end = vc + (edge - vc).signum() * a * ramp;
-                0.5 * (vc + v_end) * ramp + edge * (rest - ramp)
-            }
-        };
-        let margin = (len - reach(self.max)).max(reach(self.min) - len);
-        let Some(last) = exact_length(vc, len, rest, self.min, self.max, self.accel) else {
-            return (margin.max(f64::MIN_POSITIVE), None);
-        };
-        let candidate = Candidate {
-            time: t,
-            word: side_word(side),
-            vc,
-            start: *st,
-            pieces: [pieces[0], Piece::default(), Piece::default()],
-            first: still(vc - self.leader),
-            last: Profile {
-                peak: last.peak - self.leader,
-                ..last
-            },
-            slot_speed_end: false,
-        };
-        (margin.min(0.0), Some(candidate))
-    }
-
-    /// The earliest plan of a free-heading family before `limit`, given `at(t)`: its margin
-    /// and plan arriving at `t` (see [`Aircraft::free_at`]). The first time the margin
-    /// reaches 0 on a grid of times from `t0` (a dip between grid points refined by golden
-    /// sections), then bisection to the start of that window (the later end always flyable).
-    fn free_first(
-        t0: f64,
-        limit: f64,
-        at: impl Fn(f64) -> (f64, Option<Candidate>),
-    ) -> Option<Candidate> {
-        if !(limit > t0) {
-            return None;
-        }
-        const TIMES: usize = 64;
-        let time = |k: usize| t0 + (limit - t0) * k as f64 / TIMES as f64;
-        let margin = |t: f64| at(t).0;
-        let m: Vec<f64> = (0..=TIMES).map(|k| margin(time(k))).collect();
-        for k in 1..=TIMES {
-            let dip =
-                k < TIMES && m[k] > 0.0 && m[k].is_finite() && m[k] <= m[k - 1] && m[k] <= m[k + 1];
-            let found = if m[k] <= 0.0 {
-                Some(time(k))
-            } else if dip {
-                let t = golden_min(time(k - 1), time(k + 1), 40, margin);
-                (margin(t) <= 0.0).then_some(t)
-            } else {
-                None
-            };
-            let Some(mut b) = found else { continue };
-            let mut a = time(k - 1);
-            let mut c = at(b).1?;
-            for _ in 0..48 {
-                let mid = 0.5 * (a + b);
-                match at(mid).1 {
-                    Some(found) => {
-                        c = found;
-                        b = mid;
-                    }
-                    None => a = mid,
+        p: &Problem,
+        at: impl Fn(f64) -> Option<(f64, f64, [f64; 2])>,
+    ) -> Vec<(f64, [f64; 2])> {
+        let change = p.rates.change_time(p.v0, p.v1.unwrap_or(p.v0));
+        let lo = (p.delay + p.d[0].hypot(p.d[1]) / self.max)
+            .max(p.delay + change)
+            .max(1e-6);
+        let hi = 10.0 * (lo + TAU / self.omega);
+        let mut out: Vec<(f64, [f64; 2])> = Vec::with_capacity(SEEDS);
+        let mut prev: Option<(f64, f64)> = None;
+        let mut closest: Option<(f64, f64, [f64; 2])> = None;
+        let mut t = lo;
+        while t <= hi && out.len() < SEEDS {
+            if let Some((g, k, x)) = at(t) {
+                if closest.is_none_or(|c| g.abs() < c.0.abs()) {
+                    closest = Some((g, k, x));
                 }
-            }
-            return Some(c);
-        }
-        None
-    }
-
-    /// The free-heading plan SL or SR (`id` 14..18 of `turn::word`: straight on until the
-    /// slot's position is on the turning circle, then the turn) at turning speed `vc`
-    /// arriving at `t`: the straight is flown with a speed bump or dip back to `vc` that takes
-    /// the time the turn leaves. With its margin, as [`Aircraft::free_at`].
-    fn free_straight_first(
-        &self,
-        d: [f64; 2],
-        id: usize,
-        vc: f64,
-        st: &Start,
-        t: f64,
-    ) -> (f64, Option<Candidate>) {
-        let r = vc / self.omega;
-        let g = [d[0] + self.leader * t - st.length, d[1]];
-        let Some(pieces) = word(id, g, r) else {
-            return (f64::INFINITY, None);
-        };
-        let rest = t - st.time - pieces[1].length / vc;
-        if !(rest >= 0.0) {
-            return (f64::INFINITY, None);
-        }
-        let len = pieces[0].length;
-        let (short, long) = round_trip_reach(vc, rest, self.min, self.max, self.accel);
-        let margin = (len - long).max(short - len);
-        let Some(first) = round_trip(vc, len, rest, self.min, self.max, self.accel) else {
-            return (margin.max(f64::MIN_POSITIVE), None);
-        };
-        let mut arc = pieces;
-        arc[0] = pieces[1];
-        arc[1] = Piece::default();
-        let candidate = Candidate {
-            time: t,
-            word: side_word(if id < 16 { 1.0 } else { -1.0 }),
-            vc,
-            start: *st,
-            pieces: arc,
-            first: Profile {
-                peak: first.peak - self.leader,
-                ..first
-            },
-            last: still(vc - self.leader),
-            slot_speed_end: false,
-        };
-        (margin.min(0.0), Some(candidate))
-    }
-
-    /// The best free-heading plan before `limit`: the straight flight, and LS and RS (with and
-    /// without a loop), SL and SR at every turning speed (each search ending at the best
-    /// found so far).
-    fn best_free(&self, d: [f64; 2], limit: f64) -> Option<Candidate> {
-        let mut best = self.straight(d, false);
-        let mut limit = best.map_or(limit, |b| b.time.min(limit));
-        if !limit.is_finite() {
-            return best;
-        }
-        for vc in self.turn_speeds() {
-            let st = self.start(vc);
-            for family in 0..8 {
-                let found = if family < 4 {
-                    let (side, loops) = ([1.0, -1.0][family % 2], (family / 2) as f64);
-                    Self::free_first(st.time, limit, |t| self.free_at(d, side, loops, vc, &st, t))
-                } else {
-                    let id = 10 + family;
-                    Self::free_first(st.time, limit, |t| {
-                        self.free_straight_first(d, id, vc, &st, t)
-                    })
-                };
-                if let Some(c) = found {
-                    if best.is_none_or(|b| c.time < b.time) {
-                        limit = c.time;
-                        best = Some(c);
+                if let Some((t0, g0)) = prev {
+                    if (g0 > 0.0) != (g > 0.0) {
+                        if let Some(seed) = secant(&at, t0, g0, t, g) {
+                            out.push(seed);
+                        }
                     }
                 }
+                prev = Some((t, g));
+            } else {
+                prev = None;
             }
+            t *= 1.2;
         }
-        best
+        if out.is_empty() {
+            out.extend(closest.map(|(_, k, x)| (k, x)));
+        }
+        out
     }
 
-    /// The plan for the leader-frame displacement `d` (slot minus UAV, 2 or 3 numbers).
+    /// Guesses for small switches, which a constant-speed version misses because they live
+    /// on the speed change: the time of the straight flight that shifts as far along the
+    /// leader's axis, the heading pieces in the proportions a small wiggle of the word has
+    /// (CSC: the turns that give the lateral shift, CCC: quarter, half, quarter).
+    fn wiggles(&self, p: &Problem, shape: Shape) -> Vec<(f64, [f64; 2])> {
+        let v1 = p.v1.unwrap_or(p.v0);
+        let mut out = Vec::with_capacity(2);
+        let along = p
+            .rates
+            .straight(p.v0, v1, p.d[0], p.leader)
+            .map(|s| s.duration());
+        let lo = p.delay + p.d[0].hypot(p.d[1]) / self.max;
+        // A lateral shift y takes at least about 2 sqrt(y / (V omega)) of wiggling.
+        let v = p.v0.max(1e-3 * self.max);
+        let lateral = p.delay + 2.0 * (p.d[1].abs() / (v * self.omega)).sqrt();
+        let both = along.map(|t| 1.1 * t.max(lateral));
+        for t in [along, both, Some(1.5 * lo.max(p.delay + 1e-3))]
+            .into_iter()
+            .flatten()
+        {
+            let rest = t - p.delay;
+            if !(rest > 0.0) {
+                continue;
+            }
+            let x = match shape {
+                Shape::Ccc(_) => [0.25 * rest, t],
+                Shape::Csc(..) => {
+                    // y ~ V omega d1 (rest - d1): the smaller root, at least a sliver.
+                    let v = p.v0.max(1e-3 * self.max);
+                    let q = (p.d[1].abs() / (v * self.omega)).min(0.25 * rest * rest);
+                    let d1 = 0.5 * (rest - (rest * rest - 4.0 * q).max(0.0).sqrt());
+                    [d1.max(1e-3 * rest), t + 2.0 * d1]
+                }
+                _ => continue,
+            };
+            out.push((0.0, x));
+        }
+        out
+    }
+
+    /// First guesses for a matched word: the Dubins path of its type (`path`) at the mean
+    /// speed of the profile, to where the slot is when it ends, with the full turns `k` its
+    /// closing turn needs.
+    fn matched_guesses(
+        &self,
+        p: &Problem,
+        shape: Shape,
+        path: PathType,
+        bang: Bang,
+    ) -> Vec<(f64, [f64; 2])> {
+        let w = self.omega;
+        let floor = 1e-3 * self.max.max(1e-300);
+        let v1 = p.v1.unwrap_or(p.v0);
+        let (c, s) = (p.psi0.cos(), p.psi0.sin());
+        self.seeds(p, |t| {
+            let prof = p.rates.two_phase(p.v0, v1, t, bang)?;
+            let vbar = (prof.distance(p.v0) / t).max(floor);
+            let r = vbar / w;
+            let q0 = PosRot::from([vbar * p.delay * c, vbar * p.delay * s, p.psi0]);
+            let q1 = PosRot::from([p.d[0] + p.leader * t, p.d[1], 0.0]);
+            let [a, b, cc] = Intermediate::new(q0, q1, r).word(path).ok()?;
+            let (k, length) = match shape {
+                Shape::Csc(s1, s3) => (
+                    ((p.psi0 + f64::from(s1) * a + f64::from(s3) * cc) / TAU).round(),
+                    (a + cc) / w + b * r / vbar,
+                ),
+                Shape::Ccc(s1) => (
+                    ((p.psi0 + f64::from(s1) * (a - b + cc)) / TAU).round(),
+                    (a + b + cc) / w,
+                ),
+                _ => unreachable!("matched words only"),
+            };
+            let end = p.delay + length;
+            Some((end - t, k, [a / w, end]))
+        })
+    }
+
+    /// First guesses for a free-heading word: the tangent from the turning circle (CS) or the
+    /// straight until the slot's position is on the circle (SC), at the mean speed of the
+    /// profile.
+    fn free_guesses(&self, p: &Problem, shape: Shape, bang: Bang) -> Vec<(f64, [f64; 2])> {
+        let w = self.omega;
+        let floor = 1e-3 * self.max.max(1e-300);
+        let (c, s) = (p.psi0.cos(), p.psi0.sin());
+        self.seeds(p, |t| {
+            let prof = p.rates.to_bound(p.v0, t, bang);
+            let vbar = (prof.distance(p.v0) / t).max(floor);
+            let r = vbar / w;
+            let start = [vbar * p.delay * c, vbar * p.delay * s];
+            let g = [p.d[0] + p.leader * t - start[0], p.d[1] - start[1]];
+            let (d1, end) = match shape {
+                Shape::Cs(side) => {
+                    let side = f64::from(side);
+                    let q = [g[0] + side * r * s, g[1] - side * r * c];
+                    let dist = q[0].hypot(q[1]);
+                    if dist < r {
+                        return None;
+                    }
+                    let psi = q[1].atan2(q[0]) + (side * r / dist).asin();
+                    let turn = (side * (psi - p.psi0)).rem_euclid(TAU);
+                    let line = (dist * dist - r * r).max(0.0).sqrt();
+                    (turn / w, p.delay + turn / w + line / vbar)
+                }
+                Shape::Sc(side) => {
+                    let side = f64::from(side);
+                    let q = [g[0] + side * r * s, g[1] - side * r * c];
+                    let along = q[0] * c + q[1] * s;
+                    let disc = along * along - (q[0] * q[0] + q[1] * q[1]) + r * r;
+                    if disc < 0.0 {
+                        return None;
+                    }
+                    let ds = along + disc.sqrt();
+                    if ds < 0.0 {
+                        return None;
+                    }
+                    // The angle around the circle from where the turn starts to the slot.
+                    let centre = [ds * c - side * r * s, ds * s + side * r * c];
+                    let from = [side * r * s, -side * r * c];
+                    let to = [g[0] - centre[0], g[1] - centre[1]];
+                    let ang =
+                        (side * (to[1].atan2(to[0]) - from[1].atan2(from[0]))).rem_euclid(TAU);
+                    (ds / vbar, p.delay + ds / vbar + ang / w)
+                }
+                _ => unreachable!("free words only"),
+            };
+            Some((end - t, 0.0, [d1, end]))
+        })
+    }
+
+    /// The plan for the leader-frame displacement `d` (slot minus UAV, 2 or 3 numbers) from
+    /// the slot state.
     pub fn plan(&self, d: &[f64]) -> Result<Plan> {
+        self.plan_from(d, &self.slot_state())
+    }
+
+    /// The plan for the leader-frame displacement `d` from `start` (heading and speed).
+    pub fn plan_from(&self, d: &[f64], start: &StartState) -> Result<Plan> {
         if !d.iter().all(|x| x.is_finite()) {
             return Err(Error::new(
                 "target",
                 "must be finite (NaN or infinity found)",
             ));
         }
+        self.check_start(start)?;
         let dz = if d.len() == 3 { d[2] } else { 0.0 };
-        // A UAV this close to its slot is in it: plans reach the slot to this tolerance, and
-        // the least time of any lateral move jumps to the delay at zero.
-        let flat = if d[0].hypot(d[1]) <= ARRIVED {
+        let at_slot = start.heading.rem_euclid(TAU) == 0.0 && start.speed == self.slot_speed();
+        // A UAV this close to its slot, in the slot state, is in it: plans reach the slot to
+        // this tolerance.
+        let flat = if d[0].hypot(d[1]) <= ARRIVED && at_slot {
             [0.0, 0.0]
         } else {
             [d[0], d[1]]
@@ -623,155 +531,163 @@ impl Aircraft {
         let mut cand = if flat == [0.0, 0.0] {
             None
         } else {
-            Some(self.horizontal(flat)?)
+            Some(self.horizontal_plan(flat, start)?)
         };
-        let mut time = cand.map_or(0.0, |c| c.time);
+        let mut time = cand.as_ref().map_or(0.0, |c| c.0);
         // A climb that outlasts the horizontal plan: the UAV holds its slot speed at the end
         // of a matched plan (zero leader-frame shift) until it has climbed.
         let mut extra = 0.0;
         if climb_time > time {
-            let holds = self.slot_speed() == self.leader;
-            if !holds {
+            if self.slot_speed() != self.leader {
                 return Err(Error::new(
                     "target",
                     "a climb longer than the horizontal switch needs the UAV to hold its slot \
                      speed, and the leader's speed is outside [min_speed, max_speed]",
                 ));
             }
-            if cand.is_some_and(|c| !c.slot_speed_end) {
+            let ends_in_slot_state = |c: &(f64, u8, Vec<Segment>)| {
+                let f = super::fly::fly_segments(&c.2, self.leader, start.speed);
+                f.speed == self.slot_speed()
+            };
+            if cand.as_ref().is_some_and(|c| !ends_in_slot_state(c)) {
                 cand = Some(
                     Aircraft {
                         heading: Heading::Matched,
                         ..*self
                     }
-                    .horizontal(flat)?,
+                    .horizontal_plan(flat, start)?,
                 );
             }
-            let flat_time = cand.map_or(0.0, |c| c.time);
+            let flat_time = cand.as_ref().map_or(0.0, |c| c.0);
             time = climb_time.max(flat_time);
             extra = time - flat_time;
         }
-        let bound = super::bound::lower_bound(self, flat, time).max(climb_time);
-        let segments = self.segments(cand.as_ref(), extra, dz, time);
+        let bound = super::bound::lower_bound(self, flat, start, time).max(climb_time);
+        let climb = if time > 0.0 { dz / time } else { 0.0 };
+        let (word, mut segments) = cand.map_or((0, Vec::new()), |c| (c.1, c.2));
+        for s in segments.iter_mut() {
+            if s[3] > 0.0 {
+                s[2] = climb;
+            }
+        }
+        if extra > 0.0 {
+            segments.push([0.0, 0.0, climb, extra]);
+        }
+        if self.climb.is_none() && time == 0.0 && dz != 0.0 {
+            segments.push([0.0, 0.0, dz, 0.0]);
+        }
         Ok(Plan {
             time,
             bound: bound.min(time),
-            word: cand.map_or(0, |c| c.word),
+            word,
             segments,
         })
     }
 
-    /// The pieces of a plan in flight order, with the delay split off as a piece of its own.
-    fn segments(&self, cand: Option<&Candidate>, extra: f64, dz: f64, time: f64) -> Vec<Segment> {
-        let v0 = self.slot_speed();
-        let mut out = Pieces {
-            out: Vec::with_capacity(MAX_PIECES),
-            speed: v0,
-            accel: self.accel,
-            climb: if time > 0.0 { dz / time } else { 0.0 },
-        };
-        if let Some(c) = cand {
-            let vl = self.leader;
-            // Phase 1, then the straight before the turns (free heading's SL and SR).
-            out.ramp(c.vc, c.start.ramp);
-            out.hold(0.0, c.start.time - c.start.ramp);
-            out.profile(&c.first, vl, c.vc);
-            // Phase 2.
-            for p in &c.pieces {
-                out.hold(f64::from(p.turn) * self.omega, p.length / c.vc);
+    /// The horizontal plan: the earliest least-time word, and from the slot state, where that
+    /// is far from the bound (or no word solved), the fallback search if it is earlier. Its
+    /// time, word code and pieces (no climb).
+    fn horizontal_plan(&self, d: [f64; 2], start: &StartState) -> Result<(f64, u8, Vec<Segment>)> {
+        let found = self.horizontal(d, start);
+        let words = found
+            .as_ref()
+            .ok()
+            .map(|(code, s)| (s.time, *code, self.pieces(s, start)));
+        let at_slot = start.heading == 0.0 && start.speed == self.slot_speed();
+        let far = match &words {
+            Some(w) => {
+                let bound = super::bound::lower_bound(self, d, start, w.0);
+                w.0 > FALLBACK * bound + 0.5
             }
-            // Phase 3.
-            let end = if c.slot_speed_end {
-                v0
-            } else {
-                c.last.peak + vl
-            };
-            out.profile(&c.last, vl, end);
+            None => true,
+        };
+        if at_slot && far {
+            if let Some(s) = self.searched(d) {
+                if words.as_ref().is_none_or(|w| s.0 < w.0) {
+                    return Ok(s);
+                }
+            }
         }
-        out.hold(0.0, extra);
-        let mut out = out.out;
-        if self.climb.is_none() && time == 0.0 && dz != 0.0 {
-            out.push([0.0, 0.0, dz, 0.0]);
+        match words {
+            Some(w) => Ok(w),
+            None => found.map(|_| unreachable!("no words without an error")),
         }
-        split_at(out, self.delay)
+    }
+
+    /// The pieces of a solved word in flight order (no climb).
+    fn pieces(&self, c: &Solved, start: &StartState) -> Vec<Segment> {
+        let mut out = Vec::with_capacity(MAX_PIECES);
+        // Pieces of a rounding's length are left out (the end moves by less than 1e-12 m).
+        let tiny = 1e-14 * (1.0 + c.time);
+        fly(
+            start.heading,
+            start.speed,
+            &c.turns,
+            &c.speed,
+            |turn, accel, dur| {
+                if dur == 0.0 || dur > tiny {
+                    out.push([turn, accel, 0.0, dur]);
+                }
+            },
+        );
+        out
     }
 }
 
-/// End points on the coarse grid of a matched word, (word, speed) pairs refined, and turning
-/// speeds on the coarse grid.
-const COARSE: usize = 16;
-const REFINED: usize = 8;
-const SPEEDS: usize = 11;
+/// A plan slower than this multiple of its bound (plus 0.5 s) is checked against the
+/// fallback search.
+const FALLBACK: f64 = 1.25;
 
-/// Golden-section search of `f`'s time on `[a, b]`: the argument and candidate of the best
-/// point evaluated.
-fn golden(
-    mut a: f64,
-    mut b: f64,
-    steps: usize,
-    f: impl Fn(f64) -> Option<Candidate>,
-) -> (f64, Option<Candidate>) {
-    const G: f64 = 0.618_033_988_749_894_9;
-    let time = |c: &Option<Candidate>| c.map_or(f64::INFINITY, |c| c.time);
-    let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
-    let (mut c1, mut c2) = (f(x1), f(x2));
-    for _ in 0..steps {
-        if time(&c1) <= time(&c2) {
-            (b, x2, c2) = (x2, x1, c1);
-            x1 = b - G * (b - a);
-            c1 = f(x1);
+/// Seeds per word: the first roots of its constant-speed version.
+const SEEDS: usize = 3;
+
+/// The root of `at`'s first number between `t0` and `t1` (values `g0`, `g1` of opposite
+/// signs) by the secant method kept inside the bracket, with the guess it gives there.
+fn secant(
+    at: &impl Fn(f64) -> Option<(f64, f64, [f64; 2])>,
+    mut t0: f64,
+    mut g0: f64,
+    mut t1: f64,
+    mut g1: f64,
+) -> Option<(f64, [f64; 2])> {
+    let mut best = None;
+    for _ in 0..12 {
+        let mut t = t1 - g1 * (t1 - t0) / (g1 - g0);
+        if !(t > t0.min(t1) && t < t0.max(t1)) {
+            t = 0.5 * (t0 + t1);
+        }
+        let (g, k, x) = at(t)?;
+        best = Some((k, x));
+        if g.abs() <= 1e-9 * t {
+            break;
+        }
+        if (g > 0.0) == (g1 > 0.0) {
+            (t1, g1) = (t, g);
+            g0 *= 0.5;
         } else {
-            (a, x1, c1) = (x1, x2, c2);
-            x2 = a + G * (b - a);
-            c2 = f(x2);
+            (t0, g0) = (t1, g1);
+            (t1, g1) = (t, g);
         }
     }
-    if time(&c1) <= time(&c2) {
-        (x1, c1)
+    best
+}
+
+/// The family of a two-phase profile: Rise when it first speeds up (or holds at the top).
+fn prof_bang(p: &Profile) -> Bang {
+    if p.rate[0] < 0.0 || p.start_jump < 0.0 {
+        Bang::Fall
     } else {
-        (x2, c2)
+        Bang::Rise
     }
 }
 
-/// The argument of the least `f` found by golden sections on `[a, b]`.
-fn golden_min(mut a: f64, mut b: f64, steps: usize, f: impl Fn(f64) -> f64) -> f64 {
-    const G: f64 = 0.618_033_988_749_894_9;
-    let (mut x1, mut x2) = (b - G * (b - a), a + G * (b - a));
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..steps {
-        if f1 <= f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - G * (b - a);
-            f1 = f(x1);
-        } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + G * (b - a);
-            f2 = f(x2);
-        }
-    }
-    if f1 <= f2 {
-        x1
-    } else {
-        x2
-    }
-}
+/// Plans within this share of each other's time are ties (mirror-image words, and Newton's
+/// own rounding): a tie goes to the lower word code (the straight flight first), so that
+/// which word is chosen does not flip when a slot moves by a micrometre.
+const TIE: f64 = 1e-9;
 
-/// Plans within this share of each other's time are ties (mirror-image words, and the
-/// search's own rounding): a tie goes to the lower word code (the straight flight first), so
-/// that which word is chosen does not flip when a slot moves by a micrometre.
-const TIE: f64 = 1e-6;
-
-/// Whether `c` is preferred to `best`: faster beyond a tie, or tied with a lower word code.
-fn prefer(c: &Candidate, best: &Candidate) -> bool {
-    let tie = TIE * best.time.max(1.0);
-    c.time < best.time - tie || (c.time <= best.time + tie && c.word < best.word)
-}
-
-/// The word code of LS (`side` +1) or RS (-1).
-fn side_word(side: f64) -> u8 {
-    if side > 0.0 {
-        9
-    } else {
-        10
-    }
+/// Whether a plan of time `t` and word `code` is preferred to one of `best` and `best_code`.
+fn prefer(t: f64, code: u8, best: f64, best_code: u8) -> bool {
+    let tie = TIE * best.max(1.0);
+    t < best - tie || (t <= best + tie && code < best_code)
 }

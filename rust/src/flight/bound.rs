@@ -14,30 +14,36 @@
 //! the bound never exceeds the time of any flyable plan, including plans of a smaller
 //! envelope.
 
-use super::aircraft::Aircraft;
+use super::aircraft::{Aircraft, StartState};
 use crate::turn::Heading;
 use std::f64::consts::PI;
 
-/// Directions of the fan (angles `k pi / FAN` from the leader's heading, on the side of the
-/// slot), quadrature pieces, and the halvings and tests spent on one bound.
+/// Directions of the fan (angles `k pi / FAN` from the leader's heading, all the way round:
+/// a start off the slot state breaks the mirror symmetry), quadrature pieces, and the
+/// halvings and tests spent on one bound.
 const FAN: usize = 24;
+const DIRS: usize = 2 * FAN;
 const PIECES: usize = 48;
 const DEPTH: u32 = 11;
 const TESTS: usize = 160;
 
 struct Fan {
-    cos: [f64; FAN + 1],
-    sin: [f64; FAN + 1],
+    angle: [f64; DIRS],
+    cos: [f64; DIRS],
+    sin: [f64; DIRS],
 }
 
 impl Fan {
     fn new() -> Self {
         let mut f = Fan {
-            cos: [0.0; FAN + 1],
-            sin: [0.0; FAN + 1],
+            angle: [0.0; DIRS],
+            cos: [0.0; DIRS],
+            sin: [0.0; DIRS],
         };
-        for k in 0..=FAN {
-            let (s, c) = (k as f64 * PI / FAN as f64).sin_cos();
+        for k in 0..DIRS {
+            let a = k as f64 * PI / FAN as f64;
+            let (s, c) = a.sin_cos();
+            f.angle[k] = a;
             f.cos[k] = c;
             f.sin[k] = s;
         }
@@ -47,8 +53,8 @@ impl Fan {
 
 /// The bound for the horizontal leader-frame displacement `d`, searched up to `plan` (the
 /// time of a flyable plan, which it can never exceed).
-pub fn lower_bound(ac: &Aircraft, d: [f64; 2], plan: f64) -> f64 {
-    if d == [0.0, 0.0] || !(plan > 0.0) {
+pub fn lower_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, plan: f64) -> f64 {
+    if !(plan > 0.0) {
         return 0.0;
     }
     // No Earth velocity is faster than max_speed: the straight-line time.
@@ -56,7 +62,7 @@ pub fn lower_bound(ac: &Aircraft, d: [f64; 2], plan: f64) -> f64 {
     let straight = speeds.move_time(&d).min(plan);
     let fan = Fan::new();
     let mut tests = 0usize;
-    let mut first = |a: f64, b: f64| first_open(ac, &fan, d, a, b, DEPTH, &mut tests);
+    let mut first = |a: f64, b: f64| first_open(ac, &fan, d, start, a, b, DEPTH, &mut tests);
     // Eight intervals up to the plan, each halved while it can be excluded in part.
     let n = 8;
     for k in 0..n {
@@ -70,10 +76,12 @@ pub fn lower_bound(ac: &Aircraft, d: [f64; 2], plan: f64) -> f64 {
 }
 
 /// The start of the first part of `[a, b]` that cannot be excluded (None: all of it is).
+#[allow(clippy::too_many_arguments)]
 fn first_open(
     ac: &Aircraft,
     fan: &Fan,
     d: [f64; 2],
+    start: &StartState,
     a: f64,
     b: f64,
     depth: u32,
@@ -83,7 +91,7 @@ fn first_open(
         return Some(a);
     }
     *tests += 1;
-    if excluded(ac, fan, d, a, b) {
+    if excluded(ac, fan, d, start, a, b) {
         return None;
     }
     if depth == 0 {
@@ -93,19 +101,33 @@ fn first_open(
     if !(m > a && m < b) {
         return Some(a);
     }
-    first_open(ac, fan, d, a, m, depth - 1, tests)
-        .or_else(|| first_open(ac, fan, d, m, b, depth - 1, tests))
+    first_open(ac, fan, d, start, a, m, depth - 1, tests)
+        .or_else(|| first_open(ac, fan, d, start, m, b, depth - 1, tests))
+}
+
+/// The cosine of the least angle between direction `theta` and a heading within `half` of
+/// `centre` (1 inside the arc).
+fn arc_cos(theta: f64, centre: f64, half: f64) -> f64 {
+    let off = (theta - centre + PI).rem_euclid(2.0 * PI) - PI;
+    let gap = off.abs() - half;
+    if gap <= 0.0 {
+        1.0
+    } else {
+        gap.min(PI).cos()
+    }
 }
 
 /// Whether no switch can end at any `T` in `[ta, tb]`: along some direction `u`, the
 /// closing speed on the slot integrated up to `T` falls short of `u . d` for every such `T`
 /// (up to `ta` as it is, from `ta` to `tb` only where it is positive).
-fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], ta: f64, tb: f64) -> bool {
+fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], start: &StartState, ta: f64, tb: f64) -> bool {
     let matched = ac.heading == Heading::Matched;
-    let v0 = ac.slot_speed();
+    let v0 = start.speed;
+    let v1 = ac.slot_speed();
+    let (up, down) = (ac.accel, ac.decel);
     // Quadrature pieces: [0, ta] and [ta, tb], at least one each.
     let before = ((PIECES as f64 * ta / tb).round() as usize).clamp(1, PIECES - 1);
-    let mut reach = [0.0f64; FAN + 1];
+    let mut reach = [0.0f64; DIRS];
     for j in 0..PIECES {
         let (s, e, tail) = if j < before {
             (
@@ -122,42 +144,36 @@ fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], ta: f64, tb: f64) -> bool {
         if !(dt > 0.0) {
             continue;
         }
-        // The largest heading error anywhere on the piece, for any T <= tb (the tent
-        // min(omega (t - T_d), omega (T - t)) is at most its two ends' limits).
-        let mut psi = ac.omega * (e - ac.delay).max(0.0);
-        if matched {
-            psi = psi.min(ac.omega * (tb - s));
-        }
-        // The speed ceiling min(V_max, V_0 + a t, V_0 + a (T - t)) is concave and the floor
-        // convex: the midpoint rule over-estimates the integral of the one and
+        // The largest heading error anywhere on the piece, for any T <= tb: within
+        // omega (t - T_d)+ of the start's heading and (matched) omega (T - t) of the slot's.
+        let from_start = ac.omega * (e - ac.delay).max(0.0);
+        let to_end = ac.omega * (tb - s);
+        // The speed ceiling min(V_max, V_0 + up t, V_1 + down (T - t)) is concave and the
+        // floor convex: the midpoint rule over-estimates the integral of the one and
         // under-estimates the other's (Jensen).
         let mid = 0.5 * (s + e);
         let (mut hi, mut lo) = (ac.max, ac.min);
-        if let Some(acc) = ac.accel {
-            hi = hi.min(v0 + acc * mid);
-            lo = lo.max(v0 - acc * mid);
+        if let (Some(u), Some(dn)) = (up, down) {
+            hi = hi.min(v0 + u * mid);
+            lo = lo.max(v0 - dn * mid);
             if matched {
-                hi = hi.min(v0 + acc * (tb - mid));
-                lo = lo.max(v0 - acc * (tb - mid));
+                hi = hi.min(v1 + dn * (tb - mid));
+                lo = lo.max(v1 - u * (tb - mid));
             }
         }
         let (hi, lo) = (hi * dt, lo.max(0.0) * dt);
-        let (sp, cp) = psi.min(PI).sin_cos();
-        for ((r, &c), &s) in reach.iter_mut().zip(&fan.cos).zip(&fan.sin) {
-            let leader = ac.leader * c;
-            // cos of the least angle between the direction and a reachable heading: 1 when
-            // the direction is within psi (its angle's cosine at least cos psi).
-            let c = if c >= cp { 1.0 } else { c * cp + s * sp };
+        for k in 0..DIRS {
+            // The best alignment with the direction that either arc allows (each arc holds
+            // every reachable heading, so the smaller of the two is still an upper estimate).
+            let mut c = arc_cos(fan.angle[k], start.heading, from_start);
+            if matched {
+                c = c.min(arc_cos(fan.angle[k], 0.0, to_end));
+            }
             // Closing speed on the slot along the direction (the slot moves at V_l e_x).
-            let rate = if c >= 0.0 { hi * c } else { lo * c } - leader * dt;
-            *r += if tail { rate.max(0.0) } else { rate };
+            let rate = if c >= 0.0 { hi * c } else { lo * c } - ac.leader * fan.cos[k] * dt;
+            reach[k] += if tail { rate.max(0.0) } else { rate };
         }
     }
-    let dy = d[1].abs();
-    let scale = d[0].abs() + dy + ac.max * tb;
-    reach
-        .iter()
-        .zip(&fan.cos)
-        .zip(&fan.sin)
-        .any(|((r, &c), &s)| r + 1e-9 * scale < c * d[0] + s * dy)
+    let scale = d[0].abs() + d[1].abs() + ac.max * tb;
+    (0..DIRS).any(|k| reach[k] + 1e-9 * scale < fan.cos[k] * d[0] + fan.sin[k] * d[1])
 }

@@ -1,8 +1,8 @@
 //! Every flight formula of sdfast, in one place (docs/model.md): the thesis' straight-line
 //! move times and leader-frame acceleration profile (`straight`, also `crate::motion`), its
 //! turn-aware Dubins words against a moving slot (`turn`, also `crate::turn`), and the
-//! aircraft model: least-time speed profiles (`profile`), switch plans with a certified lower
-//! bound (`aircraft`, `bound`), the flight of a plan's pieces (`fly`) and the guidance that
+//! aircraft model: bang-bang speed profiles (`speed`), the words of least-time plans (`word`),
+//! switch plans with a certified lower bound (`aircraft`, `bound`), the flight of a plan's pieces (`fly`) and the guidance that
 //! tracks a plan through the kinematic model (`track`). The integrator's primitives live in
 //! `crate::kinematics`; the cost model prices every flight through this module.
 
@@ -10,10 +10,13 @@ pub mod aircraft;
 pub mod bound;
 pub mod fly;
 mod pieces;
-pub mod profile;
+mod profile;
+mod search;
+pub mod speed;
 pub mod straight;
 pub mod track;
 pub mod turn;
+pub mod word;
 
-pub use aircraft::{Aircraft, Plan, Segment, MAX_PIECES, WORD_NAMES};
+pub use aircraft::{Aircraft, Plan, Segment, StartState, MAX_PIECES, WORD_NAMES};
 pub use fly::{fly_segments, points_at, Flown};

@@ -112,11 +112,6 @@ pub fn least_time(
     best
 }
 
-/// The shift of a profile: `int w dt` (ramps are linear in time).
-pub fn shift_of(w0: f64, w1: f64, p: &Profile) -> f64 {
-    0.5 * (w0 + p.peak) * p.t1 + p.peak * p.hold + 0.5 * (p.peak + w1) * p.t2
-}
-
 /// Free end speed along a straight: the least time for a leader-frame shift from relative
 /// speed `w0`, ramping at full rate toward the extreme and holding there.
 pub fn free_end(w0: f64, shift: f64, lo: f64, hi: f64, accel: Option<f64>) -> Option<Profile> {
