@@ -76,7 +76,7 @@ proptest! {
         let p = Path::plane([a.0, a.1, 0.0], &plan.segments, 15.0, 15.0).delayed(wait);
         let times: Vec<f64> = (0..200).map(|k| k as f64 * 0.1).collect();
         let flown: Vec<f64> = times.iter().map(|t| (t - wait).max(0.0)).collect();
-        let want = points_at(&plan.segments, 15.0, 15.0, &flown);
+        let want = points_at(&plan.segments, 15.0, 15.0, 0.0, &flown);
         for (t, w) in times.iter().zip(want) {
             let got = p.at(*t);
             prop_assert!(dist(got, [a.0 + w[0], a.1 + w[1], w[2]]) < 1e-6, "{got:?} {w:?} at {t}");

@@ -5,7 +5,7 @@ use dubins_paths::f64::DubinsPath;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sdfast::flight::speed::Rates;
-use sdfast::flight::{fly_segments, Aircraft, Plan};
+use sdfast::flight::{fly_segments, fly_segments_from, Aircraft, Plan, StartState};
 use sdfast::turn::Heading;
 
 #[derive(Clone, Copy, Debug)]
@@ -342,4 +342,39 @@ fn bad_envelopes_are_refused_by_name() {
         .plan(&[f64::NAN, 0.0])
         .unwrap_err();
     assert_eq!(e.argument, "target");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 120, rng_seed: RngSeed::Fixed(41), ..ProptestConfig::default() })]
+
+    #[test]
+    fn plans_from_any_state_fly(env in env_strategy(), x in -120.0..120.0f64, y in -120.0..120.0f64,
+                                psi in -3.2..3.2f64, frac in 0.0..1.0f64, matched in any::<bool>(),
+                                slower in 0.4..1.0f64) {
+        // Any heading and speed in the envelope, and slowing down slower than speeding up.
+        let heading = if matched { Heading::Matched } else { Heading::Free };
+        let mut ac = env.aircraft(heading);
+        if let Some(a) = env.accel {
+            ac = ac.with_deceleration(a * slower).unwrap();
+        }
+        let speed = env.vmin + frac * (env.vmax - env.vmin);
+        let start = StartState { heading: psi, speed };
+        let plan = ac.plan_from(&[x, y], &start).unwrap();
+        let f = fly_segments_from(&plan.segments, env.vl, speed, psi);
+        let scale = 1.0 + x.abs() + y.abs();
+        prop_assert!((f.x - x).abs() <= 1e-6 * scale && (f.y - y).abs() <= 1e-6 * scale, "{f:?} {plan:?}");
+        prop_assert!(f.min_speed >= env.vmin - 1e-9 && f.max_speed <= env.vmax + 1e-9, "{f:?}");
+        prop_assert!(f.max_turn <= env.omega * (1.0 + 1e-12));
+        prop_assert!(f.first_turn >= env.delay * (1.0 - 1e-12));
+        let (up, down) = ac.rates();
+        for s in plan.segments.iter().filter(|s| s[3] > 0.0) {
+            prop_assert!(s[1] <= up.unwrap_or(0.0) * (1.0 + 1e-12) && -s[1] <= down.unwrap_or(0.0) * (1.0 + 1e-12), "{s:?}");
+        }
+        if matched {
+            let turns = (f.psi / std::f64::consts::TAU).round();
+            prop_assert!((f.psi - turns * std::f64::consts::TAU).abs() <= 1e-9, "{}", f.psi);
+            prop_assert!((f.speed - ac.slot_speed()).abs() <= 1e-9 * ac.slot_speed().max(1.0));
+        }
+        prop_assert!(plan.bound <= plan.time && plan.bound >= 0.0);
+    }
 }

@@ -94,10 +94,13 @@ def density_family(
 ) -> dict[str, Any]: ...
 def plan_switch_batch(
     displacements: _F64,
+    start_heading: _F64,
+    start_speed: _F64,
     leader_speed: float,
     max_speed: float,
     min_speed: float | None,
     acceleration: float | None,
+    deceleration: float | None,
     omega_max: float,
     delay: float,
     climb_rate: float | None,
@@ -127,7 +130,7 @@ def track_plan_batch(
     record: bool,
 ) -> dict[str, Any]: ...
 def assign_cost_batch(costs: _F64, squared: _F64, objective: str) -> dict[str, Any]: ...
-def plan_points_batch(segments: _F64, speeds: _F64, leader_speed: float, times: _F64) -> _F64: ...
+def plan_points_batch(segments: _F64, speeds: _F64, headings: _F64, leader_speed: float, times: _F64) -> _F64: ...
 def deconflict_batch(
     start: _F64,
     target: _F64,

@@ -35,16 +35,22 @@ class PlanResult(OptimizeResult):
     gap : float or ndarray
         ``time - bound`` (s).
     word : str or ndarray of str
-        The plan's shape: "S" for speed changes only, else the Dubins word of its turns
-        ("LSR", "LRL'", ... for matched heading; "LS", "RS" for free heading).
+        The plan's shape, its turns in order: "S" for speed changes only; for matched heading
+        "LSL", "RSR", "LSR", "RSL" (turn, straight, turn back to the leader's heading) or
+        "LRL", "RLR" (three turns, a weave); for free heading "LS", "RS" (turn, then straight
+        to the slot) or "SL", "SR" (straight, then a turn onto the slot). L turns left at
+        ``omega_max``, R right; the speed changes while the UAV turns.
     segments : ndarray, shape (..., S, 4)
         Per piece in flight order: turn rate (rad/s, + left), rate of change of the speed
         (m/s^2), climb rate (m/s), duration (s), flown from the slot state. The first piece
         is the delay (no turn). Unused rows are zero. Without an acceleration (or climb)
         limit a speed (altitude) change is a piece of zero duration whose second (third)
         column is the jump in m/s (m).
-    start_speed : float
-        The slot speed the flight starts from: the leader's, clamped into the envelope.
+    start_speed : float or ndarray
+        The speed the flight starts from: ``start_speed`` as given, else the slot speed (the
+        leader's, clamped into the envelope).
+    start_heading : float or ndarray
+        The heading the flight starts from (rad, from the leader's).
 
     Examples
     --------
@@ -52,7 +58,7 @@ class PlanResult(OptimizeResult):
     >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
     ...                        acceleration=2, omega_max=0.5, delay=0.2)
     >>> round(p.time, 2), p.word, p.segments.shape, p.start_speed
-    (9.65, "LRL'", (12, 4), 15.0)
+    (8.03, 'LRL', (12, 4), 15.0)
     """
 
 
@@ -68,14 +74,18 @@ def plan_switch(
     delay: float = 0.0,
     climb_rate: float | None = None,
     heading: str = "matched",
+    start_heading: Any = 0.0,
+    start_speed: Any = None,
 ) -> PlanResult:
     """Plan the switch from leader-frame point ``start`` to slot ``target`` under the aircraft
     model, with a certified lower bound on its least time.
 
-    The UAV starts in its slot state (the leader's heading, the slot speed) and must end in
-    it at the moving slot (``heading="matched"``) or reach the slot's position on any
-    heading and speed (``"free"``). Plans are flyable: their pieces, flown by the kinematic
-    model, stay in the envelope, turn only after the delay, and reach the slot to 1e-6 m.
+    The UAV starts in its slot state (the leader's heading, the slot speed) unless
+    ``start_heading`` and ``start_speed`` say otherwise (a switch replanned while it is
+    flown), and must end in the slot state at the moving slot (``heading="matched"``) or
+    reach the slot's position on any heading and speed (``"free"``). Plans are flyable:
+    their pieces, flown by the kinematic model, stay in the envelope, turn only after the
+    delay, and reach the slot to 1e-6 m.
 
     Parameters
     ----------
@@ -87,8 +97,10 @@ def plan_switch(
     min_speed : float, optional
         Slowest Earth speed (stall), ``0 <= min_speed <= max_speed``; default the leader's
         speed (the UAV can always hold its slot).
-    acceleration : float, optional
-        Largest rate of change of the speed (m/s^2); None: speed changes at once.
+    acceleration : float or (float, float), optional
+        Largest rate of change of the speed (m/s^2), or a pair: speeding up, slowing down (a
+        light aircraft gains speed faster at full throttle than it loses it at idle); None:
+        speed changes at once.
     omega_max : float, keyword-only
         Largest turn rate (rad/s), finite and > 0.
     delay : float, optional
@@ -96,6 +108,11 @@ def plan_switch(
     climb_rate : float, optional
         Largest climb or sink rate (m/s) for 3-D slots; None: altitude changes at once.
     heading : {"matched", "free"}, optional
+    start_heading : float or array_like, optional
+        Heading at the command (rad, from the leader's, + left); default 0. Broadcast
+        against the batch.
+    start_speed : float or array_like, optional
+        Earth speed at the command, in ``[min_speed, max_speed]``; default the slot speed.
 
     Returns
     -------
@@ -106,9 +123,10 @@ def plan_switch(
     TypeError
         Non-numeric positions.
     SdfastError (a ValueError)
-        NaN or infinite positions, an envelope that is not ``0 < min_speed <= leader_speed <
-        max_speed``, a non-positive acceleration, turn rate or climb rate, a negative delay,
-        an unknown heading, or a plan beyond the float range.
+        NaN or infinite positions, an envelope that is not ``0 <= leader_speed < max_speed``
+        with ``0 <= min_speed <= max_speed``, a non-positive acceleration, turn rate or climb
+        rate, a negative delay, an unknown heading, a start speed outside the envelope, or a
+        plan beyond the float range.
 
     Examples
     --------
@@ -133,13 +151,23 @@ def plan_switch(
     d = np.ascontiguousarray(np.broadcast_to(b, batch + (dim,)).reshape(-1, dim) - np.broadcast_to(a, batch + (dim,)).reshape(-1, dim))
     if not np.all(np.isfinite(d)):
         raise SdfastError("target: target - start is beyond the float range")
+    decel = None
+    if isinstance(acceleration, (tuple, list, np.ndarray)):
+        pair = np.asarray(acceleration, dtype=object).reshape(-1)
+        if pair.size != 2:
+            raise SdfastError(f"acceleration: expected a number or a pair (speeding up, slowing down), got {acceleration!r}")
+        acceleration, decel = pair[0], optional_real(pair[1], "acceleration")
     vl, vm, accel = speeds(leader_speed, max_speed, acceleration)
     vmin = optional_real(min_speed, "min_speed")
     omega = positive_float(omega_max, "omega_max")
     wait = real(delay, "delay", low=0.0)
     climb = optional_real(climb_rate, "climb_rate")
     matched = choice(heading, "heading", HEADINGS) == "matched"
-    r = _core.plan_switch_batch(d, vl, vm, vmin, accel, omega, wait, climb, matched)
+    slot = min(max(vl, vl if vmin is None else vmin), vm)
+    n = d.shape[0]
+    psi0 = _per_plan(start_heading, "start_heading", batch, n)
+    v0 = _per_plan(slot if start_speed is None else start_speed, "start_speed", batch, n)
+    r = _core.plan_switch_batch(d, psi0, v0, vl, vm, vmin, accel, decel, omega, wait, climb, matched)
     words = np.array(WORDS, dtype=object)[r["word"]]
     single = batch == ()
     seg = r["segments"]
@@ -147,24 +175,34 @@ def plan_switch(
     def shaped(x: np.ndarray) -> Any:
         return float(x[0]) if single else x.reshape(batch)
 
-    slot_speed = min(max(vl, vl if vmin is None else vmin), vm)
     return PlanResult(
         time=shaped(r["time"]),
         bound=shaped(r["bound"]),
         gap=shaped(r["time"] - r["bound"]),
         word=str(words[0]) if single else words.reshape(batch),
         segments=seg[0] if single else seg.reshape(batch + seg.shape[1:]),
-        start_speed=slot_speed,
+        start_speed=float(v0[0]) if single else v0.reshape(batch),
+        start_heading=float(psi0[0]) if single else psi0.reshape(batch),
     )
 
 
-def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> np.ndarray:
+def _per_plan(value: Any, name: str, batch: tuple[int, ...], n: int) -> np.ndarray:
+    """A start value per plan: finite, broadcast against the batch, as a flat array."""
+    arr = finite_array(value, name)
+    try:
+        return np.ascontiguousarray(np.broadcast_to(arr, batch).reshape(n), dtype=float)
+    except ValueError:
+        raise SdfastError(f"{name}: shape {arr.shape} does not broadcast against the batch {batch}") from None
+
+
+def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
     """Fly a plan's pieces with NumPy (an independent check of the core): the leader-frame
     end point ``(x, y, z)``, the heading (rad) and the speed, as an array of 5 numbers.
 
-    Each piece is flown in closed form: constant turn rate ``w`` and acceleration ``a`` give
-    ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature (exact
-    to rounding for the pieces of a plan, which never turn and accelerate at once).
+    Each piece is flown from its closed form: constant turn rate ``w`` and acceleration ``a``
+    give ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature
+    (exact to rounding for the turns of a plan, at most a few turns a piece, while the speed
+    ramps).
 
     Parameters
     ----------
@@ -173,6 +211,8 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> n
     leader_speed : float, keyword-only
     start_speed : float, keyword-only
         The plan's :attr:`sdfast.PlanResult.start_speed`.
+    start_heading : float, optional
+        The plan's :attr:`sdfast.PlanResult.start_heading` (rad); default 0.
 
     Returns
     -------
@@ -199,8 +239,9 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> n
     seg = finite_array(segments, "segments").reshape(-1, 4)
     vl = real(leader_speed, "leader_speed", low=0.0)
     v = real(start_speed, "start_speed", low=0.0)
+    psi = real(start_heading, "start_heading")
     nodes, weights = np.polynomial.legendre.leggauss(64)
-    x = y = z = psi = t = 0.0
+    x = y = z = t = 0.0
     for w, a, climb, dur in seg:
         if dur == 0.0:
             v += a
@@ -218,7 +259,7 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float) -> n
     return np.array([x - vl * t, y, z, psi, v])
 
 
-def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float) -> np.ndarray:
+def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
     """Where a plan's flight is ``t`` seconds after the command (leader frame, relative to its
     start, ``(x, y[, z])`` for 2-D or 3-D use): its pieces flown for ``t`` seconds (all of
     them when ``t`` is at least the plan's time)."""
@@ -231,7 +272,8 @@ def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: fl
             break
         cut.append([piece[0], piece[1], piece[2], min(piece[3], left)])
         left -= piece[3]
-    return fly_segments(np.array(cut).reshape(-1, 4), leader_speed=leader_speed, start_speed=start_speed)[:3]
+    cut_segments = np.array(cut).reshape(-1, 4)
+    return fly_segments(cut_segments, leader_speed=leader_speed, start_speed=start_speed, start_heading=start_heading)[:3]
 
 
 def aircraft_standby(
@@ -262,8 +304,9 @@ def plan_path(start: Any, target: Any, times: Any, **model: Any) -> np.ndarray:
     dim = a.shape[-1]
     batch = np.broadcast_shapes(a.shape[:-1], b.shape[:-1])
     seg = np.ascontiguousarray(plan.segments).reshape(-1, MAX_PIECES, 4)
-    speeds = np.full(seg.shape[0], plan.start_speed)
-    rel = _core.plan_points_batch(seg, speeds, float(model["leader_speed"]), np.ascontiguousarray(t))
+    speeds = np.ascontiguousarray(np.broadcast_to(plan.start_speed, batch).reshape(-1), dtype=float)
+    headings = np.ascontiguousarray(np.broadcast_to(plan.start_heading, batch).reshape(-1), dtype=float)
+    rel = _core.plan_points_batch(seg, speeds, headings, float(model["leader_speed"]), np.ascontiguousarray(t))
     starts = np.broadcast_to(a, batch + (dim,)).reshape(-1, 1, dim)
     return (starts + rel[..., :dim]).reshape(batch + (len(t), dim))
 

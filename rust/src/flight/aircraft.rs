@@ -546,7 +546,8 @@ impl Aircraft {
                 ));
             }
             let ends_in_slot_state = |c: &(f64, u8, Vec<Segment>)| {
-                let f = super::fly::fly_segments(&c.2, self.leader, start.speed);
+                let f =
+                    super::fly::fly_segments_from(&c.2, self.leader, start.speed, start.heading);
                 f.speed == self.slot_speed()
             };
             if cand.as_ref().is_some_and(|c| !ends_in_slot_state(c)) {

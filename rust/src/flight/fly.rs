@@ -28,13 +28,24 @@ pub struct Flown {
 /// Fly `segments` from the slot state: heading 0 at `speed`, the leader along +x at
 /// `leader_speed`. Zero-duration pieces are instant changes of speed and altitude.
 pub fn fly_segments(segments: &[Segment], leader_speed: f64, speed: f64) -> Flown {
-    let mut st = State::new(0.0, 0.0, 0.0, speed);
+    fly_segments_from(segments, leader_speed, speed, 0.0)
+}
+
+/// [`fly_segments`] from heading `heading` (rad, from the leader's; `Flown::psi` is then
+/// the heading at the end, not the change).
+pub fn fly_segments_from(
+    segments: &[Segment],
+    leader_speed: f64,
+    speed: f64,
+    heading: f64,
+) -> Flown {
+    let mut st = State::new(0.0, 0.0, heading, speed);
     let (mut z, mut t) = (0.0, 0.0);
     let mut out = Flown {
         x: 0.0,
         y: 0.0,
         z: 0.0,
-        psi: 0.0,
+        psi: heading,
         speed,
         time: 0.0,
         min_speed: speed,
@@ -71,17 +82,18 @@ pub fn fly_segments(segments: &[Segment], leader_speed: f64, speed: f64) -> Flow
     }
 }
 
-/// Leader-frame points (relative to the start, `(x, y, z)`) of the flight of `segments` at
-/// each of `times` (s after the command, ascending); after the flight's end the UAV holds the
-/// point it reached (the slot, which moves with the leader).
+/// Leader-frame points (relative to the start, `(x, y, z)`) of the flight of `segments` from
+/// `heading` and `speed` at each of `times` (s after the command, ascending); after the
+/// flight's end the UAV holds the point it reached (the slot, which moves with the leader).
 pub fn points_at(
     segments: &[Segment],
     leader_speed: f64,
     speed: f64,
+    heading: f64,
     times: &[f64],
 ) -> Vec<[f64; 3]> {
     let mut out = Vec::with_capacity(times.len());
-    let mut st = State::new(0.0, 0.0, 0.0, speed);
+    let mut st = State::new(0.0, 0.0, heading, speed);
     let (mut z, mut t0) = (0.0, 0.0);
     let mut pieces = segments.iter().peekable();
     for &t in times {

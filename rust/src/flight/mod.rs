@@ -19,4 +19,4 @@ pub mod turn;
 pub mod word;
 
 pub use aircraft::{Aircraft, Plan, Segment, StartState, MAX_PIECES, WORD_NAMES};
-pub use fly::{fly_segments, points_at, Flown};
+pub use fly::{fly_segments, fly_segments_from, points_at, Flown};

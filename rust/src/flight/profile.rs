@@ -268,6 +268,11 @@ pub fn still(w: f64) -> Profile {
 
 #[cfg(test)]
 mod tests {
+    /// The shift of a profile: `int w dt` (ramps are linear in time).
+    fn shift_of(w0: f64, w1: f64, p: &Profile) -> f64 {
+        0.5 * (w0 + p.peak) * p.t1 + p.peak * p.hold + 0.5 * (p.peak + w1) * p.t2
+    }
+
     use super::*;
 
     #[test]

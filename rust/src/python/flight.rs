@@ -39,41 +39,60 @@ pub(super) fn aircraft(
     Aircraft::new(leader, max, min, accel, omega_max, delay, climb, heading).map_err(super::to_py)
 }
 
-/// Plans for leader-frame displacements (N, D), D = 2 or 3: a dict of time (N,), bound (N,),
-/// word (N,) (codes into `flight::WORD_NAMES`), segments (N, MAX_PIECES, 4) padded with
-/// zero rows, and pieces (N,) the count of rows used.
+/// Plans for leader-frame displacements (N, D), D = 2 or 3, from start headings and speeds
+/// (N,) each: a dict of time (N,), bound (N,), word (N,) (codes into `flight::WORD_NAMES`),
+/// segments (N, MAX_PIECES, 4) padded with zero rows, and pieces (N,) the count of rows used.
 #[pyfunction]
-#[pyo3(signature = (displacements, leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+#[pyo3(signature = (displacements, start_heading, start_speed, leader_speed, max_speed, min_speed, acceleration, deceleration, omega_max, delay, climb_rate, matched))]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn plan_switch_batch<'py>(
     py: Python<'py>,
     displacements: PyReadonlyArray2<'py, f64>,
+    start_heading: PyReadonlyArray1<'py, f64>,
+    start_speed: PyReadonlyArray1<'py, f64>,
     leader_speed: f64,
     max_speed: f64,
     min_speed: Option<f64>,
     acceleration: Option<f64>,
+    deceleration: Option<f64>,
     omega_max: f64,
     delay: f64,
     climb_rate: Option<f64>,
     matched: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("plan_switch_batch", || {
-        let ac = aircraft(
+        let mut ac = aircraft(
             (leader_speed, max_speed, min_speed, acceleration),
             (omega_max, delay, climb_rate),
             matched,
         )?;
+        if let Some(down) = deceleration {
+            ac = ac.with_deceleration(down).map_err(super::to_py)?;
+        }
         let (n, dim) = (displacements.shape()[0], displacements.shape()[1]);
         let d = displacements.as_slice()?;
+        let (psi, v) = (start_heading.as_slice()?, start_speed.as_slice()?);
+        if psi.len() != n || v.len() != n {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "start_heading, start_speed: expected {n} values each, got {} and {}",
+                psi.len(),
+                v.len()
+            )));
+        }
         // A plan costs about 10^5 floating-point operations.
         let plans = watched(py, n as f64 * 1e5, |stop| {
-            d.par_chunks(dim.max(1))
+            (0..n)
+                .into_par_iter()
                 .with_min_len(4)
-                .map(|row| {
+                .map(|i| {
                     if stop.requested() {
                         return Err(interrupted());
                     }
-                    ac.plan(row)
+                    let start = crate::flight::StartState {
+                        heading: psi[i],
+                        speed: v[i],
+                    };
+                    ac.plan_from(&d[i * dim..(i + 1) * dim], &start)
                 })
                 .collect::<crate::error::Result<Vec<_>>>()
         })?;
@@ -229,27 +248,29 @@ pub(super) fn track_plan_batch<'py>(
     })
 }
 
-/// Points of plan flights: segments (N, S, 4) flown from slot speeds (N,) with the leader at
+/// Points of plan flights: segments (N, S, 4) flown from speeds and headings (N,) with the leader at
 /// `leader_speed`, at times (T,) ascending: leader-frame points relative to each start
 /// (N, T, 3).
 #[pyfunction]
-#[pyo3(signature = (segments, speeds, leader_speed, times))]
+#[pyo3(signature = (segments, speeds, headings, leader_speed, times))]
 pub(super) fn plan_points_batch<'py>(
     py: Python<'py>,
     segments: PyReadonlyArray3<'py, f64>,
     speeds: PyReadonlyArray1<'py, f64>,
+    headings: PyReadonlyArray1<'py, f64>,
     leader_speed: f64,
     times: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
     guarded("plan_points_batch", || {
         let (n, s) = (segments.shape()[0], segments.shape()[1]);
         let (seg, v, t) = (segments.as_slice()?, speeds.as_slice()?, times.as_slice()?);
+        let psi = headings.as_slice()?;
         let points: Vec<f64> = py.detach(|| {
             (0..n)
                 .into_par_iter()
                 .flat_map_iter(|i| {
                     let plan = plan_rows(seg, i, s);
-                    crate::flight::points_at(&plan, leader_speed, v[i], t)
+                    crate::flight::points_at(&plan, leader_speed, v[i], psi[i], t)
                         .into_iter()
                         .flatten()
                 })

@@ -1,0 +1,57 @@
+"""The aircraft planner against an independent reference optimum: the committed switches of
+tests/data/reference_switches.json (a multi-start optimal-control solver, tests/make_reference.py),
+slot-to-slot and from random states. Every plan is flown again by NumPy; no bound exceeds the
+reference's flyable plan; the plans' times stay near the reference's."""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+import sdfast
+
+CASES = json.loads((pathlib.Path(__file__).parent / "data" / "reference_switches.json").read_text())["cases"]
+
+
+def plan(case: dict) -> sdfast.PlanResult:
+    start = case["start"]
+    return sdfast.plan_switch(start["position"], case["target"], start_heading=start["heading"],
+                              start_speed=start["speed"], **case["envelope"])
+
+
+@pytest.fixture(scope="module")
+def plans() -> list[sdfast.PlanResult]:
+    return [plan(c) for c in CASES]
+
+
+def test_every_plan_flies_from_its_start_to_the_slot(plans):
+    for case, p in zip(CASES, plans):
+        env, start = case["envelope"], case["start"]
+        end = sdfast.fly_segments(p.segments, leader_speed=env["leader_speed"], start_speed=start["speed"],
+                                  start_heading=start["heading"])
+        d = np.subtract(case["target"], start["position"])
+        assert np.allclose(end[:2], d, atol=1e-6), (case["id"], end, d)
+        live = p.segments[p.segments[:, 3] > 0]
+        assert np.all(np.abs(live[:, 0]) <= env["omega_max"] * (1 + 1e-12)), case["id"]
+        if env["heading"] == "matched":
+            slot = min(max(env["leader_speed"], env["min_speed"]), env["max_speed"])
+            turns = end[3] / (2 * math.pi)
+            assert abs(turns - round(turns)) * 2 * math.pi < 1e-9, (case["id"], end)
+            assert abs(end[4] - slot) < 1e-9, (case["id"], end)
+
+
+def test_no_bound_exceeds_the_reference_plan(plans):
+    # The reference's plan is flyable: a certified bound can never be above its time.
+    for case, p in zip(CASES, plans):
+        assert p.bound <= case["time"] * (1 + 1e-9), (case["id"], p.bound, case["time"])
+
+
+@pytest.mark.parametrize("kind", ["slot", "state"])
+def test_plans_are_as_fast_as_the_reference_at_the_median(plans, kind):
+    ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == kind])
+    assert len(ratio) > 0
+    assert np.median(ratio) <= 1.005, np.quantile(ratio, [0.5, 0.9, 1.0])
