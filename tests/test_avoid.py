@@ -58,7 +58,7 @@ def _plan_points(r: sdfast.Deconfliction, t: np.ndarray) -> np.ndarray:
     for i in range(n):
         seg = r.segments[i][None]
         h = np.clip(t - r.delay[i], 0.0, None)
-        rel = _core.plan_points_batch(np.ascontiguousarray(seg), np.array([r.start_speed]), r.leader_speed,
+        rel = _core.plan_points_batch(np.ascontiguousarray(seg), np.array([r.start_speed]), np.zeros(1), r.leader_speed,
                                       np.ascontiguousarray(h))[0]  # fmt: skip
         out[i] = r.start[i] + rel[:, :dim]
     return out

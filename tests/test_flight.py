@@ -40,15 +40,19 @@ def test_bound_never_exceeds_a_constant_speed_plan(x, y, heading):
     assert p.bound <= other * (1 + 1e-9)
 
 
-def test_fixed_wing_cases_are_priced_by_slowing_down_not_looping():
+def test_fixed_wing_cases_are_priced_by_slowing_down_or_weaving():
     behind = sdfast.plan_switch([0, 0], [-5, 0], **FIXED_WING)
     ahead = sdfast.plan_switch([0, 0], [5, 0], **FIXED_WING)
     side = sdfast.plan_switch([0, 0], [5, 0.6], **FIXED_WING)
-    # 15 -> 12 -> 15 m/s: ramps of 1.5 s cover 4.5 m, the last 0.5 m at 3 m/s
-    assert behind.time == pytest.approx(3.0 + 0.5 / 3.0, rel=1e-12)
-    assert ahead.time == pytest.approx(2 * math.sqrt(5 / 2), rel=1e-12)
+    # Ahead: the straight closed form 2 sqrt(d / a) (the speed peaks at 18.2 m/s).
+    assert ahead.time == pytest.approx(2 * math.sqrt(5 / 2), rel=1e-12) and ahead.word == "S"
+    # Behind, slowing down in a straight line (15 -> 12 -> 15 m/s: ramps of 1.5 s cover 4.5 m,
+    # the last 0.5 m at 3 m/s) is flyable but not least-time: a weave at low speed loses
+    # ground faster (its heading error shortens the leader-frame advance).
+    straight = 3.0 + 0.5 / 3.0
+    assert behind.time < straight - 0.1 and behind.word in ("LRL", "RLR")
+    assert behind.bound <= behind.time
     assert side.time - ahead.time < 0.5
-    assert ahead.word == "S" and behind.word == "S"
 
 
 def test_batches_broadcast_and_match_single_calls():

@@ -10,6 +10,7 @@ STATUS_MESSAGES: list[str]
 STATUS_SUCCESS: list[bool]
 PIECE_SCENARIOS: int
 PLAN_WORDS: list[str]
+MAX_PIECES: int
 
 class SdfastError(ValueError):
     """A value that sdfast cannot work with (a ``ValueError``); the message starts with the

@@ -479,7 +479,7 @@ def flight_energy(mission: Mission, start: np.ndarray, target: np.ndarray, *, sp
     its duration (:func:`sdfast.flight.plan_energy`)."""
     assert mission.aircraft is not None
     plan = plan_switch(start, target, **aircraft_model(mission, speed=speed))
-    return plan_energy(plan.segments, np.full(np.shape(plan.time), plan.start_speed), mission.aircraft.power,
+    return plan_energy(plan.segments, np.broadcast_to(plan.start_speed, np.shape(plan.time)), mission.aircraft.power,
                        until=until)  # fmt: skip
 
 
@@ -499,11 +499,11 @@ def _aircraft_energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> Cost
         arrived, for return flights capped at ``cap``."""
         plan = plan_switch(slots, np.broadcast_to(sd[:, None, :], slots.shape), **aircraft_model(mission, speed=cap))
         flown = np.minimum(plan.time, t_i)
-        speed0 = np.full(plan.time.shape, plan.start_speed)
+        speed0 = np.broadcast_to(plan.start_speed, plan.time.shape)
         idle = plan_energy(plan.segments, speed0, aircraft.power, until=flown) + p_hold * (t_i - flown)
         reach = slots.copy()
         for i, j in zip(*np.nonzero(plan.time > t_i)):
-            at = position_at(plan.segments[i, j], t_i, leader_speed=vl, start_speed=plan.start_speed)
+            at = position_at(plan.segments[i, j], t_i, leader_speed=vl, start_speed=float(speed0[i, j]))
             reach[i, j] = slots[i, j] + at[: slots.shape[-1]]
         reach[plan.time <= t_i] = np.broadcast_to(sd[:, None, :], slots.shape)[plan.time <= t_i]
         return idle, reach, plan.time <= t_i

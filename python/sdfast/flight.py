@@ -19,7 +19,7 @@ HEADINGS = ("matched", "free")
 #: (matched), and the words to a point of free heading.
 WORDS: tuple[str, ...] = tuple(_core.PLAN_WORDS)
 #: Rows of a plan's ``segments``.
-MAX_PIECES = 12
+MAX_PIECES: int = _core.MAX_PIECES
 
 
 class PlanResult(OptimizeResult):
@@ -58,7 +58,7 @@ class PlanResult(OptimizeResult):
     >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
     ...                        acceleration=2, omega_max=0.5, delay=0.2)
     >>> round(p.time, 2), p.word, p.segments.shape, p.start_speed
-    (8.03, 'LRL', (12, 4), 15.0)
+    (8.03, 'LRL', (16, 4), 15.0)
     """
 
 

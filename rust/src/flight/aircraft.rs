@@ -9,7 +9,8 @@
 //! construction; the plan is the earliest word that solves.
 
 use super::speed::{Bang, Profile, Rates};
-use super::word::{fly, Problem, Shape, Solved};
+use super::extremal::{self, Word};
+use super::word::{cos_integral, fly, Problem, Shape, Solved};
 use crate::error::{Error, Result};
 use crate::turn::Heading;
 use dubins_paths::f64::{Intermediate, PosRot};
@@ -17,12 +18,12 @@ use dubins_paths::PathType;
 use std::f64::consts::TAU;
 
 /// Word codes of a plan (`Plan::word`): speed only, the matched words, the free-heading words.
-pub const WORD_NAMES: [&str; 11] = [
-    "S", "LSL", "RSR", "LSR", "RSL", "LRL", "RLR", "LS", "RS", "SL", "SR",
+pub const WORD_NAMES: [&str; 15] = [
+    "S", "LSL", "RSR", "LSR", "RSL", "LRL", "RLR", "LS", "RS", "SL", "SR", "LR", "RL", "L", "R",
 ];
 /// The most pieces a plan has: a jump, the delay and three heading pieces overlapping a
 /// speed profile of three pieces, a jump, and a final hold.
-pub const MAX_PIECES: usize = 12;
+pub const MAX_PIECES: usize = super::extremal::CAP;
 /// A slot within this distance (m) is reached: a plan ends this close to it.
 pub const ARRIVED: f64 = 1e-6;
 
@@ -232,17 +233,21 @@ impl Aircraft {
         }
     }
 
-    /// The earliest word of the least-time structure for the leader-frame displacement `d`.
-    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, Solved)> {
-        let mut best: Option<(u8, Solved)> = None;
-        let mut offer = |code: u8, s: Solved| {
-            if best.is_none_or(|(c, b)| prefer(s.time, code, b.time, c)) {
-                best = Some((code, s));
+    /// The earliest plan of the least-time structure for the leader-frame displacement `d`:
+    /// its word code, time and pieces. The words with a chosen speed profile (`word`) are
+    /// solved first; each solution then seeds the extremals of its family (`extremal`), whose
+    /// speed follows the costate, and the earliest of all is kept.
+    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, f64, Vec<Segment>)> {
+        let mut best: Option<(u8, f64, Vec<Segment>)> = None;
+        let mut offer = |code: u8, time: f64, pieces: Vec<Segment>| {
+            if best.as_ref().is_none_or(|(c, b, _)| prefer(time, code, *b, *c)) {
+                best = Some((code, time, pieces));
             }
         };
+        let mut found: Vec<(u8, Solved)> = Vec::new();
         let matched = self.problem(d, start, true);
         if let Some(s) = self.straight(&matched) {
-            offer(0, s);
+            found.push((0, s));
         }
         // A matched plan is also a free-heading plan.
         for (code, &(shape, path)) in MATCHED.iter().enumerate() {
@@ -252,7 +257,7 @@ impl Aircraft {
                 let wiggles = self.wiggles(&matched, shape);
                 for (k, x0) in guesses {
                     if let Some(s) = matched.solve(shape, bang, k, &x0) {
-                        offer(code as u8 + 1, s);
+                        found.push((code as u8 + 1, s));
                     }
                 }
                 // Three speed phases: the first switch a third unknown (CSC words, where the
@@ -261,16 +266,16 @@ impl Aircraft {
                     for (k, x0) in wiggles {
                         let x = [x0[0], x0[1], 0.25 * x0[1]];
                         if let Some(s) = matched.solve(shape, bang, k, &x) {
-                            offer(code as u8 + 1, s);
+                            found.push((code as u8 + 1, s));
                         }
                     }
                 }
             }
         }
+        let free = self.problem(d, start, false);
         if self.heading == Heading::Free {
-            let free = self.problem(d, start, false);
             if let Some(s) = self.straight(&free) {
-                offer(0, s);
+                found.push((0, s));
             }
             for (code, shape) in [Shape::Cs(1), Shape::Cs(-1), Shape::Sc(1), Shape::Sc(-1)]
                 .into_iter()
@@ -279,8 +284,32 @@ impl Aircraft {
                 for bang in [Bang::Rise, Bang::Fall] {
                     for (k, x0) in self.free_guesses(&free, shape, bang) {
                         if let Some(s) = free.solve(shape, bang, k, &x0) {
-                            offer(code as u8 + 7, s);
+                            found.push((code as u8 + 7, s));
                         }
+                    }
+                }
+            }
+        }
+        for (code, s) in &found {
+            offer(*code, s.time, self.pieces(s, start));
+        }
+        let rated = self.accel.is_some() && self.decel.is_some();
+        for (_, s) in &found {
+            let p = if s.speed.end_jump == 0.0 && self.heading == Heading::Free && is_free(s.shape)
+            {
+                &free
+            } else {
+                &matched
+            };
+            for (word, k, x0) in extremal_seeds(p, s, rated) {
+                if let Some(e) = p.solve_extremal(word, k, &x0) {
+                    offer(extremal_code(word), e.time, e.pieces);
+                }
+            }
+            if self.heading == Heading::Free && !is_free(s.shape) {
+                for (word, k, x0) in extremal_seeds(&free, s, rated) {
+                    if let Some(e) = free.solve_extremal(word, k, &x0) {
+                        offer(extremal_code(word), e.time, e.pieces);
                     }
                 }
             }
@@ -593,7 +622,7 @@ impl Aircraft {
         let words = found
             .as_ref()
             .ok()
-            .map(|(code, s)| (s.time, *code, self.pieces(s, start)));
+            .map(|(code, time, pieces)| (*time, *code, pieces.clone()));
         let at_slot = start.heading == 0.0 && start.speed == self.slot_speed();
         let far = match &words {
             Some(w) => {
@@ -691,4 +720,90 @@ const TIE: f64 = 1e-9;
 fn prefer(t: f64, code: u8, best: f64, best_code: u8) -> bool {
     let tie = TIE * best.max(1.0);
     t < best - tie || (t <= best + tie && code < best_code)
+}
+
+/// Whether a word with a chosen profile ends at a free heading.
+fn is_free(shape: Shape) -> bool {
+    matches!(shape, Shape::Cs(_) | Shape::Sc(_))
+}
+
+/// The word code of an extremal (as `WORD_NAMES`).
+fn extremal_code(word: Word) -> u8 {
+    let side = |s: i8| u8::from(s < 0);
+    match word {
+        Word::Csc(1, 1) => 1,
+        Word::Csc(-1, -1) => 2,
+        Word::Csc(1, -1) => 3,
+        Word::Csc(..) => 4,
+        Word::Ccc(s) => 5 + side(s),
+        Word::Cs(s) => 7 + side(s),
+        Word::Cc(s) => 11 + side(s),
+        Word::C(s) => 13 + side(s),
+    }
+}
+
+/// The extremals a solved word of chosen profile suggests, with their first guesses: the
+/// same heading word with the costate's `c` that puts the speed's first reversal where the
+/// profile has it, and the neighbouring words of fewer pieces.
+fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f64>)> {
+    let matched = p.v1.is_some();
+    let t = s.time;
+    let turns = &s.turns;
+    let end_heading = p.psi0 + turns.iter().map(|(r, d)| r * d).sum::<f64>();
+    let k = (end_heading / TAU).round();
+    let sign = |r: f64| if r > 0.0 { 1i8 } else { -1i8 };
+    // The first reversal of the speed's direction (holds skipped).
+    let mut first = 0.0;
+    let mut reversal = t;
+    let mut at = 0.0;
+    for (&a, &dur) in s.speed.rate.iter().zip(&s.speed.dur) {
+        if a != 0.0 {
+            if first == 0.0 {
+                first = a;
+            } else if (a > 0.0) != (first > 0.0) {
+                reversal = at;
+                break;
+            }
+        }
+        at += dur;
+    }
+    let c_of = |phi: f64| -cos_integral(p.psi0, turns, phi, 0.0, reversal);
+    let mut out = Vec::new();
+    let mut add = |w: Word, d1: f64, phi: f64| {
+        let x = extremal::pack(w, matched, rated, t, d1, c_of(phi), phi);
+        out.push((w, k, x));
+    };
+    let (r1, d1) = turns[1];
+    let (r2, d2) = turns[2];
+    let phi_straight = p.psi0 + r1 * d1;
+    match s.shape {
+        Shape::Csc(s1, s3) if matched => {
+            add(Word::Csc(s1, s3), d1, phi_straight);
+            if s1 != s3 {
+                add(Word::Cc(s1), d1, phi_straight);
+            }
+        }
+        Shape::Ccc(s1) if matched => {
+            let phi = phi_straight + 0.5 * r2 * d2;
+            add(Word::Ccc(s1), d1, phi);
+            add(Word::Cc(s1), d1, phi);
+        }
+        Shape::Cs(s1) if !matched => {
+            add(Word::Cs(s1), d1, phi_straight);
+            add(Word::Cc(s1), d1, phi_straight);
+            add(Word::C(s1), d1, phi_straight);
+        }
+        Shape::Sc(s1) if !matched => {
+            // The straight after the delay, then the turn: its mid-heading.
+            add(Word::C(s1), 0.0, p.psi0 + 0.5 * r2 * d2);
+        }
+        // A matched word as the seed of free-heading extremals.
+        Shape::Csc(s1, _) | Shape::Ccc(s1) if r1 != 0.0 => {
+            add(Word::Cs(s1), d1, phi_straight);
+            add(Word::Cc(s1), d1, phi_straight + 0.5 * r2 * d2);
+            add(Word::C(sign(r1)), d1, phi_straight);
+        }
+        _ => {}
+    }
+    out
 }

@@ -8,6 +8,7 @@
 
 pub mod aircraft;
 pub mod bound;
+mod extremal;
 pub mod fly;
 mod pieces;
 mod profile;

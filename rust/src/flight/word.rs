@@ -227,7 +227,7 @@ fn linear_solve(mut a: [[f64; 3]; 3], mut b: [f64; 3], n: usize) -> Option<[f64;
 }
 
 /// `int_a^b cos(psi(t) - phi) dt` along heading pieces `turns` flown from heading `psi0`.
-fn cos_integral(psi0: f64, turns: &[(f64, f64)], phi: f64, a: f64, b: f64) -> f64 {
+pub(super) fn cos_integral(psi0: f64, turns: &[(f64, f64)], phi: f64, a: f64, b: f64) -> f64 {
     let (mut t, mut psi, mut sum) = (0.0f64, psi0, 0.0);
     for &(rate, dur) in turns {
         let (s, e) = (t.max(a), (t + dur).min(b));

@@ -1,0 +1,482 @@
+//! Extremals of the least-time problem (docs/model.md, "Least-time plans"): a heading word
+//! whose speed is not a chosen profile but follows the speed costate. With the position
+//! costate `-rho (cos phi, sin phi)`, the speed costate is `lambda_V(t) = rho (c + int_0^t
+//! cos(psi - phi))`: the speed ramps up where it is negative, down where it is positive, and
+//! holds where the envelope stops it. So a heading word, `phi` and `c` fix the whole flight,
+//! with as many speed switches as the costate has zeros, and the necessary conditions become a
+//! small square system solved by Newton's method:
+//!
+//! | word | unknowns | equations |
+//! |---|---|---|
+//! | matched CSC | `T, d1, c` (`phi` the straight's heading) | end position, end speed |
+//! | matched CCC | `T, d1, c, phi` | end position, end speed, middle chord along `phi` |
+//! | matched CC | `T, c, phi` (the turns close the heading) | end position, end speed |
+//! | free CS | `T, d1` (`c` from `lambda_V(T) = 0`) | end position |
+//! | free CC | `T, d1, phi` | end position, last chord along `phi` |
+//! | free C | `T, phi` | end position |
+//!
+//! The turn costate vanishes at both ends of a turn between two others (its chord then lies
+//! along `phi`) and at a free-heading end. Without an acceleration limit the speed jumps to
+//! `max_speed` where `cos(psi - phi) > 0` and to `min_speed` elsewhere.
+
+use super::aircraft::Segment;
+use super::word::Problem;
+use crate::kinematics::{advance, State};
+use std::f64::consts::{PI, TAU};
+
+/// A heading word of the extremal family (turn signs +1 left, -1 right).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Word {
+    /// Matched: turn, straight on `phi`, turn to heading `2 pi k`.
+    Csc(i8, i8),
+    /// Matched: turn, opposite turn, turn to heading `2 pi k`.
+    Ccc(i8),
+    /// Matched: turn, opposite turn to heading `2 pi k`; free: a turn, then the opposite turn
+    /// that ends on the slot.
+    Cc(i8),
+    /// Free: turn, then straight to the slot.
+    Cs(i8),
+    /// Free: one turn after the delay, ending on the slot.
+    C(i8),
+}
+
+/// The most pieces an extremal flies (heading pieces split at speed switches and bounds).
+pub const CAP: usize = 16;
+
+/// A solved extremal: its time and pieces `(turn, accel, 0, dur)` in flight order.
+#[derive(Clone, Debug)]
+pub struct Extremal {
+    pub word: Word,
+    pub time: f64,
+    pub pieces: Vec<Segment>,
+}
+
+/// The unknowns of `word`: which of `d1`, `c`, `phi` join the time `T` (always first).
+fn layout(word: Word, matched: bool, rated: bool) -> (bool, bool, bool) {
+    let c = matched && rated;
+    match word {
+        Word::Csc(..) => (true, c, false),
+        Word::Ccc(_) => (true, c, true),
+        Word::Cc(_) => (!matched, c, true),
+        Word::Cs(_) => (true, false, false),
+        Word::C(_) => (false, false, true),
+    }
+}
+
+/// The unknown vector of `word` from its parts (the parts the word does not use are dropped).
+pub fn pack(word: Word, matched: bool, rated: bool, t: f64, d1: f64, c: f64, phi: f64) -> Vec<f64> {
+    let (u1, uc, up) = layout(word, matched, rated);
+    let mut x = vec![t];
+    if u1 {
+        x.push(d1);
+    }
+    if uc {
+        x.push(c);
+    }
+    if up {
+        x.push(phi);
+    }
+    x
+}
+
+/// The flight of an extremal: its end state and the Earth displacement over the heading
+/// piece whose chord the word constrains.
+struct Flight {
+    end: State,
+    chord: [f64; 2],
+}
+
+impl Problem {
+    /// The heading pieces (the delay first) of `word` with unknowns `t`, `d1` and `k` full
+    /// turns closing a matched heading; None where a piece would be negative.
+    fn heading_pieces(&self, word: Word, t: f64, d1: f64, k: f64) -> Option<[(f64, f64); 4]> {
+        let w = self.omega;
+        let rest = t - self.delay;
+        let tol = -1e-12 * (1.0 + t);
+        let sgn = |s: i8| f64::from(s) * w;
+        let pieces = match word {
+            Word::Csc(s1, s3) => {
+                let d3 = (TAU * k - self.psi0 - sgn(s1) * d1) / sgn(s3);
+                [(0.0, self.delay), (sgn(s1), d1), (0.0, rest - d1 - d3), (sgn(s3), d3)]
+            }
+            Word::Ccc(s1) => {
+                let d2 = 0.5 * (rest + (self.psi0 - TAU * k) / sgn(s1));
+                [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), d2), (sgn(s1), rest - d1 - d2)]
+            }
+            Word::Cc(s1) if self.v1.is_some() => {
+                let d1 = 0.5 * (rest + (TAU * k - self.psi0) / sgn(s1));
+                [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), rest - d1), (0.0, 0.0)]
+            }
+            Word::Cc(s1) => [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), rest - d1), (0.0, 0.0)],
+            Word::Cs(s1) => [(0.0, self.delay), (sgn(s1), d1), (0.0, rest - d1), (0.0, 0.0)],
+            Word::C(s1) => [(0.0, self.delay), (sgn(s1), rest), (0.0, 0.0), (0.0, 0.0)],
+        };
+        pieces
+            .iter()
+            .all(|p| p.1 >= tol && p.1.is_finite())
+            .then(|| pieces.map(|(r, d)| (r, d.max(0.0))))
+    }
+
+    /// Flies heading pieces `turns` with the speed the costate `(phi, c)` commands, calling
+    /// `emit` for each piece; the heading piece `mark` has its chord recorded. None when the
+    /// flight needs more than `CAP` pieces.
+    fn costate_flight(
+        &self,
+        turns: &[(f64, f64); 4],
+        phi: f64,
+        c: f64,
+        mark: usize,
+        mut emit: impl FnMut(Segment),
+    ) -> Option<Flight> {
+        let r = &self.rates;
+        let mut st = State::new(0.0, 0.0, self.psi0, self.v0);
+        let mut lam = c;
+        let mut count = 0usize;
+        let mut chord = [0.0; 2];
+        let mut push = |s: Segment, count: &mut usize| -> Option<()> {
+            *count += 1;
+            (*count <= CAP).then(|| emit(s))
+        };
+        let rated = r.up.is_some() && r.down.is_some();
+        for (i, &(rate, dur)) in turns.iter().enumerate() {
+            if dur <= 0.0 {
+                continue;
+            }
+            let (x0, y0) = (st.x, st.y);
+            let th0 = st.psi - phi;
+            let mut cuts = [0.0f64; 10];
+            let n = if rated {
+                lam_zeros(lam, th0, rate, dur, &mut cuts)
+            } else {
+                cos_zeros(th0, rate, dur, &mut cuts)
+            };
+            cuts[n] = dur;
+            let mut from = 0.0;
+            for &to in &cuts[..=n] {
+                let h = to - from;
+                if h <= 0.0 {
+                    continue;
+                }
+                let mid = from + 0.5 * h;
+                let th = th0 + rate * mid;
+                if rated {
+                    let lm = lam + integral(th0, rate, mid);
+                    let a = if lm < 0.0 {
+                        r.up.unwrap_or(0.0)
+                    } else {
+                        -r.down.unwrap_or(0.0)
+                    };
+                    let bound = if a > 0.0 { r.max } else { r.min };
+                    let reach = if a == 0.0 { 0.0 } else { ((bound - st.v) / a).max(0.0) };
+                    if reach >= h {
+                        st = advance(&st, rate, a, h);
+                        push([rate, a, 0.0, h], &mut count)?;
+                    } else {
+                        if reach > 0.0 {
+                            st = advance(&st, rate, a, reach);
+                            push([rate, a, 0.0, reach], &mut count)?;
+                        }
+                        st.v = bound;
+                        st = advance(&st, rate, 0.0, h - reach);
+                        push([rate, 0.0, 0.0, h - reach], &mut count)?;
+                    }
+                } else {
+                    let v = if th.cos() > 0.0 { r.max } else { r.min };
+                    if v != st.v {
+                        push([0.0, v - st.v, 0.0, 0.0], &mut count)?;
+                        st.v = v;
+                    }
+                    st = advance(&st, rate, 0.0, h);
+                    push([rate, 0.0, 0.0, h], &mut count)?;
+                }
+                from = to;
+            }
+            lam += integral(th0, rate, dur);
+            if i == mark {
+                chord = [st.x - x0, st.y - y0];
+            }
+        }
+        if !rated {
+            if let Some(v1) = self.v1 {
+                if v1 != st.v {
+                    push([0.0, v1 - st.v, 0.0, 0.0], &mut count)?;
+                    st.v = v1;
+                }
+            }
+        }
+        Some(Flight { end: st, chord })
+    }
+
+    /// The residual of `word` at unknowns `x` (scaled to metres), with `k` full turns.
+    fn extremal_residual(&self, word: Word, k: f64, x: &[f64]) -> Option<([f64; 4], usize)> {
+        let matched = self.v1.is_some();
+        let rated = self.rates.up.is_some() && self.rates.down.is_some();
+        let (u1, uc, up) = layout(word, matched, rated);
+        let t = x[0];
+        if !(t >= self.delay) || !t.is_finite() {
+            return None;
+        }
+        let mut j = 1;
+        let mut take = |used: bool| {
+            used.then(|| {
+                j += 1;
+                x[j - 1]
+            })
+        };
+        let d1 = take(u1).unwrap_or(0.0);
+        let c_in = take(uc);
+        let phi_in = take(up);
+        let turns = self.heading_pieces(word, t, d1, k)?;
+        let phi = match word {
+            Word::Csc(..) | Word::Cs(_) => self.psi0 + turns[1].0 * turns[1].1,
+            _ => phi_in?,
+        };
+        let c = match c_in {
+            Some(c) => c,
+            // A free end speed: lambda_V(T) = 0.
+            None => -heading_cos_integral(self.psi0, &turns, phi),
+        };
+        let mark = match word {
+            Word::Ccc(_) => 2,
+            Word::Cc(_) if !matched => 2,
+            _ => usize::MAX,
+        };
+        let f = self.costate_flight(&turns, phi, c, mark, |_| {})?;
+        let scale = self.scale();
+        let mut r = [f.end.x - self.d[0] - self.leader * t, f.end.y - self.d[1], 0.0, 0.0];
+        let mut n = 2;
+        if uc {
+            r[n] = (f.end.v - self.v1?) * scale / self.rates.max.max(1e-300);
+            n += 1;
+        }
+        if mark != usize::MAX {
+            r[n] = -f.chord[0] * phi.sin() + f.chord[1] * phi.cos();
+            n += 1;
+        }
+        Some((r, n))
+    }
+
+    /// Newton's method (damped least squares, Jacobian by differences) on `word` from `x0`;
+    /// the extremal when its residual falls below 1e-10 of the switch's scale.
+    pub fn solve_extremal(&self, word: Word, k: f64, x0: &[f64]) -> Option<Extremal> {
+        let n = x0.len();
+        let tol = 1e-10 * self.scale();
+        let f = |x: &[f64]| -> Option<[f64; 4]> {
+            let (r, m) = self.extremal_residual(word, k, x)?;
+            (m == n).then_some(r)
+        };
+        let norm = |r: &[f64; 4]| r[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut x = [0.0; 4];
+        x[..n].copy_from_slice(x0);
+        let mut r = f(&x[..n])?;
+        let mut mu = 0.0f64;
+        for _ in 0..60 {
+            if norm(&r) <= tol {
+                return self.extremal(word, k, &x[..n]);
+            }
+            let mut jac = [[0.0; 4]; 4];
+            for j in 0..n {
+                let h = 1e-7 * (1.0 + x[j].abs());
+                let mut xp = x;
+                xp[j] += h;
+                let (rp, step) = match f(&xp[..n]) {
+                    Some(rp) => (rp, h),
+                    None => {
+                        xp[j] = x[j] - h;
+                        (f(&xp[..n])?, -h)
+                    }
+                };
+                for i in 0..n {
+                    jac[i][j] = (rp[i] - r[i]) / step;
+                }
+            }
+            let mut moved = false;
+            for _ in 0..12 {
+                let Some(dx) = damped_step(&jac, &r, n, mu) else {
+                    mu = if mu == 0.0 { 1e-6 } else { mu * 10.0 };
+                    continue;
+                };
+                let mut lam = 1.0;
+                for _ in 0..20 {
+                    let mut xn = x;
+                    for j in 0..n {
+                        xn[j] -= lam * dx[j];
+                    }
+                    if let Some(rn) = f(&xn[..n]) {
+                        if norm(&rn) < norm(&r) * (1.0 - 1e-4 * lam) {
+                            x = xn;
+                            r = rn;
+                            moved = true;
+                            break;
+                        }
+                    }
+                    lam *= 0.5;
+                }
+                if moved {
+                    mu *= 0.1;
+                    if mu < 1e-12 {
+                        mu = 0.0;
+                    }
+                    break;
+                }
+                mu = if mu == 0.0 { 1e-6 } else { mu * 10.0 };
+            }
+            if !moved {
+                return None;
+            }
+        }
+        (norm(&r) <= tol)
+            .then(|| self.extremal(word, k, &x[..n]))
+            .flatten()
+    }
+
+    /// The pieces of `word` at solved unknowns `x`.
+    fn extremal(&self, word: Word, k: f64, x: &[f64]) -> Option<Extremal> {
+        let matched = self.v1.is_some();
+        let rated = self.rates.up.is_some() && self.rates.down.is_some();
+        let (u1, uc, up) = layout(word, matched, rated);
+        let t = x[0];
+        let mut j = 1;
+        let mut take = |used: bool| {
+            used.then(|| {
+                j += 1;
+                x[j - 1]
+            })
+        };
+        let d1 = take(u1).unwrap_or(0.0);
+        let c_in = take(uc);
+        let phi_in = take(up);
+        let turns = self.heading_pieces(word, t, d1, k)?;
+        let phi = match word {
+            Word::Csc(..) | Word::Cs(_) => self.psi0 + turns[1].0 * turns[1].1,
+            _ => phi_in?,
+        };
+        let c = c_in.unwrap_or_else(|| -heading_cos_integral(self.psi0, &turns, phi));
+        let mut pieces = Vec::with_capacity(CAP);
+        let tiny = 1e-14 * (1.0 + t);
+        self.costate_flight(&turns, phi, c, usize::MAX, |s| {
+            if s[3] == 0.0 || s[3] > tiny {
+                pieces.push(s);
+            }
+        })?;
+        Some(Extremal {
+            word,
+            time: t,
+            pieces,
+        })
+    }
+}
+
+/// `(J^T J + mu I)^{-1} J^T r` for the leading `n x n` block; None where it is singular.
+fn damped_step(jac: &[[f64; 4]; 4], r: &[f64; 4], n: usize, mu: f64) -> Option<[f64; 4]> {
+    let mut a = [[0.0; 4]; 4];
+    let mut b = [0.0; 4];
+    for i in 0..n {
+        for j in 0..n {
+            a[i][j] = (0..n).map(|k| jac[k][i] * jac[k][j]).sum();
+        }
+        a[i][i] += mu * (1.0 + a[i][i]);
+        b[i] = (0..n).map(|k| jac[k][i] * r[k]).sum();
+    }
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if !(a[p][c].abs() > 1e-300 && a[p][c].is_finite()) {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for i in c + 1..n {
+            let m = a[i][c] / a[c][c];
+            for j in c..n {
+                a[i][j] -= m * a[c][j];
+            }
+            b[i] -= m * b[c];
+        }
+    }
+    let mut x = [0.0; 4];
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
+        x[i] = (b[i] - s) / a[i][i];
+    }
+    x[..n].iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// `int_0^tau cos(th0 + rate s) ds`.
+fn integral(th0: f64, rate: f64, tau: f64) -> f64 {
+    if rate == 0.0 {
+        tau * th0.cos()
+    } else {
+        ((th0 + rate * tau).sin() - th0.sin()) / rate
+    }
+}
+
+/// `int_0^T cos(psi - phi)` over heading pieces flown from `psi0`.
+fn heading_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64) -> f64 {
+    let mut psi = psi0;
+    let mut sum = 0.0;
+    for &(rate, dur) in turns {
+        sum += integral(psi - phi, rate, dur);
+        psi += rate * dur;
+    }
+    sum
+}
+
+/// The times in `(0, dur)` where `lam + int_0^tau cos(th0 + rate s) ds` vanishes, sorted into
+/// `out`; their count.
+fn lam_zeros(lam: f64, th0: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> usize {
+    let mut n = 0;
+    if rate == 0.0 {
+        let cs = th0.cos();
+        if cs != 0.0 {
+            let t = -lam / cs;
+            if t > 0.0 && t < dur {
+                out[0] = t;
+                n = 1;
+            }
+        }
+        return n;
+    }
+    // sin(th0 + rate tau) = sin(th0) - lam rate.
+    let q = th0.sin() - lam * rate;
+    if q.abs() > 1.0 {
+        return 0;
+    }
+    let a = q.asin();
+    angle_hits(&[a, PI - a], th0, rate, dur, out)
+}
+
+/// The times in `(0, dur)` where `cos(th0 + rate tau)` changes sign (constant sign on a
+/// straight).
+fn cos_zeros(th0: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> usize {
+    if rate == 0.0 {
+        return 0;
+    }
+    angle_hits(&[0.5 * PI, -0.5 * PI], th0, rate, dur, out)
+}
+
+/// The times `tau` in `(0, dur)` at which `th0 + rate tau` equals a base angle plus a whole
+/// number of turns, sorted into `out` (at most its length less one); their count.
+fn angle_hits(bases: &[f64], th0: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> usize {
+    let (lo, hi) = if rate > 0.0 {
+        (th0, th0 + rate * dur)
+    } else {
+        (th0 + rate * dur, th0)
+    };
+    let mut n = 0;
+    for &b in bases {
+        let mut m = ((lo - b) / TAU).ceil();
+        loop {
+            let ang = b + TAU * m;
+            if ang >= hi || n >= out.len() - 1 {
+                break;
+            }
+            if ang > lo {
+                out[n] = (ang - th0) / rate;
+                n += 1;
+            }
+            m += 1.0;
+        }
+    }
+    out[..n].sort_by(f64::total_cmp);
+    n
+}
