@@ -55,3 +55,24 @@ def test_plans_are_as_fast_as_the_reference_at_the_median(plans, kind):
     ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == kind])
     assert len(ratio) > 0
     assert np.median(ratio) <= 1.005, np.quantile(ratio, [0.5, 0.9, 1.0])
+
+
+def test_slot_to_slot_plans_meet_the_reference_at_p95(plans):
+    # The target of the quality bar, met on slot-to-slot switches; from random states the
+    # tail is still wider (benches/plan_reference.py prints it).
+    ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "slot"])
+    assert np.quantile(ratio, 0.95) <= 1.02, np.quantile(ratio, [0.9, 0.95, 1.0])
+    state = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "state"])
+    assert np.quantile(state, 0.9) <= 1.05, np.quantile(state, [0.9, 0.95, 1.0])
+
+
+def test_plans_faster_than_the_reference_fly_in_the_envelope(plans):
+    # A plan that beats the reference is welcome only if it is flyable: its speeds stay in
+    # the envelope all the way (the end was checked above).
+    for case, p in zip(CASES, plans):
+        if p.time >= case["time"] * 0.999:
+            continue
+        env, start = case["envelope"], case["start"]
+        live = p.segments[np.any(p.segments != 0, axis=1)]
+        v = start["speed"] + np.cumsum(np.where(live[:, 3] > 0, live[:, 1] * live[:, 3], live[:, 1]))
+        assert np.all(v >= env["min_speed"] - 1e-9) and np.all(v <= env["max_speed"] + 1e-9), case["id"]

@@ -8,8 +8,8 @@
 //! from closed-form pieces by Newton's method (`word`). Every word is flyable by
 //! construction; the plan is the earliest word that solves.
 
-use super::speed::{Bang, Profile, Rates};
 use super::extremal::{self, Word};
+use super::speed::{Bang, Profile, Rates};
 use super::word::{cos_integral, fly, Problem, Shape, Solved};
 use crate::error::{Error, Result};
 use crate::turn::Heading;
@@ -237,13 +237,8 @@ impl Aircraft {
     /// its word code, time and pieces. The words with a chosen speed profile (`word`) are
     /// solved first; each solution then seeds the extremals of its family (`extremal`), whose
     /// speed follows the costate, and the earliest of all is kept.
-    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, f64, Vec<Segment>)> {
+    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, f64, Vec<Segment>, f64)> {
         let mut best: Option<(u8, f64, Vec<Segment>)> = None;
-        let mut offer = |code: u8, time: f64, pieces: Vec<Segment>| {
-            if best.as_ref().is_none_or(|(c, b, _)| prefer(time, code, *b, *c)) {
-                best = Some((code, time, pieces));
-            }
-        };
         let mut found: Vec<(u8, Solved)> = Vec::new();
         let matched = self.problem(d, start, true);
         if let Some(s) = self.straight(&matched) {
@@ -291,7 +286,7 @@ impl Aircraft {
             }
         }
         for (code, s) in &found {
-            offer(*code, s.time, self.pieces(s, start));
+            offer(&mut best, *code, s.time, self.pieces(s, start));
         }
         let rated = self.accel.is_some() && self.decel.is_some();
         for (_, s) in &found {
@@ -303,23 +298,72 @@ impl Aircraft {
             };
             for (word, k, x0) in extremal_seeds(p, s, rated) {
                 if let Some(e) = p.solve_extremal(word, k, &x0) {
-                    offer(extremal_code(word), e.time, e.pieces);
+                    offer(&mut best, extremal_code(word), e.time, e.pieces);
                 }
             }
             if self.heading == Heading::Free && !is_free(s.shape) {
                 for (word, k, x0) in extremal_seeds(&free, s, rated) {
                     if let Some(e) = free.solve_extremal(word, k, &x0) {
-                        offer(extremal_code(word), e.time, e.pieces);
+                        offer(&mut best, extremal_code(word), e.time, e.pieces);
                     }
                 }
             }
         }
-        best.ok_or_else(|| {
+        // The words whose costate direction is free, seeded at times from the bound up to
+        // the best plan so far.
+        let mut lb = 0.0;
+        if let Some(top) = best.as_ref().map(|b| b.1) {
+            lb = super::bound::lower_bound(self, d, start, top);
+            // A matched plan lasts at least its speed change.
+            let change = self
+                .speed_rates()
+                .change_time(start.speed, self.slot_speed());
+            let mut times: Vec<f64> = Vec::with_capacity(6);
+            for t in [
+                lb,
+                1.1 * lb,
+                1.25 * lb,
+                1.45 * lb,
+                1.7 * lb,
+                1.05 * change,
+                0.9 * top,
+            ] {
+                if t > lb * (1.0 - 1e-12)
+                    && t < top
+                    && times.iter().all(|u| (t - u).abs() > 0.03 * u)
+                {
+                    times.push(t);
+                }
+            }
+            // Already at the bound: nothing to gain.
+            if top <= lb * 1.002 {
+                times.clear();
+            }
+            let k0 = (start.heading / TAU).round();
+            let mut tries: Vec<(&Problem, Word, f64)> = Vec::new();
+            for s1 in [1i8, -1] {
+                tries.push((&matched, Word::Cc(s1), 0.5));
+                tries.push((&matched, Word::Ccc(s1), 0.25));
+                if self.heading == Heading::Free {
+                    tries.push((&free, Word::Cc(s1), 0.5));
+                    tries.push((&free, Word::C(s1), 0.0));
+                }
+            }
+            for (p, word, share) in tries {
+                for x0 in p.phi_seeds(word, k0, &times, share, 3) {
+                    if let Some(e) = p.solve_extremal(word, k0, &x0) {
+                        offer(&mut best, extremal_code(word), e.time, e.pieces);
+                    }
+                }
+            }
+        }
+        let (code, time, pieces) = best.ok_or_else(|| {
             Error::new(
                 "target",
                 "no plan found for this displacement (a bug: please report the input)",
             )
-        })
+        })?;
+        Ok((code, time, pieces, lb.min(time)))
     }
 
     /// The straight flight (speed changes only), where the slot is dead ahead or behind on
@@ -574,7 +618,7 @@ impl Aircraft {
                      speed, and the leader's speed is outside [min_speed, max_speed]",
                 ));
             }
-            let ends_in_slot_state = |c: &(f64, u8, Vec<Segment>)| {
+            let ends_in_slot_state = |c: &(f64, u8, Vec<Segment>, f64)| {
                 let f =
                     super::fly::fly_segments_from(&c.2, self.leader, start.speed, start.heading);
                 f.speed == self.slot_speed()
@@ -592,7 +636,9 @@ impl Aircraft {
             time = climb_time.max(flat_time);
             extra = time - flat_time;
         }
-        let bound = super::bound::lower_bound(self, flat, start, time).max(climb_time);
+        // The horizontal bound holds for any longer plan too; a climb that outlasts the
+        // horizontal plan is its own bound.
+        let bound = cand.as_ref().map_or(0.0, |c| c.3).max(climb_time);
         let climb = if time > 0.0 { dz / time } else { 0.0 };
         let (word, mut segments) = cand.map_or((0, Vec::new()), |c| (c.1, c.2));
         for s in segments.iter_mut() {
@@ -615,33 +661,23 @@ impl Aircraft {
     }
 
     /// The horizontal plan: the earliest least-time word, and from the slot state, where that
-    /// is far from the bound (or no word solved), the fallback search if it is earlier. Its
-    /// time, word code and pieces (no climb).
-    fn horizontal_plan(&self, d: [f64; 2], start: &StartState) -> Result<(f64, u8, Vec<Segment>)> {
-        let found = self.horizontal(d, start);
-        let words = found
-            .as_ref()
-            .ok()
-            .map(|(code, time, pieces)| (*time, *code, pieces.clone()));
+    /// is far from the bound, the fallback search if it is earlier. Its time, word code,
+    /// pieces (no climb) and lower bound.
+    fn horizontal_plan(
+        &self,
+        d: [f64; 2],
+        start: &StartState,
+    ) -> Result<(f64, u8, Vec<Segment>, f64)> {
+        let (code, time, pieces, lb) = self.horizontal(d, start)?;
         let at_slot = start.heading == 0.0 && start.speed == self.slot_speed();
-        let far = match &words {
-            Some(w) => {
-                let bound = super::bound::lower_bound(self, d, start, w.0);
-                w.0 > FALLBACK * bound + 0.5
-            }
-            None => true,
-        };
-        if at_slot && far {
+        if at_slot && time > FALLBACK * lb + 0.5 {
             if let Some(s) = self.searched(d) {
-                if words.as_ref().is_none_or(|w| s.0 < w.0) {
-                    return Ok(s);
+                if s.0 < time {
+                    return Ok((s.0, s.1, s.2, lb.min(s.0)));
                 }
             }
         }
-        match words {
-            Some(w) => Ok(w),
-            None => found.map(|_| unreachable!("no words without an error")),
-        }
+        Ok((time, code, pieces, lb))
     }
 
     /// The pieces of a solved word in flight order (no climb).
@@ -744,14 +780,15 @@ fn extremal_code(word: Word) -> u8 {
 
 /// The extremals a solved word of chosen profile suggests, with their first guesses: the
 /// same heading word with the costate's `c` that puts the speed's first reversal where the
-/// profile has it, and the neighbouring words of fewer pieces.
+/// profile has it, the neighbouring words of fewer pieces, and for a weave of two turns the
+/// symmetric guesses (the costate along the heading at the junction, the speed reversing
+/// there) at the word's time and shorter ones.
 fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f64>)> {
     let matched = p.v1.is_some();
     let t = s.time;
     let turns = &s.turns;
     let end_heading = p.psi0 + turns.iter().map(|(r, d)| r * d).sum::<f64>();
     let k = (end_heading / TAU).round();
-    let sign = |r: f64| if r > 0.0 { 1i8 } else { -1i8 };
     // The first reversal of the speed's direction (holds skipped).
     let mut first = 0.0;
     let mut reversal = t;
@@ -767,26 +804,29 @@ fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f
         }
         at += dur;
     }
-    let c_of = |phi: f64| -cos_integral(p.psi0, turns, phi, 0.0, reversal);
     let mut out = Vec::new();
     let mut add = |w: Word, d1: f64, phi: f64| {
-        let x = extremal::pack(w, matched, rated, t, d1, c_of(phi), phi);
-        out.push((w, k, x));
+        let c = -cos_integral(p.psi0, turns, phi, 0.0, reversal);
+        out.push((w, k, extremal::pack(w, matched, rated, t, d1, c, phi)));
     };
     let (r1, d1) = turns[1];
     let (r2, d2) = turns[2];
     let phi_straight = p.psi0 + r1 * d1;
+    let side = |r: f64| if r > 0.0 { 1i8 } else { -1i8 };
+    let mut weave_of = None;
     match s.shape {
         Shape::Csc(s1, s3) if matched => {
             add(Word::Csc(s1, s3), d1, phi_straight);
             if s1 != s3 {
                 add(Word::Cc(s1), d1, phi_straight);
+                weave_of = Some(s1);
             }
         }
         Shape::Ccc(s1) if matched => {
             let phi = phi_straight + 0.5 * r2 * d2;
             add(Word::Ccc(s1), d1, phi);
             add(Word::Cc(s1), d1, phi);
+            weave_of = Some(s1);
         }
         Shape::Cs(s1) if !matched => {
             add(Word::Cs(s1), d1, phi_straight);
@@ -798,12 +838,32 @@ fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f
             add(Word::C(s1), 0.0, p.psi0 + 0.5 * r2 * d2);
         }
         // A matched word as the seed of free-heading extremals.
-        Shape::Csc(s1, _) | Shape::Ccc(s1) if r1 != 0.0 => {
-            add(Word::Cs(s1), d1, phi_straight);
-            add(Word::Cc(s1), d1, phi_straight + 0.5 * r2 * d2);
-            add(Word::C(sign(r1)), d1, phi_straight);
+        Shape::Csc(..) | Shape::Ccc(_) if !matched && r1 != 0.0 => {
+            add(Word::Cs(side(r1)), d1, phi_straight);
+            add(Word::Cc(side(r1)), d1, phi_straight + 0.5 * r2 * d2);
+            add(Word::C(side(r1)), d1, phi_straight);
         }
         _ => {}
     }
+    if let Some(s1) = weave_of {
+        let times = [
+            t,
+            p.delay + 0.85 * (t - p.delay),
+            p.delay + 0.7 * (t - p.delay),
+        ];
+        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 3) {
+            out.push((Word::Cc(s1), k, x));
+        }
+    }
     out
+}
+
+/// Keeps the plan `(code, time, pieces)` in `best` when it is preferred.
+fn offer(best: &mut Option<(u8, f64, Vec<Segment>)>, code: u8, time: f64, pieces: Vec<Segment>) {
+    if best
+        .as_ref()
+        .is_none_or(|(c, b, _)| prefer(time, code, *b, *c))
+    {
+        *best = Some((code, time, pieces));
+    }
 }

@@ -59,7 +59,12 @@ pub fn lower_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, plan: f64) ->
     }
     // No Earth velocity is faster than max_speed: the straight-line time.
     let speeds = crate::motion::Speeds::new(ac.leader, ac.max, None).expect("validated");
-    let straight = speeds.move_time(&d).min(plan);
+    let mut straight = speeds.move_time(&d);
+    // A matched plan ends at the slot speed: it lasts at least the speed change.
+    if ac.heading() == crate::turn::Heading::Matched {
+        straight = straight.max(ac.speed_rates().change_time(start.speed, ac.slot_speed()));
+    }
+    let straight = straight.min(plan);
     let fan = Fan::new();
     let mut tests = 0usize;
     let mut first = |a: f64, b: f64| first_open(ac, &fan, d, start, a, b, DEPTH, &mut tests);

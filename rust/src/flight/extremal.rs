@@ -97,18 +97,43 @@ impl Problem {
         let pieces = match word {
             Word::Csc(s1, s3) => {
                 let d3 = (TAU * k - self.psi0 - sgn(s1) * d1) / sgn(s3);
-                [(0.0, self.delay), (sgn(s1), d1), (0.0, rest - d1 - d3), (sgn(s3), d3)]
+                [
+                    (0.0, self.delay),
+                    (sgn(s1), d1),
+                    (0.0, rest - d1 - d3),
+                    (sgn(s3), d3),
+                ]
             }
             Word::Ccc(s1) => {
                 let d2 = 0.5 * (rest + (self.psi0 - TAU * k) / sgn(s1));
-                [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), d2), (sgn(s1), rest - d1 - d2)]
+                [
+                    (0.0, self.delay),
+                    (sgn(s1), d1),
+                    (-sgn(s1), d2),
+                    (sgn(s1), rest - d1 - d2),
+                ]
             }
             Word::Cc(s1) if self.v1.is_some() => {
                 let d1 = 0.5 * (rest + (TAU * k - self.psi0) / sgn(s1));
-                [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), rest - d1), (0.0, 0.0)]
+                [
+                    (0.0, self.delay),
+                    (sgn(s1), d1),
+                    (-sgn(s1), rest - d1),
+                    (0.0, 0.0),
+                ]
             }
-            Word::Cc(s1) => [(0.0, self.delay), (sgn(s1), d1), (-sgn(s1), rest - d1), (0.0, 0.0)],
-            Word::Cs(s1) => [(0.0, self.delay), (sgn(s1), d1), (0.0, rest - d1), (0.0, 0.0)],
+            Word::Cc(s1) => [
+                (0.0, self.delay),
+                (sgn(s1), d1),
+                (-sgn(s1), rest - d1),
+                (0.0, 0.0),
+            ],
+            Word::Cs(s1) => [
+                (0.0, self.delay),
+                (sgn(s1), d1),
+                (0.0, rest - d1),
+                (0.0, 0.0),
+            ],
             Word::C(s1) => [(0.0, self.delay), (sgn(s1), rest), (0.0, 0.0), (0.0, 0.0)],
         };
         pieces
@@ -167,7 +192,11 @@ impl Problem {
                         -r.down.unwrap_or(0.0)
                     };
                     let bound = if a > 0.0 { r.max } else { r.min };
-                    let reach = if a == 0.0 { 0.0 } else { ((bound - st.v) / a).max(0.0) };
+                    let reach = if a == 0.0 {
+                        0.0
+                    } else {
+                        ((bound - st.v) / a).max(0.0)
+                    };
                     if reach >= h {
                         st = advance(&st, rate, a, h);
                         push([rate, a, 0.0, h], &mut count)?;
@@ -243,7 +272,12 @@ impl Problem {
         };
         let f = self.costate_flight(&turns, phi, c, mark, |_| {})?;
         let scale = self.scale();
-        let mut r = [f.end.x - self.d[0] - self.leader * t, f.end.y - self.d[1], 0.0, 0.0];
+        let mut r = [
+            f.end.x - self.d[0] - self.leader * t,
+            f.end.y - self.d[1],
+            0.0,
+            0.0,
+        ];
         let mut n = 2;
         if uc {
             r[n] = (f.end.v - self.v1?) * scale / self.rates.max.max(1e-300);
@@ -270,9 +304,18 @@ impl Problem {
         x[..n].copy_from_slice(x0);
         let mut r = f(&x[..n])?;
         let mut mu = 0.0f64;
-        for _ in 0..60 {
+        let mut before = norm(&r);
+        for it in 0..40 {
             if norm(&r) <= tol {
                 return self.extremal(word, k, &x[..n]);
+            }
+            // Newton converges fast near a root: a residual that has not halved in 8 steps
+            // is not near one.
+            if it % 8 == 7 {
+                if norm(&r) > 0.5 * before {
+                    return None;
+                }
+                before = norm(&r);
             }
             let mut jac = [[0.0; 4]; 4];
             for j in 0..n {
@@ -291,13 +334,13 @@ impl Problem {
                 }
             }
             let mut moved = false;
-            for _ in 0..12 {
+            for _ in 0..6 {
                 let Some(dx) = damped_step(&jac, &r, n, mu) else {
                     mu = if mu == 0.0 { 1e-6 } else { mu * 10.0 };
                     continue;
                 };
                 let mut lam = 1.0;
-                for _ in 0..20 {
+                for _ in 0..12 {
                     let mut xn = x;
                     for j in 0..n {
                         xn[j] -= lam * dx[j];
@@ -328,6 +371,76 @@ impl Problem {
         (norm(&r) <= tol)
             .then(|| self.extremal(word, k, &x[..n]))
             .flatten()
+    }
+
+    /// First guesses for a word whose costate direction `phi` is free: for each time in
+    /// `times`, every 30 degrees of `phi`, and (matched, with rate limits) the `c` that ends
+    /// at the slot speed (the end speed falls as `c` grows: bisection). The first turn takes
+    /// `d1_share` of the time after the delay where it is an unknown. The `keep` guesses of
+    /// least residual.
+    pub fn phi_seeds(
+        &self,
+        word: Word,
+        k: f64,
+        times: &[f64],
+        d1_share: f64,
+        keep: usize,
+    ) -> Vec<Vec<f64>> {
+        let matched = self.v1.is_some();
+        let rated = self.rates.up.is_some() && self.rates.down.is_some();
+        let (_, uc, _) = layout(word, matched, rated);
+        let mut found: Vec<(f64, Vec<f64>)> = Vec::new();
+        for &t in times {
+            if !(t > self.delay) {
+                continue;
+            }
+            let d1 = d1_share * (t - self.delay);
+            // Every 30 degrees, and square to the heading at the middle of each turn (where
+            // the speed's costate turns, so that short turns can reverse the speed).
+            let mut phis = [0.0; 18];
+            for (i, p) in phis.iter_mut().take(12).enumerate() {
+                *p = self.psi0 + i as f64 * PI / 6.0;
+            }
+            let mut count = 12;
+            if let Some(turns) = self.heading_pieces(word, t, d1, k) {
+                let mut psi = self.psi0;
+                for &(rate, dur) in &turns {
+                    if rate != 0.0 && dur > 0.0 && count + 2 <= phis.len() {
+                        let mid = psi + 0.5 * rate * dur;
+                        phis[count] = mid + 0.5 * PI;
+                        phis[count + 1] = mid - 0.5 * PI;
+                        count += 2;
+                    }
+                    psi += rate * dur;
+                }
+            }
+            for &phi in &phis[..count] {
+                let at = |c: f64| {
+                    let x = pack(word, matched, rated, t, d1, c, phi);
+                    self.extremal_residual(word, k, &x).map(|(r, n)| (r, n, x))
+                };
+                // With rate limits and a matched end, `c` puts the speed's first reversal at
+                // a share of the time; the residual then includes the end speed.
+                let shares: &[f64] = if uc { &[0.05, 0.15, 0.3, 0.5] } else { &[0.0] };
+                for &share in shares {
+                    let turns = match self.heading_pieces(word, t, d1, k) {
+                        Some(turns) => turns,
+                        None => continue,
+                    };
+                    let c = if uc {
+                        -prefix_cos_integral(self.psi0, &turns, phi, share * t)
+                    } else {
+                        0.0
+                    };
+                    if let Some((r, n, x)) = at(c) {
+                        let norm = r[..n].iter().map(|v| v * v).sum::<f64>();
+                        found.push((norm, x));
+                    }
+                }
+            }
+        }
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        found.into_iter().take(keep).map(|(_, x)| x).collect()
     }
 
     /// The pieces of `word` at solved unknowns `x`.
@@ -417,6 +530,21 @@ fn heading_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64) -> f64 {
     for &(rate, dur) in turns {
         sum += integral(psi - phi, rate, dur);
         psi += rate * dur;
+    }
+    sum
+}
+
+/// `int_0^until cos(psi - phi)` over heading pieces flown from `psi0`.
+fn prefix_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64, until: f64) -> f64 {
+    let (mut psi, mut at, mut sum) = (psi0, 0.0, 0.0);
+    for &(rate, dur) in turns {
+        if until <= at {
+            break;
+        }
+        let h = dur.min(until - at);
+        sum += integral(psi - phi, rate, h);
+        psi += rate * dur;
+        at += dur;
     }
     sum
 }
