@@ -242,7 +242,7 @@ impl Problem {
         let rated = self.rates.up.is_some() && self.rates.down.is_some();
         let (u1, uc, up) = layout(word, matched, rated);
         let t = x[0];
-        if !(t >= self.delay) || !t.is_finite() {
+        if !(t >= self.delay) || !x.iter().all(|v| v.abs() < 1e6) {
             return None;
         }
         let mut j = 1;
@@ -591,11 +591,15 @@ fn angle_hits(bases: &[f64], th0: f64, rate: f64, dur: f64, out: &mut [f64; 10])
         (th0 + rate * dur, th0)
     };
     let mut n = 0;
+    // Angles beyond a few turns of the origin are not headings any plan flies.
+    if !(lo.abs() < 1e6 && hi.abs() < 1e6) {
+        return 0;
+    }
     for &b in bases {
         let mut m = ((lo - b) / TAU).ceil();
-        loop {
+        for _ in 0..out.len() {
             let ang = b + TAU * m;
-            if ang >= hi || n >= out.len() - 1 {
+            if !(ang < hi) || n >= out.len() - 1 {
                 break;
             }
             if ang > lo {
