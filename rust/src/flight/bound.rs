@@ -167,7 +167,7 @@ fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], start: &StartState, ta: f64, 
             }
         }
         let (hi, lo) = (hi * dt, lo.max(0.0) * dt);
-        for k in 0..DIRS {
+        for (k, r) in reach.iter_mut().enumerate().take(DIRS) {
             // The best alignment with the direction that either arc allows (each arc holds
             // every reachable heading, so the smaller of the two is still an upper estimate).
             let mut c = arc_cos(fan.angle[k], start.heading, from_start);
@@ -176,7 +176,7 @@ fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], start: &StartState, ta: f64, 
             }
             // Closing speed on the slot along the direction (the slot moves at V_l e_x).
             let rate = if c >= 0.0 { hi * c } else { lo * c } - ac.leader * fan.cos[k] * dt;
-            reach[k] += if tail { rate.max(0.0) } else { rate };
+            *r += if tail { rate.max(0.0) } else { rate };
         }
     }
     let scale = d[0].abs() + d[1].abs() + ac.max * tb;

@@ -500,8 +500,9 @@ fn damped_step(jac: &[[f64; 4]; 4], r: &[f64; 4], n: usize, mu: f64) -> Option<[
         b.swap(c, p);
         for i in c + 1..n {
             let m = a[i][c] / a[c][c];
-            for j in c..n {
-                a[i][j] -= m * a[c][j];
+            let pivot = a[c];
+            for (aij, pj) in a[i][c..n].iter_mut().zip(&pivot[c..n]) {
+                *aij -= m * pj;
             }
             b[i] -= m * b[c];
         }

@@ -7,6 +7,7 @@
 //! 2. a Dubins word flown at `V_c` on circles of radius `V_c / omega_max` to a point on the
 //!    slot's line, heading 0 (matched) or to the slot itself (free heading: LS, RS);
 //! 3. the least-time straight speed profile that takes up the rest of the shift.
+//!
 //! Speeds change at the smaller of the two rates. The search is over the turning speed and
 //! the point where phase 2 ends.
 

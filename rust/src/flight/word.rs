@@ -212,8 +212,9 @@ fn linear_solve(mut a: [[f64; 3]; 3], mut b: [f64; 3], n: usize) -> Option<[f64;
         b.swap(c, p);
         for i in c + 1..n {
             let m = a[i][c] / a[c][c];
-            for j in c..n {
-                a[i][j] -= m * a[c][j];
+            let pivot = a[c];
+            for (aij, pj) in a[i][c..n].iter_mut().zip(&pivot[c..n]) {
+                *aij -= m * pj;
             }
             b[i] -= m * b[c];
         }
