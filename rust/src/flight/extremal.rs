@@ -20,7 +20,7 @@
 //! `max_speed` where `cos(psi - phi) > 0` and to `min_speed` elsewhere.
 
 use super::aircraft::Segment;
-use super::word::Problem;
+use super::word::{cos_integral, Problem, Shape, Solved};
 use crate::kinematics::{advance, State};
 use std::f64::consts::{PI, TAU};
 
@@ -612,4 +612,104 @@ fn angle_hits(bases: &[f64], th0: f64, rate: f64, dur: f64, out: &mut [f64; 10])
     }
     out[..n].sort_by(f64::total_cmp);
     n
+}
+
+/// Whether a word with a chosen profile ends at a free heading.
+pub(super) fn is_free(shape: Shape) -> bool {
+    matches!(shape, Shape::Cs(_) | Shape::Sc(_))
+}
+
+/// The word code of an extremal (as `WORD_NAMES`).
+pub(super) fn extremal_code(word: Word) -> u8 {
+    let side = |s: i8| u8::from(s < 0);
+    match word {
+        Word::Csc(1, 1) => 1,
+        Word::Csc(-1, -1) => 2,
+        Word::Csc(1, -1) => 3,
+        Word::Csc(..) => 4,
+        Word::Ccc(s) => 5 + side(s),
+        Word::Cs(s) => 7 + side(s),
+        Word::Cc(s) => 11 + side(s),
+        Word::C(s) => 13 + side(s),
+    }
+}
+
+/// The extremals a solved word of chosen profile suggests, with their first guesses: the
+/// same heading word with the costate's `c` that puts the speed's first reversal where the
+/// profile has it, the neighbouring words of fewer pieces, and for a weave of two turns the
+/// symmetric guesses (the costate along the heading at the junction, the speed reversing
+/// there) at the word's time and shorter ones.
+pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f64>)> {
+    let matched = p.v1.is_some();
+    let t = s.time;
+    let turns = &s.turns;
+    let end_heading = p.psi0 + turns.iter().map(|(r, d)| r * d).sum::<f64>();
+    let k = (end_heading / TAU).round();
+    // The first reversal of the speed's direction (holds skipped).
+    let mut first = 0.0;
+    let mut reversal = t;
+    let mut at = 0.0;
+    for (&a, &dur) in s.speed.rate.iter().zip(&s.speed.dur) {
+        if a != 0.0 {
+            if first == 0.0 {
+                first = a;
+            } else if (a > 0.0) != (first > 0.0) {
+                reversal = at;
+                break;
+            }
+        }
+        at += dur;
+    }
+    let mut out = Vec::new();
+    let mut add = |w: Word, d1: f64, phi: f64| {
+        let c = -cos_integral(p.psi0, turns, phi, 0.0, reversal);
+        out.push((w, k, pack(w, matched, rated, t, d1, c, phi)));
+    };
+    let (r1, d1) = turns[1];
+    let (r2, d2) = turns[2];
+    let phi_straight = p.psi0 + r1 * d1;
+    let side = |r: f64| if r > 0.0 { 1i8 } else { -1i8 };
+    let mut weave_of = None;
+    match s.shape {
+        Shape::Csc(s1, s3) if matched => {
+            add(Word::Csc(s1, s3), d1, phi_straight);
+            if s1 != s3 {
+                add(Word::Cc(s1), d1, phi_straight);
+                weave_of = Some(s1);
+            }
+        }
+        Shape::Ccc(s1) if matched => {
+            let phi = phi_straight + 0.5 * r2 * d2;
+            add(Word::Ccc(s1), d1, phi);
+            add(Word::Cc(s1), d1, phi);
+            weave_of = Some(s1);
+        }
+        Shape::Cs(s1) if !matched => {
+            add(Word::Cs(s1), d1, phi_straight);
+            add(Word::Cc(s1), d1, phi_straight);
+            add(Word::C(s1), d1, phi_straight);
+        }
+        Shape::Sc(s1) if !matched => {
+            // The straight after the delay, then the turn: its mid-heading.
+            add(Word::C(s1), 0.0, p.psi0 + 0.5 * r2 * d2);
+        }
+        // A matched word as the seed of free-heading extremals.
+        Shape::Csc(..) | Shape::Ccc(_) if !matched && r1 != 0.0 => {
+            add(Word::Cs(side(r1)), d1, phi_straight);
+            add(Word::Cc(side(r1)), d1, phi_straight + 0.5 * r2 * d2);
+            add(Word::C(side(r1)), d1, phi_straight);
+        }
+        _ => {}
+    }
+    if let Some(s1) = weave_of {
+        let times = [
+            t,
+            p.delay + 0.85 * (t - p.delay),
+            p.delay + 0.7 * (t - p.delay),
+        ];
+        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 3) {
+            out.push((Word::Cc(s1), k, x));
+        }
+    }
+    out
 }
