@@ -104,7 +104,7 @@ def plan_switch(
     omega_max : float, keyword-only
         Largest turn rate (rad/s), finite and > 0.
     delay : float, optional
-        Actuator delay of the turn command (s), >= 0.
+        Actuator delay of the turn command (s), in [0, 1e9].
     climb_rate : float, optional
         Largest climb or sink rate (m/s) for 3-D slots; None: altitude changes at once.
     heading : {"matched", "free"}, optional
@@ -124,9 +124,9 @@ def plan_switch(
         Non-numeric positions.
     SdfastError (a ValueError)
         NaN or infinite positions, an envelope that is not ``0 <= leader_speed < max_speed``
-        with ``0 <= min_speed <= max_speed``, a non-positive acceleration, turn rate or climb
-        rate, a negative delay, an unknown heading, a start speed outside the envelope, or a
-        plan beyond the float range.
+        with ``0 <= min_speed <= max_speed``, a non-positive acceleration or climb rate, a turn
+        rate below 2 pi / 1e9 rad/s, a delay outside [0, 1e9] s, an unknown heading, a start
+        speed outside the envelope, or a plan beyond the float range.
 
     Examples
     --------

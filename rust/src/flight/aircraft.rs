@@ -24,6 +24,8 @@ pub const WORD_NAMES: [&str; 15] = [
 /// The most pieces a plan has: a jump, the delay and three heading pieces overlapping a
 /// speed profile of three pieces, a jump, and a final hold.
 pub const MAX_PIECES: usize = super::extremal::CAP;
+/// The longest actuator delay a plan takes (s, about 30 years).
+pub const MAX_DELAY: f64 = 1e9;
 /// A slot within this distance (m) is reached: a plan ends this close to it.
 pub const ARRIVED: f64 = 1e-6;
 
@@ -87,7 +89,7 @@ const MATCHED: [(Shape, PathType); 6] = [
 
 impl Aircraft {
     /// `0 <= leader_speed < max_speed`, `0 <= min_speed <= max_speed` (default: the leader's
-    /// speed, clamped into the envelope), `omega_max` finite and `> 0`, `delay >= 0`,
+    /// speed, clamped into the envelope), `omega_max` finite and at least 2 pi / 1e9, `0 <= delay <= 1e9`,
     /// `acceleration` and `climb_rate` finite and `> 0` when given. Slowing down is as fast
     /// as speeding up unless [`Aircraft::with_deceleration`] says otherwise.
     #[allow(clippy::too_many_arguments)]
@@ -118,10 +120,28 @@ impl Aircraft {
                 format!("must be finite and > 0 for the aircraft model, got {omega_max}"),
             ));
         }
+        // A full turn within the longest delay: plans keep their times in the float range.
+        if omega_max < TAU / MAX_DELAY {
+            return Err(Error::new(
+                "omega_max",
+                format!(
+                    "must be at least {:e} rad/s for the aircraft model (a full turn within \
+                     {MAX_DELAY:e} s), got {omega_max:e}",
+                    TAU / MAX_DELAY
+                ),
+            ));
+        }
         if !(delay.is_finite() && delay >= 0.0) {
             return Err(Error::new(
                 "delay",
                 format!("must be finite and >= 0, got {delay}"),
+            ));
+        }
+        // Every plan lasts at least its delay; beyond this its times lose their digits.
+        if delay > MAX_DELAY {
+            return Err(Error::new(
+                "delay",
+                format!("must be at most {MAX_DELAY:e} s for the aircraft model, got {delay:e}"),
             ));
         }
         Ok(Aircraft {
@@ -420,7 +440,10 @@ impl Aircraft {
         let mut prev: Option<(f64, f64)> = None;
         let mut closest: Option<(f64, f64, [f64; 2])> = None;
         let mut t = lo;
-        while t <= hi && out.len() < SEEDS {
+        // At most a few hundred steps of 1.2 (a turn rate near zero makes `hi` infinite).
+        let mut steps = 0;
+        while t <= hi && t.is_finite() && out.len() < SEEDS && steps < 400 {
+            steps += 1;
             if let Some((g, k, x)) = at(t) {
                 if closest.is_none_or(|c| g.abs() < c.0.abs()) {
                     closest = Some((g, k, x));

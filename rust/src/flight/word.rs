@@ -121,6 +121,10 @@ impl Problem {
         } else {
             self.profile(t, bang)?
         };
+        let finite = |d: &f64| d.is_finite();
+        if !(turns.iter().map(|p| &p.1).all(finite) && speed.dur.iter().all(finite)) {
+            return None;
+        }
         let end = fly(self.psi0, self.v0, &turns, &speed, |_, _, _| {});
         let mut r = [end.x - self.d[0] - self.leader * t, end.y - self.d[1], 0.0];
         if three {
@@ -263,6 +267,10 @@ pub fn fly(
     let (mut i, mut j) = (0usize, 0usize);
     let (mut ti, mut tj) = (turns.first().map_or(0.0, |p| p.1), speed.dur[0]);
     while i < turns.len() && j < 3 {
+        // Durations beyond the float range (an absurd delay) are NaN here: no flight.
+        if !(ti.is_finite() && tj.is_finite()) {
+            break;
+        }
         let h = ti.min(tj);
         if h > 0.0 {
             st = advance(&st, turns[i].0, speed.rate[j], h);
