@@ -20,9 +20,12 @@
 //! `max_speed` where `cos(psi - phi) > 0` and to `min_speed` elsewhere.
 
 use super::aircraft::Segment;
-use super::word::{cos_integral, Problem, Shape, Solved};
+use super::word::{cos_integral, linear_solve, Problem, Shape, Solved};
 use crate::kinematics::{advance, State};
 use std::f64::consts::{PI, TAU};
+
+/// Heading pieces `(turn rate, duration)`, the delay first.
+type HeadingPieces = [(f64, f64); 4];
 
 /// A heading word of the extremal family (turn signs +1 left, -1 right).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -236,35 +239,36 @@ impl Problem {
         Some(Flight { end: st, chord })
     }
 
-    /// The residual of `word` at unknowns `x` (scaled to metres), with `k` full turns.
-    fn extremal_residual(&self, word: Word, k: f64, x: &[f64]) -> Option<([f64; 4], usize)> {
+    /// The heading pieces, costate direction `phi` and offset `c` of `word` at unknowns `x`
+    /// (`phi` the straight's heading where the word has one; `c` from `lambda_V(T) = 0` for a
+    /// free end speed).
+    fn decode(&self, word: Word, k: f64, x: &[f64]) -> Option<(HeadingPieces, f64, f64)> {
         let matched = self.v1.is_some();
         let rated = self.rates.up.is_some() && self.rates.down.is_some();
         let (u1, uc, up) = layout(word, matched, rated);
-        let t = x[0];
-        if !(t >= self.delay) || !x.iter().all(|v| v.abs() < 1e6) {
-            return None;
-        }
-        let mut j = 1;
-        let mut take = |used: bool| {
-            used.then(|| {
-                j += 1;
-                x[j - 1]
-            })
-        };
-        let d1 = take(u1).unwrap_or(0.0);
-        let c_in = take(uc);
-        let phi_in = take(up);
-        let turns = self.heading_pieces(word, t, d1, k)?;
+        let mut rest = x[1..].iter().copied();
+        let d1 = if u1 { rest.next()? } else { 0.0 };
+        let c_in = if uc { Some(rest.next()?) } else { None };
+        let phi_in = if up { Some(rest.next()?) } else { None };
+        let turns = self.heading_pieces(word, x[0], d1, k)?;
         let phi = match word {
             Word::Csc(..) | Word::Cs(_) => self.psi0 + turns[1].0 * turns[1].1,
             _ => phi_in?,
         };
-        let c = match c_in {
-            Some(c) => c,
-            // A free end speed: lambda_V(T) = 0.
-            None => -heading_cos_integral(self.psi0, &turns, phi),
-        };
+        let c = c_in.unwrap_or_else(|| -heading_cos_integral(self.psi0, &turns, phi));
+        Some((turns, phi, c))
+    }
+
+    /// The residual of `word` at unknowns `x` (scaled to metres), with `k` full turns.
+    fn extremal_residual(&self, word: Word, k: f64, x: &[f64]) -> Option<([f64; 4], usize)> {
+        let matched = self.v1.is_some();
+        let rated = self.rates.up.is_some() && self.rates.down.is_some();
+        let (_, uc, _) = layout(word, matched, rated);
+        let t = x[0];
+        if !(t >= self.delay) || !x.iter().all(|v| v.abs() < 1e6) {
+            return None;
+        }
+        let (turns, phi, c) = self.decode(word, k, x)?;
         let mark = match word {
             Word::Ccc(_) => 2,
             Word::Cc(_) if !matched => 2,
@@ -445,26 +449,8 @@ impl Problem {
 
     /// The pieces of `word` at solved unknowns `x`.
     fn extremal(&self, word: Word, k: f64, x: &[f64]) -> Option<Extremal> {
-        let matched = self.v1.is_some();
-        let rated = self.rates.up.is_some() && self.rates.down.is_some();
-        let (u1, uc, up) = layout(word, matched, rated);
         let t = x[0];
-        let mut j = 1;
-        let mut take = |used: bool| {
-            used.then(|| {
-                j += 1;
-                x[j - 1]
-            })
-        };
-        let d1 = take(u1).unwrap_or(0.0);
-        let c_in = take(uc);
-        let phi_in = take(up);
-        let turns = self.heading_pieces(word, t, d1, k)?;
-        let phi = match word {
-            Word::Csc(..) | Word::Cs(_) => self.psi0 + turns[1].0 * turns[1].1,
-            _ => phi_in?,
-        };
-        let c = c_in.unwrap_or_else(|| -heading_cos_integral(self.psi0, &turns, phi));
+        let (turns, phi, c) = self.decode(word, k, x)?;
         let mut pieces = Vec::with_capacity(CAP);
         let tiny = 1e-14 * (1.0 + t);
         self.costate_flight(&turns, phi, c, usize::MAX, |s| {
@@ -491,28 +477,7 @@ fn damped_step(jac: &[[f64; 4]; 4], r: &[f64; 4], n: usize, mu: f64) -> Option<[
         a[i][i] += mu * (1.0 + a[i][i]);
         b[i] = (0..n).map(|k| jac[k][i] * r[k]).sum();
     }
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if !(a[p][c].abs() > 1e-300 && a[p][c].is_finite()) {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for i in c + 1..n {
-            let m = a[i][c] / a[c][c];
-            let pivot = a[c];
-            for (aij, pj) in a[i][c..n].iter_mut().zip(&pivot[c..n]) {
-                *aij -= m * pj;
-            }
-            b[i] -= m * b[c];
-        }
-    }
-    let mut x = [0.0; 4];
-    for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
-        x[i] = (b[i] - s) / a[i][i];
-    }
-    x[..n].iter().all(|v| v.is_finite()).then_some(x)
+    linear_solve(a, b, n, 1e-300)
 }
 
 /// `int_0^tau cos(th0 + rate s) ds`.

@@ -176,7 +176,7 @@ impl Problem {
                     jac[i][j] = (rp[i] - r[i]) / step;
                 }
             }
-            let dx = linear_solve(jac, r, n)?;
+            let dx = linear_solve(jac, r, n, 0.0)?;
             // Backtracking: the first step length that lowers the residual.
             let mut lam = 1.0;
             let mut moved = false;
@@ -205,11 +205,16 @@ impl Problem {
 }
 
 /// `J^{-1} r` for the leading `n x n` block (Gaussian elimination with partial pivoting);
-/// None where `J` is singular.
-fn linear_solve(mut a: [[f64; 3]; 3], mut b: [f64; 3], n: usize) -> Option<[f64; 3]> {
+/// None where a pivot is not above `tiny` in size (`J` singular).
+pub(super) fn linear_solve<const N: usize>(
+    mut a: [[f64; N]; N],
+    mut b: [f64; N],
+    n: usize,
+    tiny: f64,
+) -> Option<[f64; N]> {
     for c in 0..n {
         let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if !(a[p][c].abs() > 0.0 && a[p][c].is_finite()) {
+        if !(a[p][c].abs() > tiny && a[p][c].is_finite()) {
             return None;
         }
         a.swap(c, p);
@@ -223,7 +228,7 @@ fn linear_solve(mut a: [[f64; 3]; 3], mut b: [f64; 3], n: usize) -> Option<[f64;
             b[i] -= m * b[c];
         }
     }
-    let mut x = [0.0; 3];
+    let mut x = [0.0; N];
     for i in (0..n).rev() {
         let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
         x[i] = (b[i] - s) / a[i][i];
