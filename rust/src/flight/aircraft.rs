@@ -254,10 +254,14 @@ impl Aircraft {
     }
 
     /// The earliest plan of the least-time structure for the leader-frame displacement `d`:
-    /// its word code, time and pieces. The words with a chosen speed profile (`word`) are
+    /// its time, word code, pieces (no climb) and lower bound. The words with a chosen speed profile (`word`) are
     /// solved first; each solution then seeds the extremals of its family (`extremal`), whose
     /// speed follows the costate, and the earliest of all is kept.
-    fn horizontal(&self, d: [f64; 2], start: &StartState) -> Result<(u8, f64, Vec<Segment>, f64)> {
+    fn horizontal_plan(
+        &self,
+        d: [f64; 2],
+        start: &StartState,
+    ) -> Result<(f64, u8, Vec<Segment>, f64)> {
         let mut best: Option<(u8, f64, Vec<Segment>)> = None;
         let mut found: Vec<(u8, Solved)> = Vec::new();
         let matched = self.problem(d, start, true);
@@ -309,7 +313,10 @@ impl Aircraft {
             offer(&mut best, *code, s.time, self.pieces(s, start));
         }
         let rated = self.accel.is_some() && self.decel.is_some();
-        for (_, s) in &found {
+        // The earliest solutions seed the extremals (later ones, measured, never gave the
+        // plan).
+        found.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        for (_, s) in found.iter().take(SEEDED) {
             let p = if s.speed.end_jump == 0.0 && self.heading == Heading::Free && is_free(s.shape)
             {
                 &free
@@ -360,18 +367,21 @@ impl Aircraft {
                 times.clear();
             }
             let k0 = (start.heading / TAU).round();
-            let mut tries: Vec<(&Problem, Word, f64)> = Vec::new();
+            // (problem, word, full turns, share of the first turn)
+            let mut tries: Vec<(&Problem, Word, f64, f64)> = Vec::new();
             for s1 in [1i8, -1] {
-                tries.push((&matched, Word::Cc(s1), 0.5));
-                tries.push((&matched, Word::Ccc(s1), 0.25));
+                tries.push((&matched, Word::Cc(s1), k0, 0.5));
+                tries.push((&matched, Word::Ccc(s1), k0, 0.25));
+                // A loop: far behind, a full turn can beat the weave.
+                tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5));
                 if self.heading == Heading::Free {
-                    tries.push((&free, Word::Cc(s1), 0.5));
-                    tries.push((&free, Word::C(s1), 0.0));
+                    tries.push((&free, Word::Cc(s1), k0, 0.5));
+                    tries.push((&free, Word::C(s1), k0, 0.0));
                 }
             }
-            for (p, word, share) in tries {
-                for x0 in p.phi_seeds(word, k0, &times, share, 3) {
-                    if let Some(e) = p.solve_extremal(word, k0, &x0) {
+            for (p, word, k, share) in tries {
+                for x0 in p.phi_seeds(word, k, &times, share, 3) {
+                    if let Some(e) = p.solve_extremal(word, k, &x0) {
                         offer(&mut best, extremal_code(word), e.time, e.pieces);
                     }
                 }
@@ -383,7 +393,7 @@ impl Aircraft {
                 "no plan found for this displacement (a bug: please report the input)",
             )
         })?;
-        Ok((code, time, pieces, lb.min(time)))
+        Ok((time, code, pieces, lb.min(time)))
     }
 
     /// The straight flight (speed changes only), where the slot is dead ahead or behind on
@@ -683,26 +693,6 @@ impl Aircraft {
         })
     }
 
-    /// The horizontal plan: the earliest least-time word, and from the slot state, where that
-    /// is far from the bound, the fallback search if it is earlier. Its time, word code,
-    /// pieces (no climb) and lower bound.
-    fn horizontal_plan(
-        &self,
-        d: [f64; 2],
-        start: &StartState,
-    ) -> Result<(f64, u8, Vec<Segment>, f64)> {
-        let (code, time, pieces, lb) = self.horizontal(d, start)?;
-        let at_slot = start.heading == 0.0 && start.speed == self.slot_speed();
-        if at_slot && time > FALLBACK * lb + 0.5 {
-            if let Some(s) = self.searched(d) {
-                if s.0 < time {
-                    return Ok((s.0, s.1, s.2, lb.min(s.0)));
-                }
-            }
-        }
-        Ok((time, code, pieces, lb))
-    }
-
     /// The pieces of a solved word in flight order (no climb).
     fn pieces(&self, c: &Solved, start: &StartState) -> Vec<Segment> {
         let mut out = Vec::with_capacity(MAX_PIECES);
@@ -723,9 +713,8 @@ impl Aircraft {
     }
 }
 
-/// A plan slower than this multiple of its bound (plus 0.5 s) is checked against the
-/// fallback search.
-const FALLBACK: f64 = 1.25;
+/// Solutions of the chosen-profile words that seed extremals, earliest first.
+const SEEDED: usize = 6;
 
 /// Seeds per word: the first roots of its constant-speed version.
 const SEEDS: usize = 3;

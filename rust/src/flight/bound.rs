@@ -28,7 +28,6 @@ const DEPTH: u32 = 11;
 const TESTS: usize = 160;
 
 struct Fan {
-    angle: [f64; DIRS],
     cos: [f64; DIRS],
     sin: [f64; DIRS],
 }
@@ -36,14 +35,12 @@ struct Fan {
 impl Fan {
     fn new() -> Self {
         let mut f = Fan {
-            angle: [0.0; DIRS],
             cos: [0.0; DIRS],
             sin: [0.0; DIRS],
         };
         for k in 0..DIRS {
             let a = k as f64 * PI / FAN as f64;
             let (s, c) = a.sin_cos();
-            f.angle[k] = a;
             f.cos[k] = c;
             f.sin[k] = s;
         }
@@ -110,15 +107,43 @@ fn first_open(
         .or_else(|| first_open(ac, fan, d, start, m, b, depth - 1, tests))
 }
 
-/// The cosine of the least angle between direction `theta` and a heading within `half` of
-/// `centre` (1 inside the arc).
-fn arc_cos(theta: f64, centre: f64, half: f64) -> f64 {
-    let off = (theta - centre + PI).rem_euclid(2.0 * PI) - PI;
-    let gap = off.abs() - half;
-    if gap <= 0.0 {
-        1.0
-    } else {
-        gap.min(PI).cos()
+/// An arc of headings (within `half` of a centre) in the form the fan's directions test
+/// against it without a transcendental call: the centre's cosine and sine, and the half
+/// width's.
+#[derive(Clone, Copy)]
+struct Arc {
+    centre: (f64, f64),
+    half: (f64, f64),
+    full: bool,
+}
+
+impl Arc {
+    fn new(centre: f64, half: f64) -> Self {
+        let (s, c) = centre.sin_cos();
+        let (hs, hc) = half.min(PI).sin_cos();
+        Arc {
+            centre: (c, s),
+            half: (hc, hs),
+            full: half >= PI,
+        }
+    }
+
+    /// The cosine of the least angle between the direction `(cos, sin)` and a heading of the
+    /// arc (1 inside it): with `off` the angle from the centre, `cos(|off| - half)` once
+    /// `|off|` exceeds `half`, by the angle-difference formula.
+    fn best_cos(&self, cos: f64, sin: f64) -> f64 {
+        if self.full {
+            return 1.0;
+        }
+        let (cc, cs) = self.centre;
+        let off_cos = cos * cc + sin * cs;
+        let off_sin = (sin * cc - cos * cs).abs();
+        let (hc, hs) = self.half;
+        if off_cos >= hc {
+            1.0
+        } else {
+            (off_cos * hc + off_sin * hs).max(-1.0)
+        }
     }
 }
 
@@ -167,12 +192,14 @@ fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], start: &StartState, ta: f64, 
             }
         }
         let (hi, lo) = (hi * dt, lo.max(0.0) * dt);
+        let from = Arc::new(start.heading, from_start);
+        let to = Arc::new(0.0, to_end);
         for (k, r) in reach.iter_mut().enumerate().take(DIRS) {
             // The best alignment with the direction that either arc allows (each arc holds
             // every reachable heading, so the smaller of the two is still an upper estimate).
-            let mut c = arc_cos(fan.angle[k], start.heading, from_start);
+            let mut c = from.best_cos(fan.cos[k], fan.sin[k]);
             if matched {
-                c = c.min(arc_cos(fan.angle[k], 0.0, to_end));
+                c = c.min(to.best_cos(fan.cos[k], fan.sin[k]));
             }
             // Closing speed on the slot along the direction (the slot moves at V_l e_x).
             let rate = if c >= 0.0 { hi * c } else { lo * c } - ac.leader * fan.cos[k] * dt;

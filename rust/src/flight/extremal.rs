@@ -295,10 +295,10 @@ impl Problem {
     }
 
     /// Newton's method (damped least squares, Jacobian by differences) on `word` from `x0`;
-    /// the extremal when its residual falls below 1e-10 of the switch's scale.
+    /// the extremal when its residual falls below 1e-12 of the switch's scale.
     pub fn solve_extremal(&self, word: Word, k: f64, x0: &[f64]) -> Option<Extremal> {
         let n = x0.len();
-        let tol = 1e-10 * self.scale();
+        let tol = 1e-12 * self.scale();
         let f = |x: &[f64]| -> Option<[f64; 4]> {
             let (r, m) = self.extremal_residual(word, k, x)?;
             (m == n).then_some(r)
@@ -377,11 +377,14 @@ impl Problem {
             .flatten()
     }
 
-    /// First guesses for a word whose costate direction `phi` is free: for each time in
-    /// `times`, every 30 degrees of `phi`, and (matched, with rate limits) the `c` that ends
-    /// at the slot speed (the end speed falls as `c` grows: bisection). The first turn takes
-    /// `d1_share` of the time after the delay where it is an unknown. The `keep` guesses of
-    /// least residual.
+    /// First guesses for a word whose costate direction `phi` is free, for each time in
+    /// `times`. With rate limits the costate is placed by two zeros of `lambda_V` (speed
+    /// reversals) at shares of the time (`REVERSAL_PAIRS`; a free end speed has its second
+    /// zero at the end): the two zeros fix `phi` up to a half turn and then `c`, in closed
+    /// form. Placing the reversals, rather than `phi` and `c` themselves, starts Newton in the
+    /// right count of speed switches. Without rate limits, `phi` every 30 degrees and square
+    /// to the heading at the middle of each turn. The first turn takes `d1_share` of the time
+    /// after the delay where it is an unknown. The `keep` guesses of least residual.
     pub fn phi_seeds(
         &self,
         word: Word,
@@ -392,54 +395,53 @@ impl Problem {
     ) -> Vec<Vec<f64>> {
         let matched = self.v1.is_some();
         let rated = self.rates.up.is_some() && self.rates.down.is_some();
-        let (_, uc, _) = layout(word, matched, rated);
         let mut found: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut guesses: Vec<(f64, f64)> = Vec::with_capacity(2 * REVERSAL_PAIRS.len());
         for &t in times {
             if !(t > self.delay) {
                 continue;
             }
             let d1 = d1_share * (t - self.delay);
-            // Every 30 degrees, and square to the heading at the middle of each turn (where
-            // the speed's costate turns, so that short turns can reverse the speed).
-            let mut phis = [0.0; 18];
-            for (i, p) in phis.iter_mut().take(12).enumerate() {
-                *p = self.psi0 + i as f64 * PI / 6.0;
-            }
-            let mut count = 12;
-            if let Some(turns) = self.heading_pieces(word, t, d1, k) {
+            let Some(turns) = self.heading_pieces(word, t, d1, k) else {
+                continue;
+            };
+            guesses.clear();
+            if rated {
+                let prefix =
+                    |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
+                let pairs: &[(f64, f64)] = if matched {
+                    &REVERSAL_PAIRS
+                } else {
+                    &END_REVERSAL_PAIRS
+                };
+                for &(a, b) in pairs {
+                    let (t1, t2) = (a * t, b * t);
+                    let along = prefix(0.0, t2) - prefix(0.0, t1);
+                    let across = prefix(0.5 * PI, t2) - prefix(0.5 * PI, t1);
+                    let phi0 = along.atan2(-across);
+                    for phi in [phi0, phi0 + PI] {
+                        guesses.push((-prefix(phi, t1), phi));
+                    }
+                }
+            } else {
+                for i in 0..12 {
+                    guesses.push((0.0, self.psi0 + i as f64 * PI / 6.0));
+                }
                 let mut psi = self.psi0;
                 for &(rate, dur) in &turns {
-                    if rate != 0.0 && dur > 0.0 && count + 2 <= phis.len() {
+                    if rate != 0.0 && dur > 0.0 {
                         let mid = psi + 0.5 * rate * dur;
-                        phis[count] = mid + 0.5 * PI;
-                        phis[count + 1] = mid - 0.5 * PI;
-                        count += 2;
+                        guesses.push((0.0, mid + 0.5 * PI));
+                        guesses.push((0.0, mid - 0.5 * PI));
                     }
                     psi += rate * dur;
                 }
             }
-            for &phi in &phis[..count] {
-                let at = |c: f64| {
-                    let x = pack(word, matched, rated, t, d1, c, phi);
-                    self.extremal_residual(word, k, &x).map(|(r, n)| (r, n, x))
-                };
-                // With rate limits and a matched end, `c` puts the speed's first reversal at
-                // a share of the time; the residual then includes the end speed.
-                let shares: &[f64] = if uc { &[0.05, 0.15, 0.3, 0.5] } else { &[0.0] };
-                for &share in shares {
-                    let turns = match self.heading_pieces(word, t, d1, k) {
-                        Some(turns) => turns,
-                        None => continue,
-                    };
-                    let c = if uc {
-                        -prefix_cos_integral(self.psi0, &turns, phi, share * t)
-                    } else {
-                        0.0
-                    };
-                    if let Some((r, n, x)) = at(c) {
-                        let norm = r[..n].iter().map(|v| v * v).sum::<f64>();
-                        found.push((norm, x));
-                    }
+            for &(c, phi) in &guesses {
+                let x = pack(word, matched, rated, t, d1, c, phi);
+                if let Some((r, n)) = self.extremal_residual(word, k, &x) {
+                    let norm = r[..n].iter().map(|v| v * v).sum::<f64>();
+                    found.push((norm, x));
                 }
             }
         }
@@ -583,6 +585,27 @@ fn angle_hits(bases: &[f64], th0: f64, rate: f64, dur: f64, out: &mut [f64; 10])
 pub(super) fn is_free(shape: Shape) -> bool {
     matches!(shape, Shape::Cs(_) | Shape::Sc(_))
 }
+
+/// Where first guesses put two reversals of the speed, as shares of the time.
+const REVERSAL_PAIRS: [(f64, f64); 8] = [
+    (0.05, 0.5),
+    (0.15, 0.5),
+    (0.3, 0.5),
+    (0.1, 0.9),
+    (0.3, 0.7),
+    (0.5, 0.9),
+    (0.7, 0.9),
+    (0.4, 0.6),
+];
+/// The same for a free end speed, whose costate vanishes at the end.
+const END_REVERSAL_PAIRS: [(f64, f64); 6] = [
+    (0.05, 1.0),
+    (0.15, 1.0),
+    (0.3, 1.0),
+    (0.5, 1.0),
+    (0.7, 1.0),
+    (0.9, 1.0),
+];
 
 /// The word code of an extremal (as `WORD_NAMES`).
 pub(super) fn extremal_code(word: Word) -> u8 {
