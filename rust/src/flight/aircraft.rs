@@ -313,6 +313,14 @@ impl Aircraft {
             offer(&mut best, *code, s.time, self.pieces(s, start));
         }
         let rated = self.accel.is_some() && self.decel.is_some();
+        // A plan this close to the bound is kept as it is.
+        let mut lb = 0.0;
+        if let Some(top) = best.as_ref().map(|b| b.1) {
+            lb = super::bound::lower_bound(self, d, start, top);
+            if top <= lb * AT_BOUND {
+                found.clear();
+            }
+        }
         // The earliest solutions seed the extremals (later ones, measured, never gave the
         // plan).
         found.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
@@ -338,9 +346,7 @@ impl Aircraft {
         }
         // The words whose costate direction is free, seeded at times from the bound up to
         // the best plan so far.
-        let mut lb = 0.0;
         if let Some(top) = best.as_ref().map(|b| b.1) {
-            lb = super::bound::lower_bound(self, d, start, top);
             // A matched plan lasts at least its speed change.
             let change = self
                 .speed_rates()
@@ -363,7 +369,7 @@ impl Aircraft {
                 }
             }
             // Already at the bound: nothing to gain.
-            if top <= lb * 1.002 {
+            if top <= lb * AT_BOUND {
                 times.clear();
             }
             let k0 = (start.heading / TAU).round();
@@ -712,6 +718,9 @@ impl Aircraft {
         out
     }
 }
+
+/// A plan within this factor of its bound is not improved on.
+const AT_BOUND: f64 = 1.002;
 
 /// Solutions of the chosen-profile words that seed extremals, earliest first.
 const SEEDED: usize = 6;
