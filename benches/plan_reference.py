@@ -80,14 +80,19 @@ def main() -> int:
                          ("random states", {"start_heading": rng.uniform(-np.pi, np.pi, n),
                                             "start_speed": rng.uniform(12.0, 25.0, n)})):
         for heading in ("matched", "free"):
-            times = []
+            times, cpu = [], []
             for _ in range(3):
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 sdfast.plan_switch(np.zeros(2), d, heading=heading, **env, **extra)
                 times.append(time.perf_counter() - t0)
+                cpu.append(time.process_time() - c0)
             rate = n / float(np.median(times))
-            print(f"{label:14s} {heading:8s} {rate:10.0f} plans/s")
+            # Per second of processor time (all threads): steadier than the wall clock on a
+            # shared machine.
+            per_cpu = n / float(np.median(cpu))
+            print(f"{label:14s} {heading:8s} {rate:10.0f} plans/s  {per_cpu:8.0f} per CPU-second")
             out[f"{label} {heading} plans/s"] = rate
+            out[f"{label} {heading} plans per CPU-second"] = per_cpu
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(out, indent=1))
     return 0
