@@ -62,8 +62,18 @@ def test_slot_to_slot_plans_meet_the_reference_at_p95(plans):
     # tail is still wider (benches/plan_reference.py prints it).
     ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "slot"])
     assert np.quantile(ratio, 0.95) <= 1.02, np.quantile(ratio, [0.9, 0.95, 1.0])
+    assert np.mean(ratio > 1.05) <= 0.02, np.sort(ratio)[-3:]
     state = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "state"])
-    assert np.quantile(state, 0.9) <= 1.05, np.quantile(state, [0.9, 0.95, 1.0])
+    assert np.quantile(state, 0.95) <= 1.05, np.quantile(state, [0.9, 0.95, 1.0])
+
+
+def test_small_weaves_are_found_without_a_search_beside_the_planner(plans):
+    # Slot-to-slot switches within 10 m: the small wiggles and weaves whose speed reverses
+    # several times, found by the guesses that place the speed's reversals.
+    near = [(p.time / c["time"], c["id"]) for c, p in zip(CASES, plans)
+            if c["kind"] == "slot" and np.hypot(*np.subtract(c["target"], c["start"]["position"])) < 10.0]
+    assert len(near) > 20
+    assert max(near) <= (1.001, float("inf")), max(near)
 
 
 def test_plans_faster_than_the_reference_fly_in_the_envelope(plans):
