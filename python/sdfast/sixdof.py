@@ -1,0 +1,233 @@
+"""sdfast's plans flown by a 6-DOF flight dynamics model: JSBSim aircraft (the optional extra
+``sdfast[jsbsim]``), each trimmed in its slot state, tracking its plan with a cascaded
+autopilot, then holding the slot; the leader flies its straight line with the same autopilot
+and every aircraft is stepped together (docs/guides/sixdof.md).
+
+Examples
+--------
+>>> import sdfast.sixdof as sixdof
+>>> cub = dict(leader_speed=27, max_speed=31, min_speed=25, acceleration=(0.4, 0.3), omega_max=0.15, delay=0.9)
+>>> r = sixdof.fly_switch([0, 0], [-10, 30], **cub)      # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._jsbsim import Craft, check_airframe, wrap
+from ._result import OptimizeResult
+from ._validate import finite_array, positive_float, real
+from .errors import SdfastError
+from .flight import MAX_PIECES, plan_switch
+
+#: The plan tracker's gains: heading (1/s), cross-track (rad/s per m, times the speed: 1/s^2),
+#: along-track (1/s), and the preview of the plan's turn rate and speed (s).
+TRACKER = {"k_psi": 1.6, "k_cross": 0.7, "k_along": 0.4, "k_along_rate": 0.8, "preview_turn": 0.55, "preview_speed": 0.4}
+#: Holding the slot: within this radius (m), slot speed and leader's heading within these
+#: tolerances (m/s, rad), for this long (s): the kinematic flown costs' arrival.
+HOLD = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
+
+
+class FlownSwitch(OptimizeResult):
+    """Result of :func:`fly_switch`: K followers and the leader flown together.
+
+    Attributes
+    ----------
+    arrival_time : ndarray, shape (K,)
+        Seconds until each UAV holds its slot (the start of the hold; inf: not in the time
+        limit of 3 x its plan time + 30 s).
+    plan_time : ndarray, shape (K,)
+        The plans' times (:func:`sdfast.plan_switch`).
+    tracking_error : ndarray, shape (K,)
+        Largest horizontal distance (m) between each UAV and its plan's reference flight,
+        from the command to the plan's end.
+    altitude_error : ndarray, shape (K,)
+        Largest distance (m) from the reference altitude over the same time.
+    separation : float
+        Least 3-D distance (m) between two followers over the flight (inf for one follower).
+    leader_separation : ndarray, shape (K,)
+        Least 3-D distance (m) of each follower to the (6-DOF) leader.
+    word : ndarray of str, shape (K,)
+        The plans' words.
+    wall_time : float
+        Seconds of wall time the flight took.
+    times, paths, leader_path, reference : ndarray
+        With ``record=True``: the step times (n,), the Earth-frame paths ``(K, n, 3)`` (x
+        along the leader's heading, y left, z up, from the leader's start), the leader's
+        ``(n, 3)`` and the plans' reference flights ``(K, n, 3)``.
+    """
+
+
+def _plan_reference(seg: np.ndarray, start: np.ndarray, v0: float, vl: float, times: np.ndarray,
+                    plan_time: float, target: np.ndarray) -> dict[str, np.ndarray]:  # fmt: skip
+    """A plan's reference flight at ``times``: Earth position (x, y, z offset), heading,
+    speed, turn rate, rate of speed, climb rate; after its end, the slot state."""
+    rel = _core.plan_points_batch(np.ascontiguousarray(seg[None]), np.array([v0]), np.array([0.0]), vl,
+                                  np.ascontiguousarray(times))[0]  # fmt: skip
+    ends = np.cumsum(seg[:, 3])
+    jumps = np.where(seg[:, 3] == 0.0, seg[:, 1], 0.0)
+    k = np.minimum(np.searchsorted(ends, times, side="right"), len(seg) - 1)
+    inside = times < plan_time
+    begin = ends[k] - seg[k, 3]
+    s = np.clip(times - begin, 0.0, seg[k, 3])
+    psi0 = np.concatenate([[0.0], np.cumsum(seg[:, 0] * seg[:, 3])])[k]
+    v_start = v0 + np.concatenate([[0.0], np.cumsum(seg[:, 1] * seg[:, 3] + jumps)])[k] + jumps[k] * 0.0
+    omega = np.where(inside, seg[k, 0], 0.0)
+    accel = np.where(inside & (seg[k, 3] > 0), seg[k, 1], 0.0)
+    climb = np.where(inside & (seg[k, 3] > 0), seg[k, 2], 0.0)
+    dim = len(start)
+    pos = np.zeros((len(times), 3))
+    pos[:, :dim] = start + rel[:, :dim]
+    pos[~inside, :dim] = target
+    pos[:, 0] += vl * times
+    v_end = v0 + float(np.sum(seg[:, 1] * seg[:, 3] + jumps))
+    return {
+        "pos": pos,
+        "psi": np.where(inside, psi0 + seg[k, 0] * s, float(np.sum(seg[:, 0] * seg[:, 3]))),
+        "v": np.where(inside, v_start + seg[k, 1] * np.where(seg[k, 3] > 0, s, 0.0), v_end),
+        "omega": omega, "accel": accel, "climb": climb,
+    }  # fmt: skip
+
+
+def _track(craft: Craft, ref: dict[str, np.ndarray], i: int, lead: tuple[int, int], altitude: float,
+           vmin: float, vmax: float) -> None:  # fmt: skip
+    """One step of the plan tracker: the plan's turn rate and speed fed forward with preview,
+    feedback on heading, cross-track and along-track error."""
+    k = TRACKER
+    x, y, z = ref["pos"][i]
+    psi_r = ref["psi"][i]
+    dx, dy = x - craft.x, y - craft.y
+    c, s = math.cos(psi_r), math.sin(psi_r)
+    along, cross = c * dx + s * dy, -s * dx + c * dy
+    v = max(craft.v, 1.0)
+    omega = ref["omega"][lead[0]] + k["k_psi"] * wrap(psi_r - craft.psi) + k["k_cross"] / v * cross
+    speed = ref["v"][lead[1]] + k["k_along"] * along + k["k_along_rate"] * (ref["v"][i] - craft.v)
+    speed = min(max(speed, vmin), vmax)
+    craft.step(omega, speed, ref["accel"][lead[1]], altitude + z, ref["climb"][i])
+
+
+def fly_switch(
+    start: Any,
+    target: Any,
+    *,
+    airframe: str = "J3Cub",
+    altitude: float = 300.0,
+    record: bool = False,
+    **model: Any,
+) -> FlownSwitch:
+    """Fly the aircraft-model plans from leader-frame ``start`` to ``target`` slots on JSBSim
+    aircraft: every follower and the leader trimmed in the slot state, stepped together.
+
+    Parameters
+    ----------
+    start, target : array_like, shape (D,) or (K, D)
+        Leader-frame slots (m) of K followers, D = 2 or 3 (z up, from ``altitude``).
+    airframe : str, optional
+        A JSBSim aircraft shipped with the installed JSBSim (default "J3Cub"); its envelope
+        (:func:`sdfast.envelope.identify`) should contain the model's.
+    altitude : float, optional
+        The leader's altitude (m above sea level), > 0.
+    record : bool, optional
+        Also return the paths and the reference flights.
+    **model
+        The aircraft model's keywords of :func:`sdfast.plan_switch` (``leader_speed``,
+        ``max_speed``, ``omega_max`` required; ``min_speed``, ``acceleration``, ``delay``,
+        ``climb_rate``, ``heading``).
+
+    Returns
+    -------
+    FlownSwitch
+
+    Raises
+    ------
+    TypeError
+        A non-string airframe, non-numeric slots.
+    SdfastError (a ValueError)
+        An unknown airframe, a slot speed the airframe cannot be trimmed at, slots of
+        mismatched shapes, or the model errors of :func:`sdfast.plan_switch`.
+    """
+    name = check_airframe(airframe)
+    h0 = positive_float(altitude, "altitude")
+    a, b = finite_array(start, "start"), finite_array(target, "target")
+    if a.ndim not in (1, 2) or a.shape[-1] not in (2, 3) or a.shape != b.shape:
+        raise SdfastError(f"target: expected start and target of one shape (D,) or (K, D), D = 2 or 3; got {a.shape} and {b.shape}")
+    a, b = a.reshape(-1, a.shape[-1]), b.reshape(-1, b.shape[-1])
+    if "start_heading" in model or "start_speed" in model:
+        raise SdfastError("model: 6-DOF flights start in the slot state (no start_heading or start_speed)")
+    plans = plan_switch(a, b, **model)
+    vl = float(model["leader_speed"])
+    vmax = float(model["max_speed"])
+    vmin = float(plans.start_speed[0]) if model.get("min_speed") is None else float(model["min_speed"])
+    slot_speed = float(plans.start_speed[0])
+    wall = _time.perf_counter()
+    leader = Craft(name, x=0.0, y=0.0, psi=0.0, speed=vl, altitude=h0)
+    crafts = [Craft(name, x=float(p[0]), y=float(p[1]), psi=0.0, speed=slot_speed,
+                    altitude=h0 + (float(p[2]) if len(p) == 3 else 0.0)) for p in a]  # fmt: skip
+    dt = leader.dt
+    horizon = 3.0 * float(np.max(plans.time)) + 30.0
+    n = int(math.ceil(horizon / dt)) + 1
+    times = np.arange(n) * dt
+    seg = np.asarray(plans.segments).reshape(len(a), MAX_PIECES, 4)
+    refs = [_plan_reference(seg[j], a[j], slot_speed, vl, times, float(plans.time[j]), b[j]) for j in range(len(a))]
+    lead_ref = _plan_reference(np.zeros((1, 4)), np.zeros(a.shape[1]), vl, vl, times, 0.0, np.zeros(a.shape[1]))
+    pt, ps = int(round(TRACKER["preview_turn"] / dt)), int(round(TRACKER["preview_speed"] / dt))
+    k_all = len(crafts)
+    track = np.zeros(k_all)
+    alt_err = np.zeros(k_all)
+    lead_sep = np.full(k_all, np.inf)
+    sep = math.inf
+    arrival = np.full(k_all, np.inf)
+    held_since = np.full(k_all, np.nan)
+    plan_t = np.asarray(plans.time, dtype=float).reshape(-1)
+    paths = np.zeros((k_all, n, 3)) if record else None
+    lead_path = np.zeros((n, 3)) if record else None
+    hold = HOLD
+    last = n - 1
+    for i in range(n):
+        now = times[i]
+        pos = np.array([[c.x, c.y, c.h - h0] for c in crafts])
+        lpos = np.array([leader.x, leader.y, leader.h - h0])
+        if record:
+            paths[:, i] = pos
+            lead_path[i] = lpos
+        lead_sep = np.minimum(lead_sep, np.linalg.norm(pos - lpos, axis=1))
+        if k_all > 1:
+            d = np.linalg.norm(pos[:, None] - pos[None], axis=2)
+            sep = min(sep, float(np.min(d[np.triu_indices(k_all, 1)])))
+        for j, c in enumerate(crafts):
+            r = refs[j]["pos"][i]
+            if now <= plan_t[j]:
+                track[j] = max(track[j], math.hypot(c.x - r[0], c.y - r[1]))
+                alt_err[j] = max(alt_err[j], abs(c.h - h0 - r[2]))
+            if math.isinf(arrival[j]):
+                slot = (b[j, 0] + vl * now, b[j, 1])
+                holds = (math.hypot(c.x - slot[0], c.y - slot[1]) <= hold["arrival_radius"]
+                         and abs(c.v - slot_speed) <= hold["speed_tolerance"]
+                         and abs(wrap(c.psi)) <= hold["heading_tolerance"])  # fmt: skip
+                if not holds:
+                    held_since[j] = np.nan
+                elif np.isnan(held_since[j]):
+                    held_since[j] = now
+                if holds and now - held_since[j] >= hold["hold_time"] - 1e-9:
+                    arrival[j] = held_since[j]
+        if (np.all(np.isfinite(arrival)) and now >= float(np.max(plan_t))) or i == n - 1:
+            last = i
+            break
+        ip, iv = min(i + pt, n - 1), min(i + ps, n - 1)
+        for j, c in enumerate(crafts):
+            _track(c, refs[j], i, (ip, iv), h0, vmin, vmax)
+        _track(leader, lead_ref, i, (ip, iv), h0, vl, vl)
+    out = dict(
+        arrival_time=arrival, plan_time=plan_t, tracking_error=track, altitude_error=alt_err,
+        separation=sep, leader_separation=lead_sep, word=np.asarray(plans.word, dtype=object).reshape(-1),
+        wall_time=_time.perf_counter() - wall,
+    )  # fmt: skip
+    if record:
+        out.update(times=times[: last + 1], paths=paths[:, : last + 1], leader_path=lead_path[: last + 1],
+                   reference=np.stack([r["pos"][: last + 1] for r in refs]))  # fmt: skip
+    return FlownSwitch(**out)
