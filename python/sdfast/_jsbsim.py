@@ -77,7 +77,7 @@ def wrap(a: float) -> float:
 #: acceleration and PI on the speed error.
 GAINS = {
     "bank_max": math.radians(50.0),
-    "k_phi": 2.5, "ki_phi": 0.05, "k_p": 0.5,
+    "k_phi": 8.0, "ki_phi": 0.05, "k_p": 1.6,
     "k_beta": 4.0, "k_r": 0.3,
     "k_h": 0.8, "gamma_max": 0.25, "k_gamma": 2.5, "k_q": 1.2, "ki_q": 4.0,
     "k_accel": 0.45, "k_v": 0.5, "ki_v": 0.05, "k_turn": 0.3,
@@ -143,13 +143,15 @@ class Craft:
         self.gamma = f["flight-path/gamma-rad"]
         self.omega = f["velocities/psidot-rad_sec"] * -1.0
 
-    def step(self, omega: float, speed: float, accel: float, altitude: float, climb: float) -> None:
+    def step(self, omega: float, speed: float, accel: float, altitude: float, climb: float,
+             throttle: float | None = None, bank: float | None = None) -> None:  # fmt: skip
         """One JSBSim step with the commanded turn rate (rad/s, + left), speed (m/s), its
-        rate (m/s^2, feed-forward), altitude (m) and climb rate (m/s, feed-forward)."""
+        rate (m/s^2, feed-forward), altitude (m) and climb rate (m/s, feed-forward); or with
+        the throttle and the bank (rad, + left) set directly (envelope identification)."""
         k, f, dt = GAINS, self.fdm, self.dt
         v = max(self.v, 1.0)
         # Lateral: a coordinated turn at omega needs tan(phi) = V omega / g (JSBSim: + right).
-        phi_c = max(-k["bank_max"], min(k["bank_max"], -math.atan(v * omega / G)))
+        phi_c = max(-k["bank_max"], min(k["bank_max"], -math.atan(v * omega / G))) if bank is None else -bank
         e_phi = phi_c - self.phi
         aileron = k["k_phi"] * e_phi + k["ki_phi"] * self.i_phi - k["k_p"] * self.p
         if abs(aileron) < 1.0 or aileron * e_phi < 0.0:
@@ -166,13 +168,20 @@ class Craft:
         elevator = self.trim_elevator - k["k_q"] * e_q - k["ki_q"] * self.i_q
         f["fcs/elevator-cmd-norm"] = max(-1.0, min(1.0, elevator))
         # Speed: throttle from trim, the commanded acceleration and the speed error.
-        e_v = speed - self.v
-        throttle = self.trim_throttle + k["k_turn"] * math.tan(self.phi) ** 2 + k["k_accel"] * accel + k["k_v"] * e_v + k["ki_v"] * self.i_v
-        if 0.0 < throttle < 1.0 or throttle * e_v < 0.0 or (throttle >= 1.0 and e_v < 0.0):
-            self.i_v += e_v * dt
-        f["fcs/throttle-cmd-norm"] = max(0.0, min(1.0, throttle))
+        if throttle is not None:
+            f["fcs/throttle-cmd-norm"] = throttle
+        else:
+            self._throttle(speed, accel)
         vn, ve = self.vn, self.ve
         f.run()
         self.read()
         self.x += 0.5 * (vn + self.vn) * dt
         self.y -= 0.5 * (ve + self.ve) * dt
+
+    def _throttle(self, speed: float, accel: float) -> None:
+        k, f, dt = GAINS, self.fdm, self.dt
+        e_v = speed - self.v
+        throttle = self.trim_throttle + k["k_turn"] * math.tan(self.phi) ** 2 + k["k_accel"] * accel + k["k_v"] * e_v + k["ki_v"] * self.i_v
+        if 0.0 < throttle < 1.0 or throttle * e_v < 0.0 or (throttle >= 1.0 and e_v < 0.0):
+            self.i_v += e_v * dt
+        f["fcs/throttle-cmd-norm"] = max(0.0, min(1.0, throttle))

@@ -43,6 +43,9 @@ class FlownSwitch(OptimizeResult):
         limit of 3 x its plan time + 30 s).
     plan_time : ndarray, shape (K,)
         The plans' times (:func:`sdfast.plan_switch`).
+    planned_hold : ndarray, shape (K,)
+        When each plan's own reference flight starts holding the slot by the same criterion
+        (it may come before the plan's end: the plan's last metre is slow).
     tracking_error : ndarray, shape (K,)
         Largest horizontal distance (m) between each UAV and its plan's reference flight,
         from the command to the plan's end.
@@ -92,6 +95,17 @@ def _plan_reference(seg: np.ndarray, start: np.ndarray, v0: float, vl: float, ti
         "v": np.where(inside, v_start + seg[k, 1] * np.where(seg[k, 3] > 0, s, 0.0), v_end),
         "omega": omega, "accel": accel, "climb": climb,
     }  # fmt: skip
+
+
+def _reference_hold(ref: dict[str, np.ndarray], target: np.ndarray, vl: float, slot_speed: float,
+                    times: np.ndarray) -> float:  # fmt: skip
+    """When the reference flight enters, for good, the hold criterion of :data:`HOLD`."""
+    h = HOLD
+    d = np.hypot(ref["pos"][:, 0] - target[0] - vl * times, ref["pos"][:, 1] - target[1])
+    ok = (d <= h["arrival_radius"]) & (np.abs(ref["v"] - slot_speed) <= h["speed_tolerance"])
+    ok &= np.abs(np.remainder(ref["psi"] + np.pi, 2 * np.pi) - np.pi) <= h["heading_tolerance"]
+    bad = np.nonzero(~ok)[0]
+    return 0.0 if bad.size == 0 else float(times[min(bad[-1] + 1, len(times) - 1)])
 
 
 def _track(craft: Craft, ref: dict[str, np.ndarray], i: int, lead: tuple[int, int], altitude: float,
@@ -222,8 +236,9 @@ def fly_switch(
         for j, c in enumerate(crafts):
             _track(c, refs[j], i, (ip, iv), h0, vmin, vmax)
         _track(leader, lead_ref, i, (ip, iv), h0, vl, vl)
+    planned_hold = np.array([_reference_hold(r, b[j], vl, slot_speed, times) for j, r in enumerate(refs)])
     out = dict(
-        arrival_time=arrival, plan_time=plan_t, tracking_error=track, altitude_error=alt_err,
+        arrival_time=arrival, plan_time=plan_t, planned_hold=planned_hold, tracking_error=track, altitude_error=alt_err,
         separation=sep, leader_separation=lead_sep, word=np.asarray(plans.word, dtype=object).reshape(-1),
         wall_time=_time.perf_counter() - wall,
     )  # fmt: skip

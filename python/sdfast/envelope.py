@@ -1,0 +1,191 @@
+"""The aircraft model's envelope measured on a JSBSim aircraft (the optional extra
+``sdfast[jsbsim]``; docs/guides/sixdof.md): trims, full-throttle and idle flights, level
+turns and a turn-rate step, and from them :func:`sdfast.plan_switch` keywords the airframe
+can fly."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ._jsbsim import G, Craft, check_airframe
+from ._result import OptimizeResult
+from ._validate import positive_float
+from .errors import SdfastError
+
+#: The share of each measured limit the returned model uses (conservative), the bank the
+#: model's turns may need at its top speed, and the share of the best full-throttle gain in a
+#: turn at that bank that the speed band keeps.
+MARGIN = {"speed": 0.7, "turn": 0.6, "bank": math.radians(30.0), "band": 0.8}
+
+
+class Envelope(OptimizeResult):
+    """Result of :func:`identify`.
+
+    Attributes
+    ----------
+    airframe : str
+    trim_range : (float, float)
+        Slowest and fastest speed (m/s) trimmed in straight and level flight (throttle at
+        most full).
+    speeds : ndarray, shape (S,)
+        The speeds measured (m/s), across the trim range.
+    gain, loss : ndarray, shape (S,)
+        Mean rate of speed (m/s^2) over 2 s at full throttle and at idle, level, straight.
+    turn_gain, turn_loss : ndarray, shape (S,)
+        The same in a level turn at ``MARGIN["bank"]``.
+    sustained_turn : ndarray, shape (S,)
+        Largest turn rate (rad/s) held level at full throttle without losing speed.
+    climb : ndarray, shape (S,)
+        Climb rate (m/s) the full-throttle excess power gives: ``V gain / g``.
+    turn_response : dict
+        A turn-rate step at the leader's speed: its times to 63 % and 90 % (s) and the
+        equivalent delay (s, the heading lost to the response against an instant turn,
+        over the commanded rate).
+    model : dict
+        :func:`sdfast.plan_switch` keywords the airframe flies: ``leader_speed``,
+        ``min_speed``, ``max_speed``, ``acceleration`` (up, down), ``omega_max``, ``delay``,
+        ``climb_rate``.
+    """
+
+
+def _fly(craft: Craft, seconds: float, **command: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Fly ``seconds`` with one command (of :meth:`Craft.step`): speeds and turn rates."""
+    n = int(round(seconds / craft.dt))
+    v, w = np.zeros(n), np.zeros(n)
+    for i in range(n):
+        craft.step(command.get("omega", 0.0), command.get("speed", craft.trim_speed), 0.0, command.get("altitude", craft.h0),
+                   0.0, throttle=command.get("throttle"), bank=command.get("bank"))  # fmt: skip
+        v[i], w[i] = craft.v, craft.omega
+    return v, w
+
+
+def _craft(airframe: str, speed: float, altitude: float) -> Craft | None:
+    try:
+        c = Craft(airframe, x=0.0, y=0.0, psi=0.0, speed=speed, altitude=altitude)
+    except SdfastError:
+        return None
+    c.h0 = altitude
+    return c
+
+
+def _trim_range(airframe: str, altitude: float) -> tuple[float, float]:
+    grid = np.arange(5.0, 300.0, 2.5)
+    ok = [v for v in grid if _craft(airframe, float(v), altitude) is not None]
+    if not ok:
+        raise SdfastError(f"airframe: the {airframe} trims at no speed between 5 and 300 m/s at {altitude:g} m")
+    return float(min(ok)), float(max(ok))
+
+
+def _rate(airframe: str, v: float, altitude: float, throttle: float, bank: float) -> float:
+    """Mean rate of speed (m/s^2) over 2 s after a 1 s roll-in at ``bank``, level."""
+    c = _craft(airframe, v, altitude)
+    if c is None:
+        return math.nan
+    _fly(c, 1.0, bank=bank)
+    speeds, _ = _fly(c, 2.0, bank=bank, throttle=throttle)
+    return float((speeds[-1] - speeds[0]) / 2.0 * len(speeds) / (len(speeds) - 1))
+
+
+def _sustained(airframe: str, v: float, altitude: float) -> float:
+    """Largest turn rate held level at full throttle without losing speed (bisection on the
+    bank, up to 60 degrees)."""
+    lo, hi = 0.0, math.radians(60.0)
+    if _rate(airframe, v, altitude, 1.0, lo) < 0.0:
+        return 0.0
+    for _ in range(7):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _rate(airframe, v, altitude, 1.0, mid) >= 0.0 else (lo, mid)
+    return G * math.tan(lo) / v
+
+
+def _turn_response(airframe: str, v: float, altitude: float, omega: float) -> dict[str, float]:
+    c = _craft(airframe, v, altitude)
+    if c is None:
+        raise SdfastError(f"leader_speed: the {airframe} cannot be trimmed at {v:g} m/s")
+    _, w = _fly(c, 6.0, omega=omega, speed=v)
+    t = (np.arange(len(w)) + 1) * c.dt
+    frac = w / omega
+
+    def first(level: float) -> float:
+        above = np.nonzero(frac >= level)[0]
+        return float(t[above[0]]) if above.size else math.inf
+
+    return {"t63": first(0.63), "t90": first(0.9), "delay": float(np.sum(1.0 - frac) * c.dt)}
+
+
+def identify(airframe: str = "J3Cub", *, leader_speed: float | None = None, altitude: float = 300.0,
+             points: int = 6) -> Envelope:  # fmt: skip
+    """Measure ``airframe``'s envelope on its JSBSim model and return aircraft-model keywords
+    it can fly (each limit a share of what it measures, :data:`MARGIN`).
+
+    The trim range is found on a 2.5 m/s grid. At ``points`` speeds across it: the rate of
+    speed at full throttle and at idle, straight and in a level turn banked 30 degrees; the
+    largest sustained level turn rate. The model's speed band is the speeds (at least 15 %
+    over the slowest trim) whose full-throttle turn gains at least ``MARGIN["band"]`` of the
+    best such gain; its acceleration the smallest gain and loss in the band (turning for the gain)
+    times ``MARGIN["speed"]``; its turn rate the smallest sustained rate in the band times
+    ``MARGIN["turn"]``, at most a 30-degree bank at the top speed; its delay the turn
+    response's equivalent delay.
+
+    Parameters
+    ----------
+    airframe : str, optional
+        A JSBSim aircraft (default "J3Cub").
+    leader_speed : float, optional
+        The leader's speed (m/s) for the model; default the middle of the band.
+    altitude : float, optional
+        Metres above sea level, > 0.
+    points : int, optional
+        Speeds measured across the trim range, >= 3.
+
+    Returns
+    -------
+    Envelope
+
+    Raises
+    ------
+    TypeError
+        A non-string airframe, a non-integer ``points``.
+    SdfastError (a ValueError)
+        An unknown airframe, one that trims nowhere or has no speed band, a leader speed
+        outside the band.
+    """
+    name = check_airframe(airframe)
+    h = positive_float(altitude, "altitude")
+    if not isinstance(points, int) or isinstance(points, bool):
+        raise TypeError(f"points: expected an int, got {type(points).__name__}")
+    if points < 3:
+        raise SdfastError(f"points: expected at least 3 speeds, got {points}")
+    v_lo, v_hi = _trim_range(name, h)
+    speeds = np.linspace(1.15 * v_lo, v_hi, points)
+    bank = MARGIN["bank"]
+    gain = np.array([_rate(name, v, h, 1.0, 0.0) for v in speeds])
+    loss = np.array([_rate(name, v, h, 0.0, 0.0) for v in speeds])
+    turn_gain = np.array([_rate(name, v, h, 1.0, bank) for v in speeds])
+    turn_loss = np.array([_rate(name, v, h, 0.0, bank) for v in speeds])
+    sustained = np.array([_sustained(name, v, h) for v in speeds])
+    climb = speeds * gain / G
+    band = speeds[turn_gain >= MARGIN["band"] * max(float(np.max(turn_gain)), 0.0)]
+    if band.size == 0 or np.max(turn_gain) <= 0.0:
+        raise SdfastError(f"airframe: the {name} gains no speed in a 30-degree turn at full throttle at any speed")
+    vmin, vmax = float(band[0]), float(band[-1])
+    if vmax - vmin < 1.0:
+        raise SdfastError(f"airframe: the {name}'s speed band is {vmin:g}-{vmax:g} m/s, too narrow to plan in")
+    inside = (speeds >= vmin) & (speeds <= vmax)
+    vl = 0.5 * (vmin + vmax) if leader_speed is None else positive_float(leader_speed, "leader_speed")
+    if not vmin <= vl < vmax:
+        raise SdfastError(f"leader_speed: {vl:g} m/s is outside the {name}'s band [{vmin:g}, {vmax:g}) m/s")
+    omega = min(float(np.min(sustained[inside])) * MARGIN["turn"], G * math.tan(bank) / vmax)
+    response = _turn_response(name, vl, h, omega)
+    model = {
+        "leader_speed": round(vl, 2), "min_speed": round(vmin, 2), "max_speed": round(vmax, 2),
+        "acceleration": (round(float(np.min(turn_gain[inside])) * MARGIN["speed"], 3),
+                         round(float(np.min(-loss[inside])) * MARGIN["speed"], 3)),
+        "omega_max": round(omega, 3), "delay": round(math.ceil(response["delay"] * 20.0) / 20.0, 2),
+        "climb_rate": round(float(np.min(climb[inside])) * MARGIN["speed"], 2),
+    }  # fmt: skip
+    return Envelope(airframe=name, trim_range=(v_lo, v_hi), speeds=speeds, gain=gain, loss=loss, turn_gain=turn_gain,
+                    turn_loss=turn_loss, sustained_turn=sustained, climb=climb, turn_response=response, model=model)  # fmt: skip
