@@ -346,12 +346,13 @@ FLOWN_ARRIVAL = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_toleran
 FLOWN_DT = 0.01
 
 
-def flown_times(mission: Mission, d: np.ndarray) -> np.ndarray:
+def flown_times(mission: Mission, d: np.ndarray, flight_model: Any = None) -> np.ndarray:
     """Seconds to fly leader-frame displacements ``d`` (..., D) in the simulator, tracking the
     aircraft model's plan until the UAV holds its slot (:func:`sdfast.simulate_switch` with
     ``guidance="plan"``, :data:`FLOWN_ARRIVAL`). In 3-D the horizontal flight is flown and the
     vertical channel (decoupled, at the plan's constant climb rate) adds nothing beyond the
-    climb time ``|dz| / climb_rate``."""
+    climb time ``|dz| / climb_rate``. ``flight_model``: None (the kinematic simulator) or a
+    6-DOF :class:`sdfast.sixdof.FlightModel`."""
     from .kinematics import simulate_switch  # the simulator builds on the cost model's plans
 
     if mission.model != "aircraft":
@@ -359,6 +360,14 @@ def flown_times(mission: Mission, d: np.ndarray) -> np.ndarray:
     kw = aircraft_model(mission)
     d = np.asarray(d, dtype=float)
     flat = d[..., :2].reshape(-1, 2)
+    if flight_model is not None:
+        times = flight_model.flown_times(flat, **{k: v for k, v in kw.items() if v is not None}).reshape(d.shape[:-1])
+        if not np.all(np.isfinite(times)):
+            raise MissionError(f"a switch flown on the {flight_model.airframe} did not hold its slot in its time limit "
+                               "(3 x its plan time + 30 s): is the mission inside the airframe's envelope?")  # fmt: skip
+        if d.shape[-1] == 3 and mission.climb_rate is not None:
+            times = np.maximum(times, np.abs(d[..., 2]) / mission.climb_rate)
+        return times
     accel = math.inf if kw["acceleration"] is None else kw["acceleration"]
     run = simulate_switch(np.zeros(2), flat, leader_speed=kw["leader_speed"], max_speed=kw["max_speed"],
                           v_min=kw["min_speed"], accel_max=accel, omega_max=kw["omega_max"], delay=kw["delay"],
@@ -372,10 +381,12 @@ def flown_times(mission: Mission, d: np.ndarray) -> np.ndarray:
     return times
 
 
-def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostModel:
+def flown_costs(mission: Mission, *, standby: np.ndarray | None = None, flight_model: Any = None) -> CostModel:
     """:func:`time_costs` with every switch priced by flying it (:func:`flown_times`): the
     transitions and the flights from the standby points, or with the mission's finite idle
-    time from where the (planned) return flights are when the command comes.
+    time from where the (planned) return flights are when the command comes. By default the
+    kinematic simulator flies them; ``flight_model="jsbsim:J3Cub"`` (or a
+    :class:`sdfast.sixdof.FlightModel`) a JSBSim 6-DOF aircraft (``sdfast[jsbsim]``).
 
     Parameters
     ----------
@@ -383,6 +394,9 @@ def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostM
         With ``model = "aircraft"`` (its plans are what the simulator tracks).
     standby : ndarray, shape (N, D), optional, keyword-only
         The SD points; default :func:`sdfast.standby_points`.
+    flight_model : str or FlightModel, optional, keyword-only
+        "kinematic" (default), "jsbsim" (the J3Cub), "jsbsim:AIRFRAME" or a
+        :class:`sdfast.sixdof.FlightModel`.
 
     Returns
     -------
@@ -393,6 +407,9 @@ def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostM
     ------
     MissionError (a ValueError)
         A mission without the aircraft model, or 3-D slots the simulator cannot fly.
+    SdfastError (a ValueError)
+        An unknown flight model or airframe, a slot speed the airframe cannot be trimmed at,
+        a switch the 6-DOF aircraft does not hold in its time limit.
 
     Examples
     --------
@@ -401,14 +418,17 @@ def flown_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostM
     >>> sdfast.flown_costs(mission).transition.shape
     (5, 5, 5)
     """
+    from .sixdof import flight_model as _flight_model
+
+    fm = _flight_model(flight_model)
     sd = standby_points(mission) if standby is None else standby
     slots = mission.slots
-    c = with_formation(flown_times(mission, slots[:, None, :, :] - slots[:, :, None, :]))
+    c = with_formation(flown_times(mission, slots[:, None, :, :] - slots[:, :, None, :], fm))
     if mission.idle_time is None:
-        c0 = with_formation(flown_times(mission, slots - sd[:, None, :]))
+        c0 = with_formation(flown_times(mission, slots - sd[:, None, :], fm))
     else:
         reach = return_flights(mission, sd, mission.idle_time).reach
-        c0 = with_formation(flown_times(mission, slots[:, None, :, :] - reach[:, :, None, :]))
+        c0 = with_formation(flown_times(mission, slots[:, None, :, :] - reach[:, :, None, :], fm))
     return CostModel(mission.names, c, c0, sd)
 
 

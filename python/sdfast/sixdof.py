@@ -246,3 +246,74 @@ def fly_switch(
         out.update(times=times[: last + 1], paths=paths[:, : last + 1], leader_path=lead_path[: last + 1],
                    reference=np.stack([r["pos"][: last + 1] for r in refs]))  # fmt: skip
     return FlownSwitch(**out)
+
+
+class FlightModel:
+    """The 6-DOF flight model that :func:`sdfast.flown_costs` (``flight_model=``), ``sdfast
+    run --flown --flight-model jsbsim:AIRFRAME`` and ``sdfast simulate --flight-model ...``
+    fly switches with: JSBSim's ``airframe`` at ``altitude`` (m above sea level).
+
+    Examples
+    --------
+    >>> import sdfast.sixdof as sixdof
+    >>> sixdof.FlightModel("J3Cub")                      # doctest: +SKIP
+    FlightModel('J3Cub', altitude=300.0)
+    """
+
+    def __init__(self, airframe: str = "J3Cub", *, altitude: float = 300.0) -> None:
+        self.airframe = check_airframe(airframe)
+        self.altitude = positive_float(altitude, "altitude")
+
+    def __repr__(self) -> str:
+        return f"FlightModel({self.airframe!r}, altitude={self.altitude!r})"
+
+    def fly(self, start: Any, target: Any, *, record: bool = False, **model: Any) -> FlownSwitch:
+        """:func:`fly_switch` on this airframe and altitude."""
+        return fly_switch(start, target, airframe=self.airframe, altitude=self.altitude, record=record, **model)
+
+    def flown_times(self, d: Any, **model: Any) -> np.ndarray:
+        """Seconds until a UAV holds its slot, for leader-frame displacements ``d`` (M, 2)
+        flown from the origin (each with the leader; zero displacements take 0 s)."""
+        disp = finite_array(d, "d").reshape(-1, 2)
+        out = np.zeros(len(disp))
+        moving = np.nonzero(np.any(disp != 0.0, axis=1))[0]
+        for chunk in np.array_split(moving, max(1, math.ceil(len(moving) / 32))):
+            if chunk.size:
+                out[chunk] = self.fly(np.zeros((chunk.size, 2)), disp[chunk], **model).arrival_time
+        return out
+
+
+def flight_model(spec: Any) -> FlightModel | None:
+    """A flight model from ``spec``: None or "kinematic" (sdfast's kinematic simulator, None),
+    "jsbsim" (the J3Cub), "jsbsim:AIRFRAME", or a :class:`FlightModel`."""
+    if spec is None or isinstance(spec, FlightModel):
+        return spec
+    if not isinstance(spec, str):
+        raise TypeError(f"flight_model: expected 'kinematic', 'jsbsim[:AIRFRAME]' or a FlightModel, got {type(spec).__name__}")
+    if spec == "kinematic":
+        return None
+    kind, _, airframe = spec.partition(":")
+    if kind != "jsbsim":
+        raise SdfastError(f"flight_model: expected 'kinematic' or 'jsbsim[:AIRFRAME]', got {spec!r}")
+    return FlightModel(airframe or "J3Cub")
+
+
+def fly_scenario(mission: Any, start: int, sequence: list[int], model: FlightModel) -> list[dict[str, Any]]:
+    """Every formation switch of a scenario flown on ``model``, both approaches: from the
+    previous formation's slots (approach 1) and from the standby points (approach 2), all
+    UAVs together with the leader. One row per switch and approach: the origin and target
+    (0: the SD points) and the :class:`FlownSwitch`."""
+    from .costs import aircraft_model, standby_points
+
+    kw = aircraft_model(mission)
+    kw = {k: v for k, v in kw.items() if v is not None}
+    sd = standby_points(mission)[:, :2]
+    slots = mission.slots[..., :2]
+    rows = []
+    prev = start
+    for nxt in sequence:
+        for approach, origin, points in ((1, prev, slots[:, prev - 1]), (2, 0, sd)):
+            rows.append({"approach": approach, "origin": origin, "target": nxt,
+                         "flight": model.fly(points, slots[:, nxt - 1], **kw)})  # fmt: skip
+        prev = nxt
+    return rows
