@@ -84,6 +84,10 @@ GAINS = {
 }  # fmt: skip
 
 
+#: JSBSim steps (of its default 1/120 s) per autopilot step.
+SUBSTEPS = 2
+
+
 class Craft:
     """One JSBSim aircraft, trimmed straight and level at ``speed`` (m/s) on sdfast heading
     ``psi`` (rad) at Earth position ``(x, y)`` and ``altitude`` (m above sea level), flown by
@@ -115,7 +119,8 @@ class Craft:
                               f"and {altitude:g} m")  # fmt: skip
         self.fdm = fdm
         self.airframe = airframe
-        self.dt = fdm.get_delta_t()
+        self.substeps = SUBSTEPS
+        self.dt = fdm.get_delta_t() * SUBSTEPS
         self.x, self.y, self.h = float(x), float(y), float(altitude)
         self.trim_speed = speed
         self.trim_throttle = throttle
@@ -172,11 +177,18 @@ class Craft:
             f["fcs/throttle-cmd-norm"] = throttle
         else:
             self._throttle(speed, accel)
+        h = dt / self.substeps
         vn, ve = self.vn, self.ve
+        for _ in range(self.substeps - 1):
+            f.run()
+            n, e = f["velocities/v-north-fps"] * FT, f["velocities/v-east-fps"] * FT
+            self.x += 0.5 * (vn + n) * h
+            self.y -= 0.5 * (ve + e) * h
+            vn, ve = n, e
         f.run()
         self.read()
-        self.x += 0.5 * (vn + self.vn) * dt
-        self.y -= 0.5 * (ve + self.ve) * dt
+        self.x += 0.5 * (vn + self.vn) * h
+        self.y -= 0.5 * (ve + self.ve) * h
 
     def _throttle(self, speed: float, accel: float) -> None:
         k, f, dt = GAINS, self.fdm, self.dt

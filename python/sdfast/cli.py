@@ -189,7 +189,14 @@ def _evaluate_flown(mission: Mission, args: argparse.Namespace) -> MissionResult
     """The mission priced by flying every switch (the simulator tracking each plan)."""
     if mission.model != "aircraft":
         raise UsageError('--flown: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
-    return _evaluate(mission, args, "flown", flown_costs(mission))
+    return _evaluate(mission, args, "flown", flown_costs(mission, flight_model=_flight_model(args)))
+
+
+def _flight_model(args: argparse.Namespace) -> Any:
+    """``--flight-model``: None (the kinematic simulator) or a 6-DOF flight model."""
+    from .sixdof import flight_model
+
+    return flight_model(getattr(args, "flight_model", None))
 
 
 def print_choices(mission: Mission, results: dict[str, MissionResult], out: TextIO) -> None:
@@ -359,7 +366,7 @@ def run(args: argparse.Namespace) -> None:
     if straight is not None:
         print_straight_line(res, straight, sys.stdout)
     if flown is not None:
-        print_flown(res, flown, sys.stdout)
+        print_flown(res, flown, sys.stdout, _flight_model(args))
     print_realism(mission, sections, sys.stdout)
     if table is not None:
         print(file=sys.stdout)
@@ -422,6 +429,9 @@ def simulate(args: argparse.Namespace) -> None:
     start, *sequence = _scenario(args.scenario, mission.n_formations)
     if args.avoid:
         return simulate_avoid(mission, start, sequence, args)
+    model = _flight_model(args)
+    if model is not None:
+        return simulate_sixdof(mission, start, sequence, model, Path(args.mission).name)
     omega = args.omega_max if args.omega_max is not None else (mission.omega_max or 0.5)
     delay = args.delay if args.delay is not None else mission.delay
     args.omega_max, args.delay = omega, delay
@@ -473,6 +483,42 @@ def simulate(args: argparse.Namespace) -> None:
         title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s (dashed: turn-aware paths)"
         plot_scenario(mission, standby_points(mission), reports, args.plot, title=title, turns=(args.omega_max, args.delay))
         print(f"  plot: {args.plot}")
+
+
+def simulate_sixdof(mission: Mission, start: int, sequence: list[int], model: Any, name: str) -> None:
+    """``simulate --flight-model jsbsim[:AIRFRAME]``: every switch of the scenario flown on the
+    6-DOF aircraft, all UAVs together with the leader, both approaches."""
+    from .sixdof import fly_scenario
+
+    if mission.model != "aircraft":
+        raise UsageError('--flight-model: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
+    rows = fly_scenario(mission, start, sequence, model)
+    label = f"{start} | " + "-".join(map(str, sequence))
+    print(f"{name}: scenario {label} flown on JSBSim's {model.airframe} (6-DOF), "
+          f"standby: {mission.standby}")  # fmt: skip
+    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'plan (s)':>9}{'holds (s)':>10}{'flown (s)':>10}"
+          f"{'track (m)':>10}{'to leader (m)':>14}")  # fmt: skip
+    sums = {name: [0.0, 0.0, 0.0, 0.0] for name in mission.names}
+    for row in rows:
+        f = row["flight"]
+        frm = "SD" if row["origin"] == 0 else str(row["origin"])
+        for j, name in enumerate(mission.names):
+            flown = f"{f.arrival_time[j]:.2f}" if math.isfinite(f.arrival_time[j]) else "no hold"
+            print(f"  {name:<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}{f.plan_time[j]:>9.2f}"
+                  f"{f.planned_hold[j]:>10.2f}{flown:>10}{f.tracking_error[j]:>10.2f}{f.leader_separation[j]:>14.2f}")  # fmt: skip
+            k = 0 if row["approach"] == 1 else 2
+            sums[name][k] += f.plan_time[j]
+            sums[name][k + 1] += f.arrival_time[j]
+        sep = f"{f.separation:.2f} m" if math.isfinite(f.separation) else "none (one UAV)"
+        print(f"  {'':<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}least separation {sep}, "
+              f"wall {f.wall_time:.2f} s")  # fmt: skip
+    print()
+    print(f"  {'UAV':<10}{'t_p plan':>10}{'t_p flown':>10}{'t_0 plan':>10}{'t_0 flown':>10}{'Delta plan':>12}{'Delta flown':>12}")
+    for name, (tp, tpf, t0, t0f) in sums.items():
+        d = [_pct((a - b) / a) if a > 0 and math.isfinite(a) and math.isfinite(b) else "-" for a, b in ((tp, t0), (tpf, t0f))]
+        print(f"  {name:<10}{tp:>10.2f}{tpf:>10.2f}{t0:>10.2f}{t0f:>10.2f}{d[0]:>12}{d[1]:>12}")
+    print("  plan: the plan's time; holds: when the plan itself holds the slot (1 m, 0.5 m/s, 0.1 rad for 1 s);")
+    print("  flown: when the 6-DOF aircraft holds it; track: largest distance to the plan while it is flown (s, m).")
 
 
 def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argparse.Namespace) -> None:
@@ -670,6 +716,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--heading", choices=HEADINGS, help="with --omega-max: arrive on the leader's heading (matched) or any (free)")
     p.add_argument("--delay", type=float, metavar="S", help="with --omega-max: actuator delay before a turn, s")
     p.add_argument("--flown", action="store_true", help="also price every switch by flying it (aircraft model): flown Delta beside planned")
+    p.add_argument("--flight-model", metavar="MODEL",
+                   help="with --flown: kinematic (default) or jsbsim[:AIRFRAME], a JSBSim 6-DOF aircraft (sdfast[jsbsim])")  # fmt: skip
     p.add_argument("--avoid", action="store_true", help="plan every switch without collisions (the mission's safety_distance) and price it")
     p.add_argument("--safety-distance", type=float, metavar="M", help="safety distance for collision screening and --avoid, m (overrides the file)")
     p.add_argument("--model", choices=MODEL_CHOICES, help="price flights by the thesis' model or the aircraft model (overrides the file)")
@@ -700,6 +748,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--arrival-radius", type=float, default=5.0, help="arrival distance, m (default 5)")
     q.add_argument("--standby", choices=STANDBY_CHOICES, help="how standby points are chosen (overrides the file)")
     q.add_argument("--plot", metavar="PATH", help="draw the leader-frame paths (PNG)")
+    q.add_argument("--flight-model", metavar="MODEL",
+                   help="kinematic (default) or jsbsim[:AIRFRAME]: fly the plans on a JSBSim 6-DOF aircraft (sdfast[jsbsim])")  # fmt: skip
     q.add_argument("--avoid", action="store_true", help="plan the scenario's switches without collisions (the safe plans, not the simulator)")
     q.add_argument("--safety-distance", type=float, metavar="M", help="with --avoid: safety distance, m (overrides the file)")
     return parser
@@ -729,6 +779,8 @@ def _main(argv: Sequence[str] | None) -> int:
                 raise UsageError("--table lists every scenario; it cannot be combined with --sample")
             if args.table and args.standby == "all":
                 raise UsageError("--table shows one standby choice; pick one with --standby")
+            if args.flight_model is not None and not args.flown:
+                raise UsageError("--flight-model: says what flies the switches of --flown; add --flown")
             if args.plot and args.standby == "all":
                 raise UsageError("--plot shows one standby choice; pick one with --standby")
             with _cluster(args):

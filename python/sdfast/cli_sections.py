@@ -40,9 +40,11 @@ def print_beside(shown: MissionResult, other: MissionResult, title: str, label: 
         print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(o.delta_avg):>{width}}", file=out)
 
 
-def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO) -> None:
-    """Delta_avgT from planned and from flown switch times, row by row."""
-    title = "the same mission priced by flying every switch (the simulator tracking each plan until it holds the slot)"
+def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO, model: Any = None) -> None:
+    """Delta_avgT from planned and from flown switch times, row by row; ``model``: the 6-DOF
+    flight model that flew them (None: the kinematic simulator)."""
+    who = "the simulator" if model is None else f"JSBSim's {model.airframe} (6-DOF)"
+    title = f"the same mission priced by flying every switch ({who} tracking each plan until it holds the slot)"
     print_beside(flown, planned, title, "planned Delta_avgT", 20, out)
 
 
