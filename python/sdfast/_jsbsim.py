@@ -84,7 +84,8 @@ GAINS = {
 }  # fmt: skip
 
 
-#: JSBSim steps (of its default 1/120 s) per autopilot step.
+#: JSBSim's steps per second (its default), and JSBSim steps per autopilot step.
+RATE = 120.0
 SUBSTEPS = 2
 
 
@@ -101,6 +102,7 @@ class Craft:
             if not fdm.load_model(airframe):  # pragma: no cover - check_airframe found its file
                 raise SdfastError(f"airframe: JSBSim could not load {airframe!r}")
             fdm.disable_output()
+            fdm.set_dt(1.0 / RATE)
             fdm["ic/h-sl-ft"] = altitude / FT
             fdm["ic/vt-fps"] = speed / FT
             fdm["ic/psi-true-deg"] = math.degrees(-psi) % 360.0
@@ -120,7 +122,7 @@ class Craft:
         self.fdm = fdm
         self.airframe = airframe
         self.substeps = SUBSTEPS
-        self.dt = fdm.get_delta_t() * SUBSTEPS
+        self.dt = SUBSTEPS / RATE
         self.x, self.y, self.h = float(x), float(y), float(altitude)
         self.trim_speed = speed
         self.trim_throttle = throttle
@@ -130,6 +132,11 @@ class Craft:
         self.i_v = 0.0
         self.throttle_slope = 0.0  # d throttle / d speed at trim, from the trim table if known
         self.read()
+
+    @staticmethod
+    def step_seconds() -> float:
+        """The autopilot's step (s): :data:`SUBSTEPS` of JSBSim's default step."""
+        return SUBSTEPS / RATE
 
     def read(self) -> None:
         """The state the autopilot and tracker use, in sdfast's units and frame."""

@@ -175,19 +175,95 @@ def fly_switch(
         raise SdfastError("model: 6-DOF flights start in the slot state (no start_heading or start_speed)")
     plans = plan_switch(a, b, **model)
     vl = float(model["leader_speed"])
-    vmax = float(model["max_speed"])
-    vmin = float(plans.start_speed[0]) if model.get("min_speed") is None else float(model["min_speed"])
     slot_speed = float(plans.start_speed[0])
+    vmin = slot_speed if model.get("min_speed") is None else float(model["min_speed"])
+    plan_t = np.asarray(plans.time, dtype=float).reshape(-1)
+    dt = Craft.step_seconds()
+    times = np.arange(int(math.ceil((3.0 * float(np.max(plan_t)) + 30.0) / dt)) + 1) * dt
+    seg = np.asarray(plans.segments).reshape(len(a), MAX_PIECES, 4)
+    refs = [_plan_reference(seg[j], a[j], slot_speed, vl, times, float(plan_t[j]), b[j]) for j in range(len(a))]
+    out = _fly(name, h0, a, b, refs, plan_t, times, vl=vl, slot_speed=slot_speed, speeds=(vmin, float(model["max_speed"])),
+               record=record)  # fmt: skip
+    out["word"] = np.asarray(plans.word, dtype=object).reshape(-1)
+    return FlownSwitch(**out)
+
+
+def _path_reference(points: np.ndarray, times: np.ndarray, vl: float) -> dict[str, np.ndarray]:
+    """The reference flight of leader-frame ``points`` (n, D) sampled at ``times``: its Earth
+    positions, and heading, speed, turn rate, rate of speed and climb rate by differences."""
+    dim = points.shape[1]
+    pos = np.zeros((len(times), 3))
+    pos[:, :dim] = points
+    pos[:, 0] += vl * times
+    vel = np.gradient(pos, times, axis=0)
+    v = np.hypot(vel[:, 0], vel[:, 1])
+    psi = np.unwrap(np.arctan2(vel[:, 1], vel[:, 0]))
+    return {"pos": pos, "psi": psi, "v": v, "omega": np.gradient(psi, times), "accel": np.gradient(v, times),
+            "climb": vel[:, 2]}  # fmt: skip
+
+
+def fly_deconfliction(plan: Any, *, airframe: str = "J3Cub", altitude: float = 300.0, record: bool = False,
+                      min_speed: float | None = None) -> FlownSwitch:  # fmt: skip
+    """Fly a collision-free switch (:func:`sdfast.deconflict`, aircraft model) on JSBSim
+    aircraft: each UAV waits in its slot for its delay, then tracks its certified flight
+    (:meth:`sdfast.Deconfliction.positions`) and holds its slot; ``separation`` and
+    ``leader_separation`` are what the 6-DOF aircraft keep.
+
+    Parameters
+    ----------
+    plan : Deconfliction
+        A plan of the aircraft model (made with ``omega_max``).
+    airframe, altitude, record
+        As :func:`fly_switch`.
+    min_speed : float, optional
+        The slowest speed the tracker may command (m/s): the envelope's ``min_speed`` the
+        plan was made with (a Deconfliction does not keep it); default the slowest speed of
+        the certified flights.
+
+    Returns
+    -------
+    FlownSwitch
+        ``plan_time`` is each UAV's arrival (delay + flight), ``word`` the plans' words.
+
+    Raises
+    ------
+    TypeError
+        Not a Deconfliction, a non-string airframe.
+    SdfastError (a ValueError)
+        A plan of the thesis' straight lines, an unknown airframe, a slot speed the airframe
+        cannot be trimmed at.
+    """
+    from .avoid import Deconfliction
+
+    if not isinstance(plan, Deconfliction):
+        raise TypeError(f"plan: expected a Deconfliction (sdfast.deconflict), got {type(plan).__name__}")
+    if plan.model != "aircraft":
+        raise SdfastError("plan: 6-DOF flights fly the aircraft model's plans; deconflict with omega_max")
+    name = check_airframe(airframe)
+    h0 = positive_float(altitude, "altitude")
+    arrival = np.asarray(plan.arrival, dtype=float)
+    dt = Craft.step_seconds()
+    times = np.arange(int(math.ceil((3.0 * float(np.max(arrival)) + 30.0) / dt)) + 1) * dt
+    paths = plan.positions(times)
+    refs = [_path_reference(paths[j], times, plan.leader_speed) for j in range(len(paths))]
+    slowest = min(float(np.min(r["v"])) for r in refs)
+    vmin = slowest if min_speed is None else positive_float(min_speed, "min_speed")
+    out = _fly(name, h0, plan.start, plan.target, refs, arrival, times, vl=plan.leader_speed, slot_speed=plan.start_speed,
+               speeds=(vmin, plan.top_speed), record=record)  # fmt: skip
+    out["word"] = np.asarray(plan.word, dtype=object)
+    return FlownSwitch(**out)
+
+
+def _fly(name: str, h0: float, a: np.ndarray, b: np.ndarray, refs: list[dict[str, np.ndarray]], plan_t: np.ndarray,
+         times: np.ndarray, *, vl: float, slot_speed: float, speeds: tuple[float, float], record: bool) -> dict[str, Any]:  # fmt: skip
+    """Fly K followers on their reference flights ``refs`` and the leader on its line, all
+    stepped together, until every follower holds its slot ``b`` (K, D) or ``times`` end."""
     wall = _time.perf_counter()
     leader = Craft(name, x=0.0, y=0.0, psi=0.0, speed=vl, altitude=h0)
     crafts = [Craft(name, x=float(p[0]), y=float(p[1]), psi=0.0, speed=slot_speed,
                     altitude=h0 + (float(p[2]) if len(p) == 3 else 0.0)) for p in a]  # fmt: skip
     dt = leader.dt
-    horizon = 3.0 * float(np.max(plans.time)) + 30.0
-    n = int(math.ceil(horizon / dt)) + 1
-    times = np.arange(n) * dt
-    seg = np.asarray(plans.segments).reshape(len(a), MAX_PIECES, 4)
-    refs = [_plan_reference(seg[j], a[j], slot_speed, vl, times, float(plans.time[j]), b[j]) for j in range(len(a))]
+    n = len(times)
     lead_ref = _plan_reference(np.zeros((1, 4)), np.zeros(a.shape[1]), vl, vl, times, 0.0, np.zeros(a.shape[1]))
     pt, ps = int(round(TRACKER["preview_turn"] / dt)), int(round(TRACKER["preview_speed"] / dt))
     k_all = len(crafts)
@@ -197,10 +273,10 @@ def fly_switch(
     sep = math.inf
     arrival = np.full(k_all, np.inf)
     held_since = np.full(k_all, np.nan)
-    plan_t = np.asarray(plans.time, dtype=float).reshape(-1)
     paths = np.zeros((k_all, n, 3)) if record else None
     lead_path = np.zeros((n, 3)) if record else None
     hold = HOLD
+    pairs = np.triu_indices(k_all, 1)
     last = n - 1
     for i in range(n):
         now = times[i]
@@ -209,18 +285,17 @@ def fly_switch(
         if record:
             paths[:, i] = pos
             lead_path[i] = lpos
-        lead_sep = np.minimum(lead_sep, np.linalg.norm(pos - lpos, axis=1))
+        lead_sep = np.minimum(lead_sep, np.sqrt(np.sum((pos - lpos) ** 2, axis=1)))
         if k_all > 1:
-            d = np.linalg.norm(pos[:, None] - pos[None], axis=2)
-            sep = min(sep, float(np.min(d[np.triu_indices(k_all, 1)])))
+            diff = pos[pairs[0]] - pos[pairs[1]]
+            sep = min(sep, float(np.sqrt(np.min(np.sum(diff * diff, axis=1)))))
         for j, c in enumerate(crafts):
             r = refs[j]["pos"][i]
             if now <= plan_t[j]:
                 track[j] = max(track[j], math.hypot(c.x - r[0], c.y - r[1]))
                 alt_err[j] = max(alt_err[j], abs(c.h - h0 - r[2]))
             if math.isinf(arrival[j]):
-                slot = (b[j, 0] + vl * now, b[j, 1])
-                holds = (math.hypot(c.x - slot[0], c.y - slot[1]) <= hold["arrival_radius"]
+                holds = (math.hypot(c.x - b[j, 0] - vl * now, c.y - b[j, 1]) <= hold["arrival_radius"]
                          and abs(c.v - slot_speed) <= hold["speed_tolerance"]
                          and abs(wrap(c.psi)) <= hold["heading_tolerance"])  # fmt: skip
                 if not holds:
@@ -234,18 +309,17 @@ def fly_switch(
             break
         ip, iv = min(i + pt, n - 1), min(i + ps, n - 1)
         for j, c in enumerate(crafts):
-            _track(c, refs[j], i, (ip, iv), h0, vmin, vmax)
+            _track(c, refs[j], i, (ip, iv), h0, speeds[0], speeds[1])
         _track(leader, lead_ref, i, (ip, iv), h0, vl, vl)
     planned_hold = np.array([_reference_hold(r, b[j], vl, slot_speed, times) for j, r in enumerate(refs)])
     out = dict(
         arrival_time=arrival, plan_time=plan_t, planned_hold=planned_hold, tracking_error=track, altitude_error=alt_err,
-        separation=sep, leader_separation=lead_sep, word=np.asarray(plans.word, dtype=object).reshape(-1),
-        wall_time=_time.perf_counter() - wall,
+        separation=sep, leader_separation=lead_sep, wall_time=_time.perf_counter() - wall,
     )  # fmt: skip
     if record:
         out.update(times=times[: last + 1], paths=paths[:, : last + 1], leader_path=lead_path[: last + 1],
                    reference=np.stack([r["pos"][: last + 1] for r in refs]))  # fmt: skip
-    return FlownSwitch(**out)
+    return out
 
 
 class FlightModel:
