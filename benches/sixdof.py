@@ -20,7 +20,7 @@ import sdfast.envelope as envelope
 import sdfast.sixdof as sixdof
 
 # The cub mission's envelope (python/sdfast/data/cub.toml): inside the identified one.
-CUB = dict(leader_speed=30.0, min_speed=26.0, max_speed=35.0, acceleration=0.2, omega_max=0.15, delay=0.6)
+CUB = dict(leader_speed=30.0, min_speed=26.0, max_speed=35.0, acceleration=0.2, omega_max=0.14, delay=0.6)
 # What the kinematic model alone would accept for a J3Cub: faster turns and speed changes, a
 # short delay (each flown on the same autopilot).
 OUTSIDE = {

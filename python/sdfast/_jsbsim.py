@@ -9,6 +9,7 @@ true heading and its turn rate (+ left) minus the heading's rate.
 from __future__ import annotations
 
 import contextlib
+import io
 import math
 import os
 import sys
@@ -50,7 +51,8 @@ def check_airframe(airframe: Any) -> str:
 
 @contextlib.contextmanager
 def quiet() -> Iterator[None]:
-    """Silence what JSBSim's C++ core prints (its banner, trim reports) on stdout and stderr."""
+    """Silence what JSBSim prints (its banner, trim reports) on stdout and stderr: the C++
+    streams at the file descriptors, and what reaches Python's ``sys.stdout``/``sys.stderr``."""
     sys.stdout.flush()
     sys.stderr.flush()
     saved = [os.dup(1), os.dup(2)]
@@ -58,7 +60,8 @@ def quiet() -> Iterator[None]:
     try:
         os.dup2(devnull, 1)
         os.dup2(devnull, 2)
-        yield
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            yield
     finally:
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)

@@ -1,7 +1,15 @@
 """The aircraft model's envelope measured on a JSBSim aircraft (the optional extra
 ``sdfast[jsbsim]``; docs/guides/sixdof.md): trims, full-throttle and idle flights, level
 turns and a turn-rate step, and from them :func:`sdfast.plan_switch` keywords the airframe
-can fly."""
+can fly.
+
+Examples
+--------
+>>> import sdfast.envelope as envelope
+>>> env = envelope.identify("J3Cub", points=4)
+>>> env.model["min_speed"], env.model["max_speed"], env.model["acceleration"], env.model["omega_max"]
+(24.5, 38.0, (0.216, 0.215), 0.149)
+"""
 
 from __future__ import annotations
 
@@ -18,7 +26,7 @@ from .errors import SdfastError
 #: The share of each measured limit the returned model uses (conservative), the bank the
 #: model's turns may need at its top speed, and the share of the best full-throttle gain in a
 #: turn at that bank that the speed band keeps.
-MARGIN = {"speed": 0.7, "turn": 0.6, "bank": math.radians(30.0), "band": 0.8}
+MARGIN = {"speed": 0.7, "turn": 0.6, "bank": math.radians(30.0), "band": 0.75}
 
 
 class Envelope(OptimizeResult):
@@ -72,11 +80,24 @@ def _craft(airframe: str, speed: float, altitude: float) -> Craft | None:
 
 
 def _trim_range(airframe: str, altitude: float) -> tuple[float, float]:
-    grid = np.arange(5.0, 300.0, 2.5)
-    ok = [v for v in grid if _craft(airframe, float(v), altitude) is not None]
+    """Slowest and fastest trimmed speed: a scan every 10 m/s from 5 to 295 m/s, then each
+    edge bisected to 0.25 m/s (a failed trim costs several times a good one)."""
+
+    def trims(v: float) -> bool:
+        return _craft(airframe, v, altitude) is not None
+
+    ok = [v for v in np.arange(5.0, 300.0, 10.0) if trims(float(v))]
     if not ok:
         raise SdfastError(f"airframe: the {airframe} trims at no speed between 5 and 300 m/s at {altitude:g} m")
-    return float(min(ok)), float(max(ok))
+
+    def edge(inside: float, outside: float) -> float:
+        while abs(outside - inside) > 0.25:
+            mid = 0.5 * (inside + outside)
+            inside, outside = (mid, outside) if trims(mid) else (inside, mid)
+        return inside
+
+    low, high = float(min(ok)), float(max(ok))
+    return edge(low, max(low - 10.0, 1.0)), edge(high, high + 10.0)
 
 
 def _rate(airframe: str, v: float, altitude: float, throttle: float, bank: float) -> float:
@@ -116,16 +137,38 @@ def _turn_response(airframe: str, v: float, altitude: float, omega: float) -> di
     return {"t63": first(0.63), "t90": first(0.9), "delay": float(np.sum(1.0 - frac) * c.dt)}
 
 
+def _band(speeds: np.ndarray, values: np.ndarray, floor: float) -> tuple[float, float]:
+    """The speeds around the best of ``values`` where they stay at least ``floor``, the
+    edges interpolated linearly between the speeds measured and rounded inwards to 0.5 m/s."""
+    best = int(np.argmax(values))
+    lo = best
+    while lo > 0 and values[lo - 1] >= floor:
+        lo -= 1
+    hi = best
+    while hi < len(values) - 1 and values[hi + 1] >= floor:
+        hi += 1
+
+    def edge(inner: int, outer: int) -> float:
+        if outer == inner:
+            return float(speeds[inner])
+        f = (values[inner] - floor) / (values[inner] - values[outer])
+        return float(speeds[inner] + f * (speeds[outer] - speeds[inner]))
+
+    low = edge(lo, max(lo - 1, 0)) if lo > 0 else float(speeds[0])
+    high = edge(hi, min(hi + 1, len(values) - 1)) if hi < len(values) - 1 else float(speeds[-1])
+    return math.ceil(low * 2.0) / 2.0, math.floor(high * 2.0) / 2.0
+
+
 def identify(airframe: str = "J3Cub", *, leader_speed: float | None = None, altitude: float = 300.0,
              points: int = 6) -> Envelope:  # fmt: skip
     """Measure ``airframe``'s envelope on its JSBSim model and return aircraft-model keywords
     it can fly (each limit a share of what it measures, :data:`MARGIN`).
 
-    The trim range is found on a 2.5 m/s grid. At ``points`` speeds across it: the rate of
+    The trim range is found to 0.25 m/s. At ``points`` speeds across it: the rate of
     speed at full throttle and at idle, straight and in a level turn banked 30 degrees; the
     largest sustained level turn rate. The model's speed band is the speeds (at least 15 %
-    over the slowest trim) whose full-throttle turn gains at least ``MARGIN["band"]`` of the
-    best such gain; its acceleration the smallest gain and loss in the band (turning for the gain)
+    over the slowest trim) around the best full-throttle gain in a turn where that gain stays
+    at least ``MARGIN["band"]`` of the best (edges interpolated, rounded inwards to 0.5 m/s); its acceleration the smallest gain and loss in the band (turning for the gain)
     times ``MARGIN["speed"]``; its turn rate the smallest sustained rate in the band times
     ``MARGIN["turn"]``, at most a 30-degree bank at the top speed; its delay the turn
     response's equivalent delay.
@@ -168,24 +211,27 @@ def identify(airframe: str = "J3Cub", *, leader_speed: float | None = None, alti
     turn_loss = np.array([_rate(name, v, h, 0.0, bank) for v in speeds])
     sustained = np.array([_sustained(name, v, h) for v in speeds])
     climb = speeds * gain / G
-    band = speeds[turn_gain >= MARGIN["band"] * max(float(np.max(turn_gain)), 0.0)]
-    if band.size == 0 or np.max(turn_gain) <= 0.0:
+    if np.max(turn_gain) <= 0.0:
         raise SdfastError(f"airframe: the {name} gains no speed in a 30-degree turn at full throttle at any speed")
-    vmin, vmax = float(band[0]), float(band[-1])
+    vmin, vmax = _band(speeds, turn_gain, MARGIN["band"] * float(np.max(turn_gain)))
     if vmax - vmin < 1.0:
         raise SdfastError(f"airframe: the {name}'s speed band is {vmin:g}-{vmax:g} m/s, too narrow to plan in")
-    inside = (speeds >= vmin) & (speeds <= vmax)
     vl = 0.5 * (vmin + vmax) if leader_speed is None else positive_float(leader_speed, "leader_speed")
     if not vmin <= vl < vmax:
         raise SdfastError(f"leader_speed: {vl:g} m/s is outside the {name}'s band [{vmin:g}, {vmax:g}) m/s")
-    omega = min(float(np.min(sustained[inside])) * MARGIN["turn"], G * math.tan(bank) / vmax)
+
+    def least(values: np.ndarray) -> float:
+        """The smallest of ``values`` over the band (linear between the speeds measured)."""
+        grid = np.concatenate([[vmin], speeds[(speeds > vmin) & (speeds < vmax)], [vmax]])
+        return float(np.min(np.interp(grid, speeds, values)))
+
+    omega = min(least(sustained) * MARGIN["turn"], G * math.tan(bank) / vmax)
     response = _turn_response(name, vl, h, omega)
     model = {
         "leader_speed": round(vl, 2), "min_speed": round(vmin, 2), "max_speed": round(vmax, 2),
-        "acceleration": (round(float(np.min(turn_gain[inside])) * MARGIN["speed"], 3),
-                         round(float(np.min(-loss[inside])) * MARGIN["speed"], 3)),
+        "acceleration": (round(least(turn_gain) * MARGIN["speed"], 3), round(least(-loss) * MARGIN["speed"], 3)),
         "omega_max": round(omega, 3), "delay": round(math.ceil(response["delay"] * 20.0) / 20.0, 2),
-        "climb_rate": round(float(np.min(climb[inside])) * MARGIN["speed"], 2),
+        "climb_rate": round(least(climb) * MARGIN["speed"], 2),
     }  # fmt: skip
     return Envelope(airframe=name, trim_range=(v_lo, v_hi), speeds=speeds, gain=gain, loss=loss, turn_gain=turn_gain,
                     turn_loss=turn_loss, sustained_turn=sustained, climb=climb, turn_response=response, model=model)  # fmt: skip

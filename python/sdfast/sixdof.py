@@ -5,9 +5,15 @@ and every aircraft is stepped together (docs/guides/sixdof.md).
 
 Examples
 --------
+Two J3Cubs of the cub mission's envelope, from the V to the echelon (leader frame, m):
+
 >>> import sdfast.sixdof as sixdof
->>> cub = dict(leader_speed=27, max_speed=31, min_speed=25, acceleration=(0.4, 0.3), omega_max=0.15, delay=0.9)
->>> r = sixdof.fly_switch([0, 0], [-10, 30], **cub)      # doctest: +SKIP
+>>> cub = dict(leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2, omega_max=0.14, delay=0.6)
+>>> r = sixdof.fly_switch([[-50, 50], [-50, -50]], [[-50, -50], [-100, -100]], **cub)
+>>> r.word.tolist(), r.plan_time.round(2).tolist(), r.arrival_time.round(2).tolist()
+(['RSL', 'LRL'], [15.48, 18.07], [14.95, 17.42])
+>>> r.tracking_error.round(2).tolist(), round(r.separation, 2)   # m: to the plans, between the two
+([0.47, 0.53], 14.69)
 """
 
 from __future__ import annotations
@@ -330,8 +336,12 @@ class FlightModel:
     Examples
     --------
     >>> import sdfast.sixdof as sixdof
-    >>> sixdof.FlightModel("J3Cub")                      # doctest: +SKIP
+    >>> model = sixdof.FlightModel("J3Cub")
+    >>> model
     FlightModel('J3Cub', altitude=300.0)
+    >>> model.flown_times([[0, 0], [0, 50]], leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2,
+    ...                   omega_max=0.14, delay=0.6).round(2).tolist()
+    [0.0, 9.38]
     """
 
     def __init__(self, airframe: str = "J3Cub", *, altitude: float = 300.0) -> None:
