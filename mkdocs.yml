@@ -50,6 +50,7 @@ nav:
       - Standby objectives: guides/standby.md
       - Slot assignment: guides/assignment.md
       - Turns and the aircraft model: guides/aircraft.md
+      - Flown by a 6-DOF aircraft (JSBSim): guides/sixdof.md
       - Slot densities: guides/densities.md
       - Collisions and avoidance: guides/avoidance.md
       - Idle time, energy and Markov commands: guides/realism.md
@@ -63,6 +64,7 @@ nav:
       - reference/missions.md
       - reference/scenarios.md
       - reference/flight.md
+      - reference/sixdof.md
       - reference/safety.md
       - reference/realism.md
       - reference/densities.md

@@ -40,10 +40,11 @@ def switches(rng: np.random.Generator, count: int, scale: float = 50.0) -> tuple
 
 def flown_stats(model: dict, a: np.ndarray, b: np.ndarray) -> dict:
     """Fly each switch alone with the leader: tracking error, flown against planned."""
-    track, late, within, ratio, walls = [], [], [], [], []
+    track, late, within, ratio, walls, alt = [], [], [], [], [], []
     for s, t in zip(a, b):
         r = sixdof.fly_switch(s, t, **model)
         track.append(float(r.tracking_error[0]))
+        alt.append(float(r.altitude_error[0]))
         dt = float(r.arrival_time[0] - r.planned_hold[0])
         late.append(dt)
         within.append(bool(abs(dt) <= 0.02 * r.planned_hold[0] + 0.5))
@@ -53,6 +54,7 @@ def flown_stats(model: dict, a: np.ndarray, b: np.ndarray) -> dict:
     finite = np.isfinite(late)
     return {
         "tracking_error_m": dict(zip(("median", "p95", "max"), np.percentile(track, q).round(2).tolist())),
+        "altitude_error_m_max": round(max(alt), 2),
         "share_within_2m": round(float(np.mean(np.array(track) <= 2.0)), 3),
         "held": round(float(np.mean(finite)), 3),
         "flown_minus_planned_hold_s": dict(zip(("p5", "median", "p95"), np.percentile(np.array(late)[finite], [5, 50, 95]).round(2).tolist())) if finite.any() else None,

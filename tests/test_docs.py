@@ -146,7 +146,7 @@ def test_the_api_reference_has_an_entry_for_every_public_name():
     missing = sorted(set(sdfast.__all__) - set(entries))
     assert not missing, f"public names without a reference entry: {missing}"
     for name in entries:
-        if name not in ("dask", "checkpoint"):
+        if name not in ("dask", "checkpoint", "sixdof", "envelope"):
             assert name in sdfast.__all__, f"docs/reference/{entries[name]}: {name} is not public"
 
 
