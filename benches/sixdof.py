@@ -1,8 +1,8 @@
 """sdfast's plans flown on JSBSim's 6-DOF aircraft (needs sdfast[jsbsim]): the identified
 envelopes of the J3Cub and the c172p; the tracking error and flown against planned time of
 random formation-scale switches inside the J3Cub's identified envelope and outside it (the
-envelope the kinematic model alone would allow); deconflicted switches of the cub mission
-flown (the separations kept); the cub mission's formation Delta_avgT planned, flown on the
+envelope the kinematic model alone would allow); deconflicted switches of the j3cub mission
+flown (the separations kept); the j3cub mission's formation Delta_avgT planned, flown on the
 kinematic model and on the 6-DOF model; and the wall times.
 Run: python benches/sixdof.py [switches]   (writes benches/results/sixdof.json)"""
 
@@ -19,7 +19,7 @@ import sdfast
 import sdfast.envelope as envelope
 import sdfast.sixdof as sixdof
 
-# The cub mission's envelope (python/sdfast/data/cub.toml): inside the identified one.
+# The j3cub mission's envelope (python/sdfast/data/j3cub.toml): inside the identified one.
 CUB = dict(leader_speed=30.0, min_speed=26.0, max_speed=35.0, acceleration=0.2, omega_max=0.14, delay=0.6)
 # What the kinematic model alone would accept for a J3Cub: faster turns and speed changes, a
 # short delay (each flown on the same autopilot).
@@ -85,7 +85,7 @@ def main() -> None:
     for name, model in OUTSIDE.items():
         out[f"outside {name}"] = flown_stats(model, a[: count // 2], b[: count // 2])
         print("outside", name, json.dumps(out[f"outside {name}"]), flush=True)
-    mission = sdfast.load_mission(sdfast.examples.path("cub"))
+    mission = sdfast.load_mission(sdfast.examples.path("j3cub"))
     slots = mission.slots[..., :2]
     four = [sixdof.fly_switch(slots[:, i], slots[:, j], **CUB) for i in range(5) for j in range(5) if i != j]
     out["formation_switch_4_uavs"] = {
@@ -125,7 +125,7 @@ def main() -> None:
                           "delta_avg_flown_6dof": round(flown, 4), "flown_costs_wall_s": round(wall, 1),
                           "formation_switches": mission.n_formations ** 2,
                           "uavs": len(mission.names)}  # fmt: skip
-    print("cub mission", json.dumps(out["cub_mission"]), flush=True)
+    print("j3cub mission", json.dumps(out["cub_mission"]), flush=True)
     path = Path(__file__).parent / "results" / "sixdof.json"
     path.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
     print("wrote", path)

@@ -19,8 +19,8 @@ import sdfast  # noqa: E402
 import sdfast.envelope as envelope  # noqa: E402
 import sdfast.sixdof as sixdof  # noqa: E402
 
-# The cub mission's envelope (python/sdfast/data/cub.toml).
-MISSION = sdfast.load_mission(sdfast.examples.path("cub"))
+# The j3cub mission's envelope (python/sdfast/data/j3cub.toml).
+MISSION = sdfast.load_mission(sdfast.examples.path("j3cub"))
 CUB = dict(leader_speed=MISSION.leader_speed, min_speed=MISSION.min_speed, max_speed=MISSION.max_speed,
            acceleration=MISSION.acceleration, omega_max=MISSION.omega_max, delay=MISSION.delay)  # fmt: skip
 # The tracking and timing targets: 2 m, 2 % + 0.5 s.
@@ -119,8 +119,8 @@ def test_bad_airframes_and_states_are_refused_by_name():
 
 
 def test_flown_costs_on_the_6dof_model_match_the_kinematic_flights(tmp_path):
-    # The cub mission's first two UAVs and three formations.
-    text = sdfast.examples.path("cub").read_text().split("[[uav]]")[0].replace("commands = [1, 1, 1, 2, 2, 3, 4, 5]", "commands = [1, 2, 3]")
+    # The j3cub mission's first two UAVs and three formations.
+    text = sdfast.examples.path("j3cub").read_text().split("[[uav]]")[0].replace("commands = [1, 1, 1, 2, 2, 3, 4, 5]", "commands = [1, 2, 3]")
     for uav in MISSION.slots[:2, :3]:
         text += f"[[uav]]\nslots = {uav.tolist()}\n"
     (tmp_path / "small.toml").write_text(text)
@@ -155,12 +155,12 @@ def test_the_command_line_flies_on_the_6dof_model(tmp_path):
         return subprocess.run([sys.executable, "-m", "sdfast", *args], cwd=tmp_path, capture_output=True, text=True,
                               timeout=300, env=env)  # fmt: skip
 
-    ok = run("simulate", "cub", "--scenario", "3,4", "--flight-model", "jsbsim:J3Cub")
+    ok = run("simulate", "j3cub", "--scenario", "3,4", "--flight-model", "jsbsim:J3Cub")
     assert ok.returncode == 0, ok.stderr
     assert "flown on JSBSim's J3Cub (6-DOF)" in ok.stdout and "least separation" in ok.stdout
-    for args, says in ((("run", "cub", "--flight-model", "jsbsim"), "add --flown"),
-                       (("simulate", "cub", "--scenario", "1,2", "--flight-model", "jsbsim:Nope"), "airframe"),
-                       (("simulate", "cub", "--scenario", "1,2", "--flight-model", "x"), "flight_model")):  # fmt: skip
+    for args, says in ((("run", "j3cub", "--flight-model", "jsbsim"), "add --flown"),
+                       (("simulate", "j3cub", "--scenario", "1,2", "--flight-model", "jsbsim:Nope"), "airframe"),
+                       (("simulate", "j3cub", "--scenario", "1,2", "--flight-model", "x"), "flight_model")):  # fmt: skip
         bad = run(*args)
         assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and says in bad.stderr, bad.stderr
     assert os.listdir(tmp_path) == []

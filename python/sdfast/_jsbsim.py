@@ -127,6 +127,7 @@ class Craft:
         self.substeps = SUBSTEPS
         self.dt = SUBSTEPS / RATE
         self.x, self.y, self.h = float(x), float(y), float(altitude)
+        self.h0 = float(altitude)  # the trim altitude
         self.trim_speed = speed
         self.trim_throttle = throttle
         self.trim_elevator = fdm["fcs/elevator-cmd-norm"]

@@ -30,8 +30,8 @@ from .analyses import (
 )
 from ._files import write_atomically
 from .analyses.avoidance import avoid_scenario, mission_standby
-from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
-from .costs import CostModel, flown_costs, standby_points
+from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, print_sixdof, realism_json, realism_sections
+from .costs import CostModel, aircraft_model, flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .kinematics import GUIDANCES
@@ -492,33 +492,11 @@ def simulate_sixdof(mission: Mission, start: int, sequence: list[int], model: An
 
     if mission.model != "aircraft":
         raise UsageError('--flight-model: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
-    rows = fly_scenario(mission, start, sequence, model)
+    kw = {k: v for k, v in aircraft_model(mission).items() if v is not None}
+    rows = fly_scenario(mission.slots[..., :2], standby_points(mission)[:, :2], start, sequence, model, **kw)
     label = f"{start} | " + "-".join(map(str, sequence))
-    print(f"{name}: scenario {label} flown on JSBSim's {model.airframe} (6-DOF), "
-          f"standby: {mission.standby}")  # fmt: skip
-    print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'plan (s)':>9}{'holds (s)':>10}{'flown (s)':>10}"
-          f"{'track (m)':>10}{'to leader (m)':>14}")  # fmt: skip
-    sums = {name: [0.0, 0.0, 0.0, 0.0] for name in mission.names}
-    for row in rows:
-        f = row["flight"]
-        frm = "SD" if row["origin"] == 0 else str(row["origin"])
-        for j, name in enumerate(mission.names):
-            flown = f"{f.arrival_time[j]:.2f}" if math.isfinite(f.arrival_time[j]) else "no hold"
-            print(f"  {name:<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}{f.plan_time[j]:>9.2f}"
-                  f"{f.planned_hold[j]:>10.2f}{flown:>10}{f.tracking_error[j]:>10.2f}{f.leader_separation[j]:>14.2f}")  # fmt: skip
-            k = 0 if row["approach"] == 1 else 2
-            sums[name][k] += f.plan_time[j]
-            sums[name][k + 1] += f.arrival_time[j]
-        sep = f"{f.separation:.2f} m" if math.isfinite(f.separation) else "none (one UAV)"
-        print(f"  {'':<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}least separation {sep}, "
-              f"wall {f.wall_time:.2f} s")  # fmt: skip
-    print()
-    print(f"  {'UAV':<10}{'t_p plan':>10}{'t_p flown':>10}{'t_0 plan':>10}{'t_0 flown':>10}{'Delta plan':>12}{'Delta flown':>12}")
-    for name, (tp, tpf, t0, t0f) in sums.items():
-        d = [_pct((a - b) / a) if a > 0 and math.isfinite(a) and math.isfinite(b) else "-" for a, b in ((tp, t0), (tpf, t0f))]
-        print(f"  {name:<10}{tp:>10.2f}{tpf:>10.2f}{t0:>10.2f}{t0f:>10.2f}{d[0]:>12}{d[1]:>12}")
-    print("  plan: the plan's time; holds: when the plan itself holds the slot (1 m, 0.5 m/s, 0.1 rad for 1 s);")
-    print("  flown: when the 6-DOF aircraft holds it; track: largest distance to the plan while it is flown (s, m).")
+    print(f"{name}: scenario {label} flown on JSBSim's {model.airframe} (6-DOF), standby: {mission.standby}")
+    print_sixdof(rows, mission.names, sys.stdout)
 
 
 def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argparse.Namespace) -> None:

@@ -5,8 +5,10 @@ reconfiguration (text and JSON)."""
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 from pathlib import Path
+from collections.abc import Sequence
 from typing import Any, TextIO
 
 import numpy as np
@@ -212,3 +214,32 @@ def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
         detours = sum(v is not None for v in p.via)
         print(f"    {where(sw.origin)} -> {where(sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
               f"{p.makespan:.2f} s ({waits} waited, {detours} detoured)", file=out)  # fmt: skip
+
+
+def print_sixdof(rows: list[dict[str, Any]], names: Sequence[str], out: TextIO) -> None:
+    """The switches of a scenario flown on the 6-DOF model (:func:`sdfast.sixdof.fly_scenario`),
+    per UAV, and the scenario's times and Delta per UAV, planned and flown."""
+    write = functools.partial(print, file=out)
+    write(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'plan (s)':>9}{'holds (s)':>10}{'flown (s)':>10}"
+          f"{'track (m)':>10}{'to leader (m)':>14}")  # fmt: skip
+    sums = {name: [0.0, 0.0, 0.0, 0.0] for name in names}
+    for row in rows:
+        f = row["flight"]
+        frm = "SD" if row["origin"] == 0 else str(row["origin"])
+        for j, name in enumerate(names):
+            flown = f"{f.arrival_time[j]:.2f}" if math.isfinite(f.arrival_time[j]) else "no hold"
+            write(f"  {name:<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}{f.plan_time[j]:>9.2f}"
+                  f"{f.planned_hold[j]:>10.2f}{flown:>10}{f.tracking_error[j]:>10.2f}{f.leader_separation[j]:>14.2f}")  # fmt: skip
+            k = 0 if row["approach"] == 1 else 2
+            sums[name][k] += f.plan_time[j]
+            sums[name][k + 1] += f.arrival_time[j]
+        sep = f"{f.separation:.2f} m" if math.isfinite(f.separation) else "none (one UAV)"
+        write(f"  {'':<10}{row['approach']:>9}  {frm + ' -> ' + str(row['target']):<10}least separation {sep}, "
+              f"wall {f.wall_time:.2f} s")  # fmt: skip
+    write()
+    write(f"  {'UAV':<10}{'t_p plan':>10}{'t_p flown':>10}{'t_0 plan':>10}{'t_0 flown':>10}{'Delta plan':>12}{'Delta flown':>12}")
+    for name, (tp, tpf, t0, t0f) in sums.items():
+        d = [_pct((a - b) / a) if a > 0 and math.isfinite(a) and math.isfinite(b) else "-" for a, b in ((tp, t0), (tpf, t0f))]
+        write(f"  {name:<10}{tp:>10.2f}{tpf:>10.2f}{t0:>10.2f}{t0f:>10.2f}{d[0]:>12}{d[1]:>12}")
+    write("  plan: the plan's time; holds: when the plan itself holds the slot (1 m, 0.5 m/s, 0.1 rad for 1 s);")
+    write("  flown: when the 6-DOF aircraft holds it; track: largest distance to the plan while it is flown (s, m).")

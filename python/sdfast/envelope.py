@@ -75,7 +75,6 @@ def _craft(airframe: str, speed: float, altitude: float) -> Craft | None:
         c = Craft(airframe, x=0.0, y=0.0, psi=0.0, speed=speed, altitude=altitude)
     except SdfastError:
         return None
-    c.h0 = altitude
     return c
 
 

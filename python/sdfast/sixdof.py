@@ -5,7 +5,7 @@ and every aircraft is stepped together (docs/guides/sixdof.md).
 
 Examples
 --------
-Two J3Cubs of the cub mission's envelope, from the V to the echelon (leader frame, m):
+Two J3Cubs of the j3cub mission's envelope, from the V to the echelon (leader frame, m):
 
 >>> import sdfast.sixdof as sixdof
 >>> cub = dict(leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2, omega_max=0.14, delay=0.6)
@@ -201,7 +201,7 @@ def _path_reference(points: np.ndarray, times: np.ndarray, vl: float) -> dict[st
     pos = np.zeros((len(times), 3))
     pos[:, :dim] = points
     pos[:, 0] += vl * times
-    vel = np.gradient(pos, times, axis=0)
+    vel = np.asarray(np.gradient(pos, times, axis=0))
     v = np.hypot(vel[:, 0], vel[:, 1])
     psi = np.unwrap(np.arctan2(vel[:, 1], vel[:, 0]))
     return {"pos": pos, "psi": psi, "v": v, "omega": np.gradient(psi, times), "accel": np.gradient(v, times),
@@ -279,8 +279,8 @@ def _fly(name: str, h0: float, a: np.ndarray, b: np.ndarray, refs: list[dict[str
     sep = math.inf
     arrival = np.full(k_all, np.inf)
     held_since = np.full(k_all, np.nan)
-    paths = np.zeros((k_all, n, 3)) if record else None
-    lead_path = np.zeros((n, 3)) if record else None
+    paths = np.zeros((k_all, n if record else 1, 3))
+    lead_path = np.zeros((n if record else 1, 3))
     hold = HOLD
     pairs = np.triu_indices(k_all, 1)
     last = n - 1
@@ -382,22 +382,19 @@ def flight_model(spec: Any) -> FlightModel | None:
     return FlightModel(airframe or "J3Cub")
 
 
-def fly_scenario(mission: Any, start: int, sequence: list[int], model: FlightModel) -> list[dict[str, Any]]:
+def fly_scenario(slots: np.ndarray, standby: np.ndarray, start: int, sequence: list[int], model: FlightModel,
+                 **plan_model: Any) -> list[dict[str, Any]]:  # fmt: skip
     """Every formation switch of a scenario flown on ``model``, both approaches: from the
-    previous formation's slots (approach 1) and from the standby points (approach 2), all
-    UAVs together with the leader. One row per switch and approach: the origin and target
-    (0: the SD points) and the :class:`FlownSwitch`."""
-    from .costs import aircraft_model, standby_points
-
-    kw = aircraft_model(mission)
-    kw = {k: v for k, v in kw.items() if v is not None}
-    sd = standby_points(mission)[:, :2]
-    slots = mission.slots[..., :2]
+    previous formation's slots (approach 1) and from the ``standby`` points (N, D) (approach
+    2), all UAVs together with the leader; ``slots`` (N, M, D) as :attr:`sdfast.Mission.slots`,
+    formations numbered from 1, ``plan_model`` the keywords of :func:`sdfast.plan_switch`.
+    One row per switch and approach: ``approach``, ``origin`` and ``target`` (0: the SD
+    points) and the :class:`FlownSwitch` as ``flight``."""
     rows = []
     prev = start
     for nxt in sequence:
-        for approach, origin, points in ((1, prev, slots[:, prev - 1]), (2, 0, sd)):
+        for approach, origin, points in ((1, prev, slots[:, prev - 1]), (2, 0, standby)):
             rows.append({"approach": approach, "origin": origin, "target": nxt,
-                         "flight": model.fly(points, slots[:, nxt - 1], **kw)})  # fmt: skip
+                         "flight": model.fly(points, slots[:, nxt - 1], **plan_model)})  # fmt: skip
         prev = nxt
     return rows
