@@ -69,8 +69,15 @@ def with_checks(page: str, first_line: int, code: str) -> str:
     return CHECKER + "\n".join(lines) + "\n"
 
 
+def needs_jsbsim(text: str) -> None:
+    """Examples of the 6-DOF flights run where the jsbsim extra is installed."""
+    if re.search(r"sixdof|sdfast\.envelope|--flight-model", text):
+        pytest.importorskip("jsbsim")
+
+
 @pytest.mark.parametrize(("page", "line", "code"), [pytest.param(*b, id=f"{b[0]}:{b[1]}") for b in python_blocks()])
 def test_python_block_runs_as_written(tmp_path, page, line, code):
+    needs_jsbsim(code)
     assert "  # -> " in code, f"{page} line {line}: a python block shows no output to check"
     proc = subprocess.run(
         [sys.executable, "-c", with_checks(page, line, code)], cwd=tmp_path, capture_output=True, text=True, timeout=300
@@ -96,6 +103,7 @@ def sdfast_commands() -> list[str]:
 
 @pytest.mark.parametrize("command", sdfast_commands())
 def test_sdfast_command_runs_as_written(tmp_path, command):
+    needs_jsbsim(command)
     args = command.split()[1:]
     proc = subprocess.run(
         [sys.executable, "-m", "sdfast", *args], cwd=tmp_path, capture_output=True, text=True, timeout=300
