@@ -80,6 +80,14 @@ def test_the_reference_is_the_plans_flight_and_the_separations_are_the_paths():
     assert np.allclose(to_leader, r.leader_separation)
 
 
+def test_slots_above_and_below_are_flown_with_the_plans_climb():
+    a, b = np.array([[-50.0, 50.0, 0.0], [-50.0, -50.0, 10.0]]), np.array([[0.0, 50.0, 10.0], [-100.0, -100.0, 0.0]])
+    r = sixdof.fly_switch(a, b, record=True, climb_rate=0.8, **CUB)
+    assert np.all(r.tracking_error <= TRACK) and np.all(r.altitude_error <= TRACK)
+    assert np.allclose(r.paths[:, -1, 2], b[:, 2], atol=TRACK)
+    assert np.allclose(r.paths[:, 0, 2], a[:, 2])
+
+
 def test_flights_are_quiet_and_write_no_files(tmp_path, capfd, monkeypatch):
     monkeypatch.chdir(tmp_path)
     capfd.readouterr()
@@ -101,6 +109,8 @@ def test_bad_airframes_and_states_are_refused_by_name():
         sixdof.fly_switch([[0, 0]], [[10, 0], [0, 10]], **CUB)
     with pytest.raises(ValueError, match="start in the slot state"):
         sixdof.fly_switch([0, 0], [10, 0], start_speed=30.0, **CUB)
+    with pytest.raises(TypeError, match="record"):
+        sixdof.fly_switch([0, 0], [10, 0], record="yes", **CUB)
     with pytest.raises(ValueError, match="altitude"):
         sixdof.fly_switch([0, 0], [10, 0], altitude=-5.0, **CUB)
     with pytest.raises(ValueError, match="flight_model: expected 'kinematic' or 'jsbsim"):

@@ -27,7 +27,7 @@ import numpy as np
 from . import _core
 from ._jsbsim import Craft, check_airframe, wrap
 from ._result import OptimizeResult
-from ._validate import finite_array, positive_float, real
+from ._validate import boolean, finite_array, positive_float
 from .errors import SdfastError
 from .flight import MAX_PIECES, plan_switch
 
@@ -46,7 +46,8 @@ class FlownSwitch(OptimizeResult):
     ----------
     arrival_time : ndarray, shape (K,)
         Seconds until each UAV holds its slot (the start of the hold; inf: not in the time
-        limit of 3 x its plan time + 30 s).
+        limit of 3 x its plan time + 30 s). The hold is horizontal (:data:`HOLD`); in 3-D the
+        altitude follows the plan's climb, its error is ``altitude_error``.
     plan_time : ndarray, shape (K,)
         The plans' times (:func:`sdfast.plan_switch`).
     planned_hold : ndarray, shape (K,)
@@ -85,7 +86,7 @@ def _plan_reference(seg: np.ndarray, start: np.ndarray, v0: float, vl: float, ti
     begin = ends[k] - seg[k, 3]
     s = np.clip(times - begin, 0.0, seg[k, 3])
     psi0 = np.concatenate([[0.0], np.cumsum(seg[:, 0] * seg[:, 3])])[k]
-    v_start = v0 + np.concatenate([[0.0], np.cumsum(seg[:, 1] * seg[:, 3] + jumps)])[k] + jumps[k] * 0.0
+    v_start = v0 + np.concatenate([[0.0], np.cumsum(seg[:, 1] * seg[:, 3] + jumps)])[k]
     omega = np.where(inside, seg[k, 0], 0.0)
     accel = np.where(inside & (seg[k, 3] > 0), seg[k, 1], 0.0)
     climb = np.where(inside & (seg[k, 3] > 0), seg[k, 2], 0.0)
@@ -173,6 +174,7 @@ def fly_switch(
     """
     name = check_airframe(airframe)
     h0 = positive_float(altitude, "altitude")
+    record = boolean(record, "record")
     a, b = finite_array(start, "start"), finite_array(target, "target")
     if a.ndim not in (1, 2) or a.shape[-1] not in (2, 3) or a.shape != b.shape:
         raise SdfastError(f"target: expected start and target of one shape (D,) or (K, D), D = 2 or 3; got {a.shape} and {b.shape}")
@@ -247,6 +249,7 @@ def fly_deconfliction(plan: Any, *, airframe: str = "J3Cub", altitude: float = 3
         raise SdfastError("plan: 6-DOF flights fly the aircraft model's plans; deconflict with omega_max")
     name = check_airframe(airframe)
     h0 = positive_float(altitude, "altitude")
+    record = boolean(record, "record")
     arrival = np.asarray(plan.arrival, dtype=float)
     dt = Craft.step_seconds()
     times = np.arange(int(math.ceil((3.0 * float(np.max(arrival)) + 30.0) / dt)) + 1) * dt
