@@ -66,6 +66,16 @@ def test_random_switches_track_within_two_metres_and_the_planned_time():
     assert alone.arrival_time[0] == r.arrival_time[2] and alone.tracking_error[0] == r.tracking_error[2]
 
 
+def test_free_heading_plans_arrive_when_they_reach_the_slot():
+    a, b = np.array([[-50.0, 50.0], [-50.0, -50.0]]), np.array([[-50.0, -50.0], [-100.0, -100.0]])
+    r = sixdof.fly_switch(a, b, heading="free", record=True, **CUB)
+    assert np.all(r.tracking_error <= TRACK)
+    assert np.all(np.abs(r.arrival_time - r.planned_hold) <= 0.02 * r.planned_hold + 0.5)
+    slot = b[:, None, :] + np.stack([CUB["leader_speed"] * r.times, 0 * r.times], axis=-1)[None]
+    first = np.argmax(np.linalg.norm(r.paths[..., :2] - slot, axis=2) <= sixdof.HOLD["arrival_radius"], axis=1)
+    assert np.allclose(r.times[first], r.arrival_time)
+
+
 def test_the_reference_is_the_plans_flight_and_the_separations_are_the_paths():
     a, b = np.array([[-50.0, 50.0], [-50.0, -50.0]]), np.array([[0.0, 50.0], [-100.0, -100.0]])
     r = sixdof.fly_switch(a, b, record=True, **CUB)

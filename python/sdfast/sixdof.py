@@ -47,7 +47,8 @@ class FlownSwitch(OptimizeResult):
     arrival_time : ndarray, shape (K,)
         Seconds until each UAV holds its slot (the start of the hold; inf: not in the time
         limit of 3 x its plan time + 30 s). The hold is horizontal (:data:`HOLD`); in 3-D the
-        altitude follows the plan's climb, its error is ``altitude_error``.
+        altitude follows the plan's climb, its error is ``altitude_error``. Free heading:
+        when it first comes within the arrival radius (it then settles into the slot).
     plan_time : ndarray, shape (K,)
         The plans' times (:func:`sdfast.plan_switch`).
     planned_hold : ndarray, shape (K,)
@@ -74,9 +75,11 @@ class FlownSwitch(OptimizeResult):
 
 
 def _plan_reference(seg: np.ndarray, start: np.ndarray, v0: float, vl: float, times: np.ndarray,
-                    plan_time: float, target: np.ndarray) -> dict[str, np.ndarray]:  # fmt: skip
-    """A plan's reference flight at ``times``: Earth position (x, y, z offset), heading,
-    speed, turn rate, rate of speed, climb rate; after its end, the slot state."""
+                    plan_time: float, target: np.ndarray, slot_speed: float | None = None) -> dict[str, np.ndarray]:  # fmt: skip
+    """A plan's reference flight at ``times`` from speed ``v0``: Earth position (x, y, z
+    offset), heading, speed, turn rate, rate of speed, climb rate; after its end, the slot
+    state (``slot_speed``, default ``v0``)."""
+    slot_speed = v0 if slot_speed is None else slot_speed
     rel = _core.plan_points_batch(np.ascontiguousarray(seg[None]), np.array([v0]), np.array([0.0]), vl,
                                   np.ascontiguousarray(times))[0]  # fmt: skip
     ends = np.cumsum(seg[:, 3])
@@ -95,20 +98,24 @@ def _plan_reference(seg: np.ndarray, start: np.ndarray, v0: float, vl: float, ti
     pos[:, :dim] = start + rel[:, :dim]
     pos[~inside, :dim] = target
     pos[:, 0] += vl * times
-    v_end = v0 + float(np.sum(seg[:, 1] * seg[:, 3] + jumps))
+    # After the plan: the slot state (a free-heading plan ends on any heading and speed).
+    turned = float(np.sum(seg[:, 0] * seg[:, 3]))
     return {
         "pos": pos,
-        "psi": np.where(inside, psi0 + seg[k, 0] * s, float(np.sum(seg[:, 0] * seg[:, 3]))),
-        "v": np.where(inside, v_start + seg[k, 1] * np.where(seg[k, 3] > 0, s, 0.0), v_end),
+        "psi": np.where(inside, psi0 + seg[k, 0] * s, 2.0 * math.pi * round(turned / (2.0 * math.pi))),
+        "v": np.where(inside, v_start + seg[k, 1] * np.where(seg[k, 3] > 0, s, 0.0), slot_speed),
         "omega": omega, "accel": accel, "climb": climb,
     }  # fmt: skip
 
 
 def _reference_hold(ref: dict[str, np.ndarray], target: np.ndarray, vl: float, slot_speed: float,
-                    times: np.ndarray) -> float:  # fmt: skip
-    """When the reference flight enters, for good, the hold criterion of :data:`HOLD`."""
+                    times: np.ndarray, matched: bool = True) -> float:  # fmt: skip
+    """When the reference flight enters, for good, the hold criterion of :data:`HOLD` (free
+    heading: first comes within its radius)."""
     h = HOLD
     d = np.hypot(ref["pos"][:, 0] - target[0] - vl * times, ref["pos"][:, 1] - target[1])
+    if not matched:
+        return float(times[np.argmax(d <= h["arrival_radius"])])
     ok = (d <= h["arrival_radius"]) & (np.abs(ref["v"] - slot_speed) <= h["speed_tolerance"])
     ok &= np.abs(np.remainder(ref["psi"] + np.pi, 2 * np.pi) - np.pi) <= h["heading_tolerance"]
     bad = np.nonzero(~ok)[0]
@@ -190,8 +197,9 @@ def fly_switch(
     times = np.arange(int(math.ceil((3.0 * float(np.max(plan_t)) + 30.0) / dt)) + 1) * dt
     seg = np.asarray(plans.segments).reshape(len(a), MAX_PIECES, 4)
     refs = [_plan_reference(seg[j], a[j], slot_speed, vl, times, float(plan_t[j]), b[j]) for j in range(len(a))]
+    matched = model.get("heading", "matched") == "matched"
     out = _fly(name, h0, a, b, refs, plan_t, times, vl=vl, slot_speed=slot_speed, speeds=(vmin, float(model["max_speed"])),
-               record=record)  # fmt: skip
+               record=record, matched=matched)  # fmt: skip
     out["word"] = np.asarray(plans.word, dtype=object).reshape(-1)
     return FlownSwitch(**out)
 
@@ -264,7 +272,8 @@ def fly_deconfliction(plan: Any, *, airframe: str = "J3Cub", altitude: float = 3
 
 
 def _fly(name: str, h0: float, a: np.ndarray, b: np.ndarray, refs: list[dict[str, np.ndarray]], plan_t: np.ndarray,
-         times: np.ndarray, *, vl: float, slot_speed: float, speeds: tuple[float, float], record: bool) -> dict[str, Any]:  # fmt: skip
+         times: np.ndarray, *, vl: float, slot_speed: float, speeds: tuple[float, float], record: bool,
+         matched: bool = True) -> dict[str, Any]:  # fmt: skip
     """Fly K followers on their reference flights ``refs`` and the leader on its line, all
     stepped together, until every follower holds its slot ``b`` (K, D) or ``times`` end."""
     wall = _time.perf_counter()
@@ -304,8 +313,11 @@ def _fly(name: str, h0: float, a: np.ndarray, b: np.ndarray, refs: list[dict[str
                 track[j] = max(track[j], math.hypot(c.x - r[0], c.y - r[1]))
                 alt_err[j] = max(alt_err[j], abs(c.h - h0 - r[2]))
             if math.isinf(arrival[j]):
-                holds = (math.hypot(c.x - b[j, 0] - vl * now, c.y - b[j, 1]) <= hold["arrival_radius"]
-                         and abs(c.v - slot_speed) <= hold["speed_tolerance"]
+                near = math.hypot(c.x - b[j, 0] - vl * now, c.y - b[j, 1]) <= hold["arrival_radius"]
+                if near and not matched:  # free heading: at the slot's position
+                    arrival[j] = now
+                    continue
+                holds = (near and abs(c.v - slot_speed) <= hold["speed_tolerance"]
                          and abs(wrap(c.psi)) <= hold["heading_tolerance"])  # fmt: skip
                 if not holds:
                     held_since[j] = np.nan
@@ -320,7 +332,7 @@ def _fly(name: str, h0: float, a: np.ndarray, b: np.ndarray, refs: list[dict[str
         for j, c in enumerate(crafts):
             _track(c, refs[j], i, (ip, iv), h0, speeds[0], speeds[1])
         _track(leader, lead_ref, i, (ip, iv), h0, vl, vl)
-    planned_hold = np.array([_reference_hold(r, b[j], vl, slot_speed, times) for j, r in enumerate(refs)])
+    planned_hold = np.array([_reference_hold(r, b[j], vl, slot_speed, times, matched) for j, r in enumerate(refs)])
     out = dict(
         arrival_time=arrival, plan_time=plan_t, planned_hold=planned_hold, tracking_error=track, altitude_error=alt_err,
         separation=sep, leader_separation=lead_sep, wall_time=_time.perf_counter() - wall,
