@@ -79,6 +79,10 @@ def main() -> None:
             "model": env.model, "wall_s": round(time.perf_counter() - t0, 1),
         }  # fmt: skip
         print(airframe, json.dumps(out[f"envelope_{airframe}"]["model"]), flush=True)
+    # The J3Cub's turn response at 30 m/s against the size of the turn: a rate-limited roll.
+    out["turn_response_J3Cub_30"] = {f"{w:g}": {k: round(v, 3) for k, v in envelope._turn_response("J3Cub", 30.0, 300.0, w).items()}
+                                     for w in (0.07, 0.14, 0.25, 0.35)}  # fmt: skip
+    print("turn response", json.dumps(out["turn_response_J3Cub_30"]), flush=True)
     a, b = switches(rng, count)
     out["inside_cub"] = flown_stats(CUB, a, b)
     print("inside", json.dumps(out["inside_cub"]), flush=True)

@@ -42,7 +42,10 @@ def test_the_cub_mission_is_inside_the_identified_envelope(cub_envelope):
     assert m["acceleration"][1] <= np.min(-cub_envelope.loss[inside])
     assert m["omega_max"] <= np.min(cub_envelope.sustained_turn[inside])
     assert m["climb_rate"] <= np.min(cub_envelope.climb[inside])
-    assert cub_envelope.turn_response["t63"] < cub_envelope.turn_response["t90"]
+    response = cub_envelope.turn_response
+    assert response["t63"] < response["t90"] < response["reversal_t90"]
+    assert 0.0 < response["lag_delay"] < response["t63"] and 0.0 < response["lag"] < response["t90"]
+    assert response["turn_onset"] == pytest.approx(9.80665 * response["roll_rate"] / m["leader_speed"])
     assert MISSION.omega_max <= m["omega_max"] and MISSION.acceleration <= min(m["acceleration"])
     assert MISSION.delay >= m["delay"] and MISSION.max_speed <= m["max_speed"]
 

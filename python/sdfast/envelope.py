@@ -49,9 +49,13 @@ class Envelope(OptimizeResult):
     climb : ndarray, shape (S,)
         Climb rate (m/s) the full-throttle excess power gives: ``V gain / g``.
     turn_response : dict
-        A turn-rate step at the leader's speed: its times to 63 % and 90 % (s) and the
-        equivalent delay (s, the heading lost to the response against an instant turn,
-        over the commanded rate).
+        A turn-rate step at the leader's speed: its times to 63 % and 90 % (s), the
+        equivalent delay (s, the heading lost to the response against an instant turn over
+        its first 3 s, over the commanded rate), the first-order ``lag`` (s) and ``lag_delay`` (s) whose
+        step response fits it best; a reversal to the opposite rate after 4 s: its time to
+        90 % (``reversal_t90``, s); the largest roll rate of the bank (``roll_rate``, rad/s,
+        measured over the step and the reversal) and the turn-rate rate it
+        allows, ``turn_onset = g roll_rate / V`` (rad/s^2, for a model whose turn rate ramps).
     model : dict
         :func:`sdfast.plan_switch` keywords the airframe flies: ``leader_speed``,
         ``min_speed``, ``max_speed``, ``acceleration`` (up, down), ``omega_max``, ``delay``,
@@ -122,18 +126,43 @@ def _sustained(airframe: str, v: float, altitude: float) -> float:
 
 
 def _turn_response(airframe: str, v: float, altitude: float, omega: float) -> dict[str, float]:
+    """A turn-rate step of ``omega`` at speed ``v`` (its first 3 s), and a reversal to
+    ``-omega`` after 4 s."""
     c = _craft(airframe, v, altitude)
     if c is None:
         raise SdfastError(f"leader_speed: the {airframe} cannot be trimmed at {v:g} m/s")
-    _, w = _fly(c, 6.0, omega=omega, speed=v)
-    t = (np.arange(len(w)) + 1) * c.dt
-    frac = w / omega
+    n = int(round(4.0 / c.dt))
+    w, roll = np.zeros(2 * n), 0.0
+    for i in range(2 * n):
+        c.step(omega if i < n else -omega, v, 0.0, c.h0, 0.0)
+        w[i], roll = c.omega, max(roll, abs(c.p))
+    t = (np.arange(n) + 1) * c.dt
+    frac = w[:n] / omega
+    reversal = (w[n - 1] - w[n:]) / (2.0 * omega)
+    window = t <= 3.0
 
-    def first(level: float) -> float:
-        above = np.nonzero(frac >= level)[0]
+    def first(x: np.ndarray, level: float) -> float:
+        above = np.nonzero(x >= level)[0]
         return float(t[above[0]]) if above.size else math.inf
 
-    return {"t63": first(0.63), "t90": first(0.9), "delay": float(np.sum(1.0 - frac) * c.dt)}
+    lag, lag_delay = _lag_fit(t[window], frac[window])
+    return {"t63": first(frac, 0.63), "t90": first(frac, 0.9), "delay": float(np.sum(1.0 - frac[window]) * c.dt),
+            "lag": lag, "lag_delay": lag_delay, "reversal_t90": first(reversal, 0.9),
+            "roll_rate": roll, "turn_onset": G * roll / v}  # fmt: skip
+
+
+def _lag_fit(t: np.ndarray, frac: np.ndarray) -> tuple[float, float]:
+    """The first-order lag ``tau`` and delay ``d`` whose step response ``1 - exp(-(t - d) /
+    tau)`` is closest (least squares, on a 0.01 s grid) to ``frac`` at times ``t``."""
+    tt, ff = t, frac
+    best = (math.inf, 0.0, 0.0)
+    for tau in np.arange(0.05, 1.5, 0.01):
+        for d in np.arange(0.0, 0.8, 0.01):
+            model = np.where(tt > d, 1.0 - np.exp(-(tt - d) / tau), 0.0)
+            err = float(np.sum((model - ff) ** 2))
+            if err < best[0]:
+                best = (err, float(tau), float(d))
+    return round(best[1], 2), round(best[2], 2)
 
 
 def _band(speeds: np.ndarray, values: np.ndarray, floor: float) -> tuple[float, float]:
