@@ -20,7 +20,7 @@ import sdfast.envelope as envelope
 import sdfast.sixdof as sixdof
 
 # The j3cub mission's envelope (python/sdfast/data/j3cub.toml): inside the identified one.
-CUB = dict(leader_speed=30.0, min_speed=26.0, max_speed=35.0, acceleration=0.2, omega_max=0.14, delay=0.6)
+CUB = dict(leader_speed=30.0, min_speed=26.0, max_speed=35.0, acceleration=0.2, omega_max=0.12, delay=0.6)
 # What the kinematic model alone would accept for a J3Cub: faster turns and speed changes, a
 # short delay (each flown on the same autopilot).
 OUTSIDE = {
@@ -86,6 +86,9 @@ def main() -> None:
     a, b = switches(rng, count)
     out["inside_cub"] = flown_stats(CUB, a, b)
     print("inside", json.dumps(out["inside_cub"]), flush=True)
+    identified = {k: v for k, v in out["envelope_J3Cub"]["model"].items() if k != "climb_rate"}
+    out["identified_J3Cub"] = flown_stats(identified, a, b)
+    print("identified", json.dumps(out["identified_J3Cub"]), flush=True)
     for name, model in OUTSIDE.items():
         out[f"outside {name}"] = flown_stats(model, a[: count // 2], b[: count // 2])
         print("outside", name, json.dumps(out[f"outside {name}"]), flush=True)

@@ -23,10 +23,11 @@ from ._result import OptimizeResult
 from ._validate import positive_float
 from .errors import SdfastError
 
-#: The share of each measured limit the returned model uses (conservative), the bank the
-#: model's turns may need at its top speed, and the share of the best full-throttle gain in a
-#: turn at that bank that the speed band keeps.
-MARGIN = {"speed": 0.7, "turn": 0.6, "bank": math.radians(30.0), "band": 0.75}
+#: The share of each measured limit the returned model uses (conservative), the bank of the
+#: turns the gains and losses are measured in, the bank the model's turns may need at its top
+#: speed (less: the roll-out of a plan's last turn must settle in the hold), and the share of
+#: the best full-throttle gain in a turn that the speed band keeps.
+MARGIN = {"speed": 0.7, "turn": 0.6, "bank": math.radians(30.0), "turn_bank": math.radians(25.0), "band": 0.75}
 
 
 class Envelope(OptimizeResult):
@@ -198,7 +199,7 @@ def identify(airframe: str = "J3Cub", *, leader_speed: float | None = None, alti
     over the slowest trim) around the best full-throttle gain in a turn where that gain stays
     at least ``MARGIN["band"]`` of the best (edges interpolated, rounded inwards to 0.5 m/s); its acceleration the smallest gain and loss in the band (turning for the gain)
     times ``MARGIN["speed"]``; its turn rate the smallest sustained rate in the band times
-    ``MARGIN["turn"]``, at most a 30-degree bank at the top speed; its delay the turn
+    ``MARGIN["turn"]``, at most a 25-degree bank at the top speed; its delay the turn
     response's equivalent delay.
 
     Parameters
@@ -253,7 +254,7 @@ def identify(airframe: str = "J3Cub", *, leader_speed: float | None = None, alti
         grid = np.concatenate([[vmin], speeds[(speeds > vmin) & (speeds < vmax)], [vmax]])
         return float(np.min(np.interp(grid, speeds, values)))
 
-    omega = min(least(sustained) * MARGIN["turn"], G * math.tan(bank) / vmax)
+    omega = min(least(sustained) * MARGIN["turn"], G * math.tan(MARGIN["turn_bank"]) / vmax)
     response = _turn_response(name, vl, h, omega)
     model = {
         "leader_speed": round(vl, 2), "min_speed": round(vmin, 2), "max_speed": round(vmax, 2),

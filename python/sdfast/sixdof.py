@@ -8,7 +8,7 @@ Examples
 Two J3Cubs of the j3cub mission's envelope, from the V to the echelon (leader frame, m):
 
 >>> import sdfast.sixdof as sixdof
->>> cub = dict(leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2, omega_max=0.14, delay=0.6)
+>>> cub = dict(leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2, omega_max=0.12, delay=0.6)
 >>> r = sixdof.fly_switch([[-50, 50], [-50, -50]], [[-50, -50], [-100, -100]], **cub)
 >>> r.word.tolist(), r.plan_time.round(2).tolist(), r.arrival_time.round(2).tolist()
 (['RSL', 'LRL'], [15.48, 18.07], [14.95, 17.42])
@@ -355,7 +355,7 @@ class FlightModel:
     >>> model
     FlightModel('J3Cub', altitude=300.0)
     >>> model.flown_times([[0, 0], [0, 50]], leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2,
-    ...                   omega_max=0.14, delay=0.6).round(2).tolist()
+    ...                   omega_max=0.12, delay=0.6).round(2).tolist()
     [0.0, 9.38]
     """
 
