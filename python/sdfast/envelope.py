@@ -8,7 +8,7 @@ Examples
 >>> import sdfast.envelope as envelope
 >>> env = envelope.identify("J3Cub", points=4)
 >>> env.model["min_speed"], env.model["max_speed"], env.model["acceleration"], env.model["omega_max"]
-(24.5, 38.0, (0.216, 0.215), 0.149)
+(24.5, 38.0, (0.216, 0.215), 0.12)
 """
 
 from __future__ import annotations

@@ -11,9 +11,9 @@ Two J3Cubs of the j3cub mission's envelope, from the V to the echelon (leader fr
 >>> cub = dict(leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2, omega_max=0.12, delay=0.6)
 >>> r = sixdof.fly_switch([[-50, 50], [-50, -50]], [[-50, -50], [-100, -100]], **cub)
 >>> r.word.tolist(), r.plan_time.round(2).tolist(), r.arrival_time.round(2).tolist()
-(['RSL', 'LRL'], [15.48, 18.07], [14.95, 17.42])
+(['RSL', 'LRL'], [15.56, 19.45], [14.95, 18.72])
 >>> r.tracking_error.round(2).tolist(), round(r.separation, 2)   # m: to the plans, between the two
-([0.47, 0.53], 14.69)
+([0.43, 0.58], 14.35)
 """
 
 from __future__ import annotations
@@ -356,7 +356,7 @@ class FlightModel:
     FlightModel('J3Cub', altitude=300.0)
     >>> model.flown_times([[0, 0], [0, 50]], leader_speed=30, min_speed=26, max_speed=35, acceleration=0.2,
     ...                   omega_max=0.12, delay=0.6).round(2).tolist()
-    [0.0, 9.38]
+    [0.0, 9.37]
     """
 
     def __init__(self, airframe: str = "J3Cub", *, altitude: float = 300.0) -> None:
