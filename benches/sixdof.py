@@ -38,6 +38,15 @@ def switches(rng: np.random.Generator, count: int, scale: float = 50.0) -> tuple
     return rng.uniform(-scale, scale, (count, 2)), rng.uniform(-scale, scale, (count, 2))
 
 
+def formation(rng: np.random.Generator, n: int, spacing: float = 50.0) -> np.ndarray:
+    """n slots on a grid of ``spacing`` behind and beside the leader (never on it), as the
+    avoidance bench's formations."""
+    side = int(np.ceil(np.sqrt(n))) + 2
+    cells = [(i, j) for i in range(side) for j in range(-side, side + 1) if (i, j) != (0, 0)]
+    pick = rng.choice(len(cells), n, replace=False)
+    return np.array([[-spacing * cells[k][0], spacing * cells[k][1]] for k in pick])
+
+
 def flown_stats(model: dict, a: np.ndarray, b: np.ndarray) -> dict:
     """Fly each switch alone with the leader: tracking error, flown against planned."""
     track, late, within, ratio, walls, alt = [], [], [], [], [], []
@@ -113,6 +122,24 @@ def main() -> None:
                 safe.append({"safety": safety, "margin": margin, "planned": round(plan.min_separation, 2),
                              "flown": round(min(f.separation, float(f.leader_separation.min())), 2),
                              "track": round(float(f.tracking_error.max()), 2)})  # fmt: skip
+    # Random 5-UAV switches between formations on a 50 m grid, as the avoidance bench's.
+    grid, refused = [], 0
+    while len(grid) < 10:
+        try:
+            plan = sdfast.deconflict(formation(rng, 5), formation(rng, 5), safety_distance=12.0, **CUB)
+        except sdfast.SdfastError:  # a path through another UAV's start or target
+            refused += 1
+            continue
+        f = sixdof.fly_deconfliction(plan, min_speed=CUB["min_speed"])
+        grid.append({"planned": plan.min_separation, "flown": min(f.separation, float(f.leader_separation.min())),
+                     "track": float(f.tracking_error.max())})  # fmt: skip
+    out["deconflicted_random_5_uavs_margin_2"] = {
+        "least_flown_separation_m": round(min(g["flown"] for g in grid), 2),
+        "largest_loss_m": round(max(g["planned"] - g["flown"] for g in grid), 2),
+        "tracking_error_m_max": round(max(g["track"] for g in grid), 2), "switches": len(grid),
+        "refused_by_the_planner": refused,
+    }  # fmt: skip
+    print("deconflicted random", json.dumps(out["deconflicted_random_5_uavs_margin_2"]), flush=True)
     for margin in (2.0, 0.0):
         rows = [s for s in safe if s["margin"] == margin]
         out[f"deconflicted_margin_{margin:g}"] = {
