@@ -30,8 +30,8 @@ from .analyses import (
 )
 from ._files import write_atomically
 from .analyses.avoidance import avoid_scenario, mission_standby
-from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
-from .costs import CostModel, flown_costs, standby_points
+from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, print_sixdof, realism_json, realism_sections
+from .costs import CostModel, aircraft_model, flown_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
 from .kinematics import GUIDANCES
@@ -189,7 +189,14 @@ def _evaluate_flown(mission: Mission, args: argparse.Namespace) -> MissionResult
     """The mission priced by flying every switch (the simulator tracking each plan)."""
     if mission.model != "aircraft":
         raise UsageError('--flown: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
-    return _evaluate(mission, args, "flown", flown_costs(mission))
+    return _evaluate(mission, args, "flown", flown_costs(mission, flight_model=_flight_model(args)))
+
+
+def _flight_model(args: argparse.Namespace) -> Any:
+    """``--flight-model``: None (the kinematic simulator) or a 6-DOF flight model."""
+    from .sixdof import flight_model
+
+    return flight_model(getattr(args, "flight_model", None))
 
 
 def print_choices(mission: Mission, results: dict[str, MissionResult], out: TextIO) -> None:
@@ -359,7 +366,7 @@ def run(args: argparse.Namespace) -> None:
     if straight is not None:
         print_straight_line(res, straight, sys.stdout)
     if flown is not None:
-        print_flown(res, flown, sys.stdout)
+        print_flown(res, flown, sys.stdout, _flight_model(args))
     print_realism(mission, sections, sys.stdout)
     if table is not None:
         print(file=sys.stdout)
@@ -422,6 +429,9 @@ def simulate(args: argparse.Namespace) -> None:
     start, *sequence = _scenario(args.scenario, mission.n_formations)
     if args.avoid:
         return simulate_avoid(mission, start, sequence, args)
+    model = _flight_model(args)
+    if model is not None:
+        return simulate_sixdof(mission, start, sequence, model, Path(args.mission).name)
     omega = args.omega_max if args.omega_max is not None else (mission.omega_max or 0.5)
     delay = args.delay if args.delay is not None else mission.delay
     args.omega_max, args.delay = omega, delay
@@ -473,6 +483,20 @@ def simulate(args: argparse.Namespace) -> None:
         title = f"scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s (dashed: turn-aware paths)"
         plot_scenario(mission, standby_points(mission), reports, args.plot, title=title, turns=(args.omega_max, args.delay))
         print(f"  plot: {args.plot}")
+
+
+def simulate_sixdof(mission: Mission, start: int, sequence: list[int], model: Any, name: str) -> None:
+    """``simulate --flight-model jsbsim[:AIRFRAME]``: every switch of the scenario flown on the
+    6-DOF aircraft, all UAVs together with the leader, both approaches."""
+    from .sixdof import fly_scenario
+
+    if mission.model != "aircraft":
+        raise UsageError('--flight-model: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
+    kw = {k: v for k, v in aircraft_model(mission).items() if v is not None}
+    rows = fly_scenario(mission.slots[..., :2], standby_points(mission)[:, :2], start, sequence, model, **kw)
+    label = f"{start} | " + "-".join(map(str, sequence))
+    print(f"{name}: scenario {label} flown on JSBSim's {model.airframe} (6-DOF), standby: {mission.standby}")
+    print_sixdof(rows, mission.names, sys.stdout)
 
 
 def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argparse.Namespace) -> None:
@@ -670,6 +694,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--heading", choices=HEADINGS, help="with --omega-max: arrive on the leader's heading (matched) or any (free)")
     p.add_argument("--delay", type=float, metavar="S", help="with --omega-max: actuator delay before a turn, s")
     p.add_argument("--flown", action="store_true", help="also price every switch by flying it (aircraft model): flown Delta beside planned")
+    p.add_argument("--flight-model", metavar="MODEL",
+                   help="with --flown: kinematic (default) or jsbsim[:AIRFRAME], a JSBSim 6-DOF aircraft (sdfast[jsbsim])")  # fmt: skip
     p.add_argument("--avoid", action="store_true", help="plan every switch without collisions (the mission's safety_distance) and price it")
     p.add_argument("--safety-distance", type=float, metavar="M", help="safety distance for collision screening and --avoid, m (overrides the file)")
     p.add_argument("--model", choices=MODEL_CHOICES, help="price flights by the thesis' model or the aircraft model (overrides the file)")
@@ -700,6 +726,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--arrival-radius", type=float, default=5.0, help="arrival distance, m (default 5)")
     q.add_argument("--standby", choices=STANDBY_CHOICES, help="how standby points are chosen (overrides the file)")
     q.add_argument("--plot", metavar="PATH", help="draw the leader-frame paths (PNG)")
+    q.add_argument("--flight-model", metavar="MODEL",
+                   help="kinematic (default) or jsbsim[:AIRFRAME]: fly the plans on a JSBSim 6-DOF aircraft (sdfast[jsbsim])")  # fmt: skip
     q.add_argument("--avoid", action="store_true", help="plan the scenario's switches without collisions (the safe plans, not the simulator)")
     q.add_argument("--safety-distance", type=float, metavar="M", help="with --avoid: safety distance, m (overrides the file)")
     return parser
@@ -729,6 +757,8 @@ def _main(argv: Sequence[str] | None) -> int:
                 raise UsageError("--table lists every scenario; it cannot be combined with --sample")
             if args.table and args.standby == "all":
                 raise UsageError("--table shows one standby choice; pick one with --standby")
+            if args.flight_model is not None and not args.flown:
+                raise UsageError("--flight-model: says what flies the switches of --flown; add --flown")
             if args.plot and args.standby == "all":
                 raise UsageError("--plot shows one standby choice; pick one with --standby")
             with _cluster(args):
