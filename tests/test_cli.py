@@ -170,12 +170,14 @@ def test_ctrl_c_stops_a_long_run(tmp_path):
 
     slots = ", ".join(f"[{x}, {y}]" for x, y in [(0, 100), (100, 100), (100, 0), (0, -100), (-100, 0), (50, 50), (-50, 80)])
     (tmp_path / "big.toml").write_text(
-        "leader_speed = 5.0\nmax_speed = 20.0\ncommands = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7]\n"
+        "leader_speed = 5.0\nmax_speed = 20.0\ncommands = [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7]\n"
         f"[[uav]]\nslots = [{slots}]\n"
     )
-    proc = subprocess.Popen([sys.executable, "-m", "sdfast", "run", "big.toml"], cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)  # past start-up (about 0.3 s), inside the 681-million-scenario run (about 4 s)
+    proc = subprocess.Popen([sys.executable, "-m", "sdfast", "run", "big.toml", "--max-scenarios", "5000000000"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Past start-up (about 0.3 s), well inside the 4.8-billion-scenario run (about 10-25 s): a
+    # faster machine still has the signal land mid-run.
+    time.sleep(1.5)
     start = time.perf_counter()
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
