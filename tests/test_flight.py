@@ -55,6 +55,19 @@ def test_fixed_wing_cases_are_priced_by_slowing_down_or_weaving():
     assert side.time - ahead.time < 0.5
 
 
+def test_a_switch_the_speed_change_times_is_certified_at_that_time():
+    # Starting at the top speed close to the slot, slowing at 0.6 m/s^2 to the slot speed
+    # takes (25 - 15) / 0.6 s: the plan turns four times while it slows and arrives exactly
+    # then, at its bound.
+    p = sdfast.plan_switch([0.0, 0.0], [3.16, 3.34], start_heading=-1.14, start_speed=25.0, leader_speed=15.0,
+                           max_speed=25.0, min_speed=12.0, acceleration=(1.0, 0.6), omega_max=0.5)
+    change = (25.0 - 15.0) / 0.6
+    assert p.time == pytest.approx(change, rel=1e-9) and p.bound == pytest.approx(p.time, rel=1e-9)
+    assert p.word in ("LRLR", "RLRL")
+    end = sdfast.fly_segments(p.segments, leader_speed=15.0, start_speed=25.0, start_heading=-1.14)
+    assert np.allclose(end[:2], [3.16, 3.34], atol=1e-6) and abs(end[4] - 15.0) < 1e-9
+
+
 def test_batches_broadcast_and_match_single_calls():
     rng = np.random.default_rng(1)
     targets = rng.uniform(-80, 80, size=(3, 4, 2))

@@ -37,9 +37,11 @@ class PlanResult(OptimizeResult):
     word : str or ndarray of str
         The plan's shape, its turns in order: "S" for speed changes only; for matched heading
         "LSL", "RSR", "LSR", "RSL" (turn, straight, turn back to the leader's heading) or
-        "LRL", "RLR" (three turns, a weave); for free heading "LS", "RS" (turn, then straight
-        to the slot) or "SL", "SR" (straight, then a turn onto the slot). L turns left at
-        ``omega_max``, R right; the speed changes while the UAV turns.
+        "LRL", "RLR" (three turns, a weave), "LR", "RL" (two turns), "LRLR", "RLRL" (four
+        turns, where the speed change alone sets the time); for free heading "LS", "RS" (turn,
+        then straight to the slot), "SL", "SR" (straight, then a turn onto the slot), "LR",
+        "RL" or "L", "R" (turns ending on the slot). L turns left at ``omega_max``, R right;
+        the speed changes while the UAV turns.
     segments : ndarray, shape (..., S, 4)
         Per piece in flight order: turn rate (rad/s, + left), rate of change of the speed
         (m/s^2), climb rate (m/s), duration (s), flown from the slot state. The first piece

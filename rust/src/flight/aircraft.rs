@@ -10,7 +10,7 @@
 
 use super::extremal::{extremal_code, extremal_seeds, is_free, Word};
 use super::speed::{Bang, Profile, Rates};
-use super::word::{fly, Problem, Shape, Solved};
+use super::word::{fly, secant, Problem, Shape, Solved};
 use crate::error::{Error, Result};
 use crate::turn::Heading;
 use dubins_paths::f64::{Intermediate, PosRot};
@@ -18,8 +18,9 @@ use dubins_paths::PathType;
 use std::f64::consts::TAU;
 
 /// Word codes of a plan (`Plan::word`): speed only, the matched words, the free-heading words.
-pub const WORD_NAMES: [&str; 15] = [
+pub const WORD_NAMES: [&str; 17] = [
     "S", "LSL", "RSR", "LSR", "RSL", "LRL", "RLR", "LS", "RS", "SL", "SR", "LR", "RL", "L", "R",
+    "LRLR", "RLRL",
 ];
 /// The most pieces a plan has: a jump, the delay and three heading pieces overlapping a
 /// speed profile of three pieces, a jump, and a final hold.
@@ -392,6 +393,19 @@ impl Aircraft {
                     }
                 }
             }
+            // The speed change alone sets the time (matched, the bound at the change time):
+            // four turns while the speed changes one way.
+            let near = best.as_ref().is_some_and(|b| b.1 <= change * AT_BOUND);
+            if rated && start.speed != self.slot_speed() && change >= 0.98 * lb && !near {
+                for s1 in [1i8, -1] {
+                    let word = Word::Cccc(s1);
+                    for x0 in matched.monotone_seeds(word, k0, change, 3) {
+                        if let Some(e) = matched.solve_extremal(word, k0, &x0) {
+                            offer(&mut best, extremal_code(word), e.time, e.pieces);
+                        }
+                    }
+                }
+            }
         }
         let (code, time, pieces) = best.ok_or_else(|| {
             Error::new(
@@ -727,37 +741,6 @@ const SEEDED: usize = 6;
 
 /// Seeds per word: the first roots of its constant-speed version.
 const SEEDS: usize = 3;
-
-/// The root of `at`'s first number between `t0` and `t1` (values `g0`, `g1` of opposite
-/// signs) by the secant method kept inside the bracket, with the guess it gives there.
-fn secant(
-    at: &impl Fn(f64) -> Option<(f64, f64, [f64; 2])>,
-    mut t0: f64,
-    mut g0: f64,
-    mut t1: f64,
-    mut g1: f64,
-) -> Option<(f64, [f64; 2])> {
-    let mut best = None;
-    for _ in 0..12 {
-        let mut t = t1 - g1 * (t1 - t0) / (g1 - g0);
-        if !(t > t0.min(t1) && t < t0.max(t1)) {
-            t = 0.5 * (t0 + t1);
-        }
-        let (g, k, x) = at(t)?;
-        best = Some((k, x));
-        if g.abs() <= 1e-9 * t {
-            break;
-        }
-        if (g > 0.0) == (g1 > 0.0) {
-            (t1, g1) = (t, g);
-            g0 *= 0.5;
-        } else {
-            (t0, g0) = (t1, g1);
-            (t1, g1) = (t, g);
-        }
-    }
-    best
-}
 
 /// The family of a two-phase profile: Rise when it first speeds up (or holds at the top).
 fn prof_bang(p: &Profile) -> Bang {

@@ -25,7 +25,7 @@ use crate::kinematics::{advance, State};
 use std::f64::consts::{PI, TAU};
 
 /// Heading pieces `(turn rate, duration)`, the delay first.
-type HeadingPieces = [(f64, f64); 4];
+type HeadingPieces = [(f64, f64); 5];
 
 /// A heading word of the extremal family (turn signs +1 left, -1 right).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,6 +41,10 @@ pub enum Word {
     Cs(i8),
     /// Free: one turn after the delay, ending on the slot.
     C(i8),
+    /// Matched: four alternating turns to heading `2 pi k` while the speed changes one way
+    /// throughout: where the speed change alone sets the least time, the optimum turns below
+    /// the full rate (a singular arc), and two free turns at the full rate take its place.
+    Cccc(i8),
 }
 
 /// The most pieces an extremal flies (heading pieces split at speed switches and bounds).
@@ -63,6 +67,8 @@ fn layout(word: Word, matched: bool, rated: bool) -> (bool, bool, bool) {
         Word::Cc(_) => (!matched, c, true),
         Word::Cs(_) => (true, false, false),
         Word::C(_) => (false, false, true),
+        // T, d1 and d2 (`decode`); `c` keeps the speed changing one way.
+        Word::Cccc(_) => (true, false, false),
     }
 }
 
@@ -92,7 +98,19 @@ struct Flight {
 impl Problem {
     /// The heading pieces (the delay first) of `word` with unknowns `t`, `d1` and `k` full
     /// turns closing a matched heading; None where a piece would be negative.
-    fn heading_pieces(&self, word: Word, t: f64, d1: f64, k: f64) -> Option<[(f64, f64); 4]> {
+    fn heading_pieces(&self, word: Word, t: f64, d1: f64, k: f64) -> Option<HeadingPieces> {
+        self.heading_pieces_with(word, t, [d1, 0.0], k)
+    }
+
+    /// `heading_pieces` with the durations `d` of the free turns (two for `Cccc`).
+    fn heading_pieces_with(
+        &self,
+        word: Word,
+        t: f64,
+        d: [f64; 2],
+        k: f64,
+    ) -> Option<HeadingPieces> {
+        let d1 = d[0];
         let w = self.omega;
         let rest = t - self.delay;
         let tol = -1e-12 * (1.0 + t);
@@ -105,6 +123,7 @@ impl Problem {
                     (sgn(s1), d1),
                     (0.0, rest - d1 - d3),
                     (sgn(s3), d3),
+                    (0.0, 0.0),
                 ]
             }
             Word::Ccc(s1) => {
@@ -114,6 +133,7 @@ impl Problem {
                     (sgn(s1), d1),
                     (-sgn(s1), d2),
                     (sgn(s1), rest - d1 - d2),
+                    (0.0, 0.0),
                 ]
             }
             Word::Cc(s1) if self.v1.is_some() => {
@@ -123,6 +143,7 @@ impl Problem {
                     (sgn(s1), d1),
                     (-sgn(s1), rest - d1),
                     (0.0, 0.0),
+                    (0.0, 0.0),
                 ]
             }
             Word::Cc(s1) => [
@@ -130,14 +151,35 @@ impl Problem {
                 (sgn(s1), d1),
                 (-sgn(s1), rest - d1),
                 (0.0, 0.0),
+                (0.0, 0.0),
             ],
             Word::Cs(s1) => [
                 (0.0, self.delay),
                 (sgn(s1), d1),
                 (0.0, rest - d1),
                 (0.0, 0.0),
+                (0.0, 0.0),
             ],
-            Word::C(s1) => [(0.0, self.delay), (sgn(s1), rest), (0.0, 0.0), (0.0, 0.0)],
+            Word::C(s1) => [
+                (0.0, self.delay),
+                (sgn(s1), rest),
+                (0.0, 0.0),
+                (0.0, 0.0),
+                (0.0, 0.0),
+            ],
+            Word::Cccc(s1) => {
+                // d3 - d4 closes the heading, d3 + d4 the time.
+                let (d2, w1) = (d[1], sgn(s1));
+                let gap = (TAU * k - self.psi0) / w1 - d1 + d2;
+                let left = rest - d1 - d2;
+                [
+                    (0.0, self.delay),
+                    (w1, d1),
+                    (-w1, d2),
+                    (w1, 0.5 * (left + gap)),
+                    (-w1, 0.5 * (left - gap)),
+                ]
+            }
         };
         pieces
             .iter()
@@ -150,7 +192,7 @@ impl Problem {
     /// flight needs more than `CAP` pieces.
     fn costate_flight(
         &self,
-        turns: &[(f64, f64); 4],
+        turns: &HeadingPieces,
         phi: f64,
         c: f64,
         mark: usize,
@@ -246,6 +288,12 @@ impl Problem {
         let matched = self.v1.is_some();
         let rated = self.rates.up.is_some() && self.rates.down.is_some();
         let (u1, uc, up) = layout(word, matched, rated);
+        if let Word::Cccc(_) = word {
+            let turns = self.heading_pieces_with(word, x[0], [x[1], *x.get(2)?], k)?;
+            // |c| above the time: lambda_V keeps its sign, the speed changes one way.
+            let c = (2.0 * x[0] + 1.0).copysign(self.v0 - self.v1?);
+            return Some((turns, 0.0, c));
+        }
         let mut rest = x[1..].iter().copied();
         let d1 = if u1 { rest.next()? } else { 0.0 };
         let c_in = if uc { Some(rest.next()?) } else { None };
@@ -283,7 +331,7 @@ impl Problem {
             0.0,
         ];
         let mut n = 2;
-        if uc {
+        if uc || matches!(word, Word::Cccc(_)) {
             r[n] = (f.end.v - self.v1?) * scale / self.rates.max.max(1e-300);
             n += 1;
         }
@@ -449,6 +497,23 @@ impl Problem {
         found.into_iter().take(keep).map(|(_, x)| x).collect()
     }
 
+    /// First guesses for a `Cccc` word at time `t`: its first two turns at shares of the time
+    /// after the delay; the `keep` of least residual.
+    pub fn monotone_seeds(&self, word: Word, k: f64, t: f64, keep: usize) -> Vec<Vec<f64>> {
+        let rest = t - self.delay;
+        let mut found: Vec<(f64, Vec<f64>)> = Vec::new();
+        for a in [0.1, 0.25, 0.4] {
+            for b in [0.1, 0.25, 0.4] {
+                let x = vec![t, a * rest, b * rest];
+                if let Some((r, n)) = self.extremal_residual(word, k, &x) {
+                    found.push((r[..n].iter().map(|v| v * v).sum::<f64>(), x));
+                }
+            }
+        }
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        found.into_iter().take(keep).map(|(_, x)| x).collect()
+    }
+
     /// The pieces of `word` at solved unknowns `x`.
     fn extremal(&self, word: Word, k: f64, x: &[f64]) -> Option<Extremal> {
         let t = x[0];
@@ -492,7 +557,7 @@ fn integral(th0: f64, rate: f64, tau: f64) -> f64 {
 }
 
 /// `int_0^T cos(psi - phi)` over heading pieces flown from `psi0`.
-fn heading_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64) -> f64 {
+fn heading_cos_integral(psi0: f64, turns: &HeadingPieces, phi: f64) -> f64 {
     let mut psi = psi0;
     let mut sum = 0.0;
     for &(rate, dur) in turns {
@@ -503,7 +568,7 @@ fn heading_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64) -> f64 {
 }
 
 /// `int_0^until cos(psi - phi)` over heading pieces flown from `psi0`.
-fn prefix_cos_integral(psi0: f64, turns: &[(f64, f64); 4], phi: f64, until: f64) -> f64 {
+fn prefix_cos_integral(psi0: f64, turns: &HeadingPieces, phi: f64, until: f64) -> f64 {
     let (mut psi, mut at, mut sum) = (psi0, 0.0, 0.0);
     for &(rate, dur) in turns {
         if until <= at {
@@ -619,6 +684,7 @@ pub(super) fn extremal_code(word: Word) -> u8 {
         Word::Cs(s) => 7 + side(s),
         Word::Cc(s) => 11 + side(s),
         Word::C(s) => 13 + side(s),
+        Word::Cccc(s) => 15 + side(s),
     }
 }
 

@@ -307,3 +307,34 @@ pub fn fly(
     }
     st
 }
+
+/// The root of `at`'s first number between `t0` and `t1` (values `g0`, `g1` of opposite
+/// signs) by the secant method kept inside the bracket, with the guess it gives there.
+pub(super) fn secant(
+    at: &impl Fn(f64) -> Option<(f64, f64, [f64; 2])>,
+    mut t0: f64,
+    mut g0: f64,
+    mut t1: f64,
+    mut g1: f64,
+) -> Option<(f64, [f64; 2])> {
+    let mut best = None;
+    for _ in 0..12 {
+        let mut t = t1 - g1 * (t1 - t0) / (g1 - g0);
+        if !(t > t0.min(t1) && t < t0.max(t1)) {
+            t = 0.5 * (t0 + t1);
+        }
+        let (g, k, x) = at(t)?;
+        best = Some((k, x));
+        if g.abs() <= 1e-9 * t {
+            break;
+        }
+        if (g > 0.0) == (g1 > 0.0) {
+            (t1, g1) = (t, g);
+            g0 *= 0.5;
+        } else {
+            (t0, g0) = (t1, g1);
+            (t1, g1) = (t, g);
+        }
+    }
+    best
+}
