@@ -40,14 +40,21 @@ class Deconfliction(HtmlReport):
         The top speed each plan was made with: ``max_speed`` unless a slower plan was needed
         to clear a start or a target no wait clears.
     via : tuple of (ndarray, shape (D,), or None)
-        Per UAV the point a detour passes through, None for a direct flight: the flight is
-        then two plans (or two straight legs), start to ``via`` and ``via`` to target.
+        Per UAV the point a detour passes through, or the holding point of a side step; None
+        for a direct flight.
+    route : tuple of ndarray, shape (L, D + 1)
+        Per UAV its flight after the delay, leg by leg: each leg's end point and duration (s);
+        a hold repeats its point (a UAV that stepped aside waits there, still in the leader
+        frame). Durations sum to ``time``; a direct flight is one leg.
     waited_for : tuple
         For each UAV, the UAV (index) or ``"leader"`` whose conflict set its delay last, or
         None when it left at once.
     makespan, free_makespan : float
         When the last UAV arrives (s), with avoidance and with every UAV leaving at once on
-        its least-time plan.
+        its least-time plan (without avoidance).
+    lower_bound : float
+        No plan arrives before it: the largest of the UAVs' own least times (with fixed slots
+        it is ``free_makespan``).
     min_separation : float
         The least distance between any two UAVs (and the leader) over the switch: a certified
         lower bound, within 1e-6 m of the attained closest approach.
@@ -76,9 +83,11 @@ class Deconfliction(HtmlReport):
     word: tuple[str, ...] | None
     max_speed: np.ndarray
     via: tuple[np.ndarray | None, ...]
+    route: tuple[np.ndarray, ...]
     waited_for: tuple[int | str | None, ...]
     makespan: float
     free_makespan: float
+    lower_bound: float
     min_separation: float
     closest_pair: tuple[int | str, int | str]
     closest_time: float
@@ -100,17 +109,18 @@ class Deconfliction(HtmlReport):
         holding the target)."""
         t = finite_array(times, "times").reshape(-1)
         n, dim = self.start.shape
-        pad = np.zeros((n, 3))
-        a, b, via = pad.copy(), pad.copy(), np.full((n, 3), np.nan)
-        a[:, :dim], b[:, :dim] = self.start, self.target
-        for i, v in enumerate(self.via):
-            if v is not None:
-                via[i] = 0.0
-                via[i, :dim] = v
+        start = np.zeros((n, 3))
+        start[:, :dim] = self.start
+        legs = max(len(r) for r in self.route)
+        route = np.full((n, legs, 4), np.nan)
+        for i, r in enumerate(self.route):
+            route[i, : len(r), :dim] = r[:, :dim]
+            route[i, : len(r), dim:3] = 0.0
+            route[i, : len(r), 3] = r[:, dim]
         seg = np.zeros((n, 1, 4)) if self.segments is None else self.segments
-        p = _core.safe_path_points(a, b, via, np.ascontiguousarray(self.delay), np.ascontiguousarray(self.time),
-                                   np.ascontiguousarray(seg), self.leader_speed, self.top_speed, self.start_speed,
-                                   self.acceleration, self.segments is None, np.ascontiguousarray(t))  # fmt: skip
+        p = _core.safe_path_points(start, route, np.ascontiguousarray(self.delay), np.ascontiguousarray(seg),
+                                   self.leader_speed, self.start_speed, self.acceleration, self.segments is None,
+                                   np.ascontiguousarray(t))  # fmt: skip
         return p[..., :dim]
 
     def as_dict(self) -> dict[str, Any]:
@@ -122,9 +132,10 @@ class Deconfliction(HtmlReport):
             seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
             point = self.via[i]
             via = None if point is None else point.tolist()
-            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
+            route = [{"to": r[:-1].tolist(), "duration": float(r[-1])} for r in self.route[i]]
+            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via, "route": route,
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
-        return {"makespan": self.makespan, "free_makespan": self.free_makespan,
+        return {"makespan": self.makespan, "free_makespan": self.free_makespan, "lower_bound": self.lower_bound,
                 "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
                 "uavs": uavs}  # fmt: skip
 
@@ -147,6 +158,12 @@ def _order(priority: Any, n: int) -> list[int] | None:
     if sorted(order) != list(range(n)):
         raise SdfastError(f"priority: expected each UAV index 0..{n - 1} once, got {order}")
     return order
+
+
+def _route(legs: np.ndarray, dim: int) -> np.ndarray:
+    """A UAV's legs (L, 4) from the core, NaN rows dropped, as (L, D + 1)."""
+    legs = legs[np.all(np.isfinite(legs), axis=1)]
+    return np.concatenate([legs[:, :dim], legs[:, 3:]], axis=1)
 
 
 def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: float, *, leader: bool,
@@ -177,8 +194,9 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
             start=start[k].copy(), target=target[k].copy(), delay=r["delay"][k], time=r["time"][k],
             segments=None if lines else r["segments"][k], word=None if lines else tuple(words[r["word"][k]]),
             max_speed=r["max_speed"][k], via=tuple(v[: start.shape[2]].copy() if np.all(np.isfinite(v)) else None for v in r["via"][k]),
+            route=tuple(_route(legs, start.shape[2]) for legs in r["route"][k]),
             waited_for=waited, makespan=float(r["makespan"][k]),
-            free_makespan=float(r["free_makespan"][k]), min_separation=float(r["min_separation"][k]),
+            free_makespan=float(r["free_makespan"][k]), lower_bound=float(r["free_makespan"][k]), min_separation=float(r["min_separation"][k]),
             closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
             closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,
             model="thesis" if lines else "aircraft", leader_speed=vl, top_speed=model["max_speed"], start_speed=slot_speed,

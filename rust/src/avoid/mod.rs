@@ -12,6 +12,7 @@
 //! The check of the starts and targets is made first; a path through another's start or
 //! target is reported by name.
 
+mod holding;
 pub mod path;
 
 use crate::error::{Error, Result};
@@ -40,8 +41,12 @@ pub struct Flight {
     /// The top speed of the envelope the plan was made in (below `max_speed` when a slower
     /// plan was needed to clear a start or a target).
     pub max_speed: f64,
-    /// The point a detour passes through (the flight is then two plans, or two legs).
+    /// The point a detour passes through (the flight is then two plans, or two legs), or
+    /// the holding point of a side step.
     pub via: Option<[f64; 3]>,
+    /// After the delay: each leg's end point and duration (s) in flight order; a hold
+    /// repeats its point. Durations sum to `time`.
+    pub route: Vec<([f64; 3], f64)>,
 }
 
 /// A switch planned without collisions.
@@ -85,75 +90,107 @@ fn who(i: usize, n: usize) -> String {
 
 /// A UAV's candidate flight leaving at once, with its plan's details.
 #[derive(Clone)]
-struct Candidate {
+pub(crate) struct Candidate {
     path: Path,
     time: f64,
     segments: Vec<Segment>,
     word: u8,
     max_speed: f64,
     via: Option<[f64; 3]>,
+    /// Each leg's end point and duration, in flight order (a hold repeats its point).
+    route: Vec<([f64; 3], f64)>,
 }
 
-/// UAV k's flight from `from` to `to` (through `via` for a detour) leaving at once: the
-/// aircraft's plan with its top speed `share` of the way above the leader's, or a line.
-fn candidate(
+impl Candidate {
+    /// This flight, then a hold of `hold` seconds at its end, then `next` (which starts
+    /// there): one flight from this one's start.
+    fn then(&self, model: &Model, from: [f64; 3], hold: f64, next: &Candidate) -> Candidate {
+        let end = self.route.last().map_or(from, |r| r.0);
+        let mut route = self.route.clone();
+        let mut segments = self.segments.clone();
+        if hold > 0.0 {
+            route.push((end, hold));
+            if !segments.is_empty() || !next.segments.is_empty() {
+                segments.push([0.0, 0.0, 0.0, hold]);
+            }
+        }
+        route.extend(next.route.iter().copied());
+        segments.extend(next.segments.iter().copied());
+        Candidate {
+            path: build(model, from, &route, &segments),
+            time: self.time + hold + next.time,
+            segments,
+            word: self.word,
+            max_speed: self.max_speed.max(next.max_speed),
+            via: self.via.or(Some(end)),
+            route,
+        }
+    }
+}
+
+/// The leader-frame flight from `from` along `route` (straight legs and holds) or, for the
+/// aircraft model, of its `segments` flown from the slot state.
+fn build(model: &Model, from: [f64; 3], route: &[([f64; 3], f64)], segments: &[Segment]) -> Path {
+    match model {
+        Model::Line(speeds) => {
+            let mut points = vec![from];
+            points.extend(route.iter().map(|r| r.0));
+            let legs: Vec<f64> = route.iter().map(|r| r.1).collect();
+            Path::polyline(&points, &legs, speeds.acceleration())
+        }
+        Model::Aircraft(a) => Path::plane(from, segments, a.speeds().0, a.slot_speed()),
+    }
+}
+
+/// A UAV's flight through `points` (start, any waypoints, end) leaving at once: the
+/// aircraft's plans with their top speed `share` of the way above the leader's (each plan
+/// ends in the slot state, where the next starts), or straight legs.
+pub(crate) fn candidate(
     model: &Model,
-    from: [f64; 3],
-    to: [f64; 3],
+    points: &[[f64; 3]],
     dim: usize,
     share: f64,
-    via: Option<[f64; 3]>,
 ) -> Result<Candidate> {
     let disp = |p: [f64; 3], q: [f64; 3]| -> Vec<f64> { (0..dim).map(|c| q[c] - p[c]).collect() };
-    let points: Vec<[f64; 3]> = match via {
-        Some(v) => vec![from, v, to],
-        None => vec![from, to],
-    };
-    let c = match model {
+    let mut route = Vec::with_capacity(points.len());
+    let mut segments = Vec::new();
+    let mut word = None;
+    let top = match model {
         Model::Line(speeds) => {
-            let legs: Vec<f64> = points
-                .windows(2)
-                .map(|w| speeds.switch_time(&disp(w[0], w[1])))
-                .collect();
-            Candidate {
-                path: Path::polyline(&points, &legs, speeds.acceleration()),
-                time: legs.iter().sum(),
-                segments: Vec::new(),
-                word: 0,
-                max_speed: speeds.max(),
-                via,
+            for w in points.windows(2) {
+                route.push((w[1], speeds.switch_time(&disp(w[0], w[1]))));
             }
+            speeds.max()
         }
         Model::Aircraft(a) => {
             let (leader, _, high) = a.speeds();
             let top = leader + share * (high - leader);
             let slower = a.capped(top);
-            // A detour is two plans: each ends in the slot state, where the next starts.
-            let mut segments = Vec::new();
-            let (mut time, mut word) = (0.0, None);
             for w in points.windows(2) {
                 let plan = slower.plan(&disp(w[0], w[1]))?;
-                time += plan.time;
                 word.get_or_insert(plan.word);
+                route.push((w[1], plan.time));
                 segments.extend(plan.segments);
             }
-            Candidate {
-                path: Path::plane(from, &segments, leader, slower.slot_speed()),
-                time,
-                segments,
-                word: word.unwrap_or(0),
-                max_speed: top,
-                via,
-            }
+            top
         }
     };
-    if !c.time.is_finite() {
+    let time: f64 = route.iter().map(|r| r.1).sum();
+    if !time.is_finite() {
         return Err(Error::new(
             "max_speed",
             "a flight time beyond the float range for these speeds and distances",
         ));
     }
-    Ok(c)
+    Ok(Candidate {
+        path: build(model, points[0], &route, &segments),
+        time,
+        segments,
+        word: word.unwrap_or(0),
+        max_speed: top,
+        via: (points.len() > 2).then(|| points[1]),
+        route,
+    })
 }
 
 /// Detour points around an obstacle at `c` that the straight flight from `from` to `to`
@@ -204,20 +241,35 @@ fn first_conflict(path: &Path, obstacles: &[(usize, Path)], limit: f64) -> Optio
 }
 
 /// The earliest delay at which `base` clears every obstacle, the obstacle it last waited
-/// for, or the obstacle that no wait clears. From `still_from` on every obstacle is still,
-/// so a conflict then is final. A conflict at distance `m` at delay `tau` persists for
-/// delays within `(limit - m) / V` of it (`V` bounds the path's speed): those are skipped.
+/// for, or the obstacle that no wait clears.
 fn earliest(
     base: &Path,
     obstacles: &[(usize, Path)],
     limit: f64,
     still_from: f64,
 ) -> std::result::Result<(f64, Option<usize>), usize> {
-    let mut tau = 0.0;
+    let speed = base.speed_bound();
+    earliest_by(|tau| base.delayed(tau), 0.0, speed, obstacles, limit, still_from)
+}
+
+/// The earliest departure `tau >= from` at which the flight `make(tau)` clears every
+/// obstacle, the obstacle it last waited for, or the obstacle that no wait clears. From
+/// `still_from` on every obstacle is still, so a conflict then is final. A later departure
+/// by `delta` moves each point of the flight by at most `speed * delta`, so a conflict at
+/// distance `m` persists for departures within `(limit - m) / speed`: those are skipped.
+fn earliest_by(
+    make: impl Fn(f64) -> Path,
+    from: f64,
+    speed: f64,
+    obstacles: &[(usize, Path)],
+    limit: f64,
+    still_from: f64,
+) -> std::result::Result<(f64, Option<usize>), usize> {
+    let mut tau = from;
     let mut waited = None;
-    let speed = base.speed_bound().max(f64::MIN_POSITIVE);
+    let speed = speed.max(f64::MIN_POSITIVE);
     for _ in 0..MAX_WAIT_STEPS {
-        let path = base.delayed(tau);
+        let path = make(tau);
         match first_conflict(&path, obstacles, limit) {
             None => return Ok((tau, waited)),
             Some((k, m)) => {
@@ -326,37 +378,74 @@ pub fn deconflict(
         .map(|k| {
             candidate(
                 model,
-                point(start, dim, k),
-                point(target, dim, k),
+                &[point(start, dim, k), point(target, dim, k)],
                 dim,
                 1.0,
-                None,
             )
         })
         .collect::<Result<_>>()?;
     let free_makespan = fastest.iter().map(|c| c.time).fold(0.0, f64::max);
     let mut plans: Vec<Vec<Candidate>> = fastest.into_iter().map(|c| vec![c]).collect();
-    let mut order: Vec<usize> = match order {
+    let order: Vec<usize> = match order {
         Some(o) => o.to_vec(),
         None => (0..n).collect(),
     };
-    // Stages, each with priority rearrangement: waiting alone; then slower plans; then
-    // detours. What costs no time is tried first.
-    let first = order.clone();
+    let direct = direct(model, &order, &mut plans, shares, (start, target, dim), (limit, leader))?;
+    // The earliest of the direct plan and every family of side steps.
+    let makespan_of = |p: &[(Path, Flight)]| {
+        p.iter()
+            .map(|(_, f)| f.delay + f.time)
+            .fold(0.0, f64::max)
+    };
+    let (mut best, blocked) = match direct {
+        Ok(p) => (Some(p), None),
+        Err(b) => (None, Some(b)),
+    };
+    for family in holding::FAMILIES {
+        if let Some(p) = holding::plan(model, family, start, target, dim, limit, leader, &order)? {
+            let better = best
+                .as_ref()
+                .is_none_or(|b| makespan_of(&p) < makespan_of(b) - 1e-9);
+            if better {
+                best = Some(p);
+            }
+        }
+    }
+    let Some(done) = best else {
+        let b = blocked.expect("a failed direct plan says why");
+        return Err(b.error(limit, n));
+    };
+    let makespan = makespan_of(&done);
+    let paths: Vec<Path> = done.iter().map(|(p, _)| p.clone()).collect();
+    let (closest_pair, pair) = least_separation(&paths, leader);
+    Ok(Deconflicted {
+        flights: done.into_iter().map(|(_, f)| f).collect(),
+        makespan,
+        free_makespan,
+        closest: closest_pair,
+        pair,
+    })
+}
+
+/// The direct plan (no side steps): stages, each with priority rearrangement: waiting
+/// alone; then slower plans; then detours. What costs no time is tried first.
+fn direct(
+    model: &Model,
+    order: &[usize],
+    plans: &mut [Vec<Candidate>],
+    shares: &[f64],
+    ends: Ends<'_>,
+    (limit, leader): (f64, bool),
+) -> Result<std::result::Result<Vec<(Path, Flight)>, Blocked>> {
+    let n = order.len();
+    let first = order.to_vec();
+    let mut order = first.clone();
     let mut tried = vec![order.clone()];
     let mut stage = 0;
-    let done = loop {
-        let ends = (start, target, dim);
+    loop {
         let speeds = if stage == 0 { &shares[..1] } else { shares };
-        match in_order(
-            model,
-            &order,
-            &mut plans,
-            speeds,
-            ends,
-            (limit, leader, stage == 2),
-        )? {
-            Ok(done) => break done,
+        match in_order(model, &order, plans, speeds, ends, (limit, leader, stage == 2))? {
+            Ok(done) => return Ok(Ok(done)),
             Err(blocked) => {
                 // Priority rearrangement: a UAV whose path crosses another's start flies after
                 // it; one whose path crosses an earlier UAV's target flies before it.
@@ -370,24 +459,11 @@ pub fn deconflict(
                         order = first.clone();
                         tried = vec![order.clone()];
                     }
-                    _ => return Err(blocked.error(limit, n)),
+                    _ => return Ok(Err(blocked)),
                 }
             }
         }
-    };
-    let makespan = done
-        .iter()
-        .map(|(_, f)| f.delay + f.time)
-        .fold(0.0, f64::max);
-    let paths: Vec<Path> = done.iter().map(|(p, _)| p.clone()).collect();
-    let (closest_pair, pair) = least_separation(&paths, leader);
-    Ok(Deconflicted {
-        flights: done.into_iter().map(|(_, f)| f).collect(),
-        makespan,
-        free_makespan,
-        closest: closest_pair,
-        pair,
-    })
+    }
 }
 
 /// Priority orders tried before a switch is given up.
@@ -478,11 +554,9 @@ fn in_order(
             if plans[k].len() <= s {
                 let c = candidate(
                     model,
-                    point(start, dim, k),
-                    point(target, dim, k),
+                    &[point(start, dim, k), point(target, dim, k)],
                     dim,
                     share,
-                    None,
                 )?;
                 plans[k].push(c);
             }
@@ -508,7 +582,7 @@ fn in_order(
                 point(target, dim, blocker)
             };
             for via in detours(from, to, c, limit, dim) {
-                let cand = candidate(model, from, to, dim, 1.0, Some(via))?;
+                let cand = candidate(model, &[from, via, to], dim, 1.0)?;
                 if let Ok((delay, waited_for)) = earliest(&cand.path, &obstacles, limit, still_from)
                 {
                     detour = Some((cand, delay, waited_for));
@@ -535,6 +609,7 @@ fn in_order(
             waited_for,
             max_speed: c.max_speed,
             via: c.via,
+            route: c.route,
         };
         planned[k] = Some((c.path.delayed(delay), flight));
     }

@@ -171,7 +171,8 @@ impl Path {
     }
 
     /// Straight legs through `points` (at least one), leg `i` flown in `durations[i]` seconds
-    /// as [`Path::line`] (with an acceleration, from rest to rest at every corner).
+    /// as [`Path::line`] (with an acceleration, from rest to rest at every corner); a leg
+    /// between two equal points is a hold there.
     pub fn polyline(points: &[[f64; 3]], durations: &[f64], accel: Option<f64>) -> Self {
         let mut knots = Vec::with_capacity(3 * durations.len() + 1);
         let mut t = 0.0;
@@ -180,7 +181,18 @@ impl Path {
             let (from, to) = (leg[0], leg[1]);
             let d = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
             let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            if dist == 0.0 || duration <= 0.0 {
+            if duration <= 0.0 {
+                continue;
+            }
+            if dist == 0.0 {
+                // A hold: still at the point for the leg's duration.
+                knots.push(Knot {
+                    t,
+                    at: from,
+                    motion: Motion::Still,
+                    accel: 0.0,
+                });
+                t += duration;
                 continue;
             }
             let dir = [d[0] / dist, d[1] / dist, d[2] / dist];
@@ -236,9 +248,14 @@ impl Path {
     /// The same flight leaving `delay` seconds after the command (waiting in its slot).
     pub fn delayed(&self, delay: f64) -> Self {
         let mut out = self.clone();
-        if delay > 0.0 && !matches!(self.knots[0].motion, Motion::Still) {
+        if delay > 0.0 && !self.is_still() {
             for k in &mut out.knots {
                 k.t += delay;
+            }
+            if matches!(self.knots[0].motion, Motion::Still) {
+                // It starts with a hold: the hold grows.
+                out.knots[0].t = 0.0;
+                return out;
             }
             out.knots.insert(
                 0,

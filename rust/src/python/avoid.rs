@@ -15,13 +15,17 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-/// Rows of a safe flight's segments: two plans (a detour).
-const ROWS: usize = 2 * MAX_PIECES;
+/// Rows of a safe flight's segments: three plans and a hold (a side step, a lane and the
+/// step in).
+const ROWS: usize = 3 * MAX_PIECES + 1;
+/// Rows of a safe flight's route: legs and holds.
+const LEGS: usize = 4;
 
 /// Safe plans of B switches of N UAVs: start and target (B, N, D) in the leader frame. The
 /// aircraft model with `omega_max`, else the thesis' straight lines. Returns a dict of
 /// delay, time, max_speed (B, N), via (B, N, 3; NaN without a detour), waited_for (B, N; -1: no wait, N: the leader), word (B, N),
-/// segments (B, N, ROWS, 4) (the plan's pieces after the delay, zero-padded), makespan,
+/// segments (B, N, ROWS, 4) (the plan's pieces after the delay, zero-padded), route (B, N,
+/// LEGS, 4: each leg's end point and duration, NaN-padded), makespan,
 /// free_makespan, min_separation (certified), closest (attained), closest_time (B,), pair
 /// (B, 2), and error (B strings, empty when the switch was planned).
 #[pyfunction]
@@ -80,6 +84,7 @@ pub(super) fn deconflict_batch<'py>(
             (vec![nan; b * n], vec![nan; b * n], vec![nan; b * n]);
         let (mut waited, mut word) = (vec![-1i64; b * n], vec![0u8; b * n]);
         let mut via = vec![nan; b * n * 3];
+        let mut route = vec![nan; b * n * LEGS * 4];
         let mut segments = vec![0.0; b * n * ROWS * 4];
         let (mut makespan, mut free) = (vec![nan; b], vec![nan; b]);
         let (mut lower, mut attained, mut when) = (vec![nan; b], vec![nan; b], vec![nan; b]);
@@ -99,6 +104,11 @@ pub(super) fn deconflict_batch<'py>(
                         waited[at] = f.waited_for.map_or(-1, |j| j as i64);
                         if let Some(v) = f.via {
                             via[at * 3..at * 3 + 3].copy_from_slice(&v);
+                        }
+                        for (row, (p, d)) in f.route.iter().take(LEGS).enumerate() {
+                            let r = &mut route[(at * LEGS + row) * 4..][..4];
+                            r[..3].copy_from_slice(p);
+                            r[3] = *d;
                         }
                         for (row, seg) in f.segments.iter().take(ROWS).enumerate() {
                             segments[(at * ROWS + row) * 4..][..4].copy_from_slice(seg);
@@ -143,6 +153,12 @@ pub(super) fn deconflict_batch<'py>(
                 .map_err(shape)?
                 .into_pyarray(py),
         )?;
+        out.set_item(
+            "route",
+            Array4::from_shape_vec((b, n, LEGS, 4), route)
+                .map_err(shape)?
+                .into_pyarray(py),
+        )?;
         out.set_item("makespan", makespan.into_pyarray(py))?;
         out.set_item("free_makespan", free.into_pyarray(py))?;
         out.set_item("min_separation", lower.into_pyarray(py))?;
@@ -159,53 +175,45 @@ pub(super) fn deconflict_batch<'py>(
     })
 }
 
-/// Leader-frame points (B, T, 3) of flights given by their start, target, detour point `via`
-/// (B, 3; NaN for none), departure delay (B,) and pieces (B, S, 4) (zero rows ignored) flown
-/// from the slot speed, at `times` (T,): the paths the separations were certified on. With
-/// `lines` the thesis' straight legs at `max_speed` instead (each row's `time` for a direct
-/// line).
+/// Leader-frame points (B, T, 3) of flights given by their start (B, 3), route (B, W, 4:
+/// each leg's end point and duration, NaN rows ignored), departure delay (B,) and pieces
+/// (B, S, 4) (zero rows ignored) flown from the slot speed, at `times` (T,): the paths the
+/// separations were certified on. With `lines` the route's straight legs and holds (the
+/// thesis' model, rest to rest with `acceleration`), else the pieces.
 #[pyfunction]
-#[pyo3(signature = (start, target, via, delay, time, segments, leader_speed, max_speed, slot_speed, acceleration, lines, times))]
+#[pyo3(signature = (start, route, delay, segments, leader_speed, slot_speed, acceleration, lines, times))]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn safe_path_points<'py>(
     py: Python<'py>,
     start: PyReadonlyArray2<'py, f64>,
-    target: PyReadonlyArray2<'py, f64>,
-    via: PyReadonlyArray2<'py, f64>,
+    route: PyReadonlyArray3<'py, f64>,
     delay: PyReadonlyArray1<'py, f64>,
-    time: PyReadonlyArray1<'py, f64>,
     segments: PyReadonlyArray3<'py, f64>,
     leader_speed: f64,
-    max_speed: f64,
     slot_speed: f64,
     acceleration: Option<f64>,
     lines: bool,
     times: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     guarded("safe_path_points", || {
-        let (a, z, v) = (start.as_slice()?, target.as_slice()?, via.as_slice()?);
-        let (wait, dur, seg, ts) = (
-            delay.as_slice()?,
-            time.as_slice()?,
-            segments.as_slice()?,
-            times.as_slice()?,
-        );
-        let speeds = Speeds::new(leader_speed, max_speed, acceleration).map_err(super::to_py)?;
+        let (a, legs) = (start.as_slice()?, route.as_slice()?);
+        let (wait, seg, ts) = (delay.as_slice()?, segments.as_slice()?, times.as_slice()?);
         let b = wait.len();
         let rows = segments.shape()[1];
-        let row3 = |x: &[f64], i: usize| [x[3 * i], x[3 * i + 1], x[3 * i + 2]];
+        let w = route.shape()[1];
         let mut out = vec![0.0; b * ts.len() * 3];
         for i in 0..b {
-            let p0 = row3(a, i);
+            let p0 = [a[3 * i], a[3 * i + 1], a[3 * i + 2]];
             let path = if lines {
-                let p1 = row3(z, i);
-                let mid = row3(v, i);
-                if mid.iter().all(|c| c.is_finite()) {
-                    let legs = [leg(&speeds, p0, mid), leg(&speeds, mid, p1)];
-                    Path::polyline(&[p0, mid, p1], &legs, acceleration)
-                } else {
-                    Path::line(p0, p1, dur[i], acceleration)
+                let mut points = vec![p0];
+                let mut durations = Vec::with_capacity(w);
+                for r in legs[i * w * 4..(i + 1) * w * 4].chunks_exact(4) {
+                    if r.iter().all(|x| x.is_finite()) {
+                        points.push([r[0], r[1], r[2]]);
+                        durations.push(r[3]);
+                    }
                 }
+                Path::polyline(&points, &durations, acceleration)
             } else {
                 let pieces = super::flight::plan_rows(seg, i, rows);
                 Path::plane(p0, &pieces, leader_speed, slot_speed)
@@ -219,9 +227,4 @@ pub(super) fn safe_path_points<'py>(
             .map_err(shape)?
             .into_pyarray(py))
     })
-}
-
-/// The thesis' time of a straight leg from `p` to `q`.
-fn leg(speeds: &Speeds, p: [f64; 3], q: [f64; 3]) -> f64 {
-    speeds.switch_time(&[q[0] - p[0], q[1] - p[1], q[2] - p[2]])
 }

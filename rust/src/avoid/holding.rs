@@ -1,0 +1,271 @@
+//! Side steps (docs/model.md, "Collision-free reconfiguration"): switches that no wait clears
+//! (swaps, rotations of a ring, reversals, mirrors: a target on another UAV's start, a path
+//! through it) are planned in two stages. First some UAVs step aside, perpendicular to their
+//! own path, to a holding point in the leader frame (prioritized planning, everyone else
+//! waiting in the slot). Then every UAV flies on to its target from its holding point (or
+//! its start), in priority order, avoiding the flights planned before it and the UAVs not
+//! yet planned (after their side step, still at their holding points).
+//!
+//! The guarantee is revised prioritized planning's, stage by stage: when each side step
+//! keeps the safety distance from the other UAVs' starts and holding points, and each flight
+//! on from the holding point keeps it from the holding points of the UAVs after it and the
+//! targets of the UAVs before it, every UAV finds a departure (once the flights planned before
+//! it have ended, all it must avoid is still, and its path clears it).
+
+use super::{candidate, earliest_by, point, Blocked, Candidate, Flight, Model, MAX_ORDERS};
+use crate::avoid::Path;
+use crate::error::Result;
+
+/// A way of stepping aside: who steps (every UAV that moves, or one per cycle of UAVs whose
+/// targets are on each other's starts), to which side of its own path (+1 left, -1 right),
+/// and whether the flight on follows a lane (the own path offset by the side step, then a
+/// step in to the target) or goes straight to the target.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Family {
+    all: bool,
+    side: f64,
+    lanes: bool,
+}
+
+/// The side steps tried, fewest steppers first.
+pub(super) const FAMILIES: [Family; 8] = [
+    Family { all: false, side: 1.0, lanes: false },
+    Family { all: false, side: -1.0, lanes: false },
+    Family { all: true, side: 1.0, lanes: false },
+    Family { all: true, side: -1.0, lanes: false },
+    Family { all: false, side: 1.0, lanes: true },
+    Family { all: false, side: -1.0, lanes: true },
+    Family { all: true, side: 1.0, lanes: true },
+    Family { all: true, side: -1.0, lanes: true },
+];
+
+/// A side step's length, in safety distances.
+pub(super) const STEP: f64 = 1.5;
+
+/// The side step of a UAV flying from `s` to `t`: `STEP` safety distances perpendicular to
+/// its path in the horizontal plane, on `side`; None when it moves only vertically or not.
+fn offset(s: [f64; 3], t: [f64; 3], side: f64, limit: f64) -> Option<[f64; 3]> {
+    let (dx, dy) = (t[0] - s[0], t[1] - s[1]);
+    let len = dx.hypot(dy);
+    (len > 0.0).then(|| {
+        let k = side * STEP * limit / len;
+        [-dy * k, dx * k, 0.0]
+    })
+}
+
+/// Who steps aside: with `all` every UAV that moves horizontally; else, for every cycle of
+/// UAVs each of whose targets is within `limit` of the next one's start, its first member.
+fn steppers(all: bool, start: &[[f64; 3]], target: &[[f64; 3]], limit: f64) -> Vec<bool> {
+    let n = start.len();
+    if all {
+        return (0..n).map(|k| start[k][..2] != target[k][..2]).collect();
+    }
+    let dist = |a: [f64; 3], b: [f64; 3]| super::dist(a, b);
+    let next: Vec<Option<usize>> = (0..n)
+        .map(|k| {
+            (0..n)
+                .filter(|&j| j != k)
+                .map(|j| (dist(target[k], start[j]), j))
+                .filter(|&(d, _)| d < limit)
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, j)| j)
+        })
+        .collect();
+    let mut out = vec![false; n];
+    let mut seen = vec![false; n];
+    for k in 0..n {
+        let mut walk = Vec::new();
+        let mut at = Some(k);
+        while let Some(j) = at {
+            if seen[j] {
+                if let Some(p) = walk.iter().position(|&w| w == j) {
+                    let first = walk[p..].iter().copied().min().unwrap_or(j);
+                    out[first] = true;
+                }
+                break;
+            }
+            seen[j] = true;
+            walk.push(j);
+            at = next[j];
+        }
+    }
+    out
+}
+
+/// The switch planned with `family`'s side steps in priority `order` (rearranged as the
+/// direct planner does, at most `MAX_ORDERS` orders): each UAV's path and flight, or None
+/// when some UAV finds no departure.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn plan(
+    model: &Model,
+    family: Family,
+    start: &[f64],
+    target: &[f64],
+    dim: usize,
+    limit: f64,
+    leader: bool,
+    order: &[usize],
+) -> Result<Option<Vec<(Path, Flight)>>> {
+    let n = order.len();
+    let s: Vec<[f64; 3]> = (0..n).map(|k| point(start, dim, k)).collect();
+    let t: Vec<[f64; 3]> = (0..n).map(|k| point(target, dim, k)).collect();
+    let stepping = steppers(family.all, &s, &t, limit);
+    let offsets: Vec<Option<[f64; 3]>> = (0..n)
+        .map(|k| {
+            if stepping[k] {
+                offset(s[k], t[k], family.side, limit)
+            } else {
+                None
+            }
+        })
+        .collect();
+    if offsets.iter().all(Option::is_none) {
+        return Ok(None);
+    }
+    let shift = |p: [f64; 3], o: [f64; 3]| [p[0] + o[0], p[1] + o[1], p[2] + o[2]];
+    let hold: Vec<[f64; 3]> = (0..n)
+        .map(|k| offsets[k].map_or(s[k], |o| shift(s[k], o)))
+        .collect();
+    let still = |p: [f64; 3]| Path::still(p);
+    // Stage 1: the side steps, everyone else waiting in the slot.
+    let mut steps: Vec<Option<(Candidate, f64)>> = vec![None; n];
+    let mut first: Vec<Path> = s.iter().map(|&p| still(p)).collect();
+    let mut arrival = vec![0.0; n];
+    let mut done: Vec<usize> = Vec::new();
+    for &k in order {
+        if offsets[k].is_none() {
+            continue;
+        }
+        let leg = candidate(model, &[s[k], hold[k]], dim, 1.0)?;
+        let mut obstacles: Vec<(usize, Path)> = (0..n)
+            .filter(|&j| j != k)
+            .map(|j| (j, first[j].clone()))
+            .collect();
+        if leader {
+            obstacles.push((n, still([0.0; 3])));
+        }
+        let still_from = done.iter().map(|&j| first[j].end_time()).fold(0.0, f64::max);
+        let speed = leg.path.speed_bound();
+        let Ok((delay, _)) = earliest_by(
+            |tau| leg.path.delayed(tau),
+            0.0,
+            speed,
+            &obstacles,
+            limit,
+            still_from,
+        ) else {
+            return Ok(None);
+        };
+        first[k] = leg.path.delayed(delay);
+        arrival[k] = delay + leg.time;
+        steps[k] = Some((leg, delay));
+        done.push(k);
+    }
+    // Stage 2: on to the targets, in priority order.
+    let mut on: Vec<Candidate> = Vec::with_capacity(n);
+    for k in 0..n {
+        let points = match offsets[k] {
+            Some(o) if family.lanes => vec![hold[k], shift(t[k], o), t[k]],
+            _ => vec![hold[k], t[k]],
+        };
+        on.push(candidate(model, &points, dim, 1.0)?);
+    }
+    let mut order = order.to_vec();
+    let mut tried = vec![order.clone()];
+    loop {
+        match stage_two(model, &order, &s, &first, &steps, &arrival, &on, limit, leader) {
+            Ok(flights) => return Ok(Some(flights)),
+            Err(blocked) => match blocked.rearranged(&order, n) {
+                Some(o) if !tried.contains(&o) && tried.len() < MAX_ORDERS => {
+                    tried.push(o.clone());
+                    order = o;
+                }
+                _ => return Ok(None),
+            },
+        }
+    }
+}
+
+/// Stage 2 in `order`: each UAV avoids the whole flights planned before it and the side
+/// steps of the UAVs after it (still at their holding points from then on).
+#[allow(clippy::too_many_arguments)]
+fn stage_two(
+    model: &Model,
+    order: &[usize],
+    s: &[[f64; 3]],
+    first: &[Path],
+    steps: &[Option<(Candidate, f64)>],
+    arrival: &[f64],
+    on: &[Candidate],
+    limit: f64,
+    leader: bool,
+) -> std::result::Result<Vec<(Path, Flight)>, Blocked> {
+    let n = order.len();
+    let mut planned: Vec<Option<(Path, Flight)>> = vec![None; n];
+    for (rank, &k) in order.iter().enumerate() {
+        let mut obstacles: Vec<(usize, Path)> = Vec::with_capacity(n + 1);
+        for &j in &order[..rank] {
+            if let Some((p, _)) = &planned[j] {
+                obstacles.push((j, p.clone()));
+            }
+        }
+        obstacles.extend(order[rank + 1..].iter().map(|&j| (j, first[j].clone())));
+        if leader {
+            obstacles.push((n, Path::still([0.0; 3])));
+        }
+        let still_from = obstacles
+            .iter()
+            .map(|(_, p)| p.end_time())
+            .fold(0.0, f64::max);
+        let whole = |tau: f64| -> Candidate {
+            match &steps[k] {
+                Some((leg, delay)) => {
+                    let mut c = leg.then(model, s[k], tau - arrival[k], &on[k]);
+                    c.path = c.path.delayed(*delay);
+                    c
+                }
+                None => {
+                    let mut c = on[k].clone();
+                    c.path = c.path.delayed(tau);
+                    c
+                }
+            }
+        };
+        let speed = whole(arrival[k]).path.speed_bound();
+        let found = earliest_by(
+            |tau| whole(tau).path,
+            arrival[k],
+            speed,
+            &obstacles,
+            limit,
+            still_from,
+        );
+        let (tau, waited_for) = match found {
+            Ok(f) => f,
+            Err(j) => {
+                return Err(Blocked {
+                    uav: k,
+                    blocker: j,
+                    start: order[rank + 1..].contains(&j),
+                })
+            }
+        };
+        let c = whole(tau);
+        let delay = steps[k].as_ref().map_or(tau, |(_, d)| *d);
+        let flight = Flight {
+            delay,
+            time: c.time,
+            segments: c.segments,
+            word: c.word,
+            waited_for,
+            max_speed: c.max_speed,
+            via: c.via,
+            route: c.route,
+        };
+        planned[k] = Some((c.path, flight));
+    }
+    Ok(planned
+        .into_iter()
+        .map(|p| p.expect("every UAV planned"))
+        .collect())
+}
