@@ -24,19 +24,19 @@ SLACK = 1e-3
 
 
 def _line_points(r: sdfast.Deconfliction, i: int, t: np.ndarray, accel: float | None, speeds: dict) -> np.ndarray:
-    """NumPy flight of UAV i's straight legs (a detour is two legs, each rest to rest)."""
-    via = r.via[i]
-    pts = [r.start[i]] + ([via] if via is not None else []) + [r.target[i]]
+    """NumPy flight of UAV i's route: straight legs (each rest to rest with an acceleration)
+    and holds, after its delay."""
     out = np.repeat(r.start[i][None], len(t), axis=0).astype(float)
-    t0 = r.delay[i]
-    for p, q in zip(pts, pts[1:]):
+    t0, p = r.delay[i], r.start[i]
+    for leg in r.route[i]:
+        q, dur = leg[:-1], leg[-1]
         d = q - p
-        dur = sdfast.move_time(d, leader_speed=speeds["leader_speed"], max_speed=speeds["max_speed"],
-                               acceleration=accel) if len(pts) > 2 else r.time[i]  # fmt: skip
-        h = np.clip(t - t0, 0.0, dur)
         dist = np.linalg.norm(d)
-        if accel is None:
-            share = h / dur if dur > 0 else np.ones_like(h)
+        h = np.clip(t - t0, 0.0, dur)
+        if dist == 0 or dur == 0:
+            share = np.ones_like(h)
+        elif accel is None:
+            share = h / dur
         else:
             peak = 0.5 * (accel * dur - np.sqrt(max((accel * dur) ** 2 - 4 * accel * dist, 0.0)))
             ramp = peak / accel
@@ -46,7 +46,7 @@ def _line_points(r: sdfast.Deconfliction, i: int, t: np.ndarray, accel: float | 
             share = s / dist
         sel = t >= t0
         out[sel] = p + share[sel, None] * d
-        t0 += dur
+        t0, p = t0 + dur, q
     return out
 
 
@@ -99,11 +99,13 @@ def test_a_crossing_waits_for_the_first_uav():
     json.dumps(r.as_dict())
 
 
-def test_a_swap_is_refused_by_name():
-    # Each target is the other's start: no order, wait or detour clears it.
-    with pytest.raises(sdfast.SdfastError, match="UAV [01]'s path passes within 10 m of UAV [01]'s"):
-        sdfast.deconflict([[0, 20], [0, -20]], [[0, -20], [0, 20]], safety_distance=10, leader=False,
-                          leader_speed=0, max_speed=10)  # fmt: skip
+def test_a_swap_is_planned_with_a_side_step():
+    # Each target is the other's start: no wait clears it, so one UAV steps aside.
+    kw = dict(leader_speed=0.0, max_speed=10.0)
+    r = sdfast.deconflict([[0, 20], [0, -20]], [[0, -20], [0, 20]], safety_distance=10, leader=False, **kw)
+    assert sum(len(legs) > 1 for legs in r.route) >= 1
+    check(r, 10, leader=False, speeds=kw)
+    np.testing.assert_allclose([legs[:, -1].sum() for legs in r.route], r.time)
 
 
 def test_the_precondition_is_checked_first():
