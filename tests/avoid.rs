@@ -111,15 +111,12 @@ proptest! {
                     let f = &r.flights[i];
                     match model {
                         Model::Aircraft(_) => Path::plane(s, &f.segments, 15.0, 15.0),
-                        Model::Line(speeds) => {
-                            let t = [target[i][0], target[i][1], 0.0];
-                            match f.via {
-                                None => Path::line(s, t, f.time, Some(2.0)),
-                                Some(v) => {
-                                    let leg = |p: [f64; 3], q: [f64; 3]| speeds.switch_time(&[q[0] - p[0], q[1] - p[1]]);
-                                    Path::polyline(&[s, v, t], &[leg(s, v), leg(v, t)], Some(2.0))
-                                }
-                            }
+                        Model::Line(_) => {
+                            // The route's legs and holds, each leg rest to rest.
+                            let mut points = vec![s];
+                            points.extend(f.route.iter().map(|r| r.0));
+                            let legs: Vec<f64> = f.route.iter().map(|r| r.1).collect();
+                            Path::polyline(&points, &legs, Some(2.0))
                         }
                     }
                     .delayed(f.delay)

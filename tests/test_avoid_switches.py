@@ -1,0 +1,102 @@
+"""The switches fixed slots make all the time (swaps, rotations of a ring, reversals of a
+column, mirrors of a line abreast), each planned on the straight-line and the aircraft model
+and flown by an independent sampler of the returned plans (every 0.01 s, exact on the
+polylines between samples): the safety distance is kept, nothing is refused, and the
+makespan lies between its lower bound and the bound of the stated guarantee."""
+
+import numpy as np
+import pytest
+
+import sdfast
+from test_avoid import FIXED_WING, check
+
+R = 10.0
+LINES = dict(leader_speed=15.0, max_speed=25.0)
+
+
+def ring(n: int, spacing: float) -> np.ndarray:
+    """n UAVs on a circle behind the leader, neighbours `spacing` m apart."""
+    radius = spacing / (2 * np.sin(np.pi / n))
+    a = 2 * np.pi * np.arange(n) / n
+    return np.stack([-2 * R - radius * (1 + np.cos(a)) - 30, radius * np.sin(a)], axis=1)
+
+
+def column(n: int, spacing: float) -> np.ndarray:
+    return np.array([[-40.0 - spacing * i, 0.0] for i in range(n)])
+
+
+def abreast(n: int, spacing: float) -> np.ndarray:
+    return np.array([[-40.0, spacing * (i - (n - 1) / 2)] for i in range(n)])
+
+
+def switches():
+    yield "abreast swap", abreast(2, 40), abreast(2, 40)[::-1]
+    yield "column swap", column(2, 40), column(2, 40)[::-1]
+    diagonal = np.array([[-40.0, -20.0], [-80.0, 20.0]])
+    yield "diagonal swap", diagonal, diagonal[::-1]
+    for n, spacing in [(3, 30), (4, 30 * np.sqrt(2)), (6, 40), (8, 30), (12, 30)]:
+        yield f"ring of {n} rotated", ring(n, spacing), np.roll(ring(n, spacing), -1, axis=0)
+    for n in (3, 4, 6, 8):
+        yield f"column of {n} reversed", column(n, 40), column(n, 40)[::-1]
+    for n in (4, 6, 8):
+        yield f"line abreast of {n} mirrored", abreast(n, 40), abreast(n, 40)[::-1]
+
+
+CASES = list(switches())
+MODELS = {"lines": LINES, "trapezoid": dict(LINES, acceleration=2.0), "aircraft": FIXED_WING}
+
+
+def moving_time(r: sdfast.Deconfliction) -> float:
+    """The stated bound on the makespan: the UAVs' flying times summed (holds excluded)."""
+    total = 0.0
+    for i, legs in enumerate(r.route):
+        points = np.vstack([r.start[i], legs[:, :-1]])
+        moves = np.linalg.norm(np.diff(points, axis=0), axis=1) > 0
+        total += legs[moves, -1].sum()
+    return total
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+@pytest.mark.parametrize("name,start,target", CASES, ids=[c[0] for c in CASES])
+def test_hard_switches_are_planned_and_flown_safely(name, start, target, model):
+    kw = MODELS[model]
+    r = sdfast.deconflict(start, target, safety_distance=R, **kw)
+    accel = kw.get("acceleration") if model != "aircraft" else None
+    check(r, R, leader=True, accel=accel, speeds=kw)
+    # Every UAV arrives at its target, and its route's legs add up to its time.
+    assert r.lower_bound == r.free_makespan
+    np.testing.assert_allclose([legs[-1, :-1] for legs in r.route], target, atol=1e-9)
+    np.testing.assert_allclose([legs[:, -1].sum() for legs in r.route], r.time, rtol=1e-12)
+    assert r.lower_bound - 1e-9 <= r.makespan <= moving_time(r) + 1e-6
+
+
+def test_a_swap_steps_aside_off_the_swap_line():
+    # A target on the other's start: no wait clears it, so a UAV steps aside, holds off the
+    # swap line by more than the safety distance, and goes on once the way is clear.
+    # (It holds there only if the other has not passed by the time it arrives.)
+    start = abreast(2, 40)
+    r = sdfast.deconflict(start, start[::-1], safety_distance=R, **LINES)
+    stepped = [i for i, v in enumerate(r.via) if v is not None]
+    assert stepped
+    for i in stepped:
+        off = abs(r.via[i][0] - start[i][0])  # the swap line is x = const
+        assert off > R, r.via
+
+
+def test_only_what_cannot_be_flown_is_refused():
+    start = abreast(2, 40)
+    near = start.copy()
+    near[1] = near[0] + [0.0, R / 2]
+    with pytest.raises(sdfast.SdfastError, match="^target: UAV 0 and UAV 1 end 5.0"):
+        sdfast.deconflict(start, near, safety_distance=R, **LINES)
+    with pytest.raises(sdfast.SdfastError, match="^start: UAV 0 and UAV 1 start 5.0"):
+        sdfast.deconflict(near, start, safety_distance=R, **LINES)
+
+
+def test_the_earliest_plan_is_kept():
+    # A crossing clears by waiting; a plan with side steps takes longer, so the direct one
+    # stays: the makespan is the wait plus the flight, not a side step's.
+    kw = dict(leader_speed=0.0, max_speed=10.0)
+    r = sdfast.deconflict([[-20, 0], [0, -20]], [[20, 0], [0, 20]], safety_distance=R, leader=False, **kw)
+    assert r.via == (None, None)
+    np.testing.assert_allclose(r.makespan, r.delay[1] + r.time[1])
