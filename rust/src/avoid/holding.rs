@@ -12,7 +12,7 @@
 //! targets of the UAVs before it, every UAV finds a departure (once the flights planned before
 //! it have ended, all it must avoid is still, and its path clears it).
 
-use super::{candidate, earliest_by, point, Blocked, Candidate, Flight, Model, MAX_ORDERS};
+use super::{candidate, earliest_by, point, Blocked, Cache, Candidate, Flight, Model, MAX_ORDERS};
 use crate::avoid::Path;
 use crate::error::Result;
 
@@ -29,14 +29,46 @@ pub(super) struct Family {
 
 /// The side steps tried, fewest steppers first.
 pub(super) const FAMILIES: [Family; 8] = [
-    Family { all: false, side: 1.0, lanes: false },
-    Family { all: false, side: -1.0, lanes: false },
-    Family { all: true, side: 1.0, lanes: false },
-    Family { all: true, side: -1.0, lanes: false },
-    Family { all: false, side: 1.0, lanes: true },
-    Family { all: false, side: -1.0, lanes: true },
-    Family { all: true, side: 1.0, lanes: true },
-    Family { all: true, side: -1.0, lanes: true },
+    Family {
+        all: false,
+        side: 1.0,
+        lanes: false,
+    },
+    Family {
+        all: false,
+        side: -1.0,
+        lanes: false,
+    },
+    Family {
+        all: true,
+        side: 1.0,
+        lanes: false,
+    },
+    Family {
+        all: true,
+        side: -1.0,
+        lanes: false,
+    },
+    Family {
+        all: false,
+        side: 1.0,
+        lanes: true,
+    },
+    Family {
+        all: false,
+        side: -1.0,
+        lanes: true,
+    },
+    Family {
+        all: true,
+        side: 1.0,
+        lanes: true,
+    },
+    Family {
+        all: true,
+        side: -1.0,
+        lanes: true,
+    },
 ];
 
 /// A side step's length, in safety distances.
@@ -94,7 +126,9 @@ fn steppers(all: bool, start: &[[f64; 3]], target: &[[f64; 3]], limit: f64) -> V
 
 /// The switch planned with `family`'s side steps in priority `order` (rearranged as the
 /// direct planner does, at most `MAX_ORDERS` orders): each UAV's path and flight, or None
-/// when some UAV finds no departure.
+/// when some UAV finds no departure or the plan cannot arrive before `beat` (branch and
+/// bound: a UAV's arrival is at least its own flying time, and only grows with each UAV
+/// planned).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn plan(
     model: &Model,
@@ -105,6 +139,8 @@ pub(super) fn plan(
     limit: f64,
     leader: bool,
     order: &[usize],
+    beat: f64,
+    cache: &Cache,
 ) -> Result<Option<Vec<(Path, Flight)>>> {
     let n = order.len();
     let s: Vec<[f64; 3]> = (0..n).map(|k| point(start, dim, k)).collect();
@@ -136,7 +172,7 @@ pub(super) fn plan(
         if offsets[k].is_none() {
             continue;
         }
-        let leg = candidate(model, &[s[k], hold[k]], dim, 1.0)?;
+        let leg = candidate(model, &[s[k], hold[k]], dim, 1.0, cache)?;
         let mut obstacles: Vec<(usize, Path)> = (0..n)
             .filter(|&j| j != k)
             .map(|j| (j, first[j].clone()))
@@ -144,7 +180,10 @@ pub(super) fn plan(
         if leader {
             obstacles.push((n, still([0.0; 3])));
         }
-        let still_from = done.iter().map(|&j| first[j].end_time()).fold(0.0, f64::max);
+        let still_from = done
+            .iter()
+            .map(|&j| first[j].end_time())
+            .fold(0.0, f64::max);
         let speed = leg.path.speed_bound();
         let Ok((delay, _)) = earliest_by(
             |tau| leg.path.delayed(tau),
@@ -168,14 +207,26 @@ pub(super) fn plan(
             Some(o) if family.lanes => vec![hold[k], shift(t[k], o), t[k]],
             _ => vec![hold[k], t[k]],
         };
-        on.push(candidate(model, &points, dim, 1.0)?);
+        on.push(candidate(model, &points, dim, 1.0, cache)?);
+    }
+    // No UAV arrives before its side step, then its flight on.
+    let own = (0..n).map(|k| arrival[k] + on[k].time).fold(0.0, f64::max);
+    if own >= beat {
+        return Ok(None);
     }
     let mut order = order.to_vec();
     let mut tried = vec![order.clone()];
+    let ends = (
+        s.as_slice(),
+        first.as_slice(),
+        steps.as_slice(),
+        arrival.as_slice(),
+    );
     loop {
-        match stage_two(model, &order, &s, &first, &steps, &arrival, &on, limit, leader) {
+        match stage_two(model, &order, ends, &on, (limit, leader, beat)) {
             Ok(flights) => return Ok(Some(flights)),
-            Err(blocked) => match blocked.rearranged(&order, n) {
+            Err(None) => return Ok(None),
+            Err(Some(blocked)) => match blocked.rearranged(&order, n) {
                 Some(o) if !tried.contains(&o) && tried.len() < MAX_ORDERS => {
                     tried.push(o.clone());
                     order = o;
@@ -186,20 +237,26 @@ pub(super) fn plan(
     }
 }
 
+/// Where stage 2 starts: the starts, the side steps' flights (a UAV that does not step:
+/// still at its start), the side steps and their delays, and the arrivals at the holding
+/// points.
+type StageOne<'a> = (
+    &'a [[f64; 3]],
+    &'a [Path],
+    &'a [Option<(Candidate, f64)>],
+    &'a [f64],
+);
+
 /// Stage 2 in `order`: each UAV avoids the whole flights planned before it and the side
-/// steps of the UAVs after it (still at their holding points from then on).
-#[allow(clippy::too_many_arguments)]
+/// steps of the UAVs after it (still at their holding points from then on). Fails with
+/// where it got stuck, or with None once an arrival reaches `beat`.
 fn stage_two(
     model: &Model,
     order: &[usize],
-    s: &[[f64; 3]],
-    first: &[Path],
-    steps: &[Option<(Candidate, f64)>],
-    arrival: &[f64],
+    (s, first, steps, arrival): StageOne<'_>,
     on: &[Candidate],
-    limit: f64,
-    leader: bool,
-) -> std::result::Result<Vec<(Path, Flight)>, Blocked> {
+    (limit, leader, beat): (f64, bool, f64),
+) -> std::result::Result<Vec<(Path, Flight)>, Option<Blocked>> {
     let n = order.len();
     let mut planned: Vec<Option<(Path, Flight)>> = vec![None; n];
     for (rank, &k) in order.iter().enumerate() {
@@ -243,15 +300,18 @@ fn stage_two(
         let (tau, waited_for) = match found {
             Ok(f) => f,
             Err(j) => {
-                return Err(Blocked {
+                return Err(Some(Blocked {
                     uav: k,
                     blocker: j,
                     start: order[rank + 1..].contains(&j),
-                })
+                }))
             }
         };
         let c = whole(tau);
         let delay = steps[k].as_ref().map_or(tau, |(_, d)| *d);
+        if delay + c.time >= beat {
+            return Err(None);
+        }
         let flight = Flight {
             delay,
             time: c.time,

@@ -16,10 +16,12 @@ mod holding;
 pub mod path;
 
 use crate::error::{Error, Result};
-use crate::flight::{Aircraft, Segment};
+use crate::flight::{Aircraft, Plan, Segment};
 use crate::motion::Speeds;
 pub use path::{closest, Closest, Path};
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// Who flies the switch: the aircraft model's plans, or the thesis' straight lines.
 #[derive(Clone, Copy, Debug)]
@@ -142,6 +144,29 @@ fn build(model: &Model, from: [f64; 3], route: &[([f64; 3], f64)], segments: &[S
     }
 }
 
+/// The aircraft plans made in one switch, by displacement and top speed: a plan depends on
+/// nothing else, and the search asks for the same legs many times.
+pub(crate) type Cache = Mutex<HashMap<[u64; 4], Plan>>;
+
+/// The plan of `aircraft` for the displacement `d`, made once per switch.
+fn planned(aircraft: &Aircraft, d: &[f64], cache: &Cache) -> Result<Plan> {
+    let top = aircraft.speeds().2;
+    let key = [
+        d[0].to_bits(),
+        d[1].to_bits(),
+        d.get(2).copied().unwrap_or(0.0).to_bits(),
+        top.to_bits(),
+    ];
+    if let Some(p) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+        return Ok(p);
+    }
+    let p = aircraft.plan(d)?;
+    if let Ok(mut c) = cache.lock() {
+        c.insert(key, p.clone());
+    }
+    Ok(p)
+}
+
 /// A UAV's flight through `points` (start, any waypoints, end) leaving at once: the
 /// aircraft's plans with their top speed `share` of the way above the leader's (each plan
 /// ends in the slot state, where the next starts), or straight legs.
@@ -150,6 +175,7 @@ pub(crate) fn candidate(
     points: &[[f64; 3]],
     dim: usize,
     share: f64,
+    cache: &Cache,
 ) -> Result<Candidate> {
     let disp = |p: [f64; 3], q: [f64; 3]| -> Vec<f64> { (0..dim).map(|c| q[c] - p[c]).collect() };
     let mut route = Vec::with_capacity(points.len());
@@ -167,7 +193,7 @@ pub(crate) fn candidate(
             let top = leader + share * (high - leader);
             let slower = a.capped(top);
             for w in points.windows(2) {
-                let plan = slower.plan(&disp(w[0], w[1]))?;
+                let plan = planned(&slower, &disp(w[0], w[1]), cache)?;
                 word.get_or_insert(plan.word);
                 route.push((w[1], plan.time));
                 segments.extend(plan.segments);
@@ -249,7 +275,14 @@ fn earliest(
     still_from: f64,
 ) -> std::result::Result<(f64, Option<usize>), usize> {
     let speed = base.speed_bound();
-    earliest_by(|tau| base.delayed(tau), 0.0, speed, obstacles, limit, still_from)
+    earliest_by(
+        |tau| base.delayed(tau),
+        0.0,
+        speed,
+        obstacles,
+        limit,
+        still_from,
+    )
 }
 
 /// The earliest departure `tau >= from` at which the flight `make(tau)` clears every
@@ -371,6 +404,7 @@ pub fn deconflict(
         Model::Aircraft(_) => &SLOWER,
         Model::Line(_) => &SLOWER[..1],
     };
+    let cache = Cache::default();
     // Plans do not depend on the order: each UAV's least-time plan is made once, in parallel,
     // and slower ones only when needed.
     let fastest: Vec<Candidate> = (0..n)
@@ -381,6 +415,7 @@ pub fn deconflict(
                 &[point(start, dim, k), point(target, dim, k)],
                 dim,
                 1.0,
+                &cache,
             )
         })
         .collect::<Result<_>>()?;
@@ -390,25 +425,36 @@ pub fn deconflict(
         Some(o) => o.to_vec(),
         None => (0..n).collect(),
     };
-    let direct = direct(model, &order, &mut plans, shares, (start, target, dim), (limit, leader))?;
+    let direct = direct(
+        model,
+        &order,
+        &mut plans,
+        shares,
+        (start, target, dim),
+        (limit, leader),
+        &cache,
+    )?;
     // The earliest of the direct plan and every family of side steps.
-    let makespan_of = |p: &[(Path, Flight)]| {
-        p.iter()
-            .map(|(_, f)| f.delay + f.time)
-            .fold(0.0, f64::max)
-    };
+    let makespan_of =
+        |p: &[(Path, Flight)]| p.iter().map(|(_, f)| f.delay + f.time).fold(0.0, f64::max);
     let (mut best, blocked) = match direct {
         Ok(p) => (Some(p), None),
         Err(b) => (None, Some(b)),
     };
+    // Nothing arrives before the lower bound: a plan that reaches it is the earliest.
+    let lower_bound = free_makespan;
     for family in holding::FAMILIES {
-        if let Some(p) = holding::plan(model, family, start, target, dim, limit, leader, &order)? {
-            let better = best
-                .as_ref()
-                .is_none_or(|b| makespan_of(&p) < makespan_of(b) - 1e-9);
-            if better {
-                best = Some(p);
-            }
+        let beat = best
+            .as_ref()
+            .map_or(f64::INFINITY, |b| makespan_of(b) - EARLIER);
+        if beat <= lower_bound {
+            break;
+        }
+        let p = holding::plan(
+            model, family, start, target, dim, limit, leader, &order, beat, &cache,
+        )?;
+        if p.is_some() {
+            best = p;
         }
     }
     let Some(done) = best else {
@@ -436,6 +482,7 @@ fn direct(
     shares: &[f64],
     ends: Ends<'_>,
     (limit, leader): (f64, bool),
+    cache: &Cache,
 ) -> Result<std::result::Result<Vec<(Path, Flight)>, Blocked>> {
     let n = order.len();
     let first = order.to_vec();
@@ -444,7 +491,15 @@ fn direct(
     let mut stage = 0;
     loop {
         let speeds = if stage == 0 { &shares[..1] } else { shares };
-        match in_order(model, &order, plans, speeds, ends, (limit, leader, stage == 2))? {
+        match in_order(
+            model,
+            &order,
+            plans,
+            speeds,
+            ends,
+            (limit, leader, stage == 2),
+            cache,
+        )? {
             Ok(done) => return Ok(Ok(done)),
             Err(blocked) => {
                 // Priority rearrangement: a UAV whose path crosses another's start flies after
@@ -466,6 +521,8 @@ fn direct(
     }
 }
 
+/// A plan replaces the best so far only when it arrives this much earlier (s).
+const EARLIER: f64 = 1e-9;
 /// Priority orders tried before a switch is given up.
 const MAX_ORDERS: usize = 64;
 
@@ -526,6 +583,7 @@ fn in_order(
     shares: &[f64],
     (start, target, dim): Ends<'_>,
     (limit, leader, detours_allowed): (f64, bool, bool),
+    cache: &Cache,
 ) -> Result<std::result::Result<Vec<(Path, Flight)>, Blocked>> {
     let n = order.len();
     let mut planned: Vec<Option<(Path, Flight)>> = vec![None; n];
@@ -557,6 +615,7 @@ fn in_order(
                     &[point(start, dim, k), point(target, dim, k)],
                     dim,
                     share,
+                    cache,
                 )?;
                 plans[k].push(c);
             }
@@ -582,7 +641,7 @@ fn in_order(
                 point(target, dim, blocker)
             };
             for via in detours(from, to, c, limit, dim) {
-                let cand = candidate(model, &[from, via, to], dim, 1.0)?;
+                let cand = candidate(model, &[from, via, to], dim, 1.0, cache)?;
                 if let Ok((delay, waited_for)) = earliest(&cand.path, &obstacles, limit, still_from)
                 {
                     detour = Some((cand, delay, waited_for));
