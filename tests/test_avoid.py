@@ -198,8 +198,8 @@ def test_random_formations_fly_safely_under_the_aircraft_model(ends):
     try:
         r = sdfast.deconflict(start, target, safety_distance=10, **FIXED_WING)
     except sdfast.SdfastError as exc:
-        # Only a path that passes another UAV's start or target whatever the wait.
-        assert "no wait clears it" in str(exc)
+        # Only a path that passes another UAV's start or target in every plan searched.
+        assert "no plan found within the search budget" in str(exc)
         return
     check(r, 10, leader=True)
 
@@ -212,7 +212,7 @@ def test_random_formations_fly_safely_on_straight_lines(ends, accel):
     try:
         r = sdfast.deconflict(start, target, safety_distance=30, acceleration=accel, **kw)
     except sdfast.SdfastError as exc:
-        assert "no wait clears it" in str(exc)
+        assert "no plan found within the search budget" in str(exc)
         return
     check(r, 30, leader=True, accel=accel, speeds=kw)
 

@@ -1,6 +1,7 @@
 """Collision-free reconfiguration (docs/model.md, "Collision-free reconfiguration"): one
 switch of N UAVs planned so that every pair, and every UAV and the leader, stay at least
-``safety_distance`` apart at every instant, by prioritized planning in space-time."""
+``safety_distance`` apart at every instant, by prioritized planning in space-time with waits,
+slower plans, detours and side steps to holding points."""
 
 from __future__ import annotations
 
@@ -228,10 +229,13 @@ def deconflict(
     Prioritized planning in space-time: in priority order (``priority``, default by index)
     each UAV takes its least-time plan and the earliest departure delay (waiting in its slot,
     to within 0.02 s) at which it keeps clear of the flights already planned, of the UAVs
-    still waiting at their starts and of the leader; when no wait clears it, slower plans of
-    the same aircraft are tried. It succeeds whenever the starts and the targets are pairwise
-    at least ``safety_distance`` apart (checked first) and each path clears the other UAVs'
-    starts and targets; a failure names the UAV and what its path passes.
+    still waiting at their starts and of the leader; when no wait clears it, slower plans and
+    detours are tried. Switches no wait clears (swaps, rotations, reversals, mirrors: a target
+    on another UAV's start) are planned with side steps: some UAVs step aside to a holding
+    point beside their path, wait there and go on once the way is clear. Of all of these the
+    plan that arrives first is kept (docs/model.md, "Collision-free reconfiguration", gives the
+    search budget, the conditions under which a plan is always found and the bound on its
+    makespan). Starts and targets closer than ``safety_distance`` are refused first.
 
     Parameters
     ----------
@@ -255,8 +259,8 @@ def deconflict(
     Raises
     ------
     SdfastError
-        Starts or targets closer than ``safety_distance``, or a path no wait and no slower
-        plan clears (the message names the UAVs).
+        Starts or targets closer than ``safety_distance``, or a switch no plan of the search
+        clears (the message names the UAVs).
 
     Examples
     --------

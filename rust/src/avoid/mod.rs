@@ -562,9 +562,9 @@ impl Blocked {
         Error::new(
             "safety_distance",
             format!(
-                "UAV {}'s path passes within {limit} m of {what} at any departure delay, speed \
-                 and priority order: no wait clears it (prioritized planning needs each path to \
-                 keep safety_distance from the other UAVs' starts and targets)",
+                "UAV {}'s path passes within {limit} m of {what} in every plan searched (waits, \
+                 slower plans, detours, side steps to holding points, up to {MAX_ORDERS} \
+                 priority orders each): no plan found within the search budget",
                 self.uav
             ),
         )
