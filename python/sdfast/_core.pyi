@@ -149,13 +149,10 @@ def deconflict_batch(
 ) -> dict[str, Any]: ...
 def safe_path_points(
     start: _F64,
-    target: _F64,
-    via: _F64,
+    route: _F64,
     delay: _F64,
-    time: _F64,
     segments: _F64,
     leader_speed: float,
-    max_speed: float,
     slot_speed: float,
     acceleration: float | None,
     lines: bool,

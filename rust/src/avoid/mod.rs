@@ -3,14 +3,16 @@
 //! takes its least-time plan and the earliest departure delay (waiting in its slot, still in
 //! the leader frame) at which it keeps `safety_distance` from the flights already planned,
 //! from the UAVs not yet planned (waiting at their starts) and from the leader. When no wait
-//! clears it, slower envelopes of the same aircraft are tried (other paths in space).
+//! clears it, slower envelopes of the same aircraft are tried (other paths in space), then
+//! detours. Switches no wait clears (a target on another UAV's start) are planned with side
+//! steps to holding points (`holding`), and the plan that arrives first is kept.
 //!
 //! Guarantee (revised prioritized planning): when starts and targets are pairwise at least
 //! `safety_distance` apart and from the leader, and each UAV's path keeps that distance from
-//! the other UAVs' starts and targets, every UAV finds a delay: once the flights planned
-//! before it have ended, everything it must avoid is still, and its path clears all of it.
-//! The check of the starts and targets is made first; a path through another's start or
-//! target is reported by name.
+//! the starts of the UAVs after it and the targets of the UAVs before it, every UAV finds a
+//! delay: once the flights planned before it have ended, everything it must avoid is still,
+//! and its path clears all of it. The check of the starts and targets is made first; a switch
+//! no plan of the search clears is reported by name.
 
 mod holding;
 pub mod path;
