@@ -2,6 +2,9 @@
 switches between random formations on a 40 m grid, 10 m safety distance), the thesis'
 straight lines beside the aircraft model in the same run, with the share of its time spent
 on the plans alone; and whole missions' avoidance reports. Medians over the switches.
+Then the hard switches fixed slots make (swaps, rotations, reversals, mirrors) and random
+dense exchanges (a grid of 2.5 safety distances, slots permuted): planning time, refusals,
+makespan over its lower bound.
 Run: python benches/avoid.py [switches]"""
 
 from __future__ import annotations
@@ -65,6 +68,47 @@ def main() -> None:
     delta_table()
 
 
+def ring(n: int, spacing: float) -> np.ndarray:
+    radius = spacing / (2 * np.sin(np.pi / n))
+    a = 2 * np.pi * np.arange(n) / n
+    return np.stack([-50.0 - radius * (1 + np.cos(a)), radius * np.sin(a)], axis=1)
+
+
+def hard_switches() -> list[tuple[str, np.ndarray, np.ndarray]]:
+    column = lambda n: np.array([[-40.0 - 40 * i, 0.0] for i in range(n)])  # noqa: E731
+    abreast = lambda n: np.array([[-40.0, 40 * (i - (n - 1) / 2)] for i in range(n)])  # noqa: E731
+    out = [("swap abreast", abreast(2), abreast(2)[::-1]), ("swap in column", column(2), column(2)[::-1])]
+    out += [(f"ring of {n} rotated", ring(n, 30), np.roll(ring(n, 30), -1, axis=0)) for n in (4, 6, 12)]
+    out += [(f"column of {n} reversed", column(n), column(n)[::-1]) for n in (4, 8)]
+    out += [(f"line of {n} mirrored", abreast(n), abreast(n)[::-1]) for n in (4, 8)]
+    return out
+
+
+def dense(rng: np.random.Generator, n: int, limit: float) -> tuple[np.ndarray, np.ndarray]:
+    """n UAVs on a grid of 2.5 safety distances behind the leader, sent to a permutation."""
+    side = int(np.ceil(np.sqrt(n)))
+    grid = np.array([[-2.5 * limit * (1 + i), 2.5 * limit * (j - side / 2)] for i in range(side) for j in range(side)])
+    a = grid[rng.choice(len(grid), n, replace=False)]
+    return a, a[rng.permutation(n)]
+
+
+def scale() -> None:
+    print("\nhard switches at 10 m (ms to plan; makespan / lower bound / free makespan, s)")
+    for name, a, b in hard_switches():
+        row = f"  {name:<22}"
+        for kw in (LINES, AIRCRAFT):
+            t, r = timed(lambda: sdfast.deconflict(a, b, safety_distance=10, **kw))
+            row += (f"{1e3 * t:9.1f} ms {r.makespan:7.2f} / {r.lower_bound:6.2f} / {r.free_makespan:6.2f}"
+                    if not isinstance(r, Exception) else f"{1e3 * t:9.1f} ms refused{'':17}")  # fmt: skip
+        print(row)
+    print("\nrandom dense exchanges at 2.5 safety distances (10 m), 10 switches each")
+    rng = np.random.default_rng(39)
+    for n, kw, label in ((10, AIRCRAFT, "aircraft"), (10, LINES, "lines"), (100, LINES, "lines")):
+        runs = [timed(lambda: sdfast.deconflict(*dense(rng, n, 10.0), safety_distance=10, **kw)) for _ in range(10)]
+        refused = sum(isinstance(r, Exception) for _, r in runs)
+        print(f"  {n:>4} UAVs {label:<9} median {1e3 * np.median([t for t, _ in runs]):9.2f} ms  refused {refused}/10")
+
+
 def delta_table() -> None:
     """The formation's Delta_avgT with and without avoidance, in both models."""
     import dataclasses
@@ -87,3 +131,4 @@ def delta_table() -> None:
 
 if __name__ == "__main__":
     main()
+    scale()

@@ -22,7 +22,7 @@ use crate::error::Result;
 /// step in to the target) or goes straight to the target.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Family {
-    all: bool,
+    pub(super) all: bool,
     side: f64,
     lanes: bool,
 }

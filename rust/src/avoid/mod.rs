@@ -445,7 +445,13 @@ pub fn deconflict(
     };
     // Nothing arrives before the lower bound: a plan that reaches it is the earliest.
     let lower_bound = free_makespan;
+    let direct_found = best.is_some();
     for family in holding::FAMILIES {
+        // With a direct plan, only the families that step out of cycles are tried (the
+        // search budget: stepping every UAV aside rarely beats a plan that needs no step).
+        if direct_found && family.all {
+            continue;
+        }
         let beat = best
             .as_ref()
             .map_or(f64::INFINITY, |b| makespan_of(b) - EARLIER);
