@@ -12,7 +12,9 @@
 //! targets of the UAVs before it, every UAV finds a departure (once the flights planned before
 //! it have ended, all it must avoid is still, and its path clears it).
 
-use super::{candidate, earliest_by, point, Blocked, Cache, Candidate, Flight, Model, MAX_ORDERS};
+use super::{
+    candidate, detours, earliest_by, point, Blocked, Cache, Candidate, Flight, Model, MAX_ORDERS,
+};
 use crate::avoid::Path;
 use crate::error::Result;
 
@@ -223,7 +225,14 @@ pub(super) fn plan(
         arrival.as_slice(),
     );
     loop {
-        match stage_two(model, &order, ends, &on, (limit, leader, beat)) {
+        match stage_two(
+            model,
+            &order,
+            ends,
+            &on,
+            (&hold, &t, dim, cache),
+            (limit, leader, beat),
+        ) {
             Ok(flights) => return Ok(Some(flights)),
             Err(None) => return Ok(None),
             Err(Some(blocked)) => match blocked.rearranged(&order, n) {
@@ -246,15 +255,19 @@ type StageOne<'a> = (
     &'a [Option<(Candidate, f64)>],
     &'a [f64],
 );
+/// The holding points and the targets, the dimension, and the plans made so far.
+type Ways<'a> = (&'a [[f64; 3]], &'a [[f64; 3]], usize, &'a Cache);
 
 /// Stage 2 in `order`: each UAV avoids the whole flights planned before it and the side
-/// steps of the UAVs after it (still at their holding points from then on). Fails with
-/// where it got stuck, or with None once an arrival reaches `beat`.
+/// steps of the UAVs after it (still at their holding points from then on); when no wait
+/// clears its flight on, detours around what is in the way are tried (as the direct
+/// planner's). Fails with where it got stuck, or with None once an arrival reaches `beat`.
 fn stage_two(
     model: &Model,
     order: &[usize],
     (s, first, steps, arrival): StageOne<'_>,
     on: &[Candidate],
+    (hold, target, dim, cache): Ways<'_>,
     (limit, leader, beat): (f64, bool, f64),
 ) -> std::result::Result<Vec<(Path, Flight)>, Option<Blocked>> {
     let n = order.len();
@@ -274,29 +287,54 @@ fn stage_two(
             .iter()
             .map(|(_, p)| p.end_time())
             .fold(0.0, f64::max);
-        let whole = |tau: f64| -> Candidate {
+        let whole = |tau: f64, on_k: &Candidate| -> Candidate {
             match &steps[k] {
                 Some((leg, delay)) => {
-                    let mut c = leg.then(model, s[k], tau - arrival[k], &on[k]);
+                    let mut c = leg.then(model, s[k], tau - arrival[k], on_k);
                     c.path = c.path.delayed(*delay);
                     c
                 }
                 None => {
-                    let mut c = on[k].clone();
+                    let mut c = on_k.clone();
                     c.path = c.path.delayed(tau);
                     c
                 }
             }
         };
-        let speed = whole(arrival[k]).path.speed_bound();
-        let found = earliest_by(
-            |tau| whole(tau).path,
-            arrival[k],
-            speed,
-            &obstacles,
-            limit,
-            still_from,
-        );
+        let attempt = |on_k: &Candidate| {
+            let speed = whole(arrival[k], on_k).path.speed_bound();
+            earliest_by(
+                |tau| whole(tau, on_k).path,
+                arrival[k],
+                speed,
+                &obstacles,
+                limit,
+                still_from,
+            )
+        };
+        let mut chosen = on[k].clone();
+        let mut found = attempt(&chosen);
+        if let Err(j) = found {
+            // Around what is in the way (a holding point, a target or the leader): the flight
+            // on through a point beside it.
+            let c = if j == n {
+                [0.0; 3]
+            } else if order[rank + 1..].contains(&j) {
+                hold[j]
+            } else {
+                target[j]
+            };
+            for via in detours(hold[k], target[k], c, limit, dim) {
+                let Ok(alt) = candidate(model, &[hold[k], via, target[k]], dim, 1.0, cache) else {
+                    continue;
+                };
+                if let Ok(f) = attempt(&alt) {
+                    chosen = alt;
+                    found = Ok(f);
+                    break;
+                }
+            }
+        }
         let (tau, waited_for) = match found {
             Ok(f) => f,
             Err(j) => {
@@ -307,7 +345,7 @@ fn stage_two(
                 }))
             }
         };
-        let c = whole(tau);
+        let c = whole(tau, &chosen);
         let delay = steps[k].as_ref().map_or(tau, |(_, d)| *d);
         if delay + c.time >= beat {
             return Err(None);
