@@ -100,3 +100,31 @@ def test_the_earliest_plan_is_kept():
     r = sdfast.deconflict([[-20, 0], [0, -20]], [[20, 0], [0, 20]], safety_distance=R, leader=False, **kw)
     assert r.via == (None, None)
     np.testing.assert_allclose(r.makespan, r.delay[1] + r.time[1])
+
+
+def dense_exchange(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n UAVs on a grid of 2.5 safety distances behind the leader, sent to a permutation."""
+    rng = np.random.default_rng(seed)
+    side = int(np.ceil(np.sqrt(n)))
+    grid = np.array([[-2.5 * R * (1 + i), 2.5 * R * (j - side / 2)] for i in range(side) for j in range(side)])
+    start = grid[rng.choice(len(grid), n, replace=False)]
+    return start, start[rng.permutation(n)]
+
+
+@pytest.mark.parametrize("model", ["lines", "aircraft"])
+def test_random_dense_exchanges_are_safe_or_refused_by_name(model):
+    # Not every such switch meets the guarantee's conditions; each plan returned is flown
+    # safely, and a refusal says what the search tried.
+    kw = MODELS[model]
+    planned = 0
+    for seed in range(6 if model == "lines" else 3):
+        start, target = dense_exchange(seed, 10)
+        try:
+            r = sdfast.deconflict(start, target, safety_distance=R, **kw)
+        except sdfast.SdfastError as exc:
+            assert "no plan found within the search budget" in str(exc)
+            continue
+        planned += 1
+        check(r, R, leader=True, speeds=kw)
+        assert r.makespan <= moving_time(r) + 1e-6
+    assert planned > 0
