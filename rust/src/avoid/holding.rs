@@ -20,56 +20,90 @@ use crate::error::Result;
 
 /// A way of stepping aside: who steps (every UAV that moves, or one per cycle of UAVs whose
 /// targets are on each other's starts), to which side of its own path (+1 left, -1 right),
-/// and whether the flight on follows a lane (the own path offset by the side step, then a
-/// step in to the target) or goes straight to the target.
+/// whether the flight on follows a lane (the own path offset by the side step, then a step
+/// in to the target) or goes straight to the target, and whether the holding point is the
+/// first free point around the start (see [`free_offset`]) rather than the perpendicular one.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Family {
     pub(super) all: bool,
     side: f64,
     lanes: bool,
+    free: bool,
 }
 
-/// The side steps tried, fewest steppers first.
-pub(super) const FAMILIES: [Family; 8] = [
+/// The side steps tried, fewest steppers first; those to free points last.
+pub(super) const FAMILIES: [Family; 12] = [
     Family {
         all: false,
         side: 1.0,
         lanes: false,
+        free: false,
     },
     Family {
         all: false,
         side: -1.0,
         lanes: false,
+        free: false,
     },
     Family {
         all: true,
         side: 1.0,
         lanes: false,
+        free: false,
     },
     Family {
         all: true,
         side: -1.0,
         lanes: false,
+        free: false,
     },
     Family {
         all: false,
         side: 1.0,
         lanes: true,
+        free: false,
     },
     Family {
         all: false,
         side: -1.0,
         lanes: true,
+        free: false,
     },
     Family {
         all: true,
         side: 1.0,
         lanes: true,
+        free: false,
     },
     Family {
         all: true,
         side: -1.0,
         lanes: true,
+        free: false,
+    },
+    Family {
+        all: false,
+        side: 1.0,
+        lanes: false,
+        free: true,
+    },
+    Family {
+        all: false,
+        side: -1.0,
+        lanes: false,
+        free: true,
+    },
+    Family {
+        all: true,
+        side: 1.0,
+        lanes: false,
+        free: true,
+    },
+    Family {
+        all: true,
+        side: -1.0,
+        lanes: false,
+        free: true,
     },
 ];
 
@@ -85,6 +119,72 @@ fn offset(s: [f64; 3], t: [f64; 3], side: f64, limit: f64) -> Option<[f64; 3]> {
         let k = side * STEP * limit / len;
         [-dy * k, dx * k, 0.0]
     })
+}
+
+/// Directions tried for a free holding point, from the UAV's own path (rad, times `side`
+/// for the sign), and its distances from the start, in safety distances.
+const AROUND: [f64; 8] = [
+    std::f64::consts::FRAC_PI_2,
+    std::f64::consts::FRAC_PI_4,
+    3.0 * std::f64::consts::FRAC_PI_4,
+    -std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_4,
+    -3.0 * std::f64::consts::FRAC_PI_4,
+    0.0,
+    std::f64::consts::PI,
+];
+const REACH: [f64; 3] = [1.5, 2.0, 2.5];
+/// How far a free holding point keeps from the other UAVs' starts, targets and holding
+/// points and from the leader, in safety distances.
+const CLEAR: f64 = 1.25;
+
+/// UAV `k`'s first free holding point around its start: in the directions of `AROUND` (from
+/// its own path, mirrored with `side`) at the distances of `REACH`, the first that keeps
+/// `CLEAR` safety distances from every other UAV's start, target and holding point chosen so
+/// far (`offsets`) and, with `leader`, from the leader. None when it moves only vertically
+/// or no point is free.
+fn free_offset(
+    k: usize,
+    s: &[[f64; 3]],
+    t: &[[f64; 3]],
+    offsets: &[Option<[f64; 3]>],
+    side: f64,
+    limit: f64,
+    leader: bool,
+) -> Option<[f64; 3]> {
+    let (dx, dy) = (t[k][0] - s[k][0], t[k][1] - s[k][1]);
+    let len = dx.hypot(dy);
+    if len == 0.0 {
+        return None;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let far = |p: [f64; 3]| {
+        let mut ok = (0..s.len()).filter(|&j| j != k).all(|j| {
+            let h = offsets[j].map(|o| [s[j][0] + o[0], s[j][1] + o[1], s[j][2] + o[2]]);
+            [Some(s[j]), Some(t[j]), h]
+                .into_iter()
+                .flatten()
+                .all(|q| super::dist(p, q) >= CLEAR * limit)
+        });
+        if leader {
+            ok &= super::dist(p, [0.0; 3]) >= CLEAR * limit;
+        }
+        ok
+    };
+    for r in REACH {
+        for a in AROUND {
+            let (c, sn) = ((side * a).cos(), (side * a).sin());
+            let o = [
+                r * limit * (c * ux - sn * uy),
+                r * limit * (sn * ux + c * uy),
+                0.0,
+            ];
+            if far([s[k][0] + o[0], s[k][1] + o[1], s[k][2]]) {
+                return Some(o);
+            }
+        }
+    }
+    None
 }
 
 /// Who steps aside: with `all` every UAV that moves horizontally; else, for every cycle of
@@ -148,15 +248,16 @@ pub(super) fn plan(
     let s: Vec<[f64; 3]> = (0..n).map(|k| point(start, dim, k)).collect();
     let t: Vec<[f64; 3]> = (0..n).map(|k| point(target, dim, k)).collect();
     let stepping = steppers(family.all, &s, &t, limit);
-    let offsets: Vec<Option<[f64; 3]>> = (0..n)
-        .map(|k| {
-            if stepping[k] {
-                offset(s[k], t[k], family.side, limit)
+    let mut offsets: Vec<Option<[f64; 3]>> = vec![None; n];
+    for k in 0..n {
+        if stepping[k] {
+            offsets[k] = if family.free {
+                free_offset(k, &s, &t, &offsets, family.side, limit, leader)
             } else {
-                None
-            }
-        })
-        .collect();
+                offset(s[k], t[k], family.side, limit)
+            };
+        }
+    }
     if offsets.iter().all(Option::is_none) {
         return Ok(None);
     }
