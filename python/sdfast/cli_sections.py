@@ -209,4 +209,4 @@ def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
         waits = int(np.sum(p.delay > 0))
         detours = sum(v is not None for v in p.via)
         print(f"    {where(sw.origin)} -> {where(sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
-              f"{p.makespan:.2f} s ({waits} waited, {detours} detoured)", file=out)  # fmt: skip
+              f"{p.makespan:.2f} s ({waits} waited, {detours} detoured or stepped aside)", file=out)  # fmt: skip

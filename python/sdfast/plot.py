@@ -182,7 +182,7 @@ def plot_safe_paths(mission: Mission, standby: np.ndarray, switches: list[Any], 
                     ax.plot(via[0], via[1], "x", ms=8, color=colour)
         ax.set_aspect("equal", adjustable="box")
         how = "slot to slot" if approach == 1 else "via the SD points"
-        ax.set_title(f"Approach {approach}: {how} (circles: waited; crosses: detours)", fontsize=10)
+        ax.set_title(f"Approach {approach}: {how} (circles: waited; crosses: detours and holding points)", fontsize=10)
         _legend_outside(ax)
     _save(plt, fig, path, title)
 
