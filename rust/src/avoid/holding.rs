@@ -468,3 +468,68 @@ fn stage_two(
         .map(|p| p.expect("every UAV planned"))
         .collect())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(n: usize, radius: f64) -> Vec<[f64; 3]> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                [-100.0 + radius * a.cos(), radius * a.sin(), 0.0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn one_uav_steps_out_of_each_cycle() {
+        // A ring rotated by one slot is one cycle; a column reversed is two swaps.
+        let s = ring(6, 40.0);
+        let mut t = s.clone();
+        t.rotate_left(1);
+        let who = steppers(false, &s, &t, 10.0);
+        assert_eq!(who.iter().filter(|&&w| w).count(), 1, "{who:?}");
+        let s: Vec<[f64; 3]> = (0..4).map(|i| [-40.0 * (i + 1) as f64, 0.0, 0.0]).collect();
+        let t: Vec<[f64; 3]> = s.iter().rev().copied().collect();
+        assert_eq!(
+            steppers(false, &s, &t, 10.0),
+            vec![true, true, false, false]
+        );
+        // Every UAV that moves, with `all`.
+        assert_eq!(steppers(true, &s, &t, 10.0), vec![true; 4]);
+    }
+
+    #[test]
+    fn side_steps_are_perpendicular_and_free_points_keep_clear() {
+        let o = offset([0.0; 3], [40.0, 0.0, 0.0], 1.0, 10.0).expect("a move");
+        assert!(
+            o[0].abs() < 1e-12 && (o[1] - STEP * 10.0).abs() < 1e-12,
+            "{o:?}"
+        );
+        assert!(offset([0.0; 3], [0.0, 0.0, 5.0], 1.0, 10.0).is_none());
+        // A grid of 2.5 safety distances: the free point clears every other slot.
+        let limit = 10.0;
+        let s: Vec<[f64; 3]> = (0..9)
+            .map(|k| [-25.0 * (1 + k / 3) as f64, 25.0 * (k % 3) as f64, 0.0])
+            .collect();
+        let t: Vec<[f64; 3]> = s.iter().rev().copied().collect();
+        let mut offsets = vec![None; 9];
+        for k in 0..9 {
+            offsets[k] = free_offset(k, &s, &t, &offsets, 1.0, limit, true);
+        }
+        for k in (0..9).filter(|&k| offsets[k].is_some()) {
+            let o = offsets[k].unwrap();
+            let h = [s[k][0] + o[0], s[k][1] + o[1], 0.0];
+            for j in (0..9).filter(|&j| j != k) {
+                assert!(super::super::dist(h, s[j]) >= CLEAR * limit);
+                assert!(super::super::dist(h, t[j]) >= CLEAR * limit);
+            }
+        }
+        // The middle UAV does not move (its target is its start): it never steps; every
+        // other finds a free point (the middle of a cell is 1.77 safety distances from its
+        // corners).
+        assert!(offsets[4].is_none());
+        assert!((0..9).filter(|&k| k != 4).all(|k| offsets[k].is_some()), "{offsets:?}");
+    }
+}
