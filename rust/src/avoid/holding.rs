@@ -530,6 +530,9 @@ mod tests {
         // other finds a free point (the middle of a cell is 1.77 safety distances from its
         // corners).
         assert!(offsets[4].is_none());
-        assert!((0..9).filter(|&k| k != 4).all(|k| offsets[k].is_some()), "{offsets:?}");
+        assert!(
+            (0..9).filter(|&k| k != 4).all(|k| offsets[k].is_some()),
+            "{offsets:?}"
+        );
     }
 }
