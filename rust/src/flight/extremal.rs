@@ -690,9 +690,8 @@ pub(super) fn extremal_code(word: Word) -> u8 {
 
 /// The extremals a solved word of chosen profile suggests, with their first guesses: the
 /// same heading word with the costate's `c` that puts the speed's first reversal where the
-/// profile has it, the neighbouring words of fewer pieces, and for a weave of two turns the
-/// symmetric guesses (the costate along the heading at the junction, the speed reversing
-/// there) at the word's time and shorter ones.
+/// profile has it, the neighbouring words of fewer pieces, and for a weave the two-turn
+/// word's best guess at the word's time.
 pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f64>)> {
     let matched = p.v1.is_some();
     let t = s.time;
@@ -755,13 +754,10 @@ pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word,
         }
         _ => {}
     }
+    // The best weave guess at the word's time (more times or guesses changed no plan on the
+    // reference switches: the words of free `phi` are seeded from the bound as well).
     if let Some(s1) = weave_of {
-        let times = [
-            t,
-            p.delay + 0.85 * (t - p.delay),
-            p.delay + 0.7 * (t - p.delay),
-        ];
-        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 3) {
+        for x in p.phi_seeds(Word::Cc(s1), k, &[t], 0.5, 1) {
             out.push((Word::Cc(s1), k, x));
         }
     }
