@@ -691,7 +691,7 @@ pub(super) fn extremal_code(word: Word) -> u8 {
 /// The extremals a solved word of chosen profile suggests, with their first guesses: the
 /// same heading word with the costate's `c` that puts the speed's first reversal where the
 /// profile has it, the neighbouring words of fewer pieces, and for a weave the two-turn
-/// word's best guess at the word's time.
+/// word's best guess at the word's time and shorter ones.
 pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word, f64, Vec<f64>)> {
     let matched = p.v1.is_some();
     let t = s.time;
@@ -754,10 +754,16 @@ pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word,
         }
         _ => {}
     }
-    // The best weave guess at the word's time (more times or guesses changed no plan on the
-    // reference switches: the words of free `phi` are seeded from the bound as well).
+    // The best weave guess at the word's time and shorter ones (the words of free `phi` are
+    // seeded from the bound as well: measured on 9000 random switches, solving the best
+    // three instead changed two plans, by under 5 %, at 1.4x the cost).
     if let Some(s1) = weave_of {
-        for x in p.phi_seeds(Word::Cc(s1), k, &[t], 0.5, 1) {
+        let times = [
+            t,
+            p.delay + 0.85 * (t - p.delay),
+            p.delay + 0.7 * (t - p.delay),
+        ];
+        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 1) {
             out.push((Word::Cc(s1), k, x));
         }
     }
