@@ -77,11 +77,12 @@ def real(
     try:
         out = float(value)
     except OverflowError:
-        raise SdfastError(f"{name}: {value!r} is beyond the float range") from None
+        raise SdfastError(f"{name}: {short_integer(value)} is beyond the float range") from None
     if math.isnan(out) or (math.isinf(out) and not allow_inf):
         raise SdfastError(f"{name}: must be a finite number, got {value!r}")
     if low is not None and (out <= low if strict else out < low):
-        raise SdfastError(f"{name}: must be finite and {'>' if strict else '>='} {low:g}, got {value!r}")
+        shown = short_integer(value) if isinstance(value, int) else repr(value)
+        raise SdfastError(f"{name}: must be finite and {'>' if strict else '>='} {low:g}, got {shown}")
     return out
 
 
@@ -115,18 +116,18 @@ def integer(value: Any, name: str, *, low: int | None = None, high: int = MAX_IN
         raise TypeError(f"{name}: expected an integer, got {_type_name(value)}") from None
     floor = -MAX_INTEGER - 1 if low is None else low
     if out < floor:
-        raise SdfastError(f"{name}: must be >= {floor}, got {_short(out)}")
+        raise SdfastError(f"{name}: must be >= {floor}, got {short_integer(out)}")
     if out > high:
-        raise SdfastError(f"{name}: must be <= {high}, got {_short(out)}")
+        raise SdfastError(f"{name}: must be <= {high}, got {short_integer(out)}")
     return out
 
 
-def _short(n: int) -> str:
+def short_integer(n: int) -> str:
     """An integer for a message: in full up to 30 digits, else its size."""
     digits = len(str(abs(n))) if abs(n) < 10**4000 else None
     if digits is not None and digits <= 30:
         return str(n)
-    return f"{'-' if n < 0 else ''}an integer of {digits or 'over 4000'} digits"
+    return f"{'a negative' if n < 0 else 'an'} integer of {digits or 'over 4000'} digits"
 
 
 def positive_int(value: Any, name: str) -> int:

@@ -50,7 +50,7 @@ from .density import (
     standby_for_family,
 )
 from .errors import MissionError, SdfastError
-from .mission import is_continuous, read_mission_file
+from .mission import is_continuous, read_mission_file, refuse_unrepresentable
 from .motion import move_time
 
 #: Standby choices: per UAV for distance or time, or for the whole formation (families only:
@@ -168,6 +168,7 @@ class ContinuousMission:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ContinuousMission:
         """Build from the parsed contents of a mission file with regions or a family."""
+        refuse_unrepresentable(data)
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise MissionError(

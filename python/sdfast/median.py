@@ -178,13 +178,14 @@ def result_arrays(n_sets: int, d: int, names: tuple[str, ...] = MEDIAN_FIELDS) -
     """Empty arrays for a batch's result fields ``names``, for the core to write: views of one
     buffer, each contiguous and 64-byte aligned. One large buffer gets huge pages from numpy
     (Linux), so the solving threads' first writes fault far fewer pages than eight arrays
-    would."""
+    would. Every field starts at its own address, an empty one (D = 0 or no sets) too: the
+    core takes views that share an address for overlapping buffers."""
     fields = [(name, dt, tail) for name, dt, tail in _FIELDS if name in names]
     shapes: dict[str, tuple[int, ...]] = {
         name: (n_sets,) + tuple(d if s < 0 else s for s in tail) for name, _, tail in fields
     }
-    if n_sets == 0:  # empty views would share one address, which the core takes for overlap
-        return {name: np.empty(shapes[name], dtype=dt) for name, dt, _ in fields}
+    if n_sets == 0 or d == 0:  # numpy gives empty views one address: each its own array
+        return {name: own_array(shapes[name], dt) for name, dt, _ in fields}
     sizes = {name: int(np.prod(shapes[name])) * np.dtype(dt).itemsize for name, dt, _ in fields}
     offsets, total = {}, 0
     for name, _, _ in fields:
@@ -196,6 +197,13 @@ def result_arrays(n_sets: int, d: int, names: tuple[str, ...] = MEDIAN_FIELDS) -
         name: buf[start + offsets[name] : start + offsets[name] + sizes[name]].view(dt).reshape(shapes[name])
         for name, dt, _ in fields
     }
+
+
+def own_array(shape: tuple[int, ...], dtype: type) -> np.ndarray:
+    """An array of ``shape`` at an address of its own even when empty: a view of a buffer
+    with one element along each empty axis."""
+    full = np.empty(tuple(max(n, 1) for n in shape), dtype=dtype)
+    return full[tuple(slice(0, n) for n in shape)]
 
 
 def batch_fields(r: dict[str, np.ndarray], batch: tuple[int, ...]) -> dict[str, np.ndarray]:

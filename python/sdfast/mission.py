@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 import tomllib
 
-from ._validate import integer, real
+from ._validate import integer, real, short_integer
 from .energy import Aircraft
 from .errors import MissionError, SdfastError
 from .markov import check_transition
@@ -393,6 +393,7 @@ class Mission:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Mission:
         """Build from the parsed contents of a mission file."""
+        refuse_unrepresentable(data)
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise MissionError(f"{unknown[0]}: unknown key (expected {', '.join(sorted(_KEYS))})")
@@ -508,7 +509,7 @@ def _points(rows: Any, where: str, d: int | None) -> list[list[float]]:
             got = len(row) if isinstance(row, list) else type(row).__name__
             raise MissionError(f"{where}[{j}]: expected {d or '2 or 3'} numbers, got {got}")
         for c, v in enumerate(row):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
                 raise MissionError(f"{where}[{j}][{c}]: expected a finite number, got {v!r}")
         d = want
     return rows
@@ -583,6 +584,23 @@ def read_mission_file(path: str | Path) -> dict[str, Any]:
         raise MissionError(f"{path}: not valid TOML ({exc})") from None
     except RecursionError:
         raise MissionError(f"{path}: nested too deeply to be a mission file") from None
+
+
+def refuse_unrepresentable(value: Any, where: str = "") -> None:
+    """Refuse an integer anywhere in parsed mission data that float64 cannot hold (TOML
+    integers have any size), naming its field as ``uav[0].slots[1][0]``: every number of a
+    mission is used as a float or a count."""
+    if isinstance(value, dict):
+        for key, v in value.items():
+            refuse_unrepresentable(v, f"{where}.{key}" if where else str(key))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            refuse_unrepresentable(v, f"{where}[{i}]")
+    elif isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX_INT:
+        raise MissionError(f"{where}: {short_integer(value)} is beyond the float range")
+
+
+_FLOAT_MAX_INT = int(np.finfo(float).max)
 
 
 def is_continuous(data: dict[str, Any]) -> bool:

@@ -256,6 +256,10 @@ def stats_from_core(raw: dict[str, np.ndarray], edges: np.ndarray, exact: bool) 
     )
 
 
+#: The most formations the engine takes (a formation is a byte in its permutations).
+MAX_FORMATIONS = 255
+
+
 def check_costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, np.ndarray, bool]:
     """Cost sets as the engine takes them: C (K, M, M), and c0 (K, M) or C0 (K, M, M); and
     whether one set (2-D ``transition_costs``) was given. The core checks the values."""
@@ -268,6 +272,8 @@ def check_costs(transition_costs: Any, standby_costs: Any) -> tuple[np.ndarray, 
         c, c0 = c[None], c0[None]
     if c.ndim != 3 or c.shape[1] != c.shape[2] or c.shape[1] == 0 or c.shape[0] == 0:
         raise SdfastError(f"transition_costs: expected shape (M, M) or (K, M, M), got {np.shape(transition_costs)}")
+    if c.shape[1] > MAX_FORMATIONS:
+        raise SdfastError(f"transition_costs: at most {MAX_FORMATIONS} formations (M), got M = {c.shape[1]}")
     want = c.shape if matrix else c.shape[:2]
     if c0.shape != want:
         vec, mat = (c.shape[1:2], c.shape[1:]) if single else (c.shape[:2], c.shape)

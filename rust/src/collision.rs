@@ -30,11 +30,32 @@ pub fn segment_min(r0: &[f64], r1: &[f64]) -> (f64, f64) {
         .zip(r1)
         .map(|(a, b)| {
             let (a, b) = (a * inv, b * inv);
-            let x = a + (b - a) * s;
+            let x = if s == 1.0 { b } else { a + (b - a) * s };
             x * x
         })
         .sum();
-    (scale * d2.sqrt(), s)
+    let least = scale * d2.sqrt();
+    if scale == 1.0 {
+        return (least, s);
+    }
+    // In units set by the larger end, the smaller end's components can fall to subnormal
+    // floats or their squares underflow: its length in its own units, where that is less.
+    let (near, far) = (norm(r0), norm(r1));
+    if near <= least && near <= far {
+        (near, 0.0)
+    } else if far < least {
+        (far, 1.0)
+    } else {
+        (least, s)
+    }
+}
+
+/// `|v|`, worked in units of a power of two near its largest component (exact scaling, no
+/// overflow or underflow in the squares).
+fn norm(v: &[f64]) -> f64 {
+    let scale = safe_scale(v.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+    let inv = 1.0 / scale;
+    scale * v.iter().map(|x| (x * inv) * (x * inv)).sum::<f64>().sqrt()
 }
 
 /// Pairs `(i, j)`, `i < j`, in the order `(0, 1), (0, 2), ..., (1, 2), ...`.

@@ -45,6 +45,8 @@ pub struct Program {
     pub dim: usize,
     /// `V_l / V_max`.
     pub speed_ratio: f64,
+    /// Every slot is the same point (no spread): the optimum is that point for every UAV.
+    pub coincident: bool,
 }
 
 /// The certified optimum (or what the solver reached, with its status).
@@ -175,6 +177,7 @@ pub fn program(
         formations: m,
         dim: d,
         speed_ratio: r,
+        coincident: spread == 0.0,
     })
 }
 
@@ -244,6 +247,24 @@ pub fn formation_standby_conic(
 ) -> Result<ConicSolution> {
     let p = program(slots, q, n, m, d, speeds)?;
     let cols = n * d + m;
+    if p.coincident {
+        // Every slot is one point: each UAV waits there, at no time. The program has no
+        // scale to solve in (a unit length would be arbitrary, and far off at tiny slots).
+        let x: Vec<f64> = (0..n).flat_map(|_| p.centre.iter().copied()).collect();
+        return Ok(ConicSolution {
+            time: formation_time(slots, q, &x, n, m, d, speeds),
+            x,
+            gap: 0.0,
+            primal: 0.0,
+            dual: 0.0,
+            status: "solved",
+            solved: true,
+            iterations: 0,
+            z: vec![0.0; cols],
+            y: vec![0.0; p.b.len()],
+            s: p.b.clone(),
+        });
+    }
     let zero = CscMatrix::zeros((cols, cols));
     let cones: Vec<SupportedConeT<f64>> = (0..p.cones)
         .map(|_| SupportedConeT::SecondOrderConeT(p.cone_dim))

@@ -81,7 +81,8 @@ where
 {
     /// `f(P_k)`.
     f: f64,
-    /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`; 0 iff `P_k` passes Kuhn's test.
+    /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`, 0 iff `P_k` passes
+    /// Kuhn's test, plus twice `sum q_j |P_j - P_k|` over the points merged into `P_k`.
     gap: f64,
     /// `R_k - lin`, with `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
     r: Vector<D>,
@@ -89,7 +90,7 @@ where
     eta: f64,
     /// `sum_{j not at k} q_j / |P_j - P_k|`.
     wsum: f64,
-    /// Smallest original index among the points at `P_k`.
+    /// Smallest original index among the points exactly at `P_k` (in working coordinates).
     first: usize,
 }
 
@@ -244,6 +245,9 @@ where
         let mut r = -&self.lin;
         let (mut eta, mut wsum, mut first, mut f, mut maxd) =
             (0.0, 0.0, usize::MAX, self.lin.dot(pk), 0.0f64);
+        // `sum q_j d_j` over the points merged into P_k though not at it: the test is exact
+        // for the set with them moved to P_k, which is within that sum of f everywhere.
+        let mut merged = 0.0;
         for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
             let diff = p - pk;
             let d = diff.norm();
@@ -251,7 +255,11 @@ where
             maxd = maxd.max(d);
             if d <= self.snap {
                 eta += qj;
-                first = first.min(oj);
+                merged += qj * d;
+                if d == 0.0 {
+                    // The answer is a caller's point at P_k itself, where f was evaluated.
+                    first = first.min(oj);
+                }
             } else {
                 let w = qj / d;
                 r.axpy(w, &diff, 1.0);
@@ -266,7 +274,7 @@ where
             0.0
         } else {
             self.gap_from(&g, f, pk, maxd)
-        };
+        } + 2.0 * merged;
         VertexInfo {
             f,
             gap,

@@ -142,8 +142,10 @@ pub(super) fn set_up<const D: usize>(
     let mut r: P<D> = each_of(zero, |c| -lin.lanes[c]);
     let (mut eta, mut wsum, mut maxd) = (zero, zero, zero);
     let mut f = lin.dot(&pk);
-    // The smallest index of the points at the vertex.
+    // The smallest index of the points exactly at the vertex (where f is evaluated), and
+    // `sum q_j d_j` over the points merged into it though not at it (as `vertex_check`).
     let mut first = V::splat(f64::INFINITY);
+    let mut merged = zero;
     for (j, (p, &qj)) in pts[..m].iter().zip(&q[..m]).enumerate() {
         let diff = sub(p, &pk);
         let d = norm(&diff);
@@ -151,7 +153,8 @@ pub(super) fn set_up<const D: usize>(
         maxd = maxd.running_max(d);
         let at = d.le(snap);
         eta = (eta + qj).or(at, eta);
-        first = first.running_min(V::splat(j as f64)).or(at, first);
+        merged = (merged + qj * d).or(at, merged);
+        first = first.running_min(V::splat(j as f64)).or(d.le(zero), first);
         let w = qj / d;
         for c in 0..D {
             r[c] = r[c].or(at, w * diff[c] + r[c]);
@@ -161,7 +164,7 @@ pub(super) fn set_up<const D: usize>(
     let rn = norm(&r);
     let shorten = -((1.0 - eta / rn).max(zero));
     let g: P<D> = each_of(zero, |c| r[c] * shorten);
-    let gap = zero.or(rn.le(eta), gap_from(&lin, &g, f, &pk, maxd, &qp));
+    let gap = zero.or(rn.le(eta), gap_from(&lin, &g, f, &pk, maxd, &qp)) + merged * 2.0;
     let distance = f - lin.dot(&pk);
     let converged = gap.le((opts.tol * distance).max(floor));
     let step = (rn - eta) / (rn * wsum);
