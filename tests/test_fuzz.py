@@ -65,6 +65,9 @@ CLASSES = {
     "numpy integers": st.sampled_from([np.int64(-1), np.int64(2**62), np.uint64(2**64 - 1), np.int32(7), np.int8(-3), np.bool_(True)]),
     "sizes out of proportion": st.sampled_from([10**7, 10**8, 10**9, 2**31, 2**32, 10**12, 2**40, 10**15]),
     "empty arrays": st.sampled_from([[], [[]], (), np.zeros(0), np.zeros((0, 2)), np.zeros((2, 0)), np.zeros((0, 0, 2)), np.zeros((0, 3, 3))]),
+    # A zero-length core dimension behind a batch: (sets, M, 0), (sets, 0, D), (N, M, 0).
+    "zero-length core dimensions": st.sampled_from([np.zeros((3, 2, 0)), np.zeros((1, 2, 0)), np.zeros((2, 0, 2)),
+                                                    np.zeros((2, 3, 2, 0)), np.zeros((2, 1, 0)), np.zeros((4, 0))]),
     "float lists": st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4),
 }
 SCALES = [5e-324, 1e-320, 1e-310, 1e-300, 1e150, 1e200, 1e300, 1e307]
@@ -236,11 +239,34 @@ def check_result(value, where):
             check_result(v, f"{where}.{k}")
 
 
+# Names a message may start with beside the call's own arguments: the mission a call on a
+# mission builds from its fields, and the aircraft and Markov tables built from theirs.
+BUILT = {"mission", "aircraft", "markov"}
+
+
+def argument_names(fn, kwargs):
+    """The names an error of ``fn(**kwargs)`` may give: the arguments passed, the function's
+    parameters and, for a call on a mission, what the call builds."""
+    names = set(kwargs)
+    try:
+        names |= set(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        pass
+    if names & MISSION_FIELDS:
+        names |= BUILT | MISSION_FIELDS
+    return names
+
+
 def oracle(fn, kwargs, where):
     try:
         out = fn(**kwargs)
     except (TypeError, ValueError) as exc:
         assert NAMED.match(str(exc)), f"{where}: {type(exc).__name__} naming no argument: {exc}"
+        # The argument named is one of this entry point's: a message naming another
+        # function's argument (slots for a cost matrix) points the user the wrong way.
+        named = re.match(r"[A-Za-z_][A-Za-z_0-9]*", str(exc)).group(0)
+        allowed = argument_names(fn, kwargs)
+        assert named in allowed, f"{where}: the message names {named!r}, not an argument of this call: {exc}"
         return
     if where.split("(")[0] in INFINITE_ALLOWED:
         out = np.where(np.isinf(out), 0.0, out)
@@ -321,13 +347,14 @@ FIELDS = ["leader_speed", "max_speed", "commands", "starts", "acceleration", "st
           "assignment", "safety_distance", "slots", "name", "horizon", "start", "samples", "seed", "region",
           "base", "scale", "rotation"]  # fmt: skip
 TOML_VALUES = ["nan", "inf", "-1", "0", "1e400", '"x"', "true", "[]", "[[1, 2], [3]]", "{a = 1}", "1979-05-27",
-               '"\\u00e9"', "[1, 2, 3]", "99999999999999999999"]  # fmt: skip
+               '"\\u00e9"', "[1, 2, 3]", "99999999999999999999",
+               str(10**400), str(-(10**400)), f"[[0, {10**400}], [1, 2]]"]  # fmt: skip
 
 
 @st.composite
 def mutated_files(draw):
     text = draw(st.sampled_from([GOOD_FILE, *CONTINUOUS_FILES]))
-    how = draw(st.sampled_from(["flip", "truncate", "field", "insert"]))
+    how = draw(st.sampled_from(["flip", "truncate", "field", "insert", "integer"]))
     if how == "flip":
         for _ in range(draw(st.integers(1, 4))):
             i = draw(st.integers(0, len(text) - 1))
@@ -338,6 +365,14 @@ def mutated_files(draw):
         field, value = draw(st.sampled_from(FIELDS)), draw(st.sampled_from(TOML_VALUES))
         lines = [ln for ln in text.decode().splitlines() if not ln.startswith(field)]
         text = (f"{field} = {value}\n" + "\n".join(lines) + "\n").encode()
+    elif how == "integer":
+        # An integer literal anywhere (a slot coordinate, a vertex, a count) beyond the float
+        # range: TOML integers have any size.
+        numbers = list(re.finditer(rb"(?<![\w.])\d+(?![\w.])", text))
+        if numbers:
+            hit = numbers[draw(st.integers(0, len(numbers) - 1))]
+            big = draw(st.sampled_from([10**400, -(10**400), 2**1024, 10**308 * 2]))
+            text = text[: hit.start()] + str(big).encode() + text[hit.end() :]
     else:
         text = text + draw(st.sampled_from([b"\n[[uav]]\n", b"\nunknown = 1\n", b"\n[aircraft]\nmass = -1\n", b"\xff\xfe"]))
     return text

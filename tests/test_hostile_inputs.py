@@ -9,6 +9,9 @@ from decimal import Decimal, getcontext
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+
+from strategies import extreme_sets
 
 import sdfast
 from sdfast import cli
@@ -128,3 +131,39 @@ def test_separations_at_a_knot_do_not_exceed_its_distance():
         s = sdfast.min_separation(p)
         knot = math.hypot(near, near)
         assert s.distance[0, 1] <= knot, (near, s.distance[0, 1], knot)
+
+
+@settings(max_examples=200, deadline=None)
+@given(extreme_sets())
+def test_median_certificates_hold_near_the_float_limit(case):
+    points, weights = case
+    try:
+        r = sdfast.geometric_median(points, weights)
+    except sdfast.SdfastError as exc:  # an objective beyond the float range, named
+        assert str(exc).startswith("points: "), exc
+        return
+    exact = exact_objective(points, weights, r.x)
+    assert abs(float(exact) - r.fun) <= 1e-12 * r.fun + 1e-300, (float(exact), r.fun)
+    best = min(exact_objective(points, weights, p) for p in points)
+    assert float(best) >= (r.fun - r.gap) * (1 - 1e-12), (float(best), r.fun, r.gap)
+
+
+AIRCRAFT = {"weight": 40.0, "wing_area": 0.6, "cd0": 0.03, "span_efficiency": 0.9, "aspect_ratio": 8.0}
+EX4 = {"slots": [[[0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]], [[0.0, -1000.0], [1000.0, -1000.0], [-1000.0, 0.0]]],
+       "commands": [1, 1, 2, 3], "leader_speed": 5.0, "max_speed": 20.0}  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: sdfast.density.gaussian([1.0, 2.0], [3.0, 4.0], lo=[-5.0, -5.0], hi=[5e150, 5e150]), "sd"),
+        (lambda: sdfast.turn_time([0.0, 0.0], [[-50.0, 30.0]], omega_max=0.5, delay=1.2e307, leader_speed=5.0, max_speed=20.0), "target"),
+        (lambda: sdfast.evaluate_energy(sdfast.Mission(**EX4, idle_time=70.0, aircraft=sdfast.Aircraft(air_density=5e-324, **AIRCRAFT))), "aircraft"),
+        (lambda: sdfast.evaluate(sdfast.Mission(**{**EX4, "slots": np.array(EX4["slots"]) * 1e-300})), "slots"),
+    ],
+)
+def test_messages_name_an_argument_of_the_call(call, name):
+    # Found by the fuzz oracle once it checked the name against the entry point's arguments:
+    # these named an internal argument (density, displacements, speed, standby_costs).
+    with pytest.raises(sdfast.SdfastError, match=rf"^{name}: "):
+        call()

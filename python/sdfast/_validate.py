@@ -8,7 +8,8 @@ import math
 import numbers
 import operator
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -228,3 +229,15 @@ def representable(result: np.ndarray, name: str, what: str) -> np.ndarray:
     if not np.all(np.isfinite(result)):
         raise SdfastError(f"{name}: a {what} beyond the float range (about 1.8e308) for this input")
     return result
+
+
+@contextmanager
+def renamed(**names: str) -> Iterator[None]:
+    """Errors naming an internal argument (a key of ``names``) name the user's instead."""
+    try:
+        yield
+    except SdfastError as exc:
+        head, _, rest = str(exc).partition(": ")
+        if head not in names:
+            raise
+        raise type(exc)(f"{names[head]}: {rest}") from None

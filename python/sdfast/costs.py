@@ -22,7 +22,7 @@ import numpy as np
 
 from .assign import AssignResult, assign, assign_times
 from .energy import optimal_return_speed
-from ._validate import finite_array
+from ._validate import finite_array, renamed
 from .errors import MissionError, SdfastError
 from .median import geometric_median
 from .mission import Mission
@@ -153,6 +153,12 @@ def standby_points(mission: Mission) -> np.ndarray:
     [[0.0, 1000.0], [0.0, -1000.0]]
     """
     return points_for(mission, mission.weights, mission.standby)
+
+
+def named_for_the_mission() -> Any:
+    """The engine's errors on a mission's cost sets name the mission's slots: its user gave
+    slots and speeds, not cost matrices."""
+    return renamed(transition_costs="slots", standby_costs="slots")
 
 
 def transition_costs(mission: Mission) -> np.ndarray:
@@ -461,6 +467,12 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     t_i = energy_idle_time(mission)
     assert mission.aircraft is not None  # energy_idle_time checks it
     sd = standby_points(mission) if standby is None else standby
+    with renamed(speed="aircraft"):  # a power beyond the float range: the aircraft's constants
+        return _energy_costs(mission, sd, t_i)
+
+
+def _energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> CostModel:
+    assert mission.aircraft is not None
     if mission.model == "aircraft":
         return _aircraft_energy_costs(mission, sd, t_i)
     flights = return_flights(mission, sd, t_i)

@@ -51,10 +51,21 @@ class Density:
         return [p.ravel().tolist() for p in self.parts]
 
 
+# The constructor's argument that a fault of the density as a whole comes from.
+_CULPRIT = {"gaussian": "sd", "box": "lo", "polygon": "vertices", "nodes": "weights"}
+
+
 def _made(kind: str, parts: tuple[np.ndarray, ...], dim: int) -> Density:
-    """The density, checked by the core (level 0 is cheap)."""
+    """The density, checked by the core (level 0 is cheap); a fault of the whole density is
+    named by the constructor's argument it comes from."""
     density = Density(kind, parts, dim)
-    density.cubature(0)
+    try:
+        density.cubature(0)
+    except SdfastError as exc:
+        head, _, rest = str(exc).partition(": ")
+        if head != "density":
+            raise
+        raise SdfastError(f"{_CULPRIT[kind]}: the {kind} density: {rest}") from None
     return density
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import choice, finite_array, positive_float, real, speeds
+from ._validate import choice, finite_array, positive_float, real, renamed, speeds
 from .errors import SdfastError
 from .motion import move_time
 
@@ -132,7 +132,8 @@ def turn_time(
     """
     _, d, batch = _pairs(start, target)
     vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
-    r = _core.turn_time_batch(d, vl, vm, omega, wait, matched)
+    with renamed(displacements="target"):
+        r = _core.turn_time_batch(d, vl, vm, omega, wait, matched)
     rates = r["turn"] * (0.0 if np.isinf(omega) else omega)
     segments = np.stack([rates, r["length"] / vm], axis=-1)  # (n, 3, 2)
     if wait > 0:
@@ -234,10 +235,11 @@ def turn_standby(
             raise SdfastError(f"start: expected shape {batch + (2,)}, got {first.shape}")
     q = np.ascontiguousarray(np.broadcast_to(w, batch + (m,)), dtype=float).reshape(-1, m)
     sets = np.ascontiguousarray(np.broadcast_to(pts, batch + (m, 2))).reshape(-1, m, 2)
-    r = _core.turn_standby_batch(
-        sets, q, (vl, vm), omega, wait, matched,
-        np.ascontiguousarray(first, dtype=float).reshape(-1, 2),
-    )  # fmt: skip
+    with renamed(displacements="points"):
+        r = _core.turn_standby_batch(
+            sets, q, (vl, vm), omega, wait, matched,
+            np.ascontiguousarray(first, dtype=float).reshape(-1, 2),
+        )  # fmt: skip
     single = batch == ()
     return TurnStandbyResult(
         x=r["x"][0] if single else r["x"].reshape(batch + (2,)),
@@ -292,5 +294,6 @@ def turn_path(
         raise SdfastError(f"times: expected shape (T,), got {t.shape}")
     vl, vm, omega, wait, matched = _turning(leader_speed, max_speed, omega_max, heading, delay)
     rows = np.ascontiguousarray(np.broadcast_to(t, (len(d), len(t))))
-    rel = _core.turn_path_points(d, rows, vl, vm, omega, wait, matched)
+    with renamed(displacements="target"):
+        rel = _core.turn_path_points(d, rows, vl, vm, omega, wait, matched)
     return (rel + a_rows[:, None, :]).reshape(batch + (len(t), 2))

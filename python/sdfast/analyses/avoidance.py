@@ -21,6 +21,7 @@ from ..costs import (
     assignment_costs,
     formation_points,
     move_times,
+    named_for_the_mission,
     occurring_pairs,
     standby_points,
     standby_set,
@@ -373,7 +374,8 @@ def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_dis
 
 
 def _formation(mission: Mission, costs: CostModel) -> ScenarioStats:
-    stats = evaluate_scenarios(costs.transition, costs.standby, mission.commands, mission.starts)
+    with named_for_the_mission():
+        stats = evaluate_scenarios(costs.transition, costs.standby, mission.commands, mission.starts)
     per_uav, formation = costs.split(stats)
     return per_uav[0] if formation is None else formation
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from .._html import HtmlReport
 from .._validate import json_value
-from ..costs import CostModel, time_costs
+from ..costs import CostModel, named_for_the_mission, time_costs
 from ..mission import Mission
 from ..scenario import evaluate_scenarios, mean_tp, scenario_table
 from ..stats import EngineOptions, ScenarioStats
@@ -146,7 +146,8 @@ def evaluate(mission: Mission, costs: CostModel | None = None, **options: Unpack
     [('UAV 2', 154.24), ('UAV 3', 127.57)]
     """
     model = time_costs(mission) if costs is None else costs
-    stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
+    with named_for_the_mission():
+        stats = evaluate_scenarios(model.transition, model.standby, mission.commands, mission.starts, **options)
     return mission_result(mission, model, stats)
 
 
@@ -215,7 +216,8 @@ def plan(mission: Mission, costs: CostModel | None = None, *, tasks: int | None 
     (4, 0.3562)
     """
     model = time_costs(mission) if costs is None else costs
-    return plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
+    with named_for_the_mission():
+        return plan_scenarios(model.transition, model.standby, mission.commands, mission.starts, tasks=tasks, **options)
 
 
 def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows: int = 1_000_000) -> dict[str, np.ndarray]:
@@ -250,7 +252,8 @@ def scenario_rows(mission: Mission, costs: CostModel | None = None, *, max_rows:
     ((36, 3), [118.31, 158.51, 158.51])
     """
     model = time_costs(mission) if costs is None else costs
-    rows = scenario_table(model.transition, model.standby, mission.commands, mission.starts, max_rows=max_rows)
+    with named_for_the_mission():
+        rows = scenario_table(model.transition, model.standby, mission.commands, mission.starts, max_rows=max_rows)
     for key in ("tp", "delta", "t0"):
         rows[key] = model.per_uav_and_formation(rows[key].T).T
     return rows
@@ -284,4 +287,5 @@ def exact_mean_tp(mission: Mission, costs: CostModel | None = None) -> np.ndarra
     [191.67, 238.47, 254.02]
     """
     model = time_costs(mission) if costs is None else costs
-    return model.per_uav_and_formation(np.asarray(mean_tp(model.transition, mission.commands, mission.starts)))
+    with named_for_the_mission():
+        return model.per_uav_and_formation(np.asarray(mean_tp(model.transition, mission.commands, mission.starts)))

@@ -704,6 +704,36 @@ where
 }
 
 #[allow(clippy::too_many_arguments)]
+/// Whether some positive weight of `w` is 0 relative to the largest (a ratio below the
+/// smallest subnormal): the working set leaves that point out.
+pub(super) fn has_underflowed(w: &[f64]) -> bool {
+    let largest = w.iter().fold(0.0f64, |m, &v| m.max(v));
+    w.iter().any(|&v| v > 0.0 && v / largest == 0.0)
+}
+
+/// `sum w_j |P_j - x|` over the points [`has_underflowed`] leaves out, in the caller's units
+/// (each distance in units of a power of two near its largest component).
+fn underflowed_part(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
+    if !has_underflowed(w) {
+        return 0.0;
+    }
+    let largest = w.iter().fold(0.0f64, |m, &v| m.max(v));
+    let d = x.len();
+    let mut diff = vec![0.0; d];
+    let mut part = 0.0;
+    for (row, &wj) in pts.chunks(d).zip(w) {
+        if wj > 0.0 && wj / largest == 0.0 {
+            diff.iter_mut().zip(row.iter().zip(x)).for_each(|(o, (p, x))| *o = p - x);
+            let big = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if big > 0.0 {
+                let norm = diff.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt();
+                part += wj * big * norm;
+            }
+        }
+    }
+    part
+}
+
 pub(super) fn solve_one<D: Dim>(
     work: &mut Work<D>,
     pts: &[f64],
@@ -756,6 +786,13 @@ where
     // Left to right, so that no product of the factors alone overflows.
     sol.fun = (sol.fun * frame.inner + work.lin.dot(&frame.centroid)) * frame.outer * frame.total;
     sol.gap = sol.gap * frame.inner * frame.outer * frame.total;
+    if let Some(w) = w {
+        // Points whose weight is no float relative to the largest were left out: their part
+        // of f is added to it, and bounds what leaving them out can have cost.
+        let part = underflowed_part(pts, w, x);
+        sol.fun += part;
+        sol.gap += part;
+    }
     if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {
         return Err(Error::new(
             "points",

@@ -3,7 +3,9 @@
 
 use super::{gap_from, prefetch, Block, Frame, Group, Loaded, MAX_POINTS};
 use crate::median::simd::{dot, each, each_of, norm, select, sub, Mask, LANES, P, V};
-use crate::median::{Solution, Status, Weights, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR};
+use crate::median::{
+    has_underflowed, Solution, Status, Weights, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR,
+};
 
 /// The lanes where [`crate::motion::safe_scale`] of a size `v >= 0` (not NaN) is 1: `v` in
 /// 1e-150..=1e150, zero, or not finite.
@@ -171,7 +173,8 @@ pub(super) fn set_up<const D: usize>(
     let start: P<D> = each_of(zero, |c| pk[c] + r[c] * step);
     for l in 0..real {
         let i = sets.start + l;
-        if !ok.has(l) {
+        // Weights that are no float relative to the largest: the one-set path adds their part.
+        if !ok.has(l) || block.weights.of(i, m).is_some_and(has_underflowed) {
             block.one_set(i);
             continue;
         }
