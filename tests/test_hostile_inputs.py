@@ -159,7 +159,7 @@ EX4 = {"slots": [[[0.0, 1000.0], [1000.0, 1000.0], [1000.0, 0.0]], [[0.0, -1000.
         (lambda: sdfast.density.gaussian([1.0, 2.0], [3.0, 4.0], lo=[-5.0, -5.0], hi=[5e150, 5e150]), "sd"),
         (lambda: sdfast.turn_time([0.0, 0.0], [[-50.0, 30.0]], omega_max=0.5, delay=1.2e307, leader_speed=5.0, max_speed=20.0), "target"),
         (lambda: sdfast.evaluate_energy(sdfast.Mission(**EX4, idle_time=70.0, aircraft=sdfast.Aircraft(air_density=5e-324, **AIRCRAFT))), "aircraft"),
-        (lambda: sdfast.evaluate(sdfast.Mission(**{**EX4, "slots": np.array(EX4["slots"]) * 1e-300})), "slots"),
+        (lambda: sdfast.evaluate(sdfast.Mission(**{**EX4, "slots": np.array(EX4["slots"]) * 1e-300}), sample=300, seed=1), "slots"),
     ],
 )
 def test_messages_name_an_argument_of_the_call(call, name):
