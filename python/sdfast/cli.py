@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import importlib.util
 import json
 import math
 import os
@@ -29,6 +30,7 @@ from .analyses import (
     sweep,
 )
 from ._files import write_atomically
+from ._progress import Progress
 from .analyses.avoidance import avoid_scenario, mission_standby
 from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
 from .costs import CostModel, flown_costs, standby_points
@@ -155,40 +157,32 @@ def rows_json(t: dict[str, np.ndarray]) -> list[dict[str, Any]]:
     ]
 
 
-class _Progress:
-    """A progress bar on stderr, shown only when stderr is a terminal."""
+def progress_of(args: argparse.Namespace) -> Progress:
+    """The run's progress display (one per command; silent unless it is running)."""
+    if getattr(args, "progress", None) is None:
+        args.progress = Progress()
+    return args.progress
 
-    def __init__(self, unit: str = "scenarios") -> None:
-        self.active = sys.stderr.isatty()
-        self.unit = unit
 
-    def __call__(self, done: int, total: int) -> None:
-        if self.active:
-            frac = done / total if total else 1.0
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r  [{bar:<30}] {100 * frac:5.1f} %  {done}/{total} {self.unit}")
-            sys.stderr.flush()
-
-    def close(self) -> None:
-        if self.active:
-            sys.stderr.write("\n")
+# What each engine run of a command prices, for the progress line.
+PARTS = {"scenarios": "pricing the scenarios", "straight_line": "pricing the scenarios without turns",
+         "flown": "pricing the flown switches' scenarios"}  # fmt: skip
 
 
 def _evaluate(mission: Mission, args: argparse.Namespace, part: str = "scenarios", costs: CostModel | None = None) -> MissionResult:
     """One engine run of the command (``part``: its folder of ``--checkpoint``)."""
     opts = _engine(args, part)
     by_task = any(opts.get(k) is not None for k in ("executor", "checkpoint", "tasks"))
-    progress = _Progress("tasks" if by_task else "scenarios")
-    try:
-        return evaluate(mission, costs, progress=progress, **opts)
-    finally:
-        progress.close()
+    progress = progress_of(args)
+    progress.stage(PARTS.get(part, f"pricing the scenarios ({part.replace('_', ' ').replace('-', ', standby ')})"))
+    return evaluate(mission, costs, progress=progress.engine("tasks" if by_task else "scenarios"), **opts)
 
 
 def _evaluate_flown(mission: Mission, args: argparse.Namespace) -> MissionResult:
     """The mission priced by flying every switch (the simulator tracking each plan)."""
     if mission.model != "aircraft":
         raise UsageError('--flown: flies the aircraft model\'s plans; the mission needs model = "aircraft" (or --model aircraft)')
+    progress_of(args).stage("flying every switch of the aircraft model")
     return _evaluate(mission, args, "flown", flown_costs(mission))
 
 
@@ -211,6 +205,11 @@ def _with_turns(mission: Mission, args: argparse.Namespace) -> Mission:
     --safety-distance, if given."""
     keys = ("omega_max", "heading", "delay", "model", "safety_distance")
     given = {k: getattr(args, k) for k in keys if getattr(args, k, None) is not None}
+    if given.get("model") == "thesis" and mission.model != "thesis":
+        # The thesis' model in place of the file's aircraft model: straight flights (the
+        # file's turn limits, speed floor and climb rate describe the model set aside), with
+        # the command line's own turn limits if it gives them.
+        mission = straight_line(mission)
     return dataclasses.replace(mission, **given) if given else mission
 
 
@@ -291,7 +290,9 @@ def run_continuous(mission: ContinuousMission, args: argparse.Namespace) -> None
     if args.sample is not None:
         changes["samples"] = args.sample
     mission = dataclasses.replace(mission, **changes)
-    res = evaluate_continuous(mission)
+    with progress_of(args).running() as progress:
+        progress.stage(f"Monte Carlo over {mission.samples:,} drawn scenarios")
+        res = evaluate_continuous(mission)
     if args.json is not None:
         _write_json({"continuous": res.as_dict()}, args.json)
         if args.json == "-":
@@ -315,10 +316,12 @@ def run(args: argparse.Namespace) -> None:
     if args.avoid and mission.safety_distance is None:
         raise UsageError("--avoid: needs a safety distance (safety_distance in the mission, or --safety-distance)")
     if args.standby == "all":
-        results = {c: _evaluate(dataclasses.replace(mission, standby=c), args, c) for c in STANDBY_CHOICES}
-        plain = None
-        if mission.omega_max is not None:
-            plain = {c: _evaluate(straight_line(dataclasses.replace(mission, standby=c)), args, f"straight_line-{c}") for c in STANDBY_CHOICES}
+        with progress_of(args).running():
+            results = {c: _evaluate(dataclasses.replace(mission, standby=c), args, c) for c in STANDBY_CHOICES}
+            plain = None
+            if mission.omega_max is not None:
+                plain = {c: _evaluate(straight_line(dataclasses.replace(mission, standby=c)), args, f"straight_line-{c}")
+                         for c in STANDBY_CHOICES}  # fmt: skip
         if args.json is not None:
             doc: dict[str, Any] = {"standby": "all", "choices": {c: r.as_dict() for c, r in results.items()}}
             if plain is not None:
@@ -339,11 +342,14 @@ def run(args: argparse.Namespace) -> None:
         return
     if args.standby is not None:
         mission = dataclasses.replace(mission, standby=args.standby)
-    res = _evaluate(mission, args)
-    straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args, "straight_line")
-    flown = _evaluate_flown(mission, args) if args.flown else None
-    sections = realism_sections(mission, args)
-    table = scenario_rows(mission) if args.table else None
+    with progress_of(args).running() as progress:
+        res = _evaluate(mission, args)
+        straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args, "straight_line")
+        flown = _evaluate_flown(mission, args) if args.flown else None
+        progress.stage("the idle, energy, Markov, assignment and collision sections")
+        sections = realism_sections(mission, args)
+        progress.stage("listing the scenarios")
+        table = scenario_rows(mission) if args.table else None
     if args.json is not None:
         doc = {**res.as_dict(), **realism_json(sections)}
         if straight is not None:
@@ -425,16 +431,18 @@ def simulate(args: argparse.Namespace) -> None:
     omega = args.omega_max if args.omega_max is not None else (mission.omega_max or 0.5)
     delay = args.delay if args.delay is not None else mission.delay
     args.omega_max, args.delay = omega, delay
-    reports = simulate_scenario(
-        mission,
-        start,
-        sequence,
-        omega_max=omega,
-        delay=delay,
-        dt=args.dt,
-        arrival_radius=args.arrival_radius,
-        guidance=args.guidance,
-    )
+    with progress_of(args).running() as progress:
+        progress.stage(f"flying scenario {start} | {'-'.join(map(str, sequence))}")
+        reports = simulate_scenario(
+            mission,
+            start,
+            sequence,
+            omega_max=omega,
+            delay=delay,
+            dt=args.dt,
+            arrival_radius=args.arrival_radius,
+            guidance=args.guidance,
+        )
     label = f"{start} | " + "-".join(map(str, sequence))
     print(f"{Path(args.mission).name}: scenario {label}; turn rate <= {args.omega_max:g} rad/s, delay {args.delay:g} s, "
           f"step {args.dt:g} s, arrival within {args.arrival_radius:g} m; standby: {mission.standby}")
@@ -464,8 +472,15 @@ def simulate(args: argparse.Namespace) -> None:
         t0 = [sum(r.ideal for r in mine if r.approach == 2), sum(r.simulated for r in mine if r.approach == 2)]
         delta = [_pct((a - b) / a) if a > 0 and np.isfinite(a) and np.isfinite(b) else "-" for a, b in zip(tp, t0)]
         print(f"  {name:<10}{tp[0]:>11.2f}{tp[1]:>10.2f}{t0[0]:>11.2f}{t0[1]:>10.2f}{delta[0]:>13}{delta[1]:>11}")
-    print("  ideal: the times the scenario engine prices; turns: the least time at this turn limit and delay,")
-    print("  arriving in formation (sdfast.turn_time); sim: the UAV model flown under the guidance law (s).")
+    least = "plan: the aircraft model's plan time (sdfast.plan_switch)" if planned else "turns: the least time at this turn limit"
+    print(f"  ideal: the times the scenario engine prices; {least}")
+    print("  and delay, arriving in formation; sim: the UAV model flown under the guidance law (s).")
+    if planned:
+        print("  The plans are flown until the UAV holds its slot: position, slot speed and heading.")
+    else:
+        print(f"  Pursuit arrives within {args.arrival_radius:g} m of the slot, at any heading: a simulated time can be")
+        ends = "with the leader's heading" if mission.heading == "matched" else "from any heading"
+        print(f"  below the least time in formation, which ends on the slot {ends}.")
     print("  Delta = (t_p - t_0) / t_p, > 0 where the two-stage strategy is faster; idle-time legs do not count.")
     if args.plot:
         from .plot import plot_scenario
@@ -552,7 +567,9 @@ def sweep_command(args: argparse.Namespace) -> None:
         if name in grid:
             raise UsageError(f"--vary: {name} is given twice")
         grid[name] = values
-    res = sweep(mission, grid, **_engine(args))
+    with progress_of(args).running() as progress:
+        progress.stage(f"sweeping {' x '.join(f'{len(v)} {k}' for k, v in grid.items())}")
+        res = sweep(mission, grid, **_engine(args))
     if args.json is not None:
         _write_json(res.as_dict(), args.json)
         if args.json == "-":
@@ -629,8 +646,9 @@ def list_examples(args: argparse.Namespace) -> None:
             print(f"  {path}")
         return
     print("Shipped missions (sdfast run NAME uses one; sdfast examples --copy DIR copies them):")
+    width = max(map(len, examples.names())) + 2
     for name in examples.names():
-        print(f"  {name:<10}{examples.describe(name)}")
+        print(f"  {name:<{width}}{examples.describe(name)}")
 
 
 def _cluster_flags(p: argparse.ArgumentParser) -> None:
@@ -712,12 +730,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _main(argv)
 
 
+def _needs(args: argparse.Namespace) -> None:
+    """The optional packages the command line asks for, checked before any work: a missing
+    one is reported at once, not after a long run."""
+    wanted = [("--plot", "matplotlib", "plot")] if getattr(args, "plot", None) else []
+    if getattr(args, "local_cluster", None) or getattr(args, "scheduler", None):
+        wanted.append(("--local-cluster" if getattr(args, "local_cluster", None) else "--scheduler", "distributed", "distributed"))
+    for flag, module, extra in wanted:
+        if importlib.util.find_spec(module) is None:
+            raise UsageError(f'{flag}: needs {module}, which is not installed (pip install "sdfast[{extra}]")')
+
+
 def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
         if args.command is None:
             raise UsageError("a command is required (try: sdfast demo, or sdfast --help)")
+        _needs(args)
         if args.command == "demo":
             demo()
         elif args.command == "examples":

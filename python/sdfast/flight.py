@@ -43,9 +43,10 @@ class PlanResult(OptimizeResult):
     segments : ndarray, shape (..., S, 4)
         Per piece in flight order: turn rate (rad/s, + left), rate of change of the speed
         (m/s^2), climb rate (m/s), duration (s), flown from the slot state. The first piece
-        is the delay (no turn). Unused rows are zero. Without an acceleration (or climb)
-        limit a speed (altitude) change is a piece of zero duration whose second (third)
-        column is the jump in m/s (m).
+        is the delay (no turn). Unused rows are zero. Without an acceleration limit a speed
+        change is a piece of zero duration whose second column is the jump in m/s. The climb
+        is spread over the whole flight: every piece climbs at ``dz / time``, with a
+        ``climb_rate`` or without.
     start_speed : float or ndarray
         The speed the flight starts from: ``start_speed`` as given, else the slot speed (the
         leader's, clamped into the envelope).
@@ -106,7 +107,8 @@ def plan_switch(
     delay : float, optional
         Actuator delay of the turn command (s), in [0, 1e9].
     climb_rate : float, optional
-        Largest climb or sink rate (m/s) for 3-D slots; None: altitude changes at once.
+        Largest climb or sink rate (m/s) for 3-D slots; None: no limit (the plan still
+        climbs evenly over its whole time, at ``dz / time``).
     heading : {"matched", "free"}, optional
     start_heading : float or array_like, optional
         Heading at the command (rad, from the leader's, + left); default 0. Broadcast
