@@ -78,7 +78,8 @@ def real(
     try:
         out = float(value)
     except OverflowError:
-        raise SdfastError(f"{name}: {short_integer(value)} is beyond the float range") from None
+        shown = short_integer(value) if isinstance(value, int) else repr(value)
+        raise SdfastError(f"{name}: {shown} is beyond the float range") from None
     if math.isnan(out) or (math.isinf(out) and not allow_inf):
         raise SdfastError(f"{name}: must be a finite number, got {value!r}")
     if low is not None and (out <= low if strict else out < low):

@@ -111,7 +111,8 @@ class ContinuousMission:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         if (self.regions is None) == (self.family is None):
-            raise MissionError("uav: give a region for every UAV or a [family] table (one of the two)")
+            raise MissionError("regions: give a region for every UAV (uav.region in a mission file) or a family "
+                               "(a [family] table), one of the two")
         if self.family is not None and not isinstance(self.family, Family):
             raise TypeError(f"family: expected an sdfast.density.Family, got {type(self.family).__name__}")
         if self.regions is not None:

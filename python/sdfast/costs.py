@@ -67,9 +67,10 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
         plan = plan_switch(np.zeros(d.shape[-1]), d, **aircraft_model(mission, speed=speed))
         return np.asarray(plan.time, dtype=float)
     if mission.omega_max is not None:
-        turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
-                         max_speed=mission.max_speed if speed is None else speed,
-                         omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
+        with renamed(target="slots"):
+            turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
+                             max_speed=mission.max_speed if speed is None else speed,
+                             omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
         return np.asarray(turn.time, dtype=float)
     if speed is not None:
         return times_of(d, "slots", leader_speed=mission.leader_speed, max_speed=speed)
@@ -100,8 +101,9 @@ def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndar
         return _aircraft_points(mission, weights, objective)
     if objective == "time":
         if mission.omega_max is not None:  # then refined for the turn-aware expected time
-            return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
-                                heading=mission.heading, delay=mission.delay).x  # fmt: skip
+            with renamed(points="slots"):
+                return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
+                                    heading=mission.heading, delay=mission.delay).x  # fmt: skip
         return standby_point(
             mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=mission.acceleration
         ).x
@@ -224,8 +226,9 @@ def _along_turns(mission: Mission, start: np.ndarray, target: np.ndarray, speed:
     """Where a turn-aware flight from ``start`` toward ``target`` at ``speed`` is after ``t``
     seconds (leader frame)."""
     assert mission.omega_max is not None  # only called for turning missions
-    return turn_path(start, target, [t], leader_speed=mission.leader_speed, max_speed=speed,
-                     omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)[0]  # fmt: skip
+    with renamed(target="slots"):
+        return turn_path(start, target, [t], leader_speed=mission.leader_speed, max_speed=speed,
+                         omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)[0]  # fmt: skip
 
 
 def occurring_pairs(mission: Mission) -> list[tuple[int, int]]:

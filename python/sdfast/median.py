@@ -202,7 +202,7 @@ def result_arrays(n_sets: int, d: int, names: tuple[str, ...] = MEDIAN_FIELDS) -
 def own_array(shape: tuple[int, ...], dtype: type) -> np.ndarray:
     """An array of ``shape`` at an address of its own even when empty: a view of a buffer
     with one element along each empty axis."""
-    full = np.empty(tuple(max(n, 1) for n in shape), dtype=dtype)
+    full: np.ndarray = np.empty(tuple(max(n, 1) for n in shape), dtype=dtype)
     return full[tuple(slice(0, n) for n in shape)]
 
 

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from .._html import HtmlReport
-from .._validate import formations
+from .._validate import formations, renamed
 from ..costs import move_times, return_flights, standby_points
 from ..errors import MissionError
 from ..kinematics import default_time_limit, simulate_switch
@@ -163,7 +163,9 @@ def simulate_scenario(
                                heading=mission.heading).time  # fmt: skip
             extra: dict[str, Any] = {"v_min": min(low, speed), "heading": mission.heading}
         else:
-            turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max, delay=delay).time
+            with renamed(target="slots"):
+                turn = turn_time(p0, p1, leader_speed=mission.leader_speed, max_speed=speed, omega_max=omega_max,
+                                 delay=delay).time  # fmt: skip
             extra = {}
         if limit is not None and limit <= 0:  # no idle time: the UAV stays
             return SwitchReport(mission.names[i], approach, a, b, ideal, turn, 0.0, ideal == 0.0, counts, np.array([p0]))
