@@ -11,3 +11,18 @@ settings.register_profile(
 settings.register_profile("dev", max_examples=30, deadline=None)
 settings.register_profile("thorough", max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+import pytest  # noqa: E402
+
+# Tests of over a minute each (the aircraft model's standby optimizations) run with the
+# thorough profile, as CI runs, or with SDFAST_SLOW=1; the README's command skips them.
+SLOW = os.environ.get("HYPOTHESIS_PROFILE") == "thorough" or os.environ.get("SDFAST_SLOW") == "1"
+
+
+def pytest_collection_modifyitems(config, items):
+    if SLOW:
+        return
+    skip = pytest.mark.skip(reason="over a minute: HYPOTHESIS_PROFILE=thorough or SDFAST_SLOW=1 runs it")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)

@@ -38,8 +38,8 @@ def test_transitions_are_plan_times():
         dict(heading="free"),
         dict(acceleration=None),
         dict(idle_time=3.0),
-        dict(standby="time"),
-        dict(standby="formation"),
+        pytest.param(dict(standby="time"), marks=pytest.mark.slow),
+        pytest.param(dict(standby="formation"), marks=pytest.mark.slow),
     ],
 )
 def test_every_combination_runs(changes):
@@ -62,6 +62,7 @@ def test_three_d_layers_with_a_climb_limit():
     assert np.isfinite(res.formation.delta_avg)
 
 
+@pytest.mark.slow
 def test_standby_points_are_optimized_for_the_pricing_model():
     distance = standby_points(dataclasses.replace(FIXED_WING, standby="distance"))
     timed = standby_points(dataclasses.replace(FIXED_WING, standby="time"))

@@ -110,8 +110,11 @@ def test_the_pages_show_commands_and_blocks():
 
 
 def test_ci_runs_the_readme_test_command():
-    command = 'pip install ".[test]" && python -m pytest && cargo test'
-    assert command in README and command in (ROOT / ".ci" / "run").read_text()
+    # The README's test command is its shell line that installs the test extra.
+    commands = [ln for block in re.findall(r"```sh\n(.*?)```", README, re.DOTALL) for ln in block.splitlines()
+                if ln.startswith('pip install ".[test]"')]  # fmt: skip
+    assert len(commands) == 1 and "python -m pytest" in commands[0] and "cargo test" in commands[0]
+    assert commands[0] in (ROOT / ".ci" / "run").read_text()
 
 
 def test_realism_example_is_the_shipped_mission():
