@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 import sdfast
-from sdfast.plot import plot_mission, plot_scenario
+from sdfast.plot import plot_mission, plot_plan, plot_scenario
 
 OUT = Path(__file__).resolve().parent / "figures"
 
@@ -21,6 +21,28 @@ def tutorial() -> None:
     legs = sdfast.simulate_scenario(mission, 1, [2, 3, 1], omega_max=0.5)
     standby = np.array([u.standby for u in result.uavs])
     plot_scenario(mission, standby, legs, OUT / "tutorial-flight.png", title="Example 4, scenario 1 | 2-3-1, omega_max 0.5 rad/s")
+
+
+def plans() -> None:
+    """The aircraft guide's figure: one plan, and a deconfliction of four UAVs."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fixed_wing = dict(leader_speed=15, max_speed=25, min_speed=12, acceleration=2, omega_max=0.5, delay=0.2)
+    plan = sdfast.plan_switch([-80, 80], [-120, -120], **fixed_wing)
+    crossing = sdfast.deconflict([[-40, 20], [-40, -20], [-80, 40], [-80, -40]], [[-70, -20], [-70, 20], [-40, 40], [-40, -40]],
+                                 safety_distance=10, **fixed_wing)  # fmt: skip
+    fig, axes = plt.subplots(1, 2, figsize=(14, 7))
+    plot_plan(plan, ax=axes[0])
+    plot_plan(crossing, ax=axes[1])
+    axes[0].set_title(f"plan_switch: {plan.word}, {plan.time:.2f} s (dotted: turning circles)", fontsize=10)
+    axes[1].set_title(f"deconflict: {crossing.makespan:.2f} s, least separation {crossing.min_separation:.2f} m "
+                      "(dashed: 10 m apart)", fontsize=10)  # fmt: skip
+    fig.tight_layout()
+    fig.savefig(OUT / "plans.png", dpi=110)
+    plt.close(fig)
 
 
 def _median_time(call, repeats: int = 5) -> float:
@@ -89,4 +111,5 @@ if __name__ == "__main__":
     else:
         OUT.mkdir(exist_ok=True)
         tutorial()
+        plans()
         growth()

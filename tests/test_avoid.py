@@ -91,7 +91,7 @@ def check(r: sdfast.Deconfliction, limit: float, *, leader: bool, accel=None, sp
 def test_a_crossing_waits_for_the_first_uav():
     kw = dict(leader_speed=0.0, max_speed=10.0)
     r = sdfast.deconflict([[-20, 0], [0, -20]], [[20, 0], [0, 20]], safety_distance=10, leader=False, **kw)
-    assert r.delay[0] == 0 and r.delay[1] > 0 and r.waited_for == (None, 0)
+    assert r.delay[0] == 0 and r.delay[1] > 0 and r.waited_for == (None, "UAV 1")
     check(r, 10, leader=False, speeds=kw)
     # Without avoidance they meet at the origin at the same instant.
     free = sdfast.straight_separation(r.start, r.target, r.time)
@@ -107,9 +107,9 @@ def test_a_swap_is_refused_by_name():
 
 
 def test_the_precondition_is_checked_first():
-    with pytest.raises(sdfast.SdfastError, match="^start: UAV 0 and UAV 1 start 5.0"):
+    with pytest.raises(sdfast.SdfastError, match="^start: UAV 1 and UAV 2 start 5.0"):
         sdfast.deconflict([[0, 20], [0, 25]], [[0, -20], [0, 40]], safety_distance=10, leader_speed=0, max_speed=10)
-    with pytest.raises(sdfast.SdfastError, match="^target: UAV 0 and the leader end"):
+    with pytest.raises(sdfast.SdfastError, match="^target: UAV 1 and the leader end"):
         sdfast.deconflict([[0, 20]], [[3, 0]], safety_distance=10, leader_speed=0, max_speed=10)
     with pytest.raises(sdfast.SdfastError, match="safety_distance"):
         sdfast.deconflict([[0, 20]], [[30, 0]], safety_distance=-1, leader_speed=0, max_speed=10)
@@ -141,7 +141,7 @@ def test_mirror_image_crossings_are_deconflicted():
     assert sdfast.min_separation(np.swapaxes(free, 0, 1), t).min < 1.0
     r = sdfast.deconflict(start, target, safety_distance=10, **FIXED_WING)
     check(r, 10, leader=True)
-    assert r.makespan > r.free_makespan and r.waited_for == (None, 0)
+    assert r.makespan > r.free_makespan and r.waited_for == (None, "UAV 1")
 
 
 def test_every_fixed_wing_switch_is_safe_when_flown():

@@ -210,7 +210,7 @@ def test_run_prints_and_saves_the_realism_sections(tmp_path, capsys):
     assert len(doc["collisions"]["conflicts"]) == len(col.conflicts) > 0
     first = doc["collisions"]["conflicts"][0]
     assert set(first) == {"uavs", "from", "to", "approach", "separation"} and first["approach"] in (1, 2)
-    assert first["uavs"][0] in mission.names and first["uavs"][1] in (*mission.names, "leader") and 1 <= first["from"] <= 3
+    assert first["uavs"][0] in mission.names and first["uavs"][1] in (*mission.names, "leader") and 0 <= first["from"] <= 3
     assert ["UAV 2", "UAV 3"] in [c["uavs"] for c in doc["collisions"]["conflicts"]]
     assert main(["run", REALISM]) == 0
     out = capsys.readouterr().out

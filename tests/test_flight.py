@@ -24,11 +24,11 @@ def test_numpy_flight_reaches_the_slot(x, y, z, three, heading, climb, accel):
     p = sdfast.plan_switch(np.zeros(len(target)), target, **kw)
     end = sdfast.fly_segments(p.segments, leader_speed=15.0, start_speed=p.start_speed)
     scale = 1 + sum(abs(c) for c in target)
-    assert np.allclose(end[: len(target)], target, rtol=0, atol=1e-6 * scale)
+    assert np.allclose(end.displacement[: len(target)], target, rtol=0, atol=1e-6 * scale)
     assert math.isclose(p.segments[:, 3].sum(), p.time, rel_tol=1e-9, abs_tol=1e-12)
     assert 0 <= p.bound <= p.time and p.gap == pytest.approx(p.time - p.bound)
     if heading == "matched":
-        assert abs(math.remainder(end[3], 2 * math.pi)) < 1e-9 and end[4] == pytest.approx(15.0)
+        assert abs(math.remainder(end.heading, 2 * math.pi)) < 1e-9 and end.speed == pytest.approx(15.0)
 
 
 @given(x=coord, y=coord, heading=st.sampled_from(["matched", "free"]))

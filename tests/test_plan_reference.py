@@ -34,14 +34,14 @@ def test_every_plan_flies_from_its_start_to_the_slot(plans):
         end = sdfast.fly_segments(p.segments, leader_speed=env["leader_speed"], start_speed=start["speed"],
                                   start_heading=start["heading"])
         d = np.subtract(case["target"], start["position"])
-        assert np.allclose(end[:2], d, atol=1e-6), (case["id"], end, d)
+        assert np.allclose(end.displacement[:2], d, atol=1e-6), (case["id"], end, d)
         live = p.segments[p.segments[:, 3] > 0]
         assert np.all(np.abs(live[:, 0]) <= env["omega_max"] * (1 + 1e-12)), case["id"]
         if env["heading"] == "matched":
             slot = min(max(env["leader_speed"], env["min_speed"]), env["max_speed"])
-            turns = end[3] / (2 * math.pi)
+            turns = end.heading / (2 * math.pi)
             assert abs(turns - round(turns)) * 2 * math.pi < 1e-9, (case["id"], end)
-            assert abs(end[4] - slot) < 1e-9, (case["id"], end)
+            assert abs(end.speed - slot) < 1e-9, (case["id"], end)
 
 
 def test_no_bound_exceeds_the_reference_plan(plans):

@@ -65,7 +65,8 @@ from .density import (
 from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .avoid import Deconfliction, deconflict
-from .flight import PlanResult, fly_segments, plan_switch
+from .flight import FlownEnd, PlanResult, fly_segments, plan_switch
+from .track import Track
 from .kinematics import SwitchResult, integrate, simulate_switch
 from .markov import check_transition, formation_distributions, formation_visits, stationary_distribution
 from .median import geometric_median
@@ -158,6 +159,8 @@ __all__ = [
     "turn_time",
     "plan_switch",
     "PlanResult",
+    "FlownEnd",
+    "Track",
     "fly_segments",
     "TurnResult",
     "turn_standby",

@@ -5,11 +5,14 @@ switch of N UAVs planned so that every pair, and every UAV and the leader, stay 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ._reprs import deconfliction_text
+from .track import Track, deconfliction_track
 from ._html import HtmlReport
 from . import _core
 from ._validate import boolean, choice, finite_array, integer, optional_real, positive_float, real, speeds
@@ -17,7 +20,7 @@ from .errors import SdfastError
 from .flight import HEADINGS, WORDS
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Deconfliction(HtmlReport):
     """A switch planned without collisions (:func:`sdfast.deconflict`).
 
@@ -42,9 +45,12 @@ class Deconfliction(HtmlReport):
     via : tuple of (ndarray, shape (D,), or None)
         Per UAV the point a detour passes through, None for a direct flight: the flight is
         then two plans (or two straight legs), start to ``via`` and ``via`` to target.
+    names : tuple of str
+        The UAVs' names: ``names`` as given, else "UAV 1", "UAV 2", ... (row 0 is "UAV 1",
+        as in mission files and the command line; errors name UAVs the same way).
     waited_for : tuple
-        For each UAV, the UAV (index) or ``"leader"`` whose conflict set its delay last, or
-        None when it left at once.
+        For each UAV, the UAV (its name) or ``"leader"`` whose conflict set its delay last,
+        or None when it left at once.
     makespan, free_makespan : float
         When the last UAV arrives (s), with avoidance and with every UAV leaving at once on
         its least-time plan.
@@ -52,7 +58,7 @@ class Deconfliction(HtmlReport):
         The least distance between any two UAVs (and the leader) over the switch: a certified
         lower bound, within 1e-6 m of the attained closest approach.
     closest_pair : tuple
-        The pair at the least separation (indices, or "leader").
+        The pair at the least separation (names, or "leader").
     closest_time : float
         When it occurs (s after the command).
     safety_distance : float
@@ -65,7 +71,7 @@ class Deconfliction(HtmlReport):
     >>> plan = sdfast.deconflict([[-20.0, 0.0], [0.0, -20.0]], [[20.0, 0.0], [0.0, 20.0]],
     ...                          safety_distance=10.0, leader=False, leader_speed=5.0, max_speed=20.0)
     >>> plan.delay.round(2).tolist(), plan.waited_for, bool(plan.min_separation >= 10.0)
-    ([0.0, 1.15], (None, 0), True)
+    ([0.0, 1.15], (None, 'UAV 1'), True)
     """
 
     start: np.ndarray
@@ -76,11 +82,11 @@ class Deconfliction(HtmlReport):
     word: tuple[str, ...] | None
     max_speed: np.ndarray
     via: tuple[np.ndarray | None, ...]
-    waited_for: tuple[int | str | None, ...]
+    waited_for: tuple[str | None, ...]
     makespan: float
     free_makespan: float
     min_separation: float
-    closest_pair: tuple[int | str, int | str]
+    closest_pair: tuple[str, str]
     closest_time: float
     safety_distance: float
     model: str
@@ -88,6 +94,17 @@ class Deconfliction(HtmlReport):
     top_speed: float
     start_speed: float
     acceleration: float | None
+    names: tuple[str, ...]
+    omega_max: float | None = None
+
+    def __repr__(self) -> str:
+        return deconfliction_text(self)
+
+    def track(self, times: Any, frame: str = "leader") -> Track:
+        """Every UAV sampled at ``times`` (T,) seconds after the command (ascending, >= 0):
+        positions (N, T, D) in the ``frame`` ("leader" or "earth"), headings (rad) and Earth
+        speeds (m/s) (N, T), along the flights the separation was certified on."""
+        return deconfliction_track(self, times, frame)
 
     @property
     def arrival(self) -> np.ndarray:
@@ -114,7 +131,7 @@ class Deconfliction(HtmlReport):
         return p[..., :dim]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "uavs": [{"start",
+        """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "uavs": [{"name", "start",
         "target", "via", "delay", "time", "segments"}]}`` (segments without padding; None for
         straight lines; ``via`` None for a direct flight)."""
         uavs = []
@@ -122,7 +139,7 @@ class Deconfliction(HtmlReport):
             seg = None if self.segments is None else [list(map(float, r)) for r in self.segments[i] if np.any(r != 0)]
             point = self.via[i]
             via = None if point is None else point.tolist()
-            uavs.append({"start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
+            uavs.append({"name": self.names[i], "start": self.start[i].tolist(), "target": self.target[i].tolist(), "via": via,
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
         return {"makespan": self.makespan, "free_makespan": self.free_makespan,
                 "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
@@ -149,10 +166,33 @@ def _order(priority: Any, n: int) -> list[int] | None:
     return order
 
 
+def uav_names(names: Any, n: int) -> tuple[str, ...]:
+    """``names`` of N UAVs checked (distinct strings), or "UAV 1", ..., "UAV N"."""
+    if names is None:
+        return tuple(f"UAV {i + 1}" for i in range(n))
+    if isinstance(names, (str, bytes)) or not hasattr(names, "__len__"):
+        raise TypeError(f"names: expected a sequence of {n} strings, got {type(names).__name__}")
+    out = tuple(names)
+    if len(out) != n or not all(isinstance(v, str) for v in out):
+        raise SdfastError(f"names: expected {n} strings, one per UAV, got {out!r:.200}")
+    if len(set(out)) != n or "leader" in out:
+        raise SdfastError("names: the names must be distinct, and none of them 'leader'")
+    return out
+
+
+def named_uavs(message: str, names: tuple[str, ...]) -> str:
+    """The core's message with "UAV k" (numbered from 1) replaced by the k-th name, in one
+    pass (a name may itself read "UAV 2")."""
+    return re.sub(r"\bUAV (\d+)\b", lambda m: names[int(m.group(1)) - 1] if 0 < int(m.group(1)) <= len(names) else m.group(0),
+                  message)  # fmt: skip
+
+
 def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: float, *, leader: bool,
-                    order: list[int] | None, model: dict[str, Any]) -> list[Deconfliction | str]:  # fmt: skip
+                    order: list[int] | None, model: dict[str, Any],
+                    names: tuple[str, ...] | None = None) -> list[Deconfliction | str]:  # fmt: skip
     """Safe plans of B switches, ``start``, ``target`` (B, N, D) validated: a
-    :class:`Deconfliction` each, or the message of a switch that cannot be planned."""
+    :class:`Deconfliction` each, or the message of a switch that cannot be planned (its UAVs
+    named by ``names``, default "UAV 1", ...)."""
     r = _core.deconflict_batch(np.ascontiguousarray(start, dtype=float), np.ascontiguousarray(target, dtype=float),
                                safety_distance, leader, order, model["leader_speed"], model["max_speed"],
                                model["min_speed"], model["acceleration"], model["omega_max"], model["delay"],
@@ -164,13 +204,15 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
     lines = model["omega_max"] is None
     words = np.array(WORDS, dtype=object)
 
-    def name(j: int) -> int | str:
-        return "leader" if j == n else int(j)
+    names = uav_names(None, n) if names is None else names
+
+    def name(j: int) -> str:
+        return "leader" if j == n else names[j]
 
     out: list[Deconfliction | str] = []
     for k, err in enumerate(r["error"]):
         if err:
-            out.append(err)
+            out.append(named_uavs(err, names))
             continue
         waited = tuple(None if j < 0 else name(int(j)) for j in r["waited_for"][k])
         out.append(Deconfliction(
@@ -182,7 +224,7 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
             closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
             closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,
             model="thesis" if lines else "aircraft", leader_speed=vl, top_speed=model["max_speed"], start_speed=slot_speed,
-            acceleration=model["acceleration"],
+            acceleration=model["acceleration"], names=names, omega_max=model["omega_max"],
         ))  # fmt: skip
     return out
 
@@ -202,6 +244,7 @@ def deconflict(
     climb_rate: float | None = None,
     heading: str = "matched",
     priority: Any = None,
+    names: Any = None,
 ) -> Deconfliction:
     """Plan one switch of N UAVs so that every pair, and with ``leader`` every UAV and the
     leader (at the leader-frame origin), stay at least ``safety_distance`` apart at every
@@ -228,7 +271,10 @@ def deconflict(
         thesis' straight lines (at constant leader-frame speed, or the trapezoid of section
         3.3 with ``acceleration``).
     priority : sequence of int, optional
-        The UAVs' indices in planning order (a permutation of ``0..N-1``).
+        The UAVs' indices in planning order (a permutation of ``0..N-1``: rows of ``start``).
+    names : sequence of str, optional
+        The UAVs' names in results and messages (default "UAV 1", ..., "UAV N": row 0 is
+        "UAV 1").
 
     Returns
     -------
@@ -246,7 +292,7 @@ def deconflict(
     >>> crossing = sdfast.deconflict([[-20, 0], [0, -20]], [[20, 0], [0, 20]], safety_distance=10,
     ...                              leader=False, leader_speed=0, max_speed=10)
     >>> crossing.delay.round(2).tolist(), round(crossing.makespan, 2), crossing.waited_for
-    ([0.0, 1.42], 5.42, (None, 0))
+    ([0.0, 1.42], 5.42, (None, 'UAV 1'))
     """
     a, b = finite_array(start, "start"), finite_array(target, "target")
     if a.ndim != 2 or a.shape[1] not in (2, 3) or a.shape[0] == 0:
@@ -256,7 +302,7 @@ def deconflict(
     limit = positive_float(safety_distance, "safety_distance")
     model = _model(leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, heading)
     r = deconflict_many(a[None], b[None], limit, leader=boolean(leader, "leader"), order=_order(priority, a.shape[0]),
-                        model=model)[0]  # fmt: skip
+                        model=model, names=uav_names(names, a.shape[0]))[0]  # fmt: skip
     if isinstance(r, str):
         raise SdfastError(r)
     return r

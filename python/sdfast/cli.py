@@ -32,6 +32,7 @@ from .analyses import (
 from ._files import write_atomically
 from ._progress import Progress
 from .analyses.avoidance import avoid_scenario, mission_standby
+from .analyses.collisions import leg_label
 from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, realism_json, realism_sections
 from .costs import CostModel, flown_costs, standby_points
 from .errors import InternalError
@@ -450,20 +451,16 @@ def simulate(args: argparse.Namespace) -> None:
     column = "plan (s)" if planned else "turns (s)"
     print(f"  {'UAV':<10}{'approach':>9}  {'switch':<10}{'ideal (s)':>11}{column:>10}{'simulated (s)':>15}{'extra':>9}")
     for r in reports:
-        frm = "SD" if r.origin == 0 else str(r.origin)
-        to = "SD" if r.target == 0 else str(r.target)
         sim = f"{r.simulated:.2f}" if r.arrived else "no arrival"
         extra = f"{r.simulated - r.ideal:+.2f}" if r.arrived else "-"
         note = "" if r.counts else "  (idle time)"
-        print(f"  {r.uav:<10}{r.approach:>9}  {frm + ' -> ' + to:<10}{r.ideal:>11.2f}{r.turn:>10.2f}{sim:>15}{extra:>9}{note}")
+        print(f"  {r.uav:<10}{r.approach:>9}  {leg_label(r.origin, r.target):<10}{r.ideal:>11.2f}{r.turn:>10.2f}{sim:>15}{extra:>9}{note}")
     if mission.safety_distance is not None:
         c = screen_flights(reports, args.dt, mission.safety_distance)
         least = f"{c.min_separation:.2f} m" if math.isfinite(c.min_separation) else "none (one UAV)"
         print(f"  simulated flights: least separation {least}; {len(c.conflicts)} legs below {c.safety_distance:g} m")
         for k in c.conflicts:
-            frm = "SD" if k.origin == 0 else str(k.origin)
-            to = "SD" if k.target == 0 else str(k.target)
-            print(f"    {k.uavs[0]} / {k.uavs[1]}: {frm} -> {to}, approach {k.approach}: {k.separation:.2f} m")
+            print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.leg}, approach {k.approach}: {k.separation:.2f} m")
     print()
     print(f"  {'UAV':<10}{'t_p ideal':>11}{'t_p sim':>10}{'t_0 ideal':>11}{'t_0 sim':>10}{'Delta ideal':>13}{'Delta sim':>11}")
     for name in mission.names:
@@ -503,10 +500,9 @@ def simulate_avoid(mission: Mission, start: int, sequence: list[int], args: argp
     print(f"  {'approach':>9}  {'switch':<10}{'free (s)':>10}{'safe (s)':>10}{'least (m)':>11}  waits (s)")
     for sw in switches:
         p = sw.plan
-        frm, to = ("SD" if sw.origin == 0 else str(sw.origin)), ("SD" if sw.target == 0 else str(sw.target))
         waits = ", ".join(f"{n} {d:.2f}" for n, d in zip(mission.names, p.delay) if d > 0) or "-"
         least = f"{p.min_separation:.2f}" if math.isfinite(p.min_separation) else "-"
-        print(f"  {sw.approach:>9}  {frm + ' -> ' + to:<10}{p.free_makespan:>10.2f}{p.makespan:>10.2f}{least:>11}  {waits}")
+        print(f"  {sw.approach:>9}  {leg_label(sw.origin, sw.target):<10}{p.free_makespan:>10.2f}{p.makespan:>10.2f}{least:>11}  {waits}")
     if args.plot:
         from .plot import plot_safe_paths
 

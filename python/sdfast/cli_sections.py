@@ -20,6 +20,7 @@ from .analyses import (
     screen_collisions,
 )
 from .analyses.avoidance import AvoidanceReport, avoidance_report
+from .analyses.collisions import leg_label
 from .mission import Mission
 
 
@@ -162,7 +163,7 @@ def print_realism(mission: Mission, sections: dict[str, Any], out: TextIO) -> No
             counts = ", ".join(f"{v} with {k}" for k, v in c.by_objective.items())
             print(f"  assigned flights (interchangeable UAVs; UAV i: the one in slot i of the origin): {counts}", file=out)
         for k in c.conflicts[:20]:
-            print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.origin} -> {k.target}, approach {k.approach}: {k.separation:.2f} m", file=out)
+            print(f"    {k.uavs[0]} / {k.uavs[1]}: {k.leg}, approach {k.approach}: {k.separation:.2f} m", file=out)
         if len(c.conflicts) > 20:
             print(f"    ... {len(c.conflicts) - 20} more (see --json)", file=out)
         if c.conflicts and "avoidance" not in sections:
@@ -201,12 +202,9 @@ def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
     slowed = [sw for sw in rep.switches if sw.plan.makespan > sw.plan.free_makespan + 1e-9]
     print(f"  {len(slowed)} of {len(rep.switches)} switches are slower with avoidance (the slowest first):", file=out)
 
-    def where(k: int) -> str:
-        return "SD" if k == 0 else str(k)
-
     for sw in sorted(slowed, key=lambda sw: sw.plan.free_makespan - sw.plan.makespan)[:5]:
         p = sw.plan
         waits = int(np.sum(p.delay > 0))
         detours = sum(v is not None for v in p.via)
-        print(f"    {where(sw.origin)} -> {where(sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
+        print(f"    {leg_label(sw.origin, sw.target)}, approach {sw.approach}: makespan {p.free_makespan:.2f} -> "
               f"{p.makespan:.2f} s ({waits} waited, {detours} detoured)", file=out)  # fmt: skip

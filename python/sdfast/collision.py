@@ -17,7 +17,7 @@ from ._validate import as_float_array, finite_array, representable
 from .errors import SdfastError
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Separation(HtmlReport):
     """Least distance between every pair of UAVs: ``distance[i, j]`` (m, symmetric, inf on the
     diagonal) and ``time[i, j]``, when it first occurs (s).

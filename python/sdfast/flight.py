@@ -10,7 +10,9 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._reprs import plan_text
 from ._result import OptimizeResult
+from .track import Track, plan_track
 from ._validate import choice, finite_array, optional_real, positive_float, real, speeds
 from .errors import SdfastError
 
@@ -52,6 +54,15 @@ class PlanResult(OptimizeResult):
         leader's, clamped into the envelope).
     start_heading : float or ndarray
         The heading the flight starts from (rad, from the leader's).
+    start, target : ndarray, shape (..., D)
+        The leader-frame points the plans join (broadcast against the batch).
+    leader_speed, omega_max : float
+        The leader's speed (m/s) and the turn-rate limit (rad/s) the plans were made with.
+
+    Methods
+    -------
+    track(times, frame="leader")
+        Positions, headings and speeds at ``times`` (a :class:`sdfast.Track`).
 
     Examples
     --------
@@ -61,6 +72,37 @@ class PlanResult(OptimizeResult):
     >>> round(p.time, 2), p.word, p.segments.shape, p.start_speed
     (8.03, 'LRL', (16, 4), 15.0)
     """
+
+    def __repr__(self) -> str:
+        return plan_text(self)
+
+    def track(self, times: Any, frame: str = "leader") -> Track:
+        """The plans sampled at ``times`` (T,) seconds after the command (ascending, >= 0):
+        positions (..., T, D) in the ``frame`` ("leader" or "earth"), headings (rad) and
+        Earth speeds (m/s) (..., T); after its time a UAV holds its slot."""
+        return plan_track(self, times, frame)
+
+
+class FlownEnd(OptimizeResult):
+    """Result of :func:`sdfast.fly_segments`: where a flight of pieces ends.
+
+    Attributes
+    ----------
+    displacement : ndarray, shape (3,)
+        From the start point to the end, leader frame (m): x along the leader's velocity,
+        y to its left, z up. A plan from ``start`` ends at ``start + displacement``.
+    heading : float
+        Heading at the end (rad, from the leader's, + left).
+    speed : float
+        Earth speed at the end (m/s).
+    time : float
+        Seconds flown (the pieces' durations).
+    """
+
+    def __repr__(self) -> str:
+        d = ", ".join(f"{v:.3f}" for v in self.displacement)
+        return (f"FlownEnd: displacement ({d}) m from the start (leader frame) after {self.time:.3f} s; "
+                f"heading {self.heading:.3f} rad, speed {self.speed:.3f} m/s")  # fmt: skip
 
 
 def plan_switch(
@@ -185,6 +227,10 @@ def plan_switch(
         segments=seg[0] if single else seg.reshape(batch + seg.shape[1:]),
         start_speed=float(v0[0]) if single else v0.reshape(batch),
         start_heading=float(psi0[0]) if single else psi0.reshape(batch),
+        start=np.broadcast_to(a, batch + (dim,)).copy(),
+        target=np.broadcast_to(b, batch + (dim,)).copy(),
+        leader_speed=vl,
+        omega_max=omega,
     )
 
 
@@ -198,8 +244,8 @@ def _per_plan(value: Any, name: str, batch: tuple[int, ...], n: int) -> np.ndarr
 
 
 def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
-    """Fly a plan's pieces with NumPy (an independent check of the core): the leader-frame
-    end point ``(x, y, z)``, the heading (rad) and the speed, as an array of 5 numbers.
+    """Fly a plan's pieces with NumPy (an independent check of the core): where the flight
+    ends relative to its start (leader frame), its heading and its speed there.
 
     Each piece is flown from its closed form: constant turn rate ``w`` and acceleration ``a``
     give ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature
@@ -218,8 +264,10 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
 
     Returns
     -------
-    ndarray, shape (5,)
-        ``x, y, z, heading, speed`` at the end.
+    FlownEnd
+        ``displacement`` (ndarray (3,): x, y, z in m, leader frame, from the start point),
+        ``heading`` (rad, from the leader's), ``speed`` (m/s, Earth frame) and ``time`` (s
+        flown).
 
     Raises
     ------
@@ -235,8 +283,9 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
     >>> import sdfast
     >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
     ...                        acceleration=2, omega_max=0.5, delay=0.2)
-    >>> sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed).round(3).tolist()
-    [-40.0, 30.0, 0.0, 0.0, 15.0]
+    >>> end = sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed)
+    >>> end.displacement.round(3).tolist(), round(end.heading, 9), round(end.speed, 9)
+    ([-40.0, 30.0, 0.0], 0.0, 15.0)
     """
     seg = finite_array(segments, "segments").reshape(-1, 4)
     vl = real(leader_speed, "leader_speed", low=0.0)
@@ -258,7 +307,7 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
         psi += w * dur
         v += a * dur
         t += dur
-    return np.array([x - vl * t, y, z, psi, v])
+    return FlownEnd(displacement=np.array([x - vl * t, y, z]), heading=psi, speed=v, time=t)
 
 
 def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
@@ -275,7 +324,8 @@ def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: fl
         cut.append([piece[0], piece[1], piece[2], min(piece[3], left)])
         left -= piece[3]
     cut_segments = np.array(cut).reshape(-1, 4)
-    return fly_segments(cut_segments, leader_speed=leader_speed, start_speed=start_speed, start_heading=start_heading)[:3]
+    return fly_segments(cut_segments, leader_speed=leader_speed, start_speed=start_speed,
+                        start_heading=start_heading).displacement  # fmt: skip
 
 
 def aircraft_standby(

@@ -262,3 +262,78 @@ def plot_continuous(mission: Any, result: Any, path: str | Path) -> None:
     fig.tight_layout()
     write_atomically(Path(path), lambda tmp: fig.savefig(tmp, dpi=120))
     plt.close(fig)
+
+
+def _circle(ax: Any, centre: np.ndarray, radius: float, **style: Any) -> None:
+    a = np.linspace(0.0, 2.0 * np.pi, 121)
+    ax.plot(centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a), **style)
+
+
+def _turning_circles(ax: Any, point: np.ndarray, heading: float, radius: float, colour: str) -> None:
+    """The two circles a UAV at ``point`` flying ``heading`` turns on at its full turn rate
+    (left and right of it), drawn at that instant."""
+    if not np.isfinite(radius):
+        return
+    left = np.array([-np.sin(heading), np.cos(heading)])
+    for side in (1.0, -1.0):
+        _circle(ax, point[:2] + side * radius * left, radius, ls=":", lw=0.8, color=colour)
+
+
+def plot_plan(result: Any, path: str | Path | None = None, *, samples: int = 400, title: str = "",
+              ax: Any = None) -> Any:  # fmt: skip
+    """A plan (:func:`sdfast.plan_switch`, one or a batch) or a deconfliction
+    (:func:`sdfast.deconflict`) in the leader frame: the leader, each start (circle) and slot
+    (square), the path flown, the turning circles at the start and at the slot (dotted: the
+    full turn rate at the slot speed), and for a deconfliction the safety distance around the
+    closest pair where they come closest (dashed) and a dot where a UAV waits.
+
+    Writes ``path`` (PNG) when given; returns the matplotlib axes (drawn into ``ax`` when
+    given)."""
+    plt = _pyplot()
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(8, 7))
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    plan_like = hasattr(result, "bound")
+    end = float(np.max(result.time)) if plan_like else float(result.makespan)
+    track = result.track(np.linspace(0.0, end, samples))
+    pos = track.position.reshape((-1,) + track.position.shape[-2:])
+    start = np.asarray(result.start, dtype=float).reshape(-1, pos.shape[-1])
+    target = np.asarray(result.target, dtype=float).reshape(-1, pos.shape[-1])
+    names = track.names or (tuple(f"plan {k + 1}" for k in range(len(pos))) if len(pos) > 1 else ("plan",))
+    if plan_like:
+        speed0 = np.broadcast_to(result.start_speed, np.shape(result.time)).reshape(-1)
+        heading0 = np.broadcast_to(result.start_heading, np.shape(result.time)).reshape(-1)
+        omega, slot = float(result.omega_max), float(np.min(speed0))
+    else:
+        speed0 = np.full(len(pos), result.start_speed)
+        heading0 = np.zeros(len(pos))
+        omega = result.omega_max if result.model == "aircraft" else np.inf
+        slot = float(result.start_speed)
+    for k in range(len(pos)):
+        colour = cycle[k % len(cycle)]
+        ax.plot(pos[k, :, 0], pos[k, :, 1], "-", lw=1.3, color=colour, label=names[k])
+        ax.plot(*start[k, :2], "o", ms=8, mfc="none", color=colour)
+        ax.plot(*target[k, :2], "s", ms=8, mfc="none", color=colour)
+        _turning_circles(ax, start[k], float(heading0[k]), float(speed0[k]) / omega, colour)
+        _turning_circles(ax, target[k], 0.0, slot / omega, colour)
+        if not plan_like and result.delay[k] > 0:
+            ax.plot(*start[k, :2], ".", ms=10, color=colour)
+    if not plan_like:
+        at = result.track([result.closest_time]).position[:, 0]
+        for who in result.closest_pair:
+            centre = np.zeros(2) if who == "leader" else at[track.names.index(who)]
+            _circle(ax, centre, result.safety_distance / 2.0, ls="--", lw=1.0, color="0.3")
+    ax.plot(0, 0, "k^", ms=10, label="leader")
+    ax.set_xlabel("x, along the leader's velocity (m)")
+    ax.set_ylabel("y, to the leader's left (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    note = "o start, square slot, dotted: turning circles at the full turn rate"
+    if not plan_like:
+        note += f", dashed: {result.safety_distance:g} m apart at the closest approach"
+    ax.set_title(note, fontsize=9)
+    ax.legend(fontsize=8, loc="best")
+    if own and path is not None:
+        _save(plt, fig, path, title)
+    return ax

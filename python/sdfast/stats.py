@@ -107,7 +107,7 @@ def count_scenarios(commands: Sequence[int], starts: Sequence[int] | None = None
     return count * _multinomial(h)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class ScenarioStats(HtmlReport):
     """Statistics of the scenarios for one cost set (a UAV, or the formation), or for K cost
     sets at once: then every per-set field is an array of K (``histogram``: (K, bins + 2)),

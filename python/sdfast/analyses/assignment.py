@@ -20,7 +20,7 @@ from ..stats import EngineOptions, ScenarioStats
 from .summary import evaluate, stats_keys
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Switch(HtmlReport):
     """The assignment of one switch from formation ``origin`` to ``target`` (numbered from 1):
     the UAV in slot k of ``origin`` takes slot ``perm[k]`` of ``target`` (0-based slots).
@@ -50,7 +50,7 @@ class Switch(HtmlReport):
         return {"from": self.origin, "to": self.target, "perm": self.perm.tolist(), "makespan": self.makespan}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class AssignmentReport(HtmlReport):
     """The formation's statistics with interchangeable UAVs (``formation``) and with fixed slots
     (``fixed``, the thesis' points of the mission's ``standby`` choice), the ``objective``,

@@ -35,7 +35,7 @@ from .collisions import _positive
 from .summary import stats_keys
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class AvoidedSwitch(HtmlReport):
     """One switch planned without collisions: from formation ``origin`` to ``target``
     (numbered from 1; 0 is the standby points) in ``approach`` 1 or 2 (2: the flights to the
@@ -64,7 +64,7 @@ class AvoidedSwitch(HtmlReport):
         return {"from": self.origin, "to": self.target, "approach": self.approach, **self.plan.as_dict()}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class AvoidanceReport(HtmlReport):
     """Every switch's safe plan, the least separation over the mission, and the formation's
     statistics with avoidance (``safe``) and without (``free``: every UAV leaving at once).
@@ -300,14 +300,13 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
         if not labels:
             return []
         targets = [toward(p, t - 1 if t else None) for p, (_, t, _) in zip(starts, labels)]
-        runs = deconflict_many(np.stack(starts), np.stack(targets), limit, leader=leader, order=None, model=model)
+        runs = deconflict_many(np.stack(starts), np.stack(targets), limit, leader=leader, order=None, model=model,
+                               names=None if free_slots else tuple(names))  # fmt: skip
         out = []
         for (o, t, approach), r in zip(labels, runs):
             if isinstance(r, str):
                 where = f"{'standby points' if o == 0 else f'formation {o}'} -> {'standby points' if t == 0 else f'formation {t}'}"
                 msg = r.split(": ", 1)[-1]
-                for i, name in enumerate(names):
-                    msg = msg.replace(f"UAV {i}'", f"{name}'").replace(f"UAV {i} ", f"{name} ")
                 raise MissionError(f"safety_distance: approach {approach}, {where}: {msg}")
             out.append(AvoidedSwitch(o, t, approach, r))
         return out
@@ -364,7 +363,7 @@ def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_dis
         legs += [(here, 0, 2, slots[:, here - 1], sd), (0, b, 2, sd, slots[:, b - 1])]
         here = b
     runs = deconflict_many(np.stack([leg[3] for leg in legs]), np.stack([leg[4] for leg in legs]), limit,
-                           leader=leader, order=None, model=model)  # fmt: skip
+                           leader=leader, order=None, model=model, names=tuple(mission.names))  # fmt: skip
     out = []
     for (o, t, approach, _, _), r in zip(legs, runs):
         if isinstance(r, str):

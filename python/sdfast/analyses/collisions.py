@@ -32,11 +32,12 @@ def _positive(value: Any, name: str) -> float:
         raise MissionError(str(exc)) from None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Conflict(HtmlReport):
-    """Two UAVs closer than the safety distance during a switch from formation ``origin`` to
-    ``target`` (numbered from 1) with ``approach`` 1 or 2 (2: the return flight to the SD
-    points, then the switch from there).
+    """Two UAVs closer than the safety distance during a leg from formation ``origin`` to
+    ``target`` (numbered from 1; 0 is the standby points) with ``approach`` 1 or 2. Approach
+    2's legs are the return flight to the SD points (``a -> 0``) and the switch from there
+    (``0 -> b``), each listed once, as the avoidance report lists them.
 
     Attributes
     ----------
@@ -51,7 +52,7 @@ class Conflict(HtmlReport):
     >>> import sdfast
     >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
     >>> sdfast.screen_collisions(mission).conflicts[0]
-    Conflict(uavs=('UAV 2', 'leader'), origin=1, target=1, approach=2, separation=1000.0)
+    Conflict(uavs=('UAV 2', 'leader'), origin=1, target=0, approach=2, separation=1000.0)
     """
 
     uavs: tuple[str, str]
@@ -59,6 +60,11 @@ class Conflict(HtmlReport):
     target: int
     approach: int
     separation: float
+
+    @property
+    def leg(self) -> str:
+        """The leg in words: ``"2 -> 3"``, ``"2 -> SD"``, ``"SD -> 3"``."""
+        return leg_label(self.origin, self.target)
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -70,7 +76,7 @@ class Conflict(HtmlReport):
         }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CollisionResult(HtmlReport):
     """The least separation over every screened switch, and every (pair, switch, approach)
     below ``safety_distance``.
@@ -108,6 +114,11 @@ class CollisionResult(HtmlReport):
             "conflicts": [c.as_dict() for c in self.conflicts],
             **({"by_objective": self.by_objective} if self.by_objective is not None else {}),
         }
+
+
+def leg_label(origin: int, target: int) -> str:
+    """A leg between formations numbered from 1, 0 standing for the standby points (SD)."""
+    return f"{origin or 'SD'} -> {target or 'SD'}"
 
 
 def screen_collisions(mission: Mission, safety_distance: float | None = None) -> CollisionResult:
@@ -216,7 +227,6 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
     free = mission.assignment != "fixed"
     sd = standby_set(mission).points if free else standby_points(mission)
     n = mission.n_uavs
-    conflicts: list[Conflict] = []
     least = math.inf
     switches = 0
 
@@ -226,14 +236,19 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
         return move_times(mission, end - start, speed=mission.max_speed)
 
     who = (*mission.names, "leader")
+    found: dict[tuple[int, int, int, int, int], float] = {}  # (i, j, origin, target, approach)
 
-    def check(dist: np.ndarray, a: int, b: int, approach: int) -> None:
+    def check(dist: np.ndarray, origin: int, target: int, approach: int) -> None:
+        """Conflicts of one leg, formations numbered from 1 (0: the standby points); a leg
+        met again (the return flight of every switch from one formation) is listed once,
+        at its least separation."""
         nonlocal least
         least = min(least, float(dist.min()))
         for i in range(n + 1):
             for j in range(i + 1, n + 1):
                 if dist[i, j] < limit:
-                    conflicts.append(Conflict((who[i], who[j]), a + 1, b + 1, approach, float(dist[i, j])))
+                    key = (i, j, origin, target, approach)
+                    found[key] = min(found.get(key, math.inf), float(dist[i, j]))
 
     back: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per formation a: separations, reach
     for a, b in occurring_pairs(mission):
@@ -241,7 +256,7 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
             switches += 1
             p0 = slots[:, a]
             p1 = _targets(mission, p0, slots[:, b])
-            check(_separation(mission, p0, p1, fly(p0, p1), full), a, b, 1)
+            check(_separation(mission, p0, p1, fly(p0, p1), full), a + 1, b + 1, 1)
         if a not in back:
             # The return flights from a's slots to the standby points (assigned ones with
             # interchangeable UAVs), cut at the idle time.
@@ -253,11 +268,12 @@ def _screen(mission: Mission, limit: float) -> CollisionResult:
             # Toward the standby points (the reach where the idle time cut a flight short).
             toward = reach if mission.omega_max is None else sd[undo]
             back[a] = (_separation(mission, slots[:, a], toward, flown, flights.speed[undo, a]), reach)
+            check(back[a][0], a + 1, 0, 2)
         switches += 1
         x = back[a][1]
         to = _targets(mission, x, slots[:, b])
-        out = _separation(mission, x, to, fly(x, to), full)
-        check(np.minimum(back[a][0], out), a, b, 2)
+        check(_separation(mission, x, to, fly(x, to), full), 0, b + 1, 2)
+    conflicts = [Conflict((who[i], who[j]), o, t, ap, d) for (i, j, o, t, ap), d in found.items()]
     return CollisionResult(limit, least, conflicts, switches)
 
 

@@ -15,7 +15,7 @@ from ..stats import EngineOptions, ScenarioStats
 from .summary import evaluate
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class EnergyStats(HtmlReport):
     """One UAV's mission energy (J) over the scenarios: the mean, min and max for each
     approach, ``delta_*`` of ``Delta_power = (E_p - E_0)/E_p`` (thesis 3.25) and the share of
@@ -60,7 +60,7 @@ class EnergyStats(HtmlReport):
         return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class EnergyResult(HtmlReport):
     """The energy of every UAV (``uavs``) at the mission's idle time and return speed.
 

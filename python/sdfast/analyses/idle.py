@@ -37,7 +37,7 @@ def idle_needed(mission: Mission, standby: np.ndarray) -> np.ndarray:
     return np.concatenate([need, [need.max()]])
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class IdleResult(HtmlReport):
     """Delta_avgT at a finite idle time, per UAV then the formation (``stats``, N + 1), with
     the idle time from which each equals the long-idle result (``idle_needed``, N + 1).

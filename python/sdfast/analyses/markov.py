@@ -22,7 +22,7 @@ from ..stats import ScenarioStats, bin_edges, stats_from_core
 _HIST = (-1.0, 1.0, 40)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class MarkovHorizon(HtmlReport):
     """A horizon of ``steps`` commands from formation ``start``: the exact expected seconds
     (``stay``, ``single``: one SD point, ``per_formation``: an SD point per current
@@ -74,7 +74,7 @@ class MarkovHorizon(HtmlReport):
         return {f.name: json_value(getattr(self, f.name)) for f in fields(self)}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class MarkovUav(HtmlReport):
     """One UAV under Markov commands: expected seconds per command (stationary regime) when
     staying put, with one SD point (weights: the stationary distribution) and with an SD point
@@ -121,7 +121,7 @@ class MarkovUav(HtmlReport):
         return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class MarkovResult(HtmlReport):
     """Markov commands: the stationary distribution, the objective the SD points minimize
     ("distance" or "time"), one :class:`MarkovUav` per UAV, and with a horizon the

@@ -21,7 +21,7 @@ from ..flight import plan_switch
 from ..turn import turn_time
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class SwitchReport(HtmlReport):
     """One simulated switch of one UAV: where from and to (formation numbers, 0 = the SD point),
     the cost model's time ``ideal``, the turn-aware time ``turn`` at the simulation's turn

@@ -32,7 +32,7 @@ def stats_keys(s: ScenarioStats) -> dict[str, Any]:
     return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class UavResult(HtmlReport):
     """One UAV's standby point and scenario statistics.
 
@@ -59,7 +59,7 @@ class UavResult(HtmlReport):
         return {"name": self.name, "standby": self.standby.tolist(), **stats_keys(self.stats)}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class MissionResult(HtmlReport):
     """The scenario statistics of a mission, per UAV and for the formation (ready when its
     last UAV arrives; with one UAV, that UAV's statistics; None for cost sets without a

@@ -25,7 +25,7 @@ SWEEPABLE = ("leader_speed", "max_speed", "acceleration", "idle_time", "return_s
 _INF_IS_NONE = ("acceleration", "idle_time", "safety_distance")
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class SweepResult(HtmlReport):
     """A sweep: the varied parameters, and per point (in grid order, the last parameter
     fastest) its values and its evaluation.
