@@ -56,8 +56,20 @@ def main() -> None:
     for b in (1, 1000):
         u = rng.uniform(-0.3, 0.3, (b, n))
         case = f"{b} UAV{'s' if b > 1 else ''}, 10 min at 100 Hz"
-        row(case, "sdfast", b * n, median_time(lambda: sdfast.integrate(np.zeros(3), u, dt=DT, speed=V), args.repeat))
+        row(case, "sdfast", b * n, median_time(lambda: sdfast.integrate(np.zeros(3), u, dt=DT, speed=V), args.repeat),
+            "every state kept (a new array)")  # fmt: skip
         if b == 1000:
+            # The caller says which states to keep; the flight is the same.
+            kept = {"the last state": dict(keep="last"), "every 100th state (1 Hz)": dict(keep=100),
+                    "600 given times": dict(times=np.linspace(0.0, n * DT, 600))}  # fmt: skip
+            for note, kw in kept.items():
+                row(case, f"sdfast, {note}", b * n,
+                    median_time(lambda kw=kw: sdfast.integrate(np.zeros(3), u, dt=DT, speed=V, **kw), args.repeat))  # fmt: skip
+            buffer = np.empty((b, n + 1, 3))
+            sdfast.integrate(np.zeros(3), u, dt=DT, speed=V, out=buffer)  # its pages faulted in once
+            row(case, "sdfast, every state into out=", b * n,
+                median_time(lambda: sdfast.integrate(np.zeros(3), u, dt=DT, speed=V, out=buffer), args.repeat),
+                "a 1.44 GB buffer reused")  # fmt: skip
             row(case, "NumPy arc step, vectorized", b * n, median_time(lambda: numpy_arcs(u), 1))
     # solve_ivp restarts at each command change: a 1-minute flight, then per step.
     u1 = rng.uniform(-0.3, 0.3, 6000)
@@ -71,6 +83,9 @@ def main() -> None:
         pass
     row("1 UAV, 1 min at 100 Hz", "sdfast", 6000, median_time(lambda: sdfast.integrate(np.zeros(3), u1, dt=DT, speed=V), 20))
     best = {r["case"]: r["per_second"] for r in rows if r["tool"] == "sdfast"}
+    kept = [r["per_second"] for r in rows if r["tool"].startswith("sdfast, the last")]
+    if kept:
+        print(f"1,000 UAVs keeping the last state: {kept[0]:.3g} UAV-steps/s (target 1e8)")
     print(f"machine: {os.cpu_count()} cores; sdfast {sdfast.__version__}")
     print(f"{'case':<28}{'tool':<30}{'UAV-steps/s':>14}{'sdfast is':>11}  note")
     for r in rows:

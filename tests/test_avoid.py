@@ -101,7 +101,7 @@ def test_a_crossing_waits_for_the_first_uav():
 
 def test_a_swap_is_refused_by_name():
     # Each target is the other's start: no order, wait or detour clears it.
-    with pytest.raises(sdfast.SdfastError, match="UAV [01]'s path passes within 10 m of UAV [01]'s"):
+    with pytest.raises(sdfast.SdfastError, match="UAV [12]'s path passes within 10 m of UAV [12]'s"):
         sdfast.deconflict([[0, 20], [0, -20]], [[0, -20], [0, 20]], safety_distance=10, leader=False,
                           leader_speed=0, max_speed=10)  # fmt: skip
 

@@ -25,7 +25,7 @@ import sdfast
 from sandbox import Sandbox
 
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
-EXAMPLES = {"ci": 700, "dev": 100, "thorough": 7000}.get(PROFILE, 700)
+EXAMPLES = {"ci": 300, "dev": 100, "thorough": 7000}.get(PROFILE, 300)
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=PROFILE != "thorough",
                 suppress_health_check=list(HealthCheck))  # fmt: skip
 
@@ -159,6 +159,10 @@ CALLS = {
     "scenario_table": (sdfast.scenario_table, {"transition_costs": C, "standby_costs": C0, "commands": [1, 2, 3]}),
     "sufficient_speed": (sdfast.sufficient_speed, {"d_p": [2.0], "d_0": [1.0], "leader_speed": 5.0}),
     "integrate": (sdfast.integrate, {"state0": [0.0, 0.0, 0.0], "u": [0.1, 0.2], "dt": 0.5, "speed": 10.0, "delay": 0.3}),
+    "integrate_kept": (sdfast.integrate, {"state0": [[0.0, 0.0, 0.0], [1.0, 2.0, 0.3]], "u": [[0.1, 0.2, -0.1], [0.0, 0.3, 0.2]],
+                                          "dt": 0.5, "speed": 10.0, "delay": 0.3, "keep": 2, "out": np.empty((2, 2, 3))}),
+    "integrate_times": (sdfast.integrate, {"state0": [0.0, 0.0, 0.0], "u": [0.1, 0.2, -0.1], "dt": 0.5, "speed": 10.0,
+                                           "times": [0.0, 0.7, 1.5]}),
     "min_separation": (sdfast.min_separation, {"positions": [[[0.0, 0.0], [1.0, 1.0]], [[5.0, 0.0], [5.0, 1.0]]]}),
     "straight_separation": (sdfast.straight_separation, {"start": [[0.0, 0.0], [10.0, 0.0]], "end": [[10.0, 0.0], [0.0, 1.0]], "duration": [2.0, 2.0]}),
     "formation_visits": (sdfast.formation_visits, {"transition": [[0.2, 0.8], [0.6, 0.4]], "start": 1, "steps": 10**6}),

@@ -142,7 +142,7 @@ def test_uavs_are_named_alike_in_results_and_messages():
     with pytest.raises(sdfast.SdfastError, match="^start: UAV 2 and UAV 3 start 5.0"):
         sdfast.deconflict([[0.0, 0.0], [5.0, 0.0]], [[50.0, 0.0], [50.0, 50.0]], safety_distance=10.0, leader=False,
                           leader_speed=5.0, max_speed=20.0, names=["UAV 2", "UAV 3"])  # fmt: skip
-    with pytest.raises(sdfast.SdfastError, match="^names: expected 2 strings"):
+    with pytest.raises(sdfast.SdfastError, match="^names: expected 4 strings, one per UAV"):
         sdfast.deconflict(*CROSS, safety_distance=10.0, names=["a"], **FIXED_WING)
     with pytest.raises(sdfast.SdfastError, match="^names: the names must be distinct"):
         sdfast.deconflict([[-20.0, 0.0], [0.0, -20.0]], [[20.0, 0.0], [0.0, 20.0]], safety_distance=10.0,

@@ -243,7 +243,7 @@ def _per_plan(value: Any, name: str, batch: tuple[int, ...], n: int) -> np.ndarr
         raise SdfastError(f"{name}: shape {arr.shape} does not broadcast against the batch {batch}") from None
 
 
-def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
+def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> FlownEnd:
     """Fly a plan's pieces with NumPy (an independent check of the core): where the flight
     ends relative to its start (leader frame), its heading and its speed there.
 

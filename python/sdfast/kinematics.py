@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _core
 from ._result import OptimizeResult
-from ._validate import as_float_array, choice, finite_array, positive_float, real, representable
+from ._validate import as_float_array, choice, finite_array, integer, positive_float, real, representable
 from .errors import SdfastError
 from .motion import move_time
 
@@ -45,6 +45,9 @@ def integrate(
     accel_max: float = math.inf,
     speed0: Any = None,
     history: Any = None,
+    keep: str | int = "all",
+    times: Any = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Fly the unicycle model ``x' = V cos psi, y' = V sin psi, psi' = u(t - delay)`` open loop.
 
@@ -71,11 +74,22 @@ def integrate(
         Initial speed; default the first speed command.
     history : array_like, shape (..., h), optional, keyword-only
         Turn-rate commands before t = 0, most recent last (default: zero).
+    keep : {"all", "last"} or int, keyword-only
+        Which states to return: every step boundary (``"all"``, n + 1 states), the end
+        (``"last"``, 1), or every k-th step for an int k >= 1 (steps 0, k, 2k, ... up to n:
+        ``n // k + 1`` states). The flight is the same whatever is kept.
+    times : array_like, shape (T,), optional, keyword-only
+        Instead of ``keep``: the states at these times (s, ascending, in ``[0, n dt]``), each
+        flown exactly from the start of its step.
+    out : ndarray, optional, keyword-only
+        A float64, C-contiguous, writeable array of the result's shape to write into and
+        return (reused between calls, its pages are not faulted in again).
 
     Returns
     -------
-    ndarray, shape (..., n + 1, 3)
-        ``(x, y, psi)`` at every step boundary, starting with ``state0``.
+    ndarray, shape (..., T, 3)
+        ``(x, y, psi)`` at the kept states: T = n + 1 for ``keep="all"``, starting with
+        ``state0``.
 
     Raises
     ------
@@ -133,14 +147,61 @@ def integrate(
         raise SdfastError("speed: speeds must be >= 0")
     b = int(np.prod(batch))
     starts = np.concatenate([np.broadcast_to(s0, batch + (3,)), np.asarray(v0)[..., None]], axis=-1).reshape(b, 4)
-    out = _core.integrate_batch(
-        uav_model(dt, delay, omega_max, v_min, v_max, accel_max),
+    model = uav_model(dt, delay, omega_max, v_min, v_max, accel_max)
+    args = (
         np.ascontiguousarray(starts),
         np.ascontiguousarray(np.broadcast_to(cmd, batch + (n,))).reshape(b, n),
         np.ascontiguousarray(vc).reshape(b, vc.shape[-1]),
         np.ascontiguousarray(hist).reshape(b, hist.shape[-1]),
     )
-    return representable(out, "dt", "position (the flight's length for this dt and speed)").reshape(batch + (n + 1, 3))
+    steps, into = kept_states(keep, times, n, model[0])
+    what = "position (the flight's length for this dt and speed)"
+    if steps is None and out is None:
+        return representable(_core.integrate_batch(model, *args), "dt", what).reshape(batch + (n + 1, 3))
+    if steps is None or into is None:
+        steps, into = np.arange(n + 1, dtype=np.uint64), np.zeros(n + 1)
+    result = output_buffer(out, batch + (len(steps), 3))
+    _core.integrate_kept_batch(model, *args, steps, into, result.reshape(b, len(steps), 3))
+    representable(result, "dt", what)
+    return result
+
+
+def kept_states(keep: Any, times: Any, n: int, dt: float) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The step indices and the seconds into them of the states :func:`integrate` keeps
+    (None for every step boundary, ``keep="all"`` without ``times``)."""
+    if times is not None:
+        t = as_float_array(times, "times").reshape(-1)
+        if not np.all(np.isfinite(t)) or np.any(t < 0) or np.any(np.diff(t) < 0):
+            raise SdfastError("times: expected finite times >= 0 in ascending order (s)")
+        end = n * dt
+        if t.size and t[-1] > end * (1 + 1e-12):
+            raise SdfastError(f"times: {t[-1]:g} s is after the flight's end, {n} steps of {dt:g} s = {end:g} s")
+        k = np.minimum(np.floor(t / dt), n)
+        into = np.clip(t - k * dt, 0.0, np.nextafter(dt, 0.0))
+        into[k == n] = 0.0
+        return np.ascontiguousarray(k, dtype=np.uint64), np.ascontiguousarray(into)
+    if isinstance(keep, str):
+        choice(keep, "keep", ("all", "last"))
+        if keep == "all":
+            return None, None
+        return np.array([n], dtype=np.uint64), np.zeros(1)
+    every = integer(keep, "keep", low=1)
+    steps = np.arange(0, n + 1, min(every, n + 1), dtype=np.uint64)
+    return steps, np.zeros(len(steps))
+
+
+def output_buffer(out: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """``out`` checked as the result's buffer (float64, C-contiguous, writeable, of ``shape``),
+    or a new one."""
+    if out is None:
+        return np.empty(shape)
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"out: expected a numpy array, got {type(out).__name__}")
+    if out.dtype != np.float64 or out.shape != shape:
+        raise SdfastError(f"out: expected a float64 array of shape {shape}, got {out.dtype} {out.shape}")
+    if not (out.flags.c_contiguous and out.flags.writeable):
+        raise SdfastError("out: must be C-contiguous and writeable")
+    return out
 
 
 class SwitchResult(OptimizeResult):

@@ -130,14 +130,14 @@ def deconfliction_track(d: Any, times: Any, frame: str = "leader") -> Track:
         # Waiting in its slot, a UAV holds the slot's heading and speed: its plan's state at 0.
         heading, speed = np.empty((n, t.size)), np.empty((n, t.size))
         for i in range(n):
-            h, v = segment_states(d.segments[i], np.float64(d.start_speed), np.float64(0.0), np.maximum(local[i], 0.0))
+            h, v = segment_states(d.segments[i], np.asarray(d.start_speed), np.asarray(0.0), np.maximum(local[i], 0.0))
             heading[i], speed[i] = h, v
     else:
         # Straight lines: the Earth velocity is the leader's plus the leader-frame one, from
         # the positions a moment later (or earlier at the end of the window).
-        h = 1e-6 * (1.0 + float(np.max(np.abs(t), initial=0.0)))
-        later = d.positions(t + h)
-        velocity = (later - position) / h
+        step = 1e-6 * (1.0 + float(np.max(np.abs(t), initial=0.0)))
+        later = d.positions(t + step)
+        velocity = (later - position) / step
         velocity[..., 0] += d.leader_speed
         heading = np.arctan2(velocity[..., 1], velocity[..., 0])
         speed = np.linalg.norm(velocity[..., :2], axis=-1)

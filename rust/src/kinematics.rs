@@ -11,6 +11,9 @@ use crate::error::{number, Error, Result};
 use crate::parallel::{interrupted, Stop, POLL_STEPS};
 use rayon::prelude::*;
 
+mod kept;
+pub use kept::{fly_kept, fly_kept_batch, Kept};
+
 /// The most steps a flight may take (its delay line, or a simulated switch), and the most
 /// recorded samples: beyond them the memory or the time would be out of proportion, and the
 /// request is refused with the count it asked for.
@@ -215,41 +218,86 @@ pub fn fly(
     out: &mut [f64],
     stop: &Stop,
 ) -> Result<State> {
-    let (whole, frac) = model.delay_split();
-    let clip = |c: f64| c.clamp(-model.omega_max, model.omega_max);
-    // Command in force at step index k (may be negative: the history).
-    let command = |k: isize| -> f64 {
-        if k >= 0 {
-            clip(u[k as usize])
-        } else {
-            let back = (-k) as usize;
-            if back <= history.len() {
-                clip(history[history.len() - back])
-            } else {
-                0.0
-            }
-        }
-    };
+    let steps = Steps::new(model, u, v_cmd, history);
     let mut s = start;
     out[..3].copy_from_slice(&[s.x, s.y, s.psi]);
-    let per_step = v_cmd.len() > 1;
     for k in 0..u.len() {
         if k % POLL_STEPS == POLL_STEPS - 1 && stop.requested() {
             return Err(interrupted());
         }
-        let vc = v_cmd[if per_step { k } else { 0 }].clamp(model.v_min, model.v_max);
-        // During step k the UAV turns at u[k - whole - 1] for frac * dt, then at u[k - whole].
-        let late = command(k as isize - whole as isize);
-        if frac > 0.0 {
-            let early = command(k as isize - whole as isize - 1);
-            s = advance_toward(&s, early, vc, model.accel_max, frac * model.dt);
-            s = advance_toward(&s, late, vc, model.accel_max, (1.0 - frac) * model.dt);
-        } else {
-            s = advance_toward(&s, late, vc, model.accel_max, model.dt);
-        }
+        s = steps.advance(&s, k, model.dt);
         out[3 * (k + 1)..3 * (k + 2)].copy_from_slice(&[s.x, s.y, s.psi]);
     }
     Ok(s)
+}
+
+/// The commands of one open-loop flight, and the flight of any part of one of its steps.
+pub(crate) struct Steps<'a> {
+    model: &'a Model,
+    u: &'a [f64],
+    v_cmd: &'a [f64],
+    history: &'a [f64],
+    whole: usize,
+    frac: f64,
+}
+
+impl<'a> Steps<'a> {
+    pub(crate) fn new(
+        model: &'a Model,
+        u: &'a [f64],
+        v_cmd: &'a [f64],
+        history: &'a [f64],
+    ) -> Self {
+        let (whole, frac) = model.delay_split();
+        Steps {
+            model,
+            u,
+            v_cmd,
+            history,
+            whole,
+            frac,
+        }
+    }
+
+    /// The turn-rate command in force at step index `k` (negative: the history), clipped.
+    fn command(&self, k: isize) -> f64 {
+        let c = if k >= 0 {
+            self.u[k as usize]
+        } else {
+            let back = (-k) as usize;
+            if back <= self.history.len() {
+                self.history[self.history.len() - back]
+            } else {
+                0.0
+            }
+        };
+        c.clamp(-self.model.omega_max, self.model.omega_max)
+    }
+
+    /// State `s` at the start of step `k` flown for `h` seconds of that step (`h <= dt`):
+    /// during step k the UAV turns at u[k - whole - 1] for `frac * dt`, then at u[k - whole].
+    pub(crate) fn advance(&self, s: &State, k: usize, h: f64) -> State {
+        let m = self.model;
+        let vc = self.v_cmd[if self.v_cmd.len() > 1 { k } else { 0 }].clamp(m.v_min, m.v_max);
+        let late = self.command(k as isize - self.whole as isize);
+        let split = self.frac * m.dt;
+        if self.frac > 0.0 {
+            let early = self.command(k as isize - self.whole as isize - 1);
+            let first = advance_toward(s, early, vc, m.accel_max, split.min(h));
+            if h <= split {
+                return first;
+            }
+            // The rest of the step: exactly (1 - frac) dt for a whole step.
+            let rest = if h == m.dt {
+                (1.0 - self.frac) * m.dt
+            } else {
+                h - split
+            };
+            advance_toward(&first, late, vc, m.accel_max, rest)
+        } else {
+            advance_toward(s, late, vc, m.accel_max, h)
+        }
+    }
 }
 
 /// A batch of open-loop flights: `starts` (B states), `u` (B x n, row-major), `v_cmd` (B x n,

@@ -74,12 +74,13 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-/// The name of UAV `i` of `n` in messages (`n` is the leader).
+/// The name of UAV `i` of `n` in messages (`n` is the leader): numbered from 1, as mission
+/// files name them (row 0 is "UAV 1").
 fn who(i: usize, n: usize) -> String {
     if i == n {
         "the leader".to_string()
     } else {
-        format!("UAV {i}")
+        format!("UAV {}", i + 1)
     }
 }
 
@@ -265,9 +266,10 @@ fn check_ends(
                     return Err(Error::new(
                         name,
                         format!(
-                            "UAV {i} and {} {verb} {d:.6} m apart, closer than safety_distance \
+                            "{} and {} {verb} {d:.6} m apart, closer than safety_distance \
                              ({limit} m): prioritized planning needs starts and targets at least \
                              safety_distance apart (and from the leader)",
+                            who(i, n),
                             who(j, n)
                         ),
                     ));
@@ -422,17 +424,17 @@ impl Blocked {
         let what = if self.blocker == n {
             "the leader".to_string()
         } else if self.start {
-            format!("UAV {}'s start", self.blocker)
+            format!("{}'s start", who(self.blocker, n))
         } else {
-            format!("UAV {}'s target", self.blocker)
+            format!("{}'s target", who(self.blocker, n))
         };
         Error::new(
             "safety_distance",
             format!(
-                "UAV {}'s path passes within {limit} m of {what} at any departure delay, speed \
+                "{}'s path passes within {limit} m of {what} at any departure delay, speed \
                  and priority order: no wait clears it (prioritized planning needs each path to \
                  keep safety_distance from the other UAVs' starts and targets)",
-                self.uav
+                who(self.uav, n)
             ),
         )
     }

@@ -723,10 +723,16 @@ fn underflowed_part(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
     let mut part = 0.0;
     for (row, &wj) in pts.chunks(d).zip(w) {
         if wj > 0.0 && wj / largest == 0.0 {
-            diff.iter_mut().zip(row.iter().zip(x)).for_each(|(o, (p, x))| *o = p - x);
+            diff.iter_mut()
+                .zip(row.iter().zip(x))
+                .for_each(|(o, (p, x))| *o = p - x);
             let big = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if big > 0.0 {
-                let norm = diff.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt();
+                let norm = diff
+                    .iter()
+                    .map(|v| (v / big) * (v / big))
+                    .sum::<f64>()
+                    .sqrt();
                 part += wj * big * norm;
             }
         }

@@ -2,9 +2,12 @@
 
 use super::median::shape;
 use super::{guarded, watched};
-use crate::kinematics::{self, Guidance, Model, State};
+use crate::kinematics::{self, Guidance, Kept, Model, State};
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray3, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray3,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -49,6 +52,43 @@ pub(super) fn integrate_batch<'py>(
         // The buffer moves into numpy: no copy.
         let states = Array3::from_shape_vec((b, n + 1, 3), out).map_err(shape)?;
         Ok(states.into_pyarray(py))
+    })
+}
+
+/// Open-loop flights as `integrate_batch` that keep only some states: `steps` (T,) step indices
+/// and `into` (T,) seconds into those steps (ascending; see crate::kinematics::Kept), written
+/// into `out` (B, T, 3), a caller's buffer (reused between calls: no pages faulted anew).
+#[pyfunction]
+#[pyo3(signature = (uav, starts, u, v_cmd, history, steps, into, out))]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn integrate_kept_batch<'py>(
+    py: Python<'py>,
+    uav: ModelArgs,
+    starts: PyReadonlyArray2<'py, f64>,
+    u: PyReadonlyArray2<'py, f64>,
+    v_cmd: PyReadonlyArray2<'py, f64>,
+    history: PyReadonlyArray2<'py, f64>,
+    steps: PyReadonlyArray1<'py, u64>,
+    into: PyReadonlyArray1<'py, f64>,
+    mut out: PyReadwriteArray3<'py, f64>,
+) -> PyResult<()> {
+    guarded("integrate_kept_batch", || {
+        let n = u.shape()[1];
+        let s0: Vec<State> = starts
+            .as_slice()?
+            .chunks(4)
+            .map(|r| State::new(r[0], r[1], r[2], r[3]))
+            .collect();
+        let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
+        let steps: Vec<usize> = steps.as_slice()?.iter().map(|&k| k as usize).collect();
+        let kept = Kept {
+            steps: &steps,
+            into: into.as_slice()?,
+        };
+        let out = out.as_slice_mut()?;
+        watched(py, (s0.len() * n) as f64, |stop| {
+            kinematics::fly_kept_batch(&model(uav), &s0, u, v, h, &kept, out, stop)
+        })
     })
 }
 

@@ -152,7 +152,7 @@ mod _core {
         aircraft_standby_batch, plan_points_batch, plan_switch_batch, track_plan_batch,
     };
     #[pymodule_export]
-    use super::kinematics::{integrate_batch, simulate_switch_batch};
+    use super::kinematics::{integrate_batch, integrate_kept_batch, simulate_switch_batch};
     #[pymodule_export]
     use super::median::{geometric_median_batch, geometric_median_single, status_fields};
     #[pymodule_export]
