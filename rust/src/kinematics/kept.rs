@@ -40,6 +40,7 @@ impl Kept<'_> {
 
 /// One UAV's flight as [`super::fly`], writing only the `kept` states `(x, y, psi)` to `out`
 /// (3 per kept state); returns the final state.
+#[allow(clippy::too_many_arguments)]
 pub fn fly_kept(
     model: &Model,
     start: State,
@@ -75,6 +76,7 @@ pub fn fly_kept(
 
 /// A batch as [`super::fly_batch`], each UAV keeping the `kept` states: `out` is (B x T x 3)
 /// for T kept states. Parallel over UAVs.
+#[allow(clippy::too_many_arguments)]
 pub fn fly_kept_batch(
     model: &Model,
     starts: &[State],

@@ -703,7 +703,6 @@ where
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 /// Whether some positive weight of `w` is 0 relative to the largest (a ratio below the
 /// smallest subnormal): the working set leaves that point out.
 pub(super) fn has_underflowed(w: &[f64]) -> bool {
@@ -740,6 +739,7 @@ fn underflowed_part(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
     part
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(super) fn solve_one<D: Dim>(
     work: &mut Work<D>,
     pts: &[f64],
