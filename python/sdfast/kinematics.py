@@ -140,7 +140,8 @@ def integrate(
         hist = np.broadcast_to(hist, batch + hist.shape[-1:])
     except ValueError:
         raise SdfastError(f"history: expected shape (..., h), got {hist.shape}") from None
-    for name, arr in (("state0", s0), ("u", cmd), ("speed", vc), ("speed0", v0), ("history", hist)):
+    # The turn-rate commands (the large input) are checked by the core as it flies them.
+    for name, arr in (("state0", s0), ("speed", vc), ("speed0", v0), ("history", hist)):
         if not np.all(np.isfinite(arr)):
             raise SdfastError(f"{name}: contains NaN or infinity")
     if np.any(vc < 0) or np.any(v0 < 0):

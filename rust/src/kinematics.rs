@@ -12,7 +12,7 @@ use crate::parallel::{interrupted, Stop, POLL_STEPS};
 use rayon::prelude::*;
 
 mod kept;
-pub use kept::{fly_kept, fly_kept_batch, Kept};
+pub use kept::{fly_kept_batch, Kept, LANES};
 
 /// The most steps a flight may take (its delay line, or a simulated switch), and the most
 /// recorded samples: beyond them the memory or the time would be out of proportion, and the
@@ -329,7 +329,7 @@ pub fn fly_batch(
         return Err(Error::new("u", "buffer sizes do not match the batch"));
     }
     if !u.iter().chain(v_cmd).chain(history).all(|v| v.is_finite()) {
-        return Err(Error::new("u", "commands must be finite"));
+        return Err(Error::new("u", "contains NaN or infinity"));
     }
     let run = |(i, o): (usize, &mut [f64])| {
         fly(

@@ -38,44 +38,61 @@ impl Kept<'_> {
     }
 }
 
-/// One UAV's flight as [`super::fly`], writing only the `kept` states `(x, y, psi)` to `out`
-/// (3 per kept state); returns the final state.
-#[allow(clippy::too_many_arguments)]
-pub fn fly_kept(
+/// UAVs flown side by side in one thread: a step of one UAV is a chain of dependent
+/// multiplications, and [`LANES`] independent chains keep the core's pipelines full.
+pub const LANES: usize = 4;
+
+/// [`super::fly`] of `L` UAVs at once, keeping the `kept` states (`flights[l]`: its commands; `out[l]`: its rows),
+/// step by step; the same bits as one at a time.
+fn fly_kept_lanes<const L: usize>(
     model: &Model,
-    start: State,
-    u: &[f64],
-    v_cmd: &[f64],
-    history: &[f64],
+    starts: [State; L],
+    flights: [Steps; L],
     kept: &Kept,
-    out: &mut [f64],
+    out: &mut [&mut [f64]; L],
+    n: usize,
     stop: &Stop,
-) -> Result<State> {
-    let steps = Steps::new(model, u, v_cmd, history);
-    let mut s = start;
+) -> Result<()> {
+    let mut s = starts;
     let mut j = 0;
-    let mut write = |j: usize, p: &State| out[3 * j..3 * j + 3].copy_from_slice(&[p.x, p.y, p.psi]);
-    for k in 0..u.len() {
+    let mut finite = true;
+    for k in 0..n {
         if k % POLL_STEPS == POLL_STEPS - 1 && stop.requested() {
             return Err(interrupted());
         }
+        for f in &flights {
+            finite &= f.u[k].is_finite();
+        }
         while j < kept.steps.len() && kept.steps[j] == k {
             let r = kept.into[j];
-            let p = if r > 0.0 { steps.advance(&s, k, r) } else { s };
-            write(j, &p);
+            for l in 0..L {
+                let p = if r > 0.0 {
+                    flights[l].advance(&s[l], k, r)
+                } else {
+                    s[l]
+                };
+                out[l][3 * j..3 * j + 3].copy_from_slice(&[p.x, p.y, p.psi]);
+            }
             j += 1;
         }
-        s = steps.advance(&s, k, model.dt);
+        for l in 0..L {
+            s[l] = flights[l].advance(&s[l], k, model.dt);
+        }
+    }
+    if !finite {
+        return Err(Error::new("u", "contains NaN or infinity"));
     }
     while j < kept.steps.len() {
-        write(j, &s); // the end (step n)
+        for l in 0..L {
+            out[l][3 * j..3 * j + 3].copy_from_slice(&[s[l].x, s[l].y, s[l].psi]);
+        }
         j += 1;
     }
-    Ok(s)
+    Ok(())
 }
 
 /// A batch as [`super::fly_batch`], each UAV keeping the `kept` states: `out` is (B x T x 3)
-/// for T kept states. Parallel over UAVs.
+/// for T kept states. Parallel over groups of [`LANES`] UAVs flown side by side.
 #[allow(clippy::too_many_arguments)]
 pub fn fly_kept_batch(
     model: &Model,
@@ -99,26 +116,57 @@ pub fn fly_kept_batch(
         return Err(Error::new("u", "buffer sizes do not match the batch"));
     }
     kept.check(n, model.dt)?;
-    if !u.iter().chain(v_cmd).chain(history).all(|v| v.is_finite()) {
-        return Err(Error::new("u", "commands must be finite"));
+    // The turn-rate commands are checked as they are flown (one pass over them, not two).
+    for (name, values) in [("v_cmd", v_cmd), ("history", history)] {
+        if !values.iter().all(|v| v.is_finite()) {
+            return Err(Error::new(name, "contains NaN or infinity"));
+        }
     }
     if t == 0 {
         return Ok(());
     }
-    let run = |(i, o): (usize, &mut [f64])| {
-        let (ui, vi, hi) = (
+    let flight = |i: usize| {
+        Steps::new(
+            model,
             &u[i * n..(i + 1) * n],
             &v_cmd[i * nv..(i + 1) * nv],
             &history[i * h..(i + 1) * h],
-        );
-        fly_kept(model, starts[i], ui, vi, hi, kept, o, stop).map(drop)
+        )
     };
-    if b > 1 {
-        out.par_chunks_mut(3 * t)
+    // A full group flies side by side; a short one (the batch's last) one UAV at a time.
+    let group = |(g, o): (usize, &mut [f64])| {
+        let first = g * LANES;
+        if o.len() == 3 * t * LANES {
+            let mut rows: [&mut [f64]; LANES] = o
+                .chunks_exact_mut(3 * t)
+                .collect::<Vec<_>>()
+                .try_into()
+                .unwrap_or_else(|_| unreachable!());
+            let starts = std::array::from_fn(|l| starts[first + l]);
+            let flights = std::array::from_fn(|l| flight(first + l));
+            return fly_kept_lanes(model, starts, flights, kept, &mut rows, n, stop);
+        }
+        o.chunks_exact_mut(3 * t)
             .enumerate()
-            .with_min_len(4)
-            .try_for_each(run)
+            .try_for_each(|(l, row)| {
+                fly_kept_lanes(
+                    model,
+                    [starts[first + l]],
+                    [flight(first + l)],
+                    kept,
+                    &mut [row],
+                    n,
+                    stop,
+                )
+            })
+    };
+    if b > LANES {
+        out.par_chunks_mut(3 * t * LANES)
+            .enumerate()
+            .try_for_each(group)
     } else {
-        out.chunks_mut(3 * t).enumerate().try_for_each(run)
+        out.chunks_mut(3 * t * LANES)
+            .enumerate()
+            .try_for_each(group)
     }
 }
