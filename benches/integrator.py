@@ -82,7 +82,10 @@ def main() -> None:
     except ImportError:
         pass
     row("1 UAV, 1 min at 100 Hz", "sdfast", 6000, median_time(lambda: sdfast.integrate(np.zeros(3), u1, dt=DT, speed=V), 20))
-    best = {r["case"]: r["per_second"] for r in rows if r["tool"] == "sdfast"}
+    best: dict[str, float] = {}
+    for r in rows:
+        if r["tool"].startswith("sdfast"):
+            best[r["case"]] = max(best.get(r["case"], 0.0), r["per_second"])
     kept = [r["per_second"] for r in rows if r["tool"].startswith("sdfast, the last")]
     if kept:
         print(f"1,000 UAVs keeping the last state: {kept[0]:.3g} UAV-steps/s (target 1e8)")
