@@ -413,9 +413,12 @@ def test_collision_screening_of_example_4():
     assert res.min_separation == pytest.approx(min([c.separation for c in below], default=res.min_separation))
     again = sdfast.screen_collisions(mission, 1e5)
     uav_pairs = [c for c in again.conflicts if "leader" not in c.uavs]
-    assert len(uav_pairs) == 2 * len([p for p in pairs if p[0] != p[1]]) + sum(1 for p in pairs if p[0] == p[1])
-    # Every UAV is screened against the leader too, in every switch.
-    assert len(again.conflicts) - len(uav_pairs) == mission.n_uavs * res.switches
+    # Each leg once: the switches, approach 2's return flights (one from each origin) and its
+    # flights from the standby points (one to each target).
+    legs = sum(1 for a, b in pairs if a != b) + len({a for a, _ in pairs}) + len({b for _, b in pairs})
+    assert len(uav_pairs) == legs
+    # Every UAV is screened against the leader too, on every leg.
+    assert len(again.conflicts) - len(uav_pairs) == mission.n_uavs * legs
     assert sdfast.screen_collisions(mission, 1.0).conflicts == []
     with pytest.raises(sdfast.MissionError, match="safety_distance"):
         sdfast.screen_collisions(example4())

@@ -302,8 +302,8 @@ impl<'a> Steps<'a> {
 
 /// A batch of open-loop flights: `starts` (B states), `u` (B x n, row-major), `v_cmd` (B x n,
 /// or B: one speed command per UAV),
-/// `history` (B x h, may be empty). Writes (B x (n + 1) x 3) rows `(x, y, psi)`. Parallel
-/// over UAVs; `stop` as in [`fly`].
+/// `history` (B x h, may be empty). Writes (B x (n + 1) x 3) rows `(x, y, psi)`: every state
+/// of [`fly_kept_batch`]. Parallel over UAVs; `stop` as in [`fly`].
 pub fn fly_batch(
     model: &Model,
     starts: &[State],
@@ -313,44 +313,18 @@ pub fn fly_batch(
     out: &mut [f64],
     stop: &Stop,
 ) -> Result<()> {
-    model.check()?;
-    let b = starts.len();
-    if b == 0 {
-        return Ok(());
-    }
-    let n = u.len() / b;
-    let h = history.len() / b;
-    let nv = if v_cmd.len() == b { 1 } else { n };
-    if u.len() != b * n
-        || v_cmd.len() != b * nv
-        || history.len() != b * h
-        || out.len() != 3 * b * (n + 1)
-    {
-        return Err(Error::new("u", "buffer sizes do not match the batch"));
-    }
-    if !u.iter().chain(v_cmd).chain(history).all(|v| v.is_finite()) {
-        return Err(Error::new("u", "contains NaN or infinity"));
-    }
-    let run = |(i, o): (usize, &mut [f64])| {
-        fly(
-            model,
-            starts[i],
-            &u[i * n..(i + 1) * n],
-            &v_cmd[i * nv..(i + 1) * nv],
-            &history[i * h..(i + 1) * h],
-            o,
-            stop,
-        )
-        .map(drop)
-    };
-    if b > 1 {
-        out.par_chunks_mut(3 * (n + 1))
-            .enumerate()
-            .with_min_len(4)
-            .try_for_each(run)
+    let n = if starts.is_empty() {
+        0
     } else {
-        out.chunks_mut(3 * (n + 1)).enumerate().try_for_each(run)
-    }
+        u.len() / starts.len()
+    };
+    let steps: Vec<usize> = (0..=n).collect();
+    let into = vec![0.0; n + 1];
+    let kept = Kept {
+        steps: &steps,
+        into: &into,
+    };
+    fly_kept_batch(model, starts, u, v_cmd, history, &kept, out, stop)
 }
 
 /// Guidance of a follower from one slot of the leader frame to another: pursuit of the target

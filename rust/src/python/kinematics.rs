@@ -25,6 +25,15 @@ pub(super) fn model((dt, delay, omega_max, v_min, v_max, accel_max): ModelArgs) 
     }
 }
 
+/// Start states from Python: (B, 4) rows of (x, y, psi, v).
+fn states(starts: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<State>> {
+    Ok(starts
+        .as_slice()?
+        .chunks(4)
+        .map(|r| State::new(r[0], r[1], r[2], r[3]))
+        .collect())
+}
+
 /// Open-loop flights of the UAV model `uav`: starts (B, 4) as (x, y, psi, v), turn-rate commands u (B, n), speed
 /// commands (B, n) or (B, 1), history (B, h). Returns states (B, n + 1, 3) as (x, y, psi).
 #[pyfunction]
@@ -39,11 +48,7 @@ pub(super) fn integrate_batch<'py>(
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     guarded("integrate_batch", || {
         let (b, n) = (starts.shape()[0], u.shape()[1]);
-        let s0: Vec<State> = starts
-            .as_slice()?
-            .chunks(4)
-            .map(|r| State::new(r[0], r[1], r[2], r[3]))
-            .collect();
+        let s0 = states(&starts)?;
         let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
         let mut out = vec![0.0; 3 * b * (n + 1)];
         watched(py, (b * n) as f64, |stop| {
@@ -74,11 +79,7 @@ pub(super) fn integrate_kept_batch<'py>(
 ) -> PyResult<()> {
     guarded("integrate_kept_batch", || {
         let n = u.shape()[1];
-        let s0: Vec<State> = starts
-            .as_slice()?
-            .chunks(4)
-            .map(|r| State::new(r[0], r[1], r[2], r[3]))
-            .collect();
+        let s0 = states(&starts)?;
         let (u, v, h) = (u.as_slice()?, v_cmd.as_slice()?, history.as_slice()?);
         let steps: Vec<usize> = steps.as_slice()?.iter().map(|&k| k as usize).collect();
         let kept = Kept {
