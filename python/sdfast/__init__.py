@@ -66,6 +66,7 @@ from .energy import Aircraft, optimal_return_speed, power_required
 from .errors import InternalError, MissionError, SdfastError
 from .avoid import Deconfliction, deconflict
 from .flight import FlownEnd, PlanResult, fly_segments, plan_switch
+from .plot import plot_plan
 from .track import Track
 from .kinematics import SwitchResult, integrate, simulate_switch
 from .markov import check_transition, formation_distributions, formation_visits, stationary_distribution
@@ -161,6 +162,7 @@ __all__ = [
     "PlanResult",
     "FlownEnd",
     "Track",
+    "plot_plan",
     "fly_segments",
     "TurnResult",
     "turn_standby",

@@ -97,6 +97,14 @@ class FlownEnd(OptimizeResult):
         Earth speed at the end (m/s).
     time : float
         Seconds flown (the pieces' durations).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([-80, 80], [-120, -120], leader_speed=15, max_speed=25, omega_max=0.5)
+    >>> end = sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed)
+    >>> end.displacement.round(3).tolist(), round(end.time, 3) == round(p.time, 3)
+    ([-40.0, -200.0, 0.0], True)
     """
 
     def __repr__(self) -> str:
@@ -284,7 +292,7 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
     >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
     ...                        acceleration=2, omega_max=0.5, delay=0.2)
     >>> end = sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed)
-    >>> end.displacement.round(3).tolist(), round(end.heading, 9), round(end.speed, 9)
+    >>> end.displacement.round(3).tolist(), round(float(end.heading), 9), round(float(end.speed), 9)
     ([-40.0, 30.0, 0.0], 0.0, 15.0)
     """
     seg = finite_array(segments, "segments").reshape(-1, 4)
@@ -307,7 +315,7 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
         psi += w * dur
         v += a * dur
         t += dur
-    return FlownEnd(displacement=np.array([x - vl * t, y, z]), heading=psi, speed=v, time=t)
+    return FlownEnd(displacement=np.array([x - vl * t, y, z]), heading=float(psi), speed=float(v), time=float(t))
 
 
 def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:

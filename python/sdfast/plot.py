@@ -281,14 +281,41 @@ def _turning_circles(ax: Any, point: np.ndarray, heading: float, radius: float, 
 
 def plot_plan(result: Any, path: str | Path | None = None, *, samples: int = 400, title: str = "",
               ax: Any = None) -> Any:  # fmt: skip
-    """A plan (:func:`sdfast.plan_switch`, one or a batch) or a deconfliction
+    """Draw a plan (:func:`sdfast.plan_switch`, one or a batch) or a deconfliction
     (:func:`sdfast.deconflict`) in the leader frame: the leader, each start (circle) and slot
     (square), the path flown, the turning circles at the start and at the slot (dotted: the
-    full turn rate at the slot speed), and for a deconfliction the safety distance around the
-    closest pair where they come closest (dashed) and a dot where a UAV waits.
+    full turn rate at the start and slot speeds), and for a deconfliction the safety distance
+    around the closest pair where they come closest (dashed) and a dot where a UAV waits.
 
-    Writes ``path`` (PNG) when given; returns the matplotlib axes (drawn into ``ax`` when
-    given)."""
+    Parameters
+    ----------
+    result : PlanResult or Deconfliction
+    path : str or Path, optional
+        A PNG file to write (whole or not at all).
+    samples : int, keyword-only
+        Times the paths are sampled at.
+    title : str, keyword-only
+        The figure's title (with ``path``).
+    ax : matplotlib Axes, optional, keyword-only
+        Draw into these axes instead of a new figure.
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed (the extra ``plot``).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> plan = sdfast.plan_switch([-80, 80], [-120, -120], leader_speed=15, max_speed=25, omega_max=0.5)
+    >>> ax = sdfast.plot_plan(plan)
+    >>> [line.get_label() for line in ax.lines if not line.get_label().startswith("_")]
+    ['plan', 'leader']
+    """
     plt = _pyplot()
     own = ax is None
     if own:

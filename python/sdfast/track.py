@@ -39,6 +39,14 @@ class Track(HtmlReport):
         "leader" or "earth".
     names : tuple of str
         The UAVs' names (a deconfliction's), or empty for plans.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([-80, 80], [-120, -120], leader_speed=15, max_speed=25, omega_max=0.5)
+    >>> track = p.track([0.0, p.time], frame="earth")   # no acceleration limit: 25 m/s at once
+    >>> track.position.round(1).tolist(), track.speed.round(1).tolist()
+    ([[-80.0, 80.0], [34.9, -120.0]], [25.0, 15.0])
     """
 
     time: np.ndarray

@@ -51,8 +51,9 @@ class Conflict(HtmlReport):
     --------
     >>> import sdfast
     >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
-    >>> sdfast.screen_collisions(mission).conflicts[0]
-    Conflict(uavs=('UAV 2', 'leader'), origin=1, target=0, approach=2, separation=1000.0)
+    >>> c = sdfast.screen_collisions(mission).conflicts[0]
+    >>> c.uavs, c.leg, c.approach, c.separation
+    (('UAV 2', 'leader'), '1 -> SD', 2, 1000.0)
     """
 
     uavs: tuple[str, str]
@@ -96,7 +97,7 @@ class CollisionResult(HtmlReport):
     >>> mission = sdfast.load_mission(sdfast.examples.path("realism"))
     >>> screen = sdfast.screen_collisions(mission)
     >>> round(screen.min_separation, 1), len(screen.conflicts)
-    (447.2, 38)
+    (447.2, 29)
     """
 
     safety_distance: float
