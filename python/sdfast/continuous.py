@@ -50,7 +50,7 @@ from .density import (
     standby_for_family,
 )
 from .errors import MissionError, SdfastError
-from .mission import is_continuous, read_mission_file
+from .mission import is_continuous, read_mission_file, refuse_unrepresentable
 from .motion import move_time
 
 #: Standby choices: per UAV for distance or time, or for the whole formation (families only:
@@ -111,7 +111,8 @@ class ContinuousMission:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         if (self.regions is None) == (self.family is None):
-            raise MissionError("uav: give a region for every UAV or a [family] table (one of the two)")
+            raise MissionError("regions: give a region for every UAV (uav.region in a mission file) or a family "
+                               "(a [family] table), one of the two")
         if self.family is not None and not isinstance(self.family, Family):
             raise TypeError(f"family: expected an sdfast.density.Family, got {type(self.family).__name__}")
         if self.regions is not None:
@@ -168,6 +169,7 @@ class ContinuousMission:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ContinuousMission:
         """Build from the parsed contents of a mission file with regions or a family."""
+        refuse_unrepresentable(data)
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise MissionError(

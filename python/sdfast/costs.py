@@ -22,7 +22,7 @@ import numpy as np
 
 from .assign import AssignResult, assign, assign_times
 from .energy import optimal_return_speed
-from ._validate import finite_array
+from ._validate import finite_array, renamed
 from .errors import MissionError, SdfastError
 from .median import geometric_median
 from .mission import Mission
@@ -67,9 +67,10 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
         plan = plan_switch(np.zeros(d.shape[-1]), d, **aircraft_model(mission, speed=speed))
         return np.asarray(plan.time, dtype=float)
     if mission.omega_max is not None:
-        turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
-                         max_speed=mission.max_speed if speed is None else speed,
-                         omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
+        with renamed(target="slots"):
+            turn = turn_time(np.zeros(2), d, leader_speed=mission.leader_speed,
+                             max_speed=mission.max_speed if speed is None else speed,
+                             omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)  # fmt: skip
         return np.asarray(turn.time, dtype=float)
     if speed is not None:
         return times_of(d, "slots", leader_speed=mission.leader_speed, max_speed=speed)
@@ -100,8 +101,9 @@ def points_for(mission: Mission, weights: np.ndarray, objective: str) -> np.ndar
         return _aircraft_points(mission, weights, objective)
     if objective == "time":
         if mission.omega_max is not None:  # then refined for the turn-aware expected time
-            return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
-                                heading=mission.heading, delay=mission.delay).x  # fmt: skip
+            with renamed(points="slots"):
+                return turn_standby(mission.slots, weights, leader_speed=vl, max_speed=vm, omega_max=mission.omega_max,
+                                    heading=mission.heading, delay=mission.delay).x  # fmt: skip
         return standby_point(
             mission.slots, weights, leader_speed=vl, max_speed=vm, objective="time", acceleration=mission.acceleration
         ).x
@@ -153,6 +155,12 @@ def standby_points(mission: Mission) -> np.ndarray:
     [[0.0, 1000.0], [0.0, -1000.0]]
     """
     return points_for(mission, mission.weights, mission.standby)
+
+
+def named_for_the_mission() -> Any:
+    """The engine's errors on a mission's cost sets name the mission's slots: its user gave
+    slots and speeds, not cost matrices."""
+    return renamed(transition_costs="slots", standby_costs="slots")
 
 
 def transition_costs(mission: Mission) -> np.ndarray:
@@ -218,8 +226,9 @@ def _along_turns(mission: Mission, start: np.ndarray, target: np.ndarray, speed:
     """Where a turn-aware flight from ``start`` toward ``target`` at ``speed`` is after ``t``
     seconds (leader frame)."""
     assert mission.omega_max is not None  # only called for turning missions
-    return turn_path(start, target, [t], leader_speed=mission.leader_speed, max_speed=speed,
-                     omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)[0]  # fmt: skip
+    with renamed(target="slots"):
+        return turn_path(start, target, [t], leader_speed=mission.leader_speed, max_speed=speed,
+                         omega_max=mission.omega_max, heading=mission.heading, delay=mission.delay)[0]  # fmt: skip
 
 
 def occurring_pairs(mission: Mission) -> list[tuple[int, int]]:
@@ -481,6 +490,12 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     t_i = energy_idle_time(mission)
     assert mission.aircraft is not None  # energy_idle_time checks it
     sd = standby_points(mission) if standby is None else standby
+    with renamed(speed="aircraft"):  # a power beyond the float range: the aircraft's constants
+        return _energy_costs(mission, sd, t_i)
+
+
+def _energy_costs(mission: Mission, sd: np.ndarray, t_i: float) -> CostModel:
+    assert mission.aircraft is not None
     if mission.model == "aircraft":
         return _aircraft_energy_costs(mission, sd, t_i)
     flights = return_flights(mission, sd, t_i)

@@ -10,7 +10,9 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._reprs import plan_text
 from ._result import OptimizeResult
+from .track import Track, plan_track
 from ._validate import choice, finite_array, optional_real, positive_float, real, speeds
 from .errors import SdfastError
 
@@ -45,14 +47,24 @@ class PlanResult(OptimizeResult):
     segments : ndarray, shape (..., S, 4)
         Per piece in flight order: turn rate (rad/s, + left), rate of change of the speed
         (m/s^2), climb rate (m/s), duration (s), flown from the slot state. The first piece
-        is the delay (no turn). Unused rows are zero. Without an acceleration (or climb)
-        limit a speed (altitude) change is a piece of zero duration whose second (third)
-        column is the jump in m/s (m).
+        is the delay (no turn). Unused rows are zero. Without an acceleration limit a speed
+        change is a piece of zero duration whose second column is the jump in m/s. The climb
+        is spread over the whole flight: every piece climbs at ``dz / time``, with a
+        ``climb_rate`` or without.
     start_speed : float or ndarray
         The speed the flight starts from: ``start_speed`` as given, else the slot speed (the
         leader's, clamped into the envelope).
     start_heading : float or ndarray
         The heading the flight starts from (rad, from the leader's).
+    start, target : ndarray, shape (..., D)
+        The leader-frame points the plans join (broadcast against the batch).
+    leader_speed, omega_max : float
+        The leader's speed (m/s) and the turn-rate limit (rad/s) the plans were made with.
+
+    Methods
+    -------
+    track(times, frame="leader")
+        Positions, headings and speeds at ``times`` (a :class:`sdfast.Track`).
 
     Examples
     --------
@@ -62,6 +74,45 @@ class PlanResult(OptimizeResult):
     >>> round(p.time, 2), p.word, p.segments.shape, p.start_speed
     (8.03, 'LRL', (16, 4), 15.0)
     """
+
+    def __repr__(self) -> str:
+        return plan_text(self)
+
+    def track(self, times: Any, frame: str = "leader") -> Track:
+        """The plans sampled at ``times`` (T,) seconds after the command (ascending, >= 0):
+        positions (..., T, D) in the ``frame`` ("leader" or "earth"), headings (rad) and
+        Earth speeds (m/s) (..., T); after its time a UAV holds its slot."""
+        return plan_track(self, times, frame)
+
+
+class FlownEnd(OptimizeResult):
+    """Result of :func:`sdfast.fly_segments`: where a flight of pieces ends.
+
+    Attributes
+    ----------
+    displacement : ndarray, shape (3,)
+        From the start point to the end, leader frame (m): x along the leader's velocity,
+        y to its left, z up. A plan from ``start`` ends at ``start + displacement``.
+    heading : float
+        Heading at the end (rad, from the leader's, + left).
+    speed : float
+        Earth speed at the end (m/s).
+    time : float
+        Seconds flown (the pieces' durations).
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> p = sdfast.plan_switch([-80, 80], [-120, -120], leader_speed=15, max_speed=25, omega_max=0.5)
+    >>> end = sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed)
+    >>> end.displacement.round(3).tolist(), round(end.time, 3) == round(p.time, 3)
+    ([-40.0, -200.0, 0.0], True)
+    """
+
+    def __repr__(self) -> str:
+        d = ", ".join(f"{v:.3f}" for v in self.displacement)
+        return (f"FlownEnd: displacement ({d}) m from the start (leader frame) after {self.time:.3f} s; "
+                f"heading {self.heading:.3f} rad, speed {self.speed:.3f} m/s")  # fmt: skip
 
 
 def plan_switch(
@@ -108,7 +159,8 @@ def plan_switch(
     delay : float, optional
         Actuator delay of the turn command (s), in [0, 1e9].
     climb_rate : float, optional
-        Largest climb or sink rate (m/s) for 3-D slots; None: altitude changes at once.
+        Largest climb or sink rate (m/s) for 3-D slots; None: no limit (the plan still
+        climbs evenly over its whole time, at ``dz / time``).
     heading : {"matched", "free"}, optional
     start_heading : float or array_like, optional
         Heading at the command (rad, from the leader's, + left); default 0. Broadcast
@@ -185,6 +237,10 @@ def plan_switch(
         segments=seg[0] if single else seg.reshape(batch + seg.shape[1:]),
         start_speed=float(v0[0]) if single else v0.reshape(batch),
         start_heading=float(psi0[0]) if single else psi0.reshape(batch),
+        start=np.broadcast_to(a, batch + (dim,)).copy(),
+        target=np.broadcast_to(b, batch + (dim,)).copy(),
+        leader_speed=vl,
+        omega_max=omega,
     )
 
 
@@ -197,9 +253,9 @@ def _per_plan(value: Any, name: str, batch: tuple[int, ...], n: int) -> np.ndarr
         raise SdfastError(f"{name}: shape {arr.shape} does not broadcast against the batch {batch}") from None
 
 
-def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
-    """Fly a plan's pieces with NumPy (an independent check of the core): the leader-frame
-    end point ``(x, y, z)``, the heading (rad) and the speed, as an array of 5 numbers.
+def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> FlownEnd:
+    """Fly a plan's pieces with NumPy (an independent check of the core): where the flight
+    ends relative to its start (leader frame), its heading and its speed there.
 
     Each piece is flown from its closed form: constant turn rate ``w`` and acceleration ``a``
     give ``int (v + a s) e^{i(psi + w s)} ds``, here by 64-point Gauss-Legendre quadrature
@@ -218,8 +274,10 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
 
     Returns
     -------
-    ndarray, shape (5,)
-        ``x, y, z, heading, speed`` at the end.
+    FlownEnd
+        ``displacement`` (ndarray (3,): x, y, z in m, leader frame, from the start point),
+        ``heading`` (rad, from the leader's), ``speed`` (m/s, Earth frame) and ``time`` (s
+        flown).
 
     Raises
     ------
@@ -235,8 +293,9 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
     >>> import sdfast
     >>> p = sdfast.plan_switch([0, 0], [-40, 30], leader_speed=15, max_speed=25, min_speed=12,
     ...                        acceleration=2, omega_max=0.5, delay=0.2)
-    >>> sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed).round(3).tolist()
-    [-40.0, 30.0, 0.0, 0.0, 15.0]
+    >>> end = sdfast.fly_segments(p.segments, leader_speed=15, start_speed=p.start_speed)
+    >>> end.displacement.round(3).tolist(), round(float(end.heading), 9), round(float(end.speed), 9)
+    ([-40.0, 30.0, 0.0], 0.0, 15.0)
     """
     seg = finite_array(segments, "segments").reshape(-1, 4)
     vl = real(leader_speed, "leader_speed", low=0.0)
@@ -258,7 +317,7 @@ def fly_segments(segments: Any, *, leader_speed: float, start_speed: float, star
         psi += w * dur
         v += a * dur
         t += dur
-    return np.array([x - vl * t, y, z, psi, v])
+    return FlownEnd(displacement=np.array([x - vl * t, y, z]), heading=float(psi), speed=float(v), time=float(t))
 
 
 def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: float, start_heading: float = 0.0) -> np.ndarray:
@@ -275,7 +334,8 @@ def position_at(segments: Any, t: float, *, leader_speed: float, start_speed: fl
         cut.append([piece[0], piece[1], piece[2], min(piece[3], left)])
         left -= piece[3]
     cut_segments = np.array(cut).reshape(-1, 4)
-    return fly_segments(cut_segments, leader_speed=leader_speed, start_speed=start_speed, start_heading=start_heading)[:3]
+    return fly_segments(cut_segments, leader_speed=leader_speed, start_speed=start_speed,
+                        start_heading=start_heading).displacement  # fmt: skip
 
 
 def aircraft_standby(

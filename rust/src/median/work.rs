@@ -13,6 +13,9 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, U1};
 
 mod newton;
+mod underflow;
+pub(super) use underflow::has_underflowed;
+use underflow::underflowed_part;
 
 /// Per-thread scratch space: the current set, centred on its weighted centroid, with normalized weights.
 pub(super) struct Work<D: Dim>
@@ -81,7 +84,8 @@ where
 {
     /// `f(P_k)`.
     f: f64,
-    /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`; 0 iff `P_k` passes Kuhn's test.
+    /// Certified gap at `P_k`: `max(0, |R_k| - eta) * max_j |P_j - P_k|`, 0 iff `P_k` passes
+    /// Kuhn's test, plus twice `sum q_j |P_j - P_k|` over the points merged into `P_k`.
     gap: f64,
     /// `R_k - lin`, with `R_k = sum_{j not at k} q_j (P_j - P_k)/|P_j - P_k|`.
     r: Vector<D>,
@@ -89,7 +93,7 @@ where
     eta: f64,
     /// `sum_{j not at k} q_j / |P_j - P_k|`.
     wsum: f64,
-    /// Smallest original index among the points at `P_k`.
+    /// Smallest original index among the points exactly at `P_k` (in working coordinates).
     first: usize,
 }
 
@@ -244,6 +248,9 @@ where
         let mut r = -&self.lin;
         let (mut eta, mut wsum, mut first, mut f, mut maxd) =
             (0.0, 0.0, usize::MAX, self.lin.dot(pk), 0.0f64);
+        // `sum q_j d_j` over the points merged into P_k though not at it: the test is exact
+        // for the set with them moved to P_k, which is within that sum of f everywhere.
+        let mut merged = 0.0;
         for ((p, &qj), &oj) in self.pts.iter().zip(&self.q).zip(&self.orig) {
             let diff = p - pk;
             let d = diff.norm();
@@ -251,7 +258,11 @@ where
             maxd = maxd.max(d);
             if d <= self.snap {
                 eta += qj;
-                first = first.min(oj);
+                merged += qj * d;
+                if d == 0.0 {
+                    // The answer is a caller's point at P_k itself, where f was evaluated.
+                    first = first.min(oj);
+                }
             } else {
                 let w = qj / d;
                 r.axpy(w, &diff, 1.0);
@@ -266,7 +277,7 @@ where
             0.0
         } else {
             self.gap_from(&g, f, pk, maxd)
-        };
+        } + 2.0 * merged;
         VertexInfo {
             f,
             gap,
@@ -748,6 +759,13 @@ where
     // Left to right, so that no product of the factors alone overflows.
     sol.fun = (sol.fun * frame.inner + work.lin.dot(&frame.centroid)) * frame.outer * frame.total;
     sol.gap = sol.gap * frame.inner * frame.outer * frame.total;
+    if let Some(w) = w {
+        // Points whose weight is no float relative to the largest were left out: their part
+        // of f is added to it, and bounds what leaving them out can have cost.
+        let part = underflowed_part(pts, w, x);
+        sol.fun += part;
+        sol.gap += part;
+    }
     if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {
         return Err(Error::new(
             "points",
