@@ -87,9 +87,9 @@ def test_only_what_cannot_be_flown_is_refused():
     start = abreast(2, 40)
     near = start.copy()
     near[1] = near[0] + [0.0, R / 2]
-    with pytest.raises(sdfast.SdfastError, match="^target: UAV 0 and UAV 1 end 5.0"):
+    with pytest.raises(sdfast.SdfastError, match="^target: UAV 1 and UAV 2 end 5.0"):
         sdfast.deconflict(start, near, safety_distance=R, **LINES)
-    with pytest.raises(sdfast.SdfastError, match="^start: UAV 0 and UAV 1 start 5.0"):
+    with pytest.raises(sdfast.SdfastError, match="^start: UAV 1 and UAV 2 start 5.0"):
         sdfast.deconflict(near, start, safety_distance=R, **LINES)
 
 

@@ -65,7 +65,7 @@ def test_a_switch_the_speed_change_times_is_certified_at_that_time():
     assert p.time == pytest.approx(change, rel=1e-9) and p.bound == pytest.approx(p.time, rel=1e-9)
     assert p.word in ("LRLR", "RLRL")
     end = sdfast.fly_segments(p.segments, leader_speed=15.0, start_speed=25.0, start_heading=-1.14)
-    assert np.allclose(end[:2], [3.16, 3.34], atol=1e-6) and abs(end[4] - 15.0) < 1e-9
+    assert np.allclose(end.displacement[:2], [3.16, 3.34], atol=1e-6) and abs(end.speed - 15.0) < 1e-9
 
 
 def test_batches_broadcast_and_match_single_calls():
