@@ -33,10 +33,10 @@ from ._files import write_atomically
 from ._progress import Progress
 from .analyses.avoidance import avoid_scenario, mission_standby
 from .analyses.collisions import leg_label
-from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_flown, print_realism, print_sixdof, realism_json, realism_sections
+from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_continuous, print_flown, print_realism, print_sixdof, realism_json, realism_sections
 from .costs import CostModel, aircraft_model, flown_costs, standby_points
 from .errors import InternalError
-from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
+from .continuous import ContinuousMission, evaluate_continuous
 from .kinematics import GUIDANCES
 from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
 from .stats import DEFAULT_MAX_SCENARIOS, ScenarioStats, count_text
@@ -242,40 +242,6 @@ def _check_count(mission: Mission, args: argparse.Namespace) -> None:
             f"{count_text(n)} scenarios exceed --max-scenarios {args.max_scenarios}: raise --max-scenarios, "
             "or pass --sample N for a Monte Carlo estimate"
         )
-
-
-def _pm(value: float, error: float, unit: str = "", scale: float = 1.0) -> str:
-    """``value ± error`` (``-`` for an undefined value)."""
-    if not math.isfinite(value):
-        return "-"
-    return f"{scale * value:.2f} ± {scale * error:.2f}{unit}"
-
-
-def print_continuous(m: ContinuousMission, res: ContinuousResult, title: str, out: TextIO) -> None:
-    """Standby points and expected savings of a mission with slot regions or a family."""
-    how = "regions (independently per UAV)" if res.kind == "regions" else "a formation family (all UAVs at once)"
-    print(f"{title}: {m.n_uavs} UAVs, slots drawn from {how}, every command an independent draw; horizon {m.horizon} commands", file=out)
-    print(
-        f"leader {m.leader_speed:g} m/s, followers up to {m.max_speed:g} m/s; standby: {m.standby}; "
-        f"Monte Carlo of {m.samples} scenarios (seed {m.seed})",
-        file=out,
-    )
-    print(f"  {'':<12}{'SD position (m)':<22}{'SD error':>10}{'E t0 (s)':>18}{'E tp (s)':>18}{'Delta_avgT':>20}{'A2 faster':>20}", file=out)
-    rows = [(u.name, _point(u.standby), f"{u.standby_error:.2g}", u) for u in res.uavs]
-    for name, where, err, r in [*rows, ("formation", "(last UAV to arrive)", "", res.formation)]:
-        print(
-            f"  {name:<12}{where:<22}{err:>10}{_pm(r.t0_mean, r.t0_error):>18}{_pm(r.tp_mean, r.tp_error):>18}"
-            f"{_pm(r.delta_avg, r.delta_avg_se, ' %', 100):>20}{_pm(r.faster_share, r.faster_share_se, ' %', 100):>20}",
-            file=out,
-        )
-    exact = "UAV rows: exact expectations by cubature ± their error estimates; " if res.kind == "regions" else ""
-    sd_error = "the cubature error of its objective" if res.kind == "regions" else "the standard error of its sample-average objective"
-    print(
-        f"  E t0: Approach 2's expected mission time (via the SD points); E tp: Approach 1's (staying put).\n"
-        f"  {exact}Monte Carlo rows ± one standard error. SD error: {sd_error}.\n"
-        f"  Delta_avgT: mean of Delta_time = 1 - t0/tp; A2 faster: share of scenarios with t0 < tp.",
-        file=out,
-    )
 
 
 def loaded_regions(mission: ContinuousMission) -> bool:
