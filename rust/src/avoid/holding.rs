@@ -451,17 +451,7 @@ fn stage_two(
         if delay + c.time >= beat {
             return Err(None);
         }
-        let flight = Flight {
-            delay,
-            time: c.time,
-            segments: c.segments,
-            word: c.word,
-            waited_for,
-            max_speed: c.max_speed,
-            via: c.via,
-            route: c.route,
-        };
-        planned[k] = Some((c.path, flight));
+        planned[k] = Some(c.flight(delay, waited_for));
     }
     Ok(planned
         .into_iter()

@@ -107,6 +107,21 @@ pub(crate) struct Candidate {
 }
 
 impl Candidate {
+    /// The flight of this candidate leaving after `delay`, its wait set by `waited_for`.
+    fn flight(self, delay: f64, waited_for: Option<usize>) -> (Path, Flight) {
+        let flight = Flight {
+            delay,
+            time: self.time,
+            segments: self.segments,
+            word: self.word,
+            waited_for,
+            max_speed: self.max_speed,
+            via: self.via,
+            route: self.route,
+        };
+        (self.path, flight)
+    }
+
     /// This flight, then a hold of `hold` seconds at its end, then `next` (which starts
     /// there): one flight from this one's start.
     fn then(&self, model: &Model, from: [f64; 3], hold: f64, next: &Candidate) -> Candidate {
@@ -670,17 +685,8 @@ fn in_order(
                 }))
             }
         };
-        let flight = Flight {
-            delay,
-            time: c.time,
-            segments: c.segments,
-            word: c.word,
-            waited_for,
-            max_speed: c.max_speed,
-            via: c.via,
-            route: c.route,
-        };
-        planned[k] = Some((c.path.delayed(delay), flight));
+        let (path, flight) = c.flight(delay, waited_for);
+        planned[k] = Some((path.delayed(delay), flight));
     }
     Ok(Ok(planned
         .into_iter()
