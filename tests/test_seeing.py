@@ -184,3 +184,16 @@ def test_plots_of_plans_are_written(tmp_path, which):
     ax = plot_plan(result, path)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(ax.lines) >= 3 * (1 if which == "plan" else 4)
+
+
+def test_plot_plan_refuses_what_it_cannot_draw():
+    from sdfast.plot import plot_plan
+
+    plan = sdfast.plan_switch([-80.0, 80.0], [-120.0, -120.0], **FIXED_WING)
+    with pytest.raises(TypeError, match="^result: expected an sdfast.PlanResult"):
+        plot_plan("not a plan")
+    with pytest.raises(TypeError, match="^samples: expected an integer"):
+        plot_plan(plan, samples=2.5)
+    for bad in (1, 10**7):
+        with pytest.raises(sdfast.SdfastError, match="^samples: must be in"):
+            plot_plan(plan, samples=bad)

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._files import write_atomically
+from .errors import SdfastError
 from .turn import turn_path
 
 if TYPE_CHECKING:
@@ -279,6 +280,15 @@ def _turning_circles(ax: Any, point: np.ndarray, heading: float, radius: float, 
         _circle(ax, point[:2] + side * radius * left, radius, ls=":", lw=0.8, color=colour)
 
 
+def _check_drawable(result: object) -> None:
+    """A TypeError unless ``result`` is a plan or a deconfliction."""
+    from .avoid import Deconfliction
+    from .flight import PlanResult
+
+    if not isinstance(result, (PlanResult, Deconfliction)):
+        raise TypeError(f"result: expected an sdfast.PlanResult or sdfast.Deconfliction, got {type(result).__name__}")
+
+
 def plot_plan(result: Any, path: str | Path | None = None, *, samples: int = 400, title: str = "",
               ax: Any = None) -> Any:  # fmt: skip
     """Draw a plan (:func:`sdfast.plan_switch`, one or a batch) or a deconfliction
@@ -305,6 +315,10 @@ def plot_plan(result: Any, path: str | Path | None = None, *, samples: int = 400
 
     Raises
     ------
+    TypeError
+        ``result`` is neither a PlanResult nor a Deconfliction, or ``samples`` not an integer.
+    SdfastError (a ValueError)
+        ``samples`` outside [2, 10^6].
     ImportError
         matplotlib is not installed (the extra ``plot``).
 
@@ -316,6 +330,11 @@ def plot_plan(result: Any, path: str | Path | None = None, *, samples: int = 400
     >>> [line.get_label() for line in ax.lines if not line.get_label().startswith("_")]
     ['plan', 'leader']
     """
+    _check_drawable(result)
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)):
+        raise TypeError(f"samples: expected an integer, got {type(samples).__name__}")
+    if not 2 <= samples <= 10**6:
+        raise SdfastError(f"samples: must be in [2, 1000000], got {samples}")
     plt = _pyplot()
     own = ax is None
     if own:
