@@ -271,10 +271,11 @@ impl Aircraft {
         }
         // A matched plan is also a free-heading plan.
         for (code, &(shape, path)) in MATCHED.iter().enumerate() {
+            // The same for both speed families.
+            let wiggles = self.wiggles(&matched, shape);
             for bang in [Bang::Rise, Bang::Fall] {
                 let mut guesses = self.matched_guesses(&matched, shape, path, bang);
-                guesses.extend(self.wiggles(&matched, shape));
-                let wiggles = self.wiggles(&matched, shape);
+                guesses.extend_from_slice(&wiggles);
                 for (k, x0) in guesses {
                     if let Some(s) = matched.solve(shape, bang, k, &x0) {
                         found.push((code as u8 + 1, s));
@@ -283,7 +284,7 @@ impl Aircraft {
                 // Three speed phases: the first switch a third unknown (CSC words, where the
                 // straight gives the costate's direction).
                 if matches!(shape, Shape::Csc(..)) && self.accel.is_some() {
-                    for (k, x0) in wiggles {
+                    for &(k, x0) in &wiggles {
                         let x = [x0[0], x0[1], 0.25 * x0[1]];
                         if let Some(s) = matched.solve(shape, bang, k, &x) {
                             found.push((code as u8 + 1, s));
