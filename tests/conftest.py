@@ -14,7 +14,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 import pytest  # noqa: E402
 
-# Tests of over a minute each (the aircraft model's standby optimizations) run with the
+# Long tests (the aircraft model's standby optimizations, missions flown on the 6-DOF model) run with the
 # thorough profile, as CI runs, or with SDFAST_SLOW=1; the README's command skips them.
 SLOW = os.environ.get("HYPOTHESIS_PROFILE") == "thorough" or os.environ.get("SDFAST_SLOW") == "1"
 

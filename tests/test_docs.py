@@ -101,7 +101,10 @@ def sdfast_commands() -> list[str]:
     return list(dict.fromkeys(out))
 
 
-@pytest.mark.parametrize("command", sdfast_commands())
+# A mission flown on the 6-DOF model takes 15 s or more: CI runs it (the slow marker).
+@pytest.mark.parametrize(
+    "command", [pytest.param(c, marks=pytest.mark.slow) if "--flight-model jsbsim" in c else c for c in sdfast_commands()]
+)
 def test_sdfast_command_runs_as_written(tmp_path, command):
     needs_jsbsim(command)
     args = command.split()[1:]

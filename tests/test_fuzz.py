@@ -3,8 +3,8 @@ oracle: a result whose numbers are all finite, or a TypeError / ValueError whose
 starts with the name of an argument (``name:``, ``name[3]:``). Anything else (another
 exception, a panic, an infinity or NaN passed off as an answer) fails.
 
-Each test draws a number of cases per profile: about 10^4 inputs in all with the ``ci``
-profile, 10^5 with ``thorough``. Every call runs in a child process (tests/sandbox.py): a
+Each test draws a number of cases per profile: about 4 x 10^3 inputs in all with the ``ci``
+profile (10^4 under SDFAST_SLOW=1, as CI runs), 10^5 with ``thorough``. Every call runs in a child process (tests/sandbox.py): a
 crash or a hang fails its test, with the input, instead of ending the run.
 """
 
@@ -25,7 +25,8 @@ import sdfast
 from sandbox import Sandbox
 
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
-EXAMPLES = {"ci": 300, "dev": 100, "thorough": 7000}.get(PROFILE, 300)
+# The README's command draws 120 inputs per entry point; CI (SDFAST_SLOW=1) draws 300.
+EXAMPLES = {"ci": 300 if os.environ.get("SDFAST_SLOW") == "1" else 120, "dev": 100, "thorough": 7000}.get(PROFILE, 120)
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=PROFILE != "thorough",
                 suppress_health_check=list(HealthCheck))  # fmt: skip
 
