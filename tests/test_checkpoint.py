@@ -74,7 +74,7 @@ def _child(tmp_path: Path, executor: str, directory: Path | None, kill_after: in
     return 0, json.loads(out.read_text())
 
 
-@pytest.mark.parametrize("executor", ["pool", "cluster"])
+@pytest.mark.parametrize("executor", ["pool", pytest.param("cluster", marks=pytest.mark.slow)])
 def test_a_run_killed_partway_resumes_to_the_same_bytes(tmp_path, executor):
     if executor == "cluster":
         pytest.importorskip("distributed")

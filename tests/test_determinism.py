@@ -7,6 +7,8 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
+
 import sdfast
 
 SCRIPT = r"""
@@ -67,6 +69,7 @@ def run(threads: int, workers: str) -> list[str]:
     return proc.stdout.split()
 
 
+@pytest.mark.slow  # processes and a cold start (CI runs it)
 def test_bits_do_not_depend_on_the_thread_count_or_workers():
     reference = run(1, "none")
     assert len(reference) == 9

@@ -146,6 +146,7 @@ def test_mission_level_runs(client):
     assert sdfast.mission_result(m, sdfast.time_costs(m), plan.run()).as_dict()["scenarios"] == local.scenarios
 
 
+@pytest.mark.slow  # processes and a cold start (CI runs it)
 def test_cli_local_cluster_equals_the_in_process_run(tmp_path):
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     assert run("run", "example4", "--json", str(a)).returncode == 0

@@ -3,7 +3,10 @@
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow  # processes and a cold start (CI runs it)
 def test_core_stub_matches_the_extension():
     proc = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "sdfast._core", "--ignore-missing-stub"],
@@ -14,6 +17,7 @@ def test_core_stub_matches_the_extension():
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
+@pytest.mark.slow  # processes and a cold start (CI runs it)
 def test_package_type_checks():
     proc = subprocess.run(
         [sys.executable, "-m", "mypy", "-p", "sdfast", "--ignore-missing-imports"],
