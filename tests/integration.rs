@@ -1,6 +1,7 @@
-//! The Rust core's integration tests as one test binary: each file of tests/ is a module
-//! here (the files stay where they are, with their proptest regression files). One binary is
-//! one link, which keeps `cargo test --release` to one optimized build of the tests.
+//! The Rust core's tests of its public API: each file of tests/ is a module here, and this
+//! file a module of the library's own test binary (rust/src/lib.rs, under cfg(test)). The
+//! files stay where they are, with their proptest regression files; they use the crate as
+//! `sdfast::...`. One test binary keeps `cargo test --release` to one build of the crate.
 
 #[path = "assign.rs"]
 mod assign;

@@ -307,3 +307,15 @@ fn errors_name_the_argument() {
         .to_string()
         .starts_with("tol:"));
 }
+
+#[test]
+fn the_crate_example_holds() {
+    // The example of rust/src/lib.rs, word for word: UAV 2 of the thesis' Example 4.
+    let slots = [0.0, 1000.0, 1000.0, 1000.0, 1000.0, 0.0];
+    let weights = [0.5, 0.25, 0.25];
+    let (x, _segment, solution) =
+        geometric_median(&slots, Some(&weights), 2, &Options::default()).unwrap();
+    assert_eq!(x, vec![0.0, 1000.0]);
+    assert_eq!(solution.vertex, 0);
+    assert_eq!(solution.gap, 0.0);
+}

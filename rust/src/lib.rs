@@ -14,6 +14,10 @@
 //! ```
 // Checks such as `!(x > 0.0)` are meant to reject NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// The Rust tests of tests/ are modules of the library's own test binary, written against the
+// public API as `sdfast::...` (one build of the crate for `cargo test`).
+#[cfg(test)]
+extern crate self as sdfast;
 pub mod assign;
 pub mod avoid;
 pub mod collision;
@@ -22,6 +26,9 @@ pub mod density;
 pub mod energy;
 pub mod error;
 pub mod flight;
+#[cfg(test)]
+#[path = "../../tests/integration.rs"]
+mod integration;
 // The thesis' straight-line and turn-aware models, under the names they have always had.
 pub use flight::straight as motion;
 pub use flight::turn;
