@@ -236,6 +236,9 @@ fn compass(
                     fx = ft;
                     x.copy_from_slice(&trial);
                     moved = true;
+                    // The other sign leads back to where this step came from, which was
+                    // worse: not evaluated again.
+                    break;
                 }
             }
         }
@@ -270,33 +273,118 @@ pub fn local_standby(
     time: &dyn Fn(&[f64]) -> f64,
     rtol: f64,
 ) -> (Vec<f64>, f64) {
-    let span = points
-        .chunks(d)
-        .flat_map(|a| {
-            points
-                .chunks(d)
-                .map(move |b| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>())
-        })
-        .fold(0.0f64, f64::max)
-        .sqrt()
-        .max(1e-300);
-    let f = |x: &[f64]| expected(points, q, x, time);
-    // The search stays within a span of the slots' bounding box (and of the start).
-    let bound = |pick: fn(f64, f64) -> f64, margin: f64| -> Vec<f64> {
-        (0..d)
-            .map(|a| points.chunks(d).map(|p| p[a]).fold(start[a], pick) + margin)
-            .collect()
-    };
-    let (lo, hi) = (bound(f64::min, -span), bound(f64::max, span));
+    let search = Search::new(points, q, d, start, time);
     let mut best = (start.to_vec(), f64::INFINITY);
-    for cand in std::iter::once(start).chain(points.chunks(d)) {
-        let mut x = cand.to_vec();
-        let fx = compass(&f, &mut x, (&lo, &hi), 0.05 * span, rtol * span);
-        if fx < best.1 {
-            best = (x, fx);
+    for cand in search.candidates() {
+        let found = search.refine(cand, 0.05, rtol);
+        if found.1 < best.1 {
+            best = found;
         }
     }
     best
+}
+
+/// Step (share of the span) down to which [`screened_standby`] searches from every candidate.
+const SCREEN_STEP: f64 = 0.01;
+
+/// [`local_standby`] for a costly `time` (the aircraft model's plans): every candidate is
+/// searched down to steps of [`SCREEN_STEP`] of the span, and only the `keep` best go on to
+/// `rtol`. About a third of the evaluations; the same answer unless a candidate that trails
+/// at 1 % of the span overtakes after it.
+pub fn screened_standby(
+    points: &[f64],
+    q: &[f64],
+    d: usize,
+    start: &[f64],
+    time: &dyn Fn(&[f64]) -> f64,
+    rtol: f64,
+    keep: usize,
+) -> (Vec<f64>, f64) {
+    let search = Search::new(points, q, d, start, time);
+    let coarse = SCREEN_STEP.max(rtol);
+    let mut screened: Vec<(Vec<f64>, f64)> = search
+        .candidates()
+        .map(|cand| search.refine(cand, 0.05, coarse))
+        .collect();
+    // Ascending expected time; NaN (never expected: times are +inf when unplannable) last.
+    screened.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut best = (start.to_vec(), f64::INFINITY);
+    for (x, _) in screened.iter().take(keep.max(1)) {
+        let found = search.refine(x, coarse, rtol);
+        if found.1 < best.1 {
+            best = found;
+        }
+    }
+    best
+}
+
+/// A set's compass searches: its objective, span and search box.
+struct Search<'a> {
+    points: &'a [f64],
+    q: &'a [f64],
+    d: usize,
+    start: &'a [f64],
+    time: &'a dyn Fn(&[f64]) -> f64,
+    span: f64,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl<'a> Search<'a> {
+    fn new(
+        points: &'a [f64],
+        q: &'a [f64],
+        d: usize,
+        start: &'a [f64],
+        time: &'a dyn Fn(&[f64]) -> f64,
+    ) -> Self {
+        let span = points
+            .chunks(d)
+            .flat_map(|a| {
+                points
+                    .chunks(d)
+                    .map(move |b| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>())
+            })
+            .fold(0.0f64, f64::max)
+            .sqrt()
+            .max(1e-300);
+        // The search stays within a span of the slots' bounding box (and of the start).
+        let bound = |pick: fn(f64, f64) -> f64, margin: f64| -> Vec<f64> {
+            (0..d)
+                .map(|a| points.chunks(d).map(|p| p[a]).fold(start[a], pick) + margin)
+                .collect()
+        };
+        let (lo, hi) = (bound(f64::min, -span), bound(f64::max, span));
+        Search {
+            points,
+            q,
+            d,
+            start,
+            time,
+            span,
+            lo,
+            hi,
+        }
+    }
+
+    /// The start, then each data point.
+    fn candidates(&self) -> impl Iterator<Item = &'a [f64]> {
+        std::iter::once(self.start).chain(self.points.chunks(self.d))
+    }
+
+    /// Compass search from `x` with steps from `first` down to `last` (shares of the span).
+    fn refine(&self, x: &[f64], first: f64, last: f64) -> (Vec<f64>, f64) {
+        let f = |y: &[f64]| expected(self.points, self.q, y, self.time);
+        let mut x = x.to_vec();
+        let fx = compass(
+            &f,
+            &mut x,
+            (&self.lo, &self.hi),
+            first * self.span,
+            last * self.span,
+        );
+        (x, fx)
+    }
 }
 
 /// Objective of the formation-level standby: `sum_b q_b max_i tau_i(P_ib - x_i)` over

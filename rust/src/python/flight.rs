@@ -170,7 +170,7 @@ pub(super) fn aircraft_standby_batch<'py>(
                         return Err(interrupted());
                     }
                     let time = |d: &[f64]| ac.plan(d).map_or(f64::INFINITY, |p| p.time);
-                    Ok(standby::local_standby(
+                    Ok(standby::screened_standby(
                         &p[i * m * dim..(i + 1) * m * dim],
                         &q[i * m..(i + 1) * m],
                         dim,
@@ -179,6 +179,8 @@ pub(super) fn aircraft_standby_batch<'py>(
                         // 1e-4 of the slots' span (1.6 cm over 160 m): a plan's time has kinks
                         // in the slot, and finer steps cost halvings, not precision that matters.
                         1e-4,
+                        // The two best after screening: one plan costs about a millisecond.
+                        2,
                     ))
                 })
                 .collect::<crate::error::Result<Vec<_>>>()

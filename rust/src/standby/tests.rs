@@ -84,3 +84,35 @@ fn batch_times_are_the_expected_time_at_each_point() {
         }
     }
 }
+
+/// The screened multi-start is never worse than any of its candidates (the start and the
+/// data points), and on a convex time (constant speed: one optimum) reaches the full
+/// multi-start's value.
+#[test]
+fn screened_standby_keeps_the_best_candidate_and_the_convex_optimum() {
+    let mut rng = StdRng::seed_from_u64(11);
+    let accelerating = Speeds::new(5.0, 20.0, Some(2.0)).unwrap();
+    let constant = Speeds::new(5.0, 20.0, None).unwrap();
+    for case in 0..200 {
+        let m = 2 + case % 6;
+        let points: Vec<f64> = (0..m * 2)
+            .map(|_| rng.random_range(-100.0..100.0))
+            .collect();
+        let q: Vec<f64> = (0..m).map(|_| rng.random_range(0.1..1.0)).collect();
+        let start: Vec<f64> = (0..2).map(|_| rng.random_range(-50.0..50.0)).collect();
+        let time = |v: &[f64]| accelerating.switch_time(v);
+        let (x, fx) = screened_standby(&points, &q, 2, &start, &time, 1e-8, 2);
+        assert_eq!(fx, expected(&points, &q, &x, &time), "case {case}");
+        let candidates = std::iter::once(&start[..]).chain(points.chunks(2));
+        for c in candidates {
+            assert!(fx <= expected(&points, &q, c, &time), "case {case}: {fx}");
+        }
+        let time = |v: &[f64]| constant.switch_time(v);
+        let (_, screened) = screened_standby(&points, &q, 2, &start, &time, 1e-10, 2);
+        let (_, full) = local_standby(&points, &q, 2, &start, &time, 1e-10);
+        assert!(
+            (screened - full).abs() <= 1e-7 * full,
+            "case {case}: {screened} against {full}"
+        );
+    }
+}
