@@ -50,7 +50,9 @@ def deconfliction_text(d: Any) -> str:
     model = "aircraft model" if d.model == "aircraft" else "straight lines"
     pair = " / ".join(map(str, d.closest_pair))
     lines = [
-        f"Deconfliction of {n} UAVs ({model}), safety distance {d.safety_distance:g} m",
+        f"Deconfliction of {n} UAVs ({model}), safety distance {d.safety_distance:g} m"
+        + (f" (planned {d.safety_distance + 2 * d.tracking_margin:g} m: a {d.tracking_margin:g} m tracking margin)"
+           if d.tracking_margin > 0 else ""),
         f"  makespan {d.makespan:.2f} s ({d.free_makespan:.2f} s if all left at once); least separation "
         f"{d.min_separation:.2f} m, {pair} at {d.closest_time:.2f} s",
     ]

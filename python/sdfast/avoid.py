@@ -70,6 +70,11 @@ class Deconfliction(HtmlReport):
     closest_time : float
         When it occurs (s after the command).
     safety_distance : float
+    tracking_margin : float
+        How far a flight may stray from its plan (m): the plans keep ``safety_distance + 2
+        tracking_margin``, so flights within the margin of their plans keep
+        ``safety_distance``. The aircraft model's default covers sdfast's plan tracking
+        (:func:`sdfast.simulate_switch` with ``guidance="plan"``), which strays by under 1 mm.
     model : str
         "aircraft" or "thesis" (straight lines).
 
@@ -106,6 +111,7 @@ class Deconfliction(HtmlReport):
     acceleration: float | None
     names: tuple[str, ...]
     omega_max: float | None = None
+    tracking_margin: float = 0.0
 
     def __repr__(self) -> str:
         return deconfliction_text(self)
@@ -142,7 +148,8 @@ class Deconfliction(HtmlReport):
         return p[..., :dim]
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "uavs": [{"name", "start",
+        """JSON-ready: ``{"makespan", "free_makespan", "min_separation", "safety_distance",
+        "tracking_margin", "uavs": [{"name", "start",
         "target", "via", "delay", "time", "segments"}]}`` (segments without padding; None for
         straight lines; ``via`` None for a direct flight)."""
         uavs = []
@@ -156,6 +163,7 @@ class Deconfliction(HtmlReport):
                          "delay": float(self.delay[i]), "time": float(self.time[i]), "segments": seg})  # fmt: skip
         return {"makespan": self.makespan, "free_makespan": self.free_makespan, "lower_bound": self.lower_bound,
                 "min_separation": self.min_separation if math.isfinite(self.min_separation) else None,
+                "safety_distance": self.safety_distance, "tracking_margin": self.tracking_margin,
                 "uavs": uavs}  # fmt: skip
 
 
@@ -206,14 +214,28 @@ def named_uavs(message: str, names: tuple[str, ...]) -> str:
                   message)  # fmt: skip
 
 
+#: The aircraft model's default tracking margin (m): sdfast's plan tracking at dt = 0.01 s
+#: strays from the plans of the hard-switch suite by at most 0.8 mm (swaps, rings, columns,
+#: lines; tests/test_avoid_tracked.py flies them all); a centimetre is over ten times that.
+TRACKING_MARGIN = 0.01
+
+
+def default_margin(model: dict[str, Any]) -> float:
+    """The default tracking margin: :data:`TRACKING_MARGIN` for the aircraft model, 0 for
+    the thesis' straight lines (which no tracker flies)."""
+    return 0.0 if model["omega_max"] is None else TRACKING_MARGIN
+
+
 def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: float, *, leader: bool,
-                    order: list[int] | None, model: dict[str, Any],
-                    names: tuple[str, ...] | None = None) -> list[Deconfliction | str]:  # fmt: skip
+                    order: list[int] | None, model: dict[str, Any], names: tuple[str, ...] | None = None,
+                    margin: float | None = None) -> list[Deconfliction | str]:  # fmt: skip
     """Safe plans of B switches, ``start``, ``target`` (B, N, D) validated: a
     :class:`Deconfliction` each, or the message of a switch that cannot be planned (its UAVs
-    named by ``names``, default "UAV 1", ...)."""
+    named by ``names``, default "UAV 1", ...). ``margin``: the tracking margin (default
+    :func:`default_margin` of the model)."""
+    margin = default_margin(model) if margin is None else margin
     r = _core.deconflict_batch(np.ascontiguousarray(start, dtype=float), np.ascontiguousarray(target, dtype=float),
-                               safety_distance, leader, order, model["leader_speed"], model["max_speed"],
+                               safety_distance + 2 * margin, leader, order, model["leader_speed"], model["max_speed"],
                                model["min_speed"], model["acceleration"], model["omega_max"], model["delay"],
                                model["climb_rate"], model["matched"])  # fmt: skip
     n = start.shape[1]
@@ -244,7 +266,7 @@ def deconflict_many(start: np.ndarray, target: np.ndarray, safety_distance: floa
             closest_pair=(name(int(r["pair"][k, 0])), name(int(r["pair"][k, 1]))),
             closest_time=float(r["closest_time"][k]), safety_distance=safety_distance,
             model="thesis" if lines else "aircraft", leader_speed=vl, top_speed=model["max_speed"], start_speed=slot_speed,
-            acceleration=model["acceleration"], names=names, omega_max=model["omega_max"],
+            acceleration=model["acceleration"], names=names, omega_max=model["omega_max"], tracking_margin=margin,
         ))  # fmt: skip
     return out
 
@@ -265,6 +287,7 @@ def deconflict(
     heading: str = "matched",
     priority: Any = None,
     names: Any = None,
+    tracking_margin: float | None = None,
 ) -> Deconfliction:
     """Plan one switch of N UAVs so that every pair, and with ``leader`` every UAV and the
     leader (at the leader-frame origin), stay at least ``safety_distance`` apart at every
@@ -298,6 +321,11 @@ def deconflict(
     names : sequence of str, optional
         The UAVs' names in results and messages (default "UAV 1", ..., "UAV N": row 0 is
         "UAV 1").
+    tracking_margin : float, optional
+        How far a flight may stray from its plan (m, >= 0): the plans keep
+        ``safety_distance + 2 tracking_margin`` apart, from each other and from the leader.
+        Default 0.01 m for the aircraft model (sdfast's plan tracking strays by
+        under 1 mm), 0 for straight lines.
 
     Returns
     -------
@@ -306,7 +334,7 @@ def deconflict(
     Raises
     ------
     SdfastError
-        Starts or targets closer than ``safety_distance``, or a switch no plan of the search
+        Starts or targets closer than ``safety_distance`` (plus twice the tracking margin), or a switch no plan of the search
         clears (the message names the UAVs).
 
     Examples
@@ -324,8 +352,9 @@ def deconflict(
         raise SdfastError(f"target: expected shape {a.shape}, like start, got {b.shape}")
     limit = positive_float(safety_distance, "safety_distance")
     model = _model(leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, heading)
+    margin = None if tracking_margin is None else real(tracking_margin, "tracking_margin", low=0.0)
     r = deconflict_many(a[None], b[None], limit, leader=boolean(leader, "leader"), order=_order(priority, a.shape[0]),
-                        model=model, names=uav_names(names, a.shape[0]))[0]  # fmt: skip
+                        model=model, names=uav_names(names, a.shape[0]), margin=margin)[0]  # fmt: skip
     if isinstance(r, str):
         raise SdfastError(r)
     return r

@@ -199,7 +199,9 @@ def print_avoidance(rep: AvoidanceReport, out: TextIO) -> None:
     """The formation with collision-free switches beside the free ones, and the switches
     that had to wait or detour."""
     least = f"{rep.min_separation:.2f} m" if math.isfinite(rep.min_separation) else "none (one UAV)"
-    print(f"\n  collision-free reconfiguration: safety distance {rep.safety_distance:g} m from every UAV and the "
+    margin = max((sw.plan.tracking_margin for sw in rep.switches), default=0.0)
+    planned = f" (planned with a {margin:g} m tracking margin)" if margin > 0 else ""
+    print(f"\n  collision-free reconfiguration: safety distance {rep.safety_distance:g} m{planned} from every UAV and the "
           f"leader, {len(rep.switches)} switches planned; least separation {least}", file=out)  # fmt: skip
     print(f"  {'formation':<22}{'t0 (s)':>9}{'mean tp (s)':>12}{'Delta_avgT':>12}{'A2 faster':>11}", file=out)
     for label, s in (("without avoidance", rep.free), ("with avoidance", rep.safe)):

@@ -74,6 +74,8 @@ class AvoidanceReport(HtmlReport):
     safety_distance : float
     model : str
     switches : list of AvoidedSwitch
+        Each with its plan; a plan's ``tracking_margin`` says how far flights may stray from
+        it and still keep the safety distance.
     min_separation : float
     safe, free : ScenarioStats
         The formation's statistics with and without avoidance.
