@@ -157,14 +157,17 @@ def test_flown_costs_on_the_6dof_model_match_the_kinematic_flights(tmp_path):
 
 
 def test_safe_plans_flown_keep_the_safety_distance_given_the_margin():
-    """The avoidance planner's margin covers the tracking error: switches deconflicted at the
-    safety distance plus a margin of the tracking target, flown on the 6-DOF model, keep the
-    safety distance between the UAVs and to the leader."""
+    """The avoidance planner's margin covers the tracking error: switches deconflicted with
+    a tracking margin of half the tracking target (plans at the safety distance plus the
+    target), flown on the 6-DOF model, stray less than the margin and keep the safety distance
+    between the UAVs and to the leader."""
     safety = 10.0
     slots = MISSION.slots[..., :2]
     for i, j in ((0, 2), (1, 2), (2, 1), (4, 2)):
-        plan = sdfast.deconflict(slots[:, i], slots[:, j], safety_distance=safety + TRACK, **CUB)
+        plan = sdfast.deconflict(slots[:, i], slots[:, j], safety_distance=safety, tracking_margin=TRACK / 2, **CUB)
+        assert plan.min_separation >= safety + TRACK
         flown = sixdof.fly_deconfliction(plan, min_speed=CUB["min_speed"])
+        assert float(np.max(flown.tracking_error)) <= plan.tracking_margin
         least = min(flown.separation, float(np.min(flown.leader_separation)))
         assert least >= safety, (i, j, least)
         # Two aircraft each within their tracking error of the certified flights.
