@@ -22,7 +22,7 @@ SLOW = os.environ.get("HYPOTHESIS_PROFILE") == "thorough" or os.environ.get("SDF
 def pytest_collection_modifyitems(config, items):
     if SLOW:
         return
-    skip = pytest.mark.skip(reason="over a minute: HYPOTHESIS_PROFILE=thorough or SDFAST_SLOW=1 runs it")
+    skip = pytest.mark.skip(reason="long: HYPOTHESIS_PROFILE=thorough or SDFAST_SLOW=1 runs it")
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip)

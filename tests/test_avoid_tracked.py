@@ -90,3 +90,17 @@ def test_the_margin_is_the_users_and_says_so():
     assert lines.tracking_margin == 0.0 and "margin" not in repr(lines)
     with pytest.raises(sdfast.SdfastError, match="^tracking_margin"):
         sdfast.deconflict(start, target, safety_distance=R, tracking_margin=-1.0, **FIXED_WING)
+
+
+def test_a_mission_file_sets_the_margin(tmp_path):
+    text = sdfast.examples.path("fixed_wing").read_text()
+    path = tmp_path / "margin.toml"
+    path.write_text(text.replace('model = "aircraft"', 'model = "aircraft"\ntracking_margin = 0.5', 1))
+    mission = sdfast.load_mission(path)
+    assert mission.tracking_margin == 0.5
+    report = sdfast.avoidance_report(mission, R)
+    assert all(sw.plan.tracking_margin == 0.5 for sw in report.switches)
+    assert report.min_separation >= R + 1.0
+    path.write_text(text.replace('model = "aircraft"', 'model = "aircraft"\ntracking_margin = -1', 1))
+    with pytest.raises(sdfast.MissionError, match="^tracking_margin"):
+        sdfast.load_mission(path)

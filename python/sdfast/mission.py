@@ -12,6 +12,7 @@ give array positions from 0, as ``uav[1].slots[2]``)::
     idle_time = 70.0          # optional, s: finite idle time, needed for the energy
     return_speed = 20.0       # optional, m/s or "optimal" (needs [aircraft]); default max_speed
     safety_distance = 50.0    # optional, m: screen every switch for close approaches
+    tracking_margin = 1.0     # optional, m: how far flights may stray from safe plans
     omega_max = 0.5           # optional, rad/s: turn-aware times (2-D slots; see docs/model.md)
     heading = "matched"       # optional, with omega_max: "matched" (default) or "free"
     delay = 0.2               # optional, s, with omega_max: actuator delay before a turn
@@ -72,6 +73,7 @@ _KEYS = {
     "idle_time",
     "return_speed",
     "safety_distance",
+    "tracking_margin",
     "aircraft",
     "markov",
     "formation",
@@ -222,6 +224,11 @@ class Mission:
         A Markov command model (see :func:`sdfast.markov_report`).
     safety_distance : float, optional
         Screen every switch for pairs of UAVs closer than this (m).
+    tracking_margin : float, optional
+        How far a flight may stray from its collision-free plan (m, >= 0): avoidance plans
+        for ``safety_distance`` plus twice it (:func:`sdfast.deconflict`). Default 0.01 m
+        with the aircraft model (sdfast's own plan tracking), 0 on straight lines; about 1 m
+        covers a JSBSim 6-DOF aircraft's tracking in its identified envelope.
     assignment : str
         "fixed" (default, the thesis): UAV i always takes ``slots[i, j]``. "bottleneck", "sum"
         or "capt": the UAVs are interchangeable, formation j is the set of points
@@ -270,6 +277,7 @@ class Mission:
     aircraft: Aircraft | None = None
     markov: MarkovSpec | None = None
     safety_distance: float | None = None
+    tracking_margin: float | None = None
     assignment: str = "fixed"
     formation_names: tuple[str, ...] = field(default=())
     omega_max: float | None = None
@@ -317,6 +325,8 @@ class Mission:
             set_(self, "idle_time", _number(self.idle_time, "idle_time"))
         if self.safety_distance is not None:
             set_(self, "safety_distance", _number(self.safety_distance, "safety_distance", positive=True))
+        if self.tracking_margin is not None:
+            set_(self, "tracking_margin", _number(self.tracking_margin, "tracking_margin"))
         if self.aircraft is not None and not isinstance(self.aircraft, Aircraft):
             raise MissionError(f"aircraft: expected an sdfast.Aircraft, got {type(self.aircraft).__name__}")
         if self.markov is not None:
@@ -432,6 +442,7 @@ class Mission:
             aircraft=aircraft,
             markov=markov,
             safety_distance=data.get("safety_distance"),
+            tracking_margin=data.get("tracking_margin"),
             assignment=data.get("assignment", "fixed"),
             formation_names=tuple(fnames),
             omega_max=data.get("omega_max"),

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from .._html import HtmlReport
-from ..avoid import Deconfliction, deconflict_many
+from ..avoid import Deconfliction, deconflict_many, default_margin
 from ..costs import (
     CostModel,
     aircraft_model,
@@ -108,6 +108,11 @@ class AvoidanceReport(HtmlReport):
                 "standby": self.standby.tolist(),
                 "formation": {"avoidance": stats_keys(self.safe), "free": stats_keys(self.free)},
                 "switches": [s.as_dict() for s in self.switches]}  # fmt: skip
+
+
+def _margin(mission: Mission, model: dict[str, Any]) -> float:
+    """The mission's tracking margin, else the model's default."""
+    return default_margin(model) if mission.tracking_margin is None else mission.tracking_margin
 
 
 def _model(mission: Mission) -> dict[str, Any]:
@@ -275,6 +280,7 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     if free_slots and mission.idle_time is not None:
         raise MissionError("idle_time: avoidance with interchangeable UAVs plans long idle times; leave idle_time unset")
     model = _model(mission)
+    margin = _margin(mission, model)
     slots, names = mission.slots, mission.names
     forms = formation_points(mission)  # (M, N, D): formation a's slots
 
@@ -287,7 +293,9 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
         goal = sd if b is None else (forms[b] if free_slots else slots[:, b])
         return goal[assigned(mission, start, goal).perm] if free_slots else goal
 
-    sd = mission_standby(mission, standby_set(mission).points if free_slots else standby_points(mission), limit, leader=leader)
+    # The standby points keep what the plans keep: the distance and twice the margin.
+    sd = mission_standby(mission, standby_set(mission).points if free_slots else standby_points(mission),
+                         limit + 2 * margin, leader=leader)  # fmt: skip
     if free_slots:
         base, free_costs = assignment_costs(mission, standby=sd), assignment_costs(mission)
     else:
@@ -303,7 +311,7 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
             return []
         targets = [toward(p, t - 1 if t else None) for p, (_, t, _) in zip(starts, labels)]
         runs = deconflict_many(np.stack(starts), np.stack(targets), limit, leader=leader, order=None, model=model,
-                               names=None if free_slots else tuple(names))  # fmt: skip
+                               names=None if free_slots else tuple(names), margin=margin)  # fmt: skip
         out = []
         for (o, t, approach), r in zip(labels, runs):
             if isinstance(r, str):
@@ -352,8 +360,9 @@ def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_dis
     points (moved apart where they are too close), in flight order."""
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
     model = _model(mission)
+    margin = _margin(mission, model)
     slots = mission.slots
-    sd = mission_standby(mission, standby_points(mission), limit, leader=leader)
+    sd = mission_standby(mission, standby_points(mission), limit + 2 * margin, leader=leader)
     legs: list[tuple[int, int, int, np.ndarray, np.ndarray]] = []
     here = start
     for b in commands:
@@ -365,7 +374,8 @@ def avoid_scenario(mission: Mission, start: int, commands: list[int], safety_dis
         legs += [(here, 0, 2, slots[:, here - 1], sd), (0, b, 2, sd, slots[:, b - 1])]
         here = b
     runs = deconflict_many(np.stack([leg[3] for leg in legs]), np.stack([leg[4] for leg in legs]), limit,
-                           leader=leader, order=None, model=model, names=tuple(mission.names))  # fmt: skip
+                           leader=leader, order=None, model=model, names=tuple(mission.names),
+                           margin=margin)  # fmt: skip
     out = []
     for (o, t, approach, _, _), r in zip(legs, runs):
         if isinstance(r, str):
