@@ -117,7 +117,7 @@ def main() -> None:
             for j in range(5):
                 if i == j:
                     continue
-                plan = sdfast.deconflict(slots[:, i], slots[:, j], safety_distance=safety + margin, **CUB)
+                plan = sdfast.deconflict(slots[:, i], slots[:, j], safety_distance=safety, tracking_margin=margin / 2, **CUB)
                 f = sixdof.fly_deconfliction(plan, min_speed=CUB["min_speed"])
                 safe.append({"safety": safety, "margin": margin, "planned": round(plan.min_separation, 2),
                              "flown": round(min(f.separation, float(f.leader_separation.min())), 2),
@@ -126,7 +126,7 @@ def main() -> None:
     grid, refused = [], 0
     while len(grid) < 10:
         try:
-            plan = sdfast.deconflict(formation(rng, 5), formation(rng, 5), safety_distance=12.0, **CUB)
+            plan = sdfast.deconflict(formation(rng, 5), formation(rng, 5), safety_distance=10.0, tracking_margin=1.0, **CUB)
         except sdfast.SdfastError:  # a path through another UAV's start or target
             refused += 1
             continue
@@ -150,12 +150,14 @@ def main() -> None:
         }  # fmt: skip
         print("deconflicted", margin, json.dumps(out[f"deconflicted_margin_{margin:g}"]), flush=True)
     planned = sdfast.evaluate(mission).formation.delta_avg
+    hold = sdfast.evaluate(mission, sdfast.hold_costs(mission)).formation.delta_avg
     kinematic = sdfast.evaluate(mission, sdfast.flown_costs(mission)).formation.delta_avg
     t0 = time.perf_counter()
     costs = sdfast.flown_costs(mission, flight_model="jsbsim:J3Cub")
     wall = time.perf_counter() - t0
     flown = sdfast.evaluate(mission, costs).formation.delta_avg
-    out["cub_mission"] = {"delta_avg_planned": round(planned, 4), "delta_avg_flown_kinematic": round(kinematic, 4),
+    out["cub_mission"] = {"delta_avg_planned": round(planned, 4), "delta_avg_planned_hold": round(hold, 4),
+                          "delta_avg_flown_kinematic": round(kinematic, 4),
                           "delta_avg_flown_6dof": round(flown, 4), "flown_costs_wall_s": round(wall, 1),
                           "formation_switches": mission.n_formations ** 2,
                           "uavs": len(mission.names)}  # fmt: skip

@@ -154,6 +154,11 @@ def test_flown_costs_on_the_6dof_model_match_the_kinematic_flights(tmp_path):
     assert np.all(np.abs(six.transition - kinematic.transition) <= 0.02 * kinematic.transition + 0.5)
     assert np.all(np.abs(six.standby - kinematic.standby) <= 0.02 * kinematic.standby + 0.5)
     assert np.all(six.transition <= planned.transition + 0.5)
+    # Priced by the same rule (until each plan holds its slot), planned and flown agree: the
+    # formation's Delta_avgT within a point.
+    hold = sdfast.hold_costs(small)
+    delta = [sdfast.evaluate(small, c).formation.delta_avg for c in (hold, six)]
+    assert abs(delta[0] - delta[1]) <= 0.01, delta
 
 
 def test_safe_plans_flown_keep_the_safety_distance_given_the_margin():

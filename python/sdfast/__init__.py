@@ -49,7 +49,7 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
-from .costs import CostModel, assignment_costs, energy_costs, flown_costs, standby_points, standby_set, time_costs
+from .costs import CostModel, assignment_costs, energy_costs, flown_costs, hold_costs, standby_points, standby_set, time_costs
 from .density import (
     DensitySavingsResult,
     DensityStandbyResult,
@@ -190,6 +190,7 @@ __all__ = [
     "SweepResult",
     "time_costs",
     "flown_costs",
+    "hold_costs",
     "deconflict",
     "Deconfliction",
     "avoidance_report",

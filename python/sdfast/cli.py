@@ -34,7 +34,7 @@ from ._progress import Progress
 from .analyses.avoidance import avoid_scenario, mission_standby
 from .analyses.collisions import leg_label
 from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_continuous, print_flown, print_realism, print_sixdof, realism_json, realism_sections
-from .costs import CostModel, aircraft_model, flown_costs, standby_points
+from .costs import CostModel, aircraft_model, flown_costs, hold_costs, standby_points
 from .errors import InternalError
 from .continuous import ContinuousMission, evaluate_continuous
 from .kinematics import GUIDANCES
@@ -167,7 +167,7 @@ def progress_of(args: argparse.Namespace) -> Progress:
 
 # What each engine run of a command prices, for the progress line.
 PARTS = {"scenarios": "pricing the scenarios", "straight_line": "pricing the scenarios without turns",
-         "flown": "pricing the flown switches' scenarios"}  # fmt: skip
+         "flown": "pricing the flown switches' scenarios", "hold": "pricing the plans to holding their slots"}  # fmt: skip
 
 
 def _evaluate(mission: Mission, args: argparse.Namespace, part: str = "scenarios", costs: CostModel | None = None) -> MissionResult:
@@ -320,6 +320,7 @@ def run(args: argparse.Namespace) -> None:
         res = _evaluate(mission, args)
         straight = None if mission.omega_max is None else _evaluate(straight_line(mission), args, "straight_line")
         flown = _evaluate_flown(mission, args) if args.flown else None
+        hold = _evaluate(mission, args, "hold", hold_costs(mission)) if args.flown else None
         progress.stage("the idle, energy, Markov, assignment and collision sections")
         sections = realism_sections(mission, args)
         progress.stage("listing the scenarios")
@@ -330,6 +331,8 @@ def run(args: argparse.Namespace) -> None:
             doc["straight_line"] = {k: v for k, v in straight.as_dict().items() if k in ("uavs", "formation")}
         if flown is not None:
             doc["flown"] = {k: v for k, v in flown.as_dict().items() if k in ("uavs", "formation")}
+            assert hold is not None  # with --flown
+            doc["planned_hold"] = {k: v for k, v in hold.as_dict().items() if k in ("uavs", "formation")}
         if table is not None:
             doc.update(row_columns=[*mission.names, "formation"], rows=rows_json(table))
         _write_json(doc, args.json)
@@ -339,7 +342,7 @@ def run(args: argparse.Namespace) -> None:
     if straight is not None:
         print_straight_line(res, straight, sys.stdout)
     if flown is not None:
-        print_flown(res, flown, sys.stdout, _flight_model(args))
+        print_flown(res, flown, sys.stdout, _flight_model(args), hold)
     print_realism(mission, sections, sys.stdout)
     if table is not None:
         print(file=sys.stdout)

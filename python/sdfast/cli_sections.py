@@ -44,12 +44,19 @@ def print_beside(shown: MissionResult, other: MissionResult, title: str, label: 
         print(f"  {name:<12}{s.t0:>9.2f}{s.tp_mean:>12.2f}{_pct(s.delta_avg):>12}   {_pct(o.delta_avg):>{width}}", file=out)
 
 
-def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO, model: Any = None) -> None:
-    """Delta_avgT from planned and from flown switch times, row by row; ``model``: the 6-DOF
-    flight model that flew them (None: the kinematic simulator)."""
+def print_flown(planned: MissionResult, flown: MissionResult, out: TextIO, model: Any = None,
+                hold: MissionResult | None = None) -> None:  # fmt: skip
+    """Delta_avgT from flown switch times, row by row, beside the planned ones (to the
+    plans' ends) and, with ``hold``, the plans priced until they hold the slot (the rule
+    the flights are priced by); ``model``: the 6-DOF flight model that flew them (None: the
+    kinematic simulator)."""
     who = "the simulator" if model is None else f"JSBSim's {model.airframe} (6-DOF)"
     title = f"the same mission priced by flying every switch ({who} tracking each plan until it holds the slot)"
     print_beside(flown, planned, title, "planned Delta_avgT", 20, out)
+    if hold is not None and hold.formation is not None and flown.formation is not None:
+        s, h = flown.formation, hold.formation
+        print(f"  planned until each plan holds its slot (the flights' rule): Delta_avgT {_pct(h.delta_avg)}, "
+              f"flown {_pct(s.delta_avg)}", file=out)  # fmt: skip
 
 
 def _engine(args: argparse.Namespace, part: str | None = None) -> dict[str, Any]:

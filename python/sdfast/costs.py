@@ -430,15 +430,94 @@ def flown_costs(mission: Mission, *, standby: np.ndarray | None = None, flight_m
     from .sixdof import flight_model as _flight_model
 
     fm = _flight_model(flight_model)
+    return _switch_costs(mission, standby, lambda d: flown_times(mission, d, fm))
+
+
+def hold_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostModel:
+    """:func:`time_costs` with every switch priced when its plan holds the slot by the rule
+    of :func:`flown_costs` (within 1 m, 0.5 m/s and 0.1 rad of the slot state, for good): the
+    plan flown without tracking error. A plan holds its slot before its end (its last metre
+    is slow), so these are the planned times that flown times compare with.
+
+    Parameters
+    ----------
+    mission : Mission
+        With ``model = "aircraft"``.
+    standby : ndarray, shape (N, D), optional, keyword-only
+        The SD points; default :func:`sdfast.standby_points`.
+
+    Returns
+    -------
+    CostModel
+
+    Raises
+    ------
+    MissionError (a ValueError)
+        A mission without the aircraft model.
+
+    Examples
+    --------
+    >>> import sdfast
+    >>> mission = sdfast.load_mission(sdfast.examples.path("fixed_wing"))
+    >>> hold, plan = sdfast.hold_costs(mission), sdfast.time_costs(mission)
+    >>> bool((hold.transition <= plan.transition + 1e-9).all())
+    True
+    """
+    if mission.model != "aircraft":
+        raise MissionError('model: hold costs sample the aircraft model\'s plans; set model = "aircraft"')
+    return _switch_costs(mission, standby, lambda d: hold_times(mission, d))
+
+
+def _switch_costs(mission: Mission, standby: np.ndarray | None, times: Any) -> CostModel:
+    """The cost model of switch ``times`` (a function of leader-frame displacements
+    (..., D)): transitions, and the flights from the standby points or, with a finite idle
+    time, from where the planned return flights are."""
     sd = standby_points(mission) if standby is None else standby
     slots = mission.slots
-    c = with_formation(flown_times(mission, slots[:, None, :, :] - slots[:, :, None, :], fm))
+    c = with_formation(times(slots[:, None, :, :] - slots[:, :, None, :]))
     if mission.idle_time is None:
-        c0 = with_formation(flown_times(mission, slots - sd[:, None, :], fm))
+        c0 = with_formation(times(slots - sd[:, None, :]))
     else:
         reach = return_flights(mission, sd, mission.idle_time).reach
-        c0 = with_formation(flown_times(mission, slots[:, None, :, :] - reach[:, :, None, :], fm))
+        c0 = with_formation(times(slots[:, None, :, :] - reach[:, :, None, :]))
     return CostModel(mission.names, c, c0, sd)
+
+
+#: Switches sampled together by :func:`hold_times` (each a few thousand samples).
+HOLD_CHUNK = 256
+
+
+def hold_times(mission: Mission, d: np.ndarray) -> np.ndarray:
+    """Seconds until the aircraft model's plans of leader-frame displacements ``d`` (..., D)
+    enter for good the hold of :data:`FLOWN_ARRIVAL` (free heading: its radius), sampled
+    every :data:`FLOWN_DT`; 3-D as :func:`flown_times` (the climb adds nothing beyond
+    ``|dz| / climb_rate``)."""
+    kw = aircraft_model(mission)
+    horizontal = dict(kw)
+    horizontal["climb_rate"] = None  # 2-D plans: the climb is priced beside them
+    d = np.asarray(d, dtype=float)
+    flat = d[..., :2].reshape(-1, 2)
+    lo = kw["leader_speed"] if kw["min_speed"] is None else kw["min_speed"]
+    slot_speed = min(max(kw["leader_speed"], lo), kw["max_speed"])
+    rule = FLOWN_ARRIVAL
+    out = np.empty(len(flat))
+    for first in range(0, len(flat), HOLD_CHUNK):
+        part = flat[first : first + HOLD_CHUNK]
+        plan = plan_switch(np.zeros(2), part, **horizontal)
+        end = float(np.max(plan.time, initial=0.0))
+        t = np.arange(0.0, end + 2 * FLOWN_DT, FLOWN_DT)
+        track = plan.track(t)  # after its time a plan holds its slot
+        ok = np.linalg.norm(track.position - part[:, None, :], axis=-1) <= rule["arrival_radius"]
+        if kw["heading"] == "matched":
+            ok &= np.abs(track.speed - slot_speed) <= rule["speed_tolerance"]
+            ok &= np.abs(np.remainder(track.heading + np.pi, 2 * np.pi) - np.pi) <= rule["heading_tolerance"]
+        # The first sample after the last one outside the hold (0 when none is).
+        last_out = np.where(~ok, np.arange(t.size), -1).max(axis=1)
+        out[first : first + len(part)] = t[np.minimum(last_out + 1, t.size - 1)]
+    times = out.reshape(d.shape[:-1])
+    if d.shape[-1] == 3 and mission.climb_rate is not None:
+        times = np.maximum(times, np.abs(d[..., 2]) / mission.climb_rate)
+    return times
 
 
 def energy_idle_time(mission: Mission) -> float:
