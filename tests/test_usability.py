@@ -91,7 +91,10 @@ def test_a_piped_cli_run_reports_what_it_runs(monkeypatch, capsys):
     monkeypatch.setenv("SDFAST_PROGRESS_EVERY", "0.01")
     assert cli.main(["run", "fixed_wing", "--json", "-"]) == 0
     err = capsys.readouterr().err.splitlines()
-    assert err and all(ln.startswith("sdfast: pricing the scenarios") for ln in err), err
+    # A line now and then, each naming the stage it is in (a slow machine reaches the later
+    # stages between two lines as well).
+    assert err and all(ln.startswith("sdfast: ") for ln in err), err
+    assert any(ln.startswith("sdfast: pricing the scenarios") for ln in err), err
 
 
 def test_missing_matplotlib_is_reported_before_the_run(monkeypatch, capsys, tmp_path):
