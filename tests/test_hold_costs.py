@@ -40,3 +40,10 @@ def test_hold_costs_need_the_aircraft_model():
     example4 = sdfast.load_mission(sdfast.examples.path("example4"))
     with pytest.raises(sdfast.MissionError, match="^model"):
         sdfast.hold_costs(example4)
+
+
+@pytest.mark.parametrize("costs", [sdfast.hold_costs, sdfast.time_costs, sdfast.flown_costs, sdfast.energy_costs,
+                                   sdfast.assignment_costs])  # fmt: skip
+def test_a_cost_model_of_something_else_is_a_type_error(costs):
+    with pytest.raises(TypeError, match="^mission: expected an sdfast.Mission, got str"):
+        costs("fixed_wing")

@@ -340,6 +340,7 @@ def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time
     >>> model.transition[2, 0].round(2).tolist()    # the formation, from formation 1
     [0.0, 66.67, 87.57]
     """
+    _check_mission(mission)
     sd = standby_points(mission) if standby is None else standby
     c = with_formation(transition_costs(mission))
     if idle_time is None:
@@ -353,6 +354,23 @@ def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time
 #: tolerances (m/s, rad), held this long (s), in steps of FLOWN_DT (s).
 FLOWN_ARRIVAL = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
 FLOWN_DT = 0.01
+
+
+def _check_mission(mission: Any) -> None:
+    """A cost model's ``mission`` argument, or a TypeError naming it."""
+    if not isinstance(mission, Mission):
+        raise TypeError(f"mission: expected an sdfast.Mission, got {type(mission).__name__}")
+
+
+def in_hold(gap: np.ndarray, speed: np.ndarray, heading: np.ndarray, slot_speed: float, matched: bool) -> np.ndarray:
+    """Where a flight meets :data:`FLOWN_ARRIVAL`'s criterion: within its radius of the slot
+    (``gap``, m) and, for a matched heading, within its speed and heading tolerances of the
+    slot state (heading from the leader's, rad)."""
+    ok = gap <= FLOWN_ARRIVAL["arrival_radius"]
+    if matched:
+        ok &= np.abs(speed - slot_speed) <= FLOWN_ARRIVAL["speed_tolerance"]
+        ok &= np.abs(np.remainder(heading + np.pi, 2 * np.pi) - np.pi) <= FLOWN_ARRIVAL["heading_tolerance"]
+    return ok
 
 
 def flown_times(mission: Mission, d: np.ndarray, flight_model: Any = None) -> np.ndarray:
@@ -427,6 +445,7 @@ def flown_costs(mission: Mission, *, standby: np.ndarray | None = None, flight_m
     >>> sdfast.flown_costs(mission).transition.shape
     (5, 5, 5)
     """
+    _check_mission(mission)
     from .sixdof import flight_model as _flight_model
 
     fm = _flight_model(flight_model)
@@ -463,6 +482,7 @@ def hold_costs(mission: Mission, *, standby: np.ndarray | None = None) -> CostMo
     >>> bool((hold.transition <= plan.transition + 1e-9).all())
     True
     """
+    _check_mission(mission)
     if mission.model != "aircraft":
         raise MissionError('model: hold costs sample the aircraft model\'s plans; set model = "aircraft"')
     return _switch_costs(mission, standby, lambda d: hold_times(mission, d))
@@ -499,7 +519,6 @@ def hold_times(mission: Mission, d: np.ndarray) -> np.ndarray:
     flat = d[..., :2].reshape(-1, 2)
     lo = kw["leader_speed"] if kw["min_speed"] is None else kw["min_speed"]
     slot_speed = min(max(kw["leader_speed"], lo), kw["max_speed"])
-    rule = FLOWN_ARRIVAL
     out = np.empty(len(flat))
     for first in range(0, len(flat), HOLD_CHUNK):
         part = flat[first : first + HOLD_CHUNK]
@@ -507,10 +526,8 @@ def hold_times(mission: Mission, d: np.ndarray) -> np.ndarray:
         end = float(np.max(plan.time, initial=0.0))
         t = np.arange(0.0, end + 2 * FLOWN_DT, FLOWN_DT)
         track = plan.track(t)  # after its time a plan holds its slot
-        ok = np.linalg.norm(track.position - part[:, None, :], axis=-1) <= rule["arrival_radius"]
-        if kw["heading"] == "matched":
-            ok &= np.abs(track.speed - slot_speed) <= rule["speed_tolerance"]
-            ok &= np.abs(np.remainder(track.heading + np.pi, 2 * np.pi) - np.pi) <= rule["heading_tolerance"]
+        gap = np.linalg.norm(track.position - part[:, None, :], axis=-1)
+        ok = in_hold(gap, track.speed, track.heading, slot_speed, kw["heading"] == "matched")
         # The first sample after the last one outside the hold (0 when none is).
         last_out = np.where(~ok, np.arange(t.size), -1).max(axis=1)
         out[first : first + len(part)] = t[np.minimum(last_out + 1, t.size - 1)]
@@ -566,6 +583,7 @@ def energy_costs(mission: Mission, *, standby: np.ndarray | None = None) -> Cost
     >>> model.unit, model.transition.shape, model.formation
     ('J', (2, 3, 3), False)
     """
+    _check_mission(mission)
     t_i = energy_idle_time(mission)
     assert mission.aircraft is not None  # energy_idle_time checks it
     sd = standby_points(mission) if standby is None else standby
@@ -776,6 +794,7 @@ def assignment_costs(mission: Mission, *, standby: np.ndarray | None = None, idl
     >>> model.transition.shape, model.transition[0, 0].round(2).tolist()
     ((1, 3, 3), [0.0, 66.67, 87.57])
     """
+    _check_mission(mission)
     _interchangeable(mission)
     if standby is None:
         sd = standby_set(mission).points

@@ -29,6 +29,7 @@ from ._jsbsim import Craft, check_airframe, wrap
 from ._result import OptimizeResult
 from ._validate import boolean, finite_array, positive_float
 from .errors import SdfastError
+from .costs import FLOWN_ARRIVAL, in_hold
 from .flight import MAX_PIECES, plan_switch
 
 #: The plan tracker's gains: heading (1/s), cross-track (rad/s per m, times the speed: 1/s^2),
@@ -36,7 +37,7 @@ from .flight import MAX_PIECES, plan_switch
 TRACKER = {"k_psi": 1.6, "k_cross": 0.7, "k_along": 0.4, "k_along_rate": 0.8, "preview_turn": 0.55, "preview_speed": 0.4}
 #: Holding the slot: within this radius (m), slot speed and leader's heading within these
 #: tolerances (m/s, rad), for this long (s): the kinematic flown costs' arrival.
-HOLD = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
+HOLD = FLOWN_ARRIVAL  # the flown costs' rule: one definition of holding the slot
 
 
 class FlownSwitch(OptimizeResult):
@@ -112,12 +113,10 @@ def _reference_hold(ref: dict[str, np.ndarray], target: np.ndarray, vl: float, s
                     times: np.ndarray, matched: bool = True) -> float:  # fmt: skip
     """When the reference flight enters, for good, the hold criterion of :data:`HOLD` (free
     heading: first comes within its radius)."""
-    h = HOLD
     d = np.hypot(ref["pos"][:, 0] - target[0] - vl * times, ref["pos"][:, 1] - target[1])
+    ok = in_hold(d, ref["v"], ref["psi"], slot_speed, matched)
     if not matched:
-        return float(times[np.argmax(d <= h["arrival_radius"])])
-    ok = (d <= h["arrival_radius"]) & (np.abs(ref["v"] - slot_speed) <= h["speed_tolerance"])
-    ok &= np.abs(np.remainder(ref["psi"] + np.pi, 2 * np.pi) - np.pi) <= h["heading_tolerance"]
+        return float(times[np.argmax(ok)])
     bad = np.nonzero(~ok)[0]
     return 0.0 if bad.size == 0 else float(times[min(bad[-1] + 1, len(times) - 1)])
 
