@@ -30,6 +30,7 @@ from .motion import times_of
 from .stats import ScenarioStats
 from .standby import formation_standby, standby_point
 from .flight import aircraft_standby, plan_energy, plan_switch, position_at
+from .kinematics import FLOWN_ARRIVAL, in_hold
 from .turn import turn_path, turn_standby, turn_time
 
 
@@ -352,7 +353,6 @@ def time_costs(mission: Mission, *, standby: np.ndarray | None = None, idle_time
 
 #: How a flown switch arrives: within this radius (m), slot speed and heading within these
 #: tolerances (m/s, rad), held this long (s), in steps of FLOWN_DT (s).
-FLOWN_ARRIVAL = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
 FLOWN_DT = 0.01
 
 
@@ -360,17 +360,6 @@ def _check_mission(mission: Any) -> None:
     """A cost model's ``mission`` argument, or a TypeError naming it."""
     if not isinstance(mission, Mission):
         raise TypeError(f"mission: expected an sdfast.Mission, got {type(mission).__name__}")
-
-
-def in_hold(gap: np.ndarray, speed: np.ndarray, heading: np.ndarray, slot_speed: float, matched: bool) -> np.ndarray:
-    """Where a flight meets :data:`FLOWN_ARRIVAL`'s criterion: within its radius of the slot
-    (``gap``, m) and, for a matched heading, within its speed and heading tolerances of the
-    slot state (heading from the leader's, rad)."""
-    ok = gap <= FLOWN_ARRIVAL["arrival_radius"]
-    if matched:
-        ok &= np.abs(speed - slot_speed) <= FLOWN_ARRIVAL["speed_tolerance"]
-        ok &= np.abs(np.remainder(heading + np.pi, 2 * np.pi) - np.pi) <= FLOWN_ARRIVAL["heading_tolerance"]
-    return ok
 
 
 def flown_times(mission: Mission, d: np.ndarray, flight_model: Any = None) -> np.ndarray:

@@ -394,3 +394,19 @@ def _switch_result(r: dict[str, Any], batch: tuple[int, ...], ideal: Any, vl: fl
             series["turn_rate"].append(s[:, 5])
         out.update({k: v[0] if single else v for k, v in series.items()})
     return out
+
+
+#: When a flight holds its slot, for the flown costs and the 6-DOF flights alike: within the
+#: radius (m), speed (m/s) and heading (rad) tolerances of the slot state for hold_time (s).
+FLOWN_ARRIVAL = {"arrival_radius": 1.0, "speed_tolerance": 0.5, "heading_tolerance": 0.1, "hold_time": 1.0}
+
+
+def in_hold(gap: np.ndarray, speed: np.ndarray, heading: np.ndarray, slot_speed: float, matched: bool) -> np.ndarray:
+    """Where a flight meets :data:`FLOWN_ARRIVAL`'s criterion: within its radius of the slot
+    (``gap``, m) and, for a matched heading, within its speed and heading tolerances of the
+    slot state (heading from the leader's, rad)."""
+    ok = gap <= FLOWN_ARRIVAL["arrival_radius"]
+    if matched:
+        ok &= np.abs(speed - slot_speed) <= FLOWN_ARRIVAL["speed_tolerance"]
+        ok &= np.abs(np.remainder(heading + np.pi, 2 * np.pi) - np.pi) <= FLOWN_ARRIVAL["heading_tolerance"]
+    return ok

@@ -29,7 +29,7 @@ from ._jsbsim import Craft, check_airframe, wrap
 from ._result import OptimizeResult
 from ._validate import boolean, finite_array, positive_float
 from .errors import SdfastError
-from .costs import FLOWN_ARRIVAL, in_hold
+from .kinematics import FLOWN_ARRIVAL, in_hold
 from .flight import MAX_PIECES, plan_switch
 
 #: The plan tracker's gains: heading (1/s), cross-track (rad/s per m, times the speed: 1/s^2),
