@@ -17,6 +17,8 @@ mod kinematics;
 mod median;
 #[path = "never_panic.rs"]
 mod never_panic;
+#[path = "plan_map.rs"]
+mod plan_map;
 #[path = "realism.rs"]
 mod realism;
 #[path = "scenario.rs"]

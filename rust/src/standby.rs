@@ -318,6 +318,83 @@ pub fn screened_standby(
     best
 }
 
+/// [`screened_standby`] for `sets` sets at once (`points` `(sets, M, D)`, `q` `(sets, M)`,
+/// `starts` `(sets, D)`), every candidate's screening a task of its own, so that two cores
+/// share a few costly sets evenly. `time()` makes a set's time function for one task (each
+/// task its own, e.g. with its own plan map); `stop()` ends the work early (None then).
+#[allow(clippy::too_many_arguments)]
+pub fn screened_standby_sets<T: Fn(&[f64]) -> f64>(
+    points: &[f64],
+    q: &[f64],
+    d: usize,
+    starts: &[f64],
+    time: &(dyn Fn() -> T + Sync),
+    rtol: f64,
+    keep: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<Vec<(Vec<f64>, f64)>> {
+    let sets = starts.len() / d.max(1);
+    let m = if sets == 0 { 0 } else { q.len() / sets };
+    let set = |i: usize| {
+        (
+            &points[i * m * d..(i + 1) * m * d],
+            &q[i * m..(i + 1) * m],
+            &starts[i * d..(i + 1) * d],
+        )
+    };
+    let coarse = SCREEN_STEP.max(rtol);
+    // (set, candidate): the start, then each data point.
+    let tasks: Vec<(usize, usize)> = (0..sets)
+        .flat_map(|i| (0..=m).map(move |c| (i, c)))
+        .collect();
+    let screened: Vec<(usize, Vec<f64>, f64)> = tasks
+        .into_par_iter()
+        .map(|(i, c)| {
+            if stop() {
+                return None;
+            }
+            let (p, w, x0) = set(i);
+            let f = time();
+            let search = Search::new(p, w, d, x0, &f);
+            let cand = search.candidates().nth(c).expect("a candidate");
+            let (x, fx) = search.refine(cand, 0.05, coarse);
+            Some((i, x, fx))
+        })
+        .collect::<Option<_>>()?;
+    // Per set, the `keep` best after screening, ascending (NaN never expected: +inf last).
+    let mut refine: Vec<(usize, Vec<f64>)> = Vec::new();
+    for i in 0..sets {
+        let mut mine: Vec<&(usize, Vec<f64>, f64)> = screened.iter().filter(|s| s.0 == i).collect();
+        mine.sort_by(|a, b| a.2.total_cmp(&b.2));
+        refine.extend(mine.iter().take(keep.max(1)).map(|s| (i, s.1.clone())));
+    }
+    let found: Vec<(usize, Vec<f64>, f64)> = refine
+        .into_par_iter()
+        .map(|(i, x)| {
+            if stop() {
+                return None;
+            }
+            let (p, w, x0) = set(i);
+            let f = time();
+            let (x, fx) = Search::new(p, w, d, x0, &f).refine(&x, coarse, rtol);
+            Some((i, x, fx))
+        })
+        .collect::<Option<_>>()?;
+    Some(
+        (0..sets)
+            .map(|i| {
+                let mut best = (starts[i * d..(i + 1) * d].to_vec(), f64::INFINITY);
+                for (_, x, fx) in found.iter().filter(|s| s.0 == i) {
+                    if *fx < best.1 {
+                        best = (x.clone(), *fx);
+                    }
+                }
+                best
+            })
+            .collect(),
+    )
+}
+
 /// A set's compass searches: its objective, span and search box.
 struct Search<'a> {
     points: &'a [f64],

@@ -8,7 +8,8 @@
 //! from closed-form pieces by Newton's method (`word`). Every word is flyable by
 //! construction; the plan is the earliest word that solves.
 
-use super::extremal::{extremal_code, extremal_seeds, is_free, Word};
+use super::extremal::{extremal_code, extremal_seeds, is_free, Extremal, Word};
+use super::map::{keep_leads, Lead};
 use super::speed::{Bang, Profile, Rates};
 use super::word::{fly, secant, Problem, Shape, Solved};
 use crate::error::{Error, Result};
@@ -52,6 +53,16 @@ pub struct Plan {
 pub struct StartState {
     pub heading: f64,
     pub speed: f64,
+}
+
+/// A horizontal plan: its time, word code, pieces (no climb), lower bound, and the words
+/// worth re-solving for a nearby switch (`map`).
+pub(super) struct Horizontal {
+    pub time: f64,
+    pub code: u8,
+    pub pieces: Vec<Segment>,
+    pub bound: f64,
+    pub leads: Vec<Lead>,
 }
 
 /// The aircraft and its leader, validated.
@@ -241,7 +252,7 @@ impl Aircraft {
 
     /// The problem of a horizontal switch by `d` from `start`, ending at the slot speed
     /// (`matched`) or at any speed.
-    fn problem(&self, d: [f64; 2], start: &StartState, matched: bool) -> Problem {
+    pub(super) fn problem(&self, d: [f64; 2], start: &StartState, matched: bool) -> Problem {
         Problem {
             d,
             leader: self.leader,
@@ -258,16 +269,14 @@ impl Aircraft {
     /// its time, word code, pieces (no climb) and lower bound. The words with a chosen speed profile (`word`) are
     /// solved first; each solution then seeds the extremals of its family (`extremal`), whose
     /// speed follows the costate, and the earliest of all is kept.
-    fn horizontal_plan(
-        &self,
-        d: [f64; 2],
-        start: &StartState,
-    ) -> Result<(f64, u8, Vec<Segment>, f64)> {
+    pub(super) fn horizontal_plan(&self, d: [f64; 2], start: &StartState) -> Result<Horizontal> {
         let mut best: Option<(u8, f64, Vec<Segment>)> = None;
-        let mut found: Vec<(u8, Solved)> = Vec::new();
+        // (code, solved on the free problem, solution)
+        let mut found: Vec<(u8, bool, Solved)> = Vec::new();
+        let mut leads: Vec<(f64, Lead)> = Vec::new();
         let matched = self.problem(d, start, true);
         if let Some(s) = self.straight(&matched) {
-            found.push((0, s));
+            found.push((0, false, s));
         }
         // A matched plan is also a free-heading plan.
         for (code, &(shape, path)) in MATCHED.iter().enumerate() {
@@ -278,7 +287,7 @@ impl Aircraft {
                 guesses.extend_from_slice(&wiggles);
                 for (k, x0) in guesses {
                     if let Some(s) = matched.solve(shape, bang, k, &x0) {
-                        found.push((code as u8 + 1, s));
+                        found.push((code as u8 + 1, false, s));
                     }
                 }
                 // Three speed phases: the first switch a third unknown (CSC words, where the
@@ -287,7 +296,7 @@ impl Aircraft {
                     for &(k, x0) in &wiggles {
                         let x = [x0[0], x0[1], 0.25 * x0[1]];
                         if let Some(s) = matched.solve(shape, bang, k, &x) {
-                            found.push((code as u8 + 1, s));
+                            found.push((code as u8 + 1, false, s));
                         }
                     }
                 }
@@ -296,7 +305,7 @@ impl Aircraft {
         let free = self.problem(d, start, false);
         if self.heading == Heading::Free {
             if let Some(s) = self.straight(&free) {
-                found.push((0, s));
+                found.push((0, true, s));
             }
             for (code, shape) in [Shape::Cs(1), Shape::Cs(-1), Shape::Sc(1), Shape::Sc(-1)]
                 .into_iter()
@@ -305,14 +314,15 @@ impl Aircraft {
                 for bang in [Bang::Rise, Bang::Fall] {
                     for (k, x0) in self.free_guesses(&free, shape, bang) {
                         if let Some(s) = free.solve(shape, bang, k, &x0) {
-                            found.push((code as u8 + 7, s));
+                            found.push((code as u8 + 7, true, s));
                         }
                     }
                 }
             }
         }
-        for (code, s) in &found {
+        for (code, free, s) in &found {
             offer(&mut best, *code, s.time, self.pieces(s, start));
+            leads.push((s.time, Lead::of_word(*free, *code, s)));
         }
         let rated = self.accel.is_some() && self.decel.is_some();
         // A plan this close to the bound is kept as it is.
@@ -325,23 +335,24 @@ impl Aircraft {
         }
         // The earliest solutions seed the extremals (later ones, measured, never gave the
         // plan).
-        found.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
-        for (_, s) in found.iter().take(SEEDED) {
-            let p = if s.speed.end_jump == 0.0 && self.heading == Heading::Free && is_free(s.shape)
-            {
-                &free
-            } else {
-                &matched
-            };
+        found.sort_by(|a, b| a.2.time.total_cmp(&b.2.time));
+        let mut extremal = |best: &mut Option<(u8, f64, Vec<Segment>)>, free: bool, e: Extremal| {
+            leads.push((e.time, Lead::of_extremal(free, &e)));
+            offer(best, extremal_code(e.word), e.time, e.pieces);
+        };
+        for (_, _, s) in found.iter().take(SEEDED) {
+            let on_free =
+                s.speed.end_jump == 0.0 && self.heading == Heading::Free && is_free(s.shape);
+            let p = if on_free { &free } else { &matched };
             for (word, k, x0) in extremal_seeds(p, s, rated) {
                 if let Some(e) = p.solve_extremal(word, k, &x0) {
-                    offer(&mut best, extremal_code(word), e.time, e.pieces);
+                    extremal(&mut best, on_free, e);
                 }
             }
             if self.heading == Heading::Free && !is_free(s.shape) {
                 for (word, k, x0) in extremal_seeds(&free, s, rated) {
                     if let Some(e) = free.solve_extremal(word, k, &x0) {
-                        offer(&mut best, extremal_code(word), e.time, e.pieces);
+                        extremal(&mut best, true, e);
                     }
                 }
             }
@@ -390,7 +401,7 @@ impl Aircraft {
             for (p, word, k, share) in tries {
                 for x0 in p.phi_seeds(word, k, &times, share, 3) {
                     if let Some(e) = p.solve_extremal(word, k, &x0) {
-                        offer(&mut best, extremal_code(word), e.time, e.pieces);
+                        extremal(&mut best, p.v1.is_none(), e);
                     }
                 }
             }
@@ -402,7 +413,7 @@ impl Aircraft {
                     let word = Word::Cccc(s1);
                     for x0 in matched.monotone_seeds(word, k0, change, 3) {
                         if let Some(e) = matched.solve_extremal(word, k0, &x0) {
-                            offer(&mut best, extremal_code(word), e.time, e.pieces);
+                            extremal(&mut best, false, e);
                         }
                     }
                 }
@@ -414,12 +425,18 @@ impl Aircraft {
                 "no plan found for this displacement (a bug: please report the input)",
             )
         })?;
-        Ok((time, code, pieces, lb.min(time)))
+        Ok(Horizontal {
+            time,
+            code,
+            pieces,
+            bound: lb.min(time),
+            leads: keep_leads(leads, time),
+        })
     }
 
     /// The straight flight (speed changes only), where the slot is dead ahead or behind on
     /// the start's heading 0.
-    fn straight(&self, p: &Problem) -> Option<Solved> {
+    pub(super) fn straight(&self, p: &Problem) -> Option<Solved> {
         if p.d[1] != 0.0 || p.psi0 != 0.0 {
             return None;
         }
@@ -449,6 +466,9 @@ impl Aircraft {
             turns: [(0.0, time), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
             speed,
             time,
+            k: 0.0,
+            x: [0.0; 3],
+            n: 0,
         })
     }
 
@@ -660,7 +680,7 @@ impl Aircraft {
         } else {
             Some(self.horizontal_plan(flat, start)?)
         };
-        let mut time = cand.as_ref().map_or(0.0, |c| c.0);
+        let mut time = cand.as_ref().map_or(0.0, |c| c.time);
         // A climb that outlasts the horizontal plan: the UAV holds its slot speed at the end
         // of a matched plan (zero leader-frame shift) until it has climbed.
         let mut extra = 0.0;
@@ -672,9 +692,13 @@ impl Aircraft {
                      speed, and the leader's speed is outside [min_speed, max_speed]",
                 ));
             }
-            let ends_in_slot_state = |c: &(f64, u8, Vec<Segment>, f64)| {
-                let f =
-                    super::fly::fly_segments_from(&c.2, self.leader, start.speed, start.heading);
+            let ends_in_slot_state = |c: &Horizontal| {
+                let f = super::fly::fly_segments_from(
+                    &c.pieces,
+                    self.leader,
+                    start.speed,
+                    start.heading,
+                );
                 f.speed == self.slot_speed()
             };
             if cand.as_ref().is_some_and(|c| !ends_in_slot_state(c)) {
@@ -686,15 +710,15 @@ impl Aircraft {
                     .horizontal_plan(flat, start)?,
                 );
             }
-            let flat_time = cand.as_ref().map_or(0.0, |c| c.0);
+            let flat_time = cand.as_ref().map_or(0.0, |c| c.time);
             time = climb_time.max(flat_time);
             extra = time - flat_time;
         }
         // The horizontal bound holds for any longer plan too; a climb that outlasts the
         // horizontal plan is its own bound.
-        let bound = cand.as_ref().map_or(0.0, |c| c.3).max(climb_time);
+        let bound = cand.as_ref().map_or(0.0, |c| c.bound).max(climb_time);
         let climb = if time > 0.0 { dz / time } else { 0.0 };
-        let (word, mut segments) = cand.map_or((0, Vec::new()), |c| (c.1, c.2));
+        let (word, mut segments) = cand.map_or((0, Vec::new()), |c| (c.code, c.pieces));
         for s in segments.iter_mut() {
             if s[3] > 0.0 {
                 s[2] = climb;
@@ -758,7 +782,7 @@ fn prof_bang(p: &Profile) -> Bang {
 const TIE: f64 = 1e-9;
 
 /// Whether a plan of time `t` and word `code` is preferred to one of `best` and `best_code`.
-fn prefer(t: f64, code: u8, best: f64, best_code: u8) -> bool {
+pub(super) fn prefer(t: f64, code: u8, best: f64, best_code: u8) -> bool {
     let tie = TIE * best.max(1.0);
     t < best - tie || (t <= best + tie && code < best_code)
 }

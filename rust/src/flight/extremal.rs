@@ -56,6 +56,10 @@ pub struct Extremal {
     pub word: Word,
     pub time: f64,
     pub pieces: Vec<Segment>,
+    /// The full turns and the unknowns it was solved at (`n` of them).
+    pub k: f64,
+    pub x: [f64; 4],
+    pub n: u8,
 }
 
 /// The unknowns of `word`: which of `d1`, `c`, `phi` join the time `T` (always first).
@@ -525,10 +529,15 @@ impl Problem {
                 pieces.push(s);
             }
         })?;
+        let mut unknowns = [0.0; 4];
+        unknowns[..x.len()].copy_from_slice(x);
         Some(Extremal {
             word,
             time: t,
             pieces,
+            k,
+            x: unknowns,
+            n: x.len() as u8,
         })
     }
 }

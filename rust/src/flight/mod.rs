@@ -10,6 +10,7 @@ pub mod aircraft;
 pub mod bound;
 mod extremal;
 pub mod fly;
+pub mod map;
 pub mod speed;
 pub mod straight;
 pub mod track;
@@ -18,3 +19,4 @@ pub mod word;
 
 pub use aircraft::{Aircraft, Plan, Segment, StartState, MAX_PIECES, WORD_NAMES};
 pub use fly::{fly_segments, fly_segments_from, points_at, Flown};
+pub use map::PlanMap;

@@ -48,6 +48,11 @@ pub struct Solved {
     pub turns: [(f64, f64); 4],
     pub speed: Profile,
     pub time: f64,
+    /// The full turns of the closing turn and the unknowns it was solved at (`n` of them;
+    /// none for a straight flight): where a nearby switch starts Newton's method.
+    pub k: f64,
+    pub x: [f64; 3],
+    pub n: u8,
 }
 
 impl Problem {
@@ -141,6 +146,9 @@ impl Problem {
                 turns,
                 speed,
                 time: t,
+                k,
+                x: [x[0], x[1], x.get(2).copied().unwrap_or(0.0)],
+                n: x.len() as u8,
             },
         ))
     }

@@ -3,7 +3,7 @@
 use super::median::shape;
 use super::{guarded, watched};
 use crate::flight::track::{check_tracking, track_plan, Arrival};
-use crate::flight::{Aircraft, MAX_PIECES};
+use crate::flight::{Aircraft, PlanMap, MAX_PIECES};
 use crate::parallel::interrupted;
 use crate::standby;
 use crate::turn::Heading;
@@ -163,27 +163,39 @@ pub(super) fn aircraft_standby_batch<'py>(
         let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
         // Hundreds of plans per set.
         let found = watched(py, (b * m) as f64 * 1e7, |stop| {
-            (0..b)
+            // The searches' many nearby switches from one plan map, shared by every set
+            // (the same aircraft and start state).
+            let map = PlanMap::new(&ac, ac.slot_state());
+            let time = || |d: &[f64]| map.time(d);
+            let found = standby::screened_standby_sets(
+                p,
+                q,
+                dim,
+                x0,
+                &time,
+                // 1e-4 of the slots' span (1.6 cm over 160 m): a plan's time has kinks in
+                // the slot, and finer steps cost halvings, not precision that matters.
+                1e-4,
+                // The two best after screening: a full plan costs about a millisecond.
+                2,
+                &|| stop.requested(),
+            )
+            .ok_or_else(interrupted)?;
+            // The points priced by the full planner, as the cost models price them.
+            let full = |d: &[f64]| ac.plan(d).map_or(f64::INFINITY, |p| p.time);
+            Ok(found
                 .into_par_iter()
-                .map(|i| {
-                    if stop.requested() {
-                        return Err(interrupted());
-                    }
-                    let time = |d: &[f64]| ac.plan(d).map_or(f64::INFINITY, |p| p.time);
-                    Ok(standby::screened_standby(
+                .enumerate()
+                .map(|(i, (x, _))| {
+                    let fx = standby::expected(
                         &p[i * m * dim..(i + 1) * m * dim],
                         &q[i * m..(i + 1) * m],
-                        dim,
-                        &x0[i * dim..(i + 1) * dim],
-                        &time,
-                        // 1e-4 of the slots' span (1.6 cm over 160 m): a plan's time has kinks
-                        // in the slot, and finer steps cost halvings, not precision that matters.
-                        1e-4,
-                        // The two best after screening: one plan costs about a millisecond.
-                        2,
-                    ))
+                        &x,
+                        &full,
+                    );
+                    (x, fx)
                 })
-                .collect::<crate::error::Result<Vec<_>>>()
+                .collect::<Vec<_>>())
         })?;
         super::turn::standby_dict(py, &found, dim)
     })
