@@ -26,7 +26,7 @@ impl Lcg {
 fn walks(ac: &Aircraft, start: StartState, seed: u64, n: usize) -> (Vec<f64>, Vec<f64>, usize) {
     let mut rng = Lcg(seed);
     let (mut ratios, mut above) = (Vec::new(), Vec::new());
-    let map = PlanMap::new(ac, start);
+    let map = PlanMap::new(*ac, start);
     for _ in 0..n {
         let r = 200.0 * rng.next().sqrt();
         let a = std::f64::consts::TAU * rng.next();
@@ -86,5 +86,39 @@ fn map_times_match_the_full_planner_along_walks() {
                 "{heading:?}: {searches} full searches for {n} switches"
             );
         }
+    }
+}
+
+#[test]
+fn batch_times_do_not_depend_on_the_threads() {
+    let ac = fixed_wing(Heading::Matched);
+    let mut rng = Lcg(3);
+    // Clusters of nearby switches, as an optimizer's calls make them.
+    let mut d = Vec::new();
+    for _ in 0..6 {
+        let (x, y) = (300.0 * rng.next() - 150.0, 300.0 * rng.next() - 150.0);
+        for _ in 0..20 {
+            d.extend([x + rng.next(), y + rng.next()]);
+        }
+    }
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let map = PlanMap::new(ac, ac.slot_state());
+            let first = map.times(&d, 2, &|| false).unwrap();
+            let again = map.times(&d, 2, &|| false).unwrap();
+            (first, again, map.counts().0)
+        })
+    };
+    let (one, one_again, searches) = run(1);
+    let (two, two_again, _) = run(2);
+    assert_eq!(one, two);
+    assert_eq!(one_again, two_again);
+    // Six clusters: a few searches each, not one per switch.
+    assert!(searches < d.len() / 2 / 4, "{searches} searches");
+    // Each a flyable plan's time: never below the certified bound.
+    for (k, t) in one.iter().enumerate() {
+        let p = ac.plan(&d[2 * k..2 * k + 2]).unwrap();
+        assert!(*t >= p.bound - 1e-9);
     }
 }

@@ -175,3 +175,35 @@ def test_simulated_scenarios_fly_the_plans():
     assert counted and all(r.arrived for r in counted)
     # the cost model's time of a leg is its plan's; the flight holds the slot within 2 % + 0.5 s
     assert all(abs(r.simulated - r.turn) <= 0.02 * r.turn + 0.5 and r.turn == pytest.approx(r.ideal) for r in counted)
+
+
+def test_the_plan_map_gives_flyable_times_near_the_full_planner():
+    # The optimizers' plan map: on a walk of nearby switches every time is a flyable plan's
+    # (never below the full planner's certified bound), and nearly all are the full planner's.
+    from sdfast.costs import plan_times
+
+    rng = np.random.default_rng(3)
+    d = np.cumsum(rng.normal(0.0, 0.3, (400, 2)), axis=0) + [-60.0, 30.0]
+    timer = plan_times(FIXED_WING)
+    mapped = timer.times(np.ascontiguousarray(d))
+    kw = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, delay=0.2)
+    full = sdfast.plan_switch(np.zeros(2), d, **kw)
+    assert np.all(mapped >= full.bound - 1e-9)
+    assert np.mean(np.abs(mapped / full.time - 1) <= 1e-6) >= 0.97
+    # The same calls in the same order give the same times (the threads do not matter).
+    assert np.array_equal(plan_times(FIXED_WING).times(np.ascontiguousarray(d)), mapped)
+    # Called again, the switches re-solve the words of the anchors around them.
+    again = timer.times(np.ascontiguousarray(d))
+    assert np.all(again >= full.bound - 1e-9)
+    assert np.mean(np.abs(again / full.time - 1) <= 1e-6) >= 0.97
+
+
+def test_the_aircraft_standby_set_is_priced_by_the_full_planner():
+    # The standby set's search prices switches by the plan map; what it reports is the full
+    # planner's expected makespan of the chosen points.
+    from sdfast.costs import expected_makespan
+
+    mission = dataclasses.replace(FIXED_WING, assignment="bottleneck")
+    chosen = sdfast.standby_set(mission)
+    assert chosen.objective == expected_makespan(mission, chosen.points)[0]
+    assert chosen.objective <= min(chosen.starts.values()) * (1 + 1e-6)

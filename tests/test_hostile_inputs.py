@@ -133,6 +133,22 @@ def test_separations_at_a_knot_do_not_exceed_its_distance():
         assert s.distance[0, 1] <= knot, (near, s.distance[0, 1], knot)
 
 
+# Found by the thorough profile: a small weight times a short distance underflowed in the
+# working frame (the objective lost a term), and a dominant point merged with a light one
+# near the float limit (the answer's objective overflowed while the median's did not).
+FLOAT_LIMIT_CASES = [
+    ([[1.43886742e275], [1.08808468e-10], [5.96640736e92], [-1.90014246e219]],
+     [7.17473776e-311, 9.87093097e-101, 9.48838804e99, 9.22115519e-311]),
+    ([[8.86112211e289], [7.32122637e26], [9.52487411e289], [-5.50799729e126]],
+     [9.51107540e-311, 7.38576762e-1, 7.15248139e-1, 8.94473359e299]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("points", "weights"), FLOAT_LIMIT_CASES)
+def test_median_certificates_hold_for_the_cases_found(points, weights):
+    test_median_certificates_hold_near_the_float_limit.hypothesis.inner_test((np.array(points), np.array(weights)))
+
+
 @settings(max_examples=200, deadline=None)
 @given(extreme_sets())
 def test_median_certificates_hold_near_the_float_limit(case):

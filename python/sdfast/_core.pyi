@@ -1,6 +1,6 @@
 # Types of the Rust extension (rust/src/python/); checked by mypy.stubtest in the tests.
 from collections.abc import Callable
-from typing import Any, TypeVar, TypeAlias
+from typing import Any, TypeVar, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
@@ -120,6 +120,21 @@ def aircraft_standby_batch(
     climb_rate: float | None,
     matched: bool,
 ) -> dict[str, Any]: ...
+@final
+class PlanTimes:
+    def __new__(
+        cls,
+        leader_speed: float,
+        max_speed: float,
+        min_speed: float | None,
+        acceleration: float | None,
+        omega_max: float,
+        delay: float,
+        climb_rate: float | None,
+        matched: bool,
+    ) -> PlanTimes: ...
+    def times(self, displacements: _F64) -> _F64: ...
+
 def track_plan_batch(
     starts: _F64,
     targets: _F64,

@@ -20,6 +20,7 @@ from typing import Any, TypedDict
 
 import numpy as np
 
+from . import _core
 from .assign import AssignResult, assign, assign_times
 from .energy import optimal_return_speed
 from ._validate import finite_array, renamed
@@ -57,14 +58,27 @@ def aircraft_model(mission: Mission, *, speed: float | None = None) -> dict[str,
             "climb_rate": mission.climb_rate, "heading": mission.heading}  # fmt: skip
 
 
-def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -> np.ndarray:
+def plan_times(mission: Mission) -> Any:
+    """A plan map for an optimizer's many nearby aircraft switches (``_core.PlanTimes``):
+    each time a flyable plan's, the full planner's on nearly every switch; what it returns
+    is priced again by :func:`move_times` before a user sees it."""
+    kw = aircraft_model(mission)
+    return _core.PlanTimes(kw["leader_speed"], kw["max_speed"], kw["min_speed"], kw["acceleration"], kw["omega_max"],
+                           kw["delay"], kw["climb_rate"], kw["heading"] == "matched")  # fmt: skip
+
+
+def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None, timer: Any = None) -> np.ndarray:
     """Seconds to fly leader-frame displacements ``d`` (..., D): at ``max_speed`` with the
     mission's acceleration profile, or at Earth speed ``speed`` (return flights), constant.
     With the mission's ``omega_max``: turn-aware times at that speed (:func:`sdfast.turn_time`,
     from and to formation heading, the mission's ``heading`` and ``delay``). With ``model =
-    "aircraft"``: the plan times of :func:`sdfast.plan_switch` (``speed`` caps the envelope)."""
+    "aircraft"``: the plan times of :func:`sdfast.plan_switch` (``speed`` caps the envelope),
+    or of the plan map ``timer`` (:func:`plan_times`)."""
     if mission.model == "aircraft":
         d = np.asarray(d, dtype=float)
+        if timer is not None and speed is None:
+            flat = np.ascontiguousarray(d.reshape(-1, d.shape[-1]))
+            return np.asarray(timer.times(flat), dtype=float).reshape(d.shape[:-1])
         plan = plan_switch(np.zeros(d.shape[-1]), d, **aircraft_model(mission, speed=speed))
         return np.asarray(plan.time, dtype=float)
     if mission.omega_max is not None:
@@ -78,14 +92,14 @@ def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None) -
     return times_of(d, "slots", **switch_speeds(mission))
 
 
-def assigned(mission: Mission, start: np.ndarray, target: np.ndarray) -> AssignResult:
+def assigned(mission: Mission, start: np.ndarray, target: np.ndarray, *, timer: Any = None) -> AssignResult:
     """The mission's assignment (its ``assignment`` objective) of UAVs at ``start`` to the
     slots ``target``, (..., N, D) each, timed like every switch (acceleration included; with
-    ``model = "aircraft"`` by its plan times)."""
+    ``model = "aircraft"`` by its plan times, or the plan map ``timer``)."""
     if mission.model == "aircraft":
         start, target = np.asarray(start, dtype=float), np.asarray(target, dtype=float)
         d = target[..., None, :, :] - start[..., :, None, :]  # UAV i to slot j
-        times = move_times(mission, d)
+        times = move_times(mission, d, timer=timer)
         return assign_times(times, objective=mission.assignment, squared=np.sum(d * d, axis=-1))
     return assign(start, target, objective=mission.assignment, **switch_speeds(mission))
 
@@ -667,11 +681,11 @@ def switch_assignments(mission: Mission) -> AssignResult:
     return assigned(mission, np.repeat(forms[:, None], m, axis=1), np.repeat(forms[None], m, axis=0))
 
 
-def expected_makespan(mission: Mission, standby: np.ndarray) -> tuple[float, np.ndarray]:
+def expected_makespan(mission: Mission, standby: np.ndarray, *, timer: Any = None) -> tuple[float, np.ndarray]:
     """``sum_b q_b A(S -> slots_b)`` for the standby set ``standby`` (N, D), and each
-    formation's assignment ``perm`` (M, N)."""
+    formation's assignment ``perm`` (M, N); aircraft switches timed by ``timer`` if given."""
     forms = formation_points(mission)
-    r = assigned(mission, np.broadcast_to(standby, forms.shape), forms)
+    r = assigned(mission, np.broadcast_to(standby, forms.shape), forms, timer=timer)
     return float(mission.weights @ r.makespan), r.perm
 
 
@@ -679,7 +693,8 @@ def expected_makespan(mission: Mission, standby: np.ndarray) -> tuple[float, np.
 class StandbySet:
     """The N standby points of interchangeable UAVs (``points``), their expected makespan
     ``sum_b q_b A(S -> slots_b)`` (``objective``, s), and that of every start the local search
-    tried (``starts``: name -> objective, after the search from it)."""
+    tried (``starts``: name -> objective, after the search from it). Under the aircraft model
+    the search prices switches by a plan map, and ``objective`` by the full planner."""
 
     points: np.ndarray
     objective: float
@@ -731,14 +746,17 @@ def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
     ends: dict[str, float] = {}
     best: tuple[float, np.ndarray] | None = None
     n = mission.n_uavs
+    # The aircraft model's many nearby switches from one plan map; the chosen set is priced
+    # by the full planner below.
+    timer = plan_times(mission) if mission.model == "aircraft" else None
     for name, start in starts.items():
         points = np.array(start, dtype=float)
-        value, perms = expected_makespan(mission, points)
+        value, perms = expected_makespan(mission, points, timer=timer)
         for _ in range(max_rounds):
             # UAV i waits at points[i] and takes slot perms[b, i] of formation b.
             relabelled = slots[perms.T, np.arange(mission.n_formations)[None, :]]
             trial = formation_standby(relabelled, q, leader_speed=mission.leader_speed, max_speed=mission.max_speed).x
-            trial_value, trial_perms = expected_makespan(mission, trial)
+            trial_value, trial_perms = expected_makespan(mission, trial, timer=timer)
             if not trial_value < value * (1 - 1e-12):
                 break
             points, value, perms = trial, trial_value, trial_perms
@@ -746,6 +764,8 @@ def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
         if best is None or value < best[0]:
             best = (value, points.reshape(n, -1))
     assert best is not None
+    if timer is not None:
+        best = (expected_makespan(mission, best[1])[0], best[1])
     return StandbySet(best[1], best[0], ends)
 
 

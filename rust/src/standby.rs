@@ -300,30 +300,48 @@ pub fn screened_standby(
     rtol: f64,
     keep: usize,
 ) -> (Vec<f64>, f64) {
-    let search = Search::new(points, q, d, start, time);
+    screened(points, q, d, start, &|y: &[f64], _| time(y), rtol, keep)
+}
+
+/// [`screened_standby`] with `time(d, refining)`: the screening may be coarser.
+#[allow(clippy::too_many_arguments)]
+fn screened(
+    points: &[f64],
+    q: &[f64],
+    d: usize,
+    start: &[f64],
+    time: &dyn Fn(&[f64], bool) -> f64,
+    rtol: f64,
+    keep: usize,
+) -> (Vec<f64>, f64) {
     let coarse = SCREEN_STEP.max(rtol);
-    let mut screened: Vec<(Vec<f64>, f64)> = search
+    let screen = |y: &[f64]| time(y, false);
+    let search = Search::new(points, q, d, start, &screen);
+    let mut found: Vec<(Vec<f64>, f64)> = search
         .candidates()
         .map(|cand| search.refine(cand, 0.05, coarse))
         .collect();
     // Ascending expected time; NaN (never expected: times are +inf when unplannable) last.
-    screened.sort_by(|a, b| a.1.total_cmp(&b.1));
+    found.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let fine = |y: &[f64]| time(y, true);
+    let search = Search::new(points, q, d, start, &fine);
     let mut best = (start.to_vec(), f64::INFINITY);
-    for (x, _) in screened.iter().take(keep.max(1)) {
-        let found = search.refine(x, coarse, rtol);
-        if found.1 < best.1 {
-            best = found;
+    for (x, _) in found.iter().take(keep.max(1)) {
+        let refined = search.refine(x, coarse, rtol);
+        if refined.1 < best.1 {
+            best = refined;
         }
     }
     best
 }
 
 /// [`screened_standby`] for `sets` sets at once (`points` `(sets, M, D)`, `q` `(sets, M)`,
-/// `starts` `(sets, D)`), every candidate's screening a task of its own, so that two cores
-/// share a few costly sets evenly. `time()` makes a set's time function for one task (each
-/// task its own, e.g. with its own plan map); `stop()` ends the work early (None then).
+/// `starts` `(sets, D)`), the sets in parallel. `time()` makes the time function of one
+/// set's searches, `(d, refining)`: the screening (`false`) may be coarser than the
+/// refinement (`true`), which goes on with the same function (so a plan map learns from
+/// every candidate of its set, in one order). `stop()` ends the work early (None then).
 #[allow(clippy::too_many_arguments)]
-pub fn screened_standby_sets<T: Fn(&[f64]) -> f64>(
+pub fn screened_standby_sets<T: Fn(&[f64], bool) -> f64>(
     points: &[f64],
     q: &[f64],
     d: usize,
@@ -334,65 +352,25 @@ pub fn screened_standby_sets<T: Fn(&[f64]) -> f64>(
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Vec<(Vec<f64>, f64)>> {
     let sets = starts.len() / d.max(1);
-    let m = if sets == 0 { 0 } else { q.len() / sets };
-    let set = |i: usize| {
-        (
-            &points[i * m * d..(i + 1) * m * d],
-            &q[i * m..(i + 1) * m],
-            &starts[i * d..(i + 1) * d],
-        )
-    };
-    let coarse = SCREEN_STEP.max(rtol);
-    // (set, candidate): the start, then each data point.
-    let tasks: Vec<(usize, usize)> = (0..sets)
-        .flat_map(|i| (0..=m).map(move |c| (i, c)))
-        .collect();
-    let screened: Vec<(usize, Vec<f64>, f64)> = tasks
+    let m = q.len().checked_div(sets).unwrap_or(0);
+    (0..sets)
         .into_par_iter()
-        .map(|(i, c)| {
+        .map(|i| {
             if stop() {
                 return None;
             }
-            let (p, w, x0) = set(i);
             let f = time();
-            let search = Search::new(p, w, d, x0, &f);
-            let cand = search.candidates().nth(c).expect("a candidate");
-            let (x, fx) = search.refine(cand, 0.05, coarse);
-            Some((i, x, fx))
+            Some(screened(
+                &points[i * m * d..(i + 1) * m * d],
+                &q[i * m..(i + 1) * m],
+                d,
+                &starts[i * d..(i + 1) * d],
+                &f,
+                rtol,
+                keep,
+            ))
         })
-        .collect::<Option<_>>()?;
-    // Per set, the `keep` best after screening, ascending (NaN never expected: +inf last).
-    let mut refine: Vec<(usize, Vec<f64>)> = Vec::new();
-    for i in 0..sets {
-        let mut mine: Vec<&(usize, Vec<f64>, f64)> = screened.iter().filter(|s| s.0 == i).collect();
-        mine.sort_by(|a, b| a.2.total_cmp(&b.2));
-        refine.extend(mine.iter().take(keep.max(1)).map(|s| (i, s.1.clone())));
-    }
-    let found: Vec<(usize, Vec<f64>, f64)> = refine
-        .into_par_iter()
-        .map(|(i, x)| {
-            if stop() {
-                return None;
-            }
-            let (p, w, x0) = set(i);
-            let f = time();
-            let (x, fx) = Search::new(p, w, d, x0, &f).refine(&x, coarse, rtol);
-            Some((i, x, fx))
-        })
-        .collect::<Option<_>>()?;
-    Some(
-        (0..sets)
-            .map(|i| {
-                let mut best = (starts[i * d..(i + 1) * d].to_vec(), f64::INFINITY);
-                for (_, x, fx) in found.iter().filter(|s| s.0 == i) {
-                    if *fx < best.1 {
-                        best = (x.clone(), *fx);
-                    }
-                }
-                best
-            })
-            .collect(),
-    )
+        .collect()
 }
 
 /// A set's compass searches: its objective, span and search box.

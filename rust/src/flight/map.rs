@@ -22,7 +22,9 @@ const LEAD_SHARE: f64 = 0.15;
 const MAX_LEADS: usize = 8;
 /// A switch re-solves an anchor's words within this share of the anchor's distance plus a
 /// turning radius.
-const REACH: f64 = 0.02;
+pub const REACH: f64 = 0.02;
+/// The reach of a map that only screens (ranks starting points of a search).
+pub const SCREEN_REACH: f64 = 0.1;
 /// Anchors kept before the map starts again (memory stays bounded in long searches).
 const MAX_ANCHORS: usize = 4096;
 
@@ -194,27 +196,36 @@ impl Aircraft {
 
 struct Anchor {
     d: [f64; 2],
-    reach: f64,
+    /// The anchor's distance plus a turning radius: its reach in units of a map's share.
+    size: f64,
     leads: Vec<Lead>,
 }
 
 /// Plan times of many nearby switches from one start state, for optimizers: each time is a
 /// flyable plan's (never below the least time), and the full planner's wherever a switch
 /// is its own anchor. Shared by threads: a full search runs outside the lock.
-pub struct PlanMap<'a> {
-    aircraft: &'a Aircraft,
+pub struct PlanMap {
+    aircraft: Aircraft,
     start: StartState,
     anchors: RwLock<Vec<Anchor>>,
+    reach: f64,
     /// Full searches and re-solved switches so far (for benches and tests).
     searches: AtomicUsize,
     resolved: AtomicUsize,
 }
 
-impl<'a> PlanMap<'a> {
-    pub fn new(aircraft: &'a Aircraft, start: StartState) -> Self {
+impl PlanMap {
+    pub fn new(aircraft: Aircraft, start: StartState) -> Self {
+        Self::with_reach(aircraft, start, REACH)
+    }
+
+    /// A map whose anchors reach `reach` of their distance plus a turning radius (default
+    /// 0.02): a coarser map for screening.
+    pub fn with_reach(aircraft: Aircraft, start: StartState, reach: f64) -> Self {
         PlanMap {
             aircraft,
             start,
+            reach,
             anchors: RwLock::new(Vec::new()),
             searches: AtomicUsize::new(0),
             resolved: AtomicUsize::new(0),
@@ -229,20 +240,101 @@ impl<'a> PlanMap<'a> {
     /// The plan time for the leader-frame displacement `d` (2 or 3 numbers); +inf where the
     /// switch has no plan.
     pub fn time(&self, d: &[f64]) -> f64 {
-        self.time_word(d).0
+        self.time_word(d, self.reach).0
     }
 
-    /// [`PlanMap::time`] and the plan's word code.
-    pub fn time_word(&self, d: &[f64]) -> (f64, u8) {
-        let ac = self.aircraft;
+    /// [`PlanMap::time`] with anchors reaching `reach` (a share, as [`PlanMap::with_reach`]),
+    /// and the plan's word code.
+    pub fn time_word(&self, d: &[f64], reach: f64) -> (f64, u8) {
+        match self.lookup(d, reach) {
+            Ok(found) => found,
+            Err(flat) => {
+                let (found, anchor) = self.search(flat);
+                if let Some(a) = anchor {
+                    self.insert(a);
+                }
+                found
+            }
+        }
+    }
+
+    /// Plan times of the displacements `d` (N, `dim`), in parallel, the same answers
+    /// whatever the threads' timing. In rounds: every switch left looks up the anchors the
+    /// map has; of those that miss, the first in order that no earlier pick reaches are
+    /// searched, and their anchors join in the switches' order.
+    pub fn times(
+        &self,
+        d: &[f64],
+        dim: usize,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<Vec<f64>> {
+        use rayon::prelude::*;
+        let n = d.len() / dim.max(1);
+        let mut out = vec![f64::NAN; n];
+        let mut left: Vec<usize> = (0..n).collect();
+        while !left.is_empty() {
+            let looked: Vec<(usize, std::result::Result<f64, [f64; 2]>)> = left
+                .par_iter()
+                .map(|&i| {
+                    (!stop()).then(|| {
+                        (
+                            i,
+                            self.lookup(&d[i * dim..(i + 1) * dim], self.reach)
+                                .map(|f| f.0),
+                        )
+                    })
+                })
+                .collect::<Option<_>>()?;
+            let mut picks: Vec<(usize, [f64; 2])> = Vec::new();
+            left.clear();
+            let radius = self.aircraft.max / self.aircraft.omega;
+            for (i, r) in looked {
+                match r {
+                    Ok(t) => out[i] = t,
+                    Err(flat) => {
+                        let reached = picks.iter().any(|(_, p)| {
+                            let size = p[0].hypot(p[1]) + radius;
+                            (p[0] - flat[0]).hypot(p[1] - flat[1]) <= self.reach * size
+                        });
+                        if reached {
+                            left.push(i);
+                        } else {
+                            picks.push((i, flat));
+                        }
+                    }
+                }
+            }
+            let searched: Vec<(usize, f64, Option<Anchor>)> = picks
+                .into_par_iter()
+                .map(|(i, flat)| {
+                    (!stop()).then(|| {
+                        let ((t, _), a) = self.search(flat);
+                        (i, t, a)
+                    })
+                })
+                .collect::<Option<_>>()?;
+            for (i, t, a) in searched {
+                out[i] = t;
+                if let Some(a) = a {
+                    self.insert(a);
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// The time and word from the anchors in reach (or the full planner, for climbs and
+    /// edge cases), or the horizontal displacement to search.
+    fn lookup(&self, d: &[f64], reach: f64) -> std::result::Result<(f64, u8), [f64; 2]> {
+        let ac = &self.aircraft;
         let climbs = d.len() == 3 && d[2] != 0.0 && ac.climb.is_some();
         let flat = [d[0], d[1]];
         if climbs || !d.iter().all(|v| v.is_finite()) || flat[0].hypot(flat[1]) <= ARRIVED {
             // Climbs that may outlast the switch, and the edge cases: the full planner.
             self.searches.fetch_add(1, Relaxed);
-            return ac
+            return Ok(ac
                 .plan_from(d, &self.start)
-                .map_or((f64::INFINITY, 0), |p| (p.time, p.word));
+                .map_or((f64::INFINITY, 0), |p| (p.time, p.word)));
         }
         // The words of every anchor in reach, the nearest anchor's first.
         let leads = {
@@ -251,7 +343,7 @@ impl<'a> PlanMap<'a> {
                 .iter()
                 .filter_map(|a| {
                     let gap = (a.d[0] - flat[0]).hypot(a.d[1] - flat[1]);
-                    (gap <= a.reach).then_some((gap, a))
+                    (gap <= reach * a.size).then_some((gap, a))
                 })
                 .collect();
             near.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -266,23 +358,32 @@ impl<'a> PlanMap<'a> {
         if !leads.is_empty() {
             if let Some(found) = ac.resolve(flat, &self.start, &leads) {
                 self.resolved.fetch_add(1, Relaxed);
-                return found;
+                return Ok(found);
             }
         }
+        Err(flat)
+    }
+
+    /// The full planner's time and word for `flat`, and the anchor it makes.
+    fn search(&self, flat: [f64; 2]) -> ((f64, u8), Option<Anchor>) {
+        let ac = &self.aircraft;
         self.searches.fetch_add(1, Relaxed);
         let Ok(h) = ac.horizontal_plan(flat, &self.start) else {
-            return (f64::INFINITY, 0);
+            return ((f64::INFINITY, 0), None);
         };
-        let radius = ac.max / ac.omega;
+        let anchor = Anchor {
+            d: flat,
+            size: flat[0].hypot(flat[1]) + ac.max / ac.omega,
+            leads: h.leads,
+        };
+        ((h.time, h.code), Some(anchor))
+    }
+
+    fn insert(&self, anchor: Anchor) {
         let mut anchors = self.anchors.write().unwrap_or_else(|e| e.into_inner());
         if anchors.len() >= MAX_ANCHORS {
             anchors.clear();
         }
-        anchors.push(Anchor {
-            d: flat,
-            reach: REACH * (flat[0].hypot(flat[1]) + radius),
-            leads: h.leads,
-        });
-        (h.time, h.code)
+        anchors.push(anchor);
     }
 }

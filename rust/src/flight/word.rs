@@ -163,9 +163,18 @@ impl Problem {
         x[..n].copy_from_slice(x0);
         let (mut r, mut sol) = f(&x[..n])?;
         let norm = |r: &[f64; 3]| r[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
-        for _ in 0..40 {
+        let mut before = norm(&r);
+        for it in 0..40 {
             if norm(&r) <= tol {
                 return Some(sol);
+            }
+            // Newton converges fast near a root: a residual that has not halved in 8 steps
+            // is not near one.
+            if it % 8 == 7 {
+                if norm(&r) > 0.5 * before {
+                    return None;
+                }
+                before = norm(&r);
             }
             // The Jacobian by one-sided differences (the side that stays feasible).
             let mut jac = [[0.0; 3]; 3];

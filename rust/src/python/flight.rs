@@ -2,6 +2,7 @@
 
 use super::median::shape;
 use super::{guarded, watched};
+use crate::flight::map::{REACH, SCREEN_REACH};
 use crate::flight::track::{check_tracking, track_plan, Arrival};
 use crate::flight::{Aircraft, PlanMap, MAX_PIECES};
 use crate::parallel::interrupted;
@@ -163,10 +164,17 @@ pub(super) fn aircraft_standby_batch<'py>(
         let (p, q, x0) = (points.as_slice()?, weights.as_slice()?, start.as_slice()?);
         // Hundreds of plans per set.
         let found = watched(py, (b * m) as f64 * 1e7, |stop| {
-            // The searches' many nearby switches from one plan map, shared by every set
-            // (the same aircraft and start state).
-            let map = PlanMap::new(&ac, ac.slot_state());
-            let time = || |d: &[f64]| map.time(d);
+            // Each candidate's many nearby switches from its own plan map (a map shared by
+            // threads would answer by their timing). Screening only ranks the candidates:
+            // anchors reach five times farther (measured on the fixed-wing mission: the same
+            // points).
+            let time = || {
+                let map = PlanMap::new(ac, ac.slot_state());
+                move |d: &[f64], refining: bool| {
+                    map.time_word(d, if refining { REACH } else { SCREEN_REACH })
+                        .0
+                }
+            };
             let found = standby::screened_standby_sets(
                 p,
                 q,
@@ -294,4 +302,56 @@ pub(super) fn plan_points_batch<'py>(
             .map_err(shape)?
             .into_pyarray(py))
     })
+}
+
+/// The plan times of many nearby switches from the slot state, for optimizers
+/// (`crate::flight::PlanMap`): every time a flyable plan's, the full planner's on nearly
+/// every switch. One map lives as long as the object, so a search's later calls re-solve the
+/// words of its earlier ones.
+#[pyclass(frozen, module = "sdfast._core")]
+pub(super) struct PlanTimes {
+    map: PlanMap,
+}
+
+#[pymethods]
+impl PlanTimes {
+    #[new]
+    #[pyo3(signature = (leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        leader_speed: f64,
+        max_speed: f64,
+        min_speed: Option<f64>,
+        acceleration: Option<f64>,
+        omega_max: f64,
+        delay: f64,
+        climb_rate: Option<f64>,
+        matched: bool,
+    ) -> PyResult<Self> {
+        let ac = aircraft(
+            (leader_speed, max_speed, min_speed, acceleration),
+            (omega_max, delay, climb_rate),
+            matched,
+        )?;
+        Ok(PlanTimes {
+            map: PlanMap::new(ac, ac.slot_state()),
+        })
+    }
+
+    /// Plan times (N,) of leader-frame displacements (N, D), +inf where none: the same for
+    /// the same calls in the same order, whatever the threads.
+    fn times<'py>(
+        &self,
+        py: Python<'py>,
+        displacements: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let (n, dim) = (displacements.shape()[0], displacements.shape()[1]);
+        let d = displacements.as_slice()?;
+        let map = &self.map;
+        let times = watched(py, n as f64 * 1e5, |stop| {
+            map.times(d, dim, &|| stop.requested())
+                .ok_or_else(interrupted)
+        })?;
+        Ok(times.into_pyarray(py))
+    }
 }

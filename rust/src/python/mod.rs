@@ -149,7 +149,7 @@ mod _core {
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
     #[pymodule_export]
     use super::flight::{
-        aircraft_standby_batch, plan_points_batch, plan_switch_batch, track_plan_batch,
+        aircraft_standby_batch, plan_points_batch, plan_switch_batch, track_plan_batch, PlanTimes,
     };
     #[pymodule_export]
     use super::kinematics::{integrate_batch, integrate_kept_batch, simulate_switch_batch};

@@ -36,3 +36,62 @@ pub(in crate::median) fn underflowed_part(pts: &[f64], w: &[f64], x: &[f64]) -> 
     }
     part
 }
+
+/// Whether the positive weights of `w` span more than 30 decades: then a product of a
+/// small weight and a short distance, each relative to the set's largest, can underflow
+/// in the working frame while the caller's product is a float.
+pub(in crate::median) fn wide_weights(w: &[f64]) -> bool {
+    let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+        if v > 0.0 {
+            (lo.min(v), hi.max(v))
+        } else {
+            (lo, hi)
+        }
+    });
+    hi > 0.0 && lo < 1e-30 * hi
+}
+
+/// `sum w_j |P_j - x|` in the caller's units, term by term (each distance from halved
+/// coordinates, so that no difference overflows): +inf only where the objective is beyond
+/// the float range.
+pub(in crate::median) fn caller_objective(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
+    let d = x.len();
+    let mut diff = vec![0.0; d];
+    let mut total = 0.0;
+    for (row, &wj) in pts.chunks(d).zip(w) {
+        if wj == 0.0 {
+            continue;
+        }
+        diff.iter_mut()
+            .zip(row.iter().zip(x))
+            .for_each(|(o, (p, x))| *o = 0.5 * p - 0.5 * x);
+        let big = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if big > 0.0 {
+            let norm = diff
+                .iter()
+                .map(|v| (v / big) * (v / big))
+                .sum::<f64>()
+                .sqrt();
+            // w (2 big norm), multiplied so that it overflows only with the term itself.
+            total += wj * big * norm * 2.0;
+        }
+    }
+    total
+}
+
+/// The point whose weight exceeds all the others together (then it is the unique median:
+/// `|sum_{j != k} w_j u_j| <= sum_{j != k} w_j < w_k`), the caller's first index of it.
+pub(in crate::median) fn majority(pts: &[f64], w: &[f64], d: usize) -> Option<usize> {
+    let k = (0..w.len()).max_by(|&a, &b| w[a].total_cmp(&w[b]))?;
+    let others: f64 = w
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != k)
+        .map(|(_, v)| v)
+        .sum();
+    if !(w[k] > others) {
+        return None;
+    }
+    let at = &pts[k * d..(k + 1) * d];
+    (0..w.len()).find(|&j| &pts[j * d..(j + 1) * d] == at)
+}
