@@ -284,25 +284,39 @@ impl Aircraft {
             let wiggles = self.wiggles(&matched, shape);
             for bang in [Bang::Rise, Bang::Fall] {
                 let mut guesses = self.matched_guesses(&matched, shape, path, bang);
+                let dubins = guesses.len();
                 guesses.extend_from_slice(&wiggles);
-                for (k, x0) in guesses {
+                for &(k, x0) in &guesses {
                     if let Some(s) = matched.solve(shape, bang, k, &x0) {
                         found.push((code as u8 + 1, false, s));
                     }
                 }
                 // Three speed phases: the first switch a third unknown (CSC words, where the
-                // straight gives the costate's direction).
+                // straight gives the costate's direction). From a start turned away from the
+                // slot, the first switch early in the first turn (slow down to turn tighter)
+                // from the Dubins guesses too.
                 if matches!(shape, Shape::Csc(..)) && self.accel.is_some() {
-                    for &(k, x0) in &wiggles {
-                        let x = [x0[0], x0[1], 0.25 * x0[1]];
-                        if let Some(s) = matched.solve(shape, bang, k, &x) {
-                            found.push((code as u8 + 1, false, s));
+                    let away = (start.heading.rem_euclid(TAU) - std::f64::consts::PI).abs()
+                        < 0.5 * std::f64::consts::PI;
+                    for (i, &(k, x0)) in guesses.iter().enumerate() {
+                        let shares: &[f64] = match (i < dubins, away) {
+                            (false, _) => &[0.25],
+                            (true, true) => &[0.3, 0.7],
+                            (true, false) => &[],
+                        };
+                        for &share in shares {
+                            let x = [x0[0], x0[1], share * x0[0]];
+                            let x = if i < dubins { x } else { [x0[0], x0[1], 0.25 * x0[1]] };
+                            if let Some(s) = matched.solve(shape, bang, k, &x) {
+                                found.push((code as u8 + 1, false, s));
+                            }
                         }
                     }
                 }
             }
         }
         let free = self.problem(d, start, false);
+        let rated = self.accel.is_some() && self.decel.is_some();
         if self.heading == Heading::Free {
             if let Some(s) = self.straight(&free) {
                 found.push((0, true, s));
@@ -316,6 +330,16 @@ impl Aircraft {
                         if let Some(s) = free.solve(shape, bang, k, &x0) {
                             found.push((code as u8 + 7, true, s));
                         }
+                        // A dip first (rate limits, turn then straight): slowing down turns
+                        // tighter, and the speed then ramps to its bound.
+                        if rated && matches!(shape, Shape::Cs(_)) {
+                            for share in [0.2, 0.5] {
+                                let x = [x0[0], x0[1], share * x0[0]];
+                                if let Some(s) = free.solve(shape, bang, k, &x) {
+                                    found.push((code as u8 + 7, true, s));
+                                }
+                            }
+                        }
                     }
                 }
             }
@@ -324,7 +348,6 @@ impl Aircraft {
             offer(&mut best, *code, s.time, self.pieces(s, start));
             leads.push((s.time, Lead::of_word(*free, *code, s)));
         }
-        let rated = self.accel.is_some() && self.decel.is_some();
         // A plan this close to the bound is kept as it is.
         let mut lb = 0.0;
         if let Some(top) = best.as_ref().map(|b| b.1) {

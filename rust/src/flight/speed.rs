@@ -13,13 +13,13 @@ pub struct Rates {
     pub down: Option<f64>,
 }
 
-/// A speed profile: a jump at the start (only without a rate limit), three pieces of
+/// A speed profile: a jump at the start (only without a rate limit), four pieces of
 /// constant rate (m/s^2) with their durations, and a jump at the end.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Profile {
     pub start_jump: f64,
-    pub rate: [f64; 3],
-    pub dur: [f64; 3],
+    pub rate: [f64; 4],
+    pub dur: [f64; 4],
     pub end_jump: f64,
 }
 
@@ -27,7 +27,7 @@ impl Profile {
     /// Holding `v` for `t`.
     pub fn hold(t: f64) -> Profile {
         Profile {
-            dur: [t, 0.0, 0.0],
+            dur: [t, 0.0, 0.0, 0.0],
             ..Profile::default()
         }
     }
@@ -84,8 +84,8 @@ impl Rates {
             };
             return Some(Profile {
                 start_jump: v - v0,
-                rate: [0.0; 3],
-                dur: [t, 0.0, 0.0],
+                rate: [0.0; 4],
+                dur: [t, 0.0, 0.0, 0.0],
                 end_jump: v1 - v,
             });
         };
@@ -101,15 +101,15 @@ impl Rates {
                 if peak <= self.max {
                     let t1 = ((peak - v0) * iu).max(0.0);
                     Some(Profile {
-                        rate: [up, 0.0, -down],
-                        dur: [t1, 0.0, (t - t1).max(0.0)],
+                        rate: [up, 0.0, -down, 0.0],
+                        dur: [t1, 0.0, (t - t1).max(0.0), 0.0],
                         ..Profile::default()
                     })
                 } else {
                     let (t1, t3) = ((self.max - v0) * iu, (self.max - v1) * id);
                     Some(Profile {
-                        rate: [up, 0.0, -down],
-                        dur: [t1, (t - t1 - t3).max(0.0), t3],
+                        rate: [up, 0.0, -down, 0.0],
+                        dur: [t1, (t - t1 - t3).max(0.0), t3, 0.0],
                         ..Profile::default()
                     })
                 }
@@ -124,15 +124,15 @@ impl Rates {
                 if dip >= self.min {
                     let t1 = ((v0 - dip) * id).max(0.0);
                     Some(Profile {
-                        rate: [-down, 0.0, up],
-                        dur: [t1, 0.0, (t - t1).max(0.0)],
+                        rate: [-down, 0.0, up, 0.0],
+                        dur: [t1, 0.0, (t - t1).max(0.0), 0.0],
                         ..Profile::default()
                     })
                 } else {
                     let (t1, t3) = ((v0 - self.min) * id, (v1 - self.min) * iu);
                     Some(Profile {
-                        rate: [-down, 0.0, up],
-                        dur: [t1, (t - t1 - t3).max(0.0), t3],
+                        rate: [-down, 0.0, up, 0.0],
+                        dur: [t1, (t - t1 - t3).max(0.0), t3, 0.0],
                         ..Profile::default()
                     })
                 }
@@ -157,17 +157,58 @@ impl Rates {
         let p1 = v0 + b * a_b * tau;
         // p2 from tau + b (p1 - p2) / a_o + b (v1 - p2) / a_b = t.
         let p2 = (b * (p1 / a_o + v1 / a_b) - (t - tau)) / (b * (1.0 / a_o + 1.0 / a_b));
-        let (t2, t3) = (b * (p1 - p2) / a_o, b * (v1 - p2) / a_b);
         let inside = |v: f64| v >= self.min - 1e-12 * self.max && v <= self.max * (1.0 + 1e-12);
-        (t2 >= 0.0 && t3 >= 0.0 && inside(p1) && inside(p2)).then_some(Profile {
-            rate: [b * a_b, -b * a_o, b * a_b],
-            dur: [tau, t2, t3],
+        if !inside(p1) {
+            return None;
+        }
+        // The middle phase stops at the bound it reaches and holds there (slow down to turn
+        // tighter, speed up to max_speed, hold, slow down to the slot speed).
+        let bound = if b > 0.0 { self.min } else { self.max };
+        if !inside(p2) && (p2 - bound) * b < 0.0 {
+            let (t2, t4) = (b * (p1 - bound) / a_o, b * (v1 - bound) / a_b);
+            let hold = t - tau - t2 - t4;
+            return (t2 >= 0.0 && t4 >= 0.0 && hold >= 0.0).then_some(Profile {
+                rate: [b * a_b, -b * a_o, 0.0, b * a_b],
+                dur: [tau, t2, hold, t4],
+                ..Profile::default()
+            });
+        }
+        let (t2, t3) = (b * (p1 - p2) / a_o, b * (v1 - p2) / a_b);
+        (t2 >= 0.0 && t3 >= 0.0 && inside(p2)).then_some(Profile {
+            rate: [b * a_b, -b * a_o, b * a_b, 0.0],
+            dur: [tau, t2, t3, 0.0],
             ..Profile::default()
         })
     }
 
     /// The one-phase profile of free end speed: from `v0` at full rate to `max` (Rise) or
     /// `min` (Fall) and held there, for `t`.
+    /// The opposite of `bang` for `tau`, then `bang` to its bound and hold there, lasting `t`
+    /// (a free end speed: slowing down to turn tighter, then speeding up). None without
+    /// rate limits or where the dip leaves the envelope.
+    pub fn dip_to_bound(&self, v0: f64, t: f64, tau: f64, bang: Bang) -> Option<Profile> {
+        let (Some(up), Some(down)) = (self.up, self.down) else {
+            return None;
+        };
+        if !(tau >= 0.0 && t >= tau) {
+            return None;
+        }
+        let (dip, ramp_rate, target) = match bang {
+            Bang::Rise => (-down, up, self.max),
+            Bang::Fall => (up, -down, self.min),
+        };
+        let low = v0 + dip * tau;
+        if !(low >= self.min - 1e-12 * self.max && low <= self.max * (1.0 + 1e-12)) {
+            return None;
+        }
+        let ramp = ((target - low) / ramp_rate).max(0.0).min(t - tau);
+        Some(Profile {
+            rate: [dip, ramp_rate, 0.0, 0.0],
+            dur: [tau, ramp, t - tau - ramp, 0.0],
+            ..Profile::default()
+        })
+    }
+
     pub fn to_bound(&self, v0: f64, t: f64, bang: Bang) -> Profile {
         let target = if bang == Bang::Rise {
             self.max
@@ -181,14 +222,14 @@ impl Rates {
         match rate {
             None => Profile {
                 start_jump: target - v0,
-                dur: [t, 0.0, 0.0],
+                dur: [t, 0.0, 0.0, 0.0],
                 ..Profile::default()
             },
             Some(a) => {
                 let ramp = ((target - v0) / a).max(0.0).min(t);
                 Profile {
-                    rate: [a, 0.0, 0.0],
-                    dur: [ramp, t - ramp, 0.0],
+                    rate: [a, 0.0, 0.0, 0.0],
+                    dur: [ramp, t - ramp, 0.0, 0.0],
                     ..Profile::default()
                 }
             }

@@ -122,7 +122,10 @@ impl Problem {
         let turns = self.turns(shape, d1.max(0.0), t, k)?;
         let three = x.len() == 3;
         let speed = if three {
-            self.rates.three_phase(self.v0, self.v1?, t, x[2], bang)?
+            match self.v1 {
+                Some(v1) => self.rates.three_phase(self.v0, v1, t, x[2], bang)?,
+                None => self.rates.dip_to_bound(self.v0, t, x[2], bang)?,
+            }
         } else {
             self.profile(t, bang)?
         };
@@ -288,7 +291,7 @@ pub fn fly(
     }
     let (mut i, mut j) = (0usize, 0usize);
     let (mut ti, mut tj) = (turns.first().map_or(0.0, |p| p.1), speed.dur[0]);
-    while i < turns.len() && j < 3 {
+    while i < turns.len() && j < speed.dur.len() {
         // Durations beyond the float range (an absurd delay) are NaN here: no flight.
         if !(ti.is_finite() && tj.is_finite()) {
             break;
