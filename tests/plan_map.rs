@@ -102,7 +102,10 @@ fn batch_times_do_not_depend_on_the_threads() {
         }
     }
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let map = PlanMap::new(ac, ac.slot_state());
             let first = map.times(&d, 2, &|| false).unwrap();

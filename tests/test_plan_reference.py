@@ -57,14 +57,15 @@ def test_plans_are_as_fast_as_the_reference_at_the_median(plans, kind):
     assert np.median(ratio) <= 1.005, np.quantile(ratio, [0.5, 0.9, 1.0])
 
 
-def test_slot_to_slot_plans_meet_the_reference_at_p95(plans):
-    # The target of the quality bar, met on slot-to-slot switches; from random states the
-    # tail is still wider (benches/plan_reference.py prints it).
-    ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "slot"])
+@pytest.mark.parametrize("kind", ["slot", "state"])
+def test_plans_meet_the_reference_at_p95(plans, kind):
+    # The quality bar's p95, slot-to-slot and from random states (starts turned away from
+    # the slot slow down in the first turn, then speed up). One slot-to-slot weave far
+    # behind is still 5.7 % slower (benches/plan_reference.py prints the tail).
+    ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == kind])
     assert np.quantile(ratio, 0.95) <= 1.02, np.quantile(ratio, [0.9, 0.95, 1.0])
-    assert np.mean(ratio > 1.05) <= 0.02, np.sort(ratio)[-3:]
-    state = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == "state"])
-    assert np.quantile(state, 0.95) <= 1.05, np.quantile(state, [0.9, 0.95, 1.0])
+    assert np.mean(ratio > 1.05) <= 0.01, np.sort(ratio)[-3:]
+    assert ratio.max() <= 1.06, np.sort(ratio)[-3:]
 
 
 def test_small_weaves_are_found_without_a_search_beside_the_planner(plans):
@@ -86,3 +87,18 @@ def test_plans_faster_than_the_reference_fly_in_the_envelope(plans):
         live = p.segments[np.any(p.segments != 0, axis=1)]
         v = start["speed"] + np.cumsum(np.where(live[:, 3] > 0, live[:, 1] * live[:, 3], live[:, 1]))
         assert np.all(v >= env["min_speed"] - 1e-9) and np.all(v <= env["max_speed"] + 1e-9), case["id"]
+
+
+def test_far_behind_a_full_loop_is_the_plan():
+    # Far behind the slot a whole turn at the full rate beats any weave: its time is the
+    # turn's alone (delay + 2 pi / omega_max), the speed profile only places the UAV.
+    kw = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, delay=0.2)
+    loop = kw["delay"] + 2 * math.pi / kw["omega_max"]
+    d = np.array([-kw["leader_speed"] * loop + 2.0, -12.5])
+    p = sdfast.plan_switch(np.zeros(2), d, **kw)
+    assert p.word in ("L", "R")
+    assert p.time == pytest.approx(loop, rel=1e-12)
+    end = sdfast.fly_segments(p.segments, leader_speed=15.0, start_speed=15.0)
+    assert np.allclose(end.displacement[:2], d, atol=1e-6)
+    assert abs(end.speed - 15.0) < 1e-9 and abs(end.heading - round(end.heading / (2 * math.pi)) * 2 * math.pi) < 1e-9
+    assert p.bound <= p.time

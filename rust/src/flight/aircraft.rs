@@ -306,7 +306,11 @@ impl Aircraft {
                         };
                         for &share in shares {
                             let x = [x0[0], x0[1], share * x0[0]];
-                            let x = if i < dubins { x } else { [x0[0], x0[1], 0.25 * x0[1]] };
+                            let x = if i < dubins {
+                                x
+                            } else {
+                                [x0[0], x0[1], 0.25 * x0[1]]
+                            };
                             if let Some(s) = matched.solve(shape, bang, k, &x) {
                                 found.push((code as u8 + 1, false, s));
                             }
@@ -438,6 +442,29 @@ impl Aircraft {
                         if let Some(e) = matched.solve_extremal(word, k0, &x0) {
                             extremal(&mut best, false, e);
                         }
+                    }
+                }
+            }
+        }
+        // Full loops, where their fixed time beats every plan so far (far behind the slot).
+        if rated {
+            let k0 = (start.heading / TAU).round();
+            for s1 in [1i8, -1] {
+                for k in [k0 - 1.0, k0, k0 + 1.0] {
+                    let turn = (TAU * k - start.heading) / (f64::from(s1) * self.omega);
+                    let beaten = best.as_ref().is_some_and(|b| self.delay + turn >= b.1);
+                    if !(turn > 0.0) || beaten {
+                        continue;
+                    }
+                    if let Some((t, turns, speed)) = matched.full_loop(s1, k) {
+                        let code = loop_code(s1);
+                        leads.push((t, Lead::Loop { s1, k }));
+                        offer(
+                            &mut best,
+                            code,
+                            t,
+                            self.flown_pieces(t, &turns, &speed, start),
+                        );
                     }
                 }
             }
@@ -763,14 +790,25 @@ impl Aircraft {
 
     /// The pieces of a solved word in flight order (no climb).
     fn pieces(&self, c: &Solved, start: &StartState) -> Vec<Segment> {
+        self.flown_pieces(c.time, &c.turns, &c.speed, start)
+    }
+
+    /// The pieces of heading pieces `turns` flown with `speed`, lasting `time`.
+    pub(super) fn flown_pieces(
+        &self,
+        time: f64,
+        turns: &[(f64, f64); 4],
+        speed: &Profile,
+        start: &StartState,
+    ) -> Vec<Segment> {
         let mut out = Vec::with_capacity(MAX_PIECES);
         // Pieces of a rounding's length are left out (the end moves by less than 1e-12 m).
-        let tiny = 1e-14 * (1.0 + c.time);
+        let tiny = 1e-14 * (1.0 + time);
         fly(
             start.heading,
             start.speed,
-            &c.turns,
-            &c.speed,
+            turns,
+            speed,
             |turn, accel, dur| {
                 if dur == 0.0 || dur > tiny {
                     out.push([turn, accel, 0.0, dur]);
@@ -778,6 +816,15 @@ impl Aircraft {
             },
         );
         out
+    }
+}
+
+/// The word code of a full loop turning `s1` (`WORD_NAMES`: "L", "R").
+pub(super) fn loop_code(s1: i8) -> u8 {
+    if s1 > 0 {
+        13
+    } else {
+        14
     }
 }
 

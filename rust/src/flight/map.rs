@@ -51,6 +51,11 @@ pub(super) enum Lead {
         x: [f64; 4],
         n: u8,
     },
+    /// A full loop (matched), turning `s1`, to heading `2 pi k`.
+    Loop {
+        s1: i8,
+        k: f64,
+    },
 }
 
 impl Lead {
@@ -137,6 +142,7 @@ fn same_word(a: &Lead, b: &Lead) -> bool {
                 ..
             },
         ) => f == g && w == v && k1 == k2 && n1 == n2,
+        (Lead::Loop { s1, k: k1 }, Lead::Loop { s1: s2, k: k2 }) => s1 == s2 && k1 == k2,
         _ => false,
     }
 }
@@ -183,6 +189,9 @@ impl Aircraft {
                 } => pick(free)
                     .solve_extremal(word, k, &x[..n as usize])
                     .map(|e| (e.time, extremal_code(word))),
+                Lead::Loop { s1, k } => matched
+                    .full_loop(s1, k)
+                    .map(|(t, _, _)| (t, super::aircraft::loop_code(s1))),
             };
             if let Some((t, code)) = found {
                 if best.is_none_or(|(b, c)| super::aircraft::prefer(t, code, b, c)) {

@@ -17,7 +17,7 @@ use nalgebra::{DefaultAllocator, Dim, OVector};
 mod answers;
 mod batch;
 mod work;
-use work::{has_underflowed, solve_one, Work};
+use work::{solve_one, wide_weights, Work};
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 #[cfg(target_arch = "x86_64")]

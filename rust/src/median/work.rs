@@ -14,8 +14,8 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, U1};
 
 mod newton;
 mod underflow;
-pub(super) use underflow::has_underflowed;
-use underflow::{caller_objective, majority, underflowed_part, wide_weights};
+pub(super) use underflow::wide_weights;
+use underflow::{caller_objective, majority, underflowed_part};
 
 /// Per-thread scratch space: the current set, centred on its weighted centroid, with normalized weights.
 pub(super) struct Work<D: Dim>

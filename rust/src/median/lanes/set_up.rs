@@ -4,7 +4,7 @@
 use super::{gap_from, prefetch, Block, Frame, Group, Loaded, MAX_POINTS};
 use crate::median::simd::{dot, each, each_of, norm, select, sub, Mask, LANES, P, V};
 use crate::median::{
-    has_underflowed, Solution, Status, Weights, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR,
+    wide_weights, Solution, Status, Weights, COINCIDENT_RTOL, FLAT_RTOL, GAP_FLOOR,
 };
 
 /// The lanes where [`crate::motion::safe_scale`] of a size `v >= 0` (not NaN) is 1: `v` in
@@ -173,8 +173,9 @@ pub(super) fn set_up<const D: usize>(
     let start: P<D> = each_of(zero, |c| pk[c] + r[c] * step);
     for l in 0..real {
         let i = sets.start + l;
-        // Weights that are no float relative to the largest: the one-set path adds their part.
-        if !ok.has(l) || block.weights.of(i, m).is_some_and(has_underflowed) {
+        // Weights over many decades (among them weights that are no float relative to the
+        // largest): the one-set path prices them in the caller's units.
+        if !ok.has(l) || block.weights.of(i, m).is_some_and(wide_weights) {
             block.one_set(i);
             continue;
         }
