@@ -67,14 +67,72 @@ pub fn lower_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, plan: f64) ->
     let mut first = |a: f64, b: f64| first_open(ac, &fan, d, start, a, b, DEPTH, &mut tests);
     // Eight intervals up to the plan, each halved while it can be excluded in part.
     let n = 8;
+    let mut found = plan;
     for k in 0..n {
         let a = straight + (plan - straight) * k as f64 / n as f64;
         let b = straight + (plan - straight) * (k + 1) as f64 / n as f64;
         if let Some(t) = first(a, b) {
-            return t;
+            found = t;
+            break;
         }
     }
-    plan
+    if ac.heading() == Heading::Matched {
+        found = found.max(dubins_bound(ac, d, start, found, plan));
+    }
+    found.min(plan)
+}
+
+/// The Dubins bound of a matched switch, at least `from`: every path the aircraft flies has
+/// curvature at most `omega_max / min_speed` (the delay's straight included), so it is at
+/// least as long as the Dubins path at that radius from the start's pose to the slot's
+/// Earth pose at `T` (heading 0), `D(T)`; and it is at most as long as the farthest the
+/// speed limits fly in `T` and end at the slot speed, `S(T)`. `g(T) = D(T) - S(T)` is
+/// non-increasing: a straight of `V_l dt` reaches the slot's pose at `T + dt` from its pose
+/// at `T`, so `D` grows by at most `V_l dt`, and `S` by at least the slot speed's `dt`, which
+/// is at least `V_l`. So every `T` with `g(T) > 0` is a lower bound, and halving finds the
+/// first `T` where `g` is not positive to 1e-9 of the plan.
+fn dubins_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, from: f64, plan: f64) -> f64 {
+    let rates = ac.speed_rates();
+    let (v0, v1) = (start.speed, ac.slot_speed());
+    let radius = ac.min / ac.omega;
+    let gap = |t: f64| -> Option<f64> {
+        let reach = rates
+            .two_phase(v0, v1, t, super::speed::Bang::Rise)?
+            .distance(v0);
+        let end = [d[0] + ac.leader * t, d[1]];
+        let length = if radius > 0.0 {
+            let q0 = dubins_paths::f64::PosRot::from([0.0, 0.0, start.heading]);
+            let q1 = dubins_paths::f64::PosRot::from([end[0], end[1], 0.0]);
+            dubins_paths::f64::DubinsPath::shortest_from(q0, q1, radius)
+                .ok()?
+                .length()
+        } else {
+            end[0].hypot(end[1])
+        };
+        // Rounding of the path's length: a margin of 1e-9 of the scale.
+        Some(length - reach - 1e-9 * (1.0 + length + reach))
+    };
+    // `from` is a bound already; a gap that is not positive there adds nothing.
+    if !gap(from).is_some_and(|g| g > 0.0) {
+        return from;
+    }
+    let (mut lo, mut hi) = (from, plan);
+    if gap(hi).is_some_and(|g| g > 0.0) {
+        // Only rounding can put a flyable plan's time here: keep the plan's.
+        return from;
+    }
+    while hi - lo > 1e-9 * plan {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        if gap(mid).is_some_and(|g| g > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 /// The start of the first part of `[a, b]` that cannot be excluded (None: all of it is).
