@@ -201,7 +201,7 @@ def test_the_plan_map_gives_flyable_times_near_the_full_planner():
 def test_the_aircraft_standby_set_is_priced_by_the_full_planner():
     # The standby set's search prices switches by the plan map; what it reports is the full
     # planner's expected makespan of the chosen points.
-    from sdfast.costs import expected_makespan
+    from sdfast.interchangeable import expected_makespan
 
     mission = dataclasses.replace(FIXED_WING, assignment="bottleneck")
     chosen = sdfast.standby_set(mission)

@@ -191,7 +191,7 @@ def test_bad_input(kwargs, exc, text):
 # ---------------------------------------------------------------- missions with interchangeable UAVs
 
 from sdfast import reference as ref  # noqa: E402
-from sdfast.costs import expected_makespan  # noqa: E402
+from sdfast.interchangeable import expected_makespan  # noqa: E402
 
 
 @st.composite

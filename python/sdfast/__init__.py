@@ -49,7 +49,8 @@ from .analyses import (
 from .assign import AssignResult, assign
 from .collision import Separation, min_separation, straight_separation
 from .continuous import ContinuousMission, ContinuousResult, evaluate_continuous
-from .costs import CostModel, assignment_costs, energy_costs, flown_costs, hold_costs, standby_points, standby_set, time_costs
+from .costs import CostModel, energy_costs, flown_costs, hold_costs, standby_points, time_costs
+from .interchangeable import assignment_costs, standby_set
 from .density import (
     DensitySavingsResult,
     DensityStandbyResult,

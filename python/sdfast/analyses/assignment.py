@@ -13,7 +13,7 @@ import numpy as np
 
 from .._html import HtmlReport
 from .._validate import choice
-from ..costs import assignment_costs, standby_set, switch_assignments
+from ..interchangeable import assignment_costs, standby_set, switch_assignments
 from ..errors import MissionError
 from ..mission import ASSIGNMENT_CHOICES, Mission
 from ..stats import EngineOptions, ScenarioStats

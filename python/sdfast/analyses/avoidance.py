@@ -14,19 +14,8 @@ import numpy as np
 
 from .._html import HtmlReport
 from ..avoid import Deconfliction, deconflict_many, default_margin
-from ..costs import (
-    CostModel,
-    aircraft_model,
-    assigned,
-    assignment_costs,
-    formation_points,
-    move_times,
-    named_for_the_mission,
-    occurring_pairs,
-    standby_points,
-    standby_set,
-    time_costs,
-)
+from ..costs import CostModel, aircraft_model, assigned, move_times, named_for_the_mission, occurring_pairs, standby_points, time_costs
+from ..interchangeable import assignment_costs, formation_points, standby_set
 from ..errors import MissionError
 from ..mission import Mission
 from ..scenario import evaluate_scenarios

@@ -15,7 +15,8 @@ import numpy as np
 from .._html import HtmlReport
 from .._validate import positive_float
 from ..collision import min_separation, straight_separation
-from ..costs import aircraft_model, assigned, move_times, occurring_pairs, return_flights, standby_points, standby_set
+from ..costs import aircraft_model, assigned, move_times, occurring_pairs, return_flights, standby_points
+from ..interchangeable import standby_set
 from ..errors import MissionError, SdfastError
 from ..mission import Mission
 from ..flight import plan_path

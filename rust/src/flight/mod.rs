@@ -10,6 +10,7 @@ pub mod aircraft;
 pub mod bound;
 mod extremal;
 pub mod fly;
+mod guesses;
 mod loops;
 pub mod map;
 pub mod speed;

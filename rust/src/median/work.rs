@@ -15,7 +15,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, U1};
 mod newton;
 mod underflow;
 pub(super) use underflow::wide_weights;
-use underflow::{caller_objective, majority, underflowed_part};
+use underflow::{reprice, underflowed_part};
 
 /// Per-thread scratch space: the current set, centred on its weighted centroid, with normalized weights.
 pub(super) struct Work<D: Dim>
@@ -765,35 +765,9 @@ where
         let part = underflowed_part(pts, w, x);
         sol.fun += part;
         sol.gap += part;
-        // Weights over many decades: a small weight times a short distance can underflow in
-        // the working frame. The objective in the caller's units, with the gap widened by
-        // what it adds, so that fun - gap stays the certified lower bound.
-        // A weight that outweighs all others is the answer (the working frame can merge its
-        // point with a lighter one near the float limit).
-        let heaviest = if work.has_lin {
-            None
-        } else {
-            majority(pts, w, d)
-        };
-        if let (true, Some(k)) = (wide_weights(w), heaviest) {
-            x.copy_from_slice(&pts[k * d..(k + 1) * d]);
-            segment[..d].copy_from_slice(x);
-            segment[d..].copy_from_slice(x);
-            let fun = caller_objective(pts, w, x);
-            sol = Solution {
-                fun,
-                // The rounding of M terms and their sum.
-                gap: fun * (w.len() + d) as f64 * f64::EPSILON,
-                nit: 0,
-                vertex: k as i64,
-                unique: true,
-                status: Status::Vertex,
-            };
-        } else if wide_weights(w) {
-            // The objective itself beyond the float range stays +inf (refused below).
-            let exact = caller_objective(pts, w, x);
-            sol.gap += (exact - sol.fun).max(0.0);
-            sol.fun = exact;
+        // Weights over many decades: the objective in the caller's units.
+        if wide_weights(w) {
+            reprice(pts, w, work.has_lin, x, segment, &mut sol);
         }
     }
     if !(sol.fun.is_finite() && sol.gap.is_finite() && x.iter().all(|v| v.is_finite())) {

@@ -54,7 +54,7 @@ pub(in crate::median) fn wide_weights(w: &[f64]) -> bool {
 /// `sum w_j |P_j - x|` in the caller's units, term by term (each distance from halved
 /// coordinates, so that no difference overflows): +inf only where the objective is beyond
 /// the float range.
-pub(in crate::median) fn caller_objective(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
+fn caller_objective(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
     let d = x.len();
     let mut diff = vec![0.0; d];
     let mut total = 0.0;
@@ -81,7 +81,7 @@ pub(in crate::median) fn caller_objective(pts: &[f64], w: &[f64], x: &[f64]) -> 
 
 /// The point whose weight exceeds all the others together (then it is the unique median:
 /// `|sum_{j != k} w_j u_j| <= sum_{j != k} w_j < w_k`), the caller's first index of it.
-pub(in crate::median) fn majority(pts: &[f64], w: &[f64], d: usize) -> Option<usize> {
+fn majority(pts: &[f64], w: &[f64], d: usize) -> Option<usize> {
     let k = (0..w.len()).max_by(|&a, &b| w[a].total_cmp(&w[b]))?;
     let others: f64 = w
         .iter()
@@ -94,4 +94,40 @@ pub(in crate::median) fn majority(pts: &[f64], w: &[f64], d: usize) -> Option<us
     }
     let at = &pts[k * d..(k + 1) * d];
     (0..w.len()).find(|&j| &pts[j * d..(j + 1) * d] == at)
+}
+
+/// A set whose weights span many decades (`wide_weights`), priced in the caller's units: a
+/// small weight times a short distance can underflow in the working frame. A weight that
+/// outweighs all others is the answer (the frame can merge its point with a lighter one near
+/// the float limit); otherwise the objective is summed again, the gap widened by what it
+/// adds so that `fun - gap` stays the certified lower bound (+inf, refused by the caller,
+/// where the objective itself is beyond the float range).
+pub(in crate::median) fn reprice(
+    pts: &[f64],
+    w: &[f64],
+    linear: bool,
+    x: &mut [f64],
+    segment: &mut [f64],
+    sol: &mut super::super::Solution,
+) {
+    let d = x.len();
+    if let Some(k) = (!linear).then(|| majority(pts, w, d)).flatten() {
+        x.copy_from_slice(&pts[k * d..(k + 1) * d]);
+        segment[..d].copy_from_slice(x);
+        segment[d..].copy_from_slice(x);
+        let fun = caller_objective(pts, w, x);
+        *sol = super::super::Solution {
+            fun,
+            // The rounding of M terms and their sum.
+            gap: fun * (w.len() + d) as f64 * f64::EPSILON,
+            nit: 0,
+            vertex: k as i64,
+            unique: true,
+            status: super::super::Status::Vertex,
+        };
+    } else {
+        let exact = caller_objective(pts, w, x);
+        sol.gap += (exact - sol.fun).max(0.0);
+        sol.fun = exact;
+    }
 }
