@@ -59,13 +59,11 @@ def test_plans_are_as_fast_as_the_reference_at_the_median(plans, kind):
 
 @pytest.mark.parametrize("kind", ["slot", "state"])
 def test_plans_meet_the_reference_at_p95(plans, kind):
-    # The quality bar's p95, slot-to-slot and from random states (starts turned away from
-    # the slot slow down in the first turn, then speed up). One slot-to-slot weave far
-    # behind is still 5.7 % slower (benches/plan_reference.py prints the tail).
+    # The quality bar, slot-to-slot and from random states (starts turned away from the
+    # slot slow down in the first turn, then speed up; far behind, a full loop).
     ratio = np.array([p.time / c["time"] for c, p in zip(CASES, plans) if c["kind"] == kind])
     assert np.quantile(ratio, 0.95) <= 1.02, np.quantile(ratio, [0.9, 0.95, 1.0])
-    assert np.mean(ratio > 1.05) <= 0.01, np.sort(ratio)[-3:]
-    assert ratio.max() <= 1.06, np.sort(ratio)[-3:]
+    assert ratio.max() <= 1.05, np.sort(ratio)[-3:]
 
 
 def test_small_weaves_are_found_without_a_search_beside_the_planner(plans):

@@ -425,7 +425,14 @@ impl Aircraft {
                 }
             }
             for (p, word, k, share) in tries {
-                for x0 in p.phi_seeds(word, k, &times, share, 3) {
+                // Matched weaves keep twice the guesses: one weave far behind and beside
+                // was found only by its fourth to sixth (measured on the reference cases).
+                let keep = if matches!(word, Word::Cc(_)) && p.v1.is_some() {
+                    6
+                } else {
+                    3
+                };
+                for x0 in p.phi_seeds(word, k, &times, share, keep) {
                     if let Some(e) = p.solve_extremal(word, k, &x0) {
                         extremal(&mut best, p.v1.is_none(), e);
                     }
