@@ -1,6 +1,6 @@
 """The standby optimizers under the aircraft model on the shipped fixed-wing mission:
 ``standby = "time"``, ``"formation"`` and the assignment's standby set (bottleneck), wall
-time (medians) and the expected times they reach, priced by the full planner.
+time and CPU time (medians) and the expected times they reach, priced by the full planner.
 
     python benches/standby_aircraft.py [--repeat 3]
 """
@@ -8,6 +8,7 @@ time (medians) and the expected times they reach, priced by the full planner.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
 
@@ -29,13 +30,20 @@ def main() -> None:
         out = run(mission)
         points = out if isinstance(out, np.ndarray) else out.points
         t = median_time(lambda: run(mission), args.repeat)
+        # CPU seconds as well: the machine is shared, and two threads' CPU time halved is the
+        # wall time of an idle machine.
+        cpu = []
+        for _ in range(args.repeat):
+            c0 = time.process_time()
+            run(mission)
+            cpu.append(time.process_time() - c0)
         if isinstance(out, np.ndarray):
             # Each UAV's expected plan time from its points, averaged over the UAVs.
             value = float(np.mean(standby_costs(mission, points) @ mission.weights))
         else:
             value = float(out.objective)
-        rows[name] = {"seconds": t, "value": value}
-        print(f"{name:>26}: {t:7.3f} s   objective {value:.6f}")
+        rows[name] = {"seconds": t, "cpu_seconds": float(np.median(cpu)), "value": value}
+        print(f"{name:>26}: {t:7.3f} s  ({np.median(cpu):.3f} CPU s)   objective {value:.6f}")
     save({"cases": rows}, args.json)
 
 

@@ -11,6 +11,7 @@ STATUS_SUCCESS: list[bool]
 PIECE_SCENARIOS: int
 PLAN_WORDS: list[str]
 MAX_PIECES: int
+PLAN_MAP_SCREEN_REACH: float
 
 class SdfastError(ValueError):
     """A value that sdfast cannot work with (a ``ValueError``); the message starts with the
@@ -132,6 +133,7 @@ class PlanTimes:
         delay: float,
         climb_rate: float | None,
         matched: bool,
+        reach: float = ...,
     ) -> PlanTimes: ...
     def times(self, displacements: _F64) -> _F64: ...
 

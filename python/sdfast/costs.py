@@ -58,13 +58,14 @@ def aircraft_model(mission: Mission, *, speed: float | None = None) -> dict[str,
             "climb_rate": mission.climb_rate, "heading": mission.heading}  # fmt: skip
 
 
-def plan_times(mission: Mission) -> Any:
+def plan_times(mission: Mission, *, reach: float | None = None) -> Any:
     """A plan map for an optimizer's many nearby aircraft switches (``_core.PlanTimes``):
     each time a flyable plan's, the full planner's on nearly every switch; what it returns
     is priced again by :func:`move_times` before a user sees it."""
     kw = aircraft_model(mission)
-    return _core.PlanTimes(kw["leader_speed"], kw["max_speed"], kw["min_speed"], kw["acceleration"], kw["omega_max"],
-                           kw["delay"], kw["climb_rate"], kw["heading"] == "matched")  # fmt: skip
+    args = (kw["leader_speed"], kw["max_speed"], kw["min_speed"], kw["acceleration"], kw["omega_max"], kw["delay"],
+            kw["climb_rate"], kw["heading"] == "matched")  # fmt: skip
+    return _core.PlanTimes(*args) if reach is None else _core.PlanTimes(*args, reach=reach)
 
 
 def move_times(mission: Mission, d: np.ndarray, *, speed: float | None = None, timer: Any = None) -> np.ndarray:

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._validate import finite_array
 from .assign import AssignResult
 from .costs import CostModel, _check_mission, assigned, plan_times, points_for, return_flights
@@ -104,7 +105,10 @@ def standby_set(mission: Mission, *, max_rounds: int = 20) -> StandbySet:
     n = mission.n_uavs
     # The aircraft model's many nearby switches from one plan map; the chosen set is priced
     # by the full planner below.
-    timer = plan_times(mission) if mission.model == "aircraft" else None
+    # The search accepts a step only when the map's objective improves and the chosen set is
+    # priced again: anchors that reach as far as a screening map's (the same set on the
+    # fixed-wing mission, a quarter less CPU time).
+    timer = plan_times(mission, reach=_core.PLAN_MAP_SCREEN_REACH) if mission.model == "aircraft" else None
     for name, start in starts.items():
         points = np.array(start, dtype=float)
         value, perms = expected_makespan(mission, points, timer=timer)

@@ -316,7 +316,7 @@ pub(super) struct PlanTimes {
 #[pymethods]
 impl PlanTimes {
     #[new]
-    #[pyo3(signature = (leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched))]
+    #[pyo3(signature = (leader_speed, max_speed, min_speed, acceleration, omega_max, delay, climb_rate, matched, reach=REACH))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         leader_speed: f64,
@@ -327,14 +327,20 @@ impl PlanTimes {
         delay: f64,
         climb_rate: Option<f64>,
         matched: bool,
+        reach: f64,
     ) -> PyResult<Self> {
+        if !(reach.is_finite() && reach >= 0.0) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "reach: must be finite and >= 0, got {reach}"
+            )));
+        }
         let ac = aircraft(
             (leader_speed, max_speed, min_speed, acceleration),
             (omega_max, delay, climb_rate),
             matched,
         )?;
         Ok(PlanTimes {
-            map: PlanMap::new(ac, ac.slot_state()),
+            map: PlanMap::with_reach(ac, ac.slot_state(), reach),
         })
     }
 

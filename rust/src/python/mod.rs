@@ -184,6 +184,7 @@ mod _core {
         m.add("PIECE_SCENARIOS", crate::scenario::PIECE_SCENARIOS)?;
         m.add("PLAN_WORDS", crate::flight::WORD_NAMES.to_vec())?;
         m.add("MAX_PIECES", crate::flight::MAX_PIECES)?;
+        m.add("PLAN_MAP_SCREEN_REACH", crate::flight::map::SCREEN_REACH)?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }
