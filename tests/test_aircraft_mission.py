@@ -207,3 +207,18 @@ def test_the_aircraft_standby_set_is_priced_by_the_full_planner():
     chosen = sdfast.standby_set(mission)
     assert chosen.objective == expected_makespan(mission, chosen.points)[0]
     assert chosen.objective <= min(chosen.starts.values()) * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("shape", [(3, 1), (3, 4)])
+def test_the_plan_map_refuses_displacements_of_the_wrong_dimension(shape):
+    from sdfast.costs import plan_times
+
+    with pytest.raises(ValueError, match=r"^displacements: expected shape \(N, 2\) or \(N, 3\)"):
+        plan_times(FIXED_WING).times(np.zeros(shape))
+
+
+def test_the_plan_map_refuses_a_negative_reach():
+    from sdfast.costs import plan_times
+
+    with pytest.raises(ValueError, match=r"^reach: "):
+        plan_times(FIXED_WING, reach=-1.0)

@@ -352,12 +352,19 @@ impl PlanTimes {
         displacements: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         let (n, dim) = (displacements.shape()[0], displacements.shape()[1]);
+        if dim != 2 && dim != 3 {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "displacements: expected shape (N, 2) or (N, 3), got (N, {dim})"
+            )));
+        }
         let d = displacements.as_slice()?;
         let map = &self.map;
-        let times = watched(py, n as f64 * 1e5, |stop| {
-            map.times(d, dim, &|| stop.requested())
-                .ok_or_else(interrupted)
-        })?;
-        Ok(times.into_pyarray(py))
+        guarded("PlanTimes.times", || {
+            let times = watched(py, n as f64 * 1e5, |stop| {
+                map.times(d, dim, &|| stop.requested())
+                    .ok_or_else(interrupted)
+            })?;
+            Ok(times.into_pyarray(py))
+        })
     }
 }
