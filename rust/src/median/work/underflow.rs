@@ -23,18 +23,24 @@ pub(in crate::median) fn underflowed_part(pts: &[f64], w: &[f64], x: &[f64]) -> 
             diff.iter_mut()
                 .zip(row.iter().zip(x))
                 .for_each(|(o, (p, x))| *o = p - x);
-            let big = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if big > 0.0 {
-                let norm = diff
-                    .iter()
-                    .map(|v| (v / big) * (v / big))
-                    .sum::<f64>()
-                    .sqrt();
+            if let Some((big, norm)) = scaled_norm(&diff) {
                 part += wj * big * norm;
             }
         }
     }
     part
+}
+
+/// The length of `v` as its largest component `big` and `|v| / big` (no square overflows
+/// or underflows); None for the zero vector.
+fn scaled_norm(v: &[f64]) -> Option<(f64, f64)> {
+    let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    (big > 0.0).then(|| {
+        (
+            big,
+            v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt(),
+        )
+    })
 }
 
 /// Whether the positive weights of `w` span more than 30 decades: then a product of a
@@ -65,13 +71,7 @@ fn caller_objective(pts: &[f64], w: &[f64], x: &[f64]) -> f64 {
         diff.iter_mut()
             .zip(row.iter().zip(x))
             .for_each(|(o, (p, x))| *o = 0.5 * p - 0.5 * x);
-        let big = diff.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if big > 0.0 {
-            let norm = diff
-                .iter()
-                .map(|v| (v / big) * (v / big))
-                .sum::<f64>()
-                .sqrt();
+        if let Some((big, norm)) = scaled_norm(&diff) {
             // w (2 big norm), multiplied so that it overflows only with the term itself.
             total += wj * big * norm * 2.0;
         }
