@@ -13,7 +13,7 @@ from shared import GOOD, one_error_line, run
 
 
 def test_shipped_missions_by_name(tmp_path):
-    assert sdfast.examples.names() == ["example3", "example4", "fixed_wing", "j3cub", "realism", "sector", "shapes", "vfamily"]
+    assert sdfast.examples.names() == ["example3", "example4", "fixed_wing", "fixed_wing_family", "j3cub", "realism", "sector", "shapes", "vfamily"]
     assert sdfast.examples.path("example4") == sdfast.examples.path("example4.toml")
     assert sdfast.load_mission(sdfast.examples.path("example4")).scenario_count == 36
     assert sdfast.examples.describe("example4").startswith("Thesis example 4")

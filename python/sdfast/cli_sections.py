@@ -264,9 +264,15 @@ def print_continuous(m: ContinuousMission, res: ContinuousResult, title: str, ou
     """Standby points and expected savings of a mission with slot regions or a family."""
     how = "regions (independently per UAV)" if res.kind == "regions" else "a formation family (all UAVs at once)"
     print(f"{title}: {m.n_uavs} UAVs, slots drawn from {how}, every command an independent draw; horizon {m.horizon} commands", file=out)
+    aircraft = m.model == "aircraft"
+    priced = ""
+    if aircraft:
+        low = m.leader_speed if m.min_speed is None else m.min_speed
+        priced = (f"; priced by the aircraft model (Earth speed {low:g}-{m.max_speed:g} m/s, turn rate "
+                  f"{m.omega_max:g} rad/s, heading {m.heading}; {res.switches} distinct switches planned)")  # fmt: skip
     print(
         f"leader {m.leader_speed:g} m/s, followers up to {m.max_speed:g} m/s; standby: {m.standby}; "
-        f"Monte Carlo of {m.samples} scenarios (seed {m.seed})",
+        f"Monte Carlo of {m.samples} scenarios (seed {m.seed}){priced}",
         file=out,
     )
     print(f"  {'':<12}{'SD position (m)':<22}{'SD error':>10}{'E t0 (s)':>18}{'E tp (s)':>18}{'Delta_avgT':>20}{'A2 faster':>20}", file=out)
@@ -277,8 +283,10 @@ def print_continuous(m: ContinuousMission, res: ContinuousResult, title: str, ou
             f"{_pm(r.delta_avg, r.delta_avg_se, ' %', 100):>20}{_pm(r.faster_share, r.faster_share_se, ' %', 100):>20}",
             file=out,
         )
-    exact = "UAV rows: exact expectations by cubature ± their error estimates; " if res.kind == "regions" else ""
+    exact = "UAV rows: exact expectations by cubature ± their error estimates; " if res.kind == "regions" and not aircraft else ""
     sd_error = "the cubature error of its objective" if res.kind == "regions" else "the standard error of its sample-average objective"
+    if aircraft and m.standby != "distance":
+        sd_error = "the change of its expected plan time from the nodes it was fitted on to finer ones"
     print(
         f"  E t0: Approach 2's expected mission time (via the SD points); E tp: Approach 1's (staying put).\n"
         f"  {exact}Monte Carlo rows ± one standard error. SD error: {sd_error}.\n"

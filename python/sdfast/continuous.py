@@ -9,7 +9,7 @@ A mission file with ``region`` in its ``[[uav]]`` tables, or with a ``[family]``
     horizon = 10                  # commands per scenario
     start = [[0, 0], [-30, 30]]   # one point per UAV (a family's default: its base)
     standby = "time"              # optional: "distance" (default), "time", or "formation" (families)
-    samples = 100000              # optional: Monte Carlo scenarios
+    samples = 100000              # optional: Monte Carlo scenarios (aircraft model: 2000)
     seed = 0                      # optional
     [[uav]]
     name = "scout"
@@ -21,6 +21,11 @@ A mission file with ``region`` in its ``[[uav]]`` tables, or with a ``[family]``
 
 or, instead of the ``[[uav]]`` regions, ``[family]`` with ``base`` (N slots), ``scale``
 (low, high) and ``rotation`` (low, high, radians) and ``[[uav]]`` tables with names only.
+
+Every flight is priced by the thesis' straight lines, or with ``model = "aircraft"`` by the
+aircraft model's plans (:func:`sdfast.plan_switch`, slot state to slot state), with the keys
+of a listed mission: ``omega_max`` (needed), ``min_speed``, ``acceleration``, ``delay``,
+``climb_rate``, ``heading``.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ import numpy as np
 
 from ._html import HtmlReport
 from ._result import OptimizeResult
-from ._validate import integer
+from ._validate import integer, real
 from .density import (
     OBJECTIVES,
     Density,
@@ -49,16 +54,25 @@ from .density import (
     standby_for,
     standby_for_family,
 )
+from . import _core
+from .costs import aircraft_model, move_times, plan_times, points_for
 from .errors import MissionError, SdfastError
-from .mission import is_continuous, read_mission_file, refuse_unrepresentable
+from .flight import aircraft_standby
+from .mission import MODEL_CHOICES, Mission, is_continuous, read_mission_file, refuse_unrepresentable
 from .motion import move_time
+from .turn import HEADINGS
 
 #: Standby choices: per UAV for distance or time, or for the whole formation (families only:
 #: the conic formation-level points fitted on FORMATION_FIT sampled formations).
 STANDBY_CHOICES = (*OBJECTIVES, "formation")
 FORMATION_FIT = 256
 
-_KEYS = {"leader_speed", "max_speed", "horizon", "start", "standby", "samples", "seed", "uav", "family"}
+#: The aircraft model's keys (as a listed mission's); all but ``model`` need model = "aircraft".
+AIRCRAFT_KEYS = ("model", "omega_max", "min_speed", "acceleration", "delay", "climb_rate", "heading")
+_KEYS = {"leader_speed", "max_speed", "horizon", "start", "standby", "samples", "seed", "uav", "family", *AIRCRAFT_KEYS}
+#: Default Monte Carlo scenarios: straight lines, and the aircraft model (each of its
+#: flights a plan: about 4 s for 2 UAVs over 10 commands).
+SAMPLES = {"thesis": 100_000, "aircraft": 2000}
 _FAMILY_KEYS = {"base", "scale", "rotation"}
 _REGIONS = {"polygon", "box", "gaussian", "nodes"}
 #: Most drawn slots (scenarios x commands x UAVs) a mission file may ask for.
@@ -74,7 +88,14 @@ class ContinuousMission:
     ``standby``: "distance" (the spatial median of each UAV's slots), "time" (least expected
     switch time), or for a family "formation" (least expected time until the whole formation
     holds its slots: the conic formation-level points, fitted on 256 sampled formations);
-    ``samples`` Monte Carlo scenarios from ``seed``.
+    ``samples`` Monte Carlo scenarios from ``seed`` (default 100000; 2000 with the aircraft
+    model).
+
+    With ``model = "aircraft"`` every flight is a plan of :func:`sdfast.plan_switch` from
+    the slot state to the slot state (needs ``omega_max``; ``min_speed``, ``acceleration``,
+    ``delay``, ``climb_rate`` and ``heading`` as for :class:`sdfast.Mission`). The standby
+    points are then fitted to the plan times: "time" on the region's cubature nodes (or 64
+    sampled formations of a family), "formation" on those formations.
 
     Parameters
     ----------
@@ -87,6 +108,9 @@ class ContinuousMission:
     family : Family, optional
     standby : {"distance", "time", "formation"}
     samples, seed : int
+    model : {"thesis", "aircraft"}
+    omega_max, min_speed, acceleration, delay, climb_rate : float, optional
+    heading : {"matched", "free"}
 
     Examples
     --------
@@ -105,11 +129,21 @@ class ContinuousMission:
     family: Family | None = None
     names: tuple[str, ...] = field(default=())
     standby: str = "distance"
-    samples: int = 100_000
+    samples: int | None = None
     seed: int = 0
+    model: str = "thesis"
+    omega_max: float | None = None
+    min_speed: float | None = None
+    acceleration: float | None = None
+    delay: float = 0.0
+    climb_rate: float | None = None
+    heading: str = "matched"
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        self._check_model()
+        if self.samples is None:
+            set_(self, "samples", SAMPLES[self.model])
         if (self.regions is None) == (self.family is None):
             raise MissionError("regions: give a region for every UAV (uav.region in a mission file) or a family "
                                "(a [family] table), one of the two")
@@ -152,6 +186,32 @@ class ContinuousMission:
         try:
             move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed)
         except (TypeError, SdfastError) as exc:
+            raise MissionError(str(exc)) from None
+
+    def _check_model(self) -> None:
+        """The aircraft model's keys: only with model = "aircraft", which needs omega_max; the
+        envelope itself is checked by the planner (errors name the key)."""
+        if not isinstance(self.model, str) or self.model not in MODEL_CHOICES:
+            raise MissionError(f"model: expected one of {', '.join(MODEL_CHOICES)}, got {self.model!r}")
+        given = [k for k in AIRCRAFT_KEYS[1:] if getattr(self, k) not in (None, 0.0, "matched")]
+        if self.model != "aircraft":
+            if given:
+                raise MissionError(f'{given[0]}: describes the aircraft model; set model = "aircraft" too')
+            return
+        if self.omega_max is None:
+            raise MissionError('model: "aircraft" needs omega_max (the turn-rate limit, rad/s)')
+        if self.heading not in HEADINGS:
+            raise MissionError(f"heading: expected one of {', '.join(HEADINGS)}, got {self.heading!r}")
+        for name in ("omega_max", "min_speed", "acceleration", "delay", "climb_rate"):
+            value = getattr(self, name)
+            if value is not None:
+                try:
+                    object.__setattr__(self, name, real(value, name, low=0.0, strict=name != "delay"))
+                except (TypeError, SdfastError) as exc:
+                    raise MissionError(str(exc)) from None
+        try:
+            plan_times(self)  # type: ignore[arg-type]
+        except (TypeError, ValueError) as exc:
             raise MissionError(str(exc)) from None
 
     @property
@@ -209,8 +269,9 @@ class ContinuousMission:
                 family=fam,
                 names=names,
                 standby=data.get("standby", "distance"),
-                samples=data.get("samples", 100_000),
+                samples=data.get("samples"),
                 seed=data.get("seed", 0),
+                **{k: data[k] for k in AIRCRAFT_KEYS if k in data},
             )
         except (TypeError, ValueError) as exc:
             raise MissionError(str(exc)) from None
@@ -321,7 +382,7 @@ class ContinuousResult(OptimizeResult, HtmlReport):
 
         return {
             "kind": self.kind, "horizon": self.horizon, "standby_objective": self.standby_objective,
-            "samples": self.samples, "seed": self.seed,
+            "samples": self.samples, "seed": self.seed, "model": self.model,
             "uavs": [plain(u) for u in self.uavs], "formation": plain(self.formation),
         }  # fmt: skip
 
@@ -359,6 +420,8 @@ def evaluate_continuous(mission: ContinuousMission) -> ContinuousResult:
     """
     if not isinstance(mission, ContinuousMission):
         raise TypeError(f"mission: expected an sdfast.ContinuousMission, got {type(mission).__name__}")
+    if mission.model == "aircraft":
+        return _evaluate_aircraft(mission)
     m = mission
     speeds: dict[str, Any] = {"leader_speed": m.leader_speed, "max_speed": m.max_speed}
     run: dict[str, Any] = {"horizon": m.horizon, "samples": m.samples, "seed": m.seed, "max_draws": MAX_DRAWS}
@@ -400,5 +463,111 @@ def evaluate_continuous(mission: ContinuousMission) -> ContinuousResult:
     )  # fmt: skip
     return ContinuousResult(
         kind="regions" if m.regions is not None else "family", horizon=m.horizon, standby_objective=m.standby,
-        samples=m.samples, seed=m.seed, uavs=uavs, formation=formation,
+        samples=m.samples, seed=m.seed, uavs=uavs, formation=formation, model=m.model,
+    )  # fmt: skip
+
+
+#: The most cubature nodes a region's standby point is fitted on under the aircraft model
+#: (each compass step prices a plan to every node).
+FIT_NODES = 64
+
+
+def _fit_nodes(region: Density) -> tuple[int, np.ndarray, np.ndarray]:
+    """The finest cubature level of ``region`` with at most FIT_NODES nodes (level 0 at
+    least), its nodes and weights: where the aircraft model's "time" points are fitted."""
+    level, (p, w) = 0, region.cubature(0)
+    while level < 8:
+        q, v = region.cubature(level + 1)
+        if len(v) > FIT_NODES or len(v) == len(w):
+            break
+        level, p, w = level + 1, q, v
+    return level, p, w
+
+
+def _listed(m: ContinuousMission, formations: np.ndarray) -> Mission:
+    """A listed mission of ``formations`` (K, N, D) with ``m``'s aircraft model, for the
+    listed missions' aircraft standby optimizers."""
+    return Mission(
+        slots=np.ascontiguousarray(np.transpose(formations, (1, 0, 2))), leader_speed=m.leader_speed,
+        max_speed=m.max_speed, commands=tuple(range(1, len(formations) + 1)), model="aircraft", omega_max=m.omega_max,
+        min_speed=m.min_speed, acceleration=m.acceleration, delay=m.delay, climb_rate=m.climb_rate, heading=m.heading,
+    )  # fmt: skip
+
+
+def _expected(timer: Any, x: np.ndarray, nodes: np.ndarray, weights: np.ndarray) -> float:
+    """The expected plan time from ``x`` to slots ``nodes`` (K, D) with ``weights``."""
+    return float(weights @ timer.times(np.ascontiguousarray(nodes - x)))
+
+
+def _aircraft_standby(m: ContinuousMission) -> tuple[np.ndarray, np.ndarray]:
+    """Standby points (N, D) for the aircraft model, and each one's objective error estimate.
+
+    "distance" as on straight lines. "time": each UAV's point compass-refined (from the
+    straight-line time point) for the expected plan time on a region's cubature nodes (at
+    most FIT_NODES) or on the family's tensor Gauss-Legendre formations (3 scales x 6
+    turns); then judged against the distance point on the next finer nodes (6 x 12 for a
+    family), the better kept; the error is the change between the two node sets.
+    "formation" (families): the listed missions' candidates on the same formations, kept
+    whole (the error as for "time")."""
+    if m.standby == "distance":
+        if m.regions is not None:
+            fits = [standby_for(r) for r in m.regions]
+            return np.array([f.x for f in fits]), np.array([f.cubature_error for f in fits])
+        fit = standby_for_family(m.family, samples=min(m.samples, 10**5), seed=m.seed, objective="distance")  # type: ignore[arg-type]
+        return fit.x, np.asarray(fit.fun_se)
+    speeds = {"leader_speed": m.leader_speed, "max_speed": m.max_speed}
+    if m.regions is not None:
+        fits = []
+        for region in m.regions:
+            level, p, w = _fit_nodes(region)
+            start = standby_for(region, objective="time", **speeds).x
+            x, _ = aircraft_standby(p[None], w[None], start[None], **aircraft_model(m))  # type: ignore[arg-type]
+            fits.append((x[0], standby_for(region).x, (p, w), region.cubature(level + 1)))
+    else:
+        assert m.family is not None
+        formations, weights = m.family.cubature()
+        listed = _listed(m, formations)
+        x = points_for(listed, weights, m.standby)
+        finer, finer_w = m.family.cubature(6, 12)
+        # The formation's points are kept as a whole (judging them UAV by UAV would undo them).
+        median = x if m.standby == "formation" else standby_for_family(
+            m.family, samples=min(m.samples, 10**5), seed=m.seed, objective="distance").x  # fmt: skip
+        fits = [(x[i], median[i], (formations[:, i], weights), (finer[:, i], finer_w)) for i in range(m.n_uavs)]
+    points, errors = [], []
+    timer = plan_times(m)  # type: ignore[arg-type]
+    for x, median, (p, w), (q, v) in fits:
+        judged = [_expected(timer, c, q, v) for c in (x, median)]
+        best = int(np.argmin(judged))
+        points.append((x, median)[best])
+        errors.append(abs(judged[best] - _expected(timer, points[-1], p, w)))
+    return np.array(points), np.array(errors)
+
+
+def _evaluate_aircraft(m: ContinuousMission) -> ContinuousResult:
+    """:func:`evaluate_continuous` under the aircraft model: the standby points fitted to
+    plan times, then one seeded Monte Carlo for every UAV and the formation, each flight
+    timed by a plan map (every time a flyable plan's)."""
+    x, errors = _aircraft_standby(m)
+    kw = aircraft_model(m)  # type: ignore[arg-type]
+    model = ((kw["leader_speed"], kw["max_speed"], kw["min_speed"], kw["acceleration"]),
+             (kw["omega_max"], kw["delay"], kw["climb_rate"]), kw["heading"] == "matched")  # fmt: skip
+    uavs_in = [] if m.regions is None else [(r.kind, r._lists(), r.dim) for r in m.regions]
+    fam = None if m.family is None else (m.family.base.ravel().tolist(), m.family.base.shape[1], m.family.scale, m.family.rotation)
+    try:
+        r = _core.density_aircraft_savings(uavs_in, fam, m.start.ravel().tolist(), np.asarray(x).ravel().tolist(),
+                                           m.horizon, model, m.samples, m.seed)  # fmt: skip
+    except ValueError as exc:
+        raise SdfastError(str(exc)) from None
+
+    def row(f: dict[str, Any]) -> dict[str, Any]:
+        return {"t0_mean": f["t0_mean"], "t0_error": f["t0_se"], "tp_mean": f["tp_mean"], "tp_error": f["tp_se"],
+                **{k: f[k] for k in _FIELDS}}  # fmt: skip
+
+    uavs = [OptimizeResult(name=name, standby=x[i], standby_error=float(errors[i]), **row(u))
+            for i, (name, u) in enumerate(zip(m.names, r["uavs"]))]  # fmt: skip
+    f = r["formation"]
+    formation = OptimizeResult(**row(f), delta_hist=f["delta_hist"], delta_edges=f["delta_edges"], delta_below=f["delta_below"])
+    return ContinuousResult(
+        kind="regions" if m.regions is not None else "family", horizon=m.horizon, standby_objective=m.standby,
+        samples=m.samples, seed=m.seed, uavs=uavs, formation=formation, model=m.model, switches=r["switches"],
     )  # fmt: skip

@@ -352,11 +352,30 @@ class Family:
         """``n`` formations, (n, N, D)."""
         s = rng.uniform(*self.scale, size=n) if self.scale[0] < self.scale[1] else np.full(n, self.scale[0])
         t = rng.uniform(*self.rotation, size=n) if self.rotation[0] < self.rotation[1] else np.full(n, self.rotation[0])
-        out = self.base[None] * s[:, None, None]
+        return self.at(s, t)
+
+    def at(self, s: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """The formations (n, N, D) at scales ``s`` and turns ``t`` (n,)."""
+        out = self.base[None] * np.asarray(s, dtype=float)[:, None, None]
         x, y = out[..., 0].copy(), out[..., 1].copy()
         c, si = np.cos(t)[:, None], np.sin(t)[:, None]
         out[..., 0], out[..., 1] = c * x - si * y, si * x + c * y
         return out
+
+    def cubature(self, scales: int = 3, turns: int = 6) -> tuple[np.ndarray, np.ndarray]:
+        """Formations (K, N, D) and weights (K,) summing to 1: the tensor Gauss-Legendre rule
+        with ``scales`` points on the scale's range and ``turns`` on the rotation's (one
+        point on a range of zero width)."""
+
+        def rule(lo: float, hi: float, k: int) -> tuple[np.ndarray, np.ndarray]:
+            if lo == hi:
+                return np.array([lo]), np.array([1.0])
+            x, w = np.polynomial.legendre.leggauss(k)
+            return lo + (hi - lo) * (x + 1) / 2, w / 2
+
+        (s, ws), (t, wt) = rule(*self.scale, scales), rule(*self.rotation, turns)
+        ss, tt = np.meshgrid(s, t, indexing="ij")
+        return self.at(ss.ravel(), tt.ravel()), np.outer(ws, wt).ravel()
 
 
 def _interval(value: Any, name: str) -> tuple[float, float]:

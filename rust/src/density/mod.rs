@@ -8,9 +8,11 @@ use crate::error::{Error, Result};
 use gauss_quad::legendre::GaussLegendre;
 use rayon::prelude::*;
 
+mod aircraft;
 mod family;
 mod savings;
 mod standby;
+pub use aircraft::*;
 pub use family::*;
 pub use savings::*;
 pub use standby::*;

@@ -145,7 +145,7 @@ pub struct DensitySavings {
 /// Nodes of a pair expectation: at most this many (the double sum is their square).
 const PAIR_NODES: usize = 4096;
 /// Monte Carlo scenarios per seeded chunk (the result does not depend on the threads).
-const CHUNK: u64 = 1 << 14;
+pub(super) const CHUNK: u64 = 1 << 14;
 
 impl DensityMission<'_> {
     fn tau(&self, a: &[f64], b: &[f64], diff: &mut [f64]) -> f64 {
@@ -284,14 +284,14 @@ pub enum Formations<'a> {
 }
 
 impl Formations<'_> {
-    fn uavs(&self) -> usize {
+    pub(super) fn uavs(&self) -> usize {
         match self {
             Formations::Independent(s) => s.len(),
             Formations::Family(f) => f.uavs(),
         }
     }
 
-    fn dim(&self) -> usize {
+    pub(super) fn dim(&self) -> usize {
         match self {
             Formations::Independent(s) => s.first().map_or(0, |s| s.density.dim()),
             Formations::Family(f) => f.d,
@@ -308,7 +308,7 @@ impl Formations<'_> {
     /// One formation, by axis: UAV i's slot into `out[a][at + i]`; `point` is scratch space
     /// for one slot.
     #[inline(always)]
-    fn draw(
+    pub(super) fn draw(
         &self,
         rng: &mut impl Rng,
         out: &mut [Vec<f64>],
@@ -465,21 +465,67 @@ pub fn monte_carlo(
     stop: &Stop,
     out: &mut DensitySavings,
 ) -> Result<()> {
+    check_flights(
+        formations,
+        flights.starts,
+        flights.standbys,
+        flights.horizon,
+    )?;
+    let chunks = samples.div_ceil(CHUNK);
+    let parts: Vec<Part> = (0..chunks)
+        .into_par_iter()
+        .map(|c| -> Result<Part> {
+            if stop.requested() {
+                return Err(interrupted());
+            }
+            run_chunk(
+                formations,
+                flights,
+                chunk_size(samples, c),
+                chunk_rng(seed, c),
+            )
+        })
+        .collect::<Result<_>>()?;
+    let mut total = Part::new(0);
+    for p in &parts {
+        total.merge(p);
+    }
+    total.finish(out)
+}
+
+/// The Monte Carlo's chunks: how many scenarios chunk `c` of `samples` holds, and the
+/// generator it draws them from (seeded by its index, so the threads do not matter).
+pub(super) fn chunk_size(samples: u64, c: u64) -> u64 {
+    CHUNK.min(samples - c * CHUNK)
+}
+
+pub(super) fn chunk_rng(seed: u64, c: u64) -> StdRng {
+    StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// A Monte Carlo's flights are refused when the starts or standby points do not match the
+/// formations, the horizon is empty, or points are so far out that squares would overflow.
+pub(super) fn check_flights(
+    formations: &Formations,
+    starts: &[f64],
+    standbys: &[f64],
+    horizon: usize,
+) -> Result<()> {
     let (n_uavs, d) = (formations.uavs(), formations.dim());
-    if flights.starts.len() != n_uavs * d || flights.standbys.len() != n_uavs * d {
+    if starts.len() != n_uavs * d || standbys.len() != n_uavs * d {
         return Err(Error::new(
             "start",
             format!("expected {n_uavs} points of {d} coordinates for the starts and the standby points (one per UAV)"),
         ));
     }
-    if flights.horizon == 0 {
+    if horizon == 0 {
         return Err(Error::new("horizon", "must be at least 1 command"));
     }
     // Flight times are computed without move_time's rescaling, so squares must not overflow.
     for (name, reach) in [
         ("density", formations.reach()),
-        ("start", largest(flights.starts)),
-        ("standby", largest(flights.standbys)),
+        ("start", largest(starts)),
+        ("standby", largest(standbys)),
     ] {
         if !(reach <= MAX_REACH) {
             return Err(Error::new(
@@ -492,38 +538,7 @@ pub fn monte_carlo(
             ));
         }
     }
-    let chunks = samples.div_ceil(CHUNK);
-    let parts: Vec<Part> = (0..chunks)
-        .into_par_iter()
-        .map(|c| -> Result<Part> {
-            if stop.requested() {
-                return Err(interrupted());
-            }
-            let n = CHUNK.min(samples - c * CHUNK);
-            let rng = StdRng::seed_from_u64(seed ^ c.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            run_chunk(formations, flights, n, rng)
-        })
-        .collect::<Result<_>>()?;
-    let mut total = Part::new(0);
-    for p in &parts {
-        total.merge(p);
-    }
-    let (n, bad, faster) = (total.n, total.bad, total.faster);
-    (out.delta_avg, out.delta_avg_se) = if n > bad {
-        total.delta.mean_se()
-    } else {
-        (f64::NAN, f64::NAN)
-    };
-    let share = faster as f64 / n as f64;
-    out.faster_share = share;
-    out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
-    (out.mc_t0_mean, out.mc_t0_se) = total.t0.mean_se();
-    (out.mc_tp_mean, out.mc_tp_se) = total.tp.mean_se();
-    out.samples = n;
-    out.pathological = bad;
-    out.delta_hist = total.hist;
-    out.delta_below = total.below;
-    check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
+    Ok(())
 }
 
 /// `n` scenarios from `rng`: compiled twice, for AVX2 (twice the lanes for the flight
@@ -615,7 +630,7 @@ impl Moments {
 
 /// One chunk's scenarios, those with t_p = 0 (pathological) and those where waiting is
 /// faster; the moments of Delta, t0 and tp, and the Delta histogram.
-struct Part {
+pub(super) struct Part {
     n: u64,
     bad: u64,
     faster: u64,
@@ -627,7 +642,7 @@ struct Part {
 }
 
 impl Part {
-    fn new(n: u64) -> Self {
+    pub(super) fn new(n: u64) -> Self {
         Part {
             n,
             bad: 0,
@@ -640,7 +655,7 @@ impl Part {
         }
     }
 
-    fn add(&mut self, t0: f64, tp: f64) {
+    pub(super) fn add(&mut self, t0: f64, tp: f64) {
         self.faster += u64::from(t0 < tp);
         self.t0.add(t0);
         self.tp.add(tp);
@@ -659,7 +674,7 @@ impl Part {
     }
 
     /// Folded in chunk order, so the results do not depend on the threads.
-    fn merge(&mut self, other: &Part) {
+    pub(super) fn merge(&mut self, other: &Part) {
         self.n += other.n;
         self.bad += other.bad;
         self.faster += other.faster;
@@ -671,6 +686,28 @@ impl Part {
             .zip(&other.hist)
             .for_each(|(a, b)| *a += b);
         self.below += other.below;
+    }
+
+    /// The Monte Carlo fields of `out` from the merged parts: Delta's mean over the
+    /// scenarios with `t_p > 0`, the share where waiting is faster, the means of t_0 and
+    /// t_p, with standard errors, and the histogram.
+    pub(super) fn finish(&self, out: &mut DensitySavings) -> Result<()> {
+        let (n, bad, faster) = (self.n, self.bad, self.faster);
+        (out.delta_avg, out.delta_avg_se) = if n > bad {
+            self.delta.mean_se()
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        let share = faster as f64 / n as f64;
+        out.faster_share = share;
+        out.faster_share_se = (share * (1.0 - share) / n as f64).sqrt();
+        (out.mc_t0_mean, out.mc_t0_se) = self.t0.mean_se();
+        (out.mc_tp_mean, out.mc_tp_se) = self.tp.mean_se();
+        out.samples = n;
+        out.pathological = bad;
+        out.delta_hist = self.hist.clone();
+        out.delta_below = self.below;
+        check_times(&[out.mc_t0_mean, out.mc_tp_mean, out.mc_t0_se, out.mc_tp_se])
     }
 }
 

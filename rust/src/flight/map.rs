@@ -13,6 +13,7 @@ use super::aircraft::{Aircraft, StartState, ARRIVED};
 use super::extremal::{extremal_code, Word};
 use super::speed::Bang;
 use super::word::{Problem, Shape, Solved};
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::sync::RwLock;
 
@@ -25,8 +26,9 @@ const MAX_LEADS: usize = 8;
 pub const REACH: f64 = 0.02;
 /// The reach of a map that only screens (ranks starting points of a search).
 pub const SCREEN_REACH: f64 = 0.1;
-/// Anchors kept before the map starts again (memory stays bounded in long searches).
-const MAX_ANCHORS: usize = 4096;
+/// Anchors kept before the map starts again (memory stays bounded in long searches: an
+/// anchor holds at most `MAX_LEADS` words, about half a kilobyte).
+const MAX_ANCHORS: usize = 1 << 16;
 
 /// A solved word to start Newton's method from: the problem (matched end speed or free),
 /// the word's code (`Plan::word`) and its unknowns.
@@ -203,6 +205,73 @@ impl Aircraft {
     }
 }
 
+/// Disks in the plane, found by the square cells of side `cell` they overlap: a point's
+/// cell lists every disk that may hold it.
+struct Grid {
+    cell: f64,
+    cells: HashMap<(i64, i64), Vec<usize>>,
+    /// Disks wider than `WIDE` cells, listed for every point (switches far out).
+    wide: Vec<usize>,
+}
+
+/// Cells a disk may span per axis before it is listed for every point instead.
+const WIDE: i64 = 8;
+
+impl Grid {
+    fn new(cell: f64) -> Self {
+        Grid {
+            cell,
+            cells: HashMap::new(),
+            wide: Vec::new(),
+        }
+    }
+
+    fn key(&self, x: f64) -> i64 {
+        // Saturating: far-out points share the outermost cells (then only more candidates).
+        (x / self.cell).floor() as i64
+    }
+
+    /// Disk `id` about `p` of `radius` joins every cell its bounding box meets.
+    fn insert(&mut self, p: [f64; 2], radius: f64, id: usize) {
+        let (x0, x1) = (self.key(p[0] - radius), self.key(p[0] + radius));
+        let (y0, y1) = (self.key(p[1] - radius), self.key(p[1] + radius));
+        if x1.saturating_sub(x0) > WIDE || y1.saturating_sub(y0) > WIDE {
+            self.wide.push(id);
+            return;
+        }
+        for i in x0..=x1 {
+            for j in y0..=y1 {
+                self.cells.entry((i, j)).or_default().push(id);
+            }
+        }
+    }
+
+    /// The disks that may hold `p`, in the order they joined within its cell, then the wide.
+    fn near(&self, p: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
+        let cell = self
+            .cells
+            .get(&(self.key(p[0]), self.key(p[1])))
+            .map_or(&[][..], |v| v.as_slice());
+        cell.iter().chain(&self.wide).copied()
+    }
+
+    fn clear(&mut self) {
+        self.cells.clear();
+        self.wide.clear();
+    }
+}
+
+/// The anchors, and the grid that finds those within `INDEX_REACH` of a switch.
+struct Anchors {
+    list: Vec<Anchor>,
+    grid: Grid,
+}
+
+/// The largest reach the anchors' grid answers (a wider query looks at every anchor).
+fn index_reach(reach: f64) -> f64 {
+    reach.max(SCREEN_REACH)
+}
+
 struct Anchor {
     d: [f64; 2],
     /// The anchor's distance plus a turning radius: its reach in units of a map's share.
@@ -216,7 +285,7 @@ struct Anchor {
 pub struct PlanMap {
     aircraft: Aircraft,
     start: StartState,
-    anchors: RwLock<Vec<Anchor>>,
+    anchors: RwLock<Anchors>,
     reach: f64,
     /// Full searches and re-solved switches so far (for benches and tests).
     searches: AtomicUsize,
@@ -231,11 +300,16 @@ impl PlanMap {
     /// A map whose anchors reach `reach` of their distance plus a turning radius (default
     /// 0.02): a coarser map for screening.
     pub fn with_reach(aircraft: Aircraft, start: StartState, reach: f64) -> Self {
+        // Cells as wide as the smallest anchor's widest reach: a few cells per anchor.
+        let cell = 2.0 * index_reach(reach) * aircraft.max / aircraft.omega;
         PlanMap {
             aircraft,
             start,
             reach,
-            anchors: RwLock::new(Vec::new()),
+            anchors: RwLock::new(Anchors {
+                list: Vec::new(),
+                grid: Grid::new(cell),
+            }),
             searches: AtomicUsize::new(0),
             resolved: AtomicUsize::new(0),
         }
@@ -295,19 +369,23 @@ impl PlanMap {
                 })
                 .collect::<Option<_>>()?;
             let mut picks: Vec<(usize, [f64; 2])> = Vec::new();
+            let mut picked = Grid::new(self.anchors_cell());
             left.clear();
             let radius = self.aircraft.max / self.aircraft.omega;
             for (i, r) in looked {
                 match r {
                     Ok(t) => out[i] = t,
                     Err(flat) => {
-                        let reached = picks.iter().any(|(_, p)| {
+                        let reached = picked.near(flat).any(|k| {
+                            let p = picks[k].1;
                             let size = p[0].hypot(p[1]) + radius;
                             (p[0] - flat[0]).hypot(p[1] - flat[1]) <= self.reach * size
                         });
                         if reached {
                             left.push(i);
                         } else {
+                            let size = flat[0].hypot(flat[1]) + radius;
+                            picked.insert(flat, self.reach * size, picks.len());
                             picks.push((i, flat));
                         }
                     }
@@ -348,13 +426,24 @@ impl PlanMap {
         // The words of every anchor in reach, the nearest anchor's first.
         let leads = {
             let anchors = self.anchors.read().unwrap_or_else(|e| e.into_inner());
-            let mut near: Vec<(f64, &Anchor)> = anchors
-                .iter()
-                .filter_map(|a| {
-                    let gap = (a.d[0] - flat[0]).hypot(a.d[1] - flat[1]);
-                    (gap <= reach * a.size).then_some((gap, a))
-                })
-                .collect();
+            let within = |a: &'_ Anchor| {
+                let gap = (a.d[0] - flat[0]).hypot(a.d[1] - flat[1]);
+                (gap <= reach * a.size).then_some(gap)
+            };
+            let mut near: Vec<(f64, &Anchor)> = if reach <= index_reach(self.reach) {
+                let list = &anchors.list;
+                anchors
+                    .grid
+                    .near(flat)
+                    .filter_map(|k| within(&list[k]).map(|g| (g, &list[k])))
+                    .collect()
+            } else {
+                anchors
+                    .list
+                    .iter()
+                    .filter_map(|a| within(a).map(|g| (g, a)))
+                    .collect()
+            };
             near.sort_by(|a, b| a.0.total_cmp(&b.0));
             let mut leads: Vec<Lead> = Vec::with_capacity(MAX_LEADS);
             for l in near.iter().flat_map(|(_, a)| a.leads.iter()) {
@@ -390,9 +479,21 @@ impl PlanMap {
 
     fn insert(&self, anchor: Anchor) {
         let mut anchors = self.anchors.write().unwrap_or_else(|e| e.into_inner());
-        if anchors.len() >= MAX_ANCHORS {
-            anchors.clear();
+        if anchors.list.len() >= MAX_ANCHORS {
+            anchors.list.clear();
+            anchors.grid.clear();
         }
-        anchors.push(anchor);
+        let id = anchors.list.len();
+        let radius = index_reach(self.reach) * anchor.size;
+        anchors.grid.insert(anchor.d, radius, id);
+        anchors.list.push(anchor);
+    }
+
+    fn anchors_cell(&self) -> f64 {
+        self.anchors
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .grid
+            .cell
     }
 }

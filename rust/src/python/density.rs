@@ -3,9 +3,10 @@
 use super::median::shape;
 use super::{guarded, to_py, watched};
 use crate::density::{
-    monte_carlo, standby_for, Density, DensityMission, DensitySavings, Family, Flights, Formations,
-    Objective, Sampler, HIST_BINS, HIST_LOW,
+    aircraft_monte_carlo, monte_carlo, standby_for, Density, DensityMission, DensitySavings,
+    Family, Flights, Formations, Objective, Sampler, HIST_BINS, HIST_LOW,
 };
+use crate::flight::PlanMap;
 use crate::motion::Speeds;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -270,5 +271,75 @@ pub(super) fn density_family<'py>(
             (horizon, speeds),
             (samples, seed),
         )
+    })
+}
+
+/// The savings Monte Carlo under the aircraft model: the formations of `uavs` (densities,
+/// as [`density_formation`]) or of `family` (base, dim, scale, rotation), every flight a
+/// plan from the slot state to the slot state of the envelope `model` (leader, max, min,
+/// acceleration; omega_max, delay, climb; matched). Returns a dict: `uavs`, a list of dicts
+/// of the Monte Carlo fields per UAV, `formation`, the same for the formation, and
+/// `switches`, the distinct switches planned.
+#[pyfunction]
+#[pyo3(signature = (uavs, family, starts, standbys, horizon, model, samples, seed))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+pub(super) fn density_aircraft_savings<'py>(
+    py: Python<'py>,
+    uavs: Vec<(String, Vec<Vec<f64>>, usize)>,
+    family: Option<(Vec<f64>, usize, (f64, f64), (f64, f64))>,
+    starts: Vec<f64>,
+    standbys: Vec<f64>,
+    horizon: usize,
+    model: (
+        (f64, f64, Option<f64>, Option<f64>),
+        (f64, f64, Option<f64>),
+        bool,
+    ),
+    samples: u64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    guarded("density_aircraft_savings", || {
+        let ac = super::flight::aircraft(model.0, model.1, model.2)?;
+        let map = PlanMap::new(ac, ac.slot_state());
+        let densities = uavs
+            .into_iter()
+            .map(|(kind, parts, dim)| density(&kind, parts, dim))
+            .collect::<PyResult<Vec<_>>>()?;
+        let fam = family
+            .map(|(base, dim, scale, rotation)| Family::new(base, dim, scale, rotation))
+            .transpose()
+            .map_err(to_py)?;
+        let formations = match &fam {
+            Some(f) => Formations::Family(f),
+            None => Formations::Independent(
+                densities
+                    .iter()
+                    .map(Sampler::new)
+                    .collect::<crate::error::Result<Vec<_>>>()
+                    .map_err(to_py)?,
+            ),
+        };
+        // About a re-solved plan (tens of microseconds) per switch.
+        let steps = samples as f64 * (horizon * starts.len()) as f64 * 50.0;
+        let r = watched(py, steps, |stop| {
+            aircraft_monte_carlo(
+                &formations,
+                (&starts, &standbys),
+                horizon,
+                &map,
+                (samples, seed),
+                stop,
+            )
+        })?;
+        let out = PyDict::new(py);
+        let per_uav = r
+            .uavs
+            .into_iter()
+            .map(|u| monte_carlo_dict(py, u))
+            .collect::<PyResult<Vec<_>>>()?;
+        out.set_item("uavs", per_uav)?;
+        out.set_item("formation", monte_carlo_dict(py, r.formation)?)?;
+        out.set_item("switches", r.switches)?;
+        Ok(out)
     })
 }

@@ -143,7 +143,8 @@ mod _core {
     use super::collision::{min_separation, straight_separation};
     #[pymodule_export]
     use super::density::{
-        density_cubature, density_family, density_formation, density_savings, density_standby,
+        density_aircraft_savings, density_cubature, density_family, density_formation,
+        density_savings, density_standby,
     };
     #[pymodule_export]
     use super::energy::{min_power_speed, optimal_return_speed, power_required};
