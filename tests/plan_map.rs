@@ -125,3 +125,49 @@ fn batch_times_do_not_depend_on_the_threads() {
         assert!(*t >= p.bound - 1e-9);
     }
 }
+
+#[test]
+fn aircraft_monte_carlo_does_not_depend_on_the_threads() {
+    use sdfast::density::{aircraft_monte_carlo, Density, Formations, Sampler};
+    use sdfast::parallel::Stop;
+    let ac = fixed_wing(Heading::Matched);
+    let region = Density::new_box(vec![-60.0, 20.0], vec![60.0, 80.0]).unwrap();
+    let other = Density::new_box(vec![-60.0, -80.0], vec![60.0, -20.0]).unwrap();
+    let (starts, standbys) = ([0.0, 50.0, 0.0, -50.0], [0.0, 45.0, 0.0, -45.0]);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let formations = Formations::Independent(vec![
+                Sampler::new(&region).unwrap(),
+                Sampler::new(&other).unwrap(),
+            ]);
+            let map = PlanMap::new(ac, ac.slot_state());
+            let r = aircraft_monte_carlo(
+                &formations,
+                (&starts, &standbys),
+                4,
+                &map,
+                (300, 7),
+                Stop::never(),
+            )
+            .unwrap();
+            let pick = |s: &sdfast::density::DensitySavings| {
+                [s.delta_avg, s.mc_t0_mean, s.mc_tp_mean, s.mc_t0_se]
+            };
+            (
+                r.uavs.iter().map(pick).collect::<Vec<_>>(),
+                pick(&r.formation),
+                r.switches,
+            )
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    // The formation waits for its slower UAV: its times are at least each UAV's.
+    let (uavs, formation, switches) = one;
+    assert!(uavs.iter().all(|u| u[1] <= formation[1] && u[2] <= formation[2]));
+    assert_eq!(switches, 300 * 4 * 2 * 2);
+}

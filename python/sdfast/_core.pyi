@@ -94,6 +94,20 @@ def density_family(
     samples: int,
     seed: int,
 ) -> dict[str, Any]: ...
+def density_aircraft_savings(
+    uavs: list[tuple[str, list[list[float]], int]],
+    family: tuple[list[float], int, tuple[float, float], tuple[float, float]] | None,
+    starts: list[float],
+    standbys: list[float],
+    horizon: int,
+    model: tuple[
+        tuple[float, float, float | None, float | None],
+        tuple[float, float, float | None],
+        bool,
+    ],
+    samples: int,
+    seed: int,
+) -> dict[str, Any]: ...
 def plan_switch_batch(
     displacements: _F64,
     start_heading: _F64,

@@ -141,6 +141,10 @@ class ContinuousMission:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        try:
+            move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed)
+        except (TypeError, SdfastError) as exc:
+            raise MissionError(str(exc)) from None
         self._check_model()
         if self.samples is None:
             set_(self, "samples", SAMPLES[self.model])
@@ -183,10 +187,6 @@ class ContinuousMission:
                 f"samples: {self.samples} scenarios of {self.horizon} commands for {count} UAVs are more than "
                 f"{MAX_DRAWS:.0e} drawn slots"
             )
-        try:
-            move_time(np.zeros(1), leader_speed=self.leader_speed, max_speed=self.max_speed)
-        except (TypeError, SdfastError) as exc:
-            raise MissionError(str(exc)) from None
 
     def _check_model(self) -> None:
         """The aircraft model's keys: only with model = "aircraft", which needs omega_max; the
@@ -209,6 +209,8 @@ class ContinuousMission:
                     object.__setattr__(self, name, real(value, name, low=0.0, strict=name != "delay"))
                 except (TypeError, SdfastError) as exc:
                     raise MissionError(str(exc)) from None
+        if self.min_speed is not None and not self.min_speed <= self.max_speed:
+            raise MissionError(f"min_speed: must be <= max_speed ({self.max_speed:g}), got {self.min_speed:g}")
         try:
             plan_times(self)  # type: ignore[arg-type]
         except (TypeError, ValueError) as exc:
@@ -363,6 +365,10 @@ class ContinuousResult(OptimizeResult, HtmlReport):
     formation : OptimizeResult
         The same fields for the formation (each command lasts until its last UAV arrives;
         Monte Carlo) and its Delta histogram: ``delta_hist``, ``delta_edges``, ``delta_below``.
+    model : str
+        "thesis" or "aircraft". Under the aircraft model every row is a Monte Carlo estimate
+        (``t0_error``, ``tp_error`` its standard errors), and ``switches`` counts the
+        distinct switches planned.
 
     Examples
     --------
