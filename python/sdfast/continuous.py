@@ -129,7 +129,7 @@ class ContinuousMission:
     family: Family | None = None
     names: tuple[str, ...] = field(default=())
     standby: str = "distance"
-    samples: int | None = None
+    samples: int = None  # type: ignore[assignment]  # None: the model's default, set on creation
     seed: int = 0
     model: str = "thesis"
     omega_max: float | None = None
@@ -271,7 +271,7 @@ class ContinuousMission:
                 family=fam,
                 names=names,
                 standby=data.get("standby", "distance"),
-                samples=data.get("samples"),
+                samples=data.get("samples"),  # type: ignore[arg-type]
                 seed=data.get("seed", 0),
                 **{k: data[k] for k in AIRCRAFT_KEYS if k in data},
             )
@@ -505,6 +505,12 @@ def _expected(timer: Any, x: np.ndarray, nodes: np.ndarray, weights: np.ndarray)
     return float(weights @ timer.times(np.ascontiguousarray(nodes - x)))
 
 
+def _family_medians(m: ContinuousMission) -> Any:
+    """Each UAV's spatial median over the family, as on straight lines."""
+    assert m.family is not None
+    return standby_for_family(m.family, samples=min(m.samples, 10**5), seed=m.seed, objective="distance")
+
+
 def _aircraft_standby(m: ContinuousMission) -> tuple[np.ndarray, np.ndarray]:
     """Standby points (N, D) for the aircraft model, and each one's objective error estimate.
 
@@ -519,29 +525,26 @@ def _aircraft_standby(m: ContinuousMission) -> tuple[np.ndarray, np.ndarray]:
         if m.regions is not None:
             fits = [standby_for(r) for r in m.regions]
             return np.array([f.x for f in fits]), np.array([f.cubature_error for f in fits])
-        fit = standby_for_family(m.family, samples=min(m.samples, 10**5), seed=m.seed, objective="distance")  # type: ignore[arg-type]
+        fit = _family_medians(m)
         return fit.x, np.asarray(fit.fun_se)
-    speeds = {"leader_speed": m.leader_speed, "max_speed": m.max_speed}
+    candidates = []
     if m.regions is not None:
-        fits = []
         for region in m.regions:
             level, p, w = _fit_nodes(region)
-            start = standby_for(region, objective="time", **speeds).x
+            start = standby_for(region, objective="time", leader_speed=m.leader_speed, max_speed=m.max_speed).x
             x, _ = aircraft_standby(p[None], w[None], start[None], **aircraft_model(m))  # type: ignore[arg-type]
-            fits.append((x[0], standby_for(region).x, (p, w), region.cubature(level + 1)))
+            candidates.append((x[0], standby_for(region).x, (p, w), region.cubature(level + 1)))
     else:
         assert m.family is not None
         formations, weights = m.family.cubature()
-        listed = _listed(m, formations)
-        x = points_for(listed, weights, m.standby)
+        x = points_for(_listed(m, formations), weights, m.standby)
         finer, finer_w = m.family.cubature(6, 12)
         # The formation's points are kept as a whole (judging them UAV by UAV would undo them).
-        median = x if m.standby == "formation" else standby_for_family(
-            m.family, samples=min(m.samples, 10**5), seed=m.seed, objective="distance").x  # fmt: skip
-        fits = [(x[i], median[i], (formations[:, i], weights), (finer[:, i], finer_w)) for i in range(m.n_uavs)]
+        median = x if m.standby == "formation" else _family_medians(m).x
+        candidates = [(x[i], median[i], (formations[:, i], weights), (finer[:, i], finer_w)) for i in range(m.n_uavs)]
     points, errors = [], []
     timer = plan_times(m)  # type: ignore[arg-type]
-    for x, median, (p, w), (q, v) in fits:
+    for x, median, (p, w), (q, v) in candidates:
         judged = [_expected(timer, c, q, v) for c in (x, median)]
         best = int(np.argmin(judged))
         points.append((x, median)[best])
