@@ -168,6 +168,8 @@ fn aircraft_monte_carlo_does_not_depend_on_the_threads() {
     assert_eq!(one, run(2));
     // The formation waits for its slower UAV: its times are at least each UAV's.
     let (uavs, formation, switches) = one;
-    assert!(uavs.iter().all(|u| u[1] <= formation[1] && u[2] <= formation[2]));
+    assert!(uavs
+        .iter()
+        .all(|u| u[1] <= formation[1] && u[2] <= formation[2]));
     assert_eq!(switches, 300 * 4 * 2 * 2);
 }

@@ -12,9 +12,7 @@
 //! targets of the UAVs before it, every UAV finds a departure (once the flights planned before
 //! it have ended, all it must avoid is still, and its path clears it).
 
-use super::{
-    candidate, detours, earliest_by, point, Blocked, Cache, Candidate, Flight, Model, MAX_ORDERS,
-};
+use super::{candidate, detours, earliest_by, point, Blocked, Cache, Candidate, Flight, Model};
 use crate::avoid::Path;
 use crate::error::Result;
 
@@ -227,20 +225,16 @@ fn steppers(all: bool, start: &[[f64; 3]], target: &[[f64; 3]], limit: f64) -> V
 }
 
 /// The switch planned with `family`'s side steps in priority `order` (rearranged as the
-/// direct planner does, at most `MAX_ORDERS` orders): each UAV's path and flight, or None
+/// direct planner does, at most `max_orders` orders): each UAV's path and flight, or None
 /// when some UAV finds no departure or the plan cannot arrive before `beat` (branch and
 /// bound: a UAV's arrival is at least its own flying time, and only grows with each UAV
 /// planned).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn plan(
     model: &Model,
     family: Family,
-    start: &[f64],
-    target: &[f64],
-    dim: usize,
-    limit: f64,
-    leader: bool,
-    order: &[usize],
+    (start, target, dim): (&[f64], &[f64], usize),
+    (limit, leader): (f64, bool),
+    (order, max_orders): (&[usize], usize),
     beat: f64,
     cache: &Cache,
 ) -> Result<Option<Vec<(Path, Flight)>>> {
@@ -337,7 +331,7 @@ pub(super) fn plan(
             Ok(flights) => return Ok(Some(flights)),
             Err(None) => return Ok(None),
             Err(Some(blocked)) => match blocked.rearranged(&order, n) {
-                Some(o) if !tried.contains(&o) && tried.len() < MAX_ORDERS => {
+                Some(o) if !tried.contains(&o) && tried.len() < max_orders => {
                     tried.push(o.clone());
                     order = o;
                 }

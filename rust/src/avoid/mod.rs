@@ -14,6 +14,7 @@
 //! and its path clears all of it. The check of the starts and targets is made first; a switch
 //! no plan of the search clears is reported by name.
 
+mod expand;
 mod holding;
 pub mod path;
 
@@ -463,6 +464,15 @@ pub fn deconflict(
     // Nothing arrives before the lower bound: a plan that reaches it is the earliest.
     let lower_bound = free_makespan;
     let direct_found = best.is_some();
+    // On straight lines the lane plan (expand, exchange, contract) always exists; it sets
+    // the time the side steps must beat.
+    if let (Model::Line(speeds), false) = (model, direct_found) {
+        let s: Vec<[f64; 3]> = (0..n).map(|k| point(start, dim, k)).collect();
+        let t: Vec<[f64; 3]> = (0..n).map(|k| point(target, dim, k)).collect();
+        best = expand::plan(speeds, &s, &t, dim, limit, leader);
+    }
+    // The side steps' budget: fewer priority orders per family for larger switches.
+    let orders = (ORDER_BUDGET / n.max(1)).clamp(MIN_ORDERS, MAX_ORDERS);
     for family in holding::FAMILIES {
         // With a direct plan, only the families that step out of cycles are tried (the
         // search budget: stepping every UAV aside rarely beats a plan that needs no step).
@@ -476,7 +486,13 @@ pub fn deconflict(
             break;
         }
         let p = holding::plan(
-            model, family, start, target, dim, limit, leader, &order, beat, &cache,
+            model,
+            family,
+            (start, target, dim),
+            (limit, leader),
+            (&order, orders),
+            beat,
+            &cache,
         )?;
         if p.is_some() {
             best = p;
@@ -550,6 +566,10 @@ fn direct(
 const EARLIER: f64 = 1e-9;
 /// Priority orders tried before a switch is given up.
 const MAX_ORDERS: usize = 64;
+/// Priority orders times UAVs each family of side steps may try (64 orders up to 20 UAVs),
+/// and the fewest orders it always tries.
+const ORDER_BUDGET: usize = 1280;
+const MIN_ORDERS: usize = 8;
 
 /// Why an order failed: UAV `uav`'s path passes `blocker`'s start (not yet planned) or
 /// target (planned before it), or the leader (`blocker == n`), whatever the wait.
