@@ -103,10 +103,13 @@ def scale() -> None:
         print(row)
     print("\nrandom dense exchanges at 2.5 safety distances (10 m), 10 switches each")
     rng = np.random.default_rng(39)
-    for n, kw, label in ((10, AIRCRAFT, "aircraft"), (10, LINES, "lines"), (100, LINES, "lines")):
+    for n, kw, label in ((10, AIRCRAFT, "aircraft"), (10, LINES, "lines"), (20, LINES, "lines"), (50, LINES, "lines"),
+                         (100, LINES, "lines")):  # fmt: skip
         runs = [timed(lambda: sdfast.deconflict(*dense(rng, n, 10.0), safety_distance=10, **kw)) for _ in range(10)]
         refused = sum(isinstance(r, Exception) for _, r in runs)
-        print(f"  {n:>4} UAVs {label:<9} median {1e3 * np.median([t for t, _ in runs]):9.2f} ms  refused {refused}/10")
+        ratio = [r.makespan / r.lower_bound for _, r in runs if not isinstance(r, Exception)]
+        over = f"makespan / lower bound median {np.median(ratio):5.2f}, max {max(ratio):5.2f}" if ratio else ""
+        print(f"  {n:>4} UAVs {label:<9} median {1e3 * np.median([t for t, _ in runs]):9.2f} ms  refused {refused}/10  {over}")
 
 
 def delta_table() -> None:

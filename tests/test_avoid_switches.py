@@ -111,13 +111,37 @@ def dense_exchange(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
     return start, start[rng.permutation(n)]
 
 
-@pytest.mark.parametrize("model", ["lines", "aircraft"])
+@pytest.mark.parametrize(("model", "n"), [("lines", 10), ("lines", 20), ("lines", 50), ("trapezoid", 12)])
+def test_random_dense_exchanges_on_straight_lines_are_never_refused(model, n):
+    # The lane plan always exists on straight lines: every exchange is planned, flown safely
+    # by the sampler, and arrives within the stated bound.
+    kw = MODELS[model]
+    for seed in range(3):
+        start, target = dense_exchange(seed, n)
+        r = sdfast.deconflict(start, target, safety_distance=R, **kw)
+        check(r, R, leader=True, accel=kw.get("acceleration"), speeds=kw)
+        assert r.lower_bound - 1e-9 <= r.makespan <= moving_time(r) + 1e-6
+        np.testing.assert_allclose([legs[-1, :-1] for legs in r.route], target, atol=1e-9)
+
+
+def test_a_3d_dense_exchange_on_lines_is_planned():
+    # Altitude layers: the similarity plan (expand, exchange, contract) covers 3-D switches.
+    rng = np.random.default_rng(1)
+    flat, _ = dense_exchange(3, 16)
+    start = np.c_[flat, rng.choice([0.0, 2.5 * R], len(flat))]
+    target = start[rng.permutation(len(start))]
+    r = sdfast.deconflict(start, target, safety_distance=R, **LINES)
+    check(r, R, leader=True, speeds=LINES)
+    assert r.makespan <= moving_time(r) + 1e-6
+
+
+@pytest.mark.parametrize("model", ["aircraft"])
 def test_random_dense_exchanges_are_safe_or_refused_by_name(model):
-    # Not every such switch meets the guarantee's conditions; each plan returned is flown
-    # safely, and a refusal says what the search tried.
+    # Under the aircraft model not every such switch meets the guarantee's conditions; each
+    # plan returned is flown safely, and a refusal says what the search tried.
     kw = MODELS[model]
     planned = 0
-    for seed in range(6 if model == "lines" else 3):
+    for seed in range(3):
         start, target = dense_exchange(seed, 10)
         try:
             r = sdfast.deconflict(start, target, safety_distance=R, **kw)

@@ -349,3 +349,52 @@ pub(super) fn plan(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_keeps_the_order_and_the_gap_and_the_leader_at_zero() {
+        let key = [-30.0, -30.0, -5.0, 0.0, 12.0, 12.5, 40.0];
+        for leader in [false, true] {
+            let x = spread(&key, None, 10.0, leader);
+            let mut order: Vec<usize> = (0..key.len()).collect();
+            order.sort_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)));
+            for w in order.windows(2) {
+                assert!(x[w[1]] - x[w[0]] >= 10.0 - 1e-12, "{x:?}");
+            }
+            if leader {
+                assert!(x.iter().all(|v| v.abs() >= 10.0 - 1e-12), "{x:?}");
+                // Outward only: nobody moves toward the leader.
+                assert!(key.iter().zip(&x).all(|(k, v)| v.abs() >= k.abs()));
+            }
+        }
+        // Members whose intervals stay apart may share a position (in order).
+        let reach = [(0.0, 5.0), (20.0, 30.0)];
+        let x = spread(&[1.0, 1.0], Some(&reach), 10.0, false);
+        assert_eq!(x[0], x[1]);
+    }
+
+    #[test]
+    fn a_swap_and_a_dense_exchange_are_planned_and_certified() {
+        let speeds = Speeds::new(15.0, 25.0, None).unwrap();
+        let swap = [[-40.0, 20.0, 0.0], [-40.0, -20.0, 0.0]];
+        let back = [swap[1], swap[0]];
+        let f = plan(&speeds, &swap, &back, 2, 10.0, true).expect("a swap is planned");
+        let paths: Vec<Path> = f.iter().map(|(p, _)| p.clone()).collect();
+        assert!(least_separation(&paths, true).0.lower >= 10.0);
+        // The similarity plan alone clears it too (a turn moves the swap off zero).
+        assert!(similarity_plan(&speeds, &swap, &back, 2, 10.0, true).is_some());
+        // A reversed column of 12 at 2.5 safety distances.
+        let column: Vec<[f64; 3]> = (0..12).map(|k| [-25.0 * (k + 1) as f64, 0.0, 0.0]).collect();
+        let reversed: Vec<[f64; 3]> = column.iter().rev().copied().collect();
+        let f = plan(&speeds, &column, &reversed, 2, 10.0, true).expect("planned");
+        let paths: Vec<Path> = f.iter().map(|(p, _)| p.clone()).collect();
+        assert!(least_separation(&paths, true).0.lower >= 10.0);
+        for ((p, _), t) in f.iter().zip(&reversed) {
+            let end = p.at(p.end_time());
+            assert!((0..3).all(|c| (end[c] - t[c]).abs() < 1e-9));
+        }
+    }
+}
