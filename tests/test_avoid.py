@@ -282,8 +282,31 @@ def test_interchangeable_uavs_fly_the_assigned_slots_safely():
         assert rep.free.delta_avg == pytest.approx(free.delta_avg, abs=1e-12)
         for s in rep.switches:
             check(s.plan, 500.0, leader=True, speeds=dict(leader_speed=m.leader_speed, max_speed=m.max_speed))
-    with pytest.raises(sdfast.MissionError, match="idle_time"):
-        avoidance_report(dataclasses.replace(m, idle_time=30.0), 100.0)
+
+
+def test_interchangeable_uavs_with_a_finite_idle_time_fly_from_where_their_return_flights_are():
+    # The fixed-wing slots with interchangeable UAVs on straight lines, 10 m apart at least.
+    m = dataclasses.replace(sdfast.load_mission(examples.path("fixed_wing")), assignment="bottleneck", model="thesis",
+                            omega_max=None, min_speed=None, delay=0.0)  # fmt: skip
+    speeds = dict(leader_speed=m.leader_speed, max_speed=m.max_speed)
+    long = avoidance_report(m, 10.0)
+    deltas = []
+    for idle in (1e6, 8.0, 4.0):
+        rep = avoidance_report(dataclasses.replace(m, idle_time=idle), 10.0)
+        # Without avoidance the report's free row is the assignment's own costs at that idle time.
+        free = sdfast.evaluate(m, sdfast.assignment_costs(m, idle_time=idle)).formation
+        assert rep.free.delta_avg == pytest.approx(free.delta_avg, abs=1e-12)
+        for s in rep.switches:
+            check(s.plan, 10.0, leader=True, accel=m.acceleration, speeds=speeds)
+        # Approach 2's switches leave from where the safe return flights are at the command.
+        backs = {s.origin: s.plan for s in rep.switches if s.approach == 2 and s.target == 0}
+        for s in rep.switches:
+            if s.approach == 2 and s.origin > 0 and s.target > 0:
+                np.testing.assert_allclose(s.plan.start, backs[s.origin].positions([idle])[:, 0], atol=1e-9)
+        deltas.append(rep.safe.delta_avg)
+    # Long enough to reach the standby set: the long-idle plan; shorter: less saved.
+    assert deltas[0] == pytest.approx(long.safe.delta_avg, abs=1e-9)
+    assert deltas[0] > deltas[1] > deltas[2]
 
 
 def test_standby_points_keep_clear_of_each_other_the_leader_and_the_other_slots():

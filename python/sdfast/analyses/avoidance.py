@@ -236,7 +236,8 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     mission : Mission
         The thesis' straight lines, or ``model = "aircraft"``. With interchangeable UAVs
         (``assignment``) every switch flies the assignment's choice of slots (CAPT's, say),
-        from the standby set, with long idle times.
+        from the standby set or, with a finite ``idle_time``, from where the safe return
+        flights to it are when the command comes.
     safety_distance : float, optional
         Default the mission's ``safety_distance``.
     leader : bool, optional
@@ -249,9 +250,8 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     Raises
     ------
     MissionError
-        No safety distance, interchangeable UAVs with a finite idle time, turns without the
-        aircraft model, or a switch that cannot be planned (the message names the switch and
-        the UAVs).
+        No safety distance, turns without the aircraft model, or a switch that cannot be
+        planned (the message names the switch and the UAVs).
 
     Examples
     --------
@@ -266,8 +266,6 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     """
     limit = _positive(mission.safety_distance if safety_distance is None else safety_distance, "safety_distance")
     free_slots = mission.assignment != "fixed"
-    if free_slots and mission.idle_time is not None:
-        raise MissionError("idle_time: avoidance with interchangeable UAVs plans long idle times; leave idle_time unset")
     model = _model(mission)
     margin = _margin(mission, model)
     slots, names = mission.slots, mission.names
@@ -286,7 +284,8 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
     sd = mission_standby(mission, standby_set(mission).points if free_slots else standby_points(mission),
                          limit + 2 * margin, leader=leader)  # fmt: skip
     if free_slots:
-        base, free_costs = assignment_costs(mission, standby=sd), assignment_costs(mission)
+        base = assignment_costs(mission, standby=sd, idle_time=mission.idle_time)
+        free_costs = assignment_costs(mission, idle_time=mission.idle_time)
     else:
         base = time_costs(mission, standby=sd, idle_time=mission.idle_time)
         free_costs = time_costs(mission, idle_time=mission.idle_time)
@@ -330,7 +329,8 @@ def avoidance_report(mission: Mission, safety_distance: float | None = None, *, 
         for s in out:
             price(c0, (s.target - 1,), s)
     else:
-        # Where each UAV is when the command comes: along its safe return flight.
+        # Where each UAV is when the command comes: along its safe return flight (with
+        # interchangeable UAVs the assignment then picks the slots from there).
         reach = {s.origin - 1: s.plan.positions([mission.idle_time])[:, 0] for s in back}
         out = plan([reach[a] for a, _ in pairs], [(a + 1, b + 1, 2) for a, b in pairs])
         for s in out:
