@@ -331,3 +331,30 @@ def test_standby_points_keep_clear_of_each_other_the_leader_and_the_other_slots(
     assert m.standby == "distance"
     dist = lambda p: sum(float(m.weights @ np.linalg.norm(m.slots[i] - p[i], axis=1)) for i in range(n))  # noqa: E731
     assert dist(sd) <= dist(repaired) + 1e-9 and expected(sd) > 0
+
+
+@pytest.mark.parametrize(("model", "limit"), [("thesis", 45.0), ("aircraft", 20.0)])
+def test_formation_standby_under_the_constraint_lowers_the_formations_time(model, limit):
+    from sdfast.analyses.avoidance import mission_standby
+    from sdfast.costs import move_times, standby_points
+
+    m = dataclasses.replace(sdfast.load_mission(examples.path("fixed_wing")), standby="formation")
+    if model == "thesis":
+        m = dataclasses.replace(m, model="thesis", omega_max=None, min_speed=None, delay=0.0)
+    n = m.n_uavs
+    sd0 = standby_points(m)
+    keep_off = [np.concatenate([m.slots[j] for j in range(n) if j != i]) for i in range(n)]
+    repaired = separated_standby(sd0, limit, keep_off=keep_off)
+    assert not np.allclose(repaired, sd0)  # the unconstrained points break the constraint
+
+    def formation_time(points):  # priced by the full planner, not the search's plan map
+        return float(m.weights @ move_times(m, m.slots - points[:, None, :]).max(axis=0))
+
+    sd = mission_standby(m, sd0, limit)
+    for i in range(n):
+        others = np.concatenate([np.delete(sd, i, axis=0), np.zeros((1, 2)), keep_off[i]])
+        assert np.linalg.norm(others - sd[i], axis=1).min() >= limit
+    assert formation_time(sd) < formation_time(repaired) - 1e-3
+    # The per-UAV search ("time") is not what the formation objective does.
+    timed = mission_standby(dataclasses.replace(m, standby="time"), sd0, limit)
+    assert formation_time(sd) <= formation_time(timed) + 1e-6

@@ -14,7 +14,8 @@ import numpy as np
 
 from .._html import HtmlReport
 from ..avoid import Deconfliction, deconflict_many, default_margin
-from ..costs import CostModel, aircraft_model, assigned, move_times, named_for_the_mission, occurring_pairs, standby_points, time_costs
+from ..costs import (CostModel, aircraft_model, assigned, move_times, named_for_the_mission, occurring_pairs, plan_times,
+                     standby_points, time_costs)
 from ..interchangeable import assignment_costs, formation_points, standby_set
 from ..errors import MissionError
 from ..mission import Mission
@@ -165,22 +166,30 @@ def _clear(p: np.ndarray, i: int, x: np.ndarray, limit: float, keep_off: list[np
 
 
 def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, keep_off: list[np.ndarray] | None = None,
-                      cost: Any = None, max_evaluations: int = 2000) -> np.ndarray:  # fmt: skip
+                      cost: Any = None, joint: Any = None, max_evaluations: int = 2000) -> np.ndarray:  # fmt: skip
     """Standby points (N, D) that keep ``limit`` metres from each other, from the leader (the
     origin, with ``leader``) and from each point's obstacles ``keep_off[i]`` ((K, D): the
     slots other UAVs fly to while it waits). Points already clear are returned unchanged.
-    Otherwise they are repaired (:func:`_repair`) and then, with ``cost(i, x)`` (UAV i's
-    objective at ``x``), improved by a compass search that keeps every constraint: a local
-    optimum under the constraint, never worse than the repair."""
+    Otherwise they are repaired (:func:`_repair`) and then improved by a compass search that
+    keeps every constraint: for ``cost(i, x)`` (UAV i's objective at ``x``), or for
+    ``joint(points)`` (one objective of all the points, as the formation's expected time):
+    a local optimum under the constraint, never worse than the repair."""
     p = np.array(points, dtype=float)
     n, dim = p.shape
     extra = [np.zeros((0, dim)) for _ in range(n)] if keep_off is None else [np.asarray(k, dtype=float).reshape(-1, dim) for k in keep_off]
     if leader:
         extra = [np.concatenate([k, np.zeros((1, dim))]) for k in extra]
     p, moved = _repair(p, limit, extra)
-    if not moved or cost is None:
+    if not moved or (cost is None and joint is None):
         return p
-    best = [float(cost(i, p[i])) for i in range(n)]
+
+    def moved_to(i: int, x: np.ndarray) -> np.ndarray:
+        q = p.copy()
+        q[i] = x
+        return q
+
+    # Per UAV its own objective, or (joint) the one objective in every slot.
+    best = [float(cost(i, p[i])) for i in range(n)] if joint is None else [float(joint(p))] * n
     step, evaluations = 0.5 * limit, 0
     while step > 1e-3 * limit and evaluations < max_evaluations:
         improved = False
@@ -190,10 +199,11 @@ def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, 
                 x[k // 2] += step if k % 2 == 0 else -step
                 if not _clear(p, i, x, limit * (1 + 1e-9), extra):
                     continue
-                c = float(cost(i, x))
+                c = float(cost(i, x)) if joint is None else float(joint(moved_to(i, x)))
                 evaluations += 1
                 if c < best[i]:
-                    p[i], best[i], improved = x, c, True
+                    p[i], improved = x, True
+                    best = [c] * n if joint is not None else [*best[:i], c, *best[i + 1:]]
         if not improved:
             step *= 0.5
     return p
@@ -202,12 +212,16 @@ def separated_standby(points: np.ndarray, limit: float, *, leader: bool = True, 
 def mission_standby(mission: Mission, points: np.ndarray, limit: float, *, leader: bool = True) -> np.ndarray:
     """The mission's standby points (N, D) made safe for avoidance (:func:`separated_standby`):
     apart from each other and the leader, and (fixed slots) from the slots of the other UAVs;
-    improved for each UAV's expected time from them to its slots (distance for the thesis'
-    distance-optimal points)."""
+    improved under that constraint for the mission's objective: each UAV's expected distance
+    ("distance") or time ("time") to its slots, or the formation's expected time
+    ("formation", its last UAV's per formation)."""
     slots, weights = mission.slots, mission.weights
     free_slots = mission.assignment != "fixed"
     n = len(points)
     keep_off = None if free_slots else [np.concatenate([slots[j] for j in range(n) if j != i]) for i in range(n)]
+
+    # The aircraft model's many nearby switches: one plan map for the search.
+    timer = plan_times(mission) if mission.model == "aircraft" else None
 
     def cost(i: int, x: np.ndarray) -> float:
         d = slots[i] - x if not free_slots else formation_points(mission).reshape(-1, x.shape[0]) - x
@@ -215,8 +229,14 @@ def mission_standby(mission: Mission, points: np.ndarray, limit: float, *, leade
             w = weights if not free_slots else np.repeat(weights, n) / n
             return float(w @ np.linalg.norm(d, axis=1))
         w = weights if not free_slots else np.repeat(weights, n) / n
-        return float(w @ move_times(mission, d))
+        return float(w @ move_times(mission, d, timer=timer))
 
+    def formation_time(p: np.ndarray) -> float:
+        # The formation's expected switch time from the points: its last UAV's, per formation.
+        return float(weights @ move_times(mission, slots - p[:, None, :], timer=timer).max(axis=0))
+
+    if mission.standby == "formation" and not free_slots:
+        return separated_standby(points, limit, leader=leader, keep_off=keep_off, joint=formation_time)
     return separated_standby(points, limit, leader=leader, keep_off=keep_off, cost=cost)
 
 
