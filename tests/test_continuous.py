@@ -154,7 +154,7 @@ def test_sdfast_run_prints_json_and_plots(tmp_path):
     "args, text",
     [
         (["run", "sector", "--table"], "--table: not available for a mission with slot regions or a family"),
-        (["run", "sector", "--omega-max", "0.5"], "--omega-max: not available"),
+        (["run", "sector", "--omega-max", "0.5"], "omega_max: describes the aircraft model; set model = \"aircraft\" too"),
         (["run", "sector", "--standby", "formation"], "--standby: a mission with slot regions takes distance, time, got formation"),
         (["run", "vfamily", "--standby", "all"], "--standby: a mission with a family takes distance, time, formation, got all"),
         (["run", "sector", "--sample", "0"], "samples: expected an integer >= 1"),

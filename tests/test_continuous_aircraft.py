@@ -146,3 +146,16 @@ def test_sdfast_run_of_the_shipped_family(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(sdfast.examples.path("fixed_wing_family").read_text().replace("omega_max = 0.5", "omega_max = -0.5"))
     assert "omega_max" in one_error_line(run("run", str(bad)))
+
+
+def test_sdfast_run_takes_the_model_flags_for_regions_and_families(tmp_path):
+    # --model / --omega-max price a region mission by the aircraft model; --model thesis sets
+    # the shipped family's aircraft model aside; what a region mission cannot do is refused.
+    out = run("run", "sector", "--model", "aircraft", "--omega-max", "0.3", "--sample", "30", "--json", str(tmp_path / "a.json"))
+    assert out.returncode == 0, out.stderr
+    assert json.loads((tmp_path / "a.json").read_text())["continuous"]["model"] == "aircraft"
+    out = run("run", "fixed_wing_family", "--model", "thesis", "--sample", "200", "--json", str(tmp_path / "t.json"))
+    assert out.returncode == 0 and json.loads((tmp_path / "t.json").read_text())["continuous"]["model"] == "thesis"
+    assert 'model: "aircraft" needs omega_max' in one_error_line(run("run", "sector", "--model", "aircraft"))
+    for flag in ("--avoid", "--flown"):
+        assert f"{flag}: not available for a mission with slot regions" in one_error_line(run("run", "sector", flag))

@@ -35,7 +35,7 @@ from .analyses.avoidance import avoid_scenario, mission_standby
 from .analyses.collisions import leg_label
 from .cli_sections import _engine, _pct, _point, print_assignment, print_beside, print_continuous, print_flown, print_realism, print_sixdof, realism_json, realism_sections
 from .costs import CostModel, aircraft_model, flown_costs, hold_costs, standby_points
-from .errors import InternalError
+from .errors import InternalError, MissionError
 from .continuous import ContinuousMission, evaluate_continuous
 from .kinematics import GUIDANCES
 from .mission import MODEL_CHOICES, STANDBY_CHOICES, Mission, is_continuous, read_mission_file
@@ -250,10 +250,21 @@ def loaded_regions(mission: ContinuousMission) -> bool:
 
 def run_continuous(mission: ContinuousMission, args: argparse.Namespace) -> None:
     """``sdfast run`` of a mission with slot regions or a family."""
-    for flag, given in (("--table", args.table), ("--omega-max", args.omega_max), ("--heading", args.heading),
-                        ("--delay", args.delay), ("--executor", args.executor)):  # fmt: skip
+    for flag, given in (("--table", args.table), ("--executor", args.executor), ("--avoid", args.avoid),
+                        ("--flown", args.flown), ("--safety-distance", args.safety_distance)):  # fmt: skip
         if given:
             raise UsageError(f"{flag}: not available for a mission with slot regions or a family")
+    # The aircraft model's keys from the command line, as for a listed mission.
+    turns = {k: getattr(args, k) for k in ("omega_max", "heading", "delay", "model") if getattr(args, k, None) is not None}
+    if turns.get("model") == "thesis" and mission.model != "thesis":
+        mission = dataclasses.replace(mission, model="thesis", omega_max=None, min_speed=None, acceleration=None,
+                                      delay=0.0, climb_rate=None, heading="matched")  # fmt: skip
+        turns.pop("model")
+    if turns:
+        try:
+            mission = dataclasses.replace(mission, **turns)
+        except MissionError as exc:
+            raise UsageError(str(exc)) from None
     allowed = ("distance", "time") if loaded_regions(mission) else ("distance", "time", "formation")
     if args.standby is not None and args.standby not in allowed:
         raise UsageError(f"--standby: a mission with {'slot regions' if loaded_regions(mission) else 'a family'} takes "
