@@ -100,3 +100,46 @@ def test_far_behind_a_full_loop_is_the_plan():
     assert np.allclose(end.displacement[:2], d, atol=1e-6)
     assert abs(end.speed - 15.0) < 1e-9 and abs(end.heading - round(end.heading / (2 * math.pi)) * 2 * math.pi) < 1e-9
     assert p.bound <= p.time
+
+
+UNEVEN = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=[1.0, 0.6], omega_max=0.5)
+
+
+def flies_to(p: sdfast.PlanResult, start: dict, d, env: dict) -> None:
+    end = sdfast.fly_segments(p.segments, leader_speed=env["leader_speed"], start_speed=start["speed"],
+                              start_heading=start["heading"])  # fmt: skip
+    assert np.allclose(end.displacement[:2], d, atol=1e-6), (end, d)
+    if env.get("heading", "matched") == "matched":
+        assert abs(end.speed - env["leader_speed"]) < 1e-9
+        assert abs(end.heading - round(end.heading / (2 * math.pi)) * 2 * math.pi) < 1e-9
+
+
+@pytest.mark.parametrize(
+    ("start", "target", "delay"),
+    [  # Former misses of the random sweep (benches/word_sets.py): the planner took twice the time.
+        ({"position": [6.970871153433421, -23.883886472176897], "heading": -0.9073507663973492, "speed": 24.715962996042727},
+         [44.2239451914365, -40.83641933962214], 0.0),
+        ({"position": [42.23568485189989, -41.50637416271772], "heading": -0.8009376814069271, "speed": 23.577363713045333},
+         [63.460897554158784, -38.76641215515067], 0.2),
+    ],
+)
+def test_when_the_speed_change_sets_the_time_the_plan_takes_no_longer(start, target, delay):
+    # Slowing from near the top speed to the slot's at 0.6 m/s^2 takes T0 = (v0 - 15) / 0.6,
+    # and nothing is earlier; four pieces (turns, or turns and straights) fill exactly T0.
+    env = dict(UNEVEN, delay=delay)
+    p = sdfast.plan_switch(start["position"], target, start_heading=start["heading"], start_speed=start["speed"], **env)
+    t0 = (start["speed"] - env["leader_speed"]) / 0.6
+    assert p.time == pytest.approx(t0, rel=1e-9) and p.bound <= p.time * (1 + 1e-12)
+    flies_to(p, start, np.subtract(target, start["position"]), env)
+
+
+def test_free_heading_finds_the_small_turn_a_larger_circle_hides():
+    # A slight right turn, then straight on at full speed: the guess made at the rising
+    # profile's mean speed is a near-loop, the falling profile's is the small turn. The plan
+    # is now within 0.2 % of its certified bound (it took 36 % longer).
+    env = dict(leader_speed=15.0, max_speed=25.0, min_speed=12.0, acceleration=2.0, omega_max=0.5, heading="free")
+    start = {"position": [-15.215874591437938, 4.93389507571419], "heading": -0.718930213358774, "speed": 23.103916804205102}
+    target = [-2.08800642814332, -65.49659381842213]
+    p = sdfast.plan_switch(start["position"], target, start_heading=start["heading"], start_speed=start["speed"], **env)
+    assert p.time <= p.bound * 1.002
+    flies_to(p, start, np.subtract(target, start["position"]), env)

@@ -10,6 +10,7 @@
 
 use super::extremal::{extremal_code, extremal_seeds, is_free, Extremal, Word};
 use super::map::{keep_leads, Lead};
+use super::pinned::pinned_code;
 use super::speed::{Bang, Profile, Rates};
 use super::word::{fly, Problem, Shape, Solved};
 use crate::error::{Error, Result};
@@ -328,8 +329,15 @@ impl Aircraft {
                 .into_iter()
                 .enumerate()
             {
+                // Each family's guesses seed both families: a guess made at one profile's
+                // mean speed can miss the small turn that the other's finds (a tangent on
+                // the far side of a larger circle), measured on random states.
+                let guesses: Vec<(f64, [f64; 2])> = [Bang::Rise, Bang::Fall]
+                    .iter()
+                    .flat_map(|&b| self.free_guesses(&free, shape, b))
+                    .collect();
                 for bang in [Bang::Rise, Bang::Fall] {
-                    for (k, x0) in self.free_guesses(&free, shape, bang) {
+                    for &(k, x0) in &guesses {
                         if let Some(s) = free.solve(shape, bang, k, &x0) {
                             found.push((code as u8 + 7, true, s));
                         }
@@ -362,6 +370,13 @@ impl Aircraft {
         // The earliest solutions seed the extremals (later ones, measured, never gave the
         // plan).
         found.sort_by(|a, b| a.2.time.total_cmp(&b.2.time));
+        // One seed per root: a word solved from two guesses is the same solution.
+        found.dedup_by(|a, b| {
+            a.2.shape == b.2.shape
+                && a.2.bang == b.2.bang
+                && a.2.k == b.2.k
+                && (a.2.time - b.2.time).abs() <= 1e-9 * (1.0 + b.2.time)
+        });
         let mut extremal = |best: &mut Option<(u8, f64, Vec<Segment>)>, free: bool, e: Extremal| {
             leads.push((e.time, Lead::of_extremal(free, &e)));
             offer(best, extremal_code(e.word), e.time, e.pieces);
@@ -448,6 +463,23 @@ impl Aircraft {
                         if let Some(e) = matched.solve_extremal(word, k0, &x0) {
                             extremal(&mut best, false, e);
                         }
+                    }
+                }
+                // Where those seeds miss: four pieces at the change time from a grid of
+                // guesses, every heading multiple they can close.
+                let near = best.as_ref().is_some_and(|b| b.1 <= change * AT_BOUND);
+                if !near {
+                    if let Some(f) = self.pinned(&matched) {
+                        leads.push((
+                            f.time,
+                            Lead::Pinned {
+                                word: f.word,
+                                k: f.k,
+                                x: f.x,
+                            },
+                        ));
+                        let pieces = self.flown_pieces(f.time, &f.turns, &f.speed, start);
+                        offer(&mut best, pinned_code(f.word), f.time, pieces);
                     }
                 }
             }
@@ -628,7 +660,7 @@ impl Aircraft {
     pub(super) fn flown_pieces(
         &self,
         time: f64,
-        turns: &[(f64, f64); 4],
+        turns: &[(f64, f64)],
         speed: &Profile,
         start: &StartState,
     ) -> Vec<Segment> {

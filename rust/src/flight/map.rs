@@ -58,6 +58,13 @@ pub(super) enum Lead {
         s1: i8,
         k: f64,
     },
+    /// Four pieces at the change time (matched), pattern `word`, from the first two pieces'
+    /// durations `x`.
+    Pinned {
+        word: u8,
+        k: f64,
+        x: [f64; 2],
+    },
 }
 
 impl Lead {
@@ -145,6 +152,14 @@ fn same_word(a: &Lead, b: &Lead) -> bool {
             },
         ) => f == g && w == v && k1 == k2 && n1 == n2,
         (Lead::Loop { s1, k: k1 }, Lead::Loop { s1: s2, k: k2 }) => s1 == s2 && k1 == k2,
+        (
+            Lead::Pinned {
+                word: w1, k: k1, ..
+            },
+            Lead::Pinned {
+                word: w2, k: k2, ..
+            },
+        ) => w1 == w2 && k1 == k2,
         _ => false,
     }
 }
@@ -194,6 +209,9 @@ impl Aircraft {
                 Lead::Loop { s1, k } => matched
                     .full_loop(s1, k)
                     .map(|(t, _, _)| (t, super::aircraft::loop_code(s1))),
+                Lead::Pinned { word, k, x } => matched
+                    .solve_pinned(word, k, x)
+                    .map(|f| (f.time, super::pinned::pinned_code(word))),
             };
             if let Some((t, code)) = found {
                 if best.is_none_or(|(b, c)| super::aircraft::prefer(t, code, b, c)) {

@@ -13,6 +13,7 @@ pub mod fly;
 mod guesses;
 mod loops;
 pub mod map;
+mod pinned;
 pub mod speed;
 pub mod straight;
 pub mod track;
