@@ -387,7 +387,9 @@ mod tests {
         // The similarity plan alone clears it too (a turn moves the swap off zero).
         assert!(similarity_plan(&speeds, &swap, &back, 2, 10.0, true).is_some());
         // A reversed column of 12 at 2.5 safety distances.
-        let column: Vec<[f64; 3]> = (0..12).map(|k| [-25.0 * (k + 1) as f64, 0.0, 0.0]).collect();
+        let column: Vec<[f64; 3]> = (0..12)
+            .map(|k| [-25.0 * (k + 1) as f64, 0.0, 0.0])
+            .collect();
         let reversed: Vec<[f64; 3]> = column.iter().rev().copied().collect();
         let f = plan(&speeds, &column, &reversed, 2, 10.0, true).expect("planned");
         let paths: Vec<Path> = f.iter().map(|(p, _)| p.clone()).collect();
