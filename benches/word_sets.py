@@ -9,7 +9,10 @@ estimate of the least time: a plan slower than it is a miss of the planner's wor
 candidate plan shapes), and a bound above it is a wrong certificate.
 
     python benches/word_sets.py [--cases N] [--start I] [--starts K] [--seed S] [--out PATH]
-    python benches/word_sets.py --summary [--out PATH]
+    python benches/word_sets.py --summary [--replan] [--out PATH]
+
+``--replan`` plans every stored case again with the planner as it is now and compares it with
+the stored reference time (the reference does not change; about a minute for 10^4 cases).
 
 One JSON line per case is appended to ``--out`` as it is done; a rerun skips the cases already
 in the file (same seed and starts), so an interrupted run resumes where it stopped.
@@ -117,8 +120,24 @@ def quantiles(x: np.ndarray) -> str:
     return f"n {len(x):5d}  median {q[0]:.5f}  p95 {q[1]:.5f}  p99 {q[2]:.5f}  max {q[3]:.5f}"
 
 
+def replanned(rows: list[dict]) -> list[dict]:
+    """The rows with the plan time, bound, word and ratio of the current planner."""
+    out = []
+    for r in rows:
+        st = r["start"]
+        p = sdfast.plan_switch(st["position"], r["target"], start_heading=st["heading"], start_speed=st["speed"],
+                               **r["envelope"])  # fmt: skip
+        t = float(p.time)
+        ratio = t / r["ref_time"] if r["ref_time"] else None
+        out.append({**r, "plan_time": t, "bound": float(p.bound), "word": str(p.word), "ratio": ratio})
+    return out
+
+
 def summary(args) -> int:
     rows = load(args.out)
+    if args.replan:
+        rows = replanned(rows)
+        print("(replanned with the current planner; reference times as stored)")
     seeds = sorted({(r["seed"], r["starts"]) for r in rows})
     print(f"{args.out}: {len(rows)} cases (seed, starts: {seeds})")
     ok = [r for r in rows if r["ref_time"] is not None]
@@ -129,15 +148,19 @@ def summary(args) -> int:
     ratio = np.array([r["ratio"] for r in ok])
     kind = np.array([r["kind"] for r in ok])
     heading = np.array([r["heading"] for r in ok])
+    envelope = np.array([r["envelope_name"] for r in ok])
     print("plan time / reference time")
-    print(f"  all          {quantiles(ratio)}")
-    for label, arr in (("kind", kind), ("heading", heading)):
+    print(f"  all                         {quantiles(ratio)}")
+    for arr in (kind, heading, envelope):
         for value in sorted(set(arr)):
-            print(f"  {value:12s} {quantiles(ratio[arr == value])}")
+            print(f"  {value:27s} {quantiles(ratio[arr == value])}")
     for k in sorted(set(kind)):
         for h in sorted(set(heading)):
-            print(f"  {k + ' ' + h:18s} {quantiles(ratio[(kind == k) & (heading == h)])}")
+            print(f"  {k + ' ' + h:27s} {quantiles(ratio[(kind == k) & (heading == h)])}")
     print(f"misses: plan > 1.005 x reference: {int(np.sum(ratio > 1.005))}; > 1.05 x: {int(np.sum(ratio > 1.05))}")
+    for value in sorted(set(envelope)):
+        m = envelope == value
+        print(f"  {value:27s} > 1.005 x: {np.sum(ratio[m] > 1.005):4d}; > 1.05 x: {np.sum(ratio[m] > 1.05):4d}")
     print(f"plans faster than the reference by > 0.1 %: {int(np.sum(ratio < 0.999))}")
     above = [r for r in ok if r["bound"] > r["ref_time"] * (1 + 1e-9)]
     print(f"bounds above the reference time: {len(above)}")
@@ -161,6 +184,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=SEED)
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
     ap.add_argument("--summary", action="store_true", help="print the figures of --out and stop")
+    ap.add_argument("--replan", action="store_true", help="with --summary: plan every case again with the current planner")
     args = ap.parse_args(argv)
     return summary(args) if args.summary else run(args)
 
