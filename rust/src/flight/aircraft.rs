@@ -273,6 +273,8 @@ impl Aircraft {
         let mut best: Option<(u8, f64, Vec<Segment>)> = None;
         // (code, solved on the free problem, solution)
         let mut found: Vec<(u8, bool, Solved)> = Vec::new();
+        // Free-heading words solved from the other speed family's guesses.
+        let mut crossed: Vec<(u8, bool, Solved)> = Vec::new();
         let mut leads: Vec<(f64, Lead)> = Vec::new();
         let matched = self.problem(d, start, true);
         if let Some(s) = self.straight(&matched) {
@@ -329,15 +331,8 @@ impl Aircraft {
                 .into_iter()
                 .enumerate()
             {
-                // Each family's guesses seed both families: a guess made at one profile's
-                // mean speed can miss the small turn that the other's finds (a tangent on
-                // the far side of a larger circle), measured on random states.
-                let guesses: Vec<(f64, [f64; 2])> = [Bang::Rise, Bang::Fall]
-                    .iter()
-                    .flat_map(|&b| self.free_guesses(&free, shape, b))
-                    .collect();
                 for bang in [Bang::Rise, Bang::Fall] {
-                    for &(k, x0) in &guesses {
+                    for (k, x0) in self.free_guesses(&free, shape, bang) {
                         if let Some(s) = free.solve(shape, bang, k, &x0) {
                             found.push((code as u8 + 7, true, s));
                         }
@@ -351,11 +346,33 @@ impl Aircraft {
                                 }
                             }
                         }
+                        // Each family's guesses seed the other family too: a guess made at
+                        // one profile's mean speed can miss the small turn that the other's
+                        // finds (a tangent on the far side of a larger circle), measured on
+                        // random states.
+                        let other = if bang == Bang::Rise {
+                            Bang::Fall
+                        } else {
+                            Bang::Rise
+                        };
+                        if let Some(s) = free.solve(shape, other, k, &x0) {
+                            crossed.push((code as u8 + 7, true, s));
+                        }
                     }
                 }
             }
         }
-        for (code, free, s) in &found {
+        // What the crossed guesses add: only roots the own guesses did not find.
+        let same = |a: &Solved, b: &Solved| {
+            a.shape == b.shape
+                && a.bang == b.bang
+                && a.k == b.k
+                && (a.time - b.time).abs() <= 1e-9 * (1.0 + b.time)
+        };
+        crossed.retain(|c| !found.iter().any(|f| same(&f.2, &c.2)));
+        crossed.sort_by(|a, b| a.2.time.total_cmp(&b.2.time));
+        crossed.dedup_by(|a, b| same(&a.2, &b.2));
+        for (code, free, s) in found.iter().chain(&crossed) {
             offer(&mut best, *code, s.time, self.pieces(s, start));
             leads.push((s.time, Lead::of_word(*free, *code, s)));
         }
@@ -365,23 +382,25 @@ impl Aircraft {
             lb = super::bound::lower_bound(self, d, start, top);
             if top <= lb * AT_BOUND {
                 found.clear();
+                crossed.clear();
             }
         }
         // The earliest solutions seed the extremals (later ones, measured, never gave the
         // plan).
         found.sort_by(|a, b| a.2.time.total_cmp(&b.2.time));
         // One seed per root: a word solved from two guesses is the same solution.
-        found.dedup_by(|a, b| {
-            a.2.shape == b.2.shape
-                && a.2.bang == b.2.bang
-                && a.2.k == b.2.k
-                && (a.2.time - b.2.time).abs() <= 1e-9 * (1.0 + b.2.time)
-        });
+        found.dedup_by(|a, b| same(&a.2, &b.2));
+        // The crossed roots seed extremals beside the own guesses' earliest (not instead).
+        let seeds: Vec<&(u8, bool, Solved)> = found
+            .iter()
+            .take(SEEDED)
+            .chain(crossed.iter().take(SEEDED_CROSSED))
+            .collect();
         let mut extremal = |best: &mut Option<(u8, f64, Vec<Segment>)>, free: bool, e: Extremal| {
             leads.push((e.time, Lead::of_extremal(free, &e)));
             offer(best, extremal_code(e.word), e.time, e.pieces);
         };
-        for (_, _, s) in found.iter().take(SEEDED) {
+        for (_, _, s) in seeds {
             let on_free =
                 s.speed.end_jump == 0.0 && self.heading == Heading::Free && is_free(s.shape);
             let p = if on_free { &free } else { &matched };
@@ -694,8 +713,10 @@ pub(super) fn loop_code(s1: i8) -> u8 {
 /// A plan within this factor of its bound is not improved on.
 const AT_BOUND: f64 = 1.002;
 
-/// Solutions of the chosen-profile words that seed extremals, earliest first.
+/// Solutions of the chosen-profile words that seed extremals, earliest first, and of those
+/// solved from the other speed family's guesses.
 const SEEDED: usize = 6;
+const SEEDED_CROSSED: usize = 2;
 
 /// Seeds per word: the first roots of its constant-speed version.
 pub(super) const SEEDS: usize = 3;
