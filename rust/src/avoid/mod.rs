@@ -651,10 +651,7 @@ fn in_order(
         if leader {
             obstacles.push((n, Path::still([0.0; 3])));
         }
-        // Of the envelopes (and below, the detours) that clear, the earliest arrival; one
-        // whose own flight is no earlier than the best so far cannot beat it.
-        let mut found: Option<(usize, f64, Option<usize>)> = None;
-        let mut arrives = f64::INFINITY;
+        let mut found = None;
         let mut blocker = n;
         for (s, &share) in shares.iter().enumerate() {
             if plans[k].len() <= s {
@@ -668,15 +665,10 @@ fn in_order(
                 plans[k].push(c);
             }
             let c = &plans[k][s];
-            if c.time >= arrives {
-                continue;
-            }
             match earliest(&c.path, &obstacles, limit, still_from) {
                 Ok((delay, waited_for)) => {
-                    if delay + c.time < arrives {
-                        arrives = delay + c.time;
-                        found = Some((s, delay, waited_for));
-                    }
+                    found = Some((s, delay, waited_for));
+                    break;
                 }
                 Err(j) => blocker = j,
             }
@@ -693,18 +685,12 @@ fn in_order(
             } else {
                 point(target, dim, blocker)
             };
-            let mut detour_arrives = f64::INFINITY;
             for via in detours(from, to, c, limit, dim) {
                 let cand = candidate(model, &[from, via, to], dim, 1.0, cache)?;
-                if cand.time >= detour_arrives {
-                    continue;
-                }
                 if let Ok((delay, waited_for)) = earliest(&cand.path, &obstacles, limit, still_from)
                 {
-                    if delay + cand.time < detour_arrives {
-                        detour_arrives = delay + cand.time;
-                        detour = Some((cand, delay, waited_for));
-                    }
+                    detour = Some((cand, delay, waited_for));
+                    break;
                 }
             }
         }
