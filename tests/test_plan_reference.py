@@ -143,3 +143,23 @@ def test_free_heading_finds_the_small_turn_a_larger_circle_hides():
     p = sdfast.plan_switch(start["position"], target, start_heading=start["heading"], start_speed=start["speed"], **env)
     assert p.time <= p.bound * 1.002
     flies_to(p, start, np.subtract(target, start["position"]), env)
+
+
+SWEEP = pathlib.Path(__file__).parents[1] / "benches" / "results" / "word_sets.jsonl"
+# Cases of the 10^4-switch sweep (benches/word_sets.py) whose plans were more than 5 % slower
+# than the reference's before the four-piece words at the change time, the cross-seeded
+# free-heading guesses and the free turn-turn words.
+FORMER_MISSES = [367, 379, 1172, 1259, 1657, 2047, 2059, 2259, 2273, 2279, 2710, 2823, 2973, 3292, 4099, 4432,
+                 4658, 5257, 5450, 6064, 6459, 6466, 6739, 7379, 8952, 9089, 9376]  # fmt: skip
+
+
+def test_former_misses_of_the_sweep_meet_the_reference():
+    rows = {r["index"]: r for r in map(json.loads, SWEEP.read_text().splitlines())}
+    for i in FORMER_MISSES:
+        r = rows[i]
+        st = r["start"]
+        p = sdfast.plan_switch(st["position"], r["target"], start_heading=st["heading"], start_speed=st["speed"],
+                               **r["envelope"])  # fmt: skip
+        assert p.time <= 1.005 * r["ref_time"], (i, p.time, r["ref_time"])
+        assert p.bound <= r["ref_time"] * (1 + 1e-9)
+        flies_to(p, st, np.subtract(r["target"], st["position"]), r["envelope"])

@@ -273,7 +273,8 @@ impl Aircraft {
         let mut best: Option<(u8, f64, Vec<Segment>)> = None;
         // (code, solved on the free problem, solution)
         let mut found: Vec<(u8, bool, Solved)> = Vec::new();
-        // Free-heading words solved from the other speed family's guesses.
+        // Free-heading words solved from the other speed family's guesses, and the free
+        // turn-turn words: extra roots, which seed extremals beside the others' earliest.
         let mut crossed: Vec<(u8, bool, Solved)> = Vec::new();
         let mut leads: Vec<(f64, Lead)> = Vec::new();
         let matched = self.problem(d, start, true);
@@ -357,6 +358,22 @@ impl Aircraft {
                         };
                         if let Some(s) = free.solve(shape, other, k, &x0) {
                             crossed.push((code as u8 + 7, true, s));
+                        }
+                    }
+                }
+            }
+            // Turn, then the opposite turn (slowing to the limit and holding while it
+            // turns, say): from a few shares of a few times, as no tangent seeds it.
+            let lo = free.delay + d[0].hypot(d[1]) / self.max;
+            for s1 in [1i8, -1] {
+                for bang in [Bang::Rise, Bang::Fall] {
+                    for grow in [1.3, 1.8, 2.6] {
+                        let t = lo.max(free.delay + 1e-3) * grow;
+                        for share in [0.1, 0.35] {
+                            let x0 = [share * (t - free.delay), t];
+                            if let Some(s) = free.solve(Shape::Cc(s1), bang, 0.0, &x0) {
+                                crossed.push((if s1 > 0 { 11 } else { 12 }, true, s));
+                            }
                         }
                     }
                 }
@@ -716,7 +733,7 @@ const AT_BOUND: f64 = 1.002;
 /// Solutions of the chosen-profile words that seed extremals, earliest first, and of those
 /// solved from the other speed family's guesses.
 const SEEDED: usize = 6;
-const SEEDED_CROSSED: usize = 2;
+const SEEDED_CROSSED: usize = 3;
 
 /// Seeds per word: the first roots of its constant-speed version.
 pub(super) const SEEDS: usize = 3;

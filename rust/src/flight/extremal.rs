@@ -657,7 +657,7 @@ fn angle_hits(bases: &[f64], th0: f64, rate: f64, dur: f64, out: &mut [f64; 10])
 
 /// Whether a word with a chosen profile ends at a free heading.
 pub(super) fn is_free(shape: Shape) -> bool {
-    matches!(shape, Shape::Cs(_) | Shape::Sc(_))
+    matches!(shape, Shape::Cs(_) | Shape::Sc(_) | Shape::Cc(_))
 }
 
 /// Where first guesses put two reversals of the speed, as shares of the time.
@@ -754,6 +754,10 @@ pub(super) fn extremal_seeds(p: &Problem, s: &Solved, rated: bool) -> Vec<(Word,
         Shape::Sc(s1) if !matched => {
             // The straight after the delay, then the turn: its mid-heading.
             add(Word::C(s1), 0.0, p.psi0 + 0.5 * r2 * d2);
+        }
+        Shape::Cc(s1) if !matched => {
+            // The last turn's chord: the heading in its middle.
+            add(Word::Cc(s1), d1, phi_straight + 0.5 * r2 * d2);
         }
         // A matched word as the seed of free-heading extremals.
         Shape::Csc(..) | Shape::Ccc(_) if !matched && r1 != 0.0 => {

@@ -21,6 +21,8 @@ pub enum Shape {
     Cs(i8),
     /// Straight, then a turn that ends on the slot's position (free heading).
     Sc(i8),
+    /// Turn, then the opposite turn to the slot's position (free heading).
+    Cc(i8),
 }
 
 /// One switch to solve: the start (heading, speed), where the slot is in the Earth frame at
@@ -100,6 +102,12 @@ impl Problem {
                 (0.0, self.delay + d1),
                 (f64::from(s1) * w, rest - d1),
                 (0.0, 0.0),
+                (0.0, 0.0),
+            ],
+            Shape::Cc(s1) => [
+                (0.0, self.delay),
+                (f64::from(s1) * w, d1),
+                (-f64::from(s1) * w, rest - d1),
                 (0.0, 0.0),
             ],
         };
