@@ -103,6 +103,11 @@ def test_family_cubature_integrates_the_scale_and_turn_exactly():
     assert w @ f[:, 0, 0] == pytest.approx(10 * np.sin(0.4) / 0.4, rel=1e-9)
     one = sdfast.family([[10.0, 0.0]])
     assert one.cubature()[0].shape == (1, 1, 2)
+    for bad, text in (((0, 6), "scales: must be"), ((3, -1), "turns: must be"), ((10**9, 6), "scales: must be")):
+        with pytest.raises(sdfast.SdfastError, match=text):
+            fam.cubature(*bad)
+    with pytest.raises(TypeError, match="scales"):
+        fam.cubature("a")
 
 
 @pytest.mark.parametrize(

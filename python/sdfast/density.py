@@ -27,6 +27,8 @@ from .motion import move_time
 from .standby import formation_standby, standby_point
 
 OBJECTIVES = ("distance", "time")
+#: Most Gauss-Legendre points per parameter of :meth:`Family.cubature`.
+MAX_RULE = 256
 
 
 @dataclass(frozen=True, eq=False)
@@ -365,7 +367,9 @@ class Family:
     def cubature(self, scales: int = 3, turns: int = 6) -> tuple[np.ndarray, np.ndarray]:
         """Formations (K, N, D) and weights (K,) summing to 1: the tensor Gauss-Legendre rule
         with ``scales`` points on the scale's range and ``turns`` on the rotation's (one
-        point on a range of zero width)."""
+        point on a range of zero width), each from 1 to MAX_RULE."""
+        scales = integer(scales, "scales", low=1, high=MAX_RULE)
+        turns = integer(turns, "turns", low=1, high=MAX_RULE)
 
         def rule(lo: float, hi: float, k: int) -> tuple[np.ndarray, np.ndarray]:
             if lo == hi:
