@@ -126,7 +126,8 @@ impl Exchange {
 /// The expand-exchange-contract plan of `start` to `target` (points), keeping `limit` between
 /// every pair and, with `leader`, from the leader; the turn and ratio of least makespan. None
 /// only when no tried turn and ratio separates the exchange (or, with the acceleration
-/// profile, no scale up to `GROW^TRIES` times the least clears).
+/// profile, no scale up to `GROW^TRIES` times the least clears), or it cannot arrive before
+/// `beat`.
 fn similarity_plan(
     speeds: &Speeds,
     start: &[[f64; 3]],
@@ -134,6 +135,7 @@ fn similarity_plan(
     dim: usize,
     limit: f64,
     leader: bool,
+    beat: f64,
 ) -> Option<Vec<(Path, Flight)>> {
     let mut best: Option<(Exchange, (f64, f64, f64))> = None;
     for &rho in &RATIOS {
@@ -155,6 +157,10 @@ fn similarity_plan(
         }
     }
     let (mut e, (mut s, phi, rho)) = best?;
+    // Growing the scale only lengthens it: a plan that cannot beat `beat` is not certified.
+    if e.makespan() >= beat {
+        return None;
+    }
     for _ in 0..TRIES {
         if let Some(flights) = certified(&e, start, speeds, limit, leader) {
             return Some(flights);
@@ -332,18 +338,22 @@ pub(super) fn plan(
         // Distinct lanes and rows always clear; shared ones clear by the argument above
         // when both are not shared at once, and are certified like every plan.
         let shares = [(false, false), (true, false), (false, true), (true, true)];
-        for (a, share) in (0..2).flat_map(|a| shares.map(|s| (a, s))) {
-            let ways = lanes(start, target, a, (gap, leader), share);
-            let e = Exchange::timed(start, ways, speeds, dim);
-            if let Some(f) = certified(&e, start, speeds, limit, leader) {
-                if best.as_ref().is_none_or(|b| makespan(&f) < makespan(b)) {
-                    best = Some(f);
-                }
-            }
-        }
+        // Certifying is the dear part: the variants earliest first, the first that clears.
+        let mut variants: Vec<Exchange> = (0..2)
+            .flat_map(|a| shares.map(|s| (a, s)))
+            .map(|(a, share)| {
+                let ways = lanes(start, target, a, (gap, leader), share);
+                Exchange::timed(start, ways, speeds, dim)
+            })
+            .collect();
+        variants.sort_by(|x, y| x.makespan().total_cmp(&y.makespan()));
+        best = variants
+            .iter()
+            .find_map(|e| certified(e, start, speeds, limit, leader));
     }
-    if let Some(f) = similarity_plan(speeds, start, target, dim, limit, leader) {
-        if best.as_ref().is_none_or(|b| makespan(&f) < makespan(b)) {
+    let beat = best.as_ref().map_or(f64::INFINITY, |b| makespan(b));
+    if let Some(f) = similarity_plan(speeds, start, target, dim, limit, leader, beat) {
+        if makespan(&f) < beat {
             best = Some(f);
         }
     }
@@ -385,7 +395,7 @@ mod tests {
         let paths: Vec<Path> = f.iter().map(|(p, _)| p.clone()).collect();
         assert!(least_separation(&paths, true).0.lower >= 10.0);
         // The similarity plan alone clears it too (a turn moves the swap off zero).
-        assert!(similarity_plan(&speeds, &swap, &back, 2, 10.0, true).is_some());
+        assert!(similarity_plan(&speeds, &swap, &back, 2, 10.0, true, f64::INFINITY).is_some());
         // A reversed column of 12 at 2.5 safety distances.
         let column: Vec<[f64; 3]> = (0..12)
             .map(|k| [-25.0 * (k + 1) as f64, 0.0, 0.0])
