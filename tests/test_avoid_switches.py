@@ -135,20 +135,32 @@ def test_a_3d_dense_exchange_on_lines_is_planned():
     assert r.makespan <= moving_time(r) + 1e-6
 
 
-@pytest.mark.parametrize("model", ["aircraft"])
-def test_random_dense_exchanges_are_safe_or_refused_by_name(model):
-    # Under the aircraft model not every such switch meets the guarantee's conditions; each
-    # plan returned is flown safely, and a refusal says what the search tried.
-    kw = MODELS[model]
-    planned = 0
-    for seed in range(3):
-        start, target = dense_exchange(seed, 10)
-        try:
-            r = sdfast.deconflict(start, target, safety_distance=R, **kw)
-        except sdfast.SdfastError as exc:
-            assert "no plan found within the search budget" in str(exc)
-            continue
-        planned += 1
+@pytest.mark.parametrize("n", [10, 20, pytest.param(50, marks=pytest.mark.slow)])
+def test_random_dense_exchanges_under_the_aircraft_model_are_never_refused(n):
+    # The aircraft's lane plan (five phases along and across the track) always exists for
+    # flat switches: every exchange is planned, flown safely by the sampler, and arrives
+    # at its targets in the slot state.
+    kw = MODELS["aircraft"]
+    for seed in range(2):
+        start, target = dense_exchange(seed, n)
+        r = sdfast.deconflict(start, target, safety_distance=R, **kw)
         check(r, R, leader=True, speeds=kw)
-        assert r.makespan <= moving_time(r) + 1e-6
-    assert planned > 0
+        np.testing.assert_allclose([legs[-1, :-1] for legs in r.route], target, atol=1e-9)
+        # An independent flight of each UAV's pieces ends on its target in the slot state.
+        for a, b, segments in zip(start, target, r.segments):
+            end = sdfast.fly_segments(segments, leader_speed=15.0, start_speed=15.0)
+            np.testing.assert_allclose(a + end.displacement[:2], b, atol=1e-6)
+            assert abs(end.speed - 15.0) < 1e-9 and abs(np.sin(end.heading)) < 1e-9
+
+
+def test_chained_legs_end_in_the_slot_state_under_free_heading():
+    # A side step or detour is two plans; the first ends where the second starts, in the slot
+    # state, even when the switch's heading is free: the flown pieces reach every target.
+    kw = dict(MODELS["aircraft"], heading="free")
+    start = abreast(2, 40)
+    r = sdfast.deconflict(start, start[::-1], safety_distance=R, **kw)
+    check(r, R, leader=True, speeds=kw)
+    assert any(v is not None for v in r.via)
+    for a, b, segments in zip(start, start[::-1], r.segments):
+        end = sdfast.fly_segments(segments, leader_speed=15.0, start_speed=15.0)
+        np.testing.assert_allclose(a + end.displacement[:2], b, atol=1e-6)

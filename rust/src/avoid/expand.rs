@@ -217,9 +217,18 @@ fn flights_of(e: &Exchange, start: &[[f64; 3]], speeds: &Speeds) -> Vec<(Path, F
 /// Positions for members with coordinates `key`, in their order (ties by index): members
 /// whose `reach` intervals come within `gap` of each other (all, without intervals) at least
 /// `gap` apart, others in order; with `leader` the leader is a member fixed at 0 (its
-/// interval the point 0). Members only move outward from the leader (or, without one, to
-/// the average of the left and right sweeps), so the moves stay short.
-fn spread(key: &[f64], reach: Option<&[(f64, f64)]>, gap: f64, leader: bool) -> Vec<f64> {
+/// interval the point 0). With `extent`, member i sweeps `[x + lo, x + hi]` about its
+/// position `x` (lo <= 0 <= hi) in the moves that follow, and near members keep those
+/// sweeps `gap` apart. Members only move outward from the leader (or, without one, to the
+/// average of the left and right sweeps, which keeps every gap both keep), so the moves stay
+/// short.
+pub(super) fn spread(
+    key: &[f64],
+    reach: Option<&[(f64, f64)]>,
+    extent: Option<&[(f64, f64)]>,
+    gap: f64,
+    leader: bool,
+) -> Vec<f64> {
     let n = key.len();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)));
@@ -235,13 +244,32 @@ fn spread(key: &[f64], reach: Option<&[(f64, f64)]>, gap: f64, leader: bool) -> 
         let (a, b) = (span(i), span(j));
         a.0 - gap < b.1 && b.0 - gap < a.1
     };
+    // How far member i sweeps toward smaller and larger values in the sweep's direction.
+    let swept = |i: usize, sign: f64| -> (f64, f64) {
+        match extent {
+            Some(e) if i < n => {
+                let (lo, hi) = e[i];
+                if sign > 0.0 {
+                    (lo, hi)
+                } else {
+                    (-hi, -lo)
+                }
+            }
+            _ => (0.0, 0.0),
+        }
+    };
     // One sweep in `sweep` order, each member at least its key and after every earlier one
     // (by gap from those near it); `sign` -1 sweeps toward smaller values.
     let sweep = |members: &[usize], placed: &mut Vec<(usize, f64)>, sign: f64, out: &mut [f64]| {
         for &i in members {
             let mut x = sign * key[i];
+            let low = swept(i, sign).0;
             for &(j, y) in placed.iter() {
-                x = x.max(if near(i, j) { y + gap } else { y });
+                x = x.max(if near(i, j) {
+                    y + swept(j, sign).1 - low + gap
+                } else {
+                    y
+                });
             }
             out[i] = sign * x;
             placed.push((i, x));
@@ -285,21 +313,21 @@ fn lanes(
     let interval = |x: f64, y: f64| (x.min(y), x.max(y));
     let starts_a: Vec<f64> = start.iter().map(|p| p[a]).collect();
     let targets_b: Vec<f64> = target.iter().map(|q| q[b]).collect();
-    let all_rows = spread(&targets_b, None, gap, leader);
+    let all_rows = spread(&targets_b, None, None, gap, leader);
     // Lanes shared by UAVs whose moves along b (step 2) stay apart; rows likewise for step 3.
     let lane = if share_lanes {
         let moves: Vec<(f64, f64)> = (0..start.len())
             .map(|i| interval(start[i][b], all_rows[i]))
             .collect();
-        spread(&starts_a, Some(&moves), gap, leader)
+        spread(&starts_a, Some(&moves), None, gap, leader)
     } else {
-        spread(&starts_a, None, gap, leader)
+        spread(&starts_a, None, None, gap, leader)
     };
     let row = if share_rows {
         let moves: Vec<(f64, f64)> = (0..start.len())
             .map(|i| interval(lane[i], target[i][a]))
             .collect();
-        spread(&targets_b, Some(&moves), gap, leader)
+        spread(&targets_b, Some(&moves), None, gap, leader)
     } else {
         all_rows
     };
@@ -368,7 +396,7 @@ mod tests {
     fn spread_keeps_the_order_and_the_gap_and_the_leader_at_zero() {
         let key = [-30.0, -30.0, -5.0, 0.0, 12.0, 12.5, 40.0];
         for leader in [false, true] {
-            let x = spread(&key, None, 10.0, leader);
+            let x = spread(&key, None, None, 10.0, leader);
             let mut order: Vec<usize> = (0..key.len()).collect();
             order.sort_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)));
             for w in order.windows(2) {
@@ -382,7 +410,7 @@ mod tests {
         }
         // Members whose intervals stay apart may share a position (in order).
         let reach = [(0.0, 5.0), (20.0, 30.0)];
-        let x = spread(&[1.0, 1.0], Some(&reach), 10.0, false);
+        let x = spread(&[1.0, 1.0], Some(&reach), None, 10.0, false);
         assert_eq!(x[0], x[1]);
     }
 

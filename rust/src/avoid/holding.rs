@@ -269,7 +269,8 @@ pub(super) fn plan(
         if offsets[k].is_none() {
             continue;
         }
-        let leg = candidate(model, &[s[k], hold[k]], dim, 1.0, cache)?;
+        // The flight on follows from the holding point: the step ends in the slot state.
+        let leg = candidate(&model.matched(), &[s[k], hold[k]], dim, 1.0, cache)?;
         let mut obstacles: Vec<(usize, Path)> = (0..n)
             .filter(|&j| j != k)
             .map(|j| (j, first[j].clone()))

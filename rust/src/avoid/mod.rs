@@ -16,6 +16,7 @@
 
 mod expand;
 mod holding;
+mod lanes;
 pub mod path;
 
 use crate::error::{Error, Result};
@@ -31,6 +32,17 @@ use std::sync::Mutex;
 pub enum Model {
     Aircraft(Aircraft),
     Line(Speeds),
+}
+
+impl Model {
+    /// The model for a flight another flight or a hold follows: aircraft plans end in the
+    /// slot state (matched heading), where the next starts.
+    fn matched(&self) -> Model {
+        match self {
+            Model::Aircraft(a) => Model::Aircraft(a.matched()),
+            Model::Line(_) => *self,
+        }
+    }
 }
 
 /// One UAV's safe flight: its departure delay, its flight time after the delay, its pieces
@@ -165,7 +177,7 @@ fn build(model: &Model, from: [f64; 3], route: &[([f64; 3], f64)], segments: &[S
 
 /// The aircraft plans made in one switch, by displacement and top speed: a plan depends on
 /// nothing else, and the search asks for the same legs many times.
-pub(crate) type Cache = Mutex<HashMap<[u64; 4], Plan>>;
+pub(crate) type Cache = Mutex<HashMap<[u64; 5], Plan>>;
 
 /// The plan of `aircraft` for the displacement `d`, made once per switch.
 fn planned(aircraft: &Aircraft, d: &[f64], cache: &Cache) -> Result<Plan> {
@@ -175,6 +187,7 @@ fn planned(aircraft: &Aircraft, d: &[f64], cache: &Cache) -> Result<Plan> {
         d[1].to_bits(),
         d.get(2).copied().unwrap_or(0.0).to_bits(),
         top.to_bits(),
+        u64::from(aircraft.heading() == crate::turn::Heading::Matched),
     ];
     if let Some(p) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
         return Ok(p);
@@ -211,8 +224,15 @@ pub(crate) fn candidate(
             let (leader, _, high) = a.speeds();
             let top = leader + share * (high - leader);
             let slower = a.capped(top);
-            for w in points.windows(2) {
-                let plan = planned(&slower, &disp(w[0], w[1]), cache)?;
+            let legs = points.len() - 1;
+            for (k, w) in points.windows(2).enumerate() {
+                // A leg another leg follows ends in the slot state, where the next starts.
+                let leg = if k + 1 < legs {
+                    slower.matched()
+                } else {
+                    slower
+                };
+                let plan = planned(&leg, &disp(w[0], w[1]), cache)?;
                 word.get_or_insert(plan.word);
                 route.push((w[1], plan.time));
                 segments.extend(plan.segments);
@@ -466,10 +486,15 @@ pub fn deconflict(
     let direct_found = best.is_some();
     // On straight lines the lane plan (expand, exchange, contract) always exists; it sets
     // the time the side steps must beat.
-    if let (Model::Line(speeds), false) = (model, direct_found) {
+    // Under the aircraft model the lane plan (five phases along and across the track) does,
+    // for flat switches.
+    if !direct_found {
         let s: Vec<[f64; 3]> = (0..n).map(|k| point(start, dim, k)).collect();
         let t: Vec<[f64; 3]> = (0..n).map(|k| point(target, dim, k)).collect();
-        best = expand::plan(speeds, &s, &t, dim, limit, leader);
+        best = match model {
+            Model::Line(speeds) => expand::plan(speeds, &s, &t, dim, limit, leader),
+            Model::Aircraft(a) => lanes::plan(a, &s, &t, limit, leader)?,
+        };
     }
     // The side steps' budget: fewer priority orders per family for larger switches.
     let orders = (ORDER_BUDGET / n.max(1)).clamp(MIN_ORDERS, MAX_ORDERS);

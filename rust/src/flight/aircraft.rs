@@ -212,6 +212,15 @@ impl Aircraft {
         (self.accel, self.decel)
     }
 
+    /// The same aircraft planning to the slot state (matched heading): a plan another plan
+    /// or a hold in the slot follows.
+    pub fn matched(&self) -> Aircraft {
+        Aircraft {
+            heading: Heading::Matched,
+            ..*self
+        }
+    }
+
     /// The same aircraft with its top speed capped at `top` (within `[min_speed, max_speed]`).
     pub fn capped(&self, top: f64) -> Aircraft {
         Aircraft {

@@ -3,7 +3,6 @@
 use super::median::shape;
 use super::{guarded, watched};
 use crate::avoid::{deconflict, Deconflicted, Model, Path};
-use crate::flight::MAX_PIECES;
 use crate::motion::Speeds;
 use crate::parallel::interrupted;
 use numpy::ndarray::{Array2, Array3, Array4};
@@ -15,17 +14,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-/// Rows of a safe flight's segments: three plans and a hold (a side step, a lane and the
-/// step in).
-const ROWS: usize = 3 * MAX_PIECES + 1;
-/// Rows of a safe flight's route: legs and holds.
-const LEGS: usize = 4;
-
 /// Safe plans of B switches of N UAVs: start and target (B, N, D) in the leader frame. The
 /// aircraft model with `omega_max`, else the thesis' straight lines. Returns a dict of
 /// delay, time, max_speed (B, N), via (B, N, 3; NaN without a detour), waited_for (B, N; -1: no wait, N: the leader), word (B, N),
-/// segments (B, N, ROWS, 4) (the plan's pieces after the delay, zero-padded), route (B, N,
-/// LEGS, 4: each leg's end point and duration, NaN-padded), makespan,
+/// segments (B, N, S, 4) (the plan's pieces after the delay, zero-padded to the longest), route (B, N,
+/// L, 4: each leg's end point and duration, NaN-padded to the longest), makespan,
 /// free_makespan, min_separation (certified), closest (attained), closest_time (B,), pair
 /// (B, 2), and error (B strings, empty when the switch was planned).
 #[pyfunction]
@@ -84,8 +77,20 @@ pub(super) fn deconflict_batch<'py>(
             (vec![nan; b * n], vec![nan; b * n], vec![nan; b * n]);
         let (mut waited, mut word) = (vec![-1i64; b * n], vec![0u8; b * n]);
         let mut via = vec![nan; b * n * 3];
-        let mut route = vec![nan; b * n * LEGS * 4];
-        let mut segments = vec![0.0; b * n * ROWS * 4];
+        // As many rows as the longest flight has pieces and legs (never cut short).
+        let flights = || {
+            runs.iter()
+                .filter_map(|r| r.as_ref().ok())
+                .flat_map(|r| &r.flights)
+        };
+        let rows = flights()
+            .map(|f| f.segments.len())
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        let legs = flights().map(|f| f.route.len()).max().unwrap_or(0).max(1);
+        let mut route = vec![nan; b * n * legs * 4];
+        let mut segments = vec![0.0; b * n * rows * 4];
         let (mut makespan, mut free) = (vec![nan; b], vec![nan; b]);
         let (mut lower, mut attained, mut when) = (vec![nan; b], vec![nan; b], vec![nan; b]);
         let mut pair = vec![-1i64; b * 2];
@@ -105,13 +110,13 @@ pub(super) fn deconflict_batch<'py>(
                         if let Some(v) = f.via {
                             via[at * 3..at * 3 + 3].copy_from_slice(&v);
                         }
-                        for (row, (p, d)) in f.route.iter().take(LEGS).enumerate() {
-                            let r = &mut route[(at * LEGS + row) * 4..][..4];
+                        for (row, (p, d)) in f.route.iter().enumerate() {
+                            let r = &mut route[(at * legs + row) * 4..][..4];
                             r[..3].copy_from_slice(p);
                             r[3] = *d;
                         }
-                        for (row, seg) in f.segments.iter().take(ROWS).enumerate() {
-                            segments[(at * ROWS + row) * 4..][..4].copy_from_slice(seg);
+                        for (row, seg) in f.segments.iter().enumerate() {
+                            segments[(at * rows + row) * 4..][..4].copy_from_slice(seg);
                         }
                     }
                     makespan[k] = r.makespan;
@@ -143,7 +148,7 @@ pub(super) fn deconflict_batch<'py>(
         )?;
         out.set_item(
             "segments",
-            Array4::from_shape_vec((b, n, ROWS, 4), segments)
+            Array4::from_shape_vec((b, n, rows, 4), segments)
                 .map_err(shape)?
                 .into_pyarray(py),
         )?;
@@ -155,7 +160,7 @@ pub(super) fn deconflict_batch<'py>(
         )?;
         out.set_item(
             "route",
-            Array4::from_shape_vec((b, n, LEGS, 4), route)
+            Array4::from_shape_vec((b, n, legs, 4), route)
                 .map_err(shape)?
                 .into_pyarray(py),
         )?;
