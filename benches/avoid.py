@@ -101,15 +101,17 @@ def scale() -> None:
             row += (f"{1e3 * t:9.1f} ms {r.makespan:7.2f} / {r.lower_bound:6.2f} / {r.free_makespan:6.2f}"
                     if not isinstance(r, Exception) else f"{1e3 * t:9.1f} ms refused{'':17}")  # fmt: skip
         print(row)
-    print("\nrandom dense exchanges at 2.5 safety distances (10 m), 10 switches each")
+    print("\nrandom dense exchanges at 2.5 safety distances (10 m)")
     rng = np.random.default_rng(39)
-    for n, kw, label in ((10, AIRCRAFT, "aircraft"), (10, LINES, "lines"), (20, LINES, "lines"), (50, LINES, "lines"),
-                         (100, LINES, "lines")):  # fmt: skip
-        runs = [timed(lambda: sdfast.deconflict(*dense(rng, n, 10.0), safety_distance=10, **kw)) for _ in range(10)]
+    for n, kw, label, count in ((10, AIRCRAFT, "aircraft", 10), (20, AIRCRAFT, "aircraft", 5), (50, AIRCRAFT, "aircraft", 5),
+                                (10, LINES, "lines", 10), (20, LINES, "lines", 10), (50, LINES, "lines", 10),
+                                (100, LINES, "lines", 10)):  # fmt: skip
+        runs = [timed(lambda: sdfast.deconflict(*dense(rng, n, 10.0), safety_distance=10, **kw)) for _ in range(count)]
         refused = sum(isinstance(r, Exception) for _, r in runs)
         ratio = [r.makespan / r.lower_bound for _, r in runs if not isinstance(r, Exception)]
         over = f"makespan / lower bound median {np.median(ratio):5.2f}, max {max(ratio):5.2f}" if ratio else ""
-        print(f"  {n:>4} UAVs {label:<9} median {1e3 * np.median([t for t, _ in runs]):9.2f} ms  refused {refused}/10  {over}")
+        print(f"  {n:>4} UAVs {label:<9} median {1e3 * np.median([t for t, _ in runs]):9.2f} ms  "
+              f"refused {refused}/{count}  {over}")
 
 
 def delta_table() -> None:

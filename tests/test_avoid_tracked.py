@@ -12,7 +12,7 @@ import sdfast
 from sdfast import _core
 from sdfast.kinematics import uav_model
 from test_avoid import FIXED_WING
-from test_avoid_switches import CASES, R
+from test_avoid_switches import CASES, R, dense_exchange
 
 DT = 0.01
 
@@ -68,17 +68,20 @@ def test_hard_switches_flown_keep_the_safety_distance(name, start, target):
 
 def test_random_dense_exchanges_flown_keep_the_safety_distance():
     rng = np.random.default_rng(4)
-    flown_count = 0
     for _ in range(6):
         # Six UAVs on a 3 x 2 grid 2.5 safety distances apart, sent to a shuffle of it.
         grid = np.array([[-40.0 - 2.5 * R * i, 2.5 * R * (j - 0.5)] for i in range(3) for j in range(2)])
-        try:
-            r = sdfast.deconflict(grid, grid[rng.permutation(len(grid))], safety_distance=R, **FIXED_WING)
-        except sdfast.SdfastError:
-            continue
+        r = sdfast.deconflict(grid, grid[rng.permutation(len(grid))], safety_distance=R, **FIXED_WING)
         check_flown(r)
-        flown_count += 1
-    assert flown_count >= 3
+
+
+@pytest.mark.slow
+def test_the_lane_plan_flown_keeps_the_safety_distance():
+    # 50 UAVs: no side step clears these, so the aircraft's lane plan flies them.
+    start, target = dense_exchange(0, 50)
+    r = sdfast.deconflict(start, target, safety_distance=R, **FIXED_WING)
+    assert all(len(legs) == 5 for legs in r.route), "the lane plan's five phases"
+    check_flown(r)
 
 
 def test_the_margin_is_the_users_and_says_so():
