@@ -176,6 +176,107 @@ fn across(ac: &Aircraft, from: f64, to: f64, cache: &Cache) -> Result<Across> {
     })
 }
 
+/// A member placed by `fitted_lanes`: position, sweep across, stray along, offset across and
+/// row (the leader: 0, and no row).
+type Placed = (f64, (f64, f64), (f64, f64), f64, f64);
+
+/// Lanes fitted one UAV at a time, each as near its `key` as the UAVs placed before allow
+/// (by its move's time: `up` and `down` m/s of speed margin ahead and behind; with `anchor`,
+/// also by the move from its anchor, the previous lane). Only what the argument needs is
+/// kept: UAVs whose moves across come near each other keep their sweeps along the track `gap`
+/// apart, on either side; UAVs whose offsets across (`across`: the y they move along the
+/// track at) are less than `gap` apart, and UAVs of one row (`rows`: phase 3 moves them in
+/// lockstep along it), also keep their order along the track. The leader, a
+/// member at 0, is placed first; UAVs behind it are fitted from it backward, the others
+/// forward, so that an order is always met by going on outward.
+fn fitted_lanes(
+    (key, across, rows): (&[f64], &[f64], &[f64]),
+    moves: &[Across],
+    gap: f64,
+    (leader, up, down): (bool, f64, f64),
+    anchor: Option<&[f64]>,
+) -> Vec<f64> {
+    let n = key.len();
+    let cost = |x: f64, from: f64| {
+        if x >= from {
+            (x - from) / up
+        } else {
+            (from - x) / down
+        }
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)));
+    let (behind, ahead): (Vec<usize>, Vec<usize>) = if leader {
+        let split = order.partition_point(|&i| key[i] < 0.0);
+        (
+            order[..split].iter().rev().copied().collect(),
+            order[split..].to_vec(),
+        )
+    } else {
+        (Vec::new(), order)
+    };
+    let mut placed: Vec<Placed> = Vec::with_capacity(n + 1);
+    if leader {
+        placed.push((0.0, (0.0, 0.0), (0.0, 0.0), 0.0, f64::NAN));
+    }
+    let mut x = vec![0.0; n];
+    for (members, sign) in [(&behind, -1.0), (&ahead, 1.0)] {
+        for &i in members.iter() {
+            let m = &moves[i];
+            let mut zones: Vec<(f64, f64)> = Vec::new();
+            // The order bound: on the outward side of every ordered member placed before.
+            let mut bound = f64::NEG_INFINITY;
+            for &(y, sw, st, off, row) in &placed {
+                let near = m.sweep.0 - gap < sw.1 && sw.0 - gap < m.sweep.1;
+                if near {
+                    zones.push((y + st.0 - m.stray.1 - gap, y + st.1 - m.stray.0 + gap));
+                }
+                if (across[i] - off).abs() < gap || row == rows[i] {
+                    let reach = if near {
+                        if sign > 0.0 {
+                            st.1 - m.stray.0 + gap
+                        } else {
+                            m.stray.1 - st.0 + gap
+                        }
+                    } else {
+                        0.0
+                    };
+                    bound = bound.max(sign * y + reach);
+                }
+            }
+            let from = key[i];
+            let price = |p: f64| match anchor {
+                Some(a) => cost(p, from).max(cost(p, a[i])),
+                None => cost(p, from),
+            };
+            let free = |p: f64| sign * p >= bound && zones.iter().all(|z| p <= z.0 || p >= z.1);
+            let mut candidates = vec![from, sign * bound];
+            if let Some(a) = anchor {
+                candidates.push(a[i]);
+            }
+            candidates.extend(zones.iter().flat_map(|z| [z.0, z.1]));
+            let best = candidates
+                .into_iter()
+                .filter(|&p| p.is_finite() && free(p))
+                .min_by(|&a, &b| price(a).total_cmp(&price(b)))
+                .unwrap_or_else(|| {
+                    // Past every zone on the outward side.
+                    let end = zones.iter().fold(sign * bound, |e, z| {
+                        if sign > 0.0 {
+                            e.max(z.1)
+                        } else {
+                            e.min(z.0)
+                        }
+                    });
+                    end
+                });
+            x[i] = best;
+            placed.push((best, m.sweep, m.stray, across[i], rows[i]));
+        }
+    }
+    x
+}
+
 /// Lanes for UAVs at `key` along the track about to move across by `moves`: sharing a lane
 /// when `shared` and their sweeps stay `gap` apart, else each its own. The moves to the
 /// lanes are balanced by their times (`up` and `down` m/s of speed margin ahead and behind).
@@ -422,11 +523,23 @@ pub(super) fn plan(
     let xt: Vec<f64> = target.iter().map(|p| p[0]).collect();
     let makespan = |f: &[(Path, Flight)]| f.first().map_or(0.0, |(_, x)| x.time);
     let mut best: Option<Vec<(Path, Flight)>> = None;
-    for shared in [true, false] {
+    let ys: Vec<f64> = start.iter().map(|p| p[1]).collect();
+    let yt: Vec<f64> = target.iter().map(|p| p[1]).collect();
+    for variant in 0..3 {
         let mut wide = gap;
         for _ in 0..TRIES {
-            let first = lanes(&xs, &out, shared, wide, (leader, up, down));
-            let second = lanes(&xt, &back, shared, wide, (leader, up, down));
+            let (first, second) = if variant == 0 {
+                let envelope = (leader, up, down);
+                let first = fitted_lanes((&xs, &ys, &rows), &out, wide, envelope, None);
+                let second = fitted_lanes((&xt, &yt, &rows), &back, wide, envelope, Some(&first));
+                (first, second)
+            } else {
+                let shared = variant == 1;
+                (
+                    lanes(&xs, &out, shared, wide, (leader, up, down)),
+                    lanes(&xt, &back, shared, wide, (leader, up, down)),
+                )
+            };
             let f = flights(
                 &ac,
                 (start, target),
