@@ -19,7 +19,9 @@
 //! are the aircraft's own least-time plans; they stray along the track by a few metres
 //! (measured on the plan's flight), and UAVs whose moves across come near each other keep
 //! lanes apart by the safety distance plus both strays, so any timing keeps them apart
-//! (phases 2 and 4). A lane is shared by UAVs whose moves across stay `limit` apart.
+//! (phases 2 and 4). A lane is shared by UAVs whose moves across stay `limit` apart, and
+//! those may pass each other along the track in phases 1 and 5, kept apart by their offsets
+//! across it; so may UAVs more than `limit` apart across the track that are not in one row.
 
 use super::expand::spread;
 use super::path::Path;
