@@ -22,7 +22,7 @@
 //! so the flights are certified and `s` grown until they clear.
 
 use super::path::Path;
-use super::{least_separation, Flight};
+use super::{separated, Flight};
 use crate::flight::straight::Speeds;
 
 /// Turns tried for the exchange (radians; a share of a quarter turn each side).
@@ -181,7 +181,7 @@ fn certified(
 ) -> Option<Vec<(Path, Flight)>> {
     let flights = flights_of(e, start, speeds);
     let paths: Vec<Path> = flights.iter().map(|(p, _)| p.clone()).collect();
-    (least_separation(&paths, leader).0.lower >= limit).then_some(flights)
+    separated(&paths, leader, limit).then_some(flights)
 }
 
 /// The flights of an exchange: every UAV leaves at once and flies its three legs in the
@@ -391,6 +391,7 @@ pub(super) fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::avoid::least_separation;
 
     #[test]
     fn spread_keeps_the_order_and_the_gap_and_the_leader_at_zero() {

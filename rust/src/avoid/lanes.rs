@@ -25,7 +25,7 @@
 
 use super::expand::spread;
 use super::path::Path;
-use super::{least_separation, planned, Cache, Flight};
+use super::{planned, separated, Cache, Flight};
 use crate::error::Result;
 use crate::flight::{Aircraft, Segment};
 
@@ -552,7 +552,7 @@ pub(super) fn plan(
                 break;
             }
             let paths: Vec<Path> = f.iter().map(|(p, _)| p.clone()).collect();
-            if least_separation(&paths, leader).0.lower >= limit {
+            if separated(&paths, leader, limit) {
                 best = Some(f);
                 break;
             }
@@ -565,6 +565,7 @@ pub(super) fn plan(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::avoid::least_separation;
     use crate::turn::Heading;
 
     fn fixed_wing() -> Aircraft {

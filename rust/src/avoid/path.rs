@@ -351,6 +351,23 @@ fn norm(r: [f64; 3]) -> f64 {
 /// set, the search stops as soon as some instant is closer than it (then `distance <
 /// below`), and intervals whose bound clears it are not refined further.
 pub fn closest(p: &Path, q: &Path, tol: f64, below: Option<f64>) -> Closest {
+    match below {
+        Some(b) => search(p, q, tol, b, b),
+        None => search(p, q, tol, f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
+/// The least separation of `p` and `q` where it is below `ceiling`: intervals whose bound
+/// reaches it are not refined (a pair's search when another pair is already closer). The
+/// lower bound is certified; the attained distance is the pair's least only when below
+/// `ceiling`.
+pub fn closest_under(p: &Path, q: &Path, tol: f64, ceiling: f64) -> Closest {
+    search(p, q, tol, f64::NEG_INFINITY, ceiling)
+}
+
+/// The branch and bound of [`closest`]: it stops at an instant closer than `stop`, and does
+/// not refine an interval whose bound reaches `clear`.
+fn search(p: &Path, q: &Path, tol: f64, stop: f64, clear: f64) -> Closest {
     let mut cuts: Vec<f64> = p.times().chain(q.times()).collect();
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
@@ -364,11 +381,6 @@ pub fn closest(p: &Path, q: &Path, tol: f64, below: Option<f64>) -> Closest {
         time: last,
     };
     let mut lower = best.distance;
-    // Stop at an instant closer than `below`; an interval whose bound reaches it is clear.
-    let (stop, clear) = match below {
-        Some(b) => (b, b),
-        None => (f64::NEG_INFINITY, f64::INFINITY),
-    };
     let mut stack: Vec<(f64, f64, [f64; 3], [f64; 3])> = Vec::with_capacity(64);
     let mut budget = MAX_INTERVALS;
     for w in cuts.windows(2) {
