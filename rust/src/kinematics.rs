@@ -112,7 +112,11 @@ pub struct State {
 
 impl State {
     pub fn new(x: f64, y: f64, psi: f64, v: f64) -> Self {
-        let (s, c) = psi.sin_cos();
+        Self::with_sin_cos(x, y, psi, v, psi.sin_cos())
+    }
+
+    /// The same with `psi.sin_cos()` given (computed once for many flights from one start).
+    pub fn with_sin_cos(x: f64, y: f64, psi: f64, v: f64, (s, c): (f64, f64)) -> Self {
         State { x, y, psi, v, c, s }
     }
 }

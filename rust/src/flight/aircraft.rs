@@ -262,6 +262,7 @@ impl Aircraft {
             omega: self.omega,
             delay: self.delay,
             rates: self.speed_rates(),
+            sin_cos0: start.heading.sin_cos(),
         }
     }
 
@@ -704,8 +705,7 @@ impl Aircraft {
         // Pieces of a rounding's length are left out (the end moves by less than 1e-12 m).
         let tiny = 1e-14 * (1.0 + time);
         fly(
-            start.heading,
-            start.speed,
+            crate::kinematics::State::new(0.0, 0.0, start.heading, start.speed),
             turns,
             speed,
             |turn, accel, dur| {

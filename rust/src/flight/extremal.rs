@@ -203,7 +203,7 @@ impl Problem {
         mut emit: impl FnMut(Segment),
     ) -> Option<Flight> {
         let r = &self.rates;
-        let mut st = State::new(0.0, 0.0, self.psi0, self.v0);
+        let mut st = self.start();
         let mut lam = c;
         let mut count = 0usize;
         let mut chord = [0.0; 2];
@@ -218,9 +218,11 @@ impl Problem {
             }
             let (x0, y0) = (st.x, st.y);
             let th0 = st.psi - phi;
+            // The piece's integrals all start from this value (one call, not one per cut).
+            let base = integral_base(th0, rate);
             let mut cuts = [0.0f64; 10];
             let n = if rated {
-                lam_zeros(lam, th0, rate, dur, &mut cuts)
+                lam_zeros(lam, th0, base, rate, dur, &mut cuts)
             } else {
                 cos_zeros(th0, rate, dur, &mut cuts)
             };
@@ -234,7 +236,7 @@ impl Problem {
                 let mid = from + 0.5 * h;
                 let th = th0 + rate * mid;
                 if rated {
-                    let lm = lam + integral(th0, rate, mid);
+                    let lm = lam + integral_from(base, th0, rate, mid);
                     let a = if lm < 0.0 {
                         r.up.unwrap_or(0.0)
                     } else {
@@ -269,7 +271,7 @@ impl Problem {
                 }
                 from = to;
             }
-            lam += integral(th0, rate, dur);
+            lam += integral_from(base, th0, rate, dur);
             if i == mark {
                 chord = [st.x - x0, st.y - y0];
             }
@@ -558,10 +560,25 @@ fn damped_step(jac: &[[f64; 4]; 4], r: &[f64; 4], n: usize, mu: f64) -> Option<[
 
 /// `int_0^tau cos(th0 + rate s) ds`.
 fn integral(th0: f64, rate: f64, tau: f64) -> f64 {
+    integral_from(integral_base(th0, rate), th0, rate, tau)
+}
+
+/// The part of `integral` that does not depend on `tau`: `cos th0` on a straight, `sin th0`
+/// on a turn.
+fn integral_base(th0: f64, rate: f64) -> f64 {
     if rate == 0.0 {
-        tau * th0.cos()
+        th0.cos()
     } else {
-        ((th0 + rate * tau).sin() - th0.sin()) / rate
+        th0.sin()
+    }
+}
+
+/// `integral` from its `integral_base`.
+fn integral_from(base: f64, th0: f64, rate: f64, tau: f64) -> f64 {
+    if rate == 0.0 {
+        tau * base
+    } else {
+        ((th0 + rate * tau).sin() - base) / rate
     }
 }
 
@@ -592,11 +609,11 @@ fn prefix_cos_integral(psi0: f64, turns: &HeadingPieces, phi: f64, until: f64) -
 }
 
 /// The times in `(0, dur)` where `lam + int_0^tau cos(th0 + rate s) ds` vanishes, sorted into
-/// `out`; their count.
-fn lam_zeros(lam: f64, th0: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> usize {
+/// `out`; their count. `base` is `integral_base(th0, rate)`.
+fn lam_zeros(lam: f64, th0: f64, base: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> usize {
     let mut n = 0;
     if rate == 0.0 {
-        let cs = th0.cos();
+        let cs = base;
         if cs != 0.0 {
             let t = -lam / cs;
             if t > 0.0 && t < dur {
@@ -607,7 +624,7 @@ fn lam_zeros(lam: f64, th0: f64, rate: f64, dur: f64, out: &mut [f64; 10]) -> us
         return n;
     }
     // sin(th0 + rate tau) = sin(th0) - lam rate.
-    let q = th0.sin() - lam * rate;
+    let q = base - lam * rate;
     if q.abs() > 1.0 {
         return 0;
     }

@@ -52,7 +52,7 @@ impl Problem {
                         return None;
                     }
                 }
-                let end = fly(self.psi0, self.v0, &turns, &speed, |_, _, _| {});
+                let end = fly(self.start(), &turns, &speed, |_, _, _| {});
                 let scale = self.scale() / self.rates.max.max(1e-300);
                 Some((
                     [

@@ -92,7 +92,7 @@ impl Problem {
         let tol = 1e-10 * self.scale();
         let f = |x: [f64; 2]| -> Option<([f64; 2], Pieces)> {
             let turns = self.four_pieces(word, k, x, t)?;
-            let end = fly(self.psi0, self.v0, &turns, &speed, |_, _, _| {});
+            let end = fly(self.start(), &turns, &speed, |_, _, _| {});
             Some((
                 [end.x - self.d[0] - self.leader * t, end.y - self.d[1]],
                 turns,

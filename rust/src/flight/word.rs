@@ -37,6 +37,8 @@ pub struct Problem {
     pub omega: f64,
     pub delay: f64,
     pub rates: Rates,
+    /// `psi0.sin_cos()`: every flight of the problem starts on that heading.
+    pub sin_cos0: (f64, f64),
 }
 
 /// A solved word: its shape and speed family, the heading pieces `(turn rate, duration)`
@@ -61,6 +63,11 @@ impl Problem {
     /// The scale of lengths in this problem: what "zero" is measured against.
     pub fn scale(&self) -> f64 {
         1.0 + self.d[0].abs() + self.d[1].abs() + self.rates.max * self.delay
+    }
+
+    /// The start of every flight: the origin, heading `psi0`, speed `v0`.
+    pub fn start(&self) -> State {
+        State::with_sin_cos(0.0, 0.0, self.psi0, self.v0, self.sin_cos0)
     }
 
     /// The speed profile of family `bang` lasting `t`.
@@ -141,7 +148,7 @@ impl Problem {
         if !(turns.iter().map(|p| &p.1).all(finite) && speed.dur.iter().all(finite)) {
             return None;
         }
-        let end = fly(self.psi0, self.v0, &turns, &speed, |_, _, _| {});
+        let end = fly(self.start(), &turns, &speed, |_, _, _| {});
         let mut r = [end.x - self.d[0] - self.leader * t, end.y - self.d[1], 0.0];
         if three {
             let phi = self.psi0 + turns[1].0 * turns[1].1;
@@ -283,17 +290,17 @@ pub(super) fn cos_integral(psi0: f64, turns: &[(f64, f64)], phi: f64, a: f64, b:
     sum
 }
 
-/// Fly heading pieces `turns` and speed profile `speed` together from heading `psi0` and
-/// speed `v0` (Earth frame, from the origin), calling `emit(turn, accel, dur)` for each
-/// piece of constant turn rate and rate of speed (a jump: `dur` 0, `accel` the jump).
+/// Fly heading pieces `turns` and speed profile `speed` together from `start` (Earth frame),
+/// calling `emit(turn, accel, dur)` for each piece of constant turn rate and rate of speed
+/// (a jump: `dur` 0, `accel` the jump).
 pub fn fly(
-    psi0: f64,
-    v0: f64,
+    start: State,
     turns: &[(f64, f64)],
     speed: &Profile,
     mut emit: impl FnMut(f64, f64, f64),
 ) -> State {
-    let mut st = State::new(0.0, 0.0, psi0, v0 + speed.start_jump);
+    let mut st = start;
+    st.v += speed.start_jump;
     if speed.start_jump != 0.0 {
         emit(0.0, speed.start_jump, 0.0);
     }
@@ -330,7 +337,7 @@ pub fn fly(
         ti = turns.get(i).map_or(0.0, |p| p.1);
     }
     if speed.end_jump != 0.0 {
-        st = State::new(st.x, st.y, st.psi, st.v + speed.end_jump);
+        st.v += speed.end_jump;
         emit(0.0, speed.end_jump, 0.0);
     }
     st
