@@ -62,9 +62,16 @@ pub fn lower_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, plan: f64) ->
         straight = straight.max(ac.speed_rates().change_time(start.speed, ac.slot_speed()));
     }
     let straight = straight.min(plan);
-    let fan = Fan::new();
-    let mut tests = 0usize;
-    let mut first = |a: f64, b: f64| first_open(ac, &fan, d, start, a, b, DEPTH, &mut tests);
+    let mut search = Search {
+        ac,
+        fan: Fan::new(),
+        d,
+        start,
+        start_sin_cos: start.heading.sin_cos(),
+        tests: 0,
+        hint: 0,
+    };
+    let mut first = |a: f64, b: f64| search.first_open(a, b, DEPTH);
     // Eight intervals up to the plan, each halved while it can be excluded in part.
     let n = 8;
     let mut found = plan;
@@ -135,34 +142,40 @@ fn dubins_bound(ac: &Aircraft, d: [f64; 2], start: &StartState, from: f64, plan:
     lo
 }
 
-/// The start of the first part of `[a, b]` that cannot be excluded (None: all of it is).
-#[allow(clippy::too_many_arguments)]
-fn first_open(
-    ac: &Aircraft,
-    fan: &Fan,
+/// One bound's search: the switch, the fan, and what the tests so far have learnt.
+struct Search<'a> {
+    ac: &'a Aircraft,
+    fan: Fan,
     d: [f64; 2],
-    start: &StartState,
-    a: f64,
-    b: f64,
-    depth: u32,
-    tests: &mut usize,
-) -> Option<f64> {
-    if *tests >= TESTS {
-        return Some(a);
+    start: &'a StartState,
+    /// The start heading's sine and cosine (the centre of every piece's first arc).
+    start_sin_cos: (f64, f64),
+    tests: usize,
+    /// The direction that excluded last: tried first, as neighbouring intervals are mostly
+    /// excluded by the same one.
+    hint: usize,
+}
+
+impl Search<'_> {
+    /// The start of the first part of `[a, b]` that cannot be excluded (None: all of it is).
+    fn first_open(&mut self, a: f64, b: f64, depth: u32) -> Option<f64> {
+        if self.tests >= TESTS {
+            return Some(a);
+        }
+        self.tests += 1;
+        if self.excluded(a, b) {
+            return None;
+        }
+        if depth == 0 {
+            return Some(a);
+        }
+        let m = 0.5 * (a + b);
+        if !(m > a && m < b) {
+            return Some(a);
+        }
+        self.first_open(a, m, depth - 1)
+            .or_else(|| self.first_open(m, b, depth - 1))
     }
-    *tests += 1;
-    if excluded(ac, fan, d, start, a, b) {
-        return None;
-    }
-    if depth == 0 {
-        return Some(a);
-    }
-    let m = 0.5 * (a + b);
-    if !(m > a && m < b) {
-        return Some(a);
-    }
-    first_open(ac, fan, d, start, a, m, depth - 1, tests)
-        .or_else(|| first_open(ac, fan, d, start, m, b, depth - 1, tests))
 }
 
 /// An arc of headings (within `half` of a centre) in the form the fan's directions test
@@ -176,13 +189,15 @@ struct Arc {
 }
 
 impl Arc {
-    fn new(centre: f64, half: f64) -> Self {
-        let (s, c) = centre.sin_cos();
-        let (hs, hc) = half.min(PI).sin_cos();
+    /// The arc of half width `half` around the heading of sine and cosine `(s, c)`.
+    fn new((s, c): (f64, f64), half: f64) -> Self {
+        let full = half >= PI;
+        // A full arc never looks at its width.
+        let (hs, hc) = if full { (0.0, -1.0) } else { half.sin_cos() };
         Arc {
             centre: (c, s),
             half: (hc, hs),
-            full: half >= PI,
+            full,
         }
     }
 
@@ -205,65 +220,117 @@ impl Arc {
     }
 }
 
-/// Whether no switch can end at any `T` in `[ta, tb]`: along some direction `u`, the
-/// closing speed on the slot integrated up to `T` falls short of `u . d` for every such `T`
-/// (up to `ta` as it is, from `ta` to `tb` only where it is positive).
-fn excluded(ac: &Aircraft, fan: &Fan, d: [f64; 2], start: &StartState, ta: f64, tb: f64) -> bool {
-    let matched = ac.heading == Heading::Matched;
-    let v0 = start.speed;
-    let v1 = ac.slot_speed();
-    let (up, down) = (ac.accel, ac.decel);
-    // Quadrature pieces: [0, ta] and [ta, tb], at least one each.
-    let before = ((PIECES as f64 * ta / tb).round() as usize).clamp(1, PIECES - 1);
-    let mut reach = [0.0f64; DIRS];
-    for j in 0..PIECES {
-        let (s, e, tail) = if j < before {
-            (
-                ta * j as f64 / before as f64,
-                ta * (j + 1) as f64 / before as f64,
-                false,
-            )
-        } else {
-            let k = (j - before) as f64;
-            let m = (PIECES - before) as f64;
-            (ta + (tb - ta) * k / m, ta + (tb - ta) * (k + 1.0) / m, true)
-        };
-        let dt = e - s;
-        if !(dt > 0.0) {
-            continue;
+/// One quadrature piece of `Search::excluded`: its speed ceiling and floor times its length,
+/// its length, whether it is after `ta`, and the arcs of headings it can fly.
+#[derive(Clone, Copy)]
+struct Piece {
+    hi: f64,
+    lo: f64,
+    dt: f64,
+    tail: bool,
+    from: Arc,
+    to: Arc,
+}
+
+impl Search<'_> {
+    /// Whether no switch can end at any `T` in `[ta, tb]`: along some direction `u`, the
+    /// closing speed on the slot integrated up to `T` falls short of `u . d` for every such
+    /// `T` (up to `ta` as it is, from `ta` to `tb` only where it is positive).
+    fn excluded(&mut self, ta: f64, tb: f64) -> bool {
+        let (ac, fan, d, start) = (self.ac, &self.fan, self.d, self.start);
+        let matched = ac.heading == Heading::Matched;
+        let v0 = start.speed;
+        let v1 = ac.slot_speed();
+        let (up, down) = (ac.accel, ac.decel);
+        // Quadrature pieces: [0, ta] and [ta, tb], at least one each.
+        let before = ((PIECES as f64 * ta / tb).round() as usize).clamp(1, PIECES - 1);
+        let none = Arc::new((0.0, 1.0), PI);
+        let mut pieces = [Piece {
+            hi: 0.0,
+            lo: 0.0,
+            dt: 0.0,
+            tail: false,
+            from: none,
+            to: none,
+        }; PIECES];
+        let mut count = 0;
+        for j in 0..PIECES {
+            let (s, e, tail) = if j < before {
+                (
+                    ta * j as f64 / before as f64,
+                    ta * (j + 1) as f64 / before as f64,
+                    false,
+                )
+            } else {
+                let k = (j - before) as f64;
+                let m = (PIECES - before) as f64;
+                (ta + (tb - ta) * k / m, ta + (tb - ta) * (k + 1.0) / m, true)
+            };
+            let dt = e - s;
+            if !(dt > 0.0) {
+                continue;
+            }
+            // The largest heading error anywhere on the piece, for any T <= tb: within
+            // omega (t - T_d)+ of the start's heading and (matched) omega (T - t) of the
+            // slot's.
+            let from_start = ac.omega * (e - ac.delay).max(0.0);
+            let to_end = ac.omega * (tb - s);
+            // The speed ceiling min(V_max, V_0 + up t, V_1 + down (T - t)) is concave and the
+            // floor convex: the midpoint rule over-estimates the integral of the one and
+            // under-estimates the other's (Jensen).
+            let mid = 0.5 * (s + e);
+            let (mut hi, mut lo) = (ac.max, ac.min);
+            if let (Some(u), Some(dn)) = (up, down) {
+                hi = hi.min(v0 + u * mid);
+                lo = lo.max(v0 - dn * mid);
+                if matched {
+                    hi = hi.min(v1 + dn * (tb - mid));
+                    lo = lo.max(v1 - u * (tb - mid));
+                }
+            }
+            pieces[count] = Piece {
+                hi: hi * dt,
+                lo: lo.max(0.0) * dt,
+                dt,
+                tail,
+                from: Arc::new(self.start_sin_cos, from_start),
+                to: Arc::new((0.0, 1.0), to_end),
+            };
+            count += 1;
         }
-        // The largest heading error anywhere on the piece, for any T <= tb: within
-        // omega (t - T_d)+ of the start's heading and (matched) omega (T - t) of the slot's.
-        let from_start = ac.omega * (e - ac.delay).max(0.0);
-        let to_end = ac.omega * (tb - s);
-        // The speed ceiling min(V_max, V_0 + up t, V_1 + down (T - t)) is concave and the
-        // floor convex: the midpoint rule over-estimates the integral of the one and
-        // under-estimates the other's (Jensen).
-        let mid = 0.5 * (s + e);
-        let (mut hi, mut lo) = (ac.max, ac.min);
-        if let (Some(u), Some(dn)) = (up, down) {
-            hi = hi.min(v0 + u * mid);
-            lo = lo.max(v0 - dn * mid);
-            if matched {
-                hi = hi.min(v1 + dn * (tb - mid));
-                lo = lo.max(v1 - u * (tb - mid));
+        let pieces = &pieces[..count];
+        let scale = d[0].abs() + d[1].abs() + ac.max * tb;
+        // Each direction on its own, from the last one that excluded round the fan: the
+        // first that excludes settles it.
+        for k in (0..DIRS).map(|i| (self.hint + i) % DIRS) {
+            let (cos, sin) = (fan.cos[k], fan.sin[k]);
+            let target = cos * d[0] + sin * d[1];
+            let mut reach = 0.0;
+            for p in pieces {
+                // The best alignment with the direction that either arc allows (each arc
+                // holds every reachable heading, so the smaller of the two is still an upper
+                // estimate).
+                let mut c = p.from.best_cos(cos, sin);
+                if matched {
+                    c = c.min(p.to.best_cos(cos, sin));
+                }
+                // Closing speed on the slot along the direction (the slot moves at V_l e_x).
+                let rate = if c >= 0.0 { p.hi * c } else { p.lo * c } - ac.leader * cos * p.dt;
+                if p.tail {
+                    reach += rate.max(0.0);
+                    // The tail only adds: this direction cannot exclude any more.
+                    if !(reach + 1e-9 * scale < target) {
+                        break;
+                    }
+                } else {
+                    reach += rate;
+                }
+            }
+            if reach + 1e-9 * scale < target {
+                self.hint = k;
+                return true;
             }
         }
-        let (hi, lo) = (hi * dt, lo.max(0.0) * dt);
-        let from = Arc::new(start.heading, from_start);
-        let to = Arc::new(0.0, to_end);
-        for (k, r) in reach.iter_mut().enumerate().take(DIRS) {
-            // The best alignment with the direction that either arc allows (each arc holds
-            // every reachable heading, so the smaller of the two is still an upper estimate).
-            let mut c = from.best_cos(fan.cos[k], fan.sin[k]);
-            if matched {
-                c = c.min(to.best_cos(fan.cos[k], fan.sin[k]));
-            }
-            // Closing speed on the slot along the direction (the slot moves at V_l e_x).
-            let rate = if c >= 0.0 { hi * c } else { lo * c } - ac.leader * fan.cos[k] * dt;
-            *r += if tail { rate.max(0.0) } else { rate };
-        }
+        false
     }
-    let scale = d[0].abs() + d[1].abs() + ac.max * tb;
-    (0..DIRS).any(|k| reach[k] + 1e-9 * scale < fan.cos[k] * d[0] + fan.sin[k] * d[1])
 }
