@@ -158,6 +158,9 @@ fn t_minus_sin_over_t2(t: f64, sin_t: f64) -> f64 {
 #[inline]
 pub fn advance(st: &State, w: f64, a: f64, h: f64) -> State {
     let t = w * h;
+    if t == 0.0 {
+        return straight(st, a, h);
+    }
     let (ch, sh, half) = half_turn(0.5 * t);
     // Unit vector at psi + t/2.
     let (mc, ms) = (st.c * ch - st.s * sh, st.s * ch + st.c * sh);
@@ -184,6 +187,27 @@ pub fn advance(st: &State, w: f64, a: f64, h: f64) -> State {
         v: st.v + a * h,
         c: nc * fix,
         s: ns * fix,
+    }
+}
+
+/// `advance` without a turn, the same to the last bit: its series are exactly 1 and 0 there.
+#[inline]
+fn straight(st: &State, a: f64, h: f64) -> State {
+    let k = st.v * h;
+    let (mut dx, mut dy) = (k * st.c, k * st.s);
+    if a != 0.0 {
+        let ka = a * h * h;
+        dx += ka * (0.5 * st.c);
+        dy += ka * (0.5 * st.s);
+    }
+    let fix = 1.5 - 0.5 * (st.c * st.c + st.s * st.s);
+    State {
+        x: st.x + dx,
+        y: st.y + dy,
+        psi: st.psi,
+        v: st.v + a * h,
+        c: st.c * fix,
+        s: st.s * fix,
     }
 }
 

@@ -587,7 +587,10 @@ fn heading_cos_integral(psi0: f64, turns: &HeadingPieces, phi: f64) -> f64 {
     let mut psi = psi0;
     let mut sum = 0.0;
     for &(rate, dur) in turns {
-        sum += integral(psi - phi, rate, dur);
+        // A piece of no duration adds nothing (and costs a sine).
+        if dur != 0.0 {
+            sum += integral(psi - phi, rate, dur);
+        }
         psi += rate * dur;
     }
     sum
