@@ -1,9 +1,10 @@
 """The aircraft planner against the committed reference optimum (tests/data/reference_switches.json,
 made by tests/make_reference.py with a multi-start optimal-control solver).
 
-For every committed switch: the plan's time over the reference time, and the bound's gap
-(reference - bound) / reference, as distributions by distance band and by slot ahead or behind,
-for slot-to-slot switches and for switches from random states. Then plans/s for both kinds.
+For every committed switch: the plan's time over the reference time, and the gaps
+(reference - bound) / reference of the default and of the tight bound, as distributions by
+distance band and by slot ahead or behind, for slot-to-slot switches and for switches from
+random states. Then plans/s for both kinds.
 
     python benches/plan_reference.py [--json PATH]
 """
@@ -23,11 +24,11 @@ import sdfast
 DATA = pathlib.Path(__file__).resolve().parents[1] / "tests" / "data" / "reference_switches.json"
 
 
-def plan_case(case: dict) -> sdfast.PlanResult:
+def plan_case(case: dict, bound: str = "fast") -> sdfast.PlanResult:
     env = dict(case["envelope"])
     start = case["start"]
     return sdfast.plan_switch(start["position"], case["target"], start_heading=start["heading"],
-                              start_speed=start["speed"], **env)
+                              start_speed=start["speed"], bound=bound, **env)
 
 
 def quantiles(x: np.ndarray) -> str:
@@ -43,15 +44,21 @@ def main() -> int:
     args = ap.parse_args()
     cases = json.loads(DATA.read_text())["cases"]
     rows = []
+    tight_seconds = 0.0
     for c in cases:
         p = plan_case(c)
+        t0 = time.process_time()
+        tight = plan_case(c, "tight").bound
+        tight_seconds += time.process_time() - t0
         d = np.subtract(c["target"], c["start"]["position"])
-        rows.append((c["kind"], float(np.hypot(*d)), d[0] >= 0, p.time / c["time"], (c["time"] - p.bound) / c["time"]))
+        rows.append((c["kind"], float(np.hypot(*d)), d[0] >= 0, p.time / c["time"], (c["time"] - p.bound) / c["time"],
+                     (c["time"] - tight) / c["time"]))  # fmt: skip
     kind = np.array([r[0] for r in rows])
     dist = np.array([r[1] for r in rows])
     ahead = np.array([r[2] for r in rows])
     ratio = np.array([r[3] for r in rows])
     gap = np.array([r[4] for r in rows])
+    tight = np.array([r[5] for r in rows])
     out: dict = {}
     for k in ("slot", "state"):
         m = kind == k
@@ -66,9 +73,18 @@ def main() -> int:
         print(f"  all          {quantiles(gap[m])}")
         print(f"  ahead        {quantiles(gap[m & ahead])}")
         print(f"  behind       {quantiles(gap[m & ~ahead])}")
-        out[k] = {"ratio": quantiles(ratio[m]), "gap": quantiles(gap[m])}
+        print(f"== {k}: tight bound's gap (bound=\"tight\")")
+        print(f"  all          {quantiles(tight[m])}")
+        for lo, hi in ((0, 10), (10, 40), (40, 100), (100, 250)):
+            b = m & (dist >= lo) & (dist < hi)
+            print(f"  |d| {lo:3d}-{hi:3d}  {quantiles(tight[b])}")
+        print(f"  ahead        {quantiles(tight[m & ahead])}")
+        print(f"  behind       {quantiles(tight[m & ~ahead])}")
+        out[k] = {"ratio": quantiles(ratio[m]), "gap": quantiles(gap[m]), "tight gap": quantiles(tight[m])}
     print(f"\nplans better than the reference by > 0.1 %: {int(np.sum(ratio < 0.999))}; "
-          f"worse by > 5 %: {int(np.sum(ratio > 1.05))}; bound above the reference: {int(np.sum(gap < -1e-9))}")
+          f"worse by > 5 %: {int(np.sum(ratio > 1.05))}; bound above the reference: {int(np.sum(gap < -1e-9))}, "
+          f"tight bound above it: {int(np.sum(tight < -1e-9))}")
+    print(f"tight bound: {tight_seconds / len(cases):.3f} CPU s a plan (plan and tight bound, one core)")
     # Speed: the fixed-wing envelope, slot-to-slot and from random states, one batch each.
     rng = np.random.default_rng(1)
     n = 4000

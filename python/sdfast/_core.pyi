@@ -121,6 +121,7 @@ def plan_switch_batch(
     delay: float,
     climb_rate: float | None,
     matched: bool,
+    tight: bool = ...,
 ) -> dict[str, Any]: ...
 def aircraft_standby_batch(
     points: _F64,

@@ -129,6 +129,7 @@ def plan_switch(
     heading: str = "matched",
     start_heading: Any = 0.0,
     start_speed: Any = None,
+    bound: str = "fast",
 ) -> PlanResult:
     """Plan the switch from leader-frame point ``start`` to slot ``target`` under the aircraft
     model, with a certified lower bound on its least time.
@@ -167,6 +168,12 @@ def plan_switch(
         against the batch.
     start_speed : float or array_like, optional
         Earth speed at the command, in ``[min_speed, max_speed]``; default the slot speed.
+    bound : {"fast", "tight"}, optional
+        How the certified lower bound is found. ``"fast"`` (default) tests reachable headings
+        and speeds along a fan of directions; it is within about 1 % of the least time for
+        slots ahead, and loose (10-30 %) for slots behind, where the fastest flight weaves.
+        ``"tight"`` adds a branch and bound over the heading at interior times (within about
+        2 % for slots behind, 4 % at p90 from random states), at 10-100 times the plan's cost.
 
     Returns
     -------
@@ -217,11 +224,12 @@ def plan_switch(
     wait = real(delay, "delay", low=0.0)
     climb = optional_real(climb_rate, "climb_rate")
     matched = choice(heading, "heading", HEADINGS) == "matched"
+    tight = choice(bound, "bound", ("fast", "tight")) == "tight"
     slot = min(max(vl, vl if vmin is None else vmin), vm)
     n = d.shape[0]
     psi0 = _per_plan(start_heading, "start_heading", batch, n)
     v0 = _per_plan(slot if start_speed is None else start_speed, "start_speed", batch, n)
-    r = _core.plan_switch_batch(d, psi0, v0, vl, vm, vmin, accel, decel, omega, wait, climb, matched)
+    r = _core.plan_switch_batch(d, psi0, v0, vl, vm, vmin, accel, decel, omega, wait, climb, matched, tight)
     words = np.array(WORDS, dtype=object)[r["word"]]
     single = batch == ()
     seg = r["segments"]

@@ -22,18 +22,18 @@ use std::f64::consts::PI;
 /// a start off the slot state breaks the mirror symmetry), quadrature pieces, and the
 /// halvings and tests spent on one bound.
 const FAN: usize = 24;
-const DIRS: usize = 2 * FAN;
+pub(super) const DIRS: usize = 2 * FAN;
 const PIECES: usize = 48;
 const DEPTH: u32 = 11;
 const TESTS: usize = 160;
 
-struct Fan {
-    cos: [f64; DIRS],
-    sin: [f64; DIRS],
+pub(super) struct Fan {
+    pub(super) cos: [f64; DIRS],
+    pub(super) sin: [f64; DIRS],
 }
 
 impl Fan {
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         let mut f = Fan {
             cos: [0.0; DIRS],
             sin: [0.0; DIRS],
@@ -182,7 +182,7 @@ impl Search<'_> {
 /// against it without a transcendental call: the centre's cosine and sine, and the half
 /// width's.
 #[derive(Clone, Copy)]
-struct Arc {
+pub(super) struct Arc {
     centre: (f64, f64),
     half: (f64, f64),
     full: bool,
@@ -190,7 +190,7 @@ struct Arc {
 
 impl Arc {
     /// The arc of half width `half` around the heading of sine and cosine `(s, c)`.
-    fn new((s, c): (f64, f64), half: f64) -> Self {
+    pub(super) fn new((s, c): (f64, f64), half: f64) -> Self {
         let full = half >= PI;
         // A full arc never looks at its width.
         let (hs, hc) = if full { (0.0, -1.0) } else { half.sin_cos() };
@@ -204,7 +204,7 @@ impl Arc {
     /// The cosine of the least angle between the direction `(cos, sin)` and a heading of the
     /// arc (1 inside it): with `off` the angle from the centre, `cos(|off| - half)` once
     /// `|off|` exceeds `half`, by the angle-difference formula.
-    fn best_cos(&self, cos: f64, sin: f64) -> f64 {
+    pub(super) fn best_cos(&self, cos: f64, sin: f64) -> f64 {
         if self.full {
             return 1.0;
         }

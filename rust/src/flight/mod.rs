@@ -16,6 +16,7 @@ pub mod map;
 mod pinned;
 pub mod speed;
 pub mod straight;
+pub mod tight;
 pub mod track;
 pub mod turn;
 pub mod word;

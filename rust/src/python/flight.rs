@@ -43,8 +43,9 @@ pub(super) fn aircraft(
 /// Plans for leader-frame displacements (N, D), D = 2 or 3, from start headings and speeds
 /// (N,) each: a dict of time (N,), bound (N,), word (N,) (codes into `flight::WORD_NAMES`),
 /// segments (N, MAX_PIECES, 4) padded with zero rows, and pieces (N,) the count of rows used.
+/// With `tight`, each bound is the tight bound (`flight::tight`).
 #[pyfunction]
-#[pyo3(signature = (displacements, start_heading, start_speed, leader_speed, max_speed, min_speed, acceleration, deceleration, omega_max, delay, climb_rate, matched))]
+#[pyo3(signature = (displacements, start_heading, start_speed, leader_speed, max_speed, min_speed, acceleration, deceleration, omega_max, delay, climb_rate, matched, tight=false))]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn plan_switch_batch<'py>(
     py: Python<'py>,
@@ -60,6 +61,7 @@ pub(super) fn plan_switch_batch<'py>(
     delay: f64,
     climb_rate: Option<f64>,
     matched: bool,
+    tight: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("plan_switch_batch", || {
         let mut ac = aircraft(
@@ -80,8 +82,9 @@ pub(super) fn plan_switch_batch<'py>(
                 v.len()
             )));
         }
-        // A plan costs about 10^5 floating-point operations.
-        let plans = watched(py, n as f64 * 1e5, |stop| {
+        // A plan costs about 10^5 floating-point operations, a tight bound about 10^7.
+        let cost = if tight { 1e7 } else { 1e5 };
+        let plans = watched(py, n as f64 * cost, |stop| {
             (0..n)
                 .into_par_iter()
                 .with_min_len(4)
@@ -93,7 +96,12 @@ pub(super) fn plan_switch_batch<'py>(
                         heading: psi[i],
                         speed: v[i],
                     };
-                    ac.plan_from(&d[i * dim..(i + 1) * dim], &start)
+                    let di = &d[i * dim..(i + 1) * dim];
+                    let mut p = ac.plan_from(di, &start)?;
+                    if tight {
+                        p.bound = crate::flight::tight::tightened(&ac, di, &start, &p);
+                    }
+                    Ok(p)
                 })
                 .collect::<crate::error::Result<Vec<_>>>()
         })?;
