@@ -566,21 +566,7 @@ pub(super) fn plan(
 mod tests {
     use super::*;
     use crate::avoid::least_separation;
-    use crate::turn::Heading;
-
-    fn fixed_wing() -> Aircraft {
-        Aircraft::new(
-            15.0,
-            25.0,
-            Some(12.0),
-            Some(2.0),
-            0.5,
-            0.2,
-            None,
-            Heading::Matched,
-        )
-        .unwrap()
-    }
+    use crate::flight::fixed_wing;
 
     #[test]
     fn a_move_along_the_track_covers_its_distance_within_the_envelope() {

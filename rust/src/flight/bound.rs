@@ -240,8 +240,6 @@ impl Search<'_> {
         let (ac, fan, d, start) = (self.ac, &self.fan, self.d, self.start);
         let matched = ac.heading == Heading::Matched;
         let v0 = start.speed;
-        let v1 = ac.slot_speed();
-        let (up, down) = (ac.accel, ac.decel);
         // Quadrature pieces: [0, ta] and [ta, tb], at least one each.
         let before = ((PIECES as f64 * ta / tb).round() as usize).clamp(1, PIECES - 1);
         let none = Arc::new((0.0, 1.0), PI);
@@ -275,19 +273,7 @@ impl Search<'_> {
             // slot's.
             let from_start = ac.omega * (e - ac.delay).max(0.0);
             let to_end = ac.omega * (tb - s);
-            // The speed ceiling min(V_max, V_0 + up t, V_1 + down (T - t)) is concave and the
-            // floor convex: the midpoint rule over-estimates the integral of the one and
-            // under-estimates the other's (Jensen).
-            let mid = 0.5 * (s + e);
-            let (mut hi, mut lo) = (ac.max, ac.min);
-            if let (Some(u), Some(dn)) = (up, down) {
-                hi = hi.min(v0 + u * mid);
-                lo = lo.max(v0 - dn * mid);
-                if matched {
-                    hi = hi.min(v1 + dn * (tb - mid));
-                    lo = lo.max(v1 - u * (tb - mid));
-                }
-            }
+            let (hi, lo) = speed_caps(ac, v0, 0.5 * (s + e), tb);
             pieces[count] = Piece {
                 hi: hi * dt,
                 lo: lo.max(0.0) * dt,
@@ -333,4 +319,23 @@ impl Search<'_> {
         }
         false
     }
+}
+
+/// The speed ceiling and floor at time `mid` of a switch ending by `tb`, from `v0`: the
+/// envelope, the ramps from `v0` and, matched, back to the slot speed by `tb`. The ceiling
+/// min(V_max, V_0 + up t, V_1 + down (T - t)) is concave and the floor convex: at a piece's
+/// midpoint the rule over-estimates the integral of the one and under-estimates the other's
+/// (Jensen).
+pub(super) fn speed_caps(ac: &Aircraft, v0: f64, mid: f64, tb: f64) -> (f64, f64) {
+    let (mut hi, mut lo) = (ac.max, ac.min);
+    if let (Some(u), Some(dn)) = (ac.accel, ac.decel) {
+        hi = hi.min(v0 + u * mid);
+        lo = lo.max(v0 - dn * mid);
+        if ac.heading == Heading::Matched {
+            let v1 = ac.slot_speed();
+            hi = hi.min(v1 + dn * (tb - mid));
+            lo = lo.max(v1 - u * (tb - mid));
+        }
+    }
+    (hi, lo)
 }

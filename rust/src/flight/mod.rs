@@ -24,3 +24,19 @@ pub mod word;
 pub use aircraft::{Aircraft, Plan, Segment, StartState, MAX_PIECES, WORD_NAMES};
 pub use fly::{fly_segments, fly_segments_from, points_at, Flown};
 pub use map::PlanMap;
+
+/// The fixed-wing envelope of the tests (leader 15 m/s, 12-25 m/s, 2 m/s^2, 0.5 rad/s, 0.2 s).
+#[cfg(test)]
+pub(crate) fn fixed_wing() -> Aircraft {
+    Aircraft::new(
+        15.0,
+        25.0,
+        Some(12.0),
+        Some(2.0),
+        0.5,
+        0.2,
+        None,
+        crate::turn::Heading::Matched,
+    )
+    .expect("a valid envelope")
+}

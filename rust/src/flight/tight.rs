@@ -11,7 +11,7 @@
 //! reachable, so the bound never exceeds the time of a flyable plan.
 
 use super::aircraft::{Aircraft, StartState};
-use super::bound::{Arc, Fan, DIRS};
+use super::bound::{speed_caps, Arc, Fan, DIRS};
 use crate::turn::Heading;
 use std::f64::consts::{PI, TAU};
 
@@ -66,8 +66,6 @@ impl<'a> Interval<'a> {
         tb: f64,
     ) -> Self {
         let matched = ac.heading() == Heading::Matched;
-        let (v0, v1) = (start.speed, ac.slot_speed());
-        let (up, down) = ac.rates();
         let turning = |t: f64| t.max(ac.delay);
         let mut iv = Interval {
             ac,
@@ -103,18 +101,7 @@ impl<'a> Interval<'a> {
             };
             iv.dt[j] = e - s;
             iv.tail[j] = j >= BEFORE;
-            // The speed ceiling is concave and the floor convex: the midpoint rule over- and
-            // under-estimates their integrals (as in `bound`).
-            let mid = 0.5 * (s + e);
-            let (mut hi, mut lo) = (ac.max, ac.min);
-            if let (Some(u), Some(dn)) = (up, down) {
-                hi = hi.min(v0 + u * mid);
-                lo = lo.max(v0 - dn * mid);
-                if matched {
-                    hi = hi.min(v1 + dn * (tb - mid));
-                    lo = lo.max(v1 - u * (tb - mid));
-                }
-            }
+            let (hi, lo) = speed_caps(ac, start.speed, 0.5 * (s + e), tb);
             iv.hi[j] = hi;
             iv.lo[j] = lo.max(0.0);
             iv.reach_start[j] = ac.omega * (e - ac.delay).max(0.0);
@@ -350,17 +337,7 @@ mod tests {
 
     #[test]
     fn the_tight_bound_lies_between_the_fast_bound_and_the_plan() {
-        let ac = Aircraft::new(
-            15.0,
-            25.0,
-            Some(12.0),
-            Some(2.0),
-            0.5,
-            0.2,
-            None,
-            Heading::Matched,
-        )
-        .unwrap();
+        let ac = crate::flight::fixed_wing();
         for d in [[-60.0, 0.0], [-20.0, 15.0], [30.0, -10.0]] {
             let p = ac.plan(&d).unwrap();
             let t = tightened(&ac, &d, &ac.slot_state(), &p);
