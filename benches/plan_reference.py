@@ -60,26 +60,21 @@ def main() -> int:
     gap = np.array([r[4] for r in rows])
     tight = np.array([r[5] for r in rows])
     out: dict = {}
+    def table(title: str, x: np.ndarray, m: np.ndarray, bands: bool) -> None:
+        print(f"== {title}")
+        print(f"  all          {quantiles(x[m])}")
+        for lo, hi in ((0, 10), (10, 40), (40, 100), (100, 250)) if bands else ():
+            b = m & (dist >= lo) & (dist < hi)
+            print(f"  |d| {lo:3d}-{hi:3d}  {quantiles(x[b])}")
+        print(f"  ahead        {quantiles(x[m & ahead])}")
+        print(f"  behind       {quantiles(x[m & ~ahead])}")
+
     for k in ("slot", "state"):
         m = kind == k
-        print(f"\n== {k}: plan time / reference time")
-        print(f"  all          {quantiles(ratio[m])}")
-        for lo, hi in ((0, 10), (10, 40), (40, 100), (100, 250)):
-            b = m & (dist >= lo) & (dist < hi)
-            print(f"  |d| {lo:3d}-{hi:3d}  {quantiles(ratio[b])}")
-        print(f"  ahead        {quantiles(ratio[m & ahead])}")
-        print(f"  behind       {quantiles(ratio[m & ~ahead])}")
-        print(f"== {k}: bound gap (reference - bound) / reference")
-        print(f"  all          {quantiles(gap[m])}")
-        print(f"  ahead        {quantiles(gap[m & ahead])}")
-        print(f"  behind       {quantiles(gap[m & ~ahead])}")
-        print(f"== {k}: tight bound's gap (bound=\"tight\")")
-        print(f"  all          {quantiles(tight[m])}")
-        for lo, hi in ((0, 10), (10, 40), (40, 100), (100, 250)):
-            b = m & (dist >= lo) & (dist < hi)
-            print(f"  |d| {lo:3d}-{hi:3d}  {quantiles(tight[b])}")
-        print(f"  ahead        {quantiles(tight[m & ahead])}")
-        print(f"  behind       {quantiles(tight[m & ~ahead])}")
+        print()
+        table(f"{k}: plan time / reference time", ratio, m, True)
+        table(f"{k}: bound gap (reference - bound) / reference", gap, m, False)
+        table(f"{k}: tight bound's gap (bound=\"tight\")", tight, m, True)
         out[k] = {"ratio": quantiles(ratio[m]), "gap": quantiles(gap[m]), "tight gap": quantiles(tight[m])}
     print(f"\nplans better than the reference by > 0.1 %: {int(np.sum(ratio < 0.999))}; "
           f"worse by > 5 %: {int(np.sum(ratio > 1.05))}; bound above the reference: {int(np.sum(gap < -1e-9))}, "
