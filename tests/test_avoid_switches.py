@@ -164,3 +164,54 @@ def test_chained_legs_end_in_the_slot_state_under_free_heading():
     for a, b, segments in zip(start, start[::-1], r.segments):
         end = sdfast.fly_segments(segments, leader_speed=15.0, start_speed=15.0)
         np.testing.assert_allclose(a + end.displacement[:2], b, atol=1e-6)
+
+
+def stack(n: int, spacing: float) -> np.ndarray:
+    """n UAVs stacked `spacing` m apart in altitude, one point of the plane behind the leader."""
+    return np.array([[-40.0, 0.0, spacing * i] for i in range(n)])
+
+
+def switches_3d():
+    yield "stack of 2 swapped", stack(2, 15), stack(2, 15)[::-1]
+    yield "stack of 4 reversed", stack(4, 15), stack(4, 15)[::-1]
+    tilted = np.c_[abreast(4, 12), 12.0 * np.arange(4)]
+    yield "tilted line of 4 mirrored", tilted, tilted[::-1]
+    yield "stack of 3 to a column", stack(3, 15), np.c_[column(3, 15), np.zeros(3)]
+    yield "column of 3 reversed", np.c_[column(3, 15), np.full(3, 12.0)], np.c_[column(3, 15), np.full(3, 12.0)][::-1]
+
+
+CASES_3D = list(switches_3d())
+
+
+@pytest.mark.parametrize("climb_rate", [None, 3.0])
+@pytest.mark.parametrize("name,start,target", CASES_3D, ids=[c[0] for c in CASES_3D])
+def test_3d_switches_under_the_aircraft_model_are_planned_and_flown_safely(name, start, target, climb_rate):
+    # Stacks and tilted lines put targets on other UAVs' starts in the plane and in altitude:
+    # the level plan (altitude levels in the orders the ends need, changed halfway at points
+    # apart in the plane when no one order serves both) always exists.
+    kw = dict(FIXED_WING, climb_rate=climb_rate)
+    r = sdfast.deconflict(start, target, safety_distance=R, **kw)
+    check(r, R, leader=True, speeds=kw)
+    np.testing.assert_allclose([legs[-1, :-1] for legs in r.route], target, atol=1e-9)
+    np.testing.assert_allclose([legs[:, -1].sum() for legs in r.route], r.time, rtol=1e-12)
+    for a, b, segments in zip(start, target, r.segments):
+        end = sdfast.fly_segments(segments, leader_speed=15.0, start_speed=15.0)
+        np.testing.assert_allclose(a + end.displacement, b, atol=1e-6)
+        assert abs(end.speed - 15.0) < 1e-9 and abs(np.sin(end.heading)) < 1e-9
+        if climb_rate is not None:
+            # Every piece climbs within the climb rate.
+            assert np.all(np.abs(segments[:, 2]) <= climb_rate * (1 + 1e-9))
+
+
+@pytest.mark.parametrize("n", [10, 20])
+def test_a_climb_rate_never_makes_a_flat_exchange_later(n):
+    # A bigger envelope never costs time: with a climb rate the level plan joins the
+    # candidates (UAVs whose flights come near each other at different altitudes), and on
+    # a flat switch every other candidate is the same.
+    for seed in range(2):
+        start, target = dense_exchange(seed, n)
+        flat = sdfast.deconflict(start, target, safety_distance=R, **MODELS["aircraft"])
+        kw = dict(MODELS["aircraft"], climb_rate=3.0)
+        climbing = sdfast.deconflict(start, target, safety_distance=R, **kw)
+        check(climbing, R, leader=True, speeds=kw)
+        assert climbing.makespan <= flat.makespan + 1e-9

@@ -12,7 +12,7 @@ import sdfast
 from sdfast import _core
 from sdfast.kinematics import uav_model
 from test_avoid import FIXED_WING
-from test_avoid_switches import CASES, R, dense_exchange
+from test_avoid_switches import CASES, CASES_3D, R, dense_exchange
 
 DT = 0.01
 
@@ -27,7 +27,7 @@ def flown(r: sdfast.Deconfliction) -> tuple[np.ndarray, np.ndarray]:
     hold = window + 1.0
     fw = FIXED_WING
     model = uav_model(DT, fw["delay"], fw["omega_max"], fw["min_speed"], fw["max_speed"], fw["acceleration"])
-    out = _core.track_plan_batch(np.ascontiguousarray(r.start, dtype=float), np.ascontiguousarray(r.target, dtype=float),
+    out = _core.track_plan_batch(np.ascontiguousarray(r.start[:, :2], dtype=float), np.ascontiguousarray(r.target[:, :2], dtype=float),
                                  np.ascontiguousarray(r.segments), model, fw["leader_speed"], (0.5, 0.5, 0.1, hold, True),
                                  np.full(n, 2 * hold), True)  # fmt: skip
     tau = np.arange(0.0, window, DT)
@@ -52,6 +52,9 @@ def least_separation(pos: np.ndarray) -> float:
 
 def check_flown(r: sdfast.Deconfliction) -> None:
     pos, planned = flown(r)
+    if planned.shape[-1] == 3:
+        # The tracker flies the plane; altitude follows the planned climb rate exactly.
+        pos = np.concatenate([pos, planned[..., 2:]], axis=-1)
     strayed = np.linalg.norm(pos - planned, axis=-1).max()
     assert strayed <= r.tracking_margin, (strayed, r.tracking_margin)
     # The margin is what the plans were made with: they keep the distance plus twice it.
@@ -63,6 +66,13 @@ def check_flown(r: sdfast.Deconfliction) -> None:
 def test_hard_switches_flown_keep_the_safety_distance(name, start, target):
     r = sdfast.deconflict(start, target, safety_distance=R, **FIXED_WING)
     assert r.tracking_margin > 0
+    check_flown(r)
+
+
+@pytest.mark.parametrize("climb_rate", [None, 3.0])
+@pytest.mark.parametrize("name,start,target", CASES_3D, ids=[c[0] for c in CASES_3D])
+def test_3d_switches_flown_keep_the_safety_distance(name, start, target, climb_rate):
+    r = sdfast.deconflict(start, target, safety_distance=R, climb_rate=climb_rate, **FIXED_WING)
     check_flown(r)
 
 

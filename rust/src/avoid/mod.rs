@@ -17,12 +17,13 @@
 mod expand;
 mod holding;
 mod lanes;
+mod levels;
 pub mod path;
 
 use crate::error::{Error, Result};
 use crate::flight::{Aircraft, Plan, Segment};
 use crate::motion::Speeds;
-pub use path::{closest, Closest, Path};
+pub use path::{closest, least_separation, separated, Closest, Path};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -493,7 +494,20 @@ pub fn deconflict(
         let t: Vec<[f64; 3]> = (0..n).map(|k| point(target, dim, k)).collect();
         best = match model {
             Model::Line(speeds) => expand::plan(speeds, &s, &t, dim, limit, leader),
-            Model::Aircraft(a) => lanes::plan(a, &s, &t, limit, leader)?,
+            Model::Aircraft(a) => {
+                // Flat switches have the lane plan; with a climb rate (or out of the
+                // plane) also the level plan, and the earlier is kept.
+                let lanes = lanes::plan(a, &s, &t, limit, leader)?;
+                let levels = if lanes.is_none() || a.climb_rate().is_some() {
+                    levels::plan(a, &s, &t, limit, leader)?
+                } else {
+                    None
+                };
+                match (lanes, levels) {
+                    (Some(l), Some(v)) if makespan_of(&v) < makespan_of(&l) - EARLIER => Some(v),
+                    (l, v) => l.or(v),
+                }
+            }
         };
     }
     // The side steps' budget: fewer priority orders per family for larger switches.
@@ -737,59 +751,4 @@ fn in_order(
         .into_iter()
         .map(|p| p.expect("every UAV planned"))
         .collect()))
-}
-
-/// The certified least separation over every pair of `paths` (and the leader, still at the
-/// origin, as index `paths.len()`), with the pair attaining it. Pairs are searched nearest
-/// boxes first, each only where it could come closer than the closest pair found so far,
-/// and pairs whose boxes are farther apart than that are not searched (their boxes bound
-/// them): `lower` is the least certified bound over every pair.
-pub fn least_separation(paths: &[Path], leader: bool) -> (Closest, (usize, usize)) {
-    let n = paths.len();
-    let still = Path::still([0.0; 3]);
-    let last = if leader { n + 1 } else { n };
-    let path = |j: usize| if j == n { &still } else { &paths[j] };
-    let mut pairs: Vec<(f64, usize, usize)> = (0..n)
-        .flat_map(|i| (i + 1..last).map(move |j| (i, j)))
-        .map(|(i, j)| (paths[i].apart(path(j)), i, j))
-        .collect();
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best = (
-        Closest {
-            lower: f64::INFINITY,
-            distance: f64::INFINITY,
-            time: 0.0,
-        },
-        (0, 0),
-    );
-    let mut lower = f64::INFINITY;
-    for &(apart, i, j) in &pairs {
-        if apart >= best.0.distance {
-            lower = lower.min(apart);
-            break;
-        }
-        let c = path::closest_under(&paths[i], path(j), TOLERANCE, best.0.distance);
-        lower = lower.min(c.lower);
-        if c.distance < best.0.distance {
-            best = (c, (i, j));
-        }
-    }
-    best.0.lower = lower.min(best.0.distance);
-    best
-}
-
-/// Whether every pair of `paths` (and each and the leader, with `leader`) keeps `limit`,
-/// certified: each pair is searched only until an instant closer than `limit` is found or
-/// every interval's bound reaches it.
-pub fn separated(paths: &[Path], leader: bool, limit: f64) -> bool {
-    let n = paths.len();
-    let still = Path::still([0.0; 3]);
-    let last = if leader { n + 1 } else { n };
-    (0..n).all(|i| {
-        (i + 1..last).all(|j| {
-            let q = if j == n { &still } else { &paths[j] };
-            paths[i].apart(q) >= limit
-                || closest(&paths[i], q, TOLERANCE, Some(limit)).lower >= limit
-        })
-    })
 }

@@ -429,6 +429,61 @@ fn search(p: &Path, q: &Path, tol: f64, stop: f64, clear: f64) -> Closest {
     best
 }
 
+/// The certified least separation over every pair of `paths` (and the leader, still at the
+/// origin, as index `paths.len()`), with the pair attaining it. Pairs are searched nearest
+/// boxes first, each only where it could come closer than the closest pair found so far,
+/// and pairs whose boxes are farther apart than that are not searched (their boxes bound
+/// them): `lower` is the least certified bound over every pair.
+pub fn least_separation(paths: &[Path], leader: bool) -> (Closest, (usize, usize)) {
+    let n = paths.len();
+    let still = Path::still([0.0; 3]);
+    let last = if leader { n + 1 } else { n };
+    let path = |j: usize| if j == n { &still } else { &paths[j] };
+    let mut pairs: Vec<(f64, usize, usize)> = (0..n)
+        .flat_map(|i| (i + 1..last).map(move |j| (i, j)))
+        .map(|(i, j)| (paths[i].apart(path(j)), i, j))
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best = (
+        Closest {
+            lower: f64::INFINITY,
+            distance: f64::INFINITY,
+            time: 0.0,
+        },
+        (0, 0),
+    );
+    let mut lower = f64::INFINITY;
+    for &(apart, i, j) in &pairs {
+        if apart >= best.0.distance {
+            lower = lower.min(apart);
+            break;
+        }
+        let c = closest_under(&paths[i], path(j), super::TOLERANCE, best.0.distance);
+        lower = lower.min(c.lower);
+        if c.distance < best.0.distance {
+            best = (c, (i, j));
+        }
+    }
+    best.0.lower = lower.min(best.0.distance);
+    best
+}
+
+/// Whether every pair of `paths` (and each and the leader, with `leader`) keeps `limit`,
+/// certified: each pair is searched only until an instant closer than `limit` is found or
+/// every interval's bound reaches it.
+pub fn separated(paths: &[Path], leader: bool, limit: f64) -> bool {
+    let n = paths.len();
+    let still = Path::still([0.0; 3]);
+    let last = if leader { n + 1 } else { n };
+    (0..n).all(|i| {
+        (i + 1..last).all(|j| {
+            let q = if j == n { &still } else { &paths[j] };
+            paths[i].apart(q) >= limit
+                || closest(&paths[i], q, super::TOLERANCE, Some(limit)).lower >= limit
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

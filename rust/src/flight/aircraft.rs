@@ -207,6 +207,11 @@ impl Aircraft {
         (self.leader, self.min, self.max)
     }
 
+    /// The greatest climb rate (None: altitude changes at once).
+    pub fn climb_rate(&self) -> Option<f64> {
+        self.climb
+    }
+
     /// The rates of speeding up and slowing down (None: at once).
     pub fn rates(&self) -> (Option<f64>, Option<f64>) {
         (self.accel, self.decel)
