@@ -17,9 +17,10 @@
 //! the pairs less than `R` apart in the plane at the starts and at the targets (pairs
 //! farther apart in the plane need no order: they stay still in it while they climb).
 //!
-//! When no levels keep both orders, the UAVs change levels halfway, at points of a grid `R`
-//! apart in the plane (and from the leader): they fly there at levels in the starts' order,
-//! change to levels in the targets' order, and fly on to the targets' positions.
+//! When no levels keep both orders, the UAVs change levels halfway, at points `R` apart in the
+//! plane (and from the leader; a UAV's start or target where the others allow, else a point
+//! of a grid): they fly there at levels in the starts' order, change to levels in the
+//! targets' order, and fly on to the targets' positions.
 
 use super::path::Path;
 use super::{planned, separated, Cache, Flight};
@@ -184,46 +185,51 @@ fn levels(
     )
 }
 
-/// Points of a square grid `gap` apart in the plane (and `gap` from the leader), one per
-/// UAV, each as near the middle of its start and target as the UAVs before it allow.
-fn grid(start: &[[f64; 3]], target: &[[f64; 3]], gap: f64, leader: bool) -> Vec<[f64; 2]> {
+/// Points `gap` apart in the plane (and `gap` from the leader), one per UAV, where the levels
+/// change: its start if the UAVs before it allow, else its target, else the point of a square
+/// grid `gap` apart nearest the middle of the two.
+fn halfway(start: &[[f64; 3]], target: &[[f64; 3]], gap: f64, leader: bool) -> Vec<[f64; 2]> {
     let n = start.len();
-    let mid: Vec<[f64; 2]> = (0..n)
-        .map(|i| {
-            [
-                0.5 * (start[i][0] + target[i][0]),
-                0.5 * (start[i][1] + target[i][1]),
-            ]
-        })
-        .collect();
-    let c = mid.iter().fold([0.0, 0.0], |c, m| {
-        [c[0] + m[0] / n as f64, c[1] + m[1] / n as f64]
+    let c = start.iter().chain(target).fold([0.0, 0.0], |c, p| {
+        [c[0] + p[0] / (2 * n) as f64, c[1] + p[1] / (2 * n) as f64]
     });
-    // Enough points for every UAV after leaving out those near the leader.
-    let side = (n as f64).sqrt().ceil() as i64 + 2;
-    let mut free: Vec<[f64; 2]> = Vec::with_capacity(((2 * side + 1) * (2 * side + 1)) as usize);
+    // Enough points for every UAV after leaving out those near the leader or taken.
+    let side = (n as f64).sqrt().ceil() as i64 + 3;
+    let mut grid: Vec<[f64; 2]> = Vec::with_capacity(((2 * side + 1) * (2 * side + 1)) as usize);
     for i in -side..=side {
         for j in -side..=side {
-            let p = [
+            grid.push([
                 (c[0] / gap).round() * gap + i as f64 * gap,
                 (c[1] / gap).round() * gap + j as f64 * gap,
-            ];
-            if !leader || p[0].hypot(p[1]) >= gap {
-                free.push(p);
-            }
+            ]);
         }
     }
-    mid.iter()
-        .map(|m| {
-            let (k, _) = free
+    let mut chosen: Vec<[f64; 2]> = Vec::with_capacity(n);
+    for i in 0..n {
+        let mid = [
+            0.5 * (start[i][0] + target[i][0]),
+            0.5 * (start[i][1] + target[i][1]),
+        ];
+        let free = |p: &[f64; 2]| {
+            (!leader || p[0].hypot(p[1]) >= gap)
+                && chosen
+                    .iter()
+                    .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= gap)
+        };
+        let ends = [[start[i][0], start[i][1]], [target[i][0], target[i][1]]];
+        let p = ends.into_iter().find(|p| free(p)).unwrap_or_else(|| {
+            *grid
                 .iter()
-                .enumerate()
-                .map(|(k, p)| (k, (p[0] - m[0]).hypot(p[1] - m[1])))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .expect("the grid has more points than UAVs");
-            free.swap_remove(k)
-        })
-        .collect()
+                .filter(|p| free(p))
+                .min_by(|a, b| {
+                    let d = |p: &[f64; 2]| (p[0] - mid[0]).hypot(p[1] - mid[1]);
+                    d(a).total_cmp(&d(b))
+                })
+                .expect("the grid has more points than UAVs")
+        });
+        chosen.push(p);
+    }
+    chosen
 }
 
 /// Holding the slot state for `t` seconds (still in the leader frame).
@@ -336,7 +342,7 @@ fn flights(
         phases.push((direct, at(&t2, &level)));
         phases.push((vertical(&minus(&zt, &level), climb), target.to_vec()));
     } else {
-        let via = grid(start, target, gap, leader);
+        let via = halfway(start, target, gap, leader);
         let (out, w1, c1) = across(ac, &s2, &via, cache)?;
         let (back, w2, c2) = across(ac, &via, &t2, cache)?;
         let (Some(first), Some(second)) = (
@@ -380,7 +386,8 @@ fn flights(
                     word: words[i],
                     waited_for: None,
                     max_speed: top,
-                    via: Some(phases[0].1[i]),
+                    // The first point on the way that is not the start.
+                    via: route.iter().map(|w| w.0).find(|p| *p != start[i]),
                     route,
                 };
                 (path, flight)
@@ -446,7 +453,7 @@ mod tests {
         let target: Vec<[f64; 3]> = start.iter().rev().copied().collect();
         let gap = 10.0 * (1.0 + ROOM);
         // The levels change at points apart in the plane and from the leader.
-        let via = grid(&start, &target, gap, true);
+        let via = halfway(&start, &target, gap, true);
         for (i, a) in via.iter().enumerate() {
             assert!(a[0].hypot(a[1]) >= gap);
             assert!(via[..i]
@@ -459,7 +466,8 @@ mod tests {
             let (closest, _) = least_separation(&paths, true);
             assert!(closest.lower >= 10.0, "{closest:?}");
             for (i, (p, fl)) in f.iter().enumerate() {
-                let end = p.at(fl.time);
+                // After the last instant change of altitude (it holds its end from then on).
+                let end = p.at(fl.time + 1.0);
                 let miss = (0..3)
                     .map(|c| (end[c] - target[i][c]).abs())
                     .fold(0.0, f64::max);
