@@ -2,9 +2,9 @@
 switches between random formations on a 40 m grid, 10 m safety distance), the thesis'
 straight lines beside the aircraft model in the same run, with the share of its time spent
 on the plans alone; and whole missions' avoidance reports. Medians over the switches.
-Then the hard switches fixed slots make (swaps, rotations, reversals, mirrors) and random
-dense exchanges (a grid of 2.5 safety distances, slots permuted): planning time, refusals,
-makespan over its lower bound.
+Then the hard switches fixed slots make (swaps, rotations, reversals, mirrors; stacks and tilted
+lines in 3-D) and random dense exchanges (a grid of 2.5 safety distances, slots permuted; the
+aircraft also with a 3 m/s climb rate): planning time, refusals, makespan over its lower bound.
 Run: python benches/avoid.py [switches]"""
 
 from __future__ import annotations
@@ -84,6 +84,14 @@ def hard_switches() -> list[tuple[str, np.ndarray, np.ndarray]]:
     return out
 
 
+def hard_switches_3d() -> list[tuple[str, np.ndarray, np.ndarray]]:
+    stack = lambda n: np.array([[-40.0, 0.0, 15.0 * i] for i in range(n)])  # noqa: E731
+    tilted = lambda n: np.array([[-40.0, 12.0 * (i - (n - 1) / 2), 12.0 * i] for i in range(n)])  # noqa: E731
+    out = [(f"stack of {n} reversed", stack(n), stack(n)[::-1]) for n in (2, 4, 8)]
+    out += [(f"tilted line of {n} mirrored", tilted(n), tilted(n)[::-1]) for n in (4, 8)]
+    return out
+
+
 def dense(rng: np.random.Generator, n: int, limit: float) -> tuple[np.ndarray, np.ndarray]:
     """n UAVs on a grid of 2.5 safety distances behind the leader, sent to a permutation."""
     side = int(np.ceil(np.sqrt(n)))
@@ -101,11 +109,22 @@ def scale() -> None:
             row += (f"{1e3 * t:9.1f} ms {r.makespan:7.2f} / {r.lower_bound:6.2f} / {r.free_makespan:6.2f}"
                     if not isinstance(r, Exception) else f"{1e3 * t:9.1f} ms refused{'':17}")  # fmt: skip
         print(row)
+    print("\n3-D hard switches at 10 m, aircraft without / with a 3 m/s climb rate (ms to plan; makespan / lower bound)")
+    for name, a, b in hard_switches_3d():
+        row = f"  {name:<26}"
+        for climb in (None, 3.0):
+            t, r = timed(lambda: sdfast.deconflict(a, b, safety_distance=10, climb_rate=climb, **AIRCRAFT))
+            row += (f"{1e3 * t:9.1f} ms {r.makespan:7.2f} / {r.lower_bound:6.2f}"
+                    if not isinstance(r, Exception) else f"{1e3 * t:9.1f} ms refused{'':8}")  # fmt: skip
+        print(row)
     print("\nrandom dense exchanges at 2.5 safety distances (10 m)")
-    rng = np.random.default_rng(39)
+    climbing = dict(AIRCRAFT, climb_rate=3.0)
     for n, kw, label, count in ((10, AIRCRAFT, "aircraft", 10), (20, AIRCRAFT, "aircraft", 5), (50, AIRCRAFT, "aircraft", 5),
+                                (10, climbing, "climbing", 10), (20, climbing, "climbing", 5), (50, climbing, "climbing", 5),
                                 (10, LINES, "lines", 10), (20, LINES, "lines", 10), (50, LINES, "lines", 10),
                                 (100, LINES, "lines", 10)):  # fmt: skip
+        # The same switches for every model of one size.
+        rng = np.random.default_rng(39 + n)
         runs = [timed(lambda: sdfast.deconflict(*dense(rng, n, 10.0), safety_distance=10, **kw)) for _ in range(count)]
         refused = sum(isinstance(r, Exception) for _, r in runs)
         ratio = [r.makespan / r.lower_bound for _, r in runs if not isinstance(r, Exception)]

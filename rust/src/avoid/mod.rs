@@ -521,7 +521,8 @@ pub fn deconflict(
         let beat = best
             .as_ref()
             .map_or(f64::INFINITY, |b| makespan_of(b) - EARLIER);
-        if beat <= lower_bound {
+        let too_many = matches!(model, Model::Aircraft(_)) && n > MAX_SIDE_STEP_UAVS;
+        if beat <= lower_bound || too_many {
             break;
         }
         let p = holding::plan(
@@ -603,6 +604,11 @@ fn direct(
 
 /// A plan replaces the best so far only when it arrives this much earlier (s).
 const EARLIER: f64 = 1e-9;
+/// Under the aircraft model side steps are searched for switches of at most this many UAVs;
+/// larger ones take the lane or level plan. On random dense exchanges of 25 to 50 UAVs the
+/// side steps never arrived earlier (measured on 28 switches, with and without a climb
+/// rate), at 20 they often do.
+const MAX_SIDE_STEP_UAVS: usize = 24;
 /// Priority orders tried before a switch is given up.
 const MAX_ORDERS: usize = 64;
 /// Priority orders times UAVs each family of side steps may try (64 orders up to 20 UAVs),
