@@ -272,8 +272,9 @@ fn across(
     to: &[[f64; 2]],
     cache: &Cache,
 ) -> Result<(Phase, Vec<u8>, Vec<Corridor>)> {
+    use rayon::prelude::*;
     let plans = from
-        .iter()
+        .par_iter()
         .zip(to)
         .map(|(a, b)| {
             if a == b {

@@ -497,12 +497,15 @@ pub fn deconflict(
             Model::Aircraft(a) => {
                 // Flat switches have the lane plan; with a climb rate (or out of the
                 // plane) also the level plan, and the earlier is kept.
-                let lanes = lanes::plan(a, &s, &t, limit, leader)?;
-                let levels = if lanes.is_none() || a.climb_rate().is_some() {
-                    levels::plan(a, &s, &t, limit, leader)?
-                } else {
-                    None
-                };
+                let flat = s.iter().chain(&t).all(|p| p[2] == s[0][2]);
+                let (lanes, levels) = rayon::join(
+                    || lanes::plan(a, &s, &t, limit, leader),
+                    || match !flat || a.climb_rate().is_some() {
+                        true => levels::plan(a, &s, &t, limit, leader),
+                        false => Ok(None),
+                    },
+                );
+                let (lanes, levels) = (lanes?, levels?);
                 match (lanes, levels) {
                     (Some(l), Some(v)) if makespan_of(&v) < makespan_of(&l) - EARLIER => Some(v),
                     (l, v) => l.or(v),
