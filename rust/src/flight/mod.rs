@@ -8,6 +8,7 @@
 
 pub mod aircraft;
 pub mod bound;
+mod chain;
 mod extremal;
 pub mod fly;
 mod guesses;

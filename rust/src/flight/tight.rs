@@ -12,6 +12,7 @@
 
 use super::aircraft::{Aircraft, StartState};
 use super::bound::{speed_caps, Arc, Fan, DIRS};
+use super::chain::Chain;
 use crate::turn::Heading;
 use std::f64::consts::{PI, TAU};
 
@@ -26,6 +27,9 @@ const PINS: usize = 7;
 const BUDGET: usize = 1000;
 const MIN_PIN: f64 = 1e-3;
 const RESOLUTION: f64 = 1e-3;
+/// The directions of a test that also get the exact speed profile: those the caps leave
+/// closest to excluding.
+const EXACT: usize = 4;
 
 /// The pins of a branch: each pin's heading interval (unwrapped, rad).
 #[derive(Clone, Copy)]
@@ -55,6 +59,12 @@ struct Interval<'a> {
     target: [f64; DIRS],
     slack: f64,
     tests: usize,
+    /// The rise and fall of the mean speed from one piece before the interval to the next
+    /// (None: no rate limit, the caps are exact), each piece's best alignment with each
+    /// direction, and the speed chain's work space.
+    steps: Option<(f64, f64)>,
+    best: Vec<[f64; DIRS]>,
+    chain: Chain,
 }
 
 impl<'a> Interval<'a> {
@@ -84,6 +94,12 @@ impl<'a> Interval<'a> {
             target: [0.0; DIRS],
             slack: 1e-9 * (d[0].abs() + d[1].abs() + ac.max * tb),
             tests: 0,
+            steps: match (ac.accel, ac.decel) {
+                (Some(u), Some(dn)) => Some((u * ta / BEFORE as f64, dn * ta / BEFORE as f64)),
+                _ => None,
+            },
+            best: vec![[0.0; DIRS]; BEFORE],
+            chain: Chain::default(),
         };
         for k in 0..PINS {
             iv.pin_t[k] = turning(ta * (k + 1) as f64 / (PINS + 1) as f64);
@@ -169,7 +185,9 @@ impl<'a> Interval<'a> {
     fn margin(&mut self, pins: Option<&Pins>) -> f64 {
         self.tests += 1;
         let w = self.ac.omega;
+        // The closing before the interval and on it, each direction on its own.
         let mut reach = [0.0f64; DIRS];
+        let mut tail = [0.0f64; DIRS];
         for j in 0..PIECES {
             let (mut lo, mut hi) = (
                 self.psi0 - self.reach_start[j],
@@ -230,12 +248,42 @@ impl<'a> Interval<'a> {
                 } else {
                     slow * best
                 } - lead * c;
-                *r += if self.tail[j] { rate.max(0.0) } else { rate };
+                if self.tail[j] {
+                    tail[k] += rate.max(0.0);
+                } else {
+                    *r += rate;
+                    self.best[j][k] = best;
+                }
             }
         }
-        (0..DIRS)
-            .map(|k| self.target[k] - reach[k] - self.slack)
-            .fold(f64::NEG_INFINITY, f64::max)
+        let mut margins = [0.0f64; DIRS];
+        for k in 0..DIRS {
+            margins[k] = self.target[k] - reach[k] - tail[k] - self.slack;
+        }
+        let caps = margins.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        let Some((rise, fall)) = self.steps else {
+            return caps;
+        };
+        if caps > 0.0 {
+            return caps;
+        }
+        // The directions closest to excluding, with the speed profile solved along each.
+        let mut order: [usize; DIRS] = std::array::from_fn(|k| k);
+        order.select_nth_unstable_by(EXACT - 1, |&x, &y| margins[y].total_cmp(&margins[x]));
+        let mut best = caps;
+        let mut weights = [0.0f64; BEFORE];
+        for &k in &order[..EXACT] {
+            for (j, wj) in weights.iter_mut().enumerate() {
+                *wj = self.best[j][k] * self.dt[j];
+            }
+            let speed =
+                self.chain
+                    .best(&weights, &self.lo[..BEFORE], &self.hi[..BEFORE], rise, fall);
+            let lead: f64 =
+                self.ac.leader * self.fan.cos[k] * self.dt[..BEFORE].iter().sum::<f64>();
+            best = best.max(self.target[k] - (speed - lead) - tail[k] - self.slack);
+        }
+        best
     }
 
     /// Whether no flight ends in the interval: the plain fan test, then the branches of the
