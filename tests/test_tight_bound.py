@@ -77,4 +77,13 @@ def test_an_unknown_bound_is_refused_by_name():
 def test_every_committed_switch_is_bounded_honestly_and_tightly():
     for kind, p90 in (("slot", 0.02), ("state", 0.05)):
         gaps = check([c for c in CASES if c["kind"] == kind])
-        assert np.quantile(gaps, 0.9) <= p90, (kind, np.quantile(gaps, 0.9))
+        assert np.median(gaps) <= 0.01 and np.quantile(gaps, 0.9) <= p90, (kind, np.median(gaps), np.quantile(gaps, 0.9))
+
+
+def test_random_states_are_bounded_within_a_percent_at_the_median():
+    # Every eighth committed switch from a random state: the start speed is arbitrary there,
+    # and the per-piece speed caps alone let the speed jump between its ceiling and its floor
+    # (1.6 % at the median over all of them); the speed profile solved along the closest
+    # directions of the fan keeps the median within 1 %.
+    gaps = check([c for c in CASES if c["kind"] == "state"][::8])
+    assert np.median(gaps) <= 0.01 and np.quantile(gaps, 0.9) <= 0.05, (np.median(gaps), np.quantile(gaps, 0.9))

@@ -247,6 +247,9 @@ mod tests {
             let lo: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..5.0)).collect();
             let hi: Vec<f64> = lo.iter().map(|l| l + rng.random_range(0.0..5.0)).collect();
             let ours = chain.best(&w, &lo, &hi, rise, fall);
+            // Never more than the caps alone (each mean at its own best cap).
+            let caps: f64 = (0..n).map(|j| (w[j] * lo[j]).max(w[j] * hi[j])).sum();
+            assert!(ours <= caps + 1e-9 * (1.0 + caps.abs()), "{ours} {caps}");
             // A chain that the steps cannot thread is empty: Clarabel reports no optimum.
             let feasible = {
                 let (mut a, mut b) = (lo[0], hi[0]);
