@@ -7,8 +7,10 @@
 //! `omega_max`, after the delay), which shrinks the headings the fan may use around `t_k`.
 //! A time interval is excluded when every branch of the pins is excluded (or cannot be
 //! flown); a branch that is neither, once its widest pin is narrower than `MIN_PIN`, or once
-//! the budget of tests is spent, leaves the interval open. Every step only enlarges what is
-//! reachable, so the bound never exceeds the time of a flyable plan.
+//! the budget of tests is spent, leaves the interval open. Per-piece speed caps let the
+//! speed jump between its ceiling and floor; along the directions closest to excluding, the
+//! speed profile is solved exactly over the pieces' mean speeds (`chain`). Every step only
+//! enlarges what is reachable, so the bound never exceeds the time of a flyable plan.
 
 use super::aircraft::{Aircraft, StartState};
 use super::bound::{speed_caps, Arc, Fan, DIRS};
