@@ -247,9 +247,13 @@ mod tests {
             let lo: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..5.0)).collect();
             let hi: Vec<f64> = lo.iter().map(|l| l + rng.random_range(0.0..5.0)).collect();
             let ours = chain.best(&w, &lo, &hi, rise, fall);
-            // Never more than the caps alone (each mean at its own best cap).
-            let caps: f64 = (0..n).map(|j| (w[j] * lo[j]).max(w[j] * hi[j])).sum();
-            assert!(ours <= caps + 1e-9 * (1.0 + caps.abs()), "{ours} {caps}");
+            // Never more than the caps alone (each mean at its own best cap, the caps widened
+            // as the chain widens them).
+            let tol = 1e-9 * hi.iter().fold(0.0f64, |a, &b| a.max(b));
+            let caps: f64 = (0..n)
+                .map(|j| (w[j] * (lo[j] - tol)).max(w[j] * (hi[j] + tol)))
+                .sum();
+            assert!(ours <= caps + 1e-12 * (1.0 + caps.abs()), "{ours} {caps}");
             // A chain that the steps cannot thread is empty: Clarabel reports no optimum.
             let feasible = {
                 let (mut a, mut b) = (lo[0], hi[0]);
