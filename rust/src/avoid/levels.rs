@@ -136,24 +136,23 @@ fn levels(
     let mut m: Vec<Option<i64>> = vec![None; n];
     for &i in &outward {
         let (mut lo, mut hi) = (-FAR, FAR);
-        let mut bound = |mine: f64, other: f64, level: i64| -> bool {
+        // At one altitude two ends keep the distance in the plane (they keep it in space),
+        // which the climbs do not change: no order is needed.
+        let mut bound = |mine: f64, other: f64, level: i64| {
             if mine > other {
                 lo = lo.max(level);
             } else if mine < other {
                 hi = hi.min(level);
-            } else {
-                return false;
             }
-            true
         };
         for pts in ends {
-            if leader && plane_distance(pts[i], [0.0; 3]) < gap && !bound(pts[i][2], 0.0, 0) {
-                return None;
+            if leader && plane_distance(pts[i], [0.0; 3]) < gap {
+                bound(pts[i][2], 0.0, 0);
             }
             for j in 0..n {
                 let Some(mj) = m[j] else { continue };
-                if plane_distance(pts[i], pts[j]) < gap && !bound(pts[i][2], pts[j][2], mj) {
-                    return None;
+                if plane_distance(pts[i], pts[j]) < gap {
+                    bound(pts[i][2], pts[j][2], mj);
                 }
             }
         }
@@ -475,6 +474,20 @@ mod tests {
                 assert!(miss < 1e-6, "UAV {i} ends {miss} m off");
             }
         }
+    }
+
+    #[test]
+    fn ends_at_one_altitude_a_hair_over_the_limit_apart_need_no_order() {
+        // B keeps the limit from A in the plane, less than the planned gap, at A's altitude.
+        let start = [
+            [-40.0, 0.0, 0.0],
+            [-40.0, 0.0, 15.0],
+            [-40.0, 10.000004, 0.0],
+        ];
+        let target = [start[1], start[0], start[2]];
+        let f = plan(&climbing(), &start, &target, 10.0, true).unwrap();
+        let paths: Vec<Path> = f.unwrap().iter().map(|(p, _)| p.clone()).collect();
+        assert!(least_separation(&paths, true).0.lower >= 10.0);
     }
 
     #[test]
