@@ -314,7 +314,7 @@ impl Aircraft {
                     for (i, &(k, x0)) in guesses.iter().enumerate() {
                         let shares: &[f64] = match (i < dubins, away) {
                             (false, _) => &[0.25],
-                            (true, true) => &[0.3, 0.7],
+                            (true, true) => &[0.1, 0.3],
                             (true, false) => &[],
                         };
                         for &share in shares {
@@ -473,19 +473,24 @@ impl Aircraft {
                 times.clear();
             }
             let k0 = (start.heading / TAU).round();
-            // (problem, word, full turns, share of the first turn)
-            let mut tries: Vec<(&Problem, Word, f64, f64)> = Vec::new();
+            // (problem, word, full turns, share of the first turn, speed one way)
+            let mut tries: Vec<(&Problem, Word, f64, f64, bool)> = Vec::new();
             for s1 in [1i8, -1] {
-                tries.push((&matched, Word::Cc(s1), k0, 0.5));
-                tries.push((&matched, Word::Ccc(s1), k0, 0.25));
+                tries.push((&matched, Word::Cc(s1), k0, 0.5, false));
+                tries.push((&matched, Word::Ccc(s1), k0, 0.25, false));
                 // A loop: far behind, a full turn can beat the weave.
-                tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5));
+                tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5, false));
                 if self.heading == Heading::Free {
-                    tries.push((&free, Word::Cc(s1), k0, 0.5));
-                    tries.push((&free, Word::C(s1), k0, 0.0));
+                    tries.push((&free, Word::Cc(s1), k0, 0.5, false));
+                    // A fast start close to the slot: a short turn, then a long opposite
+                    // one, slowing down all the way.
+                    if rated {
+                        tries.push((&free, Word::Cc(s1), k0, 0.2, true));
+                    }
+                    tries.push((&free, Word::C(s1), k0, 0.0, false));
                 }
             }
-            for (p, word, k, share) in tries {
+            for (p, word, k, share, one_way) in tries {
                 // Matched weaves keep twice the guesses: one weave far behind and beside
                 // was found only by its fourth to sixth (measured on the reference cases).
                 let keep = if matches!(word, Word::Cc(_)) && p.v1.is_some() {
@@ -493,7 +498,7 @@ impl Aircraft {
                 } else {
                     3
                 };
-                for x0 in p.phi_seeds(word, k, &times, share, keep) {
+                for x0 in p.phi_seeds(word, k, &times, share, one_way, keep) {
                     if let Some(e) = p.solve_extremal(word, k, &x0) {
                         extremal(&mut best, p.v1.is_none(), e);
                     }

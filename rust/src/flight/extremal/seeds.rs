@@ -11,13 +11,16 @@ impl Problem {
     /// form. Placing the reversals, rather than `phi` and `c` themselves, starts Newton in the
     /// right count of speed switches. Without rate limits, `phi` every 30 degrees and square
     /// to the heading at the middle of each turn. The first turn takes `d1_share` of the time
-    /// after the delay where it is an unknown. The `keep` guesses of least residual.
+    /// after the delay where it is an unknown. `one_way` (free end speed, rate limits): only
+    /// the guesses whose speed changes one way throughout, `phi` along the mean heading or
+    /// against it. The `keep` guesses of least residual.
     pub fn phi_seeds(
         &self,
         word: Word,
         k: f64,
         times: &[f64],
         d1_share: f64,
+        one_way: bool,
         keep: usize,
     ) -> Vec<Vec<f64>> {
         let matched = self.v1.is_some();
@@ -33,9 +36,14 @@ impl Problem {
                 continue;
             };
             guesses.clear();
-            if rated {
-                let prefix =
-                    |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
+            let prefix = |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
+            if rated && one_way && !matched {
+                // lambda_V vanishes at the end only: int_t^T cos(psi - phi) keeps its sign.
+                let mean = prefix(0.5 * PI, t).atan2(prefix(0.0, t));
+                for phi in [mean, mean + PI] {
+                    guesses.push((-prefix(phi, t), phi));
+                }
+            } else if rated {
                 let pairs: &[(f64, f64)] = if matched {
                     &REVERSAL_PAIRS
                 } else {
@@ -198,7 +206,7 @@ pub(in crate::flight) fn extremal_seeds(
             p.delay + 0.85 * (t - p.delay),
             p.delay + 0.7 * (t - p.delay),
         ];
-        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 1) {
+        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, false, 1) {
             out.push((Word::Cc(s1), k, x));
         }
     }
