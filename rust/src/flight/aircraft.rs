@@ -478,8 +478,11 @@ impl Aircraft {
             for s1 in [1i8, -1] {
                 tries.push((&matched, Word::Cc(s1), k0, 0.5, false));
                 tries.push((&matched, Word::Ccc(s1), k0, 0.25, false));
-                // A loop: far behind, a full turn can beat the weave.
+                // A loop: far behind, a full turn can beat the weave; or a loop with a short
+                // straight, where the full turn alone falls short.
                 tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5, false));
+                let loop_straight = Word::Csc(s1, s1);
+                tries.push((&matched, loop_straight, k0 + f64::from(s1), 0.8, false));
                 if self.heading == Heading::Free {
                     tries.push((&free, Word::Cc(s1), k0, 0.5, false));
                     // A fast start close to the slot: a short turn, then a long opposite

@@ -13,7 +13,8 @@ impl Problem {
     /// to the heading at the middle of each turn. The first turn takes `d1_share` of the time
     /// after the delay where it is an unknown. `one_way` (free end speed, rate limits): only
     /// the guesses whose speed changes one way throughout, `phi` along the mean heading or
-    /// against it. The `keep` guesses of least residual.
+    /// against it. A CSC word has `phi` on its straight: `c` places one zero
+    /// (`FIRST_REVERSALS`). The `keep` guesses of least residual.
     pub fn phi_seeds(
         &self,
         word: Word,
@@ -37,7 +38,13 @@ impl Problem {
             };
             guesses.clear();
             let prefix = |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
-            if rated && one_way && !matched {
+            if let Word::Csc(..) = word {
+                // `phi` is the straight's heading: one zero of lambda_V placed by `c`.
+                let phi = self.psi0 + turns[1].0 * turns[1].1;
+                for a in FIRST_REVERSALS {
+                    guesses.push((-prefix(phi, a * t), phi));
+                }
+            } else if rated && one_way && !matched {
                 // lambda_V vanishes at the end only: int_t^T cos(psi - phi) keeps its sign.
                 let mean = prefix(0.5 * PI, t).atan2(prefix(0.0, t));
                 for phi in [mean, mean + PI] {
@@ -113,6 +120,9 @@ const REVERSAL_PAIRS: [(f64, f64); 8] = [
     (0.7, 0.9),
     (0.4, 0.6),
 ];
+/// Where first guesses put the first reversal of the speed of a CSC word, as shares of the
+/// time.
+const FIRST_REVERSALS: [f64; 6] = [0.05, 0.15, 0.3, 0.5, 0.7, 0.9];
 /// The same for a free end speed, whose costate vanishes at the end.
 const END_REVERSAL_PAIRS: [(f64, f64); 6] = [
     (0.05, 1.0),
