@@ -423,6 +423,15 @@ impl Aircraft {
             .take(SEEDED)
             .chain(crossed.iter().take(SEEDED_CROSSED))
             .collect();
+        // Matched extremals holding a speed bound, whose held versions are solved last (so
+        // that the plans they find move no time the other guesses are placed at).
+        let mut held: Vec<(f64, Word, f64, Vec<f64>)> = Vec::new();
+        let holds = |e: &Extremal| {
+            rated
+                && matches!(e.word, Word::Csc(..) | Word::Cc(_))
+                && e.n < 4
+                && e.pieces.iter().any(|p| p[1] == 0.0 && p[3] > 0.0)
+        };
         let mut extremal = |best: &mut Option<(u8, f64, Vec<Segment>)>, free: bool, e: Extremal| {
             leads.push((e.time, Lead::of_extremal(free, &e)));
             offer(best, extremal_code(e.word), e.time, e.pieces);
@@ -433,6 +442,9 @@ impl Aircraft {
             let p = if on_free { &free } else { &matched };
             for (word, k, x0) in extremal_seeds(p, s, rated) {
                 if let Some(e) = p.solve_extremal(word, k, &x0) {
+                    if !on_free && holds(&e) {
+                        held.push((e.time, word, k, e.x[..e.n as usize].to_vec()));
+                    }
                     extremal(&mut best, on_free, e);
                 }
             }
@@ -503,6 +515,9 @@ impl Aircraft {
                 };
                 for x0 in p.phi_seeds(word, k, &times, share, one_way, keep) {
                     if let Some(e) = p.solve_extremal(word, k, &x0) {
+                        if p.v1.is_some() && holds(&e) {
+                            held.push((e.time, word, k, e.x[..e.n as usize].to_vec()));
+                        }
                         extremal(&mut best, p.v1.is_none(), e);
                     }
                 }
@@ -559,6 +574,20 @@ impl Aircraft {
                         );
                     }
                 }
+            }
+        }
+        // Held extremals: the speed costate jumps where the speed first reaches a bound (the
+        // junction of a state constraint), from the guesses of their continuous versions.
+        if best.as_ref().is_some_and(|b| b.1 <= lb * AT_BOUND) {
+            held.clear();
+        }
+        held.sort_by(|a, b| a.0.total_cmp(&b.0));
+        held.dedup_by(|a, b| a.1 == b.1 && (a.0 - b.0).abs() <= 1e-9 * (1.0 + b.0));
+        for (_, word, k, x0) in held.into_iter().take(HELD) {
+            let x = [x0.as_slice(), &[0.0]].concat();
+            if let Some(e) = matched.solve_extremal(word, k, &x) {
+                leads.push((e.time, Lead::of_extremal(false, &e)));
+                offer(&mut best, extremal_code(e.word), e.time, e.pieces);
             }
         }
         let (code, time, pieces) = best.ok_or_else(|| {
@@ -751,6 +780,8 @@ const AT_BOUND: f64 = 1.002;
 /// solved from the other speed family's guesses.
 const SEEDED: usize = 6;
 const SEEDED_CROSSED: usize = 3;
+/// The earliest extremals holding a speed bound whose held versions are solved.
+const HELD: usize = 2;
 
 /// Seeds per word: the first roots of its constant-speed version.
 pub(super) const SEEDS: usize = 3;

@@ -16,7 +16,9 @@
 //! | free C | `T, phi` | end position |
 //!
 //! The turn costate vanishes at both ends of a turn between two others (its chord then lies
-//! along `phi`) and at a free-heading end. Without an acceleration limit the speed jumps to
+//! along `phi`) and at a free-heading end. A held extremal (matched CSC, CC) has one more
+//! unknown, the costate's jump where the speed first reaches a bound, and one more equation,
+//! the costate vanishing just before it (a state constraint's junction). Without an acceleration limit the speed jumps to
 //! `max_speed` where `cos(psi - phi) > 0` and to `min_speed` elsewhere.
 
 use super::aircraft::Segment;
@@ -95,11 +97,16 @@ pub fn pack(word: Word, matched: bool, rated: bool, t: f64, d1: f64, c: f64, phi
     x
 }
 
+/// An extremal's heading pieces, `phi`, `c` and the costate's jump at the first speed bound.
+type Decoded = (HeadingPieces, f64, f64, Option<f64>);
+
 /// The flight of an extremal: its end state and the Earth displacement over the heading
 /// piece whose chord the word constrains.
 struct Flight {
     end: State,
     chord: [f64; 2],
+    /// The speed costate (before its jump) where the speed first reaches a bound.
+    entry: Option<f64>,
 }
 
 impl Problem {
@@ -195,13 +202,15 @@ impl Problem {
     }
 
     /// Flies heading pieces `turns` with the speed the costate `(phi, c)` commands, calling
-    /// `emit` for each piece; the heading piece `mark` has its chord recorded. None when the
-    /// flight needs more than `CAP` pieces.
+    /// `emit` for each piece; the heading piece `mark` has its chord recorded. With a `jump`
+    /// the costate jumps by it where the speed first reaches a bound (a held extremal). None
+    /// when the flight needs more than `CAP` pieces.
     fn costate_flight(
         &self,
         turns: &HeadingPieces,
         phi: f64,
         c: f64,
+        jump: Option<f64>,
         mark: usize,
         mut emit: impl FnMut(Segment),
     ) -> Option<Flight> {
@@ -210,6 +219,7 @@ impl Problem {
         let mut lam = c;
         let mut count = 0usize;
         let mut chord = [0.0; 2];
+        let mut entry = None;
         let mut push = |s: Segment, count: &mut usize| -> Option<()> {
             *count += 1;
             (*count <= CAP).then(|| emit(s))
@@ -224,14 +234,17 @@ impl Problem {
             // The piece's integrals all start from this value (one call, not one per cut).
             let base = integral_base(th0, rate);
             let mut cuts = [0.0f64; 10];
-            let n = if rated {
+            let mut n = if rated {
                 lam_zeros(lam, th0, base, rate, dur, &mut cuts)
             } else {
                 cos_zeros(th0, rate, dur, &mut cuts)
             };
             cuts[n] = dur;
             let mut from = 0.0;
-            for &to in &cuts[..=n] {
+            let mut i_cut = 0;
+            while i_cut <= n {
+                let to = cuts[i_cut];
+                i_cut += 1;
                 let h = to - from;
                 if h <= 0.0 {
                     continue;
@@ -254,6 +267,25 @@ impl Problem {
                     if reach >= h {
                         st = advance(&st, rate, a, h);
                         push([rate, a, 0.0, h], &mut count)?;
+                    } else if let (Some(j), None) = (jump, entry) {
+                        // The first bound: the costate jumps there (a state constraint's
+                        // junction), and the rest of the piece is cut again.
+                        if reach > 0.0 {
+                            st = advance(&st, rate, a, reach);
+                            push([rate, a, 0.0, reach], &mut count)?;
+                        }
+                        st.v = bound;
+                        let at = from + reach;
+                        entry = Some(
+                            lm + integral_from(base, th0, rate, at)
+                                - integral_from(base, th0, rate, mid),
+                        );
+                        lam += j;
+                        n = lam_zeros(lam, th0, base, rate, dur, &mut cuts);
+                        cuts[n] = dur;
+                        i_cut = cuts[..n].iter().position(|&z| z > at).unwrap_or(n);
+                        from = at;
+                        continue;
                     } else {
                         if reach > 0.0 {
                             st = advance(&st, rate, a, reach);
@@ -287,13 +319,18 @@ impl Problem {
                 }
             }
         }
-        Some(Flight { end: st, chord })
+        Some(Flight {
+            end: st,
+            chord,
+            entry,
+        })
     }
 
     /// The heading pieces, costate direction `phi` and offset `c` of `word` at unknowns `x`
     /// (`phi` the straight's heading where the word has one; `c` from `lambda_V(T) = 0` for a
-    /// free end speed).
-    fn decode(&self, word: Word, k: f64, x: &[f64]) -> Option<(HeadingPieces, f64, f64)> {
+    /// free end speed), and the costate's jump at the first speed bound where `x` has one more
+    /// unknown than `layout` (matched, rated: a held extremal).
+    fn decode(&self, word: Word, k: f64, x: &[f64]) -> Option<Decoded> {
         let matched = self.v1.is_some();
         let rated = self.rates.up.is_some() && self.rates.down.is_some();
         let (u1, uc, up) = layout(word, matched, rated);
@@ -301,7 +338,7 @@ impl Problem {
             let turns = self.heading_pieces_with(word, x[0], [x[1], *x.get(2)?], k)?;
             // |c| above the time: lambda_V keeps its sign, the speed changes one way.
             let c = (2.0 * x[0] + 1.0).copysign(self.v0 - self.v1?);
-            return Some((turns, 0.0, c));
+            return Some((turns, 0.0, c, None));
         }
         let mut rest = x[1..].iter().copied();
         let d1 = if u1 { rest.next()? } else { 0.0 };
@@ -313,7 +350,8 @@ impl Problem {
             _ => phi_in?,
         };
         let c = c_in.unwrap_or_else(|| -heading_cos_integral(self.psi0, &turns, phi));
-        Some((turns, phi, c))
+        let jump = if uc { rest.next() } else { None };
+        Some((turns, phi, c, jump))
     }
 
     /// The residual of `word` at unknowns `x` (scaled to metres), with `k` full turns.
@@ -325,13 +363,13 @@ impl Problem {
         if !(t >= self.delay) || !x.iter().all(|v| v.abs() < 1e6) {
             return None;
         }
-        let (turns, phi, c) = self.decode(word, k, x)?;
+        let (turns, phi, c, jump) = self.decode(word, k, x)?;
         let mark = match word {
             Word::Ccc(_) => 2,
             Word::Cc(_) if !matched => 2,
             _ => usize::MAX,
         };
-        let f = self.costate_flight(&turns, phi, c, mark, |_| {})?;
+        let f = self.costate_flight(&turns, phi, c, jump, mark, |_| {})?;
         let scale = self.scale();
         let mut r = [
             f.end.x - self.d[0] - self.leader * t,
@@ -346,6 +384,12 @@ impl Problem {
         }
         if mark != usize::MAX {
             r[n] = -f.chord[0] * phi.sin() + f.chord[1] * phi.cos();
+            n += 1;
+        }
+        // A held extremal: the costate vanishes where the speed reaches its first bound (the
+        // Hamiltonian is continuous there); with no bound reached, its jump is zero.
+        if let Some(j) = jump {
+            r[n] = f.entry.unwrap_or(j) * self.rates.max;
             n += 1;
         }
         Some((r, n))
@@ -437,10 +481,10 @@ impl Problem {
     /// The pieces of `word` at solved unknowns `x`.
     fn extremal(&self, word: Word, k: f64, x: &[f64]) -> Option<Extremal> {
         let t = x[0];
-        let (turns, phi, c) = self.decode(word, k, x)?;
+        let (turns, phi, c, jump) = self.decode(word, k, x)?;
         let mut pieces = Vec::with_capacity(CAP);
         let tiny = 1e-14 * (1.0 + t);
-        self.costate_flight(&turns, phi, c, usize::MAX, |s| {
+        self.costate_flight(&turns, phi, c, jump, usize::MAX, |s| {
             if s[3] == 0.0 || s[3] > tiny {
                 pieces.push(s);
             }
