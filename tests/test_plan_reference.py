@@ -163,3 +163,28 @@ def test_former_misses_of_the_sweep_meet_the_reference():
         assert p.time <= 1.005 * r["ref_time"], (i, p.time, r["ref_time"])
         assert p.bound <= r["ref_time"] * (1 + 1e-9)
         flies_to(p, st, np.subtract(r["target"], st["position"]), r["envelope"])
+
+
+# Word-set sweep cases (benches/word_sets.py) whose words were once missing: a fast start close
+# to the slot slowing down through a short turn and a long opposite one (7299, 2199, free), a
+# loop with a short straight far behind holding min_speed (4130, a held extremal), a turned-away
+# start slowing first (4604). Each plan reaches the stored reference's time and flies.
+SWEEP = pathlib.Path(__file__).parents[1] / "benches" / "results" / "word_sets.jsonl"
+SWEEP_CASES = (7299, 2199, 4130, 4604)
+
+
+def test_sweep_cases_once_missed_reach_the_reference():
+    import reference_optimum as ro
+
+    rows = {}
+    with SWEEP.open() as f:
+        for line in f:
+            r = json.loads(line)
+            if r["index"] in SWEEP_CASES:
+                rows[r["index"]] = r
+    assert sorted(rows) == sorted(SWEEP_CASES)
+    for i, r in rows.items():
+        p = plan(r)
+        assert p.time <= r["ref_time"] * (1 + 1e-3), (i, p.time, r["ref_time"])
+        pieces = [[float(om), float(u), float(dur)] for om, u, _, dur in p.segments if dur > 0]
+        assert ro.check(pieces, r["envelope"], r["start"], r["target"])["ok"], i
