@@ -314,7 +314,7 @@ impl Aircraft {
                     for (i, &(k, x0)) in guesses.iter().enumerate() {
                         let shares: &[f64] = match (i < dubins, away) {
                             (false, _) => &[0.25],
-                            (true, true) => &[0.1, 0.3],
+                            (true, true) => &[0.1, 0.3, 0.7],
                             (true, false) => &[],
                         };
                         for &share in shares {
