@@ -319,7 +319,7 @@ impl Aircraft {
                     for (i, &(k, x0)) in guesses.iter().enumerate() {
                         let shares: &[f64] = match (i < dubins, away) {
                             (false, _) => &[0.25],
-                            (true, true) => &[0.3, 0.7],
+                            (true, true) => &[0.1, 0.3, 0.7],
                             (true, false) => &[],
                         };
                         for &share in shares {
@@ -428,6 +428,15 @@ impl Aircraft {
             .take(SEEDED)
             .chain(crossed.iter().take(SEEDED_CROSSED))
             .collect();
+        // Matched extremals holding a speed bound, whose held versions are solved last (so
+        // that the plans they find move no time the other guesses are placed at).
+        let mut held: Vec<(f64, Word, f64, Vec<f64>)> = Vec::new();
+        let holds = |e: &Extremal| {
+            rated
+                && matches!(e.word, Word::Csc(..) | Word::Cc(_))
+                && e.n < 4
+                && e.pieces.iter().any(|p| p[1] == 0.0 && p[3] > 0.0)
+        };
         let mut extremal = |best: &mut Option<(u8, f64, Vec<Segment>)>, free: bool, e: Extremal| {
             leads.push((e.time, Lead::of_extremal(free, &e)));
             offer(best, extremal_code(e.word), e.time, e.pieces);
@@ -438,6 +447,9 @@ impl Aircraft {
             let p = if on_free { &free } else { &matched };
             for (word, k, x0) in extremal_seeds(p, s, rated) {
                 if let Some(e) = p.solve_extremal(word, k, &x0) {
+                    if !on_free && holds(&e) {
+                        held.push((e.time, word, k, e.x[..e.n as usize].to_vec()));
+                    }
                     extremal(&mut best, on_free, e);
                 }
             }
@@ -478,19 +490,27 @@ impl Aircraft {
                 times.clear();
             }
             let k0 = (start.heading / TAU).round();
-            // (problem, word, full turns, share of the first turn)
-            let mut tries: Vec<(&Problem, Word, f64, f64)> = Vec::new();
+            // (problem, word, full turns, share of the first turn, speed one way)
+            let mut tries: Vec<(&Problem, Word, f64, f64, bool)> = Vec::new();
             for s1 in [1i8, -1] {
-                tries.push((&matched, Word::Cc(s1), k0, 0.5));
-                tries.push((&matched, Word::Ccc(s1), k0, 0.25));
-                // A loop: far behind, a full turn can beat the weave.
-                tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5));
+                tries.push((&matched, Word::Cc(s1), k0, 0.5, false));
+                tries.push((&matched, Word::Ccc(s1), k0, 0.25, false));
+                // A loop: far behind, a full turn can beat the weave; or a loop with a short
+                // straight, where the full turn alone falls short.
+                tries.push((&matched, Word::Cc(s1), k0 + f64::from(s1), 0.5, false));
+                let loop_straight = Word::Csc(s1, s1);
+                tries.push((&matched, loop_straight, k0 + f64::from(s1), 0.8, false));
                 if self.heading == Heading::Free {
-                    tries.push((&free, Word::Cc(s1), k0, 0.5));
-                    tries.push((&free, Word::C(s1), k0, 0.0));
+                    tries.push((&free, Word::Cc(s1), k0, 0.5, false));
+                    // A fast start close to the slot: a short turn, then a long opposite
+                    // one, slowing down all the way.
+                    if rated {
+                        tries.push((&free, Word::Cc(s1), k0, 0.2, true));
+                    }
+                    tries.push((&free, Word::C(s1), k0, 0.0, false));
                 }
             }
-            for (p, word, k, share) in tries {
+            for (p, word, k, share, one_way) in tries {
                 // Matched weaves keep twice the guesses: one weave far behind and beside
                 // was found only by its fourth to sixth (measured on the reference cases).
                 let keep = if matches!(word, Word::Cc(_)) && p.v1.is_some() {
@@ -498,8 +518,11 @@ impl Aircraft {
                 } else {
                     3
                 };
-                for x0 in p.phi_seeds(word, k, &times, share, keep) {
+                for x0 in p.phi_seeds(word, k, &times, share, one_way, keep) {
                     if let Some(e) = p.solve_extremal(word, k, &x0) {
+                        if p.v1.is_some() && holds(&e) {
+                            held.push((e.time, word, k, e.x[..e.n as usize].to_vec()));
+                        }
                         extremal(&mut best, p.v1.is_none(), e);
                     }
                 }
@@ -556,6 +579,20 @@ impl Aircraft {
                         );
                     }
                 }
+            }
+        }
+        // Held extremals: the speed costate jumps where the speed first reaches a bound (the
+        // junction of a state constraint), from the guesses of their continuous versions.
+        if best.as_ref().is_some_and(|b| b.1 <= lb * AT_BOUND) {
+            held.clear();
+        }
+        held.sort_by(|a, b| a.0.total_cmp(&b.0));
+        held.dedup_by(|a, b| a.1 == b.1 && (a.0 - b.0).abs() <= 1e-9 * (1.0 + b.0));
+        for (_, word, k, x0) in held.into_iter().take(HELD) {
+            let x = [x0.as_slice(), &[0.0]].concat();
+            if let Some(e) = matched.solve_extremal(word, k, &x) {
+                leads.push((e.time, Lead::of_extremal(false, &e)));
+                offer(&mut best, extremal_code(e.word), e.time, e.pieces);
             }
         }
         let (code, time, pieces) = best.ok_or_else(|| {
@@ -748,6 +785,8 @@ const AT_BOUND: f64 = 1.002;
 /// solved from the other speed family's guesses.
 const SEEDED: usize = 6;
 const SEEDED_CROSSED: usize = 3;
+/// The earliest extremals holding a speed bound whose held versions are solved.
+const HELD: usize = 2;
 
 /// Seeds per word: the first roots of its constant-speed version.
 pub(super) const SEEDS: usize = 3;

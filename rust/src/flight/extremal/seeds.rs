@@ -11,13 +11,17 @@ impl Problem {
     /// form. Placing the reversals, rather than `phi` and `c` themselves, starts Newton in the
     /// right count of speed switches. Without rate limits, `phi` every 30 degrees and square
     /// to the heading at the middle of each turn. The first turn takes `d1_share` of the time
-    /// after the delay where it is an unknown. The `keep` guesses of least residual.
+    /// after the delay where it is an unknown. `one_way` (free end speed, rate limits): only
+    /// the guesses whose speed changes one way throughout, `phi` along the mean heading or
+    /// against it. A CSC word has `phi` on its straight: `c` places one zero
+    /// (`FIRST_REVERSALS`). The `keep` guesses of least residual.
     pub fn phi_seeds(
         &self,
         word: Word,
         k: f64,
         times: &[f64],
         d1_share: f64,
+        one_way: bool,
         keep: usize,
     ) -> Vec<Vec<f64>> {
         let matched = self.v1.is_some();
@@ -33,9 +37,20 @@ impl Problem {
                 continue;
             };
             guesses.clear();
-            if rated {
-                let prefix =
-                    |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
+            let prefix = |phi: f64, until: f64| prefix_cos_integral(self.psi0, &turns, phi, until);
+            if let Word::Csc(..) = word {
+                // `phi` is the straight's heading: one zero of lambda_V placed by `c`.
+                let phi = self.psi0 + turns[1].0 * turns[1].1;
+                for a in FIRST_REVERSALS {
+                    guesses.push((-prefix(phi, a * t), phi));
+                }
+            } else if rated && one_way && !matched {
+                // lambda_V vanishes at the end only: int_t^T cos(psi - phi) keeps its sign.
+                let mean = prefix(0.5 * PI, t).atan2(prefix(0.0, t));
+                for phi in [mean, mean + PI] {
+                    guesses.push((-prefix(phi, t), phi));
+                }
+            } else if rated {
                 let pairs: &[(f64, f64)] = if matched {
                     &REVERSAL_PAIRS
                 } else {
@@ -105,6 +120,9 @@ const REVERSAL_PAIRS: [(f64, f64); 8] = [
     (0.7, 0.9),
     (0.4, 0.6),
 ];
+/// Where first guesses put the first reversal of the speed of a CSC word, as shares of the
+/// time.
+const FIRST_REVERSALS: [f64; 6] = [0.05, 0.15, 0.3, 0.5, 0.7, 0.9];
 /// The same for a free end speed, whose costate vanishes at the end.
 const END_REVERSAL_PAIRS: [(f64, f64); 6] = [
     (0.05, 1.0),
@@ -198,7 +216,7 @@ pub(in crate::flight) fn extremal_seeds(
             p.delay + 0.85 * (t - p.delay),
             p.delay + 0.7 * (t - p.delay),
         ];
-        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, 1) {
+        for x in p.phi_seeds(Word::Cc(s1), k, &times, 0.5, false, 1) {
             out.push((Word::Cc(s1), k, x));
         }
     }
