@@ -293,7 +293,7 @@ impl Aircraft {
         let mut crossed: Vec<(u8, bool, Solved)> = Vec::new();
         let mut leads: Vec<(f64, Lead)> = Vec::new();
         let matched = self.problem(d, start, true);
-        if let Some(s) = self.straight(&matched) {
+        if let Some(s) = matched.straight() {
             found.push((0, false, s));
         }
         // A matched plan is also a free-heading plan.
@@ -340,7 +340,7 @@ impl Aircraft {
         let free = self.problem(d, start, false);
         let rated = self.accel.is_some() && self.decel.is_some();
         if self.heading == Heading::Free {
-            if let Some(s) = self.straight(&free) {
+            if let Some(s) = free.straight() {
                 found.push((0, true, s));
             }
             for (code, shape) in [Shape::Cs(1), Shape::Cs(-1), Shape::Sc(1), Shape::Sc(-1)]
@@ -610,44 +610,6 @@ impl Aircraft {
         })
     }
 
-    /// The straight flight (speed changes only), where the slot is dead ahead or behind on
-    /// the start's heading 0.
-    pub(super) fn straight(&self, p: &Problem) -> Option<Solved> {
-        if p.d[1] != 0.0 || p.psi0 != 0.0 {
-            return None;
-        }
-        let (speed, bang) = match p.v1 {
-            Some(v1) => {
-                let prof = p.rates.straight(p.v0, v1, p.d[0], p.leader)?;
-                (prof, prof_bang(&prof))
-            }
-            None => {
-                let mut best: Option<(Profile, Bang)> = None;
-                for bang in [Bang::Rise, Bang::Fall] {
-                    if let Some(t) = p.rates.reach_time(p.v0, p.d[0], p.leader, bang) {
-                        if best.is_none_or(|(b, _)| t < b.duration()) {
-                            best = Some((p.rates.to_bound(p.v0, t, bang), bang));
-                        }
-                    }
-                }
-                best?
-            }
-        };
-        // The delay changes nothing here: there is no turn.
-        let time = speed.duration();
-        Some(Solved {
-            shape: Shape::Cs(1),
-            bang,
-            three: false,
-            turns: [(0.0, time), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
-            speed,
-            time,
-            k: 0.0,
-            x: [0.0; 3],
-            n: 0,
-        })
-    }
-
     /// The plan for the leader-frame displacement `d` (slot minus UAV, 2 or 3 numbers) from
     /// the slot state.
     pub fn plan(&self, d: &[f64]) -> Result<Plan> {
@@ -790,15 +752,6 @@ const HELD: usize = 2;
 
 /// Seeds per word: the first roots of its constant-speed version.
 pub(super) const SEEDS: usize = 3;
-
-/// The family of a two-phase profile: Rise when it first speeds up (or holds at the top).
-fn prof_bang(p: &Profile) -> Bang {
-    if p.rate[0] < 0.0 || p.start_jump < 0.0 {
-        Bang::Fall
-    } else {
-        Bang::Rise
-    }
-}
 
 /// Plans within this share of each other's time are ties (mirror-image words, and Newton's
 /// own rounding): a tie goes to the lower word code (the straight flight first), so that

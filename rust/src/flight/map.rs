@@ -185,7 +185,7 @@ impl Aircraft {
         let mut best: Option<(f64, u8)> = None;
         for lead in leads {
             let found = match *lead {
-                Lead::Straight { free } => self.straight(pick(free)).map(|s| (s.time, 0)),
+                Lead::Straight { free } => pick(free).straight().map(|s| (s.time, 0)),
                 Lead::Word {
                     free,
                     code,

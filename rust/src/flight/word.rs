@@ -60,6 +60,44 @@ pub struct Solved {
 }
 
 impl Problem {
+    /// The straight flight (speed changes only), where the slot is dead ahead or behind on
+    /// the start's heading 0.
+    pub(super) fn straight(&self) -> Option<Solved> {
+        if self.d[1] != 0.0 || self.psi0 != 0.0 {
+            return None;
+        }
+        let (speed, bang) = match self.v1 {
+            Some(v1) => {
+                let prof = self.rates.straight(self.v0, v1, self.d[0], self.leader)?;
+                (prof, prof_bang(&prof))
+            }
+            None => {
+                let mut best: Option<(Profile, Bang)> = None;
+                for bang in [Bang::Rise, Bang::Fall] {
+                    if let Some(t) = self.rates.reach_time(self.v0, self.d[0], self.leader, bang) {
+                        if best.is_none_or(|(b, _)| t < b.duration()) {
+                            best = Some((self.rates.to_bound(self.v0, t, bang), bang));
+                        }
+                    }
+                }
+                best?
+            }
+        };
+        // The delay changes nothing here: there is no turn.
+        let time = speed.duration();
+        Some(Solved {
+            shape: Shape::Cs(1),
+            bang,
+            three: false,
+            turns: [(0.0, time), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
+            speed,
+            time,
+            k: 0.0,
+            x: [0.0; 3],
+            n: 0,
+        })
+    }
+
     /// The scale of lengths in this problem: what "zero" is measured against.
     pub fn scale(&self) -> f64 {
         1.0 + self.d[0].abs() + self.d[1].abs() + self.rates.max * self.delay
@@ -372,4 +410,13 @@ pub(super) fn secant(
         }
     }
     best
+}
+
+/// The family of a two-phase profile: Rise when it first speeds up (or holds at the top).
+fn prof_bang(p: &Profile) -> Bang {
+    if p.rate[0] < 0.0 || p.start_jump < 0.0 {
+        Bang::Fall
+    } else {
+        Bang::Rise
+    }
 }
