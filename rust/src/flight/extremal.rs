@@ -18,8 +18,9 @@
 //! The turn costate vanishes at both ends of a turn between two others (its chord then lies
 //! along `phi`) and at a free-heading end. A held extremal (matched CSC, CC) has one more
 //! unknown, the costate's jump where the speed first reaches a bound, and one more equation,
-//! the costate vanishing just before it (a state constraint's junction). Without an acceleration limit the speed jumps to
-//! `max_speed` where `cos(psi - phi) > 0` and to `min_speed` elsewhere.
+//! the costate vanishing just before it (a state constraint's junction). Without an
+//! acceleration limit the speed jumps to `max_speed` where `cos(psi - phi) > 0` and to
+//! `min_speed` elsewhere.
 
 use super::aircraft::Segment;
 use super::word::{cos_integral, linear_solve, Problem, Shape, Solved};
