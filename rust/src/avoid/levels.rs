@@ -429,20 +429,10 @@ pub(super) fn plan(
 mod tests {
     use super::*;
     use crate::avoid::least_separation;
-    use crate::flight::fixed_wing;
+    use crate::flight::{fixed_wing, fixed_wing_climbing};
 
     fn climbing() -> Aircraft {
-        Aircraft::new(
-            15.0,
-            25.0,
-            Some(12.0),
-            Some(2.0),
-            0.5,
-            0.2,
-            Some(3.0),
-            crate::turn::Heading::Matched,
-        )
-        .unwrap()
+        fixed_wing_climbing(Some(3.0))
     }
 
     #[test]

@@ -29,6 +29,12 @@ pub use map::PlanMap;
 /// The fixed-wing envelope of the tests (leader 15 m/s, 12-25 m/s, 2 m/s^2, 0.5 rad/s, 0.2 s).
 #[cfg(test)]
 pub(crate) fn fixed_wing() -> Aircraft {
+    fixed_wing_climbing(None)
+}
+
+/// The same envelope with a climb rate (None: altitude changes at once).
+#[cfg(test)]
+pub(crate) fn fixed_wing_climbing(climb_rate: Option<f64>) -> Aircraft {
     Aircraft::new(
         15.0,
         25.0,
@@ -36,7 +42,7 @@ pub(crate) fn fixed_wing() -> Aircraft {
         Some(2.0),
         0.5,
         0.2,
-        None,
+        climb_rate,
         crate::turn::Heading::Matched,
     )
     .expect("a valid envelope")
